@@ -1,0 +1,15 @@
+"""Part models and the exact squeeze/roll mechanics (paper Sec. III-IV).
+
+Notation (Drake's monogram style): a prefix says the quantity, the letters after it
+the frames/points.  ``theta_WP`` is the part P's orientation in the jaw (world) frame W,
+``p_WC0`` the lower contact point (jaw 0) in W, ``f_C1_W`` the force at the upper contact
+expressed in W.  For example ``p_WV = R(theta_WP) @ p_PV + p_WPo`` places vertex V.
+
+Units: every length is in the part file's own ``units``; angles are radians.  Nothing here
+imports Drake; the mechanics need only numpy and scipy.
+"""
+from squeezeroll.models.errors import SqueezeRollError
+from squeezeroll.models.part import Part, load_part
+from squeezeroll.models.mechanics import Mechanics
+
+__all__ = ["SqueezeRollError", "Part", "load_part", "Mechanics"]

@@ -1,0 +1,146 @@
+"""Part files: reading, validating and writing a prism part.
+
+A part file is JSON ``{"name", "units", "vertices": [[x, y], ...]}`` with optional
+``thickness`` (part units; default one tenth of the hull's bounding-box diagonal, a thin
+MEMS plate) and ``density`` (kg/m^3; default 2329, silicon).  A CSV file holds ``x,y``
+rows and needs its units from the caller (``--units``).  Loaders dispatch on the file
+extension through one table; paths are kept as given for messages.
+"""
+import csv
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from squeezeroll.models.errors import SqueezeRollError
+from squeezeroll.models.hull import convex_hull
+from squeezeroll.models.units import canonical_unit
+
+#: Default density, kg/m^3 (single-crystal silicon).
+DEFAULT_DENSITY_KG_M3 = 2329.0
+#: Default thickness as a fraction of the hull's bounding-box diagonal.
+DEFAULT_THICKNESS_FRACTION = 0.1
+
+
+@dataclass(frozen=True)
+class Part:
+    """A prism part.
+
+    vertices: (N, 2) array, part units, part frame, as given in the file.
+    hull: (n, 2) array, part units, part frame: the cleaned convex hull (CONVENTIONS.md order).
+    thickness: extrusion depth, part units.  density_kg_m3: kg/m^3.
+    notes: what loading changed (dropped vertices, reordering, defaults used).
+    """
+    name: str
+    units: str
+    vertices: np.ndarray
+    hull: np.ndarray
+    thickness: float
+    density_kg_m3: float = DEFAULT_DENSITY_KG_M3
+    source: str = ""
+    notes: list = field(default_factory=list)
+
+    @property
+    def n(self):
+        """Number of hull vertices (= edges)."""
+        return len(self.hull)
+
+    def to_dict(self):
+        """The JSON part-file form (input vertices, not the hull)."""
+        return {"name": self.name, "units": self.units, "vertices": self.vertices.tolist(),
+                "thickness": self.thickness, "density": self.density_kg_m3}
+
+    def with_vertices(self, vertices, *, name=None):
+        """A copy with new input vertices (same units, thickness, density)."""
+        return make_part(vertices, units=self.units, name=name or self.name, thickness=self.thickness,
+                         density=self.density_kg_m3, where=self.source or self.name)
+
+
+def make_part(vertices, *, units, name="part", thickness=None, density=None, where="part"):
+    """Validate and build a Part.  Raises SqueezeRollError with a one-line message."""
+    units = canonical_unit(units, where=where)
+    hull = convex_hull(vertices, where=where)
+    notes = list(hull.notes)
+    if thickness is None:
+        diag = float(np.linalg.norm(hull.vertices.max(axis=0) - hull.vertices.min(axis=0)))
+        thickness = DEFAULT_THICKNESS_FRACTION * diag
+        notes.append(f"thickness not given: using {thickness:.6g} {units} "
+                     f"({DEFAULT_THICKNESS_FRACTION:g} x the bounding-box diagonal)")
+    thickness = _positive(thickness, "thickness", where)
+    if density is None:
+        density = DEFAULT_DENSITY_KG_M3
+    density = _positive(density, "density", where)
+    return Part(name=str(name), units=units, vertices=np.asarray(vertices, dtype=float),
+                hull=hull.vertices, thickness=thickness, density_kg_m3=density, source=where, notes=notes)
+
+
+def _positive(value, key, where):
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        raise SqueezeRollError(f"{where}: '{key}' must be a positive number; given {value!r}.") from None
+    if not math.isfinite(x) or x <= 0:
+        raise SqueezeRollError(f"{where}: '{key}' must be a positive number; given {value!r}.")
+    return x
+
+
+def _load_json(path, units):
+    try:
+        data = json.loads(Path(path).read_text())
+    except json.JSONDecodeError as exc:
+        raise SqueezeRollError(f"{path}: not valid JSON ({exc.msg} at line {exc.lineno}).") from None
+    if not isinstance(data, dict):
+        raise SqueezeRollError(f"{path}: a part file must be a JSON object with 'units' and 'vertices'.")
+    if "vertices" not in data:
+        raise SqueezeRollError(f"{path}: 'vertices' is required (a list of [x, y] pairs); not given.")
+    verts = data["vertices"]
+    if not isinstance(verts, list) or not all(
+            isinstance(v, list) and len(v) == 2 and all(isinstance(c, (int, float)) and not isinstance(c, bool)
+                                                        for c in v) for v in verts):
+        raise SqueezeRollError(f"{path}: 'vertices' must be a list of [x, y] number pairs.")
+    file_units = data.get("units")
+    if units is not None and file_units is not None and canonical_unit(units, where="--units") != \
+            canonical_unit(file_units, where=str(path)):
+        raise SqueezeRollError(f"{path}: the file says units {file_units!r} but --units says {units!r}.")
+    return make_part(verts, units=file_units if file_units is not None else units,
+                     name=data.get("name", Path(path).stem), thickness=data.get("thickness"),
+                     density=data.get("density"), where=str(path))
+
+
+def _load_csv(path, units):
+    rows = []
+    with open(path, newline="") as fh:
+        for lineno, row in enumerate(csv.reader(fh), start=1):
+            if not row or not "".join(row).strip() or row[0].lstrip().startswith("#"):
+                continue
+            try:
+                x, y = (float(c) for c in row[:2])
+            except ValueError:
+                if not rows and lineno == 1:  # a header row such as "x,y"
+                    continue
+                raise SqueezeRollError(f"{path}: line {lineno} must be 'x,y' numbers; given {','.join(row)!r}.") \
+                    from None
+            if len(row) != 2:
+                raise SqueezeRollError(f"{path}: line {lineno} must have 2 columns (x,y); given {len(row)}.")
+            rows.append([x, y])
+    return make_part(rows, units=units, name=Path(path).stem, where=str(path))
+
+
+#: Loader for each file extension: (path, units or None) -> Part.
+LOADERS = {".json": _load_json, ".csv": _load_csv}
+
+
+def load_part(path, *, units=None):
+    """Read a part file; ``units`` is required for formats that do not carry them."""
+    where = str(path)
+    suffix = Path(path).suffix.lower()
+    if suffix not in LOADERS:
+        raise SqueezeRollError(f"{where}: unknown part format {suffix!r}; use one of {', '.join(sorted(LOADERS))}.")
+    try:
+        return LOADERS[suffix](where, units)
+    except FileNotFoundError:
+        raise SqueezeRollError(f"{where}: no such file.") from None
+    except (IsADirectoryError, PermissionError, UnicodeDecodeError, OSError) as exc:
+        raise SqueezeRollError(f"{where}: cannot read the file ({exc.__class__.__name__}).") from None

@@ -1,0 +1,111 @@
+"""Roll sets (CONVENTIONS.md): the paper's finite set and the exact cells of all roll functions.
+
+Positions along the roll are translation coordinates ``X = F(theta)`` (part units, see
+mechanics.py); a roll by x from X lands at X + x.  A *threshold* of X is a translation at
+which X + x is a maximum of d; the outcome of a roll is constant between consecutive
+thresholds, so a roll map acting on a set of orientations is constant on the *cells* cut
+by the union of their thresholds.
+"""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+#: Thresholds closer than this fraction of X_rev are one (pi twins and symmetric copies
+#: coincide up to rounding; a sliver cell between them would split a symmetric set).
+MERGE_REL_TOL = 1e-9
+
+
+def merged_thresholds(mech, T):
+    """Sorted distinct values of the threshold array T, merging those within MERGE_REL_TOL x X_rev."""
+    t = np.sort(np.ravel(T))
+    keep = np.concatenate([[True], np.diff(t) > MERGE_REL_TOL * mech.X_rev])
+    return t[keep]
+
+
+def threshold_matrix(mech, X, lo, hi):
+    """Thresholds of every position in ``X`` (array (P,), F units) covering [lo, hi].
+
+    Returns a (P, Q) array, each row sorted, with at least every threshold in [lo, hi] and
+    the nearest one beyond each end (entries outside may be present).
+    """
+    X = np.asarray(X, dtype=float)
+    q0 = math.floor((float(X.min()) + lo - mech.F_M[0]) / mech.X_rev) - 1
+    q1 = math.floor((float(X.max()) + hi - mech.F_M[0]) / mech.X_rev) + 1
+    lifted = (mech.F_M[None, :] + mech.X_rev * np.arange(q0, q1 + 1)[:, None]).ravel()
+    return lifted[None, :] - X[:, None]
+
+
+@dataclass(frozen=True)
+class Cells:
+    """Cells of roll translations within a stroke, for one set of positions.
+
+    lo, hi: (C,) cell ends, part units (thresholds; the outermost may lie beyond the stroke).
+    x: (C,) the safest translation in each cell (its middle, kept within the stroke).
+    margin: (C,) distance from x to the nearer cell end, part units.
+    """
+    lo: np.ndarray
+    hi: np.ndarray
+    x: np.ndarray
+    margin: np.ndarray
+
+
+def exact_cells(mech, X, stroke):
+    """Every cell of [-stroke, stroke] cut by the thresholds of the positions X, the identity cell
+    (the one holding x = 0) left out."""
+    return cells_of_thresholds(mech, threshold_matrix(mech, X, -stroke, stroke), stroke)
+
+
+def cells_of_thresholds(mech, T, stroke):
+    """Cells of [-stroke, stroke] cut by the thresholds T (any shape, covering one beyond each end)."""
+    t = merged_thresholds(mech, T)
+    lo, hi = t[:-1], t[1:]
+    keep = (hi > -stroke) & (lo < stroke) & ~((lo < 0) & (hi > 0))
+    lo, hi = lo[keep], hi[keep]
+    x = np.clip(0.5 * (lo + hi), -stroke, stroke)
+    return Cells(lo=lo, hi=hi, x=x, margin=np.minimum(x - lo, hi - x))
+
+
+def first_thresholds(mech, X):
+    """First and second thresholds of each position in each direction: (P, 4) array
+    [second negative, first negative, first positive, second positive], part units."""
+    T = threshold_matrix(mech, X, -2 * mech.X_rev, 2 * mech.X_rev)
+    rows = []
+    for row in T:
+        neg, pos = row[row < 0], row[row > 0]
+        rows.append([neg[-2], neg[-1], pos[0], pos[1]])
+    return np.array(rows)
+
+
+def paper_roll_set(mech):
+    """The paper's finite roll set: midpoints between consecutive first-two thresholds (both
+    directions) of every edge orientation, the identity midpoint left out.  Sorted, part units."""
+    t = merged_thresholds(mech, first_thresholds(mech, mech.F_E))
+    mid = 0.5 * (t[:-1] + t[1:])
+    identity = (t[:-1] < 0) & (t[1:] > 0)
+    return mid[~identity]
+
+
+def margin_to_thresholds(mech, X, x):
+    """Distance from each translation in ``x`` to the nearest threshold of any position in X."""
+    x = np.atleast_1d(np.asarray(x, dtype=float))
+    T = merged_thresholds(mech, threshold_matrix(mech, X, float(x.min()), float(x.max())))
+    i = np.searchsorted(T, x)
+    below = T[np.clip(i - 1, 0, len(T) - 1)]
+    above = T[np.clip(i, 0, len(T) - 1)]
+    return np.minimum(np.abs(x - below), np.abs(above - x))
+
+
+def distinct_roll_maps(mech, stroke):
+    """The complete set of distinct roll functions on the states within [-stroke, stroke].
+
+    Returns a list of (x, lo, hi, image) with image an (m,) array of state ids, one entry per
+    distinct map (the first cell that gives it; x is that cell's safest translation), the
+    identity left out.
+    """
+    cells = exact_cells(mech, mech.F_S, stroke)
+    images = np.mod(mech.basin(mech.F_S[:, None] + cells.x[None, :]), mech.m).T
+    _, first = np.unique(images, axis=0, return_index=True)
+    ident = np.arange(mech.m)
+    return [(float(cells.x[i]), float(cells.lo[i]), float(cells.hi[i]), images[i])
+            for i in sorted(first) if not np.array_equal(images[i], ident)]

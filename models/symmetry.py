@@ -1,0 +1,47 @@
+"""Rotational symmetry: of the part's hull, and of its jaw-distance function.
+
+A gripper sees a part only through its jaw-distance function d (the roll and squeeze
+functions, thresholds and friction are all functions of d), so two orientations with equal
+d-neighbourhoods can never be told apart.  ``hull_symmetry_order`` is the geometric
+k-fold symmetry (k = 1 for an asymmetric part); ``mechanical_symmetry_order`` is the
+largest g with d(theta + 2 pi / g) = d(theta), always even (d has period pi) and a multiple
+of lcm(k, 2).  It exceeds lcm(k, 2) only for the rare part whose difference body K - K is
+more symmetric than K itself.
+"""
+import math
+
+import numpy as np
+
+#: Relative tolerance on lengths and absolute tolerance (rad) on angles for a symmetry.
+SYM_TOL = 1e-7
+
+
+def _periodic(rows, shift, scale):
+    """True when the (K, c) array ``rows`` is unchanged by a cyclic shift of ``shift`` rows."""
+    return np.allclose(rows, np.roll(rows, -shift, axis=0), rtol=0.0, atol=SYM_TOL * scale)
+
+
+def hull_symmetry_order(hull):
+    """Largest k such that rotating the hull by 2 pi / k about its centroid maps it onto itself."""
+    V = np.asarray(hull, dtype=float)
+    n = len(V)
+    edge = np.roll(V, -1, axis=0) - V
+    length = np.hypot(edge[:, 0], edge[:, 1])
+    turn = np.mod(np.diff(np.arctan2(edge[:, 1], edge[:, 0]), append=math.atan2(edge[0, 1], edge[0, 0])), 2 * math.pi)
+    scale = float(length.max())
+    rows = np.column_stack([length / scale, turn])
+    for k in range(n, 1, -1):
+        if n % k == 0 and _periodic(rows, n // k, 1.0):
+            return k
+    return 1
+
+
+def mechanical_symmetry_order(mech):
+    """Largest g with d(theta + 2 pi / g) = d(theta), from the contact phases of ``mech``."""
+    K = len(mech.dtheta)
+    scale = float(mech.l.max())
+    rows = np.column_stack([mech.dtheta, mech.l / scale, mech.beta_start])
+    for g in range(K, 1, -1):
+        if K % g == 0 and mech.m % g == 0 and _periodic(rows, K // g, 1.0):
+            return g
+    raise AssertionError("d always has period pi")

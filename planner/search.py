@@ -1,0 +1,313 @@
+"""Shortest sensorless squeeze-roll plans over sets of states (paper Sec. IV).
+
+1. The arc table (planner/arcs.py) gives the exact number of rolls that collapse any set
+   of classes (states modulo the part's mechanical symmetry).
+2. A layered search over the *real* sets, expanding only sets on a shortest plan (the arc
+   distance is exact, so nothing else is ever expanded), enumerates every distinct
+   operation: each cell of the union of the set's thresholds (``exact``) or each
+   translation of the paper's set (``paper``).
+3. The objectives (planner/objectives.py) pick one plan among the shortest ones,
+   lexicographically.
+
+Start conventions (CONVENTIONS.md): ``any`` begins with the grasp squeeze, then rolls;
+``edges`` begins at every edge orientation and its first operation is a squeeze or a roll.
+"""
+import math
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+
+from squeezeroll.models.errors import SqueezeRollError
+from squeezeroll.models.mechanics import Mechanics
+from squeezeroll.models.rollsets import (cells_of_thresholds, exact_cells, margin_to_thresholds,
+                                         paper_roll_set, threshold_matrix)
+from squeezeroll.models.symmetry import hull_symmetry_order, mechanical_symmetry_order
+from squeezeroll.planner.arcs import UNREACHABLE, ArcTable
+from squeezeroll.planner.lexicographic import best_path
+from squeezeroll.planner.objectives import DEFAULT_OBJECTIVE, resolve
+
+STARTS = ("any", "edges")
+ROLL_SETS = ("exact", "paper")
+#: Sets the fallback search (no plan reaches one class) may visit before it gives up.
+FALLBACK_MAX_SETS = 20000
+
+
+@dataclass
+class Problem:
+    """What to plan: a part's mechanics, a start convention, a roll set and a stroke (part units)."""
+    mech: Mechanics
+    start: str = "any"
+    roll_set: str = "exact"
+    stroke: float = None
+
+    def __post_init__(self):
+        if self.start not in STARTS:
+            raise SqueezeRollError(f"--start must be one of {', '.join(STARTS)}; given {self.start!r}.")
+        if self.roll_set not in ROLL_SETS:
+            raise SqueezeRollError(f"--rolls must be one of {', '.join(ROLL_SETS)}; given {self.roll_set!r}.")
+        if self.stroke is None:
+            self.stroke = self.mech.X_rev
+        if not (isinstance(self.stroke, (int, float)) and math.isfinite(self.stroke) and self.stroke > 0):
+            raise SqueezeRollError(f"--stroke must be a positive length; given {self.stroke!r}.")
+        self.stroke = float(self.stroke)
+
+    @classmethod
+    def for_part(cls, part, **kw):
+        return cls(mech=Mechanics(part.hull), **kw)
+
+    @cached_property
+    def symmetry_order(self):
+        """Geometric k-fold rotational symmetry of the hull."""
+        return hull_symmetry_order(self.mech.hull)
+
+    @cached_property
+    def g(self):
+        """Mechanical symmetry order: d(theta + 2 pi / g) = d(theta)."""
+        return mechanical_symmetry_order(self.mech)
+
+    @property
+    def mq(self):
+        """Number of classes (states modulo the mechanical symmetry)."""
+        return self.mech.m // self.g
+
+    @cached_property
+    def probes(self):
+        """The paper's roll translations within the stroke, or None for the exact set."""
+        if self.roll_set == "exact":
+            return None
+        p = paper_roll_set(self.mech)
+        return p[np.abs(p) <= self.stroke]
+
+    @cached_property
+    def arcs(self):
+        return ArcTable(self.mech, self.mq, self.stroke, self.probes)
+
+    def states_of(self, classes):
+        """Sorted state ids of a set of classes."""
+        c = np.asarray(classes, dtype=int)
+        return np.sort((c[None, :] + self.mq * np.arange(self.g)[:, None]).ravel())
+
+    @cached_property
+    def class_thresholds(self):
+        """(mq, Q) thresholds of each class's representative state, covering the stroke."""
+        return threshold_matrix(self.mech, self.mech.F_S[: self.mq], -self.stroke, self.stroke)
+
+    def steps_from(self, positions, classes=None):
+        """Every distinct roll from a set of positions (F values): (x, lo, hi, margin, images).
+
+        classes: the class ids when the positions are those of class representatives (their
+        thresholds are cached).  images: (C, P) class of each position after each roll.
+        """
+        mech = self.mech
+        if self.probes is None:
+            if classes is None:
+                cells = exact_cells(mech, positions, self.stroke)
+            else:
+                cells = cells_of_thresholds(mech, self.class_thresholds[classes], self.stroke)
+            x, lo, hi, margin = cells.x, cells.lo, cells.hi, cells.margin
+        else:
+            x = self.probes
+            margin = margin_to_thresholds(mech, positions, x) if len(x) else x
+            lo, hi = x - margin, x + margin
+        images = np.mod(mech.basin(positions[None, :] + x[:, None]), self.mq)
+        return x, lo, hi, margin, images
+
+    @property
+    def edge_positions(self):
+        return self.mech.F_E
+
+    @property
+    def all_classes(self):
+        return np.arange(self.mq)
+
+    def edges_start_is_goal(self):
+        """True when every edge orientation is already a state of one class (empty plan)."""
+        return self.mq == 1 and len(self.mech.theta_E) == self.mech.m
+
+
+@dataclass
+class Steps:
+    """Candidate operations of the search DAG (columns over E candidates).
+
+    src, dst: node ids; layer: layer of src; is_roll: bool; x, lo, hi, margin: part units
+    (x = 0 and margin = inf for a squeeze).  ``positions[src]`` gives the set before (F
+    values, or None for the unknown orientation before a grasp squeeze).
+    """
+    problem: "Problem"
+    src: np.ndarray
+    dst: np.ndarray
+    layer: np.ndarray
+    is_roll: np.ndarray
+    x: np.ndarray
+    lo: np.ndarray
+    hi: np.ndarray
+    margin: np.ndarray
+    positions: list = field(default_factory=list)
+
+
+@dataclass
+class SearchResult:
+    """The chosen plan in search terms; planner/plan.py turns it into a Plan."""
+    problem: Problem
+    ops: list            # [("squeeze", None) | ("roll", x, lo, hi, margin)]
+    sets: list           # state ids after each operation
+    reaches_one_class: bool
+    objective: tuple
+    objective_values: list
+
+
+class _Dag:
+    def __init__(self):
+        self.keys, self.classes, self.positions, self.layer_of = {}, [], [], []
+        self.cols = {k: [] for k in ("src", "dst", "layer", "is_roll", "x", "lo", "hi", "margin")}
+
+    def node(self, key, classes, positions, layer):
+        if key not in self.keys:
+            self.keys[key] = len(self.classes)
+            self.classes.append(classes)
+            self.positions.append(positions)
+            self.layer_of.append(layer)
+        return self.keys[key]
+
+    def add(self, src, dst, layer, is_roll, x, lo, hi, margin):
+        for k, v in zip(self.cols, (src, dst, layer, is_roll, x, lo, hi, margin)):
+            self.cols[k].append(np.atleast_1d(v))
+
+    def steps(self, problem):
+        c = {k: np.concatenate(v) if v else np.empty(0) for k, v in self.cols.items()}
+        return Steps(problem=problem, src=c["src"].astype(int), dst=c["dst"].astype(int), layer=c["layer"].astype(int),
+                     is_roll=c["is_roll"].astype(bool), x=c["x"].astype(float), lo=c["lo"].astype(float),
+                     hi=c["hi"].astype(float), margin=c["margin"].astype(float), positions=self.positions)
+
+
+def _key(classes):
+    return classes.tobytes()
+
+
+def _row_keys(member):
+    """One hashable key per row of a (U, mq) bool matrix, equal rows equal keys."""
+    if member.shape[1] <= 62:
+        return member.astype(np.int64) @ (np.int64(1) << np.arange(member.shape[1], dtype=np.int64))
+    packed = np.ascontiguousarray(np.packbits(member, axis=1))
+    return packed.view(np.dtype((np.void, packed.shape[1]))).ravel()
+
+
+def _expand(problem, dag, nodes, layer, want):
+    """Add every roll from the ``nodes`` of one layer whose image is a set at arc distance
+    ``want`` (or, with want=None, a set not seen before)."""
+    found = []
+    for node in nodes:
+        x, lo, hi, margin, images = problem.steps_from(dag.positions[node], dag.classes[node])
+        if len(x):
+            found.append((np.full(len(x), node), x, lo, hi, margin, images))
+    if not found:
+        return
+    src, x, lo, hi, margin = (np.concatenate([f[i] for f in found]) for i in range(5))
+    member = np.zeros((len(x), problem.mq), dtype=bool)
+    row = 0
+    for f in found:
+        images = f[5]
+        member[row + np.repeat(np.arange(len(images)), images.shape[1]), images.ravel()] = True
+        row += len(images)
+    _, first, inverse = np.unique(_row_keys(member), return_index=True, return_inverse=True)
+    inverse = inverse.ravel()
+    uniq = member[first]
+    if want is not None:
+        ok = problem.arcs.set_distances(uniq) == want
+    else:
+        ok = np.array([_key(np.flatnonzero(r)) not in dag.keys for r in uniq], dtype=bool)
+    dst_of = np.full(len(uniq), -1)
+    for u in np.flatnonzero(ok):
+        classes = np.flatnonzero(uniq[u])
+        dst_of[u] = dag.node(_key(classes), classes, problem.mech.F_S[classes], layer + 1)
+    sel = ok[inverse]
+    n = int(sel.sum())
+    if n:
+        dag.add(src[sel], dst_of[inverse[sel]], np.full(n, layer), np.ones(n, bool),
+                x[sel], lo[sel], hi[sel], margin[sel])
+
+
+def _squeeze(dag, src, dst, layer):
+    dag.add(src, dst, layer, False, 0.0, 0.0, 0.0, np.inf)
+
+
+def shortest_length(problem):
+    """Length of the shortest plan (CONVENTIONS.md), or None when no plan reaches one class."""
+    h_all = problem.arcs.set_distance(problem.all_classes)
+    best = UNREACHABLE if h_all == UNREACHABLE else 1 + h_all
+    if problem.start == "edges":
+        if problem.edges_start_is_goal():
+            return 0
+        _, _, _, _, images = problem.steps_from(problem.edge_positions)
+        if len(images):
+            member = np.zeros((len(images), problem.mq), dtype=bool)
+            member[np.repeat(np.arange(len(images)), images.shape[1]), images.ravel()] = True
+            h = int(problem.arcs.set_distances(member).min())
+            if h != UNREACHABLE:
+                best = min(best, 1 + h)
+    return None if best == UNREACHABLE else int(best)
+
+
+def search(problem, objective=DEFAULT_OBJECTIVE):
+    """The best shortest plan for ``problem`` under the lexicographic ``objective`` (criterion names)."""
+    criteria = resolve(objective)
+    ell = shortest_length(problem)
+    if ell is None:
+        return _fallback(problem, objective)
+    dag = _Dag()
+    arcs = problem.arcs
+    all_c = problem.all_classes
+    start = dag.node(b"start", None, problem.edge_positions if problem.start == "edges" else None, 0)
+    if ell == 0:
+        return _result(problem, dag, start, [start], objective, criteria, True)
+    if problem.start == "any" or 1 + arcs.set_distance(all_c) == ell:
+        _squeeze(dag, start, dag.node(_key(all_c), all_c, problem.mech.F_S[all_c], 1), 0)
+    if problem.start == "edges":
+        _expand(problem, dag, [start], 0, ell - 1)
+    frontier = sorted({int(d) for d in np.concatenate(dag.cols["dst"])})
+    for t in range(1, ell):
+        _expand(problem, dag, frontier, t, ell - t - 1)
+        frontier = [i for i, lay in enumerate(dag.layer_of) if lay == t + 1]
+    goals = [i for i, lay in enumerate(dag.layer_of) if lay == ell]
+    return _result(problem, dag, start, goals, objective, criteria, True)
+
+
+def _fallback(problem, objective):
+    """Breadth-first search over real sets when no plan reaches one class: the smallest set."""
+    dag = _Dag()
+    start = dag.node(b"start", None, problem.edge_positions if problem.start == "edges" else None, 0)
+    all_c = problem.all_classes
+    _squeeze(dag, start, dag.node(_key(all_c), all_c, problem.mech.F_S[all_c], 1), 0)
+    if problem.start == "edges":
+        _expand(problem, dag, [start], 0, None)
+    layer = 1
+    while len(dag.classes) < FALLBACK_MAX_SETS:
+        frontier = [i for i, lay in enumerate(dag.layer_of) if lay == layer]
+        if not frontier:
+            break
+        _expand(problem, dag, frontier, layer, None)
+        layer += 1
+    size = [len(c) if c is not None else math.inf for c in dag.classes]
+    smallest = min(size)
+    first_layer = min(dag.layer_of[i] for i, s in enumerate(size) if s == smallest)
+    goals = [i for i, s in enumerate(size) if s == smallest and dag.layer_of[i] == first_layer]
+    return _result(problem, dag, start, goals, objective, resolve(objective), False)
+
+
+def _result(problem, dag, start, goals, objective, criteria, one_class):
+    steps = dag.steps(problem)
+    costs = [(c.kind, c.cost(steps)) for c in criteria]
+    found = best_path(len(dag.classes), start, np.array(goals, dtype=int), steps.src, steps.dst, steps.layer, costs)
+    if found is None:
+        raise AssertionError("the search DAG has no path to its goal")
+    path, values = found
+    ops, sets = [], []
+    for e in path:
+        if steps.is_roll[e]:
+            ops.append(("roll", float(steps.x[e]), float(steps.lo[e]), float(steps.hi[e]), float(steps.margin[e])))
+        else:
+            ops.append(("squeeze", None))
+        sets.append(problem.states_of(dag.classes[steps.dst[e]]).tolist())
+    return SearchResult(problem=problem, ops=ops, sets=sets, reaches_one_class=one_class,
+                        objective=tuple(objective), objective_values=values)

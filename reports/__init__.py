@@ -1,0 +1,1 @@
+"""squeezeroll reports stage."""
