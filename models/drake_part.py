@@ -153,8 +153,8 @@ def part_sdf_text(part, *, obj_uri, length_unit_m):
     """SDFormat 1.9 text of a one-link model of the part (no joint): inertial from
     ``prism_inertia``, collision and visual the OBJ at ``obj_uri`` declared convex."""
     inertia = prism_inertia(part, length_unit_m=length_unit_m)
-    I = inertia.I_PPcm_P
-    c = inertia.p_PoPcm_P
+    I = inertia.I_PPcm_P.tolist()  # plain floats: numpy's repr is not SDF
+    c = inertia.p_PoPcm_P.tolist()
     name = safe_name(part.name)
     return f"""<?xml version="1.0"?>
 <!-- squeezeroll part model of {name}: units {part.units}, thickness {part.thickness!r} {part.units},
@@ -165,10 +165,10 @@ def part_sdf_text(part, *, obj_uri, length_unit_m):
     <link name="part">
       <inertial>
         <pose>{c[0]!r} {c[1]!r} 0 0 0 0</pose>
-        <mass>{inertia.mass_kg!r}</mass>
+        <mass>{float(inertia.mass_kg)!r}</mass>
         <inertia>
-          <ixx>{I[0, 0]!r}</ixx><ixy>{I[0, 1]!r}</ixy><ixz>0</ixz>
-          <iyy>{I[1, 1]!r}</iyy><iyz>0</iyz><izz>{I[2, 2]!r}</izz>
+          <ixx>{I[0][0]!r}</ixx><ixy>{I[0][1]!r}</ixy><ixz>0</ixz>
+          <iyy>{I[1][1]!r}</iyy><iyz>0</iyz><izz>{I[2][2]!r}</izz>
         </inertia>
       </inertial>
       <collision name="collision">

@@ -29,11 +29,22 @@ def threshold_matrix(mech, X, lo, hi):
     Returns a (P, Q) array, each row sorted, with at least every threshold in [lo, hi] and
     the nearest one beyond each end (entries outside may be present).
     """
+    return threshold_window(mech, X, lo, hi)[0]
+
+
+def threshold_window(mech, X, lo, hi):
+    """``(T, base)``: the threshold matrix and the lifted basin index just below its first column.
+
+    Row p of T is ``lifted - X[p]`` for one common sorted array of lifted maxima, so a roll
+    by x from X[p] lands in basin ``base + #(T[p] <= x)``.
+    """
     X = np.asarray(X, dtype=float)
-    q0 = math.floor((float(X.min()) + lo - mech.F_M[0]) / mech.X_rev) - 1
+    q0 = math.floor((float(X.min()) + lo - mech.F_M[0]) / mech.X_rev)
     q1 = math.floor((float(X.max()) + hi - mech.F_M[0]) / mech.X_rev) + 1
     lifted = (mech.F_M[None, :] + mech.X_rev * np.arange(q0, q1 + 1)[:, None]).ravel()
-    return lifted[None, :] - X[:, None]
+    below = mech.F_M[-1] + mech.X_rev * (q0 - 1)  # the maximum just before lifted[0]
+    base = int(mech.basin(np.array([0.5 * (below + lifted[0])]))[0])
+    return lifted[None, :] - X[:, None], base
 
 
 @dataclass(frozen=True)

@@ -14,7 +14,7 @@ is an exact heuristic for the search over real sets (planner/search.py).
 """
 import numpy as np
 
-from squeezeroll.models.rollsets import threshold_matrix
+from squeezeroll.models.rollsets import threshold_window
 
 UNREACHABLE = np.iinfo(np.int32).max
 #: Cap on the number of (arc, cell) pairs evaluated at once (memory, not semantics).
@@ -44,8 +44,9 @@ class ArcTable:
             return np.empty(0, np.int64), np.empty(0, np.int64)
         f = mech.F_S[: 2 * mq - 1]
         if self.probes is None:
-            T = threshold_matrix(mech, f, -self.stroke, self.stroke)
-            width = 2 * T.shape[1] - 1
+            T, base = threshold_window(mech, f, -self.stroke, self.stroke)
+            Q = T.shape[1]
+            width = 2 * Q - 1
         else:
             width = len(self.probes)
         step = max(1, CHUNK // max(width, 1))
@@ -54,15 +55,22 @@ class ArcTable:
             a, L = a_all[i:i + step], L_all[i:i + step]
             b = a + L - 1
             if self.probes is None:
-                cuts = np.sort(np.concatenate([T[a], T[b]], axis=1), axis=1)
+                # Merge the two sorted threshold rows; in the cell after merged entry j the
+                # end a has crossed (number of its entries so far) maxima of the window.
+                both = np.concatenate([T[a], T[b]], axis=1)
+                order = np.argsort(both, axis=1, kind="stable")
+                cuts = np.take_along_axis(both, order, axis=1)
+                from_b = order >= Q
+                A = base + np.cumsum(~from_b, axis=1)[:, :-1]
+                B = base + np.cumsum(from_b, axis=1)[:, :-1]
                 lo, hi = cuts[:, :-1], cuts[:, 1:]
-                x = np.clip(0.5 * (lo + hi), -self.stroke, self.stroke)
+                x = lo
                 valid = (hi > lo) & (hi > -self.stroke) & (lo < self.stroke)
             else:
                 x = np.broadcast_to(self.probes, (len(a), width))
                 valid = np.ones(x.shape, dtype=bool)
-            A = mech.basin(f[a][:, None] + x)
-            B = mech.basin(f[b][:, None] + x)
+                A = mech.basin(f[a][:, None] + x)
+                B = mech.basin(f[b][:, None] + x)
             L2 = B - A + 1
             valid &= L2 <= mq
             u = np.broadcast_to((a * (mq + 1) + L)[:, None], x.shape)[valid]

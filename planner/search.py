@@ -31,6 +31,12 @@ STARTS = ("any", "edges")
 ROLL_SETS = ("exact", "paper")
 #: Sets the fallback search (no plan reaches one class) may visit before it gives up.
 FALLBACK_MAX_SETS = 20000
+#: Work (roll cells x set size) the tie-break search may spend per layer.  The plan length
+#: is exact regardless (the arc table); past this budget only the best-ranked sets of a
+#: layer are expanded and the plan says its tie-breaks are not proven optimal.
+WORK_PER_LAYER = 500_000
+#: Most sets of one layer the tie-break search expands (the best-ranked ones).
+SETS_PER_LAYER = 16
 
 
 @dataclass
@@ -155,12 +161,14 @@ class SearchResult:
     reaches_one_class: bool
     objective: tuple
     objective_values: list
+    tie_break_exact: bool = True
 
 
 class _Dag:
     def __init__(self):
         self.keys, self.classes, self.positions, self.layer_of = {}, [], [], []
         self.cols = {k: [] for k in ("src", "dst", "layer", "is_roll", "x", "lo", "hi", "margin")}
+        self.fwd = []  # forward partial objective per criterion, over nodes (beam ranking)
 
     def node(self, key, classes, positions, layer):
         if key not in self.keys:
@@ -170,12 +178,21 @@ class _Dag:
             self.layer_of.append(layer)
         return self.keys[key]
 
+    def merge_batches(self):
+        """Join all batches added so far into one (so that batch -1 is the whole first layer)."""
+        for k, v in self.cols.items():
+            self.cols[k] = [np.concatenate(v)] if v else []
+
     def add(self, src, dst, layer, is_roll, x, lo, hi, margin):
         for k, v in zip(self.cols, (src, dst, layer, is_roll, x, lo, hi, margin)):
             self.cols[k].append(np.atleast_1d(v))
 
-    def steps(self, problem):
-        c = {k: np.concatenate(v) if v else np.empty(0) for k, v in self.cols.items()}
+    def steps(self, problem, batch=None):
+        """All candidate steps, or only those added by one ``add`` call (``batch`` index)."""
+        if batch is None:
+            c = {k: np.concatenate(v) if v else np.empty(0) for k, v in self.cols.items()}
+        else:
+            c = {k: v[batch] if v else np.empty(0) for k, v in self.cols.items()}
         return Steps(problem=problem, src=c["src"].astype(int), dst=c["dst"].astype(int), layer=c["layer"].astype(int),
                      is_roll=c["is_roll"].astype(bool), x=c["x"].astype(float), lo=c["lo"].astype(float),
                      hi=c["hi"].astype(float), margin=c["margin"].astype(float), positions=self.positions)
@@ -193,16 +210,22 @@ def _row_keys(member):
     return packed.view(np.dtype((np.void, packed.shape[1]))).ravel()
 
 
-def _expand(problem, dag, nodes, layer, want):
+def _expand(problem, dag, nodes, layer, want, budget=math.inf):
     """Add every roll from the ``nodes`` of one layer whose image is a set at arc distance
-    ``want`` (or, with want=None, a set not seen before)."""
-    found = []
-    for node in nodes:
+    ``want`` (or, with want=None, a set not seen before).  Nodes are expanded in the order
+    given until ``budget`` (cells x set size) is spent, at least one; returns True when
+    some node was left unexpanded."""
+    found, work = [], 0
+    for i, node in enumerate(nodes):
+        if i and work > budget:
+            break
         x, lo, hi, margin, images = problem.steps_from(dag.positions[node], dag.classes[node])
+        work += images.size
         if len(x):
             found.append((np.full(len(x), node), x, lo, hi, margin, images))
+    truncated = i + 1 < len(nodes) if nodes else False
     if not found:
-        return
+        return truncated
     src, x, lo, hi, margin = (np.concatenate([f[i] for f in found]) for i in range(5))
     member = np.zeros((len(x), problem.mq), dtype=bool)
     row = 0
@@ -226,6 +249,33 @@ def _expand(problem, dag, nodes, layer, want):
     if n:
         dag.add(src[sel], dst_of[inverse[sel]], np.full(n, layer), np.ones(n, bool),
                 x[sel], lo[sel], hi[sel], margin[sel])
+    return truncated
+
+
+_AGG = {"min_sum": np.add, "max_min": np.minimum, "min_max": np.maximum}
+_WORST = {"min_sum": np.inf, "max_min": -np.inf, "min_max": np.inf}
+_IDENTITY = {"min_sum": 0.0, "max_min": np.inf, "min_max": -np.inf}
+
+
+def _ranked(problem, dag, criteria, nodes):
+    """``nodes`` (all of the newest layer) sorted best first by their lexicographic partial
+    objective from the start; forward values are extended by the newest batch of edges only."""
+    steps = dag.steps(problem, batch=-1)
+    n = len(dag.classes)
+    keys = []
+    for i, c in enumerate(criteria):
+        old = dag.fwd[i] if i < len(dag.fwd) else np.array([_IDENTITY[c.kind]])
+        val = np.concatenate([old, np.full(n - len(old), _WORST[c.kind])])
+        (np.maximum.at if c.kind == "max_min" else np.minimum.at)(
+            val, steps.dst, _AGG[c.kind](val[steps.src], c.cost(steps)))
+        if i < len(dag.fwd):
+            dag.fwd[i] = val
+        else:
+            dag.fwd.append(val)
+        keys.append(-val if c.kind == "max_min" else val)
+    nodes = np.asarray(nodes)
+    order = np.lexsort([k[nodes] for k in reversed(keys)]) if keys else np.arange(len(nodes))
+    return nodes[order].tolist()
 
 
 def _squeeze(dag, src, dst, layer):
@@ -265,12 +315,18 @@ def search(problem, objective=DEFAULT_OBJECTIVE):
         _squeeze(dag, start, dag.node(_key(all_c), all_c, problem.mech.F_S[all_c], 1), 0)
     if problem.start == "edges":
         _expand(problem, dag, [start], 0, ell - 1)
-    frontier = sorted({int(d) for d in np.concatenate(dag.cols["dst"])})
+    frontier = [i for i, lay in enumerate(dag.layer_of) if lay == 1]
+    dag.merge_batches()
+    truncated = False
     for t in range(1, ell):
-        _expand(problem, dag, frontier, t, ell - t - 1)
+        frontier = _ranked(problem, dag, criteria, frontier)
+        truncated |= len(frontier) > SETS_PER_LAYER
+        truncated |= _expand(problem, dag, frontier[:SETS_PER_LAYER], t, ell - t - 1, WORK_PER_LAYER)
         frontier = [i for i, lay in enumerate(dag.layer_of) if lay == t + 1]
     goals = [i for i, lay in enumerate(dag.layer_of) if lay == ell]
-    return _result(problem, dag, start, goals, objective, criteria, True)
+    result = _result(problem, dag, start, goals, objective, criteria, True)
+    result.tie_break_exact = not truncated
+    return result
 
 
 def _fallback(problem, objective):

@@ -1,0 +1,602 @@
+"""Friction a grasp needs: the contact-wrench program on the Drake scene, and its closed form.
+
+For a posed scene (``squeezeroll.models.drake_scene``) the contacts come from the geometry in
+SceneGraph: the part's Convex hull vertices (posed through the QueryObject) that touch each
+jaw's contact face.  A vertex of the prism outline is a segment along z, so it gives the two
+3-D points at z = -/+ thickness/2; an edge flat on a jaw gives its two end vertices, four
+points.  Each point C_i takes a force f_Ci_W = fn_i n_i + ft_i from its jaw (n_i the jaw's face
+normal into the part) inside the Coulomb cone ``||ft_i|| <= mu (fn_i + a_i)``, where a_i >= 0
+is the adhesion (pull-in) share of that point.  Quasi-static equilibrium is
+``sum_i J_Ci^T f_Ci + tau_g = 0`` on the part's PlanarJoint velocities (J_Ci from
+``CalcJacobianTranslationalVelocity``), with the lower jaw's generalized force from its
+contacts equal to the preload N (its total normal force).  The least such mu is found by
+bisection on feasibility problems (second-order cones; Drake MathematicalProgram + Clarabel,
+or cvxpy) with a certified bracket: mu_hi has a solution that was checked independently
+(equilibrium projected exactly, cones to 1e-12), mu_lo has none.  A solver failure counts as
+infeasible, never as feasible.
+
+Units: scene units inside (lengths ~ the part's size, forces in the scene's force unit =
+``scene.scale.force_unit_N`` newtons); ``FrictionOptions.gravity`` is in part units / s^2 and
+``preload`` and ``adhesion`` in scene force units.  Angles rad.  The plant's own gravity field
+is not used (the default one is out of the jaw plane and does no work on the planar joint).
+
+Rolls (CONVENTIONS.md "Friction"): ``roll_friction`` follows the roll motion of ``Mechanics``
+phase by phase and takes the supremum at the phase ends (with contacts valid just inside the
+phase), plus interior samples when gravity or adhesion is on; ``roll_friction_closed_form``
+is max |cot beta| over the same phase ends (no gravity, no adhesion).
+"""
+import math
+import time
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+
+from squeezeroll.models.errors import SqueezeRollError
+
+TWO_PI = 2.0 * math.pi
+#: A roll ending within this angle (rad) of a phase end stops there (no zero-length phase).
+PHASE_END_TOL = 1e-9
+#: Cone and equality tolerance of the independent feasibility check (scaled forces).
+CHECK_TOL = 1e-12
+#: A margin problem's optimum below -MARGIN_CERT (scaled forces) counts as certified infeasible.
+MARGIN_CERT = 1e-7
+SOLVERS = ("drake", "cvxpy")
+
+
+# ----------------------------------------------------------------------------- options
+@dataclass(frozen=True)
+class FrictionOptions:
+    """Options of the friction program.  Forces in scene force units (see the module docstring)."""
+    preload: float = 1.0                # scene force units: total normal force of the lower jaw (N > 0)
+    gravity: tuple = (0.0, 0.0)         # part units / s^2, jaw frame (in the jaw plane): acceleration on the part
+    adhesion: float = 0.0               # scene force units: pull-in force each jaw can exert, split over its points
+    mu_cap: float = 1e3                 # dimensionless: above this, report "not achievable" (inf)
+    rel_tol: float = 5e-7               # relative width of the final bracket [mu_lo, mu_hi]
+    interior_samples: int = 4           # samples inside each roll phase when gravity or adhesion is on
+    refine: bool = True                 # 1-D maximisation around a worst interior sample
+    solver: str = "drake"               # "drake" (MathematicalProgram + Clarabel) or "cvxpy" (+ Clarabel)
+
+    def __post_init__(self):
+        def bad(name, want):
+            raise SqueezeRollError(f"FrictionOptions: '{name}' must be {want}; given {getattr(self, name)!r}.")
+        if not _finite(self.preload) or self.preload <= 0:
+            bad("preload", "a positive number")
+        if not _finite(self.adhesion) or self.adhesion < 0:
+            bad("adhesion", "a non-negative number")
+        try:
+            g = np.asarray(self.gravity, dtype=float)
+        except (TypeError, ValueError):
+            g = None
+        if g is None or g.shape != (2,) or not np.isfinite(g).all() or isinstance(self.gravity, (str, bytes)):
+            bad("gravity", "two finite numbers (part units / s^2, jaw frame)")
+        object.__setattr__(self, "gravity", (float(g[0]), float(g[1])))
+        if not _finite(self.mu_cap) or self.mu_cap <= 0:
+            bad("mu_cap", "a positive number")
+        if not _finite(self.rel_tol) or not 0 < self.rel_tol < 0.1:
+            bad("rel_tol", "a number in (0, 0.1)")
+        if not isinstance(self.interior_samples, int) or isinstance(self.interior_samples, bool) or \
+                self.interior_samples < 0:
+            bad("interior_samples", "a non-negative integer")
+        if self.solver not in SOLVERS:
+            bad("solver", f"one of {', '.join(SOLVERS)}")
+
+    def to_dict(self):
+        d = asdict(self)
+        d["gravity"] = list(self.gravity)
+        return d
+
+    @classmethod
+    def from_dict(cls, data, *, where="FrictionOptions"):
+        if not isinstance(data, dict):
+            raise SqueezeRollError(f"{where}: must be an object of FrictionOptions fields; given {type(data).__name__}.")
+        names = set(cls.__dataclass_fields__)
+        unknown = sorted(set(data) - names)
+        if unknown:
+            raise SqueezeRollError(f"{where}: unknown FrictionOptions field(s) {unknown}; use {sorted(names)}.")
+        return cls(**{k: tuple(v) if k == "gravity" and isinstance(v, list) else v for k, v in data.items()})
+
+    @property
+    def loads(self):
+        """True when gravity or adhesion act (the need may then peak inside a roll phase)."""
+        return self.adhesion > 0 or any(self.gravity)
+
+
+def _finite(x):
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+
+
+# ----------------------------------------------------------------------------- contacts
+@dataclass(frozen=True)
+class Contacts:
+    """Contact points of a posed scene.  m points; scene units, world (jaw) frame.
+
+    jaw: (m,) 0 lower, 1 upper.  vertex: (m,) hull vertex index.  p_WC: (m, 3) points on the
+    part.  n_W: (m, 3) unit normals of the jaw faces, pointing into the part.  t1_W, t2_W:
+    (m, 3) the face's tangents (t1 along the jaw, in the jaw plane; t2 along z).
+    signed_distance: (2,) SceneGraph's signed distance part-to-jaw (lower, upper), scene units.
+    """
+    jaw: np.ndarray
+    vertex: np.ndarray
+    p_WC: np.ndarray
+    n_W: np.ndarray
+    t1_W: np.ndarray
+    t2_W: np.ndarray
+    signed_distance: np.ndarray
+
+
+def find_contacts(scene, context, *, dtheta_sign=0, touch_tol=1e-6, tie_tol=1e-9):
+    """Contacts of the posed ``scene`` from its SceneGraph geometry.
+
+    dtheta_sign: 0 keeps every touching vertex (an edge flat on a jaw is a line contact, its two
+    end vertices); +1 / -1 keeps, on each jaw, the touching vertex that stays in contact when
+    the part turns by a small dtheta of that sign (the contacts "valid just past" an edge
+    orientation in that direction).  touch_tol, tie_tol: relative to the part's size.
+    Raises SqueezeRollError when a jaw does not touch the part or touches it off its face.
+    """
+    plant = scene.plant
+    pc = scene.plant_context(context)
+    query = plant.get_geometry_query_input_port().Eval(pc)
+    inspector = query.inspector()
+    size = float(np.linalg.norm(scene.hull_S.max(axis=0) - scene.hull_S.min(axis=0)))
+    # Part vertices: Drake's hull of the Convex shape, posed by SceneGraph.
+    hull = inspector.GetShape(scene.part_geometry).GetConvexHull()
+    p_GV = np.array([hull.vertex(i) for i in range(hull.num_vertices())])
+    p_BV = _apply(inspector.GetPoseInFrame(scene.part_geometry), p_GV)
+    p_WV = _apply(query.GetPoseInWorld(scene.part_geometry), p_GV)
+    dist2 = ((p_BV[:, None, :2] - scene.hull_S[None, :, :]) ** 2).sum(axis=2)
+    vertex_of = dist2.argmin(axis=1)
+    centre_W = p_WV.mean(axis=0)
+    out = {k: [] for k in ("jaw", "vertex", "p", "n", "t1", "t2")}
+    signed = []
+    for j, (gid, name) in enumerate([(scene.lower_jaw_geometry, "lower"), (scene.upper_jaw_geometry, "upper")]):
+        X_WJ = query.GetPoseInWorld(gid)
+        R = X_WJ.rotation().matrix()
+        o = X_WJ.translation()
+        box = inspector.GetShape(gid)
+        half = 0.5 * np.array([box.width(), box.depth(), box.height()])
+        n = R[:, 1] if np.dot(centre_W - o, R[:, 1]) > 0 else -R[:, 1]
+        face = o + half[1] * n
+        d = (p_WV - face) @ n
+        dmin = float(d.min())
+        if abs(dmin) > touch_tol * size:
+            state = "is apart from" if dmin > 0 else "penetrates"
+            raise SqueezeRollError(f"contact: the {name} jaw must touch the part (|gap| <= {touch_tol * size:.3g} scene "
+                                   f"units); it {state} it by {abs(dmin):.3g}.")
+        sup = np.flatnonzero(d <= dmin + tie_tol * size)
+        if dtheta_sign:
+            # A turn by dtheta moves point p by dtheta z x (p - c): towards the jaw by
+            # -dtheta (p . (n x z)) + const; the vertex that moves in most stays in contact.
+            key = np.sign(dtheta_sign) * (p_WV[sup] @ np.cross(n, [0.0, 0.0, 1.0]))
+            sup = sup[vertex_of[sup] == vertex_of[sup[int(np.argmin(key))]]]
+        local = (p_WV[sup] - o) @ R
+        if (np.abs(local[:, 0]) > half[0] * (1 + 1e-12)).any() or (np.abs(local[:, 2]) > half[2] * (1 + 1e-12)).any():
+            raise SqueezeRollError(f"contact: the part must touch the {name} jaw on its face; it touches beyond "
+                                   f"the jaw's length or width.")
+        for i in sup:
+            out["jaw"].append(j)
+            out["vertex"].append(int(vertex_of[i]))
+            out["p"].append(p_WV[i])
+            out["n"].append(n)
+            out["t1"].append(R[:, 0])
+            out["t2"].append(R[:, 2])
+        signed.append(query.ComputeSignedDistancePairClosestPoints(scene.part_geometry, gid).distance)
+    return Contacts(jaw=np.array(out["jaw"]), vertex=np.array(out["vertex"]), p_WC=np.array(out["p"]),
+                    n_W=np.array(out["n"]), t1_W=np.array(out["t1"]), t2_W=np.array(out["t2"]),
+                    signed_distance=np.array(signed))
+
+
+def _apply(X, p):
+    """Rigid transform X applied to rows of p ((k, 3))."""
+    return p @ X.rotation().matrix().T + X.translation()
+
+
+# ----------------------------------------------------------------------------- the program
+@dataclass(frozen=True)
+class FrictionBound:
+    """The least friction coefficient of one configuration.
+
+    mu: the certified value (= mu_hi; inf when not achievable below ``mu_cap``).
+    mu_lo, mu_hi: the bracket (mu_lo infeasible or 0, mu_hi feasible).  lo_certified: mu_lo's
+    infeasibility came from a solver infeasibility certificate (not a numerical failure).
+    achievable: mu <= mu_cap.  n_solves: feasibility problems solved; time_s: wall time.
+    """
+    mu: float
+    mu_lo: float
+    mu_hi: float
+    achievable: bool
+    lo_certified: bool
+    n_solves: int
+    time_s: float
+
+    @property
+    def ms_per_solve(self):
+        return 1e3 * self.time_s / max(self.n_solves, 1)
+
+
+class FrictionProgram:
+    """The friction program of one posed configuration (built once, solved for many mu).
+
+    Variables per contact point i: u_i = fn_i + a_i and g_i = ft_i / mu (2 tangential
+    components), in the cone ||g_i|| <= u_i; the equalities ``(A_u + mu A_g) z = b`` are the
+    part's equilibrium (3 rows) and the preload (1 row).  Forces are scaled by ``force_scale``.
+    """
+
+    def __init__(self, scene, context, contacts, options=None):
+        from pydrake.multibody.tree import JacobianWrtVariable
+        options = options or FrictionOptions()
+        self.options = options
+        self.contacts = contacts
+        plant = scene.plant
+        pc = scene.plant_context(context)
+        world = plant.world_frame()
+        m = len(contacts.jaw)
+        self.m = m
+        S = slice(scene.part_joint.velocity_start(), scene.part_joint.velocity_start() + 3)
+
+        def jacobian(body, p_W):
+            X_WB = plant.EvalBodyPoseInWorld(pc, body)
+            p_B = (p_W - X_WB.translation()) @ X_WB.rotation().matrix()
+            return plant.CalcJacobianTranslationalVelocity(pc, JacobianWrtVariable.kV, body.body_frame(),
+                                                           p_B.T, world, world)
+
+        J = jacobian(scene.part_body, contacts.p_WC).reshape(m, 3, -1)[:, :, S]  # (m, 3, 3): J_Ci for part dofs
+        lower = np.flatnonzero(contacts.jaw == 0)
+        vl = scene.lower_jaw_joint.velocity_start()
+        e = np.zeros((m, 3))  # velocity of the lower jaw's point at C_i per unit jaw joint velocity
+        if len(lower):
+            e[lower] = jacobian(scene.lower_jaw_body, contacts.p_WC[lower]).reshape(len(lower), 3, -1)[:, :, vl]
+        # Gravity: m g at the centre of mass, g in the jaw plane (part units / s^2 -> scene).
+        g_W = np.zeros(3)
+        g_W[:2] = scene.scale.acceleration_to_scene(options.gravity)
+        mass = scene.part_body.default_mass()
+        p_Bcm = scene.part_body.CalcCenterOfMassInBodyFrame(pc)
+        X_WB = plant.EvalBodyPoseInWorld(pc, scene.part_body)
+        J_cm = jacobian(scene.part_body, (X_WB.multiply(p_Bcm))[None, :])[:, S]
+        tau_g = J_cm.T @ (mass * g_W)
+        # Adhesion: each jaw's pull-in split equally over its points.
+        a = np.zeros(m)
+        for j in (0, 1):
+            idx = np.flatnonzero(contacts.jaw == j)
+            if len(idx):
+                a[idx] = options.adhesion / len(idx)
+        # Assemble A_u, A_g (4 x 3m), b (4); z = [u_0, g_01, g_02, u_1, ...].
+        A_u = np.zeros((4, 3 * m))
+        A_g = np.zeros((4, 3 * m))
+        b = np.zeros(4)
+        b[:3] = -tau_g
+        b[3] = options.preload
+        for i in range(m):
+            n, t1, t2 = contacts.n_W[i], contacts.t1_W[i], contacts.t2_W[i]
+            A_u[:3, 3 * i] = J[i].T @ n
+            A_g[:3, 3 * i + 1] = J[i].T @ t1
+            A_g[:3, 3 * i + 2] = J[i].T @ t2
+            A_u[3, 3 * i] = e[i] @ n
+            A_g[3, 3 * i + 1] = e[i] @ t1
+            A_g[3, 3 * i + 2] = e[i] @ t2
+            b[:3] += a[i] * A_u[:3, 3 * i]
+            b[3] += a[i] * A_u[3, 3 * i]
+        self.force_scale = max(options.preload, float(np.linalg.norm(tau_g)), options.adhesion)
+        self.A_u, self.A_g, self.b = A_u, A_g, b / self.force_scale
+        self.tau_g = tau_g
+        self.adhesion_per_point = a
+        self.n_solves = 0
+        self.solve_time_s = 0.0
+        self._last_z = None
+        self._oracle = (_DrakeOracle if options.solver == "drake" else _CvxpyOracle)(self)
+
+    def A(self, mu):
+        return self.A_u + mu * self.A_g
+
+    def check(self, mu, z):
+        """Independent check of a solver's z at mu: project onto the equalities exactly, then
+        require every cone to hold to CHECK_TOL.  Returns the projected z or None."""
+        if z is None or not np.isfinite(z).all():
+            return None
+        A = self.A(mu)
+        dz, *_ = np.linalg.lstsq(A, self.b - A @ z, rcond=None)
+        if np.linalg.norm(dz) > 1e-6 * (1.0 + np.linalg.norm(z)):
+            return None
+        z = z + dz
+        if np.linalg.norm(A @ z - self.b) > CHECK_TOL * (1.0 + np.linalg.norm(self.b)):
+            return None
+        Z = z.reshape(self.m, 3)
+        if (np.linalg.norm(Z[:, 1:], axis=1) - Z[:, 0] > CHECK_TOL * (1.0 + np.abs(Z[:, 0]))).any():
+            return None
+        return z
+
+    def feasible(self, mu):
+        """True when forces inside the cones of coefficient ``mu`` hold the part (checked)."""
+        return self._feasible_cert(mu)[0]
+
+    def _feasible_cert(self, mu):
+        t0 = time.perf_counter()
+        ok, certified = self._oracle(float(mu))
+        self.solve_time_s += time.perf_counter() - t0
+        self.n_solves += 1
+        return ok, certified
+
+    def forces(self, mu):
+        """Contact forces f_Ci_W ((m, 3), scene force units) of a checked solution at mu, or None."""
+        ok, _ = self._oracle(float(mu))
+        z = self._last_z if ok else None
+        if z is None:
+            return None
+        Z = z.reshape(self.m, 3) * self.force_scale
+        c = self.contacts
+        return ((Z[:, 0] - self.adhesion_per_point)[:, None] * c.n_W + mu * (Z[:, 1:2] * c.t1_W + Z[:, 2:3] * c.t2_W))
+
+    def bound(self, *, infeasible_at=0.0):
+        """Bisection for the least mu (FrictionBound).  ``infeasible_at``: a mu already known to
+        be infeasible (a lower end for the bracket; 0 tests mu = 0 first)."""
+        t0 = time.perf_counter()
+        n0 = self.n_solves
+        opts = self.options
+        cap = opts.mu_cap
+
+        def result(mu, lo, hi, achievable, lo_cert):
+            return FrictionBound(mu=mu, mu_lo=lo, mu_hi=hi, achievable=achievable, lo_certified=lo_cert,
+                                 n_solves=self.n_solves - n0, time_s=time.perf_counter() - t0)
+
+        ok, cert = self._feasible_cert(cap)
+        if not ok:
+            return result(math.inf, cap, math.inf, False, cert)
+        lo, lo_cert, hi = float(infeasible_at), False, cap
+        if lo <= 0.0:
+            ok, lo_cert = self._feasible_cert(0.0)
+            if ok:
+                return result(0.0, 0.0, 0.0, True, False)
+            lo = 0.0
+        while hi - lo > opts.rel_tol * hi and hi > 1e-12:
+            mid = math.sqrt(lo * hi) if lo > 0 else hi / 16.0
+            ok, cert = self._feasible_cert(mid)
+            if ok:
+                hi = mid
+            else:
+                lo, lo_cert = mid, cert
+        return result(hi, lo, hi, True, lo_cert)
+
+
+class _DrakeOracle:
+    """Feasibility at mu with Drake MathematicalProgram + ClarabelSolver (built once).
+
+    It solves the margin problem: maximise s subject to ``||g_i|| <= u_i - s`` (s <= 1) and the
+    equalities, which stays well posed at the bound (s* = 0 there) where the bare feasibility
+    problem degenerates; mu is feasible when the returned z passes ``FrictionProgram.check``.
+    """
+
+    def __init__(self, problem):
+        from pydrake.solvers import ClarabelSolver, MathematicalProgram
+        self.p = problem
+        prog = MathematicalProgram()
+        z = prog.NewContinuousVariables(3 * problem.m, "z")
+        s = prog.NewContinuousVariables(1, "s")
+        A = np.array([[1.0, 0.0, 0.0, -1.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]])
+        for i in range(problem.m):
+            prog.AddLorentzConeConstraint(A, np.zeros(3), np.concatenate([z[3 * i:3 * i + 3], s]))
+        self.eq = prog.AddLinearEqualityConstraint(problem.A(1.0), problem.b, z)
+        prog.AddLinearCost(np.array([-1.0]), 0.0, s)
+        prog.AddBoundingBoxConstraint(-np.inf, 1.0, s)
+        self.prog, self.z, self.s = prog, z, s
+        self.solver = ClarabelSolver()
+
+    def __call__(self, mu):
+        self.eq.evaluator().UpdateCoefficients(self.p.A(mu), self.p.b)
+        result = self.solver.Solve(self.prog, None, None)
+        if not result.is_success():
+            self.p._last_z = None
+            return False, False
+        z = self.p.check(mu, result.GetSolution(self.z))
+        self.p._last_z = z
+        return z is not None, z is None and float(result.GetSolution(self.s)[0]) < -MARGIN_CERT
+
+
+class _CvxpyOracle:
+    """The same margin problem with cvxpy (mu a Parameter, DPP, compiled once) + Clarabel."""
+
+    def __init__(self, problem):
+        import cvxpy as cp
+        self.cp = cp
+        self.p = problem
+        self.z = cp.Variable(3 * problem.m)
+        self.s = cp.Variable()
+        self.mu = cp.Parameter(nonneg=True)
+        cons = [cp.SOC(self.z[3 * i] - self.s, self.z[3 * i + 1:3 * i + 3]) for i in range(problem.m)]
+        cons += [problem.A_u @ self.z + self.mu * (problem.A_g @ self.z) == problem.b, self.s <= 1.0]
+        self.prob = cp.Problem(cp.Maximize(self.s), cons)
+
+    def __call__(self, mu):
+        import warnings
+        cp = self.cp
+        self.mu.value = mu
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")  # inaccurate solutions are rejected below
+                self.prob.solve(solver=cp.CLARABEL)
+        except cp.error.SolverError:
+            self.p._last_z = None
+            return False, False
+        if self.prob.status != cp.OPTIMAL:
+            self.p._last_z = None
+            return False, self.prob.status == cp.INFEASIBLE
+        z = self.p.check(mu, self.z.value)
+        self.p._last_z = z
+        return z is not None, z is None and float(self.s.value) < -MARGIN_CERT
+
+
+def min_friction(scene, context, *, dtheta_sign=0, options=None):
+    """FrictionBound of the configuration posed in ``context`` (see ``find_contacts``)."""
+    contacts = find_contacts(scene, context, dtheta_sign=dtheta_sign)
+    return FrictionProgram(scene, context, contacts, options).bound()
+
+
+def min_friction_at(scene, theta_WP, *, dtheta_sign=0, options=None, context=None):
+    """Pose ``scene`` at orientation theta_WP (rad; ``pose_scene``) and return its FrictionBound."""
+    from squeezeroll.models.drake_scene import pose_scene
+    context = context if context is not None else scene.create_context()
+    pose_scene(scene, context, theta_WP)
+    return min_friction(scene, context, dtheta_sign=dtheta_sign, options=options)
+
+
+# ----------------------------------------------------------------------------- rolls
+@dataclass(frozen=True)
+class RollPiece:
+    """The part of a roll inside one contact phase: phase k of period q (lifted), from
+    theta_a to theta_b (rad, theta_a <= theta_b whatever the roll's direction)."""
+    k: int
+    q: int
+    theta_a: float
+    theta_b: float
+
+
+def roll_pieces(mech, theta0, x):
+    """The contact phases a roll from theta0 (rad) by x (part units) traverses, in roll order.
+
+    The first phase is the one valid just past theta0 in the roll's direction; a roll that
+    ends within PHASE_END_TOL of a phase end stops in that phase.  x = 0 gives no pieces.
+    """
+    if x == 0:
+        return []
+    theta1 = float(mech.roll_theta(theta0, x))
+    K = len(mech.theta_E)
+    forward = x > 0
+    q, _, k = mech._phase_of(theta0, side="right" if forward else "left")
+    q, k = int(q), int(k)
+    pieces = []
+    a = float(theta0)
+    for _ in range(4 * K * (2 + int(abs(x) / mech.X_rev))):
+        start = mech.theta_E[k] + q * TWO_PI
+        end = start + mech.dtheta[k]
+        if forward:
+            b = min(end, theta1) if theta1 > end + PHASE_END_TOL else theta1
+            pieces.append(RollPiece(k, q, a, max(a, b)))
+            if theta1 <= end + PHASE_END_TOL:
+                return pieces
+            a = end
+            k, q = (k + 1, q) if k + 1 < K else (0, q + 1)
+        else:
+            b = max(start, theta1) if theta1 < start - PHASE_END_TOL else theta1
+            pieces.append(RollPiece(k, q, min(a, b), a))
+            if theta1 >= start - PHASE_END_TOL:
+                return pieces
+            a = start
+            k, q = (k - 1, q) if k > 0 else (K - 1, q - 1)
+    raise AssertionError("roll_pieces did not reach the end of the roll")
+
+
+def _cot_beta(mech, piece, theta):
+    beta = mech.beta_start[piece.k] + (theta - mech.theta_E[piece.k] - piece.q * TWO_PI)
+    return abs(math.cos(beta) / math.sin(beta))
+
+
+def roll_friction_closed_form(mech, theta0, x):
+    """Friction a roll from theta0 (rad) by x (part units) needs with only the two contact forces:
+    max |cot beta| over the phase ends it traverses (CONVENTIONS.md).  Returns (mu, theta_worst);
+    x = 0 commands no roll and needs none: (0.0, theta0)."""
+    best, where = 0.0, float(theta0)
+    for piece in roll_pieces(mech, theta0, x):
+        for theta in (piece.theta_a, piece.theta_b):
+            c = _cot_beta(mech, piece, theta)
+            if c > best:
+                best, where = c, theta
+    return best, where
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """One configuration of a roll: orientation (rad), the contacts' side (dtheta_sign), the
+    phase, and its FrictionBound, or None when it was only shown to need at most ``at_most``."""
+    theta: float
+    dtheta_sign: int
+    phase: int
+    bound: object
+    at_most: float
+
+
+@dataclass(frozen=True)
+class RollFriction:
+    """Friction a roll needs (scene evaluation).  mu: certified upper bound of the need at every
+    evaluated orientation (inf: not achievable below mu_cap); mu_lo: a lower bound of the
+    supremum; theta_worst (rad); evaluations; n_solves and time_s over the whole roll."""
+    mu: float
+    mu_lo: float
+    theta_worst: float
+    achievable: bool
+    evaluations: list = field(default_factory=list)
+    n_solves: int = 0
+    time_s: float = 0.0
+
+    @property
+    def ms_per_configuration(self):
+        return 1e3 * self.time_s / max(len(self.evaluations), 1)
+
+
+def roll_friction(mech, scene, theta0, x, options=None, *, context=None):
+    """Friction a roll from theta0 (rad) by x (part units) needs, from the Drake scene.
+
+    Poses the scene at both ends of every contact phase the roll traverses (contacts valid
+    just inside the phase) and, when gravity or adhesion act, at ``interior_samples`` inside
+    each, refining around a worst interior sample by bounded 1-D maximisation.  Each
+    configuration after the first is first tested at the worst value so far (one solve); only
+    those that need more are bisected.  Returns RollFriction.
+    """
+    from squeezeroll.models.drake_scene import pose_scene
+    options = options or FrictionOptions()
+    if mech.hull.shape != scene.part.hull.shape or not np.allclose(mech.hull, scene.part.hull):
+        raise SqueezeRollError("roll_friction: the Mechanics and the scene must be of the same part hull.")
+    context = context if context is not None else scene.create_context()
+    t0 = time.perf_counter()
+    pieces = roll_pieces(mech, theta0, x)
+    points = []  # (theta, dtheta_sign, piece index, interior)
+    for ip, piece in enumerate(pieces):
+        points.append((piece.theta_a, +1, ip, False))
+        if options.loads and options.interior_samples:
+            for s in range(1, options.interior_samples + 1):
+                frac = s / (options.interior_samples + 1)
+                points.append((piece.theta_a + frac * (piece.theta_b - piece.theta_a), +1, ip, True))
+        points.append((piece.theta_b, -1, ip, False))
+
+    worst = {"mu": 0.0, "lo": 0.0, "theta": float(theta0), "index": None}
+    evaluations = []
+    n_solves = 0
+
+    def evaluate(theta, sign, ip, *, shortcut=True):
+        """Evaluate one configuration; with ``shortcut``, first test the worst value so far."""
+        nonlocal n_solves
+        pose_scene(scene, context, theta)
+        prog = FrictionProgram(scene, context, find_contacts(scene, context, dtheta_sign=sign), options)
+        M = worst["mu"]
+        if shortcut and M > 0 and prog.feasible(M):
+            ev = Evaluation(theta, sign, pieces[ip].k, None, M)
+        else:
+            bound = prog.bound(infeasible_at=M if shortcut else 0.0)
+            ev = Evaluation(theta, sign, pieces[ip].k, bound, bound.mu)
+            if bound.mu > M or worst["index"] is None:
+                worst.update(mu=bound.mu, lo=bound.mu_lo, theta=theta, index=len(evaluations))
+        n_solves += prog.n_solves
+        evaluations.append(ev)
+        return ev
+
+    worst_point = None
+    for idx, (theta, sign, ip, interior) in enumerate(points):
+        before = worst["index"]
+        evaluate(theta, sign, ip)
+        if worst["index"] != before:
+            worst_point = idx
+        if math.isinf(worst["mu"]):
+            break
+    if options.loads and options.refine and worst_point is not None and points[worst_point][3] \
+            and math.isfinite(worst["mu"]):
+        _refine(points, worst_point, evaluate)
+    return RollFriction(mu=worst["mu"], mu_lo=worst["lo"], theta_worst=worst["theta"],
+                        achievable=math.isfinite(worst["mu"]), evaluations=evaluations, n_solves=n_solves,
+                        time_s=time.perf_counter() - t0)
+
+
+def _refine(points, i, evaluate):
+    """Bounded 1-D maximisation of the need between the worst interior sample's neighbours
+    (every evaluation a full bisection, so the maximiser sees true values)."""
+    from scipy.optimize import minimize_scalar
+    _, sign, ip, _ = points[i]
+    lo_theta, hi_theta = points[i - 1][0], points[i + 1][0]
+    minimize_scalar(lambda theta: -evaluate(theta, sign, ip, shortcut=False).bound.mu,
+                    bounds=(lo_theta, hi_theta), method="bounded", options={"xatol": 1e-7})
