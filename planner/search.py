@@ -46,6 +46,7 @@ class Problem:
     start: str = "any"
     roll_set: str = "exact"
     stroke: float = None
+    name: str = "part"
 
     def __post_init__(self):
         if self.start not in STARTS:
@@ -57,10 +58,6 @@ class Problem:
         if not (isinstance(self.stroke, (int, float)) and math.isfinite(self.stroke) and self.stroke > 0):
             raise SqueezeRollError(f"--stroke must be a positive length; given {self.stroke!r}.")
         self.stroke = float(self.stroke)
-
-    @classmethod
-    def for_part(cls, part, **kw):
-        return cls(mech=Mechanics(part.hull), **kw)
 
     @cached_property
     def symmetry_order(self):

@@ -13,7 +13,9 @@ contacts equal to the preload N (its total normal force).  The least such mu is 
 bisection on feasibility problems (second-order cones; Drake MathematicalProgram + Clarabel,
 or cvxpy) with a certified bracket: mu_hi has a solution that was checked independently
 (equilibrium projected exactly, cones to 1e-12), mu_lo has none.  A solver failure counts as
-infeasible, never as feasible.
+infeasible, never as feasible.  Each feasibility test is posed as a margin problem (maximise
+s with every cone shrunk by s), which stays well conditioned at the bound where the bare
+feasibility problem degenerates; only the checked solution decides.
 
 Units: scene units inside (lengths ~ the part's size, forces in the scene's force unit =
 ``scene.scale.force_unit_N`` newtons); ``FrictionOptions.gravity`` is in part units / s^2 and
@@ -467,16 +469,20 @@ def roll_pieces(mech, theta0, x):
         start = mech.theta_E[k] + q * TWO_PI
         end = start + mech.dtheta[k]
         if forward:
-            b = min(end, theta1) if theta1 > end + PHASE_END_TOL else theta1
-            pieces.append(RollPiece(k, q, a, max(a, b)))
-            if theta1 <= end + PHASE_END_TOL:
+            last = theta1 <= end + PHASE_END_TOL
+            # A start within PHASE_END_TOL of this phase's end (round-off of a lifted angle)
+            # belongs to the next phase: skip the empty piece.
+            if last or pieces or end - a > PHASE_END_TOL:
+                pieces.append(RollPiece(k, q, a, max(a, theta1 if last else end)))
+            if last:
                 return pieces
             a = end
             k, q = (k + 1, q) if k + 1 < K else (0, q + 1)
         else:
-            b = max(start, theta1) if theta1 < start - PHASE_END_TOL else theta1
-            pieces.append(RollPiece(k, q, min(a, b), a))
-            if theta1 >= start - PHASE_END_TOL:
+            last = theta1 >= start - PHASE_END_TOL
+            if last or pieces or a - start > PHASE_END_TOL:
+                pieces.append(RollPiece(k, q, min(a, theta1 if last else start), a))
+            if last:
                 return pieces
             a = start
             k, q = (k - 1, q) if k > 0 else (K - 1, q - 1)
@@ -599,4 +605,4 @@ def _refine(points, i, evaluate):
     _, sign, ip, _ = points[i]
     lo_theta, hi_theta = points[i - 1][0], points[i + 1][0]
     minimize_scalar(lambda theta: -evaluate(theta, sign, ip, shortcut=False).bound.mu,
-                    bounds=(lo_theta, hi_theta), method="bounded", options={"xatol": 1e-7})
+                    bounds=(lo_theta, hi_theta), method="bounded", options={"xatol": 1e-6})

@@ -1,0 +1,96 @@
+"""Plans: what the planner emits and every later stage reads.
+
+A Plan holds the part, the conventions it was planned under, the operations (``squeeze``
+or ``roll`` by x, part units, x > 0 moves the upper jaw left), the set of state ids after
+each operation and the figures that matter to a user (length, jaw-error margin, travel).
+"""
+import math
+from dataclasses import dataclass, field
+
+from squeezeroll.models.mechanics import Mechanics
+from squeezeroll.planner.linear import linear_roll
+from squeezeroll.planner.objectives import DEFAULT_OBJECTIVE
+from squeezeroll.planner.replay import replay
+from squeezeroll.planner.search import Problem, search
+
+SCHEMA_ID = "squeezeroll.plan/1"
+
+
+@dataclass
+class Plan:
+    part: object
+    start: str
+    roll_set: str
+    stroke: float
+    operations: list
+    sets: list
+    jaw_error_margin: float
+    symmetry_order: int
+    mechanical_symmetry_order: int
+    objective: tuple = DEFAULT_OBJECTIVE
+    objective_values: list = field(default_factory=list)
+    tie_break_exact: bool = True
+    linear: bool = False
+    reaches_one_class: bool = True
+
+    @property
+    def length(self):
+        """Number of operations, the grasp squeeze included (CONVENTIONS.md)."""
+        return len(self.operations)
+
+    @property
+    def final_states(self):
+        return list(self.sets[-1]) if self.sets else []
+
+    @property
+    def rolls(self):
+        return [op["x"] for op in self.operations if op["op"] == "roll"]
+
+    @property
+    def total_travel(self):
+        return float(sum(abs(x) for x in self.rolls))
+
+    def paper_notation(self, digits=2):
+        """The plan as the paper writes it: ``s, r_2.44, r_1.97`` (s a squeeze, r_x a roll by x)."""
+        return ", ".join("s" if op["op"] == "squeeze" else f"r_{op['x']:.{digits}f}" for op in self.operations) \
+            or "(no operation)"
+
+    def oriented_up_to(self):
+        """Plain words for the final set."""
+        k, g, n = self.symmetry_order, self.mechanical_symmetry_order, len(self.final_states)
+        if not self.reaches_one_class:
+            return (f"not fully oriented: the smallest set any plan reaches within the stroke has {n} states")
+        if k == 1 and g == 2:
+            return "oriented (two states a pi turn apart, which parallel jaws cannot tell apart)"
+        words = f"oriented up to its {k}-fold symmetry ({n} states)" if k > 1 else f"oriented up to {n} states"
+        if g > math.lcm(k, 2):
+            words += f"; its jaw-distance function has {g}-fold symmetry, more than its shape"
+        return words
+
+
+def make_plan(part, *, start="any", roll_set="exact", stroke=None, objective=DEFAULT_OBJECTIVE, linear=False,
+              mech=None):
+    """Plan ``part`` (a Part) under the given conventions.  ``mech`` may pass prebuilt Mechanics."""
+    problem = Problem(mech=mech if mech is not None else Mechanics(part.hull), start=start, roll_set=roll_set,
+                      stroke=stroke, name=part.source or part.name)
+    if linear:
+        x, _, n_rolls = linear_roll(problem)
+        ops = [{"op": "squeeze"}] + [{"op": "roll", "x": x} for _ in range(n_rolls)]
+        rep = replay(problem.mech, ops, problem.mech.theta_E)
+        return Plan(part=part, start=start, roll_set=roll_set, stroke=problem.stroke, operations=ops,
+                    sets=rep.sets,
+                    jaw_error_margin=rep.jaw_error_margin, symmetry_order=problem.symmetry_order,
+                    mechanical_symmetry_order=problem.g, objective=(), linear=True)
+    res = search(problem, objective)
+    ops = []
+    for op in res.ops:
+        if op[0] == "squeeze":
+            ops.append({"op": "squeeze"})
+        else:
+            ops.append({"op": "roll", "x": op[1], "cell": [op[2], op[3]]})
+    margins = [op[4] for op in res.ops if op[0] == "roll"]
+    return Plan(part=part, start=start, roll_set=roll_set, stroke=problem.stroke, operations=ops, sets=res.sets,
+                jaw_error_margin=min(margins) if margins else None, symmetry_order=problem.symmetry_order,
+                mechanical_symmetry_order=problem.g, objective=tuple(objective),
+                objective_values=res.objective_values, tie_break_exact=res.tie_break_exact,
+                reaches_one_class=res.reaches_one_class)

@@ -1,0 +1,132 @@
+"""Plan files (JSON, ``"schema": "squeezeroll.plan/1"``): write, read and validate.
+
+Reading validates against plan.schema.json and then checks what the schema cannot: the
+stored hull and states are those of the stored vertices, the length counts the
+operations, the final set is the last recorded set.  The operations themselves are not
+judged here: ``replay`` and ``certify`` do that.
+"""
+import json
+import math
+from functools import lru_cache
+from importlib import metadata, resources
+from pathlib import Path
+
+import numpy as np
+
+from squeezeroll.models.errors import SqueezeRollError
+from squeezeroll.models.files import write_json
+from squeezeroll.models.mechanics import Mechanics
+from squeezeroll.models.part import make_part
+from squeezeroll.planner.plan import SCHEMA_ID, Plan
+
+#: Tolerance for stored numbers recomputed on reading (relative to the part size / rad).
+REL_CHECK = 1e-7
+
+
+def tool_version():
+    """The installed squeezeroll version."""
+    try:
+        return metadata.version("squeezeroll")
+    except metadata.PackageNotFoundError:
+        return "unknown"
+
+
+@lru_cache(maxsize=1)
+def plan_schema():
+    return json.loads(resources.files("squeezeroll.planner").joinpath("plan.schema.json").read_text())
+
+
+def _finite(v):
+    return None if v is None or not math.isfinite(v) else float(v)
+
+
+def plan_to_dict(plan, mech=None):
+    """The JSON form of a Plan (see plan.schema.json)."""
+    mech = mech or Mechanics(plan.part.hull)
+    states = [{"id": i, "theta": float(t), "theta_deg": float(np.degrees(t)), "edge": e, "jaw": j}
+              for i, (t, (e, j)) in enumerate(zip(mech.theta_S, mech.state_label))]
+    return {
+        "schema": SCHEMA_ID,
+        "generator": {"tool": "squeezeroll", "version": tool_version()},
+        "part": {"name": plan.part.name, "units": plan.part.units, "vertices": plan.part.vertices.tolist(),
+                 "hull": plan.part.hull.tolist(), "thickness": plan.part.thickness,
+                 "density": plan.part.density_kg_m3},
+        "start": plan.start, "roll_set": plan.roll_set, "stroke": plan.stroke, "X_rev": mech.X_rev,
+        "states": states,
+        "operations": plan.operations,
+        "sets": plan.sets,
+        "final_states": plan.final_states,
+        "length": plan.length,
+        "rolls": len(plan.rolls),
+        "jaw_error_margin": _finite(plan.jaw_error_margin),
+        "total_travel": plan.total_travel,
+        "symmetry_order": plan.symmetry_order,
+        "mechanical_symmetry_order": plan.mechanical_symmetry_order,
+        "oriented_up_to": plan.oriented_up_to(),
+        "reaches_one_class": plan.reaches_one_class,
+        "objective": list(plan.objective),
+        "objective_values": [v if math.isfinite(v) else ("inf" if v > 0 else "-inf") for v in plan.objective_values],
+        "tie_break_exact": plan.tie_break_exact,
+        "linear": plan.linear,
+        "paper_notation": plan.paper_notation(),
+    }
+
+
+def write_plan(plan, path, mech=None):
+    """Write ``plan`` to ``path`` atomically."""
+    write_json(path, plan_to_dict(plan, mech))
+
+
+def read_plan(path):
+    """Read and validate a plan file; returns (Plan, Mechanics).  Errors are SqueezeRollError."""
+    import jsonschema
+
+    where = str(path)
+    try:
+        data = json.loads(Path(path).read_text())
+    except FileNotFoundError:
+        raise SqueezeRollError(f"{where}: no such file.") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise SqueezeRollError(f"{where}: cannot read the file ({exc.__class__.__name__}).") from None
+    except json.JSONDecodeError as exc:
+        raise SqueezeRollError(f"{where}: not valid JSON ({exc.msg} at line {exc.lineno}); is it a plan file?") \
+            from None
+    if not isinstance(data, dict) or data.get("schema") != SCHEMA_ID:
+        got = data.get("schema") if isinstance(data, dict) else type(data).__name__
+        raise SqueezeRollError(f"{where}: 'schema' must be {SCHEMA_ID!r}; given {got!r}.")
+    error = jsonschema.exceptions.best_match(jsonschema.Draft202012Validator(plan_schema()).iter_errors(data))
+    if error is not None:
+        at = "/".join(str(p) for p in error.absolute_path) or "(top level)"
+        raise SqueezeRollError(f"{where}: {at}: {error.message.splitlines()[0]}")
+    p = data["part"]
+    part = make_part(p["vertices"], units=p["units"], name=p["name"], thickness=p.get("thickness"),
+                     density=p.get("density"), where=f"{where}: part")
+    mech = Mechanics(part.hull)
+    size = float(np.ptp(part.hull, axis=0).max())
+    _check(where, np.shape(p["hull"]) == part.hull.shape and
+           np.allclose(p["hull"], part.hull, atol=REL_CHECK * size, rtol=0),
+           "part/hull is not the convex hull of part/vertices (was the plan edited?)")
+    theta = np.array([s["theta"] for s in data["states"]])
+    _check(where, len(theta) == mech.m and [s["id"] for s in data["states"]] == list(range(mech.m)) and
+           np.allclose(theta, mech.theta_S, atol=REL_CHECK) and
+           [(s["edge"], s["jaw"]) for s in data["states"]] == [tuple(lab) for lab in mech.state_label],
+           f"states do not match the part (the part has {mech.m} states)")
+    _check(where, abs(data["X_rev"] - mech.X_rev) <= REL_CHECK * mech.X_rev, "X_rev does not match the part")
+    ops = data["operations"]
+    _check(where, data["length"] == len(ops), f"length is {data['length']} but there are {len(ops)} operations")
+    _check(where, len(data["sets"]) == len(ops), f"{len(data['sets'])} sets recorded for {len(ops)} operations")
+    _check(where, not data["sets"] or data["final_states"] == data["sets"][-1],
+           "final_states is not the set after the last operation")
+    _check(where, all(0 <= s < mech.m for st in data["sets"] for s in st), f"a set names a state beyond {mech.m - 1}")
+    plan = Plan(part=part, start=data["start"], roll_set=data["roll_set"], stroke=float(data["stroke"]),
+                operations=ops, sets=data["sets"], jaw_error_margin=data["jaw_error_margin"],
+                symmetry_order=data["symmetry_order"],
+                mechanical_symmetry_order=data.get("mechanical_symmetry_order", 2),
+                objective=tuple(data.get("objective", ())), tie_break_exact=data.get("tie_break_exact", True),
+                linear=data.get("linear", False), reaches_one_class=data.get("reaches_one_class", True))
+    return plan, mech
+
+
+def _check(where, ok, message):
+    if not ok:
+        raise SqueezeRollError(f"{where}: {message}.")

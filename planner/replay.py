@@ -1,0 +1,66 @@
+"""Replay a plan with the kinematics, independently of the planner's recorded sets.
+
+Every start orientation is carried through the operations one by one: a squeeze sends it
+to the state of its basin, a roll by x to ``F^-1(F(theta) + x)`` and then the squeeze that
+ends the roll.  The sets reached, and the jaw-error margin measured on the orientations
+really present before each roll, come from this replay alone.
+"""
+from dataclasses import dataclass
+
+import numpy as np
+
+from squeezeroll.models.rollsets import margin_to_thresholds
+
+#: Orientations sampled for the ``any`` start (besides every edge orientation and the
+#: midpoints between consecutive ones).
+DENSE_SAMPLES = 4096
+
+
+@dataclass
+class Replay:
+    """start_theta: (P,) start orientations (rad).  state_after: (P, ops) state id of each start
+    after each operation.  sets: sorted state ids after each operation.  margins: per roll, the
+    distance (part units) from x to the nearest threshold of the orientations before it
+    (None for a squeeze)."""
+    start_theta: np.ndarray
+    state_after: np.ndarray
+    sets: list
+    margins: list
+
+    @property
+    def final_states(self):
+        return self.sets[-1] if self.sets else sorted(set())
+
+    @property
+    def jaw_error_margin(self):
+        m = [x for x in self.margins if x is not None]
+        return min(m) if m else None
+
+
+def start_orientations(mech, start, samples=DENSE_SAMPLES, seed=0):
+    """Start orientations (rad) of a start convention: every edge orientation (``edges``), or
+    those, the midpoints between them and ``samples`` seeded random orientations (``any``)."""
+    if start == "edges":
+        return mech.theta_E.copy()
+    mids = mech.theta_E + 0.5 * mech.dtheta
+    rand = np.random.default_rng(seed).uniform(0.0, 2 * np.pi, samples)
+    return np.concatenate([mech.theta_E, mids, rand])
+
+
+def replay(mech, operations, theta0):
+    """Carry the orientations ``theta0`` through ``operations`` (dicts with op and x)."""
+    theta = np.asarray(theta0, dtype=float)
+    after, sets, margins = [], [], []
+    for op in operations:
+        if op["op"] == "squeeze":
+            s = mech.squeeze(theta)
+            margins.append(None)
+        else:
+            x = float(op["x"])
+            margins.append(float(margin_to_thresholds(mech, mech.F(theta), [x])[0]))
+            s = mech.roll_state(theta, x)
+        theta = mech.theta_S[s]
+        after.append(s)
+        sets.append(sorted(set(s.tolist())))
+    state_after = np.stack(after, axis=1) if after else np.empty((len(theta), 0), dtype=int)
+    return Replay(start_theta=np.asarray(theta0, dtype=float), state_after=state_after, sets=sets, margins=margins)

@@ -1,0 +1,141 @@
+"""Commands of the planning stage: ``info``, ``plan``, ``replay``."""
+import json
+
+import numpy as np
+
+from squeezeroll.tools.common import EXIT_NEGATIVE, EXIT_OK, fmt as _fmt, part_arguments
+
+
+def cmd_info(args):
+    from squeezeroll.models.mechanics import Mechanics
+    from squeezeroll.models.part import load_part
+    from squeezeroll.models.rollsets import distinct_roll_maps, exact_cells, paper_roll_set
+    from squeezeroll.models.symmetry import hull_symmetry_order, mechanical_symmetry_order
+
+    part = load_part(args.part, units=args.units)
+    mech = Mechanics(part.hull)
+    stroke = args.stroke or mech.X_rev
+    u = part.units
+    info = {
+        "part": part.name, "units": u, "hull": part.hull.tolist(), "notes": part.notes,
+        "X_rev": mech.X_rev, "perimeter": mech.perimeter, "stroke": stroke,
+        "symmetry_order": hull_symmetry_order(part.hull), "mechanical_symmetry_order": mechanical_symmetry_order(mech),
+        "edge_orientations": [{"theta": float(t), "edge": e, "jaw": j, "stable": bool(k in set(mech.state_E))}
+                              for k, (t, (e, j)) in enumerate(zip(mech.theta_E, mech.edge_orientation_label))],
+        "states": [{"id": i, "theta": float(t), "edge": e, "jaw": j,
+                    "thresholds_positive": mech.thresholds(t, 0, stroke).tolist(),
+                    "thresholds_negative": mech.thresholds(t, -stroke, 0).tolist()[::-1]}
+                   for i, (t, (e, j)) in enumerate(zip(mech.theta_S, mech.state_label))],
+        "roll_sets": {"paper": int(len(paper_roll_set(mech))),
+                      "exact_cells": int(len(exact_cells(mech, mech.F_S, stroke).x)),
+                      "distinct_roll_maps": len(distinct_roll_maps(mech, stroke))},
+    }
+    if args.json:
+        print(json.dumps(info, indent=2))
+        return EXIT_OK
+    print(f"part {part.name!r} ({u}): {part.n} hull vertices, perimeter {_fmt(mech.perimeter)} {u}, "
+          f"X_rev = {_fmt(mech.X_rev)} {u}")
+    for note in part.notes:
+        print(f"  note: {note}")
+    print(f"symmetry: {info['symmetry_order']}-fold (shape), {info['mechanical_symmetry_order']}-fold "
+          f"(jaw-distance function)")
+    print("hull vertices:")
+    for i, (x, y) in enumerate(part.hull):
+        print(f"  v{i}: ({_fmt(x)}, {_fmt(y)})")
+    print(f"edge orientations ({len(mech.theta_E)}):")
+    for eo in info["edge_orientations"]:
+        print(f"  [{eo['edge']}, {eo['jaw']}] theta = {eo['theta']:.6f} rad ({np.degrees(eo['theta']):8.3f} deg)"
+              f"{'  state' if eo['stable'] else ''}")
+    print(f"states ({mech.m}), thresholds within stroke {_fmt(stroke)} {u}:")
+    for st in info["states"]:
+        pos = ", ".join(_fmt(t) for t in st["thresholds_positive"][:4])
+        neg = ", ".join(_fmt(t) for t in st["thresholds_negative"][:4])
+        print(f"  state {st['id']} [{st['edge']}, {st['jaw']}] theta = {st['theta']:.6f} rad: "
+              f"+ {pos}{' ...' if len(st['thresholds_positive']) > 4 else ''} | - {neg}"
+              f"{' ...' if len(st['thresholds_negative']) > 4 else ''}")
+    rs = info["roll_sets"]
+    print(f"roll sets: paper {rs['paper']} translations; exact {rs['exact_cells']} cells, "
+          f"{rs['distinct_roll_maps']} distinct roll functions")
+    return EXIT_OK
+
+
+def cmd_plan(args):
+    from squeezeroll.models.mechanics import Mechanics
+    from squeezeroll.models.part import load_part
+    from squeezeroll.planner.plan import make_plan
+    from squeezeroll.planner.plan_file import plan_to_dict, write_plan
+
+    part = load_part(args.part, units=args.units)
+    mech = Mechanics(part.hull)
+    plan = make_plan(part, start=args.start, roll_set=args.rolls, stroke=args.stroke, linear=args.linear, mech=mech)
+    if args.output:
+        write_plan(plan, args.output, mech)
+    if args.json:
+        print(json.dumps(plan_to_dict(plan, mech), indent=2))
+        return EXIT_OK
+    u = part.units
+    print(f"part {part.name!r} ({u}): {part.n} hull vertices, {mech.m} states, X_rev = {_fmt(mech.X_rev)} {u}")
+    for note in part.notes:
+        print(f"  note: {note}")
+    kind = "linear plan (paper Sec. IV)" if plan.linear else "shortest plan"
+    print(f"{kind}, start {plan.start}, {plan.roll_set} rolls, stroke {_fmt(plan.stroke)} {u}: "
+          f"length {plan.length}")
+    print(f"  {plan.paper_notation()}")
+    print(f"final set: states {plan.final_states}: {plan.oriented_up_to()}")
+    print(f"jaw-error margin {_fmt(plan.jaw_error_margin)} {u}, total travel {_fmt(plan.total_travel)} {u}"
+          + ("" if plan.tie_break_exact else " (tie-breaks from a bounded search; length is exact)"))
+    if args.output:
+        print(f"wrote {args.output}")
+    return EXIT_OK
+
+
+def cmd_replay(args):
+    from squeezeroll.planner.plan_file import read_plan
+    from squeezeroll.planner.replay import replay, start_orientations
+
+    plan, mech = read_plan(args.plan)
+    start = args.start or plan.start
+    theta0 = start_orientations(mech, start, samples=args.samples, seed=args.seed)
+    rep = replay(mech, plan.operations, theta0)
+    bad = [i for i, (got, want) in enumerate(zip(rep.sets, plan.sets)) if got != list(want)]
+    ok = rep.final_states == plan.final_states and not bad
+    out = {"plan": args.plan, "start": start, "starts": int(len(theta0)), "sets": rep.sets,
+           "final_states": rep.final_states, "claimed_final_states": plan.final_states,
+           "jaw_error_margin": rep.jaw_error_margin, "mismatched_operations": bad, "ok": ok}
+    if args.json:
+        print(json.dumps(out, indent=2))
+    else:
+        print(f"replayed {plan.length} operations from {len(theta0)} {start} starts: final set {rep.final_states}")
+        print(f"jaw-error margin on the replayed sets: {_fmt(rep.jaw_error_margin)} {plan.part.units}")
+        for i in bad:
+            print(f"  operation {i + 1}: reached {rep.sets[i]}, the plan records {plan.sets[i]}")
+        print("OK: the plan reaches the set it claims" if ok else
+              f"FAIL: the plan claims {plan.final_states} but reaches {rep.final_states}")
+    return EXIT_OK if ok else EXIT_NEGATIVE
+
+
+
+def register(sub):
+    q = sub.add_parser("info", help="hull, states, X_rev, thresholds, roll-set sizes",
+                       epilog="Example: squeezeroll info models/parts/rectangle.json")
+    part_arguments(q)
+    q.set_defaults(func=cmd_info)
+
+    q = sub.add_parser("plan", help="shortest sensorless plan for a part",
+                       epilog="Example: squeezeroll plan models/parts/trapezoid.json --start edges -o plan.json")
+    part_arguments(q)
+    q.add_argument("--start", choices=("any", "edges"), default="any",
+                   help="any: orientation unknown, begin with the grasp squeeze; edges: start at any edge orientation")
+    q.add_argument("--rolls", choices=("exact", "paper"), default="exact", help="roll set (CONVENTIONS.md)")
+    q.add_argument("--linear", action="store_true", help="the paper's linear plan: one roll distance repeated")
+    q.add_argument("-o", "--output", help="write the plan file here")
+    q.set_defaults(func=cmd_plan)
+
+    q = sub.add_parser("replay", help="replay a plan with the kinematics from every start",
+                       epilog="Example: squeezeroll replay plan.json --start any")
+    q.add_argument("plan", help="plan file")
+    q.add_argument("--start", choices=("any", "edges"), help="start convention (default: the plan's)")
+    q.add_argument("--samples", type=int, default=4096, help="random orientations for start any")
+    q.add_argument("--seed", type=int, default=0)
+    q.add_argument("--json", action="store_true")
+    q.set_defaults(func=cmd_replay)
