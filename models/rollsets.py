@@ -98,13 +98,19 @@ def paper_roll_set(mech):
 
 
 def margin_to_thresholds(mech, X, x):
-    """Distance from each translation in ``x`` to the nearest threshold of any position in X."""
+    """Distance from each translation in ``x`` to the nearest threshold of any position in X.
+
+    A threshold of X_p is where X_p + x meets a maximum of d, so this is the distance from
+    each X_p + x to the nearest (lifted) maximum, minimised over p.  O(len(x) len(X) log m).
+    """
     x = np.atleast_1d(np.asarray(x, dtype=float))
-    T = merged_thresholds(mech, threshold_matrix(mech, X, float(x.min()), float(x.max())))
-    i = np.searchsorted(T, x)
-    below = T[np.clip(i - 1, 0, len(T) - 1)]
-    above = T[np.clip(i, 0, len(T) - 1)]
-    return np.minimum(np.abs(x - below), np.abs(above - x))
+    Y = np.asarray(X, dtype=float)[None, :] + x[:, None]
+    q = np.floor((Y - mech.F_M[0]) / mech.X_rev)
+    r = Y - q * mech.X_rev
+    i = np.clip(np.searchsorted(mech.F_M, r, side="right"), 1, mech.m)
+    below = mech.F_M[i - 1]
+    above = np.where(i < mech.m, mech.F_M[np.minimum(i, mech.m - 1)], mech.F_M[0] + mech.X_rev)
+    return np.minimum(r - below, above - r).min(axis=1)
 
 
 def distinct_roll_maps(mech, stroke):

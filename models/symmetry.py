@@ -18,7 +18,10 @@ SYM_TOL = 1e-7
 
 def _periodic(rows, shift, scale):
     """True when the (K, c) array ``rows`` is unchanged by a cyclic shift of ``shift`` rows."""
-    return np.allclose(rows, np.roll(rows, -shift, axis=0), rtol=0.0, atol=SYM_TOL * scale)
+    tol = SYM_TOL * scale
+    if np.abs(rows[0] - rows[shift]).max() > tol:  # cheap rejection, the usual case
+        return False
+    return bool(np.abs(rows[:-shift] - rows[shift:]).max() <= tol and np.abs(rows[-shift:] - rows[:shift]).max() <= tol)
 
 
 def hull_symmetry_order(hull):

@@ -31,12 +31,12 @@ STARTS = ("any", "edges")
 ROLL_SETS = ("exact", "paper")
 #: Sets the fallback search (no plan reaches one class) may visit before it gives up.
 FALLBACK_MAX_SETS = 20000
-#: Work (roll cells x set size) the tie-break search may spend per layer.  The plan length
+#: Work (roll cells x (set size + classes)) the tie-break search may spend per layer.  The plan length
 #: is exact regardless (the arc table); past this budget only the best-ranked sets of a
 #: layer are expanded and the plan says its tie-breaks are not proven optimal.
-WORK_PER_LAYER = 500_000
+WORK_PER_LAYER = 300_000
 #: Most sets of one layer the tie-break search expands (the best-ranked ones).
-SETS_PER_LAYER = 16
+SETS_PER_LAYER = 64
 
 
 @dataclass
@@ -134,7 +134,7 @@ class Steps:
     """Candidate operations of the search DAG (columns over E candidates).
 
     src, dst: node ids; layer: layer of src; is_roll: bool; x, lo, hi, margin: part units
-    (x = 0 and margin = inf for a squeeze).  ``positions[src]`` gives the set before (F
+    (x = 0 and margin = inf for a squeeze).  ``positions(src)`` gives the set before (F
     values, or None for the unknown orientation before a grasp squeeze).
     """
     problem: "Problem"
@@ -146,7 +146,7 @@ class Steps:
     lo: np.ndarray
     hi: np.ndarray
     margin: np.ndarray
-    positions: list = field(default_factory=list)
+    positions: object = None
 
 
 @dataclass
@@ -162,18 +162,45 @@ class SearchResult:
 
 
 class _Dag:
-    def __init__(self):
-        self.keys, self.classes, self.positions, self.layer_of = {}, [], [], []
+    """Nodes (sets of classes, stored as membership rows; classes and positions made on
+    demand) and candidate steps, layer by layer."""
+
+    def __init__(self, problem):
+        self.problem = problem
+        self.keys, self.rows, self.layer_of, self.layers = {}, [], [], []
+        self._classes = {}
+        self.start_positions = None
         self.cols = {k: [] for k in ("src", "dst", "layer", "is_roll", "x", "lo", "hi", "margin")}
         self.fwd = []  # forward partial objective per criterion, over nodes (beam ranking)
 
-    def node(self, key, classes, positions, layer):
+    def __len__(self):
+        return len(self.rows)
+
+    def node(self, key, row, layer):
+        """Id of the node with ``key`` (a set as a membership row, or None for the start)."""
         if key not in self.keys:
-            self.keys[key] = len(self.classes)
-            self.classes.append(classes)
-            self.positions.append(positions)
+            self.keys[key] = len(self.rows)
+            self.rows.append(row)
             self.layer_of.append(layer)
+            while len(self.layers) <= layer:
+                self.layers.append([])
+            self.layers[layer].append(self.keys[key])
         return self.keys[key]
+
+    def layer(self, t):
+        """Node ids of layer t."""
+        return self.layers[t] if t < len(self.layers) else []
+
+    def classes(self, i):
+        """Sorted class ids of node i (None for the start node)."""
+        if i not in self._classes:
+            self._classes[i] = None if self.rows[i] is None else np.flatnonzero(self.rows[i])
+        return self._classes[i]
+
+    def positions(self, i):
+        """F values of node i's orientations: class representatives, or the start's."""
+        c = self.classes(i)
+        return self.start_positions if c is None else self.problem.mech.F_S[c]
 
     def merge_batches(self):
         """Join all batches added so far into one (so that batch -1 is the whole first layer)."""
@@ -184,40 +211,42 @@ class _Dag:
         for k, v in zip(self.cols, (src, dst, layer, is_roll, x, lo, hi, margin)):
             self.cols[k].append(np.atleast_1d(v))
 
-    def steps(self, problem, batch=None):
+    def steps(self, batch=None):
         """All candidate steps, or only those added by one ``add`` call (``batch`` index)."""
         if batch is None:
             c = {k: np.concatenate(v) if v else np.empty(0) for k, v in self.cols.items()}
         else:
             c = {k: v[batch] if v else np.empty(0) for k, v in self.cols.items()}
-        return Steps(problem=problem, src=c["src"].astype(int), dst=c["dst"].astype(int), layer=c["layer"].astype(int),
-                     is_roll=c["is_roll"].astype(bool), x=c["x"].astype(float), lo=c["lo"].astype(float),
-                     hi=c["hi"].astype(float), margin=c["margin"].astype(float), positions=self.positions)
-
-
-def _key(classes):
-    return classes.tobytes()
+        return Steps(problem=self.problem, src=c["src"].astype(int), dst=c["dst"].astype(int),
+                     layer=c["layer"].astype(int), is_roll=c["is_roll"].astype(bool), x=c["x"].astype(float),
+                     lo=c["lo"].astype(float), hi=c["hi"].astype(float), margin=c["margin"].astype(float),
+                     positions=self.positions)
 
 
 def _row_keys(member):
-    """One hashable key per row of a (U, mq) bool matrix, equal rows equal keys."""
+    """One key per row of a (U, mq) bool matrix, equal rows equal keys (int64 or void bytes)."""
     if member.shape[1] <= 62:
         return member.astype(np.int64) @ (np.int64(1) << np.arange(member.shape[1], dtype=np.int64))
     packed = np.ascontiguousarray(np.packbits(member, axis=1))
     return packed.view(np.dtype((np.void, packed.shape[1]))).ravel()
 
 
+def _set_node(dag, row, layer):
+    """Node id of the set with membership ``row`` (created in ``layer`` if new)."""
+    return dag.node(_row_keys(row[None, :])[0].item(), row, layer)
+
+
 def _expand(problem, dag, nodes, layer, want, budget=math.inf):
     """Add every roll from the ``nodes`` of one layer whose image is a set at arc distance
     ``want`` (or, with want=None, a set not seen before).  Nodes are expanded in the order
-    given until ``budget`` (cells x set size) is spent, at least one; returns True when
+    given until ``budget`` (cells x (set size + classes)) is spent, at least one; returns True when
     some node was left unexpanded."""
     found, work = [], 0
     for i, node in enumerate(nodes):
         if i and work > budget:
             break
-        x, lo, hi, margin, images = problem.steps_from(dag.positions[node], dag.classes[node])
-        work += images.size
+        x, lo, hi, margin, images = problem.steps_from(dag.positions(node), dag.classes(node))
+        work += images.size + len(x) * problem.mq  # image lookups, then membership rows
         if len(x):
             found.append((np.full(len(x), node), x, lo, hi, margin, images))
     truncated = i + 1 < len(nodes) if nodes else False
@@ -230,17 +259,17 @@ def _expand(problem, dag, nodes, layer, want, budget=math.inf):
         images = f[5]
         member[row + np.repeat(np.arange(len(images)), images.shape[1]), images.ravel()] = True
         row += len(images)
-    _, first, inverse = np.unique(_row_keys(member), return_index=True, return_inverse=True)
+    keys, first, inverse = np.unique(_row_keys(member), return_index=True, return_inverse=True)
     inverse = inverse.ravel()
     uniq = member[first]
+    keys = keys.tolist()
     if want is not None:
         ok = problem.arcs.set_distances(uniq) == want
     else:
-        ok = np.array([_key(np.flatnonzero(r)) not in dag.keys for r in uniq], dtype=bool)
+        ok = np.array([k not in dag.keys for k in keys], dtype=bool)
     dst_of = np.full(len(uniq), -1)
     for u in np.flatnonzero(ok):
-        classes = np.flatnonzero(uniq[u])
-        dst_of[u] = dag.node(_key(classes), classes, problem.mech.F_S[classes], layer + 1)
+        dst_of[u] = dag.node(keys[u], uniq[u], layer + 1)
     sel = ok[inverse]
     n = int(sel.sum())
     if n:
@@ -257,8 +286,8 @@ _IDENTITY = {"min_sum": 0.0, "max_min": np.inf, "min_max": -np.inf}
 def _ranked(problem, dag, criteria, nodes):
     """``nodes`` (all of the newest layer) sorted best first by their lexicographic partial
     objective from the start; forward values are extended by the newest batch of edges only."""
-    steps = dag.steps(problem, batch=-1)
-    n = len(dag.classes)
+    steps = dag.steps(batch=-1)
+    n = len(dag)
     keys = []
     for i, c in enumerate(criteria):
         old = dag.fwd[i] if i < len(dag.fwd) else np.array([_IDENTITY[c.kind]])
@@ -273,6 +302,13 @@ def _ranked(problem, dag, criteria, nodes):
     nodes = np.asarray(nodes)
     order = np.lexsort([k[nodes] for k in reversed(keys)]) if keys else np.arange(len(nodes))
     return nodes[order].tolist()
+
+
+def _start_node(dag):
+    """The start: the unknown orientation (``any``) or every edge orientation (``edges``)."""
+    if dag.problem.start == "edges":
+        dag.start_positions = dag.problem.edge_positions
+    return dag.node("start", None, 0)
 
 
 def _squeeze(dag, src, dst, layer):
@@ -302,25 +338,25 @@ def search(problem, objective=DEFAULT_OBJECTIVE):
     ell = shortest_length(problem)
     if ell is None:
         return _fallback(problem, objective)
-    dag = _Dag()
+    dag = _Dag(problem)
     arcs = problem.arcs
     all_c = problem.all_classes
-    start = dag.node(b"start", None, problem.edge_positions if problem.start == "edges" else None, 0)
+    start = _start_node(dag)
     if ell == 0:
         return _result(problem, dag, start, [start], objective, criteria, True)
     if problem.start == "any" or 1 + arcs.set_distance(all_c) == ell:
-        _squeeze(dag, start, dag.node(_key(all_c), all_c, problem.mech.F_S[all_c], 1), 0)
+        _squeeze(dag, start, _set_node(dag, np.ones(problem.mq, dtype=bool), 1), 0)
     if problem.start == "edges":
         _expand(problem, dag, [start], 0, ell - 1)
-    frontier = [i for i, lay in enumerate(dag.layer_of) if lay == 1]
+    frontier = dag.layer(1)
     dag.merge_batches()
     truncated = False
     for t in range(1, ell):
         frontier = _ranked(problem, dag, criteria, frontier)
         truncated |= len(frontier) > SETS_PER_LAYER
         truncated |= _expand(problem, dag, frontier[:SETS_PER_LAYER], t, ell - t - 1, WORK_PER_LAYER)
-        frontier = [i for i, lay in enumerate(dag.layer_of) if lay == t + 1]
-    goals = [i for i, lay in enumerate(dag.layer_of) if lay == ell]
+        frontier = dag.layer(t + 1)
+    goals = dag.layer(ell)
     result = _result(problem, dag, start, goals, objective, criteria, True)
     result.tie_break_exact = not truncated
     return result
@@ -328,20 +364,19 @@ def search(problem, objective=DEFAULT_OBJECTIVE):
 
 def _fallback(problem, objective):
     """Breadth-first search over real sets when no plan reaches one class: the smallest set."""
-    dag = _Dag()
-    start = dag.node(b"start", None, problem.edge_positions if problem.start == "edges" else None, 0)
-    all_c = problem.all_classes
-    _squeeze(dag, start, dag.node(_key(all_c), all_c, problem.mech.F_S[all_c], 1), 0)
+    dag = _Dag(problem)
+    start = _start_node(dag)
+    _squeeze(dag, start, _set_node(dag, np.ones(problem.mq, dtype=bool), 1), 0)
     if problem.start == "edges":
         _expand(problem, dag, [start], 0, None)
     layer = 1
-    while len(dag.classes) < FALLBACK_MAX_SETS:
-        frontier = [i for i, lay in enumerate(dag.layer_of) if lay == layer]
+    while len(dag) < FALLBACK_MAX_SETS:
+        frontier = dag.layer(layer)
         if not frontier:
             break
         _expand(problem, dag, frontier, layer, None)
         layer += 1
-    size = [len(c) if c is not None else math.inf for c in dag.classes]
+    size = [int(r.sum()) if r is not None else math.inf for r in dag.rows]
     smallest = min(size)
     first_layer = min(dag.layer_of[i] for i, s in enumerate(size) if s == smallest)
     goals = [i for i, s in enumerate(size) if s == smallest and dag.layer_of[i] == first_layer]
@@ -349,9 +384,9 @@ def _fallback(problem, objective):
 
 
 def _result(problem, dag, start, goals, objective, criteria, one_class):
-    steps = dag.steps(problem)
+    steps = dag.steps()
     costs = [(c.kind, c.cost(steps)) for c in criteria]
-    found = best_path(len(dag.classes), start, np.array(goals, dtype=int), steps.src, steps.dst, steps.layer, costs)
+    found = best_path(len(dag), start, np.array(goals, dtype=int), steps.src, steps.dst, steps.layer, costs)
     if found is None:
         raise AssertionError("the search DAG has no path to its goal")
     path, values = found
@@ -361,6 +396,6 @@ def _result(problem, dag, start, goals, objective, criteria, one_class):
             ops.append(("roll", float(steps.x[e]), float(steps.lo[e]), float(steps.hi[e]), float(steps.margin[e])))
         else:
             ops.append(("squeeze", None))
-        sets.append(problem.states_of(dag.classes[steps.dst[e]]).tolist())
+        sets.append(problem.states_of(dag.classes(int(steps.dst[e]))).tolist())
     return SearchResult(problem=problem, ops=ops, sets=sets, reaches_one_class=one_class,
                         objective=tuple(objective), objective_values=values)
