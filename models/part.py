@@ -30,6 +30,7 @@ class Part:
 
     vertices: (N, 2) array, part units, part frame, as given in the file.
     hull: (n, 2) array, part units, part frame: the cleaned convex hull (CONVENTIONS.md order).
+    hull_index: (n,) index of each hull vertex in ``vertices``.
     thickness: extrusion depth, part units.  density_kg_m3: kg/m^3.
     notes: what loading changed (dropped vertices, reordering, defaults used).
     """
@@ -39,6 +40,7 @@ class Part:
     hull: np.ndarray
     thickness: float
     density_kg_m3: float = DEFAULT_DENSITY_KG_M3
+    hull_index: np.ndarray = None
     source: str = ""
     notes: list = field(default_factory=list)
 
@@ -73,7 +75,8 @@ def make_part(vertices, *, units, name="part", thickness=None, density=None, whe
         density = DEFAULT_DENSITY_KG_M3
     density = _positive(density, "density", where)
     return Part(name=str(name), units=units, vertices=np.asarray(vertices, dtype=float),
-                hull=hull.vertices, thickness=thickness, density_kg_m3=density, source=where, notes=notes)
+                hull=hull.vertices, thickness=thickness, density_kg_m3=density, hull_index=hull.input_index,
+                source=where, notes=notes)
 
 
 def _positive(value, key, where):

@@ -97,6 +97,16 @@ def paper_roll_set(mech):
     return mid[~identity]
 
 
+def distance_to_maxima(mech, Y):
+    """Distance (F units) from each position in the array Y to the nearest lifted maximum of d."""
+    Y = np.asarray(Y, dtype=float)
+    q = np.floor((Y - mech.F_M[0]) / mech.X_rev)
+    r = Y - q * mech.X_rev
+    i = np.clip(np.searchsorted(mech.F_M, r, side="right"), 1, mech.m)
+    above = np.where(i < mech.m, mech.F_M[np.minimum(i, mech.m - 1)], mech.F_M[0] + mech.X_rev)
+    return np.minimum(r - mech.F_M[i - 1], above - r)
+
+
 def margin_to_thresholds(mech, X, x):
     """Distance from each translation in ``x`` to the nearest threshold of any position in X.
 
@@ -104,13 +114,7 @@ def margin_to_thresholds(mech, X, x):
     each X_p + x to the nearest (lifted) maximum, minimised over p.  O(len(x) len(X) log m).
     """
     x = np.atleast_1d(np.asarray(x, dtype=float))
-    Y = np.asarray(X, dtype=float)[None, :] + x[:, None]
-    q = np.floor((Y - mech.F_M[0]) / mech.X_rev)
-    r = Y - q * mech.X_rev
-    i = np.clip(np.searchsorted(mech.F_M, r, side="right"), 1, mech.m)
-    below = mech.F_M[i - 1]
-    above = np.where(i < mech.m, mech.F_M[np.minimum(i, mech.m - 1)], mech.F_M[0] + mech.X_rev)
-    return np.minimum(r - below, above - r).min(axis=1)
+    return distance_to_maxima(mech, np.asarray(X, dtype=float)[None, :] + x[:, None]).min(axis=1)
 
 
 def distinct_roll_maps(mech, stroke):

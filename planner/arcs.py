@@ -14,7 +14,7 @@ is an exact heuristic for the search over real sets (planner/search.py).
 """
 import numpy as np
 
-from squeezeroll.models.rollsets import threshold_window
+from squeezeroll.models.rollsets import distance_to_maxima, threshold_window
 
 UNREACHABLE = np.iinfo(np.int32).max
 #: Cap on the number of (arc, cell) pairs evaluated at once (memory, not semantics).
@@ -26,11 +26,14 @@ class ArcTable:
 
     mech: Mechanics.  mq: number of classes.  stroke: largest |x| (part units).
     probes: fixed roll translations (the paper's set), or None for every cell (exact).
+    min_margin: rolls closer than this (part units) to a threshold of an end are not used.
     ``dist[a, L]``: rolls that collapse arc [a, a + L - 1] (L = 1..mq), UNREACHABLE if none.
+    Exact for min_margin = 0; with a margin it is a lower bound for real sets (their cells
+    are cut by their inner states' thresholds too).
     """
 
-    def __init__(self, mech, mq, stroke, probes=None):
-        self.mech, self.mq, self.stroke = mech, mq, float(stroke)
+    def __init__(self, mech, mq, stroke, probes=None, min_margin=0.0):
+        self.mech, self.mq, self.stroke, self.min_margin = mech, mq, float(stroke), float(min_margin)
         self.probes = None if probes is None else np.asarray(probes, dtype=float)
         src, dst = self._edges()
         self.dist = self._distances(src, dst)
@@ -65,12 +68,17 @@ class ArcTable:
                 B = base + np.cumsum(from_b, axis=1)[:, :-1]
                 lo, hi = cuts[:, :-1], cuts[:, 1:]
                 x = lo
-                valid = (hi > lo) & (hi > -self.stroke) & (lo < self.stroke)
+                valid = (hi - lo > 2 * self.min_margin * (1 - 1e-12)) & (hi > -self.stroke) & (lo < self.stroke)
+                if self.min_margin > 0:  # the usable part of a cell must meet the stroke
+                    valid &= (hi - self.min_margin > -self.stroke) & (lo + self.min_margin < self.stroke)
             else:
                 x = np.broadcast_to(self.probes, (len(a), width))
-                valid = np.ones(x.shape, dtype=bool)
                 A = mech.basin(f[a][:, None] + x)
                 B = mech.basin(f[b][:, None] + x)
+                valid = np.ones(x.shape, dtype=bool)
+                if self.min_margin > 0:
+                    for end in (a, b):
+                        valid &= distance_to_maxima(mech, f[end][:, None] + x) >= self.min_margin * (1 - 1e-12)
             L2 = B - A + 1
             valid &= L2 <= mq
             u = np.broadcast_to((a * (mq + 1) + L)[:, None], x.shape)[valid]

@@ -69,19 +69,24 @@ class Plan:
 
 
 def make_plan(part, *, start="any", roll_set="exact", stroke=None, objective=DEFAULT_OBJECTIVE, linear=False,
-              mech=None):
-    """Plan ``part`` (a Part) under the given conventions.  ``mech`` may pass prebuilt Mechanics."""
+              mech=None, placement="middle", min_margin=0.0):
+    """Plan ``part`` (a Part) under the given conventions.  ``mech`` may pass prebuilt Mechanics;
+    placement and min_margin (part units) place rolls in their cells (planner.search.Problem)."""
     problem = Problem(mech=mech if mech is not None else Mechanics(part.hull), start=start, roll_set=roll_set,
-                      stroke=stroke, name=part.source or part.name)
+                      stroke=stroke, name=part.source or part.name, placement=placement, min_margin=min_margin)
     if linear:
         x, _, n_rolls = linear_roll(problem)
         ops = [{"op": "squeeze"}] + [{"op": "roll", "x": x} for _ in range(n_rolls)]
         rep = replay(problem.mech, ops, problem.mech.theta_E)
         return Plan(part=part, start=start, roll_set=roll_set, stroke=problem.stroke, operations=ops,
-                    sets=rep.sets,
-                    jaw_error_margin=rep.jaw_error_margin, symmetry_order=problem.symmetry_order,
+                    sets=rep.sets, jaw_error_margin=rep.jaw_error_margin, symmetry_order=problem.symmetry_order,
                     mechanical_symmetry_order=problem.g, objective=(), linear=True)
-    res = search(problem, objective)
+    return plan_from_search(part, search(problem, objective))
+
+
+def plan_from_search(part, res):
+    """The Plan of a planner.search.SearchResult."""
+    problem = res.problem
     ops = []
     for op in res.ops:
         if op[0] == "squeeze":
@@ -89,8 +94,8 @@ def make_plan(part, *, start="any", roll_set="exact", stroke=None, objective=DEF
         else:
             ops.append({"op": "roll", "x": op[1], "cell": [op[2], op[3]]})
     margins = [op[4] for op in res.ops if op[0] == "roll"]
-    return Plan(part=part, start=start, roll_set=roll_set, stroke=problem.stroke, operations=ops, sets=res.sets,
-                jaw_error_margin=min(margins) if margins else None, symmetry_order=problem.symmetry_order,
-                mechanical_symmetry_order=problem.g, objective=tuple(objective),
-                objective_values=res.objective_values, tie_break_exact=res.tie_break_exact,
-                reaches_one_class=res.reaches_one_class)
+    return Plan(part=part, start=problem.start, roll_set=problem.roll_set, stroke=problem.stroke, operations=ops,
+                sets=res.sets, jaw_error_margin=min(margins) if margins else None,
+                symmetry_order=problem.symmetry_order, mechanical_symmetry_order=problem.g,
+                objective=tuple(res.objective), objective_values=res.objective_values,
+                tie_break_exact=res.tie_break_exact, reaches_one_class=res.reaches_one_class)

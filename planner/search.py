@@ -29,6 +29,7 @@ from squeezeroll.planner.objectives import DEFAULT_OBJECTIVE, resolve
 
 STARTS = ("any", "edges")
 ROLL_SETS = ("exact", "paper")
+PLACEMENTS = ("middle", "inner")
 #: Sets the fallback search (no plan reaches one class) may visit before it gives up.
 FALLBACK_MAX_SETS = 20000
 #: Work (roll cells x (set size + classes)) the tie-break search may spend per layer.  The plan length
@@ -37,6 +38,8 @@ FALLBACK_MAX_SETS = 20000
 WORK_PER_LAYER = 300_000
 #: Most sets of one layer the tie-break search expands (the best-ranked ones).
 SETS_PER_LAYER = 64
+#: Lengths beyond the arc table's bound tried when a required margin makes it a lower bound.
+MAX_EXTRA_LENGTH = 8
 
 
 @dataclass
@@ -47,6 +50,11 @@ class Problem:
     roll_set: str = "exact"
     stroke: float = None
     name: str = "part"
+    #: Where a roll sits in its cell: "middle" (largest margin) or "inner" (the end nearer
+    #: x = 0 less ``min_margin``: the least travel and the least friction at that margin).
+    placement: str = "middle"
+    #: Smallest jaw-error margin a roll may have (part units); narrower cells are not used.
+    min_margin: float = 0.0
 
     def __post_init__(self):
         if self.start not in STARTS:
@@ -58,6 +66,13 @@ class Problem:
         if not (isinstance(self.stroke, (int, float)) and math.isfinite(self.stroke) and self.stroke > 0):
             raise SqueezeRollError(f"--stroke must be a positive length; given {self.stroke!r}.")
         self.stroke = float(self.stroke)
+        if self.placement not in PLACEMENTS:
+            raise SqueezeRollError(f"placement must be one of {', '.join(PLACEMENTS)}; given {self.placement!r}.")
+        if not (math.isfinite(self.min_margin) and self.min_margin >= 0):
+            raise SqueezeRollError(f"--margin must be a length >= 0; given {self.min_margin!r}.")
+        if self.placement == "inner" and self.min_margin <= 0:
+            raise SqueezeRollError("placing rolls at the inner end of their cells needs --margin > 0 "
+                                   "(a roll on a threshold has no defined outcome).")
 
     @cached_property
     def symmetry_order(self):
@@ -84,7 +99,7 @@ class Problem:
 
     @cached_property
     def arcs(self):
-        return ArcTable(self.mech, self.mq, self.stroke, self.probes)
+        return ArcTable(self.mech, self.mq, self.stroke, self.probes, self.min_margin)
 
     def states_of(self, classes):
         """Sorted state ids of a set of classes."""
@@ -109,10 +124,16 @@ class Problem:
             else:
                 cells = cells_of_thresholds(mech, self.class_thresholds[classes], self.stroke)
             x, lo, hi, margin = cells.x, cells.lo, cells.hi, cells.margin
+            if self.placement == "inner":
+                x = np.clip(np.where(lo >= 0, lo + self.min_margin, hi - self.min_margin), -self.stroke, self.stroke)
+                margin = np.minimum(x - lo, hi - x)
         else:
             x = self.probes
             margin = margin_to_thresholds(mech, positions, x) if len(x) else x
             lo, hi = x - margin, x + margin
+        if self.min_margin > 0:
+            keep = margin >= self.min_margin * (1 - 1e-12)
+            x, lo, hi, margin = x[keep], lo[keep], hi[keep], margin[keep]
         images = np.mod(mech.basin(positions[None, :] + x[:, None]), self.mq)
         return x, lo, hi, margin, images
 
@@ -159,6 +180,7 @@ class SearchResult:
     objective: tuple
     objective_values: list
     tie_break_exact: bool = True
+    length_exact: bool = True
 
 
 class _Dag:
@@ -223,7 +245,7 @@ class _Dag:
                      positions=self.positions)
 
 
-def _row_keys(member):
+def row_keys(member):
     """One key per row of a (U, mq) bool matrix, equal rows equal keys (int64 or void bytes)."""
     if member.shape[1] <= 62:
         return member.astype(np.int64) @ (np.int64(1) << np.arange(member.shape[1], dtype=np.int64))
@@ -233,12 +255,12 @@ def _row_keys(member):
 
 def _set_node(dag, row, layer):
     """Node id of the set with membership ``row`` (created in ``layer`` if new)."""
-    return dag.node(_row_keys(row[None, :])[0].item(), row, layer)
+    return dag.node(row_keys(row[None, :])[0].item(), row, layer)
 
 
 def _expand(problem, dag, nodes, layer, want, budget=math.inf):
     """Add every roll from the ``nodes`` of one layer whose image is a set at arc distance
-    ``want`` (or, with want=None, a set not seen before).  Nodes are expanded in the order
+    at most ``want`` (or, with want=None, a set not seen before).  Nodes are expanded in the order
     given until ``budget`` (cells x (set size + classes)) is spent, at least one; returns True when
     some node was left unexpanded."""
     found, work = [], 0
@@ -259,12 +281,12 @@ def _expand(problem, dag, nodes, layer, want, budget=math.inf):
         images = f[5]
         member[row + np.repeat(np.arange(len(images)), images.shape[1]), images.ravel()] = True
         row += len(images)
-    keys, first, inverse = np.unique(_row_keys(member), return_index=True, return_inverse=True)
+    keys, first, inverse = np.unique(row_keys(member), return_index=True, return_inverse=True)
     inverse = inverse.ravel()
     uniq = member[first]
     keys = keys.tolist()
     if want is not None:
-        ok = problem.arcs.set_distances(uniq) == want
+        ok = problem.arcs.set_distances(uniq) <= want
     else:
         ok = np.array([k not in dag.keys for k in keys], dtype=bool)
     dst_of = np.full(len(uniq), -1)
@@ -333,18 +355,35 @@ def shortest_length(problem):
 
 
 def search(problem, objective=DEFAULT_OBJECTIVE):
-    """The best shortest plan for ``problem`` under the lexicographic ``objective`` (criterion names)."""
+    """The best shortest plan for ``problem`` under the lexicographic ``objective`` (criterion names).
+
+    Layer t keeps the sets whose arc distance is at most the rolls left; with the exact arc
+    table (no required margin) the first length tried, the true shortest, always succeeds.
+    With a required margin the table is a lower bound and longer lengths are tried in turn.
+    """
     criteria = resolve(objective)
     ell = shortest_length(problem)
     if ell is None:
         return _fallback(problem, objective)
+    proven = True  # every shorter length was ruled out without truncating the search
+    for length in range(ell, ell + MAX_EXTRA_LENGTH + 1):
+        result, truncated = _layered(problem, criteria, objective, length)
+        if result is not None:
+            result.length_exact = proven
+            return result
+        proven &= not truncated
+    return _fallback(problem, objective)
+
+
+def _layered(problem, criteria, objective, ell):
+    """(best plan of exactly ``ell`` operations or None, whether the search was truncated)."""
     dag = _Dag(problem)
     arcs = problem.arcs
-    all_c = problem.all_classes
     start = _start_node(dag)
     if ell == 0:
-        return _result(problem, dag, start, [start], objective, criteria, True)
-    if problem.start == "any" or 1 + arcs.set_distance(all_c) == ell:
+        goal = problem.start == "edges" and problem.edges_start_is_goal()
+        return (_result(problem, dag, start, [start], objective, criteria, True) if goal else None), False
+    if problem.start == "any" or 1 + arcs.set_distance(problem.all_classes) <= ell:
         _squeeze(dag, start, _set_node(dag, np.ones(problem.mq, dtype=bool), 1), 0)
     if problem.start == "edges":
         _expand(problem, dag, [start], 0, ell - 1)
@@ -352,14 +391,18 @@ def search(problem, objective=DEFAULT_OBJECTIVE):
     dag.merge_batches()
     truncated = False
     for t in range(1, ell):
+        if not frontier:
+            return None, truncated
         frontier = _ranked(problem, dag, criteria, frontier)
         truncated |= len(frontier) > SETS_PER_LAYER
         truncated |= _expand(problem, dag, frontier[:SETS_PER_LAYER], t, ell - t - 1, WORK_PER_LAYER)
         frontier = dag.layer(t + 1)
-    goals = dag.layer(ell)
+    goals = [i for i in dag.layer(ell) if dag.rows[i] is not None and dag.rows[i].sum() == 1]
+    if not goals:
+        return None, truncated
     result = _result(problem, dag, start, goals, objective, criteria, True)
     result.tie_break_exact = not truncated
-    return result
+    return result, truncated
 
 
 def _fallback(problem, objective):

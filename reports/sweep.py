@@ -409,7 +409,8 @@ def summarize(config, run):
         raise ValueError("the sweep is not complete")
     keys = config.keys
     lengths = {(n, k): run.values[(n, k)] for n in config.sizes for k in keys + ["linear"]}
-    top = max([v for vals in lengths.values() for v in vals if v is not None] + [1])
+    top = max([v for (n, k), vals in lengths.items() if k != "linear" for v in vals if v is not None] + [1])
+    top_linear = max([v for (n, k), vals in lengths.items() if k == "linear" for v in vals if v is not None] + [1])
     curves, linear_rows, states_rows, unreachable, not_two = [], [], [], [], []
     for n in config.sizes:
         states = np.array(run.values[(n, "states")])
@@ -422,7 +423,7 @@ def summarize(config, run):
                     unreachable.append({"n": n, "index": i, "start": start, "roll_set": roll_set})
         linear = lengths[(n, "linear")]
         lin = np.array([np.nan if v is None else v for v in linear], dtype=float)
-        row = {"n": n, "counts": _counts(linear, top), "mean": _mean(lin), "max": _max(lin),
+        row = {"n": n, "counts": _counts(linear, top_linear), "mean": _mean(lin), "max": _max(lin),
                "ties": int(np.isnan(lin).sum()), "always_n_minus_1_rolls": bool(np.all(lin - 1 == n - 1)),
                "fraction_n_minus_1_rolls": float(np.mean(lin - 1 == n - 1))}
         row["excess_over_optimum"] = {}
@@ -455,6 +456,7 @@ def summarize(config, run):
                               "roll; the squeeze ending each roll is not counted"),
         "cdf_definition": "cdf[k-1] = P(length <= k) for k = 1..max_length, over all samples",
         "max_length": top,
+        "max_linear_length": top_linear,
         "curves": curves,
         "linear": linear_rows,
         "states": states_rows,
@@ -515,7 +517,7 @@ def write_outputs(summary, out_dir):
     for row in summary["linear"]:
         acc = 0
         samples = summary["samples"]
-        for k in range(1, summary["max_length"] + 1):
+        for k in range(1, summary["max_linear_length"] + 1):
             acc += row["counts"][k]
             w.writerow([row["n"], "linear", "any", "-", k, row["counts"][k], f"{acc / samples:.6f}"])
     write_atomic(out / "fig7.csv", buf.getvalue())

@@ -3,7 +3,7 @@ import json
 
 import numpy as np
 
-from squeezeroll.tools.common import EXIT_NEGATIVE, EXIT_OK, fmt as _fmt, part_arguments
+from squeezeroll.tools.common import EXIT_NEGATIVE, EXIT_OK, fmt as _fmt, part_arguments, positive_float
 
 
 def cmd_info(args):
@@ -67,7 +67,14 @@ def cmd_plan(args):
 
     part = load_part(args.part, units=args.units)
     mech = Mechanics(part.hull)
-    plan = make_plan(part, start=args.start, roll_set=args.rolls, stroke=args.stroke, linear=args.linear, mech=mech)
+    kw = {"min_margin": args.margin or 0.0}
+    if args.objective == "friction":
+        from squeezeroll.verify.friction_objective import FRICTION_OBJECTIVE
+        from squeezeroll.verify.part_friction import DEFAULT_MARGIN_FRACTION
+        kw = {"objective": FRICTION_OBJECTIVE, "placement": "inner",
+              "min_margin": args.margin or DEFAULT_MARGIN_FRACTION * mech.X_rev}
+    plan = make_plan(part, start=args.start, roll_set=args.rolls, stroke=args.stroke, linear=args.linear, mech=mech,
+                     **kw)
     if args.output:
         write_plan(plan, args.output, mech)
     if args.json:
@@ -128,6 +135,11 @@ def register(sub):
                    help="any: orientation unknown, begin with the grasp squeeze; edges: start at any edge orientation")
     q.add_argument("--rolls", choices=("exact", "paper"), default="exact", help="roll set (CONVENTIONS.md)")
     q.add_argument("--linear", action="store_true", help="the paper's linear plan: one roll distance repeated")
+    q.add_argument("--objective", choices=("margin", "friction"), default="margin",
+                   help="margin: fewest rolls, largest jaw-error margin, least travel; friction: least "
+                        "required friction first, each roll nearest x = 0 within --margin")
+    q.add_argument("--margin", type=positive_float("--margin"),
+                   help="smallest jaw-error margin a roll may have, part units")
     q.add_argument("-o", "--output", help="write the plan file here")
     q.set_defaults(func=cmd_plan)
 

@@ -1,0 +1,86 @@
+"""Least-bottleneck plans of any length: minimise the largest per-roll cost (friction).
+
+A Dijkstra search over real sets of classes, with the largest step cost so far as the key
+(then the length): the first set of one class taken off the queue ends the plan whose
+worst roll is as cheap as any plan's, whatever its length.  The step cost comes from the
+caller (verification supplies the friction need), so the planner stays free of it.
+"""
+import heapq
+import itertools
+from dataclasses import dataclass
+
+import numpy as np
+
+from squeezeroll.planner.search import row_keys
+
+#: Sets the search may take off its queue before it stops and reports an upper bound.
+MAX_SETS = 20000
+
+
+@dataclass
+class BottleneckPlan:
+    """ops: [("squeeze",) | ("roll", x, lo, hi, margin, cost)]; sets: state ids after each op;
+    value: the largest step cost; exact: False when MAX_SETS stopped the search first."""
+    ops: list
+    sets: list
+    value: float
+    exact: bool
+
+
+def least_bottleneck(problem, step_cost, max_sets=MAX_SETS):
+    """The plan minimising the largest ``step_cost(positions, x) -> (C,)`` over its rolls.
+
+    Returns a BottleneckPlan, or None when no plan reaches one class within the stroke.
+    """
+    mq = problem.mq
+    counter = itertools.count()
+    full = np.ones(mq, dtype=bool)
+    best, parent, rows, heap = {}, {}, {}, []
+
+    def push(row, value, length, prev, op):
+        key = row.tobytes()
+        if key not in best or (value, length) < best[key]:
+            best[key], parent[key], rows[key] = (value, length), (prev, op), row
+            heapq.heappush(heap, (value, length, next(counter), key))
+
+    push(full, 0.0, 1, None, ("squeeze",))
+    if problem.start == "edges":
+        _push_rolls(problem, step_cost, problem.edge_positions, None, 0.0, 0, None, push)
+    popped = 0
+    while heap:
+        value, length, _, key = heapq.heappop(heap)
+        if (value, length) > best[key]:
+            continue
+        row = rows[key]
+        if row.sum() == 1:
+            return _unwind(problem, parent, rows, key, value, exact=True)
+        popped += 1
+        if popped > max_sets:
+            return None if not heap else _unwind(problem, parent, rows, key, value, exact=False)
+        classes = np.flatnonzero(row)
+        _push_rolls(problem, step_cost, problem.mech.F_S[classes], classes, value, length, key, push)
+    return None
+
+
+def _push_rolls(problem, step_cost, positions, classes, value, length, key, push):
+    x, lo, hi, margin, images = problem.steps_from(positions, classes)
+    if not len(x):
+        return
+    cost = step_cost(positions, x)
+    member = np.zeros((len(x), problem.mq), dtype=bool)
+    member[np.repeat(np.arange(len(x)), images.shape[1]), images.ravel()] = True
+    order = np.argsort(cost, kind="stable")
+    _, first = np.unique(row_keys(member[order]), return_index=True)
+    for c in order[first]:  # the cheapest cell to each image
+        push(member[c], max(value, float(cost[c])), length + 1, key,
+             ("roll", float(x[c]), float(lo[c]), float(hi[c]), float(margin[c]), float(cost[c])))
+
+
+def _unwind(problem, parent, rows, key, value, exact):
+    ops, sets = [], []
+    while key is not None:
+        prev, op = parent[key]
+        ops.append(op)
+        sets.append(problem.states_of(np.flatnonzero(rows[key])).tolist())
+        key = prev
+    return BottleneckPlan(ops=ops[::-1], sets=sets[::-1], value=value, exact=exact)

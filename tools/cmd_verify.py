@@ -1,0 +1,152 @@
+"""Commands of the verification stage: ``certify``, ``friction``, ``model``."""
+import json
+import math
+
+from squeezeroll.models.errors import SqueezeRollError
+from squeezeroll.tools.common import EXIT_NEGATIVE, EXIT_OK, fmt, part_arguments, positive_float
+
+#: Standard gravity, m/s^2.
+G_M_S2 = 9.80665
+
+
+def friction_options(args, part):
+    """FrictionOptions from --gravity / --adhesion / --preload (uN) for ``part``'s scene units."""
+    from squeezeroll.models.drake_scene import scene_scale
+    from squeezeroll.models.units import metres_per
+    from squeezeroll.verify.contact_wrench import FrictionOptions
+
+    scale = scene_scale(part)
+    gravity = (0.0, 0.0)
+    if args.gravity is not None:
+        a = math.radians(args.gravity)
+        g = G_M_S2 / metres_per(part.units)  # part units / s^2
+        gravity = (g * math.cos(a), g * math.sin(a))
+    return FrictionOptions(preload=float(scale.force_from_N(args.preload * 1e-6)),
+                           adhesion=float(scale.force_from_N(args.adhesion * 1e-6)), gravity=gravity)
+
+
+def load_arguments(q):
+    q.add_argument("--gravity", type=float, nargs="?", const=-90.0, metavar="ANGLE_DEG",
+                   help="gravity in the jaw plane, pointing ANGLE_DEG from +x (default -90: along -y)")
+    q.add_argument("--adhesion", type=float, default=0.0, metavar="A_uN",
+                   help="pull-in force each jaw can exert, uN (GelPak-like; default 0)")
+    q.add_argument("--preload", type=positive_float("--preload"), default=1.0, metavar="F_uN",
+                   help="jaw preload (grip force), uN (default 1)")
+
+
+def cmd_certify(args):
+    from squeezeroll.models.files import write_json
+    from squeezeroll.planner.plan_file import read_plan
+    from squeezeroll.verify.certify import CertifyConfig, certify
+
+    if args.adhesion < 0:
+        raise SqueezeRollError(f"--adhesion must be >= 0 uN; given {args.adhesion!r}.")
+    plan, mech = read_plan(args.plan)
+    config = CertifyConfig(mu_available=args.mu, friction=friction_options(args, plan.part),
+                           vertex_tolerance=args.vertex_tolerance, tolerance_samples=args.samples)
+    cert = certify(plan, mech, config, plan_path=args.plan)
+    if args.output:
+        write_json(args.output, cert)
+    if args.json:
+        print(json.dumps(cert, indent=2))
+    else:
+        u = plan.part.units
+        print(f"plan {args.plan}: {plan.paper_notation()} (start {plan.start})")
+        print(f"replayed from {cert['replay']['starts']} starts: final set {cert['final_states']}")
+        print("roll  operation  x [" + u + "]   from            mu needed (Drake)  closed form")
+        for k, r in enumerate(cert["rolls"], start=1):
+            for e in r["per_state"]:
+                lab = f"state {e['state']}" if isinstance(e["state"], int) else e["state"]
+                cf = fmt(e.get("mu_closed_form"))
+                print(f"{k:4d}  {r['operation']:9d}  {r['x']:9.4g}   {lab:<15s} {fmt(e['mu_required']):>17s}  {cf:>11s}")
+        print(f"plan needs mu = {fmt(cert['mu_required'])}; jaw-error margin {fmt(cert['jaw_error_margin'])} {u}")
+        if cert["vertex_tolerance"]:
+            t = cert["vertex_tolerance"]
+            print(f"vertex tolerance {t['vertex_tolerance']:g} {u}: {t['samples'] - t['failures']} of {t['samples']} "
+                  f"sampled parts end in the same set")
+        verdict = "CERTIFIED" if cert["certified"] else "NOT CERTIFIED"
+        print(f"{verdict}" + (f" for mu = {args.mu:g}" if args.mu else " (no --mu given: friction not judged)"))
+        for reason in cert["reasons"]:
+            print(f"  - {reason}")
+        if args.output:
+            print(f"wrote {args.output}")
+    return EXIT_OK if cert["certified"] else EXIT_NEGATIVE
+
+
+def cmd_friction(args):
+    from squeezeroll.models.mechanics import Mechanics
+    from squeezeroll.models.part import load_part
+    from squeezeroll.planner.plan_file import plan_to_dict, write_plan
+    from squeezeroll.verify.part_friction import MU_PLAUSIBLE, part_friction
+
+    part = load_part(args.part, units=args.units)
+    mech = Mechanics(part.hull)
+    pf = part_friction(part, mech, start=args.start, stroke=args.stroke, margin=args.margin)
+    plausible = pf.mu_min <= args.mu_limit
+    if args.output:
+        write_plan(pf.plan, args.output, mech)
+    out = {"part": part.name, "units": part.units, "start": args.start, "margin": pf.margin,
+           "mu_min": pf.mu_min, "mu_min_shortest": pf.mu_min_shortest, "exact": pf.exact,
+           "plausible": plausible, "mu_limit": args.mu_limit,
+           "plan": plan_to_dict(pf.plan, mech), "shortest_plan": plan_to_dict(pf.shortest_plan, mech)}
+    if args.json:
+        print(json.dumps(out, indent=2))
+    else:
+        u = part.units
+        print(f"part {part.name!r} ({u}), start {args.start}, jaw-error margin >= {fmt(pf.margin)} {u}")
+        print(f"minimum friction coefficient: {pf.mu_min:.6g}" + ("" if pf.exact else " (upper bound: search limit)")
+              + f" with {pf.plan.paper_notation()} (length {pf.plan.length})")
+        print(f"among shortest plans: {pf.mu_min_shortest:.6g} with {pf.shortest_plan.paper_notation()} "
+              f"(length {pf.shortest_plan.length})")
+        if not plausible:
+            print(f"IMPLAUSIBLE: the part needs mu = {pf.mu_min:.3g} > {args.mu_limit:g}; "
+                  "do not fabricate a gripper for this plan")
+        if args.output:
+            print(f"wrote {args.output}")
+    return EXIT_OK if plausible else EXIT_NEGATIVE
+
+
+def cmd_model(args):
+    from squeezeroll.models.drake_part import write_part_model
+    from squeezeroll.models.drake_scene import write_gripper_sdf
+    from squeezeroll.models.part import load_part
+
+    part = load_part(args.part, units=args.units)
+    paths = write_part_model(part, args.output, length_unit=args.length_unit)
+    gripper = f"{args.output}/gripper.sdf"
+    write_gripper_sdf(gripper)
+    print(f"wrote {paths.sdf}, {paths.obj} (lengths in {args.length_unit}) and {gripper}")
+    return EXIT_OK
+
+
+def register(sub):
+    q = sub.add_parser("certify", help="certify a plan: replay, friction per roll and state, margin, tolerance",
+                       epilog="Example: squeezeroll certify plan.json --mu 0.6 --vertex-tolerance 0.05 -o cert.json")
+    q.add_argument("plan", help="plan file")
+    q.add_argument("--mu", type=positive_float("--mu"), help="friction coefficient the jaws have")
+    load_arguments(q)
+    q.add_argument("--vertex-tolerance", type=positive_float("--vertex-tolerance"), metavar="D",
+                   help="check parts whose vertices are off by up to D (part units)")
+    q.add_argument("--samples", type=int, default=200, help="perturbed parts for --vertex-tolerance")
+    q.add_argument("-o", "--output", help="write the certificate JSON here")
+    q.add_argument("--json", action="store_true")
+    q.set_defaults(func=cmd_certify)
+
+    q = sub.add_parser("friction", help="a part's minimum friction coefficient and the plan that attains it",
+                       epilog="Example: squeezeroll friction models/parts/pentagon_fig6.json --margin 0.1")
+    part_arguments(q)
+    q.add_argument("--start", choices=("any", "edges"), default="any")
+    q.add_argument("--margin", type=positive_float("--margin"),
+                   help="required jaw-error margin, part units (default 1e-3 x X_rev)")
+    q.add_argument("--mu-limit", type=positive_float("--mu-limit"), default=2.0,
+                   help="coefficients above this are reported as implausible (exit 1)")
+    q.add_argument("-o", "--output", help="write the least-friction plan here")
+    q.set_defaults(func=cmd_friction)
+
+    q = sub.add_parser("model", help="write the part's Drake SDF + OBJ mesh and the gripper SDF",
+                       epilog="Example: squeezeroll model models/parts/rectangle.json -o out/rectangle_model")
+    q.add_argument("part")
+    q.add_argument("--units", help="length unit for formats that do not carry one (csv)")
+    q.add_argument("--length-unit", default="m", help="length unit of the written files (default m, SDF's)")
+    q.add_argument("-o", "--output", required=True, help="output folder")
+    q.set_defaults(func=cmd_model)

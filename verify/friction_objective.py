@@ -1,0 +1,36 @@
+"""The friction objective for the planner: each roll costs the closed-form friction its set
+of orientations needs (CONVENTIONS.md).  Importing this module registers the criterion
+``friction`` (min-max); the planner itself never imports verification."""
+import numpy as np
+
+from squeezeroll.planner.objectives import Criterion, register
+from squeezeroll.verify.closed_form import FrictionTable
+
+
+def friction_table(problem):
+    """The FrictionTable of a planning problem, built once."""
+    if getattr(problem, "_friction_table", None) is None:
+        problem._friction_table = FrictionTable(problem.mech)
+    return problem._friction_table
+
+
+def set_need(problem, positions, x):
+    """(C,) friction each roll by x (part units) needs from the set at ``positions`` (F units)."""
+    return friction_table(problem).need(positions, x).max(axis=1)
+
+
+def step_friction(steps):
+    """Criterion cost: the friction each candidate step needs (0 for a squeeze)."""
+    out = np.zeros(len(steps.src))
+    rolls = steps.is_roll
+    for src in np.unique(steps.src[rolls]):
+        sel = rolls & (steps.src == src)
+        out[sel] = set_need(steps.problem, steps.positions(int(src)), steps.x[sel])
+    return out
+
+
+FRICTION = Criterion("friction", "min_max", step_friction, "least required friction (closed form)")
+register(FRICTION)
+
+#: Tie-breaks of a friction-aware plan: friction first, then the defaults.
+FRICTION_OBJECTIVE = ("friction", "rolls", "margin", "travel")
