@@ -5,13 +5,20 @@ import os
 import tempfile
 from pathlib import Path
 
+from squeezeroll.models.errors import SqueezeRollError
+
 
 def write_atomic(path, data):
     """Write ``data`` (str or bytes) to ``path`` atomically; create parent folders."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
+    if path.is_dir():
+        raise SqueezeRollError(f"{path}: is a folder; give a file name to write.")
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    except OSError as exc:
+        raise SqueezeRollError(f"{path}: cannot write here ({exc.strerror or exc.__class__.__name__}).") from None
     mode = "wb" if isinstance(data, bytes) else "w"
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
         with os.fdopen(fd, mode) as fh:
             fh.write(data)

@@ -104,10 +104,12 @@ def _load_json(path, units):
                                                         for c in v) for v in verts):
         raise SqueezeRollError(f"{path}: 'vertices' must be a list of [x, y] number pairs.")
     file_units = data.get("units")
-    if units is not None and file_units is not None and canonical_unit(units, where="--units") != \
-            canonical_unit(file_units, where=str(path)):
+    if file_units is None:
+        raise SqueezeRollError(f"{path}: 'units' is required in a JSON part file (CONVENTIONS.md: the file must "
+                               f"say which); none given, and squeezeroll never guesses units.")
+    if units is not None and canonical_unit(units, where="--units") != canonical_unit(file_units, where=str(path)):
         raise SqueezeRollError(f"{path}: the file says units {file_units!r} but --units says {units!r}.")
-    return make_part(verts, units=file_units if file_units is not None else units,
+    return make_part(verts, units=file_units,
                      name=data.get("name", Path(path).stem), thickness=data.get("thickness"),
                      density=data.get("density"), where=str(path))
 
@@ -118,17 +120,22 @@ def _load_csv(path, units):
         for lineno, row in enumerate(csv.reader(fh), start=1):
             if not row or not "".join(row).strip() or row[0].lstrip().startswith("#"):
                 continue
-            try:
-                x, y = (float(c) for c in row[:2])
-            except ValueError:
-                if not rows and lineno == 1:  # a header row such as "x,y"
-                    continue
-                raise SqueezeRollError(f"{path}: line {lineno} must be 'x,y' numbers; given {','.join(row)!r}.") \
-                    from None
+            if lineno == 1 and not rows and len(row) == 2 and not any(_is_number(c) for c in row):
+                continue  # a header row such as "x,y"
             if len(row) != 2:
                 raise SqueezeRollError(f"{path}: line {lineno} must have 2 columns (x,y); given {len(row)}.")
-            rows.append([x, y])
+            if not all(_is_number(c) for c in row):
+                raise SqueezeRollError(f"{path}: line {lineno} must be 'x,y' numbers; given {','.join(row)!r}.")
+            rows.append([float(row[0]), float(row[1])])
     return make_part(rows, units=units, name=Path(path).stem, where=str(path))
+
+
+def _is_number(text):
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
 
 
 #: Loader for each file extension: (path, units or None) -> Part.

@@ -97,14 +97,29 @@ def paper_roll_set(mech):
     return mid[~identity]
 
 
-def distance_to_maxima(mech, Y):
-    """Distance (F units) from each position in the array Y to the nearest lifted maximum of d."""
+def gaps_to_maxima(mech, Y):
+    """(below, above): distances (F units) from each position in the array Y to the nearest
+    lifted maximum of d at or below it and above it."""
     Y = np.asarray(Y, dtype=float)
     q = np.floor((Y - mech.F_M[0]) / mech.X_rev)
     r = Y - q * mech.X_rev
     i = np.clip(np.searchsorted(mech.F_M, r, side="right"), 1, mech.m)
     above = np.where(i < mech.m, mech.F_M[np.minimum(i, mech.m - 1)], mech.F_M[0] + mech.X_rev)
-    return np.minimum(r - mech.F_M[i - 1], above - r)
+    return r - mech.F_M[i - 1], above - r
+
+
+def distance_to_maxima(mech, Y):
+    """Distance (F units) from each position in the array Y to the nearest lifted maximum of d."""
+    below, above = gaps_to_maxima(mech, Y)
+    return np.minimum(below, above)
+
+
+def threshold_gaps(mech, X, x):
+    """(below, above): for each translation in ``x``, the distance down to the nearest threshold
+    of any position in X and up to the nearest one (the cell of the set that holds x)."""
+    x = np.atleast_1d(np.asarray(x, dtype=float))
+    below, above = gaps_to_maxima(mech, np.asarray(X, dtype=float)[None, :] + x[:, None])
+    return below.min(axis=1), above.min(axis=1)
 
 
 def margin_to_thresholds(mech, X, x):

@@ -32,6 +32,9 @@ class Plan:
     tie_break_exact: bool = True
     linear: bool = False
     reaches_one_class: bool = True
+    #: The states the part is known to be in before the first operation (``edges`` start with
+    #: every edge orientation stable), else None; an empty plan ends there.
+    initial_states: list = None
 
     @property
     def length(self):
@@ -40,7 +43,7 @@ class Plan:
 
     @property
     def final_states(self):
-        return list(self.sets[-1]) if self.sets else []
+        return list(self.sets[-1]) if self.sets else list(self.initial_states or [])
 
     @property
     def rolls(self):
@@ -94,7 +97,9 @@ def plan_from_search(part, res):
         else:
             ops.append({"op": "roll", "x": op[1], "cell": [op[2], op[3]]})
     margins = [op[4] for op in res.ops if op[0] == "roll"]
-    return Plan(part=part, start=problem.start, roll_set=problem.roll_set, stroke=problem.stroke, operations=ops,
+    initial = problem.states_of(problem.all_classes).tolist() if problem.start == "edges" and \
+        problem.edges_start_is_goal() else None
+    return Plan(part=part, initial_states=initial, start=problem.start, roll_set=problem.roll_set, stroke=problem.stroke, operations=ops,
                 sets=res.sets, jaw_error_margin=min(margins) if margins else None,
                 symmetry_order=problem.symmetry_order, mechanical_symmetry_order=problem.g,
                 objective=tuple(res.objective), objective_values=res.objective_values,

@@ -94,6 +94,7 @@ def read_plan(path):
     if not isinstance(data, dict) or data.get("schema") != SCHEMA_ID:
         got = data.get("schema") if isinstance(data, dict) else type(data).__name__
         raise SqueezeRollError(f"{where}: 'schema' must be {SCHEMA_ID!r}; given {got!r}.")
+    _check_operations(where, data.get("operations"))
     error = jsonschema.exceptions.best_match(jsonschema.Draft202012Validator(plan_schema()).iter_errors(data))
     if error is not None:
         at = "/".join(str(p) for p in error.absolute_path) or "(top level)"
@@ -123,8 +124,25 @@ def read_plan(path):
                 symmetry_order=data["symmetry_order"],
                 mechanical_symmetry_order=data.get("mechanical_symmetry_order", 2),
                 objective=tuple(data.get("objective", ())), tie_break_exact=data.get("tie_break_exact", True),
-                linear=data.get("linear", False), reaches_one_class=data.get("reaches_one_class", True))
+                linear=data.get("linear", False), reaches_one_class=data.get("reaches_one_class", True),
+                initial_states=None if ops else data["final_states"])
     return plan, mech
+
+
+def _check_operations(where, ops):
+    """Name the operation at fault, as a person would (1-based), before the schema speaks."""
+    if not isinstance(ops, list):
+        return
+    for i, op in enumerate(ops, start=1):
+        if not isinstance(op, dict) or op.get("op") not in ("squeeze", "roll"):
+            got = op.get("op") if isinstance(op, dict) else op
+            raise SqueezeRollError(f"{where}: operation {i} must be a squeeze or a roll; given {got!r}.")
+        if op["op"] == "roll":
+            if "x" not in op:
+                raise SqueezeRollError(f"{where}: operation {i} is a roll without 'x'.")
+            x = op["x"]
+            if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x):
+                raise SqueezeRollError(f"{where}: operation {i} is a roll whose 'x' is not a number; given {x!r}.")
 
 
 def _check(where, ok, message):

@@ -26,10 +26,11 @@ class Replay:
     state_after: np.ndarray
     sets: list
     margins: list
+    initial_states: list = None  # when every start is a state: their ids; else None
 
     @property
     def final_states(self):
-        return self.sets[-1] if self.sets else sorted(set())
+        return self.sets[-1] if self.sets else list(self.initial_states or [])
 
     @property
     def jaw_error_margin(self):
@@ -63,4 +64,8 @@ def replay(mech, operations, theta0):
         after.append(s)
         sets.append(sorted(set(s.tolist())))
     state_after = np.stack(after, axis=1) if after else np.empty((len(theta), 0), dtype=int)
-    return Replay(start_theta=np.asarray(theta0, dtype=float), state_after=state_after, sets=sets, margins=margins)
+    theta0 = np.asarray(theta0, dtype=float)
+    s0 = mech.squeeze(theta0)
+    off = np.abs(np.mod(mech.theta_S[s0] - theta0 + np.pi, 2 * np.pi) - np.pi)
+    initial = sorted(set(s0.tolist())) if len(theta0) and off.max() <= 1e-9 else None
+    return Replay(start_theta=theta0, state_after=state_after, sets=sets, margins=margins, initial_states=initial)

@@ -20,8 +20,8 @@ import numpy as np
 
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.mechanics import Mechanics
-from squeezeroll.models.rollsets import (cells_of_thresholds, exact_cells, margin_to_thresholds,
-                                         paper_roll_set, threshold_matrix)
+from squeezeroll.models.rollsets import (cells_of_thresholds, exact_cells, paper_roll_set, threshold_gaps,
+                                         threshold_matrix)
 from squeezeroll.models.symmetry import hull_symmetry_order, mechanical_symmetry_order
 from squeezeroll.planner.arcs import UNREACHABLE, ArcTable
 from squeezeroll.planner.lexicographic import best_path
@@ -74,6 +74,13 @@ class Problem:
             raise SqueezeRollError("placing rolls at the inner end of their cells needs --margin > 0 "
                                    "(a roll on a threshold has no defined outcome).")
 
+    @property
+    def window(self):
+        """Largest |x| the search considers: the stroke, or X_rev if less.  Roll outcomes repeat
+        with period X_rev (a full turn), so a cell beyond it repeats one within it at a larger
+        |x|: never a better margin, travel or friction."""
+        return min(self.stroke, self.mech.X_rev)
+
     @cached_property
     def symmetry_order(self):
         """Geometric k-fold rotational symmetry of the hull."""
@@ -95,11 +102,11 @@ class Problem:
         if self.roll_set == "exact":
             return None
         p = paper_roll_set(self.mech)
-        return p[np.abs(p) <= self.stroke]
+        return p[np.abs(p) <= self.window]
 
     @cached_property
     def arcs(self):
-        return ArcTable(self.mech, self.mq, self.stroke, self.probes, self.min_margin)
+        return ArcTable(self.mech, self.mq, self.window, self.probes, self.min_margin)
 
     def states_of(self, classes):
         """Sorted state ids of a set of classes."""
@@ -109,7 +116,7 @@ class Problem:
     @cached_property
     def class_thresholds(self):
         """(mq, Q) thresholds of each class's representative state, covering the stroke."""
-        return threshold_matrix(self.mech, self.mech.F_S[: self.mq], -self.stroke, self.stroke)
+        return threshold_matrix(self.mech, self.mech.F_S[: self.mq], -self.window, self.window)
 
     def steps_from(self, positions, classes=None):
         """Every distinct roll from a set of positions (F values): (x, lo, hi, margin, images).
@@ -120,17 +127,17 @@ class Problem:
         mech = self.mech
         if self.probes is None:
             if classes is None:
-                cells = exact_cells(mech, positions, self.stroke)
+                cells = exact_cells(mech, positions, self.window)
             else:
-                cells = cells_of_thresholds(mech, self.class_thresholds[classes], self.stroke)
+                cells = cells_of_thresholds(mech, self.class_thresholds[classes], self.window)
             x, lo, hi, margin = cells.x, cells.lo, cells.hi, cells.margin
             if self.placement == "inner":
-                x = np.clip(np.where(lo >= 0, lo + self.min_margin, hi - self.min_margin), -self.stroke, self.stroke)
+                x = np.clip(np.where(lo >= 0, lo + self.min_margin, hi - self.min_margin), -self.window, self.window)
                 margin = np.minimum(x - lo, hi - x)
         else:
             x = self.probes
-            margin = margin_to_thresholds(mech, positions, x) if len(x) else x
-            lo, hi = x - margin, x + margin
+            below, above = threshold_gaps(mech, positions, x)
+            lo, hi, margin = x - below, x + above, np.minimum(below, above)
         if self.min_margin > 0:
             keep = margin >= self.min_margin * (1 - 1e-12)
             x, lo, hi, margin = x[keep], lo[keep], hi[keep], margin[keep]

@@ -206,8 +206,6 @@ def test_csv_row_with_three_columns_is_an_error(tmp_path):
         load_part(f, units="um")
 
 
-@pytest.mark.xfail(strict=True, reason="BUG: a first CSV row with one number is taken for a header and "
-                                       "silently dropped (part.py _load_csv: ValueError from unpacking)")
 def test_csv_first_row_with_one_number_is_an_error(tmp_path):
     # "1" is not a header such as "x,y": it is a bad data row, and dropping it silently changes the part.
     f = write(tmp_path / "one.csv", "1\n0,0\n3,0\n3,1\n")

@@ -4,7 +4,6 @@ Truth: thresholds come from Mechanics.thresholds (checked against quadrature in
 test_mechanics.py); cells and maps are checked against probing and fine scans of x with
 Mechanics.roll_state, which knows nothing of cells.
 """
-import math
 
 import numpy as np
 import pytest
@@ -83,7 +82,7 @@ def test_paper_set_holds_no_threshold_and_no_identity(n, index):
     assert not ((p > T[T < 0].max()) & (p < T[T > 0].min())).any()
 
 
-def test_rectangle_paper_set(trap):
+def test_rectangle_paper_set():
     # Rectangle thresholds +-1, +-3, +-5, +-7 (first two of each state): midpoints +-2, +-4, +-6.
     np.testing.assert_allclose(paper_roll_set(mech_of(RECT)), [-6, -4, -2, 2, 4, 6], atol=TOL)
 

@@ -279,8 +279,6 @@ def test_square_edges_start_is_already_oriented():
     assert make_plan(part_of(regular(4)), start="edges").length == 0
 
 
-@pytest.mark.xfail(strict=True, reason="BUG: an empty plan (edges start already in one class) reports "
-                                       "final_states [] and '(0 states)' instead of the start set")
 @pytest.mark.parametrize("k", [3, 4, 6])
 def test_empty_plan_final_set_is_the_start_set(k):
     # Under the edges start a regular k-gon lies in one of its states, all of one class, so the
@@ -397,13 +395,13 @@ def set_thresholds(mech, thetas, x):
     return np.concatenate([mech.thresholds(t, x - mech.X_rev, x + mech.X_rev) for t in thetas])
 
 
-def margins_by_hand(mech, plan):
-    """Distance from each commanded x to the nearest threshold of the orientations before it."""
-    thetas = mech.theta_E if plan.start == "edges" else None
+def margins_by_hand(mech, plan, replayed_sets):
+    """Distance from each commanded x to the nearest threshold of the orientations before it
+    (every edge orientation before a first roll, else the replayed set of states)."""
     out = []
     for k, op in enumerate(plan.operations):
         if op["op"] == "roll":
-            before = mech.theta_S[plan.sets[k - 1]] if k else thetas
+            before = mech.theta_S[replayed_sets[k - 1]] if k else mech.theta_E
             out.append(float(np.min(np.abs(set_thresholds(mech, before, op["x"]) - op["x"]))))
     return out
 
@@ -412,12 +410,12 @@ def margins_by_hand(mech, plan):
 def test_jaw_error_margin_is_the_distance_to_the_nearest_threshold(start, roll_set):
     for index, part, mech in random_parts(40, seed=53):
         plan = make_plan(part, start=start, roll_set=roll_set, mech=mech)
-        hand = margins_by_hand(mech, plan)
+        rep = replay(mech, plan.operations, start_orientations(mech, start, samples=500))
+        hand = margins_by_hand(mech, plan, rep.sets)
         if not hand:
             assert plan.jaw_error_margin is None
             continue
         assert plan.jaw_error_margin == pytest.approx(min(hand), abs=TOL * mech.X_rev)
-        rep = replay(mech, plan.operations, start_orientations(mech, start, samples=500))
         assert rep.jaw_error_margin == pytest.approx(min(hand), abs=TOL * mech.X_rev)
 
 

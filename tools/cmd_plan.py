@@ -3,7 +3,7 @@ import json
 
 import numpy as np
 
-from squeezeroll.tools.common import EXIT_NEGATIVE, EXIT_OK, fmt as _fmt, part_arguments, positive_float
+from squeezeroll.tools.common import EXIT_NEGATIVE, EXIT_OK, fmt as _fmt, part_arguments, positive_float, positive_int
 
 
 def cmd_info(args):
@@ -147,7 +147,7 @@ def register(sub):
                        epilog="Example: squeezeroll replay plan.json --start any")
     q.add_argument("plan", help="plan file")
     q.add_argument("--start", choices=("any", "edges"), help="start convention (default: the plan's)")
-    q.add_argument("--samples", type=int, default=4096, help="random orientations for start any")
+    q.add_argument("--samples", type=positive_int("--samples"), default=4096, help="random orientations for start any")
     q.add_argument("--seed", type=int, default=0)
     q.add_argument("--json", action="store_true")
     q.set_defaults(func=cmd_replay)

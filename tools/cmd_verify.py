@@ -3,7 +3,7 @@ import json
 import math
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.tools.common import EXIT_NEGATIVE, EXIT_OK, fmt, part_arguments, positive_float
+from squeezeroll.tools.common import EXIT_NEGATIVE, EXIT_OK, fmt, part_arguments, positive_float, positive_int
 
 #: Standard gravity, m/s^2.
 G_M_S2 = 9.80665
@@ -127,7 +127,7 @@ def register(sub):
     load_arguments(q)
     q.add_argument("--vertex-tolerance", type=positive_float("--vertex-tolerance"), metavar="D",
                    help="check parts whose vertices are off by up to D (part units)")
-    q.add_argument("--samples", type=int, default=200, help="perturbed parts for --vertex-tolerance")
+    q.add_argument("--samples", type=positive_int("--samples"), default=200, help="perturbed parts for --vertex-tolerance")
     q.add_argument("-o", "--output", help="write the certificate JSON here")
     q.add_argument("--json", action="store_true")
     q.set_defaults(func=cmd_certify)

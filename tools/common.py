@@ -31,6 +31,19 @@ def positive_float(name):
     return parse
 
 
+def positive_int(name):
+    """argparse type: an integer >= 1, with a message naming the option."""
+    def parse(text):
+        try:
+            n = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be a positive integer; given {text!r}") from None
+        if n < 1:
+            raise argparse.ArgumentTypeError(f"{name} must be a positive integer; given {text!r}")
+        return n
+    return parse
+
+
 def part_arguments(q):
     """The arguments every command that reads a part takes."""
     q.add_argument("part", help="part file (.json, or .csv with --units)")

@@ -1,0 +1,176 @@
+"""Commands of the report stage: ``report`` (one part or a folder) and ``demo`` (the README's main job).
+
+Exit status: 0 the report is written and its plan certified; 1 written, but the certificate
+is negative (for a batch: some part's); 2 bad input (for a batch: some part file could not be
+reported; its row says why, the others are reported).
+"""
+import argparse
+import json
+import sys
+import time
+from importlib import resources
+from pathlib import Path
+
+from squeezeroll.models.errors import SqueezeRollError
+from squeezeroll.tools.common import EXIT_BAD_INPUT, EXIT_NEGATIVE, EXIT_OK, positive_float
+
+DEMO_PART = "pentagon_fig6"
+#: The jaws' friction coefficient the demo certifies for (a dry silicon-on-silicon order of magnitude).
+DEMO_MU = 0.6
+DEMO_OUTPUT = "squeezeroll-demo"
+
+
+def _config(args, *, simulate):
+    from squeezeroll.reports.report import ReportConfig
+    return ReportConfig(mu_available=args.mu, start=args.start, objective=args.objective, stroke=args.stroke,
+                        margin=args.margin, vertex_tolerance=args.vertex_tolerance, tolerance_samples=args.samples,
+                        units=args.units, simulate=simulate)
+
+
+def _warn_simulation(data):
+    sim = data.get("simulation")
+    if sim is not None and not sim["available"]:
+        print(f"squeezeroll: warning: simulation unavailable: {sim['reason']}", file=sys.stderr)
+
+
+def _single(args, config):
+    from squeezeroll.reports.report import make_report, summary_lines
+
+    rep = make_report(args.part, args.output, config, progress=not args.quiet and not args.json)
+    status = EXIT_OK if rep.certified else EXIT_NEGATIVE
+    if args.json:
+        print(json.dumps(_json_summary(rep, status), indent=2))
+    else:
+        for line in summary_lines(rep.data):
+            print(line)
+        print(f"wrote {rep.html} (with report.json, plan.json, certificate.json and figures/)")
+    _warn_simulation(rep.data)
+    return status
+
+
+def _json_summary(rep, status):
+    d = rep.data
+    return {"html": str(rep.html), "json": str(rep.json), "certified": rep.certified, "exit_status": status,
+            "part": d["part"]["name"], "units": d["part"]["units"], "states": len(d["mechanics"]["states"]),
+            "plan": d["plan"]["paper_notation"], "plan_length": d["plan"]["length"],
+            "mu_required": d["friction"]["mu_required"], "mu_min": d["friction"]["mu_min"],
+            "mu_min_plan": d["friction"]["least_friction_plan"]["paper_notation"],
+            "jaw_error_margin": d["certificate"]["jaw_error_margin"], "reasons": d["verdict"]["reasons"],
+            "simulation": None if d["simulation"] is None else
+            {k: d["simulation"].get(k) for k in ("available", "reason", "ok", "html")}}
+
+
+def _batch(args, config):
+    from squeezeroll.reports.batch import run_batch
+
+    res = run_batch(args.batch, args.output, config, progress=not args.quiet and not args.json)
+    status = EXIT_BAD_INPUT if res.errors else EXIT_NEGATIVE if res.not_certified else EXIT_OK
+    if args.json:
+        print(json.dumps({"index": str(res.files["index"]), "csv": str(res.files["csv"]), "exit_status": status,
+                          "computed": res.computed, "reused": res.reused,
+                          "rows": [{k: v for k, v in r.items() if k != "traceback"} for r in res.rows]}, indent=2))
+        return status
+    for r in res.rows:
+        if r["status"] == "error":
+            print(f"  {r['file']}: ERROR {r['error']}")
+        else:
+            print(f"  {r['file']}: {r['states']} states, {r['plan']} (length {r['plan_length']}), mu needed "
+                  f"{r['mu_required']:.4g}, minimum {r['mu_min']:.4g}, "
+                  f"{'certified' if r['certified'] else 'NOT certified'}")
+    print(f"{len(res.rows)} parts: {res.computed} reported, {res.reused} unchanged (skipped), {len(res.errors)} "
+          f"with errors, {len(res.not_certified)} not certified; {res.time_s:.1f} s")
+    print(f"wrote {res.files['index']} and {res.files['csv']}")
+    return status
+
+
+def cmd_report(args):
+    if (args.part is None) == (args.batch is None):
+        raise SqueezeRollError("report: give either a part file or --batch FOLDER (not both).")
+    config = _config(args, simulate=args.simulate)
+    return _single(args, config) if args.part else _batch(args, config)
+
+
+def demo_part_path():
+    """Path of the bundled demo part (models/parts/pentagon_fig6.json)."""
+    return str(resources.files("squeezeroll.models").joinpath("parts", f"{DEMO_PART}.json"))
+
+
+def cmd_demo(args):
+    from squeezeroll.reports.report import make_report, summary_lines
+
+    t0 = time.perf_counter()
+    args.part, args.units = demo_part_path(), None
+    config = _config(args, simulate=not args.no_simulate)
+    quiet = args.quiet or args.json
+    if not quiet:
+        print(f"demo: the whole pipeline on the bundled part {DEMO_PART} ({args.part}): plan (start {args.start}), "
+              f"replay, certificate for mu = {args.mu:g}, minimum friction, figures"
+              + ("" if args.no_simulate else ", simulation") + f" -> {args.output}/")
+    rep = make_report(args.part, args.output, config, progress=not quiet)
+    status = EXIT_OK if rep.certified else EXIT_NEGATIVE
+    if args.json:
+        out = _json_summary(rep, status)
+        out["time_s"] = time.perf_counter() - t0
+        print(json.dumps(out, indent=2))
+    else:
+        for line in summary_lines(rep.data):
+            print(line)
+        print(f"demo finished in {time.perf_counter() - t0:.1f} s; open the report:")
+        print(Path(rep.html).resolve())
+    _warn_simulation(rep.data)
+    return status
+
+
+def _report_options(q, *, mu_default=None, output_default=None):
+    q.add_argument("--mu", type=positive_float("--mu"), default=mu_default,
+                   help="friction coefficient the jaws have; the certificate judges the plan against it"
+                        + (f" (default {mu_default:g})" if mu_default else " (default: friction not judged)"))
+    q.add_argument("--start", choices=("any", "edges"), default="any",
+                   help="any: orientation unknown, the grasp squeeze comes first; edges: start at an edge orientation")
+    q.add_argument("--objective", choices=("margin", "friction"), default="margin",
+                   help="which shortest plan to report (as for 'plan'): largest jaw-error margin, or least friction")
+    q.add_argument("--stroke", type=positive_float("--stroke"), help="largest |roll|, part units (default X_rev)")
+    q.add_argument("--margin", type=positive_float("--margin"),
+                   help="jaw-error margin the least-friction search keeps, part units (default 1e-3 x X_rev)")
+    q.add_argument("--vertex-tolerance", type=positive_float("--vertex-tolerance"), metavar="D",
+                   help="certify parts whose vertices are off by up to D (part units)")
+    q.add_argument("--samples", type=int, default=200, help="perturbed parts per vertex-tolerance check (default 200)")
+    q.add_argument("-o", "--output", required=output_default is None, default=output_default,
+                   help="report folder" + (f" (default {output_default})" if output_default else ""))
+    q.add_argument("--json", action="store_true", help="machine-readable summary on stdout")
+    q.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+
+
+def register(sub):
+    q = sub.add_parser(
+        "report", help="HTML report of a part (or of every part in a folder): plan, friction, certificate",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Write a self-contained HTML report (PNG figures, report.json with every number) of a part:\n"
+                    "its hull, jaw-distance and squeeze functions, states and roll thresholds, the plan drawn like\n"
+                    "the paper's Fig. 1, the friction each roll needs, the part's minimum friction coefficient and\n"
+                    "the certificate.  With --batch, one report per part file in FOLDER, an index page and a CSV;\n"
+                    "a re-run skips the parts whose file and options are unchanged.\n"
+                    "Exit status: 0 certified, 1 not certified (any part), 2 bad input (any part file).",
+        epilog="Examples:\n"
+               "  squeezeroll report models/parts/trapezoid.json --mu 1.5 -o out/trapezoid\n"
+               "  squeezeroll report part.dxf --mu 0.6 --vertex-tolerance 0.05 --simulate -o out/part\n"
+               "  squeezeroll report --batch models/parts --mu 1.0 -o out/parts")
+    q.add_argument("part", nargs="?", help="part file (.json, .csv, .dxf, .svg, .stl; --units for csv, stl and "
+                                           "drawings without units)")
+    q.add_argument("--batch", metavar="FOLDER", help="report every part file in FOLDER instead")
+    q.add_argument("--units", help="length unit for part files that carry none (csv, stl, unitless dxf/svg)")
+    q.add_argument("--simulate", action="store_true",
+                   help="simulate the plan from every start (trajectories stage) and link the meshcat replay")
+    _report_options(q)
+    q.set_defaults(func=cmd_report)
+
+    q = sub.add_parser(
+        "demo", help="the main job: the whole pipeline on the bundled Fig. 6 pentagon, ending in a report",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description=f"Plan, replay, certify (mu = {DEMO_MU:g} unless --mu), find the minimum friction coefficient,\n"
+                    f"simulate (when the trajectories stage provides it) and report the bundled part\n"
+                    f"{DEMO_PART}; prints the report's path.  Exit status: 0 certified, 1 not certified.",
+        epilog=f"Example:\n  squeezeroll demo -o {DEMO_OUTPUT}\n  squeezeroll demo --mu 0.5 --json")
+    q.add_argument("--no-simulate", action="store_true", help="skip the simulation")
+    _report_options(q, mu_default=DEMO_MU, output_default=DEMO_OUTPUT)
+    q.set_defaults(func=cmd_demo)
