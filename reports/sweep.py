@@ -12,20 +12,26 @@ as records; only the parent process writes.  Each record is one line of the chec
 ``DIR/fig7-seed<S>.checkpoint.jsonl`` (appended, flushed and fsynced before it counts), so an
 interrupted sweep loses at most the chunks in flight.  A restart reads the checkpoint, drops a
 torn last line, and runs only what is missing; results are assembled per chunk id and index,
-so nothing is ever counted twice, and a finished sweep re-run computes nothing.
+so nothing is ever counted twice, and a finished sweep re-run computes nothing.  The header
+and every record carry a fingerprint of the code that computes them (code_fingerprint): a
+checkpoint made by other planner code is set aside and recomputed, never mixed in, and a
+Dask worker running other code is refused.
 
 The aggregate (``fig7.json``, ``fig7.csv``) depends only on the per-part values, sorted by
 (n, index): the same for a seed whatever the number or kind of workers.
 """
 import csv
+import functools
+import hashlib
+import importlib
+import inspect
 import io
 import json
-import math
 import multiprocessing
 import os
 import time
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -134,7 +140,7 @@ def part_record(hull, conventions):
     Builds the Mechanics once and one Problem per convention, sharing what does not depend on
     the start convention: the mechanical symmetry order (one computation per part) and, per
     roll set, the paper's probes and the arc table (planner/arcs.py depends on the mechanics,
-    classes, stroke and probes only).  Problem caches these as ``functools.cached_property``
+    classes, stroke, probes and minimum margin only; the defaults are used here).  Problem caches these as ``functools.cached_property``
     values, so presetting them in the instance dict is how they are shared.
 
     Returns {convention key: shortest length or None, "linear": linear plan length or None
@@ -176,7 +182,25 @@ def run_chunk(task):
         for k in values:
             values[k].append(rec[k])
     return {"chunk": chunk_id(n, lo), "n": int(n), "lo": int(lo), "hi": int(hi), "values": values,
-            "seconds": round(time.perf_counter() - t0, 4)}
+            "code": code_fingerprint(), "seconds": round(time.perf_counter() - t0, 4)}
+
+
+#: Modules whose code decides a record's values (besides this module's per-part functions).
+FINGERPRINT_MODULES = ("squeezeroll.models.random_part", "squeezeroll.models.hull", "squeezeroll.models.mechanics",
+                       "squeezeroll.models.rollsets", "squeezeroll.models.symmetry", "squeezeroll.planner.search",
+                       "squeezeroll.planner.arcs", "squeezeroll.planner.linear")
+
+
+@functools.lru_cache(maxsize=1)
+def code_fingerprint():
+    """A short hash of the code that computes a record: a checkpoint made by other code is
+    stale (its chunks are recomputed, never mixed with new ones)."""
+    h = hashlib.sha256()
+    for name in FINGERPRINT_MODULES:
+        h.update(Path(importlib.import_module(name).__file__).read_bytes())
+    for fn in (random_hull, part_record, run_chunk):
+        h.update(inspect.getsource(fn).encode())
+    return h.hexdigest()[:16]
 
 
 def chunk_id(n, lo):
@@ -195,18 +219,24 @@ class Checkpoint:
     records of a chunk agree on the parts they share; the computation is deterministic).
     """
 
-    def __init__(self, path, seed, chunk_size):
+    def __init__(self, path, seed, chunk_size, code=None):
         self.path = Path(path)
         self.seed, self.chunk_size = int(seed), int(chunk_size)
+        self.code = code or code_fingerprint()
         self.values = {}  # chunk id -> {key: list}
-        if self.path.exists():
-            self._read()
-        else:
+        self.notes = []
+        if self.path.exists() and not self._read():
+            stale = self.path.with_name(self.path.name + ".stale")
+            os.replace(self.path, stale)
+            self.notes.append(f"{self.path}: computed by other planner code; moved to {stale.name}, recomputing.")
+        if not self.path.exists():
             header = {"schema": CHECKPOINT_SCHEMA, "seed": self.seed, "chunk_size": self.chunk_size,
+                      "code": self.code,
                       "generator": "squeezeroll.models.random_part.random_polygon(n, seed, index)"}
             write_atomic(self.path, json.dumps(header) + "\n")
 
     def _read(self):
+        """Load the records; False (nothing loaded) when the planner code has changed since."""
         where = str(self.path)
         try:
             raw = self.path.read_bytes()
@@ -227,6 +257,8 @@ class Checkpoint:
             raise SqueezeRollError(f"{where}: checkpoint of seed {header.get('seed')} with chunk size "
                                    f"{header.get('chunk_size')}; this sweep needs seed {self.seed}, chunk size "
                                    f"{self.chunk_size}.")
+        if header.get("code") != self.code:
+            return False
         for lineno, line in enumerate(lines[1:], start=2):
             if not line.strip():
                 continue
@@ -240,6 +272,7 @@ class Checkpoint:
                 fh.truncate(good_bytes)
                 fh.flush()
                 os.fsync(fh.fileno())
+        return True
 
     def _merge(self, rec):
         cid = chunk_id(int(rec["n"]), int(rec["lo"]))
@@ -260,6 +293,10 @@ class Checkpoint:
 
     def append(self, rec):
         """Add a finished record: one line, flushed and fsynced, then merged."""
+        if rec.get("code") != self.code:
+            raise SqueezeRollError(f"a worker computed chunk {rec.get('chunk')} with other squeezeroll code "
+                                   f"(fingerprint {rec.get('code')}, here {self.code}); install the same version "
+                                   "on every Dask worker.")
         line = json.dumps(rec, separators=(",", ":")) + "\n"
         with open(self.path, "a") as fh:
             fh.write(line)
@@ -303,6 +340,7 @@ class SweepRun:
     wall_s: float = 0.0
     complete: bool = True
     values: dict = field(default_factory=dict)  # (n, key) -> (samples,) list
+    notes: list = field(default_factory=list)  # what the checkpoint needed (e.g. stale, recomputed)
 
 
 def run_sweep(config, out_dir, *, workers=None, scheduler=None, progress=True, limit=None):
@@ -318,7 +356,7 @@ def run_sweep(config, out_dir, *, workers=None, scheduler=None, progress=True, l
     ckpt = Checkpoint(checkpoint_path(out, config.seed), config.seed, config.chunk_size)
     wanted = config.keys + list(EXTRA_KEYS)
     tasks = []
-    run = SweepRun()
+    run = SweepRun(notes=list(ckpt.notes))
     for n, lo, hi in config.chunks():
         miss = ckpt.missing(n, lo, hi, wanted)
         if miss:
@@ -352,8 +390,10 @@ def run_sweep(config, out_dir, *, workers=None, scheduler=None, progress=True, l
 
 def _progress_bar(total, enabled):
     from tqdm import tqdm
+    import sys
+    tty = sys.stderr.isatty()
     return tqdm(total=total, unit="part", desc="Fig. 7 sweep", disable=not enabled, smoothing=0.05,
-                dynamic_ncols=True)
+                dynamic_ncols=True, mininterval=0.1 if tty else 5.0)
 
 
 def _execute(tasks, workers, scheduler):
@@ -411,7 +451,7 @@ def summarize(config, run):
     lengths = {(n, k): run.values[(n, k)] for n in config.sizes for k in keys + ["linear"]}
     top = max([v for (n, k), vals in lengths.items() if k != "linear" for v in vals if v is not None] + [1])
     top_linear = max([v for (n, k), vals in lengths.items() if k == "linear" for v in vals if v is not None] + [1])
-    curves, linear_rows, states_rows, unreachable, not_two = [], [], [], [], []
+    curves, linear_rows, states_rows, unreachable, not_two, paired = [], [], [], [], [], []
     for n in config.sizes:
         states = np.array(run.values[(n, "states")])
         sym = np.array(run.values[(n, "symmetry")])
@@ -438,6 +478,7 @@ def summarize(config, run):
         states_rows.append({"n": n, "mean": float(states.mean()),
                             "counts": {str(m): int(c) for m, c in enumerate(m_counts) if c},
                             "symmetry_counts": {str(g): int(c) for g, c in enumerate(np.bincount(sym)) if c}})
+        paired.append(_paired(n, config, lengths))
         # Final set size of a plan that reaches one class: g states (2 for an asymmetric part).
         for key in keys:
             for i, (v, g) in enumerate(zip(lengths[(n, key)], sym)):
@@ -460,9 +501,29 @@ def summarize(config, run):
         "curves": curves,
         "linear": linear_rows,
         "states": states_rows,
+        "paired": paired,
         "unreachable": {"count": len(unreachable), "parts": unreachable},
         "not_two_final_states": {"count": len(not_two), "parts": not_two[:200]},
     }
+
+
+def _paired(n, config, lengths):
+    """Part-by-part comparisons for one n: the paper's roll set against the exact one (per start)
+    and start edges against start any (per roll set), as fractions of the parts."""
+    def arr(key):
+        return np.array([np.nan if v is None else v for v in lengths[(n, key)]], dtype=float)
+    row = {"n": n, "paper_vs_exact": {}, "edges_vs_any": {}}
+    if {"paper", "exact"} <= set(config.roll_sets):
+        for start in config.starts:
+            p, e = arr(convention_key(start, "paper")), arr(convention_key(start, "exact"))
+            row["paper_vs_exact"][start] = {"longer": float(np.mean(p > e)), "shorter": float(np.mean(p < e)),
+                                            "mean_difference": float(np.nanmean(p - e))}
+    if {"any", "edges"} <= set(config.starts):
+        for roll_set in config.roll_sets:
+            a, e = arr(convention_key("any", roll_set)), arr(convention_key("edges", roll_set))
+            row["edges_vs_any"][roll_set] = {"shorter": float(np.mean(e < a)), "longer": float(np.mean(e > a)),
+                                             "mean_difference": float(np.nanmean(e - a))}
+    return row
 
 
 def _counts(vals, top):
@@ -532,10 +593,6 @@ def sweep(config, out_dir, *, workers=None, scheduler=None, progress=True):
     return summary, run
 
 
-def config_dict(config):
-    return asdict(config)
-
-
 def load_summary(path):
     """Read a fig7.json written by write_outputs."""
     where = str(path)
@@ -548,10 +605,3 @@ def load_summary(path):
     if not isinstance(data, dict) or data.get("schema") != FIG7_SCHEMA:
         raise SqueezeRollError(f"{where}: not a {FIG7_SCHEMA} file.")
     return data
-
-
-def mean_length(summary, n, start, roll_set):
-    for c in summary["curves"]:
-        if c["n"] == n and c["start"] == start and c["roll_set"] == roll_set:
-            return c["mean"]
-    return math.nan

@@ -32,6 +32,9 @@ def main(argv=None):
     except KeyboardInterrupt:
         print("squeezeroll: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # output piped into a reader that stopped (head, less)
+        sys.stderr.close()
+        return 0
 
 
 if __name__ == "__main__":
