@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from squeezeroll.planner.search import row_keys
+from squeezeroll.planner.dag import row_keys
 
 #: Sets the search may take off its queue before it stops and reports an upper bound.
 MAX_SETS = 20000

@@ -7,13 +7,11 @@ all of them in order; any path through it is returned.
 """
 import numpy as np
 
+from squeezeroll.planner.objectives import AGGREGATE, BETTER_AT, IDENTITY, WORST
+
 #: Relative tolerance for ties between float costs.
 REL_TIE = 1e-9
 
-_AGG = {"min_sum": np.add, "max_min": np.minimum, "min_max": np.maximum}
-_IDENTITY = {"min_sum": 0.0, "max_min": np.inf, "min_max": -np.inf}
-_WORST = {"min_sum": np.inf, "max_min": -np.inf, "min_max": np.inf}
-_BETTER_AT = {"min_sum": np.minimum.at, "max_min": np.maximum.at, "min_max": np.minimum.at}
 
 
 def best_path(n_nodes, start, goals, src, dst, layer_of_edge, criteria_costs):
@@ -26,17 +24,17 @@ def best_path(n_nodes, start, goals, src, dst, layer_of_edge, criteria_costs):
     layers = np.unique(layer_of_edge)
     values = []
     for kind, cost in criteria_costs:
-        agg, worst = _AGG[kind], _WORST[kind]
+        agg, worst = AGGREGATE[kind], WORST[kind]
         fwd = np.full(n_nodes, worst)
-        fwd[start] = _IDENTITY[kind]
+        fwd[start] = IDENTITY[kind]
         bwd = np.full(n_nodes, worst)
-        bwd[goals] = _IDENTITY[kind]
+        bwd[goals] = IDENTITY[kind]
         for t in layers:
             e = np.flatnonzero(active & (layer_of_edge == t))
-            _BETTER_AT[kind](fwd, dst[e], agg(fwd[src[e]], cost[e]))
+            BETTER_AT[kind](fwd, dst[e], agg(fwd[src[e]], cost[e]))
         for t in layers[::-1]:
             e = np.flatnonzero(active & (layer_of_edge == t))
-            _BETTER_AT[kind](bwd, src[e], agg(cost[e], bwd[dst[e]]))
+            BETTER_AT[kind](bwd, src[e], agg(cost[e], bwd[dst[e]]))
         opt = bwd[start]
         if not np.isfinite(opt) and kind == "min_sum":
             return None

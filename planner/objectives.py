@@ -29,6 +29,13 @@ class Criterion:
             raise ValueError(f"criterion kind must be min_sum, max_min or min_max; given {self.kind!r}")
 
 
+#: How each kind of criterion combines step costs, what it starts from, and its worst value.
+AGGREGATE = {"min_sum": np.add, "max_min": np.minimum, "min_max": np.maximum}
+IDENTITY = {"min_sum": 0.0, "max_min": np.inf, "min_max": -np.inf}
+WORST = {"min_sum": np.inf, "max_min": -np.inf, "min_max": np.inf}
+#: In-place "keep the better value" for each kind (ufunc.at).
+BETTER_AT = {"min_sum": np.minimum.at, "max_min": np.maximum.at, "min_max": np.minimum.at}
+
 CRITERIA = {
     "rolls": Criterion("rolls", "min_sum", lambda s: s.is_roll.astype(float), "fewest rolls"),
     "margin": Criterion("margin", "max_min", lambda s: s.margin, "largest jaw-error margin"),

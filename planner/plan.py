@@ -11,7 +11,8 @@ from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.planner.linear import linear_roll
 from squeezeroll.planner.objectives import DEFAULT_OBJECTIVE
 from squeezeroll.planner.replay import replay
-from squeezeroll.planner.search import Problem, search
+from squeezeroll.planner.problem import Problem
+from squeezeroll.planner.search import search
 
 SCHEMA_ID = "squeezeroll.plan/1"
 

@@ -13,23 +13,16 @@ Start conventions (CONVENTIONS.md): ``any`` begins with the grasp squeeze, then 
 ``edges`` begins at every edge orientation and its first operation is a squeeze or a roll.
 """
 import math
-from dataclasses import dataclass, field
-from functools import cached_property
+from dataclasses import dataclass
 
 import numpy as np
 
-from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.models.mechanics import Mechanics
-from squeezeroll.models.rollsets import (cells_of_thresholds, exact_cells, paper_roll_set, threshold_gaps,
-                                         threshold_matrix)
-from squeezeroll.models.symmetry import hull_symmetry_order, mechanical_symmetry_order
-from squeezeroll.planner.arcs import UNREACHABLE, ArcTable
+from squeezeroll.planner.arcs import UNREACHABLE
+from squeezeroll.planner.dag import SetDag, add_squeeze, row_keys, set_node, start_node
 from squeezeroll.planner.lexicographic import best_path
-from squeezeroll.planner.objectives import DEFAULT_OBJECTIVE, resolve
+from squeezeroll.planner.objectives import AGGREGATE, BETTER_AT, DEFAULT_OBJECTIVE, IDENTITY, WORST, resolve
+from squeezeroll.planner.problem import Problem
 
-STARTS = ("any", "edges")
-ROLL_SETS = ("exact", "paper")
-PLACEMENTS = ("middle", "inner")
 #: Sets the fallback search (no plan reaches one class) may visit before it gives up.
 FALLBACK_MAX_SETS = 20000
 #: Work (roll cells x (set size + classes)) the tie-break search may spend per layer.  The plan length
@@ -43,141 +36,6 @@ MAX_EXTRA_LENGTH = 8
 
 
 @dataclass
-class Problem:
-    """What to plan: a part's mechanics, a start convention, a roll set and a stroke (part units)."""
-    mech: Mechanics
-    start: str = "any"
-    roll_set: str = "exact"
-    stroke: float = None
-    name: str = "part"
-    #: Where a roll sits in its cell: "middle" (largest margin) or "inner" (the end nearer
-    #: x = 0 less ``min_margin``: the least travel and the least friction at that margin).
-    placement: str = "middle"
-    #: Smallest jaw-error margin a roll may have (part units); narrower cells are not used.
-    min_margin: float = 0.0
-
-    def __post_init__(self):
-        if self.start not in STARTS:
-            raise SqueezeRollError(f"--start must be one of {', '.join(STARTS)}; given {self.start!r}.")
-        if self.roll_set not in ROLL_SETS:
-            raise SqueezeRollError(f"--rolls must be one of {', '.join(ROLL_SETS)}; given {self.roll_set!r}.")
-        if self.stroke is None:
-            self.stroke = self.mech.X_rev
-        if not (isinstance(self.stroke, (int, float)) and math.isfinite(self.stroke) and self.stroke > 0):
-            raise SqueezeRollError(f"--stroke must be a positive length; given {self.stroke!r}.")
-        self.stroke = float(self.stroke)
-        if self.placement not in PLACEMENTS:
-            raise SqueezeRollError(f"placement must be one of {', '.join(PLACEMENTS)}; given {self.placement!r}.")
-        if not (math.isfinite(self.min_margin) and self.min_margin >= 0):
-            raise SqueezeRollError(f"--margin must be a length >= 0; given {self.min_margin!r}.")
-        if self.placement == "inner" and self.min_margin <= 0:
-            raise SqueezeRollError("placing rolls at the inner end of their cells needs --margin > 0 "
-                                   "(a roll on a threshold has no defined outcome).")
-
-    @property
-    def window(self):
-        """Largest |x| the search considers: the stroke, or X_rev if less.  Roll outcomes repeat
-        with period X_rev (a full turn), so a cell beyond it repeats one within it at a larger
-        |x|: never a better margin, travel or friction."""
-        return min(self.stroke, self.mech.X_rev)
-
-    @cached_property
-    def symmetry_order(self):
-        """Geometric k-fold rotational symmetry of the hull."""
-        return hull_symmetry_order(self.mech.hull)
-
-    @cached_property
-    def g(self):
-        """Mechanical symmetry order: d(theta + 2 pi / g) = d(theta)."""
-        return mechanical_symmetry_order(self.mech)
-
-    @property
-    def mq(self):
-        """Number of classes (states modulo the mechanical symmetry)."""
-        return self.mech.m // self.g
-
-    @cached_property
-    def probes(self):
-        """The paper's roll translations within the stroke, or None for the exact set."""
-        if self.roll_set == "exact":
-            return None
-        p = paper_roll_set(self.mech)
-        return p[np.abs(p) <= self.window]
-
-    @cached_property
-    def arcs(self):
-        return ArcTable(self.mech, self.mq, self.window, self.probes, self.min_margin)
-
-    def states_of(self, classes):
-        """Sorted state ids of a set of classes."""
-        c = np.asarray(classes, dtype=int)
-        return np.sort((c[None, :] + self.mq * np.arange(self.g)[:, None]).ravel())
-
-    @cached_property
-    def class_thresholds(self):
-        """(mq, Q) thresholds of each class's representative state, covering the stroke."""
-        return threshold_matrix(self.mech, self.mech.F_S[: self.mq], -self.window, self.window)
-
-    def steps_from(self, positions, classes=None):
-        """Every distinct roll from a set of positions (F values): (x, lo, hi, margin, images).
-
-        classes: the class ids when the positions are those of class representatives (their
-        thresholds are cached).  images: (C, P) class of each position after each roll.
-        """
-        mech = self.mech
-        if self.probes is None:
-            if classes is None:
-                cells = exact_cells(mech, positions, self.window)
-            else:
-                cells = cells_of_thresholds(mech, self.class_thresholds[classes], self.window)
-            x, lo, hi, margin = cells.x, cells.lo, cells.hi, cells.margin
-            if self.placement == "inner":
-                x = np.clip(np.where(lo >= 0, lo + self.min_margin, hi - self.min_margin), -self.window, self.window)
-                margin = np.minimum(x - lo, hi - x)
-        else:
-            x = self.probes
-            below, above = threshold_gaps(mech, positions, x)
-            lo, hi, margin = x - below, x + above, np.minimum(below, above)
-        if self.min_margin > 0:
-            keep = margin >= self.min_margin * (1 - 1e-12)
-            x, lo, hi, margin = x[keep], lo[keep], hi[keep], margin[keep]
-        images = np.mod(mech.basin(positions[None, :] + x[:, None]), self.mq)
-        return x, lo, hi, margin, images
-
-    @property
-    def edge_positions(self):
-        return self.mech.F_E
-
-    @property
-    def all_classes(self):
-        return np.arange(self.mq)
-
-    def edges_start_is_goal(self):
-        """True when every edge orientation is already a state of one class (empty plan)."""
-        return self.mq == 1 and len(self.mech.theta_E) == self.mech.m
-
-
-@dataclass
-class Steps:
-    """Candidate operations of the search DAG (columns over E candidates).
-
-    src, dst: node ids; layer: layer of src; is_roll: bool; x, lo, hi, margin: part units
-    (x = 0 and margin = inf for a squeeze).  ``positions(src)`` gives the set before (F
-    values, or None for the unknown orientation before a grasp squeeze).
-    """
-    problem: "Problem"
-    src: np.ndarray
-    dst: np.ndarray
-    layer: np.ndarray
-    is_roll: np.ndarray
-    x: np.ndarray
-    lo: np.ndarray
-    hi: np.ndarray
-    margin: np.ndarray
-    positions: object = None
-
-
-@dataclass
 class SearchResult:
     """The chosen plan in search terms; planner/plan.py turns it into a Plan."""
     problem: Problem
@@ -188,81 +46,6 @@ class SearchResult:
     objective_values: list
     tie_break_exact: bool = True
     length_exact: bool = True
-
-
-class _Dag:
-    """Nodes (sets of classes, stored as membership rows; classes and positions made on
-    demand) and candidate steps, layer by layer."""
-
-    def __init__(self, problem):
-        self.problem = problem
-        self.keys, self.rows, self.layer_of, self.layers = {}, [], [], []
-        self._classes = {}
-        self.start_positions = None
-        self.cols = {k: [] for k in ("src", "dst", "layer", "is_roll", "x", "lo", "hi", "margin")}
-        self.fwd = []  # forward partial objective per criterion, over nodes (beam ranking)
-
-    def __len__(self):
-        return len(self.rows)
-
-    def node(self, key, row, layer):
-        """Id of the node with ``key`` (a set as a membership row, or None for the start)."""
-        if key not in self.keys:
-            self.keys[key] = len(self.rows)
-            self.rows.append(row)
-            self.layer_of.append(layer)
-            while len(self.layers) <= layer:
-                self.layers.append([])
-            self.layers[layer].append(self.keys[key])
-        return self.keys[key]
-
-    def layer(self, t):
-        """Node ids of layer t."""
-        return self.layers[t] if t < len(self.layers) else []
-
-    def classes(self, i):
-        """Sorted class ids of node i (None for the start node)."""
-        if i not in self._classes:
-            self._classes[i] = None if self.rows[i] is None else np.flatnonzero(self.rows[i])
-        return self._classes[i]
-
-    def positions(self, i):
-        """F values of node i's orientations: class representatives, or the start's."""
-        c = self.classes(i)
-        return self.start_positions if c is None else self.problem.mech.F_S[c]
-
-    def merge_batches(self):
-        """Join all batches added so far into one (so that batch -1 is the whole first layer)."""
-        for k, v in self.cols.items():
-            self.cols[k] = [np.concatenate(v)] if v else []
-
-    def add(self, src, dst, layer, is_roll, x, lo, hi, margin):
-        for k, v in zip(self.cols, (src, dst, layer, is_roll, x, lo, hi, margin)):
-            self.cols[k].append(np.atleast_1d(v))
-
-    def steps(self, batch=None):
-        """All candidate steps, or only those added by one ``add`` call (``batch`` index)."""
-        if batch is None:
-            c = {k: np.concatenate(v) if v else np.empty(0) for k, v in self.cols.items()}
-        else:
-            c = {k: v[batch] if v else np.empty(0) for k, v in self.cols.items()}
-        return Steps(problem=self.problem, src=c["src"].astype(int), dst=c["dst"].astype(int),
-                     layer=c["layer"].astype(int), is_roll=c["is_roll"].astype(bool), x=c["x"].astype(float),
-                     lo=c["lo"].astype(float), hi=c["hi"].astype(float), margin=c["margin"].astype(float),
-                     positions=self.positions)
-
-
-def row_keys(member):
-    """One key per row of a (U, mq) bool matrix, equal rows equal keys (int64 or void bytes)."""
-    if member.shape[1] <= 62:
-        return member.astype(np.int64) @ (np.int64(1) << np.arange(member.shape[1], dtype=np.int64))
-    packed = np.ascontiguousarray(np.packbits(member, axis=1))
-    return packed.view(np.dtype((np.void, packed.shape[1]))).ravel()
-
-
-def _set_node(dag, row, layer):
-    """Node id of the set with membership ``row`` (created in ``layer`` if new)."""
-    return dag.node(row_keys(row[None, :])[0].item(), row, layer)
 
 
 def _expand(problem, dag, nodes, layer, want, budget=math.inf):
@@ -307,11 +90,6 @@ def _expand(problem, dag, nodes, layer, want, budget=math.inf):
     return truncated
 
 
-_AGG = {"min_sum": np.add, "max_min": np.minimum, "min_max": np.maximum}
-_WORST = {"min_sum": np.inf, "max_min": -np.inf, "min_max": np.inf}
-_IDENTITY = {"min_sum": 0.0, "max_min": np.inf, "min_max": -np.inf}
-
-
 def _ranked(problem, dag, criteria, nodes):
     """``nodes`` (all of the newest layer) sorted best first by their lexicographic partial
     objective from the start; forward values are extended by the newest batch of edges only."""
@@ -319,10 +97,10 @@ def _ranked(problem, dag, criteria, nodes):
     n = len(dag)
     keys = []
     for i, c in enumerate(criteria):
-        old = dag.fwd[i] if i < len(dag.fwd) else np.array([_IDENTITY[c.kind]])
-        val = np.concatenate([old, np.full(n - len(old), _WORST[c.kind])])
-        (np.maximum.at if c.kind == "max_min" else np.minimum.at)(
-            val, steps.dst, _AGG[c.kind](val[steps.src], c.cost(steps)))
+        old = dag.fwd[i] if i < len(dag.fwd) else np.array([IDENTITY[c.kind]])
+        val = np.concatenate([old, np.full(n - len(old), WORST[c.kind])])
+        BETTER_AT[c.kind](
+            val, steps.dst, AGGREGATE[c.kind](val[steps.src], c.cost(steps)))
         if i < len(dag.fwd):
             dag.fwd[i] = val
         else:
@@ -331,17 +109,6 @@ def _ranked(problem, dag, criteria, nodes):
     nodes = np.asarray(nodes)
     order = np.lexsort([k[nodes] for k in reversed(keys)]) if keys else np.arange(len(nodes))
     return nodes[order].tolist()
-
-
-def _start_node(dag):
-    """The start: the unknown orientation (``any``) or every edge orientation (``edges``)."""
-    if dag.problem.start == "edges":
-        dag.start_positions = dag.problem.edge_positions
-    return dag.node("start", None, 0)
-
-
-def _squeeze(dag, src, dst, layer):
-    dag.add(src, dst, layer, False, 0.0, 0.0, 0.0, np.inf)
 
 
 def shortest_length(problem):
@@ -384,14 +151,14 @@ def search(problem, objective=DEFAULT_OBJECTIVE):
 
 def _layered(problem, criteria, objective, ell):
     """(best plan of exactly ``ell`` operations or None, whether the search was truncated)."""
-    dag = _Dag(problem)
+    dag = SetDag(problem)
     arcs = problem.arcs
-    start = _start_node(dag)
+    start = start_node(dag)
     if ell == 0:
         goal = problem.start == "edges" and problem.edges_start_is_goal()
         return (_result(problem, dag, start, [start], objective, criteria, True) if goal else None), False
     if problem.start == "any" or 1 + arcs.set_distance(problem.all_classes) <= ell:
-        _squeeze(dag, start, _set_node(dag, np.ones(problem.mq, dtype=bool), 1), 0)
+        add_squeeze(dag, start, set_node(dag, np.ones(problem.mq, dtype=bool), 1), 0)
     if problem.start == "edges":
         _expand(problem, dag, [start], 0, ell - 1)
     frontier = dag.layer(1)
@@ -414,9 +181,9 @@ def _layered(problem, criteria, objective, ell):
 
 def _fallback(problem, objective):
     """Breadth-first search over real sets when no plan reaches one class: the smallest set."""
-    dag = _Dag(problem)
-    start = _start_node(dag)
-    _squeeze(dag, start, _set_node(dag, np.ones(problem.mq, dtype=bool), 1), 0)
+    dag = SetDag(problem)
+    start = start_node(dag)
+    add_squeeze(dag, start, set_node(dag, np.ones(problem.mq, dtype=bool), 1), 0)
     if problem.start == "edges":
         _expand(problem, dag, [start], 0, None)
     layer = 1

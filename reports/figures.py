@@ -33,7 +33,8 @@ from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import load_part, make_part
 from squeezeroll.models.rollsets import distinct_roll_maps
 from squeezeroll.planner.plan import make_plan
-from squeezeroll.planner.search import Problem, shortest_length
+from squeezeroll.planner.problem import Problem
+from squeezeroll.planner.search import shortest_length
 from squeezeroll.reports.sweep import random_hull
 
 #: Part units per generator unit for the random parts drawn (the bundled pentagon's scale).

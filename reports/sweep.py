@@ -42,7 +42,8 @@ from squeezeroll.models.hull import REL_TOL, convex_hull
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.random_part import random_polygon
 from squeezeroll.planner.linear import linear_roll
-from squeezeroll.planner.search import ROLL_SETS, STARTS, Problem, shortest_length
+from squeezeroll.planner.problem import ROLL_SETS, STARTS, Problem
+from squeezeroll.planner.search import shortest_length
 
 #: Part indices per chunk (a few tenths of a second of work each).
 CHUNK_SIZE = 250

@@ -7,7 +7,8 @@ from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.random_part import random_polygon
 from squeezeroll.planner.bottleneck import least_bottleneck
 from squeezeroll.planner.replay import replay
-from squeezeroll.planner.search import Problem, search
+from squeezeroll.planner.problem import Problem
+from squeezeroll.planner.search import search
 from squeezeroll.verify.friction_objective import FRICTION_OBJECTIVE, set_need
 
 TOL_MU = 1e-9

@@ -17,7 +17,8 @@ from squeezeroll.models.random_part import random_polygon
 from squeezeroll.planner.linear import first_thresholds_of_states, linear_roll
 from squeezeroll.planner.plan import make_plan
 from squeezeroll.planner.replay import replay, start_orientations
-from squeezeroll.planner.search import Problem, shortest_length
+from squeezeroll.planner.problem import Problem
+from squeezeroll.planner.search import shortest_length
 
 TOL = 1e-9
 RECT = [[0, 0], [3, 0], [3, 1], [0, 1]]

@@ -20,7 +20,8 @@ from squeezeroll.models.random_part import random_polygon
 from squeezeroll.models.rollsets import MERGE_REL_TOL, paper_roll_set
 from squeezeroll.planner.plan import make_plan
 from squeezeroll.planner.replay import replay, start_orientations
-from squeezeroll.planner.search import Problem, search, shortest_length
+from squeezeroll.planner.problem import Problem
+from squeezeroll.planner.search import search, shortest_length
 
 TOL = 1e-9
 TOL_PRINTED = 5e-7

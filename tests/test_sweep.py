@@ -14,7 +14,8 @@ from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part
 from squeezeroll.models.random_part import random_polygon
 from squeezeroll.planner.linear import linear_roll
-from squeezeroll.planner.search import Problem, shortest_length
+from squeezeroll.planner.problem import Problem
+from squeezeroll.planner.search import shortest_length
 from squeezeroll.reports import sweep as sw
 from squeezeroll.tools.cli import main as cli_main
 

@@ -178,7 +178,7 @@ def register(sub):
     q.add_argument("-o", "--output", help="write the part file here (default: print it)")
     q.set_defaults(func=cmd_random_part)
 
-    from squeezeroll.planner.search import ROLL_SETS, STARTS
+    from squeezeroll.planner.problem import ROLL_SETS, STARTS
     from squeezeroll.reports.sweep import DEFAULT_SIZES
 
     q = sub.add_parser("figure7", help="the Fig. 7 sweep: shortest plan lengths of random n-gons",

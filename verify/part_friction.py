@@ -11,7 +11,8 @@ from dataclasses import dataclass
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.planner.bottleneck import least_bottleneck
 from squeezeroll.planner.plan import plan_from_search
-from squeezeroll.planner.search import Problem, search
+from squeezeroll.planner.problem import Problem
+from squeezeroll.planner.search import search
 from squeezeroll.verify.friction_objective import FRICTION_OBJECTIVE, set_need
 
 #: Friction coefficients above this are implausible for gripper jaws (reported, not planned).

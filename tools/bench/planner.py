@@ -19,7 +19,7 @@ from squeezeroll.models.part import make_part
 from squeezeroll.models.random_part import random_polygon
 from squeezeroll.planner.linear import linear_roll
 from squeezeroll.planner.plan import make_plan
-from squeezeroll.planner.search import Problem
+from squeezeroll.planner.problem import Problem
 
 
 def near_circular(states, seed=0):

@@ -1,0 +1,137 @@
+"""A planning problem: a part's mechanics under a start convention, a roll set and a stroke.
+
+It owns what the search needs to know about the part: the classes (states modulo the
+part's mechanical symmetry, ``mq`` of them, class c represented by state c), the arc table,
+and every distinct roll from a set of orientations with its cell, margin and placement.
+"""
+import math
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+
+from squeezeroll.models.errors import SqueezeRollError
+from squeezeroll.models.mechanics import Mechanics
+from squeezeroll.models.rollsets import (cells_of_thresholds, exact_cells, paper_roll_set, threshold_gaps,
+                                         threshold_matrix)
+from squeezeroll.models.symmetry import hull_symmetry_order, mechanical_symmetry_order
+from squeezeroll.planner.arcs import ArcTable
+
+STARTS = ("any", "edges")
+ROLL_SETS = ("exact", "paper")
+PLACEMENTS = ("middle", "inner")
+
+
+@dataclass
+class Problem:
+    """What to plan: a part's mechanics, a start convention, a roll set and a stroke (part units)."""
+    mech: Mechanics
+    start: str = "any"
+    roll_set: str = "exact"
+    stroke: float = None
+    name: str = "part"
+    #: Where a roll sits in its cell: "middle" (largest margin) or "inner" (the end nearer
+    #: x = 0 less ``min_margin``: the least travel and the least friction at that margin).
+    placement: str = "middle"
+    #: Smallest jaw-error margin a roll may have (part units); narrower cells are not used.
+    min_margin: float = 0.0
+
+    def __post_init__(self):
+        if self.start not in STARTS:
+            raise SqueezeRollError(f"--start must be one of {', '.join(STARTS)}; given {self.start!r}.")
+        if self.roll_set not in ROLL_SETS:
+            raise SqueezeRollError(f"--rolls must be one of {', '.join(ROLL_SETS)}; given {self.roll_set!r}.")
+        if self.stroke is None:
+            self.stroke = self.mech.X_rev
+        if not (isinstance(self.stroke, (int, float)) and math.isfinite(self.stroke) and self.stroke > 0):
+            raise SqueezeRollError(f"--stroke must be a positive length; given {self.stroke!r}.")
+        self.stroke = float(self.stroke)
+        if self.placement not in PLACEMENTS:
+            raise SqueezeRollError(f"placement must be one of {', '.join(PLACEMENTS)}; given {self.placement!r}.")
+        if not (math.isfinite(self.min_margin) and self.min_margin >= 0):
+            raise SqueezeRollError(f"--margin must be a length >= 0; given {self.min_margin!r}.")
+        if self.placement == "inner" and self.min_margin <= 0:
+            raise SqueezeRollError("placing rolls at the inner end of their cells needs --margin > 0 "
+                                   "(a roll on a threshold has no defined outcome).")
+
+    @property
+    def window(self):
+        """Largest |x| the search considers: the stroke, or X_rev if less.  Roll outcomes repeat
+        with period X_rev (a full turn), so a cell beyond it repeats one within it at a larger
+        |x|: never a better margin, travel or friction."""
+        return min(self.stroke, self.mech.X_rev)
+
+    @cached_property
+    def symmetry_order(self):
+        """Geometric k-fold rotational symmetry of the hull."""
+        return hull_symmetry_order(self.mech.hull)
+
+    @cached_property
+    def g(self):
+        """Mechanical symmetry order: d(theta + 2 pi / g) = d(theta)."""
+        return mechanical_symmetry_order(self.mech)
+
+    @property
+    def mq(self):
+        """Number of classes (states modulo the mechanical symmetry)."""
+        return self.mech.m // self.g
+
+    @cached_property
+    def probes(self):
+        """The paper's roll translations within the stroke, or None for the exact set."""
+        if self.roll_set == "exact":
+            return None
+        p = paper_roll_set(self.mech)
+        return p[np.abs(p) <= self.window]
+
+    @cached_property
+    def arcs(self):
+        return ArcTable(self.mech, self.mq, self.window, self.probes, self.min_margin)
+
+    def states_of(self, classes):
+        """Sorted state ids of a set of classes."""
+        c = np.asarray(classes, dtype=int)
+        return np.sort((c[None, :] + self.mq * np.arange(self.g)[:, None]).ravel())
+
+    @cached_property
+    def class_thresholds(self):
+        """(mq, Q) thresholds of each class's representative state, covering the stroke."""
+        return threshold_matrix(self.mech, self.mech.F_S[: self.mq], -self.window, self.window)
+
+    def steps_from(self, positions, classes=None):
+        """Every distinct roll from a set of positions (F values): (x, lo, hi, margin, images).
+
+        classes: the class ids when the positions are those of class representatives (their
+        thresholds are cached).  images: (C, P) class of each position after each roll.
+        """
+        mech = self.mech
+        if self.probes is None:
+            if classes is None:
+                cells = exact_cells(mech, positions, self.window)
+            else:
+                cells = cells_of_thresholds(mech, self.class_thresholds[classes], self.window)
+            x, lo, hi, margin = cells.x, cells.lo, cells.hi, cells.margin
+            if self.placement == "inner":
+                x = np.clip(np.where(lo >= 0, lo + self.min_margin, hi - self.min_margin), -self.window, self.window)
+                margin = np.minimum(x - lo, hi - x)
+        else:
+            x = self.probes
+            below, above = threshold_gaps(mech, positions, x)
+            lo, hi, margin = x - below, x + above, np.minimum(below, above)
+        if self.min_margin > 0:
+            keep = margin >= self.min_margin * (1 - 1e-12)
+            x, lo, hi, margin = x[keep], lo[keep], hi[keep], margin[keep]
+        images = np.mod(mech.basin(positions[None, :] + x[:, None]), self.mq)
+        return x, lo, hi, margin, images
+
+    @property
+    def edge_positions(self):
+        return self.mech.F_E
+
+    @property
+    def all_classes(self):
+        return np.arange(self.mq)
+
+    def edges_start_is_goal(self):
+        """True when every edge orientation is already a state of one class (empty plan)."""
+        return self.mq == 1 and len(self.mech.theta_E) == self.mech.m
