@@ -36,8 +36,13 @@ from squeezeroll.models.units import canonical_unit
 ARC_SAGITTA_REL = 1e-3
 #: Endpoints of outline pieces closer than this (relative to the drawing's size) are joined.
 JOIN_REL = 1e-6
-#: Facet normals within this angle (rad) of parallel / perpendicular to the axis count as such.
+#: Facet normals within this angle (rad) of parallel / perpendicular to the axis count as such
+#: (more for facets whose rounded coordinates make their normal uncertain, up to MAX_NORMAL_TOL_RAD;
+#: thinner slivers are not judged).
 NORMAL_TOL_RAD = 1e-4
+MAX_NORMAL_TOL_RAD = 0.02
+#: Relative rounding of STL coordinates (float32 in binary files, ~6 digits in many ASCII ones).
+COORD_REL_NOISE = 1e-6
 
 
 def _make(where, points, units, **kw):
@@ -400,6 +405,11 @@ def load_svg(path, units):
         tag = el.tag.split("}")[-1]
         if tag in ("defs", "clipPath", "mask", "symbol", "marker", "pattern", "metadata", "title", "desc"):
             return
+        if tag == "svg" and el is not root:
+            raise SqueezeRollError(f"{where}: nested <svg> elements (their own viewport) are not read; flatten the "
+                                   "drawing.")
+        if tag == "use":
+            raise SqueezeRollError(f"{where}: <use> elements (clones) are not read; unlink the clones first.")
         M = M @ _svg_transform(where, el.get("transform"))
         if tag in ("polygon", "polyline"):
             p = _svg_points(where, el.get("points"), tag)
@@ -481,28 +491,41 @@ def _read_stl_triangles(where, data):
 
 def extrusion_axis(where, tri):
     """Unit extrusion axis of triangles tri ((T, 3, 3)): every facet normal is parallel or
-    perpendicular to it; among such axes the one of least extent."""
-    n = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
-    area = np.linalg.norm(n, axis=1)
-    ok = area > 1e-12 * max(float(area.max()), 1e-300)
+    perpendicular to it; among such axes the one of least extent.
+
+    The axis is a cap's normal, so it is the first facet normal n0, or, when n0 is a side's,
+    the first normal n1 not parallel to n0 (a cap) or their cross product (both sides): three
+    candidates, each checked against every facet.  A facet's tolerance grows with the noise
+    its coordinates' rounding puts on its normal; slivers too thin to have a reliable normal
+    are not judged."""
+    e1, e2 = tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]
+    n = np.cross(e1, e2)
+    area2 = np.linalg.norm(n, axis=1)
+    longest = np.max(np.linalg.norm(np.stack([e1, e2, tri[:, 2] - tri[:, 1]], axis=1), axis=2), axis=1)
+    altitude = np.divide(area2, longest, out=np.zeros_like(area2), where=longest > 0)
+    scale = float(np.abs(tri).max()) or 1.0
+    noise = np.divide(COORD_REL_NOISE * scale, altitude, out=np.full_like(area2, np.inf), where=altitude > 0)
+    tol = np.maximum(NORMAL_TOL_RAD, noise)
+    ok = tol <= MAX_NORMAL_TOL_RAD
     if not ok.any():
-        raise SqueezeRollError(f"{where}: every facet of the STL is degenerate (zero area).")
-    n = n[ok] / area[ok, None]
+        raise SqueezeRollError(f"{where}: every facet of the STL is degenerate (zero area or too thin).")
+    n, tol = n[ok] / area2[ok, None], tol[ok]
     pts = tri.reshape(-1, 3)
-    candidates = []
-    for a in n:
-        if any(abs(float(a @ c)) > math.cos(NORMAL_TOL_RAD) for c in candidates):
-            continue
+    cands = [n[0]]
+    off = np.abs(n @ n[0]) < np.cos(tol + tol[0])
+    if off.any():
+        n1 = n[int(np.argmax(off))]
+        c = np.cross(n[0], n1)
+        cands += [n1, c / np.linalg.norm(c)]
+    axes = []
+    for a in cands:
         d = np.abs(n @ a)
-        if np.all((d > math.cos(NORMAL_TOL_RAD)) | (d < math.sin(NORMAL_TOL_RAD))):
-            candidates.append(a)
-    if not candidates:
+        if np.all((d >= np.cos(tol)) | (d <= np.sin(tol))):
+            a = a * (1.0 if a[np.argmax(np.abs(a))] > 0 else -1.0)  # point along its largest positive component
+            axes.append((float(np.ptp(pts @ a)), a))
+    if not axes:
         raise SqueezeRollError(f"{where}: not an extruded part: no direction is parallel or perpendicular to every "
                                "facet normal.")
-    axes = []
-    for a in candidates:
-        a = a * (1.0 if a[np.argmax(np.abs(a))] > 0 else -1.0)  # point along its largest positive component
-        axes.append((float(np.ptp(pts @ a)), a))
     return min(axes, key=lambda t: t[0])[1]
 
 

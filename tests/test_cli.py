@@ -178,7 +178,7 @@ def bad_inputs(tmp_path):
         "--stroke 0": ["info", TRAPEZOID, "--stroke", "0"],
         "--start bad": ["plan", TRAPEZOID, "--start", "random"],
         "missing part file": ["info", tmp_path / "nothere.json"],
-        "unknown format": ["plan", tmp_path / "part.dxf"],
+        "unknown format": ["plan", tmp_path / "part.step"],
         "linear beyond stroke": ["plan", TRAPEZOID, "--linear", "--stroke", "1"],
     }
 
@@ -206,7 +206,7 @@ MESSAGES = {
     "--stroke 0": r"--stroke must be a positive number; given '0'",
     "--start bad": r"argument --start: invalid choice: 'random'",
     "missing part file": r"nothere\.json: no such file",
-    "unknown format": r"part\.dxf: unknown part format '\.dxf'",
+    "unknown format": r"part\.step: unknown part format '\.step'",
     "linear beyond stroke": r"the linear plan rolls by 3\.92027, beyond --stroke 1",
 }
 

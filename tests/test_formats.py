@@ -245,8 +245,8 @@ def prism_triangles(polygon, thickness):
 def write_ascii_stl(path, tris):
     lines = ["solid part"]
     for t in tris:
-        lines += ["  facet normal 0 0 0", "    outer loop"] + [f"      vertex {float(x)!r} {float(y)!r} {float(z)!r}" for x, y, z in t] + \
-                 ["    endloop", "  endfacet"]
+        corners = [f"      vertex {float(x)!r} {float(y)!r} {float(z)!r}" for x, y, z in t]
+        lines += ["  facet normal 0 0 0", "    outer loop"] + corners + ["    endloop", "  endfacet"]
     path.write_text("\n".join(lines + ["endsolid part"]) + "\n")
     return str(path)
 
@@ -285,6 +285,22 @@ def test_stl_rotated_prism(tmp_path):
     assert part.thickness == pytest.approx(0.1, abs=1e-9)
     edges = np.linalg.norm(np.roll(part.hull, -1, axis=0) - part.hull, axis=1)
     assert sorted(np.round(edges, 9)) == [1.0, 1.0, 3.0, 3.0]
+
+
+def test_stl_rounded_coordinates_and_slivers(tmp_path):
+    # A 1000 um gear-like 60-gon plate written with 6 significant digits: its side facets are
+    # slivers whose normals carry the rounding; the axis is still found, and the hull has 60 vertices.
+    a = np.linspace(0, 2 * math.pi, 60, endpoint=False)
+    poly = np.column_stack([500 + 500 * np.cos(a), 500 + 500 * np.sin(a)])
+    tris = prism_triangles(poly, 2.0)
+    path = tmp_path / "gear.stl"
+    lines = ["solid gear"]
+    for t in tris:
+        lines += ["facet normal 0 0 0", "outer loop"] + [f"vertex {x:.6g} {y:.6g} {z:.6g}" for x, y, z in t] + \
+                 ["endloop", "endfacet"]
+    path.write_text("\n".join(lines + ["endsolid gear"]) + "\n")
+    part = load_stl(str(path), "um")
+    assert part.thickness == pytest.approx(2.0, abs=1e-3) and part.n == 60
 
 
 def test_stl_needs_units(tmp_path):

@@ -1,8 +1,8 @@
 """Commands of the report stage: ``report`` (one part or a folder) and ``demo`` (the README's main job).
 
 Exit status: 0 the report is written and its plan certified; 1 written, but the certificate
-is negative (for a batch: some part's); 2 bad input (for a batch: some part file could not be
-reported; its row says why, the others are reported).
+is negative or a simulation that was run failed (for a batch: some part's); 2 bad input (for a
+batch: some part file could not be reported; its row says why, the others are reported).
 """
 import argparse
 import json
@@ -18,6 +18,8 @@ DEMO_PART = "pentagon_fig6"
 #: The jaws' friction coefficient the demo certifies for (a dry silicon-on-silicon order of magnitude).
 DEMO_MU = 0.6
 DEMO_OUTPUT = "squeezeroll-demo"
+#: Vertex errors the demo certifies the plan against (part units: um for the bundled pentagon).
+DEMO_VERTEX_TOLERANCE = 0.05
 
 
 def _config(args, *, simulate):
@@ -37,7 +39,7 @@ def _single(args, config):
     from squeezeroll.reports.report import make_report, summary_lines
 
     rep = make_report(args.part, args.output, config, progress=not args.quiet and not args.json)
-    status = EXIT_OK if rep.certified else EXIT_NEGATIVE
+    status = EXIT_OK if rep.ok else EXIT_NEGATIVE
     if args.json:
         print(json.dumps(_json_summary(rep, status), indent=2))
     else:
@@ -64,7 +66,7 @@ def _batch(args, config):
     from squeezeroll.reports.batch import run_batch
 
     res = run_batch(args.batch, args.output, config, progress=not args.quiet and not args.json)
-    status = EXIT_BAD_INPUT if res.errors else EXIT_NEGATIVE if res.not_certified else EXIT_OK
+    status = EXIT_BAD_INPUT if res.errors else EXIT_NEGATIVE if res.negative else EXIT_OK
     if args.json:
         print(json.dumps({"index": str(res.files["index"]), "csv": str(res.files["csv"]), "exit_status": status,
                           "computed": res.computed, "reused": res.reused,
@@ -78,7 +80,7 @@ def _batch(args, config):
                   f"{r['mu_required']:.4g}, minimum {r['mu_min']:.4g}, "
                   f"{'certified' if r['certified'] else 'NOT certified'}")
     print(f"{len(res.rows)} parts: {res.computed} reported, {res.reused} unchanged (skipped), {len(res.errors)} "
-          f"with errors, {len(res.not_certified)} not certified; {res.time_s:.1f} s")
+          f"with errors, {len(res.negative)} not certified (or failed in simulation); {res.time_s:.1f} s")
     print(f"wrote {res.files['index']} and {res.files['csv']}")
     return status
 
@@ -104,10 +106,12 @@ def cmd_demo(args):
     quiet = args.quiet or args.json
     if not quiet:
         print(f"demo: the whole pipeline on the bundled part {DEMO_PART} ({args.part}): plan (start {args.start}), "
-              f"replay, certificate for mu = {args.mu:g}, minimum friction, figures"
+              f"replay, certificate for mu = {args.mu:g}"
+              + (f" and vertex errors up to {args.vertex_tolerance:g} um" if args.vertex_tolerance else "")
+              + ", minimum friction, figures"
               + ("" if args.no_simulate else ", simulation") + f" -> {args.output}/")
     rep = make_report(args.part, args.output, config, progress=not quiet)
-    status = EXIT_OK if rep.certified else EXIT_NEGATIVE
+    status = EXIT_OK if rep.ok else EXIT_NEGATIVE
     if args.json:
         out = _json_summary(rep, status)
         out["time_s"] = time.perf_counter() - t0
@@ -121,7 +125,7 @@ def cmd_demo(args):
     return status
 
 
-def _report_options(q, *, mu_default=None, output_default=None):
+def _report_options(q, *, mu_default=None, output_default=None, tolerance_default=None):
     q.add_argument("--mu", type=positive_float("--mu"), default=mu_default,
                    help="friction coefficient the jaws have; the certificate judges the plan against it"
                         + (f" (default {mu_default:g})" if mu_default else " (default: friction not judged)"))
@@ -133,7 +137,9 @@ def _report_options(q, *, mu_default=None, output_default=None):
     q.add_argument("--margin", type=positive_float("--margin"),
                    help="jaw-error margin the least-friction search keeps, part units (default 1e-3 x X_rev)")
     q.add_argument("--vertex-tolerance", type=positive_float("--vertex-tolerance"), metavar="D",
-                   help="certify parts whose vertices are off by up to D (part units)")
+                   default=tolerance_default,
+                   help="certify parts whose vertices are off by up to D (part units)"
+                        + (f" (default {tolerance_default:g})" if tolerance_default else ""))
     q.add_argument("--samples", type=int, default=200, help="perturbed parts per vertex-tolerance check (default 200)")
     q.add_argument("-o", "--output", required=output_default is None, default=output_default,
                    help="report folder" + (f" (default {output_default})" if output_default else ""))
@@ -167,10 +173,11 @@ def register(sub):
     q = sub.add_parser(
         "demo", help="the main job: the whole pipeline on the bundled Fig. 6 pentagon, ending in a report",
         formatter_class=argparse.RawDescriptionHelpFormatter,
-        description=f"Plan, replay, certify (mu = {DEMO_MU:g} unless --mu), find the minimum friction coefficient,\n"
+        description=f"Plan, replay, certify (mu = {DEMO_MU:g} and vertex errors up to {DEMO_VERTEX_TOLERANCE:g} um\n"
+                    "unless --mu / --vertex-tolerance say otherwise), find the minimum friction coefficient,\n"
                     f"simulate (when the trajectories stage provides it) and report the bundled part\n"
                     f"{DEMO_PART}; prints the report's path.  Exit status: 0 certified, 1 not certified.",
         epilog=f"Example:\n  squeezeroll demo -o {DEMO_OUTPUT}\n  squeezeroll demo --mu 0.5 --json")
     q.add_argument("--no-simulate", action="store_true", help="skip the simulation")
-    _report_options(q, mu_default=DEMO_MU, output_default=DEMO_OUTPUT)
+    _report_options(q, mu_default=DEMO_MU, output_default=DEMO_OUTPUT, tolerance_default=DEMO_VERTEX_TOLERANCE)
     q.set_defaults(func=cmd_demo)

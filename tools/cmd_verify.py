@@ -5,6 +5,8 @@ import math
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.tools.common import EXIT_NEGATIVE, EXIT_OK, fmt, part_arguments, positive_float, positive_int
 
+from squeezeroll.verify.part_friction import MU_PLAUSIBLE
+
 #: Standard gravity, m/s^2.
 G_M_S2 = 9.80665
 
@@ -77,7 +79,7 @@ def cmd_friction(args):
     from squeezeroll.models.mechanics import Mechanics
     from squeezeroll.models.part import load_part
     from squeezeroll.planner.plan_file import plan_to_dict, write_plan
-    from squeezeroll.verify.part_friction import MU_PLAUSIBLE, part_friction
+    from squeezeroll.verify.part_friction import part_friction
 
     part = load_part(args.part, units=args.units)
     mech = Mechanics(part.hull)
@@ -138,7 +140,7 @@ def register(sub):
     q.add_argument("--start", choices=("any", "edges"), default="any")
     q.add_argument("--margin", type=positive_float("--margin"),
                    help="required jaw-error margin, part units (default 1e-3 x X_rev)")
-    q.add_argument("--mu-limit", type=positive_float("--mu-limit"), default=2.0,
+    q.add_argument("--mu-limit", type=positive_float("--mu-limit"), default=MU_PLAUSIBLE,
                    help="coefficients above this are reported as implausible (exit 1)")
     q.add_argument("-o", "--output", help="write the least-friction plan here")
     q.set_defaults(func=cmd_friction)

@@ -46,7 +46,7 @@ def positive_int(name):
 
 def part_arguments(q):
     """The arguments every command that reads a part takes."""
-    q.add_argument("part", help="part file (.json, or .csv with --units)")
-    q.add_argument("--units", help="length unit for formats that do not carry one (csv)")
+    q.add_argument("part", help="part file (.json, .csv, .dxf, .svg, .stl)")
+    q.add_argument("--units", help="length unit for files that carry none (csv, stl, unitless dxf/svg)")
     q.add_argument("--stroke", type=positive_float("--stroke"), help="largest |roll| (part units; default X_rev)")
     q.add_argument("--json", action="store_true", help="machine-readable output")

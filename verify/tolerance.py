@@ -15,14 +15,28 @@ from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.planner.replay import replay, start_orientations
 
 
-def state_identities(part, mech):
-    """(input vertex index of the flat edge's first vertex, jaw) of each state of ``part``."""
-    return [(int(part.hull_index[e]), j) for e, j in mech.state_label]
+def state_identities(nominal, mech, tolerance):
+    """Identity of each state of ``mech`` (a part with vertices off by up to ``tolerance``): the id
+    of the nominal Mechanics' state nearest to it in orientation when the two are as close as
+    the vertex error can turn an edge (4 x tolerance / the shortest edge, rad) and closer than
+    half the gap to that state's neighbours; else ("new", theta)."""
+    ref = nominal.theta_S
+    gap = np.diff(np.concatenate([ref, ref[:1] + 2 * np.pi]))
+    edges = np.roll(nominal.hull, -1, axis=0) - nominal.hull
+    turn = 4.0 * tolerance / float(np.hypot(edges[:, 0], edges[:, 1]).min())
+    reach = np.minimum(0.5 * np.minimum(gap, np.roll(gap, 1)), turn)
+    out = []
+    for theta in mech.theta_S:
+        d = np.abs(np.mod(theta - ref + np.pi, 2 * np.pi) - np.pi)
+        k = int(np.argmin(d))
+        out.append(k if d[k] < reach[k] else ("new", round(float(theta), 9)))
+    return out
 
 
-def _named_sets(part, mech, sets):
-    ids = state_identities(part, mech)
-    return [sorted(ids[s] for s in st) for st in sets]
+def _named_sets(nominal, mech, sets, tolerance):
+    ids = state_identities(nominal, mech, tolerance)
+    # Two states of a perturbed part may be one nominal state (parallel edges split): a set.
+    return [sorted({ids[s] for s in st}, key=str) for st in sets]
 
 
 @dataclass
@@ -50,7 +64,7 @@ def check_vertex_tolerance(plan, mech, tolerance, *, samples=200, seed=0, any_sa
         raise SqueezeRollError(f"--vertex-tolerance must be a positive length; given {tolerance!r}.")
     part = plan.part
     nominal = replay(mech, plan.operations, start_orientations(mech, plan.start, samples=any_samples, seed=seed))
-    want = _named_sets(part, mech, nominal.sets)
+    want = _named_sets(mech, mech, nominal.sets, tolerance)
     rng = np.random.default_rng(seed)
     failures, first, mildest, smallest_margin = 0, {}, np.inf, np.inf
     for _ in range(samples):
@@ -62,7 +76,7 @@ def check_vertex_tolerance(plan, mech, tolerance, *, samples=200, seed=0, any_sa
             bent_mech = Mechanics(bent.hull)
             rep = replay(bent_mech, plan.operations,
                          start_orientations(bent_mech, plan.start, samples=any_samples, seed=seed))
-            got = _named_sets(bent, bent_mech, rep.sets)
+            got = _named_sets(mech, bent_mech, rep.sets, tolerance)
         except (SqueezeRollError, AssertionError):  # the hull itself broke apart
             got = None
         if got is not None and got[-1:] == want[-1:]:

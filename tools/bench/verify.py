@@ -28,7 +28,7 @@ def main():
     ap.add_argument("--seed", type=int, default=12)
     args = ap.parse_args()
     print(f"machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}")
-    cert_t, fric_t, solves, solve_t, configs = [], [], 0, 0.0, 0
+    cert_t, fric_t, configs = [], [], 0
     for i in range(args.parts):
         part = make_part(random_polygon(12, args.seed, i), units="um", thickness=1.0)
         mech = Mechanics(part.hull)

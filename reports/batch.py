@@ -1,0 +1,174 @@
+"""Reports of every part file in a folder (``squeezeroll report --batch FOLDER -o DIR``).
+
+Each part file (every extension the loaders read; the folder only, not its subfolders) gets
+its own report in ``DIR/<name>/``; ``DIR/index.html`` has one row per part (states, plan
+length, required and minimum friction, certified or not, links) and ``DIR/index.csv`` the
+same.  A part file that cannot be read, or whose report fails, is reported in its row and
+does not stop the others.
+
+Resumable: ``DIR/batch.json`` records, per part file, its sha256, the options and its row,
+rewritten atomically after every part.  A re-run skips a part whose file and options are
+unchanged and whose report is still there (an unchanged bad file keeps its error row).
+"""
+import csv
+import io
+import json
+import time
+import traceback
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from squeezeroll.models.errors import SqueezeRollError
+from squeezeroll.models.files import write_atomic, write_json
+
+SCHEMA_ID = "squeezeroll.batch/1"
+#: Files of a batch folder besides the parts' report folders.
+BATCH_NAMES = ("batch.json", "index.html", "index.csv")
+CSV_COLUMNS = ("file", "status", "error", "units", "hull_vertices", "states", "plan", "plan_length", "mu_required",
+               "mu_min", "mu_min_plan", "certified", "simulation_ok", "jaw_error_margin", "report")
+
+
+@dataclass
+class BatchResult:
+    out_dir: Path
+    rows: list
+    computed: int = 0
+    reused: int = 0
+    time_s: float = 0.0
+    files: dict = field(default_factory=dict)
+
+    @property
+    def errors(self):
+        return [r for r in self.rows if r["status"] == "error"]
+
+    @property
+    def negative(self):
+        """Rows reported whose certificate is negative or whose simulation failed."""
+        return [r for r in self.rows if r["status"] == "ok" and (not r["certified"] or r.get("simulation_ok") is False)]
+
+
+def part_files(folder):
+    """Part files directly in ``folder`` (sorted by name), by extension."""
+    from squeezeroll.models.formats import PART_EXTENSIONS
+    from squeezeroll.models.part import LOADERS
+    exts = set(PART_EXTENSIONS) | set(LOADERS)
+    return sorted((p for p in Path(folder).iterdir()
+                   if p.is_file() and not p.name.startswith(".") and p.suffix.lower() in exts), key=lambda p: p.name)
+
+
+def report_names(files):
+    """Folder name of each part's report: the file's stem, with the extension added when two
+    files share a stem."""
+    stems = {}
+    for p in files:
+        stems.setdefault(p.stem, []).append(p)
+    return {p.name: (p.stem if len(stems[p.stem]) == 1 else f"{p.stem}-{p.suffix.lstrip('.').lower()}")
+            for p in files}
+
+
+def _row_of(name, sub, data):
+    p, f, plan = data["part"], data["friction"], data["plan"]
+    return {"file": name, "status": "ok", "error": "", "units": p["units"], "hull_vertices": len(p["hull"]),
+            "states": len(data["mechanics"]["states"]), "plan": plan["paper_notation"], "plan_length": plan["length"],
+            "mu_required": f["mu_required"], "mu_min": f["mu_min"],
+            "mu_min_plan": f["least_friction_plan"]["paper_notation"], "certified": data["verdict"]["certified"],
+            "mu_judged": data["verdict"]["mu_judged"], "simulation_ok": data["verdict"]["simulation_ok"],
+            "jaw_error_margin": data["certificate"]["jaw_error_margin"],
+            "report": f"{sub}/index.html"}
+
+
+def _error_row(name, message):
+    return {"file": name, "status": "error", "error": message, "units": "", "hull_vertices": None, "states": None,
+            "plan": "", "plan_length": None, "mu_required": None, "mu_min": None, "mu_min_plan": "",
+            "certified": False, "mu_judged": True, "jaw_error_margin": None, "report": ""}
+
+
+def _load_state(path):
+    try:
+        data = json.loads(Path(path).read_text())
+    except (OSError, ValueError):
+        return {}
+    if not isinstance(data, dict) or data.get("schema") != SCHEMA_ID or not isinstance(data.get("parts"), dict):
+        return {}
+    return data["parts"]
+
+
+def run_batch(folder, out_dir, config, *, progress=True, simulator=None):
+    """Report every part file in ``folder`` into ``out_dir``; returns BatchResult."""
+    from tqdm import tqdm
+
+    from squeezeroll.reports.report import check_output_dir, make_report, sha256_file
+    from squeezeroll.reports.report_html import render_index
+
+    t0 = time.perf_counter()
+    src = Path(folder)
+    if not src.is_dir():
+        raise SqueezeRollError(f"{folder}: {'no such folder' if not src.exists() else 'is not a folder'}; "
+                               "--batch takes a folder of part files.")
+    if Path(out_dir).exists() and Path(out_dir).resolve() == src.resolve():
+        raise SqueezeRollError(f"{out_dir}: is the folder of the part files; write the reports elsewhere (-o).")
+    files = part_files(src)
+    names = report_names(files)
+    previous = _load_state(Path(out_dir) / "batch.json")
+    out = check_output_dir(out_dir, own=BATCH_NAMES + tuple(names.values()) +
+                           tuple(v.get("report", "") for v in previous.values()))
+    if not files:
+        from squeezeroll.models.formats import PART_EXTENSIONS
+        raise SqueezeRollError(f"{folder}: no part files ({', '.join(PART_EXTENSIONS)}) in the folder.")
+    out.mkdir(parents=True, exist_ok=True)
+    state_path = out / "batch.json"
+    state = previous
+    cfg = config.to_dict()
+    write_json(state_path, {"schema": SCHEMA_ID, "folder": str(src), "parts": state})  # marks the folder as ours
+    result = BatchResult(out_dir=out, rows=[])
+    bar = tqdm(files, desc="reports", unit="part", disable=not progress)
+    for path in bar:
+        bar.set_postfix_str(path.name)
+        sub = names[path.name]
+        try:
+            digest = sha256_file(path)
+        except OSError as exc:
+            digest = None
+            row = _error_row(path.name, f"{path}: cannot read the file ({exc.__class__.__name__}).")
+        old = state.get(path.name)
+        if digest and old and old.get("sha256") == digest and old.get("config") == cfg and old.get("report") == sub \
+                and (old["row"]["status"] == "error" or (out / sub / "report.json").is_file()):
+            result.rows.append(old["row"])
+            result.reused += 1
+            continue
+        if digest and (out / sub).resolve() == src.resolve():
+            row = _error_row(path.name, f"{path}: its report folder {out / sub} is the folder of the part files; "
+                                        "choose another -o.")
+            digest = None
+        if digest:
+            try:
+                rep = make_report(path, out / sub, config, progress=False, simulator=simulator)
+                row = _row_of(path.name, sub, rep.data)
+            except SqueezeRollError as exc:
+                row = _error_row(path.name, str(exc))
+            except Exception as exc:  # one part's failure must not stop the batch; keep its story
+                row = _error_row(path.name, f"{path}: internal error ({exc.__class__.__name__}: {exc}); "
+                                            "please report it with the part file.")
+                row["traceback"] = traceback.format_exc(limit=8)
+        result.rows.append(row)
+        result.computed += 1
+        state[path.name] = {"sha256": digest, "config": cfg, "report": sub, "row": row}
+        write_json(state_path, {"schema": SCHEMA_ID, "folder": str(src), "parts": state})
+    bar.close()
+    current = {p.name for p in files}
+    state = {k: v for k, v in state.items() if k in current}  # files removed from the folder leave the index
+    write_json(state_path, {"schema": SCHEMA_ID, "folder": str(src), "parts": state})
+    write_atomic(out / "index.csv", rows_csv(result.rows))
+    write_atomic(out / "index.html", render_index(result.rows, f"squeeze-roll reports of {src}", cfg))
+    result.files = {"index": out / "index.html", "csv": out / "index.csv", "state": state_path}
+    result.time_s = time.perf_counter() - t0
+    return result
+
+
+def rows_csv(rows):
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=CSV_COLUMNS, extrasaction="ignore", lineterminator="\n")
+    w.writeheader()
+    for r in rows:
+        w.writerow({k: ("" if r.get(k) is None else r.get(k)) for k in CSV_COLUMNS})
+    return buf.getvalue()

@@ -1,0 +1,396 @@
+"""A part report: one self-contained folder with an HTML page, its PNG figures and a JSON of
+every number on the page (``squeezeroll report PART -o DIR``).
+
+The page shows the part and its hull (vertex and edge numbers, units), the jaw-distance and
+squeeze functions, the states and the roll thresholds of every state, the plan drawn like the
+paper's Fig. 1, the friction each roll needs from each orientation (table and chart), the
+plan's required friction, the part's minimum friction coefficient with the plan that attains
+it, the certificate's verdict with the jaw-error margin and the vertex tolerance, and, with
+``simulate``, the per-start simulation results beside the meshcat replay.
+
+Folder layout (every link on the page is relative and stays inside it):
+
+    index.html            the page
+    report.json           every number on the page (schema squeezeroll.report/1)
+    plan.json             the plan (squeezeroll.plan/1), certificate.json its certificate
+    least_friction_plan.json   the plan that attains the part's minimum friction coefficient
+    figures/*.png         part, functions, thresholds, plan, friction (, least_friction_plan)
+    part/<file>           a copy of the part file
+    simulation/           the simulation's files (with simulate)
+
+Every file is written atomically; index.html and report.json last, so a folder with a
+report.json holds a finished report.
+"""
+import hashlib
+import math
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+
+from squeezeroll.models.errors import SqueezeRollError
+from squeezeroll.models.files import write_atomic, write_json
+
+SCHEMA_ID = "squeezeroll.report/1"
+#: Outputs of a report folder (an input file must not be one of them).
+OUTPUT_NAMES = ("index.html", "report.json", "plan.json", "certificate.json", "least_friction_plan.json")
+OUTPUT_DIRS = ("figures", "part", "simulation")
+#: The vertex-tolerance probe moves vertices by up to this fraction of the part's size, and by
+#: that halved, down to TOLERANCE_PROBE_STEPS sizes.
+TOLERANCE_PROBE_FRACTION = 0.01
+TOLERANCE_PROBE_STEPS = 6
+
+
+@dataclass(frozen=True)
+class ReportConfig:
+    """What a report computes.  mu_available: the jaws' friction coefficient (None: friction
+    not judged).  start: 'any' or 'edges'.  objective: 'margin' or 'friction' (as ``plan``).
+    stroke, margin, vertex_tolerance: part units (None: X_rev; 1e-3 x X_rev; not certified).
+    units: for part formats that carry none.  simulate: run the trajectories stage."""
+    mu_available: float = None
+    start: str = "any"
+    objective: str = "margin"
+    stroke: float = None
+    margin: float = None
+    vertex_tolerance: float = None
+    tolerance_samples: int = 200
+    units: str = None
+    simulate: bool = False
+
+    def __post_init__(self):
+        for name in ("mu_available", "stroke", "margin", "vertex_tolerance"):
+            v = getattr(self, name)
+            if v is not None and not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+                raise SqueezeRollError(f"--{name.replace('_available', '').replace('_', '-')} must be a positive "
+                                       f"number; given {v!r}.")
+        if self.start not in ("any", "edges"):
+            raise SqueezeRollError(f"--start must be 'any' or 'edges'; given {self.start!r}.")
+        if self.objective not in ("margin", "friction"):
+            raise SqueezeRollError(f"--objective must be 'margin' or 'friction'; given {self.objective!r}.")
+        if not (isinstance(self.tolerance_samples, int) and self.tolerance_samples >= 1):
+            raise SqueezeRollError(f"--samples must be a positive integer; given {self.tolerance_samples!r}.")
+
+    def to_dict(self):
+        return asdict(self)
+
+
+@dataclass
+class ReportResult:
+    out_dir: Path
+    html: Path
+    json: Path
+    data: dict
+
+    @property
+    def certified(self):
+        return bool(self.data["verdict"]["certified"])
+
+    @property
+    def ok(self):
+        """Certified, and no simulation that was run says otherwise."""
+        return self.certified and self.data["verdict"]["simulation_ok"] is not False
+
+
+def sha256_file(path):
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def check_output_dir(out_dir, inputs=(), *, own=OUTPUT_NAMES + OUTPUT_DIRS):
+    """The report folder as a Path.  Refuses a file, a folder holding anything but a report's
+    own files (``own``; so that no one's other files are overwritten), and a folder whose outputs
+    would overwrite an input."""
+    out = Path(out_dir)
+    if out.exists() and not out.is_dir():
+        raise SqueezeRollError(f"{out_dir}: exists and is not a folder; -o takes a folder for the report.")
+    if out.is_dir():
+        other = sorted(p.name for p in out.iterdir() if not p.name.startswith(".") and p.name not in own)
+        if other:
+            raise SqueezeRollError(f"{out_dir}: holds files that are not a report's ({', '.join(other[:3])}"
+                                   f"{', ...' if len(other) > 3 else ''}); choose a new or empty folder, or a "
+                                   "previous report's.")
+    root = out.resolve()
+    for p in inputs:
+        rp = Path(p).resolve()
+        if rp.parent == root and rp.name in OUTPUT_NAMES or any(
+                rp.is_relative_to(root / d) for d in OUTPUT_DIRS):
+            raise SqueezeRollError(f"{p}: is inside the report folder {out_dir} where the report would overwrite "
+                                   "it; choose another -o.")
+    return out
+
+
+# --------------------------------------------------------------------------- the numbers
+def part_data(part, mech):
+    V = part.hull
+    edges = []
+    for i in range(len(V)):
+        d = V[(i + 1) % len(V)] - V[i]
+        edges.append({"edge": i, "from_vertex": i, "to_vertex": (i + 1) % len(V), "length": float(np.hypot(*d)),
+                      "direction_deg": float(np.degrees(np.arctan2(d[1], d[0])))})
+    x, y = V[:, 0], V[:, 1]
+    area = 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
+    return {"name": part.name, "units": part.units, "source": part.source, "vertices": part.vertices.tolist(),
+            "hull": V.tolist(), "hull_index": [int(i) for i in part.hull_index], "edges": edges,
+            "perimeter": mech.perimeter, "area": area, "thickness": part.thickness,
+            "density_kg_m3": part.density_kg_m3, "notes": list(part.notes)}
+
+
+def mechanics_data(part, mech, stroke):
+    from squeezeroll.models.symmetry import hull_symmetry_order, mechanical_symmetry_order
+    stable = set(mech.state_E.tolist())
+    return {
+        "X_rev": mech.X_rev, "stroke": stroke,
+        "symmetry_order": int(hull_symmetry_order(part.hull)),
+        "mechanical_symmetry_order": int(mechanical_symmetry_order(mech)),
+        "edge_orientations": [{"index": k, "theta": float(t), "theta_deg": float(np.degrees(t)), "edge": e, "jaw": j,
+                               "stable": k in stable, "jaw_distance": float(mech.jaw_distance(t)),
+                               "squeezes_to": int(mech.edge_orientation_base[k])}
+                              for k, (t, (e, j)) in enumerate(zip(mech.theta_E, mech.edge_orientation_label))],
+        "states": [{"id": s, "theta": float(t), "theta_deg": float(np.degrees(t)), "edge": e, "jaw": j,
+                    "jaw_distance": float(mech.jaw_distance(t)),
+                    "thresholds_positive": mech.thresholds(t, 0.0, stroke).tolist(),
+                    "thresholds_negative": mech.thresholds(t, -stroke, 0.0).tolist()[::-1]}
+                   for s, (t, (e, j)) in enumerate(zip(mech.theta_S, mech.state_label))],
+        "maxima": [{"theta": float(np.mod(t, 2 * math.pi)), "jaw_distance": float(mech.jaw_distance(t))}
+                   for t in mech.theta_M],
+    }
+
+
+def operations_data(plan, cert):
+    """One row per operation: what it is, the set after it, its margin and friction."""
+    rolls = {r["operation"]: r for r in cert["rolls"]}
+    rows = []
+    for i, (op, st) in enumerate(zip(plan.operations, plan.sets), start=1):
+        row = {"operation": i, "op": op["op"], "x": op.get("x"), "cell": op.get("cell"), "set_after": list(st)}
+        if i in rolls:
+            row["mu_required"] = rolls[i]["mu_required"]
+        rows.append(row)
+    return rows
+
+
+def tolerance_probe(plan, mech, samples):
+    """The largest vertex error seen not to change the outcome: replay the plan on parts whose
+    vertices move by up to D, for D = TOLERANCE_PROBE_FRACTION x the part's size halved
+    TOLERANCE_PROBE_STEPS - 1 times, smallest first, ``samples`` / TOLERANCE_PROBE_STEPS parts
+    each (at least 20), until one fails.  passes_up_to is the largest D with no failure (None
+    when even the smallest failed)."""
+    from squeezeroll.verify.tolerance import check_vertex_tolerance
+    size = float(np.linalg.norm(np.ptp(plan.part.hull, axis=0)))
+    top = TOLERANCE_PROBE_FRACTION * size
+    each = max(20, samples // TOLERANCE_PROBE_STEPS)
+    rungs, passes, first = [], None, {}
+    for k in range(TOLERANCE_PROBE_STEPS - 1, -1, -1):
+        D = top / 2 ** k
+        r = check_vertex_tolerance(plan, mech, D, samples=each)
+        rungs.append({"vertex_tolerance": D, "samples": r.samples, "failures": r.failures})
+        if r.failures:
+            first = {str(op): n for op, n in sorted(r.first_failing_operation.items())}
+            break
+        passes = D
+    return {"probe": top, "samples": sum(g["samples"] for g in rungs), "failures": rungs[-1]["failures"],
+            "failed_at": rungs[-1]["vertex_tolerance"] if rungs[-1]["failures"] else None,
+            "passes_up_to": passes, "rungs": rungs, "first_failing_operation": first}
+
+
+def _plan_friction_closed_form(plan, mech):
+    """Closed-form need per roll (max over the set before it) of a plan."""
+    from squeezeroll.verify.contact_wrench import roll_friction_closed_form
+    out, sets = [], [None] + list(plan.sets)
+    for i, op in enumerate(plan.operations):
+        if op["op"] != "roll":
+            continue
+        thetas = mech.theta_E if i == 0 else mech.theta_S[sets[i]]
+        need = max(roll_friction_closed_form(mech, float(t), float(op["x"]))[0] for t in thetas)
+        out.append({"operation": i + 1, "x": float(op["x"]), "mu_closed_form": float(need)})
+    return out
+
+
+# --------------------------------------------------------------------------- the report
+def make_report(part_path, out_dir, config=ReportConfig(), *, progress=False, simulator=None):
+    """Write the report of the part file ``part_path`` into ``out_dir``; returns ReportResult.
+
+    Raises SqueezeRollError for a bad part file or option (nothing written then)."""
+    from tqdm import tqdm
+
+    from squeezeroll.models.formats import load_any_part
+    from squeezeroll.models.mechanics import Mechanics
+    from squeezeroll.planner.plan import make_plan
+    from squeezeroll.planner.plan_file import plan_to_dict, tool_version, write_plan
+    from squeezeroll.reports import report_figures as figs
+    from squeezeroll.reports.report_html import render_report
+    from squeezeroll.verify.certify import CertifyConfig, certify
+    from squeezeroll.verify.part_friction import DEFAULT_MARGIN_FRACTION, part_friction
+
+    t0 = time.perf_counter()
+    out = check_output_dir(out_dir, [part_path])
+    steps = ["part", "plan", "friction", "certificate", "tolerance", "figures"] + (["simulation"] if config.simulate
+                                                                                    else []) + ["page"]
+    bar = tqdm(total=len(steps), desc=f"report {Path(part_path).name}", unit="step", disable=not progress,
+               leave=False)
+
+    def step(name):
+        bar.set_postfix_str(name)
+
+    try:
+        step("part")
+        part = load_any_part(part_path, units=config.units)
+        mech = Mechanics(part.hull)
+        stroke = config.stroke or mech.X_rev
+        bar.update()
+
+        step("plan")
+        kw = {}
+        if config.objective == "friction":
+            from squeezeroll.verify.friction_objective import FRICTION_OBJECTIVE
+            kw = {"objective": FRICTION_OBJECTIVE, "placement": "inner",
+                  "min_margin": config.margin or DEFAULT_MARGIN_FRACTION * mech.X_rev}
+        plan = make_plan(part, start=config.start, stroke=config.stroke, mech=mech, **kw)
+        bar.update()
+
+        step("friction")
+        pf = part_friction(part, mech, start=config.start, stroke=config.stroke, margin=config.margin)
+        bar.update()
+
+        step("certificate")
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "figures").mkdir(exist_ok=True)
+        cc = CertifyConfig(mu_available=config.mu_available, vertex_tolerance=config.vertex_tolerance,
+                           tolerance_samples=config.tolerance_samples)
+        write_plan(plan, out / "plan.json", mech)
+        cert = certify(plan, mech, cc, plan_path=out / "plan.json")
+        cert["plan"]["path"] = "plan.json"  # relative: the folder moves as a whole
+        write_json(out / "certificate.json", cert)
+        write_plan(pf.plan, out / "least_friction_plan.json", mech)
+        lf_cert = certify(pf.plan, mech, CertifyConfig(mu_available=config.mu_available),
+                          plan_path=out / "least_friction_plan.json")
+        lf_cert["plan"]["path"] = "least_friction_plan.json"
+        bar.update()
+
+        step("tolerance")
+        probe = tolerance_probe(plan, mech, config.tolerance_samples)
+        bar.update()
+
+        step("figures")
+        fig = {k: f"figures/{k}.png" for k in ("part", "functions", "thresholds", "plan", "friction",
+                                               "least_friction_plan", "least_friction")}
+        drawn = {"part": figs.plot_part(part, out / fig["part"]),
+                 "functions": figs.plot_functions(part, mech, out / fig["functions"])}
+        rolls = [(i, float(op["x"])) for i, op in enumerate(plan.operations, start=1) if op["op"] == "roll"]
+        figs.plot_thresholds(part, mech, stroke, rolls, out / fig["thresholds"])
+        drawn["plan"] = figs.plot_plan(part, mech, plan, out / fig["plan"],
+                                       title=f"Plan {plan.paper_notation()} ({part.units}), start {plan.start}")
+        drawn["least_friction_plan"] = figs.plot_plan(
+            part, mech, pf.plan, out / fig["least_friction_plan"],
+            title=f"Least-friction plan {pf.plan.paper_notation()} ({part.units}): needs mu = {pf.mu_min:.3g}")
+        figs.plot_friction(part, mech, cert, out / fig["friction"], mu_available=config.mu_available, mu_min=pf.mu_min,
+                           title=f"Friction each roll of {plan.paper_notation()} needs")
+        figs.plot_friction(part, mech, lf_cert, out / fig["least_friction"], mu_available=config.mu_available,
+                           mu_min=pf.mu_min, title="Friction each roll of the least-friction plan needs")
+        bar.update()
+
+        simulation = None
+        if config.simulate:
+            step("simulation")
+            from squeezeroll.reports.report_simulation import run_simulation
+            simulation = run_simulation(plan, mech, out / "simulation", progress=progress, simulator=simulator)
+            bar.update()
+
+        step("page")
+        src = Path(part_path)
+        copy = out / "part" / src.name
+        write_atomic(copy, src.read_bytes())
+        reasons = list(cert["reasons"])
+        certified = bool(cert["certified"])
+        data = {
+            "schema": SCHEMA_ID,
+            "generator": {"tool": "squeezeroll", "version": tool_version()},
+            "input": {"path": str(part_path), "name": src.name, "sha256": sha256_file(part_path),
+                      "copy": copy.relative_to(out).as_posix()},
+            "config": config.to_dict(),
+            "part": part_data(part, mech),
+            "mechanics": mechanics_data(part, mech, stroke),
+            "plan": {**plan_to_dict(plan, mech), "file": "plan.json", "operations_table": operations_data(plan, cert),
+                     "oriented_up_to": plan.oriented_up_to()},
+            "certificate": {**cert, "file": "certificate.json"},
+            "friction": {
+                "mu_required": cert["mu_required"],
+                "mu_required_closed_form": max((e.get("mu_closed_form") or 0.0 for r in cert["rolls"]
+                                                for e in r["per_state"]), default=0.0),
+                "mu_min": pf.mu_min, "mu_min_shortest": pf.mu_min_shortest, "exact": pf.exact, "margin": pf.margin,
+                "least_friction_plan": {**plan_to_dict(pf.plan, mech), "file": "least_friction_plan.json",
+                                        "certificate": lf_cert,
+                                        "closed_form": _plan_friction_closed_form(pf.plan, mech)},
+                "shortest_least_friction_plan": {"paper_notation": pf.shortest_plan.paper_notation(),
+                                                 "length": pf.shortest_plan.length,
+                                                 "operations": pf.shortest_plan.operations},
+            },
+            "tolerance": {"certified_tolerance": cert["vertex_tolerance"], "probe": probe},
+            "simulation": simulation,
+            "figures": {k: v for k, v in fig.items()},
+            "figures_drawn": drawn,
+            "verdict": {"certified": certified, "reasons": reasons,
+                        "mu_judged": config.mu_available is not None,
+                        "least_friction_plan_certified": bool(lf_cert["certified"]),
+                    "simulation_ok": None if not simulation or not simulation["available"] else simulation["ok"]},
+        }
+        data["time_s"] = time.perf_counter() - t0
+        html = render_report(data)
+        write_json(out / "report.json", data)
+        write_atomic(out / "index.html", html)
+        bar.update()
+    finally:
+        bar.close()
+    return ReportResult(out_dir=out, html=out / "index.html", json=out / "report.json", data=data)
+
+
+def summary_lines(data):
+    """A short human summary of a report (for the command line)."""
+    p, m, f, c = data["part"], data["mechanics"], data["friction"], data["certificate"]
+    u = p["units"]
+    lines = [f"part {p['name']!r} ({u}): {len(p['hull'])} hull vertices, {len(m['states'])} states, "
+             f"X_rev = {m['X_rev']:.6g} {u}",
+             f"plan ({data['plan']['start']}): {data['plan']['paper_notation']} (length {data['plan']['length']}); "
+             f"{data['plan']['oriented_up_to']}",
+             f"plan needs mu = {_g(f['mu_required'])}; jaw-error margin {_g(c['jaw_error_margin'])} {u}",
+             f"part's minimum friction coefficient {f['mu_min']:.6g} with "
+             f"{f['least_friction_plan']['paper_notation']} (length {f['least_friction_plan']['length']})"]
+    t = data["tolerance"]
+    if t["certified_tolerance"]:
+        ct = t["certified_tolerance"]
+        lines.append(f"vertex tolerance {ct['vertex_tolerance']:g} {u}: {ct['samples'] - ct['failures']} of "
+                     f"{ct['samples']} perturbed parts end in the same set")
+    lines.append(probe_words(t["probe"], u))
+    sim = data.get("simulation")
+    if sim is not None:
+        lines.append(f"simulation: {sim['reason']}" if not sim["available"] else
+                     f"simulation ({sim['function']}) FAILED: {sim['error']}" if sim.get("error") else
+                     f"simulation ({sim['function']}): {len(sim['per_start'])} starts, "
+                     f"{'all ok' if sim['ok'] else 'NOT all ok' if sim['ok'] is False else 'no verdict'}"
+                     + (f"; replay {sim['html']}" if sim.get("html") else ""))
+    mu = data["config"]["mu_available"]
+    verdict = "CERTIFIED" if data["verdict"]["certified"] else "NOT CERTIFIED"
+    lines.append(verdict + (f" for mu = {mu:g}" if mu is not None else " (no --mu given: friction not judged)"))
+    lines += [f"  - {r}" for r in data["verdict"]["reasons"]]
+    return lines
+
+
+def probe_words(pr, u):
+    """One line on the vertex-tolerance probe."""
+    if pr["passes_up_to"] is None:
+        text = f"vertex errors of {pr['failed_at']:.3g} {u} already change the outcome"
+    else:
+        text = f"vertex errors up to {pr['passes_up_to']:.3g} {u} changed no outcome"
+        if pr["failed_at"] is not None:
+            text += f" ({pr['failed_at']:.3g} {u} did)"
+        else:
+            text += f" (the largest probed, {pr['probe']:.3g} {u} = {TOLERANCE_PROBE_FRACTION:g} x the part's size)"
+    tail = f"; first failing operation(s) {pr['first_failing_operation']}" if pr["first_failing_operation"] else ""
+    return f"{text} in {pr['samples']} sampled parts{tail}"
+
+
+def _g(x):
+    return "-" if x is None else f"{x:.6g}"

@@ -1,0 +1,281 @@
+"""The figures of a part report (reports/report.py), drawn like the paper's figures.
+
+Each function draws one PNG from numbers computed elsewhere (mechanics, plan, certificate) and
+returns what it drew as a dict (for report.json).  Lengths are in the part's units, angles in
+radians, friction coefficients dimensionless.
+
+The plan drawing (the paper's Fig. 1: the possible orientations before and after each
+operation, with the transitions as arrows) reuses ``reports.figures.plan_columns`` and
+``draw_plan_columns`` when that module has them, and a small local copy otherwise.
+"""
+import io
+import math
+
+import numpy as np
+from matplotlib.figure import Figure
+from matplotlib.patches import Polygon, Rectangle
+
+from squeezeroll.models.files import write_atomic
+from squeezeroll.reports.figures import PAPER_RC, draw_plan_columns, plan_columns
+
+DPI = 150
+PART_FACE, PART_EDGE, JAW_COLOR = "#c9d6e8", "#1f3b63", "#6b6b6b"
+
+
+def _rc():
+    import matplotlib
+    return matplotlib.rc_context(PAPER_RC)
+
+
+def _figure(w, h):
+    return Figure(figsize=(w, h), dpi=DPI)
+
+
+def _save(fig, path):
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=DPI, bbox_inches="tight")
+    write_atomic(path, buf.getvalue())
+
+
+def _state_colors(m):
+    import matplotlib
+    cmap = matplotlib.colormaps["tab10" if m <= 10 else "tab20"]
+    return [cmap(i % cmap.N) for i in range(m)]
+
+
+def _pi_ticks(ax, axis, lo, hi):
+    k0, k1 = math.ceil(2 * lo / math.pi - 1e-9), math.floor(2 * hi / math.pi + 1e-9)
+    ks = list(range(k0, k1 + 1))
+    names = {0: "0", 1: r"$\pi/2$", 2: r"$\pi$", -1: r"$-\pi/2$", -2: r"$-\pi$"}
+
+    def name(k):
+        if k in names:
+            return names[k]
+        return rf"${k // 2}\pi$" if k % 2 == 0 else rf"${k}\pi/2$"
+    (ax.set_xticks if axis == "x" else ax.set_yticks)([k * math.pi / 2 for k in ks])
+    (ax.set_xticklabels if axis == "x" else ax.set_yticklabels)([name(k) for k in ks])
+
+
+# --------------------------------------------------------------------------- the part
+def _is_simple_polygon(P, most=400):
+    """Whether the closed polygon P ((N, 2), in order) has no two non-adjacent edges crossing
+    (so that drawing it shows the part's outline); False for more than ``most`` vertices."""
+    n = len(P)
+    if n < 3 or n > most:
+        return False
+    a, b = P, np.roll(P, -1, axis=0)
+
+    def cross(o, p, q):
+        return (p[..., 0] - o[..., 0]) * (q[..., 1] - o[..., 1]) - (p[..., 1] - o[..., 1]) * (q[..., 0] - o[..., 0])
+    i, j = np.triu_indices(n, k=2)
+    keep = ~((i == 0) & (j == n - 1))
+    i, j = i[keep], j[keep]
+    d1, d2 = cross(a[i], b[i], a[j]), cross(a[i], b[i], b[j])
+    d3, d4 = cross(a[j], b[j], a[i]), cross(a[j], b[j], b[i])
+    return not np.any((d1 * d2 < 0) & (d3 * d4 < 0))
+
+
+def plot_part(part, path):
+    """The part's input vertices and its convex hull with vertex and edge numbers (part frame)."""
+    with _rc():
+        V, P = part.hull, part.vertices
+        fig = _figure(4.6, 4.0)
+        ax = fig.add_subplot(1, 1, 1)
+        ax.add_patch(Polygon(V, closed=True, facecolor=PART_FACE, edgecolor=PART_EDGE, lw=1.2,
+                             label=f"convex hull ({len(V)} vertices)"))
+        inside = np.setdiff1d(np.arange(len(P)), part.hull_index) if part.hull_index is not None else []
+        if len(inside) and _is_simple_polygon(P):
+            ax.add_patch(Polygon(P, closed=True, fill=False, edgecolor="0.35", lw=0.9, ls="--",
+                                 label="part outline (vertices in file order)"))
+        ax.plot(*P[part.hull_index].T, "o", ms=3, color=PART_EDGE, label="hull vertices v_i")
+        if len(inside):
+            ax.plot(*P[inside].T, "x", ms=4, color="C3", label=f"input points off the hull ({len(inside)})")
+        c = V.mean(axis=0)
+        span = float(np.ptp(V, axis=0).max())
+        for i, v in enumerate(V):
+            d = v - c
+            d = d / (np.linalg.norm(d) or 1.0)
+            ax.text(*(v + 0.07 * span * d), f"v{i}", ha="center", va="center", fontsize=7.5, color=PART_EDGE)
+            w = V[(i + 1) % len(V)]
+            mid, t = 0.5 * (v + w), w - v
+            nrm = np.array([t[1], -t[0]]) / (np.linalg.norm(t) or 1.0)  # outward for a CCW hull
+            ax.text(*(mid - 0.05 * span * nrm), f"e{i}", ha="center", va="center", fontsize=7.5, color="C3")
+        ax.plot([], [], " ", label="e_i: edge from v_i to v_i+1")
+        pad = 0.18 * span
+        lo, hi = np.minimum(V.min(axis=0), P.min(axis=0)) - pad, np.maximum(V.max(axis=0), P.max(axis=0)) + pad
+        ax.set_xlim(lo[0], hi[0])
+        ax.set_ylim(lo[1], hi[1])
+        ax.set_aspect("equal")
+        ax.set_xlabel(f"x ({part.units})")
+        ax.set_ylabel(f"y ({part.units})")
+        ax.set_title(f"{part.name}: the part and its convex hull (part frame)")
+        ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), frameon=False)
+        _save(fig, path)
+    return {"hull_vertices": int(len(V)), "input_vertices": int(len(P)), "off_hull": int(len(inside))}
+
+
+# --------------------------------------------------------------------------- d(theta) and s(theta)
+def _steps(x, y):
+    jump = np.flatnonzero(np.abs(np.diff(y)) > 1e-9) + 1
+    return np.insert(x, jump, np.nan), np.insert(y, jump, np.nan)
+
+
+def plot_functions(part, mech, path, *, samples=3000):
+    """(a) the jaw distance d(theta) with states and maxima, (b) the squeeze function s(theta)."""
+    with _rc():
+        u = part.units
+        theta = np.linspace(0.0, 2 * math.pi, samples, endpoint=False)
+        theta = np.unique(np.concatenate([theta, mech.theta_E, np.mod(mech.theta_M, 2 * math.pi)]))
+        fig = _figure(6.0, 5.0)
+        ax, bx = fig.subplots(2, 1, sharex=True)
+        d = mech.jaw_distance(theta)
+        ax.plot(theta, d, color="k", label=r"jaw distance $d(\theta)$")
+        ax.plot(mech.theta_E, mech.jaw_distance(mech.theta_E), "|", ms=8, color="0.45",
+                label="edge orientations [e, j]")
+        ax.plot(mech.theta_S, mech.jaw_distance(mech.theta_S), "o", ms=4, color="C0", label="states (minima of d)")
+        ax.plot(np.mod(mech.theta_M, 2 * math.pi), mech.jaw_distance(mech.theta_M), "v", ms=4, color="C3",
+                label="maxima of d")
+        for s, (t, (e, j)) in enumerate(zip(mech.theta_S, mech.state_label)):
+            ax.annotate(f"{s}", (t, float(mech.jaw_distance(t))), textcoords="offset points", xytext=(0, -10),
+                        ha="center", fontsize=6.5, color="C0")
+        ax.set_ylabel(f"jaw distance d ({u})")
+        ax.set_ylim(0.0, 1.25 * float(d.max()))
+        ax.set_title(f"(a) jaw-distance (diameter) function: {mech.m} states, X_rev = {mech.X_rev:.4g} {u}")
+        ax.legend(loc="lower center", ncol=2, framealpha=0.9)
+        sq = mech.theta_S[mech.squeeze(theta)]
+        bx.plot(*_steps(theta, sq), color="k", label=r"squeeze $s(\theta)$")
+        bx.plot(theta, theta, ":", color="0.5", lw=0.8, label="identity")
+        bx.plot(mech.theta_S, mech.theta_S, "o", ms=3.5, color="C0", label="states (fixed points)")
+        bx.set_ylabel("orientation after the squeeze (rad)")
+        bx.set_xlabel(r"part orientation $\theta$ (rad)")
+        bx.set_title(r"(b) squeeze function $s(\theta)$ (monotone; each basin goes to its state)")
+        bx.legend(loc="upper left", framealpha=0.9)
+        _pi_ticks(bx, "x", 0.0, 2 * math.pi)
+        _pi_ticks(bx, "y", 0.0, 2 * math.pi)
+        bx.set_xlim(0.0, 2 * math.pi)
+        fig.align_ylabels([ax, bx])
+        _save(fig, path)
+    return {"samples": int(len(theta))}
+
+
+# --------------------------------------------------------------------------- thresholds
+def plot_thresholds(part, mech, stroke, rolls, path):
+    """Roll outcome of every state over x in [-stroke, stroke]: one row per state, coloured by the
+    state roll-then-squeeze ends in, cut at the state's thresholds; the plan's rolls dashed.
+
+    rolls: list of (operation number, x) (x in part units)."""
+    with _rc():
+        u = part.units
+        m = mech.m
+        colors = _state_colors(m)
+        fig = _figure(7.0, 1.2 + 0.32 * m)
+        ax = fig.add_subplot(1, 1, 1)
+        for s in range(m):
+            th = float(mech.theta_S[s])
+            t = mech.thresholds(th, -stroke, stroke)
+            edges = np.concatenate([[-stroke], t, [stroke]])
+            for a, b in zip(edges[:-1], edges[1:]):
+                if b <= a:
+                    continue
+                out = int(mech.roll_state(th, 0.5 * (a + b)))
+                ax.add_patch(Rectangle((a, s - 0.36), b - a, 0.72, facecolor=colors[out], edgecolor="none",
+                                       alpha=0.85))
+            ax.plot(t, np.full(len(t), s), "|", ms=11, color="k", mew=0.8)
+        at = {}
+        for op, x in rolls:  # one line per distinct x, labelled with its operation numbers
+            at.setdefault(round(x, 12), []).append(op)
+        for k, (x, ops) in enumerate(sorted(at.items())):
+            ax.axvline(x, color="k", ls="--", lw=0.9)
+            ax.text(x, m - 0.2 + 0.55 * (k % 2), ",".join(map(str, ops)), ha="center", va="bottom", fontsize=6.5,
+                    bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.9))
+        handles = [Rectangle((0, 0), 1, 1, facecolor=colors[s], alpha=0.85,
+                             label=f"{s} [{mech.state_label[s][0]},{mech.state_label[s][1]}]") for s in range(m)]
+        handles.append(ax.plot([], [], "|", ms=9, color="k", label="threshold")[0])
+        if rolls:
+            handles.append(ax.plot([], [], "--", color="k", lw=0.9, label="the plan's rolls\n(operation numbers)")[0])
+        ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False,
+                  title="state after\nroll + squeeze", ncol=1 if m <= 14 else 2)
+        ax.set_xlim(-stroke, stroke)
+        ax.set_ylim(-0.6, m + (1.4 if rolls else 0.0))
+        ax.set_yticks(range(m))
+        ax.set_yticklabels([f"{s} [{e},{j}]" for s, (e, j) in enumerate(mech.state_label)])
+        ax.grid(axis="y", visible=False)
+        ax.set_xlabel(f"upper-jaw translation x ({u}); x > 0 moves the jaw left, the part turns counter-clockwise")
+        ax.set_ylabel("state before the roll")
+        ax.set_title(f"Roll thresholds of every state within the stroke |x| <= {stroke:.4g} {u}")
+        _save(fig, path)
+
+
+# --------------------------------------------------------------------------- the plan (Fig. 1)
+def plot_plan(part, mech, plan, path, *, title):
+    """The paper's Fig. 1 for ``plan``: possible orientations before and after each operation."""
+    with _rc():
+        if plan.start == "edges":
+            labels = [f"[{e},{j}]" for e, j in mech.edge_orientation_label]
+            cols, arrows = plan_columns(mech, mech.theta_E, labels, plan.operations, "start: every\nedge orientation")
+            shown = plan.operations
+        else:
+            # Start any: the grasp squeeze takes every orientation to one of the states (left column).
+            labels = [f"[{e},{j}]" for e, j in mech.state_label]
+            shown = plan.operations[1:] if plan.operations and plan.operations[0]["op"] == "squeeze" \
+                else plan.operations
+            first = "1: after the\ngrasp squeeze s" if len(shown) < len(plan.operations) else "start"
+            cols, arrows = plan_columns(mech, mech.theta_S, labels, shown, first)
+            if len(shown) < len(plan.operations):
+                for k, col in enumerate(cols[1:], start=2):  # number the columns by operation
+                    col.title = f"{k}:" + col.title.split(":", 1)[1]
+        rows = max(len(c.thetas) for c in cols)
+        fig = _figure(max(3.0, 1.15 * len(cols) + 0.6), max(2.4, 0.62 * rows + 1.0))
+        ax = fig.add_subplot(1, 1, 1)
+        draw_plan_columns(ax, part.hull, cols, arrows)
+        ax.set_title(title, fontsize=8.5)
+        _save(fig, path)
+    return {"columns": len(cols), "rows": rows}
+
+
+# --------------------------------------------------------------------------- friction
+def plot_friction(part, mech, cert, path, *, mu_available=None, mu_min=None, title=""):
+    """Grouped bars: the friction each roll needs from each orientation before it (Drake
+    contact-wrench bound), the closed form as markers, and the reference levels."""
+    with _rc():
+        rolls = cert["rolls"]
+        colors = _state_colors(max(mech.m, 1))
+        fig = _figure(max(4.5, 1.2 + 1.1 * len(rolls)), 3.4)
+        ax = fig.add_subplot(1, 1, 1)
+        seen = set()
+        top = 0.0
+        for k, r in enumerate(rolls):
+            entries = r["per_state"]
+            w = 0.8 / max(len(entries), 1)
+            for i, e in enumerate(entries):
+                x = k + (i - 0.5 * (len(entries) - 1)) * w
+                mu = e["mu_required"]
+                lab = e["state"]
+                key = lab if isinstance(lab, int) else "edge"
+                color = colors[lab % len(colors)] if isinstance(lab, int) else "0.6"
+                ax.bar(x, mu if mu is not None else 0.0, width=0.92 * w, color=color, edgecolor="k", lw=0.3,
+                       label=(f"from state {lab} [{mech.state_label[lab][0]},{mech.state_label[lab][1]}]"
+                              if isinstance(lab, int) else "from an edge orientation") if key not in seen else None)
+                seen.add(key)
+                if e.get("mu_closed_form") is not None:
+                    ax.plot(x, e["mu_closed_form"], "_", ms=max(4.0, 40 * w), mew=1.4, color="k",
+                            label="closed form |cot beta|" if "cf" not in seen else None)
+                    seen.add("cf")
+                top = max(top, mu or 0.0, e.get("mu_closed_form") or 0.0)
+        need = cert.get("mu_required")
+        if need is not None:
+            ax.axhline(need, color="k", ls=":", lw=1.0, label=f"plan needs mu = {need:.3g}")
+        if mu_min is not None:
+            ax.axhline(mu_min, color="C2", ls="-.", lw=1.0, label=f"part's minimum mu = {mu_min:.3g}")
+        if mu_available is not None:
+            ax.axhline(mu_available, color="C3", ls="--", lw=1.2, label=f"jaws' mu = {mu_available:.3g}")
+        levels = [v for v in (need, mu_min, mu_available, top) if v is not None]
+        ax.set_ylim(0.0, 1.18 * max(levels + [1e-3]))
+        ax.set_xticks(range(len(rolls)))
+        ax.set_xticklabels([f"op {r['operation']}\n" + rf"$r_{{{r['x']:.2f}}}$" for r in rolls])
+        ax.set_xlim(-0.6, len(rolls) - 0.4)
+        ax.set_xlabel(f"roll (operation number, translation x in {part.units})")
+        ax.set_ylabel("friction coefficient needed (-)")
+        ax.set_title(title or "Friction each roll needs from each orientation before it")
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
+        _save(fig, path)

@@ -1,0 +1,311 @@
+"""HTML of a part report (reports/report.py) and of a batch index (reports/batch.py).
+
+Pages are self-contained: inline CSS, no script, no font or file from outside the report
+folder; every link is relative.  Text is escaped; numbers are shown with six significant
+figures (report.json keeps them all).
+"""
+import html
+import math
+
+CSS = """
+body{font-family:Georgia,'DejaVu Serif',serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#1b1b1b;
+line-height:1.4}
+h1{font-size:1.6em;margin-bottom:.2em}h2{border-bottom:1px solid #ccc;padding-bottom:.2em;margin-top:1.8em}
+table{border-collapse:collapse;margin:.6em 0;font-size:.9em}th,td{border:1px solid #ccc;padding:.2em .5em;
+text-align:right;vertical-align:top}th{background:#f0f0f0}td.l,th.l{text-align:left}
+figure{margin:1em 0}figure img{max-width:100%;border:1px solid #e4e4e4}
+figcaption{font-size:.85em;color:#444;margin-top:.3em}
+.verdict{display:inline-block;padding:.3em .8em;border-radius:4px;font-weight:bold;color:#fff}
+.ok{background:#2d7d32}.bad{background:#b3261e}.na{background:#777}
+.small{font-size:.85em;color:#555}code{font-size:.95em}td code{white-space:nowrap}nav a{margin-right:.8em}
+.side{display:flex;gap:1.5em;flex-wrap:wrap}.side>*{flex:1 1 420px}
+"""
+
+
+def esc(x):
+    return html.escape(str(x), quote=True)
+
+
+def num(x, digits=6):
+    if x is None:
+        return "-"
+    if isinstance(x, bool):
+        return "yes" if x else "no"
+    if isinstance(x, int):
+        return str(x)
+    if isinstance(x, float):
+        return "inf" if math.isinf(x) else f"{x:.{digits}g}"
+    return esc(x)
+
+
+def table(header, rows, left=()):
+    """An HTML table; columns whose index is in ``left`` are left-aligned; cells are escaped
+    unless they are ``Raw``."""
+    out = ["<table><tr>" + "".join(f"<th class='l'>{esc(h)}</th>" if i in left else f"<th>{esc(h)}</th>"
+                                   for i, h in enumerate(header)) + "</tr>"]
+    for row in rows:
+        cells = []
+        for i, c in enumerate(row):
+            text = c.html if isinstance(c, Raw) else num(c)
+            cells.append(f"<td class='l'>{text}</td>" if i in left else f"<td>{text}</td>")
+        out.append("<tr>" + "".join(cells) + "</tr>")
+    return "\n".join(out + ["</table>"])
+
+
+class Raw:
+    """Cell content that is already HTML."""
+    def __init__(self, html_text):
+        self.html = html_text
+
+
+def figure(src, alt, caption):
+    return (f"<figure><img src='{esc(src)}' alt='{esc(alt)}'>"
+            f"<figcaption>{esc(caption)}</figcaption></figure>")
+
+
+def link(href, text):
+    return f"<a href='{esc(href)}'>{esc(text)}</a>"
+
+
+def page(title, body):
+    return ("<!DOCTYPE html>\n<html lang='en'><head><meta charset='utf-8'>"
+            f"<meta name='viewport' content='width=device-width, initial-scale=1'><title>{esc(title)}</title>"
+            f"<style>{CSS}</style></head><body>\n{body}\n</body></html>\n")
+
+
+def verdict_badge(certified, judged=True):
+    if certified is None:
+        return "<span class='verdict na'>not reported</span>"
+    if certified:
+        note = "" if judged else " <span class='small'>(friction not judged: no --mu)</span>"
+        return "<span class='verdict ok'>CERTIFIED</span>" + note
+    return "<span class='verdict bad'>NOT CERTIFIED</span>"
+
+
+def _state(label, mech_states):
+    if isinstance(label, int):
+        s = mech_states[label]
+        return f"state {label} [{s['edge']},{s['jaw']}]"
+    return str(label)
+
+
+def _thresholds(ts, most=6):
+    shown = ", ".join(f"{t:.4g}" for t in ts[:most])
+    return shown + (f", ... ({len(ts)} in all)" if len(ts) > most else "")
+
+
+def render_report(d):
+    """The report page of report.json data ``d``."""
+    p, m, plan, cert, f = d["part"], d["mechanics"], d["plan"], d["certificate"], d["friction"]
+    u = p["units"]
+    states = m["states"]
+    lf = f["least_friction_plan"]
+    cfg = d["config"]
+    fig = d["figures"]
+    B = []
+    add = B.append
+    add(f"<h1>{esc(p['name'])}: squeeze-roll report</h1>")
+    add(f"<p class='small'>Part file <code>{esc(d['input']['path'])}</code> (copy: "
+        f"{link(d['input']['copy'], d['input']['name'])}, sha256 <code>{esc(d['input']['sha256'][:16])}...</code>); "
+        f"squeezeroll {esc(d['generator']['version'])}; lengths in {esc(u)}, angles in rad, friction coefficients "
+        "dimensionless.</p>")
+    add("<nav>" + " ".join(link(f"#{a}", t) for a, t in (
+        ("part", "part"), ("functions", "functions"), ("states", "states"), ("plan", "plan"),
+        ("friction", "friction"), ("minimum", "minimum friction"), ("certificate", "certificate"),
+        ("simulation", "simulation"), ("files", "files"))) + "</nav>")
+    add(f"<p>{verdict_badge(d['verdict']['certified'], d['verdict']['mu_judged'])}</p>")
+    add(table(["quantity", "value"], [
+        ["hull vertices / states", f"{len(p['hull'])} / {len(states)}"],
+        ["X_rev (full-revolution translation)", Raw(f"{num(m['X_rev'])} {esc(u)}")],
+        ["plan (start " + plan["start"] + ")", Raw(f"<code>{esc(plan['paper_notation'])}</code>, length "
+                                                   f"{plan['length']}")],
+        ["final states", Raw(f"{esc(plan['final_states'])}: {esc(plan['oriented_up_to'])}")],
+        ["friction the plan needs", f["mu_required"]],
+        ["part's minimum friction coefficient", Raw(f"{num(f['mu_min'])} with <code>{esc(lf['paper_notation'])}"
+                                                    f"</code> (length {lf['length']})")],
+        ["jaws' friction coefficient (--mu)", cfg["mu_available"]],
+        ["jaw-error margin", Raw(f"{num(cert['jaw_error_margin'])} {esc(u)}")],
+        ["vertex errors that changed no outcome (probe)",
+         Raw("none probed" if d["tolerance"]["probe"]["passes_up_to"] is None else
+             f"up to {num(d['tolerance']['probe']['passes_up_to'])} {esc(u)}")],
+    ], left=(0, 1)))
+
+    # ---------------------------------------------------------------- the part
+    add("<h2 id='part'>The part and its convex hull</h2>")
+    add("<div class='side'>")
+    add(figure(fig["part"], "the part and its hull",
+               f"The part {p['name']} in its own frame ({u}): the convex hull (filled) with its vertices v_i "
+               "(counter-clockwise from the one with the smallest x, then y) and edges e_i from v_i to v_i+1. "
+               "Only the hull matters to the gripper."))
+    add("<div>" + table(["vertex", f"x ({u})", f"y ({u})", "input index"],
+                        [[f"v{i}", x, y, p["hull_index"][i]] for i, (x, y) in enumerate(p["hull"])], left=(0,)))
+    add(table(["edge", "from", "to", f"length ({u})", "direction (deg)"],
+              [[f"e{e['edge']}", f"v{e['from_vertex']}", f"v{e['to_vertex']}", e["length"], e["direction_deg"]]
+               for e in p["edges"]], left=(0,)) + "</div></div>")
+    add(f"<p>Perimeter {num(p['perimeter'])} {esc(u)}, area {num(p['area'])} {esc(u)}<sup>2</sup>, thickness "
+        f"{num(p['thickness'])} {esc(u)}, density {num(p['density_kg_m3'])} kg/m<sup>3</sup>; symmetry "
+        f"{m['symmetry_order']}-fold (shape), {m['mechanical_symmetry_order']}-fold (jaw-distance function).</p>")
+    if p["notes"]:
+        add("<p>Loading notes:</p><ul>" + "".join(f"<li>{esc(n)}</li>" for n in p["notes"]) + "</ul>")
+
+    # ---------------------------------------------------------------- functions
+    add("<h2 id='functions'>Jaw-distance and squeeze functions</h2>")
+    add(figure(fig["functions"], "jaw distance and squeeze functions",
+               f"(a) The jaw distance d(theta) ({u}) of the hull turned by theta, with its edge orientations "
+               "(ticks), its states (strict local minima, numbered) and maxima. (b) The squeeze function: every "
+               "orientation in the basin of a state (between two maxima of d) goes to that state."))
+    eo = m["edge_orientations"]
+    add(f"<p>{len(eo)} edge orientations [e, j] (edge e flat on jaw j: 0 lower, 1 upper), {len(states)} of them "
+        "stable:</p>")
+    add(table(["[e, j]", "theta (rad)", "theta (deg)", f"d ({u})", "stable", "squeezes to"],
+              [[f"[{o['edge']},{o['jaw']}]", o["theta"], o["theta_deg"], o["jaw_distance"], o["stable"],
+                _state(o["squeezes_to"], states)] for o in eo], left=(0, 5)))
+
+    # ---------------------------------------------------------------- states and thresholds
+    add("<h2 id='states'>States and roll thresholds</h2>")
+    add(figure(fig["thresholds"], "roll thresholds of every state",
+               f"For each state (row) the state that a roll by x followed by its squeeze ends in (colour), over "
+               f"the stroke |x| <= {m['stroke']:.4g} {u}; the ticks are the state's thresholds, where the outcome "
+               "steps (the part just reaches a maximum of d); the dashed lines are the plan's rolls."))
+    add(table(["state", "[e, j]", "theta (rad)", "theta (deg)", f"d ({u})", f"thresholds x > 0 ({u})",
+               f"thresholds x < 0 ({u})"],
+              [[s["id"], f"[{s['edge']},{s['jaw']}]", s["theta"], s["theta_deg"], s["jaw_distance"],
+                _thresholds(s["thresholds_positive"]), _thresholds(s["thresholds_negative"])] for s in states],
+              left=(1, 5, 6)))
+
+    # ---------------------------------------------------------------- plan
+    add("<h2 id='plan'>The plan</h2>")
+    start_words = ("the orientation is unknown: the grasp squeeze comes first" if plan["start"] == "any" else
+                   "the part starts in one of its edge orientations")
+    add(f"<p>Start <b>{esc(plan['start'])}</b> ({start_words}), "
+        f"{esc(plan['roll_set'])} roll set, objective {esc(cfg['objective'])}: <code>{esc(plan['paper_notation'])}"
+        f"</code> ({plan['length']} operations, {plan['rolls']} rolls, total travel {num(plan['total_travel'])} "
+        f"{esc(u)}). It ends in states {esc(plan['final_states'])}: {esc(plan['oriented_up_to'])}. "
+        f"Plan file: {link(plan['file'], plan['file'])}.</p>")
+    add(figure(fig["plan"], "the plan drawn like the paper's Fig. 1",
+               "Like the paper's Fig. 1: the possible orientations between the jaws before (left) and after each "
+               "operation, arrows from each orientation to where the operation takes it, coloured by the state "
+               "they end in. Labels [e, j]: edge e flat on jaw j; the dot marks vertex 0."))
+    add(table(["operation", "kind", f"x ({u})", f"cell ({u})", "states after", "friction needed"],
+              [[r["operation"], r["op"], r["x"], "-" if not r["cell"] else f"({r['cell'][0]:.4g}, {r['cell'][1]:.4g})",
+                esc(r["set_after"]), r.get("mu_required")] for r in plan["operations_table"]], left=(1, 4)))
+
+    # ---------------------------------------------------------------- friction
+    add("<h2 id='friction'>Friction each roll needs</h2>")
+    add(figure(fig["friction"], "friction each roll needs from each state",
+               "Bars: the smallest friction coefficient with which contact forces in the friction cones hold the "
+               "part in quasi-static equilibrium over the whole roll from that orientation (Drake contact-wrench "
+               "program, certified bisection); black marks: the closed form |cot beta| (two contact forces only). "
+               "Lines: what the plan needs (the largest bar), the part's minimum, and the jaws' coefficient."))
+    rows = []
+    for r in cert["rolls"]:
+        for e in r["per_state"]:
+            rows.append([r["operation"], r["x"], _state(e["state"], states), e["theta"], e["mu_required"],
+                         e.get("mu_closed_form"), e["theta_worst"] % (2 * math.pi), e["achievable"]])
+    add(table(["operation", f"x ({u})", "from", "theta (rad)", "mu needed (Drake)", "closed form",
+               "worst at theta (rad, mod 2 pi)", "achievable"], rows, left=(2,)))
+    add(f"<p>The plan needs mu = <b>{num(f['mu_required'])}</b> (closed form {num(f['mu_required_closed_form'])}); "
+        "squeezes need none.</p>")
+
+    # ---------------------------------------------------------------- minimum friction
+    add("<h2 id='minimum'>The part's minimum friction coefficient</h2>")
+    add(f"<p>Over plans of any length that reach the goal (start {esc(plan['start'])}, jaw-error margin at least "
+        f"{num(f['margin'])} {esc(u)}), the least friction any plan needs is <b>{num(f['mu_min'])}</b>"
+        f"{'' if f['exact'] else ' (an upper bound: the search hit its limit)'}, attained by "
+        f"<code>{esc(lf['paper_notation'])}</code> ({lf['length']} operations; "
+        f"{link(lf['file'], lf['file'])}). Among the shortest plans the least is {num(f['mu_min_shortest'])} with "
+        f"<code>{esc(f['shortest_least_friction_plan']['paper_notation'])}</code>. Its certificate: "
+        f"{verdict_badge(lf['certificate']['certified'], cfg['mu_available'] is not None)} (Drake bound "
+        f"{num(lf['certificate']['mu_required'])}).</p>")
+    add("<div class='side'>" + figure(fig["least_friction_plan"], "the least-friction plan",
+                                      "The least-friction plan, drawn like the paper's Fig. 1.")
+        + figure(fig["least_friction"], "friction of the least-friction plan",
+                 "Friction each roll of the least-friction plan needs from each state before it.") + "</div>")
+    add(table(["operation", f"x ({u})", "mu needed (Drake)", "closed form (max over the set)"],
+              [[r["operation"], r["x"], r["mu_required"], cf["mu_closed_form"]]
+               for r, cf in zip(lf["certificate"]["rolls"], lf["closed_form"])]))
+
+    # ---------------------------------------------------------------- certificate
+    add("<h2 id='certificate'>Certificate</h2>")
+    add(f"<p>{verdict_badge(cert['certified'], cfg['mu_available'] is not None)} "
+        f"{link(cert['file'], cert['file'])}: replayed from {cert['replay']['starts']} {esc(plan['start'])} starts "
+        f"to the final set {esc(cert['final_states'])}; the plan needs mu = {num(cert['mu_required'])}"
+        + (f", the jaws have {num(cfg['mu_available'])}" if cfg["mu_available"] is not None else
+           " (no --mu given: friction not judged)") + ".</p>")
+    if cert["reasons"]:
+        add("<p>Why not:</p><ul>" + "".join(f"<li>{esc(r)}</li>" for r in cert["reasons"]) + "</ul>")
+        if not cert["certified"] and lf["certificate"]["certified"]:
+            add(f"<p>The least-friction plan <code>{esc(lf['paper_notation'])}</code> is certified: use it "
+                "(<code>squeezeroll plan --objective friction</code> gives the shortest with least friction).</p>")
+    t = d["tolerance"]
+    rows = [["jaw-error margin (commanded x may err by less)", Raw(f"{num(cert['jaw_error_margin'])} {esc(u)}")]]
+    ct = t["certified_tolerance"]
+    if ct:
+        rows.append(["vertex tolerance certified (--vertex-tolerance)",
+                     Raw(f"{num(ct['vertex_tolerance'])} {esc(u)}: {ct['samples'] - ct['failures']} of "
+                         f"{ct['samples']} perturbed parts end in the same set")])
+    else:
+        rows.append(["vertex tolerance certified", "not checked (give --vertex-tolerance D)"])
+    from squeezeroll.reports.report import probe_words
+    rows.append(["vertex errors that change no outcome (probe, not a certificate)",
+                 probe_words(t["probe"], u) + "."])
+    add(table(["check", "result"], rows, left=(0, 1)))
+
+    # ---------------------------------------------------------------- simulation
+    add("<h2 id='simulation'>Simulation</h2>")
+    sim = d.get("simulation")
+    if sim is None:
+        add("<p>Not run (give <code>--simulate</code>).</p>")
+    elif not sim["available"]:
+        add(f"<p><b>Simulation unavailable:</b> {esc(sim['reason'])}.</p>")
+    elif sim.get("error"):
+        add(f"<p><b>Simulation failed</b> ({esc(sim['function'])}): {esc(sim['error'])}</p>")
+    else:
+        verdict = {True: "every start ends where the plan says", False: "NOT every start ends where the plan says",
+                   None: "no verdict returned"}[sim["ok"]]
+        add(f"<p>{esc(sim['function'])}: {len(sim['per_start'])} starts in {num(sim['time_s'], 3)} s; "
+            f"{esc(verdict)}."
+            + (f" Meshcat replay: {link(sim['html'], sim['html'])}." if sim["html"] else " No meshcat replay written.")
+            + "</p>")
+        rows = sim["per_start"]
+        cols = [k for k in dict.fromkeys(k for r in rows for k in r)
+                if all(not isinstance(r.get(k), (list, dict)) for r in rows)][:10]
+        inner = table(cols, [[r.get(k) for k in cols] for r in rows]) if rows and cols else "<p>(no per-start rows)</p>"
+        if sim["html"]:
+            add(f"<div class='side'><div>{inner}</div><div><iframe src='{esc(sim['html'])}' title='meshcat replay' "
+                "style='width:100%;height:420px;border:1px solid #ccc'></iframe></div></div>")
+        else:
+            add(inner)
+
+    # ---------------------------------------------------------------- files
+    add("<h2 id='files'>Files</h2><ul>")
+    for href, what in (("report.json", "every number on this page"), (plan["file"], "the plan"),
+                       (cert["file"], "its certificate"), (lf["file"], "the least-friction plan"),
+                       (d["input"]["copy"], "the part file (copy)")):
+        add(f"<li>{link(href, href)}: {esc(what)}</li>")
+    add("</ul>")
+    add(f"<p class='small'>Options: {esc(', '.join(f'{k}={v}' for k, v in cfg.items()))}. Made in "
+        f"{d['time_s']:.1f} s.</p>")
+    return page(f"{p['name']}: squeeze-roll report", "\n".join(B))
+
+
+def render_index(rows, title, config):
+    """The batch index page: one row per part (rows: dicts from reports.batch)."""
+    options = ", ".join(f"{k}={v}" for k, v in config.items())
+    body = [f"<h1>{esc(title)}</h1>",
+            f"<p class='small'>{len(rows)} part files; options: {esc(options)}. Also as "
+            f"{link('index.csv', 'index.csv')}.</p>"]
+    trs = []
+    for r in rows:
+        name = Raw(link(r["report"], r["file"]) if r.get("report") else esc(r["file"]))
+        if r["status"] == "error":
+            trs.append([name, Raw(f"<span class='verdict bad'>error</span> {esc(r['error'])}"), "-", "-", "-", "-",
+                        "-", "-"])
+            continue
+        verdict = verdict_badge(r["certified"], r.get("mu_judged", True))
+        trs.append([name, Raw(verdict), r["units"], r["states"], Raw(f"<code>{esc(r['plan'])}</code>"),
+                    r["plan_length"], r["mu_required"],
+                    Raw(f"{num(r['mu_min'])} (<code>{esc(r['mu_min_plan'])}</code>)")])
+    body.append(table(["part", "certified", "units", "states", "plan", "length", "mu needed", "minimum mu (plan)"],
+                      trs, left=(0, 1, 4, 7)))
+    return page(title, "\n".join(body))

@@ -1,0 +1,238 @@
+"""Part reports (reports/report.py, report_figures.py, report_html.py, report_simulation.py) and the
+``report`` / ``demo`` commands.
+
+Truth (CONVENTIONS.md, worked examples): the trapezoid [[0,0],[5,0],[4,2],[0.5,2.5]] has four
+states, X_rev = 26.642223, and with start any a minimum friction coefficient of 13/9; its
+shortest plan (grasp squeeze and one roll) therefore needs at least 13/9 > 1.
+"""
+import json
+import re
+import shutil
+from html.parser import HTMLParser
+from importlib import resources
+from pathlib import Path
+
+import pytest
+
+from squeezeroll.models.errors import SqueezeRollError
+from squeezeroll.reports import report_figures
+from squeezeroll.reports.report import ReportConfig, make_report
+from squeezeroll.reports.report_simulation import run_simulation
+from squeezeroll.tools.cli import main
+
+TOL_MU = 1e-6
+TOL_LEN = 1e-6
+PARTS = resources.files("squeezeroll.models").joinpath("parts")
+TRAPEZOID = str(PARTS.joinpath("trapezoid.json"))
+RECTANGLE = str(PARTS.joinpath("rectangle.json"))
+
+
+def fake_simulator(plan, *, out_dir, progress=False):
+    """Stands in for squeezeroll.trajectories: one row per start and a replay page."""
+    (Path(out_dir) / "replay.html").write_text("<!DOCTYPE html><html><body><p>replay</p></body></html>")
+    return {"ok": True, "per_start": [{"start": i, "final_state": 0, "ok": True} for i in range(3)]}
+
+
+@pytest.fixture(scope="module")
+def trapezoid(tmp_path_factory):
+    out = tmp_path_factory.mktemp("report") / "trapezoid"
+    rep = make_report(TRAPEZOID, out, ReportConfig(mu_available=1.5, simulate=True),
+                      simulator=(fake_simulator, "tests.fake_simulator"))
+    return rep
+
+
+class Links(HTMLParser):
+    def __init__(self):
+        super().__init__()
+        self.urls = []
+
+    def handle_starttag(self, tag, attrs):
+        for k, v in attrs:
+            if k in ("src", "href") and v:
+                self.urls.append(v)
+
+
+def test_report_writes_every_file(trapezoid):
+    out = trapezoid.out_dir
+    for name in ("index.html", "report.json", "plan.json", "certificate.json", "least_friction_plan.json",
+                 "part/trapezoid.json", "simulation/replay.html"):
+        assert (out / name).is_file(), name
+    for fig in trapezoid.data["figures"].values():
+        assert (out / fig).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert not list(out.rglob(".*.tmp"))  # atomic writes leave no temporary files
+
+
+def test_report_numbers_match_the_worked_example(trapezoid):
+    d = json.loads((trapezoid.out_dir / "report.json").read_text())
+    assert d["schema"] == "squeezeroll.report/1"
+    assert len(d["mechanics"]["states"]) == 4
+    assert d["mechanics"]["X_rev"] == pytest.approx(26.642223, abs=TOL_LEN)
+    assert d["friction"]["mu_min"] == pytest.approx(13 / 9, abs=TOL_MU)
+    # The plan's need is the largest per-state need in the certificate, at least the part's minimum.
+    need = max(e["mu_required"] for r in d["certificate"]["rolls"] for e in r["per_state"])
+    assert d["friction"]["mu_required"] == pytest.approx(need, abs=TOL_MU)
+    assert d["friction"]["mu_required"] >= 13 / 9 - TOL_MU
+    assert d["verdict"]["certified"] is True  # 1.5 > 13/9 and the replay holds
+    assert d["plan"]["length"] == 2 and d["plan"]["start"] == "any"
+    assert d["part"]["units"] == "um" and len(d["part"]["edges"]) == 4
+    s0 = d["mechanics"]["states"][0]  # thresholds from the state at 0: 6.271602, 8.821112, ... and -4.5, ...
+    assert s0["thresholds_positive"][:2] == pytest.approx([6.271602, 8.821112], abs=TOL_LEN)
+    assert s0["thresholds_negative"][0] == pytest.approx(-4.5, abs=TOL_LEN)
+
+
+def test_report_page_is_self_contained(trapezoid):
+    out = trapezoid.out_dir
+    text = (out / "index.html").read_text()
+    parser = Links()
+    parser.feed(text)
+    assert parser.urls
+    for url in parser.urls:
+        assert not re.match(r"^[a-z][a-z0-9+.-]*:", url, re.I) and not url.startswith("//"), url  # relative only
+        if url.startswith("#"):
+            continue
+        target = (out / url).resolve()
+        assert target.is_relative_to(out.resolve()) and target.exists(), url
+    assert "<script" not in text.lower() and "@import" not in text
+
+
+def test_report_page_shows_the_verdict_and_numbers(trapezoid):
+    text = (trapezoid.out_dir / "index.html").read_text()
+    assert "CERTIFIED" in text and "NOT CERTIFIED" not in text
+    assert "1.44444" in text           # the part's minimum friction coefficient, 13/9
+    assert "x (um)" in text            # units on the tables
+    assert "simulation/replay.html" in text and "tests.fake_simulator" in text
+
+
+def test_report_simulation_rows(trapezoid):
+    sim = trapezoid.data["simulation"]
+    assert sim["available"] and sim["ok"] is True and len(sim["per_start"]) == 3
+    assert sim["html"] == "simulation/replay.html"
+
+
+def test_simulation_unavailable_is_said(tmp_path, monkeypatch):
+    import squeezeroll.reports.report_simulation as rs
+    monkeypatch.setattr(rs, "SIMULATOR_NAMES", ("no_such_simulator",))
+    sim = run_simulation(None, None, tmp_path / "sim")
+    assert sim["available"] is False and "no plan simulator" in sim["reason"]
+    assert not (tmp_path / "sim").exists()
+
+
+def test_simulation_failure_is_reported_not_raised(trapezoid, tmp_path):
+    from squeezeroll.reports.report_html import render_report
+
+    def broken(plan, *, out_dir):
+        raise RuntimeError("solver diverged")
+    sim = run_simulation(None, None, tmp_path / "sim", simulator=(broken, "tests.broken"))
+    assert sim["available"] and sim["ok"] is False and sim["error"] == "RuntimeError: solver diverged"
+    data = dict(trapezoid.data, simulation=sim)
+    assert "Simulation failed</b> (tests.broken): RuntimeError: solver diverged" in render_report(data)
+
+
+def test_tolerance_probe_ladder():
+    from squeezeroll.models.mechanics import Mechanics
+    from squeezeroll.models.part import load_part
+    from squeezeroll.planner.plan import make_plan
+    from squeezeroll.reports.report import TOLERANCE_PROBE_STEPS, tolerance_probe
+    # The trapezoid's edge orientation [1, 0] has its upper contact exactly above the end of the
+    # flat edge (a vertical contact line, CONVENTIONS.md): any vertex error can make it a state or
+    # not, so even the smallest probe fails at the grasp squeeze (operation 1).
+    part = load_part(TRAPEZOID)
+    mech = Mechanics(part.hull)
+    pr = tolerance_probe(make_plan(part, mech=mech), mech, 120)
+    assert pr["passes_up_to"] is None and pr["failed_at"] == pytest.approx(pr["probe"] / 2 ** (TOLERANCE_PROBE_STEPS - 1))
+    assert list(pr["first_failing_operation"]) == ["1"] and len(pr["rungs"]) == 1
+    # The Fig. 6 pentagon has no such orientation: every rung passes, up to 1 % of its size.
+    part = load_part(str(PARTS.joinpath("pentagon_fig6.json")))
+    mech = Mechanics(part.hull)
+    pr = tolerance_probe(make_plan(part, mech=mech), mech, 120)
+    assert pr["passes_up_to"] == pr["probe"] and pr["failed_at"] is None
+    assert len(pr["rungs"]) == TOLERANCE_PROBE_STEPS
+
+
+def test_bad_part_writes_nothing(tmp_path):
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"units": "um", "vertices": [[0, 0], [1, 0]]}')
+    out = tmp_path / "out"
+    with pytest.raises(SqueezeRollError, match=r"bad.json: 'vertices' needs at least 3 distinct points; given 2"):
+        make_report(str(bad), out)
+    assert not out.exists()
+
+
+def test_report_never_overwrites_its_input(tmp_path):
+    src = tmp_path / "report.json"
+    shutil.copy(TRAPEZOID, src)
+    with pytest.raises(SqueezeRollError, match=r"report.json: is inside the report folder"):
+        make_report(str(src), tmp_path)
+    assert src.read_text() == Path(TRAPEZOID).read_text()
+
+
+def test_report_refuses_a_folder_of_other_files(tmp_path):
+    (tmp_path / "notes.txt").write_text("mine")
+    with pytest.raises(SqueezeRollError, match=r"holds files that are not a report's \(notes.txt\)"):
+        make_report(TRAPEZOID, tmp_path)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["notes.txt"]
+
+
+def test_config_is_validated():
+    with pytest.raises(SqueezeRollError, match=r"--mu must be a positive number; given -0.2"):
+        ReportConfig(mu_available=-0.2)
+    with pytest.raises(SqueezeRollError, match=r"--start must be 'any' or 'edges'; given 'all'"):
+        ReportConfig(start="all")
+
+
+def test_plan_drawing_has_a_column_per_operation(tmp_path):
+    from squeezeroll.models.mechanics import Mechanics
+    from squeezeroll.models.part import load_part
+    from squeezeroll.planner.plan import make_plan
+    part = load_part(TRAPEZOID)
+    mech = Mechanics(part.hull)
+    for start in ("any", "edges"):
+        plan = make_plan(part, start=start, mech=mech)
+        drawn = report_figures.plot_plan(part, mech, plan, tmp_path / f"{start}.png", title="t")
+        assert (tmp_path / f"{start}.png").stat().st_size > 1000
+        # start any: the states after the grasp squeeze, then one column per roll
+        assert drawn["columns"] == (1 + plan.length if start == "edges" else plan.length)
+        # start edges: a column for every edge orientation (8) then one per operation.
+        assert drawn["rows"] == (8 if start == "edges" else 4)
+
+
+# ------------------------------------------------------------------------------ command line
+def test_cli_report_negative_verdict_and_json(tmp_path, capsys):
+    out = tmp_path / "rect"
+    status = main(["report", RECTANGLE, "--mu", "1.0", "-o", str(out), "--json"])
+    d = json.loads(capsys.readouterr().out)
+    # The 30 x 10 rectangle rolled from its long edge needs cot(atan(10/30)) = 3 > 1: not certified.
+    assert status == 1 and d["exit_status"] == 1 and d["certified"] is False
+    assert d["mu_required"] == pytest.approx(3.0, abs=TOL_MU)
+    assert any("needs mu = 3 > 1" in r for r in d["reasons"])
+    assert Path(d["html"]).is_file()
+
+
+def test_cli_bad_input_is_one_line_and_status_2(tmp_path, capsys):
+    assert main(["report", str(tmp_path / "missing.json"), "-o", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err[-1].endswith("missing.json: no such file.") and "Traceback" not in "".join(err)
+    assert main(["report", "-o", str(tmp_path / "o")]) == 2
+    assert "give either a part file or --batch" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as exc:
+        main(["report", TRAPEZOID, "--mu", "-1", "-o", str(tmp_path / "o")])
+    assert exc.value.code == 2
+
+
+def test_cli_help_has_examples(capsys):
+    for cmd in ("report", "demo"):
+        with pytest.raises(SystemExit) as exc:
+            main([cmd, "--help"])
+        assert exc.value.code == 0
+        assert "Example" in capsys.readouterr().out
+
+
+def test_demo(tmp_path, capsys):
+    out = tmp_path / "demo"
+    status = main(["demo", "-o", str(out), "-q", "--no-simulate"])
+    lines = capsys.readouterr().out.strip().splitlines()
+    assert status == 0
+    assert Path(lines[-1]) == (out / "index.html").resolve() and Path(lines[-1]).is_file()
+    d = json.loads((out / "report.json").read_text())
+    assert d["part"]["name"] == "pentagon_fig6" and len(d["mechanics"]["states"]) == 10
+    assert d["verdict"]["certified"] and d["tolerance"]["certified_tolerance"]["failures"] == 0
