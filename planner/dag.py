@@ -17,7 +17,7 @@ class Steps:
     (x = 0 and margin = inf for a squeeze).  ``positions(src)`` gives the set before (F
     values, or None for the unknown orientation before a grasp squeeze).
     """
-    problem: "Problem"
+    problem: object  # planner.problem.Problem
     src: np.ndarray
     dst: np.ndarray
     layer: np.ndarray
