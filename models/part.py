@@ -3,10 +3,11 @@
 A part file is JSON ``{"name", "units", "vertices": [[x, y], ...]}`` with optional
 ``thickness`` (part units; default one tenth of the hull's bounding-box diagonal, a thin
 MEMS plate) and ``density`` (kg/m^3; default 2329, silicon).  A CSV file holds ``x,y``
-rows and needs its units from the caller (``--units``); DXF, SVG and STL outlines are read by models/formats.py.  Loaders dispatch on the file
+rows and needs its units from the caller (``--units``); DXF, SVG and STL outlines are read by models/format_*.py.  Loaders dispatch on the file
 extension through one table; paths are kept as given for messages.
 """
 import csv
+import importlib
 import json
 import math
 from dataclasses import dataclass, field
@@ -138,17 +139,17 @@ def _is_number(text):
     return True
 
 
-def _format_loader(name):
-    """A loader of models/formats.py, imported when first used (formats imports this module)."""
+def _format_loader(module, name):
+    """A CAD loader (models/format_*.py), imported when first used: those modules build
+    their Part with this one, and most runs read JSON only."""
     def load(path, units):
-        from squeezeroll.models import formats
-        return getattr(formats, name)(path, units)
+        return getattr(importlib.import_module(f"squeezeroll.models.{module}"), name)(path, units)
     return load
 
 
 #: Loader for each file extension: (path, units or None) -> Part.
-LOADERS = {".json": _load_json, ".csv": _load_csv, ".dxf": _format_loader("load_dxf"),
-           ".svg": _format_loader("load_svg"), ".stl": _format_loader("load_stl")}
+LOADERS = {".json": _load_json, ".csv": _load_csv, ".dxf": _format_loader("format_dxf", "load_dxf"),
+           ".svg": _format_loader("format_svg", "load_svg"), ".stl": _format_loader("format_stl", "load_stl")}
 
 
 def load_part(path, *, units=None):

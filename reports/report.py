@@ -216,8 +216,8 @@ def make_report(part_path, out_dir, config=ReportConfig(), *, progress=False, si
     Raises SqueezeRollError for a bad part file or option (nothing written then)."""
     from tqdm import tqdm
 
-    from squeezeroll.models.formats import load_any_part
     from squeezeroll.models.mechanics import Mechanics
+    from squeezeroll.models.part import load_part
     from squeezeroll.planner.plan import make_plan
     from squeezeroll.planner.plan_file import plan_to_dict, tool_version, write_plan
     from squeezeroll.reports import report_figures as figs
@@ -237,7 +237,7 @@ def make_report(part_path, out_dir, config=ReportConfig(), *, progress=False, si
 
     try:
         step("part")
-        part = load_any_part(part_path, units=config.units)
+        part = load_part(part_path, units=config.units)
         mech = Mechanics(part.hull)
         stroke = config.stroke or mech.X_rev
         bar.update()

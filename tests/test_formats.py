@@ -1,4 +1,4 @@
-"""DXF, SVG and STL part files (models/formats.py), each from small real files made here.
+"""DXF, SVG and STL part files (models/format_*.py), each from small real files made here.
 
 Truth: the 3 x 1 rectangle of CONVENTIONS.md drawn in each format has the hull
 [[0,0],[3,0],[3,1],[0,1]] (vertex 0 smallest x then y, counter-clockwise) in the file's units.
@@ -10,7 +10,10 @@ import numpy as np
 import pytest
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.models.formats import FORMAT_LOADERS, load_any_part, load_dxf, load_stl, load_svg
+from squeezeroll.models.format_dxf import load_dxf
+from squeezeroll.models.format_stl import load_stl
+from squeezeroll.models.format_svg import load_svg
+from squeezeroll.models.part import LOADERS, load_part
 
 RECT = np.array([[0.0, 0.0], [3.0, 0.0], [3.0, 1.0], [0.0, 1.0]])
 TOL = 1e-9
@@ -333,10 +336,10 @@ def test_stl_broken_files(tmp_path):
 
 # ------------------------------------------------------------------------------ dispatch
 def test_dispatch_by_extension_and_missing_file(tmp_path):
-    assert set(FORMAT_LOADERS) == {".dxf", ".svg", ".stl"}
+    assert {".dxf", ".svg", ".stl"} <= set(LOADERS)
     path = svg(tmp_path, "UPPER.SVG", '<polygon points="0,0 3,0 3,1 0,1"/>')
-    assert load_any_part(path).units == "mm"
+    assert load_part(path).units == "mm"
     with pytest.raises(SqueezeRollError, match=r"missing.stl: no such file"):
-        load_any_part(str(tmp_path / "missing.stl"), units="mm")
+        load_part(str(tmp_path / "missing.stl"), units="mm")
     with pytest.raises(SqueezeRollError, match=r"part.step: unknown part format '.step'; use one of .*\.dxf"):
-        load_any_part(str(tmp_path / "part.step"))
+        load_part(str(tmp_path / "part.step"))
