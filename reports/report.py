@@ -198,7 +198,7 @@ def tolerance_probe(plan, mech, samples):
 
 def _plan_friction_closed_form(plan, mech):
     """Closed-form need per roll (max over the set before it) of a plan."""
-    from squeezeroll.verify.contact_wrench import roll_friction_closed_form
+    from squeezeroll.verify.roll_friction import roll_friction_closed_form
     out, sets = [], [None] + list(plan.sets)
     for i, op in enumerate(plan.operations):
         if op["op"] != "roll":

@@ -8,7 +8,7 @@ from squeezeroll.models.hull import convex_hull
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.random_part import random_polygon
 from squeezeroll.verify.closed_form import FrictionTable
-from squeezeroll.verify.contact_wrench import roll_friction_closed_form
+from squeezeroll.verify.roll_friction import roll_friction_closed_form
 
 TOL_MU = 1e-9
 RECT = np.array([[0, 0], [3, 0], [3, 1], [0, 1]], float)

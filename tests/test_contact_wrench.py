@@ -1,4 +1,5 @@
-"""verify/contact_wrench.py: the friction program on the Drake scene against hand-derived optima."""
+"""verify/contact_wrench.py and verify/roll_friction.py: the friction program on the Drake scene, at single
+poses and along rolls, against hand-derived optima."""
 import math
 from dataclasses import replace
 
@@ -9,8 +10,8 @@ from squeezeroll.models.drake_scene import build_scene, pose_scene
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part
-from squeezeroll.verify.contact_wrench import (FrictionOptions, FrictionProgram, find_contacts, min_friction_at,
-                                               roll_friction, roll_friction_closed_form, roll_pieces)
+from squeezeroll.verify.contact_wrench import FrictionOptions, FrictionProgram, find_contacts, min_friction_at
+from squeezeroll.verify.roll_friction import roll_friction, roll_friction_closed_form, roll_pieces
 
 #: Relative accuracy of every friction bound (the bisection's bracket is 5e-7 wide).
 TOL_MU = 1e-6

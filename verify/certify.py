@@ -20,7 +20,8 @@ import numpy as np
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.planner.plan_file import tool_version
 from squeezeroll.planner.replay import replay, start_orientations
-from squeezeroll.verify.contact_wrench import FrictionOptions, roll_friction, roll_friction_closed_form
+from squeezeroll.verify.contact_wrench import FrictionOptions
+from squeezeroll.verify.roll_friction import roll_friction, roll_friction_closed_form
 from squeezeroll.verify.tolerance import check_vertex_tolerance
 
 SCHEMA_ID = "squeezeroll.certificate/1"

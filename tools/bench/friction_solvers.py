@@ -17,7 +17,8 @@ import numpy as np
 from squeezeroll.models.drake_scene import build_scene, pose_scene
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part
-from squeezeroll.verify.contact_wrench import FrictionOptions, FrictionProgram, find_contacts, roll_pieces
+from squeezeroll.verify.contact_wrench import FrictionOptions, FrictionProgram, find_contacts
+from squeezeroll.verify.roll_friction import roll_pieces
 
 
 def configurations(rng, parts, rolls):
