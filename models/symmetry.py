@@ -12,7 +12,9 @@ import math
 
 import numpy as np
 
-#: Relative tolerance on lengths and absolute tolerance (rad) on angles for a symmetry.
+#: Relative tolerance on lengths and absolute tolerance (rad) on angles for a symmetry.  A part
+#: symmetric to within it is treated as symmetric: telling its orientations apart would need
+#: rolls placed within ~1e-7 of the stroke of a threshold, which no gripper can do.
 SYM_TOL = 1e-7
 
 
