@@ -38,6 +38,20 @@ def _umask():
     return mask
 
 
+def read_json(path, *, what="JSON file"):
+    """The data of a JSON file; a missing, unreadable or invalid file is a SqueezeRollError naming
+    it (``what`` says what the file should have been)."""
+    where = str(path)
+    try:
+        return json.loads(Path(path).read_text())
+    except FileNotFoundError:
+        raise SqueezeRollError(f"{where}: no such file.") from None
+    except json.JSONDecodeError as exc:
+        raise SqueezeRollError(f"{where}: not valid JSON ({exc.msg} at line {exc.lineno}); is it a {what}?") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise SqueezeRollError(f"{where}: cannot read the file ({exc.__class__.__name__}).") from None
+
+
 def write_json(path, obj):
     """Write ``obj`` as indented JSON, atomically."""
     write_atomic(path, json.dumps(obj, indent=2, allow_nan=False) + "\n")

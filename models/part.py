@@ -8,7 +8,6 @@ extension through one table; paths are kept as given for messages.
 """
 import csv
 import importlib
-import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -16,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from squeezeroll.models.errors import SqueezeRollError
+from squeezeroll.models.files import read_json
 from squeezeroll.models.hull import convex_hull
 from squeezeroll.models.units import canonical_unit
 
@@ -91,10 +91,7 @@ def _positive(value, key, where):
 
 
 def _load_json(path, units):
-    try:
-        data = json.loads(Path(path).read_text())
-    except json.JSONDecodeError as exc:
-        raise SqueezeRollError(f"{path}: not valid JSON ({exc.msg} at line {exc.lineno}).") from None
+    data = read_json(path, what="part file")
     if not isinstance(data, dict):
         raise SqueezeRollError(f"{path}: a part file must be a JSON object with 'units' and 'vertices'.")
     if "vertices" not in data:

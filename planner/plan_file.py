@@ -9,12 +9,11 @@ import json
 import math
 from functools import lru_cache
 from importlib import metadata, resources
-from pathlib import Path
 
 import numpy as np
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.models.files import write_json
+from squeezeroll.models.files import read_json, write_json
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part
 from squeezeroll.planner.plan import SCHEMA_ID, Plan
@@ -82,15 +81,7 @@ def read_plan(path):
     import jsonschema
 
     where = str(path)
-    try:
-        data = json.loads(Path(path).read_text())
-    except FileNotFoundError:
-        raise SqueezeRollError(f"{where}: no such file.") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise SqueezeRollError(f"{where}: cannot read the file ({exc.__class__.__name__}).") from None
-    except json.JSONDecodeError as exc:
-        raise SqueezeRollError(f"{where}: not valid JSON ({exc.msg} at line {exc.lineno}); is it a plan file?") \
-            from None
+    data = read_json(path, what="plan file")
     if not isinstance(data, dict) or data.get("schema") != SCHEMA_ID:
         got = data.get("schema") if isinstance(data, dict) else type(data).__name__
         raise SqueezeRollError(f"{where}: 'schema' must be {SCHEMA_ID!r}; given {got!r}.")

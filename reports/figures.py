@@ -57,12 +57,13 @@ def bundled_part(name):
     return load_part(str(path))
 
 
-def _figure(w, h):
+def new_figure(w, h):
     """A figure w x h inches (no pyplot: nothing global, any backend)."""
     return Figure(figsize=(w, h), dpi=DPI)
 
 
-def _save(fig, path):
+def save_png(fig, path):
+    """Write ``fig`` to ``path`` as PNG, atomically; returns the path."""
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=DPI, bbox_inches="tight")
     write_atomic(path, buf.getvalue())
@@ -211,7 +212,7 @@ def plot_fig1(path, *, seed=2002):
     labels = [f"[{e},{j}]" for e, j in mech.state_label]
     rolls = plan.operations[1:]
     cols, arrows = plan_columns(mech, mech.theta_S, labels, rolls, "after the\ngrasp squeeze s")
-    fig = _figure(6.2, 5.6)
+    fig = new_figure(6.2, 5.6)
     ax = fig.add_subplot(1, 1, 1)
     draw_plan_columns(ax, part.hull, cols, arrows)
     roll_text = ", ".join(f"r_{op['x']:.2f}" for op in rolls)
@@ -221,7 +222,7 @@ def plot_fig1(path, *, seed=2002):
              f"{len(plan.final_states)} orientations half a turn apart (right), which parallel jaws cannot tell "
              f"apart. Plan {plan.paper_notation()}: {plan.length} operations counting the grasp squeeze (start "
              f"any), {len(rolls)} after it. Labels [e, j]: edge e flat on jaw j; the dot marks vertex 0.", width=100)
-    _save(fig, path)
+    save_png(fig, path)
     return {"index": index, "seed": seed, "states": int(mech.m), "plan": plan.paper_notation(),
             "length": plan.length, "rolls": len(rolls), "final_states": plan.final_states,
             "edges_length": shortest_length(Problem(mech, start="edges"))}
@@ -250,7 +251,7 @@ def plot_fig2(path, part=None, *, samples=4000):
     theta = np.unique(np.concatenate([theta, mech.theta_E, mech.theta_M % (2 * math.pi)]))
     t0 = mech.thresholds(mech.theta_S[0], 0.0, mech.X_rev)
     xs = [0.5 * (t0[0] + t0[1]), 0.5 * (t0[1] + t0[2])]
-    fig = _figure(5.0, 6.4)
+    fig = new_figure(5.0, 6.4)
     axes = fig.subplots(3, 1, sharex=True)
     ax = axes[0]
     ax.plot(theta, mech.jaw_distance(theta), color="k")
@@ -284,7 +285,7 @@ def plot_fig2(path, part=None, *, samples=4000):
     _pi_ticks(ax, "x", 2.0)
     ax.set_xlim(0, 2 * math.pi)
     fig.align_ylabels(axes)
-    _save(fig, path)
+    save_png(fig, path)
     return {"part": part.name, "states": int(mech.m), "X_rev": mech.X_rev, "rolls": xs}
 
 
@@ -343,7 +344,7 @@ def plot_fig5(path, part=None):
     labels = [f"[{e},{j}]" for e, j in mech.edge_orientation_label]
     K = len(mech.theta_E)
     stable = set(mech.state_E.tolist())
-    fig = _figure(7.2, 6.0)
+    fig = new_figure(7.2, 6.0)
     gs = fig.add_gridspec(2, 3, height_ratios=[2.3, 1.0], hspace=0.12, wspace=0.05)
     ax = fig.add_subplot(gs[0, :])
     # Nodes evenly spaced on a circle in theta order, clockwise from the top.
@@ -442,7 +443,7 @@ def plot_fig5(path, part=None):
              f"({'to the left' if x > 0 else 'to the right'}; red marker: the jaw point that first touched the "
              "part), the part rolls on both jaws without slip, then the squeeze that ends every roll settles it. "
              "Vertex numbers as in the part file's hull.", width=120)
-    _save(fig, path)
+    save_png(fig, path)
     return {"part": part.name, "edge_orientations": K, "states": int(mech.m), "roll_maps": len(maps),
             "roll": x, "from": list(mech.state_label[s0]), "to": list(mech.state_label[s1])}
 
@@ -470,7 +471,7 @@ def plot_fig6(path, *, seed=2002):
     plan_any = make_plan(part, start="any", mech=mech)
     labels = [f"[{e},{j}]" for e, j in mech.edge_orientation_label]
     cols, arrows = plan_columns(mech, mech.theta_E, labels, plan.operations, "start: every\nedge orientation")
-    fig = _figure(8.2, 7.4)
+    fig = new_figure(8.2, 7.4)
     gs = fig.add_gridspec(1, 2, width_ratios=[1.0, 3.2], wspace=0.02)
     ax = fig.add_subplot(gs[0, 0])
     V = part.hull
@@ -497,7 +498,7 @@ def plot_fig6(path, *, seed=2002):
              f"From an unknown orientation (start any) the grasp squeeze comes first: "
              f"{plan_any.paper_notation()}, {plan_any.length} operations. Final states "
              f"{plan.final_states}, half a turn apart.", width=130)
-    _save(fig, path)
+    save_png(fig, path)
     bundled = bundled_part("pentagon_fig6")
     same = bundled.n == part.n and np.allclose(bundled.hull, part.hull, atol=1e-3)
     return {"index": index, "seed": seed, "searched": searched, "states": int(mech.m),
@@ -520,7 +521,7 @@ def plot_fig7(summary, out_dir):
     sizes = summary["sizes"]
     top = summary["max_length"]
     cmap = _cmap("viridis")
-    fig = _figure(3.4 * len(roll_sets) + 1.3, 2.9 * len(starts))
+    fig = new_figure(3.4 * len(roll_sets) + 1.3, 2.9 * len(starts))
     axes = np.atleast_2d(fig.subplots(len(starts), len(roll_sets), sharex=True, sharey=True, squeeze=False))
     k = np.arange(0, top + 1)
     for r, start in enumerate(starts):
@@ -542,8 +543,8 @@ def plot_fig7(summary, out_dir):
                        title="vertices")
     fig.suptitle(f"Fig. 7 (recomputed): CDF of the shortest plan length, {summary['samples']} random "
                  f"polygons per n (seed {summary['seed']})", fontsize=9)
-    p7 = _save(fig, out / "fig7.png")
-    fig = _figure(5.2, 3.6)
+    p7 = save_png(fig, out / "fig7.png")
+    fig = new_figure(5.2, 3.6)
     ax = fig.add_subplot(1, 1, 1)
     ns = np.array(sizes)
     lin = {row["n"]: row for row in summary["linear"]}
@@ -561,7 +562,7 @@ def plot_fig7(summary, out_dir):
     ax.set_xticks(ns)
     ax.set_title("The paper's linear plan vs the shortest plan")
     ax.legend(loc="upper left", frameon=False)
-    pl = _save(fig, out / "fig7_linear.png")
+    pl = save_png(fig, out / "fig7_linear.png")
     return p7, pl
 
 

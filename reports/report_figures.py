@@ -8,33 +8,19 @@ The plan drawing (the paper's Fig. 1: the possible orientations before and after
 operation, with the transitions as arrows) reuses ``reports.figures.plan_columns`` and
 ``draw_plan_columns`` when that module has them, and a small local copy otherwise.
 """
-import io
 import math
 
 import numpy as np
-from matplotlib.figure import Figure
 from matplotlib.patches import Polygon, Rectangle
 
-from squeezeroll.models.files import write_atomic
-from squeezeroll.reports.figures import PAPER_RC, draw_plan_columns, plan_columns
+from squeezeroll.reports.figures import PAPER_RC, draw_plan_columns, new_figure, plan_columns, save_png
 
-DPI = 150
 PART_FACE, PART_EDGE, JAW_COLOR = "#c9d6e8", "#1f3b63", "#6b6b6b"
 
 
 def _rc():
     import matplotlib
     return matplotlib.rc_context(PAPER_RC)
-
-
-def _figure(w, h):
-    return Figure(figsize=(w, h), dpi=DPI)
-
-
-def _save(fig, path):
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=DPI, bbox_inches="tight")
-    write_atomic(path, buf.getvalue())
 
 
 def _state_colors(m):
@@ -79,7 +65,7 @@ def plot_part(part, path):
     """The part's input vertices and its convex hull with vertex and edge numbers (part frame)."""
     with _rc():
         V, P = part.hull, part.vertices
-        fig = _figure(4.6, 4.0)
+        fig = new_figure(4.6, 4.0)
         ax = fig.add_subplot(1, 1, 1)
         ax.add_patch(Polygon(V, closed=True, facecolor=PART_FACE, edgecolor=PART_EDGE, lw=1.2,
                              label=f"convex hull ({len(V)} vertices)"))
@@ -110,7 +96,7 @@ def plot_part(part, path):
         ax.set_ylabel(f"y ({part.units})")
         ax.set_title(f"{part.name}: the part and its convex hull (part frame)")
         ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), frameon=False)
-        _save(fig, path)
+        save_png(fig, path)
     return {"hull_vertices": int(len(V)), "input_vertices": int(len(P)), "off_hull": int(len(inside))}
 
 
@@ -126,7 +112,7 @@ def plot_functions(part, mech, path, *, samples=3000):
         u = part.units
         theta = np.linspace(0.0, 2 * math.pi, samples, endpoint=False)
         theta = np.unique(np.concatenate([theta, mech.theta_E, np.mod(mech.theta_M, 2 * math.pi)]))
-        fig = _figure(6.0, 5.0)
+        fig = new_figure(6.0, 5.0)
         ax, bx = fig.subplots(2, 1, sharex=True)
         d = mech.jaw_distance(theta)
         ax.plot(theta, d, color="k", label=r"jaw distance $d(\theta)$")
@@ -154,7 +140,7 @@ def plot_functions(part, mech, path, *, samples=3000):
         _pi_ticks(bx, "y", 0.0, 2 * math.pi)
         bx.set_xlim(0.0, 2 * math.pi)
         fig.align_ylabels([ax, bx])
-        _save(fig, path)
+        save_png(fig, path)
     return {"samples": int(len(theta))}
 
 
@@ -168,7 +154,7 @@ def plot_thresholds(part, mech, stroke, rolls, path):
         u = part.units
         m = mech.m
         colors = _state_colors(m)
-        fig = _figure(7.0, 1.2 + 0.32 * m)
+        fig = new_figure(7.0, 1.2 + 0.32 * m)
         ax = fig.add_subplot(1, 1, 1)
         for s in range(m):
             th = float(mech.theta_S[s])
@@ -203,7 +189,7 @@ def plot_thresholds(part, mech, stroke, rolls, path):
         ax.set_xlabel(f"upper-jaw translation x ({u}); x > 0 moves the jaw left, the part turns counter-clockwise")
         ax.set_ylabel("state before the roll")
         ax.set_title(f"Roll thresholds of every state within the stroke |x| <= {stroke:.4g} {u}")
-        _save(fig, path)
+        save_png(fig, path)
 
 
 # --------------------------------------------------------------------------- the plan (Fig. 1)
@@ -225,11 +211,11 @@ def plot_plan(part, mech, plan, path, *, title):
                 for k, col in enumerate(cols[1:], start=2):  # number the columns by operation
                     col.title = f"{k}:" + col.title.split(":", 1)[1]
         rows = max(len(c.thetas) for c in cols)
-        fig = _figure(max(3.0, 1.15 * len(cols) + 0.6), max(2.4, 0.62 * rows + 1.0))
+        fig = new_figure(max(3.0, 1.15 * len(cols) + 0.6), max(2.4, 0.62 * rows + 1.0))
         ax = fig.add_subplot(1, 1, 1)
         draw_plan_columns(ax, part.hull, cols, arrows)
         ax.set_title(title, fontsize=8.5)
-        _save(fig, path)
+        save_png(fig, path)
     return {"columns": len(cols), "rows": rows}
 
 
@@ -240,7 +226,7 @@ def plot_friction(part, mech, cert, path, *, mu_available=None, mu_min=None, tit
     with _rc():
         rolls = cert["rolls"]
         colors = _state_colors(max(mech.m, 1))
-        fig = _figure(max(4.5, 1.2 + 1.1 * len(rolls)), 3.4)
+        fig = new_figure(max(4.5, 1.2 + 1.1 * len(rolls)), 3.4)
         ax = fig.add_subplot(1, 1, 1)
         seen = set()
         top = 0.0
@@ -278,4 +264,4 @@ def plot_friction(part, mech, cert, path, *, mu_available=None, mu_min=None, tit
         ax.set_ylabel("friction coefficient needed (-)")
         ax.set_title(title or "Friction each roll needs from each orientation before it")
         ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
-        _save(fig, path)
+        save_png(fig, path)

@@ -37,7 +37,7 @@ from pathlib import Path
 import numpy as np
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.models.files import write_atomic, write_json
+from squeezeroll.models.files import read_json, write_atomic, write_json
 from squeezeroll.models.hull import REL_TOL, convex_hull
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.random_part import random_polygon
@@ -597,12 +597,7 @@ def sweep(config, out_dir, *, workers=None, scheduler=None, progress=True):
 def load_summary(path):
     """Read a fig7.json written by write_outputs."""
     where = str(path)
-    try:
-        data = json.loads(Path(path).read_text())
-    except FileNotFoundError:
-        raise SqueezeRollError(f"{where}: no such file.") from None
-    except json.JSONDecodeError as exc:
-        raise SqueezeRollError(f"{where}: not valid JSON ({exc.msg} at line {exc.lineno}).") from None
+    data = read_json(path, what=f"{FIG7_SCHEMA} file")
     if not isinstance(data, dict) or data.get("schema") != FIG7_SCHEMA:
         raise SqueezeRollError(f"{where}: not a {FIG7_SCHEMA} file.")
     return data
