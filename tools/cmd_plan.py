@@ -15,6 +15,7 @@ def cmd_info(args):
     part = load_part(args.part, units=args.units)
     mech = Mechanics(part.hull)
     stroke = args.stroke or mech.X_rev
+    window = min(stroke, mech.X_rev)  # outcomes repeat with period X_rev: list one period at most
     u = part.units
     info = {
         "part": part.name, "units": u, "hull": part.hull.tolist(), "notes": part.notes,
@@ -23,12 +24,13 @@ def cmd_info(args):
         "edge_orientations": [{"theta": float(t), "edge": e, "jaw": j, "stable": bool(k in set(mech.state_E))}
                               for k, (t, (e, j)) in enumerate(zip(mech.theta_E, mech.edge_orientation_label))],
         "states": [{"id": i, "theta": float(t), "edge": e, "jaw": j,
-                    "thresholds_positive": mech.thresholds(t, 0, stroke).tolist(),
-                    "thresholds_negative": mech.thresholds(t, -stroke, 0).tolist()[::-1]}
+                    "thresholds_positive": mech.thresholds(t, 0, window).tolist(),
+                    "thresholds_negative": mech.thresholds(t, -window, 0).tolist()[::-1]}
                    for i, (t, (e, j)) in enumerate(zip(mech.theta_S, mech.state_label))],
         "roll_sets": {"paper": int(len(paper_roll_set(mech))),
-                      "exact_cells": int(len(exact_cells(mech, mech.F_S, stroke).x)),
-                      "distinct_roll_maps": len(distinct_roll_maps(mech, stroke))},
+                      "exact_cells": int(len(exact_cells(mech, mech.F_S, window).x)),
+                      "distinct_roll_maps": len(distinct_roll_maps(mech, window))},
+        "thresholds_window": window,
     }
     if args.json:
         print(json.dumps(info, indent=2))
@@ -46,7 +48,8 @@ def cmd_info(args):
     for eo in info["edge_orientations"]:
         print(f"  [{eo['edge']}, {eo['jaw']}] theta = {eo['theta']:.6f} rad ({np.degrees(eo['theta']):8.3f} deg)"
               f"{'  state' if eo['stable'] else ''}")
-    print(f"states ({mech.m}), thresholds within stroke {_fmt(stroke)} {u}:")
+    print(f"states ({mech.m}), thresholds within {_fmt(window)} {u}"
+          + (" (one period X_rev; outcomes repeat beyond it):" if window < stroke else " (the stroke):"))
     for st in info["states"]:
         pos = ", ".join(_fmt(t) for t in st["thresholds_positive"][:4])
         neg = ", ".join(_fmt(t) for t in st["thresholds_negative"][:4])
