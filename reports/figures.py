@@ -30,8 +30,8 @@ from matplotlib.patches import Circle, FancyArrowPatch, Polygon, Rectangle
 
 from squeezeroll.models.files import write_atomic
 from squeezeroll.models.mechanics import Mechanics
+from squeezeroll.models.transitions import transition_graph
 from squeezeroll.models.part import load_part, make_part
-from squeezeroll.models.rollsets import distinct_roll_maps
 from squeezeroll.planner.plan import make_plan
 from squeezeroll.planner.problem import Problem
 from squeezeroll.planner.search import shortest_length
@@ -340,10 +340,11 @@ def plot_fig5(path, part=None):
     part = part or bundled_part("trapezoid")
     mech = Mechanics(part.hull)
     u = part.units
-    maps = distinct_roll_maps(mech, mech.X_rev)
+    graph = transition_graph(mech)
+    maps = graph.rolls
     labels = [f"[{e},{j}]" for e, j in mech.edge_orientation_label]
-    K = len(mech.theta_E)
-    stable = set(mech.state_E.tolist())
+    K = len(graph.nodes)
+    stable = {k for k, n in enumerate(graph.nodes) if n["state"] is not None}
     fig = new_figure(7.2, 6.0)
     gs = fig.add_gridspec(2, 3, height_ratios=[2.3, 1.0], hspace=0.12, wspace=0.05)
     ax = fig.add_subplot(gs[0, :])
@@ -351,21 +352,18 @@ def plot_fig5(path, part=None):
     ang = math.pi / 2 - 2 * math.pi * np.arange(K) / K
     P = np.column_stack([np.cos(ang), np.sin(ang)])
     node = 0.11  # node radius, axes units
-    for k in range(K):
-        if k in stable:
-            continue
-        s = int(mech.edge_orientation_base[k])
-        ax.add_patch(FancyArrowPatch(P[k], P[mech.state_E[s]], arrowstyle="-|>", mutation_scale=10, lw=1.1,
-                                     color="0.3", ls="--", shrinkA=11, shrinkB=11, connectionstyle="arc3,rad=0.2"))
-    # One arrow per ordered pair of states, labelled with the roll functions that take it.
+    # One arrow per squeeze, and one per ordered pair of nodes, labelled with the roll functions.
     pairs = {}
-    for c, (x, lo, hi, image) in enumerate(maps, start=1):
-        for s, t in enumerate(image):
-            if int(t) != s:
-                pairs.setdefault((s, int(t)), []).append(c)
+    for e in graph.edges:
+        if e.op == "squeeze":
+            ax.add_patch(FancyArrowPatch(P[e.src], P[e.dst], arrowstyle="-|>", mutation_scale=10, lw=1.1,
+                                         color="0.3", ls="--", shrinkA=11, shrinkB=11,
+                                         connectionstyle="arc3,rad=0.2"))
+        else:
+            pairs.setdefault((e.src, e.dst), []).append(e.roll + 1)
     rad = 0.18
     for (s, t), which in sorted(pairs.items()):
-        a, b = P[mech.state_E[s]], P[mech.state_E[t]]
+        a, b = P[s], P[t]
         ax.add_patch(FancyArrowPatch(a, b, arrowstyle="-|>", mutation_scale=10, lw=1.0, color="C0",
                                      shrinkA=11, shrinkB=11, connectionstyle=f"arc3,rad={rad}"))
         d = b - a
