@@ -21,12 +21,13 @@ part (documented per field).  The gripper model is SDFormat made from a template
 (``gripper_sdf_text``); ``models/gripper.sdf`` is the default one (``default_gripper_sdf_text``).
 """
 import math
-from dataclasses import asdict, dataclass, field, fields
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from squeezeroll.models.drake_part import part_convex, prism_inertia
+from squeezeroll.models.config import ConfigDict, check_positive
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.units import metres_per
 
@@ -38,35 +39,6 @@ DISCRETE_APPROXIMATIONS = ("sap", "tamsi", "similar", "lagged")
 
 
 # ----------------------------------------------------------------------------- configs
-def _check_positive(cls, name, value, *, allow_none=False, allow_zero=False):
-    if value is None and allow_none:
-        return
-    ok = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value) and \
-        (value >= 0 if allow_zero else value > 0)
-    if not ok:
-        want = "a non-negative" if allow_zero else "a positive"
-        extra = " or null" if allow_none else ""
-        raise SqueezeRollError(f"{cls}: '{name}' must be {want} number{extra}; given {value!r}.")
-
-
-class _ConfigDict:
-    """to_dict / from_dict for the flat config dataclasses (JSON-ready; unknown keys rejected)."""
-
-    def to_dict(self):
-        return asdict(self)
-
-    @classmethod
-    def from_dict(cls, data, *, where=None):
-        where = where or cls.__name__
-        if not isinstance(data, dict):
-            raise SqueezeRollError(f"{where}: must be an object of {cls.__name__} fields; given {type(data).__name__}.")
-        names = {f.name for f in fields(cls)}
-        unknown = sorted(set(data) - names)
-        if unknown:
-            raise SqueezeRollError(f"{where}: unknown {cls.__name__} field(s) {unknown}; use {sorted(names)}.")
-        return cls(**data)
-
-
 @dataclass(frozen=True)
 class GripperDims:
     """Resolved jaw box sizes, part units: length (x), thickness (y), width (z)."""
@@ -76,7 +48,7 @@ class GripperDims:
 
 
 @dataclass(frozen=True)
-class GripperConfig(_ConfigDict):
+class GripperConfig(ConfigDict):
     """The two jaws: boxes on prismatic joints with actuators.  Lengths in part units."""
     jaw_length: float | None = None     # part units, along x; None: 10 x the part's bounding-box diagonal
     jaw_thickness: float | None = None  # part units, along y; None: 0.5 x the part's bounding-box diagonal
@@ -86,8 +58,8 @@ class GripperConfig(_ConfigDict):
 
     def __post_init__(self):
         for name in ("jaw_length", "jaw_thickness", "jaw_width", "effort_limit_N"):
-            _check_positive("GripperConfig", name, getattr(self, name), allow_none=True)
-        _check_positive("GripperConfig", "jaw_density_kg_m3", self.jaw_density_kg_m3)
+            check_positive("GripperConfig", name, getattr(self, name), allow_none=True)
+        check_positive("GripperConfig", "jaw_density_kg_m3", self.jaw_density_kg_m3)
 
     def resolve(self, part):
         """GripperDims for ``part`` (part units), the ``None`` fields sized from the part."""
@@ -103,7 +75,7 @@ class GripperConfig(_ConfigDict):
 
 
 @dataclass(frozen=True)
-class ContactConfig(_ConfigDict):
+class ContactConfig(ConfigDict):
     """Contact between the jaws and the part (Drake MultibodyPlantConfig and proximity properties)."""
     mu_static: float = 1.0              # Coulomb friction of jaw-part contact, dimensionless
     mu_dynamic: float = 1.0             # dimensionless, <= mu_static
@@ -114,8 +86,8 @@ class ContactConfig(_ConfigDict):
     hydroelastic_modulus_Pa: float = 1e8  # Pa, the part's compliant hydroelastic modulus (hydroelastic models)
 
     def __post_init__(self):
-        _check_positive("ContactConfig", "mu_static", self.mu_static, allow_zero=True)
-        _check_positive("ContactConfig", "mu_dynamic", self.mu_dynamic, allow_zero=True)
+        check_positive("ContactConfig", "mu_static", self.mu_static, allow_zero=True)
+        check_positive("ContactConfig", "mu_dynamic", self.mu_dynamic, allow_zero=True)
         if self.mu_dynamic > self.mu_static:
             raise SqueezeRollError(f"ContactConfig: 'mu_dynamic' must not exceed 'mu_static' {self.mu_static!r}; "
                                    f"given {self.mu_dynamic!r}.")
@@ -125,9 +97,9 @@ class ContactConfig(_ConfigDict):
         if self.discrete_contact_approximation not in DISCRETE_APPROXIMATIONS:
             raise SqueezeRollError(f"ContactConfig: 'discrete_contact_approximation' must be one of "
                                    f"{', '.join(DISCRETE_APPROXIMATIONS)}; given {self.discrete_contact_approximation!r}.")
-        _check_positive("ContactConfig", "penetration_allowance", self.penetration_allowance, allow_none=True)
-        _check_positive("ContactConfig", "stiction_tolerance", self.stiction_tolerance, allow_none=True)
-        _check_positive("ContactConfig", "hydroelastic_modulus_Pa", self.hydroelastic_modulus_Pa)
+        check_positive("ContactConfig", "penetration_allowance", self.penetration_allowance, allow_none=True)
+        check_positive("ContactConfig", "stiction_tolerance", self.stiction_tolerance, allow_none=True)
+        check_positive("ContactConfig", "hydroelastic_modulus_Pa", self.hydroelastic_modulus_Pa)
 
 
 # ----------------------------------------------------------------------------- scale
@@ -325,7 +297,7 @@ def build_scene(*, part, gripper=GripperConfig(), contact=ContactConfig(), time_
     if not isinstance(gripper, GripperConfig) or not isinstance(contact, ContactConfig):
         raise SqueezeRollError("build_scene: 'gripper' and 'contact' must be GripperConfig and ContactConfig; "
                                f"given {type(gripper).__name__} and {type(contact).__name__}.")
-    _check_positive("build_scene", "time_step", time_step, allow_zero=True)
+    check_positive("build_scene", "time_step", time_step, allow_zero=True)
     g = np.asarray(gravity_m_s2, dtype=float)
     if g.shape != (3,) or not np.isfinite(g).all():
         raise SqueezeRollError(f"build_scene: 'gravity_m_s2' must be 3 finite numbers; given {gravity_m_s2!r}.")

@@ -1,0 +1,46 @@
+"""The ``squeezeroll simulate`` command (tools/cmd_trajectories.py): verdicts, exit status, output."""
+import json
+from importlib import resources
+from pathlib import Path
+
+import pytest
+
+from squeezeroll.models.part import load_part
+from squeezeroll.planner.plan import make_plan
+from squeezeroll.planner.plan_file import write_plan
+from squeezeroll.tools.cli import main
+
+PARTS = Path(str(resources.files("squeezeroll.models").joinpath("parts")))
+
+
+@pytest.fixture(scope="module")
+def edges_plan(tmp_path_factory):
+    path = tmp_path_factory.mktemp("plan") / "plan.json"
+    write_plan(make_plan(load_part(PARTS / "trapezoid.json"), start="edges"), path)
+    return path
+
+
+def test_simulate_two_starts_ok(edges_plan, capsys):
+    status = main(["simulate", str(edges_plan), "--starts", "2", "--workers", "2"])
+    out = capsys.readouterr().out
+    assert status == 0, out
+    assert "2 of 2 starts end in the planned state without slipping" in out and out.rstrip().endswith("OK")
+    assert "point contact, SAP, dt = 1 ms" in out and "mu = 2.25 (1.25 x the plan's closed-form need 1.8)" in out
+
+
+def test_simulate_with_too_little_friction_fails_with_status_1(edges_plan, capsys):
+    status = main(["simulate", str(edges_plan), "--starts", "1", "--mu", "1.2", "--json"])
+    data = json.loads(capsys.readouterr().out)
+    assert status == 1 and data["ok"] is False and data["mu_source"] == "given"
+    assert data["per_start"][0]["slipped"] is True
+
+
+def test_simulate_rejects_gang_with_starts(edges_plan, capsys):
+    status = main(["simulate", str(edges_plan), "--starts", "2", "--gang", "4"])
+    assert status == 2 and "--gang and --starts exclude each other" in capsys.readouterr().err
+
+
+def test_simulate_bad_starts_is_a_usage_error(edges_plan, capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["simulate", str(edges_plan), "--starts", "-3"])
+    assert exc.value.code == 2 and "--starts must be a positive integer; given '-3'" in capsys.readouterr().err

@@ -1,0 +1,85 @@
+"""trajectories/slip.py: geometric slip at the jaw contacts, against motions whose slip is known."""
+import math
+
+import numpy as np
+import pytest
+
+from squeezeroll.trajectories.slip import contact_slip
+
+#: A unit square, part frame.  The upper jaw's face is at y = 0 (the convention); at p_y = -1 the
+#: square fills y in [-1, 0] and a lower jaw at y = -1 grips it.
+SQUARE = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+TOL = 1e-3
+#: Round-off of sums of a hundred tangential coordinates.
+TOL_ROUND = 1e-12
+
+
+def run(p_x, p_y, theta, lower_y, upper_x, segment=None, window=1):
+    n = len(p_x)
+    segment = np.zeros(n, dtype=int) if segment is None else segment
+    return contact_slip(SQUARE, np.asarray(p_x), np.asarray(p_y), np.asarray(theta), np.asarray(lower_y),
+                        np.asarray(upper_x), segment, int(segment.max()) + 1, TOL, window)
+
+
+def test_pivoting_on_a_vertex_is_no_slip():
+    # The square, 2 below the upper jaw, turns about vertex 0 (fixed at (0, -2) on a lower jaw at y = -2):
+    # vertex 0 stays put, vertex 1 lifts off at once.  The upper jaw, 1 above the square, touches nothing.
+    theta = np.linspace(0.0, 0.5, 200)
+    z = np.zeros(200)
+    total, burst, lost = run(z, z - 2.0, theta, z - 2.0, z)
+    assert total[0, 0] == pytest.approx(0.0, abs=TOL_ROUND) and burst[0, 0] == 0.0
+    assert lost[0, 0] == 0 and lost[0, 1] > 0  # the lower jaw always touches; the upper one never
+
+
+def test_sliding_along_the_lower_jaw_counts_the_distance():
+    # The square slides by 0.3 along the lower jaw while the upper jaw (at y = 1, moving with it) holds it:
+    # the lower contact slips 0.3, the upper none.
+    x = np.linspace(0.0, 0.3, 101)
+    z = np.zeros(101)
+    total, burst, lost = run(x, z - 1.0, z, z - 1.0, x)
+    assert total[0, 0] == pytest.approx(0.3)
+    assert total[0, 1] == pytest.approx(0.0, abs=TOL_ROUND)
+    assert not lost.any()
+
+
+def test_upper_contact_slip_is_relative_to_the_moving_upper_jaw():
+    # The upper jaw moves 0.2 to the left over the gripped square, which stays: the upper contact slips 0.2.
+    z = np.zeros(51)
+    total, _, _ = run(z, z - 1.0, z, z - 1.0, np.linspace(0.0, -0.2, 51))
+    assert total[0, 1] == pytest.approx(0.2) and total[0, 0] == pytest.approx(0.0, abs=TOL_ROUND)
+
+
+def test_burst_finds_a_short_slide_among_slow_creep():
+    # 1000 steps creeping 1e-6 each, and one step of a 0.05 slide: total 0.051, the largest 50-step
+    # window holds the slide and 49 steps of creep.
+    steps = np.full(1000, 1e-6)
+    steps[500] = 0.05
+    x = np.concatenate([[0.0], np.cumsum(steps)])
+    z = np.zeros(1001)
+    total, burst, _ = run(x, z - 1.0, z, z - 1.0, x, window=50)
+    assert total[0, 0] == pytest.approx(0.05 + 999e-6)
+    assert burst[0, 0] == pytest.approx(0.05 + 49e-6)
+
+
+def test_slip_is_split_by_segment():
+    # Two segments: a slide of 0.1 in the first, at rest in the second.
+    x = np.concatenate([np.linspace(0.0, 0.1, 11), np.full(10, 0.1)])
+    z = np.zeros(21)
+    seg = np.array([0] * 11 + [1] * 10)
+    total, burst, _ = run(x, z - 1.0, z, z - 1.0, x, segment=seg, window=3)
+    assert total[:, 0] == pytest.approx([0.1, 0.0], abs=TOL_ROUND)
+    assert burst[0, 0] == pytest.approx(0.03) and burst[1, 0] == pytest.approx(0.0, abs=TOL_ROUND)
+
+
+def test_a_vertex_lifting_off_stops_counting():
+    # The lower jaw drops 0.5 away while the square (held by the upper jaw, moving with it) slides by 1:
+    # the lower contact counts until the gap exceeds TOL, then the samples are lost.
+    n = 101
+    z = np.zeros(n)
+    x = np.linspace(0.0, 1.0, n)
+    lower = -1.0 - np.linspace(0.0, 0.5, n)
+    total, _, lost = run(x, z - 1.0, z, lower, x)
+    first_off = int(np.argmax(-1.0 - lower > TOL))
+    assert total[0, 0] == pytest.approx(x[first_off - 1], abs=1e-12)
+    assert lost[0, 0] == n - first_off
+    assert math.isclose(total[0, 1], 0.0, abs_tol=TOL_ROUND)

@@ -1,0 +1,144 @@
+"""Commands of the trajectories stage: ``trajectory`` (jaw motion files) and ``simulate`` (Drake)."""
+import json
+import math
+
+from squeezeroll.models.errors import SqueezeRollError
+from squeezeroll.tools.common import EXIT_NEGATIVE, EXIT_OK, fmt, positive_float, positive_int
+
+
+def trajectory_config(args):
+    """TrajectoryConfig from the limit and grasp options (part units, uN)."""
+    from squeezeroll.trajectories.config import TrajectoryConfig, TrajectoryLimits
+    limits = TrajectoryLimits(vmax=args.vmax, amax=args.amax, jmax=args.jmax, profile=args.profile)
+    return TrajectoryConfig(limits=limits, preload_N=args.preload * 1e-6)
+
+
+def limit_arguments(q):
+    q.add_argument("--vmax", type=positive_float("--vmax"), help="speed limit, part units/s (default 0.25 diagonal/s)")
+    q.add_argument("--amax", type=positive_float("--amax"),
+                   help="acceleration limit, part units/s^2 (default 2 diag/s^2)")
+    q.add_argument("--jmax", type=positive_float("--jmax"), help="jerk limit, part units/s^3 (default 20 diag/s^3)")
+    q.add_argument("--profile", choices=("scurve", "minjerk"), default="scurve",
+                   help="scurve: time-optimal under the limits (default); minjerk: minimum-jerk quintic")
+    q.add_argument("--preload", type=positive_float("--preload"), default=1.0, metavar="F_uN",
+                   help="grip force: the compliant jaw's preload and the squeeze's stop force, uN (default 1)")
+
+
+def cmd_trajectory(args):
+    from squeezeroll.planner.plan_file import read_plan
+    from squeezeroll.trajectories.jaw_trajectory import build_trajectory
+    from squeezeroll.trajectories.traj_file import write_trajectory
+
+    plan, mech = read_plan(args.plan)
+    traj = build_trajectory(plan, mech, trajectory_config(args))
+    theta0 = float(traj.starts[0]) if args.theta0 is None else args.theta0
+    if not math.isfinite(theta0):
+        raise SqueezeRollError(f"--theta0 must be a finite angle in rad; given {args.theta0!r}.")
+    check = traj.limit_check()
+    csv_path, json_path = write_trajectory(traj, args.output, rate_hz=args.rate, theta0=theta0, plan_path=args.plan)
+    if args.json:
+        print(json.dumps({"csv": str(csv_path), "json": str(json_path), "duration_s": traj.duration,
+                          "limit_check": check, "phases": [ph.to_dict() for ph in traj.phases]}, indent=2))
+    else:
+        u = plan.part.units
+        r = traj.resolved
+        print(f"plan {args.plan}: {plan.paper_notation()} (start {plan.start}); {len(traj.phases)} phases, "
+              f"{traj.duration:.3f} s, {r.profile} profiles")
+        for ph in traj.phases:
+            print(f"  {ph.t0:8.3f} - {ph.t1:8.3f} s  {ph.kind:<8s} lower {ph.lower.mode:<9s} upper {ph.upper.mode:<9s} "
+                  f"{ph.label}")
+        print(f"limits: vmax {fmt(r.vmax, 4)} {u}/s, amax {fmt(r.amax, 4)} {u}/s^2, jmax {fmt(r.jmax, 4)} {u}/s^3; "
+              f"grip {fmt(r.preload_N * 1e6, 4)} uN")
+        for axis, a in check["axes"].items():
+            print(f"  {axis} jaw peaks: v {fmt(a['peak_v'], 4)}, a {fmt(a['peak_a'], 4)}, j {fmt(a['peak_j'], 4)}: "
+                  f"{'within the limits' if a['ok'] else 'LIMIT EXCEEDED'}")
+        print(f"wrote {csv_path} and {json_path} ({args.rate:g} Hz)")
+    return EXIT_OK if check["ok"] else EXIT_NEGATIVE
+
+
+def cmd_simulate(args):
+    from squeezeroll.planner.plan_file import read_plan
+    from squeezeroll.trajectories.run_plan import simulate_plan
+    from squeezeroll.trajectories.sim_config import SimulationConfig
+
+    plan, mech = read_plan(args.plan)
+    if args.gang is not None and args.starts != "all":
+        raise SqueezeRollError("--gang and --starts exclude each other; give one.")
+    sim = simulate_plan(plan, mech, mu=args.mu, starts=args.starts, gang=args.gang,
+                        trajectory_config=trajectory_config(args),
+                        sim_config=SimulationConfig(contact_model=args.contact_model), meshcat_html=args.meshcat_html,
+                        workers=args.workers)
+    if args.json:
+        print(json.dumps(sim.to_dict(), indent=2, allow_nan=False))
+        return EXIT_OK if sim.ok else EXIT_NEGATIVE
+    rep = sim.report
+    u = plan.part.units
+    setup = rep.setup
+    what = f"a gang of {len(rep.results)} grippers driven together" if rep.gang else f"{len(rep.results)} starts"
+    print(f"plan {args.plan}: {plan.paper_notation()} (start {plan.start}); {what}; "
+          f"mu = {sim.mu:.4g} ({sim.mu_source})")
+    print(f"Drake: {setup.contact.contact_model} contact, SAP, dt = {setup.time_step * 1e3:.3g} ms, "
+          f"trajectory {sim.trajectory.duration:.2f} s, mass x {setup.mass_scale:.3g} (quasi-static)")
+    print(f"{'#':>3} {'theta0 deg':>10} {'plan':>5} {'sim':>4} {'final deg':>10} {'error deg':>10}  "
+          f"{'slip burst lower/upper [' + u + ']':<28} verdict")
+    for k, r in enumerate(rep.results, start=1):
+        roll_ops = [i for i, op in enumerate(plan.operations) if op["op"] == "roll"]
+        lo = max((r.op_burst[i][0] for i in roll_ops), default=0.0)
+        up = max((r.op_burst[i][1] for i in roll_ops), default=0.0)
+        why = []
+        if r.diverged:
+            why.append("diverged: " + r.diverged)
+        if not r.in_state and not r.diverged:
+            why.append("wrong state" if r.final_state != r.predicted_state else "off the state")
+        if r.grip_lost:
+            why.append("grip lost in " + ", ".join(f"{kind} (phase {i + 1})" for i, kind in r.grip_lost))
+        elif r.slipped:
+            why.append(f"slip > {fmt(r.slip_limit, 3)} {u}")
+        print(f"{k:>3} {math.degrees(r.theta0):>10.3f} {r.predicted_state:>5d} {r.final_state:>4d} "
+              f"{math.degrees(r.final_theta):>10.3f} {r.angle_error_deg:>10.4f}  {fmt(lo, 3) + ' / ' + fmt(up, 3):<28} "
+              f"{'OK' if r.ok else 'FAIL: ' + '; '.join(why)}")
+    n_ok = sum(r.ok for r in rep.results)
+    print(f"{n_ok} of {len(rep.results)} {'grippers' if rep.gang else 'starts'} end in the planned state without "
+          f"slipping; {rep.wall_time_s:.2f} s wall on {rep.workers} process(es), {rep.sim_time_s:.1f} s simulated, "
+          f"real-time factor {rep.real_time_factor:.3g}")
+    if sim.html:
+        print(f"wrote {sim.html}")
+    print("OK" if sim.ok else "FAIL")
+    return EXIT_OK if sim.ok else EXIT_NEGATIVE
+
+
+def starts_argument(text):
+    if text == "all":
+        return text
+    return str(positive_int("--starts")(text))
+
+
+def register(sub):
+    q = sub.add_parser("trajectory", help="smooth jaw trajectory of a plan (CSV + JSON for a controller)",
+                       epilog="Example: squeezeroll trajectory plan.json --vmax 20 --rate 200 -o out/traj")
+    q.add_argument("plan", help="plan file")
+    limit_arguments(q)
+    q.add_argument("--rate", type=positive_float("--rate"), default=100.0, metavar="HZ",
+                   help="sample rate of the files, Hz (default 100)")
+    q.add_argument("--theta0", type=float, help="start orientation (rad) of the planned columns (default: the "
+                                                   "first start of the plan's convention)")
+    q.add_argument("-o", "--output", required=True, metavar="TRAJ", help="writes TRAJ.csv and TRAJ.json")
+    q.add_argument("--json", action="store_true")
+    q.set_defaults(func=cmd_trajectory)
+
+    q = sub.add_parser("simulate", help="simulate a plan's trajectory in Drake from every start (or a gang)",
+                       epilog="Example: squeezeroll simulate plan.json --starts all --meshcat-html sim.html")
+    q.add_argument("plan", help="plan file")
+    q.add_argument("--mu", type=positive_float("--mu"),
+                   help="jaw friction coefficient (default 1.25 x the plan's closed-form need)")
+    q.add_argument("--starts", type=starts_argument, default="all",
+                   help="'all' (every edge orientation; for start any as many random ones) or a count")
+    q.add_argument("--gang", type=positive_int("--gang"), metavar="N",
+                   help="simulate N grippers together, driven by the same trajectory, random starts")
+    q.add_argument("--meshcat-html", metavar="FILE", help="write the recorded simulation as one offline HTML page")
+    q.add_argument("--contact-model", choices=("point", "hydroelastic_with_fallback"), default="point",
+                   help="Drake contact model (default point; see reports/simulation_agreement.md)")
+    q.add_argument("--workers", type=positive_int("--workers"), help="processes for the starts (default: the cores)")
+    limit_arguments(q)
+    q.add_argument("--json", action="store_true")
+    q.set_defaults(func=cmd_simulate)

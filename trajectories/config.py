@@ -1,0 +1,134 @@
+"""Configuration of jaw trajectories: motion limits and the grasp/compliance settings.
+
+Lengths are in the part's units, time in s, forces in N.  ``None`` picks a value relative to
+the part's size (the diagonal of its hull's bounding box, ``diag``), documented per field, so
+that one config serves a 5 um part and a 5 mm part alike; ``resolve`` turns a config into
+numbers for one part.
+
+Why the defaults (measured in Drake, reports/simulation_agreement.md): the quasi-static
+mechanics assume no inertia.  At 0.25 diag / s a rolled part lands on its next edge gently
+enough that the least friction a simulated roll needs is the quasi-static bound within 2.2 %;
+at 1 diag / s an edge landing that raises the need costs up to 25 % more friction for an
+instant.  The compliant axes' damping (7.5 % of the preload at vmax) keeps a squeezed part
+from rolling on past a shallow state, and a squeeze lasts as long as the quasi-static roll to
+its state takes against that damping (jaw_trajectory.squeeze_time).
+"""
+import math
+from dataclasses import dataclass, field
+
+from squeezeroll.models.config import ConfigDict, check_positive
+from squeezeroll.models.drake_scene import part_diagonal
+from squeezeroll.models.errors import SqueezeRollError
+from squeezeroll.trajectories.profiles import PROFILE_KINDS
+
+#: Defaults relative to the part's diagonal: per s, per s^2, per s^3.
+DEFAULT_VMAX_PER_DIAG = 0.25
+DEFAULT_AMAX_PER_DIAG = 2.0
+DEFAULT_JMAX_PER_DIAG = 20.0
+
+
+@dataclass(frozen=True)
+class TrajectoryLimits(ConfigDict):
+    """Limits of every commanded jaw motion, part units per s, s^2, s^3 (None: relative to the
+    part's diagonal, per field), and the profile kind (profiles.PROFILE_KINDS)."""
+    vmax: float | None = None   # part units / s; None: 0.25 x diag per s
+    amax: float | None = None   # part units / s^2; None: 2 x diag per s^2
+    jmax: float | None = None   # part units / s^3; None: 20 x diag per s^3
+    profile: str = "scurve"     # "scurve" (time-optimal under the limits) or "minjerk"
+
+    def __post_init__(self):
+        for name in ("vmax", "amax", "jmax"):
+            check_positive("TrajectoryLimits", name, getattr(self, name), allow_none=True)
+        if self.profile not in PROFILE_KINDS:
+            raise SqueezeRollError(f"TrajectoryLimits: 'profile' must be one of {', '.join(PROFILE_KINDS)}; "
+                                   f"given {self.profile!r}.")
+
+    def resolve(self, part):
+        """(vmax, amax, jmax) in part units for ``part``."""
+        diag = part_diagonal(part)
+        return (self.vmax if self.vmax is not None else DEFAULT_VMAX_PER_DIAG * diag,
+                self.amax if self.amax is not None else DEFAULT_AMAX_PER_DIAG * diag,
+                self.jmax if self.jmax is not None else DEFAULT_JMAX_PER_DIAG * diag)
+
+
+@dataclass(frozen=True)
+class TrajectoryConfig:
+    """The jaw motion around a plan.  Lengths part units (None: relative to diag), time s, force N.
+
+    preload_N: the compliant lower jaw's force during rolls, and the force at which a squeeze
+    (a guarded close) stops.  guarded_speed_fraction: the closing speed of a squeeze as a
+    fraction of vmax.  damping_fraction: a compliant axis's viscous damping, as the force at
+    vmax over the preload.
+    """
+    limits: TrajectoryLimits = field(default_factory=TrajectoryLimits)
+    preload_N: float = 1e-6             # N, grip force (a compliant jaw's preload; a squeeze's stop force)
+    clearance: float | None = None      # part units, open gap beyond the part's widest width; None: 0.2 x diag
+    approach_margin: float | None = None  # part units, approach ends this far above the widest width; None: 0.02 x diag
+    overtravel: float | None = None     # part units, a squeeze's command goes this far past the narrowest; None: 0.02 x diag
+    settle_s: float = 0.3               # s, hold after every motion for the compliant axis to settle
+    guarded_speed_fraction: float = 1.0  # dimensionless, squeeze speed / vmax
+    damping_fraction: float = 0.075     # dimensionless, compliant damping force at vmax / preload
+
+    def __post_init__(self):
+        if not isinstance(self.limits, TrajectoryLimits):
+            raise SqueezeRollError(f"TrajectoryConfig: 'limits' must be TrajectoryLimits; given "
+                                   f"{type(self.limits).__name__}.")
+        check_positive("TrajectoryConfig", "preload_N", self.preload_N)
+        for name in ("clearance", "approach_margin", "overtravel"):
+            check_positive("TrajectoryConfig", name, getattr(self, name), allow_none=True)
+        check_positive("TrajectoryConfig", "settle_s", self.settle_s, allow_zero=True)
+        check_positive("TrajectoryConfig", "damping_fraction", self.damping_fraction, allow_zero=True)
+        g = self.guarded_speed_fraction
+        if not (isinstance(g, (int, float)) and not isinstance(g, bool) and math.isfinite(g) and 0 < g <= 1):
+            raise SqueezeRollError(f"TrajectoryConfig: 'guarded_speed_fraction' must be in (0, 1]; given {g!r}.")
+
+    def to_dict(self):
+        return {"limits": self.limits.to_dict(), "preload_N": self.preload_N, "clearance": self.clearance,
+                "approach_margin": self.approach_margin, "overtravel": self.overtravel, "settle_s": self.settle_s,
+                "guarded_speed_fraction": self.guarded_speed_fraction, "damping_fraction": self.damping_fraction}
+
+    @classmethod
+    def from_dict(cls, data, *, where="TrajectoryConfig"):
+        if not isinstance(data, dict):
+            raise SqueezeRollError(f"{where}: must be an object of TrajectoryConfig fields; given "
+                                   f"{type(data).__name__}.")
+        names = set(cls.__dataclass_fields__)
+        unknown = sorted(set(data) - names)
+        if unknown:
+            raise SqueezeRollError(f"{where}: unknown TrajectoryConfig field(s) {unknown}; use {sorted(names)}.")
+        kw = dict(data)
+        if "limits" in kw:
+            kw["limits"] = TrajectoryLimits.from_dict(kw["limits"], where=f"{where}: limits")
+        return cls(**kw)
+
+
+@dataclass(frozen=True)
+class ResolvedTrajectoryConfig:
+    """A TrajectoryConfig in numbers for one part: lengths part units, s, N; damping N s / part unit."""
+    vmax: float
+    amax: float
+    jmax: float
+    profile: str
+    preload_N: float
+    clearance: float
+    approach_margin: float
+    overtravel: float
+    settle_s: float
+    guarded_vmax: float
+    damping_N_s: float   # N s per part unit: a compliant axis's viscous damping
+    diag: float
+
+
+def resolve(config, part):
+    """ResolvedTrajectoryConfig of ``config`` for ``part``."""
+    diag = part_diagonal(part)
+    vmax, amax, jmax = config.limits.resolve(part)
+
+    def rel(value, fraction):
+        return value if value is not None else fraction * diag
+    return ResolvedTrajectoryConfig(
+        vmax=vmax, amax=amax, jmax=jmax, profile=config.limits.profile, preload_N=config.preload_N,
+        clearance=rel(config.clearance, 0.2), approach_margin=rel(config.approach_margin, 0.02),
+        overtravel=rel(config.overtravel, 0.02), settle_s=config.settle_s,
+        guarded_vmax=config.guarded_speed_fraction * vmax,
+        damping_N_s=config.damping_fraction * config.preload_N / vmax, diag=diag)

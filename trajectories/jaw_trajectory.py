@@ -1,0 +1,291 @@
+"""The jaw motion of a plan, from an open gripper to the final grasp, phase by phase.
+
+Every phase gives each jaw axis a mode (CONVENTIONS.md frames: the lower jaw moves along y,
+the upper along x):
+
+- ``position``: the axis follows ``displacement`` (part units, jaw frame, relative to where
+  the axis is when the phase starts) along a smooth ``profile``.  A *guarded* move also has a
+  ``force_limit_N``: it never pushes harder than that, so it stops where the grasp is reached
+  (the squeeze needs no fixed distance; it closes until the force builds up, then holds it).
+- ``compliant``: the axis applies a constant ``force_N`` along +axis (the lower jaw's preload
+  pushes up, into the part) with viscous ``damping_N_s`` (N s / part unit), and goes wherever
+  the part lets it.
+
+Phases, in order (the paper's primitives, Fig. 3):
+1. ``approach``: the lower jaw closes from the open gap (the part's widest width + clearance)
+   to just above the widest width, fast; no contact is possible yet.
+2. ``grasp``: a guarded close at the squeeze speed down to below the narrowest grasp.  When the
+   plan starts with a squeeze (start ``any``, or ``edges`` plans that do) this *is* the grasp
+   squeeze: the upper jaw is compliant and the part turns to the state of its basin.  When it
+   starts with a roll (start ``edges``) the upper jaw holds its position, so the part is
+   gripped in the edge orientation it starts in (that needs the friction the roll needs there).
+3. per roll: ``roll`` (the upper jaw moves by -x: x > 0 moves it LEFT; the lower jaw compliant
+   with the preload), then ``squeeze`` (guarded close of the lower jaw, the upper compliant).
+4. after every motion a ``settle`` phase holds the modes for ``settle_s``.
+
+Lengths are part units, time s, force N.  Position commands are relative so that a controller
+(or the simulation) can play them back after a compliant phase left the axis anywhere.
+"""
+from dataclasses import dataclass
+
+import numpy as np
+
+from squeezeroll.models.errors import SqueezeRollError
+from squeezeroll.planner.replay import replay, start_orientations
+from squeezeroll.trajectories.config import TrajectoryConfig, resolve
+from squeezeroll.trajectories.profiles import make_profile
+
+AXES = ("lower", "upper")
+MODES = ("position", "compliant")
+PHASE_KINDS = ("approach", "grasp", "roll", "squeeze", "settle")
+#: Relative tolerance of the limit check.
+LIMIT_TOL = 1e-9
+#: A squeeze phase lasts this many times the longest quasi-static squeeze (squeeze_time).
+SQUEEZE_TIME_MARGIN = 1.5
+
+
+@dataclass(frozen=True)
+class AxisCommand:
+    """One axis in one phase.  displacement: part units (position mode; relative to the axis's
+    position at the phase start).  profile: profiles.Profile or None (a hold).  force_N: the
+    compliant force along +axis, or the feed-forward of a guarded move.  force_limit_N: a
+    position move's stop force (None: unlimited).  damping_N_s: N s / part unit."""
+    mode: str
+    displacement: float = 0.0
+    profile: object = None
+    force_N: float = 0.0
+    force_limit_N: float | None = None
+    damping_N_s: float = 0.0
+
+    def position(self, tau):
+        """Commanded displacement, velocity, acceleration at phase time ``tau`` (s), part units."""
+        if self.profile is None:
+            z = np.zeros_like(np.asarray(tau, dtype=float))
+            return z, z, z
+        p, v, a, _ = self.profile.evaluate(tau)
+        return p, v, a
+
+    def to_dict(self):
+        return {"mode": self.mode, "displacement": self.displacement,
+                "profile": None if self.profile is None else self.profile.to_dict(),
+                "force_N": self.force_N, "force_limit_N": self.force_limit_N, "damping_N_s": self.damping_N_s,
+                "relative": True}
+
+
+@dataclass(frozen=True)
+class Phase:
+    """A phase of the trajectory: [t0, t1] s; op: the plan operation (0-based) it belongs to, or
+    None for the approach; label: what a person reads; lower, upper: AxisCommand."""
+    index: int
+    kind: str
+    op: int | None
+    label: str
+    t0: float
+    t1: float
+    lower: AxisCommand
+    upper: AxisCommand
+
+    @property
+    def duration(self):
+        return self.t1 - self.t0
+
+    @property
+    def active_axis(self):
+        """The axis that moves under position control (``lower`` / ``upper``), else the one that
+        holds a position, else None."""
+        moving = [a for a in AXES if getattr(self, a).mode == "position" and getattr(self, a).displacement != 0.0]
+        holding = [a for a in AXES if getattr(self, a).mode == "position"]
+        return (moving or holding or [None])[0]
+
+    def axis(self, name):
+        return getattr(self, name)
+
+    def to_dict(self):
+        return {"index": self.index, "kind": self.kind, "op": self.op, "label": self.label, "t0_s": self.t0,
+                "t1_s": self.t1, "active_axis": self.active_axis, "lower": self.lower.to_dict(),
+                "upper": self.upper.to_dict()}
+
+
+@dataclass
+class JawTrajectory:
+    """The trajectory of a plan.  part, mech: the plan's Part and Mechanics.  start: the plan's
+    start convention; starts: (P,) the start orientations (rad) it covers; operations: the
+    plan's operations.  y_open: the lower jaw's face height at t = 0 (part units; the upper
+    jaw's face is at y = 0 and the part touches it).  d_min, d_max: the narrowest and widest
+    grasp widths (part units).  resolved: ResolvedTrajectoryConfig."""
+    part: object
+    mech: object
+    start: str
+    starts: np.ndarray
+    operations: list
+    final_states: list
+    phases: list
+    config: TrajectoryConfig
+    resolved: object
+    y_open: float
+    d_min: float
+    d_max: float
+
+    @property
+    def duration(self):
+        return self.phases[-1].t1 if self.phases else 0.0
+
+    def phase_at(self, t):
+        """Index of the phase running at time(s) t (the last one from its end on)."""
+        t1 = np.array([p.t1 for p in self.phases])
+        return np.minimum(np.searchsorted(t1, np.asarray(t, dtype=float), side="right"), len(self.phases) - 1)
+
+    def limit_check(self):
+        """Peak |v|, |a|, |j| of each axis's commanded motion against the limits (part units)."""
+        r = self.resolved
+        limits = {"vmax": r.vmax, "amax": r.amax, "jmax": r.jmax}
+        out = {"limits": limits, "axes": {}, "ok": True}
+        for axis in AXES:
+            peaks = np.zeros(3)
+            for ph in self.phases:
+                cmd = ph.axis(axis)
+                if cmd.profile is not None:
+                    peaks = np.maximum(peaks, cmd.profile.peaks())
+            ok = bool(all(p <= lim * (1 + LIMIT_TOL) for p, lim in zip(peaks, limits.values())))
+            out["axes"][axis] = {"peak_v": float(peaks[0]), "peak_a": float(peaks[1]), "peak_j": float(peaks[2]),
+                                 "ok": ok}
+            out["ok"] = out["ok"] and ok
+        return out
+
+
+def grasp_widths(mech):
+    """(d_min, d_max): the jaw distance of the narrowest state and of the widest orientation
+    (the largest maximum of d), part units."""
+    return float(np.min(mech.jaw_distance(mech.theta_S))), float(np.max(mech.jaw_distance(mech.theta_M)))
+
+
+def orientations_before(mech, operations, theta0):
+    """(P, ops) orientation (rad) of each start before each operation (the replay's states)."""
+    rep = replay(mech, operations, theta0)
+    before = np.empty((len(theta0), len(operations)))
+    if len(operations):
+        before[:, 0] = theta0
+        before[:, 1:] = mech.theta_S[rep.state_after[:, :-1]]
+    return before, rep
+
+
+def squeeze_closing(mech, theta):
+    """Lower-jaw travel (part units, >= 0) of the squeeze from each orientation ``theta`` to its state."""
+    return np.maximum(mech.jaw_distance(theta) - mech.jaw_distance(mech.theta_S[mech.squeeze(theta)]), 0.0)
+
+
+def squeeze_time(mech, theta, *, damping_N_s, force_N, speed, samples=400):
+    """Longest time (s) a squeeze takes from the orientations ``theta`` (rad) to their states.
+
+    The lower jaw closes at most at ``speed`` (part units / s) and pushes at most with ``force_N``;
+    the compliant upper jaw resists with ``damping_N_s`` (N s / part unit).  Rolling without slip,
+    a turn by dtheta closes the gap by |d'| dtheta and moves the upper jaw by d dtheta, so the
+    turn rate is the smaller of speed / |d'| (the command) and force |d'| / (damping d^2) (the
+    force balances the damping: force |d'| omega = damping (d omega)^2).  The slope |d'| is
+    floored at 1e-3 x d: a part balanced on a maximum of d leaves it in its own time.
+    """
+    from squeezeroll.trajectories.prediction import lifted_state_theta
+    worst = 0.0
+    for th in np.unique(np.round(np.asarray(theta, dtype=float), 12)):
+        target = float(lifted_state_theta(mech, th))
+        if abs(target - th) < 1e-12:
+            continue
+        path = np.linspace(th, target, samples)
+        d = np.asarray(mech.jaw_distance(path), dtype=float)
+        slope = np.maximum(np.abs(np.gradient(d, path)), 1e-3 * d)
+        dt_dtheta = np.maximum(slope / speed, damping_N_s * d * d / (force_N * slope))
+        worst = max(worst, float(np.sum(0.5 * (dt_dtheta[1:] + dt_dtheta[:-1]) * np.abs(np.diff(path)))))
+    return worst
+
+
+def build_trajectory(plan, mech, config=None, *, starts=None):
+    """JawTrajectory of ``plan`` (planner.plan.Plan) with Mechanics ``mech``.
+
+    starts: the start orientations (rad) its squeezes must cover (default: the plan's start
+    convention, planner.replay.start_orientations).  Raises SqueezeRollError for a plan whose
+    start is ``any`` but does not begin with the grasp squeeze.
+    """
+    config = config or TrajectoryConfig()
+    if not isinstance(config, TrajectoryConfig):
+        raise SqueezeRollError(f"build_trajectory: 'config' must be a TrajectoryConfig; given {type(config).__name__}.")
+    ops = list(plan.operations)
+    if not ops:
+        raise SqueezeRollError("build_trajectory: the plan has no operation to execute.")
+    if plan.start == "any" and ops[0]["op"] != "squeeze":
+        raise SqueezeRollError("build_trajectory: a plan for start 'any' must begin with the grasp squeeze; "
+                               f"given {ops[0]['op']!r} first.")
+    r = resolve(config, plan.part)
+    theta0 = np.asarray(start_orientations(mech, plan.start) if starts is None else starts, dtype=float)
+    before, _ = orientations_before(mech, ops, theta0)
+    d_min, d_max = grasp_widths(mech)
+    N = r.preload_N
+    phases = []
+
+    def profile(distance, vmax):
+        return make_profile(r.profile, distance, vmax, r.amax, r.jmax)
+
+    def add(kind, op, label, lower, upper, duration):
+        t0 = phases[-1].t1 if phases else 0.0
+        phases.append(Phase(len(phases), kind, op, label, t0, t0 + duration, lower, upper))
+
+    def settle(op, label):
+        last = phases[-1]
+        add("settle", op, f"settle after {label}", _hold(last.lower), _hold(last.upper), r.settle_s)
+
+    compliant_upper = AxisCommand("compliant", force_N=0.0, damping_N_s=r.damping_N_s)
+    held_upper = AxisCommand("position")
+    compliant_lower = AxisCommand("compliant", force_N=N, damping_N_s=r.damping_N_s)
+
+    def guarded(distance):
+        return AxisCommand("position", displacement=distance, profile=profile(distance, r.guarded_vmax),
+                           force_N=N, force_limit_N=N)
+
+    def squeeze_duration(cmd, theta, *, compliant=True):
+        """The guarded move's profile, or longer when the part needs longer to roll to its state."""
+        if not compliant:
+            return cmd.profile.duration
+        return max(cmd.profile.duration, SQUEEZE_TIME_MARGIN * squeeze_time(
+            mech, theta, damping_N_s=r.damping_N_s, force_N=N, speed=r.guarded_vmax))
+
+    first_squeeze = ops[0]["op"] == "squeeze"
+    upper0 = compliant_upper if first_squeeze else held_upper
+    approach = r.clearance - r.approach_margin
+    add("approach", None, "approach: the lower jaw closes to just below the part's widest width",
+        AxisCommand("position", displacement=approach, profile=profile(approach, r.vmax)), upper0,
+        profile(approach, r.vmax).duration)
+    close = (d_max + r.approach_margin) - (d_min - r.overtravel)
+    g = guarded(close)
+    label = ("grasp squeeze (operation 1): the lower jaw closes until the grasp force, the upper jaw compliant"
+             if first_squeeze else "grasp in the start orientation: the lower jaw closes, the upper jaw holds")
+    add("grasp", 0 if first_squeeze else None, label, g, upper0,
+        squeeze_duration(g, theta0, compliant=first_squeeze))
+    settle(0 if first_squeeze else None, "the grasp")
+    for i, op in enumerate(ops):
+        if op["op"] == "squeeze":
+            if i == 0:
+                continue
+            g = guarded(float(squeeze_closing(mech, before[:, i]).max()) + r.overtravel)
+            add("squeeze", i, f"squeeze (operation {i + 1})", g, compliant_upper, squeeze_duration(g, before[:, i]))
+            settle(i, f"squeeze {i + 1}")
+            continue
+        x = float(op["x"])
+        u = plan.part.units
+        move = AxisCommand("position", displacement=-x, profile=profile(-x, r.vmax))
+        add("roll", i, f"roll by x = {x:+.4g} {u} (operation {i + 1}): the upper jaw moves "
+            f"{'left' if x > 0 else 'right'}, the lower jaw compliant", compliant_lower, move, move.profile.duration)
+        settle(i, f"roll {i + 1}")
+        theta_end = mech.roll_theta(before[:, i], x)
+        g = guarded(float(squeeze_closing(mech, theta_end).max()) + r.overtravel)
+        add("squeeze", i, f"squeeze ending roll {i + 1}: the lower jaw closes, the upper jaw compliant", g,
+            compliant_upper, squeeze_duration(g, theta_end))
+        settle(i, f"the squeeze of roll {i + 1}")
+    return JawTrajectory(part=plan.part, mech=mech, start=plan.start, starts=theta0, operations=ops,
+                         final_states=list(plan.final_states), phases=phases, config=config, resolved=r,
+                         y_open=-(d_max + r.clearance), d_min=d_min, d_max=d_max)
+
+
+def _hold(cmd):
+    """The same mode holding still: a position axis keeps its end point (and force limit)."""
+    if cmd.mode == "compliant":
+        return cmd
+    return AxisCommand("position", force_N=cmd.force_N, force_limit_N=cmd.force_limit_N)

@@ -1,0 +1,148 @@
+"""Simulate a plan: its trajectory from the starts of its start convention, or a gang.
+
+This is what ``squeezeroll simulate`` and ``report --simulate`` call.  The friction
+coefficient defaults to ``DEFAULT_MU_MARGIN`` x the plan's closed-form need (the largest
+``max |cot beta|`` of its rolls from the orientations the replay puts before them), so that a
+plan is simulated with the friction it was certified for, plus a margin; pass ``mu`` to
+simulate a given gripper.
+"""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from squeezeroll.models.errors import SqueezeRollError
+from squeezeroll.trajectories.config import TrajectoryConfig
+from squeezeroll.trajectories.jaw_trajectory import build_trajectory, orientations_before
+from squeezeroll.trajectories.sim_config import SimulationConfig
+
+#: Default friction = this x the plan's closed-form need.
+DEFAULT_MU_MARGIN = 1.25
+#: Friction used when the plan has no roll (squeezes need none).
+MU_NO_ROLL = 0.5
+#: Seed of the random start orientations (start ``any``) and of a gang's.
+START_SEED = 0
+
+
+def plan_friction_need(plan, mech, starts):
+    """The plan's closed-form friction need from ``starts`` (rad): max over rolls and over the
+    orientations before them of max |cot beta| (verify.roll_friction.roll_friction_closed_form)."""
+    from squeezeroll.verify.roll_friction import roll_friction_closed_form
+    before, _ = orientations_before(mech, plan.operations, np.asarray(starts, dtype=float))
+    need = 0.0
+    for i, op in enumerate(plan.operations):
+        if op["op"] == "roll":
+            for th in np.unique(before[:, i]):
+                need = max(need, roll_friction_closed_form(mech, float(th), float(op["x"]))[0])
+    return need
+
+
+def choose_starts(plan, mech, starts="all", *, seed=START_SEED):
+    """Start orientations (rad) to simulate.  ``starts``: ``all`` (start ``edges``: every edge
+    orientation; start ``any``: as many seeded random orientations) or a positive count
+    (``edges``: that many of the edge orientations, spread over them; ``any``: random)."""
+    edges = mech.theta_E
+    if starts == "all":
+        n = len(edges)
+    else:
+        try:
+            n = int(starts)
+        except (TypeError, ValueError):
+            n = 0
+        if n <= 0 or str(starts).strip() != str(n):
+            raise SqueezeRollError(f"--starts must be 'all' or a positive integer; given {starts!r}.")
+    if plan.start == "edges":
+        if n >= len(edges):
+            return edges.copy()
+        return edges[np.unique(np.linspace(0, len(edges) - 1, n).round().astype(int))]
+    return np.random.default_rng(seed).uniform(0.0, 2.0 * math.pi, n)
+
+
+def gang_starts(plan, mech, n, *, seed=START_SEED):
+    """Random start orientations of a gang of ``n`` grippers: uniform (start ``any``) or random
+    edge orientations (start ``edges``, the plan's assumption)."""
+    if not (isinstance(n, int) and n >= 1):
+        raise SqueezeRollError(f"--gang must be a positive integer; given {n!r}.")
+    rng = np.random.default_rng(seed)
+    if plan.start == "edges":
+        return mech.theta_E[rng.integers(0, len(mech.theta_E), n)]
+    return rng.uniform(0.0, 2.0 * math.pi, n)
+
+
+@dataclass
+class PlanSimulation:
+    """What ``simulate_plan`` returns: the trajectory, the report (simulation.SimulationReport),
+    mu and how it was chosen, the need, and the HTML page written (or None)."""
+    trajectory: object
+    report: object
+    mu: float
+    mu_source: str
+    need: float
+    html: str | None = None
+
+    @property
+    def ok(self):
+        return self.report.ok
+
+    def per_start(self):
+        rows = []
+        for r in self.report.results:
+            d = r.to_dict()
+            d.pop("slip_per_phase", None)
+            rows.append(d)
+        return rows
+
+    def to_dict(self):
+        rep = self.report
+        return {"ok": self.ok, "mu": self.mu, "mu_source": self.mu_source, "need_closed_form": self.need,
+                "gang": rep.gang, "starts": len(rep.results), "workers": rep.workers,
+                "wall_time_s": rep.wall_time_s, "sim_time_s": rep.sim_time_s,
+                "real_time_factor": rep.real_time_factor, "duration_s": self.trajectory.duration,
+                "setup": rep.setup.to_dict(), "html": self.html, "per_start": self.per_start(),
+                "phases": [ph.to_dict() for ph in self.trajectory.phases]}
+
+
+def simulate_plan(plan, mech, *, mu=None, starts="all", gang=None, trajectory_config=None, sim_config=None,
+                  meshcat_html=None, workers=None, title=None):
+    """Simulate ``plan`` (planner.plan.Plan) and judge every start.  Returns PlanSimulation.
+
+    mu: friction coefficient (None: DEFAULT_MU_MARGIN x the closed-form need).  starts:
+    ``all`` or a count (choose_starts).  gang: simulate that many grippers together instead.
+    meshcat_html: write the recorded page there.
+    """
+    from squeezeroll.trajectories.simulation import simulate_gang, simulate_starts
+    traj = build_trajectory(plan, mech, trajectory_config or TrajectoryConfig())
+    thetas = gang_starts(plan, mech, gang) if gang is not None else choose_starts(plan, mech, starts)
+    need = plan_friction_need(plan, mech, thetas)
+    if mu is None:
+        mu = DEFAULT_MU_MARGIN * need if need > 0 else MU_NO_ROLL
+        source = (f"{DEFAULT_MU_MARGIN:g} x the plan's closed-form need {need:.4g}" if need > 0 else
+                  "the plan has no roll; squeezes need no friction")
+    else:
+        if not (isinstance(mu, (int, float)) and math.isfinite(mu) and mu > 0):
+            raise SqueezeRollError(f"--mu must be a positive number; given {mu!r}.")
+        source = "given"
+    config = (sim_config or SimulationConfig()).with_mu(mu)
+    keep = meshcat_html is not None
+    if gang is not None:
+        report = simulate_gang(traj, config, thetas, keep_logs=keep)
+    else:
+        report = simulate_starts(traj, config, thetas, workers=workers, keep_logs=keep)
+    out = PlanSimulation(trajectory=traj, report=report, mu=float(mu), mu_source=source, need=float(need))
+    if keep:
+        from squeezeroll.trajectories.recording import record_html
+        runs = [(f"{'gripper' if gang else 'start'} {k + 1}: theta0 = {math.degrees(r.theta0):.1f} deg",
+                 r.log, f"ends in state {r.final_state} (plan: {r.predicted_state}), "
+                 f"{'OK' if r.ok else 'FAIL'}") for k, r in enumerate(report.results)]
+        what = f"gang of {len(thetas)}" if gang else f"{len(thetas)} starts"
+        record_html(meshcat_html, traj, report.setup, runs,
+                    title=title or f"{plan.part.name}: {plan.paper_notation()} ({what}, mu = {mu:.3g})")
+        out.html = str(meshcat_html)
+        for r in report.results:
+            r.log = None
+    return out
+
+
+def simulate_plan_all_starts(plan, mech, *, meshcat_html=None):
+    """The plan simulated from all its starts, as plain data (for ``report --simulate``)."""
+    return simulate_plan(plan, mech, starts="all", meshcat_html=meshcat_html).to_dict()

@@ -1,0 +1,152 @@
+"""Configuration of the Drake simulation of a jaw trajectory, and its resolution into numbers.
+
+Why these choices (measured; reports/simulation_agreement.md has the tables):
+
+- Contact: point contact, SAP.  A rolling part touches each jaw at a vertex, which point contact
+  models exactly: the least friction at which a simulated roll does not slip is the
+  contact-wrench bound within 2.2 % on 14 of 15 rolls of 5 parts (the 15th, whose need jumps at
+  an edge landing, within 4.3 % when rolled at 0.1 diag / s).  Compliant hydroelastic contact
+  (offered; the part compliant, its modulus from ``hydroelastic_stiffness`` = E x diag x
+  thickness / preload) spreads an edge's support while the edge is about to lift: its rolls
+  hold 0-6 % *below* the bound (mean -3.2 %), and a part sliding into a stiff patch is thrown
+  out (SAP may diverge; 3e6 and stiffer diverged on a thin rectangle).  TAMSI is deprecated.
+- Relaxation time (SAP's dissipation time scale) 3 steps, set in the context (sim_rig): Drake's
+  default 0.1 s (100 steps) makes near-rigid contact sluggish, so that an edge lying flat on a
+  jaw, which point contact holds at one point, sinks and rocks between its corners, and vertex
+  landings throw grip-losing force spikes; 1 step chatters when an edge lands on the
+  position-held jaw; 3 steps does neither.
+- Mass scaling.  The quasi-static mechanics do not depend on inertia, which at the micro-scale
+  is negligible: a 5 um silicon part's inertia at a millisecond step is 1e-9 of its grip force,
+  and its true dynamic time scale (microseconds) would need 1e3 x more steps.  So the masses are
+  scaled (the densities multiplied, 1.2e10 x for the bundled trapezoid) until the part's peak
+  inertial force, mass x the trajectory's peak commanded acceleration, is ``inertia_ratio`` x the
+  preload; the jaws get ``jaw_mass_ratio`` x the part's mass.  Much lighter (1e-3) lets a part
+  squeezed or rolled at a 1 ms step spit out of the jaws; heavier (1e-2) lets a squeezed part
+  roll on past a shallow state.  With the compliant damping of TrajectoryConfig, compliant
+  motion is then overdamped.
+- Time step 1 ms: ``step_fraction`` = 2.5e-4 of the part's diagonal travelled per step at vmax
+  (the default 0.25 diag / s).  SAP regularises friction, so a sticking contact creeps at a
+  speed that grows with the grip impulse per step over the mass (the quasi-static number
+  preload x dt^2 / (mass x diag), 7e-4 here): the creep bursts are at most 3e-4 of the diagonal
+  in 50 ms, sliding for want of friction at least 7e-3 (at 0.8 x the bound); the threshold,
+  1e-3, sits between them.  A 12-gon plan from its 24 edge starts takes 11 s wall on 2 cores.
+
+Units: the config is dimensionless except ``time_step`` and ``slip_window_s`` (s);
+``slip_threshold`` is a fraction of the part's diagonal slipped within ``slip_window_s``.
+"""
+import math
+from dataclasses import asdict, dataclass, replace
+
+from squeezeroll.models.config import ConfigDict, check_positive
+from squeezeroll.models.drake_scene import ContactConfig, GripperConfig, part_diagonal, scene_scale
+from squeezeroll.models.errors import SqueezeRollError
+from squeezeroll.models.part import make_part
+from squeezeroll.models.units import metres_per
+
+SIM_CONTACT_MODELS = ("point", "hydroelastic_with_fallback")
+
+
+@dataclass(frozen=True)
+class SimulationConfig(ConfigDict):
+    """The simulation of a trajectory.  Dimensionless unless said."""
+    mu: float = 1.0                        # Coulomb friction of jaw-part contact (static = dynamic)
+    contact_model: str = "point"           # one of SIM_CONTACT_MODELS
+    hydroelastic_stiffness: float = 1e6    # E x diag x thickness / preload (the modulus, hydroelastic only)
+    time_step: float | None = None         # s; None: step_fraction x diag / vmax
+    step_fraction: float = 2.5e-4          # diag travelled per step at vmax (1 ms at the default vmax)
+    inertia_ratio: float = 3e-3            # the part's (scaled) mass x peak acceleration / preload
+    jaw_mass_ratio: float = 1.0            # each jaw's (scaled) mass / the part's
+    position_error: float = 1e-4           # a position-controlled jaw's error at mu x preload, fraction of diag
+    relaxation_steps: float = 3.0          # SAP contact relaxation time, in time steps (Drake's default is 0.1 s)
+    slip_window_s: float = 0.05            # s, the window of the slip burst that is judged
+    slip_threshold: float = 1e-3           # fraction of diag: a burst above this (in slip_window_s) is slip
+    angle_tolerance_deg: float = 0.5       # deg: a final orientation this close to the state is in it
+
+    def __post_init__(self):
+        check_positive("SimulationConfig", "mu", self.mu)
+        if self.contact_model not in SIM_CONTACT_MODELS:
+            raise SqueezeRollError(f"SimulationConfig: 'contact_model' must be one of {', '.join(SIM_CONTACT_MODELS)}; "
+                                   f"given {self.contact_model!r}.")
+        check_positive("SimulationConfig", "time_step", self.time_step, allow_none=True)
+        for name in ("hydroelastic_stiffness", "step_fraction", "inertia_ratio", "jaw_mass_ratio", "position_error",
+                     "relaxation_steps", "slip_window_s", "slip_threshold", "angle_tolerance_deg"):
+            check_positive("SimulationConfig", name, getattr(self, name))
+
+    def with_mu(self, mu):
+        return replace(self, mu=float(mu))
+
+
+@dataclass(frozen=True)
+class SimulationSetup:
+    """A SimulationConfig in numbers for one part and trajectory.
+
+    time_step, relaxation_time: s.  mass_scale: factor on the part's and jaws' densities.  part: the Part with
+    the scaled density.  gripper, contact: the scene builder's configs.  Scene units
+    (``scale``): position_gain (force / length), position_damping (force s / length),
+    preload, compliant_damping; quasi_static_number: preload x dt^2 / (mass x diag).
+    """
+    config: SimulationConfig
+    time_step: float
+    relaxation_time: float
+    mass_scale: float
+    part: object
+    gripper: GripperConfig
+    contact: ContactConfig
+    scale: object
+    hydroelastic_modulus_Pa: float
+    part_mass_kg: float
+    jaw_mass_kg: float
+    preload: float
+    position_gain: float
+    position_damping: float
+    compliant_damping: float
+    quasi_static_number: float
+
+    def force_to_scene(self, f_N):
+        return float(self.scale.force_from_N(f_N))
+
+    def to_dict(self):
+        return {"config": self.config.to_dict(), "time_step_s": self.time_step,
+                "relaxation_time_s": self.relaxation_time, "mass_scale": self.mass_scale,
+                "hydroelastic_modulus_Pa": self.hydroelastic_modulus_Pa, "part_mass_kg": self.part_mass_kg,
+                "jaw_mass_kg": self.jaw_mass_kg, "scene_length_unit_m": self.scale.length_unit_m,
+                "preload_scene": self.preload, "position_gain_scene": self.position_gain,
+                "position_damping_scene": self.position_damping, "compliant_damping_scene": self.compliant_damping,
+                "quasi_static_number": self.quasi_static_number, "contact": asdict(self.contact)}
+
+
+def resolve_simulation(config, traj):
+    """SimulationSetup of ``config`` for JawTrajectory ``traj``."""
+    if not isinstance(config, SimulationConfig):
+        raise SqueezeRollError(f"simulate: 'config' must be a SimulationConfig; given {type(config).__name__}.")
+    part = traj.part
+    r = traj.resolved
+    diag = part_diagonal(part)
+    m_per = metres_per(part.units)
+    dt = config.time_step if config.time_step is not None else config.step_fraction * diag / r.vmax
+    peak_a = max(max(a["peak_a"] for a in traj.limit_check()["axes"].values()), 1e-3 * r.amax)
+    from squeezeroll.models.drake_part import prism_inertia
+    m_real = prism_inertia(part, length_unit_m=m_per).mass_kg
+    m_sim = r.preload_N * config.inertia_ratio / (peak_a * m_per)  # kg: m a_peak = ratio x preload
+    lam = m_sim / m_real
+    sim_part = make_part(part.vertices, units=part.units, name=part.name, thickness=part.thickness,
+                         density=part.density_kg_m3 * lam, where=part.source or part.name)
+    dims = GripperConfig().resolve(part)
+    jaw_volume_m3 = dims.jaw_length * dims.jaw_thickness * dims.jaw_width * m_per ** 3
+    jaw_mass = config.jaw_mass_ratio * m_sim
+    gripper = GripperConfig(jaw_density_kg_m3=jaw_mass / jaw_volume_m3)
+    modulus = config.hydroelastic_stiffness * r.preload_N / (diag * part.thickness * m_per ** 2)
+    contact = ContactConfig(mu_static=config.mu, mu_dynamic=config.mu, contact_model=config.contact_model,
+                            discrete_contact_approximation="sap", hydroelastic_modulus_Pa=modulus)
+    scale = scene_scale(part)
+    s = scale.scene_per_part
+    N = float(scale.force_from_N(r.preload_N))
+    kp = max(1.0, config.mu) * N / (config.position_error * diag * s)
+    kd = 2.0 * math.sqrt(kp * jaw_mass)
+    c = float(scale.force_from_N(r.damping_N_s)) / s
+    return SimulationSetup(
+        config=config, time_step=float(dt), relaxation_time=float(config.relaxation_steps * dt),
+        mass_scale=float(lam), part=sim_part, gripper=gripper, contact=contact,
+        scale=scale, hydroelastic_modulus_Pa=float(modulus), part_mass_kg=float(m_sim), jaw_mass_kg=float(jaw_mass),
+        preload=N, position_gain=float(kp), position_damping=float(kd), compliant_damping=float(c),
+        quasi_static_number=float(r.preload_N * dt * dt / (m_sim * diag * m_per)))

@@ -1,0 +1,294 @@
+"""Simulate a jaw trajectory in Drake from many start orientations, and judge the outcome.
+
+``simulate_starts`` runs each start on its own one-gripper diagram, spread over worker
+processes (both cores); ``simulate_gang`` runs N grippers in one diagram, all driven by the
+same command, each holding a part in its own start orientation.  Each run returns the logged
+motion (part units, rad, N) and a StartResult: the simulated final orientation against the
+state the plan predicts (planner.replay), and the slip at both jaws in every operation
+(slip.py).  A start is ``ok`` when it ends in the predicted state (within the angle
+tolerance) and nothing slipped where friction has to hold: wherever the upper jaw is position
+controlled (rolls, their settling, a held grasp).  A squeeze, with the upper jaw compliant,
+may slide (it is the paper's frictionless grasp); its slip is reported, not judged.
+"""
+import math
+import os
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from squeezeroll.models.drake_scene import part_diagonal
+from squeezeroll.planner.replay import replay
+from squeezeroll.trajectories.sim_config import SimulationConfig, resolve_simulation
+from squeezeroll.trajectories.slip import contact_slip
+
+#: A vertex this close to a jaw's face (fraction of the diagonal) touches it.
+TOUCH_TOL = 1e-3
+
+
+@dataclass
+class RunLog:
+    """Logged motion of one gripper, part units: times (T,) s; part_x, part_y, theta (rad);
+    lower_y, upper_x (jaw positions); lower_force_N, upper_force_N: the generalized contact
+    force on each jaw's joint (N); phase: (T,) the phase of each sample."""
+    times: np.ndarray
+    part_x: np.ndarray
+    part_y: np.ndarray
+    theta: np.ndarray
+    lower_y: np.ndarray
+    upper_x: np.ndarray
+    lower_force_N: np.ndarray
+    upper_force_N: np.ndarray
+    phase: np.ndarray
+
+
+@dataclass
+class StartResult:
+    """The outcome of one start.  Angles rad unless _deg; lengths part units.
+
+    slip: (phases, 2) slip per phase at the lower and upper jaw.  op_slip: per plan operation,
+    the judged slip (lower, upper) in total; op_burst: its largest burst (within the window),
+    which is compared with slip_limit.  grip_lost: (phase, kind) of the rolls (and their
+    settling) in which a jaw touched the part nowhere for a sample.  diverged: the solver's
+    message if the run stopped early.
+    """
+    theta0: float
+    predicted_state: int
+    predicted_theta: float
+    final_theta: float
+    final_state: int
+    angle_error_deg: float
+    slip: np.ndarray
+    op_slip: list
+    op_burst: list
+    slip_limit: float
+    grip_lost: list
+    in_state: bool
+    slipped: bool
+    diverged: str | None
+    sim_time_s: float
+    wall_time_s: float
+    log: RunLog | None = None
+
+    @property
+    def ok(self):
+        return self.in_state and not self.slipped and self.diverged is None
+
+    def to_dict(self):
+        return {"theta0": self.theta0, "predicted_state": self.predicted_state,
+                "predicted_theta": self.predicted_theta, "final_theta": self.final_theta,
+                "final_state": self.final_state, "angle_error_deg": self.angle_error_deg,
+                "op_slip": [{"lower": float(a), "upper": float(b)} for a, b in self.op_slip],
+                "op_slip_burst": [{"lower": float(a), "upper": float(b)} for a, b in self.op_burst],
+                "slip_per_phase": self.slip.tolist(), "slip_limit": self.slip_limit,
+                "grip_lost": [{"phase": i, "kind": k} for i, k in self.grip_lost], "in_state": self.in_state,
+                "slipped": self.slipped, "diverged": self.diverged, "ok": self.ok, "sim_time_s": self.sim_time_s,
+                "wall_time_s": self.wall_time_s}
+
+
+@dataclass
+class SimulationReport:
+    """All starts of one simulation: results, the setup, wall time (s, whole run) and workers."""
+    results: list
+    setup: object
+    wall_time_s: float
+    workers: int
+    gang: bool = False
+
+    @property
+    def ok(self):
+        return all(r.ok for r in self.results)
+
+    @property
+    def sim_time_s(self):
+        return float(sum(r.sim_time_s for r in self.results)) if not self.gang else \
+            (self.results[0].sim_time_s if self.results else 0.0)
+
+    @property
+    def real_time_factor(self):
+        """Simulated seconds per wall second (over all starts; a gang counts its time once)."""
+        return self.sim_time_s / self.wall_time_s if self.wall_time_s > 0 else math.inf
+
+
+def judged_phases(traj):
+    """(phases,) bool: the phases where friction must hold (the upper jaw position controlled)."""
+    return np.array([ph.upper.mode == "position" for ph in traj.phases])
+
+
+def gripped_phases(traj):
+    """(phases,) bool: the rolls and their settling, where both jaws must touch the part throughout."""
+    kinds = [ph.kind for ph in traj.phases]
+    return np.array([k == "roll" or (k == "settle" and i > 0 and kinds[i - 1] == "roll") for i, k in enumerate(kinds)])
+
+
+def run_rig(rig, traj, thetas):
+    """Play ``traj`` on the rig's grippers from orientations ``thetas`` (one per gripper).
+    Returns (logs, diverged message or None, simulated time s, wall time s)."""
+    from pydrake.systems.analysis import Simulator
+    setup = rig.setup
+    s = setup.scale.scene_per_part
+    simulator = Simulator(rig.diagram)
+    context = simulator.get_mutable_context()
+    context.SetTime(0.0)
+    for k, th in enumerate(thetas):
+        rig.set_initial_state(context, k, float(th), traj.y_open)
+    bases = [{"lower": traj.y_open * s, "upper": 0.0} for _ in thetas]
+    previous = None
+    diverged = None
+    t_wall = time.perf_counter()
+    for ph in traj.phases:
+        if previous is not None:
+            for k in range(len(thetas)):
+                measured = rig.axis_positions(context, k)
+                for axis in ("lower", "upper"):
+                    before = previous.axis(axis)
+                    bases[k][axis] = (bases[k][axis] + before.displacement * s if before.mode == "position"
+                                      else measured[axis])
+        rig.apply_phase(context, ph, bases)
+        if previous is None:
+            simulator.Initialize()
+        try:
+            simulator.AdvanceTo(ph.t1)
+        except RuntimeError as exc:
+            diverged = f"{str(exc).splitlines()[0]} (phase {ph.index}: {ph.kind})"
+            break
+        previous = ph
+    wall = time.perf_counter() - t_wall
+    logs = [_read_log(rig, k, context, traj) for k in range(len(thetas))]
+    return logs, diverged, float(context.get_time()), wall
+
+
+def _read_log(rig, k, context, traj):
+    g = rig.grippers[k]
+    scene = g.scene
+    s = rig.setup.scale.scene_per_part
+    log = g.state_log.FindLog(context)
+    t = np.asarray(log.sample_times())
+    X = np.asarray(log.data())
+    i_part = scene.part_joint.position_start()
+    f = np.asarray(g.force_log.FindLog(context).data())
+    # The gripper instance's generalized forces follow its joints' velocity order.
+    starts = {"lower": scene.lower_jaw_joint.velocity_start(), "upper": scene.upper_jaw_joint.velocity_start()}
+    order = {a: sorted(starts.values()).index(v) for a, v in starts.items()}
+    nf = min(f.shape[1], X.shape[1])
+
+    def force(axis):
+        return np.asarray(rig.setup.scale.force_to_N(f[order[axis], :nf]))
+    return RunLog(times=t[:nf], part_x=X[i_part, :nf] / s, part_y=X[i_part + 1, :nf] / s, theta=X[i_part + 2, :nf],
+                  lower_y=X[scene.lower_jaw_joint.position_start(), :nf] / s,
+                  upper_x=X[scene.upper_jaw_joint.position_start(), :nf] / s,
+                  lower_force_N=force("lower"), upper_force_N=force("upper"),
+                  phase=traj.phase_at(t[:nf] - 1e-12))
+
+
+def judge(traj, config, theta0, log, diverged, sim_time, wall, predicted_state):
+    """StartResult of one run."""
+    mech = traj.mech
+    diag = part_diagonal(traj.part)
+    window = int(round(config.slip_window_s / max(float(np.median(np.diff(log.times))), 1e-12))) \
+        if len(log.times) > 1 else 1
+    slip, burst, lost = contact_slip(traj.part.hull, log.part_x, log.part_y, log.theta, log.lower_y, log.upper_x,
+                                     log.phase, len(traj.phases), TOUCH_TOL * diag, window)
+    judged = judged_phases(traj)
+    gripped = gripped_phases(traj)
+    grip_lost = [(ph.index, ph.kind) for ph in traj.phases if gripped[ph.index] and lost[ph.index].any()]
+    op_slip, op_burst = [], []
+    for i in range(len(traj.operations)):
+        sel = np.array([ph.op == i or (i == 0 and ph.op is None) for ph in traj.phases]) & judged
+        op_slip.append(tuple(slip[sel].sum(axis=0)))  # a held grasp's slip counts for the first roll
+        op_burst.append(tuple(burst[sel].max(axis=0)) if sel.any() else (0.0, 0.0))
+    limit = config.slip_threshold * diag
+    slipped = any(max(pair) > limit for pair in op_burst) or bool(grip_lost)
+    final = float(log.theta[-1]) if len(log.theta) else float(theta0)
+    final_state = int(mech.squeeze(final))
+    target = float(mech.theta_S[predicted_state])
+    err = math.degrees((final - target + math.pi) % (2 * math.pi) - math.pi)
+    in_state = final_state == predicted_state and abs(err) <= config.angle_tolerance_deg and diverged is None
+    return StartResult(theta0=float(theta0), predicted_state=int(predicted_state), predicted_theta=target,
+                       final_theta=float(final % (2 * math.pi)), final_state=final_state, angle_error_deg=float(err),
+                       slip=slip, op_slip=op_slip, op_burst=op_burst, slip_limit=float(limit), grip_lost=grip_lost,
+                       in_state=bool(in_state),
+                       slipped=bool(slipped), diverged=diverged, sim_time_s=sim_time, wall_time_s=wall, log=log)
+
+
+def predicted_states(traj, thetas):
+    """(P,) the state the plan's kinematics (planner.replay) end each start orientation in."""
+    return replay(traj.mech, traj.operations, np.asarray(thetas, dtype=float)).state_after[:, -1]
+
+
+def run_start(rig, traj, config, theta0, predicted_state):
+    """StartResult of ``traj`` played on the one-gripper ``rig`` from ``theta0`` (rad)."""
+    logs, diverged, sim_time, wall = run_rig(rig, traj, [theta0])
+    return judge(traj, config, theta0, logs[0], diverged, sim_time, wall, predicted_state)
+
+
+def _run_chunk(args):
+    """Worker: simulate some starts one by one on one one-gripper rig."""
+    traj, config, thetas, keep_logs = args
+    from squeezeroll.trajectories.sim_rig import Rig
+    rig = Rig(resolve_simulation(config, traj), 1)
+    out = []
+    for th, ps in zip(thetas, predicted_states(traj, thetas)):
+        res = run_start(rig, traj, config, th, ps)
+        if not keep_logs:
+            res.log = None
+        out.append(res)
+    return out
+
+
+def default_workers():
+    """The cores this process may use."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - not Linux
+        return os.cpu_count() or 1
+
+
+def parallel_map(fn, jobs, workers):
+    """[fn(job) for job in jobs] in ``workers`` forked processes (in this one when 1).
+
+    Fork, not spawn: a worker then needs no fresh import of pydrake; nothing here holds a
+    thread (Meshcat is only started after the simulations, in this process)."""
+    if workers <= 1 or len(jobs) <= 1:
+        return [fn(j) for j in jobs]
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+    with ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("fork")) as pool:
+        return list(pool.map(fn, jobs))
+
+
+def simulate_starts(traj, config=None, thetas=None, *, workers=None, keep_logs=False):
+    """SimulationReport of ``traj`` from each start (default: the trajectory's starts), one
+    diagram per start, in ``workers`` processes (default: the cores available)."""
+    config = config or SimulationConfig()
+    thetas = np.asarray(traj.starts if thetas is None else thetas, dtype=float)
+    workers = max(1, min(len(thetas), workers or default_workers()))
+    t0 = time.perf_counter()
+    chunks = [thetas[i::workers] for i in range(workers)]  # striped: neighbouring starts cost alike
+    parts = parallel_map(_run_chunk, [(traj, config, c, keep_logs) for c in chunks], workers)
+    # Undo the striping so results follow ``thetas``.
+    results = [None] * len(thetas)
+    for i, part in enumerate(parts):
+        for j, res in enumerate(part):
+            results[i + j * workers] = res
+    return SimulationReport(results=results, setup=resolve_simulation(config, traj),
+                            wall_time_s=time.perf_counter() - t0, workers=workers)
+
+
+def simulate_gang(traj, config=None, thetas=None, *, keep_logs=True):
+    """SimulationReport of N grippers in one diagram driven by the same command, gripper k
+    holding a part that starts at ``thetas[k]``."""
+    from squeezeroll.trajectories.sim_rig import Rig
+    config = config or SimulationConfig()
+    thetas = np.asarray(traj.starts if thetas is None else thetas, dtype=float)
+    t0 = time.perf_counter()
+    setup = resolve_simulation(config, traj)
+    rig = Rig(setup, len(thetas))
+    logs, diverged, sim_time, wall = run_rig(rig, traj, thetas)
+    predicted = predicted_states(traj, thetas)
+    results = [judge(traj, config, th, log, diverged, sim_time, wall, ps)
+               for th, log, ps in zip(thetas, logs, predicted)]
+    if not keep_logs:
+        for r in results:
+            r.log = None
+    return SimulationReport(results=results, setup=setup, wall_time_s=time.perf_counter() - t0, workers=1, gang=True)

@@ -1,0 +1,61 @@
+"""Slip at each jaw contact, measured geometrically from the simulated motion.
+
+A hull vertex is in contact with a jaw while its gap to the jaw's face is at most
+``touch_tol``.  While a vertex stays in contact its tangential coordinate in the jaw's frame
+(x along the lower jaw; x minus the upper jaw's position along the upper jaw) must not change
+if it rolls without slipping: rolling pivots the part on the vertex, and handing the contact on
+to the next vertex (an edge landing flat) is no slip either.  The slip of a step is the largest
+tangential move of a vertex in contact at both of its ends; slips add up over a phase.  A
+sticking contact still creeps in SAP (its friction is regularised), slowly and steadily, so the
+slip that is judged is the *burst*: the largest slip within a short window of steps.  Sliding
+for want of friction comes in bursts far above the creep in any window.
+
+A jaw that touches no vertex has lost its grip: during a roll that is a failure too (the part
+may come back anywhere), so the samples without contact are counted per segment.
+
+This is independent of Drake's ContactResults slip speeds, whose integral under-counts sliding
+that chatters between sticking and slipping.  The threshold (SimulationConfig.slip_threshold)
+is justified against the measured creep floor in reports/simulation_agreement.md.
+"""
+import numpy as np
+
+
+def vertex_positions(hull, p_x, p_y, theta):
+    """(T, n, 2) hull vertices in the jaw frame for part poses (T,) (part units, rad)."""
+    c, s = np.cos(theta), np.sin(theta)
+    x = c[:, None] * hull[None, :, 0] - s[:, None] * hull[None, :, 1] + p_x[:, None]
+    y = s[:, None] * hull[None, :, 0] + c[:, None] * hull[None, :, 1] + p_y[:, None]
+    return x, y
+
+
+def contact_slip(hull, p_x, p_y, theta, lower_y, upper_x, segment, n_segments, touch_tol, window=1):
+    """Slip per segment and jaw, and contact losses: (total, burst, lost), each (n_segments, 2),
+    column 0 the lower jaw.  total: the slip over the segment; burst: the largest slip within
+    ``window`` consecutive steps of it (part units; a segment shorter than the window gets its
+    total); lost: the number of samples in which no vertex touches the jaw.
+
+    hull: (n, 2) part units, part frame.  p_x, p_y, theta, lower_y, upper_x: (T,) logged part
+    pose and jaw positions (part units, rad; the upper jaw's face is at y = 0).  segment: (T,)
+    the segment (phase) of each sample; a step belongs to the segment of its end.
+    touch_tol: part units.
+    """
+    x, y = vertex_positions(hull, p_x, p_y, theta)
+    total = np.zeros((n_segments, 2))
+    burst = np.zeros((n_segments, 2))
+    lost = np.zeros((n_segments, 2), dtype=int)
+    seg = segment[1:]
+    w = max(1, int(window))
+    for jaw, (gap, tangential) in enumerate(((y - lower_y[:, None], x), (-y, x - upper_x[:, None]))):
+        touch = gap <= touch_tol
+        both = touch[1:] & touch[:-1]
+        move = np.where(both, np.abs(np.diff(tangential, axis=0)), 0.0).max(axis=1)
+        np.add.at(total[:, jaw], seg, move)
+        np.add.at(lost[:, jaw], segment, ~touch.any(axis=1))
+        for k in np.unique(seg):  # windows inside one segment only
+            m = move[seg == k]
+            if len(m) <= w:
+                burst[k, jaw] = m.sum()
+            else:
+                c = np.concatenate([[0.0], np.cumsum(m)])
+                burst[k, jaw] = (c[w:] - c[:-w]).max()
+    return total, burst, lost
