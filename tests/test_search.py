@@ -22,6 +22,7 @@ from squeezeroll.planner.plan import make_plan
 from squeezeroll.planner.replay import replay, start_orientations
 from squeezeroll.planner.problem import Problem
 from squeezeroll.planner.search import search, shortest_length
+from shapes import regular, rot
 
 TOL = 1e-9
 TOL_PRINTED = 5e-7
@@ -43,16 +44,6 @@ def part_of(vertices, **kw):
 
 def mech_of(vertices):
     return Mechanics(part_of(vertices).hull)
-
-
-def regular(k, r=1.0):
-    a = 2 * math.pi * np.arange(k) / k
-    return np.column_stack([r * np.cos(a), r * np.sin(a)])
-
-
-def rot(theta):
-    c, s = math.cos(theta), math.sin(theta)
-    return np.array([[c, -s], [s, c]])
 
 
 def random_parts(count, max_states=12, seed=31):

@@ -14,18 +14,9 @@ from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part
 from squeezeroll.models.random_part import random_polygon
 from squeezeroll.models.symmetry import hull_symmetry_order, mechanical_symmetry_order
+from shapes import regular, rot
 
 TOL = 1e-9
-
-
-def regular(k, r=1.0):
-    a = 2 * math.pi * np.arange(k) / k
-    return np.column_stack([r * np.cos(a), r * np.sin(a)])
-
-
-def rot(theta):
-    c, s = math.cos(theta), math.sin(theta)
-    return np.array([[c, -s], [s, c]])
 
 
 SHAPES = {
