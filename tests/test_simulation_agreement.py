@@ -66,3 +66,18 @@ def test_ten_rolls_on_four_parts_agree_within_five_percent():
     for r in rows:
         assert r.slips_below and r.holds_above, r
         assert abs(r.relative_error) <= TOL_AGREEMENT, r
+
+
+@pytest.mark.slow
+def test_edge_landing_roll_agrees_when_rolled_slowly():
+    # The triangle's roll from state 0 forward: its need jumps up as an edge lands on a jaw, and the
+    # landing's momentum costs +8 % friction at the default 0.25 diagonal/s.  At 0.1 diagonal/s the
+    # quasi-static bound holds within 5 % (reports/simulation_agreement.md, "Roll speed").
+    from squeezeroll.models.drake_scene import part_diagonal
+    from squeezeroll.trajectories.config import TrajectoryConfig, TrajectoryLimits
+
+    p = part("triangle")
+    slow = TrajectoryConfig(limits=TrajectoryLimits(vmax=0.1 * part_diagonal(p)))
+    rows = agreement_table(state_rolls(p)[:1], traj_config=slow)
+    assert rows[0].slips_below and rows[0].holds_above, rows[0]
+    assert abs(rows[0].relative_error) <= TOL_AGREEMENT, rows[0]
