@@ -83,9 +83,10 @@ def cmd_random_part(args):
         if out.is_dir():
             raise SqueezeRollError(f"{args.output}: is a folder; -o takes a part file name (.json).")
         write_atomic(out, text)
-        print(f"wrote {args.output}: {part.n}-gon, index {args.index} of seed {args.seed}, {part.units}")
-    else:
-        print(text, end="")
+        if not args.json:
+            print(f"wrote {args.output}: {part.n}-gon, index {args.index} of seed {args.seed}, {part.units}")
+    if args.json or not args.output:
+        print(text, end="")  # the part file itself is the machine-readable answer
     return EXIT_OK
 
 
@@ -131,6 +132,9 @@ def cmd_figure7(args):
     out = ensure_output_dir(args.output)
     summary, run = sweep(config, out, workers=args.workers, scheduler=args.scheduler, progress=not args.quiet)
     plot_fig7(summary, out)
+    if args.json:
+        print(json.dumps(summary, indent=2))
+        return EXIT_OK
     for line in _sweep_summary_lines(summary, run, args.output):
         print(line)
     return EXIT_OK
@@ -142,6 +146,10 @@ def cmd_figures(args):
     t0 = time.perf_counter()
     written, facts = make_all(args.output, samples=args.samples, seed=args.seed, workers=args.workers,
                               scheduler=args.scheduler, progress=not args.quiet)
+    if args.json:
+        print(json.dumps({"written": [str(p) for p in written], "fig6": facts["fig6"],
+                          "wall_s": time.perf_counter() - t0}, indent=2))
+        return EXIT_OK
     for line in _sweep_summary_lines(facts["summary"], facts["sweep"], args.output)[:-1]:
         print(line)
     f6 = facts["fig6"]
@@ -163,6 +171,7 @@ def _sweep_arguments(q, samples_default, output_default):
                    help="run the chunks on a Dask distributed cluster at this address (tcp://host:8786)")
     q.add_argument("-o", "--output", default=output_default, help=f"output folder (default {output_default})")
     q.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    q.add_argument("--json", action="store_true", help="machine-readable output")
 
 
 def register(sub):
@@ -176,6 +185,7 @@ def register(sub):
                    help="part units per generator unit (the generator's parts are about 1 across; default 1)")
     q.add_argument("--digits", type=int_at_least("--digits", 0), help="round the vertices to this many decimals")
     q.add_argument("-o", "--output", help="write the part file here (default: print it)")
+    q.add_argument("--json", action="store_true", help="print the part file's JSON (also with -o)")
     q.set_defaults(func=cmd_random_part)
 
     from squeezeroll.planner.problem import ROLL_SETS, STARTS

@@ -117,7 +117,11 @@ def cmd_model(args):
     paths = write_part_model(part, args.output, length_unit=args.length_unit)
     gripper = f"{args.output}/gripper.sdf"
     write_gripper_sdf(gripper)
-    print(f"wrote {paths.sdf}, {paths.obj} (lengths in {args.length_unit}) and {gripper}")
+    if args.json:
+        print(json.dumps({"sdf": str(paths.sdf), "obj": str(paths.obj), "gripper": gripper,
+                          "length_unit": args.length_unit}, indent=2))
+    else:
+        print(f"wrote {paths.sdf}, {paths.obj} (lengths in {args.length_unit}) and {gripper}")
     return EXIT_OK
 
 
@@ -151,4 +155,5 @@ def register(sub):
     q.add_argument("--units", help="length unit for formats that do not carry one (csv)")
     q.add_argument("--length-unit", default="m", help="length unit of the written files (default m, SDF's)")
     q.add_argument("-o", "--output", required=True, help="output folder")
+    q.add_argument("--json", action="store_true", help="machine-readable output")
     q.set_defaults(func=cmd_model)
