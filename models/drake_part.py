@@ -12,15 +12,14 @@ second moments (no mesh integration): for the prism of thickness h over polygon 
 ``m = rho h |A|``, ``I_zz = rho h int (x^2 + y^2) dA``, ``I_xx = rho h int y^2 dA + m h^2 / 12``,
 ``I_xy = -rho h int x y dA`` (Drake's sign convention for products of inertia).
 """
-import os
 import re
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from squeezeroll.models.errors import SqueezeRollError
+from squeezeroll.models.files import write_all_atomic
 from squeezeroll.models.units import canonical_unit, metres_per
 
 
@@ -195,8 +194,7 @@ def write_part_model(part, out_dir, *, length_unit="m"):
     """Write ``<name>.sdf`` and ``<name>.obj`` of ``part`` to ``out_dir`` (created if missing).
 
     length_unit: the files' length unit (a part-file unit name; default SI metres, what an SDF
-    reader expects).  Both files are written to temporary files and moved into place with
-    ``os.replace`` only when both are complete, so a failed run leaves nothing behind.
+    reader expects).  Both files land together or not at all (models/files.write_all_atomic).
     Returns PartModelPaths.  Raises SqueezeRollError when ``out_dir`` cannot be used.
     """
     unit = canonical_unit(length_unit, where="--length-unit")
@@ -211,18 +209,8 @@ def write_part_model(part, out_dir, *, length_unit="m"):
     paths = PartModelPaths(sdf=out / f"{stem}.sdf", obj=out / f"{stem}.obj")
     texts = {paths.obj: prism_obj_text(part, length_unit_m=metres_per(unit)),
              paths.sdf: part_sdf_text(part, obj_uri=paths.obj.name, length_unit_m=metres_per(unit))}
-    temps = []
     try:
-        for path, text in texts.items():
-            fd, tmp = tempfile.mkstemp(dir=out, prefix=f".{path.name}.", suffix=".tmp")
-            temps.append(tmp)
-            with os.fdopen(fd, "w") as fh:
-                fh.write(text)
-        for (path, _), tmp in zip(texts.items(), temps):
-            os.replace(tmp, path)
+        write_all_atomic(texts)
     except OSError as exc:
-        for tmp in temps:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
         raise SqueezeRollError(f"{out}: cannot write the part model ({exc.__class__.__name__}).") from None
     return paths

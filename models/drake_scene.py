@@ -29,6 +29,7 @@ import numpy as np
 from squeezeroll.models.drake_part import part_convex, prism_inertia
 from squeezeroll.models.config import ConfigDict, check_positive
 from squeezeroll.models.errors import SqueezeRollError
+from squeezeroll.models.files import write_atomic
 from squeezeroll.models.units import metres_per
 
 #: The default gripper SDF committed next to this module.
@@ -402,18 +403,8 @@ def pose_scene(scene, context, theta_WP, *, x_center=0.0, upper_jaw_x=None):
 
 def write_gripper_sdf(path, text=None):
     """Write gripper SDF ``text`` (default: ``default_gripper_sdf_text()``) atomically to ``path``."""
-    import os
-    import tempfile
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as fh:
-            fh.write(default_gripper_sdf_text() if text is None else text)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-    return path
+    write_atomic(path, default_gripper_sdf_text() if text is None else text)
+    return Path(path)
 
 
 if __name__ == "__main__":  # regenerate the committed default: python -m squeezeroll.models.drake_scene

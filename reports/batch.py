@@ -95,7 +95,8 @@ def run_batch(folder, out_dir, config, *, progress=True, simulator=None):
     """Report every part file in ``folder`` into ``out_dir``; returns BatchResult."""
     from tqdm import tqdm
 
-    from squeezeroll.reports.report import check_output_dir, make_report, sha256_file
+    from squeezeroll.models.files import sha256_file
+    from squeezeroll.reports.report import check_output_dir, make_report
     from squeezeroll.reports.report_html import render_index
 
     t0 = time.perf_counter()

@@ -21,7 +21,6 @@ Folder layout (every link on the page is relative and stays inside it):
 Every file is written atomically; index.html and report.json last, so a folder with a
 report.json holds a finished report.
 """
-import hashlib
 import math
 import time
 from dataclasses import asdict, dataclass
@@ -30,7 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.models.files import write_atomic, write_json
+from squeezeroll.models.files import sha256_file, write_atomic, write_json
 
 SCHEMA_ID = "squeezeroll.report/1"
 #: Outputs of a report folder (an input file must not be one of them).
@@ -90,14 +89,6 @@ class ReportResult:
     def ok(self):
         """Certified, and no simulation that was run says otherwise."""
         return self.certified and self.data["verdict"]["simulation_ok"] is not False
-
-
-def sha256_file(path):
-    h = hashlib.sha256()
-    with open(path, "rb") as fh:
-        for block in iter(lambda: fh.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
 
 
 def check_output_dir(out_dir, inputs=(), *, own=OUTPUT_NAMES + OUTPUT_DIRS):

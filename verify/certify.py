@@ -11,13 +11,13 @@ with the friction the jaws have, and by how much the jaws may err.
 A certificate is JSON ``"schema": "squeezeroll.certificate/1"``; ``certified`` is true only
 when every check passed, and ``reasons`` says what failed.
 """
-import hashlib
 import time
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from squeezeroll.models.errors import SqueezeRollError
+from squeezeroll.models.files import sha256_file
 from squeezeroll.planner.plan_file import tool_version
 from squeezeroll.planner.replay import replay, start_orientations
 from squeezeroll.verify.contact_wrench import FrictionOptions
@@ -125,7 +125,7 @@ def certify(plan, mech, config=CertifyConfig(), *, plan_path=None, scene=None):
     cert = {
         "schema": SCHEMA_ID,
         "generator": {"tool": "squeezeroll", "version": tool_version()},
-        "plan": {"path": str(plan_path) if plan_path else None, "sha256": _sha256(plan_path),
+        "plan": {"path": str(plan_path) if plan_path else None, "sha256": sha256_file(plan_path) if plan_path else None,
                  "paper_notation": plan.paper_notation(), "start": plan.start, "length": plan.length},
         "part": {"name": plan.part.name, "units": plan.part.units, "hull": plan.part.hull.tolist()},
         "certified": not reasons,
@@ -152,7 +152,3 @@ def _label(state):
     return f"state {state}" if isinstance(state, int) else state
 
 
-def _sha256(path):
-    if not path:
-        return None
-    return hashlib.sha256(open(path, "rb").read()).hexdigest()
