@@ -30,6 +30,7 @@ from squeezeroll.models.drake_part import part_convex, prism_inertia
 from squeezeroll.models.config import ConfigDict, check_positive
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.files import write_atomic
+from squeezeroll.models.part import part_diagonal
 from squeezeroll.models.units import metres_per
 
 #: The default gripper SDF committed next to this module.
@@ -104,11 +105,6 @@ class ContactConfig(ConfigDict):
 
 
 # ----------------------------------------------------------------------------- scale
-def part_diagonal(part):
-    """The part's size: the diagonal of its hull's bounding box, part units."""
-    return float(np.linalg.norm(part.hull.max(axis=0) - part.hull.min(axis=0)))
-
-
 @dataclass(frozen=True)
 class SceneScale:
     """The scene's units: length = part unit / scene_per_part (a power of ten), mass kg, time s.

@@ -30,6 +30,12 @@ class HullResult:
     notes: list = field(default_factory=list)
 
 
+def bbox_diagonal(p):
+    """Size of a point set ((N, 2) array, part units): the diagonal of its bounding box (0 if empty)."""
+    p = np.asarray(p, dtype=float)
+    return float(np.linalg.norm(p.max(axis=0) - p.min(axis=0))) if len(p) else 0.0
+
+
 def signed_area(p):
     """Signed area of the polygon p ((N, 2) array): positive when counter-clockwise."""
     x, y = p[:, 0], p[:, 1]
@@ -49,7 +55,7 @@ def convex_hull(points, *, where="part"):
     if bad.any():
         raise SqueezeRollError(
             f"{where}: 'vertices' must be finite numbers; vertex {int(np.flatnonzero(bad)[0])} is {p[bad][0].tolist()}.")
-    size = float(np.linalg.norm(p.max(axis=0) - p.min(axis=0))) if len(p) else 0.0
+    size = bbox_diagonal(p)
     tol = REL_TOL * size
     notes = []
     keep = _distinct(p, tol)

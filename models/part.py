@@ -16,7 +16,7 @@ import numpy as np
 
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.files import read_json
-from squeezeroll.models.hull import convex_hull
+from squeezeroll.models.hull import bbox_diagonal, convex_hull
 from squeezeroll.models.units import canonical_unit
 
 #: Default density, kg/m^3 (single-crystal silicon).
@@ -67,8 +67,7 @@ def make_part(vertices, *, units, name="part", thickness=None, density=None, whe
     hull = convex_hull(vertices, where=where)
     notes = list(hull.notes)
     if thickness is None:
-        diag = float(np.linalg.norm(hull.vertices.max(axis=0) - hull.vertices.min(axis=0)))
-        thickness = DEFAULT_THICKNESS_FRACTION * diag
+        thickness = DEFAULT_THICKNESS_FRACTION * bbox_diagonal(hull.vertices)
         notes.append(f"thickness not given: using {thickness:.6g} {units} "
                      f"({DEFAULT_THICKNESS_FRACTION:g} x the bounding-box diagonal)")
     thickness = _positive(thickness, "thickness", where)
@@ -78,6 +77,11 @@ def make_part(vertices, *, units, name="part", thickness=None, density=None, whe
     return Part(name=str(name), units=units, vertices=np.asarray(vertices, dtype=float),
                 hull=hull.vertices, thickness=thickness, density_kg_m3=density, hull_index=hull.input_index,
                 source=where, notes=notes)
+
+
+def part_diagonal(part):
+    """The part's size: the diagonal of its hull's bounding box, part units."""
+    return bbox_diagonal(part.hull)
 
 
 def _positive(value, key, where):

@@ -169,8 +169,9 @@ def tolerance_probe(plan, mech, samples):
     TOLERANCE_PROBE_STEPS - 1 times, smallest first, ``samples`` / TOLERANCE_PROBE_STEPS parts
     each (at least 20), until one fails.  passes_up_to is the largest D with no failure (None
     when even the smallest failed)."""
+    from squeezeroll.models.part import part_diagonal
     from squeezeroll.verify.tolerance import check_vertex_tolerance
-    size = float(np.linalg.norm(np.ptp(plan.part.hull, axis=0)))
+    size = part_diagonal(plan.part)
     top = TOLERANCE_PROBE_FRACTION * size
     each = max(20, samples // TOLERANCE_PROBE_STEPS)
     rungs, passes, first = [], None, {}

@@ -38,7 +38,7 @@ import numpy as np
 
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.files import read_json, write_atomic, write_json
-from squeezeroll.models.hull import REL_TOL, convex_hull
+from squeezeroll.models.hull import REL_TOL, bbox_diagonal, convex_hull
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.random_part import random_polygon
 from squeezeroll.planner.linear import linear_roll
@@ -124,7 +124,7 @@ def random_hull(n, seed, index):
     """
     v = random_polygon(n, seed, index)
     prev, nxt = np.roll(v, 1, axis=0), np.roll(v, -1, axis=0)
-    size = float(np.linalg.norm(v.max(axis=0) - v.min(axis=0)))
+    size = bbox_diagonal(v)
     ac, ab = nxt - prev, v - prev
     chord = np.hypot(ac[:, 0], ac[:, 1])
     bulge = ac[:, 1] * ab[:, 0] - ac[:, 0] * ab[:, 1]  # > 0: v lies right of prev -> next (ccw, convex)

@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from squeezeroll.models.drake_scene import part_diagonal
+from squeezeroll.models.part import part_diagonal
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part

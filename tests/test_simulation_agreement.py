@@ -73,7 +73,7 @@ def test_edge_landing_roll_agrees_when_rolled_slowly():
     # The triangle's roll from state 0 forward: its need jumps up as an edge lands on a jaw, and the
     # landing's momentum costs +8 % friction at the default 0.25 diagonal/s.  At 0.1 diagonal/s the
     # quasi-static bound holds within 5 % (reports/simulation_agreement.md, "Roll speed").
-    from squeezeroll.models.drake_scene import part_diagonal
+    from squeezeroll.models.part import part_diagonal
     from squeezeroll.trajectories.config import TrajectoryConfig, TrajectoryLimits
 
     p = part("triangle")

@@ -76,7 +76,7 @@ def single_roll_trajectory(part, mech, theta0, x, config=None):
 def roll_slip(traj, mu, config):
     """(slipped, largest slip burst / diag) of the roll ``traj`` at friction mu (a diagram per
     mu: friction is a property of the scene's geometry)."""
-    from squeezeroll.models.drake_scene import part_diagonal
+    from squeezeroll.models.part import part_diagonal
     from squeezeroll.trajectories.sim_config import resolve_simulation
     from squeezeroll.trajectories.sim_rig import Rig
     from squeezeroll.trajectories.simulation import predicted_states, run_start

@@ -17,7 +17,7 @@ import math
 from dataclasses import dataclass, field
 
 from squeezeroll.models.config import ConfigDict, check_positive
-from squeezeroll.models.drake_scene import part_diagonal
+from squeezeroll.models.part import part_diagonal
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.trajectories.profiles import PROFILE_KINDS
 

@@ -21,7 +21,7 @@ import math
 
 import numpy as np
 
-from squeezeroll.models.drake_scene import part_diagonal
+from squeezeroll.models.part import part_diagonal
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.files import write_atomic
 

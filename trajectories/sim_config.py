@@ -38,7 +38,8 @@ import math
 from dataclasses import asdict, dataclass, replace
 
 from squeezeroll.models.config import ConfigDict, check_positive
-from squeezeroll.models.drake_scene import ContactConfig, GripperConfig, part_diagonal, scene_scale
+from squeezeroll.models.drake_scene import ContactConfig, GripperConfig, scene_scale
+from squeezeroll.models.part import part_diagonal
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.part import make_part
 from squeezeroll.models.units import metres_per

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from squeezeroll.models.drake_scene import part_diagonal
+from squeezeroll.models.part import part_diagonal
 from squeezeroll.planner.replay import replay
 from squeezeroll.trajectories.sim_config import SimulationConfig, resolve_simulation
 from squeezeroll.trajectories.slip import contact_slip

@@ -31,6 +31,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from squeezeroll.models.errors import SqueezeRollError
+from squeezeroll.models.hull import bbox_diagonal
 
 #: Cone and equality tolerance of the independent feasibility check (scaled forces).
 CHECK_TOL = 1e-12
@@ -133,7 +134,7 @@ def find_contacts(scene, context, *, dtheta_sign=0, touch_tol=1e-6, tie_tol=1e-9
     pc = scene.plant_context(context)
     query = plant.get_geometry_query_input_port().Eval(pc)
     inspector = query.inspector()
-    size = float(np.linalg.norm(scene.hull_S.max(axis=0) - scene.hull_S.min(axis=0)))
+    size = bbox_diagonal(scene.hull_S)
     # Part vertices: Drake's hull of the Convex shape, posed by SceneGraph.
     hull = inspector.GetShape(scene.part_geometry).GetConvexHull()
     p_GV = np.array([hull.vertex(i) for i in range(hull.num_vertices())])

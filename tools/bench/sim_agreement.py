@@ -21,7 +21,7 @@ import numpy as np
 
 from squeezeroll.models.part import load_part, make_part
 from squeezeroll.models.random_part import random_polygon
-from squeezeroll.models.drake_scene import part_diagonal
+from squeezeroll.models.part import part_diagonal
 from squeezeroll.trajectories.agreement import agreement_table, state_rolls
 from squeezeroll.trajectories.config import TrajectoryConfig, TrajectoryLimits
 from squeezeroll.trajectories.sim_config import SimulationConfig

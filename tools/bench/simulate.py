@@ -56,7 +56,7 @@ def main(argv=None):
     print(f"verdicts: {sum(r.ok for r in rep.results)} of {len(rep.results)} starts end in the planned state "
           f"without slipping")
     if args.compare_profiles:
-        from squeezeroll.models.drake_scene import part_diagonal
+        from squeezeroll.models.part import part_diagonal
         from squeezeroll.trajectories.config import TrajectoryConfig, TrajectoryLimits
         diag = part_diagonal(part)
         for kind, s in (("scurve", sim), ("minjerk", None)):
