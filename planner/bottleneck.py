@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from squeezeroll.planner.dag import row_keys
+from squeezeroll.planner.search import SearchResult
 
 #: Sets the search may take off its queue before it stops and reports an upper bound.
 MAX_SETS = 20000
@@ -19,12 +20,18 @@ MAX_SETS = 20000
 
 @dataclass
 class BottleneckPlan:
-    """ops: [("squeeze",) | ("roll", x, lo, hi, margin, cost)]; sets: state ids after each op;
-    value: the largest step cost; exact: False when MAX_SETS stopped the search first."""
+    """ops: as planner.search's ([("squeeze", None) | ("roll", x, lo, hi, margin)]); sets: state ids
+    after each op; value: the largest step cost; exact: False when MAX_SETS stopped the search first."""
+    problem: object
     ops: list
     sets: list
     value: float
     exact: bool
+
+    def search_result(self, objective=("friction",)):
+        """The plan as a planner.search.SearchResult (for planner.plan.plan_from_search)."""
+        return SearchResult(problem=self.problem, ops=self.ops, sets=self.sets, reaches_one_class=True,
+                            objective=tuple(objective), objective_values=[self.value])
 
 
 def least_bottleneck(problem, step_cost, max_sets=MAX_SETS):
@@ -43,7 +50,7 @@ def least_bottleneck(problem, step_cost, max_sets=MAX_SETS):
             best[key], parent[key], rows[key] = (value, length), (prev, op), row
             heapq.heappush(heap, (value, length, next(counter), key))
 
-    push(full, 0.0, 1, None, ("squeeze",))
+    push(full, 0.0, 1, None, ("squeeze", None))
     if problem.start == "edges":
         _push_rolls(problem, step_cost, problem.edge_positions, None, 0.0, 0, None, push)
     popped = 0
@@ -73,7 +80,7 @@ def _push_rolls(problem, step_cost, positions, classes, value, length, key, push
     _, first = np.unique(row_keys(member[order]), return_index=True)
     for c in order[first]:  # the cheapest cell to each image
         push(member[c], max(value, float(cost[c])), length + 1, key,
-             ("roll", float(x[c]), float(lo[c]), float(hi[c]), float(margin[c]), float(cost[c])))
+             ("roll", float(x[c]), float(lo[c]), float(hi[c]), float(margin[c])))
 
 
 def _unwind(problem, parent, rows, key, value, exact):
@@ -83,4 +90,4 @@ def _unwind(problem, parent, rows, key, value, exact):
         ops.append(op)
         sets.append(problem.states_of(np.flatnonzero(rows[key])).tolist())
         key = prev
-    return BottleneckPlan(ops=ops[::-1], sets=sets[::-1], value=value, exact=exact)
+    return BottleneckPlan(problem=problem, ops=ops[::-1], sets=sets[::-1], value=value, exact=exact)

@@ -46,14 +46,8 @@ def part_friction(part, mech, *, start="any", stroke=None, margin=None):
     if best is None or best.value >= mu_shortest:
         plan, mu, exact = shortest_plan, mu_shortest, best is not None and best.exact
     else:
-        ops = [op[:5] if op[0] == "roll" else ("squeeze", None) for op in best.ops]
-        plan = plan_from_search(part, _as_result(problem, ops, best.sets))
+        plan = plan_from_search(part, best.search_result())
         mu, exact = best.value, best.exact
     return PartFriction(mu_min=float(mu), mu_min_shortest=float(mu_shortest), exact=exact, plan=plan,
                         shortest_plan=shortest_plan, margin=margin)
 
-
-def _as_result(problem, ops, sets):
-    from squeezeroll.planner.search import SearchResult
-    return SearchResult(problem=problem, ops=ops, sets=sets, reaches_one_class=True,
-                        objective=("friction",), objective_values=[])
