@@ -14,6 +14,9 @@ import numpy as np
 #: Thresholds closer than this fraction of X_rev are one (pi twins and symmetric copies
 #: coincide up to rounding; a sliver cell between them would split a symmetric set).
 MERGE_REL_TOL = 1e-9
+#: Round-off of translation coordinates, as a fraction of X_rev: F values are sums of a few
+#: closed-form terms no larger than a few X_rev, so they carry errors near 1e-15 X_rev.
+ROUNDING_REL = 1e-12
 
 
 def merged_thresholds(mech, T):
@@ -75,6 +78,15 @@ def cells_of_thresholds(mech, T, stroke):
     lo, hi = lo[keep], hi[keep]
     x = np.clip(0.5 * (lo + hi), -stroke, stroke)
     return Cells(lo=lo, hi=hi, x=x, margin=np.minimum(x - lo, hi - x))
+
+
+def usable_cells(lo, hi, min_margin, window):
+    """Which cells (lo, hi) (arrays, part units) hold a roll with |x| <= window that keeps at
+    least min_margin (part units) from both ends.  Decided on the cell's width and ends, never
+    on a margin recomputed from a placed x (whose round-off grows with |x|, not with the margin)."""
+    if min_margin <= 0:
+        return (hi > lo) & (hi > -window) & (lo < window)
+    return (hi - lo >= 2 * min_margin) & (hi - min_margin >= -window) & (lo + min_margin <= window)
 
 
 def first_thresholds(mech, X):

@@ -41,6 +41,20 @@ def hull_symmetry_order(hull):
     return 1
 
 
+def symmetry_defect(mech, g):
+    """How far (F units, part units) the states and maxima of ``mech`` are from being exactly
+    g-fold symmetric: the largest |F(copy) - F(original) - k X_rev / g| over the copies of each
+    state and maximum.  0 up to round-off for g = 2 (d has period pi); for a part treated as
+    symmetric within SYM_TOL it measures what the tolerance hid."""
+    k = np.arange(g)[:, None]
+    out = 0.0
+    for F in (mech.F_S, mech.F_M):  # both sorted over one period, len divisible by g
+        q = len(F) // g
+        copies = F[np.arange(q)[None, :] + q * k]
+        out = max(out, float(np.abs(copies - F[None, :q] - k * mech.X_rev / g).max()))
+    return out
+
+
 def mechanical_symmetry_order(mech):
     """Largest g with d(theta + 2 pi / g) = d(theta), from the contact phases of ``mech``."""
     K = len(mech.dtheta)

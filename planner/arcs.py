@@ -14,7 +14,7 @@ is an exact heuristic for the search over real sets (planner/search.py).
 """
 import numpy as np
 
-from squeezeroll.models.rollsets import distance_to_maxima, threshold_window
+from squeezeroll.models.rollsets import ROUNDING_REL, distance_to_maxima, threshold_window, usable_cells
 
 UNREACHABLE = np.iinfo(np.int32).max
 #: Cap on the number of (arc, cell) pairs evaluated at once (memory, not semantics).
@@ -68,17 +68,15 @@ class ArcTable:
                 B = base + np.cumsum(from_b, axis=1)[:, :-1]
                 lo, hi = cuts[:, :-1], cuts[:, 1:]
                 x = lo
-                valid = (hi - lo > 2 * self.min_margin * (1 - 1e-12)) & (hi > -self.stroke) & (lo < self.stroke)
-                if self.min_margin > 0:  # the usable part of a cell must meet the stroke
-                    valid &= (hi - self.min_margin > -self.stroke) & (lo + self.min_margin < self.stroke)
+                valid = usable_cells(lo, hi, self.min_margin, self.stroke)
             else:
                 x = np.broadcast_to(self.probes, (len(a), width))
                 A = mech.basin(f[a][:, None] + x)
                 B = mech.basin(f[b][:, None] + x)
                 valid = np.ones(x.shape, dtype=bool)
-                if self.min_margin > 0:
-                    for end in (a, b):
-                        valid &= distance_to_maxima(mech, f[end][:, None] + x) >= self.min_margin * (1 - 1e-12)
+                for end in (a, b):
+                    gap = distance_to_maxima(mech, f[end][:, None] + x)
+                    valid &= gap >= self.min_margin - ROUNDING_REL * mech.X_rev if self.min_margin > 0 else gap > 0
             L2 = B - A + 1
             valid &= L2 <= mq
             u = np.broadcast_to((a * (mq + 1) + L)[:, None], x.shape)[valid]

@@ -12,14 +12,17 @@ import numpy as np
 
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.mechanics import Mechanics
-from squeezeroll.models.rollsets import (cells_of_thresholds, exact_cells, paper_roll_set, threshold_gaps,
-                                         threshold_matrix)
-from squeezeroll.models.symmetry import hull_symmetry_order, mechanical_symmetry_order
+from squeezeroll.models.rollsets import (MERGE_REL_TOL, ROUNDING_REL, cells_of_thresholds, exact_cells, paper_roll_set,
+                                         threshold_gaps, threshold_matrix, usable_cells)
+from squeezeroll.models.symmetry import hull_symmetry_order, mechanical_symmetry_order, symmetry_defect
 from squeezeroll.planner.arcs import ArcTable
 
 STARTS = ("any", "edges")
 ROLL_SETS = ("exact", "paper")
 PLACEMENTS = ("middle", "inner")
+#: Smallest honest jaw-error margin, as a fraction of X_rev: twice the distance within which
+#: thresholds are merged into one (models/rollsets.py), far above the round-off of F.
+MARGIN_RESOLUTION_REL = 2 * MERGE_REL_TOL
 
 
 @dataclass
@@ -50,6 +53,10 @@ class Problem:
             raise SqueezeRollError(f"placement must be one of {', '.join(PLACEMENTS)}; given {self.placement!r}.")
         if not (math.isfinite(self.min_margin) and self.min_margin >= 0):
             raise SqueezeRollError(f"--margin must be a length >= 0; given {self.min_margin!r}.")
+        if 0 < self.min_margin < self.margin_resolution:
+            raise SqueezeRollError(
+                f"{self.name}: a jaw-error margin of {self.min_margin:.3g} is below what the mechanics resolve for "
+                f"this part ({self.margin_resolution:.3g}, part units); ask for a margin of at least that.")
         if self.placement == "inner" and self.min_margin <= 0:
             raise SqueezeRollError("placing rolls at the inner end of their cells needs --margin > 0 "
                                    "(a roll on a threshold has no defined outcome).")
@@ -60,6 +67,13 @@ class Problem:
         with period X_rev (a full turn), so a cell beyond it repeats one within it at a larger
         |x|: never a better margin, travel or friction."""
         return min(self.stroke, self.mech.X_rev)
+
+    @cached_property
+    def margin_resolution(self):
+        """Smallest jaw-error margin (part units) the mechanics resolve honestly: thresholds closer
+        than MERGE_REL_TOL x X_rev are one, and the search plans on class representatives, so
+        the symmetric copies' thresholds may sit up to the symmetry defect away from them."""
+        return max(MARGIN_RESOLUTION_REL * self.mech.X_rev, 2.0 * symmetry_defect(self.mech, self.g))
 
     @cached_property
     def symmetry_order(self):
@@ -112,15 +126,15 @@ class Problem:
                 cells = cells_of_thresholds(mech, self.class_thresholds[classes], self.window)
             x, lo, hi, margin = cells.x, cells.lo, cells.hi, cells.margin
             if self.placement == "inner":
-                x = np.clip(np.where(lo >= 0, lo + self.min_margin, hi - self.min_margin), -self.window, self.window)
-                margin = np.minimum(x - lo, hi - x)
+                x = np.where(lo >= 0, lo + self.min_margin, hi - self.min_margin)
+                margin = np.full(len(x), self.min_margin)  # by construction; x - lo would round with |x|
+            keep = usable_cells(lo, hi, self.min_margin, self.window)
         else:
             x = self.probes
             below, above = threshold_gaps(mech, positions, x)
             lo, hi, margin = x - below, x + above, np.minimum(below, above)
-        if self.min_margin > 0:
-            keep = margin >= self.min_margin * (1 - 1e-12)
-            x, lo, hi, margin = x[keep], lo[keep], hi[keep], margin[keep]
+            keep = margin >= self.min_margin - ROUNDING_REL * mech.X_rev if self.min_margin > 0 else margin > 0
+        x, lo, hi, margin = x[keep], lo[keep], hi[keep], margin[keep]
         images = np.mod(mech.basin(positions[None, :] + x[:, None]), self.mq)
         return x, lo, hi, margin, images
 
