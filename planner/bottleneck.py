@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from squeezeroll.planner.dag import row_keys
+from squeezeroll.planner.operations import Roll, Squeeze
 from squeezeroll.planner.search import SearchResult
 
 #: Sets the search may take off its queue before it stops and reports an upper bound.
@@ -20,7 +21,7 @@ MAX_SETS = 20000
 
 @dataclass
 class BottleneckPlan:
-    """ops: as planner.search's ([("squeeze", None) | ("roll", x, lo, hi, margin)]); sets: state ids
+    """ops: [Squeeze | Roll] (planner/operations.py); sets: state ids
     after each op; value: the largest step cost; exact: False when MAX_SETS stopped the search first."""
     problem: object
     ops: list
@@ -50,7 +51,7 @@ def least_bottleneck(problem, step_cost, max_sets=MAX_SETS):
             best[key], parent[key], rows[key] = (value, length), (prev, op), row
             heapq.heappush(heap, (value, length, next(counter), key))
 
-    push(full, 0.0, 1, None, ("squeeze", None))
+    push(full, 0.0, 1, None, Squeeze())
     if problem.start == "edges":
         _push_rolls(problem, step_cost, problem.edge_positions, None, 0.0, 0, None, push)
     popped = 0
@@ -80,7 +81,7 @@ def _push_rolls(problem, step_cost, positions, classes, value, length, key, push
     _, first = np.unique(row_keys(member[order]), return_index=True)
     for c in order[first]:  # the cheapest cell to each image
         push(member[c], max(value, float(cost[c])), length + 1, key,
-             ("roll", float(x[c]), float(lo[c]), float(hi[c]), float(margin[c])))
+             Roll(x=x[c], cell=(lo[c], hi[c])))
 
 
 def _unwind(problem, parent, rows, key, value, exact):

@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.planner.linear import linear_roll
 from squeezeroll.planner.objectives import DEFAULT_OBJECTIVE
+from squeezeroll.planner.operations import Roll, Squeeze
 from squeezeroll.planner.replay import replay
 from squeezeroll.planner.problem import Problem
 from squeezeroll.planner.search import search
@@ -23,7 +24,7 @@ class Plan:
     start: str
     roll_set: str
     stroke: float
-    operations: list
+    operations: tuple        # Squeeze / Roll (planner/operations.py)
     sets: list
     jaw_error_margin: float
     symmetry_order: int
@@ -48,7 +49,7 @@ class Plan:
 
     @property
     def rolls(self):
-        return [op["x"] for op in self.operations if op["op"] == "roll"]
+        return [op.x for op in self.operations if op.kind == "roll"]
 
     @property
     def total_travel(self):
@@ -56,7 +57,7 @@ class Plan:
 
     def paper_notation(self, digits=2):
         """The plan as the paper writes it: ``s, r_2.44, r_1.97`` (s a squeeze, r_x a roll by x)."""
-        return ", ".join("s" if op["op"] == "squeeze" else f"r_{op['x']:.{digits}f}" for op in self.operations) \
+        return ", ".join(op.notation(digits) for op in self.operations) \
             or "(no operation)"
 
     def oriented_up_to(self):
@@ -80,7 +81,7 @@ def make_plan(part, *, start="any", roll_set="exact", stroke=None, objective=DEF
                       stroke=stroke, name=part.source or part.name, placement=placement, min_margin=min_margin)
     if linear:
         x, _, n_rolls = linear_roll(problem)
-        ops = [{"op": "squeeze"}] + [{"op": "roll", "x": x} for _ in range(n_rolls)]
+        ops = (Squeeze(),) + ((Roll(x=x),) * n_rolls if n_rolls else ())
         rep = replay(problem.mech, ops, problem.mech.theta_E)
         return Plan(part=part, start=start, roll_set=roll_set, stroke=problem.stroke, operations=ops,
                     sets=rep.sets, jaw_error_margin=rep.jaw_error_margin, symmetry_order=problem.symmetry_order,
@@ -91,13 +92,8 @@ def make_plan(part, *, start="any", roll_set="exact", stroke=None, objective=DEF
 def plan_from_search(part, res):
     """The Plan of a planner.search.SearchResult."""
     problem = res.problem
-    ops = []
-    for op in res.ops:
-        if op[0] == "squeeze":
-            ops.append({"op": "squeeze"})
-        else:
-            ops.append({"op": "roll", "x": op[1], "cell": [op[2], op[3]]})
-    margins = [op[4] for op in res.ops if op[0] == "roll"]
+    ops = tuple(res.ops)
+    margins = [op.margin for op in ops if op.kind == "roll"]
     initial = problem.states_of(problem.all_classes).tolist() if problem.start == "edges" and \
         problem.edges_start_is_goal() else None
     return Plan(part=part, initial_states=initial, start=problem.start, roll_set=problem.roll_set, stroke=problem.stroke, operations=ops,

@@ -16,6 +16,7 @@ from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.files import read_json, write_json
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part
+from squeezeroll.planner.operations import operation_from_dict
 from squeezeroll.planner.plan import SCHEMA_ID, Plan
 
 #: Tolerance for stored numbers recomputed on reading (relative to the part size / rad).
@@ -52,7 +53,7 @@ def plan_to_dict(plan, mech=None):
                  "density": plan.part.density_kg_m3},
         "start": plan.start, "roll_set": plan.roll_set, "stroke": plan.stroke, "X_rev": mech.X_rev,
         "states": states,
-        "operations": plan.operations,
+        "operations": [op.to_dict() for op in plan.operations],
         "sets": plan.sets,
         "final_states": plan.final_states,
         "length": plan.length,
@@ -111,7 +112,7 @@ def read_plan(path):
            "final_states is not the set after the last operation")
     _check(where, all(0 <= s < mech.m for st in data["sets"] for s in st), f"a set names a state beyond {mech.m - 1}")
     plan = Plan(part=part, start=data["start"], roll_set=data["roll_set"], stroke=float(data["stroke"]),
-                operations=ops, sets=data["sets"], jaw_error_margin=data["jaw_error_margin"],
+                operations=tuple(operation_from_dict(op) for op in ops), sets=data["sets"], jaw_error_margin=data["jaw_error_margin"],
                 symmetry_order=data["symmetry_order"],
                 mechanical_symmetry_order=data.get("mechanical_symmetry_order", 2),
                 objective=tuple(data.get("objective", ())), tie_break_exact=data.get("tie_break_exact", True),

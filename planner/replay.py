@@ -49,15 +49,15 @@ def start_orientations(mech, start, samples=DENSE_SAMPLES, seed=0):
 
 
 def replay(mech, operations, theta0):
-    """Carry the orientations ``theta0`` through ``operations`` (dicts with op and x)."""
+    """Carry the orientations ``theta0`` (rad) through ``operations`` (Squeeze / Roll)."""
     theta = np.asarray(theta0, dtype=float)
     after, sets, margins = [], [], []
     for op in operations:
-        if op["op"] == "squeeze":
+        if op.kind == "squeeze":
             s = mech.squeeze(theta)
             margins.append(None)
         else:
-            x = float(op["x"])
+            x = op.x
             margins.append(float(margin_to_thresholds(mech, mech.F(theta), [x])[0]))
             s = mech.roll_state(theta, x)
         theta = mech.theta_S[s]

@@ -20,6 +20,7 @@ import numpy as np
 from squeezeroll.planner.arcs import UNREACHABLE
 from squeezeroll.planner.dag import SetDag, add_squeeze, row_keys, set_node, start_node
 from squeezeroll.planner.lexicographic import best_path
+from squeezeroll.planner.operations import Roll, Squeeze
 from squeezeroll.planner.objectives import AGGREGATE, BETTER_AT, DEFAULT_OBJECTIVE, IDENTITY, WORST, resolve
 from squeezeroll.planner.problem import Problem
 
@@ -39,7 +40,7 @@ MAX_EXTRA_LENGTH = 8
 class SearchResult:
     """The chosen plan in search terms; planner/plan.py turns it into a Plan."""
     problem: Problem
-    ops: list            # [("squeeze", None) | ("roll", x, lo, hi, margin)]
+    ops: list            # [Squeeze | Roll] (planner/operations.py)
     sets: list           # state ids after each operation
     reaches_one_class: bool
     objective: tuple
@@ -210,9 +211,9 @@ def _result(problem, dag, start, goals, objective, criteria, one_class):
     ops, sets = [], []
     for e in path:
         if steps.is_roll[e]:
-            ops.append(("roll", float(steps.x[e]), float(steps.lo[e]), float(steps.hi[e]), float(steps.margin[e])))
+            ops.append(Roll(x=steps.x[e], cell=(steps.lo[e], steps.hi[e])))
         else:
-            ops.append(("squeeze", None))
+            ops.append(Squeeze())
         sets.append(problem.states_of(dag.classes(int(steps.dst[e]))).tolist())
     return SearchResult(problem=problem, ops=ops, sets=sets, reaches_one_class=one_class,
                         objective=tuple(objective), objective_values=values)

@@ -147,10 +147,10 @@ def plan_columns(mech, start_thetas, start_labels, operations, start_title):
     cols = [Column(start_title, theta, list(start_labels), np.asarray(mech.squeeze(theta)).tolist())]
     arrows = []
     for k, op in enumerate(operations, start=1):
-        if op["op"] == "squeeze":
+        if op.kind == "squeeze":
             s, title = mech.squeeze(theta), f"{k}: after\ns"
         else:
-            s, title = mech.roll_state(theta, op["x"]), f"{k}: after\n" + rf"$r_{{{op['x']:.2f}}}$"
+            s, title = mech.roll_state(theta, op.x), f"{k}: after\n" + rf"$r_{{{op.x:.2f}}}$"
         ids = sorted(set(np.asarray(s).tolist()))
         pos = {sid: k for k, sid in enumerate(ids)}
         arrows.append([(i, pos[int(sid)]) for i, sid in enumerate(np.asarray(s))])
@@ -215,7 +215,7 @@ def plot_fig1(path, *, seed=2002):
     fig = new_figure(6.2, 5.6)
     ax = fig.add_subplot(1, 1, 1)
     draw_plan_columns(ax, part.hull, cols, arrows)
-    roll_text = ", ".join(f"r_{op['x']:.2f}" for op in rolls)
+    roll_text = ", ".join(op.notation() for op in rolls)
     _caption(fig, f"Fig. 1 (recomputed). Random quadrilateral no. {index} of seed {seed} ({part.n} edges, "
              f"{len(mech.theta_E)} edge orientations, {mech.m} of them stable). After the grasp squeeze the part is "
              f"in one of {mech.m} orientations (left); the rolls {roll_text} ({part.units}) leave it in "

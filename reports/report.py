@@ -156,7 +156,9 @@ def operations_data(plan, cert):
     rolls = {r["operation"]: r for r in cert["rolls"]}
     rows = []
     for i, (op, st) in enumerate(zip(plan.operations, plan.sets), start=1):
-        row = {"operation": i, "op": op["op"], "x": op.get("x"), "cell": op.get("cell"), "set_after": list(st)}
+        roll = op.kind == "roll"
+        row = {"operation": i, "op": op.kind, "x": op.x if roll else None,
+               "cell": list(op.cell) if roll and op.cell else None, "set_after": list(st)}
         if i in rolls:
             row["mu_required"] = rolls[i]["mu_required"]
         rows.append(row)
@@ -193,11 +195,11 @@ def _plan_friction_closed_form(plan, mech):
     from squeezeroll.verify.roll_friction import roll_friction_closed_form
     out, sets = [], [None] + list(plan.sets)
     for i, op in enumerate(plan.operations):
-        if op["op"] != "roll":
+        if op.kind != "roll":
             continue
         thetas = mech.theta_E if i == 0 else mech.theta_S[sets[i]]
-        need = max(roll_friction_closed_form(mech, float(t), float(op["x"]))[0] for t in thetas)
-        out.append({"operation": i + 1, "x": float(op["x"]), "mu_closed_form": float(need)})
+        need = max(roll_friction_closed_form(mech, float(t), op.x)[0] for t in thetas)
+        out.append({"operation": i + 1, "x": op.x, "mu_closed_form": float(need)})
     return out
 
 
@@ -271,7 +273,7 @@ def make_report(part_path, out_dir, config=ReportConfig(), *, progress=False, si
                                                "least_friction_plan", "least_friction")}
         drawn = {"part": figs.plot_part(part, out / fig["part"]),
                  "functions": figs.plot_functions(part, mech, out / fig["functions"])}
-        rolls = [(i, float(op["x"])) for i, op in enumerate(plan.operations, start=1) if op["op"] == "roll"]
+        rolls = [(i, op.x) for i, op in enumerate(plan.operations, start=1) if op.kind == "roll"]
         figs.plot_thresholds(part, mech, stroke, rolls, out / fig["thresholds"])
         drawn["plan"] = figs.plot_plan(part, mech, plan, out / fig["plan"],
                                        title=f"Plan {plan.paper_notation()} ({part.units}), start {plan.start}")
@@ -318,7 +320,7 @@ def make_report(part_path, out_dir, config=ReportConfig(), *, progress=False, si
                                         "closed_form": _plan_friction_closed_form(pf.plan, mech)},
                 "shortest_least_friction_plan": {"paper_notation": pf.shortest_plan.paper_notation(),
                                                  "length": pf.shortest_plan.length,
-                                                 "operations": pf.shortest_plan.operations},
+                                                 "operations": [op.to_dict() for op in pf.shortest_plan.operations]},
             },
             "tolerance": {"certified_tolerance": cert["vertex_tolerance"], "probe": probe},
             "simulation": simulation,

@@ -203,7 +203,7 @@ def plot_plan(part, mech, plan, path, *, title):
         else:
             # Start any: the grasp squeeze takes every orientation to one of the states (left column).
             labels = [f"[{e},{j}]" for e, j in mech.state_label]
-            shown = plan.operations[1:] if plan.operations and plan.operations[0]["op"] == "squeeze" \
+            shown = plan.operations[1:] if plan.operations and plan.operations[0].kind == "squeeze" \
                 else plan.operations
             first = "1: after the\ngrasp squeeze s" if len(shown) < len(plan.operations) else "start"
             cols, arrows = plan_columns(mech, mech.theta_S, labels, shown, first)

@@ -66,12 +66,12 @@ def test_bottleneck_plan_replays_to_one_class_and_its_value():
     mech = Mechanics(convex_hull(random_polygon(7, 23, 1)).vertices)
     problem = _problem(mech)
     best = least_bottleneck(problem, lambda pos, x: set_need(problem, pos, x))
-    ops = [{"op": "squeeze"} if op[0] == "squeeze" else {"op": "roll", "x": op[1]} for op in best.ops]
+    ops = best.ops
     rep = replay(mech, ops, mech.theta_E)
     assert len({s % problem.mq for s in rep.final_states}) == 1
     # The value is the largest need of the rolls over the replayed sets before them.
-    needs = [set_need(problem, mech.F_S[rep.sets[i - 1]], [op["x"]])[0]
-             for i, op in enumerate(ops) if op["op"] == "roll"]
+    needs = [set_need(problem, mech.F_S[rep.sets[i - 1]], [op.x])[0]
+             for i, op in enumerate(ops) if op.kind == "roll"]
     assert max(needs) == pytest.approx(best.value, abs=TOL_MU)
 
 

@@ -66,7 +66,7 @@ def test_rectangle_roll_needs_cot_of_diagonal_and_is_judged_against_mu(tmp_path)
 
 def test_every_state_before_every_roll_is_in_the_table(pentagon, pentagon_cert):
     part, mech, plan, _ = pentagon
-    rolls = [i for i, op in enumerate(plan.operations) if op["op"] == "roll"]
+    rolls = [i for i, op in enumerate(plan.operations) if op.kind == "roll"]
     assert [r["operation"] - 1 for r in pentagon_cert["rolls"]] == rolls
     for r, i in zip(pentagon_cert["rolls"], rolls):
         assert [e["state"] for e in r["per_state"]] == plan.sets[i - 1]
@@ -100,8 +100,8 @@ def test_adhesion_lowers_the_need(pentagon):
 # --------------------------------------------------------------------------- mutations
 def test_roll_moved_across_a_threshold_is_rejected(pentagon, tmp_path):
     part, mech, plan, path = pentagon
-    first_roll = next(i for i, op in enumerate(plan.operations) if op["op"] == "roll")
-    lo, hi = plan.operations[first_roll]["cell"]
+    first_roll = next(i for i, op in enumerate(plan.operations) if op.kind == "roll")
+    lo, hi = plan.operations[first_roll].cell
 
     def edit(d):
         d["operations"][first_roll]["x"] = hi + 0.5 * (hi - lo)  # beyond the upper threshold
@@ -111,8 +111,8 @@ def test_roll_moved_across_a_threshold_is_rejected(pentagon, tmp_path):
 
 def test_roll_moved_within_its_cell_is_still_certified(pentagon, tmp_path):
     part, mech, plan, path = pentagon
-    i = next(i for i, op in enumerate(plan.operations) if op["op"] == "roll")
-    lo, hi = plan.operations[i]["cell"]
+    i = next(i for i, op in enumerate(plan.operations) if op.kind == "roll")
+    lo, hi = plan.operations[i].cell
 
     def edit(d):
         d["operations"][i]["x"] = lo + 0.3 * (hi - lo)

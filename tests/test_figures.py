@@ -7,6 +7,7 @@ import pytest
 
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part
+from squeezeroll.planner.operations import Roll
 from squeezeroll.reports import figures as fg
 from squeezeroll.reports.sweep import SweepConfig, sweep
 
@@ -130,8 +131,7 @@ def test_roll_pose_keeps_the_part_on_the_lower_jaw():
 def test_plan_columns_follow_the_mechanics():
     part = fg.bundled_part("pentagon_fig6")
     mech = Mechanics(part.hull)
-    ops = [{"op": "roll", "x": -3.24}, {"op": "roll", "x": 7.70}, {"op": "roll", "x": -3.24},
-           {"op": "roll", "x": -2.06}]
+    ops = [Roll(x=-3.24), Roll(x=7.70), Roll(x=-3.24), Roll(x=-2.06)]
     cols, arrows = fg.plan_columns(mech, mech.theta_E, ["?"] * len(mech.theta_E), ops, "start")
     assert [len(c.thetas) for c in cols] == [10, 6, 4, 4, 2]
     for k, pairs in enumerate(arrows):

@@ -15,6 +15,7 @@ from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part
 from squeezeroll.models.random_part import random_polygon
 from squeezeroll.planner.linear import first_thresholds_of_states, linear_roll
+from squeezeroll.planner.operations import Roll, Squeeze
 from squeezeroll.planner.plan import make_plan
 from squeezeroll.planner.replay import replay, start_orientations
 from squeezeroll.planner.problem import Problem
@@ -51,7 +52,7 @@ def test_linear_plan_length_is_the_squeeze_and_mq_minus_one_rolls(n, index):
     plan = make_plan(part, linear=True, mech=mech)
     mq = mech.m // 2  # asymmetric: classes are states modulo the pi turn
     assert plan.length == 1 + (mq - 1)
-    assert [op["op"] for op in plan.operations] == ["squeeze"] + ["roll"] * (mq - 1)
+    assert [op.kind for op in plan.operations] == ["squeeze"] + ["roll"] * (mq - 1)
     assert len(set(plan.rolls)) <= 1
     # never shorter than the shortest plan
     assert plan.length >= shortest_length(Problem(mech, start="any"))
@@ -78,7 +79,7 @@ def test_linear_roll_lies_between_the_two_largest_first_thresholds(n, index):
 def test_rectangle_linear_plan():
     # First thresholds: 3 (long edge down) and 1 (short edge down): x = 2, one roll, margin 1.
     plan = make_plan(part_of(RECT), linear=True)
-    assert plan.operations == [{"op": "squeeze"}, {"op": "roll", "x": 2.0}]
+    assert plan.operations == (Squeeze(), Roll(x=2.0))
     assert plan.final_states == [0, 2]
     assert plan.jaw_error_margin == pytest.approx(1.0, abs=TOL)
     assert plan.linear
@@ -94,7 +95,7 @@ def test_trapezoid_linear_plan():
 def test_square_linear_plan_is_the_grasp_squeeze():
     a = 2 * math.pi * np.arange(4) / 4
     plan = make_plan(part_of(np.column_stack([np.cos(a), np.sin(a)])), linear=True)
-    assert plan.operations == [{"op": "squeeze"}]
+    assert plan.operations == (Squeeze(),)
     assert plan.jaw_error_margin is None
 
 

@@ -18,6 +18,7 @@ from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part
 from squeezeroll.models.random_part import random_polygon
 from squeezeroll.models.rollsets import MERGE_REL_TOL, paper_roll_set
+from squeezeroll.planner.operations import Roll, Squeeze
 from squeezeroll.planner.plan import make_plan
 from squeezeroll.planner.replay import replay, start_orientations
 from squeezeroll.planner.problem import Problem
@@ -176,14 +177,14 @@ def test_edges_start_is_never_longer_than_any_start(brute_parts):
 def test_rectangle_shortest_plan_any_is_squeeze_and_one_roll():
     plan = make_plan(part_of(RECT), start="any")
     assert plan.length == 2
-    assert [op["op"] for op in plan.operations] == ["squeeze", "roll"]
+    assert [op.kind for op in plan.operations] == ["squeeze", "roll"]
     assert len(plan.final_states) == 2
 
 
 def test_rectangle_shortest_plan_edges_is_one_roll():
     plan = make_plan(part_of(RECT), start="edges")
     assert plan.length == 1
-    assert plan.operations[0]["op"] == "roll"
+    assert plan.operations[0].kind == "roll"
 
 
 @pytest.mark.parametrize("start, roll_set", START_ROLL)
@@ -228,7 +229,7 @@ def test_trapezoid_edges_is_one_roll_in_an_allowed_interval():
 @pytest.mark.parametrize("x, reaches", [(-2.74029, True), (1.9, True), (5.3, True), (3.5, False), (6.1, False)])
 def test_trapezoid_edges_rolls_inside_and_outside_the_allowed_intervals(x, reaches):
     mech = mech_of(TRAPEZOID)
-    rep = replay(mech, [{"op": "roll", "x": x}], start_orientations(mech, "edges"))
+    rep = replay(mech, [Roll(x=x)], start_orientations(mech, "edges"))
     assert (rep.final_states == [0, 2]) == reaches
 
 
@@ -360,7 +361,7 @@ class BruteForce:
             key = (k, round(theta, 9))
             if key not in cache:
                 op = operations[k]
-                after = theta if op["op"] == "squeeze" else self.roll(theta, op["x"])
+                after = theta if op.kind == "squeeze" else self.roll(theta, op.x)
                 cache[key] = run(k + 1, self.squeeze(after))
             return cache[key]
 
@@ -392,9 +393,9 @@ def margins_by_hand(mech, plan, replayed_sets):
     (every edge orientation before a first roll, else the replayed set of states)."""
     out = []
     for k, op in enumerate(plan.operations):
-        if op["op"] == "roll":
+        if op.kind == "roll":
             before = mech.theta_S[replayed_sets[k - 1]] if k else mech.theta_E
-            out.append(float(np.min(np.abs(set_thresholds(mech, before, op["x"]) - op["x"]))))
+            out.append(float(np.min(np.abs(set_thresholds(mech, before, op.x) - op.x))))
     return out
 
 
@@ -424,22 +425,22 @@ def test_a_roll_moved_across_a_threshold_changes_the_outcome(start):
     changed = 0
     for index, part, mech in random_parts(30, seed=59):
         plan = make_plan(part, start=start, mech=mech)
-        rolls = [k for k, op in enumerate(plan.operations) if op["op"] == "roll"]
+        rolls = [k for k, op in enumerate(plan.operations) if op.kind == "roll"]
         if not rolls:
             continue
         k = rolls[-1]
-        x = plan.operations[k]["x"]
+        x = plan.operations[k].x
         before = mech.theta_S[plan.sets[k - 1]] if k else mech.theta_E
         T = np.unique(set_thresholds(mech, before, x))
         above = T[T > x]
         assert above[0] - x >= plan.jaw_error_margin - TOL
         x_new = 0.5 * (above[0] + above[1])  # just across the next threshold, before the one after
-        ops = [dict(op) for op in plan.operations]
-        ops[k]["x"] = float(x_new)
+        ops = list(plan.operations)
+        ops[k] = Roll(x=x_new)
         rep = replay(mech, ops, start_orientations(mech, start, samples=500))
         assert rep.final_states != plan.final_states
         # while any x inside the margin keeps it
-        ops[k]["x"] = x + 0.99 * (above[0] - x)
+        ops[k] = Roll(x=x + 0.99 * (above[0] - x))
         assert replay(mech, ops, start_orientations(mech, start, samples=500)).final_states == plan.final_states
         changed += 1
     assert changed >= 10
@@ -485,7 +486,7 @@ def test_search_sets_follow_the_operations():
     for index, part, mech in random_parts(20, seed=71):
         res = search(Problem(mech, start="any"))
         assert len(res.sets) == len(res.ops)
-        assert res.ops[0] == ("squeeze", None)
+        assert res.ops[0] == Squeeze()
         assert res.sets[0] == list(range(mech.m))
         assert res.reaches_one_class
 

@@ -41,7 +41,7 @@ def test_any_plan_phases_grasp_squeeze_then_roll_and_squeeze(trapezoid, plans):
                      ("settle", "compliant", "position"), ("squeeze", "position", "compliant"),
                      ("settle", "position", "compliant")]
     roll = dut.phases[3]
-    x = plan.operations[1]["x"]
+    x = plan.operations[1].x
     assert roll.active_axis == "upper" and roll.upper.displacement == -x  # x > 0 moves the upper jaw LEFT
     assert roll.lower.force_N == dut.resolved.preload_N  # the compliant jaw pushes with the preload
     for ph in (dut.phases[1], dut.phases[5]):  # guarded closes stop at the grasp force
@@ -89,7 +89,7 @@ def test_prediction_of_a_roll_follows_the_exact_roll_map(trapezoid, plans):
     pred = predict(dut, th0)
     state = lifted_state_theta(mech, th0)  # the grasp squeeze takes 0.3 rad to state 0 (basin of theta = 0)
     assert pred.theta_end[2] == pytest.approx(float(state), abs=TOL_THETA) and pred.state_after[2] == 0
-    x = plan.operations[1]["x"]
+    x = plan.operations[1].x
     assert pred.theta_end[3] == pytest.approx(float(mech.roll_theta(state, x)), abs=TOL_THETA)
     # During the roll the upper jaw moves by -x and the lower jaw's face follows the jaw distance.
     t = np.linspace(dut.phases[3].t0, dut.phases[3].t1, 50)[1:-1]

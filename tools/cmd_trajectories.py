@@ -82,7 +82,7 @@ def cmd_simulate(args):
     print(f"{'#':>3} {'theta0 deg':>10} {'plan':>5} {'sim':>4} {'final deg':>10} {'error deg':>10}  "
           f"{'slip burst lower/upper [' + u + ']':<28} verdict")
     for k, r in enumerate(rep.results, start=1):
-        roll_ops = [i for i, op in enumerate(plan.operations) if op["op"] == "roll"]
+        roll_ops = [i for i, op in enumerate(plan.operations) if op.kind == "roll"]
         lo = max((r.op_burst[i][0] for i in roll_ops), default=0.0)
         up = max((r.op_burst[i][1] for i in roll_ops), default=0.0)
         why = []

@@ -11,6 +11,7 @@ parallel over worker processes, each bisection in sequence.
 import math
 from dataclasses import dataclass
 
+from squeezeroll.planner.operations import Roll
 from squeezeroll.planner.plan import Plan
 from squeezeroll.trajectories.config import TrajectoryConfig
 from squeezeroll.trajectories.jaw_trajectory import build_trajectory
@@ -64,7 +65,7 @@ def state_rolls(part, mech=None):
 def single_roll_trajectory(part, mech, theta0, x, config=None):
     """The JawTrajectory of gripping ``part`` at theta0 (rad) and rolling it by x (part units),
     cut after the roll's settling."""
-    plan = Plan(part=part, start="edges", roll_set="exact", stroke=mech.X_rev, operations=[{"op": "roll", "x": x}],
+    plan = Plan(part=part, start="edges", roll_set="exact", stroke=mech.X_rev, operations=(Roll(x=x),),
                 sets=[[int(mech.roll_state(theta0, x))]], jaw_error_margin=None, symmetry_order=1,
                 mechanical_symmetry_order=2)
     traj = build_trajectory(plan, mech, config or TrajectoryConfig(), starts=[theta0])

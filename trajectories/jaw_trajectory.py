@@ -211,9 +211,9 @@ def build_trajectory(plan, mech, config=None, *, starts=None):
     ops = list(plan.operations)
     if not ops:
         raise SqueezeRollError("build_trajectory: the plan has no operation to execute.")
-    if plan.start == "any" and ops[0]["op"] != "squeeze":
+    if plan.start == "any" and ops[0].kind != "squeeze":
         raise SqueezeRollError("build_trajectory: a plan for start 'any' must begin with the grasp squeeze; "
-                               f"given {ops[0]['op']!r} first.")
+                               f"given {ops[0].kind!r} first.")
     r = resolve(config, plan.part)
     theta0 = np.asarray(start_orientations(mech, plan.start) if starts is None else starts, dtype=float)
     before, _ = orientations_before(mech, ops, theta0)
@@ -247,7 +247,7 @@ def build_trajectory(plan, mech, config=None, *, starts=None):
         return max(cmd.profile.duration, SQUEEZE_TIME_MARGIN * squeeze_time(
             mech, theta, damping_N_s=r.damping_N_s, force_N=N, speed=r.guarded_vmax))
 
-    first_squeeze = ops[0]["op"] == "squeeze"
+    first_squeeze = ops[0].kind == "squeeze"
     upper0 = compliant_upper if first_squeeze else held_upper
     approach = r.clearance - r.approach_margin
     add("approach", None, "approach: the lower jaw closes to just below the part's widest width",
@@ -261,14 +261,14 @@ def build_trajectory(plan, mech, config=None, *, starts=None):
         squeeze_duration(g, theta0, compliant=first_squeeze))
     settle(0 if first_squeeze else None, "the grasp")
     for i, op in enumerate(ops):
-        if op["op"] == "squeeze":
+        if op.kind == "squeeze":
             if i == 0:
                 continue
             g = guarded(float(squeeze_closing(mech, before[:, i]).max()) + r.overtravel)
             add("squeeze", i, f"squeeze (operation {i + 1})", g, compliant_upper, squeeze_duration(g, before[:, i]))
             settle(i, f"squeeze {i + 1}")
             continue
-        x = float(op["x"])
+        x = op.x
         u = plan.part.units
         move = AxisCommand("position", displacement=-x, profile=profile(-x, r.vmax))
         add("roll", i, f"roll by x = {x:+.4g} {u} (operation {i + 1}): the upper jaw moves "

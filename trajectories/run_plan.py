@@ -31,9 +31,9 @@ def plan_friction_need(plan, mech, starts):
     before, _ = orientations_before(mech, plan.operations, np.asarray(starts, dtype=float))
     need = 0.0
     for i, op in enumerate(plan.operations):
-        if op["op"] == "roll":
+        if op.kind == "roll":
             for th in np.unique(before[:, i]):
-                need = max(need, roll_friction_closed_form(mech, float(th), float(op["x"]))[0])
+                need = max(need, roll_friction_closed_form(mech, float(th), op.x)[0])
     return need
 
 

@@ -130,7 +130,7 @@ def trajectory_to_dict(traj, *, rate_hz, theta0, plan_path=None):
                   "force": "N", "damping": f"N s/{u}", "angle": "rad"},
         "frames": ("jaw frame: x right, y up; the upper jaw's face is at y = 0 and it moves along x; the lower "
                    "jaw moves along y and lower_y is the height of its face; x > 0 rolls move the upper jaw left"),
-        "start": traj.start, "operations": traj.operations, "final_states": traj.final_states,
+        "start": traj.start, "operations": [op.to_dict() for op in traj.operations], "final_states": traj.final_states,
         "states_theta": mech.theta_S.tolist(),
         "config": traj.config.to_dict(),
         "resolved": {"vmax": r.vmax, "amax": r.amax, "jmax": r.jmax, "profile": r.profile,

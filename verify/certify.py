@@ -83,14 +83,14 @@ def certify(plan, mech, config=CertifyConfig(), *, plan_path=None, scene=None):
     closed_applies = not config.friction.loads
     rolls, mu_required = [], 0.0
     for i, op in enumerate(plan.operations):
-        if op["op"] != "roll":
+        if op.kind != "roll":
             continue
         labels, thetas = _orientations_before(mech, plan, rep, i, theta0)
         if labels is None:
             reasons.append(f"operation {i + 1} is a roll from an unknown orientation (start 'any' needs "
                            f"the grasp squeeze first)")
             continue
-        x = float(op["x"])
+        x = op.x
         per_state, worst = [], 0.0
         for label, theta in zip(labels, thetas):
             rf = roll_friction(mech, scene, float(theta), x, config.friction, context=context)
@@ -121,7 +121,7 @@ def certify(plan, mech, config=CertifyConfig(), *, plan_path=None, scene=None):
             op = min(tol.first_failing_operation)
             reasons.append(f"{tol.failures} of {tol.samples} parts with vertices off by up to "
                            f"{tol.tolerance:g} {plan.part.units} end elsewhere; the first operation to fail is "
-                           f"{op} ({plan.operations[op - 1]['op']})")
+                           f"{op} ({plan.operations[op - 1].kind})")
     cert = {
         "schema": SCHEMA_ID,
         "generator": {"tool": "squeezeroll", "version": tool_version()},
