@@ -7,7 +7,9 @@ rows and needs its units from the caller (``--units``); DXF, SVG and STL outline
 extension through one table; paths are kept as given for messages.
 """
 import csv
+import hashlib
 import importlib
+import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -49,6 +51,12 @@ class Part:
     def n(self):
         """Number of hull vertices (= edges)."""
         return len(self.hull)
+
+    @property
+    def sha256(self):
+        """Fingerprint of the geometry: sha256 of the canonical JSON of units and input vertices."""
+        text = json.dumps({"units": self.units, "vertices": self.vertices.tolist()}, separators=(",", ":"))
+        return hashlib.sha256(text.encode()).hexdigest()
 
     def to_dict(self):
         """The JSON part-file form (input vertices, not the hull)."""

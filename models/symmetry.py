@@ -12,6 +12,8 @@ import math
 
 import numpy as np
 
+from squeezeroll.models.rollsets import MERGE_REL_TOL
+
 #: Relative tolerance on lengths and absolute tolerance (rad) on angles for a symmetry.  A part
 #: symmetric to within it is treated as symmetric: telling its orientations apart would need
 #: rolls placed within ~1e-7 of the stroke of a threshold, which no gripper can do.
@@ -53,6 +55,32 @@ def symmetry_defect(mech, g):
         copies = F[np.arange(q)[None, :] + q * k]
         out = max(out, float(np.abs(copies - F[None, :q] - k * mech.X_rev / g).max()))
     return out
+
+
+#: Smallest honest jaw-error margin, as a fraction of X_rev: twice the distance within which
+#: thresholds are merged into one (models/rollsets.py), far above the round-off of F.
+MARGIN_RESOLUTION_REL = 2 * MERGE_REL_TOL
+
+
+def margin_resolution(mech, g):
+    """Smallest jaw-error margin (part units) the mechanics resolve honestly for a part of
+    mechanical symmetry order g: thresholds closer than MERGE_REL_TOL x X_rev are one, and the
+    planner works on class representatives, whose symmetric copies may sit up to the
+    symmetry defect away.  A roll nearer a threshold than this has no decidable outcome."""
+    return max(MARGIN_RESOLUTION_REL * mech.X_rev, 2.0 * symmetry_defect(mech, g))
+
+
+def class_states(m, g, c):
+    """Sorted state ids of class c (0 <= c < m / g): the states a g-fold symmetry maps onto state c."""
+    q = m // g
+    return sorted((c % q) + q * k for k in range(g))
+
+
+def is_one_class(states, m, g):
+    """True when ``states`` (state ids) are exactly one class of the g-fold mechanical symmetry:
+    the planner's goal (CONVENTIONS.md: a state and its pi twin for an asymmetric part)."""
+    states = sorted(set(int(s) for s in states))
+    return bool(states) and states == class_states(m, g, states[0])
 
 
 def mechanical_symmetry_order(mech):

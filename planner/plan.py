@@ -37,6 +37,10 @@ class Plan:
     #: The states the part is known to be in before the first operation (``edges`` start with
     #: every edge orientation stable), else None; an empty plan ends there.
     initial_states: list = None
+    #: What the plan file said of itself (plan_file.RECORDED: length, rolls, final_states, total_travel,
+    #: paper_notation, oriented_up_to), for a certificate to judge; None for a plan made in memory,
+    #: whose figures are its own by construction.
+    recorded: dict = None
 
     @property
     def length(self):

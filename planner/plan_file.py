@@ -21,6 +21,8 @@ from squeezeroll.planner.plan import SCHEMA_ID, Plan
 
 #: Tolerance for stored numbers recomputed on reading (relative to the part size / rad).
 REL_CHECK = 1e-7
+#: What a plan file says of itself beyond its operations and sets; certify judges it (Plan.recorded).
+RECORDED = ("length", "rolls", "final_states", "total_travel", "paper_notation", "oriented_up_to")
 
 
 def tool_version():
@@ -48,7 +50,8 @@ def plan_to_dict(plan, mech=None):
     return {
         "schema": SCHEMA_ID,
         "generator": {"tool": "squeezeroll", "version": tool_version()},
-        "part": {"name": plan.part.name, "units": plan.part.units, "vertices": plan.part.vertices.tolist(),
+        "part": {"name": plan.part.name, "units": plan.part.units, "sha256": plan.part.sha256,
+                 "vertices": plan.part.vertices.tolist(),
                  "hull": plan.part.hull.tolist(), "thickness": plan.part.thickness,
                  "density": plan.part.density_kg_m3},
         "start": plan.start, "roll_set": plan.roll_set, "stroke": plan.stroke, "X_rev": mech.X_rev,
@@ -105,11 +108,10 @@ def read_plan(path):
            [(s["edge"], s["jaw"]) for s in data["states"]] == [tuple(lab) for lab in mech.state_label],
            f"states do not match the part (the part has {mech.m} states)")
     _check(where, abs(data["X_rev"] - mech.X_rev) <= REL_CHECK * mech.X_rev, "X_rev does not match the part")
+    _check(where, p.get("sha256", part.sha256) == part.sha256,
+           "part/sha256 is not the fingerprint of part/units and part/vertices (was the part edited?)")
     ops = data["operations"]
-    _check(where, data["length"] == len(ops), f"length is {data['length']} but there are {len(ops)} operations")
     _check(where, len(data["sets"]) == len(ops), f"{len(data['sets'])} sets recorded for {len(ops)} operations")
-    _check(where, not data["sets"] or data["final_states"] == data["sets"][-1],
-           "final_states is not the set after the last operation")
     _check(where, all(0 <= s < mech.m for st in data["sets"] for s in st), f"a set names a state beyond {mech.m - 1}")
     plan = Plan(part=part, start=data["start"], roll_set=data["roll_set"], stroke=float(data["stroke"]),
                 operations=tuple(operation_from_dict(op) for op in ops), sets=data["sets"], jaw_error_margin=data["jaw_error_margin"],
@@ -117,7 +119,8 @@ def read_plan(path):
                 mechanical_symmetry_order=data.get("mechanical_symmetry_order", 2),
                 objective=tuple(data.get("objective", ())), tie_break_exact=data.get("tie_break_exact", True),
                 linear=data.get("linear", False), reaches_one_class=data.get("reaches_one_class", True),
-                initial_states=None if ops else data["final_states"])
+                initial_states=None if ops else data["final_states"],
+                recorded={k: data[k] for k in RECORDED if k in data})
     return plan, mech
 
 

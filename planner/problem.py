@@ -12,17 +12,14 @@ import numpy as np
 
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.mechanics import Mechanics
-from squeezeroll.models.rollsets import (MERGE_REL_TOL, ROUNDING_REL, cells_of_thresholds, exact_cells, paper_roll_set,
+from squeezeroll.models.rollsets import (ROUNDING_REL, cells_of_thresholds, exact_cells, paper_roll_set,
                                          threshold_gaps, threshold_matrix, usable_cells)
-from squeezeroll.models.symmetry import hull_symmetry_order, mechanical_symmetry_order, symmetry_defect
+from squeezeroll.models.symmetry import hull_symmetry_order, margin_resolution, mechanical_symmetry_order
 from squeezeroll.planner.arcs import ArcTable
 
 STARTS = ("any", "edges")
 ROLL_SETS = ("exact", "paper")
 PLACEMENTS = ("middle", "inner")
-#: Smallest honest jaw-error margin, as a fraction of X_rev: twice the distance within which
-#: thresholds are merged into one (models/rollsets.py), far above the round-off of F.
-MARGIN_RESOLUTION_REL = 2 * MERGE_REL_TOL
 
 
 @dataclass
@@ -70,10 +67,8 @@ class Problem:
 
     @cached_property
     def margin_resolution(self):
-        """Smallest jaw-error margin (part units) the mechanics resolve honestly: thresholds closer
-        than MERGE_REL_TOL x X_rev are one, and the search plans on class representatives, so
-        the symmetric copies' thresholds may sit up to the symmetry defect away from them."""
-        return max(MARGIN_RESOLUTION_REL * self.mech.X_rev, 2.0 * symmetry_defect(self.mech, self.g))
+        """Smallest jaw-error margin (part units) the mechanics resolve (models/symmetry.py)."""
+        return margin_resolution(self.mech, self.g)
 
     @cached_property
     def symmetry_order(self):

@@ -255,12 +255,12 @@ def make_report(part_path, out_dir, config=ReportConfig(), *, progress=False, si
         cc = CertifyConfig(mu_available=config.mu_available, vertex_tolerance=config.vertex_tolerance,
                            tolerance_samples=config.tolerance_samples)
         write_plan(plan, out / "plan.json", mech)
-        cert = certify(plan, mech, cc, plan_path=out / "plan.json")
+        cert = certify(plan, mech, cc, plan_path=out / "plan.json").to_dict()
         cert["plan"]["path"] = "plan.json"  # relative: the folder moves as a whole
         write_json(out / "certificate.json", cert)
         write_plan(pf.plan, out / "least_friction_plan.json", mech)
         lf_cert = certify(pf.plan, mech, CertifyConfig(mu_available=config.mu_available),
-                          plan_path=out / "least_friction_plan.json")
+                          plan_path=out / "least_friction_plan.json").to_dict()
         lf_cert["plan"]["path"] = "least_friction_plan.json"
         bar.update()
 

@@ -1,6 +1,7 @@
 """verify/certify.py and the certify / friction / model commands: a certificate must catch a
 wrong plan, and agree with the closed form where it applies."""
 import copy
+import dataclasses
 import json
 import math
 
@@ -14,6 +15,8 @@ from squeezeroll.planner.plan import make_plan
 from squeezeroll.planner.plan_file import plan_to_dict, read_plan, write_plan
 from squeezeroll.tools.cli import main
 from squeezeroll.verify.certify import CertifyConfig, certify
+
+from plan_records import rewrite_records
 
 TOL_MU = 1e-6
 PARTS = __import__("pathlib").Path(__file__).resolve().parents[1] / "models" / "parts"
@@ -49,7 +52,7 @@ def _rejected(path, **config):
         plan, mech = read_plan(path)
     except SqueezeRollError:
         return True
-    return not certify(plan, mech, CertifyConfig(**config))["certified"]
+    return not certify(plan, mech, CertifyConfig(**config)).certified
 
 
 def test_rectangle_roll_needs_cot_of_diagonal_and_is_judged_against_mu(tmp_path):
@@ -59,41 +62,45 @@ def test_rectangle_roll_needs_cot_of_diagonal_and_is_judged_against_mu(tmp_path)
     plan = make_plan(part, mech=mech)
     ok = certify(plan, mech, CertifyConfig(mu_available=3.0 * (1 + 1e-3)))
     low = certify(plan, mech, CertifyConfig(mu_available=3.0 * (1 - 1e-3)))
-    assert ok["mu_required"] == pytest.approx(3.0, rel=TOL_MU)
-    assert ok["certified"] and not low["certified"]
-    assert any("needs mu = 3" in r for r in low["reasons"])
+    assert ok.mu_required == pytest.approx(3.0, rel=TOL_MU)
+    assert ok.certified and not low.certified
+    assert not low.friction.holds and low.orients.holds and low.records.holds
+    assert any("needs mu = 3" in r for r in low.friction.reasons)
 
 
 def test_every_state_before_every_roll_is_in_the_table(pentagon, pentagon_cert):
     part, mech, plan, _ = pentagon
     rolls = [i for i, op in enumerate(plan.operations) if op.kind == "roll"]
-    assert [r["operation"] - 1 for r in pentagon_cert["rolls"]] == rolls
-    for r, i in zip(pentagon_cert["rolls"], rolls):
-        assert [e["state"] for e in r["per_state"]] == plan.sets[i - 1]
+    assert [r.operation - 1 for r in pentagon_cert.rolls] == rolls
+    for r, i in zip(pentagon_cert.rolls, rolls):
+        assert [e.state for e in r.per_state] == plan.sets[i - 1]
 
 
 def test_drake_bound_equals_closed_form_without_loads(pentagon_cert):
-    for r in pentagon_cert["rolls"]:
-        for e in r["per_state"]:
-            assert e["mu_required"] == pytest.approx(e["mu_closed_form"], rel=TOL_MU)
-        assert r["mu_required"] == pytest.approx(max(e["mu_required"] for e in r["per_state"]), rel=1e-12)
-    assert pentagon_cert["mu_required"] == max(r["mu_required"] for r in pentagon_cert["rolls"])
+    for r in pentagon_cert.rolls:
+        for e in r.per_state:
+            assert e.mu_required == pytest.approx(e.mu_closed_form, rel=TOL_MU)
+        assert r.mu_required == pytest.approx(max(e.mu_required for e in r.per_state), rel=1e-12)
+    assert pentagon_cert.mu_required == max(r.mu_required for r in pentagon_cert.rolls)
 
 
-def test_certificate_has_the_documented_fields(pentagon_cert):
-    for key in ("schema", "certified", "mu_available", "mu_required", "jaw_error_margin", "final_states",
-                "rolls", "reasons", "config"):
-        assert key in pentagon_cert
-    assert pentagon_cert["schema"] == "squeezeroll.certificate/1"
-    assert pentagon_cert["certified"] and pentagon_cert["reasons"] == []
-    json.dumps(pentagon_cert, allow_nan=False)
+def test_certificate_json_keeps_its_verdicts_apart(pentagon_cert):
+    data = pentagon_cert.to_dict()
+    assert data["schema"] == "squeezeroll.certificate/2"
+    assert set(data["verdicts"]) == {"orients", "records", "friction", "margin", "vertex_tolerance"}
+    assert data["verdicts"]["friction"] == {"judged": True, "holds": True, "reasons": []}  # --mu 0.6 given
+    assert data["verdicts"]["margin"]["judged"] is False and data["verdicts"]["margin"]["holds"] is None
+    assert data["certified"] and data["certified_for"] == ["orients", "records", "friction"]
+    assert data["not_judged"] == ["margin", "vertex_tolerance"]
+    assert data["goal_states"] == data["final_states"] and len(data["final_states"]) == 2
+    json.dumps(data, allow_nan=False)
 
 
 def test_adhesion_lowers_the_need(pentagon):
     part, mech, plan, _ = pentagon
     from squeezeroll.verify.contact_wrench import FrictionOptions
-    bare = certify(plan, mech, CertifyConfig())["mu_required"]
-    sticky = certify(plan, mech, CertifyConfig(friction=FrictionOptions(adhesion=0.5)))["mu_required"]
+    bare = certify(plan, mech, CertifyConfig()).mu_required
+    sticky = certify(plan, mech, CertifyConfig(friction=FrictionOptions(adhesion=0.5))).mu_required
     assert sticky < bare
 
 
@@ -116,6 +123,7 @@ def test_roll_moved_within_its_cell_is_still_certified(pentagon, tmp_path):
 
     def edit(d):
         d["operations"][i]["x"] = lo + 0.3 * (hi - lo)
+        d.update(rewrite_records(d, keep_cells=True))
     assert not _rejected(_edited(path, tmp_path, edit))
 
 
@@ -176,10 +184,10 @@ def test_vertex_tolerance_passes_small_and_fails_large(pentagon):
     part, mech, plan, _ = pentagon
     small = certify(plan, mech, CertifyConfig(vertex_tolerance=1e-3, tolerance_samples=30))
     large = certify(plan, mech, CertifyConfig(vertex_tolerance=1.5, tolerance_samples=30))
-    assert small["vertex_tolerance"]["failures"] == 0 and small["certified"]
-    assert large["vertex_tolerance"]["failures"] > 0 and not large["certified"]
-    assert large["vertex_tolerance"]["smallest_failing_displacement"] <= 1.5
-    assert any("first operation to fail" in r for r in large["reasons"])
+    assert small.tolerance["failures"] == 0 and small.certified
+    assert large.tolerance["failures"] > 0 and not large.certified
+    assert large.tolerance["smallest_failing_displacement"] <= 1.5
+    assert any("first operation to fail" in r for r in large.vertex_tolerance.reasons)
 
 
 # --------------------------------------------------------------------------- CLI
@@ -233,3 +241,75 @@ def test_model_command_writes_loadable_sdf(tmp_path):
     assert plant.num_bodies() >= 2 and math.isfinite(plant.CalcTotalMass(plant.CreateDefaultContext()))
     assert np.isclose(plant.CalcTotalMass(plant.CreateDefaultContext()),
                       0.5 * 40 * 25 * 5 * 1e-18 * 2329, rtol=1e-9)  # area x thickness x density, um -> m
+
+
+# --------------------------------------------------------------------------- the goal
+def _plan_file(tmp_path, part_path, *extra):
+    out = tmp_path / "p.json"
+    assert main(["plan", str(part_path), "-o", str(out), *extra]) == 0
+    return out
+
+
+@pytest.mark.parametrize("start", ["any", "edges"])
+def test_a_plan_that_does_not_orient_is_refused_even_with_consistent_records(tmp_path, capsys, start):
+    # Issue 9: x = 0.001 lies in the identity cell of the trapezoid's states (their nearest
+    # thresholds are 0.98 and 1.57 away), so the final set keeps all four states.
+    path = _plan_file(tmp_path, PARTS / "trapezoid.json", "--start", start)
+    data = json.loads(path.read_text())
+    roll = next(i for i, op in enumerate(data["operations"]) if op["op"] == "roll")
+    data["operations"][roll]["x"] = 0.001
+    path.write_text(json.dumps(rewrite_records(data)))
+    capsys.readouterr()
+    assert main(["certify", str(path), "--mu", "5"]) == 1
+    out = capsys.readouterr().out
+    assert "NOT CERTIFIED" in out and "not in one class" in out
+    cert = json.loads(json.dumps(certify(*read_plan(path), CertifyConfig(mu_available=5)).to_dict()))
+    assert cert["verdicts"]["orients"]["holds"] is False and cert["verdicts"]["records"]["holds"] is True
+    assert len(cert["final_states"]) == 4 if start == "any" else len(cert["final_states"]) > 2
+
+
+def test_a_random_hexagon_whose_roll_was_moved_out_of_its_cell_is_refused(tmp_path, capsys):
+    from squeezeroll.models.random_part import random_polygon
+    part_path = tmp_path / "hexagon.json"
+    part_path.write_text(json.dumps({"name": "hexagon", "units": "um",
+                                     "vertices": random_polygon(6, seed=2002, index=5).tolist()}))
+    path = _plan_file(tmp_path, part_path)
+    data = json.loads(path.read_text())
+    roll = next(i for i, op in enumerate(data["operations"]) if op["op"] == "roll")
+    data["operations"][roll]["x"] = 1e-3 * data["X_rev"]  # into the identity cell
+    path.write_text(json.dumps(rewrite_records(data)))
+    assert main(["certify", str(path), "--mu", "5"]) == 1
+
+
+def test_without_mu_friction_is_not_judged_and_the_output_says_so(pentagon, capsys):
+    _, _, _, path = pentagon
+    capsys.readouterr()
+    assert main(["certify", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "friction not judged (give --mu)" in out
+    assert "CERTIFIED: orients, records proven; not judged: friction, margin, vertex_tolerance" in out
+
+
+def test_required_margin_is_judged_on_the_replay(pentagon):
+    part, mech, plan, _ = pentagon
+    margin = plan.jaw_error_margin
+    assert certify(plan, mech, CertifyConfig(margin_required=0.99 * margin)).margin.holds
+    short = certify(plan, mech, CertifyConfig(margin_required=1.01 * margin))
+    assert short.margin.judged and not short.margin.holds and not short.certified
+    assert short.orients.holds and short.records.holds
+
+
+def test_a_roll_on_a_threshold_is_not_decided(pentagon):
+    part, mech, plan, _ = pentagon
+    i = next(i for i, op in enumerate(plan.operations) if op.kind == "roll")
+    ops = list(plan.operations)
+    ops[i] = type(ops[i])(x=ops[i].cell[1])  # exactly onto the cell's upper threshold
+    cert = certify(dataclasses.replace(plan, operations=tuple(ops)), mech)
+    assert not cert.orients.holds and any("its outcome is not decided" in r for r in cert.orients.reasons)
+
+
+def test_the_plan_must_be_for_the_given_part(pentagon, tmp_path, capsys):
+    _, _, _, path = pentagon
+    assert main(["certify", str(path), "--part", str(PARTS / "pentagon_fig6.json")]) == 0
+    assert main(["certify", str(path), "--part", str(PARTS / "trapezoid.json")]) == 1
+    assert "not the given part 'trapezoid'" in capsys.readouterr().out

@@ -7,7 +7,7 @@ from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part
 from squeezeroll.models.random_part import random_polygon
-from squeezeroll.planner.problem import MARGIN_RESOLUTION_REL
+from squeezeroll.models.symmetry import MARGIN_RESOLUTION_REL
 from squeezeroll.verify.part_friction import part_friction
 
 TOL_MU = 1e-9

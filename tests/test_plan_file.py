@@ -184,16 +184,22 @@ def test_changed_vertices_are_an_error(tmp_path, plan_dict):
         read_plan(write_dict(tmp_path / "p.json", plan_dict))
 
 
-def test_wrong_length_is_an_error(tmp_path, plan_dict):
-    plan_dict["length"] = 3
-    with pytest.raises(SqueezeRollError, match=r"p\.json: length is 3 but there are 2 operations\."):
-        read_plan(write_dict(tmp_path / "p.json", plan_dict))
+@pytest.mark.parametrize("field, value, words", [
+    ("length", 3, "length = 3; its operations give 2"),
+    ("final_states", [1, 3], "final_states = [1, 3]; its operations give [0, 2]"),
+    ("rolls", 2, "rolls = 2; its operations give 1"),
+    ("total_travel", 1.0, "total_travel = 1.0"),
+    ("paper_notation", "s, r_9.99", "paper_notation = 's, r_9.99'"),
+])
+def test_figures_the_file_repeats_are_read_and_judged_by_the_certificate(tmp_path, plan_dict, field, value, words):
+    from squeezeroll.verify.certify import certify
 
-
-def test_final_states_not_the_last_set_is_an_error(tmp_path, plan_dict):
-    plan_dict["final_states"] = [1, 3]
-    with pytest.raises(SqueezeRollError, match=r"final_states is not the set after the last operation"):
-        read_plan(write_dict(tmp_path / "p.json", plan_dict))
+    plan_dict[field] = value
+    plan, mech = read_plan(write_dict(tmp_path / "p.json", plan_dict))
+    assert plan.recorded[field] == value
+    cert = certify(plan, mech)
+    assert not cert.certified and not cert.records.holds and cert.orients.holds
+    assert any(words in r for r in cert.records.reasons)
 
 
 def test_extra_set_is_an_error(tmp_path, plan_dict):
@@ -221,7 +227,7 @@ def test_changed_x_rev_is_an_error(tmp_path, plan_dict):
 
 
 def test_error_message_is_one_line_starting_with_the_file(tmp_path, plan_dict):
-    plan_dict["length"] = 3
+    plan_dict["X_rev"] = 1.0
     path = write_dict(tmp_path / "p.json", plan_dict)
     with pytest.raises(SqueezeRollError) as info:
         read_plan(path)

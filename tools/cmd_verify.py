@@ -38,41 +38,70 @@ def load_arguments(q):
 
 def cmd_certify(args):
     from squeezeroll.models.files import write_json
+    from squeezeroll.models.part import load_part
     from squeezeroll.planner.plan_file import read_plan
     from squeezeroll.verify.certify import CertifyConfig, certify
 
     if args.adhesion < 0:
         raise SqueezeRollError(f"--adhesion must be >= 0 uN; given {args.adhesion!r}.")
     plan, mech = read_plan(args.plan)
-    config = CertifyConfig(mu_available=args.mu, friction=friction_options(args, plan.part),
+    expected = load_part(args.part, units=args.units) if args.part else None
+    config = CertifyConfig(mu_available=args.mu, margin_required=args.margin, friction=friction_options(args, plan.part),
                            vertex_tolerance=args.vertex_tolerance, tolerance_samples=args.samples)
-    cert = certify(plan, mech, config, plan_path=args.plan)
+    cert = certify(plan, mech, config, plan_path=args.plan, expected_part=expected)
+    data = cert.to_dict()
     if args.output:
-        write_json(args.output, cert)
+        write_json(args.output, data)
     if args.json:
-        print(json.dumps(cert, indent=2))
+        print(json.dumps(data, indent=2))
     else:
-        u = plan.part.units
-        print(f"plan {args.plan}: {plan.paper_notation()} (start {plan.start})")
-        print(f"replayed from {cert['replay']['starts']} starts: final set {cert['final_states']}")
+        _print_certificate(args, plan, cert)
+    return EXIT_OK if cert.certified else EXIT_NEGATIVE
+
+
+#: How the text output names each verdict, and what was not asked for.
+VERDICT_WORDS = {
+    "orients": ("orients the part", None),
+    "records": ("the plan's records are true", None),
+    "friction": ("no roll slips at mu = {mu}", "friction not judged (give --mu)"),
+    "margin": ("jaw-error margin >= {margin} {u}", "required margin not judged (give --margin)"),
+    "vertex_tolerance": ("sampled vertex errors up to {tol} {u} change nothing (evidence, not proof)",
+                         "vertex tolerance not checked (give --vertex-tolerance)"),
+}
+
+
+def _print_certificate(args, plan, cert):
+    u = plan.part.units
+    print(f"plan {args.plan}: {plan.paper_notation()} (start {plan.start})")
+    print(f"replayed from {cert.starts} starts: final set {list(cert.final_states)} "
+          f"(goal: one class of the {cert.mechanical_symmetry_order}-fold mechanical symmetry)")
+    if cert.rolls:
         print("roll  operation  x [" + u + "]   from            mu needed (Drake)  closed form")
-        for k, r in enumerate(cert["rolls"], start=1):
-            for e in r["per_state"]:
-                lab = f"state {e['state']}" if isinstance(e["state"], int) else e["state"]
-                cf = fmt(e.get("mu_closed_form"))
-                print(f"{k:4d}  {r['operation']:9d}  {r['x']:9.4g}   {lab:<15s} {fmt(e['mu_required']):>17s}  {cf:>11s}")
-        print(f"plan needs mu = {fmt(cert['mu_required'])}; jaw-error margin {fmt(cert['jaw_error_margin'])} {u}")
-        if cert["vertex_tolerance"]:
-            t = cert["vertex_tolerance"]
-            print(f"vertex tolerance {t['vertex_tolerance']:g} {u}: {t['samples'] - t['failures']} of {t['samples']} "
-                  f"sampled parts end in the same set")
-        verdict = "CERTIFIED" if cert["certified"] else "NOT CERTIFIED"
-        print(f"{verdict}" + (f" for mu = {args.mu:g}" if args.mu else " (no --mu given: friction not judged)"))
-        for reason in cert["reasons"]:
-            print(f"  - {reason}")
-        if args.output:
-            print(f"wrote {args.output}")
-    return EXIT_OK if cert["certified"] else EXIT_NEGATIVE
+    for k, r in enumerate(cert.rolls, start=1):
+        for e in r.per_state:
+            lab = f"state {e.state}" if isinstance(e.state, int) else e.state
+            print(f"{k:4d}  {r.operation:9d}  {r.x:9.4g}   {lab:<15s} {fmt(e.mu_required):>17s}  "
+                  f"{fmt(e.mu_closed_form):>11s}")
+    print(f"plan needs mu = {fmt(cert.mu_required)}; jaw-error margin {fmt(cert.jaw_error_margin)} {u} "
+          f"(resolution {cert.margin_resolution:.3g} {u})")
+    if cert.tolerance:
+        t = cert.tolerance
+        print(f"vertex tolerance {t['vertex_tolerance']:g} {u}: {t['samples'] - t['failures']} of {t['samples']} "
+              f"sampled parts end in the same set")
+    words = {"mu": fmt(args.mu), "margin": fmt(args.margin), "tol": fmt(args.vertex_tolerance), "u": u}
+    for name, v in cert.verdicts.items():
+        judged, unjudged = VERDICT_WORDS[name]
+        if v.judged:
+            print(f"  [{'ok' if v.holds else 'FAILS'}] {judged.format(**words)}")
+            for reason in v.reasons:
+                print(f"      - {reason}")
+        else:
+            print(f"  [--] {unjudged}")
+    verdict = "CERTIFIED" if cert.certified else "NOT CERTIFIED"
+    print(f"{verdict}: {', '.join(cert.certified_for) or 'nothing'} proven"
+          + (f"; not judged: {', '.join(cert.not_judged)}" if cert.not_judged else ""))
+    if args.output:
+        print(f"wrote {args.output}")
 
 
 def cmd_friction(args):
@@ -127,9 +156,13 @@ def cmd_model(args):
 
 def register(sub):
     q = sub.add_parser("certify", help="certify a plan: replay, friction per roll and state, margin, tolerance",
-                       epilog="Example: squeezeroll certify plan.json --mu 0.6 --vertex-tolerance 0.05 -o cert.json")
+                       epilog="Example: squeezeroll certify plan.json --mu 0.6 --margin 0.01 --vertex-tolerance 0.05 -o cert.json")
     q.add_argument("plan", help="plan file")
     q.add_argument("--mu", type=positive_float("--mu"), help="friction coefficient the jaws have")
+    q.add_argument("--margin", type=positive_float("--margin"), metavar="D",
+                   help="jaw-error margin the gripper needs, part units (the plan's must be at least D)")
+    q.add_argument("--part", help="the part file the plan must be for (default: the part stored in the plan)")
+    q.add_argument("--units", help="length unit for --part files that carry none (csv, stl, unitless dxf/svg)")
     load_arguments(q)
     q.add_argument("--vertex-tolerance", type=positive_float("--vertex-tolerance"), metavar="D",
                    help="check parts whose vertices are off by up to D (part units)")

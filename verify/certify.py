@@ -1,15 +1,21 @@
-"""Plan certificates: proof that a plan orients its part from every start, that no roll slips
-with the friction the jaws have, and by how much the jaws may err.
+"""Plan certificates (verify/certificate.py): proof that a plan orients its part from every
+start, that what it says of itself is true, that no roll slips with the friction the jaws
+have, and by how much the jaws may err.
 
-1. Replay (planner/replay.py) from every start, independent of the recorded sets; each
-   recorded set and the final set must match.
-2. For every roll and every orientation the replay puts before it, the Drake contact-wrench
-   bound (contact_wrench.py) over the whole roll motion, with the closed form beside it when
-   only the two contact forces act.  The plan needs the largest of them.
-3. The jaw-error margin measured on the replayed sets, and, on request, the vertex tolerance.
-
-A certificate is JSON ``"schema": "squeezeroll.certificate/1"``; ``certified`` is true only
-when every check passed, and ``reasons`` says what failed.
+1. Replay (planner/replay.py) from every start of the plan's convention, independently of the
+   plan's records.  ``edges``: every edge orientation.  ``any``: the grasp squeeze must come
+   first; it takes every orientation into the basin of some state and every state's basin is
+   met, so the set after it is all states whatever the samples (the samples only exercise it).
+2. ``orients``: the final set is one class of the part's mechanical symmetry (the planner's
+   goal, models/symmetry.py) and every roll keeps more than the mechanics' resolution from
+   each threshold of the orientations before it (nearer, the outcome is not decided).
+3. ``records``: each recorded set, the final set, ``reaches_one_class``, each roll's cell, the
+   jaw-error margin and the symmetry orders agree with the replay and the mechanics; with
+   ``expected_part``, the plan's part is that part.
+4. ``friction``: for every roll and every orientation the replay puts before it, the Drake
+   contact-wrench bound (contact_wrench.py) over the whole roll, with the closed form beside
+   it when only the two contact forces act; judged against ``mu_available``.
+5. ``margin`` against ``margin_required``; ``vertex_tolerance`` by sampling (tolerance.py).
 """
 import time
 from dataclasses import dataclass, field
@@ -18,21 +24,28 @@ import numpy as np
 
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.files import sha256_file
+from squeezeroll.models.rollsets import ROUNDING_REL, threshold_gaps
+from squeezeroll.models.symmetry import (class_states, hull_symmetry_order, is_one_class, margin_resolution,
+                                         mechanical_symmetry_order)
 from squeezeroll.planner.plan_file import tool_version
 from squeezeroll.planner.replay import replay, start_orientations
+from squeezeroll.verify.certificate import NOT_JUDGED, Certificate, RollFriction, StateFriction, Verdict
 from squeezeroll.verify.contact_wrench import FrictionOptions
 from squeezeroll.verify.roll_friction import roll_friction, roll_friction_closed_form
 from squeezeroll.verify.tolerance import check_vertex_tolerance
 
-SCHEMA_ID = "squeezeroll.certificate/1"
+#: Hull vertices of two parts closer than this fraction of the part's size are the same part.
+SAME_PART_REL = 1e-9
 
 
 @dataclass(frozen=True)
 class CertifyConfig:
-    """What a certificate checks.  mu_available: the jaws' friction coefficient (None: report
-    only).  friction: FrictionOptions (scene force units; see contact_wrench.py).
-    vertex_tolerance: part units (None: not checked)."""
+    """What a certificate checks.  mu_available: the jaws' friction coefficient (None: friction
+    not judged).  margin_required: jaw-error margin the gripper needs, part units (None: not
+    judged).  friction: FrictionOptions (see contact_wrench.py).  vertex_tolerance: part units
+    (None: not checked); tolerance_samples parts are sampled."""
     mu_available: float = None
+    margin_required: float = None
     friction: FrictionOptions = field(default_factory=FrictionOptions)
     vertex_tolerance: float = None
     tolerance_samples: int = 200
@@ -40,108 +53,197 @@ class CertifyConfig:
     seed: int = 0
 
     def __post_init__(self):
-        if self.mu_available is not None and not (np.isfinite(self.mu_available) and self.mu_available > 0):
-            raise SqueezeRollError(f"--mu must be a positive number; given {self.mu_available!r}.")
+        for name in ("mu_available", "margin_required", "vertex_tolerance"):
+            v = getattr(self, name)
+            if v is not None and not (isinstance(v, (int, float)) and np.isfinite(v) and v > 0):
+                raise SqueezeRollError(f"CertifyConfig: {name} must be a positive number; given {v!r}.")
         if not (isinstance(self.tolerance_samples, int) and self.tolerance_samples >= 1):
-            raise SqueezeRollError(f"--samples must be a positive integer; given {self.tolerance_samples!r}.")
+            raise SqueezeRollError(f"CertifyConfig: tolerance_samples must be a positive integer; "
+                                   f"given {self.tolerance_samples!r}.")
 
     def to_dict(self):
-        return {"mu_available": self.mu_available, "friction": self.friction.to_dict(),
-                "vertex_tolerance": self.vertex_tolerance, "tolerance_samples": self.tolerance_samples,
-                "any_samples": self.any_samples, "seed": self.seed}
+        return {"mu_available": self.mu_available, "margin_required": self.margin_required,
+                "friction": self.friction.to_dict(), "vertex_tolerance": self.vertex_tolerance,
+                "tolerance_samples": self.tolerance_samples, "any_samples": self.any_samples, "seed": self.seed}
 
 
-def _orientations_before(mech, plan, rep, i, theta0):
-    """(labels, thetas) of the distinct orientations the replay has before operation i."""
+def _before(mech, plan, rep, i):
+    """(labels, positions F, thetas) of the orientations the replay has before operation i, or
+    None before a first roll of an ``any`` plan (the orientation is unknown)."""
     if i == 0:
-        if plan.start == "edges":
-            return [f"edge orientation [{e}, {j}]" for e, j in mech.edge_orientation_label], mech.theta_E
-        return None, None  # an unknown orientation: only a squeeze may come first
+        if plan.start != "edges":
+            return None
+        return ([f"edge orientation [{e}, {j}]" for e, j in mech.edge_orientation_label], mech.F_E, mech.theta_E)
     states = rep.sets[i - 1]
-    return [int(s) for s in states], mech.theta_S[states]
+    return [int(s) for s in states], mech.F_S[states], mech.theta_S[states]
 
 
-def certify(plan, mech, config=CertifyConfig(), *, plan_path=None, scene=None):
-    """Certificate (a dict) for ``plan`` (planner.plan.Plan) with Mechanics ``mech``."""
-    from squeezeroll.models.drake_scene import build_scene
-
-    t0 = time.perf_counter()
+def _orients(mech, plan, rep, g, resolution):
     reasons = []
-    theta0 = start_orientations(mech, plan.start, samples=config.any_samples, seed=config.seed)
-    rep = replay(mech, plan.operations, theta0)
-    for i, (got, want) in enumerate(zip(rep.sets, plan.sets)):
-        if got != list(want):
-            reasons.append(f"operation {i + 1} reaches states {got}, the plan records {list(want)}")
-    if rep.final_states != plan.final_states:
-        reasons.append(f"the plan ends in states {rep.final_states}, not the {plan.final_states} it claims")
-    margin = rep.jaw_error_margin
-    if margin is not None and margin <= 0:
-        reasons.append("a roll is commanded on a threshold (its outcome is undefined)")
+    ops = plan.operations
+    if plan.start == "any" and (not ops or ops[0].kind != "squeeze"):
+        reasons.append("a plan for start 'any' must begin with the grasp squeeze (the orientation is unknown "
+                       "before it)")
+    for i, (op, margin) in enumerate(zip(ops, rep.margins), start=1):
+        if op.kind == "roll" and margin is not None and margin < resolution:
+            reasons.append(f"operation {i} rolls by x = {op.x:.9g} {plan.part.units}, {margin:.3g} from a threshold: "
+                           f"within the resolution {resolution:.3g}, its outcome is not decided")
+    final = rep.final_states or []
+    if not is_one_class(final, mech.m, g):
+        reasons.append(f"the plan ends in states {list(final)}, not in one class of the part's {g}-fold "
+                       f"mechanical symmetry ({mech.m // g} classes of {g} states, e.g. {class_states(mech.m, g, 0)}); "
+                       f"it does not orient the part")
+    return Verdict.of(reasons)
 
-    scene = scene or build_scene(part=plan.part)
+
+def _records(mech, plan, rep, g, resolution, expected_part):
+    reasons = []
+    ops = plan.operations
+    if len(plan.sets) != len(ops):
+        reasons.append(f"the plan records {len(plan.sets)} sets for {len(ops)} operations")
+    for i, (got, want) in enumerate(zip(rep.sets, plan.sets), start=1):
+        if list(got) != sorted(int(s) for s in want):
+            reasons.append(f"operation {i} ({ops[i - 1].kind}) reaches states {list(got)}; the plan records "
+                           f"{sorted(int(s) for s in want)}")
+    final = list(rep.final_states or [])
+    if sorted(plan.final_states) != final:
+        reasons.append(f"the plan claims the final states {sorted(plan.final_states)}; the replay ends in {final}")
+    reasons += _recorded_figures(plan)
+    truly = is_one_class(final, mech.m, g)
+    if plan.reaches_one_class != truly:
+        reasons.append(f"the plan claims reaches_one_class = {plan.reaches_one_class}; the replay "
+                       f"{'does' if truly else 'does not'} end in one class")
+    for i, op in enumerate(ops):
+        if op.kind != "roll" or op.cell is None:
+            continue
+        before = _before(mech, plan, rep, i)
+        if before is None:
+            continue
+        below, above = threshold_gaps(mech, before[1], [op.x])
+        true_cell = (op.x - float(below[0]), op.x + float(above[0]))
+        if max(abs(op.cell[0] - true_cell[0]), abs(op.cell[1] - true_cell[1])) > resolution:
+            reasons.append(f"operation {i + 1} records the cell ({op.cell[0]:.9g}, {op.cell[1]:.9g}); the cell of "
+                           f"x = {op.x:.9g} is ({true_cell[0]:.9g}, {true_cell[1]:.9g})")
+    measured, claimed = rep.jaw_error_margin, plan.jaw_error_margin
+    if (measured is None) != (claimed is None) or \
+            (claimed is not None and claimed > measured + ROUNDING_REL * mech.X_rev):
+        reasons.append(f"the plan claims a jaw-error margin of {claimed!r}; the replay measures {measured!r}")
+    k = hull_symmetry_order(mech.hull)
+    if plan.symmetry_order != k or plan.mechanical_symmetry_order != g:
+        reasons.append(f"the plan claims symmetry orders {plan.symmetry_order} (shape) and "
+                       f"{plan.mechanical_symmetry_order} (jaw distance); the part has {k} and {g}")
+    if expected_part is not None:
+        size = float(np.ptp(expected_part.hull, axis=0).max())
+        same = expected_part.units == plan.part.units and expected_part.hull.shape == plan.part.hull.shape and \
+            np.allclose(expected_part.hull, plan.part.hull, atol=SAME_PART_REL * size, rtol=0)
+        if not same:
+            reasons.append(f"the plan is for the part {plan.part.name!r} (sha256 {plan.part.sha256[:12]}), not the "
+                           f"given part {expected_part.name!r} (sha256 {expected_part.sha256[:12]})")
+    return Verdict.of(reasons)
+
+
+def _recorded_figures(plan):
+    """Reasons against the figures a plan file repeats (Plan.recorded) that its operations, final
+    set and symmetry contradict."""
+    if not plan.recorded:
+        return []
+    true = {"length": plan.length, "rolls": len(plan.rolls), "final_states": sorted(plan.final_states),
+            "total_travel": plan.total_travel, "paper_notation": plan.paper_notation(),
+            "oriented_up_to": plan.oriented_up_to()}
+    reasons = []
+    for key, said in plan.recorded.items():
+        want = true[key]
+        if key == "total_travel":
+            same = isinstance(said, (int, float)) and abs(said - want) <= 1e-9 * max(1.0, want)
+        else:
+            same = said == want
+        if not same:
+            reasons.append(f"the plan file says {key} = {said!r}; its operations give {want!r}")
+    return reasons
+
+
+def _friction(mech, plan, rep, config, scene):
+    """(rolls, mu_required, reasons): the friction every roll needs from every orientation before it."""
     context = scene.create_context()
     closed_applies = not config.friction.loads
-    rolls, mu_required = [], 0.0
+    rolls, reasons, mu_required = [], [], 0.0
     for i, op in enumerate(plan.operations):
         if op.kind != "roll":
             continue
-        labels, thetas = _orientations_before(mech, plan, rep, i, theta0)
-        if labels is None:
-            reasons.append(f"operation {i + 1} is a roll from an unknown orientation (start 'any' needs "
-                           f"the grasp squeeze first)")
+        before = _before(mech, plan, rep, i)
+        if before is None:
+            reasons.append(f"operation {i + 1} is a roll from an unknown orientation: its friction is not bounded")
             continue
-        x = op.x
         per_state, worst = [], 0.0
-        for label, theta in zip(labels, thetas):
-            rf = roll_friction(mech, scene, float(theta), x, config.friction, context=context)
-            entry = {"state": label, "theta": float(theta), "mu_required": _num(rf.mu),
-                     "theta_worst": float(rf.theta_worst), "achievable": bool(rf.achievable)}
-            if closed_applies:
-                entry["mu_closed_form"] = float(roll_friction_closed_form(mech, float(theta), x)[0])
-            per_state.append(entry)
+        for label, theta in zip(before[0], before[2]):
+            rf = roll_friction(mech, scene, float(theta), op.x, config.friction, context=context)
+            cf = float(roll_friction_closed_form(mech, float(theta), op.x)[0]) if closed_applies else None
+            per_state.append(StateFriction(state=label, theta=float(theta), mu_required=_num(rf.mu),
+                                           theta_worst=float(rf.theta_worst), achievable=bool(rf.achievable),
+                                           mu_closed_form=cf))
             worst = max(worst, rf.mu)
+            what = f"roll at operation {i + 1} (x = {op.x:.6g} {plan.part.units}) from {_label(label)}"
             if not rf.achievable:
-                reasons.append(f"roll {len(rolls) + 1} (operation {i + 1}) from {label} cannot be done without "
-                               f"slipping at any friction up to {config.friction.mu_cap:g}")
-        rolls.append({"operation": i + 1, "x": x, "mu_required": _num(worst), "per_state": per_state})
+                reasons.append(f"{what} cannot be done without slipping at any friction up to "
+                               f"{config.friction.mu_cap:g}")
+            elif config.mu_available is not None and rf.mu > config.mu_available:
+                reasons.append(f"{what} needs mu = {rf.mu:.6g} > {config.mu_available:g}")
+        rolls.append(RollFriction(operation=i + 1, x=op.x, mu_required=_num(worst), per_state=tuple(per_state)))
         mu_required = max(mu_required, worst)
-    if config.mu_available is not None:
-        for r in rolls:
-            for e in r["per_state"]:
-                if e["mu_required"] is None or e["mu_required"] > config.mu_available:
-                    need = "inf" if e["mu_required"] is None else f"{e['mu_required']:.6g}"
-                    reasons.append(f"roll at operation {r['operation']} (x = {r['x']:.6g} {plan.part.units}) from "
-                                   f"{_label(e['state'])} needs mu = {need} > {config.mu_available:g}")
-    tolerance = None
+    return tuple(rolls), mu_required, reasons
+
+
+def certify(plan, mech, config=CertifyConfig(), *, plan_path=None, scene=None, expected_part=None):
+    """The Certificate of ``plan`` (planner.plan.Plan) with Mechanics ``mech``.  expected_part: the
+    Part the plan must be for (None: the plan's own part)."""
+    from squeezeroll.models.drake_scene import build_scene
+
+    t0 = time.perf_counter()
+    g = mechanical_symmetry_order(mech)
+    resolution = margin_resolution(mech, g)
+    theta0 = start_orientations(mech, plan.start, samples=config.any_samples, seed=config.seed)
+    rep = replay(mech, plan.operations, theta0)
+    orients = _orients(mech, plan, rep, g, resolution)
+    records = _records(mech, plan, rep, g, resolution, expected_part)
+
+    scene = scene or build_scene(part=plan.part)
+    rolls, mu_required, friction_reasons = _friction(mech, plan, rep, config, scene)
+    friction = NOT_JUDGED if config.mu_available is None else Verdict.of(friction_reasons)
+
+    margin = rep.jaw_error_margin
+    margin_verdict = NOT_JUDGED
+    if config.margin_required is not None:
+        short = margin is not None and margin < config.margin_required - ROUNDING_REL * mech.X_rev
+        margin_verdict = Verdict.of([f"the jaw-error margin is {margin:.6g} {plan.part.units}, less than the "
+                                     f"required {config.margin_required:g}"] if short else [])
+
+    tolerance, tol_verdict = None, NOT_JUDGED
     if config.vertex_tolerance is not None:
         tol = check_vertex_tolerance(plan, mech, config.vertex_tolerance, samples=config.tolerance_samples,
                                      seed=config.seed)
-        tolerance = tol.to_dict()
+        tolerance = {**tol.to_dict(), "method": "sampled (evidence, not proof)"}
+        reasons = []
         if tol.failures:
             op = min(tol.first_failing_operation)
-            reasons.append(f"{tol.failures} of {tol.samples} parts with vertices off by up to "
+            reasons.append(f"{tol.failures} of {tol.samples} sampled parts with vertices off by up to "
                            f"{tol.tolerance:g} {plan.part.units} end elsewhere; the first operation to fail is "
                            f"{op} ({plan.operations[op - 1].kind})")
-    cert = {
-        "schema": SCHEMA_ID,
-        "generator": {"tool": "squeezeroll", "version": tool_version()},
-        "plan": {"path": str(plan_path) if plan_path else None, "sha256": sha256_file(plan_path) if plan_path else None,
-                 "paper_notation": plan.paper_notation(), "start": plan.start, "length": plan.length},
-        "part": {"name": plan.part.name, "units": plan.part.units, "hull": plan.part.hull.tolist()},
-        "certified": not reasons,
-        "mu_available": config.mu_available,
-        "mu_required": _num(mu_required),
-        "jaw_error_margin": margin,
-        "final_states": rep.final_states,
-        "replay": {"starts": int(len(theta0)), "sets": rep.sets},
-        "rolls": rolls,
-        "vertex_tolerance": tolerance,
-        "reasons": reasons,
-        "config": config.to_dict(),
-        "scene": {"length_unit_m": scene.scale.length_unit_m, "force_unit_N": scene.scale.force_unit_N},
-        "time_s": time.perf_counter() - t0,
-    }
-    return cert
+        tol_verdict = Verdict.of(reasons)
+
+    final = tuple(int(s) for s in (rep.final_states or []))
+    return Certificate(
+        plan_path=str(plan_path) if plan_path else None, plan_sha256=sha256_file(plan_path) if plan_path else None,
+        paper_notation=plan.paper_notation(), start=plan.start, length=plan.length,
+        part_name=plan.part.name, part_sha256=plan.part.sha256, units=plan.part.units,
+        hull=tuple(tuple(float(c) for c in v) for v in plan.part.hull),
+        orients=orients, records=records, friction=friction, margin=margin_verdict, vertex_tolerance=tol_verdict,
+        final_states=final, goal_states=tuple(class_states(mech.m, g, final[0])) if final else (),
+        mechanical_symmetry_order=g, starts=int(len(theta0)), replay_sets=tuple(tuple(s) for s in rep.sets),
+        jaw_error_margin=margin, margin_resolution=resolution, margin_required=config.margin_required,
+        mu_available=config.mu_available, mu_required=_num(mu_required), rolls=rolls, tolerance=tolerance,
+        config=config.to_dict(), generator={"tool": "squeezeroll", "version": tool_version()},
+        scene={"length_unit_m": scene.scale.length_unit_m, "force_unit_N": scene.scale.force_unit_N},
+        time_s=time.perf_counter() - t0)
 
 
 def _num(x):
@@ -150,5 +252,3 @@ def _num(x):
 
 def _label(state):
     return f"state {state}" if isinstance(state, int) else state
-
-

@@ -34,7 +34,7 @@ def main():
         mech = Mechanics(part.hull)
         plan = make_plan(part, mech=mech)
         t0 = time.perf_counter()
-        cert = certify(plan, mech, CertifyConfig())
+        cert = certify(plan, mech, CertifyConfig()).to_dict()
         cert_t.append(time.perf_counter() - t0)
         n_cfg = sum(len(r["per_state"]) for r in cert["rolls"])
         t0 = time.perf_counter()

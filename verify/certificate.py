@@ -1,0 +1,169 @@
+"""The certificate of a plan as typed values; JSON (``"schema": "squeezeroll.certificate/2"``)
+only at the file boundary (``Certificate.to_dict``).
+
+A certificate keeps its verdicts apart.  Each is *judged* (it was asked for and decided) or
+not, and holds or fails with the reasons why:
+
+- ``orients``: replayed from every start of the plan's convention, the plan ends in one class
+  of the part's mechanical symmetry (the planner's goal), and no roll sits within the
+  mechanics' resolution of a threshold.  Always judged.
+- ``records``: what the plan says of itself (the set after each operation, the final set,
+  ``reaches_one_class``, each roll's cell, the jaw-error margin, the symmetry orders) is true
+  of the replay.  Always judged.
+- ``friction``: every roll, from every orientation it may meet, needs at most the jaws'
+  friction coefficient.  Judged only with ``mu_available``.
+- ``margin``: the replayed jaw-error margin is at least the required one.  Judged only with
+  ``margin_required``.
+- ``vertex_tolerance``: sampled parts with vertices off by up to D end in the same set.
+  Judged only with a tolerance; sampled, so evidence, not proof.
+
+``certified`` is true only when every judged verdict holds; ``not_judged`` names the rest.
+"""
+from dataclasses import dataclass, field
+from typing import Optional, Tuple, Union
+
+SCHEMA_ID = "squeezeroll.certificate/2"
+VERDICTS = ("orients", "records", "friction", "margin", "vertex_tolerance")
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """One check: judged (asked for and decided), holds (None when not judged), why it fails."""
+    judged: bool
+    holds: Optional[bool] = None
+    reasons: Tuple[str, ...] = ()
+
+    @staticmethod
+    def of(reasons):
+        """A judged verdict that holds exactly when there is no reason against it."""
+        return Verdict(judged=True, holds=not reasons, reasons=tuple(reasons))
+
+    def to_dict(self):
+        return {"judged": self.judged, "holds": self.holds, "reasons": list(self.reasons)}
+
+
+NOT_JUDGED = Verdict(judged=False)
+
+
+@dataclass(frozen=True)
+class StateFriction:
+    """The friction one roll needs from one orientation it may start in.
+
+    state: a state id, or the label of an edge orientation (first roll of an ``edges`` plan).
+    theta: that orientation (rad).  mu_required: the Drake contact-wrench bound over the whole
+    roll (None: not achievable up to the program's cap).  theta_worst: where it is reached
+    (rad).  mu_closed_form: |cot beta| maximised over the roll, when only the two contact
+    forces act (else None)."""
+    state: Union[int, str]
+    theta: float
+    mu_required: Optional[float]
+    theta_worst: float
+    achievable: bool
+    mu_closed_form: Optional[float] = None
+
+    def to_dict(self):
+        out = {"state": self.state, "theta": self.theta, "mu_required": self.mu_required,
+               "theta_worst": self.theta_worst, "achievable": self.achievable}
+        if self.mu_closed_form is not None:
+            out["mu_closed_form"] = self.mu_closed_form
+        return out
+
+
+@dataclass(frozen=True)
+class RollFriction:
+    """One roll of the plan: operation (1-based), x (part units), the largest need over the
+    orientations before it, and each of them."""
+    operation: int
+    x: float
+    mu_required: Optional[float]
+    per_state: Tuple[StateFriction, ...]
+
+    def to_dict(self):
+        return {"operation": self.operation, "x": self.x, "mu_required": self.mu_required,
+                "per_state": [e.to_dict() for e in self.per_state]}
+
+
+@dataclass(frozen=True)
+class Certificate:
+    """What ``verify.certify.certify`` proved of one plan.  Lengths in ``units`` (the part's)."""
+    plan_path: Optional[str]
+    plan_sha256: Optional[str]
+    paper_notation: str
+    start: str
+    length: int
+    part_name: str
+    part_sha256: str
+    units: str
+    hull: Tuple[Tuple[float, float], ...]
+    orients: Verdict
+    records: Verdict
+    friction: Verdict
+    margin: Verdict
+    vertex_tolerance: Verdict
+    #: The goal: state ids of the class the final set must be (the final set's class), and
+    #: the mechanical symmetry order g it is a class of.
+    final_states: Tuple[int, ...]
+    goal_states: Tuple[int, ...]
+    mechanical_symmetry_order: int
+    starts: int
+    replay_sets: Tuple[Tuple[int, ...], ...]
+    jaw_error_margin: Optional[float]
+    margin_resolution: float
+    margin_required: Optional[float]
+    mu_available: Optional[float]
+    mu_required: Optional[float]
+    rolls: Tuple[RollFriction, ...]
+    tolerance: Optional[dict]
+    config: dict
+    scene: dict
+    generator: dict = field(default_factory=dict)
+    time_s: float = field(default=0.0, compare=False)
+
+    @property
+    def verdicts(self):
+        return {name: getattr(self, name) for name in VERDICTS}
+
+    @property
+    def certified(self):
+        return all(v.holds for v in self.verdicts.values() if v.judged)
+
+    @property
+    def certified_for(self):
+        return [name for name, v in self.verdicts.items() if v.judged and v.holds]
+
+    @property
+    def not_judged(self):
+        return [name for name, v in self.verdicts.items() if not v.judged]
+
+    @property
+    def reasons(self):
+        return [r for v in self.verdicts.values() for r in v.reasons]
+
+    def to_dict(self):
+        return {
+            "schema": SCHEMA_ID,
+            "generator": self.generator,
+            "plan": {"path": self.plan_path, "sha256": self.plan_sha256, "paper_notation": self.paper_notation,
+                     "start": self.start, "length": self.length},
+            "part": {"name": self.part_name, "sha256": self.part_sha256, "units": self.units,
+                     "hull": [list(v) for v in self.hull]},
+            "certified": self.certified,
+            "certified_for": self.certified_for,
+            "not_judged": self.not_judged,
+            "verdicts": {name: v.to_dict() for name, v in self.verdicts.items()},
+            "final_states": list(self.final_states),
+            "goal_states": list(self.goal_states),
+            "mechanical_symmetry_order": self.mechanical_symmetry_order,
+            "replay": {"starts": self.starts, "sets": [list(s) for s in self.replay_sets]},
+            "jaw_error_margin": self.jaw_error_margin,
+            "margin_resolution": self.margin_resolution,
+            "margin_required": self.margin_required,
+            "mu_available": self.mu_available,
+            "mu_required": self.mu_required,
+            "rolls": [r.to_dict() for r in self.rolls],
+            "vertex_tolerance": self.tolerance,
+            "reasons": self.reasons,
+            "config": self.config,
+            "scene": self.scene,
+            "time_s": self.time_s,
+        }
