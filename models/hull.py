@@ -15,6 +15,15 @@ from squeezeroll.models.errors import SqueezeRollError
 #: Tolerance for duplicate and collinear points, relative to the part's size
 #: (the diagonal of its bounding box).
 REL_TOL = 1e-11
+#: Part sizes (bounding-box extent, part units) the tool computes with: squares of lengths (areas,
+#: inertia, norms) stay far from double-precision overflow and underflow.  Outside it, the
+#: vertices belong in another unit.
+SIZE_RANGE = (1e-100, 1e100)
+#: Double-precision round-off of one coordinate, relative to its magnitude.
+EPS = float(np.finfo(float).eps)
+#: Round-off of the coordinates, relative to the part's size, beyond which its shape is not
+#: resolved (a part 4.5e9 times its size from the origin).
+RESOLVED_REL = 1e-6
 
 
 @dataclass(frozen=True)
@@ -33,13 +42,31 @@ class HullResult:
 def bbox_diagonal(p):
     """Size of a point set ((N, 2) array, part units): the diagonal of its bounding box (0 if empty)."""
     p = np.asarray(p, dtype=float)
-    return float(np.linalg.norm(p.max(axis=0) - p.min(axis=0))) if len(p) else 0.0
+    return float(np.hypot(*(p.max(axis=0) - p.min(axis=0)))) if len(p) else 0.0
 
 
 def signed_area(p):
     """Signed area of the polygon p ((N, 2) array): positive when counter-clockwise."""
     x, y = p[:, 0], p[:, 1]
     return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
+
+
+def _check_scale(p, where):
+    """Refuse a point set too large or small for double precision, or too far from its origin
+    for its coordinates to resolve its own shape (RESOLVED_REL of its size)."""
+    extent = float(np.ptp(p, axis=0).max()) if len(p) else 0.0
+    if extent == 0.0:
+        return  # one point, repeated: the distinct-points check says so
+    lo, hi = SIZE_RANGE
+    if not lo <= extent <= hi:
+        raise SqueezeRollError(f"{where}: the part is {extent:.3g} part units across, outside the {lo:g} .. {hi:g} "
+                               f"this tool computes in; give its vertices in a {'larger' if extent < lo else 'smaller'} "
+                               f"unit.")
+    offset = float(np.abs(p).max())
+    if EPS * offset > RESOLVED_REL * extent:
+        raise SqueezeRollError(f"{where}: the part lies {offset:.3g} part units from the origin, {offset / extent:.3g} "
+                               f"times its size: too far for its coordinates to resolve its shape; move the origin "
+                               f"near the part.")
 
 
 def convex_hull(points, *, where="part"):
@@ -55,6 +82,7 @@ def convex_hull(points, *, where="part"):
     if bad.any():
         raise SqueezeRollError(
             f"{where}: 'vertices' must be finite numbers; vertex {int(np.flatnonzero(bad)[0])} is {p[bad][0].tolist()}.")
+    _check_scale(p, where)
     size = bbox_diagonal(p)
     tol = REL_TOL * size
     notes = []

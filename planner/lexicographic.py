@@ -9,9 +9,9 @@ import numpy as np
 
 from squeezeroll.planner.objectives import AGGREGATE, BETTER_AT, IDENTITY, WORST
 
-#: Relative tolerance for ties between float costs.
+#: Relative tolerance for ties between float costs (relative only, so that the choice does not
+#: depend on the part's units: counts tie exactly, lengths and friction to 1e-9 of their value).
 REL_TIE = 1e-9
-
 
 
 def best_path(n_nodes, start, goals, src, dst, layer_of_edge, criteria_costs):
@@ -39,7 +39,7 @@ def best_path(n_nodes, start, goals, src, dst, layer_of_edge, criteria_costs):
         if not np.isfinite(opt) and kind == "min_sum":
             return None
         through = agg(agg(fwd[src], cost), bwd[dst])
-        tol = REL_TIE * max(1.0, abs(opt)) if np.isfinite(opt) else 0.0
+        tol = REL_TIE * abs(opt) if np.isfinite(opt) else 0.0
         active &= np.abs(through - opt) <= tol if np.isfinite(opt) else through == opt
         values.append(float(opt))
     path, node = [], start

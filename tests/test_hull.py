@@ -207,3 +207,28 @@ def test_non_finite_coordinate_is_an_error_naming_the_vertex(bad):
 def test_wrong_shape_is_an_error():
     with pytest.raises(SqueezeRollError, match=r"must be a list of \[x, y\] pairs; given shape \(3, 3\)"):
         convex_hull([[0, 0, 0], [1, 0, 0], [0, 1, 0]])
+
+
+@pytest.mark.parametrize("scale, words", [(1e200, "give its vertices in a smaller unit"),
+                                          (1e-200, "give its vertices in a larger unit")])
+def test_a_part_beyond_double_precision_gets_a_one_line_size_error(scale, words):
+    # Issue 9: coordinates near 1e200 ended in a scipy message ("value of p too large").
+    with pytest.raises(SqueezeRollError, match=words):
+        convex_hull(scale * np.array([[0, 0], [3, 0], [3, 1], [0, 1]]))
+
+
+def test_a_part_too_far_from_its_origin_to_resolve_is_refused():
+    with pytest.raises(SqueezeRollError, match="too far for its coordinates to resolve its shape"):
+        convex_hull(1e12 + np.array([[0, 0], [3, 0], [3, 1], [0, 1]]))
+
+
+@pytest.mark.parametrize("scale", [1e-90, 1e90])
+def test_parts_at_the_ends_of_the_size_range_plan_like_the_unit_part(scale):
+    # Scale invariance: the shortest plan of the 3 x 1 rectangle has the same length and final
+    # set at any size, and its rolls scale with it.
+    from squeezeroll.models.part import make_part
+    from squeezeroll.planner.plan import make_plan
+    rect = np.array([[0, 0], [3, 0], [3, 1], [0, 1]], dtype=float)
+    unit, scaled = make_plan(make_part(rect, units="um")), make_plan(make_part(scale * rect, units="um"))
+    assert scaled.length == unit.length and scaled.final_states == unit.final_states
+    assert np.allclose(np.array(scaled.rolls) / scale, unit.rolls, rtol=1e-9)
