@@ -22,7 +22,8 @@ MAX_SETS = 20000
 @dataclass
 class BottleneckPlan:
     """ops: [Squeeze | Roll] (planner/operations.py); sets: state ids
-    after each op; value: the largest step cost; exact: False when MAX_SETS stopped the search first."""
+    after each op; value: the largest step cost; exact: False when MAX_SETS stopped the search
+    first (then ops is empty and value a lower bound)."""
     problem: object
     ops: list
     sets: list
@@ -35,10 +36,13 @@ class BottleneckPlan:
                             objective=tuple(objective), objective_values=[self.value])
 
 
-def least_bottleneck(problem, step_cost, max_sets=MAX_SETS):
-    """The plan minimising the largest ``step_cost(positions, x) -> (C,)`` over its rolls.
+def least_bottleneck(problem, step_cost, max_sets=MAX_SETS, max_length=None):
+    """The plan minimising the largest ``step_cost(positions, x) -> (C,)`` over its rolls, among
+    plans of at most ``max_length`` operations (None: any length).
 
-    Returns a BottleneckPlan, or None when no plan reaches one class within the stroke.
+    Returns a BottleneckPlan, or None when no plan reaches one class within the stroke (and
+    the length).  When ``max_sets`` sets were taken off the queue first, the BottleneckPlan has
+    no operations, ``exact`` False and ``value`` a lower bound of the optimum.
     """
     mq = problem.mq
     counter = itertools.count()
@@ -46,7 +50,11 @@ def least_bottleneck(problem, step_cost, max_sets=MAX_SETS):
     best, parent, rows, heap = {}, {}, {}, []
 
     def push(row, value, length, prev, op):
-        key = row.tobytes()
+        if max_length is not None and length > max_length:
+            return
+        # With a length bound a set is a node once per length (a cheaper but longer way to it
+        # must not hide a dearer, shorter one).
+        key = row.tobytes() if max_length is None else row.tobytes() + length.to_bytes(4, "little")
         if key not in best or (value, length) < best[key]:
             best[key], parent[key], rows[key] = (value, length), (prev, op), row
             heapq.heappush(heap, (value, length, next(counter), key))
@@ -61,10 +69,10 @@ def least_bottleneck(problem, step_cost, max_sets=MAX_SETS):
             continue
         row = rows[key]
         if row.sum() == 1:
-            return _unwind(problem, parent, rows, key, value, exact=True)
+            return _unwind(problem, parent, rows, key, value)
         popped += 1
         if popped > max_sets:
-            return None if not heap else _unwind(problem, parent, rows, key, value, exact=False)
+            return BottleneckPlan(problem=problem, ops=[], sets=[], value=value, exact=False)
         classes = np.flatnonzero(row)
         _push_rolls(problem, step_cost, problem.mech.F_S[classes], classes, value, length, key, push)
     return None
@@ -84,11 +92,11 @@ def _push_rolls(problem, step_cost, positions, classes, value, length, key, push
              Roll(x=x[c], cell=(lo[c], hi[c])))
 
 
-def _unwind(problem, parent, rows, key, value, exact):
+def _unwind(problem, parent, rows, key, value):
     ops, sets = [], []
     while key is not None:
         prev, op = parent[key]
         ops.append(op)
         sets.append(problem.states_of(np.flatnonzero(rows[key])).tolist())
         key = prev
-    return BottleneckPlan(problem=problem, ops=ops[::-1], sets=sets[::-1], value=value, exact=exact)
+    return BottleneckPlan(problem=problem, ops=ops[::-1], sets=sets[::-1], value=value, exact=True)

@@ -46,3 +46,23 @@ def test_margins_below_the_resolution_are_refused():
     with pytest.raises(SqueezeRollError, match="below what the mechanics resolve"):
         part_friction(part, mech, margin=0.5 * MARGIN_RESOLUTION_REL * mech.X_rev)
     part_friction(part, mech, margin=MARGIN_RESOLUTION_REL * mech.X_rev)  # at the resolution: fine
+
+
+def test_a_search_stopped_by_its_limit_is_refused_not_reported(monkeypatch):
+    import functools
+
+    from squeezeroll.planner import bottleneck
+    from squeezeroll.verify import part_friction as module
+
+    monkeypatch.setattr(module, "least_bottleneck", functools.partial(bottleneck.least_bottleneck, max_sets=1))
+    part, mech = _part(12, 2002, 1)
+    with pytest.raises(SqueezeRollError, match="stopped after its limit of sets; the minimum is at least"):
+        part_friction(part, mech)
+
+
+def test_the_shortest_minimum_is_attained_by_a_shortest_plan_and_never_below_the_any_length_one():
+    for index in range(10):
+        part, mech = _part(9, 2002, index)
+        pf = part_friction(part, mech)
+        assert pf.shortest_plan.length == pf.shortest_length <= pf.plan.length
+        assert pf.mu_min <= pf.mu_min_shortest + TOL_MU

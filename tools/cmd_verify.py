@@ -125,7 +125,7 @@ def cmd_friction(args):
     else:
         u = part.units
         print(f"part {part.name!r} ({u}), start {args.start}, jaw-error margin >= {fmt(pf.margin)} {u}")
-        print(f"minimum friction coefficient: {pf.mu_min:.6g}" + ("" if pf.exact else " (upper bound: search limit)")
+        print(f"minimum friction coefficient: {pf.mu_min:.6g}"
               + f" with {pf.plan.paper_notation()} (length {pf.plan.length})")
         print(f"among shortest plans: {pf.mu_min_shortest:.6g} with {pf.shortest_plan.paper_notation()} "
               f"(length {pf.shortest_plan.length})")

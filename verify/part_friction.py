@@ -1,12 +1,17 @@
 """The minimum friction coefficient of a part (CONVENTIONS.md, "Friction").
 
 ``mu_min`` is the least, over plans of any length that reach the goal, of the friction the
-plan needs; ``mu_min_shortest`` the same among the shortest plans.  Both place each roll at
-the end of its cell nearer x = 0 less the required jaw-error margin (the need grows with
-|x|, so that is where it is least) and use the closed form (two contact forces only);
-certify the plan that attains it to include gravity, adhesion and preload.
+plan needs; ``mu_min_shortest`` the same among the shortest plans.  At a required jaw-error
+margin m every roll sits at the end of its cell nearer x = 0 plus m (the need grows with |x|,
+so that is where it is least) and a cell narrower than 2 m is unusable.  Both minima come
+from an exact least-bottleneck search over the sets of states (planner/bottleneck.py) with the
+closed-form need (two contact forces only); certify the plan that attains one to include
+gravity, adhesion and preload.  The result is exact or refused: a margin below the mechanics'
+resolution, or a search that hit its limit, raises SqueezeRollError.
 """
 from dataclasses import dataclass
+
+import numpy as np
 
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.planner.bottleneck import least_bottleneck
@@ -19,35 +24,74 @@ from squeezeroll.verify.friction_objective import FRICTION_OBJECTIVE, set_need
 MU_PLAUSIBLE = 2.0
 #: Default required jaw-error margin, as a fraction of X_rev.
 DEFAULT_MARGIN_FRACTION = 1e-3
+#: Relative slack when the tie-broken shortest plan is compared with the exact minimum.
+REL_SAME_MU = 1e-12
 
 
 @dataclass
 class PartFriction:
+    """mu_min, mu_min_shortest: exact minima at the required margin (part units); plan attains
+    mu_min, shortest_plan mu_min_shortest (length ``shortest_length``)."""
     mu_min: float
     mu_min_shortest: float
-    exact: bool
-    plan: object            # the Plan attaining mu_min
-    shortest_plan: object   # the shortest Plan with the least friction
+    plan: object
+    shortest_plan: object
+    shortest_length: int
     margin: float
+    #: Always True: an inexact minimum is refused (kept for the JSON and the report).
+    exact: bool = True
+
+
+def friction_problem(part, mech, *, start="any", stroke=None, margin):
+    """The planning problem of a part's minimum friction at a required margin (part units)."""
+    return Problem(mech=mech, start=start, roll_set="exact", stroke=stroke, name=part.source or part.name,
+                   placement="inner", min_margin=margin)
+
+
+def _exact(problem, result, what, margin, units):
+    if result is not None and not result.exact:
+        raise SqueezeRollError(
+            f"{problem.name}: the search for {what} at a jaw-error margin of {margin:g} {units} stopped after "
+            f"its limit of sets; the minimum is at least {result.value:.6g}, but not proven.")
+    return result
+
+
+def minimum_needs(problem, units="part units"):
+    """(any length, shortest) least-bottleneck plans (planner.bottleneck.BottleneckPlan) of a friction
+    problem; (None, None) when no plan orients the part at its margin.  Exact or refused."""
+    margin = problem.min_margin
+    shortest = least_bottleneck(problem, lambda pos, x: np.zeros(len(x)))  # cost 0 everywhere: breadth first
+    if shortest is None:
+        return None, None
+    _exact(problem, shortest, "the shortest plan", margin, units)
+    cost = lambda pos, x: set_need(problem, pos, x)  # noqa: E731
+    any_length = _exact(problem, least_bottleneck(problem, cost), "the minimum friction", margin, units)
+    among_shortest = _exact(problem, least_bottleneck(problem, cost, max_length=len(shortest.ops)),
+                            "the minimum friction among the shortest plans", margin, units)
+    return any_length, among_shortest
 
 
 def part_friction(part, mech, *, start="any", stroke=None, margin=None):
     """PartFriction of ``part``; margin in part units (default DEFAULT_MARGIN_FRACTION x X_rev)."""
     margin = DEFAULT_MARGIN_FRACTION * mech.X_rev if margin is None else float(margin)
-    problem = Problem(mech=mech, start=start, roll_set="exact", stroke=stroke, name=part.source or part.name,
-                      placement="inner", min_margin=margin)
-    shortest = search(problem, FRICTION_OBJECTIVE)
-    if not shortest.reaches_one_class:
+    problem = friction_problem(part, mech, start=start, stroke=stroke, margin=margin)
+    best, best_shortest = minimum_needs(problem, part.units)
+    if best is None:
         raise SqueezeRollError(f"{problem.name}: no plan orients the part with a jaw-error margin of {margin:g} "
                                f"{part.units} within the stroke {problem.stroke:g} {part.units}; try a smaller --margin.")
-    shortest_plan = plan_from_search(part, shortest)
-    best = least_bottleneck(problem, lambda pos, x: set_need(problem, pos, x))
-    mu_shortest = shortest.objective_values[0]
-    if best is None or best.value >= mu_shortest:
-        plan, mu, exact = shortest_plan, mu_shortest, best is not None and best.exact
+    length = len(best_shortest.ops)
+    # The planner's tie-breaks (fewest rolls, margin, travel) among the least-friction shortest
+    # plans, when its beam search found one; else the bottleneck's own plan.
+    tie_broken = search(problem, FRICTION_OBJECTIVE)
+    if tie_broken.reaches_one_class and len(tie_broken.ops) == length and \
+            tie_broken.objective_values[0] <= best_shortest.value * (1 + REL_SAME_MU):
+        shortest_plan = plan_from_search(part, tie_broken)
     else:
+        shortest_plan = plan_from_search(part, best_shortest.search_result())
+    if best.value < best_shortest.value:
         plan = plan_from_search(part, best.search_result())
-        mu, exact = best.value, best.exact
-    return PartFriction(mu_min=float(mu), mu_min_shortest=float(mu_shortest), exact=exact, plan=plan,
-                        shortest_plan=shortest_plan, margin=margin)
+    else:
+        plan = shortest_plan
+    return PartFriction(mu_min=float(best.value), mu_min_shortest=float(best_shortest.value),
+                        plan=plan, shortest_plan=shortest_plan, shortest_length=length, margin=margin)
 
