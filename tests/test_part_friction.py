@@ -54,7 +54,7 @@ def test_a_search_stopped_by_its_limit_is_refused_not_reported(monkeypatch):
     from squeezeroll.planner import bottleneck
     from squeezeroll.verify import part_friction as module
 
-    monkeypatch.setattr(module, "least_bottleneck", functools.partial(bottleneck.least_bottleneck, max_sets=1))
+    monkeypatch.setattr(module, "least_bottleneck", functools.partial(bottleneck.least_bottleneck, max_sets=0))
     part, mech = _part(12, 2002, 1)
     with pytest.raises(SqueezeRollError, match="stopped after its limit of sets; the minimum is at least"):
         part_friction(part, mech)
