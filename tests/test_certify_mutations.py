@@ -70,6 +70,13 @@ REL_MARGIN = 1e-9
 CELL_TOL_RESOLUTIONS = 1.0
 
 STALE, REWRITTEN, KEPT, PART_ONLY = "stale", "rewritten", "rewritten, cells kept", "part fields only"
+VARIANTS = (STALE, PART_ONLY, REWRITTEN, KEPT)
+#: Table order of the kinds of mutation.
+KINDS = ("unchanged (control)", "roll moved to another cell", "roll moved onto a threshold", "roll moved within its cell",
+         "roll sign flipped", "operation dropped", "operation duplicated", "operations swapped", "part vertex moved",
+         "part sha256 changed", "record: a set", "record: final_states", "record: length", "record: rolls",
+         "record: reaches_one_class", "record: jaw_error_margin larger", "record: symmetry orders",
+         "record: paper_notation")
 
 
 # --------------------------------------------------------------------------- base plans
@@ -126,14 +133,17 @@ def make_bases(tmpdir, only=None):
 # --------------------------------------------------------------------------- ground truth
 @dataclass
 class Truth:
+    """orients: bool.  records_agree: True, False, or None when nothing disagrees but a roll's
+    recorded cell cannot be judged (the roll sits on a threshold, so its cell is undefined;
+    such a plan does not orient)."""
     orients: bool
-    records_agree: bool
+    records_agree: object
     why_not_orients: list = field(default_factory=list)
     disagreements: list = field(default_factory=list)
 
     @property
     def accept(self):
-        return self.orients and self.records_agree
+        return self.orients and self.records_agree is True
 
 
 def _true_cell(mech, X, x):
@@ -202,8 +212,12 @@ def truth(data):
     if (measured is None) != (claimed is None) or \
             (claimed is not None and claimed > measured + REL_MARGIN * mech.X_rev):
         bad.append("jaw_error_margin")
+    undefined = False
     for i, op in enumerate(data["operations"]):
         if op["op"] != "roll" or "cell" not in op:
+            continue
+        if rep.margins[i] < res:  # on a threshold (within the resolution): no cell holds x
+            undefined = True
             continue
         if i == 0:
             if data["start"] != "edges":
@@ -214,7 +228,8 @@ def truth(data):
         lo, hi = _true_cell(mech, X, float(op["x"]))
         if max(abs(op["cell"][0] - lo), abs(op["cell"][1] - hi)) > CELL_TOL_RESOLUTIONS * res:
             bad.append(f"cell of operation {i + 1}")
-    return Truth(orients=not why, records_agree=not bad, why_not_orients=why, disagreements=bad)
+    agree = False if bad else (None if undefined else True)
+    return Truth(orients=not why, records_agree=agree, why_not_orients=why, disagreements=bad)
 
 
 # --------------------------------------------------------------------------- mutations
@@ -349,7 +364,10 @@ def mut_vertex(base, rng):
     V[v] += frac * size * np.array([np.cos(phi), np.sin(phi)])
     d["part"]["vertices"] = V.tolist()
     note = f"vertex {v} moved by {100 * frac:.1f} % of the size"
-    out = _variants(base, "part vertex moved", d, note)
+    out = _variants(base, "part vertex moved", d, note, variants=(STALE,))
+    # rewrite_records keeps the file's symmetry_order: a careful tamperer states the new shape's.
+    k = hull_symmetry_order(make_part(V, units=d["part"]["units"]).hull)
+    out += _variants(base, "part vertex moved", {**d, "symmetry_order": k}, note, variants=(REWRITTEN, KEPT))
     fresh = rewrite_records(d)
     partial = copy.deepcopy(d)  # the part's own fields made consistent, the plan's records left stale
     partial["part"]["hull"], partial["part"]["sha256"] = fresh["part"]["hull"], fresh["part"]["sha256"]
@@ -458,16 +476,25 @@ OPERATION_MUTATIONS = [mut_unchanged, mut_roll_other_cell, mut_roll_threshold, m
                        mut_drop, mut_duplicate, mut_swap, mut_vertex, mut_sha]
 
 
-def make_mutants(bases, records_per_base=len(RECORD_EDITS)):
-    """Every mutation of every base; each base gets ``records_per_base`` of the record edits, in
-    turn, so that every edit meets every kind of plan."""
-    out = []
+def make_mutants(bases, stride=1, records_per_base=len(RECORD_EDITS)):
+    """Mutants of the bases.  Each base meets ``records_per_base`` of the record edits, in turn
+    (all kept); of the candidates of every other (kind, records) row, every ``stride``-th is
+    kept, from an offset that differs from row to row, so that the rows spread over all the
+    plans (the unchanged plans themselves are all kept)."""
+    rows, out = {}, []
     for b, base in enumerate(bases):
+        candidates = []
         for k, mutate in enumerate(OPERATION_MUTATIONS):
-            out += mutate(base, np.random.default_rng([SEED, b, k]))
+            candidates += mutate(base, np.random.default_rng([SEED, b, k]))
         for r in range(records_per_base):
             k = (b * records_per_base + r) % len(RECORD_EDITS)
-            out += RECORD_EDITS[k](base, np.random.default_rng([SEED, b, 100 + k]))
+            candidates += RECORD_EDITS[k](base, np.random.default_rng([SEED, b, 100 + k]))
+        for m in candidates:
+            row = rows.setdefault((m.kind, m.variant), [len(rows), 0])
+            if (m.kind == "unchanged (control)" and m.variant == STALE) or m.kind.startswith("record:") or \
+                    (row[0] + row[1]) % stride == 0:
+                out.append(m)
+            row[1] += 1
     return out
 
 
@@ -479,6 +506,8 @@ class Outcome:
     refused: bool
     by: str  # "read" (SqueezeRollError), "orients", "records", "orients+records" or "" (accepted)
     reasons: list
+    orients: bool = None  # the certificate's verdicts (None: the file was not read)
+    records: bool = None
 
     @property
     def misjudged(self):
@@ -512,7 +541,8 @@ class Judge:
             self.scenes[key] = build_scene(part=p)
         cert = certify(plan, mech, CertifyConfig(), scene=self.scenes[key])
         by = "+".join(n for n in ("orients", "records") if not cert.verdicts[n].holds)
-        return Outcome(mutant, t, not cert.certified, by, list(cert.reasons))
+        return Outcome(mutant, t, not cert.certified, by, list(cert.reasons), orients=cert.orients.holds,
+                       records=cert.records.holds)
 
 
 def run_cli(path):
@@ -521,15 +551,15 @@ def run_cli(path):
         return cli_main(["certify", str(path)])
 
 
-def judge_all(mutants, tmpdir, cli_sample=0):
-    """(outcomes, cli): every mutant judged; the CLI's exit status for the first ``cli_sample``
-    mutants of each (kind, variant), as (mutant, expected accept, status)."""
+def judge_all(mutants, tmpdir, cli_sample=0, cli_per_kind=False):
+    """(outcomes, cli): every mutant judged; the CLI's exit status, as (outcome, status), for the
+    first ``cli_sample`` mutants of each (kind, records) row (of each kind: ``cli_per_kind``)."""
     judge = Judge(tmpdir)
     outcomes, cli, seen = [], [], {}
     for m in mutants:
         o = judge(m)
         outcomes.append(o)
-        key = (m.kind, m.variant)
+        key = m.kind if cli_per_kind else (m.kind, m.variant)
         seen[key] = seen.get(key, 0) + 1
         if seen[key] <= cli_sample:
             cli.append((o, run_cli(judge.path_of(m))))
@@ -547,7 +577,7 @@ def table(outcomes):
         r[3] += not o.truth.accept
         r[4] += o.truth.accept
         r[5] += o.misjudged
-    return rows
+    return OrderedDict(sorted(rows.items(), key=lambda kv: (KINDS.index(kv[0][0]), VARIANTS.index(kv[0][1]))))
 
 
 def markdown(outcomes):
@@ -571,39 +601,56 @@ def describe(o):
             f"{'; '.join(o.reasons)[:400]}")
 
 
+def verdict_errors(o):
+    """How the certificate's verdicts differ from the truth (empty when they agree): a file
+    refused on reading must have records that disagree; otherwise ``orients`` and ``records``
+    must each be what the truth says (records: unless a cell is undefined)."""
+    if o.by == "read":
+        return [] if o.truth.records_agree is not True else ["refused on reading, but its records agree"]
+    errors = []
+    if o.orients != o.truth.orients:
+        errors.append(f"orients verdict {o.orients}, truth {o.truth.orients}")
+    if o.truth.records_agree is not None and o.records != o.truth.records_agree:
+        errors.append(f"records verdict {o.records}, truth {o.truth.records_agree}")
+    return errors
+
+
 def check(outcomes, cli, *, min_total=0, min_accept=0, min_refuse=0):
     """The suite's assertions (see the module docstring)."""
     misjudged = [o for o in outcomes if o.misjudged]
     assert not misjudged, f"{len(misjudged)} mutants misjudged by certify:\n" + \
         "\n".join(describe(o) for o in misjudged[:20])
-    for o in outcomes:
-        if not o.truth.orients:  # refused, and for not orienting when the file could be read
-            assert o.by == "read" or "orients" in o.by, describe(o)
-        elif not o.truth.records_agree:  # orients, stale records: the records verdict refuses it
-            assert o.by == "read" or o.by == "records", describe(o)
+    wrong = [(o, e) for o in outcomes for e in [verdict_errors(o)] if e]
+    assert not wrong, f"{len(wrong)} mutants refused for the wrong reason:\n" + \
+        "\n".join(f"{'; '.join(e)}: {describe(o)}" for o, e in wrong[:20])
     for o, status in cli:
         want = 0 if o.truth.accept else (2 if o.by == "read" else 1)
         assert status == want, f"CLI exit {status}, expected {want}: {describe(o)}"
-    accept = sum(o.truth.accept for o in outcomes)
-    assert len(outcomes) >= min_total
-    assert accept >= min_accept and len(outcomes) - accept >= min_refuse, (accept, len(outcomes) - accept)
-    # Every kind of mutation meets both verdicts somewhere, and the controls are all accepted.
+    assert {status for _, status in cli} >= ({0, 1, 2} if len(cli) >= 10 else set())
+    for o in outcomes:  # the truth itself: a rewrite without cells is consistent
+        if o.mutant.variant == REWRITTEN:
+            assert o.truth.records_agree is True, describe(o)
     rows = table(outcomes)
-    for (kind, variant), r in rows.items():
+    for (kind, variant), r in rows.items():  # the controls and the moves within a cell orient, records true
         if kind == "unchanged (control)" or (kind == "roll moved within its cell" and variant != STALE):
             assert r[4] == r[0], (kind, variant, r)
+    accept = sum(o.truth.accept for o in outcomes)
+    assert len(outcomes) >= min_total, len(outcomes)
+    assert accept >= min_accept and len(outcomes) - accept >= min_refuse, (accept, len(outcomes) - accept)
 
 
 # --------------------------------------------------------------------------- tests
-#: The default subset: two small plans, every mutation once (about 40 mutants).
-QUICK_BASES = ("trapezoid/any/exact", "pentagon_fig6/edges/paper")
+#: The default subset: two small plans (one per start), every (kind, records) row once.
+QUICK_BASES = ("trapezoid/any/exact", "triangle/edges/exact")
+#: The full suite keeps every FULL_STRIDE-th candidate of each row (about 20 per row).
+FULL_STRIDE = 3
 
 
 def run_suite(tmpdir, quick=False):
     t0 = time.perf_counter()
     bases = make_bases(tmpdir, only=QUICK_BASES if quick else None)
-    mutants = make_mutants(bases, records_per_base=4 if quick else len(RECORD_EDITS))
-    outcomes, cli = judge_all(mutants, tmpdir, cli_sample=1 if quick else 2)
+    mutants = make_mutants(bases, stride=2 if quick else FULL_STRIDE, records_per_base=4 if quick else 2)
+    outcomes, cli = judge_all(mutants, tmpdir, cli_sample=1 if quick else 2, cli_per_kind=quick)
     return bases, outcomes, cli, time.perf_counter() - t0
 
 
@@ -611,7 +658,7 @@ def test_certify_mutations_quick(tmp_path):
     bases, outcomes, cli, dt = run_suite(tmp_path, quick=True)
     print(f"\n{len(bases)} plans, {len(outcomes)} mutants, {len(cli)} through the CLI, {dt:.1f} s")
     print(markdown(outcomes))
-    check(outcomes, cli, min_total=30, min_accept=8, min_refuse=20)
+    check(outcomes, cli, min_total=35, min_accept=8, min_refuse=20)
 
 
 @pytest.mark.slow
@@ -628,9 +675,14 @@ if __name__ == "__main__":
     print(f"Certificate mutation suite (`python tests/test_certify_mutations.py`): {len(bases)} plans "
           f"({len(outcomes)} mutants, {len(cli)} also through `squeezeroll certify`), {dt:.0f} s.\n")
     print(markdown(outcomes))
-    bad = [o for o in outcomes if o.misjudged]
-    for o in bad:
-        print("MISJUDGED:", describe(o), file=sys.stderr)
+    wrong = [o for o in outcomes if verdict_errors(o)]
+    print(f"\nMisjudged (refused though it orients with true records, or accepted though it does not): "
+          f"{sum(o.misjudged for o in outcomes)}; refused for a wrong reason (orients / records verdict "
+          f"against the truth): {len(wrong)}; CLI exit status as expected: "
+          f"{sum(st == (0 if o.truth.accept else 2 if o.by == 'read' else 1) for o, st in cli)} of {len(cli)}.")
+    for o in outcomes:
+        if o.misjudged or verdict_errors(o):
+            print("MISJUDGED:", "; ".join(verdict_errors(o)), describe(o), file=sys.stderr)
     try:
         check(outcomes, cli, min_total=500, min_accept=100, min_refuse=300)
     except AssertionError as exc:

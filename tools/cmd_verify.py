@@ -112,6 +112,10 @@ def cmd_friction(args):
 
     part = load_part(args.part, units=args.units)
     mech = Mechanics(part.hull)
+    if args.curve:
+        if args.margin is not None:
+            raise SqueezeRollError("--curve covers every margin; give it without --margin.")
+        return _friction_curve(args, part, mech)
     pf = part_friction(part, mech, start=args.start, stroke=args.stroke, margin=args.margin)
     plausible = pf.mu_min <= args.mu_limit
     if args.output:
@@ -135,6 +139,35 @@ def cmd_friction(args):
         if args.output:
             print(f"wrote {args.output}")
     return EXIT_OK if plausible else EXIT_NEGATIVE
+
+
+def _friction_curve(args, part, mech):
+    from squeezeroll.models.files import write_atomic
+    from squeezeroll.verify.friction_curve import friction_curve
+
+    curve = friction_curve(part, mech, start=args.start, stroke=args.stroke)
+    if args.output:
+        write_atomic(args.output, curve.to_csv())
+    if args.json:
+        print(json.dumps({"part": part.name, "units": part.units, "start": args.start, **curve.to_dict()}, indent=2))
+        return EXIT_OK
+    u = part.units
+    print(f"part {part.name!r} ({u}), start {args.start}: least friction against the required jaw-error margin, "
+          f"from {curve.resolution:.3g} to {curve.largest_margin:.6g} {u} ({len(curve.steps)} steps)")
+    print(f"{'margin up to [' + u + ']':>20s}  {'% X_rev':>9s}  {'mu_min':>17s}  {'mu_min_shortest':>17s}  length  plan")
+    for step in curve.steps:
+        print(f"{step.margin:20.6g}  {100 * step.margin / mech.X_rev:9.4g}  {_range(step.mu_min_lo, step.mu_min):>17s}  "
+              f"{_range(step.mu_min_shortest_lo, step.mu_min_shortest):>17s}  {step.length:6d}  "
+              f"{step.plan.paper_notation()}")
+    print("a step applies to required margins from the next step's margin (excluded) up to its own; "
+          "a range a..b rises from a to b over the step")
+    if args.output:
+        print(f"wrote {args.output}")
+    return EXIT_OK
+
+
+def _range(lo, hi):
+    return f"{hi:.6g}" if abs(hi - lo) <= 1e-12 * abs(hi) else f"{lo:.6g}..{hi:.6g}"
 
 
 def cmd_model(args):
@@ -172,14 +205,18 @@ def register(sub):
     q.set_defaults(func=cmd_certify)
 
     q = sub.add_parser("friction", help="a part's minimum friction coefficient and the plan that attains it",
-                       epilog="Example: squeezeroll friction models/parts/pentagon_fig6.json --margin 0.1")
+                       epilog="Example: squeezeroll friction models/parts/pentagon_fig6.json --margin 0.1; "
+                              "squeezeroll friction models/parts/pentagon_fig6.json --curve -o curve.csv")
     part_arguments(q)
     q.add_argument("--start", choices=("any", "edges"), default="any")
     q.add_argument("--margin", type=positive_float("--margin"),
                    help="required jaw-error margin, part units (default 1e-3 x X_rev)")
+    q.add_argument("--curve", action="store_true",
+                   help="the least friction at every required margin, from the resolution to the largest margin "
+                        "any plan has (with -o: a CSV)")
     q.add_argument("--mu-limit", type=positive_float("--mu-limit"), default=MU_PLAUSIBLE,
                    help="coefficients above this are reported as implausible (exit 1)")
-    q.add_argument("-o", "--output", help="write the least-friction plan here")
+    q.add_argument("-o", "--output", help="write the least-friction plan here (with --curve: the curve as CSV)")
     q.set_defaults(func=cmd_friction)
 
     q = sub.add_parser("model", help="write the part's Drake SDF + OBJ mesh and the gripper SDF",

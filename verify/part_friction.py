@@ -56,42 +56,51 @@ def _exact(problem, result, what, margin, units):
     return result
 
 
-def minimum_needs(problem, units="part units"):
-    """(any length, shortest) least-bottleneck plans (planner.bottleneck.BottleneckPlan) of a friction
-    problem; (None, None) when no plan orients the part at its margin.  Exact or refused."""
-    margin = problem.min_margin
-    shortest = least_bottleneck(problem, lambda pos, x: np.zeros(len(x)))  # cost 0 everywhere: breadth first
-    if shortest is None:
-        return None, None
-    _exact(problem, shortest, "the shortest plan", margin, units)
-    cost = lambda pos, x: set_need(problem, pos, x)  # noqa: E731
-    any_length = _exact(problem, least_bottleneck(problem, cost), "the minimum friction", margin, units)
-    among_shortest = _exact(problem, least_bottleneck(problem, cost, max_length=len(shortest.ops)),
-                            "the minimum friction among the shortest plans", margin, units)
-    return any_length, among_shortest
+def shortest_plan(problem, units="part units"):
+    """A shortest plan (planner.bottleneck.BottleneckPlan, breadth first) of a friction problem, or
+    None when no plan orients the part at its margin."""
+    return _exact(problem, least_bottleneck(problem, lambda pos, x: np.zeros(len(x))), "the shortest plan",
+                  problem.min_margin, units)
+
+
+def any_length_need(problem, units="part units"):
+    """The least-friction plan of any length (BottleneckPlan; None: no plan).  Exact or refused."""
+    return _exact(problem, least_bottleneck(problem, _need(problem)), "the minimum friction", problem.min_margin,
+                  units)
+
+
+def shortest_need(problem, length, units="part units"):
+    """The least-friction plan of at most ``length`` operations (BottleneckPlan).  Exact or refused."""
+    return _exact(problem, least_bottleneck(problem, _need(problem), max_length=length),
+                  "the minimum friction among the shortest plans", problem.min_margin, units)
+
+
+def _need(problem):
+    return lambda positions, x: set_need(problem, positions, x)
 
 
 def part_friction(part, mech, *, start="any", stroke=None, margin=None):
     """PartFriction of ``part``; margin in part units (default DEFAULT_MARGIN_FRACTION x X_rev)."""
     margin = DEFAULT_MARGIN_FRACTION * mech.X_rev if margin is None else float(margin)
     problem = friction_problem(part, mech, start=start, stroke=stroke, margin=margin)
-    best, best_shortest = minimum_needs(problem, part.units)
-    if best is None:
+    shortest = shortest_plan(problem, part.units)
+    if shortest is None:
         raise SqueezeRollError(f"{problem.name}: no plan orients the part with a jaw-error margin of {margin:g} "
                                f"{part.units} within the stroke {problem.stroke:g} {part.units}; try a smaller --margin.")
-    length = len(best_shortest.ops)
+    length = len(shortest.ops)
+    best, best_shortest = any_length_need(problem, part.units), shortest_need(problem, length, part.units)
     # The planner's tie-breaks (fewest rolls, margin, travel) among the least-friction shortest
     # plans, when its beam search found one; else the bottleneck's own plan.
     tie_broken = search(problem, FRICTION_OBJECTIVE)
     if tie_broken.reaches_one_class and len(tie_broken.ops) == length and \
             tie_broken.objective_values[0] <= best_shortest.value * (1 + REL_SAME_MU):
-        shortest_plan = plan_from_search(part, tie_broken)
+        short_plan = plan_from_search(part, tie_broken)
     else:
-        shortest_plan = plan_from_search(part, best_shortest.search_result())
+        short_plan = plan_from_search(part, best_shortest.search_result())
     if best.value < best_shortest.value:
         plan = plan_from_search(part, best.search_result())
     else:
-        plan = shortest_plan
+        plan = short_plan
     return PartFriction(mu_min=float(best.value), mu_min_shortest=float(best_shortest.value),
-                        plan=plan, shortest_plan=shortest_plan, shortest_length=length, margin=margin)
+                        plan=plan, shortest_plan=short_plan, shortest_length=length, margin=margin)
 
