@@ -25,7 +25,7 @@ SCHEMA_ID = "squeezeroll.batch/1"
 #: Files of a batch folder besides the parts' report folders.
 BATCH_NAMES = ("batch.json", "index.html", "index.csv")
 CSV_COLUMNS = ("file", "status", "error", "units", "hull_vertices", "states", "plan", "plan_length", "mu_required",
-               "mu_min", "mu_min_plan", "certified", "simulation_ok", "jaw_error_margin", "report")
+               "mu_min", "mu_min_plan", "mu_at_1pct_margin", "certified", "simulation_ok", "jaw_error_margin", "report")
 
 
 @dataclass
@@ -69,7 +69,8 @@ def _row_of(name, sub, data):
     return {"file": name, "status": "ok", "error": "", "units": p["units"], "hull_vertices": len(p["hull"]),
             "states": len(data["mechanics"]["states"]), "plan": plan["paper_notation"], "plan_length": plan["length"],
             "mu_required": f["mu_required"], "mu_min": f["mu_min"],
-            "mu_min_plan": f["least_friction_plan"]["paper_notation"], "certified": data["verdict"]["certified"],
+            "mu_min_plan": f["least_friction_plan"]["paper_notation"], "mu_at_1pct_margin": f["mu_at_1pct_margin"],
+            "certified": data["verdict"]["certified"],
             "mu_judged": data["verdict"]["mu_judged"], "simulation_ok": data["verdict"]["simulation_ok"],
             "jaw_error_margin": data["certificate"]["jaw_error_margin"],
             "report": f"{sub}/index.html"}
@@ -78,6 +79,7 @@ def _row_of(name, sub, data):
 def _error_row(name, message):
     return {"file": name, "status": "error", "error": message, "units": "", "hull_vertices": None, "states": None,
             "plan": "", "plan_length": None, "mu_required": None, "mu_min": None, "mu_min_plan": "",
+            "mu_at_1pct_margin": None,
             "certified": False, "mu_judged": True, "jaw_error_margin": None, "report": ""}
 
 

@@ -33,12 +33,15 @@ from squeezeroll.models.files import sha256_file, write_atomic, write_json
 
 SCHEMA_ID = "squeezeroll.report/1"
 #: Outputs of a report folder (an input file must not be one of them).
-OUTPUT_NAMES = ("index.html", "report.json", "plan.json", "certificate.json", "least_friction_plan.json")
+OUTPUT_NAMES = ("index.html", "report.json", "plan.json", "certificate.json", "least_friction_plan.json",
+                "friction_curve.csv")
 OUTPUT_DIRS = ("figures", "part", "simulation")
 #: The vertex-tolerance probe moves vertices by up to this fraction of the part's size, and by
 #: that halved, down to TOLERANCE_PROBE_STEPS sizes.
 TOLERANCE_PROBE_FRACTION = 0.01
 TOLERANCE_PROBE_STEPS = 6
+#: The margin (fraction of X_rev) at which a batch compares parts' least friction: 1 %.
+BATCH_MARGIN_FRACTION = 0.01
 
 
 @dataclass(frozen=True)
@@ -217,6 +220,7 @@ def make_report(part_path, out_dir, config=ReportConfig(), *, progress=False, si
     from squeezeroll.reports import report_figures as figs
     from squeezeroll.reports.report_html import render_report
     from squeezeroll.verify.certify import CertifyConfig, certify
+    from squeezeroll.verify.friction_curve import friction_curve
     from squeezeroll.verify.part_friction import DEFAULT_MARGIN_FRACTION, part_friction
 
     t0 = time.perf_counter()
@@ -247,6 +251,8 @@ def make_report(part_path, out_dir, config=ReportConfig(), *, progress=False, si
 
         step("friction")
         pf = part_friction(part, mech, start=config.start, stroke=config.stroke, margin=config.margin)
+        curve = friction_curve(part, mech, start=config.start, stroke=config.stroke)
+        at_1pct = curve.at(BATCH_MARGIN_FRACTION * mech.X_rev)
         bar.update()
 
         step("certificate")
@@ -270,7 +276,7 @@ def make_report(part_path, out_dir, config=ReportConfig(), *, progress=False, si
 
         step("figures")
         fig = {k: f"figures/{k}.png" for k in ("part", "functions", "thresholds", "plan", "friction",
-                                               "least_friction_plan", "least_friction")}
+                                               "least_friction_plan", "least_friction", "friction_curve")}
         drawn = {"part": figs.plot_part(part, out / fig["part"]),
                  "functions": figs.plot_functions(part, mech, out / fig["functions"])}
         rolls = [(i, op.x) for i, op in enumerate(plan.operations, start=1) if op.kind == "roll"]
@@ -284,6 +290,11 @@ def make_report(part_path, out_dir, config=ReportConfig(), *, progress=False, si
                            title=f"Friction each roll of {plan.paper_notation()} needs")
         figs.plot_friction(part, mech, lf_cert, out / fig["least_friction"], mu_available=config.mu_available,
                            mu_min=pf.mu_min, title="Friction each roll of the least-friction plan needs")
+        curve_data = curve.to_dict()
+        drawn["friction_curve"] = figs.plot_friction_curve(
+            part, mech, curve_data, out / fig["friction_curve"], plan_point=(cert["jaw_error_margin"], cert["mu_required"]),
+            title=f"Least friction against the jaw-error margin ({part.name}, start {config.start})")
+        write_atomic(out / "friction_curve.csv", curve.to_csv())
         bar.update()
 
         simulation = None
@@ -318,6 +329,8 @@ def make_report(part_path, out_dir, config=ReportConfig(), *, progress=False, si
                 "least_friction_plan": {**plan_to_dict(pf.plan, mech), "file": "least_friction_plan.json",
                                         "certificate": lf_cert,
                                         "closed_form": _plan_friction_closed_form(pf.plan, mech)},
+                "curve": {**curve_data, "file": "friction_curve.csv"},
+                "mu_at_1pct_margin": None if at_1pct is None else at_1pct.mu_min,
                 "shortest_least_friction_plan": {"paper_notation": pf.shortest_plan.paper_notation(),
                                                  "length": pf.shortest_plan.length,
                                                  "operations": [op.to_dict() for op in pf.shortest_plan.operations]},

@@ -265,3 +265,33 @@ def plot_friction(part, mech, cert, path, *, mu_available=None, mu_min=None, tit
         ax.set_title(title or "Friction each roll needs from each orientation before it")
         ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
         save_png(fig, path)
+
+
+def plot_friction_curve(part, mech, curve, path, *, plan_point=None, title=""):
+    """The least friction against the required jaw-error margin (verify/friction_curve.py, its JSON
+    form): both minima as exact steps on a log margin axis (% of X_rev), sloped steps through their
+    exact interior points, and the plan's own point (margin, friction it needs)."""
+    with _rc():
+        fig = new_figure(6.4, 3.6)
+        ax = fig.add_subplot(1, 1, 1)
+        pct = 100.0 / mech.X_rev
+        for key, lo_key, color, ls, label in (("mu_min", "mu_min_lo", "C0", "-", "any length"),
+                                              ("mu_min_shortest", "mu_min_shortest_lo", "C1", "--",
+                                               "among the shortest plans")):
+            pts = []  # one polyline, largest margin first; a jump is a vertical segment
+            for s in curve["curve"]:
+                inner = [(p[0], p[1 if key == "mu_min" else 2]) for p in s["profile"]]
+                pts += [(s["margin"], s[key])] + inner[::-1] + [(s["margin_lo"], s[lo_key])]
+            m, mu = np.array(pts).T
+            ax.plot(m * pct, mu, color=color, ls=ls, lw=1.6, label=label)
+        if plan_point is not None and plan_point[0] is not None:
+            ax.plot(plan_point[0] * pct, plan_point[1], "o", ms=6, mfc="none", mec="k", mew=1.4,
+                    label=f"the plan: margin {plan_point[0]:.3g} {part.units}, mu {plan_point[1]:.3g}")
+        ax.set_xscale("log")
+        ax.set_xlabel(r"required jaw-error margin (% of $X_{rev}$ = " + f"{mech.X_rev:.4g} {part.units})")
+        ax.set_ylabel("least friction coefficient (-)")
+        ax.set_title(title or "Least friction against the required jaw-error margin")
+        ax.legend(loc="upper left", frameon=False)
+        ax.grid(True, which="major", lw=0.3, alpha=0.5)
+        save_png(fig, path)
+    return {"steps": len(curve["curve"]), "plan_point": plan_point}

@@ -210,8 +210,7 @@ def render_report(d):
     # ---------------------------------------------------------------- minimum friction
     add("<h2 id='minimum'>The part's minimum friction coefficient</h2>")
     add(f"<p>Over plans of any length that reach the goal (start {esc(plan['start'])}, jaw-error margin at least "
-        f"{num(f['margin'])} {esc(u)}), the least friction any plan needs is <b>{num(f['mu_min'])}</b>"
-        f"{'' if f['exact'] else ' (an upper bound: the search hit its limit)'}, attained by "
+        f"{num(f['margin'])} {esc(u)}), the least friction any plan needs is <b>{num(f['mu_min'])}</b>, attained by "
         f"<code>{esc(lf['paper_notation'])}</code> ({lf['length']} operations; "
         f"{link(lf['file'], lf['file'])}). Among the shortest plans the least is {num(f['mu_min_shortest'])} with "
         f"<code>{esc(f['shortest_least_friction_plan']['paper_notation'])}</code>. Its certificate: "
@@ -225,6 +224,27 @@ def render_report(d):
               [[r["operation"], r["x"], r["mu_required"], cf["mu_closed_form"]]
                for r, cf in zip(lf["certificate"]["rolls"], lf["closed_form"])]))
 
+    # ---------------------------------------------------------------- the curve
+    cv = f["curve"]
+    xrev = d["mechanics"]["X_rev"]
+    add("<h2 id='curve'>Friction against jaw accuracy</h2>")
+    add(f"<p>A more accurate gripper may use narrower cells and place each roll nearer the inner end of its cell, "
+        f"so it needs less friction. The least friction at every required jaw-error margin, from the resolution "
+        f"{num(cv['resolution'])} {esc(u)} to the largest margin any plan has ({num(cv['largest_margin'])} {esc(u)}); "
+        f"exact at every step's margin, and a range a..b rises from a to b over a sloped step. Also as "
+        f"{link(cv['file'], cv['file'])}.</p>")
+    add("<div class='side'>" + figure(fig["friction_curve"], "least friction against the required margin",
+                                      "Least friction coefficient against the required jaw-error margin; the circle "
+                                      "is this report's plan.") + "</div>")
+
+    def span(lo, hi):
+        return num(hi) if abs(hi - lo) <= 1e-12 * abs(hi) else f"{num(lo)}..{num(hi)}"
+    add(table([f"margin up to ({u})", "% of X_rev", "least mu (any length)", "least mu (shortest)", "shortest length",
+               "least-friction plan"],
+              [[s["margin"], 100 * s["margin"] / xrev, span(s["mu_min_lo"], s["mu_min"]),
+                span(s["mu_min_shortest_lo"], s["mu_min_shortest"]), s["length"],
+                Raw(f"<code>{esc(s['plan']['paper_notation'])}</code>")] for s in cv["curve"]], left=(5,)))
+
     # ---------------------------------------------------------------- certificate
     add("<h2 id='certificate'>Certificate</h2>")
     add(f"<p>{verdict_badge(cert['certified'], cfg['mu_available'] is not None)} "
@@ -232,6 +252,13 @@ def render_report(d):
         f"to the final set {esc(cert['final_states'])}; the plan needs mu = {num(cert['mu_required'])}"
         + (f", the jaws have {num(cfg['mu_available'])}" if cfg["mu_available"] is not None else
            " (no --mu given: friction not judged)") + ".</p>")
+    words = {"orients": "orients the part (one class of its mechanical symmetry, from every start)",
+             "records": "the plan's own records are true", "friction": "no roll slips with the jaws' mu",
+             "margin": "the jaw-error margin is at least the required one",
+             "vertex_tolerance": "sampled vertex errors change nothing (evidence, not proof)"}
+    add(table(["check", "verdict"],
+              [[words[k], "not judged" if not v["judged"] else ("holds" if v["holds"] else "FAILS")]
+               for k, v in cert["verdicts"].items()], left=(0, 1)))
     if cert["reasons"]:
         add("<p>Why not:</p><ul>" + "".join(f"<li>{esc(r)}</li>" for r in cert["reasons"]) + "</ul>")
         if not cert["certified"] and lf["certificate"]["certified"]:
@@ -300,12 +327,13 @@ def render_index(rows, title, config):
         name = Raw(link(r["report"], r["file"]) if r.get("report") else esc(r["file"]))
         if r["status"] == "error":
             trs.append([name, Raw(f"<span class='verdict bad'>error</span> {esc(r['error'])}"), "-", "-", "-", "-",
-                        "-", "-"])
+                        "-", "-", "-"])
             continue
         verdict = verdict_badge(r["certified"], r.get("mu_judged", True))
         trs.append([name, Raw(verdict), r["units"], r["states"], Raw(f"<code>{esc(r['plan'])}</code>"),
                     r["plan_length"], r["mu_required"],
-                    Raw(f"{num(r['mu_min'])} (<code>{esc(r['mu_min_plan'])}</code>)")])
-    body.append(table(["part", "certified", "units", "states", "plan", "length", "mu needed", "minimum mu (plan)"],
-                      trs, left=(0, 1, 4, 7)))
+                    Raw(f"{num(r['mu_min'])} (<code>{esc(r['mu_min_plan'])}</code>)"),
+                    "-" if r.get("mu_at_1pct_margin") is None else r["mu_at_1pct_margin"]])
+    body.append(table(["part", "certified", "units", "states", "plan", "length", "mu needed", "minimum mu (plan)",
+                       "friction at 1 % X_rev margin"], trs, left=(0, 1, 4, 7)))
     return page(title, "\n".join(body))

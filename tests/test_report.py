@@ -236,3 +236,19 @@ def test_demo(tmp_path, capsys):
     d = json.loads((out / "report.json").read_text())
     assert d["part"]["name"] == "pentagon_fig6" and len(d["mechanics"]["states"]) == 10
     assert d["verdict"]["certified"] and d["tolerance"]["certified_tolerance"]["failures"] == 0
+
+
+def test_report_has_the_friction_curve_chart_table_and_csv(trapezoid):
+    out, data = trapezoid.out_dir, trapezoid.data
+    curve = data["friction"]["curve"]
+    rows = (out / "friction_curve.csv").read_text().splitlines()
+    assert len(rows) == len(curve["curve"]) + 1
+    assert (out / data["figures"]["friction_curve"]).is_file()
+    # The trapezoid's least friction falls to 13/9 (CONVENTIONS.md) as the margin falls to the resolution.
+    assert curve["curve"][-1]["mu_min_lo"] == pytest.approx(13 / 9, rel=TOL_MU)
+    html = (out / "index.html").read_text()
+    assert "Friction against jaw accuracy" in html and "friction_curve.csv" in html
+    # The batch column: the least friction at a 1 % X_rev margin is the curve's value there.
+    x_rev = data["mechanics"]["X_rev"]
+    step = min((s for s in curve["curve"] if s["margin"] >= 0.01 * x_rev), key=lambda s: s["margin"])
+    assert data["friction"]["mu_at_1pct_margin"] == step["mu_min"]

@@ -63,7 +63,10 @@ def test_batch_index_and_csv(batch):
     assert [r["file"] for r in table] == [r["file"] for r in d["rows"]]
     rect = next(r for r in table if r["file"] == "rectangle.json")
     assert rect["states"] == "4" and float(rect["mu_min"]) == pytest.approx(3.0, abs=1e-6)
+    # The 3 x 1 rectangle's one roll starts with cot(atan(1/3)) = 3 from its long edge, at any margin.
+    assert float(rect["mu_at_1pct_margin"]) == pytest.approx(3.0, abs=1e-6)
     html = (out / "index.html").read_text()
+    assert "friction at 1 % X_rev margin" in html
     for r in d["rows"]:
         assert r["file"] in html
         if r["report"]:

@@ -32,6 +32,8 @@ from squeezeroll.planner.plan import plan_from_search
 from squeezeroll.verify.closed_form import FrictionTable
 from squeezeroll.verify.part_friction import any_length_need, friction_problem, shortest_need, shortest_plan
 
+#: Exact evaluations drawn inside each step whose value varies.
+PROFILE_POINTS = 8
 #: Two friction values closer than this (relative) are one: round-off between the same phase end
 #: of twin states, or a sloped stretch crossing a level without a jump.
 REL_CONTINUOUS = 1e-12
@@ -57,6 +59,8 @@ class CurveStep:
     length: int
     plan: object
     shortest_plan: object
+    #: Exact (margin, mu_min, mu_min_shortest) inside a step that is not flat, for drawing it.
+    profile: Tuple[Tuple[float, float, float], ...] = ()
 
     @property
     def flat(self):
@@ -76,7 +80,8 @@ class CurveStep:
                 "mu_min_lo": self.mu_min_lo, "mu_min_shortest": self.mu_min_shortest,
                 "mu_min_shortest_lo": self.mu_min_shortest_lo, "flat": self.flat,
                 "flat_shortest": self.flat_shortest, "length": self.length,
-                "plan": plan(self.plan), "shortest_plan": plan(self.shortest_plan)}
+                "plan": plan(self.plan), "shortest_plan": plan(self.shortest_plan),
+                "profile": [list(p) for p in self.profile]}
 
 
 @dataclass(frozen=True)
@@ -222,7 +227,10 @@ def friction_curve(part, mech, *, start="any", stroke=None):
         m_lo = margins[k + 1] if k + 1 < len(margins) else resolution
         above = float(np.nextafter(m_lo, np.inf)) if k + 1 < len(margins) else resolution
         best, shortest = oracle.plans(m)
+        sloped = not (_same(best.value, oracle.any_length(above)) and _same(shortest.value, oracle.shortest(above)))
+        inside = np.geomspace(above, m, PROFILE_POINTS + 2)[1:-1] if sloped else ()
         steps.append(CurveStep(
+            profile=tuple((float(r), oracle.any_length(r), oracle.shortest(r)) for r in inside),
             margin=m, margin_lo=m_lo, mu_min=best.value, mu_min_lo=oracle.any_length(above),
             mu_min_shortest=shortest.value, mu_min_shortest_lo=oracle.shortest(above),
             length=len(shortest.ops), plan=plan_from_search(part, best.search_result()),
