@@ -61,7 +61,7 @@ def least_bottleneck(problem, step_cost, max_sets=MAX_SETS, max_length=None):
 
     push(full, 0.0, 1, None, Squeeze())
     if problem.start == "edges":
-        _push_rolls(problem, step_cost, problem.edge_positions, None, 0.0, 0, None, push)
+        _push_rolls(problem, step_cost, problem.edge_positions, None, 0.0, 0, None, push, max_length)
     popped = 0
     while heap:
         value, length, _, key = heapq.heappop(heap)
@@ -74,11 +74,11 @@ def least_bottleneck(problem, step_cost, max_sets=MAX_SETS, max_length=None):
         if popped > max_sets:
             return BottleneckPlan(problem=problem, ops=[], sets=[], value=value, exact=False)
         classes = np.flatnonzero(row)
-        _push_rolls(problem, step_cost, problem.mech.F_S[classes], classes, value, length, key, push)
+        _push_rolls(problem, step_cost, problem.mech.F_S[classes], classes, value, length, key, push, max_length)
     return None
 
 
-def _push_rolls(problem, step_cost, positions, classes, value, length, key, push):
+def _push_rolls(problem, step_cost, positions, classes, value, length, key, push, max_length=None):
     x, lo, hi, margin, images = problem.steps_from(positions, classes)
     if not len(x):
         return
@@ -87,7 +87,12 @@ def _push_rolls(problem, step_cost, positions, classes, value, length, key, push
     member[np.repeat(np.arange(len(x)), images.shape[1]), images.ravel()] = True
     order = np.argsort(cost, kind="stable")
     _, first = np.unique(row_keys(member[order]), return_index=True)
-    for c in order[first]:  # the cheapest cell to each image
+    best = order[first]  # the cheapest cell to each image
+    if max_length is not None:
+        # The arc distance never exceeds the rolls a set still needs (planner/arcs.py): drop the
+        # sets that cannot reach one class within the length.
+        best = best[length + 1 + problem.arcs.set_distances(member[best]) <= max_length]
+    for c in best:
         push(member[c], max(value, float(cost[c])), length + 1, key,
              Roll(x=x[c], cell=(lo[c], hi[c])))
 

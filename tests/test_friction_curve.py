@@ -11,6 +11,7 @@ from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import load_part, make_part
 from squeezeroll.models.random_part import random_polygon
 from squeezeroll.tools.cli import main
+from squeezeroll.models.rollsets import ROUNDING_REL as BRACKET_REL
 from squeezeroll.verify.friction_curve import friction_curve
 from squeezeroll.verify.part_friction import part_friction
 
@@ -48,8 +49,9 @@ def _within(value, step_lo, step_hi):
 def test_every_grid_margin_gets_its_exact_minimum(curve_case):
     part, mech, curve = curve_case
     grid = np.geomspace(curve.resolution, curve.largest_margin, GRID)
+    # Breakpoints are bracketed to BRACKET_REL x X_rev: probe just beyond that above each one.
     probes = np.concatenate([grid, [s.margin for s in curve.steps],
-                             [np.nextafter(s.margin_lo, np.inf) for s in curve.steps[:-1]]])
+                             [s.margin_lo + 2 * BRACKET_REL * mech.X_rev for s in curve.steps[:-1]]])
     for r in probes:
         step = curve.at(r)
         pf = part_friction(part, mech, margin=float(r))

@@ -163,29 +163,32 @@ def _bisect(holds, lo, hi, tol):
     return lo, hi
 
 
-def _tops(f, lo, hi, levels, tol):
+def _tops(f, lo, hi, levels, tol, upper):
     """Margins in [lo, hi] (descending, hi first) where a step of the non-decreasing function f
     begins, going down: the top of each flat stretch and of each sloped one.  tol (part units)
-    is the margin below which f cannot tell two margins apart (round-off of the placed x)."""
+    is the margin below which f cannot tell two margins apart (round-off of the placed x); each
+    top t found below hi is bracketed to tol, and upper[t] gets a margin of the step above it."""
     tops, b = [hi], hi
     while True:
         v = f(b)
         lower = v * (1 - REL_CONTINUOUS)  # values within round-off of v are v
         if f(lo) >= lower:
             return tops
-        a, a_up = _bisect(lambda m: f(m) < lower, lo, b, 0.0)
+        a, a_up = _bisect(lambda m: f(m) < lower, lo, b, tol)
         if b - a_up > tol:  # flat on [a_up, b]: the next step starts just below
             tops.append(a)
+            upper[a] = a_up
             b = a
             continue
         below = levels[levels < lower]
         lam = below[-1] * (1 + REL_CONTINUOUS) if len(below) else -np.inf
         if f(lo) > lam:
             return tops  # sloped all the way down to lo
-        c, c_up = _bisect(lambda m: f(m) <= lam, lo, b, 0.0)
+        c, c_up = _bisect(lambda m: f(m) <= lam, lo, b, tol)
         jump = not _same(f(c_up), f(c))
         if jump or (c - tol >= lo and _same(f(c - tol), f(c))):
             tops.append(c)  # a jump, or a flat stretch begins at c
+            upper[c] = c_up
         b = c
 
 
@@ -202,30 +205,36 @@ def friction_curve(part, mech, *, start="any", stroke=None):
     table = FrictionTable(mech)
     levels = np.unique(np.concatenate([table.side_before, table.side_after, [0.0]]))
 
-    cuts = set(_tops(oracle.any_length, resolution, top, levels, tol))
+    upper = {}  # cut -> a margin just above it (within tol), in the step above
+    cuts = set(_tops(oracle.any_length, resolution, top, levels, tol, upper))
     # The shortest length falls with the margin in steps; within each the minimum is monotone.
     hi = top
     while True:
         ell = oracle.length(hi)
-        lo = resolution if oracle.length(resolution) == ell else \
-            _bisect(lambda m: oracle.length(m) < ell, resolution, hi, 0.0)[1]
-        cuts.update(_tops(oracle.shortest, lo, hi, levels, tol))
+        if oracle.length(resolution) == ell:
+            lo = resolution
+        else:
+            hi_next, lo = _bisect(lambda m: oracle.length(m) < ell, resolution, hi, tol)
+        cuts.update(_tops(oracle.shortest, lo, hi, levels, tol, upper))
         if lo == resolution:
             break
-        hi = float(np.nextafter(lo, -np.inf))
+        hi = hi_next
         cuts.add(hi)
+        upper[hi] = lo
     # Margins closer than tol are one: f cannot tell them apart (equal cells of twin states come
     # out a few round-offs apart); the smaller survives.
     margins = []
     for m in sorted(cuts):
         if not margins or m - margins[-1] > tol:
             margins.append(m)
+        elif m in upper or margins[-1] in upper:
+            upper[margins[-1]] = max(upper.get(margins[-1], m), upper.get(m, m))
     margins = margins[::-1]
     top = margins[0]
     steps = []
     for k, m in enumerate(margins):
         m_lo = margins[k + 1] if k + 1 < len(margins) else resolution
-        above = float(np.nextafter(m_lo, np.inf)) if k + 1 < len(margins) else resolution
+        above = upper.get(m_lo, float(np.nextafter(m_lo, np.inf))) if k + 1 < len(margins) else resolution
         best, shortest = oracle.plans(m)
         sloped = not (_same(best.value, oracle.any_length(above)) and _same(shortest.value, oracle.shortest(above)))
         inside = np.geomspace(above, m, PROFILE_POINTS + 2)[1:-1] if sloped else ()

@@ -17,13 +17,15 @@ from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.planner.bottleneck import least_bottleneck
 from squeezeroll.planner.plan import plan_from_search
 from squeezeroll.planner.problem import Problem
-from squeezeroll.planner.search import search
+from squeezeroll.planner.search import search, shortest_length
 from squeezeroll.verify.friction_objective import FRICTION_OBJECTIVE, set_need
 
 #: Friction coefficients above this are implausible for gripper jaws (reported, not planned).
 MU_PLAUSIBLE = 2.0
 #: Default required jaw-error margin, as a fraction of X_rev.
 DEFAULT_MARGIN_FRACTION = 1e-3
+#: Lengths beyond the arc table's lower bound tried with its pruning before an unbounded search.
+EXTRA_LENGTHS = 3
 #: Relative slack when the tie-broken shortest plan is compared with the exact minimum.
 REL_SAME_MU = 1e-12
 
@@ -57,10 +59,18 @@ def _exact(problem, result, what, margin, units):
 
 
 def shortest_plan(problem, units="part units"):
-    """A shortest plan (planner.bottleneck.BottleneckPlan, breadth first) of a friction problem, or
-    None when no plan orients the part at its margin."""
-    return _exact(problem, least_bottleneck(problem, lambda pos, x: np.zeros(len(x))), "the shortest plan",
-                  problem.min_margin, units)
+    """A shortest plan (planner.bottleneck.BottleneckPlan) of a friction problem, or None when no
+    plan orients the part at its margin: breadth first within lengths from the arc table's lower
+    bound up (planner/search.py), then without a bound."""
+    zero = lambda pos, x: np.zeros(len(x))  # noqa: E731
+    lower = shortest_length(problem)
+    if lower is None:  # not even the lower bound reaches one class
+        return None
+    for length in range(lower, lower + EXTRA_LENGTHS + 1):
+        found = least_bottleneck(problem, zero, max_length=length)
+        if found is not None:
+            return _exact(problem, found, "the shortest plan", problem.min_margin, units)
+    return _exact(problem, least_bottleneck(problem, zero), "the shortest plan", problem.min_margin, units)
 
 
 def any_length_need(problem, units="part units"):
