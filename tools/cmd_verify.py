@@ -1,9 +1,9 @@
-"""Commands of the verification stage: ``certify``, ``friction``, ``model``."""
+"""Commands of the verification stage: ``certify``, ``check``, ``friction``, ``model``."""
 import json
 import math
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.tools.common import EXIT_NEGATIVE, EXIT_OK, fmt, part_arguments, positive_float, positive_int
+from squeezeroll.tools.common import EXIT_BAD_INPUT, EXIT_NEGATIVE, EXIT_OK, fmt, part_arguments, positive_float, positive_int
 
 from squeezeroll.verify.part_friction import MU_PLAUSIBLE
 
@@ -102,6 +102,17 @@ def _print_certificate(args, plan, cert):
           + (f"; not judged: {', '.join(cert.not_judged)}" if cert.not_judged else ""))
     if args.output:
         print(f"wrote {args.output}")
+
+
+def cmd_check(args):
+    from squeezeroll.models.files import read_json
+    from squeezeroll.verify.checker import check
+
+    status, lines = check(read_json(args.certificate, what="certificate"))
+    if status == EXIT_BAD_INPUT:
+        raise SqueezeRollError(f"{args.certificate}: {lines[0]}")
+    print("\n".join(lines))
+    return status
 
 
 def cmd_friction(args):
@@ -203,6 +214,11 @@ def register(sub):
     q.add_argument("-o", "--output", help="write the certificate JSON here")
     q.add_argument("--json", action="store_true")
     q.set_defaults(func=cmd_certify)
+
+    q = sub.add_parser("check", help="re-verify a certificate independently, in rigorous arithmetic",
+                       epilog="Example: squeezeroll certify plan.json --mu 0.6 -o cert.json && squeezeroll check cert.json")
+    q.add_argument("certificate", help="certificate JSON written by 'squeezeroll certify -o'")
+    q.set_defaults(func=cmd_check)
 
     q = sub.add_parser("friction", help="a part's minimum friction coefficient and the plan that attains it",
                        epilog="Example: squeezeroll friction models/parts/pentagon_fig6.json --margin 0.1; "

@@ -117,6 +117,11 @@ class Certificate:
     config: dict
     scene: dict
     generator: dict = field(default_factory=dict)
+    #: The plan's operations (JSON form: x exact, part units) and the part's input vertices.
+    operations: Tuple[dict, ...] = ()
+    vertices: Tuple[Tuple[float, float], ...] = ()
+    #: What verify/checker.py needs to re-derive every claim from the hull (verify/evidence.py).
+    evidence: dict = field(default_factory=dict)
     time_s: float = field(default=0.0, compare=False)
 
     @property
@@ -144,9 +149,9 @@ class Certificate:
             "schema": SCHEMA_ID,
             "generator": self.generator,
             "plan": {"path": self.plan_path, "sha256": self.plan_sha256, "paper_notation": self.paper_notation,
-                     "start": self.start, "length": self.length},
+                     "start": self.start, "length": self.length, "operations": list(self.operations)},
             "part": {"name": self.part_name, "sha256": self.part_sha256, "units": self.units,
-                     "hull": [list(v) for v in self.hull]},
+                     "vertices": [list(v) for v in self.vertices], "hull": [list(v) for v in self.hull]},
             "certified": self.certified,
             "certified_for": self.certified_for,
             "not_judged": self.not_judged,
@@ -165,5 +170,6 @@ class Certificate:
             "reasons": self.reasons,
             "config": self.config,
             "scene": self.scene,
+            "evidence": self.evidence,
             "time_s": self.time_s,
         }

@@ -31,6 +31,7 @@ from squeezeroll.planner.plan_file import tool_version
 from squeezeroll.planner.replay import replay, start_orientations
 from squeezeroll.verify.certificate import NOT_JUDGED, Certificate, RollFriction, StateFriction, Verdict
 from squeezeroll.verify.contact_wrench import FrictionOptions
+from squeezeroll.verify.evidence import orientations_before, plan_evidence
 from squeezeroll.verify.roll_friction import roll_friction, roll_friction_closed_form
 from squeezeroll.verify.tolerance import check_vertex_tolerance
 
@@ -68,14 +69,13 @@ class CertifyConfig:
 
 
 def _before(mech, plan, rep, i):
-    """(labels, positions F, thetas) of the orientations the replay has before operation i, or
-    None before a first roll of an ``any`` plan (the orientation is unknown)."""
-    if i == 0:
-        if plan.start != "edges":
-            return None
-        return ([f"edge orientation [{e}, {j}]" for e, j in mech.edge_orientation_label], mech.F_E, mech.theta_E)
-    states = rep.sets[i - 1]
-    return [int(s) for s in states], mech.F_S[states], mech.theta_S[states]
+    """(labels, positions F, thetas) of the orientations before operation i (evidence.py), edge
+    orientations labelled in words, or None before a first roll of an ``any`` plan."""
+    before = orientations_before(mech, plan, rep, i)
+    if before is None:
+        return None
+    labels = [s if isinstance(s, int) else f"edge orientation [{s[0]}, {s[1]}]" for s in before[0]]
+    return labels, before[1], before[2]
 
 
 def _orients(mech, plan, rep, g, resolution):
@@ -231,13 +231,15 @@ def certify(plan, mech, config=CertifyConfig(), *, plan_path=None, scene=None, e
         tol_verdict = Verdict.of(reasons)
 
     final = tuple(int(s) for s in (rep.final_states or []))
+    goal = tuple(class_states(mech.m, g, final[0])) if final else ()
     return Certificate(
         plan_path=str(plan_path) if plan_path else None, plan_sha256=sha256_file(plan_path) if plan_path else None,
         paper_notation=plan.paper_notation(), start=plan.start, length=plan.length,
         part_name=plan.part.name, part_sha256=plan.part.sha256, units=plan.part.units,
         hull=tuple(tuple(float(c) for c in v) for v in plan.part.hull),
         orients=orients, records=records, friction=friction, margin=margin_verdict, vertex_tolerance=tol_verdict,
-        final_states=final, goal_states=tuple(class_states(mech.m, g, final[0])) if final else (),
+        final_states=final, goal_states=goal, evidence=plan_evidence(mech, plan, rep, goal),
+        operations=tuple(op.to_dict() for op in plan.operations), vertices=tuple(map(tuple, plan.part.vertices.tolist())),
         mechanical_symmetry_order=g, starts=int(len(theta0)), replay_sets=tuple(tuple(s) for s in rep.sets),
         jaw_error_margin=margin, margin_resolution=resolution, margin_required=config.margin_required,
         mu_available=config.mu_available, mu_required=_num(mu_required), rolls=rolls, tolerance=tolerance,

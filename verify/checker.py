@@ -1,0 +1,346 @@
+"""An independent checker of squeezeroll certificates (``squeezeroll check CERT``).
+
+It reads one certificate (JSON) and re-derives every claim from the hull's vertices, sharing no
+code with the rest of squeezeroll: it imports only the standard library and python-flint.
+
+What it trusts: the hull vertices and each roll's x as written (binary floats, taken as exact
+rationals); exact rational arithmetic (``fractions``); FLINT's ball arithmetic (``arb``, rigorous
+outward rounding, 128 bits) for angles, square roots and their sums; and the model the
+certificate states: a rigid convex polygon between two parallel jaws, the paper's
+quasi-static rolling without slip (a roll by x moves F = integral of the jaw distance d from
+F to F + x), each roll ended by a squeeze into the state whose basin holds the part, jaw
+positions as written, and the two-force friction need |cot beta| (no gravity, adhesion or
+preload: those parts of a certificate are the Drake program's, not checked here).
+
+Derived, in order: the hull is strictly convex and counter-clockwise from its smallest (x, y);
+the edge orientations, sorted and grouped exactly (parallel edges flat at once); each contact
+phase's lower and upper vertex (the extremes mid-phase); states and maxima of d from exact
+signs; F at every phase end and maximum (sums of rationals over square roots); the replay of
+the plan from every start, each roll's phases, end state and cell from every orientation
+before it, checked against the evidence; the final set is a state and its pi twin (larger
+symmetry is never exact in floating point, so it is named undecided); every roll keeps a
+positive margin (and the required one); the need at every phase end and roll end is at most
+the certificate's mu.  Every comparison is an exact sign or a decided comparison of balls; a
+comparison the balls cannot decide is named, never guessed, so VERIFIED is a proof.
+"""
+import functools
+import json
+import sys
+from fractions import Fraction
+
+from flint import arb, ctx, fmpq
+
+ctx.prec = 128
+#: The certificate's own numbers (margins, needs, thresholds, written in floating point) must
+#: agree with the rigorous ones to this fraction of X_rev or of the need.
+AGREE_REL = 1e-9
+
+
+def Q(value):
+    """A float (or int) as the exact rational it is."""
+    f = Fraction(value)
+    return fmpq(f.numerator, f.denominator)
+
+
+class Refuted(Exception):
+    """A claim that is false (exit 1)."""
+
+
+class Undecided(Exception):
+    """A claim this checker cannot decide (exit 1, named)."""
+
+
+def _cross(a, b):
+    return a[0] * b[1] - a[1] * b[0]
+
+
+def _lt(a, b, what):
+    """a < b for balls (or rationals), decided, else Undecided naming ``what``."""
+    a, b = arb(a), arb(b)
+    if a < b:
+        return True
+    if a >= b:
+        return False
+    raise Undecided(f"{what} ({a} against {b})")
+
+
+def _half(w):
+    return 0 if w[1] > 0 or (w[1] == 0 and w[0] > 0) else 1
+
+
+def _arg_cmp(u, v):
+    """Exact order of the arguments in [0, 2 pi) of two vectors (0: the same direction)."""
+    if _half(u) != _half(v):
+        return _half(u) - _half(v)
+    c = _cross(u, v)
+    return -1 if c > 0 else (1 if c < 0 else 0)
+
+
+def _agree(said, true, scale, what):
+    if abs(arb(said) - true).mid() > AGREE_REL * float(scale):
+        raise Refuted(f"{what}: the certificate says {said}, the checker derives {true}")
+
+
+class Hull:
+    """The exact mechanics of a convex polygon.  Group k is the k-th edge orientation by theta in
+    [0, 2 pi); phase k runs from group k to k + 1 with lower/upper contact vertices LU[k] and
+    w[k] = U - L; F[k] is F at group k with F[0] = 0."""
+
+    def __init__(self, vertices):
+        V = [(Q(x), Q(y)) for x, y in vertices]
+        n = len(V)
+        if n < 3 or min(range(n), key=lambda i: V[i]) != 0:
+            raise Refuted("the hull needs 3 or more vertices, vertex 0 the one with the smallest x, then y")
+        for i in range(n):
+            a, b, c = V[i], V[(i + 1) % n], V[(i + 2) % n]
+            if _cross((b[0] - a[0], b[1] - a[1]), (c[0] - b[0], c[1] - b[1])) <= 0:
+                raise Refuted(f"the hull is not strictly convex and counter-clockwise at vertex {(i + 1) % n}")
+        self.V, self.n = V, n
+        # [e, j]: R(theta) u points along +x for u = edge e (j = 0) or its opposite (j = 1), so
+        # theta is the argument of g = (u_x, -u_y).
+        items = []
+        for e in range(n):
+            u = (V[(e + 1) % n][0] - V[e][0], V[(e + 1) % n][1] - V[e][1])
+            items += [(e, 0, (u[0], -u[1])), (e, 1, (-u[0], u[1]))]
+        items.sort(key=functools.cmp_to_key(lambda a, b: _arg_cmp(a[2], b[2])))
+        self.g, jaws = [], []
+        for e, j, g in items:
+            if self.g and _arg_cmp(self.g[-1], g) == 0:
+                jaws[-1][j] = e
+            else:
+                self.g.append(g)
+                jaws.append({j: e})
+        self.K = K = len(self.g)
+        self.label = [[d[0], 0] if 0 in d else [d[1], 1] for d in jaws]
+        theta = [self._theta(g) for g in self.g] + [self._theta(self.g[0]) + 2 * arb.pi()]
+        self.LU, self.w = [], []
+        for k in range(K):
+            mid = (theta[k] + theta[k + 1]) / 2
+            y = [mid.sin() * arb(vx) + mid.cos() * arb(vy) for vx, vy in V]
+            L, U = min(range(n), key=lambda i: y[i].mid()), max(range(n), key=lambda i: y[i].mid())
+            if not all(i == L or y[L] < y[i] for i in range(n)) or not all(i == U or y[i] < y[U] for i in range(n)):
+                raise Undecided(f"the contact vertices of phase {k}")
+            self.LU.append([L, U])
+            self.w.append((V[U][0] - V[L][0], V[U][1] - V[L][1]))
+        # cot beta at group k with the contacts of phase p: d'/d there, an exact rational.
+        self.cot_after = [self._cot(k, k) for k in range(K)]
+        self.cot_before = [self._cot(k, (k - 1) % K) for k in range(K)]
+        self.states = [k for k in range(K) if self.cot_before[k] < 0 < self.cot_after[k]]
+        F = [arb(0)]
+        for k in range(K):  # each phase adds |w| (cos beta_start - cos beta_end)
+            F.append(F[-1] + self.wcos(k, k) - self.wcos((k + 1) % K, k))
+        self.X_rev, self.F = F[-1], F[:-1]
+        # A maximum of d inside phase k, where beta passes pi/2: F_k + |w| cos beta_start.
+        self.maxima = [(k, self.F[k] + self.wcos(k, k)) for k in range(K)
+                       if self.cot_after[k] > 0 > self.cot_before[(k + 1) % K]]
+        if not self.states or len(self.maxima) != len(self.states):
+            raise Refuted("the states and the maxima of d do not alternate")
+
+    @staticmethod
+    def _theta(g):
+        """The argument of g in [0, 2 pi), its branch decided exactly."""
+        if g[1] == 0:
+            return arb(0) if g[0] > 0 else arb.pi()
+        t = arb.atan2(arb(g[1]), arb(g[0]))
+        return t if g[1] > 0 else t + 2 * arb.pi()
+
+    def _cot(self, k, p):
+        (gx, gy), (wx, wy) = self.g[k], self.w[p]
+        return (gx * wx - gy * wy) / (gy * wx + gx * wy)
+
+    def wcos(self, k, p):
+        """|w_p| cos beta at group k with the contacts of phase p: (g . (w_x, -w_y)) / |g|."""
+        (gx, gy), (wx, wy) = self.g[k], self.w[p]
+        return arb(gx * wx - gy * wy) / arb(gx * gx + gy * gy).sqrt()
+
+    def position(self, k, q):
+        """F of group k lifted by q periods."""
+        return self.F[k] + q * self.X_rev
+
+    def roll(self, k0, x):
+        """(end position Y, phases passed, two-force needs) of a roll by x (exact) from group k0: the
+        needs are the largest |cot beta| at the start and the phase ends inside, and at the end."""
+        K, Y = self.K, self.F[k0] + arb(x)
+        forward = x > 0
+        k, q = k0, 0
+        phases = [k0 if forward else (k0 - 1) % K]
+        need = arb(abs(self.cot_after[k0] if forward else self.cot_before[k0]))
+        while True:
+            nk, nq = ((k + 1) % K, q + (k + 1 == K)) if forward else ((k - 1) % K, q - (k == 0))
+            pos = self.position(nk, nq)
+            if not (_lt(pos, Y, "where a roll ends against an edge orientation") if forward
+                    else _lt(Y, pos, "where a roll ends against an edge orientation")):
+                break
+            need = max(need, arb(abs(self.cot_before[nk])), arb(abs(self.cot_after[nk])), key=lambda a: a.mid())
+            k, q = nk, nq
+            phases.append(k if forward else (k - 1) % K)
+        p = phases[-1]
+        start, sq = (k, q) if forward else (nk, nq)  # the group where phase p begins
+        wx, wy = self.w[p]
+        wn = arb(wx * wx + wy * wy).sqrt()
+        c = (self.wcos(start, p) - (Y - self.position(start, sq))) / wn  # cos beta at the roll's end
+        end = abs(c) / (1 - c * c).sqrt()
+        return Y, [self.LU[i] for i in phases], (need, end)
+
+
+class Checker:
+    def __init__(self, cert):
+        self.cert, self.ev = cert, cert["evidence"]
+        self.ops, self.start = cert["plan"]["operations"], cert["plan"]["start"]
+        h = self.h = Hull(cert["part"]["hull"])
+        self.m = len(h.states)
+        if self.ev["states"] != [h.label[k] for k in h.states]:
+            raise Refuted(f"the evidence's states {self.ev['states']} are not the hull's "
+                          f"{[h.label[k] for k in h.states]}")
+        # Basin of state i: between the maxima just below and just above it (lifted).
+        mx = sorted(h.maxima, key=lambda km: km[1].mid())
+        self.basins = []
+        for i, k in enumerate(h.states):
+            below = [j for j, (_, f) in enumerate(mx) if _lt(f, h.F[k], "a maximum of d against a state")]
+            if below:
+                j = below[-1]
+                lo = mx[j][1]
+                hi = mx[j + 1][1] if j + 1 < len(mx) else mx[0][1] + h.X_rev
+            else:  # below the first maximum: the basin wraps from the last one, a period down
+                j, lo, hi = len(mx) - 1, mx[-1][1] - h.X_rev, mx[0][1]
+            if not _lt(h.F[k], hi, "a state against a maximum of d"):
+                raise Refuted(f"state {i} has no maximum of d above it in its basin")
+            self.basins.append((j, lo, hi))
+        if sorted(b[0] for b in self.basins) != list(range(self.m)):
+            raise Refuted("each basin of d must hold exactly one state")
+        for i, (lo, hi) in enumerate(self.ev["basins"]):
+            _, blo, bhi = self.basins[i]
+            _agree(lo, blo - h.F[h.states[i]], h.X_rev.mid(), f"the basin of state {i} (below)")
+            _agree(hi, bhi - h.F[h.states[i]], h.X_rev.mid(), f"the basin of state {i} (above)")
+
+    def basin_of(self, Y):
+        """(state, distance down to the maximum below, up to the one above) of position Y."""
+        h = self.h
+        q0 = int(float((Y - self.basins[0][1]).mid()) // float(h.X_rev.mid()))
+        for q in (q0 - 1, q0, q0 + 1):
+            for i, (_, lo, hi) in enumerate(self.basins):
+                if _lt(lo + q * h.X_rev, Y, "a position against a maximum of d") and \
+                        _lt(Y, hi + q * h.X_rev, "a position against a maximum of d"):
+                    return i, Y - lo - q * h.X_rev, hi + q * h.X_rev - Y
+        raise Refuted("a position lies in no basin")
+
+    def run(self):
+        h, cert, ev = self.h, self.cert, self.ev
+        if len(ev["operations"]) != len(self.ops):
+            raise Refuted("the evidence has another number of operations than the plan")
+        if self.start == "edges":
+            current = [("edge", k) for k in range(h.K)]
+        elif self.ops and self.ops[0]["op"] == "squeeze":
+            current = None  # unknown: the grasp squeeze takes it to some state, and every state is met
+        else:
+            raise Refuted("a plan for start 'any' must begin with the grasp squeeze")
+        margin, needs, sets = None, [], []
+        for i, (op, eop) in enumerate(zip(self.ops, ev["operations"]), start=1):
+            if op["op"] == "squeeze":
+                after = set(range(self.m)) if current is None else {self._squeeze(k) for _, k in current}
+            else:
+                if eop.get("x") != op["x"] or len(eop["from"]) != len(current):
+                    raise Refuted(f"operation {i}: the evidence is for another roll or other orientations")
+                after = set()
+                for (kind, idx), e in zip(current, eop["from"]):
+                    k0 = h.states[idx] if kind == "state" else idx
+                    label = idx if kind == "state" else h.label[idx]
+                    what = f"operation {i} from {'state' if kind == 'state' else 'edge orientation'} {label}"
+                    if e["from"] != label:
+                        raise Refuted(f"{what}: the evidence rolls from {e['from']}")
+                    Y, phases, need = h.roll(k0, Q(op["x"]))
+                    t, down, up = self.basin_of(Y)
+                    if e["end_state"] != t or e["phases"] != phases:
+                        raise Refuted(f"{what}: the roll passes {phases} and ends in state {t}; the evidence "
+                                      f"says {e['phases']} and {e['end_state']}")
+                    _agree(e["cell"][0], arb(Q(op["x"])) - down, h.X_rev.mid(), f"{what}: the threshold below")
+                    _agree(e["cell"][1], arb(Q(op["x"])) + up, h.X_rev.mid(), f"{what}: the threshold above")
+                    for gap in (down, up):
+                        margin = gap if margin is None or gap.mid() < margin.mid() else margin
+                    needs += [(what, n) for n in need]
+                    after.add(t)
+            current = [("state", s) for s in sorted(after)]
+            sets.append(sorted(after))
+            if sets[-1] != cert["replay"]["sets"][i - 1]:
+                raise Refuted(f"operation {i}: the replay reaches {sets[-1]}; the certificate says "
+                              f"{cert['replay']['sets'][i - 1]}")
+        if not self.ops:
+            if not all(k in h.states for k in range(h.K)):
+                raise Refuted("a plan with no operation starts in unstable edge orientations")
+            sets.append(sorted(h.states.index(k) for k in range(h.K)))
+        return [self._goal(sets[-1]), *self._margin(margin), *self._friction(needs)]
+
+    def _squeeze(self, k):
+        """The state a squeeze takes group k to: itself when stable, else the basin holding it."""
+        return self.h.states.index(k) if k in self.h.states else self.basin_of(self.h.F[k])[0]
+
+    def _goal(self, final):
+        if final != self.ev["goal_states"] or final != self.cert["final_states"]:
+            raise Refuted(f"the final set is {final}; the certificate's goal is {self.ev['goal_states']}")
+        h = self.h
+        if len(final) == 2:
+            g = h.g[h.states[final[0]]]
+            if h.g[h.states[final[1]]] == (-g[0], -g[1]):  # the pi twin: the opposite direction
+                return f"the plan ends in states {final}: one state and its pi twin (parallel jaws cannot tell them apart)"
+        raise Undecided(f"whether the final set {final} is one class: this checker proves a state and its pi "
+                        f"twin only (symmetry within a tolerance is not exact)")
+
+    def _margin(self, margin):
+        if margin is None:
+            return []
+        cert = self.cert
+        if not margin > 0:
+            raise Undecided(f"whether every roll keeps off the thresholds (smallest margin {margin})")
+        _agree(cert["jaw_error_margin"], margin, self.h.X_rev.mid(), "the jaw-error margin")
+        req = cert.get("margin_required")
+        if req is not None and not margin >= arb(req) * (1 - AGREE_REL):
+            raise Refuted(f"the margin {margin} is less than the required {req}")
+        return [f"every roll keeps at least {_num(margin.lower())} (part units) from each threshold"
+                + (f", at least the required {req} to {AGREE_REL:g} of it" if req is not None else "")]
+
+    def _friction(self, needs):
+        mu = self.cert.get("mu_available")
+        worst = max((n for _, n in needs), key=lambda a: a.upper(), default=arb(0))
+        if mu is None:
+            return [f"the rolls need mu <= {_num(worst.upper())} (two-force model; friction was not judged)"]
+        for what, need in needs:
+            if not need <= arb(mu):
+                if need > arb(mu):
+                    raise Refuted(f"{what}: the roll needs mu = {need} > {mu}")
+                raise Undecided(f"whether the roll at {what} needs at most mu = {mu} (it needs {need})")
+        return [f"no roll needs more than mu = {mu} (it needs at most {_num(worst.upper())}, two-force model)"]
+
+
+def _num(ball):
+    return f"{float(ball.mid()):.9g}"
+
+
+def check(cert):
+    """(exit status, lines) of a certificate dict: 0 VERIFIED, 1 refuted or undecided, 2 malformed."""
+    try:
+        facts = Checker(cert).run()
+    except Refuted as exc:
+        return 1, [f"REFUTED: {exc}"]
+    except Undecided as exc:
+        return 1, [f"UNDECIDED: {exc}"]
+    except (KeyError, TypeError, IndexError, ValueError, ZeroDivisionError) as exc:
+        return 2, [f"malformed certificate: {type(exc).__name__} {exc}"]
+    return 0, ["VERIFIED"] + [f"  - {f}" for f in facts]
+
+
+def main(argv=None):
+    """``squeezeroll check CERT``."""
+    argv = sys.argv[1:] if argv is None else argv
+    try:
+        with open(argv[0]) as fh:
+            cert = json.load(fh)
+    except (OSError, IndexError, ValueError) as exc:
+        print(f"squeezeroll check: error: cannot read the certificate ({exc})", file=sys.stderr)
+        return 2
+    status, lines = check(cert)
+    print("\n".join(lines))
+    return status
+
+
+if __name__ == "__main__":  # python -m squeezeroll.verify.checker CERT: the checker alone
+    sys.exit(main())

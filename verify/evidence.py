@@ -1,0 +1,59 @@
+"""The evidence a certificate carries so that a separate checker (verify/checker.py) can re-derive
+every claim from the hull's vertices alone (``Certificate.evidence``, README "The checker").
+
+All lengths are translations along the roll in part units and are differences of positions
+(``F`` values), so they do not depend on where F is measured from:
+
+- ``states``: the [edge, jaw] of each state, by id; ``basins``: for each state, the translation
+  from it back to the maximum of d below its basin and on to the one above (negative, positive);
+  together the basins cover the circle, which is what the grasp squeeze relies on.
+- per operation: a squeeze, or a roll by ``x`` with, for each orientation it may start from
+  (the edge orientations' labels for a first roll of an ``edges`` plan, else state ids), the
+  contact phases it passes as (lower, upper) hull vertex pairs in order, the thresholds of that
+  orientation on both sides of x (``cell``), and the state it ends in after the squeeze.
+- ``goal_states``: the class the final set must be.
+"""
+from squeezeroll.models.rollsets import gaps_to_maxima, threshold_gaps
+from squeezeroll.verify.roll_friction import roll_pieces
+
+
+def orientations_before(mech, plan, rep, i):
+    """(labels, positions F, thetas) of the distinct orientations the replay has before operation
+    i: every edge orientation ([e, j] labels) before a first roll of an ``edges`` plan, else the
+    states (ids) of the set before; None before a first roll of an ``any`` plan (unknown)."""
+    if i == 0:
+        if plan.start != "edges":
+            return None
+        return [list(lab) for lab in mech.edge_orientation_label], mech.F_E, mech.theta_E
+    states = rep.sets[i - 1]
+    return [int(s) for s in states], mech.F_S[states], mech.theta_S[states]
+
+SCHEMA_ID = "squeezeroll.evidence/1"
+
+
+def plan_evidence(mech, plan, rep, goal_states):
+    """The evidence dict of ``plan`` (planner.plan.Plan) replayed as ``rep`` (planner.replay.Replay)."""
+    below, above = gaps_to_maxima(mech, mech.F_S)  # from each state to the maxima around it
+    ops = []
+    for i, op in enumerate(plan.operations):
+        if op.kind == "squeeze":
+            ops.append({"op": "squeeze"})
+            continue
+        entry = {"op": "roll", "x": op.x, "from": []}
+        before = orientations_before(mech, plan, rep, i)
+        for label, position, theta in zip(*before) if before else ():
+            lo, hi = threshold_gaps(mech, [position], [op.x])
+            pieces = roll_pieces(mech, float(theta), op.x)
+            entry["from"].append({
+                "from": label, "phases": [[int(mech.L[p.k]), int(mech.U[p.k])] for p in pieces],
+                "cell": [op.x - float(lo[0]), op.x + float(hi[0])],
+                "end_state": int(mech.roll_state(float(theta), op.x))})
+        ops.append(entry)
+    return {
+        "schema": SCHEMA_ID,
+        "states": [list(lab) for lab in mech.state_label],
+        "basins": [[-float(b), float(a)] for b, a in zip(below, above)],
+        "operations": ops,
+        "goal_states": list(goal_states),
+    }
+
