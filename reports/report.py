@@ -220,6 +220,7 @@ def make_report(part_path, out_dir, config=ReportConfig(), *, progress=False, si
     from squeezeroll.reports import report_figures as figs
     from squeezeroll.reports.report_html import render_report
     from squeezeroll.verify.certify import CertifyConfig, certify
+    from squeezeroll.verify.checker import check as check_certificate
     from squeezeroll.verify.friction_curve import friction_curve
     from squeezeroll.verify.part_friction import DEFAULT_MARGIN_FRACTION, part_friction
 
@@ -264,6 +265,7 @@ def make_report(part_path, out_dir, config=ReportConfig(), *, progress=False, si
         cert = certify(plan, mech, cc, plan_path=out / "plan.json").to_dict()
         cert["plan"]["path"] = "plan.json"  # relative: the folder moves as a whole
         write_json(out / "certificate.json", cert)
+        checked = check_certificate(cert)
         write_plan(pf.plan, out / "least_friction_plan.json", mech)
         lf_cert = certify(pf.plan, mech, CertifyConfig(mu_available=config.mu_available),
                           plan_path=out / "least_friction_plan.json").to_dict()
@@ -321,6 +323,7 @@ def make_report(part_path, out_dir, config=ReportConfig(), *, progress=False, si
             "plan": {**plan_to_dict(plan, mech), "file": "plan.json", "operations_table": operations_data(plan, cert),
                      "oriented_up_to": plan.oriented_up_to()},
             "certificate": {**cert, "file": "certificate.json"},
+            "checker": {"status": checked[0], "verified": checked[0] == 0, "lines": checked[1]},
             "friction": {
                 "mu_required": cert["mu_required"],
                 "mu_required_closed_form": max((e.get("mu_closed_form") or 0.0 for r in cert["rolls"]

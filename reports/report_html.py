@@ -252,6 +252,10 @@ def render_report(d):
         f"to the final set {esc(cert['final_states'])}; the plan needs mu = {num(cert['mu_required'])}"
         + (f", the jaws have {num(cfg['mu_available'])}" if cfg["mu_available"] is not None else
            " (no --mu given: friction not judged)") + ".</p>")
+    chk = d["checker"]
+    add(f"<p><b>{'VERIFIED by the independent checker' if chk['verified'] else 'Not verified by the independent checker'}"
+        f"</b> (<code>squeezeroll check certificate.json</code>: exact rationals and interval arithmetic, sharing no "
+        f"code with the planner): " + "; ".join(esc(line.strip(" -")) for line in chk["lines"]) + "</p>")
     words = {"orients": "orients the part (one class of its mechanical symmetry, from every start)",
              "records": "the plan's own records are true", "friction": "no roll slips with the jaws' mu",
              "margin": "the jaw-error margin is at least the required one",

@@ -252,3 +252,9 @@ def test_report_has_the_friction_curve_chart_table_and_csv(trapezoid):
     x_rev = data["mechanics"]["X_rev"]
     step = min((s for s in curve["curve"] if s["margin"] >= 0.01 * x_rev), key=lambda s: s["margin"])
     assert data["friction"]["mu_at_1pct_margin"] == step["mu_min"]
+
+
+def test_report_says_the_independent_checker_verified_the_certificate(trapezoid):
+    # mu 1.5 >= 13/9, the trapezoid's need: certified, and re-verified from the hull alone.
+    assert trapezoid.data["verdict"]["certified"] and trapezoid.data["checker"]["verified"]
+    assert "VERIFIED by the independent checker" in (trapezoid.out_dir / "index.html").read_text()
