@@ -60,12 +60,17 @@ class StateFriction:
     theta_worst: float
     achievable: bool
     mu_closed_form: Optional[float] = None
+    #: With gravity, adhesion or preload and a judged mu: at each evaluated configuration, contact
+    #: forces that hold the part at that mu (FrictionProgram.force_record), for a checker.
+    forces: Tuple[dict, ...] = ()
 
     def to_dict(self):
         out = {"state": self.state, "theta": self.theta, "mu_required": self.mu_required,
                "theta_worst": self.theta_worst, "achievable": self.achievable}
         if self.mu_closed_form is not None:
             out["mu_closed_form"] = self.mu_closed_form
+        if self.forces:
+            out["forces"] = list(self.forces)
         return out
 
 

@@ -176,11 +176,13 @@ def _friction(mech, plan, rep, config, scene):
             continue
         per_state, worst = [], 0.0
         for label, theta in zip(before[0], before[2]):
-            rf = roll_friction(mech, scene, float(theta), op.x, config.friction, context=context)
+            at = config.mu_available if config.friction.loads and config.mu_available is not None else None
+            rf = roll_friction(mech, scene, float(theta), op.x, config.friction, context=context, forces_at=at)
             cf = float(roll_friction_closed_form(mech, float(theta), op.x)[0]) if closed_applies else None
             per_state.append(StateFriction(state=label, theta=float(theta), mu_required=_num(rf.mu),
                                            theta_worst=float(rf.theta_worst), achievable=bool(rf.achievable),
-                                           mu_closed_form=cf))
+                                           mu_closed_form=cf,
+                                           forces=tuple(e.forces for e in rf.evaluations if e.forces)))
             worst = max(worst, rf.mu)
             what = f"roll at operation {i + 1} (x = {op.x:.6g} {plan.part.units}) from {_label(label)}"
             if not rf.achievable:

@@ -299,7 +299,9 @@ class Checker:
                 + (f", at least the required {req} to {AGREE_REL:g} of it" if req is not None else "")]
 
     def _friction(self, needs):
-        mu = self.cert.get("mu_available")
+        mu, loads = self.cert.get("mu_available"), self.cert["config"]["friction"]
+        if loads["adhesion"] > 0 or any(loads["gravity"]):
+            return self._forces_at_points(mu)
         worst = max((n for _, n in needs), key=lambda a: a.upper(), default=arb(0))
         if mu is None:
             return [f"the rolls need mu <= {_num(worst.upper())} (two-force model; friction was not judged)"]
@@ -309,6 +311,45 @@ class Checker:
                     raise Refuted(f"{what}: the roll needs mu = {need} > {mu}")
                 raise Undecided(f"whether the roll at {what} needs at most mu = {mu} (it needs {need})")
         return [f"no roll needs more than mu = {mu} (it needs at most {_num(worst.upper())}, two-force model)"]
+
+
+    def _forces_at_points(self, mu):
+        """With gravity or adhesion the need is the Drake program's: check its recorded forces
+        (inside the cones, in equilibrium with gravity and the preload) at each configuration."""
+        if mu is None:
+            return ["friction under gravity or adhesion was not judged (no mu)"]
+        count = 0
+        for roll in self.cert["rolls"]:
+            for entry in roll["per_state"]:
+                if not entry.get("forces"):
+                    raise Refuted(f"operation {roll['operation']} from {entry['state']}: no contact forces recorded")
+                for rec in entry["forces"]:
+                    _forces_hold(rec, mu, f"operation {roll['operation']} from {entry['state']}")
+                    count += 1
+        return [f"friction under gravity or adhesion: at {count} configurations recorded contact forces lie in "
+                f"the cones of mu = {mu} and hold the part (checked at those points, not proven between them)"]
+
+
+def _forces_hold(rec, mu, what):
+    """Cones |f.t| <= mu (f.n + adhesion), force and moment balance with gravity, the preload."""
+    f = [[arb(c) for c in v] for v in rec["f_C_W"]]
+    p = [[arb(c) for c in v] for v in rec["p_WC"]]
+    scale = max([abs(float(c)) for v in rec["f_C_W"] for c in v] + [rec["preload"]])
+    size = max([abs(float(c)) for v in rec["p_WC"] for c in v] + [1e-300])
+    if rec["mu"] != mu:
+        raise Refuted(f"{what}: forces recorded at mu = {rec['mu']}, not {mu}")
+    for fi, n, t, a in zip(f, rec["n_W"], rec["t_W"], rec["adhesion"]):
+        fn = fi[0] * arb(n[0]) + fi[1] * arb(n[1])
+        ft = fi[0] * arb(t[0]) + fi[1] * arb(t[1])
+        if not abs(ft) <= arb(mu) * (fn + arb(a)) + AGREE_REL * scale:
+            raise Refuted(f"{what}: a contact force leaves its friction cone")
+    g, cm = [arb(c) for c in rec["f_gravity_W"]], [arb(c) for c in rec["p_Wcm"]]
+    residual = [sum((fi[k] for fi in f), arb(0)) + g[k] for k in (0, 1)]
+    moment = sum((pi[0] * fi[1] - pi[1] * fi[0] for pi, fi in zip(p, f)), arb(0)) + cm[0] * g[1] - cm[1] * g[0]
+    lower = sum((fi[1] for fi, low in zip(f, rec["lower"]) if low), arb(0)) - arb(rec["preload"])
+    for r, s in ((residual[0], scale), (residual[1], scale), (moment, scale * size), (lower, scale)):
+        if not abs(r) <= AGREE_REL * s:
+            raise Refuted(f"{what}: the recorded forces do not hold the part (residual {r})")
 
 
 def _num(ball):

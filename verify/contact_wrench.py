@@ -250,6 +250,7 @@ class FrictionProgram:
         X_WB = plant.EvalBodyPoseInWorld(pc, scene.part_body)
         J_cm = jacobian(scene.part_body, (X_WB.multiply(p_Bcm))[None, :])[:, S]
         tau_g = J_cm.T @ (mass * g_W)
+        self.f_gravity_W, self.p_Wcm = mass * g_W, X_WB.multiply(p_Bcm)
         # Adhesion: each jaw's pull-in split equally over its points.
         a = np.zeros(m)
         for j in (0, 1):
@@ -311,6 +312,20 @@ class FrictionProgram:
         self.solve_time_s += time.perf_counter() - t0
         self.n_solves += 1
         return ok, certified
+
+    def force_record(self, mu):
+        """A checked solution at mu as plain numbers for an outside check (scene units, jaw plane):
+        the contact points, normals into the part, tangents along the jaws, forces on the part,
+        each point's adhesion, which points are on the lower jaw, gravity on the part and where
+        it acts, and the preload.  None when mu is not feasible."""
+        f = self.forces(mu)
+        if f is None:
+            return None
+        c = self.contacts
+        return {"mu": float(mu), "p_WC": c.p_WC[:, :2].tolist(), "n_W": c.n_W[:, :2].tolist(),
+                "t_W": c.t1_W[:, :2].tolist(), "f_C_W": f[:, :2].tolist(), "adhesion": self.adhesion_per_point.tolist(),
+                "lower": (c.jaw == 0).tolist(), "f_gravity_W": self.f_gravity_W[:2].tolist(),
+                "p_Wcm": self.p_Wcm[:2].tolist(), "preload": float(self.options.preload)}
 
     def forces(self, mu):
         """Contact forces f_Ci_W ((m, 3), scene force units) of a checked solution at mu, or None."""

@@ -90,12 +90,15 @@ def roll_friction_closed_form(mech, theta0, x):
 @dataclass(frozen=True)
 class Evaluation:
     """One configuration of a roll: orientation (rad), the contacts' side (dtheta_sign), the
-    phase, and its FrictionBound, or None when it was only shown to need at most ``at_most``."""
+    phase, and its FrictionBound, or None when it was only shown to need at most ``at_most``.
+    forces: the program's checked contact forces at the ``forces_at`` coefficient
+    (FrictionProgram.force_record), when asked for and feasible there."""
     theta: float
     dtheta_sign: int
     phase: int
     bound: object
     at_most: float
+    forces: dict = None
 
 
 @dataclass(frozen=True)
@@ -116,14 +119,16 @@ class RollFriction:
         return 1e3 * self.time_s / max(len(self.evaluations), 1)
 
 
-def roll_friction(mech, scene, theta0, x, options=None, *, context=None):
+def roll_friction(mech, scene, theta0, x, options=None, *, context=None, forces_at=None):
     """Friction a roll from theta0 (rad) by x (part units) needs, from the Drake scene.
 
     Poses the scene at both ends of every contact phase the roll traverses (contacts valid
     just inside the phase) and, when gravity or adhesion act, at ``interior_samples`` inside
     each, refining around a worst interior sample by bounded 1-D maximisation.  Each
     configuration after the first is first tested at the worst value so far (one solve); only
-    those that need more are bisected.  Returns RollFriction.
+    those that need more are bisected.  With ``forces_at`` (a friction coefficient) each
+    configuration also records contact forces that hold it at that coefficient.  Returns
+    RollFriction.
     """
     from squeezeroll.models.drake_scene import pose_scene
     options = options or FrictionOptions()
@@ -151,11 +156,12 @@ def roll_friction(mech, scene, theta0, x, options=None, *, context=None):
         pose_scene(scene, context, theta)
         prog = FrictionProgram(scene, context, find_contacts(scene, context, dtheta_sign=sign), options)
         M = worst["mu"]
+        record = None if forces_at is None else prog.force_record(forces_at)
         if shortcut and M > 0 and prog.feasible(M):
-            ev = Evaluation(theta, sign, pieces[ip].k, None, M)
+            ev = Evaluation(theta, sign, pieces[ip].k, None, M, record)
         else:
             bound = prog.bound(infeasible_at=M if shortcut else 0.0)
-            ev = Evaluation(theta, sign, pieces[ip].k, bound, bound.mu)
+            ev = Evaluation(theta, sign, pieces[ip].k, bound, bound.mu, record)
             if bound.mu > M or worst["index"] is None:
                 worst.update(mu=bound.mu, lo=bound.mu_lo, theta=theta, index=len(evaluations))
         n_solves += prog.n_solves
