@@ -3,7 +3,7 @@ careful tamperer would: the sets, final set, counts, margin and words come from 
 independent replay, so that only the mechanics can tell a good plan from a bad one."""
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part
-from squeezeroll.models.symmetry import is_one_class, mechanical_symmetry_order
+from squeezeroll.models.symmetry import hull_symmetry_order, is_one_class, mechanical_symmetry_order
 from squeezeroll.planner.operations import operation_from_dict
 from squeezeroll.planner.plan import Plan
 from squeezeroll.planner.plan_file import plan_to_dict
@@ -28,7 +28,7 @@ def rewrite_records(data, *, keep_cells=False):
     final = rep.final_states or []
     plan = Plan(part=part, start=data["start"], roll_set=data["roll_set"], stroke=data["stroke"],
                 operations=tuple(ops), sets=rep.sets, jaw_error_margin=rep.jaw_error_margin,
-                symmetry_order=data["symmetry_order"], mechanical_symmetry_order=g,
+                symmetry_order=hull_symmetry_order(mech.hull), mechanical_symmetry_order=g,
                 objective=tuple(data.get("objective", ())), linear=data.get("linear", False),
                 reaches_one_class=is_one_class(final, mech.m, g),
                 initial_states=None if ops else list(final))

@@ -3,9 +3,11 @@
 Plans are made for the bundled parts (models/parts/*.json) and for random parts (n = 3..12),
 under both start conventions and both roll sets, and then mutated: a roll moved into another
 cell, onto a threshold, within its cell, its sign flipped; an operation dropped, duplicated,
-two swapped; a part vertex moved; the part's sha256 changed; one record edited alone.  Each
-mutant is left with its stale records or has them rewritten as a careful tamperer would
-(tests/plan_records.rewrite_records, with or without its cells).
+two swapped; the grasp squeeze of an 'any' plan replaced by a roll; a part vertex moved; the
+part's sha256 changed; one record edited alone.  Each mutant is left with its stale records or
+has them rewritten as a careful tamperer would (tests/plan_records.rewrite_records, with or
+without its cells; after a vertex edit also with the new shape's symmetry order, which
+rewrite_records keeps from the file).
 
 The ground truth is decided here, without certify: the mutant *orients* when a replay with
 the mechanics of its part (planner/replay.py) ends in one class of the part's mechanical
@@ -72,11 +74,11 @@ CELL_TOL_RESOLUTIONS = 1.0
 STALE, REWRITTEN, KEPT, PART_ONLY = "stale", "rewritten", "rewritten, cells kept", "part fields only"
 VARIANTS = (STALE, PART_ONLY, REWRITTEN, KEPT)
 #: Table order of the kinds of mutation.
-KINDS = ("unchanged (control)", "roll moved to another cell", "roll moved onto a threshold", "roll moved within its cell",
-         "roll sign flipped", "operation dropped", "operation duplicated", "operations swapped", "part vertex moved",
-         "part sha256 changed", "record: a set", "record: final_states", "record: length", "record: rolls",
-         "record: reaches_one_class", "record: jaw_error_margin larger", "record: symmetry orders",
-         "record: paper_notation")
+KINDS = ("unchanged (control)", "roll moved to another cell", "roll moved onto a threshold",
+         "roll moved within its cell", "roll sign flipped", "operation dropped", "operation duplicated",
+         "operations swapped", "grasp squeeze replaced by a roll", "part vertex moved", "part sha256 changed",
+         "record: a set", "record: final_states", "record: length", "record: rolls", "record: reaches_one_class",
+         "record: jaw_error_margin larger", "record: symmetry orders", "record: paper_notation")
 
 
 # --------------------------------------------------------------------------- base plans
@@ -353,6 +355,18 @@ def mut_swap(base, rng):
     return _variants(base, "operations swapped", _with_ops(base, ops), f"ops {i + 1} and {j + 1} swapped")
 
 
+def mut_grasp(base, rng):
+    """Start 'any': the grasp squeeze replaced by a roll.  From an unknown orientation a roll
+    ends in every basin, as the squeeze does, so only the rule that an 'any' plan begins with
+    the squeeze (a first roll's outcome is not decided) tells this plan from the original."""
+    if base.data["start"] != "any" or not base.ops or base.ops[0]["op"] != "squeeze":
+        return []
+    x = float(rng.uniform(0.1, 0.4)) * base.mech.X_rev
+    ops = [{"op": "roll", "x": x}] + copy.deepcopy(base.ops[1:])
+    return _variants(base, "grasp squeeze replaced by a roll", _with_ops(base, ops), f"op 1: s -> r_{x:.6g}",
+                     variants=(STALE, REWRITTEN))
+
+
 def mut_vertex(base, rng):
     d = copy.deepcopy(base.data)
     V = np.array(d["part"]["vertices"], dtype=float)
@@ -473,12 +487,16 @@ RECORD_EDITS = [
     _record("record: paper_notation", _edit_notation),
 ]
 OPERATION_MUTATIONS = [mut_unchanged, mut_roll_other_cell, mut_roll_threshold, mut_roll_within_cell, mut_roll_sign,
-                       mut_drop, mut_duplicate, mut_swap, mut_vertex, mut_sha]
+                       mut_drop, mut_duplicate, mut_swap, mut_grasp, mut_vertex, mut_sha]
+
+
+#: Kinds met by few plans (start 'any' only), kept whole.
+UNSTRIDED = ("grasp squeeze replaced by a roll",)
 
 
 def make_mutants(bases, stride=1, records_per_base=len(RECORD_EDITS)):
     """Mutants of the bases.  Each base meets ``records_per_base`` of the record edits, in turn
-    (all kept); of the candidates of every other (kind, records) row, every ``stride``-th is
+    (all kept, as are the UNSTRIDED kinds); of the candidates of every other (kind, records) row, every ``stride``-th is
     kept, from an offset that differs from row to row, so that the rows spread over all the
     plans (the unchanged plans themselves are all kept)."""
     rows, out = {}, []
@@ -491,8 +509,8 @@ def make_mutants(bases, stride=1, records_per_base=len(RECORD_EDITS)):
             candidates += RECORD_EDITS[k](base, np.random.default_rng([SEED, b, 100 + k]))
         for m in candidates:
             row = rows.setdefault((m.kind, m.variant), [len(rows), 0])
-            if (m.kind == "unchanged (control)" and m.variant == STALE) or m.kind.startswith("record:") or \
-                    (row[0] + row[1]) % stride == 0:
+            if (m.kind == "unchanged (control)" and m.variant == STALE) or m.kind in UNSTRIDED or \
+                    m.kind.startswith("record:") or (row[0] + row[1]) % stride == 0:
                 out.append(m)
             row[1] += 1
     return out
@@ -551,15 +569,17 @@ def run_cli(path):
         return cli_main(["certify", str(path)])
 
 
-def judge_all(mutants, tmpdir, cli_sample=0, cli_per_kind=False):
+def judge_all(mutants, tmpdir, cli_sample=0, cli_kinds=None):
     """(outcomes, cli): every mutant judged; the CLI's exit status, as (outcome, status), for the
-    first ``cli_sample`` mutants of each (kind, records) row (of each kind: ``cli_per_kind``)."""
+    first ``cli_sample`` mutants of each (kind, records) row (of each of ``cli_kinds`` if given)."""
     judge = Judge(tmpdir)
     outcomes, cli, seen = [], [], {}
     for m in mutants:
         o = judge(m)
         outcomes.append(o)
-        key = m.kind if cli_per_kind else (m.kind, m.variant)
+        if cli_kinds is not None and m.kind not in cli_kinds:
+            continue
+        key = m.kind if cli_kinds is not None else (m.kind, m.variant)
         seen[key] = seen.get(key, 0) + 1
         if seen[key] <= cli_sample:
             cli.append((o, run_cli(judge.path_of(m))))
@@ -567,29 +587,35 @@ def judge_all(mutants, tmpdir, cli_sample=0, cli_per_kind=False):
 
 
 def table(outcomes):
-    """Per (kind, variant): [mutants, refused, accepted, expected refused, expected accepted, misjudged]."""
+    """Per (kind, variant): [mutants, refused, accepted, expected refused, expected accepted, misjudged,
+    refused on reading, orients fails, records fail]."""
     rows = OrderedDict()
     for o in outcomes:
-        r = rows.setdefault((o.mutant.kind, o.mutant.variant), [0] * 6)
+        r = rows.setdefault((o.mutant.kind, o.mutant.variant), [0] * 9)
         r[0] += 1
         r[1] += o.refused
         r[2] += not o.refused
         r[3] += not o.truth.accept
         r[4] += o.truth.accept
         r[5] += o.misjudged
+        r[6] += o.by == "read"
+        r[7] += o.orients is False
+        r[8] += o.records is False
     return OrderedDict(sorted(rows.items(), key=lambda kv: (KINDS.index(kv[0][0]), VARIANTS.index(kv[0][1]))))
 
 
 def markdown(outcomes):
     rows = table(outcomes)
-    lines = ["| kind | records | mutants | refused | accepted | expected (refuse / accept) | misjudged |",
-             "|---|---|---:|---:|---:|---:|---:|"]
-    total = [0] * 6
+    lines = ["| kind | records | mutants | refused | accepted | expected (refuse / accept) | misjudged "
+             "| refused by: read / orients / records |",
+             "|---|---|---:|---:|---:|---:|---:|---:|"]
+    total = [0] * 9
     for (kind, variant), r in rows.items():
-        lines.append(f"| {kind} | {variant} | {r[0]} | {r[1]} | {r[2]} | {r[3]} / {r[4]} | {r[5]} |")
+        lines.append(f"| {kind} | {variant} | {r[0]} | {r[1]} | {r[2]} | {r[3]} / {r[4]} | {r[5]} "
+                     f"| {r[6]} / {r[7]} / {r[8]} |")
         total = [a + b for a, b in zip(total, r)]
     lines.append(f"| **all** | | **{total[0]}** | **{total[1]}** | **{total[2]}** | "
-                 f"**{total[3]} / {total[4]}** | **{total[5]}** |")
+                 f"**{total[3]} / {total[4]}** | **{total[5]}** | {total[6]} / {total[7]} / {total[8]} |")
     return "\n".join(lines)
 
 
@@ -626,7 +652,7 @@ def check(outcomes, cli, *, min_total=0, min_accept=0, min_refuse=0):
     for o, status in cli:
         want = 0 if o.truth.accept else (2 if o.by == "read" else 1)
         assert status == want, f"CLI exit {status}, expected {want}: {describe(o)}"
-    assert {status for _, status in cli} >= ({0, 1, 2} if len(cli) >= 10 else set())
+    assert {status for _, status in cli} >= ({0, 1, 2} if len(cli) >= 6 else set())
     for o in outcomes:  # the truth itself: a rewrite without cells is consistent
         if o.mutant.variant == REWRITTEN:
             assert o.truth.records_agree is True, describe(o)
@@ -642,6 +668,9 @@ def check(outcomes, cli, *, min_total=0, min_accept=0, min_refuse=0):
 # --------------------------------------------------------------------------- tests
 #: The default subset: two small plans (one per start), every (kind, records) row once.
 QUICK_BASES = ("trapezoid/any/exact", "triangle/edges/exact")
+#: Kinds whose first mutant the default subset also certifies through the CLI (exits 0, 1 and 2).
+QUICK_CLI = ("unchanged (control)", "roll moved onto a threshold", "roll moved within its cell", "operation dropped",
+             "part sha256 changed", "record: length")
 #: The full suite keeps every FULL_STRIDE-th candidate of each row (about 20 per row).
 FULL_STRIDE = 3
 
@@ -650,7 +679,7 @@ def run_suite(tmpdir, quick=False):
     t0 = time.perf_counter()
     bases = make_bases(tmpdir, only=QUICK_BASES if quick else None)
     mutants = make_mutants(bases, stride=2 if quick else FULL_STRIDE, records_per_base=4 if quick else 2)
-    outcomes, cli = judge_all(mutants, tmpdir, cli_sample=1 if quick else 2, cli_per_kind=quick)
+    outcomes, cli = judge_all(mutants, tmpdir, cli_sample=1 if quick else 2, cli_kinds=QUICK_CLI if quick else None)
     return bases, outcomes, cli, time.perf_counter() - t0
 
 
