@@ -328,7 +328,7 @@ def make_report(part_path, out_dir, config=ReportConfig(), *, progress=False, si
                 "mu_required": cert["mu_required"],
                 "mu_required_closed_form": max((e.get("mu_closed_form") or 0.0 for r in cert["rolls"]
                                                 for e in r["per_state"]), default=0.0),
-                "mu_min": pf.mu_min, "mu_min_shortest": pf.mu_min_shortest, "exact": pf.exact, "margin": pf.margin,
+                "mu_min": pf.mu_min, "mu_min_shortest": pf.mu_min_shortest, "margin": pf.margin,
                 "least_friction_plan": {**plan_to_dict(pf.plan, mech), "file": "least_friction_plan.json",
                                         "certificate": lf_cert,
                                         "closed_form": _plan_friction_closed_form(pf.plan, mech)},

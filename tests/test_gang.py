@@ -22,6 +22,7 @@ def trapezoid():
     return part, mech, make_plan(part, start="any", mech=mech)
 
 
+@pytest.mark.slow  # over a second of Drake or a whole pipeline: CI runs it (README)
 def test_gang_of_four_ends_in_the_final_set(trapezoid):
     part, mech, plan = trapezoid  # s, r_3.92: every orientation ends in state 0 or 2
     sim = simulate_plan(plan, mech, gang=4)

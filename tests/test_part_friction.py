@@ -28,7 +28,6 @@ def test_issue_parts_keep_their_minimum_at_small_margins(n, index, mu_min, mu_mi
     part, mech = _part(n, 2002, index)
     for fraction in (1e-4, 1e-5, 1e-6, 1e-7, 1e-8):
         pf = part_friction(part, mech, margin=fraction * mech.X_rev)
-        assert pf.exact
         assert pf.mu_min == pytest.approx(mu_min, abs=1e-4)
         assert pf.mu_min_shortest == pytest.approx(mu_min_shortest, abs=1e-4)
 

@@ -93,10 +93,9 @@ def _check_monotone(n, seed, index):
                 assert found_at is None, f"{where}: no plan, but one exists at {found_at:.3g} X_rev"
                 continue
             found_at = fraction if found_at is None else found_at
-            if pf.exact:
-                if last_exact is not None:
-                    assert pf.mu_min <= last_exact + TOL_MONOTONE, f"{where}: mu_min {pf.mu_min} > {last_exact}"
-                last_exact = pf.mu_min
+            if last_exact is not None:  # exact, or refused (a refusal fails _part_friction_or_none)
+                assert pf.mu_min <= last_exact + TOL_MONOTONE, f"{where}: mu_min {pf.mu_min} > {last_exact}"
+            last_exact = pf.mu_min
 
 
 @pytest.mark.parametrize("n, seed, index", QUICK_SWEEP_PARTS)
@@ -202,7 +201,6 @@ def _check_against_brute(part, mech, start, fraction, where):
         return
     assert pf is not None, f"{where}: part_friction found no plan; the brute force one of length {brute.shortest}"
     assert pf.shortest_plan.tie_break_exact, f"{where}: the shortest plan's tie-breaks are not proven (beam)"
-    assert pf.exact, f"{where}: least_bottleneck stopped at its search limit"
     # (a) the shortest length.
     assert pf.shortest_plan.length == brute.shortest, where
     # (b) the least friction among the shortest plans.

@@ -227,6 +227,7 @@ def test_cli_help_has_examples(capsys):
         assert "Example" in capsys.readouterr().out
 
 
+@pytest.mark.slow  # over a second of Drake or a whole pipeline: CI runs it (README)
 def test_demo(tmp_path, capsys):
     out = tmp_path / "demo"
     status = main(["demo", "-o", str(out), "-q", "--no-simulate"])

@@ -41,6 +41,7 @@ def batch(tmp_path_factory):
     return src, out, status, json.loads(buf.getvalue())
 
 
+@pytest.mark.slow  # over a second of Drake or a whole pipeline: CI runs it (README)
 def test_batch_reports_every_part_and_the_bad_one_in_its_row(batch):
     src, out, status, d = batch
     rows = {r["file"]: r for r in d["rows"]}
@@ -57,6 +58,7 @@ def test_batch_reports_every_part_and_the_bad_one_in_its_row(batch):
     assert rows["pentagon_fig6.json"]["states"] == 10
 
 
+@pytest.mark.slow  # over a second of Drake or a whole pipeline: CI runs it (README)
 def test_batch_index_and_csv(batch):
     src, out, status, d = batch
     table = list(csv.DictReader(io.StringIO((out / "index.csv").read_text())))
@@ -74,6 +76,7 @@ def test_batch_index_and_csv(batch):
     assert "not valid JSON" in html
 
 
+@pytest.mark.slow  # over a second of Drake or a whole pipeline: CI runs it (README)
 def test_batch_rerun_skips_unchanged_and_redoes_changed(batch, tmp_path):
     src, out, status, d = batch
     work = tmp_path / "reports"
@@ -96,6 +99,7 @@ def test_batch_rerun_skips_unchanged_and_redoes_changed(batch, tmp_path):
     assert report["part"]["thickness"] == 7
 
 
+@pytest.mark.slow  # over a second of Drake or a whole pipeline: CI runs it (README)
 def test_batch_options_are_part_of_the_resume_key(batch, tmp_path, monkeypatch):
     # Count the reports made (a stub that fails at once keeps this fast): same options reuse
     # every row, other options redo every part.

@@ -179,6 +179,7 @@ def test_distinct_roll_maps_of_worked_examples_match_a_fine_scan(vertices):
     assert len(maps) == 7
 
 
+@pytest.mark.slow  # over a second of Drake or a whole pipeline: CI runs it (README)
 def test_distinct_roll_maps_match_a_fine_scan_on_random_parts():
     checked = 0
     for index in range(60):

@@ -97,6 +97,7 @@ def test_torn_last_line_is_dropped_and_recomputed(reference, tmp_path):
     assert len(_records(tmp_path, SMALL.seed)) == CHUNKS
 
 
+@pytest.mark.slow  # over a second of Drake or a whole pipeline: CI runs it (README)
 def test_killed_sweep_process_resumes(tmp_path):
     # A real interruption: SIGKILL a CLI sweep once it has written some chunks, then resume.
     args = [sys.executable, "-m", "squeezeroll.tools.cli", "figure7", "--samples", "1200", "--sizes", "12",

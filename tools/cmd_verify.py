@@ -132,7 +132,7 @@ def cmd_friction(args):
     if args.output:
         write_plan(pf.plan, args.output, mech)
     out = {"part": part.name, "units": part.units, "start": args.start, "margin": pf.margin,
-           "mu_min": pf.mu_min, "mu_min_shortest": pf.mu_min_shortest, "exact": pf.exact,
+           "mu_min": pf.mu_min, "mu_min_shortest": pf.mu_min_shortest,
            "plausible": plausible, "mu_limit": args.mu_limit,
            "plan": plan_to_dict(pf.plan, mech), "shortest_plan": plan_to_dict(pf.shortest_plan, mech)}
     if args.json:

@@ -40,8 +40,6 @@ class PartFriction:
     shortest_plan: object
     shortest_length: int
     margin: float
-    #: Always True: an inexact minimum is refused (kept for the JSON and the report).
-    exact: bool = True
 
 
 def friction_problem(part, mech, *, start="any", stroke=None, margin):
