@@ -31,6 +31,8 @@ from fractions import Fraction
 from flint import arb, ctx, fmpq
 
 ctx.prec = 128
+#: The certificates this checker reads (verify/certificate.py writes them).
+SCHEMA = "squeezeroll.certificate/2"
 #: The certificate's own numbers (margins, needs, thresholds, written in floating point) must
 #: agree with the rigorous ones to this fraction of X_rev or of the need.
 AGREE_REL = 1e-9
@@ -358,6 +360,9 @@ def _num(ball):
 
 def check(cert):
     """(exit status, lines) of a certificate dict: 0 VERIFIED, 1 refuted or undecided, 2 malformed."""
+    if not isinstance(cert, dict) or cert.get("schema") != SCHEMA or "evidence" not in cert:
+        got = cert.get("schema") if isinstance(cert, dict) else type(cert).__name__
+        return 2, [f"malformed certificate: not a {SCHEMA} with evidence; given schema {got!r}"]
     try:
         facts = Checker(cert).run()
     except Refuted as exc:
