@@ -36,9 +36,10 @@ class BottleneckPlan:
                             objective=tuple(objective), objective_values=[self.value])
 
 
-def least_bottleneck(problem, step_cost, max_sets=MAX_SETS, max_length=None):
+def least_bottleneck(problem, step_cost, max_sets=MAX_SETS, max_length=None, below=None):
     """The plan minimising the largest ``step_cost(positions, x) -> (C,)`` over its rolls, among
-    plans of at most ``max_length`` operations (None: any length).
+    plans of at most ``max_length`` operations (None: any length) whose every roll costs less
+    than ``below`` (None: no bound; a bound only prunes, so the answer is the same or None).
 
     Returns a BottleneckPlan, or None when no plan reaches one class within the stroke (and
     the length).  When ``max_sets`` sets were taken off the queue first, the BottleneckPlan has
@@ -50,7 +51,7 @@ def least_bottleneck(problem, step_cost, max_sets=MAX_SETS, max_length=None):
     best, parent, rows, heap = {}, {}, {}, []
 
     def push(row, value, length, prev, op):
-        if max_length is not None and length > max_length:
+        if max_length is not None and length > max_length or below is not None and value >= below:
             return
         # With a length bound a set is a node once per length (a cheaper but longer way to it
         # must not hide a dearer, shorter one).

@@ -147,6 +147,24 @@ class _Oracle:
     def plans(self, m):
         return self._get("any", m), self._get("among_shortest", m)
 
+    def any_below(self, m, v):
+        """True when some plan keeping margin m needs less than v (a search pruned at v)."""
+        return self._below("any", m, v, lambda p: any_length_need(p, self.part.units, below=v))
+
+    def shortest_below(self, m, v):
+        """True when some shortest plan keeping margin m needs less than v."""
+        return self._below("among_shortest", m, v,
+                           lambda p: shortest_need(p, self.length(m), self.part.units, below=v))
+
+    def _below(self, what, m, v, search):
+        if (what, m) in self.cache:
+            return self.cache[(what, m)].value < v
+        key = (what, m, v)
+        if key not in self.cache:
+            problem = friction_problem(self.part, self.mech, start=self.start, stroke=self.stroke, margin=m)
+            self.cache[key] = search(problem) is not None
+        return self.cache[key]
+
 
 def _bisect(holds, lo, hi, tol):
     """(a, b): a with holds(a) and b > a within tol (part units) with not holds(b), for a predicate
@@ -163,28 +181,29 @@ def _bisect(holds, lo, hi, tol):
     return lo, hi
 
 
-def _tops(f, lo, hi, levels, tol, upper):
+def _tops(f, below, lo, hi, levels, tol, upper):
     """Margins in [lo, hi] (descending, hi first) where a step of the non-decreasing function f
-    begins, going down: the top of each flat stretch and of each sloped one.  tol (part units)
-    is the margin below which f cannot tell two margins apart (round-off of the placed x); each
-    top t found below hi is bracketed to tol, and upper[t] gets a margin of the step above it."""
+    begins, going down: the top of each flat stretch and of each sloped one.  below(m, v) is
+    f(m) < v, answered more cheaply.  tol (part units) is the margin below which f cannot tell
+    two margins apart (round-off of the placed x); each top t found below hi is bracketed to
+    tol, and upper[t] gets a margin of the step above it."""
     tops, b = [hi], hi
     while True:
         v = f(b)
         lower = v * (1 - REL_CONTINUOUS)  # values within round-off of v are v
         if f(lo) >= lower:
             return tops
-        a, a_up = _bisect(lambda m: f(m) < lower, lo, b, tol)
+        a, a_up = _bisect(lambda m: below(m, lower), lo, b, tol)
         if b - a_up > tol:  # flat on [a_up, b]: the next step starts just below
             tops.append(a)
             upper[a] = a_up
             b = a
             continue
-        below = levels[levels < lower]
-        lam = below[-1] * (1 + REL_CONTINUOUS) if len(below) else -np.inf
+        under = levels[levels < lower]
+        lam = under[-1] * (1 + REL_CONTINUOUS) if len(under) else -np.inf
         if f(lo) > lam:
             return tops  # sloped all the way down to lo
-        c, c_up = _bisect(lambda m: f(m) <= lam, lo, b, tol)
+        c, c_up = _bisect(lambda m: below(m, lam), lo, b, tol)  # f <= the level (lam is just above it)
         jump = not _same(f(c_up), f(c))
         if jump or (c - tol >= lo and _same(f(c - tol), f(c))):
             tops.append(c)  # a jump, or a flat stretch begins at c
@@ -206,7 +225,7 @@ def friction_curve(part, mech, *, start="any", stroke=None):
     levels = np.unique(np.concatenate([table.side_before, table.side_after, [0.0]]))
 
     upper = {}  # cut -> a margin just above it (within tol), in the step above
-    cuts = set(_tops(oracle.any_length, resolution, top, levels, tol, upper))
+    cuts = set(_tops(oracle.any_length, oracle.any_below, resolution, top, levels, tol, upper))
     # The shortest length falls with the margin in steps; within each the minimum is monotone.
     hi = top
     while True:
@@ -215,7 +234,7 @@ def friction_curve(part, mech, *, start="any", stroke=None):
             lo = resolution
         else:
             hi_next, lo = _bisect(lambda m: oracle.length(m) < ell, resolution, hi, tol)
-        cuts.update(_tops(oracle.shortest, lo, hi, levels, tol, upper))
+        cuts.update(_tops(oracle.shortest, oracle.shortest_below, lo, hi, levels, tol, upper))
         if lo == resolution:
             break
         hi = hi_next

@@ -71,15 +71,17 @@ def shortest_plan(problem, units="part units"):
     return _exact(problem, least_bottleneck(problem, zero), "the shortest plan", problem.min_margin, units)
 
 
-def any_length_need(problem, units="part units"):
-    """The least-friction plan of any length (BottleneckPlan; None: no plan).  Exact or refused."""
-    return _exact(problem, least_bottleneck(problem, _need(problem)), "the minimum friction", problem.min_margin,
-                  units)
+def any_length_need(problem, units="part units", below=None):
+    """The least-friction plan of any length (BottleneckPlan; None: no plan, or none needing less
+    than ``below``).  Exact or refused."""
+    return _exact(problem, least_bottleneck(problem, _need(problem), below=below), "the minimum friction",
+                  problem.min_margin, units)
 
 
-def shortest_need(problem, length, units="part units"):
-    """The least-friction plan of at most ``length`` operations (BottleneckPlan).  Exact or refused."""
-    return _exact(problem, least_bottleneck(problem, _need(problem), max_length=length),
+def shortest_need(problem, length, units="part units", below=None):
+    """The least-friction plan of at most ``length`` operations (BottleneckPlan; None as above).
+    Exact or refused."""
+    return _exact(problem, least_bottleneck(problem, _need(problem), max_length=length, below=below),
                   "the minimum friction among the shortest plans", problem.min_margin, units)
 
 
