@@ -1,29 +1,26 @@
-"""An independent checker of squeezeroll certificates (``squeezeroll check CERT``).
+"""An independent checker of squeezeroll certificates (``squeezeroll check CERT``): it re-derives
+every claim from the hull's vertices, importing only the standard library and python-flint.
 
-It reads one certificate (JSON) and re-derives every claim from the hull's vertices, sharing no
-code with the rest of squeezeroll: it imports only the standard library and python-flint.
+Trusted: the vertices and each roll's x as written (floats are exact rationals); exact rational
+arithmetic; FLINT's ball arithmetic (``arb``, outward rounding, 128 bits); and the model: a
+rigid convex polygon between parallel jaws, the paper's quasi-static rolling without slip (a
+roll by x moves F = integral of the jaw distance d to F + x), a squeeze into the state whose
+basin holds the part, jaw positions as written, and the two-force need |cot beta|.
 
-What it trusts: the hull vertices and each roll's x as written (binary floats, taken as exact
-rationals); exact rational arithmetic (``fractions``); FLINT's ball arithmetic (``arb``, rigorous
-outward rounding, 128 bits) for angles, square roots and their sums; and the model the
-certificate states: a rigid convex polygon between two parallel jaws, the paper's
-quasi-static rolling without slip (a roll by x moves F = integral of the jaw distance d from
-F to F + x), each roll ended by a squeeze into the state whose basin holds the part, jaw
-positions as written, and the two-force friction need |cot beta| (no gravity, adhesion or
-preload: those parts of a certificate are the Drake program's, not checked here).
-
-Derived, in order: the hull is strictly convex and counter-clockwise from its smallest (x, y);
-the edge orientations, sorted and grouped exactly (parallel edges flat at once); each contact
-phase's lower and upper vertex (the extremes mid-phase); states and maxima of d from exact
-signs; F at every phase end and maximum (sums of rationals over square roots); the replay of
-the plan from every start, each roll's phases, end state and cell from every orientation
-before it, checked against the evidence; the final set is a state and its pi twin (larger
-symmetry is never exact in floating point, so it is named undecided); every roll keeps a
-positive margin (and the required one); the need at every phase end and roll end is at most
-the certificate's mu.  Every comparison is an exact sign or a decided comparison of balls; a
-comparison the balls cannot decide is named, never guessed, so VERIFIED is a proof.
+Derived: the hull is strictly convex, counter-clockwise, turning once, from its smallest (x, y),
+and made of the part's vertices (whose sha256 is the part's); the edge orientations, sorted and
+grouped exactly; each phase's contact vertices; states and maxima of d from exact signs; F as
+sums of rationals over square roots; the replay from every start, each roll's phases, end state
+and cell (against the evidence); the final set is a state and its pi twin (symmetry within a
+tolerance is never exact, so it is undecided); every roll keeps a positive (and the required)
+margin; the need at every phase end and roll end is at most mu.  A comparison the balls cannot
+decide is named, never guessed, so VERIFIED is a proof, with one exception said in words: with
+gravity or adhesion the need is the Drake program's, whose recorded contact forces are checked
+(in the cones, holding the part) at the recorded configurations only.  The plan file's records
+and the sampled vertex tolerance are certify's; a certificate not certified is never VERIFIED.
 """
 import functools
+import hashlib
 import json
 import sys
 from fractions import Fraction
@@ -33,15 +30,16 @@ from flint import arb, ctx, fmpq
 ctx.prec = 128
 #: The certificates this checker reads (verify/certificate.py writes them).
 SCHEMA = "squeezeroll.certificate/2"
-#: The certificate's own numbers (margins, needs, thresholds, written in floating point) must
-#: agree with the rigorous ones to this fraction of X_rev or of the need.
-AGREE_REL = 1e-9
-
-
-def Q(value):
-    """A float (or int) as the exact rational it is."""
-    f = Fraction(value)
-    return fmpq(f.numerator, f.denominator)
+#: The certificate's own numbers (margins, thresholds, basins, written in floating point) must
+#: agree with the rigorous ones to this fraction of X_rev (their round-off is near 1e-15).
+AGREE_REL = 1e-11
+#: squeezeroll takes edge orientations closer than 1e-9 rad as one (parallel edges); nearer than
+#: this the certificate's model and the exact hull may differ, so the checker does not decide.
+NEAR_PARALLEL_RAD = 1e-8
+#: Recorded contact forces hold the part to this fraction of the largest force (a solver's).
+FORCE_REL = 1e-9
+#: Rolls longer than this many turns are beyond any plan squeezeroll makes; not checked.
+MAX_TURNS = 4
 
 
 class Refuted(Exception):
@@ -52,6 +50,11 @@ class Undecided(Exception):
     """A claim this checker cannot decide (exit 1, named)."""
 
 
+def Q(value):
+    """A float (or int) as the exact rational it is."""
+    return fmpq(*Fraction(value).as_integer_ratio())
+
+
 def _cross(a, b):
     return a[0] * b[1] - a[1] * b[0]
 
@@ -59,27 +62,20 @@ def _cross(a, b):
 def _lt(a, b, what):
     """a < b for balls (or rationals), decided, else Undecided naming ``what``."""
     a, b = arb(a), arb(b)
-    if a < b:
-        return True
-    if a >= b:
-        return False
+    if a < b or a >= b:
+        return a < b
     raise Undecided(f"{what} ({a} against {b})")
-
-
-def _half(w):
-    return 0 if w[1] > 0 or (w[1] == 0 and w[0] > 0) else 1
 
 
 def _arg_cmp(u, v):
     """Exact order of the arguments in [0, 2 pi) of two vectors (0: the same direction)."""
-    if _half(u) != _half(v):
-        return _half(u) - _half(v)
+    half_u, half_v = (0 if w[1] > 0 or (w[1] == 0 and w[0] > 0) else 1 for w in (u, v))
     c = _cross(u, v)
-    return -1 if c > 0 else (1 if c < 0 else 0)
+    return half_u - half_v if half_u != half_v else (-1 if c > 0 else (1 if c < 0 else 0))
 
 
 def _agree(said, true, scale, what):
-    if abs(arb(said) - true).mid() > AGREE_REL * float(scale):
+    if not abs(arb(said) - true).mid() <= AGREE_REL * float(scale):  # (NaN fails too)
         raise Refuted(f"{what}: the certificate says {said}, the checker derives {true}")
 
 
@@ -93,10 +89,10 @@ class Hull:
         n = len(V)
         if n < 3 or min(range(n), key=lambda i: V[i]) != 0:
             raise Refuted("the hull needs 3 or more vertices, vertex 0 the one with the smallest x, then y")
-        for i in range(n):
-            a, b, c = V[i], V[(i + 1) % n], V[(i + 2) % n]
-            if _cross((b[0] - a[0], b[1] - a[1]), (c[0] - b[0], c[1] - b[1])) <= 0:
-                raise Refuted(f"the hull is not strictly convex and counter-clockwise at vertex {(i + 1) % n}")
+        E = [(V[(i + 1) % n][0] - V[i][0], V[(i + 1) % n][1] - V[i][1]) for i in range(n)]
+        wraps = sum(_arg_cmp(E[(i + 1) % n], E[i]) < 0 for i in range(n))  # a simple polygon turns once
+        if any(_cross(E[i], E[(i + 1) % n]) <= 0 for i in range(n)) or wraps != 1:
+            raise Refuted("the hull is not a strictly convex, counter-clockwise polygon turning once")
         self.V, self.n = V, n
         # [e, j]: R(theta) u points along +x for u = edge e (j = 0) or its opposite (j = 1), so
         # theta is the argument of g = (u_x, -u_y).
@@ -115,6 +111,11 @@ class Hull:
         self.K = K = len(self.g)
         self.label = [[d[0], 0] if 0 in d else [d[1], 1] for d in jaws]
         theta = [self._theta(g) for g in self.g] + [self._theta(self.g[0]) + 2 * arb.pi()]
+        for k in range(K):
+            if not theta[k + 1] - theta[k] > NEAR_PARALLEL_RAD:
+                raise Undecided(f"the edge orientations {self.label[k]} and {self.label[(k + 1) % K]} lie within "
+                                f"{NEAR_PARALLEL_RAD:g} rad: the certificate's model takes such edges as parallel, "
+                                f"the exact hull does not")
         self.LU, self.w = [], []
         for k in range(K):
             mid = (theta[k] + theta[k + 1]) / 2
@@ -155,21 +156,19 @@ class Hull:
         (gx, gy), (wx, wy) = self.g[k], self.w[p]
         return arb(gx * wx - gy * wy) / arb(gx * gx + gy * gy).sqrt()
 
-    def position(self, k, q):
-        """F of group k lifted by q periods."""
-        return self.F[k] + q * self.X_rev
-
     def roll(self, k0, x):
         """(end position Y, phases passed, two-force needs) of a roll by x (exact) from group k0: the
         needs are the largest |cot beta| at the start and the phase ends inside, and at the end."""
         K, Y = self.K, self.F[k0] + arb(x)
         forward = x > 0
+        if abs(arb(x)) > MAX_TURNS * self.X_rev:
+            raise Undecided(f"a roll by {float(x):g}: longer than {MAX_TURNS} turns, beyond any plan")
         k, q = k0, 0
         phases = [k0 if forward else (k0 - 1) % K]
         need = arb(abs(self.cot_after[k0] if forward else self.cot_before[k0]))
         while True:
             nk, nq = ((k + 1) % K, q + (k + 1 == K)) if forward else ((k - 1) % K, q - (k == 0))
-            pos = self.position(nk, nq)
+            pos = self.F[nk] + nq * self.X_rev
             if not (_lt(pos, Y, "where a roll ends against an edge orientation") if forward
                     else _lt(Y, pos, "where a roll ends against an edge orientation")):
                 break
@@ -180,40 +179,39 @@ class Hull:
         start, sq = (k, q) if forward else (nk, nq)  # the group where phase p begins
         wx, wy = self.w[p]
         wn = arb(wx * wx + wy * wy).sqrt()
-        c = (self.wcos(start, p) - (Y - self.position(start, sq))) / wn  # cos beta at the roll's end
+        c = (self.wcos(start, p) - (Y - self.F[start] - sq * self.X_rev)) / wn  # cos beta at the roll's end
         end = abs(c) / (1 - c * c).sqrt()
         return Y, [self.LU[i] for i in phases], (need, end)
 
 
 class Checker:
     def __init__(self, cert):
-        self.cert, self.ev = cert, cert["evidence"]
+        self.cert, self.ev, part = cert, cert["evidence"], cert["part"]
         self.ops, self.start = cert["plan"]["operations"], cert["plan"]["start"]
-        h = self.h = Hull(cert["part"]["hull"])
+        text = json.dumps({"units": part["units"], "vertices": part["vertices"]}, separators=(",", ":"))
+        if hashlib.sha256(text.encode()).hexdigest() != part["sha256"] or \
+                any(v not in part["vertices"] for v in part["hull"]):
+            raise Refuted("the hull is not made of the part's vertices, or the part's sha256 is not theirs")
+        h = self.h = Hull(part["hull"])
         self.m = len(h.states)
         if self.ev["states"] != [h.label[k] for k in h.states]:
             raise Refuted(f"the evidence's states {self.ev['states']} are not the hull's "
                           f"{[h.label[k] for k in h.states]}")
         # Basin of state i: between the maxima just below and just above it (lifted).
-        mx = sorted(h.maxima, key=lambda km: km[1].mid())
+        mx = [f for _, f in sorted(h.maxima, key=lambda km: km[1].mid())]
         self.basins = []
         for i, k in enumerate(h.states):
-            below = [j for j, (_, f) in enumerate(mx) if _lt(f, h.F[k], "a maximum of d against a state")]
-            if below:
+            below = [j for j, f in enumerate(mx) if _lt(f, h.F[k], "a maximum of d against a state")]
+            if below:  # else below the first maximum: the basin wraps from the last one, a period down
                 j = below[-1]
-                lo = mx[j][1]
-                hi = mx[j + 1][1] if j + 1 < len(mx) else mx[0][1] + h.X_rev
-            else:  # below the first maximum: the basin wraps from the last one, a period down
-                j, lo, hi = len(mx) - 1, mx[-1][1] - h.X_rev, mx[0][1]
+                lo, hi = mx[j], mx[j + 1] if j + 1 < len(mx) else mx[0] + h.X_rev
+            else:
+                j, lo, hi = len(mx) - 1, mx[-1] - h.X_rev, mx[0]
             if not _lt(h.F[k], hi, "a state against a maximum of d"):
                 raise Refuted(f"state {i} has no maximum of d above it in its basin")
             self.basins.append((j, lo, hi))
         if sorted(b[0] for b in self.basins) != list(range(self.m)):
             raise Refuted("each basin of d must hold exactly one state")
-        for i, (lo, hi) in enumerate(self.ev["basins"]):
-            _, blo, bhi = self.basins[i]
-            _agree(lo, blo - h.F[h.states[i]], h.X_rev.mid(), f"the basin of state {i} (below)")
-            _agree(hi, bhi - h.F[h.states[i]], h.X_rev.mid(), f"the basin of state {i} (above)")
 
     def basin_of(self, Y):
         """(state, distance down to the maximum below, up to the one above) of position Y."""
@@ -228,6 +226,11 @@ class Checker:
 
     def run(self):
         h, cert, ev = self.h, self.cert, self.ev
+        if len(ev["basins"]) != self.m:
+            raise Refuted(f"the evidence has {len(ev['basins'])} basins for {self.m} states")
+        for i, ((lo, hi), (_, blo, bhi)) in enumerate(zip(ev["basins"], self.basins)):
+            _agree(lo, blo - h.F[h.states[i]], h.X_rev.mid(), f"the basin of state {i} (below)")
+            _agree(hi, bhi - h.F[h.states[i]], h.X_rev.mid(), f"the basin of state {i} (above)")
         if len(ev["operations"]) != len(self.ops):
             raise Refuted("the evidence has another number of operations than the plan")
         if self.start == "edges":
@@ -238,8 +241,11 @@ class Checker:
             raise Refuted("a plan for start 'any' must begin with the grasp squeeze")
         margin, needs, sets = None, [], []
         for i, (op, eop) in enumerate(zip(self.ops, ev["operations"]), start=1):
-            if op["op"] == "squeeze":
-                after = set(range(self.m)) if current is None else {self._squeeze(k) for _, k in current}
+            if eop.get("op") != op["op"]:
+                raise Refuted(f"operation {i}: the evidence is for a {eop.get('op')}, the plan has a {op['op']}")
+            if op["op"] == "squeeze":  # a set of states stays; an edge orientation goes to its basin's state
+                after = set(range(self.m)) if current is None else \
+                    {k if kind == "state" else self._squeeze(k) for kind, k in current}
             else:
                 if eop.get("x") != op["x"] or len(eop["from"]) != len(current):
                     raise Refuted(f"operation {i}: the evidence is for another roll or other orientations")
@@ -270,7 +276,11 @@ class Checker:
             if not all(k in h.states for k in range(h.K)):
                 raise Refuted("a plan with no operation starts in unstable edge orientations")
             sets.append(sorted(h.states.index(k) for k in range(h.K)))
-        return [self._goal(sets[-1]), *self._margin(margin), *self._friction(needs)]
+        facts = [self._goal(sets[-1]), *self._margin(margin), *self._friction(needs)]
+        if not cert["certified"]:
+            raise Undecided(f"the certificate itself is not certified, for what this checker does not check (the "
+                            f"plan's records, sampled tolerance): {'; '.join(cert['reasons'][:2])}")
+        return facts
 
     def _squeeze(self, k):
         """The state a squeeze takes group k to: itself when stable, else the basin holding it."""
@@ -314,7 +324,6 @@ class Checker:
                 raise Undecided(f"whether the roll at {what} needs at most mu = {mu} (it needs {need})")
         return [f"no roll needs more than mu = {mu} (it needs at most {_num(worst.upper())}, two-force model)"]
 
-
     def _forces_at_points(self, mu):
         """With gravity or adhesion the need is the Drake program's: check its recorded forces
         (inside the cones, in equilibrium with gravity and the preload) at each configuration."""
@@ -336,21 +345,20 @@ def _forces_hold(rec, mu, what):
     """Cones |f.t| <= mu (f.n + adhesion), force and moment balance with gravity, the preload."""
     f = [[arb(c) for c in v] for v in rec["f_C_W"]]
     p = [[arb(c) for c in v] for v in rec["p_WC"]]
-    scale = max([abs(float(c)) for v in rec["f_C_W"] for c in v] + [rec["preload"]])
-    size = max([abs(float(c)) for v in rec["p_WC"] for c in v] + [1e-300])
-    if rec["mu"] != mu:
-        raise Refuted(f"{what}: forces recorded at mu = {rec['mu']}, not {mu}")
+    scale, size = (max([abs(float(c)) for v in rec[key] for c in v] + [1e-300]) for key in ("f_C_W", "p_WC"))
+    if rec["mu"] != mu or rec["preload"] <= 0:
+        raise Refuted(f"{what}: forces recorded at mu = {rec['mu']} (not {mu}) or preload {rec['preload']}")
     for fi, n, t, a in zip(f, rec["n_W"], rec["t_W"], rec["adhesion"]):
         fn = fi[0] * arb(n[0]) + fi[1] * arb(n[1])
         ft = fi[0] * arb(t[0]) + fi[1] * arb(t[1])
-        if not abs(ft) <= arb(mu) * (fn + arb(a)) + AGREE_REL * scale:
+        if not abs(ft) <= arb(mu) * (fn + arb(a)) + FORCE_REL * scale:
             raise Refuted(f"{what}: a contact force leaves its friction cone")
     g, cm = [arb(c) for c in rec["f_gravity_W"]], [arb(c) for c in rec["p_Wcm"]]
     residual = [sum((fi[k] for fi in f), arb(0)) + g[k] for k in (0, 1)]
     moment = sum((pi[0] * fi[1] - pi[1] * fi[0] for pi, fi in zip(p, f)), arb(0)) + cm[0] * g[1] - cm[1] * g[0]
     lower = sum((fi[1] for fi, low in zip(f, rec["lower"]) if low), arb(0)) - arb(rec["preload"])
     for r, s in ((residual[0], scale), (residual[1], scale), (moment, scale * size), (lower, scale)):
-        if not abs(r) <= AGREE_REL * s:
+        if not abs(r) <= FORCE_REL * s:
             raise Refuted(f"{what}: the recorded forces do not hold the part (residual {r})")
 
 
@@ -369,23 +377,21 @@ def check(cert):
         return 1, [f"REFUTED: {exc}"]
     except Undecided as exc:
         return 1, [f"UNDECIDED: {exc}"]
-    except (KeyError, TypeError, IndexError, ValueError, ZeroDivisionError) as exc:
+    except (KeyError, TypeError, IndexError, ValueError, ZeroDivisionError, OverflowError) as exc:
         return 2, [f"malformed certificate: {type(exc).__name__} {exc}"]
     return 0, ["VERIFIED"] + [f"  - {f}" for f in facts]
 
 
 def main(argv=None):
     """``squeezeroll check CERT``."""
-    argv = sys.argv[1:] if argv is None else argv
     try:
-        with open(argv[0]) as fh:
+        with open((sys.argv[1:] if argv is None else argv)[0]) as fh:
             cert = json.load(fh)
     except (OSError, IndexError, ValueError) as exc:
         print(f"squeezeroll check: error: cannot read the certificate ({exc})", file=sys.stderr)
         return 2
     status, lines = check(cert)
-    print("\n".join(lines))
-    return status
+    return print("\n".join(lines)) or status
 
 
 if __name__ == "__main__":  # python -m squeezeroll.verify.checker CERT: the checker alone

@@ -1,0 +1,1060 @@
+"""verify/checker.py, the independent certificate checker, against verify/certify.py and against
+certificates edited by hand.
+
+What is derived here, and from what:
+
+- Agreement: for asymmetric parts (certify's mechanical_symmetry_order == 2) the checker says
+  VERIFIED exactly when certify says ``certified``; a certificate that fails on friction alone
+  is REFUTED by a line naming "needs mu".  For parts the tool treats as symmetric (order > 2)
+  the checker proves only a state and its pi twin, so it must say UNDECIDED.  certify's friction
+  is the Drake bound, which exceeds the exact two-force need by ~1e-6 relative
+  (tests/test_certify.py TOL_MU), so an mu_available within MU_GAP_REL of certify's need is left
+  out of the agreement (counted, never met by the fixed MUS in practice).
+- Mutants: a certificate edited so that one of its claims or its evidence is false must be
+  refused (exit 1 or 2, never 0, never an exception); one missing a field the checker needs is
+  malformed (2).  Where an edit keeps the evidence consistent (operations dropped, duplicated or
+  swapped in the plan, the evidence and the replay alike) the truth is certify's certificate of
+  the edited plan: the mutant must be refused unless its claims are that certificate's and it
+  holds.
+- Hard floating-point cases: nearly parallel edges, rolls 1e-9 X_rev from a threshold, parts
+  at 1e6 and 1e-6 scale: the checker VERIFIES (then certify certified) or says UNDECIDED, and
+  REFUTES only where the truth is a refutation.  The truth in exact arithmetic is the checker's
+  own derivation applied to consistent evidence (``_forge``, built from the checker's Hull and
+  Checker): it tells whether the plan orients the exact hull, whatever the tool's evidence says.
+- The CLI exit codes, the checker's independence (imports, size), and known values from
+  CONVENTIONS.md (trapezoid need 13/9, rectangle need 3, X_rev, thresholds).
+
+Default run: ~60 agreement plans and two mutated bases; ``-m slow`` runs 1000+ plans and 300+
+mutants.  Nothing is written to the repository (files go to pytest's tmp_path).
+"""
+import ast
+import copy
+import dataclasses
+import functools
+import hashlib
+import json
+import math
+import signal
+import sys
+from collections import Counter
+from fractions import Fraction
+from pathlib import Path
+
+import numpy as np
+import pytest
+from flint import arb, fmpq
+
+from squeezeroll.models.drake_scene import build_scene
+from squeezeroll.models.mechanics import Mechanics
+from squeezeroll.models.part import load_part, make_part
+from squeezeroll.models.random_part import random_polygon
+from squeezeroll.planner.operations import Roll, Squeeze
+from squeezeroll.planner.plan import make_plan
+from squeezeroll.planner.replay import replay, start_orientations
+from squeezeroll.tools.cli import main as cli_main
+from squeezeroll.verify import checker
+from squeezeroll.verify.certify import CertifyConfig, certify
+
+from shapes import regular, rot
+
+ROOT = Path(__file__).resolve().parents[1]
+PARTS = ROOT / "models" / "parts"
+CHECKER_PY = ROOT / "verify" / "checker.py"
+BUNDLED = tuple(sorted(p.stem for p in PARTS.glob("*.json")))
+STARTS = ("any", "edges")
+ROLL_SETS = ("exact", "paper")
+COMBOS = tuple((s, r) for s in STARTS for r in ROLL_SETS)
+SEED = 0
+
+#: mu_available values of the agreement plans: with the needs of random parts (~0.4 to ~4) some
+#: lie below a plan's need and some above.
+MUS = (0.6, 1.1, 1.9, 5.0)
+#: certify's need (Drake) and the exact two-force need differ by ~1e-6 relative; closer than
+#: this an mu_available is not used to compare verdicts.
+MU_GAP_REL = 1e-4
+#: mu of the mutated bases: above every base's need.
+BASE_MU = 5.0
+#: The checker's own agreement tolerance for the certificate's floating-point numbers is
+#: checker.AGREE_REL x X_rev; mutants move numbers by EDIT_REL x X_rev, far beyond it.
+EDIT_REL = 1e-6
+#: A roll "within 1e-9 of a threshold" (fraction of X_rev), as the hard cases ask.
+NEAR_REL = 1e-9
+#: The checker's printed numbers carry 9 significant digits.
+PRINTED_REL = 1e-8
+#: The checker's balls carry 128 bits; known rationals are met to this.
+BALL_TOL = 1e-25
+#: Seconds a single check may take: an ordinary certificate takes milliseconds.
+CHECK_SECONDS = 5
+
+
+# --------------------------------------------------------------------------- parts and certificates
+def _vertices(key):
+    kind = key[0]
+    if kind == "random":  # ("random", n, index)
+        return random_polygon(key[1], SEED, key[2])
+    if kind == "regular":  # ("regular", k, turn)
+        return regular(key[1]) @ rot(key[2]).T
+    if kind == "given":  # ("given", name, vertices as tuples)
+        return np.array(key[2], dtype=float)
+    raise ValueError(key)
+
+
+@functools.lru_cache(maxsize=24)
+def _part(key):
+    """(Part, Mechanics, scene) of a part key: ("bundled", stem) or a _vertices key."""
+    part = load_part(PARTS / f"{key[1]}.json") if key[0] == "bundled" else \
+        make_part(_vertices(key), units="um", name="-".join(map(str, key[:2])))
+    return part, Mechanics(part.hull), build_scene(part=part)
+
+
+@functools.lru_cache(maxsize=64)
+def _plan(key, start, roll_set):
+    part, mech, _ = _part(key)
+    return make_plan(part, start=start, roll_set=roll_set, mech=mech)
+
+
+def _roundtrip(data):
+    return json.loads(json.dumps(data))
+
+
+def _certify(key, plan, mu):
+    """(certificate dict as read back from JSON, the Certificate) of ``plan`` at ``mu``."""
+    part, mech, scene = _part(key)
+    c = certify(plan, mech, CertifyConfig(mu_available=mu), scene=scene)
+    return _roundtrip(c.to_dict()), c
+
+
+@functools.lru_cache(maxsize=64)
+def _cert_cached(key, start, roll_set, mu):
+    return _certify(key, _plan(key, start, roll_set), mu)
+
+
+def _cert(key, start="any", roll_set="exact", mu=BASE_MU):
+    d, c = _cert_cached(key, start, roll_set, mu)
+    return copy.deepcopy(d), c
+
+
+def _check(d):
+    """checker.check of a deep copy read back from JSON; an exception is the test's failure."""
+    return checker.check(_roundtrip(copy.deepcopy(d)))
+
+
+def _x_rev(d):
+    """X_rev of a certificate's hull (2 x perimeter, CONVENTIONS.md), float."""
+    h = np.asarray(d["part"]["hull"], dtype=float)
+    return 2.0 * float(np.linalg.norm(np.roll(h, -1, axis=0) - h, axis=1).sum())
+
+
+def _size(d):
+    h = np.asarray(d["part"]["hull"], dtype=float)
+    return float(np.ptp(h, axis=0).max())
+
+
+# --------------------------------------------------------------------------- the exact truth
+#: verify/certificate.py SCHEMA_ID, which the checker requires.
+CERT_SCHEMA = "squeezeroll.certificate/2"
+
+
+def _forge(hull, ops, start="any", mu=None):
+    """A certificate for ``hull`` and ``ops`` whose evidence is exactly what the checker derives
+    (its Hull, Checker basins, basin_of, _squeeze and Hull.roll): consistent by construction, so
+    checking it judges only the hull and the plan itself in exact arithmetic."""
+    h = checker.Hull(hull)
+    vertices = [list(map(float, v)) for v in hull]
+    text = json.dumps({"units": "um", "vertices": vertices}, separators=(",", ":"))
+    d = {"schema": CERT_SCHEMA, "plan": {"start": start, "operations": ops}, "certified": True, "reasons": [],
+         "part": {"hull": vertices, "vertices": vertices, "units": "um",
+                  "sha256": hashlib.sha256(text.encode()).hexdigest()},
+         "evidence": {"states": [h.label[k] for k in h.states], "basins": [], "operations": [], "goal_states": []},
+         "replay": {"sets": []}, "final_states": [], "jaw_error_margin": None, "mu_available": mu,
+         "margin_required": None, "config": CertifyConfig(mu_available=mu).to_dict(), "rolls": []}
+    ch = checker.Checker(d)
+    d["evidence"]["basins"] = [[float((lo - h.F[k]).mid()), float((hi - h.F[k]).mid())]
+                               for (_, lo, hi), k in zip(ch.basins, h.states)]
+    current, margin = ([("edge", k) for k in range(h.K)] if start == "edges" else None), None
+    for op in ops:
+        if op["op"] == "squeeze":
+            after = set(range(ch.m)) if current is None else \
+                {k if kind == "state" else ch._squeeze(k) for kind, k in current}
+            d["evidence"]["operations"].append({"op": "squeeze"})
+        else:
+            entry, after = {"op": "roll", "x": op["x"], "from": []}, set()
+            for kind, idx in current:
+                Y, phases, _ = h.roll(h.states[idx] if kind == "state" else idx, checker.Q(op["x"]))
+                t, down, up = ch.basin_of(Y)
+                down, up = float(down.mid()), float(up.mid())
+                entry["from"].append({"from": idx if kind == "state" else h.label[idx], "phases": phases,
+                                      "cell": [op["x"] - down, op["x"] + up], "end_state": t})
+                margin = min(down, up) if margin is None else min(margin, down, up)
+                after.add(t)
+            d["evidence"]["operations"].append(entry)
+        current = [("state", s) for s in sorted(after)]
+        d["replay"]["sets"].append(sorted(after))
+    final = d["replay"]["sets"][-1] if ops else sorted(range(ch.m))
+    d["final_states"], d["evidence"]["goal_states"], d["jaw_error_margin"] = final, list(final), margin
+    return d
+
+
+def _exact_truth(d):
+    """(status, first line) of the plan of certificate ``d`` with evidence the checker derives for
+    its hull: does the plan orient the exact hull, whatever the tool's evidence says?"""
+    ops = [{k: v for k, v in op.items() if k != "cell"} for op in d["plan"]["operations"]]
+    try:
+        forged = _forge(d["part"]["hull"], ops, d["plan"]["start"], d["mu_available"])
+    except (checker.Refuted, checker.Undecided) as exc:
+        return 1, f"{type(exc).__name__}: {exc}"
+    status, lines = _check(forged)
+    assert status != 2, f"the forged certificate is malformed: {lines}"
+    return status, lines[0]
+
+
+# --------------------------------------------------------------------------- 1. agreement
+def _agreement_problem(key, start, roll_set, mu, tally):
+    """None when the checker's verdict on certify's certificate of this plan is the one required,
+    else a line saying what went wrong.  ``tally`` counts the outcomes."""
+    label = f"{key} start={start} rolls={roll_set} mu={mu}"
+    d, c = _certify(key, _plan(key, start, roll_set), mu)
+    try:
+        status, lines = _check(d)
+    except Exception as exc:  # noqa: BLE001 - a crash is a wrong verdict
+        return f"{label}: the checker raised {type(exc).__name__}: {exc}"
+    g = d["mechanical_symmetry_order"]
+    if g > 2:
+        tally["symmetric"] += 1
+        if status != 1 or not lines[0].startswith("UNDECIDED"):
+            return f"{label}: {g}-fold symmetric part (certified={c.certified}), the checker says {lines[0][:300]}"
+        return None
+    need = c.mu_required or 0.0
+    if need > 0 and abs(mu - need) <= MU_GAP_REL * need:
+        tally["mu too near the need"] += 1
+        return None
+    friction_only = not c.friction.holds and c.orients.holds and c.records.holds
+    tally["certified" if c.certified else ("friction fails" if friction_only else "other failure")] += 1
+    if status == 2:
+        return f"{label}: the checker calls certify's certificate malformed: {lines[0][:300]}"
+    if (status == 0) != c.certified:
+        return f"{label}: certified={c.certified} ({c.reasons[:2]}), the checker says {lines[0][:300]}"
+    if friction_only and not (lines[0].startswith("REFUTED") and "needs mu" in lines[0]):
+        return f"{label}: friction fails (need {need:.6g} > {mu}), the checker says {lines[0][:300]}"
+    tally["agree"] += 1
+    return None
+
+
+def _random_keys(indices):
+    return [("random", n, i) for i in indices for n in range(3, 13)]
+
+
+SYMMETRIC_KEYS = [("regular", 3, 0.0), ("regular", 4, 0.0), ("regular", 5, 0.3), ("regular", 6, 0.0),
+                  ("regular", 6, 0.3), ("regular", 8, 0.0), ("given", "square", ((0, 0), (1, 0), (1, 1), (0, 1)))]
+
+
+def _run_agreement(keys, combos, tally):
+    problems, count = [], 0
+    for key in keys:
+        for start, roll_set in combos:
+            mu = MUS[(count + sum(map(ord, str(key)))) % len(MUS)]
+            count += 1
+            p = _agreement_problem(key, start, roll_set, mu, tally)
+            if p:
+                problems.append(p)
+    return count, problems
+
+
+def test_agreement_on_random_and_bundled_parts():
+    # Default subset: one random part of each n = 3..12 and every bundled part, all four
+    # conventions (60 plans).
+    tally = Counter()
+    count, problems = _run_agreement(_random_keys([0]) + [("bundled", b) for b in BUNDLED], COMBOS, tally)
+    print(f"\n{count} plans: {dict(tally)}")
+    assert count >= 60
+    assert tally["friction fails"] > 0 and tally["certified"] > 0  # the MUS straddle the needs
+    assert not problems, "\n".join(problems)
+
+
+def test_symmetric_parts_are_undecided():
+    # The checker proves a state and its pi twin only: a symmetric part's goal (more states) is
+    # named undecided, never VERIFIED and never REFUTED when certify certified it.
+    tally = Counter()
+    count, problems = _run_agreement(SYMMETRIC_KEYS, [("any", "exact"), ("edges", "exact")], tally)
+    assert tally["symmetric"] == count
+    assert not problems, "\n".join(problems)
+
+
+@pytest.mark.slow
+def test_agreement_on_1000_plans():
+    tally = Counter()
+    keys = _random_keys(range(25)) + [("bundled", b) for b in BUNDLED]
+    count, problems = _run_agreement(keys, COMBOS, tally)
+    print(f"\n{count} plans: {dict(tally)}")
+    assert count >= 1000
+    assert tally["friction fails"] > 0 and tally["certified"] > 0
+    assert tally["mu too near the need"] <= count // 100
+    assert not problems, f"{len(problems)} of {count}:\n" + "\n".join(problems[:40])
+
+
+# --------------------------------------------------------------------------- 2. mutants
+REFUSE, MALFORMED, FRICTION = "refuse", "malformed", "friction"
+
+
+def _ops(d):
+    return d["plan"]["operations"], d["evidence"]["operations"]
+
+
+def _rolls(d):
+    return [i for i, op in enumerate(d["plan"]["operations"]) if op["op"] == "roll"]
+
+
+def _set_x(d, i, x):
+    """The roll at operation i by x, in the plan and in the evidence alike."""
+    d["plan"]["operations"][i]["x"] = x
+    d["evidence"]["operations"][i]["x"] = x
+    return d
+
+
+def _edited(d, edit):
+    out = copy.deepcopy(d)
+    edit(out)
+    return out
+
+
+def _delete(path):
+    def edit(d):
+        node = d
+        for k in path[:-1]:
+            node = node[k]
+        del node[path[-1]]
+    return edit
+
+
+def _mutants_x(d):
+    X = _x_rev(d)
+    out = []
+    for i in _rolls(d):
+        x = d["plan"]["operations"][i]["x"]
+        for e in d["evidence"]["operations"][i]["from"][:2]:
+            lo, hi = e["cell"]
+            out += [(f"op {i + 1}: x into the cell above", _set_x(copy.deepcopy(d), i, hi + 1e-3 * X), REFUSE),
+                    (f"op {i + 1}: x into the cell below", _set_x(copy.deepcopy(d), i, lo - 1e-3 * X), REFUSE),
+                    (f"op {i + 1}: x onto the upper threshold", _set_x(copy.deepcopy(d), i, hi), REFUSE),
+                    (f"op {i + 1}: x onto the lower threshold", _set_x(copy.deepcopy(d), i, lo), REFUSE),
+                    (f"op {i + 1}: x one ulp past the upper threshold",
+                     _set_x(copy.deepcopy(d), i, math.nextafter(hi, math.inf)), REFUSE)]
+        out += [(f"op {i + 1}: x negated", _set_x(copy.deepcopy(d), i, -x), REFUSE),
+                (f"op {i + 1}: x + X_rev/2 (the pi twin)", _set_x(copy.deepcopy(d), i, x + X / 2), REFUSE),
+                (f"op {i + 1}: x changed in the plan only",
+                 _edited(d, lambda c, i=i, x=x: c["plan"]["operations"][i].update(x=x * (1 + 1e-12))), REFUSE)]
+    return out
+
+
+def _mutants_operations(d):
+    """Plan operations dropped, duplicated, swapped while the evidence is left alone."""
+    n = len(d["plan"]["operations"])
+    out = []
+    for j in range(n):
+        out.append((f"op {j + 1} dropped from the plan",
+                    _edited(d, lambda c, j=j: c["plan"]["operations"].pop(j)), REFUSE))
+        out.append((f"op {j + 1} duplicated in the plan",
+                    _edited(d, lambda c, j=j: c["plan"]["operations"].insert(j, copy.deepcopy(c["plan"]["operations"][j]))),
+                    REFUSE))
+    for j in range(n - 1):
+        def swap(c, j=j):
+            ops = c["plan"]["operations"]
+            ops[j], ops[j + 1] = ops[j + 1], ops[j]
+        if d["plan"]["operations"][j] != d["plan"]["operations"][j + 1]:
+            out.append((f"ops {j + 1} and {j + 2} swapped in the plan", _edited(d, swap), REFUSE))
+    return out
+
+
+def _consistent_operation_edits(d, which=None):
+    """(label, new operation list, edit) with plan, evidence and replay sets edited alike."""
+    n = len(d["plan"]["operations"])
+    edits = []
+    for j in range(n):
+        edits.append((f"op {j + 1} dropped everywhere", lambda L, j=j: L.pop(j)))
+        edits.append((f"op {j + 1} duplicated everywhere", lambda L, j=j: L.insert(j, copy.deepcopy(L[j]))))
+    for j in range(n - 1):
+        def swap(L, j=j):
+            L[j], L[j + 1] = L[j + 1], L[j]
+        edits.append((f"ops {j + 1} and {j + 2} swapped everywhere", swap))
+    if which is not None:
+        edits = [e for e in edits if which(e[0])]
+    out = []
+    for label, edit in edits:
+        c = copy.deepcopy(d)
+        for L in (c["plan"]["operations"], c["evidence"]["operations"], c["replay"]["sets"]):
+            edit(L)
+        out.append((label, c))
+    return out
+
+
+def _mutants_evidence(d):
+    X, m = _x_rev(d), len(d["evidence"]["states"])
+    out = []
+    for i in _rolls(d):
+        entries = d["evidence"]["operations"][i]["from"]
+        for j in sorted({0, len(entries) - 1}):
+            at = f"op {i + 1} from {entries[j]['from']}"
+
+            def ev(c, i=i, j=j):
+                return c["evidence"]["operations"][i]["from"][j]
+            other = entries[(j + 1) % len(entries)]["from"]
+            out += [
+                (f"{at}: end_state changed", _edited(d, lambda c, ev=ev: ev(c).update(end_state=(ev(c)["end_state"] + 1) % m)), REFUSE),
+                (f"{at}: end_state changed to its twin",
+                 _edited(d, lambda c, ev=ev: ev(c).update(end_state=(ev(c)["end_state"] + m // 2) % m)), REFUSE),
+                (f"{at}: last phase dropped", _edited(d, lambda c, ev=ev: ev(c)["phases"].pop()), REFUSE),
+                (f"{at}: a phase appended", _edited(d, lambda c, ev=ev: ev(c)["phases"].append(ev(c)["phases"][-1])), REFUSE),
+                (f"{at}: first phase's contacts swapped", _edited(d, lambda c, ev=ev: ev(c)["phases"][0].reverse()), REFUSE),
+                (f"{at}: cell's lower end moved", _edited(d, lambda c, ev=ev: ev(c)["cell"].__setitem__(0, ev(c)["cell"][0] - EDIT_REL * X)), REFUSE),
+                (f"{at}: cell's upper end moved", _edited(d, lambda c, ev=ev: ev(c)["cell"].__setitem__(1, ev(c)["cell"][1] + EDIT_REL * X)), REFUSE),
+            ]
+            if other != entries[j]["from"]:
+                out.append((f"{at}: from label changed", _edited(d, lambda c, ev=ev, e=other: ev(c).update({"from": e})), REFUSE))
+        out.append((f"op {i + 1}: one orientation's entry dropped",
+                    _edited(d, lambda c, i=i: c["evidence"]["operations"][i]["from"].pop()), REFUSE))
+    for s in sorted({0, m - 1}):
+        out += [(f"basin {s}: lower end moved", _edited(d, lambda c, s=s: c["evidence"]["basins"][s].__setitem__(0, c["evidence"]["basins"][s][0] - EDIT_REL * X)), REFUSE),
+                (f"basin {s}: upper end moved", _edited(d, lambda c, s=s: c["evidence"]["basins"][s].__setitem__(1, c["evidence"]["basins"][s][1] + EDIT_REL * X)), REFUSE)]
+    out += [("basins: one appended", _edited(d, lambda c: c["evidence"]["basins"].append([-1.0, 1.0])), REFUSE),
+            ("states: two swapped", _edited(d, lambda c: c["evidence"]["states"].__setitem__(
+                slice(0, 2), c["evidence"]["states"][1::-1])), REFUSE),
+            ("states: a jaw changed", _edited(d, lambda c: c["evidence"]["states"][0].__setitem__(1, 1 - c["evidence"]["states"][0][1])), REFUSE),
+            ("states: the last one dropped", _edited(d, lambda c: c["evidence"]["states"].pop()), REFUSE),
+            ("states: one appended", _edited(d, lambda c: c["evidence"]["states"].append([0, 1])), REFUSE)]
+    return out
+
+
+def _mutants_sets(d):
+    m = len(d["evidence"]["states"])
+    final = d["final_states"]
+    other = sorted({(s + 1) % m for s in final})
+    out = []
+    for j, s in enumerate(d["replay"]["sets"]):
+        if len(s) > 1:
+            out.append((f"replay set {j + 1}: a state dropped", _edited(d, lambda c, j=j: c["replay"]["sets"][j].pop()), REFUSE))
+        missing = sorted(set(range(m)) - set(s))
+        if missing:
+            out.append((f"replay set {j + 1}: a state added",
+                        _edited(d, lambda c, j=j, a=missing[0]: c["replay"]["sets"].__setitem__(j, sorted(c["replay"]["sets"][j] + [a]))),
+                        REFUSE))
+    out += [("final_states: another class", _edited(d, lambda c: c.update(final_states=other)), REFUSE),
+            ("goal_states: another class", _edited(d, lambda c: c["evidence"].update(goal_states=other)), REFUSE),
+            ("final, goal and last replay set: another class",
+             _edited(d, lambda c: (c.update(final_states=other), c["evidence"].update(goal_states=other),
+                                   c["replay"]["sets"].__setitem__(-1, other))), REFUSE),
+            ("final_states: one state only", _edited(d, lambda c: c.update(final_states=final[:1])), REFUSE),
+            ("goal_states: all states", _edited(d, lambda c: c["evidence"].update(goal_states=list(range(m)))), REFUSE)]
+    return out
+
+
+def _mutants_claims(d):
+    X = _x_rev(d)
+    out = []
+    need = d["mu_required"] or 0.0  # certify's (Drake) need of the whole plan
+    if need > 0:
+        # certify's need is the Drake bound, >= the exact need up to ~1e-6: 1e-3 below is below both.
+        for f in (1 - 1e-3, 0.5):
+            out.append((f"mu_available = {f:g} x the need", _edited(d, lambda c, f=f: c.update(mu_available=need * f)), FRICTION))
+        out.append(("mu_available = 0", _edited(d, lambda c: c.update(mu_available=0.0)), FRICTION))
+        out.append(("mu_available < 0", _edited(d, lambda c: c.update(mu_available=-1.0)), FRICTION))
+    margin = d["jaw_error_margin"]
+    if margin is not None:
+        for label, value in (("x (1 + 1e-6)", margin * (1 + EDIT_REL)), ("x 2", 2 * margin),
+                             ("+ 1e-6 X_rev", margin + EDIT_REL * X), ("inf", math.inf)):
+            out.append((f"jaw_error_margin {label}", _edited(d, lambda c, v=value: c.update(jaw_error_margin=v)), REFUSE))
+        out.append(("margin_required above the margin", _edited(d, lambda c: c.update(margin_required=margin * 1.01)), REFUSE))
+    if d["plan"]["start"] == "edges" and d["plan"]["operations"] and d["plan"]["operations"][0]["op"] == "roll":
+        out.append(("start edges -> any before a first roll", _edited(d, lambda c: c["plan"].update(start="any")), REFUSE))
+    return out
+
+
+def _moved_hull(d, i, rel, angle):
+    s = _size(d)
+
+    def edit(c):
+        v = c["part"]["hull"][i]
+        v[0] += rel * s * math.cos(angle)
+        v[1] += rel * s * math.sin(angle)
+    return _edited(d, edit)
+
+
+def _mutants_hull(d, rels=(1e-6, 1e-3)):
+    n = len(d["part"]["hull"])
+    out = []
+    for rel in rels:
+        for i in range(n):
+            for angle in (0.3, 0.3 + math.pi / 2, 0.3 + math.pi):
+                out.append((f"hull vertex {i} moved by {rel:g} of the size at {angle:.2f} rad",
+                            _moved_hull(d, i, rel, angle), REFUSE))
+    hull = d["part"]["hull"]
+    centroid = np.mean(np.asarray(hull, dtype=float), axis=0).tolist()
+    out += [("hull clockwise", _edited(d, lambda c: c["part"].update(hull=[hull[0]] + hull[:0:-1])), REFUSE),
+            ("hull non-convex: a vertex pulled to the centroid",
+             _edited(d, lambda c: c["part"]["hull"].__setitem__(2, centroid)), REFUSE),
+            ("hull: a vertex duplicated", _edited(d, lambda c: c["part"]["hull"].insert(2, list(hull[2]))), REFUSE),
+            ("hull: an edge's midpoint inserted",
+             _edited(d, lambda c: c["part"]["hull"].insert(2, [(hull[1][0] + hull[2][0]) / 2, (hull[1][1] + hull[2][1]) / 2])), REFUSE),
+            ("hull: numbering starts at vertex 1", _edited(d, lambda c: c["part"].update(hull=hull[1:] + hull[:1])), REFUSE),
+            ("hull: a vertex dropped", _edited(d, lambda c: c["part"]["hull"].pop(1)), REFUSE),
+            ("hull: two vertices", _edited(d, lambda c: c["part"].update(hull=hull[:2])), REFUSE)]
+    return out
+
+
+def _mutants_nonfinite(d):
+    """Infinities and NaNs (which Python's json reads and writes) in x, the hull and the numbers
+    the certificate claims."""
+    out = []
+    if d["jaw_error_margin"] is not None:
+        out.append(("jaw_error_margin NaN", _edited(d, lambda c: c.update(jaw_error_margin=math.nan)), REFUSE))
+    for i in _rolls(d)[:1]:
+        out.append((f"op {i + 1}: a cell's upper end NaN",
+                    _edited(d, lambda c, i=i: c["evidence"]["operations"][i]["from"][0]["cell"].__setitem__(1, math.nan)), REFUSE))
+    out.append(("basin 0: NaN", _edited(d, lambda c: c["evidence"]["basins"][0].__setitem__(0, math.nan)), REFUSE))
+    for i in _rolls(d)[:1]:
+        for v in (math.inf, -math.inf, math.nan):
+            out.append((f"op {i + 1}: x = {v}", _set_x(copy.deepcopy(d), i, v), REFUSE))
+    for v in (math.inf, math.nan):
+        out.append((f"hull coordinate {v}", _edited(d, lambda c, v=v: c["part"]["hull"][1].__setitem__(0, v)), REFUSE))
+    return out
+
+
+def _required_paths(d):
+    """Paths of the fields the checker reads and cannot do without."""
+    paths = [("schema",), ("evidence",), ("plan",), ("plan", "operations"), ("plan", "start"), ("part",), ("part", "hull"),
+             ("evidence", "states"), ("evidence", "basins"), ("evidence", "operations"), ("evidence", "goal_states"),
+             ("final_states",), ("replay",), ("replay", "sets")]
+    rolls = _rolls(d)
+    if rolls:
+        i = rolls[0]
+        paths += [("jaw_error_margin",), ("plan", "operations", i, "x"), ("plan", "operations", i, "op"),
+                  ("evidence", "operations", i, "from")]
+        paths += [("evidence", "operations", i, "from", 0, k) for k in ("from", "phases", "cell", "end_state")]
+    return paths
+
+
+def _mutants_deleted(d):
+    out = [(f"field {'.'.join(map(str, p))} deleted", _edited(d, _delete(p)), MALFORMED) for p in _required_paths(d)]
+    for i in _rolls(d)[:1]:
+        out.append((f"evidence operation {i + 1}'s x deleted", _edited(d, _delete(("evidence", "operations", i, "x"))), REFUSE))
+    out += [("certificate empty", {}, MALFORMED), ("certificate a list", [d], MALFORMED),
+            ("schema of another version", _edited(d, lambda c: c.update(schema="squeezeroll.certificate/1")), MALFORMED), ("hull null", _edited(d, lambda c: c["part"].update(hull=None)), MALFORMED)]
+    return out
+
+
+def _mutants_incomplete_evidence(d):
+    """Evidence cut short or contradicting the plan where the checker needs no number from it."""
+    out = [("basins: the last one dropped", _edited(d, lambda c: c["evidence"]["basins"].pop()), REFUSE),
+           ("basins: all dropped", _edited(d, lambda c: c["evidence"].update(basins=[])), REFUSE)]
+    for j, op in enumerate(d["plan"]["operations"]):
+        if op["op"] == "squeeze":
+            out.append((f"op {j + 1}: the evidence of the squeeze says roll",
+                        _edited(d, lambda c, j=j: c["evidence"]["operations"].__setitem__(j, {"op": "roll", "x": 1.0, "from": []})),
+                        REFUSE))
+    return out
+
+
+MUTANT_FAMILIES = {
+    "incomplete-evidence": _mutants_incomplete_evidence,
+    "x": _mutants_x,
+    "operations": _mutants_operations,
+    "evidence": _mutants_evidence,
+    "sets": _mutants_sets,
+    "claims": _mutants_claims,
+    "hull": _mutants_hull,
+    "nonfinite": _mutants_nonfinite,
+    "deleted": _mutants_deleted,
+}
+
+#: (part key, start) of the certified certificates mutated (roll set exact, mu BASE_MU).
+BASES_DEFAULT = [(("bundled", "trapezoid"), "any"), (("random", 8, 0), "edges")]
+BASES_SLOW = BASES_DEFAULT + [(("bundled", "trapezoid"), "edges"), (("bundled", "pentagon_fig6"), "any"),
+                              (("bundled", "comb_drive_L"), "edges"), (("bundled", "rectangle"), "any"),
+                              (("bundled", "triangle"), "edges"), (("random", 8, 0), "any"),
+                              (("random", 12, 1), "edges"), (("random", 9, 0), "any"), (("random", 11, 0), "edges")]
+
+
+def _base(key, start):
+    d, c = _cert(key, start, "exact", BASE_MU)
+    assert c.certified and _check(d)[0] == 0, f"base {key} {start} is not a certified, verified certificate"
+    return d
+
+
+def _wrong(label, mutant, expect):
+    """None when the checker's answer on ``mutant`` is what ``expect`` requires, else a line."""
+    try:
+        status, lines = _check(mutant)
+    except Exception as exc:  # noqa: BLE001 - a crash is a wrong answer
+        return f"{label}: the checker raised {type(exc).__name__}: {exc}"
+    first = lines[0][:240]
+    if expect == MALFORMED and status != 2:
+        return f"{label}: expected malformed (2), got {status}: {first}"
+    if expect == FRICTION and not (status == 1 and lines[0].startswith("REFUTED") and "needs mu" in lines[0]):
+        return f"{label}: expected REFUTED naming 'needs mu', got {status}: {first}"
+    if status not in (1, 2):
+        return f"{label}: expected refused, got {status}: {first}"
+    return None
+
+
+def _run_mutants(bases, families):
+    count, problems = 0, []
+    for key, start in bases:
+        d = _base(key, start)
+        for fam in families:
+            for label, mutant, expect in MUTANT_FAMILIES[fam](d):
+                count += 1
+                p = _wrong(f"[{fam}] {key} {start}: {label}", mutant, expect)
+                if p:
+                    problems.append(p)
+    return count, problems
+
+
+@pytest.mark.parametrize("family", sorted(MUTANT_FAMILIES))
+def test_mutants_are_refused(family):
+    count, problems = _run_mutants(BASES_DEFAULT, [family])
+    assert count > 0
+    assert not problems, f"{len(problems)} of {count}:\n" + "\n".join(problems)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("family", sorted(MUTANT_FAMILIES))
+def test_mutants_are_refused_on_every_base(family):
+    count, problems = _run_mutants(BASES_SLOW, [family])
+    assert not problems, f"{len(problems)} of {count}:\n" + "\n".join(problems[:40])
+
+
+@pytest.mark.slow
+def test_mutant_suite_has_300_or_more():
+    total = sum(len(MUTANT_FAMILIES[f](_base(k, s))) for k, s in BASES_SLOW for f in MUTANT_FAMILIES)
+    print(f"\n{total} mutants over {len(BASES_SLOW)} bases")
+    assert total >= 300
+
+
+def _claims(d):
+    """What the checker reads of a certificate, numbers rounded to 1e-9 X_rev."""
+    X = _x_rev(d)
+
+    def r(v):
+        return None if v is None else round(v / (checker.AGREE_REL * X))
+    ev = d["evidence"]
+    ops = [{"x": e.get("x"), "from": [(json.dumps(f["from"]), f["phases"], f["end_state"], [r(v) for v in f["cell"]])
+                                      for f in e.get("from", [])]} for e in ev["operations"]]
+    return (d["plan"]["start"], [op.get("x") for op in d["plan"]["operations"]], d["part"]["hull"], ev["states"],
+            [[r(v) for v in b] for b in ev["basins"]], ops, d["replay"]["sets"][:len(ev["operations"])],
+            d["final_states"], ev["goal_states"], r(d["jaw_error_margin"]))
+
+
+def _consistent_edit_problems(bases, which=None):
+    """Operations dropped, duplicated or swapped in plan, evidence and replay alike.  The truth is
+    certify's certificate of the edited plan: unless the mutant's claims are that certificate's
+    and it orients within friction, the checker must refuse; if they are and it does, VERIFY."""
+    count, problems, verified = 0, [], 0
+    for key, start in bases:
+        d = _base(key, start)
+        plan = _plan(key, start, "exact")
+        for label, mutant in _consistent_operation_edits(d, which):
+            count += 1
+            ops = tuple(Squeeze() if op["op"] == "squeeze" else Roll(x=op["x"]) for op in mutant["plan"]["operations"])
+            truth_d, truth = _certify(key, dataclasses.replace(plan, operations=ops, sets=[]), BASE_MU)
+            true_claims = _claims(mutant) == _claims(truth_d) and truth.orients.holds and truth.friction.holds
+            try:
+                status, lines = _check(mutant)
+            except Exception as exc:  # noqa: BLE001
+                problems.append(f"{key} {start}: {label}: the checker raised {type(exc).__name__}: {exc}")
+                continue
+            if (status == 0) != true_claims:
+                problems.append(f"{key} {start}: {label}: claims true={true_claims}, the checker says {lines[0][:240]}")
+            verified += status == 0
+    return count, problems, verified
+
+
+def test_consistent_operation_edits_are_judged_by_the_truth():
+    # Default subset: edits of the first two operations only.
+    count, problems, _ = _consistent_edit_problems(BASES_DEFAULT, which=lambda s: "op 1 " in s or "ops 1 " in s)
+    assert count > 0
+    assert not problems, "\n".join(problems)
+
+
+@pytest.mark.slow
+def test_consistent_operation_edits_on_every_base():
+    count, problems, verified = _consistent_edit_problems(BASES_SLOW)
+    print(f"\n{count} consistent edits, {verified} verified (true)")
+    assert not problems, "\n".join(problems)
+
+
+def test_a_second_squeeze_changes_nothing():
+    # The trapezoid's plan with its grasp squeeze doubled (squeeze, squeeze, roll): a squeeze of
+    # a set of states leaves it as it is, so the plan still orients; certify's certificate of it
+    # (its own evidence and replay) must be verified.
+    key = ("bundled", "trapezoid")
+    plan = _plan(key, "any", "exact")
+    ops = (Squeeze(),) + tuple(plan.operations)
+    sets = [plan.sets[0]] + list(plan.sets)  # the second squeeze keeps the set the first one made
+    d, c = _certify(key, dataclasses.replace(plan, operations=ops, sets=sets), BASE_MU)
+    assert c.orients.holds and c.friction.holds and d["replay"]["sets"][:2] == [[0, 1, 2, 3]] * 2
+    status, lines = _check(d)
+    assert status == 0, lines
+
+
+def test_hull_moved_by_a_billionth_of_the_size_is_refused():
+    # Evidence computed for a slightly different part: a hull vertex moved by 1e-9 of the part's
+    # size, everything else as certify wrote it (1e-6 and 1e-3 are in the "hull" family).
+    problems, count = [], 0
+    for key, start in BASES_DEFAULT:
+        d = _base(key, start)
+        for i in range(len(d["part"]["hull"])):
+            for angle in (0.3, 0.3 + math.pi / 2, 0.3 + math.pi):
+                count += 1
+                p = _wrong(f"{key} {start}: hull vertex {i} moved by 1e-9 of the size at {angle:.2f} rad",
+                           _moved_hull(d, i, 1e-9, angle), REFUSE)
+                if p:
+                    problems.append(p)
+    assert not problems, f"{len(problems)} of {count}:\n" + "\n".join(problems)
+
+
+# Seven points of an irregular heptagon visited every second one: a {7/2} star polygon.  Every
+# turn is to the left and vertex 0 has the smallest x, but it winds twice and one point lies
+# inside the others' convex hull: it is no convex hull.  Found by searching rolls that the
+# checker's own mechanics of this polygon takes to a state and its pi twin.
+STAR = [[-1.089703761084141, 0.6406918259334736], [-0.09950991938205893, -1.1462174485522936],
+        [1.2413362987693108, -0.12072340275598353], [-0.2863089149210653, 1.0683425966747677],
+        [-0.6030724489915149, -0.2267473823009392], [0.8953984071762492, -0.9383653020457585],
+        [0.5266730139156333, 0.5766742898056496]]
+STAR_ROLLS = (-13.189519723631115, -13.009764769987079)
+
+
+def test_star_polygon_hull_is_refused():
+    ops = [{"op": "squeeze"}] + [{"op": "roll", "x": x} for x in STAR_ROLLS]
+    # The true part of these points (their convex hull, 6 vertices) is not oriented by the plan:
+    part = make_part(STAR, units="um")
+    mech = Mechanics(part.hull)
+    rep = replay(mech, (Squeeze(),) + tuple(Roll(x=x) for x in STAR_ROLLS), start_orientations(mech, "any"))
+    assert len(part.hull) == 6 and len(rep.final_states) > 2
+    # ... but a certificate that gives the star as its hull, with consistent evidence, must be refused.
+    # The checker's hull test refuses the star (it turns twice), so no certificate of it can be forged.
+    with pytest.raises(checker.Refuted, match="turning once"):
+        _forge(STAR, ops, mu=BASE_MU)
+
+
+def test_forged_evidence_of_a_convex_hull_is_what_certify_writes():
+    # The forger (the checker's own derivation) is faithful on a convex hull: its certificate of
+    # the trapezoid's plan is verified, and its claims are certify's.
+    d = _base(("bundled", "trapezoid"), "any")
+    forged = _forge(d["part"]["hull"], [{k: v for k, v in op.items() if k != "cell"} for op in d["plan"]["operations"]],
+                    "any", BASE_MU)
+    assert _check(forged)[0] == 0
+    assert _claims(forged)[3:] == _claims(d)[3:]
+
+
+class _Hang(BaseException):
+    pass
+
+
+def test_a_roll_of_1e15_is_decided_promptly():
+    # A roll of 1e15 part units (the plan's and the evidence's x alike, everything else stale)
+    # must be refused within CHECK_SECONDS; the outcome is periodic in x with period X_rev.
+    d = _base(("bundled", "trapezoid"), "any")
+    mutant = _set_x(copy.deepcopy(d), _rolls(d)[0], 1e15)
+
+    def alarm(*_):
+        raise _Hang()
+    old = signal.signal(signal.SIGALRM, alarm)
+    signal.alarm(CHECK_SECONDS)
+    try:
+        status, lines = _check(mutant)
+    except _Hang:
+        pytest.fail(f"the checker did not return within {CHECK_SECONDS} s on a roll of x = 1e15")
+    finally:
+        signal.alarm(0)
+        signal.signal(signal.SIGALRM, old)
+    assert status in (1, 2), lines
+
+
+# --------------------------------------------------------------------------- 3. hard floating point
+def _hard_problem(label, key, start, *, refute_truth=None):
+    """The checker on certify's certificate of a hard part: VERIFIED (then certify certified) or
+    UNDECIDED; REFUTED only where the plan does not orient the exact hull (``_exact_truth``)."""
+    d, c = _cert(key, start, "exact", BASE_MU)
+    try:
+        status, lines = _check(d)
+    except Exception as exc:  # noqa: BLE001
+        return f"{label}: the checker raised {type(exc).__name__}: {exc}"
+    if status == 0:
+        return None if c.certified else f"{label}: VERIFIED, certify did not certify: {c.reasons[:2]}"
+    if lines[0].startswith("UNDECIDED"):
+        return None
+    truth_status, truth = _exact_truth(d)
+    if status == 1 and lines[0].startswith("REFUTED") and truth_status != 0:
+        return None  # a true refutation: the plan does not orient the exact hull
+    return (f"{label}: {lines[0][:300]}; yet with the checker's own evidence the plan on the exact hull gives: "
+            f"{truth[:200]}")
+
+
+def _near_parallel(eps, L=3.5):
+    """The trapezoid with its top edge turned by eps rad off the bottom edge's direction."""
+    return ("given", f"near-parallel {eps:g}", ((0, 0), (5, 0), (4, 2), (4 - L * math.cos(eps), 2 + L * math.sin(eps))))
+
+
+def _bent(eps):
+    """The trapezoid with its bottom edge bent down by eps rad at its midpoint (two edges eps apart)."""
+    return ("given", f"bent {eps:g}", ((0, 0), (2.5, -2.5 * math.tan(eps)), (5, 0), (4, 2), (0.5, 2.5)))
+
+
+TRAPEZOID = ((0, 0), (5, 0), (4, 2), (0.5, 2.5))
+RECTANGLE = ("given", "rectangle 3 x 1", ((0, 0), (3, 0), (3, 1), (0, 1)))
+
+
+def _scaled(vertices, s, name):
+    return ("given", name, tuple((x * s, y * s) for x, y in vertices))
+
+
+@pytest.mark.parametrize("eps", [1e-12, 1e-10, 1e-8])
+@pytest.mark.parametrize("shape", ["near-parallel", "bent"])
+def test_nearly_parallel_edges(shape, eps):
+    key = _near_parallel(eps) if shape == "near-parallel" else _bent(eps)
+    problems = [p for start in STARTS if (p := _hard_problem(f"{shape} {eps:g} start {start}", key, start))]
+    assert not problems, "\n".join(problems)
+
+
+@pytest.mark.parametrize("scale", [1e6, 1e-6, 2.0 ** 20, 2.0 ** -20])
+@pytest.mark.parametrize("which", ["random 7", "random 10"])
+def test_parts_at_large_and_small_scale(which, scale):
+    V = tuple(map(tuple, random_polygon(int(which.split()[1]), SEED, 1).tolist()))
+    key = _scaled(V, scale, f"{which} x {scale:g}")
+    problems = [p for start in STARTS if (p := _hard_problem(f"{which} x {scale:g} start {start}", key, start))]
+    assert not problems, "\n".join(problems)
+
+
+@pytest.mark.parametrize("scale", [1e6, 2.0 ** -20])
+def test_trapezoid_scaled_exactly_is_verified(scale):
+    # The trapezoid's contact line at edge 1 is exactly vertical (cot beta = 0); scaling by 1e6
+    # or a power of two keeps the floats exact, so the degeneracy and the verdict stay.
+    for start in STARTS:
+        d, c = _cert(_scaled(TRAPEZOID, scale, f"trapezoid x {scale:g}"), start)
+        assert c.certified and _check(d)[0] == 0
+
+
+def test_trapezoid_scaled_by_1e_6_is_refuted_as_it_truly_fails():
+    # x 1e-6 rounds the vertices: in exact arithmetic edge 1 becomes a (tiny) stable state that
+    # the tool's COS_TOL hides, and from it the plan's roll ends outside the goal.  The truth (the
+    # checker's own evidence for the exact hull) is that the plan does not orient: refuted.
+    for start in STARTS:
+        d, c = _cert(_scaled(TRAPEZOID, 1e-6, "trapezoid x 1e-6"), start)
+        truth_status, truth = _exact_truth(d)
+        assert truth_status != 0, truth
+        status, lines = _check(d)
+        assert status == 1 and not lines[0].startswith("VERIFIED"), lines
+
+
+def _threshold_cases(key, start):
+    """(label, x, inside) of rolls NEAR_REL X_rev inside and outside each end of the first roll's
+    cell (the intersection of the cells of the orientations before it)."""
+    d = _base(key, start)
+    i = _rolls(d)[0]
+    entries = d["evidence"]["operations"][i]["from"]
+    lo, hi = max(e["cell"][0] for e in entries), min(e["cell"][1] for e in entries)
+    delta = NEAR_REL * _x_rev(d)
+    return d, i, [("above the lower threshold", lo + delta, True), ("below the lower threshold", lo - delta, False),
+                  ("below the upper threshold", hi - delta, True), ("above the upper threshold", hi + delta, False)]
+
+
+@pytest.mark.parametrize("key,start", BASES_DEFAULT)
+def test_roll_a_billionth_of_x_rev_from_a_threshold(key, start):
+    d, i, cases = _threshold_cases(key, start)
+    plan = _plan(key, start, "exact")
+    problems = []
+    for label, x, inside in cases:
+        # Stale evidence (only x edited): its margin claim, and outside also its cell, are false.
+        stale = _set_x(copy.deepcopy(d), i, x)
+        if (p := _wrong(f"stale, x {label}", stale, REFUSE)):
+            problems.append(p)
+        # Fresh evidence: certify's certificate of the moved plan.  The tool's thresholds carry
+        # errors near 1e-15 X_rev (rollsets.ROUNDING_REL 1e-12 bounds them), far below NEAR_REL,
+        # so its replay is the truth: inside, the plan still orients; outside, the first
+        # orientation ends elsewhere.
+        ops = list(plan.operations)
+        ops[i] = Roll(x=x)
+        fresh, c = _certify(key, dataclasses.replace(plan, operations=tuple(ops)), BASE_MU)
+        part, mech, _ = _part(key)
+        rep = replay(mech, tuple(ops), start_orientations(mech, start))
+        orients = [int(s) for s in rep.final_states] == fresh["goal_states"]
+        status, lines = _check(fresh)
+        if inside and not orients:
+            problems.append(f"fresh, x {label}: the tool's replay does not orient ({rep.final_states})")
+        if not orients and status == 0:
+            problems.append(f"fresh, x {label}: the plan does not orient, the checker says VERIFIED")
+        if orients and status != 0 and not lines[0].startswith("UNDECIDED"):
+            problems.append(f"fresh, x {label}: the plan orients, the checker says {lines[0][:240]}")
+    assert not problems, "\n".join(problems)
+
+
+def test_roll_moved_exactly_across_a_threshold_is_refuted():
+    # The trapezoid's plan (start any) rolls every state by x in (1.568929, 6.271602); past
+    # 6.271602 state 0 reaches the next maximum of d and the plan ends in more than two states.  The
+    # checker must refute both the stale certificate and certify's fresh one.
+    key = ("bundled", "trapezoid")
+    d = _base(key, "any")
+    i = _rolls(d)[0]
+    hi = min(e["cell"][1] for e in d["evidence"]["operations"][i]["from"])  # the plan's cell's upper end
+    x = hi + NEAR_REL * _x_rev(d)
+    plan = _plan(key, "any", "exact")
+    fresh, c = _certify(key, dataclasses.replace(plan, operations=(Squeeze(), Roll(x=x))), BASE_MU)
+    assert not c.orients.holds
+    for which, cert in (("stale", _set_x(copy.deepcopy(d), i, x)), ("fresh", fresh)):
+        status, lines = _check(cert)
+        assert status == 1 and lines[0].startswith("REFUTED"), (which, lines)
+
+
+# --------------------------------------------------------------------------- 4. the CLI
+def _cli(argv, capsys):
+    capsys.readouterr()  # what came before
+    try:
+        rc = cli_main([str(a) for a in argv])
+    except SystemExit as exc:  # argparse
+        rc = exc.code
+    except Exception as exc:  # noqa: BLE001 - a traceback is a failure of the CLI
+        pytest.fail(f"squeezeroll {' '.join(map(str, argv))} raised {type(exc).__name__}: {exc}")
+    out, err = capsys.readouterr()
+    return rc, out, err
+
+
+@pytest.fixture(scope="module")
+def cli_files(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("check_cli")
+    plan, cert = tmp / "plan.json", tmp / "cert.json"
+    assert cli_main(["plan", str(PARTS / "trapezoid.json"), "-o", str(plan)]) == 0
+    assert cli_main(["certify", str(plan), "--mu", "2", "-o", str(cert)]) == 0
+    return tmp, plan, cert
+
+
+def test_cli_check_verifies_a_good_certificate(cli_files, capsys):
+    _, _, cert = cli_files
+    rc, out, _ = _cli(["check", cert], capsys)
+    assert rc == 0 and out.startswith("VERIFIED")
+    assert checker.main([str(cert)]) == 0  # the checker alone (python -m squeezeroll.verify.checker)
+
+
+def test_cli_check_refutes_a_refuted_certificate(cli_files, capsys):
+    tmp, plan, _ = cli_files
+    low = tmp / "cert_low_mu.json"
+    assert cli_main(["certify", str(plan), "--mu", "1", "-o", str(low)]) == 1  # the trapezoid needs 13/9
+    capsys.readouterr()
+    rc, out, _ = _cli(["check", low], capsys)
+    assert rc == 1 and out.startswith("REFUTED") and "needs mu" in out
+
+
+def _malformed_files(tmp, cert):
+    data = json.loads(cert.read_text())
+    files = {}
+
+    def write(name, text):
+        files[name] = tmp / f"{name}.json"
+        files[name].write_text(text)
+    write("not-json", "{ this is not json")
+    write("a-list", "[1, 2, 3]")
+    no_evidence = copy.deepcopy(data)
+    del no_evidence["evidence"]
+    write("no-evidence", json.dumps(no_evidence))
+    no_hull = copy.deepcopy(data)
+    del no_hull["part"]["hull"]
+    write("no-hull", json.dumps(no_hull))
+    inf_x = copy.deepcopy(data)
+    i = _rolls(inf_x)[0]
+    _set_x(inf_x, i, math.inf)
+    write("infinite-x", json.dumps(inf_x))  # JSON's Infinity, which Python's json reads
+    files["missing"] = tmp / "no-such-certificate.json"
+    return files
+
+
+@pytest.mark.parametrize("case", ["not-json", "a-list", "no-evidence", "no-hull", "infinite-x", "missing"])
+def test_cli_check_malformed_is_exit_2_with_one_line(cli_files, capsys, case):
+    tmp, _, cert = cli_files
+    path = _malformed_files(tmp, cert)[case]
+    rc, out, err = _cli(["check", path], capsys)
+    assert rc == 2, (rc, out, err)
+    assert len(err.strip().splitlines()) == 1 and "Traceback" not in err, err
+
+
+# --------------------------------------------------------------------------- 5. independence
+def test_checker_imports_only_the_standard_library_and_flint():
+    tree = ast.parse(CHECKER_PY.read_text())
+    modules = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            modules |= {a.name.split(".")[0] for a in node.names}
+        elif isinstance(node, ast.ImportFrom):
+            assert node.level == 0, f"relative import in checker.py (line {node.lineno})"
+            modules.add(node.module.split(".")[0])
+    foreign = {m for m in modules if m not in sys.stdlib_module_names and m != "flint"}
+    assert not foreign, f"checker.py imports {sorted(foreign)}"
+    assert "squeezeroll" not in modules
+
+
+def test_checker_is_under_400_lines():
+    assert len(CHECKER_PY.read_text().splitlines()) < 400
+
+
+# --------------------------------------------------------------------------- 6. known values
+def _needs_before(d, i):
+    """The checker's two-force need (a ball) of the roll at operation i, over the orientations
+    before it (the set after operation i - 1)."""
+    h = checker.Hull(d["part"]["hull"])
+    x = checker.Q(d["plan"]["operations"][i]["x"])
+    before = d["replay"]["sets"][i - 1]
+    return max((n for s in before for n in h.roll(h.states[s], x)[2]), key=lambda b: b.mid())
+
+
+def _printed_need(lines):
+    line = next(ln for ln in lines if "it needs at most" in ln)
+    return float(line.split("it needs at most ")[1].split(",")[0])
+
+
+def test_trapezoid_need_is_13_over_9():
+    # CONVENTIONS.md: start any, the roll's need is cot beta = 26/18 where the upper contact
+    # switches to vertex (4, 2).
+    d = _base(("bundled", "trapezoid"), "any")
+    status, lines = _check(d)
+    assert status == 0
+    assert _printed_need(lines) == pytest.approx(13 / 9, rel=PRINTED_REL)
+    need = _needs_before(d, _rolls(d)[0])
+    assert abs(need - fmpq(13, 9)) < arb(BALL_TOL)
+
+
+def test_rectangle_need_is_3():
+    # CONVENTIONS.md: the 3 x 1 rectangle's roll from the long edge needs cot(atan(1/3)) = 3.
+    d = _base(RECTANGLE, "any")
+    assert d["part"]["hull"] == [[0, 0], [3, 0], [3, 1], [0, 1]]
+    assert checker.Hull(d["part"]["hull"]).X_rev == 16  # 2 x perimeter 8, exactly
+    status, lines = _check(d)
+    assert status == 0
+    assert _printed_need(lines) == pytest.approx(3.0, rel=PRINTED_REL)
+    assert abs(_needs_before(d, _rolls(d)[0]) - 3) < arb(BALL_TOL)
+
+
+def test_mu_at_the_exact_need_is_enough_and_one_ulp_less_is_not():
+    # The rectangle needs exactly 3 (a rational the balls hold exactly).
+    d = _base(RECTANGLE, "any")
+    assert _check(_edited(d, lambda c: c.update(mu_available=3.0)))[0] == 0
+    status, lines = _check(_edited(d, lambda c: c.update(mu_available=math.nextafter(3.0, 0))))
+    assert status == 1 and "needs mu" in lines[0]
+    # 13/9 is not a float: the float nearest to it is below it, so it is not enough.
+    t = _base(("bundled", "trapezoid"), "any")
+    assert Fraction(13 / 9) < Fraction(13, 9)
+    status, lines = _check(_edited(t, lambda c: c.update(mu_available=13 / 9)))
+    assert status == 1 and "needs mu" in lines[0]
+    assert _check(_edited(t, lambda c: c.update(mu_available=math.nextafter(13 / 9, 2))))[0] == 0
+
+
+def test_trapezoid_x_rev_and_thresholds_are_the_conventions():
+    # X_rev = 2 x perimeter = 2 (5 + sqrt 5 + sqrt 12.5 + sqrt 6.5) = 26.642223; from the state at
+    # 0 the thresholds are -4.5 and 6.271602, from the state at 1.768192: -0.980581 and 1.568929.
+    d = _base(("bundled", "trapezoid"), "any")
+    ch = checker.Checker(d)
+    h = ch.h
+    perimeter = 5 + arb(5).sqrt() + arb(fmpq(25, 2)).sqrt() + arb(fmpq(13, 2)).sqrt()
+    assert abs(h.X_rev - 2 * perimeter) < arb(BALL_TOL)
+    assert h.label[h.states[0]] == [0, 0] and h.label[h.states[1]] == [3, 0]
+    (_, lo0, hi0), (_, lo1, hi1) = ch.basins[0], ch.basins[1]
+    assert abs(lo0 - h.F[h.states[0]] + fmpq(9, 2)) < arb(BALL_TOL)
+    assert float((hi0 - h.F[h.states[0]]).mid()) == pytest.approx(6.271602, abs=1e-6)
+    assert float((lo1 - h.F[h.states[1]]).mid()) == pytest.approx(-0.980581, abs=1e-6)
+    assert float((hi1 - h.F[h.states[1]]).mid()) == pytest.approx(1.568929, abs=1e-6)
