@@ -1,7 +1,9 @@
-"""DXF part files (ezdxf): the model space's closed LWPOLYLINE / POLYLINE outlines, or the
-outline that its LINE / ARC (and open polyline) entities close; arcs and bulges are sampled
-with a chord error of at most ``ARC_SAGITTA_REL`` x the drawing's size.  Units from the
-header's ``$INSUNITS``; when the file has none (or 0, unitless), ``--units`` must say.
+"""DXF part files (ezdxf): the model space's closed LWPOLYLINE / POLYLINE outlines, and the
+outlines that its LINE / ARC (and open polyline) entities close, each on its layer, numbered
+in that order; a sheet with several is read one outline at a time (models/selection.py).  Arcs
+and bulges are sampled with a chord error of at most ``ARC_SAGITTA_REL`` x the drawing's size.
+Units from the header's ``$INSUNITS``; when the file has none (or 0, unitless), ``--units``
+must say.
 """
 import math
 from pathlib import Path
@@ -9,7 +11,8 @@ from pathlib import Path
 import numpy as np
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.models.formats import make_outline_part, resolve_units
+from squeezeroll.models.formats import make_outline_part, outline_entries, resolve_units, select_outlines
+from squeezeroll.models.selection import WHOLE_FILE
 
 #: Largest chord error when sampling arcs, relative to the drawing's bounding-box diagonal.
 ARC_SAGITTA_REL = 1e-3
@@ -29,8 +32,23 @@ DXF_UNIT_NAMES = {0: "unitless", 1: "inches", 2: "feet", 3: "miles", 4: "millime
 DXF_OUTLINE_TYPES = ("LWPOLYLINE", "POLYLINE", "LINE", "ARC")
 
 
-def load_dxf(path, units):
-    """Part from a DXF drawing (see the module docstring)."""
+def load_dxf(path, units, select=WHOLE_FILE):
+    """Part from a DXF drawing: the outline the Selector (models/selection.py) names."""
+    where, part_units, outlines, notes = _read_dxf(path, units)
+    points, which = select_outlines(where, outlines, select)
+    part = make_outline_part(where, points, part_units, name=Path(path).stem)
+    part.notes[:0] = notes + [f"DXF: the part is {which}"]
+    return part
+
+
+def list_dxf(path, units):
+    """Every closed outline of a DXF drawing (models.selection.PartEntry)."""
+    _, part_units, outlines, _ = _read_dxf(path, units)
+    return outline_entries(outlines, part_units)
+
+
+def _read_dxf(path, units):
+    """(where, part units, [(layer, (k, 2) points in part units)], notes) of a DXF drawing."""
     import ezdxf
 
     where = str(path)
@@ -79,11 +97,10 @@ def load_dxf(path, units):
     for kind, e in pieces:
         pts, closed = _dxf_sample(e, sagitta)
         if closed or (len(pts) > 2 and np.linalg.norm(pts[0] - pts[-1]) <= JOIN_REL * size):
-            loops.append(pts)
+            loops.append((e.dxf.layer, pts))
         elif len(pts) >= 2:
-            opens.append((kind, pts))
+            opens.append((e.dxf.layer, pts))
     loops += _chain(where, opens, JOIN_REL * size)
-    points = np.concatenate(loops) * factor
     notes = [f"DXF: read {len(pieces)} outline entit{'y' if len(pieces) == 1 else 'ies'} "
              f"({', '.join(sorted({k for k, _ in pieces}))}) as {len(loops)} closed outline(s); arcs sampled "
              f"with chord error <= {sagitta * factor:.3g} {part_units}"]
@@ -91,9 +108,7 @@ def load_dxf(path, units):
         notes.append(f"DXF: coordinates in {DXF_UNIT_NAMES[code]} converted to {part_units} (x {factor:g})")
     if skipped:
         notes.append("DXF: ignored " + ", ".join(f"{k} x{n}" for k, n in sorted(skipped.items())))
-    part = make_outline_part(where, points, part_units, name=Path(path).stem)
-    part.notes[:0] = notes
-    return part
+    return where, part_units, [(layer, pts * factor) for layer, pts in loops], notes
 
 
 def _arc_points(center, radius, a0, a1, sagitta):
@@ -170,11 +185,12 @@ def _dxf_sample(e, sagitta):
 
 
 def _chain(where, opens, tol):
-    """Join open pieces (kind, (k, 2) points) end to end into closed loops; error at an open end."""
+    """Join open pieces (layer, (k, 2) points) end to end into closed loops (layer, points), each
+    on the layer of its first piece; error at an open end."""
     loops = []
     remaining = list(opens)
     while remaining:
-        kind, chain = remaining.pop(0)
+        layer, chain = remaining.pop(0)
         chain = [p for p in chain]
         while np.linalg.norm(chain[0] - chain[-1]) > tol:
             for i, (_, pts) in enumerate(remaining):
@@ -190,7 +206,7 @@ def _chain(where, opens, tol):
                 x, y = chain[-1]
                 raise SqueezeRollError(f"{where}: the LINE/ARC outline is not closed: an open end at "
                                        f"({x:.6g}, {y:.6g}).")
-        loops.append(np.array(chain))
+        loops.append((layer, np.array(chain)))
     return loops
 
 

@@ -11,6 +11,7 @@ import numpy as np
 
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.formats import make_outline_part, resolve_units
+from squeezeroll.models.selection import WHOLE_FILE, refuse_selector
 
 #: Facet normals within this angle (rad) of parallel / perpendicular to the axis count as such
 #: (more for facets whose rounded coordinates make their normal uncertain, up to MAX_NORMAL_TOL_RAD;
@@ -100,9 +101,10 @@ def extrusion_axis(where, tri):
     return min(axes, key=lambda t: t[0])[1]
 
 
-def load_stl(path, units):
+def load_stl(path, units, select=WHOLE_FILE):
     """Part from an STL mesh of an extruded part (see the module docstring)."""
     where = str(path)
+    refuse_selector(where, select, "STL")
     data = Path(path).read_bytes()
     tri = _read_stl_triangles(where, data)
     if not np.isfinite(tri).all():
@@ -132,6 +134,3 @@ def load_stl(path, units):
                       f"thickness {thickness:.6g} {part_units}; outline projected onto the plane normal to it, "
                       f"seen from its positive side"]
     return part
-
-
-#: Loader of each extension handled here, to merge into part.py's LOADERS table.

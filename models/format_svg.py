@@ -13,7 +13,8 @@ from pathlib import Path
 import numpy as np
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.models.formats import make_outline_part, resolve_units
+from squeezeroll.models.formats import make_outline_part, outline_entries, resolve_units, select_outlines
+from squeezeroll.models.selection import WHOLE_FILE
 
 SVG_UNITS = {"mm": ("mm", 1.0), "cm": ("cm", 1.0), "in": ("in", 1.0), "pt": ("in", 1.0 / 72.0),
              "pc": ("in", 1.0 / 6.0), "q": ("mm", 0.25)}
@@ -159,8 +160,26 @@ def _svg_path(where, d):
     return np.array(pts)
 
 
-def load_svg(path, units):
-    """Part from an SVG drawing (see the module docstring)."""
+def load_svg(path, units, select=WHOLE_FILE):
+    """Part from an SVG drawing: the outline the Selector (models/selection.py) names."""
+    where, part_units, outlines, notes = _read_svg(path, units)
+    if select.layer is not None:
+        raise SqueezeRollError(f"{where}: SVG outlines have no layers here; pick one with --outline N "
+                               f"('squeezeroll info {where} --list').")
+    pts, which = select_outlines(where, outlines, select)
+    part = make_outline_part(where, pts, part_units, name=Path(path).stem)
+    part.notes[:0] = notes + [f"SVG: the part is {which}"]
+    return part
+
+
+def list_svg(path, units):
+    """Every outline (element) of an SVG drawing (models.selection.PartEntry)."""
+    _, part_units, outlines, _ = _read_svg(path, units)
+    return outline_entries(outlines, part_units)
+
+
+def _read_svg(path, units):
+    """(where, part units, [(None, (k, 2) points in part units)], notes): one outline per element."""
     where = str(path)
     try:
         root = ET.parse(where).getroot()
@@ -202,7 +221,7 @@ def load_svg(path, units):
         else:
             p = None
         if p is not None and len(p):
-            points.append(np.column_stack([p, np.ones(len(p))]) @ M.T)
+            points.append((np.column_stack([p, np.ones(len(p))]) @ M.T)[:, :2])
             counts[tag] = counts.get(tag, 0) + 1
         for child in el:
             visit(child, M)
@@ -211,10 +230,8 @@ def load_svg(path, units):
     if not points:
         raise SqueezeRollError(f"{where}: no outline found (wanted a <polygon>, <polyline>, <rect> or <path> with "
                                "straight segments).")
-    pts = np.concatenate(points)[:, :2]
-    part = make_outline_part(where, pts, part_units, name=Path(path).stem)
-    part.notes[:0] = [f"SVG: read {', '.join(f'{n} <{k}>' for k, n in sorted(counts.items()))}", unit_note,
-                      "SVG: y axis flipped (SVG's points down) so the part appears as drawn"]
-    return part
+    notes = [f"SVG: read {', '.join(f'{n} <{k}>' for k, n in sorted(counts.items()))}", unit_note,
+             "SVG: y axis flipped (SVG's points down) so the part appears as drawn"]
+    return where, part_units, [(None, p) for p in points], notes
 
 

@@ -1,6 +1,6 @@
 """Shared pieces of the CAD part-file loaders (format_dxf, format_svg, format_stl).
 
-Each loader is ``(path, units or None) -> Part`` like the ones in part.py's LOADERS table,
+Each loader is ``(path, units or None, Selector) -> Part`` like the ones in part.py's FORMATS table,
 and reads only what fixes the outline: the hull is all that matters to the gripper.  Units
 come from the file where it carries them, or from ``--units``; never a guess.  Errors are
 SqueezeRollError with one line that names the file.
@@ -11,7 +11,7 @@ from squeezeroll.models.units import canonical_unit
 
 def make_outline_part(where, points, units, **kw):
     """A Part from the outline points a loader read (part.make_part, imported late: part.py's
-    LOADERS table points at the loaders)."""
+    FORMATS table points at the loaders)."""
     from squeezeroll.models.part import make_part
     return make_part(points, units=units, where=where, **kw)
 
@@ -29,3 +29,62 @@ def resolve_units(where, file_units, given, what):
         raise SqueezeRollError(f"{where}: the file does not say its units ({what}); give --units (nm, um, mm, "
                                "cm, m, mil, in); squeezeroll never guesses units.")
     return file_units
+
+
+def select_outlines(where, outlines, select):
+    """The points of the outline(s) a Selector names in a drawing.
+
+    outlines: list of (layer name or None, (k, 2) points in part units), numbered as listed.
+    Without a selector a drawing with one outline is that outline; with several, an error lists
+    them.  Returns ((N, 2) points, a note saying what was read)."""
+    import numpy as np
+
+    from squeezeroll.models.selection import describe_outlines
+
+    if select.cell is not None:
+        raise SqueezeRollError(f"{where}: --cell names a cell of a layout (.gds, .oas); a drawing has outlines "
+                               f"(--outline N, --layer NAME).")
+    chosen = list(enumerate(outlines))
+    if select.layer is not None:
+        layers = sorted({str(lay) for lay, _ in outlines if lay is not None})
+        chosen = [(i, o) for i, o in chosen if o[0] == select.layer]
+        if not chosen:
+            raise SqueezeRollError(f"{where}: no closed outline on layer {select.layer!r}; the layers with outlines "
+                                   f"are {', '.join(map(repr, layers)) or 'none (the format has no layers)'}.")
+    if select.outline is not None:
+        picked = [(i, o) for i, o in chosen if i == select.outline]
+        if not picked:
+            raise SqueezeRollError(f"{where}: there is no outline {select.outline}"
+                                   + (f" on layer {select.layer!r}" if select.layer is not None else "")
+                                   + f"; the outlines are numbered 0 to {len(outlines) - 1} ('squeezeroll info "
+                                   f"{where} --list').")
+        chosen = picked
+    if len(chosen) > 1 and not select.merge:
+        raise SqueezeRollError(f"{where}: the drawing has {len(chosen)} closed outlines ({describe_outlines(chosen)}); "
+                               f"pick one with --outline N ('squeezeroll info {where} --list') or ask for the hull of "
+                               f"all with --merge.")
+    points = np.concatenate([o[1] for _, o in chosen])
+    which = f"outline {chosen[0][0]}" if len(chosen) == 1 else f"the hull of {len(chosen)} outlines"
+    layer = chosen[0][1][0] if len(chosen) == 1 and chosen[0][1][0] is not None else None
+    return points, which + (f" (layer {layer!r})" if layer is not None else "")
+
+
+def outline_entries(outlines, units):
+    """One models.selection.PartEntry per outline of a drawing (part units)."""
+    import numpy as np
+
+    from squeezeroll.models.hull import bbox_diagonal, convex_hull
+    from squeezeroll.models.selection import PartEntry, Selector
+
+    out = []
+    for i, (layer, pts) in enumerate(outlines):
+        try:
+            n = len(convex_hull(pts).vertices)
+        except SqueezeRollError:
+            n = 0  # a degenerate outline: listed, with no hull
+        lo, hi = pts.min(axis=0), pts.max(axis=0)
+        out.append(PartEntry(selector=Selector(outline=i), where=f"outline {i}" + (f", layer {layer!r}" if layer
+                                                                                        is not None else ""),
+                             size=bbox_diagonal(pts), vertices=n, centre=tuple(float(c) for c in 0.5 * (lo + hi)),
+                             units=units))
+    return out

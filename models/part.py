@@ -19,6 +19,7 @@ import numpy as np
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.files import read_json
 from squeezeroll.models.hull import bbox_diagonal, convex_hull
+from squeezeroll.models.selection import WHOLE_FILE, PartEntry, refuse_selector
 from squeezeroll.models.units import canonical_unit
 
 #: Default density, kg/m^3 (single-crystal silicon).
@@ -102,7 +103,8 @@ def _positive(value, key, where):
     return x
 
 
-def _load_json(path, units):
+def _load_json(path, units, select):
+    refuse_selector(path, select, "JSON part")
     data = read_json(path, what="part file")
     if not isinstance(data, dict):
         raise SqueezeRollError(f"{path}: a part file must be a JSON object with 'units' and 'vertices'.")
@@ -124,7 +126,8 @@ def _load_json(path, units):
                      density=data.get("density"), where=str(path))
 
 
-def _load_csv(path, units):
+def _load_csv(path, units, select):
+    refuse_selector(path, select, "CSV")
     rows = []
     with open(path, newline="") as fh:
         for lineno, row in enumerate(csv.reader(fh), start=1):
@@ -148,27 +151,54 @@ def _is_number(text):
     return True
 
 
-def _format_loader(module, name):
-    """A CAD loader (models/format_*.py), imported when first used: those modules build
-    their Part with this one, and most runs read JSON only."""
-    def load(path, units):
-        return getattr(importlib.import_module(f"squeezeroll.models.{module}"), name)(path, units)
-    return load
+def _format_function(module, name):
+    """A function of a CAD format module (models/format_*.py), imported when first used: those
+    modules build their Part with this one, and most runs read JSON only."""
+    def call(*args):
+        return getattr(importlib.import_module(f"squeezeroll.models.{module}"), name)(*args)
+    return call
 
 
-#: Loader for each file extension: (path, units or None) -> Part.
-LOADERS = {".json": _load_json, ".csv": _load_csv, ".dxf": _format_loader("format_dxf", "load_dxf"),
-           ".svg": _format_loader("format_svg", "load_svg"), ".stl": _format_loader("format_stl", "load_stl")}
+def _single(load):
+    """The lister of a format that holds one part: that part, as an entry."""
+    def list_one(path, units):
+        part = load(path, units, WHOLE_FILE)
+        lo, hi = part.hull.min(axis=0), part.hull.max(axis=0)
+        return [PartEntry(selector=WHOLE_FILE, where="the whole file", size=bbox_diagonal(part.hull), vertices=part.n,
+                          centre=tuple(float(c) for c in 0.5 * (lo + hi)), units=part.units)]
+    return list_one
 
 
-def load_part(path, *, units=None):
-    """Read a part file; ``units`` is required for formats that do not carry them."""
+_load_stl = _format_function("format_stl", "load_stl")
+#: For each file extension: (loader (path, units or None, Selector) -> Part, lister (path, units)
+#: -> [PartEntry]) (models/selection.py).
+FORMATS = {
+    ".json": (_load_json, _single(_load_json)),
+    ".csv": (_load_csv, _single(_load_csv)),
+    ".dxf": (_format_function("format_dxf", "load_dxf"), _format_function("format_dxf", "list_dxf")),
+    ".svg": (_format_function("format_svg", "load_svg"), _format_function("format_svg", "list_svg")),
+    ".stl": (_load_stl, _single(_load_stl)),
+}
+
+
+def load_part(path, *, units=None, select=WHOLE_FILE):
+    """Read a part file; ``units`` is required for formats that do not carry them; ``select``
+    names one part of a layout or drawing that holds several (models/selection.py)."""
+    return _dispatch(path, lambda load, _, where: load(where, units, select))
+
+
+def list_parts(path, *, units=None):
+    """Every part a file holds, with the selector that names it (models.selection.PartEntry)."""
+    return _dispatch(path, lambda _, lister, where: lister(where, units))
+
+
+def _dispatch(path, call):
     where = str(path)
     suffix = Path(path).suffix.lower()
-    if suffix not in LOADERS:
-        raise SqueezeRollError(f"{where}: unknown part format {suffix!r}; use one of {', '.join(sorted(LOADERS))}.")
+    if suffix not in FORMATS:
+        raise SqueezeRollError(f"{where}: unknown part format {suffix!r}; use one of {', '.join(sorted(FORMATS))}.")
     try:
-        return LOADERS[suffix](where, units)
+        return call(*FORMATS[suffix], where)
     except FileNotFoundError:
         raise SqueezeRollError(f"{where}: no such file.") from None
     except (IsADirectoryError, PermissionError, UnicodeDecodeError, OSError) as exc:

@@ -49,9 +49,9 @@ class BatchResult:
 
 def part_files(folder):
     """Part files directly in ``folder`` (sorted by name), by extension."""
-    from squeezeroll.models.part import LOADERS
+    from squeezeroll.models.part import FORMATS
     return sorted((p for p in Path(folder).iterdir()
-                   if p.is_file() and not p.name.startswith(".") and p.suffix.lower() in LOADERS), key=lambda p: p.name)
+                   if p.is_file() and not p.name.startswith(".") and p.suffix.lower() in FORMATS), key=lambda p: p.name)
 
 
 def report_names(files):
@@ -114,8 +114,8 @@ def run_batch(folder, out_dir, config, *, progress=True, simulator=None):
     out = check_output_dir(out_dir, own=BATCH_NAMES + tuple(names.values()) +
                            tuple(v.get("report", "") for v in previous.values()))
     if not files:
-        from squeezeroll.models.part import LOADERS
-        raise SqueezeRollError(f"{folder}: no part files ({', '.join(sorted(LOADERS))}) in the folder.")
+        from squeezeroll.models.part import FORMATS
+        raise SqueezeRollError(f"{folder}: no part files ({', '.join(sorted(FORMATS))}) in the folder.")
     out.mkdir(parents=True, exist_ok=True)
     state_path = out / "batch.json"
     state = previous

@@ -13,7 +13,7 @@ from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.format_dxf import load_dxf
 from squeezeroll.models.format_stl import load_stl
 from squeezeroll.models.format_svg import load_svg
-from squeezeroll.models.part import LOADERS, load_part
+from squeezeroll.models.part import FORMATS, load_part
 
 RECT = np.array([[0.0, 0.0], [3.0, 0.0], [3.0, 1.0], [0.0, 1.0]])
 TOL = 1e-9
@@ -336,7 +336,7 @@ def test_stl_broken_files(tmp_path):
 
 # ------------------------------------------------------------------------------ dispatch
 def test_dispatch_by_extension_and_missing_file(tmp_path):
-    assert {".dxf", ".svg", ".stl"} <= set(LOADERS)
+    assert {".dxf", ".svg", ".stl"} <= set(FORMATS)
     path = svg(tmp_path, "UPPER.SVG", '<polygon points="0,0 3,0 3,1 0,1"/>')
     assert load_part(path).units == "mm"
     with pytest.raises(SqueezeRollError, match=r"missing.stl: no such file"):

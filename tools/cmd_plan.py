@@ -3,7 +3,22 @@ import json
 
 import numpy as np
 
-from squeezeroll.tools.common import EXIT_NEGATIVE, EXIT_OK, fmt as _fmt, part_arguments, positive_float, positive_int
+from squeezeroll.tools.common import EXIT_NEGATIVE, EXIT_OK, fmt as _fmt, part_arguments, positive_float, positive_int, selector
+
+
+def _list_parts(args):
+    from squeezeroll.models.part import list_parts
+
+    entries = list_parts(args.part, units=args.units)
+    if args.json:
+        print(json.dumps({"file": args.part, "parts": [e.to_dict() for e in entries]}, indent=2))
+        return EXIT_OK
+    print(f"{args.part}: {len(entries)} part(s)")
+    print(f"  {'selector':<28s} {'where':<40s} {'size':>11s} {'vertices':>8s}  centre")
+    for e in entries:
+        print(f"  {e.selector.words() or '(the file)':<28s} {e.where:<40s} {e.size:11.5g} {e.vertices:8d}  "
+              f"({e.centre[0]:.5g}, {e.centre[1]:.5g}) {e.units}")
+    return EXIT_OK
 
 
 def cmd_info(args):
@@ -12,7 +27,9 @@ def cmd_info(args):
     from squeezeroll.models.rollsets import distinct_roll_maps, exact_cells, paper_roll_set
     from squeezeroll.models.symmetry import hull_symmetry_order, mechanical_symmetry_order
 
-    part = load_part(args.part, units=args.units)
+    if args.list:
+        return _list_parts(args)
+    part = load_part(args.part, units=args.units, select=selector(args))
     mech = Mechanics(part.hull)
     stroke = args.stroke or mech.X_rev
     window = min(stroke, mech.X_rev)  # outcomes repeat with period X_rev: list one period at most
@@ -68,7 +85,7 @@ def cmd_plan(args):
     from squeezeroll.planner.plan import make_plan
     from squeezeroll.planner.plan_file import plan_to_dict, write_plan
 
-    part = load_part(args.part, units=args.units)
+    part = load_part(args.part, units=args.units, select=selector(args))
     mech = Mechanics(part.hull)
     kw = {"min_margin": args.margin or 0.0}
     if args.objective == "friction":
@@ -126,9 +143,12 @@ def cmd_replay(args):
 
 
 def register(sub):
-    q = sub.add_parser("info", help="hull, states, X_rev, thresholds, roll-set sizes",
-                       epilog="Example: squeezeroll info models/parts/rectangle.json")
+    q = sub.add_parser("info", help="hull, states, X_rev, thresholds, roll-set sizes; --list: the parts of a file",
+                       epilog="Example: squeezeroll info models/parts/rectangle.json; squeezeroll info sheet.dxf --list")
     part_arguments(q)
+    q.add_argument("--list", action="store_true",
+                   help="every part the file holds (layout cells x layers, drawing outlines) with the selector "
+                        "that names it")
     q.set_defaults(func=cmd_info)
 
     q = sub.add_parser("plan", help="shortest sensorless plan for a part",

@@ -3,7 +3,7 @@ import json
 import math
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.tools.common import EXIT_BAD_INPUT, EXIT_NEGATIVE, EXIT_OK, fmt, part_arguments, positive_float, positive_int
+from squeezeroll.tools.common import EXIT_BAD_INPUT, EXIT_NEGATIVE, EXIT_OK, fmt, part_arguments, positive_float, positive_int, selector, selector_arguments
 
 from squeezeroll.verify.part_friction import MU_PLAUSIBLE
 
@@ -121,7 +121,7 @@ def cmd_friction(args):
     from squeezeroll.planner.plan_file import plan_to_dict, write_plan
     from squeezeroll.verify.part_friction import part_friction
 
-    part = load_part(args.part, units=args.units)
+    part = load_part(args.part, units=args.units, select=selector(args))
     mech = Mechanics(part.hull)
     if args.curve:
         if args.margin is not None:
@@ -186,7 +186,7 @@ def cmd_model(args):
     from squeezeroll.models.drake_scene import write_gripper_sdf
     from squeezeroll.models.part import load_part
 
-    part = load_part(args.part, units=args.units)
+    part = load_part(args.part, units=args.units, select=selector(args))
     paths = write_part_model(part, args.output, length_unit=args.length_unit)
     gripper = f"{args.output}/gripper.sdf"
     write_gripper_sdf(gripper)
@@ -238,6 +238,7 @@ def register(sub):
     q = sub.add_parser("model", help="write the part's Drake SDF + OBJ mesh and the gripper SDF",
                        epilog="Example: squeezeroll model models/parts/rectangle.json -o out/rectangle_model")
     q.add_argument("part")
+    selector_arguments(q)
     q.add_argument("--units", help="length unit for formats that do not carry one (csv)")
     q.add_argument("--length-unit", default="m", help="length unit of the written files (default m, SDF's)")
     q.add_argument("-o", "--output", required=True, help="output folder")

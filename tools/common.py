@@ -31,22 +31,47 @@ def positive_float(name):
     return parse
 
 
-def positive_int(name):
-    """argparse type: an integer >= 1, with a message naming the option."""
+def int_at_least(name, low):
+    """argparse type: an integer >= low, with a message naming the option."""
+    want = "a positive integer" if low == 1 else f"an integer >= {low}"
+
     def parse(text):
         try:
             n = int(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} must be a positive integer; given {text!r}") from None
-        if n < 1:
-            raise argparse.ArgumentTypeError(f"{name} must be a positive integer; given {text!r}")
+            raise argparse.ArgumentTypeError(f"{name} must be {want}; given {text!r}") from None
+        if n < low:
+            raise argparse.ArgumentTypeError(f"{name} must be {want}; given {text!r}")
         return n
     return parse
 
 
+def positive_int(name):
+    """argparse type: an integer >= 1."""
+    return int_at_least(name, 1)
+
+
+def selector(args):
+    """The models.selection.Selector of --cell / --layer / --outline / --merge."""
+    from squeezeroll.models.selection import Selector
+    return Selector(cell=args.cell, layer=args.layer, outline=args.outline, merge=args.merge)
+
+
 def part_arguments(q):
     """The arguments every command that reads a part takes."""
-    q.add_argument("part", help="part file (.json, .csv, .dxf, .svg, .stl)")
+    q.add_argument("part", help="part file (.json, .csv, .dxf, .svg, .stl, .gds, .oas)")
+    selector_arguments(q)
     q.add_argument("--units", help="length unit for files that carry none (csv, stl, unitless dxf/svg)")
     q.add_argument("--stroke", type=positive_float("--stroke"), help="largest |roll| (part units; default X_rev)")
     q.add_argument("--json", action="store_true", help="machine-readable output")
+
+
+def selector_arguments(q):
+    """--cell / --layer / --outline / --merge: which part of a layout or drawing (models/selection.py)."""
+    q.add_argument("--cell", help="layout cell of the part (.gds, .oas; default: the single top cell)")
+    q.add_argument("--layer", help="layer of the part: L/D in a layout, a layer name in a DXF drawing "
+                                   "(default: the only one)")
+    q.add_argument("--outline", type=int_at_least("--outline", 0), metavar="N",
+                   help="outline N of a drawing with several (.dxf, .svg; numbered as 'info FILE --list' prints)")
+    q.add_argument("--merge", action="store_true",
+                   help="the part is the hull of every polygon or outline the other selectors leave")

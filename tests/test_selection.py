@@ -1,0 +1,114 @@
+"""models/selection.py and the selectors of multi-part files: a DXF sheet or an SVG drawing with
+several outlines is read one outline at a time (--outline N, --layer NAME) or as the hull of all
+(--merge), never silently merged; 'info --list' names every part with its selector."""
+import json
+
+import ezdxf
+import numpy as np
+import pytest
+
+from squeezeroll.models.errors import SqueezeRollError
+from squeezeroll.models.hull import convex_hull
+from squeezeroll.models.part import list_parts, load_part
+from squeezeroll.models.selection import Selector
+from squeezeroll.tools.cli import main
+
+TOL = 1e-9
+TRAPEZOID = np.array([[0, 0], [5, 0], [4, 2], [0.5, 2.5]], dtype=float)
+RECT = np.array([[0, 0], [3, 0], [3, 1], [0, 1]], dtype=float)
+
+
+@pytest.fixture
+def sheet(tmp_path):
+    """A DXF sheet in um: outline 0 (trapezoid, layer PARTS), 1 (rectangle at x = 20, layer PARTS),
+    2 (rectangle at y = 20, layer SPARE)."""
+    doc = ezdxf.new("R2010", units=13)
+    msp = doc.modelspace()
+    msp.add_lwpolyline(TRAPEZOID.tolist(), close=True, dxfattribs={"layer": "PARTS"})
+    msp.add_lwpolyline((RECT + [20, 0]).tolist(), close=True, dxfattribs={"layer": "PARTS"})
+    msp.add_lwpolyline((RECT + [0, 20]).tolist(), close=True, dxfattribs={"layer": "SPARE"})
+    path = tmp_path / "sheet.dxf"
+    doc.saveas(path)
+    return str(path)
+
+
+def _same_hull(part, points):
+    hull = convex_hull(points).vertices  # the hull the loader would make
+    return part.hull.shape == hull.shape and np.allclose(part.hull, hull, atol=TOL)
+
+
+def test_a_sheet_with_several_outlines_is_not_merged_silently(sheet):
+    with pytest.raises(SqueezeRollError, match=r"sheet\.dxf: the drawing has 3 closed outlines .*--outline N.*--merge"):
+        load_part(sheet)
+
+
+def test_each_outline_is_read_by_its_number_and_layer(sheet):
+    assert _same_hull(load_part(sheet, select=Selector(outline=0)), TRAPEZOID)
+    assert _same_hull(load_part(sheet, select=Selector(outline=1)), RECT + [20, 0])
+    assert _same_hull(load_part(sheet, select=Selector(layer="SPARE")), RECT + [0, 20])  # the only one there
+    assert _same_hull(load_part(sheet, select=Selector(layer="PARTS", outline=1)), RECT + [20, 0])
+    merged = load_part(sheet, select=Selector(layer="PARTS", merge=True))
+    assert _same_hull(merged, np.concatenate([TRAPEZOID, RECT + [20, 0]]))
+
+
+@pytest.mark.parametrize("select, words", [
+    (Selector(outline=7), r"there is no outline 7; the outlines are numbered 0 to 2"),
+    (Selector(layer="PARTS", outline=2), r"there is no outline 2 on layer 'PARTS'"),
+    (Selector(layer="NONE"), r"no closed outline on layer 'NONE'; the layers with outlines are 'PARTS', 'SPARE'"),
+    (Selector(layer="PARTS"), r"the drawing has 2 closed outlines"),
+    (Selector(cell="TOP"), r"--cell names a cell of a layout"),
+])
+def test_selector_errors_name_the_file_and_what_there_is(sheet, select, words):
+    with pytest.raises(SqueezeRollError, match=words):
+        load_part(sheet, select=select)
+
+
+def test_outline_and_merge_exclude_each_other():
+    with pytest.raises(SqueezeRollError, match="outline and merge exclude each other"):
+        Selector(outline=0, merge=True)
+
+
+def test_list_names_every_outline_with_its_selector_size_and_place(sheet):
+    entries = list_parts(sheet)
+    assert [e.selector for e in entries] == [Selector(outline=i) for i in range(3)]
+    assert [e.where for e in entries] == ["outline 0, layer 'PARTS'", "outline 1, layer 'PARTS'",
+                                          "outline 2, layer 'SPARE'"]
+    assert entries[1].centre == pytest.approx((21.5, 0.5)) and entries[1].vertices == 4
+    assert entries[0].size == pytest.approx(np.hypot(5, 2.5)) and entries[0].units == "um"
+
+
+def test_single_part_formats_take_no_selector(tmp_path):
+    path = tmp_path / "p.json"
+    path.write_text(json.dumps({"units": "um", "vertices": TRAPEZOID.tolist()}))
+    with pytest.raises(SqueezeRollError, match=r"p\.json: a JSON part file holds one part; --outline 1"):
+        load_part(path, select=Selector(outline=1))
+    [entry] = list_parts(path)
+    assert entry.selector == Selector() and entry.vertices == 4
+
+
+def test_svg_outlines_are_selected_like_dxf_ones(tmp_path):
+    path = tmp_path / "two.svg"
+    path.write_text('<svg xmlns="http://www.w3.org/2000/svg" width="30mm" height="10mm" viewBox="0 0 30 10">'
+                    '<polygon points="0,0 3,0 3,1 0,1"/><rect x="10" y="0" width="2" height="2"/></svg>')
+    with pytest.raises(SqueezeRollError, match="the drawing has 2 closed outlines"):
+        load_part(path)
+    square = load_part(path, select=Selector(outline=1))
+    assert np.ptp(square.hull, axis=0) == pytest.approx([2.0, 2.0])  # mm, y flipped
+    assert len(list_parts(path)) == 2
+    with pytest.raises(SqueezeRollError, match="SVG outlines have no layers"):
+        load_part(path, select=Selector(layer="A"))
+
+
+def test_cli_info_list_and_plan_of_one_outline(sheet, capsys):
+    assert main(["info", sheet, "--list", "--json"]) == 0
+    listed = json.loads(capsys.readouterr().out)["parts"]
+    assert [p["selector"] for p in listed] == ["--outline 0", "--outline 1", "--outline 2"]
+    assert main(["plan", sheet, "--outline", "0", "--json"]) == 0
+    plan = json.loads(capsys.readouterr().out)
+    assert plan["length"] == 2  # the trapezoid (CONVENTIONS.md): the grasp squeeze and one roll
+    assert main(["plan", sheet]) == 2
+    err = capsys.readouterr().err
+    assert "3 closed outlines" in err and len(err.strip().splitlines()) == 1
+    with pytest.raises(SystemExit) as exc:  # argparse refuses it before the command runs
+        main(["plan", sheet, "--outline", "-1"])
+    assert exc.value.code == 2 and "--outline must be an integer >= 0" in capsys.readouterr().err
