@@ -170,6 +170,7 @@ def _single(load):
 
 
 _load_stl = _format_function("format_stl", "load_stl")
+_gds = (_format_function("format_gds", "load_gds"), _format_function("format_gds", "list_gds"))
 #: For each file extension: (loader (path, units or None, Selector) -> Part, lister (path, units)
 #: -> [PartEntry]) (models/selection.py).
 FORMATS = {
@@ -178,6 +179,8 @@ FORMATS = {
     ".dxf": (_format_function("format_dxf", "load_dxf"), _format_function("format_dxf", "list_dxf")),
     ".svg": (_format_function("format_svg", "load_svg"), _format_function("format_svg", "list_svg")),
     ".stl": (_load_stl, _single(_load_stl)),
+    ".gds": _gds,
+    ".oas": _gds,
 }
 
 

@@ -1,7 +1,9 @@
-"""Reports of every part file in a folder (``squeezeroll report --batch FOLDER -o DIR``).
+"""Reports of every part file in a folder, or of every part in a layout or drawing that holds
+several (``squeezeroll report --batch FOLDER|FILE -o DIR``).
 
-Each part file (every extension the loaders read; the folder only, not its subfolders) gets
-its own report in ``DIR/<name>/``; ``DIR/index.html`` has one row per part (states, plan
+Each part file (every extension the loaders read; the folder only, not its subfolders), or
+each part of the file with the selector that names it (models/selection.py), gets its own
+report in ``DIR/<name>/``; ``DIR/index.html`` has one row per part (states, plan
 length, required and minimum friction, certified or not, links) and ``DIR/index.csv`` the
 same.  A part file that cannot be read, or whose report fails, is reported in its row and
 does not stop the others.
@@ -13,6 +15,7 @@ unchanged and whose report is still there (an unchanged bad file keeps its error
 import csv
 import io
 import json
+import re
 import time
 import traceback
 from dataclasses import dataclass, field
@@ -93,8 +96,27 @@ def _load_state(path):
     return data["parts"]
 
 
+def work_items(src, units):
+    """[(row name, path, Selector, report folder)]: every part file of a folder, or every part of
+    a layout or drawing that holds several (models/part.py list_parts)."""
+    from squeezeroll.models.part import list_parts
+    from squeezeroll.models.selection import WHOLE_FILE
+
+    if src.is_dir():
+        files = part_files(src)
+        names = report_names(files)
+        return [(p.name, p, WHOLE_FILE, names[p.name]) for p in files]
+    items = []
+    for e in list_parts(src, units=units):
+        words = e.selector.words()
+        slug = re.sub(r"[^A-Za-z0-9._-]+", "_", words.replace("--", "").strip()) or "part"
+        items.append((f"{src.name} {words}".strip(), src, e.selector, f"{src.stem}-{slug}"))
+    return items
+
+
 def run_batch(folder, out_dir, config, *, progress=True, simulator=None):
-    """Report every part file in ``folder`` into ``out_dir``; returns BatchResult."""
+    """Report every part in ``folder`` (a folder of part files, or one layout or drawing with
+    several parts) into ``out_dir``; returns BatchResult."""
     from tqdm import tqdm
 
     from squeezeroll.models.files import sha256_file
@@ -103,17 +125,16 @@ def run_batch(folder, out_dir, config, *, progress=True, simulator=None):
 
     t0 = time.perf_counter()
     src = Path(folder)
-    if not src.is_dir():
-        raise SqueezeRollError(f"{folder}: {'no such folder' if not src.exists() else 'is not a folder'}; "
-                               "--batch takes a folder of part files.")
-    if Path(out_dir).exists() and Path(out_dir).resolve() == src.resolve():
+    if not src.exists():
+        raise SqueezeRollError(f"{folder}: no such folder or file; --batch takes a folder of part files, or a "
+                               "layout or drawing with several parts.")
+    if Path(out_dir).exists() and Path(out_dir).resolve() == (src if src.is_dir() else src.parent).resolve():
         raise SqueezeRollError(f"{out_dir}: is the folder of the part files; write the reports elsewhere (-o).")
-    files = part_files(src)
-    names = report_names(files)
+    items = work_items(src, config.units)
     previous = _load_state(Path(out_dir) / "batch.json")
-    out = check_output_dir(out_dir, own=BATCH_NAMES + tuple(names.values()) +
+    out = check_output_dir(out_dir, own=BATCH_NAMES + tuple(sub for *_, sub in items) +
                            tuple(v.get("report", "") for v in previous.values()))
-    if not files:
+    if not items:
         from squeezeroll.models.part import FORMATS
         raise SqueezeRollError(f"{folder}: no part files ({', '.join(sorted(FORMATS))}) in the folder.")
     out.mkdir(parents=True, exist_ok=True)
@@ -122,41 +143,40 @@ def run_batch(folder, out_dir, config, *, progress=True, simulator=None):
     cfg = config.to_dict()
     write_json(state_path, {"schema": SCHEMA_ID, "folder": str(src), "parts": state})  # marks the folder as ours
     result = BatchResult(out_dir=out, rows=[])
-    bar = tqdm(files, desc="reports", unit="part", disable=not progress)
-    for path in bar:
-        bar.set_postfix_str(path.name)
-        sub = names[path.name]
+    bar = tqdm(items, desc="reports", unit="part", disable=not progress)
+    for name, path, select, sub in bar:
+        bar.set_postfix_str(name)
         try:
             digest = sha256_file(path)
         except OSError as exc:
             digest = None
-            row = _error_row(path.name, f"{path}: cannot read the file ({exc.__class__.__name__}).")
-        old = state.get(path.name)
+            row = _error_row(name, f"{path}: cannot read the file ({exc.__class__.__name__}).")
+        old = state.get(name)
         if digest and old and old.get("sha256") == digest and old.get("config") == cfg and old.get("report") == sub \
                 and (old["row"]["status"] == "error" or (out / sub / "report.json").is_file()):
             result.rows.append(old["row"])
             result.reused += 1
             continue
         if digest and (out / sub).resolve() == src.resolve():
-            row = _error_row(path.name, f"{path}: its report folder {out / sub} is the folder of the part files; "
-                                        "choose another -o.")
+            row = _error_row(name, f"{path}: its report folder {out / sub} is the folder of the part files; "
+                                   "choose another -o.")
             digest = None
         if digest:
             try:
-                rep = make_report(path, out / sub, config, progress=False, simulator=simulator)
-                row = _row_of(path.name, sub, rep.data)
+                rep = make_report(path, out / sub, config, progress=False, simulator=simulator, select=select)
+                row = _row_of(name, sub, rep.data)
             except SqueezeRollError as exc:
-                row = _error_row(path.name, str(exc))
+                row = _error_row(name, str(exc))
             except Exception as exc:  # one part's failure must not stop the batch; keep its story
-                row = _error_row(path.name, f"{path}: internal error ({exc.__class__.__name__}: {exc}); "
-                                            "please report it with the part file.")
+                row = _error_row(name, f"{path}: internal error ({exc.__class__.__name__}: {exc}); "
+                                       "please report it with the part file.")
                 row["traceback"] = traceback.format_exc(limit=8)
         result.rows.append(row)
         result.computed += 1
-        state[path.name] = {"sha256": digest, "config": cfg, "report": sub, "row": row}
+        state[name] = {"sha256": digest, "config": cfg, "report": sub, "row": row}
         write_json(state_path, {"schema": SCHEMA_ID, "folder": str(src), "parts": state})
     bar.close()
-    current = {p.name for p in files}
+    current = {name for name, *_ in items}
     state = {k: v for k, v in state.items() if k in current}  # files removed from the folder leave the index
     write_json(state_path, {"schema": SCHEMA_ID, "folder": str(src), "parts": state})
     write_atomic(out / "index.csv", rows_csv(result.rows))

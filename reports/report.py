@@ -30,6 +30,7 @@ import numpy as np
 
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.files import sha256_file, write_atomic, write_json
+from squeezeroll.models.selection import WHOLE_FILE
 
 SCHEMA_ID = "squeezeroll.report/1"
 #: Outputs of a report folder (an input file must not be one of them).
@@ -207,8 +208,9 @@ def _plan_friction_closed_form(plan, mech):
 
 
 # --------------------------------------------------------------------------- the report
-def make_report(part_path, out_dir, config=ReportConfig(), *, progress=False, simulator=None):
-    """Write the report of the part file ``part_path`` into ``out_dir``; returns ReportResult.
+def make_report(part_path, out_dir, config=ReportConfig(), *, progress=False, simulator=None, select=WHOLE_FILE):
+    """Write the report of the part file ``part_path`` (the part ``select`` names in a file that
+    holds several: models/selection.py) into ``out_dir``; returns ReportResult.
 
     Raises SqueezeRollError for a bad part file or option (nothing written then)."""
     from tqdm import tqdm
@@ -236,7 +238,7 @@ def make_report(part_path, out_dir, config=ReportConfig(), *, progress=False, si
 
     try:
         step("part")
-        part = load_part(part_path, units=config.units)
+        part = load_part(part_path, units=config.units, select=select)
         mech = Mechanics(part.hull)
         stroke = config.stroke or mech.X_rev
         bar.update()

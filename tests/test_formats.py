@@ -336,7 +336,7 @@ def test_stl_broken_files(tmp_path):
 
 # ------------------------------------------------------------------------------ dispatch
 def test_dispatch_by_extension_and_missing_file(tmp_path):
-    assert {".dxf", ".svg", ".stl"} <= set(FORMATS)
+    assert {".dxf", ".svg", ".stl", ".gds", ".oas"} <= set(FORMATS)
     path = svg(tmp_path, "UPPER.SVG", '<polygon points="0,0 3,0 3,1 0,1"/>')
     assert load_part(path).units == "mm"
     with pytest.raises(SqueezeRollError, match=r"missing.stl: no such file"):

@@ -112,3 +112,60 @@ def test_cli_info_list_and_plan_of_one_outline(sheet, capsys):
     with pytest.raises(SystemExit) as exc:  # argparse refuses it before the command runs
         main(["plan", sheet, "--outline", "-1"])
     assert exc.value.code == 2 and "--outline must be an integer >= 0" in capsys.readouterr().err
+
+
+def test_the_same_part_from_json_dxf_svg_and_gds_has_the_same_hull_x_rev_and_plan(tmp_path):
+    # The trapezoid of CONVENTIONS.md (um) in four formats: X_rev = 26.642223 and the same plan.
+    import gdstk
+
+    from squeezeroll.models.mechanics import Mechanics
+    from squeezeroll.planner.plan import make_plan
+
+    (tmp_path / "t.json").write_text(json.dumps({"units": "um", "vertices": TRAPEZOID.tolist()}))
+    doc = ezdxf.new("R2010", units=13)
+    doc.modelspace().add_lwpolyline(TRAPEZOID.tolist(), close=True)
+    doc.saveas(tmp_path / "t.dxf")
+    flipped = " ".join(f"{x},{2.5 - y}" for x, y in TRAPEZOID)  # SVG's y points down; the loader flips it
+    (tmp_path / "t.svg").write_text('<svg xmlns="http://www.w3.org/2000/svg" width="0.005mm" height="0.0025mm" '
+                                    f'viewBox="0 0 5 2.5"><polygon points="{flipped}"/></svg>')
+    lib = gdstk.Library(unit=1e-6, precision=1e-9)
+    lib.new_cell("T").add(gdstk.Polygon(TRAPEZOID.tolist(), layer=1))
+    lib.write_gds(str(tmp_path / "t.gds"))
+    parts = {ext: load_part(tmp_path / f"t.{ext}") for ext in ("json", "dxf", "svg", "gds")}
+    ref = parts["json"]
+    for ext, part in parts.items():
+        hull = part.hull * (1e3 if part.units == "mm" else 1.0)  # the SVG's size is in mm
+        assert np.allclose(hull - hull[0], ref.hull - ref.hull[0], atol=1e-9), ext
+        mech = Mechanics(hull)
+        assert mech.X_rev == pytest.approx(26.642223, abs=1e-6), ext
+        assert make_plan(part.with_vertices(hull - hull[0]) if part.units != "um" else part).paper_notation() == \
+            make_plan(ref).paper_notation(), ext
+
+
+def test_model_writes_the_part_as_a_gds_cell_with_the_jaws_at_a_state(tmp_path, capsys):
+    from squeezeroll.models.format_gds import list_gds
+    path = tmp_path / "t.json"
+    path.write_text(json.dumps({"name": "t", "units": "um", "vertices": TRAPEZOID.tolist()}))
+    assert main(["model", str(path), "-o", str(tmp_path / "m"), "--gds", "--jaws-at", "1"]) == 0
+    entries = list_gds(str(tmp_path / "m" / "t.gds"), None)
+    assert [e.selector.layer for e in entries] == ["1/0", "2/0", "3/0", "4/0"]  # hull, jaws, turned part
+    assert _same_hull(load_part(tmp_path / "m" / "t.gds", select=Selector(layer="1/0")), TRAPEZOID)
+    assert main(["model", str(path), "-o", str(tmp_path / "m"), "--jaws-at", "1"]) == 2
+    assert "give it with --gds" in capsys.readouterr().err
+    assert main(["model", str(path), "-o", str(tmp_path / "m"), "--gds", "--jaws-at", "9"]) == 2
+
+
+@pytest.mark.slow  # four whole reports
+def test_batch_of_a_drawing_reports_each_outline_in_its_row(sheet, tmp_path):
+    from squeezeroll.reports.batch import run_batch
+    from squeezeroll.reports.report import ReportConfig
+
+    res = run_batch(sheet, tmp_path / "out", ReportConfig(mu_available=2.0), progress=False)
+    assert [r["file"] for r in res.rows] == [f"sheet.dxf --outline {i}" for i in range(3)]
+    assert all(r["status"] == "ok" for r in res.rows)
+    assert res.rows[0]["states"] == 4 and res.rows[0]["plan_length"] == 2  # the trapezoid
+    html = (tmp_path / "out" / "index.html").read_text()
+    for r in res.rows:
+        assert f"href='{r['report']}'" in html and (tmp_path / "out" / r["report"]).is_file()
+    again = run_batch(sheet, tmp_path / "out", ReportConfig(mu_available=2.0), progress=False)
+    assert again.reused == 3 and again.computed == 0

@@ -3,7 +3,8 @@ import json
 
 import numpy as np
 
-from squeezeroll.tools.common import EXIT_NEGATIVE, EXIT_OK, fmt as _fmt, part_arguments, positive_float, positive_int, selector
+from squeezeroll.tools.common import (EXIT_NEGATIVE, EXIT_OK, fmt as _fmt, part_arguments, positive_float, positive_int,
+                                      selector)
 
 
 def _list_parts(args):

@@ -163,7 +163,8 @@ def register(sub):
                "  squeezeroll report --batch models/parts --mu 1.0 -o out/parts")
     q.add_argument("part", nargs="?", help="part file (.json, .csv, .dxf, .svg, .stl; --units for csv, stl and "
                                            "drawings without units)")
-    q.add_argument("--batch", metavar="FOLDER", help="report every part file in FOLDER instead")
+    q.add_argument("--batch", metavar="FOLDER", help="report every part file in FOLDER instead, or every part of a "
+                                                     "layout or drawing that holds several (.gds, .oas, .dxf, .svg)")
     q.add_argument("--units", help="length unit for part files that carry none (csv, stl, unitless dxf/svg)")
     q.add_argument("--simulate", action="store_true",
                    help="simulate the plan from every start (trajectories stage) and link the meshcat replay")

@@ -3,7 +3,8 @@ import json
 import math
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.tools.common import EXIT_BAD_INPUT, EXIT_NEGATIVE, EXIT_OK, fmt, part_arguments, positive_float, positive_int, selector, selector_arguments
+from squeezeroll.tools.common import (EXIT_BAD_INPUT, EXIT_NEGATIVE, EXIT_OK, fmt, int_at_least, part_arguments,
+                                      positive_float, positive_int, selector, selector_arguments)
 
 from squeezeroll.verify.part_friction import MU_PLAUSIBLE
 
@@ -187,15 +188,33 @@ def cmd_model(args):
     from squeezeroll.models.part import load_part
 
     part = load_part(args.part, units=args.units, select=selector(args))
+    if args.jaws_at is not None and not args.gds:
+        raise SqueezeRollError("--jaws-at draws the jaws into the GDS cell; give it with --gds.")
+    gds = _write_gds(part, args) if args.gds else None
     paths = write_part_model(part, args.output, length_unit=args.length_unit)
     gripper = f"{args.output}/gripper.sdf"
     write_gripper_sdf(gripper)
     if args.json:
         print(json.dumps({"sdf": str(paths.sdf), "obj": str(paths.obj), "gripper": gripper,
-                          "length_unit": args.length_unit}, indent=2))
+                          "length_unit": args.length_unit, "gds": None if gds is None else str(gds)}, indent=2))
     else:
-        print(f"wrote {paths.sdf}, {paths.obj} (lengths in {args.length_unit}) and {gripper}")
+        print(f"wrote {paths.sdf}, {paths.obj} (lengths in {args.length_unit}) and {gripper}"
+              + (f", and the GDS cell {gds} (in {part.units})" if gds else ""))
     return EXIT_OK
+
+
+def _write_gds(part, args):
+    """The part as a GDS cell in DIR/<name>.gds, with the jaws at state --jaws-at when asked."""
+    from squeezeroll.models.gds_write import write_gds
+    from squeezeroll.models.mechanics import Mechanics
+
+    jaws = None
+    if args.jaws_at is not None:
+        mech = Mechanics(part.hull)
+        if args.jaws_at >= mech.m:
+            raise SqueezeRollError(f"--jaws-at must be a state id from 0 to {mech.m - 1}; given {args.jaws_at}.")
+        jaws = (float(mech.theta_S[args.jaws_at]), mech)
+    return write_gds(part, f"{args.output}/{part.name}.gds", jaws=jaws)
 
 
 def register(sub):
@@ -241,6 +260,9 @@ def register(sub):
     selector_arguments(q)
     q.add_argument("--units", help="length unit for formats that do not carry one (csv)")
     q.add_argument("--length-unit", default="m", help="length unit of the written files (default m, SDF's)")
+    q.add_argument("--gds", action="store_true", help="also write the part as a GDS cell (in its own units)")
+    q.add_argument("--jaws-at", type=int_at_least("--jaws-at", 0), metavar="STATE",
+                   help="with --gds: draw the part turned to state STATE between the two jaws (layers 2-4)")
     q.add_argument("-o", "--output", required=True, help="output folder")
     q.add_argument("--json", action="store_true", help="machine-readable output")
     q.set_defaults(func=cmd_model)

@@ -1,0 +1,416 @@
+"""GDSII and OASIS layouts (models/format_gds.py), from real files that gdstk writes here.
+
+Truth: the trapezoid of CONVENTIONS.md [[0,0],[5,0],[4,2],[0.5,2.5]] (um) has that hull and
+X_rev = 26.642223 (2 x perimeter); a reference maps a point v of its cell to
+origin + m R(rot) F v, F = diag(1, -1) when x_reflection is set (the GDSII STRANS order:
+reflect about x, magnify, rotate, translate), computed by hand below.
+"""
+import math
+import os
+
+import gdstk
+import numpy as np
+import pytest
+
+from squeezeroll.models.errors import SqueezeRollError
+from squeezeroll.models.format_gds import first_crossing, list_gds, load_gds
+from squeezeroll.models.gds_write import write_gds
+from squeezeroll.models.mechanics import Mechanics
+from squeezeroll.models.part import load_part, make_part
+from squeezeroll.models.selection import PartEntry, Selector
+
+TRAP = np.array([[0.0, 0.0], [5.0, 0.0], [4.0, 2.0], [0.5, 2.5]])
+TRAP_JSON = os.path.join(os.path.dirname(__file__), "..", "models", "parts", "trapezoid.json")
+X_REV_TRAP = 26.642223  # CONVENTIONS.md: 2 x perimeter of the trapezoid
+TOL = 1e-9              # part units, for geometry computed through a transform
+TOL_X_REV = 1e-6
+ANY = Selector()
+
+
+def write_lib(path, cells, *, unit=1e-6, precision=1e-9, oasis=False):
+    """Write a library of ``cells`` ({name: [shape or (cell name, Reference kwargs), ...]})."""
+    lib = gdstk.Library(unit=unit, precision=precision)
+    made = {name: lib.new_cell(name) for name in cells}
+    for name, items in cells.items():
+        for item in items:
+            if isinstance(item, tuple):
+                ref_name, kw = item
+                made[name].add(gdstk.Reference(made[ref_name], **kw))
+            else:
+                made[name].add(item)
+    (lib.write_oas if oasis else lib.write_gds)(str(path))
+    return str(path)
+
+
+def poly(points, layer=1, datatype=0):
+    return gdstk.Polygon(np.asarray(points, dtype=float), layer=layer, datatype=datatype)
+
+
+def trap_file(tmp_path, name="trap.gds", **kw):
+    return write_lib(tmp_path / name, {"TRAP": [poly(TRAP)]}, **kw)
+
+
+def box(x0, y0, x1, y1):
+    return [[x0, y0], [x1, y0], [x1, y1], [x0, y1]]
+
+
+# --------------------------------------------------------------------- defaults and units
+def test_single_cell_single_layer_is_the_part(tmp_path):
+    part = load_gds(trap_file(tmp_path), None, ANY)
+    assert part.name == "TRAP" and part.units == "um"
+    assert np.array_equal(part.hull, TRAP)  # on the 1 nm grid: exact
+    assert any("library unit 1e-06 m, grid 1e-09 m" in n for n in part.notes)
+
+
+def test_nm_grid_with_um_unit_reads_grid_points_exactly(tmp_path):
+    # 1 um user unit, 1 nm database unit: (0.7, 0.123) um are 700 and 123 grid steps; gdstk's own
+    # scaling gives 700 * 0.001 = 0.7000000000000001, the loader 700 / 1000 = 0.7 (the nearest double).
+    pts = [[0.0, 0.0], [5.0, 0.0], [4.0, 2.0], [0.7, 0.123 + 2.0]]
+    path = write_lib(tmp_path / "fine.gds", {"C": [poly(pts)]}, unit=1e-6, precision=1e-9)
+    assert gdstk.gds_units(path) == (1e-6, 1e-9)
+    part = load_gds(path, None, ANY)
+    assert part.units == "um"
+    assert part.vertices.tolist() == pts
+
+
+@pytest.mark.parametrize("unit, name", [(1e-9, "nm"), (1e-3, "mm"), (1.0, "m"), (25.4e-6, "mil")])
+def test_canonical_user_unit_is_the_part_unit(tmp_path, unit, name):
+    path = trap_file(tmp_path, unit=unit, precision=unit * 1e-3)
+    part = load_gds(path, None, ANY)
+    assert part.units == name and np.array_equal(part.hull, TRAP)
+
+
+def test_other_user_unit_is_converted_exactly_to_um(tmp_path):
+    # user unit 0.1 um, grid 0.1 nm: a coordinate of 5 user units is 0.5 um, 0.7 is 0.07 um
+    # (7000 grid steps / 10000 steps per um).
+    pts = np.array([[0.0, 0.0], [5.0, 0.0], [4.0, 2.0], [0.7, 2.5]])
+    path = write_lib(tmp_path / "odd.gds", {"C": [poly(pts)]}, unit=1e-7, precision=1e-10)
+    part = load_gds(path, None, ANY)
+    assert part.units == "um"
+    assert part.vertices.tolist() == [[0.0, 0.0], [0.5, 0.0], [0.4, 0.2], [0.07, 0.25]]
+    assert any("converted to um" in n for n in part.notes)
+    with pytest.raises(SqueezeRollError, match=r"odd\.gds: the file says its user unit is 1e-07 m .* but --units "
+                                               r"says 'um' \(1e-06 m\); leave out --units"):
+        load_gds(path, "um", ANY)
+
+
+def test_units_given_must_agree_with_the_library(tmp_path):
+    path = trap_file(tmp_path)
+    assert load_gds(path, "um", ANY).units == "um"
+    assert load_gds(path, "µm", ANY).units == "um"
+    with pytest.raises(SqueezeRollError, match=r"trap\.gds: the file says units 'um' \(library unit 1e-06 m, grid "
+                                               r"1e-09 m\) but --units says 'nm'\."):
+        load_gds(path, "nm", ANY)
+
+
+# ------------------------------------------------------------------------------ OASIS
+def test_oasis_file_reads_in_um(tmp_path):
+    part = load_gds(trap_file(tmp_path, "trap.oas", oasis=True), None, ANY)
+    assert part.units == "um" and np.array_equal(part.hull, TRAP)
+    assert any(n.startswith("OASIS: micrometres by the OASIS standard") for n in part.notes)
+
+
+def test_oasis_user_unit_is_the_micrometre(tmp_path):
+    # OASIS keeps only the grid (steps per um): a library drawn in nm (grid 1 pm) reads back in um,
+    # each coordinate / 1000, exactly (5 nm = 5000 steps of 1 pm = 0.005 um).
+    path = trap_file(tmp_path, "nm.oas", unit=1e-9, precision=1e-12, oasis=True)
+    part = load_gds(path, None, ANY)
+    assert part.units == "um"
+    assert part.hull.tolist() == (TRAP / 1000).tolist()
+    with pytest.raises(SqueezeRollError, match=r"nm\.oas: the file says units 'um' \(micrometres by the OASIS "
+                                               r"standard, grid 1e-12 m\) but --units says 'nm'\."):
+        load_gds(path, "nm", ANY)
+
+
+def test_oasis_polygon_repetition_is_applied(tmp_path):
+    # OASIS keeps a polygon's repetition (GDSII writes the copies out): TRAP and TRAP + (10, 0).
+    rep = poly(TRAP)
+    rep.repetition = gdstk.Repetition(columns=2, rows=1, spacing=(10, 0))
+    path = write_lib(tmp_path / "rep.oas", {"C": [rep]}, oasis=True)
+    assert len(gdstk.read_oas(path).cells[0].polygons) == 1
+    with pytest.raises(SqueezeRollError, match=r"rep\.oas: cell C, layer 1/0 holds 2 polygons"):
+        load_gds(path, None, ANY)
+    part = load_gds(path, None, Selector(merge=True))
+    assert np.array_equal(part.hull, [[0, 0], [15, 0], [14, 2], [10.5, 2.5], [0.5, 2.5]])
+
+
+# --------------------------------------------------------------- flattening
+def test_reference_with_rotation_magnification_reflection_is_flattened(tmp_path):
+    origin, rot, mag = np.array([10.0, 5.0]), math.radians(30.0), 2.0
+    path = write_lib(tmp_path / "ref.gds", {
+        "TOP": [("P", dict(origin=tuple(origin), rotation=rot, magnification=mag, x_reflection=True))],
+        "P": [poly(TRAP)]})
+    part = load_gds(path, None, ANY)   # the top cell TOP, through its reference
+    c, s = math.cos(rot), math.sin(rot)
+    R = np.array([[c, -s], [s, c]])
+    F = np.diag([1.0, -1.0])
+    expected = origin + mag * TRAP @ (R @ F).T   # rows: origin + m R F v
+    assert part.name == "TOP"
+    assert np.allclose(part.vertices, expected, atol=TOL)
+    assert any("flattened through 1 referenced cell" in n for n in part.notes)
+
+
+def test_array_reference_needs_merge_and_gives_the_hull_of_the_copies(tmp_path):
+    path = write_lib(tmp_path / "arr.gds", {
+        "TOP": [("P", dict(origin=(0, 0), columns=2, rows=1, spacing=(10, 0)))],
+        "P": [poly(TRAP)]})
+    with pytest.raises(SqueezeRollError, match=r"arr\.gds: cell TOP, layer 1/0 holds 2 polygons \(box \(0, 0\)-\(5, "
+                                               r"2\.5\) um; box \(10, 0\)-\(15, 2\.5\) um\); ask for the hull of all "
+                                               r"with --merge"):
+        load_gds(path, None, ANY)
+    part = load_gds(path, None, Selector(merge=True))
+    # the hull of TRAP and TRAP + (10, 0): (0,0), (15,0), (14,2), (10.5,2.5), (0.5,2.5)
+    assert np.allclose(part.hull, [[0, 0], [15, 0], [14, 2], [10.5, 2.5], [0.5, 2.5]], atol=TOL)
+
+
+def test_flexpath_with_width_becomes_a_polygon(tmp_path):
+    # An L path (0,0)-(10,0)-(10,5), width 2, flush ends, stored as a GDSII PATH element
+    # (simple_path): its outline (0,1) (0,-1) (11,-1) (11,5) (9,5) (9,1), whose hull drops the
+    # inner corner (9,1).
+    path = write_lib(tmp_path / "path.gds", {"C": [gdstk.FlexPath([(0, 0), (10, 0), (10, 5)], 2, layer=3,
+                                                                  simple_path=True)]})
+    cell = gdstk.read_gds(path).cells[0]
+    assert len(cell.paths) == 1 and not cell.polygons   # the file holds a path, not a polygon
+    part = load_gds(path, None, ANY)
+    assert np.allclose(part.hull, [[0, -1], [11, -1], [11, 5], [9, 5], [0, 1]], atol=TOL)
+
+
+# ------------------------------------------------------------------ selecting
+def several(tmp_path):
+    """Two top cells; A has layers 1/0 (two boxes) and 2/5 (TRAP), B one box on 1/0 and a
+    reference to C (TRAP on 7/0); C is referenced, so not top-level."""
+    return write_lib(tmp_path / "lib.gds", {
+        "A": [poly(box(0, 0, 1, 1)), poly(box(2, 0, 3, 2)), poly(TRAP, 2, 5)],
+        "B": [poly(box(0, 0, 4, 1)), ("C", dict(origin=(100, 0)))],
+        "C": [poly(TRAP, 7, 0)]})
+
+
+def test_default_cell_needs_a_single_top_cell(tmp_path):
+    path = several(tmp_path)
+    with pytest.raises(SqueezeRollError, match=r"lib\.gds: the library has 2 top-level cells \('A', 'B'\); pick one "
+                                               r"with --cell NAME"):
+        load_gds(path, None, ANY)
+
+
+def test_cell_by_name_and_unknown_cell(tmp_path):
+    path = several(tmp_path)
+    part = load_gds(path, None, Selector(cell="C"))   # a referenced cell may be read on its own
+    assert part.name == "C" and np.array_equal(part.hull, TRAP)
+    with pytest.raises(SqueezeRollError, match=r"lib\.gds: no cell 'D'; the cells are 'A', 'B', 'C'\."):
+        load_gds(path, None, Selector(cell="D"))
+
+
+def test_default_layer_needs_a_single_layer(tmp_path):
+    path = several(tmp_path)
+    with pytest.raises(SqueezeRollError, match=r"lib\.gds: cell A has polygons on 2 layers \(1/0 \(2 polygons\), "
+                                               r"2/5 \(1 polygon\)\); pick one with --layer L/D\."):
+        load_gds(path, None, Selector(cell="A"))
+
+
+def test_layer_by_name_and_part_name_carries_it(tmp_path):
+    path = several(tmp_path)
+    part = load_gds(path, None, Selector(cell="A", layer="2/5"))
+    assert part.name == "A 2/5" and np.array_equal(part.hull, TRAP)
+    part = load_gds(path, None, Selector(cell="A", layer="1/0", merge=True))
+    assert np.array_equal(part.hull, [[0, 0], [3, 0], [3, 2], [2, 2], [0, 1]])
+
+
+def test_layer_not_in_the_cell(tmp_path):
+    path = several(tmp_path)
+    with pytest.raises(SqueezeRollError, match=r"lib\.gds: cell B, layer 2/0: no polygon on that layer; its layers "
+                                               r"are 1/0 \(1 polygon\), 7/0 \(1 polygon\)\."):
+        load_gds(path, None, Selector(cell="B", layer="2/0"))
+
+
+def test_layer_must_be_layer_slash_datatype(tmp_path):
+    with pytest.raises(SqueezeRollError, match=r"trap\.gds: --layer for a layout must be 'L/D' .* given 'metal'\."):
+        load_gds(trap_file(tmp_path), None, Selector(layer="metal"))
+
+
+def test_outline_selector_is_refused(tmp_path):
+    with pytest.raises(SqueezeRollError, match=r"trap\.gds: --outline numbers the outlines of a drawing"):
+        load_gds(trap_file(tmp_path), None, Selector(outline=0))
+
+
+def test_cell_without_polygons(tmp_path):
+    lib = gdstk.Library(unit=1e-6, precision=1e-9)
+    lib.new_cell("EMPTY").add(gdstk.Label("just text", (0, 0)))
+    path = str(tmp_path / "empty_cell.gds")
+    lib.write_gds(path)
+    with pytest.raises(SqueezeRollError, match=r"empty_cell\.gds: cell EMPTY holds no polygons"):
+        load_gds(path, None, ANY)
+    assert list_gds(path, None) == []
+
+
+# ------------------------------------------------------------------ bad polygons
+def test_zero_area_polygon(tmp_path):
+    path = write_lib(tmp_path / "flat.gds", {"C": [poly([[0, 0], [1, 1], [2, 2], [3, 3]])]})
+    with pytest.raises(SqueezeRollError, match=r"flat\.gds: cell C, layer 1/0: the polygon has zero area"):
+        load_gds(path, None, ANY)
+
+
+def test_zero_area_polygon_among_several(tmp_path):
+    path = write_lib(tmp_path / "flat2.gds", {"C": [poly(TRAP), poly([[0, 0], [4, 0], [2, 0]])]})
+    with pytest.raises(SqueezeRollError, match=r"flat2\.gds: cell C, layer 1/0: polygon 1 of 2 \(box \(0, 0\)-\(4, "
+                                               r"0\) um\) has zero area"):
+        load_gds(path, None, Selector(merge=True))
+
+
+def test_self_intersecting_polygon(tmp_path):
+    # The bow tie (0,0) (2,2) (2,0) (0,2): edge 0 (0,0)-(2,2) crosses edge 2 (2,0)-(0,2) at (1,1).
+    path = write_lib(tmp_path / "bow.gds", {"C": [poly([[0, 0], [2, 2], [2, 0], [0, 2]])]})
+    with pytest.raises(SqueezeRollError, match=r"bow\.gds: cell C, layer 1/0: the polygon crosses itself \(edges 0 "
+                                               r"and 2 near \(1, 1\) um\); a part outline must be a simple polygon\."):
+        load_gds(path, None, ANY)
+
+
+def test_keyhole_polygon_with_a_hole_is_accepted(tmp_path):
+    # gdstk's boolean joins a hole to its outline by a cut line run there and back: touching,
+    # not crossing.  The hull is the outer square.
+    ring = gdstk.boolean(gdstk.rectangle((0, 0), (10, 10)), gdstk.rectangle((3, 3), (6, 6)), "not")
+    assert len(ring) == 1
+    path = write_lib(tmp_path / "ring.gds", {"C": ring})
+    part = load_gds(path, None, ANY)
+    assert np.array_equal(part.hull, box(0, 0, 10, 10))
+
+
+def test_first_crossing_cases():
+    assert first_crossing(TRAP) is None
+    i, j, x = first_crossing(np.array([[0, 0], [2, 2], [2, 0], [0, 2]], dtype=float))
+    assert (i, j) == (0, 2) and np.allclose(x, [1, 1])
+    # Through a vertex: vertex 3 (2,0) lies inside edge 0 (0,0)-(4,0) and its neighbours (4,4),
+    # (1,-2) are on opposite sides of it: the outline crosses there.
+    i, j, x = first_crossing(np.array([[0, 0], [4, 0], [4, 4], [2, 0], [1, -2], [0, -2]], dtype=float))
+    assert (i, j) == (0, 3) and np.allclose(x, [2, 0])
+    # Touching without crossing (vertex 3 on edge 0, both neighbours above it): no crossing.
+    assert first_crossing(np.array([[0, 0], [4, 0], [4, 4], [2, 0], [0, 4]], dtype=float)) is None
+    # Far from the origin: the test works relative to the bounding box.
+    assert first_crossing(TRAP + 1e6) is None
+
+
+# ------------------------------------------------------------------ files
+def test_missing_file(tmp_path):
+    with pytest.raises(SqueezeRollError, match=r"nothere\.gds: no such file\."):
+        load_gds(str(tmp_path / "nothere.gds"), None, ANY)
+
+
+def test_folder(tmp_path):
+    (tmp_path / "dir.gds").mkdir()
+    with pytest.raises(SqueezeRollError, match=r"dir\.gds: is a folder, not a layout file\."):
+        load_gds(str(tmp_path / "dir.gds"), None, ANY)
+
+
+def test_not_a_layout(tmp_path):
+    (tmp_path / "text.gds").write_text("this is not a layout")
+    with pytest.raises(SqueezeRollError, match=r"text\.gds: not a GDSII or OASIS layout \(it starts b'this is "):
+        load_gds(str(tmp_path / "text.gds"), None, ANY)
+    (tmp_path / "empty.oas").write_bytes(b"")
+    with pytest.raises(SqueezeRollError, match=r"empty\.oas: not a GDSII or OASIS layout \(the file is empty"):
+        load_gds(str(tmp_path / "empty.oas"), None, ANY)
+
+
+def test_truncated_gds_is_one_line_and_prints_nothing(tmp_path, capfd):
+    data = open(trap_file(tmp_path), "rb").read()
+    (tmp_path / "cut.gds").write_bytes(data[:60])
+    with pytest.raises(SqueezeRollError, match=r"cut\.gds: not a readable GDSII file \(gdstk: .+\)\.$") as info:
+        load_gds(str(tmp_path / "cut.gds"), None, ANY)
+    assert "\n" not in str(info.value)
+    assert capfd.readouterr().err == ""  # gdstk's own '[GDSTK] ...' line went into the error
+
+
+# ------------------------------------------------------------------ listing
+def test_list_gds_one_entry_per_cell_and_layer(tmp_path):
+    entries = list_gds(several(tmp_path), None)
+    assert all(isinstance(e, PartEntry) and e.units == "um" for e in entries)
+    assert [e.where for e in entries] == ["cell A, layer 1/0, 2 polygons", "cell A, layer 2/5, 1 polygon",
+                                          "cell B, layer 1/0, 1 polygon", "cell B, layer 7/0, 1 polygon",
+                                          "cell C, layer 7/0, 1 polygon"]
+    assert [e.selector for e in entries] == [Selector(cell="A", layer="1/0", merge=True),
+                                             Selector(cell="A", layer="2/5"), Selector(cell="B", layer="1/0"),
+                                             Selector(cell="B", layer="7/0"), Selector(cell="C", layer="7/0")]
+    a10, a25, b10, b70, c70 = entries
+    assert a10.vertices == 5 and a10.size == pytest.approx(math.hypot(3, 2)) and a10.centre == (1.5, 1.0)
+    assert a25.vertices == 4 and a25.size == pytest.approx(math.hypot(5, 2.5)) and a25.centre == (2.5, 1.25)
+    assert b70.centre == (102.5, 1.25)   # C's trapezoid through B's reference at (100, 0)
+    assert c70.centre == (2.5, 1.25)
+
+
+def test_each_listed_selector_loads_its_entry(tmp_path):
+    path = several(tmp_path)
+    for e in list_gds(path, None):
+        part = load_gds(path, None, e.selector)
+        assert len(part.hull) == e.vertices
+
+
+# ------------------------------------------------------------------ writing
+def trapezoid_part():
+    return make_part(TRAP.tolist(), units="um", name="trapezoid", thickness=1.0)
+
+
+def test_write_gds_round_trip(tmp_path):
+    out = write_gds(trapezoid_part(), tmp_path / "out.gds")
+    assert gdstk.gds_units(str(out)) == (1e-6, 1e-14)   # 5 um reach: grid 1e-8 um keeps it < 1e9 steps
+    part = load_gds(str(out), None, ANY)
+    assert part.name == "trapezoid" and part.units == "um"
+    assert np.array_equal(part.hull, TRAP)
+    assert [p.name for p in tmp_path.iterdir()] == ["out.gds"]   # no temporary file left
+    again = write_gds(trapezoid_part(), tmp_path / "again.gds")
+    assert again.read_bytes() == out.read_bytes()  # fixed timestamp: one part, one file
+
+
+def test_write_gds_in_the_parts_units(tmp_path):
+    part = make_part((TRAP * 1000).tolist(), units="nm", name="big trap")
+    out = write_gds(part, tmp_path / "nm.gds")
+    back = load_gds(str(out), None, ANY)
+    assert back.units == "nm" and back.name == "big_trap" and np.array_equal(back.hull, TRAP * 1000)
+
+
+def test_write_gds_refuses_what_gdsii_cannot_hold(tmp_path):
+    huge = make_part((TRAP * 1e7).tolist(), units="um", name="huge")
+    with pytest.raises(SqueezeRollError, match=r"huge\.gds: the part reaches 5e\+07 um from the origin, beyond "
+                                               r"GDSII's 32-bit coordinates"):
+        write_gds(huge, tmp_path / "huge.gds")
+    with pytest.raises(SqueezeRollError, match=r"p\.oas: write_gds writes GDSII; name the file \.gds"):
+        write_gds(trapezoid_part(), tmp_path / "p.oas")
+    assert list(tmp_path.iterdir()) == []   # a failed write wrote nothing
+
+
+def test_write_gds_with_jaws_touching_the_rotated_part(tmp_path):
+    part = trapezoid_part()
+    mech = Mechanics(part.hull)
+    theta = 0.3
+    out = write_gds(part, tmp_path / "jaws.gds", jaws=(theta, mech))
+    cell = gdstk.read_gds(str(out)).cells[0]
+    grid = 1e-8  # um, the grid write_gds chose (5.9 um reach)
+
+    def layer(n):
+        (p,) = cell.get_polygons(layer=n, datatype=0)
+        return p.points
+
+    c, s = math.cos(theta), math.sin(theta)
+    rotated = TRAP @ np.array([[c, -s], [s, c]]).T   # R(theta) v, about the origin
+    assert np.allclose(np.sort(layer(4), axis=0), np.sort(rotated, axis=0), atol=grid)
+    lower, upper = layer(2), layer(3)
+    assert lower[:, 1].max() == pytest.approx(rotated[:, 1].min(), abs=grid)   # touches from below
+    assert upper[:, 1].min() == pytest.approx(rotated[:, 1].max(), abs=grid)   # touches from above
+    assert upper[:, 1].min() - lower[:, 1].max() == pytest.approx(float(mech.jaw_distance(theta)), abs=2 * grid)
+    for jaw in (lower, upper):   # each jaw spans the part
+        assert jaw[:, 0].min() < rotated[:, 0].min() and jaw[:, 0].max() > rotated[:, 0].max()
+    back = load_gds(str(out), None, Selector(layer="1/0"))
+    assert np.array_equal(back.hull, TRAP)
+    with pytest.raises(SqueezeRollError, match=r"jaws\.gds: cell trapezoid has polygons on 4 layers"):
+        load_gds(str(out), None, ANY)
+
+
+def test_write_gds_refuses_a_mechanics_of_another_hull(tmp_path):
+    with pytest.raises(SqueezeRollError, match=r"x\.gds: the jaws' Mechanics is of another hull"):
+        write_gds(trapezoid_part(), tmp_path / "x.gds", jaws=(0.0, Mechanics(np.array(box(0, 0, 3, 1), float))))
+
+
+def test_gds_trapezoid_matches_the_json_part(tmp_path):
+    json_part = load_part(TRAP_JSON)
+    gds_part = load_gds(str(write_gds(json_part, tmp_path / "trapezoid.gds")), None, ANY)
+    assert gds_part.units == json_part.units == "um"
+    assert np.array_equal(gds_part.hull, json_part.hull)
+    assert Mechanics(gds_part.hull).X_rev == pytest.approx(X_REV_TRAP, abs=TOL_X_REV)
+    assert Mechanics(gds_part.hull).X_rev == Mechanics(json_part.hull).X_rev
