@@ -15,9 +15,9 @@ def _list_parts(args):
         print(json.dumps({"file": args.part, "parts": [e.to_dict() for e in entries]}, indent=2))
         return EXIT_OK
     print(f"{args.part}: {len(entries)} part(s)")
-    print(f"  {'selector':<28s} {'where':<40s} {'size':>11s} {'vertices':>8s}  centre")
+    print(f"  {'selector':<34s} {'where':<36s} {'size':>11s} {'vertices':>8s}  centre")
     for e in entries:
-        print(f"  {e.selector.words() or '(the file)':<28s} {e.where:<40s} {e.size:11.5g} {e.vertices:8d}  "
+        print(f"  {e.selector.words() or '(the file)':<34s} {e.where:<36s} {e.size:11.5g} {e.vertices:8d}  "
               f"({e.centre[0]:.5g}, {e.centre[1]:.5g}) {e.units}")
     return EXIT_OK
 
