@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.models.formats import make_outline_part, outline_entries, resolve_units, select_outlines
+from squeezeroll.models.formats import drawing_part, outline_entries, resolve_units
 from squeezeroll.models.selection import WHOLE_FILE
 
 #: Largest chord error when sampling arcs, relative to the drawing's bounding-box diagonal.
@@ -34,11 +34,7 @@ DXF_OUTLINE_TYPES = ("LWPOLYLINE", "POLYLINE", "LINE", "ARC")
 
 def load_dxf(path, units, select=WHOLE_FILE):
     """Part from a DXF drawing: the outline the Selector (models/selection.py) names."""
-    where, part_units, outlines, notes = _read_dxf(path, units)
-    points, which = select_outlines(where, outlines, select)
-    part = make_outline_part(where, points, part_units, name=Path(path).stem)
-    part.notes[:0] = notes + [f"DXF: the part is {which}"]
-    return part
+    return drawing_part(_read_dxf(path, units), select, "DXF")
 
 
 def list_dxf(path, units):

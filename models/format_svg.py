@@ -8,12 +8,11 @@ appears as drawn.
 import math
 import re
 import xml.etree.ElementTree as ET
-from pathlib import Path
 
 import numpy as np
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.models.formats import make_outline_part, outline_entries, resolve_units, select_outlines
+from squeezeroll.models.formats import drawing_part, outline_entries, resolve_units
 from squeezeroll.models.selection import WHOLE_FILE
 
 SVG_UNITS = {"mm": ("mm", 1.0), "cm": ("cm", 1.0), "in": ("in", 1.0), "pt": ("in", 1.0 / 72.0),
@@ -162,14 +161,7 @@ def _svg_path(where, d):
 
 def load_svg(path, units, select=WHOLE_FILE):
     """Part from an SVG drawing: the outline the Selector (models/selection.py) names."""
-    where, part_units, outlines, notes = _read_svg(path, units)
-    if select.layer is not None:
-        raise SqueezeRollError(f"{where}: SVG outlines have no layers here; pick one with --outline N "
-                               f"('squeezeroll info {where} --list').")
-    pts, which = select_outlines(where, outlines, select)
-    part = make_outline_part(where, pts, part_units, name=Path(path).stem)
-    part.notes[:0] = notes + [f"SVG: the part is {which}"]
-    return part
+    return drawing_part(_read_svg(path, units), select, "SVG")
 
 
 def list_svg(path, units):

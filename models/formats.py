@@ -31,6 +31,18 @@ def resolve_units(where, file_units, given, what):
     return file_units
 
 
+def drawing_part(drawing, select, kind):
+    """The Part a Selector names in a drawing: ``drawing`` = (where, part units, outlines, notes)
+    as a format's reader returns it (outlines: [(layer or None, (k, 2) points, part units)])."""
+    from pathlib import Path
+
+    where, part_units, outlines, notes = drawing
+    points, which = select_outlines(where, outlines, select)
+    part = make_outline_part(where, points, part_units, name=Path(where).stem)
+    part.notes[:0] = notes + [f"{kind}: the part is {which}"]
+    return part
+
+
 def select_outlines(where, outlines, select):
     """The points of the outline(s) a Selector names in a drawing.
 
@@ -71,8 +83,6 @@ def select_outlines(where, outlines, select):
 
 def outline_entries(outlines, units):
     """One models.selection.PartEntry per outline of a drawing (part units)."""
-    import numpy as np
-
     from squeezeroll.models.hull import bbox_diagonal, convex_hull
     from squeezeroll.models.selection import PartEntry, Selector
 

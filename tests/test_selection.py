@@ -95,7 +95,7 @@ def test_svg_outlines_are_selected_like_dxf_ones(tmp_path):
     square = load_part(path, select=Selector(outline=1))
     assert np.ptp(square.hull, axis=0) == pytest.approx([2.0, 2.0])  # mm, y flipped
     assert len(list_parts(path)) == 2
-    with pytest.raises(SqueezeRollError, match="SVG outlines have no layers"):
+    with pytest.raises(SqueezeRollError, match=r"no closed outline on layer 'A'.*none \(the format has no layers\)"):
         load_part(path, select=Selector(layer="A"))
 
 

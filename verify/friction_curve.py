@@ -21,7 +21,7 @@ import csv
 import io
 import math
 from dataclasses import dataclass
-from typing import Optional, Tuple
+from typing import Tuple
 
 import numpy as np
 
