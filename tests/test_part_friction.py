@@ -1,6 +1,5 @@
 """verify/part_friction.py: the minimum friction coefficient of a part at a required jaw-error
 margin is exact down to the mechanics' resolution, and refused below it."""
-import numpy as np
 import pytest
 
 from squeezeroll.models.errors import SqueezeRollError
