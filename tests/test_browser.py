@@ -21,8 +21,10 @@ from browser import Browser, find_chromium  # noqa: E402
 from squeezeroll.reports.batch import run_batch  # noqa: E402
 from squeezeroll.reports.report import ReportConfig  # noqa: E402
 
-pytestmark = pytest.mark.skipif(find_chromium() is None,
-                                reason="chromium is not installed (CI installs it: apt-get install -y chromium)")
+# Headless Chromium pages: run with the slow tests (the README's test command and .ci/run).
+pytestmark = [pytest.mark.slow,
+              pytest.mark.skipif(find_chromium() is None,
+                                 reason="chromium is not installed (CI installs it: apt-get install -y chromium)")]
 ARTIFACTS = Path(__file__).parent / "artifacts"
 ALLOWED_SCHEMES = ("file://", "data:", "blob:")
 PARTS = Path(str(resources.files("squeezeroll.models").joinpath("parts")))

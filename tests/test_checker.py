@@ -261,12 +261,14 @@ def _run_agreement(keys, combos, tally):
 
 
 def test_agreement_on_random_and_bundled_parts():
-    # Default subset: one random part of each n = 3..12 and every bundled part, all four
-    # conventions (60 plans).
+    # Default subset: one random part of each n = 3..12 under two of the four conventions, and
+    # every bundled part under one (25 plans; the slow test below has 1020).
     tally = Counter()
-    count, problems = _run_agreement(_random_keys([0]) + [("bundled", b) for b in BUNDLED], COMBOS, tally)
+    count, problems = _run_agreement(_random_keys([0]), COMBOS[::2], tally)
+    count_b, problems_b = _run_agreement([("bundled", b) for b in BUNDLED], COMBOS[:1], tally)
+    count, problems = count + count_b, problems + problems_b
     print(f"\n{count} plans: {dict(tally)}")
-    assert count >= 60
+    assert count >= 25
     assert tally["friction fails"] > 0 and tally["certified"] > 0  # the MUS straddle the needs
     assert not problems, "\n".join(problems)
 
@@ -667,6 +669,7 @@ def _consistent_edit_problems(bases, which=None):
     return count, problems, verified
 
 
+@pytest.mark.slow  # 80 certificates of edited plans
 def test_consistent_operation_edits_are_judged_by_the_truth():
     # Default subset: edits of the first two operations only.
     count, problems, _ = _consistent_edit_problems(BASES_DEFAULT, which=lambda s: "op 1 " in s or "ops 1 " in s)
@@ -816,7 +819,7 @@ def test_nearly_parallel_edges(shape, eps):
 
 
 @pytest.mark.parametrize("scale", [1e6, 1e-6, 2.0 ** 20, 2.0 ** -20])
-@pytest.mark.parametrize("which", ["random 7", "random 10"])
+@pytest.mark.parametrize("which", ["random 7", pytest.param("random 10", marks=pytest.mark.slow)])
 def test_parts_at_large_and_small_scale(which, scale):
     V = tuple(map(tuple, random_polygon(int(which.split()[1]), SEED, 1).tolist()))
     key = _scaled(V, scale, f"{which} x {scale:g}")
@@ -857,7 +860,7 @@ def _threshold_cases(key, start):
                   ("below the upper threshold", hi - delta, True), ("above the upper threshold", hi + delta, False)]
 
 
-@pytest.mark.parametrize("key,start", BASES_DEFAULT)
+@pytest.mark.parametrize("key,start", [BASES_DEFAULT[0], pytest.param(*BASES_DEFAULT[1], marks=pytest.mark.slow)])
 def test_roll_a_billionth_of_x_rev_from_a_threshold(key, start):
     d, i, cases = _threshold_cases(key, start)
     plan = _plan(key, start, "exact")

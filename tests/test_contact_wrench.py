@@ -101,6 +101,7 @@ def test_trapezoid_worked_example_needs_13_over_9():
     assert dut.theta_worst == pytest.approx(math.atan(1 / 7), abs=1e-12)
 
 
+@pytest.mark.slow  # hundreds of Drake programs: CI runs it
 def test_drake_bound_equals_closed_form_on_random_rolls():
     # Random convex parts, random start orientations, random rolls up to half a revolution each way.
     rng = np.random.default_rng(20020511)

@@ -35,6 +35,7 @@ def small_all(tmp_path_factory):
     return out, written, facts
 
 
+@pytest.mark.slow  # every figure and the README: CI runs it
 def test_make_all_writes_every_figure_and_the_readme(small_all):
     out, written, _ = small_all
     names = {p.name for p in written}
@@ -46,6 +47,7 @@ def test_make_all_writes_every_figure_and_the_readme(small_all):
             assert _is_png(out / name), name
 
 
+@pytest.mark.slow  # the figures of a sample sweep: CI runs it
 def test_fig7_json_has_the_documented_keys_and_monotone_cdfs_ending_at_1(small_all):
     out, _, _ = small_all
     data = json.loads((out / "fig7.json").read_text())
@@ -94,6 +96,7 @@ def test_fig1_part_has_six_states_and_two_rolls(small_all):
     assert len(f1["final_states"]) == 2
 
 
+@pytest.mark.slow  # the figures of a sample sweep: CI runs it
 def test_each_figure_function_writes_a_png(tmp_path):
     assert fg.plot_fig2(tmp_path / "f2.png")["states"] == 4
     assert fg.plot_fig5(tmp_path / "f5.png")["to"] == [3, 1]  # the paper's example, on the trapezoid

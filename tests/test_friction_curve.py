@@ -34,7 +34,8 @@ def _cases():
         yield f"random {n}", _random(n, 3)[0]
 
 
-@pytest.fixture(scope="module", params=list(range(7)), ids=[c[0] for c in _cases()])
+@pytest.fixture(scope="module", params=[0, 1, 2, 3] + [pytest.param(i, marks=pytest.mark.slow) for i in (4, 5, 6)],
+                ids=[c[0] for c in _cases()])
 def curve_case(request):
     name, part = list(_cases())[request.param]
     mech = Mechanics(part.hull)

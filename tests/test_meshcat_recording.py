@@ -86,6 +86,7 @@ def test_page_is_one_self_contained_file_with_the_phases(page):
 
 
 @pytest.mark.skipif(find_chromium() is None, reason="chromium is not installed (CI: apt-get install -y chromium)")
+@pytest.mark.slow  # headless Chromium: CI runs it
 def test_page_plays_offline_in_a_browser_and_names_the_phase(page):
     sim, path = page
     with Browser(window=(1200, 900)) as browser:

@@ -51,6 +51,7 @@ def test_setup_scales_the_mass_to_the_inertia_ratio(trapezoid):
     assert dut.mass_scale > 1e9  # a 5 um silicon part weighs 4e-14 kg: its inertia is scaled up, not down
 
 
+@pytest.mark.slow  # Drake simulation: CI runs it
 def test_two_starts_end_in_their_planned_states_without_slipping(trapezoid):
     part, mech, plans = trapezoid
     plan = plans["edges"]
@@ -71,6 +72,7 @@ def test_two_starts_end_in_their_planned_states_without_slipping(trapezoid):
     assert rep.real_time_factor > 1.0
 
 
+@pytest.mark.slow  # Drake simulation: CI runs it
 def test_too_little_friction_slips_and_fails(trapezoid):
     # From theta = 0 the roll by -2.74 needs |cot beta| = 1.8 at its start; at mu = 1.2 the jaws slide.
     part, mech, plans = trapezoid

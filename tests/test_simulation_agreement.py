@@ -33,7 +33,7 @@ def bound_of(p, theta0, x):
 
 
 @pytest.mark.parametrize("name, theta0, x", [
-    ("rectangle", 0.0, 40.0),            # 30 x 10 from its long edge: pivots on a corner, needs cot(atan(1/3)) = 3
+    pytest.param("rectangle", 0.0, 40.0, marks=pytest.mark.slow),            # 30 x 10 from its long edge: pivots on a corner, needs cot(atan(1/3)) = 3
     pytest.param("trapezoid", 0.0, -5.775, marks=pytest.mark.slow),          # needs 1.8 at the start
     pytest.param("pentagon_fig6", 0.3752, -4.675, marks=pytest.mark.slow),   # needs 0.5617
 ])

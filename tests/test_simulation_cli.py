@@ -20,6 +20,7 @@ def edges_plan(tmp_path_factory):
     return path
 
 
+@pytest.mark.slow  # Drake simulation: CI runs it
 def test_simulate_two_starts_ok(edges_plan, capsys):
     status = main(["simulate", str(edges_plan), "--starts", "2", "--workers", "2"])
     out = capsys.readouterr().out
@@ -28,6 +29,7 @@ def test_simulate_two_starts_ok(edges_plan, capsys):
     assert "point contact, SAP, dt = 1 ms" in out and "mu = 2.25 (1.25 x the plan's closed-form need 1.8)" in out
 
 
+@pytest.mark.slow  # Drake simulation: CI runs it
 def test_simulate_with_too_little_friction_fails_with_status_1(edges_plan, capsys):
     status = main(["simulate", str(edges_plan), "--starts", "1", "--mu", "1.2", "--json"])
     data = json.loads(capsys.readouterr().out)

@@ -180,6 +180,7 @@ def test_checkpoint_of_another_chunk_size_is_refused(reference, tmp_path):
         sw.run_sweep(other, tmp_path, workers=1, progress=False)
 
 
+@pytest.mark.slow  # starts a Dask cluster: CI runs it
 def test_local_dask_cluster_gives_the_same_sweep(reference, tmp_path):
     distributed = pytest.importorskip("dask.distributed")
     summary, _ = reference

@@ -109,6 +109,7 @@ def test_squeeze_rolls_the_part_down_to_its_state_with_the_upper_jaw_following(t
     assert p.lower_y_end[1] == pytest.approx(-float(mech.jaw_distance(0.0)))
 
 
+@pytest.mark.slow  # two whole trajectories: CI runs it
 def test_minjerk_trajectory_is_slower_but_within_the_same_limits(trapezoid, plans):
     part, mech = trapezoid
     fast = build_trajectory(plans["any"], mech)
