@@ -169,3 +169,21 @@ def test_batch_of_a_drawing_reports_each_outline_in_its_row(sheet, tmp_path):
         assert f"href='{r['report']}'" in html and (tmp_path / "out" / r["report"]).is_file()
     again = run_batch(sheet, tmp_path / "out", ReportConfig(mu_available=2.0), progress=False)
     assert again.reused == 3 and again.computed == 0
+
+
+def test_layout_errors_through_the_cli_are_one_line_naming_file_cell_and_layer(tmp_path, capsys):
+    import gdstk
+
+    lib = gdstk.Library(unit=1e-6, precision=1e-9)
+    cell = lib.new_cell("TOP")
+    cell.add(gdstk.Polygon(TRAPEZOID.tolist(), layer=1), gdstk.Polygon((RECT + [20, 0]).tolist(), layer=1))
+    path = tmp_path / "chip.gds"
+    lib.write_gds(str(path))
+    for argv, words in ((["--cell", "NOPE"], "no cell 'NOPE'"), (["--layer", "5/0"], "no polygon on that layer"),
+                        ([], "holds 2 polygons")):
+        assert main(["info", str(path), *argv]) == 2
+        err = capsys.readouterr().err
+        assert words in err and "chip.gds" in err and len(err.strip().splitlines()) == 1, err
+    assert main(["info", str(path), "--merge", "--json"]) == 0
+    # The hull of both polygons: (0, 0), (23, 0), (23, 1), (0.5, 2.5); the other corners lie inside.
+    assert json.loads(capsys.readouterr().out)["hull"] == [[0.0, 0.0], [23.0, 0.0], [23.0, 1.0], [0.5, 2.5]]
