@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.models.formats import drawing_part, outline_entries, resolve_units
+from squeezeroll.models.formats import drawing_entries, drawing_part, resolve_units
 from squeezeroll.models.selection import WHOLE_FILE
 
 #: Largest chord error when sampling arcs, relative to the drawing's bounding-box diagonal.
@@ -39,8 +39,7 @@ def load_dxf(path, units, select=WHOLE_FILE):
 
 def list_dxf(path, units):
     """Every closed outline of a DXF drawing (models.selection.PartEntry)."""
-    _, part_units, outlines, _ = _read_dxf(path, units)
-    return outline_entries(outlines, part_units)
+    return drawing_entries(_read_dxf(path, units))
 
 
 def _read_dxf(path, units):

@@ -12,7 +12,7 @@ import xml.etree.ElementTree as ET
 import numpy as np
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.models.formats import drawing_part, outline_entries, resolve_units
+from squeezeroll.models.formats import drawing_entries, drawing_part, resolve_units
 from squeezeroll.models.selection import WHOLE_FILE
 
 SVG_UNITS = {"mm": ("mm", 1.0), "cm": ("cm", 1.0), "in": ("in", 1.0), "pt": ("in", 1.0 / 72.0),
@@ -166,8 +166,7 @@ def load_svg(path, units, select=WHOLE_FILE):
 
 def list_svg(path, units):
     """Every outline (element) of an SVG drawing (models.selection.PartEntry)."""
-    _, part_units, outlines, _ = _read_svg(path, units)
-    return outline_entries(outlines, part_units)
+    return drawing_entries(_read_svg(path, units))
 
 
 def _read_svg(path, units):

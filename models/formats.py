@@ -81,11 +81,12 @@ def select_outlines(where, outlines, select):
     return points, which + (f" (layer {layer!r})" if layer is not None else "")
 
 
-def outline_entries(outlines, units):
-    """One models.selection.PartEntry per outline of a drawing (part units)."""
+def drawing_entries(drawing):
+    """One models.selection.PartEntry per outline of a drawing (as drawing_part takes it)."""
     from squeezeroll.models.hull import bbox_diagonal, convex_hull
     from squeezeroll.models.selection import PartEntry, Selector
 
+    _, units, outlines, _ = drawing
     out = []
     for i, (layer, pts) in enumerate(outlines):
         try:

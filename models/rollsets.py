@@ -89,6 +89,13 @@ def usable_cells(lo, hi, min_margin, window):
     return (hi - lo >= 2 * min_margin) & (hi - min_margin >= -window) & (lo + min_margin <= window)
 
 
+def keeps_margin(gap, min_margin, x_rev):
+    """Which measured distances to the nearest threshold (array, part units) keep a required
+    margin: at least min_margin less the round-off of F (ROUNDING_REL x X_rev), or, with no
+    margin required, off the threshold."""
+    return gap >= min_margin - ROUNDING_REL * x_rev if min_margin > 0 else gap > 0
+
+
 def first_thresholds(mech, X):
     """First and second thresholds of each position in each direction: (P, 4) array
     [second negative, first negative, first positive, second positive], part units."""

@@ -14,7 +14,7 @@ is an exact heuristic for the search over real sets (planner/search.py).
 """
 import numpy as np
 
-from squeezeroll.models.rollsets import ROUNDING_REL, distance_to_maxima, threshold_window, usable_cells
+from squeezeroll.models.rollsets import distance_to_maxima, keeps_margin, threshold_window, usable_cells
 
 UNREACHABLE = np.iinfo(np.int32).max
 #: Cap on the number of (arc, cell) pairs evaluated at once (memory, not semantics).
@@ -76,7 +76,7 @@ class ArcTable:
                 valid = np.ones(x.shape, dtype=bool)
                 for end in (a, b):
                     gap = distance_to_maxima(mech, f[end][:, None] + x)
-                    valid &= gap >= self.min_margin - ROUNDING_REL * mech.X_rev if self.min_margin > 0 else gap > 0
+                    valid &= keeps_margin(gap, self.min_margin, mech.X_rev)
             L2 = B - A + 1
             valid &= L2 <= mq
             u = np.broadcast_to((a * (mq + 1) + L)[:, None], x.shape)[valid]

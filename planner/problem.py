@@ -12,7 +12,7 @@ import numpy as np
 
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.mechanics import Mechanics
-from squeezeroll.models.rollsets import (ROUNDING_REL, cells_of_thresholds, exact_cells, paper_roll_set,
+from squeezeroll.models.rollsets import (cells_of_thresholds, exact_cells, keeps_margin, paper_roll_set,
                                          threshold_gaps, threshold_matrix, usable_cells)
 from squeezeroll.models.symmetry import hull_symmetry_order, margin_resolution, mechanical_symmetry_order
 from squeezeroll.planner.arcs import ArcTable
@@ -128,7 +128,7 @@ class Problem:
             x = self.probes
             below, above = threshold_gaps(mech, positions, x)
             lo, hi, margin = x - below, x + above, np.minimum(below, above)
-            keep = margin >= self.min_margin - ROUNDING_REL * mech.X_rev if self.min_margin > 0 else margin > 0
+            keep = keeps_margin(margin, self.min_margin, mech.X_rev)
         x, lo, hi, margin = x[keep], lo[keep], hi[keep], margin[keep]
         images = np.mod(mech.basin(positions[None, :] + x[:, None]), self.mq)
         return x, lo, hi, margin, images

@@ -120,12 +120,18 @@ class _Oracle:
 
     def __init__(self, part, mech, start, stroke):
         self.part, self.mech, self.start, self.stroke = part, mech, start, stroke
-        self.cache = {}
+        self.cache, self.problems = {}, {}
+
+    def _problem(self, m):
+        """The friction problem at margin m, built once for every question asked there."""
+        if m not in self.problems:
+            self.problems[m] = friction_problem(self.part, self.mech, start=self.start, stroke=self.stroke, margin=m)
+        return self.problems[m]
 
     def _get(self, what, m):
         key = (what, m)
         if key not in self.cache:
-            problem = friction_problem(self.part, self.mech, start=self.start, stroke=self.stroke, margin=m)
+            problem = self._problem(m)
             self.cache[key] = {"any": lambda: any_length_need(problem, self.part.units),
                                "shortest": lambda: shortest_plan(problem, self.part.units),
                                "among_shortest": lambda: shortest_need(problem, self.length(m), self.part.units),
@@ -161,8 +167,7 @@ class _Oracle:
             return self.cache[(what, m)].value < v
         key = (what, m, v)
         if key not in self.cache:
-            problem = friction_problem(self.part, self.mech, start=self.start, stroke=self.stroke, margin=m)
-            self.cache[key] = search(problem) is not None
+            self.cache[key] = search(self._problem(m)) is not None
         return self.cache[key]
 
 
