@@ -3,8 +3,8 @@ import json
 import math
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.tools.common import (EXIT_BAD_INPUT, EXIT_NEGATIVE, EXIT_OK, fmt, int_at_least, part_arguments,
-                                      positive_float, positive_int, selector, selector_arguments)
+from squeezeroll.tools.common import (EXIT_BAD_INPUT, EXIT_NEGATIVE, EXIT_OK, fmt, int_at_least, length_at_least_zero,
+                                      part_arguments, positive_float, positive_int, selector, selector_arguments)
 
 from squeezeroll.verify.part_friction import MU_PLAUSIBLE
 
@@ -48,11 +48,14 @@ def cmd_certify(args):
     plan, mech = read_plan(args.plan)
     expected = load_part(args.part, units=args.units) if args.part else None
     config = CertifyConfig(mu_available=args.mu, margin_required=args.margin, friction=friction_options(args, plan.part),
-                           vertex_tolerance=args.vertex_tolerance, tolerance_samples=args.samples)
+                           vertex_tolerance=args.vertex_tolerance, jaw_error=args.jaw_error,
+                           tolerance_samples=args.samples)
     cert = certify(plan, mech, config, plan_path=args.plan, expected_part=expected)
     data = cert.to_dict()
     if args.output:
         write_json(args.output, data)
+    if args.breaking_part:
+        _write_breaking_part(args.breaking_part, plan, cert)
     if args.json:
         print(json.dumps(data, indent=2))
     else:
@@ -66,8 +69,8 @@ VERDICT_WORDS = {
     "records": ("the plan's records are true", None),
     "friction": ("no roll slips at mu = {mu}", "friction not judged (give --mu)"),
     "margin": ("jaw-error margin >= {margin} {u}", "required margin not judged (give --margin)"),
-    "vertex_tolerance": ("sampled vertex errors up to {tol} {u} change nothing (evidence, not proof)",
-                         "vertex tolerance not checked (give --vertex-tolerance)"),
+    "vertex_tolerance": ("proven: hull vertices off by up to {tol} {u} with jaw errors up to {jaw} {u} change nothing",
+                         "vertex tolerance not judged (give --vertex-tolerance)"),
 }
 
 
@@ -87,9 +90,18 @@ def _print_certificate(args, plan, cert):
           f"(resolution {cert.margin_resolution:.3g} {u})")
     if cert.tolerance:
         t = cert.tolerance
-        print(f"vertex tolerance {t['vertex_tolerance']:g} {u}: {t['samples'] - t['failures']} of {t['samples']} "
-              f"sampled parts end in the same set")
-    words = {"mu": fmt(args.mu), "margin": fmt(args.margin), "tol": fmt(args.vertex_tolerance), "u": u}
+        print(f"guaranteed vertex tolerance {fmt(t['vertex_tolerance_guaranteed'], 4)} {u} at jaw error "
+              f"{fmt(t['jaw_error'])} {u} (proof); weakest event: {t['weakest_event']['text']}")
+        b = t["breaking_part"]
+        print("smallest breaking vertex error found: "
+              + (f"{fmt(b['vertex_error'], 4)} {u} (guaranteed / found = {t['guaranteed_over_breaking']:.3f})"
+                 if b else "none found"))
+        if "sampled" in t:
+            sm = t["sampled"]
+            print(f"sampled: {sm['samples'] - sm['failures']} of {sm['samples']} parts with vertices off by up to "
+                  f"{sm['vertex_tolerance']:g} {u} end in the same set (evidence)")
+    words = {"mu": fmt(args.mu), "margin": fmt(args.margin), "tol": fmt(args.vertex_tolerance),
+             "jaw": fmt(args.jaw_error), "u": u}
     for name, v in cert.verdicts.items():
         judged, unjudged = VERDICT_WORDS[name]
         if v.judged:
@@ -103,6 +115,19 @@ def _print_certificate(args, plan, cert):
           + (f"; not judged: {', '.join(cert.not_judged)}" if cert.not_judged else ""))
     if args.output:
         print(f"wrote {args.output}")
+
+
+def _write_breaking_part(path, plan, cert):
+    """Write the adversarial search's breaking part as a part file (or say there is none)."""
+    from squeezeroll.models.files import write_json
+
+    b = (cert.tolerance or {}).get("breaking_part")
+    if b is None:
+        raise SqueezeRollError(f"{path}: not written; the search found no part that breaks the plan.")
+    write_json(path, {"name": f"{plan.part.name}_breaking", "units": plan.part.units, "vertices": b["hull"],
+                      "thickness": plan.part.thickness, "density": plan.part.density_kg_m3,
+                      "note": f"hull vertices within {b['vertex_error']:.6g} {plan.part.units} of {plan.part.name}'s; "
+                              f"the plan ends in {b['final_labels']} instead"})
 
 
 def cmd_check(args):
@@ -228,8 +253,12 @@ def register(sub):
     q.add_argument("--units", help="length unit for --part files that carry none (csv, stl, unitless dxf/svg)")
     load_arguments(q)
     q.add_argument("--vertex-tolerance", type=positive_float("--vertex-tolerance"), metavar="D",
-                   help="check parts whose vertices are off by up to D (part units)")
-    q.add_argument("--samples", type=positive_int("--samples"), default=200, help="perturbed parts for --vertex-tolerance")
+                   help="prove the plan for every part whose hull vertices are off by up to D (part units)")
+    q.add_argument("--jaw-error", type=length_at_least_zero("--jaw-error"), default=0.0, metavar="E",
+                   help="together with rolls off by up to E (part units; default 0)")
+    q.add_argument("--samples", type=positive_int("--samples"), default=200,
+                   help="perturbed parts also sampled for --vertex-tolerance (evidence beside the proof)")
+    q.add_argument("--breaking-part", metavar="FILE", help="write the smallest breaking part found as a part file")
     q.add_argument("-o", "--output", help="write the certificate JSON here")
     q.add_argument("--json", action="store_true")
     q.set_defaults(func=cmd_certify)

@@ -31,6 +31,19 @@ def positive_float(name):
     return parse
 
 
+def length_at_least_zero(name):
+    """argparse type: a finite length >= 0, with a message naming the option."""
+    def parse(text):
+        try:
+            x = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be a length >= 0; given {text!r}") from None
+        if not np.isfinite(x) or x < 0:
+            raise argparse.ArgumentTypeError(f"{name} must be a length >= 0; given {text!r}")
+        return x
+    return parse
+
+
 def int_at_least(name, low):
     """argparse type: an integer >= low, with a message naming the option."""
     want = "a positive integer" if low == 1 else f"an integer >= {low}"

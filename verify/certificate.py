@@ -14,8 +14,11 @@ not, and holds or fails with the reasons why:
   friction coefficient.  Judged only with ``mu_available``.
 - ``margin``: the replayed jaw-error margin is at least the required one.  Judged only with
   ``margin_required``.
-- ``vertex_tolerance``: sampled parts with vertices off by up to D end in the same set.
-  Judged only with a tolerance; sampled, so evidence, not proof.
+- ``vertex_tolerance``: every part with hull vertices off by up to D (and rolls off by up to
+  the jaw error) ends in the same labelled set: proven by the guarantee
+  (verify/vertex_guarantee.py), refuted by a breaking part or a failing sample.  Judged only
+  with a tolerance.  The guarantee itself (``vertex_tolerance_guaranteed``) is always given when
+  the plan orients.
 
 ``certified`` is true only when every judged verdict holds; ``not_judged`` names the rest.
 """
@@ -118,6 +121,8 @@ class Certificate:
     mu_available: Optional[float]
     mu_required: Optional[float]
     rolls: Tuple[RollFriction, ...]
+    #: The guaranteed vertex tolerance, its trade-off with the jaw error, the adversarial search's
+    #: breaking part and (when judged) the sampled check (verify/certify.py).
     tolerance: Optional[dict]
     config: dict
     scene: dict
@@ -172,6 +177,7 @@ class Certificate:
             "mu_required": self.mu_required,
             "rolls": [r.to_dict() for r in self.rolls],
             "vertex_tolerance": self.tolerance,
+            "vertex_tolerance_guaranteed": (self.tolerance or {}).get("vertex_tolerance_guaranteed"),
             "reasons": self.reasons,
             "config": self.config,
             "scene": self.scene,

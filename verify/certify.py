@@ -15,7 +15,12 @@ have, and by how much the jaws may err.
 4. ``friction``: for every roll and every orientation the replay puts before it, the Drake
    contact-wrench bound (contact_wrench.py) over the whole roll, with the closed form beside
    it when only the two contact forces act; judged against ``mu_available``.
-5. ``margin`` against ``margin_required``; ``vertex_tolerance`` by sampling (tolerance.py).
+5. ``margin`` against ``margin_required``.
+6. ``vertex_tolerance_guaranteed`` (vertex_guarantee.py) whenever the plan orients: a proof that
+   every part with hull vertices within that distance of the nominal ones is oriented the same
+   way, with its trade-off against the jaw error; beside it, the adversarial search's smallest
+   breaking part (tolerance.py).  ``vertex_tolerance`` judges a given (D, jaw error) pair: it
+   holds only when the proof covers it (a refuting part, or the sampled check, names a failure).
 """
 import time
 from dataclasses import dataclass, field
@@ -33,7 +38,8 @@ from squeezeroll.verify.certificate import NOT_JUDGED, Certificate, RollFriction
 from squeezeroll.verify.contact_wrench import FrictionOptions
 from squeezeroll.verify.evidence import orientations_before, plan_evidence
 from squeezeroll.verify.roll_friction import roll_friction, roll_friction_closed_form
-from squeezeroll.verify.tolerance import check_vertex_tolerance
+from squeezeroll.verify.tolerance import check_vertex_tolerance, smallest_breaking_part
+from squeezeroll.verify.vertex_guarantee import plan_events, vertex_guarantee
 
 #: Hull vertices of two parts closer than this fraction of the part's size are the same part.
 SAME_PART_REL = 1e-9
@@ -43,12 +49,14 @@ SAME_PART_REL = 1e-9
 class CertifyConfig:
     """What a certificate checks.  mu_available: the jaws' friction coefficient (None: friction
     not judged).  margin_required: jaw-error margin the gripper needs, part units (None: not
-    judged).  friction: FrictionOptions (see contact_wrench.py).  vertex_tolerance: part units
-    (None: not checked); tolerance_samples parts are sampled."""
+    judged).  friction: FrictionOptions (see contact_wrench.py).  vertex_tolerance: the vertex error
+    to prove, part units (None: not judged), together with jaw errors up to ``jaw_error`` (part
+    units); tolerance_samples parts with that error are also sampled."""
     mu_available: float = None
     margin_required: float = None
     friction: FrictionOptions = field(default_factory=FrictionOptions)
     vertex_tolerance: float = None
+    jaw_error: float = 0.0
     tolerance_samples: int = 200
     any_samples: int = 4096
     seed: int = 0
@@ -58,6 +66,8 @@ class CertifyConfig:
             v = getattr(self, name)
             if v is not None and not (isinstance(v, (int, float)) and np.isfinite(v) and v > 0):
                 raise SqueezeRollError(f"CertifyConfig: {name} must be a positive number; given {v!r}.")
+        if not (isinstance(self.jaw_error, (int, float)) and np.isfinite(self.jaw_error) and self.jaw_error >= 0):
+            raise SqueezeRollError(f"CertifyConfig: jaw_error must be a length >= 0; given {self.jaw_error!r}.")
         if not (isinstance(self.tolerance_samples, int) and self.tolerance_samples >= 1):
             raise SqueezeRollError(f"CertifyConfig: tolerance_samples must be a positive integer; "
                                    f"given {self.tolerance_samples!r}.")
@@ -65,7 +75,7 @@ class CertifyConfig:
     def to_dict(self):
         return {"mu_available": self.mu_available, "margin_required": self.margin_required,
                 "friction": self.friction.to_dict(), "vertex_tolerance": self.vertex_tolerance,
-                "tolerance_samples": self.tolerance_samples, "any_samples": self.any_samples, "seed": self.seed}
+                "jaw_error": self.jaw_error, "tolerance_samples": self.tolerance_samples, "any_samples": self.any_samples, "seed": self.seed}
 
 
 def _before(mech, plan, rep, i):
@@ -219,18 +229,7 @@ def certify(plan, mech, config=CertifyConfig(), *, plan_path=None, scene=None, e
         margin_verdict = Verdict.of([f"the jaw-error margin is {margin:.6g} {plan.part.units}, less than the "
                                      f"required {config.margin_required:g}"] if short else [])
 
-    tolerance, tol_verdict = None, NOT_JUDGED
-    if config.vertex_tolerance is not None:
-        tol = check_vertex_tolerance(plan, mech, config.vertex_tolerance, samples=config.tolerance_samples,
-                                     seed=config.seed)
-        tolerance = {**tol.to_dict(), "method": "sampled (evidence, not proof)"}
-        reasons = []
-        if tol.failures:
-            op = min(tol.first_failing_operation)
-            reasons.append(f"{tol.failures} of {tol.samples} sampled parts with vertices off by up to "
-                           f"{tol.tolerance:g} {plan.part.units} end elsewhere; the first operation to fail is "
-                           f"{op} ({plan.operations[op - 1].kind})")
-        tol_verdict = Verdict.of(reasons)
+    tolerance, tol_verdict = _vertex_tolerance(mech, plan, rep, orients, config)
 
     final = tuple(int(s) for s in (rep.final_states or []))
     goal = tuple(class_states(mech.m, g, final[0])) if final else ()
@@ -256,3 +255,39 @@ def _num(x):
 
 def _label(state):
     return f"state {state}" if isinstance(state, int) else state
+
+
+def _vertex_tolerance(mech, plan, rep, orients, config):
+    """(tolerance dict or None, Verdict): the guarantee and the breaking part when the plan orients,
+    and the judged (D, jaw error) pair."""
+    u = plan.part.units
+    if not orients.holds:
+        verdict = NOT_JUDGED if config.vertex_tolerance is None else Verdict.of(
+            ["no vertex tolerance: the plan does not orient the nominal part"])
+        return None, verdict
+    guarantee = vertex_guarantee(mech, plan, rep, config.jaw_error)
+    breaking = smallest_breaking_part(plan, mech, plan_events(mech, plan, rep), seed=config.seed)
+    out = {**guarantee.to_dict(), "breaking_part": None if breaking is None else {
+        "vertex_error": breaking.D, "hull": breaking.hull.tolist(), "final_labels": [list(x) for x in breaking.final_labels],
+        "found_by": breaking.event, "method": "adversarial search (an upper bound on the true tolerance)"}}
+    if breaking is not None:
+        out["guaranteed_over_breaking"] = guarantee.vertex_tolerance / breaking.D
+    D = config.vertex_tolerance
+    if D is None:
+        return out, NOT_JUDGED
+    sampled = check_vertex_tolerance(plan, mech, D, samples=config.tolerance_samples, seed=config.seed)
+    out["sampled"] = {**sampled.to_dict(), "method": "sampled (evidence, not proof)"}
+    out["checked"] = {"vertex_tolerance": D, "jaw_error": config.jaw_error}
+    if D <= guarantee.vertex_tolerance:
+        return out, Verdict.of([])
+    if breaking is not None and breaking.D <= D:
+        why = (f"refuted: a part with hull vertices off by {breaking.D:.4g} {u} <= {D:g} {u} ends in "
+               f"{[list(x) for x in breaking.final_labels]} (found pushing: {breaking.event})")
+    elif sampled.failures:
+        op = min(sampled.first_failing_operation)
+        why = (f"refuted: {sampled.failures} of {sampled.samples} sampled parts with vertices off by up to {D:g} {u} "
+               f"end elsewhere; the first operation to fail is {op} ({plan.operations[op - 1].kind})")
+    else:
+        why = (f"not proven: the guarantee at jaw error {config.jaw_error:g} {u} is {guarantee.vertex_tolerance:.4g} {u} "
+               f"< {D:g} {u} (weakest event: {guarantee.weakest.text}); no breaking part was found")
+    return out, Verdict.of([why])

@@ -12,6 +12,7 @@ import numpy as np
 
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.mechanics import Mechanics
+from squeezeroll.models.rollsets import gaps_to_maxima
 from squeezeroll.planner.replay import replay, start_orientations
 
 
@@ -92,3 +93,133 @@ def check_vertex_tolerance(plan, mech, tolerance, *, samples=200, seed=0, any_sa
                            first_failing_operation=first,
                            smallest_failing_displacement=None if failures == 0 else mildest,
                            smallest_margin=None if not np.isfinite(smallest_margin) else float(smallest_margin))
+
+
+# ---------------------------------------------------------------------- the adversarial search
+#: Weakest events (by guaranteed D) the adversary pushes against.
+ADVERSARY_EVENTS = 12
+#: Bisection steps along each pushed direction.
+ADVERSARY_STEPS = 30
+
+
+@dataclass(frozen=True)
+class BreakingPart:
+    """A part of the family that the plan does not orient as claimed.  D: its largest vertex error
+    (part units); hull: its hull vertices (part units, nominal numbering); event: the critical
+    event the search pushed against (models/sensitivity.Event.text); final_labels: the [e, j] it
+    ends in, or None when its replay fails to collapse."""
+    D: float
+    hull: np.ndarray
+    event: str
+    final_labels: tuple
+
+
+def labelled_outcome(plan, hull):
+    """[e, j] labels of the final set a part with hull vertices ``hull`` (nominal numbering, CCW)
+    reaches under ``plan``, or None when the vertices are not a strictly convex polygon."""
+    e0 = np.roll(hull, -1, axis=0) - hull
+    if np.any(e0[:, 0] * np.roll(e0, -1, axis=0)[:, 1] - e0[:, 1] * np.roll(e0, -1, axis=0)[:, 0] <= 0):
+        return None
+    try:
+        m = Mechanics(hull)
+    except AssertionError:
+        return None
+    rep = replay(m, plan.operations, start_orientations(m, plan.start, samples=512))
+    return tuple(sorted(m.state_label[s] for s in rep.final_states))
+
+
+def _orientation(hull, label):
+    e, j = label
+    d = hull[(e + 1) % len(hull)] - hull[e]
+    return np.mod(-np.arctan2(d[1], d[0]) + j * np.pi, 2 * np.pi)
+
+
+def _wrap(a):
+    return np.mod(a + np.pi, 2 * np.pi) - np.pi
+
+
+def event_slack(event, hull, nominal):
+    """Signed distance to ``event`` (models/sensitivity.Event) of the part with ``hull``: positive
+    on the nominal side, rad (order, stability) or part units (threshold)."""
+    kind = event.key[0]
+    if kind == "order":
+        return float(_wrap(_orientation(hull, event.key[2]) - _orientation(hull, event.key[1])))
+    if kind == "stability":
+        _, label, L, U = event.key
+        w = hull[U] - hull[L]
+        beta = np.arctan2(w[1], w[0]) + _orientation(hull, label)
+        w0 = nominal.hull[U] - nominal.hull[L]
+        side = np.sign(_wrap(np.arctan2(w0[1], w0[0]) + _orientation(nominal.hull, label) - np.pi / 2))
+        return float(side * _wrap(beta - np.pi / 2))
+    _, label, x, side = event.key
+    m = Mechanics(hull)
+    t0 = _orientation(nominal.hull, label)
+    t = t0 + _wrap(_orientation(hull, label) - t0)
+    below, above = gaps_to_maxima(m, m.F(np.array([t])) + x)
+    return float((below if side == "below" else above)[0])
+
+
+def smallest_breaking_part(plan, mech, events, *, samples=64, seed=0):
+    """The smallest vertex error found that breaks ``plan``: push the weakest ``events`` along their
+    linearised steepest directions (each vertex by the same distance), bisect on the replay, and
+    sample ``samples`` random directions beside.  Returns a BreakingPart or None."""
+    hull = mech.hull
+    want = labelled_outcome(plan, hull)
+    size = float(np.ptp(hull, axis=0).max())
+    h = 1e-7 * size
+    directions = []
+    for ev in sorted((e for e in events if e.key), key=lambda e: e.safe_D)[:ADVERSARY_EVENTS]:
+        try:
+            g0 = event_slack(ev, hull, mech)
+            grad = np.zeros_like(hull)
+            for i in range(len(hull)):
+                for c in range(2):
+                    dp = np.zeros_like(hull)
+                    dp[i, c] = h
+                    grad[i, c] = (event_slack(ev, hull + dp, mech) - event_slack(ev, hull - dp, mech)) / (2 * h)
+        except (AssertionError, IndexError):
+            continue
+        norm = np.hypot(grad[:, 0], grad[:, 1])
+        if g0 <= 0 or norm.sum() == 0:
+            continue
+        u = -grad / np.where(norm > 0, norm, 1.0)[:, None]
+        directions.append((u, g0 / norm.sum(), ev.text))
+    rng = np.random.default_rng(seed)
+    reach = max([s for _, s, _ in directions] + [1e-3 * size])
+    for _ in range(samples):
+        a = rng.uniform(0, 2 * np.pi, len(hull))
+        directions.append((np.column_stack([np.cos(a), np.sin(a)]), reach, "random direction"))
+    best = None
+    for u, s0, why in directions:
+        found = _break_along(plan, hull, want, u, s0, best.D if best else np.inf)
+        if found is not None:
+            best = BreakingPart(D=found[0], hull=hull + found[0] * u, event=why, final_labels=found[1])
+    return best
+
+
+def _break_along(plan, hull, want, u, s0, below):
+    """(s, labels): the smallest breaking scale found along the direction u (unit per vertex),
+    searched from s0, if it is below ``below``; else None."""
+    passed, fail = 0.0, None
+    for f in (0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 3.0, 5.0, 8.0):
+        s = f * s0
+        if s >= below:
+            break
+        got = labelled_outcome(plan, hull + s * u)
+        if got is None:
+            break
+        if got != want:
+            fail = (s, got)
+            break
+        passed = s
+    if fail is None:
+        return None
+    lo, hi, labels = passed, fail[0], fail[1]
+    for _ in range(ADVERSARY_STEPS):
+        mid = 0.5 * (lo + hi)
+        got = labelled_outcome(plan, hull + mid * u)
+        if got is not None and got != want:
+            hi, labels = mid, got
+        else:
+            lo = mid
+    return hi, labels

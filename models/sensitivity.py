@@ -1,0 +1,204 @@
+"""Guaranteed bounds on vertex errors: how far may each hull vertex move before an outcome changes?
+
+The family: convex polygons whose hull vertex i lies within D (part units) of nominal hull
+vertex i, for every i, in any combination (vertex errors in the plane).  Three closed-form facts
+bound everything (part units, radians):
+
+1. An edge of length ``a`` turns by at most ``asin(2 D / a)`` (both ends move by <= D), so the edge
+   orientation where it lies flat moves by at most that; a contact line U - L of length ``l``
+   likewise, so a maximum of d (where U - L is vertical) moves by at most ``asin(2 D / l)``.
+2. The jaw distance is a width, a sum of two support functions, each off by at most D: the
+   perturbed d is within 2 D of the nominal d at every orientation.
+3. |dd/dtheta| = |l cos(beta)| <= diameter, so near theta0, d <= d(theta0) + diameter |theta - theta0|.
+
+The outcome of every squeeze and roll is fixed by the combinatorics and the thresholds, so it
+survives while no *critical event* happens (``Event.kind``):
+
+- ``order``: two neighbouring edge orientations swap (convexity is lost exactly when two on the
+  same jaw do; parallel edges swap at any D > 0);
+- ``stability``: a contact line at an edge orientation turns through vertical, so the orientation
+  gains or loses stability and a maximum of d enters or leaves a phase;
+- ``threshold``: a roll's translation (within the jaw error) meets a threshold of an orientation
+  it may start from.  With T = F(theta_M) - F(theta_o) the threshold from o to maximum M,
+  ``|T' - T| <= 2 D |theta_M - theta_o| + w_o (sup d near o + 2 D) + w_M (sup d near M + 2 D)``
+  with w_o, w_M the moves of fact 1.
+
+While the order and stability hold, the states, maxima and contact phases keep their labels, so
+a roll whose translation stays strictly between the perturbed thresholds ends in the same labelled
+state.  Each event's largest safe D is found by bisection on its bound (monotone in D), and the
+value returned is one at which the bound was evaluated and holds: a proof, not an estimate.
+"""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from squeezeroll.models.rollsets import ROUNDING_REL
+
+#: Bisection steps for the largest safe D (each halves the bracket; 80 reach float resolution).
+BISECTION_STEPS = 80
+#: Relative inflation of every bound, for the round-off of evaluating it in floating point.
+BOUND_INFLATION = 1e-9
+
+
+@dataclass(frozen=True)
+class Event:
+    """One critical event and the largest vertex error (part units) that cannot cause it.
+
+    kind: "order", "stability" or "threshold".  safe_D: largest D proven safe.  gap: the nominal
+    distance to the event (rad for order/stability, part units for a threshold).  vertices: the
+    hull vertices whose moves drive it.  operation: 1-based plan operation (threshold events).
+    text: what happens, in words.  key: what identifies the event on a perturbed part
+    (``("order", label_a, label_b)``, ``("stability", label, L, U)`` or ``("threshold", label, x,
+    side)`` with label an edge orientation's (e, j) and side "below" / "above").
+    """
+    kind: str
+    safe_D: float
+    gap: float
+    vertices: tuple
+    text: str
+    operation: int = None
+    key: tuple = ()
+
+
+def angle_move(D, length):
+    """Largest turn (rad) of a segment of ``length`` whose two ends each move by <= D; inf when
+    2 D >= length (the segment may collapse)."""
+    D, length = np.broadcast_arrays(np.asarray(D, dtype=float), np.asarray(length, dtype=float))
+    r = np.divide(2.0 * D, length, out=np.full(D.shape, np.inf), where=length > 0)
+    return np.where(r < 1.0, np.arcsin(np.minimum(r, 1.0)), np.inf)
+
+
+def largest_safe(bound, gap, D_max):
+    """Largest D in [0, D_max] (arrays broadcast) with bound(D) < gap, bound increasing in D.
+    Returns the lower end of the bisection bracket, where the bound was evaluated and holds
+    (0 where even D -> 0 does not)."""
+    gap = np.asarray(gap, dtype=float)
+    lo = np.zeros(np.broadcast(gap, np.asarray(D_max)).shape)
+    hi = np.broadcast_to(np.asarray(D_max, dtype=float), lo.shape).copy()
+    ok_hi = _holds(bound, hi, gap)
+    lo = np.where(ok_hi, hi, lo)
+    for _ in range(BISECTION_STEPS):
+        mid = 0.5 * (lo + hi)
+        ok = _holds(bound, mid, gap) & ~ok_hi
+        lo = np.where(ok, mid, lo)
+        hi = np.where(ok | ok_hi, hi, mid)
+    return np.where(gap > 0, lo, 0.0)
+
+
+def _holds(bound, D, gap):
+    with np.errstate(invalid="ignore", over="ignore"):
+        b = bound(D) * (1.0 + BOUND_INFLATION)
+    return np.isfinite(b) & (b < gap)
+
+
+class VertexSensitivity:
+    """The bounds of one Mechanics (models/mechanics.py), cached per part."""
+
+    def __init__(self, mech):
+        self.mech = mech
+        V = mech.hull
+        self.n = len(V)
+        e = np.roll(V, -1, axis=0) - V
+        #: (n,) edge lengths, part units; edge e runs from vertex e to e + 1.
+        self.edge_length = np.hypot(e[:, 0], e[:, 1])
+        #: (K,) the edge that lies flat at each edge orientation (lower jaw first).
+        self.flat_edge = np.where(mech.lower_edge >= 0, mech.lower_edge, mech.upper_edge)
+        self.diameter = float(mech.jaw_distance(mech.theta_M).max())
+        #: (m,) length of the contact line at each maximum of d (= d there), part units.
+        self.max_length = mech.jaw_distance(mech.theta_M)
+        #: D at which some edge may collapse (every angle bound is infinite from there).
+        self.D_max = 0.5 * float(self.edge_length.min())
+        self.x_round = 4.0 * ROUNDING_REL * mech.X_rev
+
+    # ------------------------------------------------------------------ structure
+    def structure_events(self):
+        """The order and stability events of the part (independent of any plan)."""
+        mech, a = self.mech, self.edge_length
+        K = len(mech.theta_E)
+        labels = mech.edge_orientation_label
+        events = []
+        merged = np.flatnonzero((mech.lower_edge >= 0) & (mech.upper_edge >= 0))
+        for k in merged:  # parallel edges flat at once: any error may split the orientation
+            e0, e1 = int(mech.lower_edge[k]), int(mech.upper_edge[k])
+            events.append(Event("order", 0.0, 0.0, _edge_vertices(e0, self.n) + _edge_vertices(e1, self.n),
+                                f"edges {e0} and {e1} are parallel: any vertex error may split the orientation "
+                                f"[{e0}, 0] / [{e1}, 1] into two"))
+        ka = np.arange(K)
+        kb = (ka + 1) % K
+        ea, eb = self.flat_edge[ka], self.flat_edge[kb]
+        gap = mech.dtheta.copy()
+        safe = largest_safe(lambda D: angle_move(D, a[ea]) + angle_move(D, a[eb]), gap, self.D_max)
+        for i in range(K):
+            la, lb = labels[ka[i]], labels[kb[i]]
+            what = (f"vertex {(int(ea[i]) + 1) % self.n} may turn concave" if la[1] == lb[1] else f"edge orientations [{la[0]}, {la[1]}] and [{lb[0]}, {lb[1]}] may swap")
+            events.append(Event("order", float(safe[i]), float(gap[i]),
+                                tuple(sorted(set(_edge_vertices(int(ea[i]), self.n) + _edge_vertices(int(eb[i]), self.n)))),
+                                f"{what} ({gap[i]:.3g} rad apart)", key=("order", labels[ka[i]], labels[kb[i]])))
+        # At orientation k the contact line of phase k (after) and of phase k - 1 (before).
+        for side, phase, beta in (("after", ka, mech.beta_start),
+                                  ("before", (ka - 1) % K, mech.beta_start + mech.dtheta)):
+            gap = np.abs(beta[phase] - 0.5 * math.pi)
+            l = mech.l[phase]
+            safe = largest_safe(lambda D: angle_move(D, a[self.flat_edge]) + angle_move(D, l), gap, self.D_max)
+            for k in range(K):
+                L, U = int(mech.L[phase[k]]), int(mech.U[phase[k]])
+                lab = labels[k]
+                events.append(Event("stability", float(safe[k]), float(gap[k]),
+                                    tuple(sorted({L, U, *_edge_vertices(int(self.flat_edge[k]), self.n)})),
+                                    f"at [{lab[0]}, {lab[1]}] the contact line {L}-{U} {side} it may turn "
+                                    f"through vertical ({gap[k]:.3g} rad from it): the orientation may change "
+                                    f"stability", key=("stability", lab, L, U)))
+        return events
+
+    # ------------------------------------------------------------------ thresholds
+    def threshold_safe(self, X, x, jaw_error=0.0):
+        """Largest safe D for rolls by ``x`` (part units, broadcast) from positions ``X`` (F units of
+        edge orientations or states), with the jaw off by up to ``jaw_error``: the roll ends in the
+        same basin for every part of the family.  Returns (safe_D, below, above, k_o): below / above
+        are dicts of the threshold on each side (``gap``: nominal distance, part units; ``maximum``:
+        its index in ``mech.F_M``; ``safe``: safe D for that side), k_o the edge-orientation index of
+        each start."""
+        mech = self.mech
+        X, x = np.broadcast_arrays(np.asarray(X, dtype=float), np.asarray(x, dtype=float))
+        theta_o = mech.F_inverse(X)
+        k_o = self.orientation_index(theta_o)
+        a_o = self.edge_length[self.flat_edge[k_o]]
+        d_o = mech.jaw_distance(theta_o)
+        Y = X + x
+        q = np.floor((Y - mech.F_M[0]) / mech.X_rev)
+        r = Y - q * mech.X_rev
+        i = np.searchsorted(mech.F_M, r, side="right")  # maxima [0, i) are at or below r
+        sides = {}
+        for name, idx, lift in (("below", i - 1, q), ("above", i, q)):
+            wrap = idx >= mech.m
+            idx = np.where(wrap, idx - mech.m, idx)
+            lift = np.where(wrap, lift + 1, lift)
+            T_pos = mech.F_M[idx] + lift * mech.X_rev
+            gap = np.abs(Y - T_pos) - jaw_error - self.x_round
+            theta_M = mech.theta_M[idx] + 2 * math.pi * lift
+            span = np.abs(theta_M - theta_o)
+            d_M = self.max_length[idx]  # the contact line's length there
+
+            def bound(D, span=span, d_M=d_M):
+                w_o, w_M = angle_move(D, a_o), angle_move(D, d_M)
+                return (2 * D * span + w_o * (np.minimum(self.diameter, d_o + self.diameter * w_o) + 2 * D)
+                        + w_M * (np.minimum(self.diameter, d_M + self.diameter * w_M) + 2 * D))
+            sides[name] = {"gap": np.abs(Y - T_pos), "maximum": idx, "safe": largest_safe(bound, gap, self.D_max)}
+        safe = np.minimum(sides["below"]["safe"], sides["above"]["safe"])
+        return safe, sides["below"], sides["above"], k_o
+
+    def orientation_index(self, theta):
+        """Index of the edge orientation at each ``theta`` (rad, lifted; nearest one)."""
+        r = np.mod(np.asarray(theta, dtype=float), 2 * math.pi)
+        d = np.abs(np.mod(r[..., None] - self.mech.theta_E + math.pi, 2 * math.pi) - math.pi)
+        return np.argmin(d, axis=-1)
+
+    def maximum_contacts(self, idx):
+        """Contact vertices (L, U) of the phase that holds maximum ``idx``."""
+        L, U = self.mech.contact_points(self.mech.theta_M[idx])
+        return int(L), int(U)
+
+
+def _edge_vertices(e, n):
+    return (int(e), int((e + 1) % n))
