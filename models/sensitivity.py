@@ -110,10 +110,19 @@ class VertexSensitivity:
         #: D at which some edge may collapse (every angle bound is infinite from there).
         self.D_max = 0.5 * float(self.edge_length.min())
         self.x_round = 4.0 * ROUNDING_REL * mech.X_rev
+        self._structure = {}
 
     # ------------------------------------------------------------------ structure
-    def structure_events(self):
-        """The order and stability events of the part (independent of any plan)."""
+    def structure_events(self, unstable_starts=False):
+        """The order and stability events of the part.  unstable_starts: the plan starts at every
+        edge orientation (start ``edges``), so a vertex that may turn concave is not harmless (the
+        two orientations of its edges would merge into one start)."""
+        key = bool(unstable_starts)
+        if key not in self._structure:
+            self._structure[key] = self._structure_events(key)
+        return self._structure[key]
+
+    def _structure_events(self, unstable_starts):
         mech, a = self.mech, self.edge_length
         K = len(mech.theta_E)
         labels = mech.edge_orientation_label
@@ -128,11 +137,15 @@ class VertexSensitivity:
         kb = (ka + 1) % K
         ea, eb = self.flat_edge[ka], self.flat_edge[kb]
         gap = mech.dtheta.copy()
-        safe = largest_safe(lambda D: angle_move(D, a[ea]) + angle_move(D, a[eb]), gap, self.D_max)
+        swap = largest_safe(lambda D: angle_move(D, a[ea]) + angle_move(D, a[eb]), gap, self.D_max)
+        harmless = self._harmless_swap(ka, kb, swap, unstable_starts)
         for i in range(K):
             la, lb = labels[ka[i]], labels[kb[i]]
-            what = (f"vertex {(int(ea[i]) + 1) % self.n} may turn concave" if la[1] == lb[1] else f"edge orientations [{la[0]}, {la[1]}] and [{lb[0]}, {lb[1]}] may swap")
-            events.append(Event("order", float(safe[i]), float(gap[i]),
+            what = (f"vertex {int(ea[i])} may turn concave (the hull would lose it)" if la[1] == lb[1] else
+                    f"edge orientations [{la[0]}, {la[1]}] and [{lb[0]}, {lb[1]}] may swap")
+            if harmless[i] > swap[i]:
+                what += " (harmless while no contact line between their edges turns through vertical)"
+            events.append(Event("order", float(max(swap[i], harmless[i])), float(gap[i]),
                                 tuple(sorted(set(_edge_vertices(int(ea[i]), self.n) + _edge_vertices(int(eb[i]), self.n)))),
                                 f"{what} ({gap[i]:.3g} rad apart)", key=("order", labels[ka[i]], labels[kb[i]])))
         # At orientation k the contact line of phase k (after) and of phase k - 1 (before).
@@ -150,6 +163,58 @@ class VertexSensitivity:
                                     f"through vertical ({gap[k]:.3g} rad from it): the orientation may change "
                                     f"stability", key=("stability", lab, L, U)))
         return events
+
+    def _harmless_swap(self, ka, kb, swap, unstable_starts):
+        """Largest D up to which each neighbouring pair (ka, kb) of edge orientations on different
+        jaws may swap without changing a state or a maximum (0 where that is not proven).
+
+        The phases around the pair have contact lines joining an end of one flat edge to an end
+        of the other, in the nominal order and in the swapped one: four lines.  While every one
+        keeps the same side of vertical over the pair's perturbed angular window, the jaw
+        distance is monotone across the pair in either order: neither orientation is a state and
+        no maximum lies between.  Capped at the neighbouring pairs' own swap bounds, so no three
+        orientations reorder together."""
+        mech, a, V = self.mech, self.edge_length, self.mech.hull
+        K = len(ka)
+        pair, gaps, edges, lengths, sign = [], [], [], [], []
+        for i in range(K):
+            A, B = ka[i], kb[i]
+            if mech.lower_edge[A] >= 0 and mech.upper_edge[A] >= 0 or mech.lower_edge[B] >= 0 and mech.upper_edge[B] >= 0:
+                continue
+            jaw_a = 0 if mech.lower_edge[A] >= 0 else 1
+            jaw_b = 0 if mech.lower_edge[B] >= 0 else 1
+            e_a, e_b = int(self.flat_edge[A]), int(self.flat_edge[B])
+            if jaw_a != jaw_b:  # lines from an end of one flat edge to an end of the other
+                low, up = (e_a, e_b) if jaw_a == 0 else (e_b, e_a)
+                lines = [(lv, uv) for lv in _edge_vertices(low, self.n) for uv in _edge_vertices(up, self.n)]
+            elif not unstable_starts:  # vertex e_a may turn concave: lines from its edges' ends to
+                other = int(mech.U[A] if jaw_a == 0 else mech.L[A])  # the other jaw's contact
+                ends = sorted(set(_edge_vertices(e_a, self.n) + _edge_vertices(e_b, self.n)))
+                lines = [(v, other) if jaw_a == 0 else (other, v) for v in ends]
+            else:  # a start at either orientation would merge with the other: not covered
+                continue
+            for lv, uv in lines:
+                w = V[uv] - V[lv]
+                c0 = math.atan2(w[1], w[0]) + mech.theta_E[A]  # beta of this line over the pair: [c0, c1]
+                c1 = c0 + mech.dtheta[A]
+                z_lo = math.pi / 2 + math.pi * math.floor((c0 - math.pi / 2) / math.pi)
+                for gap, edge in ((c0 - z_lo, a[e_a]), (z_lo + math.pi - c1, a[e_b])):
+                    pair.append(i)
+                    gaps.append(gap)
+                    edges.append(edge)
+                    lengths.append(math.hypot(*w))
+                    sign.append(math.cos(0.5 * (c0 + c1)) > 0)
+        out = np.full(K, np.inf)
+        if not pair:
+            return np.zeros(K)
+        pair, edges, lengths, sign = np.array(pair), np.array(edges), np.array(lengths), np.array(sign)
+        safe = largest_safe(lambda D: angle_move(D, edges) + angle_move(D, lengths), np.array(gaps), self.D_max)
+        np.minimum.at(out, pair, safe)
+        mixed = np.zeros(K, dtype=bool)  # lines on both sides of vertical: a state or a maximum
+        for i in np.unique(pair):
+            mixed[i] = len(set(sign[pair == i].tolist())) != 1
+        out[mixed | ~np.isfinite(out)] = 0.0
+        return np.minimum(out, np.minimum(np.roll(swap, 1), np.roll(swap, -1)))
 
     # ------------------------------------------------------------------ thresholds
     def threshold_safe(self, X, x, jaw_error=0.0):

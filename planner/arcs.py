@@ -27,13 +27,17 @@ class ArcTable:
     mech: Mechanics.  mq: number of classes.  stroke: largest |x| (part units).
     probes: fixed roll translations (the paper's set), or None for every cell (exact).
     min_margin: rolls closer than this (part units) to a threshold of an end are not used.
+    spread: (left, right) per class, how far a squeeze ending there may miss it (models/wells.py),
+    or None.  The outcome of each end then widens to an arc, so the image of an arc is still
+    the arc between its ends' outermost outcomes.
     ``dist[a, L]``: rolls that collapse arc [a, a + L - 1] (L = 1..mq), UNREACHABLE if none.
     Exact for min_margin = 0; with a margin it is a lower bound for real sets (their cells
     are cut by their inner states' thresholds too).
     """
 
-    def __init__(self, mech, mq, stroke, probes=None, min_margin=0.0):
+    def __init__(self, mech, mq, stroke, probes=None, min_margin=0.0, spread=None):
         self.mech, self.mq, self.stroke, self.min_margin = mech, mq, float(stroke), float(min_margin)
+        self.spread = spread
         self.probes = None if probes is None else np.asarray(probes, dtype=float)
         src, dst = self._edges()
         self.dist = self._distances(src, dst)
@@ -77,6 +81,9 @@ class ArcTable:
                 for end in (a, b):
                     gap = distance_to_maxima(mech, f[end][:, None] + x)
                     valid &= keeps_margin(gap, self.min_margin, mech.X_rev)
+            if self.spread is not None:
+                A = A - self.spread[0][np.mod(A, mq)]
+                B = B + self.spread[1][np.mod(B, mq)]
             L2 = B - A + 1
             valid &= L2 <= mq
             u = np.broadcast_to((a * (mq + 1) + L)[:, None], x.shape)[valid]

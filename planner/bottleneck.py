@@ -84,8 +84,7 @@ def _push_rolls(problem, step_cost, positions, classes, value, length, key, push
     if not len(x):
         return
     cost = step_cost(positions, x)
-    member = np.zeros((len(x), problem.mq), dtype=bool)
-    member[np.repeat(np.arange(len(x)), images.shape[1]), images.ravel()] = True
+    member = problem.image_members(images)
     order = np.argsort(cost, kind="stable")
     _, first = np.unique(row_keys(member[order]), return_index=True)
     best = order[first]  # the cheapest cell to each image

@@ -12,6 +12,7 @@ from squeezeroll.planner.linear import linear_roll
 from squeezeroll.planner.objectives import DEFAULT_OBJECTIVE
 from squeezeroll.planner.operations import Roll, Squeeze
 from squeezeroll.planner.replay import replay
+from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.planner.problem import Problem
 from squeezeroll.planner.search import search
 
@@ -41,6 +42,8 @@ class Plan:
     #: paper_notation, oriented_up_to), for a certificate to judge; None for a plan made in memory,
     #: whose figures are its own by construction.
     recorded: dict = None
+    #: Wells shallower than this (part units) were planned as unreliable (models/wells.py); 0: none.
+    min_well_depth: float = 0.0
 
     @property
     def length(self):
@@ -78,12 +81,16 @@ class Plan:
 
 
 def make_plan(part, *, start="any", roll_set="exact", stroke=None, objective=DEFAULT_OBJECTIVE, linear=False,
-              mech=None, placement="middle", min_margin=0.0):
+              mech=None, placement="middle", min_margin=0.0, min_well_depth=0.0):
     """Plan ``part`` (a Part) under the given conventions.  ``mech`` may pass prebuilt Mechanics;
-    placement and min_margin (part units) place rolls in their cells (planner.search.Problem)."""
+    placement and min_margin (part units) place rolls in their cells; wells shallower than
+    min_well_depth (part units) are unreliable (planner.problem.Problem)."""
     problem = Problem(mech=mech if mech is not None else Mechanics(part.hull), start=start, roll_set=roll_set,
-                      stroke=stroke, name=part.source or part.name, placement=placement, min_margin=min_margin)
+                      stroke=stroke, name=part.source or part.name, placement=placement, min_margin=min_margin,
+                      min_well_depth=min_well_depth)
     if linear:
+        if min_well_depth > 0:
+            raise SqueezeRollError("the linear plan takes every well as reliable; plan with min_well_depth 0.")
         x, _, n_rolls = linear_roll(problem)
         ops = (Squeeze(),) + ((Roll(x=x),) * n_rolls if n_rolls else ())
         rep = replay(problem.mech, ops, problem.mech.theta_E)
@@ -104,4 +111,5 @@ def plan_from_search(part, res):
                 sets=res.sets, jaw_error_margin=min(margins) if margins else None,
                 symmetry_order=problem.symmetry_order, mechanical_symmetry_order=problem.g,
                 objective=tuple(res.objective), objective_values=res.objective_values,
-                tie_break_exact=res.tie_break_exact, reaches_one_class=res.reaches_one_class)
+                tie_break_exact=res.tie_break_exact, reaches_one_class=res.reaches_one_class,
+                min_well_depth=problem.min_well_depth)

@@ -71,6 +71,7 @@ def plan_to_dict(plan, mech=None):
         "objective_values": [v if math.isfinite(v) else ("inf" if v > 0 else "-inf") for v in plan.objective_values],
         "tie_break_exact": plan.tie_break_exact,
         "linear": plan.linear,
+        "min_well_depth": plan.min_well_depth,
         "paper_notation": plan.paper_notation(),
     }
 
@@ -120,6 +121,7 @@ def read_plan(path):
                 objective=tuple(data.get("objective", ())), tie_break_exact=data.get("tie_break_exact", True),
                 linear=data.get("linear", False), reaches_one_class=data.get("reaches_one_class", True),
                 initial_states=None if ops else data["final_states"],
+                min_well_depth=float(data.get("min_well_depth", 0.0)),
                 recorded={k: data[k] for k in RECORDED if k in data})
     return plan, mech
 

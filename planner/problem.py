@@ -14,6 +14,8 @@ from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.rollsets import (cells_of_thresholds, exact_cells, keeps_margin, paper_roll_set,
                                          threshold_gaps, threshold_matrix, usable_cells)
+from squeezeroll.models.sensitivity import VertexSensitivity
+from squeezeroll.models.wells import squeeze_spread
 from squeezeroll.models.symmetry import hull_symmetry_order, margin_resolution, mechanical_symmetry_order
 from squeezeroll.planner.arcs import ArcTable
 
@@ -35,6 +37,9 @@ class Problem:
     placement: str = "middle"
     #: Smallest jaw-error margin a roll may have (part units); narrower cells are not used.
     min_margin: float = 0.0
+    #: Wells shallower than this (part units) are unreliable: a squeeze ending in one may end in
+    #: a neighbour instead (models/wells.py); 0: every well holds.
+    min_well_depth: float = 0.0
 
     def __post_init__(self):
         if self.start not in STARTS:
@@ -54,6 +59,8 @@ class Problem:
             raise SqueezeRollError(
                 f"{self.name}: a jaw-error margin of {self.min_margin:.3g} is below what the mechanics resolve for "
                 f"this part ({self.margin_resolution:.3g}, part units); ask for a margin of at least that.")
+        if not (math.isfinite(self.min_well_depth) and self.min_well_depth >= 0):
+            raise SqueezeRollError(f"--min-well-depth must be a length >= 0; given {self.min_well_depth!r}.")
         if self.placement == "inner" and self.min_margin <= 0:
             raise SqueezeRollError("placing rolls at the inner end of their cells needs --margin > 0 "
                                    "(a roll on a threshold has no defined outcome).")
@@ -69,6 +76,12 @@ class Problem:
     def margin_resolution(self):
         """Smallest jaw-error margin (part units) the mechanics resolve (models/symmetry.py)."""
         return margin_resolution(self.mech, self.g)
+
+    @cached_property
+    def vertex_sensitivity(self):
+        """Bounds on the part's outcomes under vertex errors (models/sensitivity.py), for the
+        ``tolerance`` objective."""
+        return VertexSensitivity(self.mech)
 
     @cached_property
     def symmetry_order(self):
@@ -94,8 +107,30 @@ class Problem:
         return p[np.abs(p) <= self.window]
 
     @cached_property
+    def spread(self):
+        """(left, right) classes a squeeze ending in each class may miss it by (models/wells.py), or
+        None when every well is reliable."""
+        return squeeze_spread(self.mech, self.min_well_depth, self.mq) if self.min_well_depth > 0 else None
+
+    @cached_property
     def arcs(self):
-        return ArcTable(self.mech, self.mq, self.window, self.probes, self.min_margin)
+        return ArcTable(self.mech, self.mq, self.window, self.probes, self.min_margin, self.spread)
+
+    def image_members(self, images):
+        """(C, mq) bool: the classes each roll (a row of ``images``, the class each position lands
+        in) may end in, the unreliable wells' neighbours included."""
+        C = len(images)
+        member = np.zeros((C, self.mq), dtype=bool)
+        rows = np.repeat(np.arange(C), images.shape[1])
+        cols = images.ravel()
+        member[rows, cols] = True
+        if self.spread is not None:
+            left, right = self.spread
+            for k in range(1, int(max(left.max(), right.max())) + 1):
+                for ext, sign in ((left, -1), (right, 1)):
+                    sel = ext[cols] >= k
+                    member[rows[sel], np.mod(cols[sel] + sign * k, self.mq)] = True
+        return member
 
     def states_of(self, classes):
         """Sorted state ids of a set of classes."""

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from squeezeroll.models.rollsets import margin_to_thresholds
+from squeezeroll.models.wells import squeeze_spread
 
 #: Orientations sampled for the ``any`` start (besides every edge orientation and the
 #: midpoints between consecutive ones).
@@ -48,21 +49,33 @@ def start_orientations(mech, start, samples=DENSE_SAMPLES, seed=0):
     return np.concatenate([mech.theta_E, mids, rand])
 
 
-def replay(mech, operations, theta0):
-    """Carry the orientations ``theta0`` (rad) through ``operations`` (Squeeze / Roll)."""
+def replay(mech, operations, theta0, min_well_depth=0.0):
+    """Carry the orientations ``theta0`` (rad) through ``operations`` (Squeeze / Roll).
+
+    min_well_depth (part units): wells shallower than this are unreliable (models/wells.py): each
+    set then also holds the neighbours a squeeze may end in instead, and the next operation
+    starts from them too; ``state_after`` follows each start along its nominal outcomes."""
+    spread = squeeze_spread(mech, min_well_depth, mech.m) if min_well_depth > 0 else None
     theta = np.asarray(theta0, dtype=float)
+    extra = np.empty(0)  # orientations present only through an unreliable well
     after, sets, margins = [], [], []
     for op in operations:
+        present = np.concatenate([theta, extra])
         if op.kind == "squeeze":
-            s = mech.squeeze(theta)
+            s_all = mech.squeeze(present)
             margins.append(None)
         else:
             x = op.x
-            margins.append(float(margin_to_thresholds(mech, mech.F(theta), [x])[0]))
-            s = mech.roll_state(theta, x)
+            margins.append(float(margin_to_thresholds(mech, mech.F(present), [x])[0]))
+            s_all = mech.roll_state(present, x)
+        s = s_all[:len(theta)]
+        states = set(s_all.tolist())
+        if spread is not None:
+            states = {int(t) % mech.m for u in states for t in range(u - spread[0][u], u + spread[1][u] + 1)}
         theta = mech.theta_S[s]
+        extra = mech.theta_S[sorted(states)] if spread is not None else extra
         after.append(s)
-        sets.append(sorted(set(s.tolist())))
+        sets.append(sorted(states))
     state_after = np.stack(after, axis=1) if after else np.empty((len(theta), 0), dtype=int)
     theta0 = np.asarray(theta0, dtype=float)
     s0 = mech.squeeze(theta0)

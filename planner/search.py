@@ -66,12 +66,7 @@ def _expand(problem, dag, nodes, layer, want, budget=math.inf):
     if not found:
         return truncated
     src, x, lo, hi, margin = (np.concatenate([f[i] for f in found]) for i in range(5))
-    member = np.zeros((len(x), problem.mq), dtype=bool)
-    row = 0
-    for f in found:
-        images = f[5]
-        member[row + np.repeat(np.arange(len(images)), images.shape[1]), images.ravel()] = True
-        row += len(images)
+    member = np.concatenate([problem.image_members(f[5]) for f in found])
     keys, first, inverse = np.unique(row_keys(member), return_index=True, return_inverse=True)
     inverse = inverse.ravel()
     uniq = member[first]
@@ -121,8 +116,7 @@ def shortest_length(problem):
             return 0
         _, _, _, _, images = problem.steps_from(problem.edge_positions)
         if len(images):
-            member = np.zeros((len(images), problem.mq), dtype=bool)
-            member[np.repeat(np.arange(len(images)), images.shape[1]), images.ravel()] = True
+            member = problem.image_members(images)
             h = int(problem.arcs.set_distances(member).min())
             if h != UNREACHABLE:
                 best = min(best, 1 + h)

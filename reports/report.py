@@ -35,12 +35,8 @@ from squeezeroll.models.selection import WHOLE_FILE
 SCHEMA_ID = "squeezeroll.report/1"
 #: Outputs of a report folder (an input file must not be one of them).
 OUTPUT_NAMES = ("index.html", "report.json", "plan.json", "certificate.json", "least_friction_plan.json",
-                "friction_curve.csv")
+                "friction_curve.csv", "breaking_part.json")
 OUTPUT_DIRS = ("figures", "part", "simulation")
-#: The vertex-tolerance probe moves vertices by up to this fraction of the part's size, and by
-#: that halved, down to TOLERANCE_PROBE_STEPS sizes.
-TOLERANCE_PROBE_FRACTION = 0.01
-TOLERANCE_PROBE_STEPS = 6
 #: The margin (fraction of X_rev) at which a batch compares parts' least friction: 1 %.
 BATCH_MARGIN_FRACTION = 0.01
 
@@ -169,31 +165,6 @@ def operations_data(plan, cert):
     return rows
 
 
-def tolerance_probe(plan, mech, samples):
-    """The largest vertex error seen not to change the outcome: replay the plan on parts whose
-    vertices move by up to D, for D = TOLERANCE_PROBE_FRACTION x the part's size halved
-    TOLERANCE_PROBE_STEPS - 1 times, smallest first, ``samples`` / TOLERANCE_PROBE_STEPS parts
-    each (at least 20), until one fails.  passes_up_to is the largest D with no failure (None
-    when even the smallest failed)."""
-    from squeezeroll.models.part import part_diagonal
-    from squeezeroll.verify.tolerance import check_vertex_tolerance
-    size = part_diagonal(plan.part)
-    top = TOLERANCE_PROBE_FRACTION * size
-    each = max(20, samples // TOLERANCE_PROBE_STEPS)
-    rungs, passes, first = [], None, {}
-    for k in range(TOLERANCE_PROBE_STEPS - 1, -1, -1):
-        D = top / 2 ** k
-        r = check_vertex_tolerance(plan, mech, D, samples=each)
-        rungs.append({"vertex_tolerance": D, "samples": r.samples, "failures": r.failures})
-        if r.failures:
-            first = {str(op): n for op, n in sorted(r.first_failing_operation.items())}
-            break
-        passes = D
-    return {"probe": top, "samples": sum(g["samples"] for g in rungs), "failures": rungs[-1]["failures"],
-            "failed_at": rungs[-1]["vertex_tolerance"] if rungs[-1]["failures"] else None,
-            "passes_up_to": passes, "rungs": rungs, "first_failing_operation": first}
-
-
 def _plan_friction_closed_form(plan, mech):
     """Closed-form need per roll (max over the set before it) of a plan."""
     from squeezeroll.verify.roll_friction import roll_friction_closed_form
@@ -275,12 +246,18 @@ def make_report(part_path, out_dir, config=ReportConfig(), *, progress=False, si
         bar.update()
 
         step("tolerance")
-        probe = tolerance_probe(plan, mech, config.tolerance_samples)
+        tolerance = cert["vertex_tolerance"]
+        if tolerance and tolerance["breaking_part"]:
+            b = tolerance["breaking_part"]
+            write_json(out / "breaking_part.json", {
+                "name": f"{part.name}_breaking", "units": part.units, "vertices": b["hull"],
+                "thickness": part.thickness, "density": part.density_kg_m3})
         bar.update()
 
         step("figures")
         fig = {k: f"figures/{k}.png" for k in ("part", "functions", "thresholds", "plan", "friction",
-                                               "least_friction_plan", "least_friction", "friction_curve")}
+                                               "least_friction_plan", "least_friction", "friction_curve",
+                                               "vertex_tolerance")}
         drawn = {"part": figs.plot_part(part, out / fig["part"]),
                  "functions": figs.plot_functions(part, mech, out / fig["functions"])}
         rolls = [(i, op.x) for i, op in enumerate(plan.operations, start=1) if op.kind == "roll"]
@@ -298,6 +275,9 @@ def make_report(part_path, out_dir, config=ReportConfig(), *, progress=False, si
         drawn["friction_curve"] = figs.plot_friction_curve(
             part, mech, curve_data, out / fig["friction_curve"], plan_point=(cert["jaw_error_margin"], cert["mu_required"]),
             title=f"Least friction against the jaw-error margin ({part.name}, start {config.start})")
+        drawn["vertex_tolerance"] = None if not tolerance else figs.plot_vertex_tolerance(
+            part, tolerance, cert["jaw_error_margin"], out / fig["vertex_tolerance"],
+            title=f"Guaranteed vertex tolerance of {plan.paper_notation()} ({part.name})")
         write_atomic(out / "friction_curve.csv", curve.to_csv())
         bar.update()
 
@@ -340,7 +320,8 @@ def make_report(part_path, out_dir, config=ReportConfig(), *, progress=False, si
                                                  "length": pf.shortest_plan.length,
                                                  "operations": [op.to_dict() for op in pf.shortest_plan.operations]},
             },
-            "tolerance": {"certified_tolerance": cert["vertex_tolerance"], "probe": probe},
+            "tolerance": {**(tolerance or {}), "breaking_part_file": "breaking_part.json"
+                          if tolerance and tolerance["breaking_part"] else None},
             "simulation": simulation,
             "figures": {k: v for k, v in fig.items()},
             "figures_drawn": drawn,
@@ -371,11 +352,11 @@ def summary_lines(data):
              f"part's minimum friction coefficient {f['mu_min']:.6g} with "
              f"{f['least_friction_plan']['paper_notation']} (length {f['least_friction_plan']['length']})"]
     t = data["tolerance"]
-    if t["certified_tolerance"]:
-        ct = t["certified_tolerance"]
-        lines.append(f"vertex tolerance {ct['vertex_tolerance']:g} {u}: {ct['samples'] - ct['failures']} of "
-                     f"{ct['samples']} perturbed parts end in the same set")
-    lines.append(probe_words(t["probe"], u))
+    if t.get("vertex_tolerance_guaranteed") is not None:
+        b = t["breaking_part"]
+        lines.append(f"guaranteed vertex tolerance {t['vertex_tolerance_guaranteed']:.4g} {u} (proof); smallest "
+                     f"breaking vertex error found {'none' if b is None else format(b['vertex_error'], '.4g') + ' ' + u}; "
+                     f"weakest event: {t['weakest_event']['text']}")
     sim = data.get("simulation")
     if sim is not None:
         lines.append(f"simulation: {sim['reason']}" if not sim["available"] else
@@ -388,20 +369,6 @@ def summary_lines(data):
     lines.append(verdict + (f" for mu = {mu:g}" if mu is not None else " (no --mu given: friction not judged)"))
     lines += [f"  - {r}" for r in data["verdict"]["reasons"]]
     return lines
-
-
-def probe_words(pr, u):
-    """One line on the vertex-tolerance probe."""
-    if pr["passes_up_to"] is None:
-        text = f"vertex errors of {pr['failed_at']:.3g} {u} already change the outcome"
-    else:
-        text = f"vertex errors up to {pr['passes_up_to']:.3g} {u} changed no outcome"
-        if pr["failed_at"] is not None:
-            text += f" ({pr['failed_at']:.3g} {u} did)"
-        else:
-            text += f" (the largest probed, {pr['probe']:.3g} {u} = {TOLERANCE_PROBE_FRACTION:g} x the part's size)"
-    tail = f"; first failing operation(s) {pr['first_failing_operation']}" if pr["first_failing_operation"] else ""
-    return f"{text} in {pr['samples']} sampled parts{tail}"
 
 
 def _g(x):

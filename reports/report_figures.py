@@ -295,3 +295,31 @@ def plot_friction_curve(part, mech, curve, path, *, plan_point=None, title=""):
         ax.grid(True, which="major", lw=0.3, alpha=0.5)
         save_png(fig, path)
     return {"steps": len(curve["curve"]), "plan_point": plan_point}
+
+
+def plot_vertex_tolerance(part, tolerance, margin, path, *, title=""):
+    """The guaranteed vertex tolerance D against the jaw error e (the certificate's ``tradeoff``,
+    part units on both axes), with the smallest breaking vertex error the adversarial search found
+    (an upper bound on the true tolerance at e = 0)."""
+    with _rc():
+        fig = new_figure(6.4, 3.6)
+        ax = fig.add_subplot(1, 1, 1)
+        e = np.array([p["jaw_error"] for p in tolerance["tradeoff"]])
+        D = np.array([p["vertex_tolerance"] for p in tolerance["tradeoff"]])
+        ax.plot(e, D, "-o", color="C0", ms=3.5, lw=1.6, label="guaranteed (proof): every part within D, every "
+                                                               "jaw error up to e")
+        b = tolerance.get("breaking_part")
+        if b is not None:
+            ax.axhline(b["vertex_error"], color="C3", ls="--", lw=1.2,
+                       label=f"smallest breaking vertex error found: {b['vertex_error']:.3g} {part.units}")
+        if margin is not None:
+            ax.axvline(margin, color="0.4", ls=":", lw=1.0, label=f"jaw-error margin {margin:.3g} {part.units}")
+        ax.set_xlabel(f"jaw error e ({part.units})")
+        ax.set_ylabel(f"vertex tolerance D ({part.units})")
+        ax.set_ylim(bottom=0)
+        ax.set_xlim(left=0)
+        ax.set_title(title or "Guaranteed vertex tolerance against the jaw error")
+        ax.legend(loc="upper right", frameon=False, fontsize=8)
+        ax.grid(True, which="major", lw=0.3, alpha=0.5)
+        save_png(fig, path)
+    return {"points": len(e), "breaking": None if b is None else b["vertex_error"]}

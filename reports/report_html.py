@@ -125,9 +125,9 @@ def render_report(d):
                                                     f"</code> (length {lf['length']})")],
         ["jaws' friction coefficient (--mu)", cfg["mu_available"]],
         ["jaw-error margin", Raw(f"{num(cert['jaw_error_margin'])} {esc(u)}")],
-        ["vertex errors that changed no outcome (probe)",
-         Raw("none probed" if d["tolerance"]["probe"]["passes_up_to"] is None else
-             f"up to {num(d['tolerance']['probe']['passes_up_to'])} {esc(u)}")],
+        ["guaranteed vertex tolerance (proof)",
+         Raw("-" if d["tolerance"].get("vertex_tolerance_guaranteed") is None else
+             f"{num(d['tolerance']['vertex_tolerance_guaranteed'])} {esc(u)}")],
     ], left=(0, 1)))
 
     # ---------------------------------------------------------------- the part
@@ -259,7 +259,7 @@ def render_report(d):
     words = {"orients": "orients the part (one class of its mechanical symmetry, from every start)",
              "records": "the plan's own records are true", "friction": "no roll slips with the jaws' mu",
              "margin": "the jaw-error margin is at least the required one",
-             "vertex_tolerance": "sampled vertex errors change nothing (evidence, not proof)"}
+             "vertex_tolerance": "vertex errors up to --vertex-tolerance change nothing (proof)"}
     add(table(["check", "verdict"],
               [[words[k], "not judged" if not v["judged"] else ("holds" if v["holds"] else "FAILS")]
                for k, v in cert["verdicts"].items()], left=(0, 1)))
@@ -270,17 +270,31 @@ def render_report(d):
                 "(<code>squeezeroll plan --objective friction</code> gives the shortest with least friction).</p>")
     t = d["tolerance"]
     rows = [["jaw-error margin (commanded x may err by less)", Raw(f"{num(cert['jaw_error_margin'])} {esc(u)}")]]
-    ct = t["certified_tolerance"]
-    if ct:
-        rows.append(["vertex tolerance certified (--vertex-tolerance)",
-                     Raw(f"{num(ct['vertex_tolerance'])} {esc(u)}: {ct['samples'] - ct['failures']} of "
-                         f"{ct['samples']} perturbed parts end in the same set")])
+    if t.get("vertex_tolerance_guaranteed") is not None:
+        w, b = t["weakest_event"], t["breaking_part"]
+        rows += [["guaranteed vertex tolerance (proof: every part whose hull vertices lie within D of these)",
+                  Raw(f"{num(t['vertex_tolerance_guaranteed'])} {esc(u)}")],
+                 ["weakest critical event", Raw(f"{esc(w['kind'])}: {esc(w['text'])} (vertices {esc(w['vertices'])}"
+                                                + (f", operation {w['operation']}" if w["operation"] else "") + ")")],
+                 ["smallest breaking vertex error found (adversarial search, an upper bound)",
+                  Raw("none found" if b is None else
+                      f"{num(b['vertex_error'])} {esc(u)}: ends in {esc(b['final_labels'])}; "
+                      f"{link(t['breaking_part_file'], t['breaking_part_file'])}")]]
+        if t.get("sampled"):
+            sm = t["sampled"]
+            rows.append([f"sampled parts within {num(sm['vertex_tolerance'])} {esc(u)} (evidence)",
+                         f"{sm['samples'] - sm['failures']} of {sm['samples']} end in the same set"])
     else:
-        rows.append(["vertex tolerance certified", "not checked (give --vertex-tolerance D)"])
-    from squeezeroll.reports.report import probe_words
-    rows.append(["vertex errors that change no outcome (probe, not a certificate)",
-                 probe_words(t["probe"], u) + "."])
+        rows.append(["guaranteed vertex tolerance", "none: the plan does not orient the part"])
+    wl = cert["wells"]
+    rows.append(["shallowest well the plan relies on",
+                 Raw(f"state {wl['state']} {esc(wl['label'])}: {num(wl['shallowest_depth'])} {esc(u)} "
+                     f"({num(100 * wl['relative_to_diameter'], 3)} % of the diameter)")])
     add(table(["check", "result"], rows, left=(0, 1)))
+    if d["figures_drawn"].get("vertex_tolerance"):
+        add(figure(d["figures"]["vertex_tolerance"], "guaranteed vertex tolerance against the jaw error",
+                   "The guaranteed vertex tolerance against the jaw error (a proof at every point; the dashed "
+                   "line is the smallest breaking vertex error found)."))
 
     # ---------------------------------------------------------------- simulation
     add("<h2 id='simulation'>Simulation</h2>")

@@ -180,14 +180,15 @@ def test_part_and_hull_changed_together_is_rejected(pentagon, tmp_path):
 
 
 # --------------------------------------------------------------------------- tolerance
-def test_vertex_tolerance_passes_small_and_fails_large(pentagon):
+def test_vertex_tolerance_proven_small_and_refuted_large(pentagon):
     part, mech, plan, _ = pentagon
     small = certify(plan, mech, CertifyConfig(vertex_tolerance=1e-3, tolerance_samples=30))
     large = certify(plan, mech, CertifyConfig(vertex_tolerance=1.5, tolerance_samples=30))
-    assert small.tolerance["failures"] == 0 and small.certified
-    assert large.tolerance["failures"] > 0 and not large.certified
-    assert large.tolerance["smallest_failing_displacement"] <= 1.5
-    assert any("first operation to fail" in r for r in large.vertex_tolerance.reasons)
+    assert 1e-3 <= small.tolerance["vertex_tolerance_guaranteed"]
+    assert small.tolerance["sampled"]["failures"] == 0 and small.certified
+    assert large.tolerance["sampled"]["failures"] > 0 and not large.certified
+    assert large.tolerance["sampled"]["smallest_failing_displacement"] <= 1.5
+    assert large.vertex_tolerance.reasons[0].startswith("refuted")
 
 
 # --------------------------------------------------------------------------- CLI

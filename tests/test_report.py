@@ -128,25 +128,19 @@ def test_simulation_failure_is_reported_not_raised(trapezoid, tmp_path):
     assert "Simulation failed</b> (tests.broken): RuntimeError: solver diverged" in render_report(data)
 
 
-def test_tolerance_probe_ladder():
-    from squeezeroll.models.mechanics import Mechanics
-    from squeezeroll.models.part import load_part
-    from squeezeroll.planner.plan import make_plan
-    from squeezeroll.reports.report import TOLERANCE_PROBE_STEPS, tolerance_probe
+def test_report_gives_the_guaranteed_tolerance_and_the_breaking_part(trapezoid):
     # The trapezoid's edge orientation [1, 0] has its upper contact exactly above the end of the
-    # flat edge (a vertical contact line, CONVENTIONS.md): any vertex error can make it a state or
-    # not, so even the smallest probe fails at the grasp squeeze (operation 1).
-    part = load_part(TRAPEZOID)
-    mech = Mechanics(part.hull)
-    pr = tolerance_probe(make_plan(part, mech=mech), mech, 120)
-    assert pr["passes_up_to"] is None and pr["failed_at"] == pytest.approx(pr["probe"] / 2 ** (TOLERANCE_PROBE_STEPS - 1))
-    assert list(pr["first_failing_operation"]) == ["1"] and len(pr["rungs"]) == 1
-    # The Fig. 6 pentagon has no such orientation: every rung passes, up to 1 % of its size.
-    part = load_part(str(PARTS.joinpath("pentagon_fig6.json")))
-    mech = Mechanics(part.hull)
-    pr = tolerance_probe(make_plan(part, mech=mech), mech, 120)
-    assert pr["passes_up_to"] == pr["probe"] and pr["failed_at"] is None
-    assert len(pr["rungs"]) == TOLERANCE_PROBE_STEPS
+    # flat edge (a vertical contact line, CONVENTIONS.md): any vertex error can make it a state, so
+    # nothing is guaranteed, and the weakest event says where.
+    t = trapezoid.data["tolerance"]
+    assert t["vertex_tolerance_guaranteed"] == 0.0
+    assert t["weakest_event"]["kind"] == "stability" and "[1, " in t["weakest_event"]["text"]
+    html = (trapezoid.out_dir / "index.html").read_text()
+    assert "guaranteed vertex tolerance (proof" in html and "weakest critical event" in html
+    b = t["breaking_part"]
+    if b is not None:  # the breaking part file is a part the plan does not orient as claimed
+        from squeezeroll.models.part import load_part
+        assert load_part(trapezoid.out_dir / "breaking_part.json").n == 4
 
 
 def test_bad_part_writes_nothing(tmp_path):
@@ -236,7 +230,8 @@ def test_demo(tmp_path, capsys):
     assert Path(lines[-1]) == (out / "index.html").resolve() and Path(lines[-1]).is_file()
     d = json.loads((out / "report.json").read_text())
     assert d["part"]["name"] == "pentagon_fig6" and len(d["mechanics"]["states"]) == 10
-    assert d["verdict"]["certified"] and d["tolerance"]["certified_tolerance"]["failures"] == 0
+    assert d["verdict"]["certified"] and d["tolerance"]["sampled"]["failures"] == 0
+    assert d["tolerance"]["checked"]["vertex_tolerance"] <= d["tolerance"]["vertex_tolerance_guaranteed"]
 
 
 def test_report_has_the_friction_curve_chart_table_and_csv(trapezoid):

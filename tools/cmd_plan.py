@@ -3,8 +3,8 @@ import json
 
 import numpy as np
 
-from squeezeroll.tools.common import (EXIT_NEGATIVE, EXIT_OK, fmt as _fmt, part_arguments, positive_float, positive_int,
-                                      selector)
+from squeezeroll.tools.common import (EXIT_NEGATIVE, EXIT_OK, fmt as _fmt, length_at_least_zero, part_arguments,
+                                      positive_float, positive_int, selector)
 
 
 def _list_parts(args):
@@ -88,12 +88,15 @@ def cmd_plan(args):
 
     part = load_part(args.part, units=args.units, select=selector(args))
     mech = Mechanics(part.hull)
-    kw = {"min_margin": args.margin or 0.0}
+    kw = {"min_margin": args.margin or 0.0, "min_well_depth": args.min_well_depth}
     if args.objective == "friction":
         from squeezeroll.verify.friction_objective import FRICTION_OBJECTIVE
         from squeezeroll.verify.part_friction import DEFAULT_MARGIN_FRACTION
-        kw = {"objective": FRICTION_OBJECTIVE, "placement": "inner",
+        kw = {"objective": FRICTION_OBJECTIVE, "placement": "inner", "min_well_depth": args.min_well_depth,
               "min_margin": args.margin or DEFAULT_MARGIN_FRACTION * mech.X_rev}
+    elif args.objective == "tolerance":
+        from squeezeroll.planner.objectives import TOLERANCE_OBJECTIVE
+        kw["objective"] = TOLERANCE_OBJECTIVE
     plan = make_plan(part, start=args.start, roll_set=args.rolls, stroke=args.stroke, linear=args.linear, mech=mech,
                      **kw)
     if args.output:
@@ -110,6 +113,8 @@ def cmd_plan(args):
           f"length {plan.length}")
     print(f"  {plan.paper_notation()}")
     print(f"final set: states {plan.final_states}: {plan.oriented_up_to()}")
+    if plan.min_well_depth:
+        print(f"wells shallower than {_fmt(plan.min_well_depth)} {u} planned as unreliable")
     print(f"jaw-error margin {_fmt(plan.jaw_error_margin)} {u}, total travel {_fmt(plan.total_travel)} {u}"
           + ("" if plan.tie_break_exact else " (tie-breaks from a bounded search; length is exact)"))
     if args.output:
@@ -159,11 +164,15 @@ def register(sub):
                    help="any: orientation unknown, begin with the grasp squeeze; edges: start at any edge orientation")
     q.add_argument("--rolls", choices=("exact", "paper"), default="exact", help="roll set (CONVENTIONS.md)")
     q.add_argument("--linear", action="store_true", help="the paper's linear plan: one roll distance repeated")
-    q.add_argument("--objective", choices=("margin", "friction"), default="margin",
+    q.add_argument("--objective", choices=("margin", "friction", "tolerance"), default="margin",
                    help="margin: fewest rolls, largest jaw-error margin, least travel; friction: least "
-                        "required friction first, each roll nearest x = 0 within --margin")
+                        "required friction first, each roll nearest x = 0 within --margin; tolerance: largest "
+                        "guaranteed vertex tolerance, then margin, then travel")
     q.add_argument("--margin", type=positive_float("--margin"),
                    help="smallest jaw-error margin a roll may have, part units")
+    q.add_argument("--min-well-depth", type=length_at_least_zero("--min-well-depth"), default=0.0, metavar="H",
+                   help="treat states whose well is shallower than H (part units) as unreliable: a squeeze "
+                        "ending there may end in a neighbour instead")
     q.add_argument("-o", "--output", help="write the plan file here")
     q.set_defaults(func=cmd_plan)
 

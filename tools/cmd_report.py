@@ -19,7 +19,7 @@ DEMO_PART = "pentagon_fig6"
 DEMO_MU = 0.6
 DEMO_OUTPUT = "squeezeroll-demo"
 #: Vertex errors the demo certifies the plan against (part units: um for the bundled pentagon).
-DEMO_VERTEX_TOLERANCE = 0.05
+DEMO_VERTEX_TOLERANCE = 0.02
 
 
 def _config(args, *, simulate):

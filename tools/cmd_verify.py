@@ -88,6 +88,10 @@ def _print_certificate(args, plan, cert):
                   f"{fmt(e.mu_closed_form):>11s}")
     print(f"plan needs mu = {fmt(cert.mu_required)}; jaw-error margin {fmt(cert.jaw_error_margin)} {u} "
           f"(resolution {cert.margin_resolution:.3g} {u})")
+    w = cert.wells
+    print(f"shallowest well relied on: state {w['state']} {w['label']}, depth {fmt(w['shallowest_depth'], 4)} {u} "
+          f"({100 * w['relative_to_diameter']:.3g} % of the diameter)"
+          + (f"; wells under {fmt(w['min_well_depth'])} {u} planned as unreliable" if w["min_well_depth"] else ""))
     if cert.tolerance:
         t = cert.tolerance
         print(f"guaranteed vertex tolerance {fmt(t['vertex_tolerance_guaranteed'], 4)} {u} at jaw error "

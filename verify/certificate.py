@@ -124,6 +124,8 @@ class Certificate:
     #: The guaranteed vertex tolerance, its trade-off with the jaw error, the adversarial search's
     #: breaking part and (when judged) the sampled check (verify/certify.py).
     tolerance: Optional[dict]
+    #: The shallowest well the plan's sets rely on (part units), its state, and every state's depth.
+    wells: Optional[dict]
     config: dict
     scene: dict
     generator: dict = field(default_factory=dict)
@@ -178,6 +180,7 @@ class Certificate:
             "rolls": [r.to_dict() for r in self.rolls],
             "vertex_tolerance": self.tolerance,
             "vertex_tolerance_guaranteed": (self.tolerance or {}).get("vertex_tolerance_guaranteed"),
+            "wells": self.wells,
             "reasons": self.reasons,
             "config": self.config,
             "scene": self.scene,

@@ -30,6 +30,7 @@ import numpy as np
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.files import sha256_file
 from squeezeroll.models.rollsets import ROUNDING_REL, threshold_gaps
+from squeezeroll.models.wells import well_depths
 from squeezeroll.models.symmetry import (class_states, hull_symmetry_order, is_one_class, margin_resolution,
                                          mechanical_symmetry_order)
 from squeezeroll.planner.plan_file import tool_version
@@ -214,7 +215,7 @@ def certify(plan, mech, config=CertifyConfig(), *, plan_path=None, scene=None, e
     g = mechanical_symmetry_order(mech)
     resolution = margin_resolution(mech, g)
     theta0 = start_orientations(mech, plan.start, samples=config.any_samples, seed=config.seed)
-    rep = replay(mech, plan.operations, theta0)
+    rep = replay(mech, plan.operations, theta0, plan.min_well_depth)
     orients = _orients(mech, plan, rep, g, resolution)
     records = _records(mech, plan, rep, g, resolution, expected_part)
 
@@ -231,6 +232,7 @@ def certify(plan, mech, config=CertifyConfig(), *, plan_path=None, scene=None, e
 
     tolerance, tol_verdict = _vertex_tolerance(mech, plan, rep, orients, config)
 
+    wells = _wells(mech, plan, rep)
     final = tuple(int(s) for s in (rep.final_states or []))
     goal = tuple(class_states(mech.m, g, final[0])) if final else ()
     return Certificate(
@@ -244,7 +246,7 @@ def certify(plan, mech, config=CertifyConfig(), *, plan_path=None, scene=None, e
         mechanical_symmetry_order=g, starts=int(len(theta0)), replay_sets=tuple(tuple(s) for s in rep.sets),
         jaw_error_margin=margin, margin_resolution=resolution, margin_required=config.margin_required,
         mu_available=config.mu_available, mu_required=_num(mu_required), rolls=rolls, tolerance=tolerance,
-        config=config.to_dict(), generator={"tool": "squeezeroll", "version": tool_version()},
+        wells=wells, config=config.to_dict(), generator={"tool": "squeezeroll", "version": tool_version()},
         scene={"length_unit_m": scene.scale.length_unit_m, "force_unit_N": scene.scale.force_unit_N},
         time_s=time.perf_counter() - t0)
 
@@ -291,3 +293,16 @@ def _vertex_tolerance(mech, plan, rep, orients, config):
         why = (f"not proven: the guarantee at jaw error {config.jaw_error:g} {u} is {guarantee.vertex_tolerance:.4g} {u} "
                f"< {D:g} {u} (weakest event: {guarantee.weakest.text}); no breaking part was found")
     return out, Verdict.of([why])
+
+
+def _wells(mech, plan, rep):
+    """The shallowest well the plan relies on: among the states its sets pass through, those not
+    planned as unreliable (models/wells.py)."""
+    depth = well_depths(mech)
+    used = sorted({s for st in rep.sets for s in st} or set(range(mech.m)))
+    used = [s for s in used if depth[s] >= plan.min_well_depth] or used
+    s = min(used, key=lambda t: depth[t])
+    diameter = float(mech.jaw_distance(mech.theta_M).max())
+    return {"shallowest_depth": float(depth[s]), "state": int(s), "label": list(mech.state_label[s]),
+            "relative_to_diameter": float(depth[s]) / diameter, "min_well_depth": plan.min_well_depth,
+            "depths": [float(d) for d in depth]}

@@ -7,17 +7,16 @@ rigid convex polygon between parallel jaws, the paper's quasi-static rolling wit
 roll by x moves F = integral of the jaw distance d to F + x), a squeeze into the state whose
 basin holds the part, jaw positions as written, and the two-force need |cot beta|.
 
-Derived: the hull is strictly convex, counter-clockwise, turning once, from its smallest (x, y),
-and made of the part's vertices (whose sha256 is the part's); the edge orientations, sorted and
-grouped exactly; each phase's contact vertices; states and maxima of d from exact signs; F as
-sums of rationals over square roots; the replay from every start, each roll's phases, end state
-and cell (against the evidence); the final set is a state and its pi twin (symmetry within a
-tolerance is never exact, so it is undecided); every roll keeps a positive (and the required)
-margin; the need at every phase end and roll end is at most mu.  A comparison the balls cannot
-decide is named, never guessed, so VERIFIED is a proof, with one exception said in words: with
-gravity or adhesion the need is the Drake program's, whose recorded contact forces are checked
-(in the cones, holding the part) at the recorded configurations only.  The plan file's records
-and the sampled vertex tolerance are certify's; a certificate not certified is never VERIFIED.
+Derived: the hull is strictly convex, counter-clockwise, turning once, from its smallest (x, y), and made of
+the part's vertices (whose sha256 is the part's); the edge orientations, sorted and grouped exactly; each
+phase's contact vertices; states and maxima of d from exact signs; F as sums of rationals over square roots;
+the replay from every start, each roll's phases, end state and cell (against the evidence); the final set is a
+state and its pi twin (symmetry within a tolerance is never exact, so it is undecided); every roll keeps a
+positive (and the required) margin; the need at every phase end and roll end is at most mu. A comparison the
+balls cannot decide is named, never guessed, so VERIFIED is a proof, with one exception said in words: with
+gravity or adhesion the need is the Drake program's, whose recorded contact forces are checked (in the cones,
+holding the part) at the recorded configurations only. The plan file's records, the vertex tolerance and
+unreliable wells are certify's; a certificate not certified is never VERIFIED.
 """
 import functools
 import hashlib
@@ -226,6 +225,8 @@ class Checker:
 
     def run(self):
         h, cert, ev = self.h, self.cert, self.ev
+        if ev.get("min_well_depth", 0):
+            raise Undecided("the plan treats shallow wells as unreliable; this checker replays reliable squeezes only")
         if len(ev["basins"]) != self.m:
             raise Refuted(f"the evidence has {len(ev['basins'])} basins for {self.m} states")
         for i, ((lo, hi), (_, blo, bhi)) in enumerate(zip(ev["basins"], self.basins)):
@@ -279,7 +280,7 @@ class Checker:
         facts = [self._goal(sets[-1]), *self._margin(margin), *self._friction(needs)]
         if not cert["certified"]:
             raise Undecided(f"the certificate itself is not certified, for what this checker does not check (the "
-                            f"plan's records, sampled tolerance): {'; '.join(cert['reasons'][:2])}")
+                            f"plan's records, vertex tolerance): {'; '.join(cert['reasons'][:2])}")
         return facts
 
     def _squeeze(self, k):

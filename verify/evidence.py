@@ -12,6 +12,8 @@ All lengths are translations along the roll in part units and are differences of
   contact phases it passes as (lower, upper) hull vertex pairs in order, the thresholds of that
   orientation on both sides of x (``cell``), and the state it ends in after the squeeze.
 - ``goal_states``: the class the final set must be.
+- ``min_well_depth``: wells shallower than this were planned as unreliable (models/wells.py);
+  the sets then hold the neighbours a squeeze may end in instead.
 """
 from squeezeroll.models.rollsets import gaps_to_maxima, threshold_gaps
 from squeezeroll.verify.roll_friction import roll_pieces
@@ -55,5 +57,6 @@ def plan_evidence(mech, plan, rep, goal_states):
         "basins": [[-float(b), float(a)] for b, a in zip(below, above)],
         "operations": ops,
         "goal_states": list(goal_states),
+        "min_well_depth": plan.min_well_depth,
     }
 

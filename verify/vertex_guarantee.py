@@ -40,7 +40,7 @@ class VertexGuarantee:
 def plan_events(mech, plan, rep, jaw_error=0.0, sens=None):
     """Every critical event of ``plan`` replayed as ``rep``, at jaw error ``jaw_error``."""
     sens = sens or VertexSensitivity(mech)
-    events = list(sens.structure_events())
+    events = list(sens.structure_events(unstable_starts=plan.start == "edges"))
     for i, op in enumerate(plan.operations):
         if op.kind != "roll":
             continue

@@ -1,0 +1,49 @@
+"""Potential wells of the states, and where a compliant squeeze may end near a shallow one.
+
+The depth of state s's well is the jaw distance at the lower of the two maxima of d around it
+less the jaw distance at s (part units): the height the part must climb to leave it.  A real,
+compliant squeeze can overshoot a shallow well.  With a required depth H, a squeeze that ends
+in a state whose well is shallower than H may end there or in a neighbour, and from a shallow
+neighbour on to the next one: the outcome is the run of states from the first deep state on
+the left to the first deep state on the right, the landing state included.  A squeeze ending in
+a deep state stays there.
+"""
+import numpy as np
+
+from squeezeroll.models.errors import SqueezeRollError
+from squeezeroll.models.rollsets import gaps_to_maxima
+
+
+def well_depths(mech):
+    """(m,) depth of each state's well, part units."""
+    below, above = gaps_to_maxima(mech, mech.F_S)
+    d_lo = mech.jaw_distance(mech.F_inverse(mech.F_S - below))
+    d_hi = mech.jaw_distance(mech.F_inverse(mech.F_S + above))
+    return np.minimum(d_lo, d_hi) - mech.jaw_distance(mech.theta_S)
+
+
+def squeeze_spread(mech, min_well_depth, mq):
+    """(left, right): (mq,) int arrays, how many states below / above class c (state c) a squeeze
+    that ends there may end instead, when wells shallower than ``min_well_depth`` (part units) are
+    unreliable; None when no well is that shallow."""
+    depth = well_depths(mech)
+    shallow = depth < min_well_depth
+    if not shallow.any():
+        return None
+    if shallow.all():
+        raise SqueezeRollError(f"min_well_depth: every state's well is shallower than {min_well_depth:g} "
+                               f"(the deepest is {depth.max():.4g}, part units); nothing is reliable.")
+    m = mech.m
+    left, right = np.zeros(mq, dtype=int), np.zeros(mq, dtype=int)
+    for c in range(mq):
+        if not shallow[c]:
+            continue
+        k = 1
+        while shallow[(c - k) % m]:
+            k += 1
+        left[c] = k
+        k = 1
+        while shallow[(c + k) % m]:
+            k += 1
+        right[c] = k
+    return left, right
