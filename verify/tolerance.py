@@ -96,8 +96,8 @@ def check_vertex_tolerance(plan, mech, tolerance, *, samples=200, seed=0, any_sa
 
 
 # ---------------------------------------------------------------------- the adversarial search
-#: Weakest events (by guaranteed D) the adversary pushes against.
-ADVERSARY_EVENTS = 12
+#: Events (nearest to first order) the adversary pushes against with a line search.
+ADVERSARY_EVENTS = 16
 #: Bisection steps along each pushed direction.
 ADVERSARY_STEPS = 30
 
@@ -160,15 +160,20 @@ def event_slack(event, hull, nominal):
 
 
 def smallest_breaking_part(plan, mech, events, *, samples=64, seed=0):
-    """The smallest vertex error found that breaks ``plan``: push the weakest ``events`` along their
-    linearised steepest directions (each vertex by the same distance), bisect on the replay, and
-    sample ``samples`` random directions beside.  Returns a BreakingPart or None."""
+    """The smallest vertex error found that breaks ``plan``: linearise every one of ``events``, push
+    the ADVERSARY_EVENTS nearest (to first order) along their steepest directions (each vertex by
+    the same distance), bisect on the replay, and sample ``samples`` random directions beside.
+    Returns a BreakingPart or None."""
     hull = mech.hull
     want = labelled_outcome(plan, hull)
     size = float(np.ptp(hull, axis=0).max())
     h = 1e-7 * size
-    directions = []
-    for ev in sorted((e for e in events if e.key), key=lambda e: e.safe_D)[:ADVERSARY_EVENTS]:
+    directions, seen = [], set()
+    for ev in events:
+        twin = (ev.kind, ev.vertices, round(ev.gap / max(abs(ev.gap), 1e-300), 6), round(ev.gap, 12))
+        if not ev.key or twin in seen:  # pi twins repeat the same geometry
+            continue
+        seen.add(twin)
         try:
             g0 = event_slack(ev, hull, mech)
             grad = np.zeros_like(hull)
@@ -184,6 +189,8 @@ def smallest_breaking_part(plan, mech, events, *, samples=64, seed=0):
             continue
         u = -grad / np.where(norm > 0, norm, 1.0)[:, None]
         directions.append((u, g0 / norm.sum(), ev.text))
+    # Line searches for the events nearest to first order (not the loosest bounds).
+    directions = sorted(directions, key=lambda d: d[1])[:ADVERSARY_EVENTS]
     rng = np.random.default_rng(seed)
     reach = max([s for _, s, _ in directions] + [1e-3 * size])
     for _ in range(samples):
