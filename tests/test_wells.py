@@ -1,0 +1,147 @@
+"""Potential wells and unreliable squeezes (models/wells.py, plan --min-well-depth).
+
+Independent truth: the depths in closed form for the 3 x 1 rectangle, and a brute-force
+breadth-first search over all 2^m sets with the nondeterministic squeeze applied state by state,
+against the planner's shortest length (arc table and layered search) and its replayed plan.
+"""
+import math
+
+import numpy as np
+import pytest
+
+from squeezeroll.models.errors import SqueezeRollError
+from squeezeroll.models.mechanics import Mechanics
+from squeezeroll.models.part import make_part
+from squeezeroll.models.random_part import random_polygon
+from squeezeroll.models.rollsets import exact_cells
+from squeezeroll.models.symmetry import is_one_class
+from squeezeroll.models.wells import squeeze_spread, well_depths
+from squeezeroll.planner.plan import make_plan
+from squeezeroll.planner.problem import Problem
+from squeezeroll.planner.replay import replay, start_orientations
+from squeezeroll.planner.search import shortest_length
+from squeezeroll.tools.cli import main
+
+#: The 3 x 1 rectangle of CONVENTIONS.md.
+RECT = [[0, 0], [3, 0], [3, 1], [0, 1]]
+
+
+def test_rectangle_depths_in_closed_form():
+    # Lying on a long edge, d = 1; on a short edge, d = 3; the maxima between are the diagonal.
+    depth = well_depths(Mechanics(np.array(RECT, dtype=float)))
+    diag = math.sqrt(10.0)
+    assert depth == pytest.approx([diag - 1, diag - 3, diag - 1, diag - 3], rel=1e-12)
+
+
+def test_spread_walks_through_shallow_neighbours_to_the_first_deep_state():
+    mech = Mechanics(np.array(RECT, dtype=float))
+    left, right = squeeze_spread(mech, 0.5, mech.m)  # the short-edge wells (0.16) are shallow
+    assert left.tolist() == [0, 1, 0, 1] and right.tolist() == [0, 1, 0, 1]
+    assert squeeze_spread(mech, 0.1, mech.m) is None
+    with pytest.raises(SqueezeRollError, match="every state's well is shallower"):
+        squeeze_spread(mech, 3.0, mech.m)
+
+
+def _closure(mech, H):
+    """(m, m) bool: the states a squeeze ending in state s may end in, walked state by state."""
+    depth = well_depths(mech)
+    m = mech.m
+    out = np.eye(m, dtype=bool)
+    for s in range(m):
+        if depth[s] >= H:
+            continue
+        for step in (-1, 1):
+            t = (s + step) % m
+            out[s, t] = True
+            while depth[t] < H and t != s:
+                t = (t + step) % m
+                out[s, t] = True
+    return out
+
+
+def brute_shortest(mech, start, H):
+    """Operations to first reach a set of two states (one and its pi twin), or None: BFS over all
+    2^m sets, each roll map widened by the unreliable wells."""
+    m = mech.m
+    close = _closure(mech, H)
+    x = exact_cells(mech, mech.F_S, mech.X_rev).x
+    maps = np.unique(mech.roll_state(mech.theta_S[None, :], x[:, None]), axis=0)
+    bits = (np.arange(1 << m)[:, None] >> np.arange(m)) & 1
+    weight = (1 << np.arange(m)).astype(np.int64)
+    close_mask = close.astype(np.int64) @ weight  # bitmask of the states each state may end in
+
+    def mask(states):
+        return int(np.bitwise_or.reduce(close_mask[np.asarray(states)]))
+
+    image = np.array([np.bitwise_or.reduce(bits * close_mask[f][None, :], axis=1) for f in maps])
+    starts = {(1 << m) - 1}
+    if start == "edges":
+        xe = exact_cells(mech, mech.F_E, mech.X_rev).x
+        starts |= {mask(mech.roll_state(mech.theta_E, xi)) for xi in xe}
+    depth = np.full(1 << m, -1)
+    frontier = np.array(sorted(starts))
+    depth[frontier] = 1
+    d = 1
+    while len(frontier):
+        nxt = np.unique(image[:, frontier])
+        nxt = nxt[depth[nxt] < 0]
+        d += 1
+        depth[nxt] = d
+        frontier = nxt
+    two = [b for b in np.flatnonzero(depth > 0) if bits[b].sum() == 2]
+    return min(depth[two]) if two else None
+
+
+def _parts(count, n_max=7):
+    out = []
+    for i in range(count):
+        n = 3 + i % (n_max - 2)
+        mech = Mechanics(make_part(random_polygon(n, seed=31, index=i), units="um").hull)
+        depth = np.sort(well_depths(mech)[: mech.m // 2])
+        if mech.m > 12 or len(depth) < 2:
+            continue
+        k = max(1, len(depth) // 2)  # the k shallowest classes unreliable, the rest not
+        out.append((i, mech, 0.5 * float(depth[k - 1] + depth[k])))
+    return out
+
+
+@pytest.mark.parametrize("start", ["any", "edges"])
+def test_shortest_length_with_unreliable_wells_matches_brute_force(start):
+    tried = reached = 0
+    for i, mech, H in _parts(80, n_max=9):
+        got = shortest_length(Problem(mech, start=start, min_well_depth=H))
+        want = brute_shortest(mech, start, H)
+        assert got == want, (i, H)
+        tried += 1
+        reached += got is not None
+    assert tried >= 20 and reached >= 5
+
+
+def test_unreliable_plan_replays_into_one_class_even_when_every_shallow_well_is_missed():
+    checked = 0
+    for i, mech, H in _parts(30):
+        part = make_part(mech.hull, units="um")
+        try:
+            plan = make_plan(part, mech=mech, min_well_depth=H)
+        except SqueezeRollError:
+            continue
+        if not plan.reaches_one_class:
+            continue
+        rep = replay(mech, plan.operations, start_orientations(mech, plan.start), min_well_depth=H)
+        assert rep.sets == plan.sets, i
+        assert is_one_class(rep.final_states, mech.m, 2), i
+        # The deterministic replay ends inside the widened final set.
+        assert set(replay(mech, plan.operations, start_orientations(mech, plan.start)).final_states) \
+            <= set(rep.final_states)
+        checked += 1
+    assert checked >= 10
+
+
+def test_cli_rejects_a_negative_well_depth(capsys):
+    try:
+        code = main(["plan", "models/parts/pentagon_fig6.json", "--min-well-depth", "-1"])
+    except SystemExit as exc:  # argparse errors
+        code = exc.code
+    err = capsys.readouterr().err
+    assert code == 2
+    assert "--min-well-depth must be a length >= 0" in err and "Traceback" not in err
