@@ -30,6 +30,7 @@ value returned is one at which the bound was evaluated and holds: a proof, not a
 """
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -48,7 +49,7 @@ class Event:
     kind: "order", "stability" or "threshold".  safe_D: largest D proven safe.  gap: the nominal
     distance to the event (rad for order/stability, part units for a threshold).  vertices: the
     hull vertices whose moves drive it.  operation: 1-based plan operation (threshold events).
-    text: what happens, in words.  key: what identifies the event on a perturbed part
+    text: what happens, in words.  equivalent: see below.  key: what identifies the event on a perturbed part
     (``("order", label_a, label_b)``, ``("stability", label, L, U)`` or ``("threshold", label, x,
     side)`` with label an edge orientation's (e, j) and side "below" / "above").
     """
@@ -59,6 +60,11 @@ class Event:
     text: str
     operation: int = None
     key: tuple = ()
+    #: Two [e, j] labels a final state may pass between for D > equivalent_from (a state on one of
+    #: two nearly parallel edges, or on the two edges of a nearly flat vertex: the same pose to
+    #: within the angle between them).
+    equivalent: tuple = ()
+    equivalent_from: float = math.inf
 
 
 def angle_move(D, length):
@@ -113,16 +119,17 @@ class VertexSensitivity:
         self._structure = {}
 
     # ------------------------------------------------------------------ structure
-    def structure_events(self, unstable_starts=False):
+    def structure_events(self, unstable_starts=False, final_labels=()):
         """The order and stability events of the part.  unstable_starts: the plan starts at every
         edge orientation (start ``edges``), so a vertex that may turn concave is not harmless (the
-        two orientations of its edges would merge into one start)."""
-        key = bool(unstable_starts)
+        two orientations of its edges would merge into one start).  final_labels: the [e, j] of
+        the plan's final states (a swap that moves one of them is reported as ``equivalent``)."""
+        key = (bool(unstable_starts), frozenset(tuple(lab) for lab in final_labels))
         if key not in self._structure:
-            self._structure[key] = self._structure_events(key)
+            self._structure[key] = self._structure_events(*key)
         return self._structure[key]
 
-    def _structure_events(self, unstable_starts):
+    def _structure_events(self, unstable_starts, final_labels):
         mech, a = self.mech, self.edge_length
         K = len(mech.theta_E)
         labels = mech.edge_orientation_label
@@ -137,17 +144,26 @@ class VertexSensitivity:
         kb = (ka + 1) % K
         ea, eb = self.flat_edge[ka], self.flat_edge[kb]
         gap = mech.dtheta.copy()
-        swap = largest_safe(lambda D: angle_move(D, a[ea]) + angle_move(D, a[eb]), gap, self.D_max)
-        harmless = self._harmless_swap(ka, kb, swap, unstable_starts)
+        swap = self._swap_safe(ka, kb)
+        harmless, relabel, state = self._harmless_swap(ka, kb, swap, unstable_starts)
         for i in range(K):
             la, lb = labels[ka[i]], labels[kb[i]]
             what = (f"vertex {int(ea[i])} may turn concave (the hull would lose it)" if la[1] == lb[1] else
                     f"edge orientations [{la[0]}, {la[1]}] and [{lb[0]}, {lb[1]}] may swap")
+            safe, equivalent = swap[i], ()
             if harmless[i] > swap[i]:
+                safe = harmless[i]
                 what += " (harmless while no contact line between their edges turns through vertical)"
-            events.append(Event("order", float(max(swap[i], harmless[i])), float(gap[i]),
+            elif relabel[i] > swap[i]:
+                safe = relabel[i]
+                what += (" (the state may pass from one to the other, harmless while no contact line between "
+                         "their edges turns through vertical)")
+                if tuple(labels[state[i]]) in final_labels:  # the final pose may then rest on either edge
+                    equivalent = (tuple(la), tuple(lb))
+            events.append(Event("order", float(safe), float(gap[i]),
                                 tuple(sorted(set(_edge_vertices(int(ea[i]), self.n) + _edge_vertices(int(eb[i]), self.n)))),
-                                f"{what} ({gap[i]:.3g} rad apart)", key=("order", labels[ka[i]], labels[kb[i]])))
+                                f"{what} ({gap[i]:.3g} rad apart)", key=("order", labels[ka[i]], labels[kb[i]]),
+                                equivalent=equivalent, equivalent_from=float(swap[i])))
         # At orientation k the contact line of phase k (after) and of phase k - 1 (before).
         for side, phase, beta in (("after", ka, mech.beta_start),
                                   ("before", (ka - 1) % K, mech.beta_start + mech.dtheta)):
@@ -164,19 +180,34 @@ class VertexSensitivity:
                                     f"stability", key=("stability", lab, L, U)))
         return events
 
-    def _harmless_swap(self, ka, kb, swap, unstable_starts):
-        """Largest D up to which each neighbouring pair (ka, kb) of edge orientations on different
-        jaws may swap without changing a state or a maximum (0 where that is not proven).
+    def _swap_safe(self, ka, kb):
+        """Largest D at which neighbouring edge orientations ka, kb cannot swap (each moves by its
+        edge's turn)."""
+        a = self.edge_length
+        ea, eb = self.flat_edge[ka], self.flat_edge[kb]
+        return largest_safe(lambda D: angle_move(D, a[ea]) + angle_move(D, a[eb]), self.mech.dtheta.copy(),
+                            self.D_max)
 
-        The phases around the pair have contact lines joining an end of one flat edge to an end
-        of the other, in the nominal order and in the swapped one: four lines.  While every one
-        keeps the same side of vertical over the pair's perturbed angular window, the jaw
-        distance is monotone across the pair in either order: neither orientation is a state and
-        no maximum lies between.  Capped at the neighbouring pairs' own swap bounds, so no three
-        orientations reorder together."""
-        mech, a, V = self.mech, self.edge_length, self.mech.hull
+    def _harmless_swap(self, ka, kb, swap, unstable_starts):
+        """For each neighbouring pair (ka, kb) of edge orientations: (harmless, relabel, state), the
+        largest D up to which the pair may swap without changing a state or a maximum, the largest
+        up to which it may swap with only the state passing from one to the other (``state``: the
+        nominal state's orientation index, -1 where none), 0 where not proven.
+
+        On different jaws the phases around the pair have contact lines joining an end of one
+        flat edge to an end of the other: P0 (before both), P1 (between, nominal order), P1'
+        (between, swapped) and P2 (after both).  While each keeps its side of vertical over the
+        pair's perturbed window no maximum lies between the two in either order, and which of
+        them is a state follows from the lines' sides (``_states_between``): the swap is harmless
+        when that is the same in both orders, a relabel when the state passes to the other one,
+        and not covered when a state would appear or vanish.  A vertex that may turn concave (a
+        same-jaw pair) has lines P0, P1, P2 from the contacts before, between and after it; a lost
+        vertex merges its two edges into one, flat within the pair's window: the same rules.
+        Capped at the neighbouring pairs' own swap bounds, so no three orientations reorder
+        together."""
+        mech, a, V, n = self.mech, self.edge_length, self.mech.hull, self.n
         K = len(ka)
-        pair, gaps, edges, lengths, sign = [], [], [], [], []
+        pair, role, gaps, edges, lengths, rises = [], [], [], [], [], []
         for i in range(K):
             A, B = ka[i], kb[i]
             if mech.lower_edge[A] >= 0 and mech.upper_edge[A] >= 0 or mech.lower_edge[B] >= 0 and mech.upper_edge[B] >= 0:
@@ -184,37 +215,67 @@ class VertexSensitivity:
             jaw_a = 0 if mech.lower_edge[A] >= 0 else 1
             jaw_b = 0 if mech.lower_edge[B] >= 0 else 1
             e_a, e_b = int(self.flat_edge[A]), int(self.flat_edge[B])
-            if jaw_a != jaw_b:  # lines from an end of one flat edge to an end of the other
-                low, up = (e_a, e_b) if jaw_a == 0 else (e_b, e_a)
-                lines = [(lv, uv) for lv in _edge_vertices(low, self.n) for uv in _edge_vertices(up, self.n)]
-            elif not unstable_starts:  # vertex e_a may turn concave: lines from its edges' ends to
-                other = int(mech.U[A] if jaw_a == 0 else mech.L[A])  # the other jaw's contact
-                ends = sorted(set(_edge_vertices(e_a, self.n) + _edge_vertices(e_b, self.n)))
-                lines = [(v, other) if jaw_a == 0 else (other, v) for v in ends]
+            if jaw_a != jaw_b:  # (vertex on A's jaw, on B's): before an edge lies flat its far end
+                ends = {"P0": ((e_a + 1) % n, (e_b + 1) % n), "P1": (e_a, (e_b + 1) % n),  # touches
+                        "P1'": ((e_a + 1) % n, e_b), "P2": (e_a, e_b)}  # the jaw, after it its start
+                lines = {r: (va, vb) if jaw_a == 0 else (vb, va) for r, (va, vb) in ends.items()}
+            elif not unstable_starts:  # from the contact on this jaw to the other jaw's contact
+                other = int(mech.U[A] if jaw_a == 0 else mech.L[A])
+                ends = {"P0": (e_a + 1) % n, "P1": e_a, "P2": e_b}
+                lines = {r: (v, other) if jaw_a == 0 else (other, v) for r, v in ends.items()}
             else:  # a start at either orientation would merge with the other: not covered
                 continue
-            for lv, uv in lines:
+            for r, (lv, uv) in lines.items():
                 w = V[uv] - V[lv]
                 c0 = math.atan2(w[1], w[0]) + mech.theta_E[A]  # beta of this line over the pair: [c0, c1]
                 c1 = c0 + mech.dtheta[A]
                 z_lo = math.pi / 2 + math.pi * math.floor((c0 - math.pi / 2) / math.pi)
                 for gap, edge in ((c0 - z_lo, a[e_a]), (z_lo + math.pi - c1, a[e_b])):
                     pair.append(i)
+                    role.append(r)
                     gaps.append(gap)
                     edges.append(edge)
                     lengths.append(math.hypot(*w))
-                    sign.append(math.cos(0.5 * (c0 + c1)) > 0)
-        out = np.full(K, np.inf)
+                    rises.append(math.cos(0.5 * (c0 + c1)) > 0)  # d rises along this line
+        harmless, relabel, state = np.zeros(K), np.zeros(K), np.full(K, -1)
         if not pair:
-            return np.zeros(K)
-        pair, edges, lengths, sign = np.array(pair), np.array(edges), np.array(lengths), np.array(sign)
+            return harmless, relabel, state
+        pair, edges, lengths, role, rises = map(np.array, (pair, edges, lengths, role, rises))
         safe = largest_safe(lambda D: angle_move(D, edges) + angle_move(D, lengths), np.array(gaps), self.D_max)
-        np.minimum.at(out, pair, safe)
-        mixed = np.zeros(K, dtype=bool)  # lines on both sides of vertical: a state or a maximum
+        cap = np.minimum(np.roll(swap, 1), np.roll(swap, -1))
         for i in np.unique(pair):
-            mixed[i] = len(set(sign[pair == i].tolist())) != 1
-        out[mixed | ~np.isfinite(out)] = 0.0
-        return np.minimum(out, np.minimum(np.roll(swap, 1), np.roll(swap, -1)))
+            sel = pair == i
+            up = dict(zip(role[sel].tolist(), rises[sel].tolist()))
+            A, B = int(ka[i]), int(kb[i])
+            nominal = _states_between(A, B, up["P0"], up["P1"], up["P2"])
+            if "P1'" in up:  # the swapped order: B first, then A
+                other = _states_between(B, A, up["P0"], up["P1'"], up["P2"])
+            else:  # the vertex lost: one merged edge, a state where d turns from falling to rising
+                other = [A] if not up["P0"] and up["P2"] else []
+            if up["P0"] and not up["P2"] or len(nominal) != len(other):
+                continue  # a state or a maximum would appear or vanish
+            D = min(float(safe[sel].min()), float(cap[i]))
+            if not nominal or nominal == other:
+                harmless[i] = D
+            else:
+                relabel[i] = D
+                state[i] = nominal[0]
+        return harmless, relabel, state
+
+    @cached_property
+    def relabel(self):
+        """{state orientation index: (pair gap rad, the other flat edge's length, swap-safe D)} for
+        the pairs whose swap may move the state to its neighbour (see _harmless_swap)."""
+        mech, a = self.mech, self.edge_length
+        K = len(mech.theta_E)
+        ka, kb = np.arange(K), (np.arange(K) + 1) % K
+        swap = self._swap_safe(ka, kb)
+        _, relabel, state = self._harmless_swap(ka, kb, swap, False)
+        out = {}
+        for i in np.flatnonzero(state >= 0):
+            other = kb[i] if state[i] == ka[i] else ka[i]
+            out[int(state[i])] = (float(mech.dtheta[i]), float(a[self.flat_edge[other]]), float(swap[i]))
+        return out
 
     # ------------------------------------------------------------------ thresholds
     def threshold_safe(self, X, x, jaw_error=0.0):
@@ -229,6 +290,15 @@ class VertexSensitivity:
         theta_o = mech.F_inverse(X)
         k_o = self.orientation_index(theta_o)
         a_o = self.edge_length[self.flat_edge[k_o]]
+        # A state that a swap may move to its neighbouring orientation turns that much further.
+        far, a_far, swap_at = np.zeros(k_o.shape), np.ones(k_o.shape), np.full(k_o.shape, np.inf)
+        for k, (g, a_other, D_swap) in self.relabel.items():
+            on = k_o == k
+            far[on], a_far[on], swap_at[on] = g, a_other, D_swap
+
+        def move_o(D):
+            own = angle_move(D, a_o)
+            return np.where(D > swap_at, np.maximum(own, far + angle_move(D, a_far)), own)
         d_o = mech.jaw_distance(theta_o)
         Y = X + x
         q = np.floor((Y - mech.F_M[0]) / mech.X_rev)
@@ -246,7 +316,7 @@ class VertexSensitivity:
             d_M = self.max_length[idx]  # the contact line's length there
 
             def bound(D, span=span, d_M=d_M):
-                w_o, w_M = angle_move(D, a_o), angle_move(D, d_M)
+                w_o, w_M = move_o(D), angle_move(D, d_M)
                 return (2 * D * span + w_o * (np.minimum(self.diameter, d_o + self.diameter * w_o) + 2 * D)
                         + w_M * (np.minimum(self.diameter, d_M + self.diameter * w_M) + 2 * D))
             sides[name] = {"gap": np.abs(Y - T_pos), "maximum": idx, "safe": largest_safe(bound, gap, self.D_max)}
@@ -263,6 +333,12 @@ class VertexSensitivity:
         """Contact vertices (L, U) of the phase that holds maximum ``idx``."""
         L, U = self.mech.contact_points(self.mech.theta_M[idx])
         return int(L), int(U)
+
+
+def _states_between(first, second, before, mid, after):
+    """Which of two neighbouring edge orientations is a state, from whether d rises on the
+    contact line before, between and after them (it can only turn from falling to rising)."""
+    return ([first] if not before and mid else []) + ([second] if not mid and after else [])
 
 
 def _edge_vertices(e, n):

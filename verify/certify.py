@@ -268,7 +268,8 @@ def _vertex_tolerance(mech, plan, rep, orients, config):
             ["no vertex tolerance: the plan does not orient the nominal part"])
         return None, verdict
     guarantee = vertex_guarantee(mech, plan, rep, config.jaw_error)
-    breaking = smallest_breaking_part(plan, mech, plan_events(mech, plan, rep), seed=config.seed)
+    breaking = smallest_breaking_part(plan, mech, plan_events(mech, plan, rep), seed=config.seed,
+                                      equivalent=guarantee.equivalent)
     out = {**guarantee.to_dict(), "breaking_part": None if breaking is None else {
         "vertex_error": breaking.D, "hull": breaking.hull.tolist(), "final_labels": [list(x) for x in breaking.final_labels],
         "found_by": breaking.event, "method": "adversarial search (an upper bound on the true tolerance)"}}

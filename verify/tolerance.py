@@ -114,9 +114,12 @@ class BreakingPart:
     final_labels: tuple
 
 
-def labelled_outcome(plan, hull):
+def labelled_outcome(plan, hull, equivalent=(), prefer=()):
     """[e, j] labels of the final set a part with hull vertices ``hull`` (nominal numbering, CCW)
-    reaches under ``plan``, or None when the vertices are not a strictly convex polygon."""
+    reaches under ``plan``, or None when the vertices are not a strictly convex polygon.
+    equivalent: (label, label, ...) pairs counted as one state (the first names both).  A state
+    with parallel edges flat on both jaws has two labels: the one in ``prefer`` when it is there
+    (else the lower jaw's, CONVENTIONS.md)."""
     e0 = np.roll(hull, -1, axis=0) - hull
     if np.any(e0[:, 0] * np.roll(e0, -1, axis=0)[:, 1] - e0[:, 1] * np.roll(e0, -1, axis=0)[:, 0] <= 0):
         return None
@@ -125,7 +128,15 @@ def labelled_outcome(plan, hull):
     except AssertionError:
         return None
     rep = replay(m, plan.operations, start_orientations(m, plan.start, samples=512))
-    return tuple(sorted(m.state_label[s] for s in rep.final_states))
+    same = {tuple(b): tuple(a) for a, b, *_ in equivalent}
+    prefer = set(prefer)
+
+    def label(s):
+        k = m.state_E[s]
+        both = [(int(m.lower_edge[k]), 0), (int(m.upper_edge[k]), 1)]
+        lab = next((b for b in both if b[0] >= 0 and b in prefer), m.state_label[s])
+        return same.get(lab, lab)
+    return tuple(sorted({label(s) for s in rep.final_states}))
 
 
 def _orientation(hull, label):
@@ -159,13 +170,14 @@ def event_slack(event, hull, nominal):
     return float((below if side == "below" else above)[0])
 
 
-def smallest_breaking_part(plan, mech, events, *, samples=64, seed=0):
+def smallest_breaking_part(plan, mech, events, *, samples=64, seed=0, equivalent=()):
     """The smallest vertex error found that breaks ``plan``: linearise every one of ``events``, push
     the ADVERSARY_EVENTS nearest (to first order) along their steepest directions (each vertex by
     the same distance), bisect on the replay, and sample ``samples`` random directions beside.
-    Returns a BreakingPart or None."""
+    equivalent: final states counted as one (VertexGuarantee.equivalent).  Returns a BreakingPart
+    or None."""
     hull = mech.hull
-    want = labelled_outcome(plan, hull)
+    want = labelled_outcome(plan, hull, equivalent)
     size = float(np.ptp(hull, axis=0).max())
     h = 1e-7 * size
     directions, seen = [], set()
@@ -198,13 +210,13 @@ def smallest_breaking_part(plan, mech, events, *, samples=64, seed=0):
         directions.append((np.column_stack([np.cos(a), np.sin(a)]), reach, "random direction"))
     best = None
     for u, s0, why in directions:
-        found = _break_along(plan, hull, want, u, s0, best.D if best else np.inf)
+        found = _break_along(plan, hull, want, u, s0, best.D if best else np.inf, equivalent)
         if found is not None:
             best = BreakingPart(D=found[0], hull=hull + found[0] * u, event=why, final_labels=found[1])
     return best
 
 
-def _break_along(plan, hull, want, u, s0, below):
+def _break_along(plan, hull, want, u, s0, below, equivalent):
     """(s, labels): the smallest breaking scale found along the direction u (unit per vertex),
     searched from s0, if it is below ``below``; else None."""
     passed, fail = 0.0, None
@@ -212,7 +224,7 @@ def _break_along(plan, hull, want, u, s0, below):
         s = f * s0
         if s >= below:
             break
-        got = labelled_outcome(plan, hull + s * u)
+        got = labelled_outcome(plan, hull + s * u, equivalent, want)
         if got is None:
             break
         if got != want:
@@ -224,7 +236,7 @@ def _break_along(plan, hull, want, u, s0, below):
     lo, hi, labels = passed, fail[0], fail[1]
     for _ in range(ADVERSARY_STEPS):
         mid = 0.5 * (lo + hi)
-        got = labelled_outcome(plan, hull + mid * u)
+        got = labelled_outcome(plan, hull + mid * u, equivalent, want)
         if got is not None and got != want:
             hi, labels = mid, got
         else:

@@ -3,7 +3,8 @@
 ``vertex_tolerance_guaranteed`` D: every convex part whose hull vertex i lies within D (part
 units) of nominal hull vertex i, for all i at once, is taken by the plan from every start of its
 convention into the same labelled final set, also when every roll's translation is off by up to
-the jaw error e.  Assumes the paper's quasi-static model (rigid convex hull, no slip) and vertex
+the jaw error e; a final state on one of two nearly parallel edges (or on the two edges of a nearly
+flat vertex) may rest on either, which ``equivalent`` lists with the angle between them.  Assumes the paper's quasi-static model (rigid convex hull, no slip) and vertex
 errors in the plane.  D is the smallest safe D over the part's order and stability events and the
 threshold events of every roll from every orientation the replay puts before it; the weakest one
 is named.  ``tradeoff`` gives D(e) from e = 0 up to the plan's jaw-error margin (where D = 0).
@@ -22,11 +23,14 @@ TRADEOFF_FRACTIONS = tuple(np.linspace(0.0, 1.0, 11))
 @dataclass(frozen=True)
 class VertexGuarantee:
     """vertex_tolerance: guaranteed D (part units) at jaw error ``jaw_error`` (part units).
-    weakest: the Event that bounds it.  tradeoff: ((e, D(e)), ...), part units."""
+    weakest: the Event that bounds it.  tradeoff: ((e, D(e)), ...), part units.  equivalent:
+    ((label, label, angle rad), ...) final states that may rest on either of two edges within
+    that angle of each other (the same pose to within it) for some part of the family."""
     jaw_error: float
     vertex_tolerance: float
     weakest: Event
     tradeoff: tuple
+    equivalent: tuple = ()
 
     def to_dict(self):
         w = self.weakest
@@ -34,13 +38,16 @@ class VertexGuarantee:
                 "method": "proof (closed-form bounds per critical event, models/sensitivity.py)",
                 "weakest_event": {"kind": w.kind, "text": w.text, "vertices": list(w.vertices),
                                   "operation": w.operation, "safe_D": w.safe_D, "gap": w.gap},
-                "tradeoff": [{"jaw_error": e, "vertex_tolerance": d} for e, d in self.tradeoff]}
+                "tradeoff": [{"jaw_error": e, "vertex_tolerance": d} for e, d in self.tradeoff],
+                "equivalent_final_states": [{"labels": [list(a), list(b)], "angle_rad": g}
+                                            for a, b, g in self.equivalent]}
 
 
 def plan_events(mech, plan, rep, jaw_error=0.0, sens=None):
     """Every critical event of ``plan`` replayed as ``rep``, at jaw error ``jaw_error``."""
     sens = sens or VertexSensitivity(mech)
-    events = list(sens.structure_events(unstable_starts=plan.start == "edges"))
+    final = [mech.state_label[s] for s in (rep.final_states or [])]
+    events = list(sens.structure_events(unstable_starts=plan.start == "edges", final_labels=final))
     for i, op in enumerate(plan.operations):
         if op.kind != "roll":
             continue
@@ -77,5 +84,8 @@ def vertex_guarantee(mech, plan, rep, jaw_error=0.0):
         for f in TRADEOFF_FRACTIONS:
             e = float(f * margin)
             tradeoff.append((e, min(ev.safe_D for ev in plan_events(mech, plan, rep, e, sens))))
-    return VertexGuarantee(jaw_error=float(jaw_error), vertex_tolerance=float(weakest.safe_D),
-                           weakest=weakest, tradeoff=tuple(tradeoff))
+    D = float(weakest.safe_D)
+    equivalent = tuple((ev.equivalent[0], ev.equivalent[1], ev.gap) for ev in events
+                       if ev.equivalent and ev.equivalent_from < D)
+    return VertexGuarantee(jaw_error=float(jaw_error), vertex_tolerance=D, weakest=weakest,
+                           tradeoff=tuple(tradeoff), equivalent=equivalent)

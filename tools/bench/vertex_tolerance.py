@@ -48,7 +48,7 @@ def one_part(job):
            "t_default": t_default, "t_tolerance": t_tol, "kind": g.weakest.kind}
     if with_ratio:
         t0 = time.perf_counter()
-        b = smallest_breaking_part(plan, mech, plan_events(mech, plan, rep))
+        b = smallest_breaking_part(plan, mech, plan_events(mech, plan, rep), equivalent=g.equivalent)
         out["t_search"] = time.perf_counter() - t0
         out["ratio"] = None if b is None else g.vertex_tolerance / b.D
         out["harmful_kind"] = g.weakest.kind
