@@ -250,8 +250,8 @@ class VertexSensitivity:
             nominal = _states_between(A, B, up["P0"], up["P1"], up["P2"])
             if "P1'" in up:  # the swapped order: B first, then A
                 other = _states_between(B, A, up["P0"], up["P1'"], up["P2"])
-            else:  # the vertex lost: one merged edge, a state where d turns from falling to rising
-                other = [A] if not up["P0"] and up["P2"] else []
+            else:  # the vertex lost: one merged edge, a state where d turns from falling to rising, named
+                other = [-1] if not up["P0"] and up["P2"] else []  # by either edge
             if up["P0"] and not up["P2"] or len(nominal) != len(other):
                 continue  # a state or a maximum would appear or vanish
             D = min(float(safe[sel].min()), float(cap[i]))

@@ -115,6 +115,13 @@ def cmd_plan(args):
     print(f"final set: states {plan.final_states}: {plan.oriented_up_to()}")
     if plan.min_well_depth:
         print(f"wells shallower than {_fmt(plan.min_well_depth)} {u} planned as unreliable")
+    if args.objective == "tolerance" and plan.reaches_one_class:
+        from squeezeroll.planner.replay import replay, start_orientations
+        from squeezeroll.verify.vertex_guarantee import vertex_guarantee
+        g = vertex_guarantee(mech, plan, replay(mech, plan.operations, start_orientations(mech, plan.start),
+                                                plan.min_well_depth))
+        print(f"guaranteed vertex tolerance {_fmt(g.vertex_tolerance, 4)} {u} (its rolls' thresholds alone: "
+              f"{_fmt(plan.objective_values[0], 4)} {u}); weakest event: {g.weakest.text}")
     print(f"jaw-error margin {_fmt(plan.jaw_error_margin)} {u}, total travel {_fmt(plan.total_travel)} {u}"
           + ("" if plan.tie_break_exact else " (tie-breaks from a bounded search; length is exact)"))
     if args.output:
