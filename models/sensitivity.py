@@ -36,8 +36,8 @@ import numpy as np
 
 from squeezeroll.models.rollsets import ROUNDING_REL
 
-#: Bisection steps for the largest safe D (each halves the bracket; 80 reach float resolution).
-BISECTION_STEPS = 80
+#: Bisection steps for the largest safe D (each halves the bracket: 2^-60 of the largest D).
+BISECTION_STEPS = 60
 #: Relative inflation of every bound, for the round-off of evaluating it in floating point.
 BOUND_INFLATION = 1e-9
 

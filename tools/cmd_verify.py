@@ -99,7 +99,7 @@ def _print_certificate(args, plan, cert):
         b = t["breaking_part"]
         print("smallest breaking vertex error found: "
               + (f"{fmt(b['vertex_error'], 4)} {u} (guaranteed / found = {t['guaranteed_over_breaking']:.3f})"
-                 if b else "none found"))
+                 if b else "none found" if t["breaking_searched"] else "not searched"))
         if "sampled" in t:
             sm = t["sampled"]
             print(f"sampled: {sm['samples'] - sm['failures']} of {sm['samples']} parts with vertices off by up to "

@@ -52,13 +52,16 @@ class CertifyConfig:
     not judged).  margin_required: jaw-error margin the gripper needs, part units (None: not
     judged).  friction: FrictionOptions (see contact_wrench.py).  vertex_tolerance: the vertex error
     to prove, part units (None: not judged), together with jaw errors up to ``jaw_error`` (part
-    units); tolerance_samples parts with that error are also sampled."""
+    units); tolerance_samples parts with that error are also sampled.  breaking_search: run the
+    adversarial search for the smallest breaking part beside the guarantee (always when judging
+    vertex_tolerance)."""
     mu_available: float = None
     margin_required: float = None
     friction: FrictionOptions = field(default_factory=FrictionOptions)
     vertex_tolerance: float = None
     jaw_error: float = 0.0
     tolerance_samples: int = 200
+    breaking_search: bool = True
     any_samples: int = 4096
     seed: int = 0
 
@@ -262,20 +265,22 @@ def _label(state):
 def _vertex_tolerance(mech, plan, rep, orients, config):
     """(tolerance dict or None, Verdict): the guarantee and the breaking part when the plan orients,
     and the judged (D, jaw error) pair."""
-    u = plan.part.units
+    u, D = plan.part.units, config.vertex_tolerance
     if not orients.holds:
         verdict = NOT_JUDGED if config.vertex_tolerance is None else Verdict.of(
             ["no vertex tolerance: the plan does not orient the nominal part"])
         return None, verdict
     guarantee = vertex_guarantee(mech, plan, rep, config.jaw_error)
-    breaking = smallest_breaking_part(plan, mech, plan_events(mech, plan, rep), seed=config.seed,
-                                      equivalent=guarantee.equivalent)
-    out = {**guarantee.to_dict(), "breaking_part": None if breaking is None else {
+    breaking = None
+    if config.breaking_search or config.vertex_tolerance is not None:
+        breaking = smallest_breaking_part(plan, mech, plan_events(mech, plan, rep), seed=config.seed,
+                                          equivalent=guarantee.equivalent)
+    out = {**guarantee.to_dict(), "breaking_searched": config.breaking_search or D is not None,
+           "breaking_part": None if breaking is None else {
         "vertex_error": breaking.D, "hull": breaking.hull.tolist(), "final_labels": [list(x) for x in breaking.final_labels],
         "found_by": breaking.event, "method": "adversarial search (an upper bound on the true tolerance)"}}
     if breaking is not None:
         out["guaranteed_over_breaking"] = guarantee.vertex_tolerance / breaking.D
-    D = config.vertex_tolerance
     if D is None:
         return out, NOT_JUDGED
     sampled = check_vertex_tolerance(plan, mech, D, samples=config.tolerance_samples, seed=config.seed)

@@ -81,11 +81,17 @@ def vertex_guarantee(mech, plan, rep, jaw_error=0.0):
     margin = rep.jaw_error_margin
     tradeoff = []
     if margin is not None:
-        for f in TRADEOFF_FRACTIONS:
-            e = float(f * margin)
-            tradeoff.append((e, min(ev.safe_D for ev in plan_events(mech, plan, rep, e, sens))))
+        e = np.array(TRADEOFF_FRACTIONS) * margin
+        D_e = np.full(len(e), min(ev.safe_D for ev in events if ev.kind != "threshold"))
+        for i, op in enumerate(plan.operations):
+            before = orientations_before(mech, plan, rep, i) if op.kind == "roll" else None
+            if before is not None:  # every jaw error at once: (E, P)
+                safe = sens.threshold_safe(np.asarray(before[1])[None, :], op.x, e[:, None])[0]
+                D_e = np.minimum(D_e, safe.min(axis=1))
+        tradeoff = [(float(a), float(b)) for a, b in zip(e, D_e)]
     D = float(weakest.safe_D)
+    claimed = max([D] + [d for _, d in tradeoff])
     equivalent = tuple((ev.equivalent[0], ev.equivalent[1], ev.gap) for ev in events
-                       if ev.equivalent and ev.equivalent_from < D)
+                       if ev.equivalent and ev.equivalent_from < claimed)
     return VertexGuarantee(jaw_error=float(jaw_error), vertex_tolerance=D, weakest=weakest,
                            tradeoff=tuple(tradeoff), equivalent=equivalent)
