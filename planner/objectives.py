@@ -12,12 +12,15 @@ threshold of its set across x (models/sensitivity.py); the plan's guaranteed ver
 is the smallest over its rolls and the part's structure events, which all plans share.
 
 The planner first finds the shortest plans, then applies the criteria in order, each
-among the plans optimal for the ones before it.  New criteria register in CRITERIA.
+among the plans optimal for the ones before it.  An objective is a sequence of criterion names
+(CRITERIA) or Criterion objects (a later stage's own, passed in explicitly).
 """
 from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
+
+from squeezeroll.models.errors import SqueezeRollError
 
 
 @dataclass(frozen=True)
@@ -30,7 +33,7 @@ class Criterion:
 
     def __post_init__(self):
         if self.kind not in ("min_sum", "max_min", "min_max"):
-            raise ValueError(f"criterion kind must be min_sum, max_min or min_max; given {self.kind!r}")
+            raise SqueezeRollError(f"criterion kind must be min_sum, max_min or min_max; given {self.kind!r}")
 
 
 #: How each kind of criterion combines step costs, what it starts from, and its worst value.
@@ -65,16 +68,21 @@ DEFAULT_OBJECTIVE = ("rolls", "margin", "travel")
 TOLERANCE_OBJECTIVE = ("tolerance", "margin", "travel")
 
 
-def register(criterion):
-    """Make a criterion available by name (used by verification for friction)."""
-    CRITERIA[criterion.name] = criterion
-
-
-def resolve(names):
-    """Criterion objects for a sequence of names; a ValueError names an unknown one."""
+def resolve(objective):
+    """Criterion objects for a sequence of criteria: a Criterion passes as it is (a later stage's,
+    such as verify.friction_objective.FRICTION), a name is looked up in CRITERIA."""
     out = []
-    for name in names:
-        if name not in CRITERIA:
-            raise ValueError(f"unknown objective {name!r}; known: {', '.join(sorted(CRITERIA))}")
-        out.append(CRITERIA[name])
+    for item in objective:
+        if isinstance(item, Criterion):
+            out.append(item)
+        elif item in CRITERIA:
+            out.append(CRITERIA[item])
+        else:
+            raise SqueezeRollError(f"objective: unknown criterion {item!r}; known by name: {', '.join(sorted(CRITERIA))} "
+                                   f"(friction is verify.friction_objective.FRICTION, passed as an object)")
     return out
+
+
+def names(objective):
+    """The criterion names of an objective (what a plan file records)."""
+    return tuple(c.name for c in resolve(objective))

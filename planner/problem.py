@@ -4,8 +4,9 @@ It owns what the search needs to know about the part: the classes (states modulo
 part's mechanical symmetry, ``mq`` of them, class c represented by state c), the arc table,
 and every distinct roll from a set of orientations with its cell, margin and placement.
 """
+import dataclasses
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cached_property
 
 import numpy as np
@@ -40,6 +41,9 @@ class Problem:
     #: Wells shallower than this (part units) are unreliable: a squeeze ending in one may end in
     #: a neighbour instead (models/wells.py); 0: every well holds.
     min_well_depth: float = 0.0
+    #: Tables that criteria of later stages build once per problem (verify.friction_objective's
+    #: FrictionTable under "friction_table"), so that the planner never imports them.
+    caches: dict = field(default_factory=dict, repr=False, compare=False)
 
     def __post_init__(self):
         if self.start not in STARTS:
@@ -64,6 +68,22 @@ class Problem:
         if self.placement == "inner" and self.min_margin <= 0:
             raise SqueezeRollError("placing rolls at the inner end of their cells needs --margin > 0 "
                                    "(a roll on a threshold has no defined outcome).")
+
+    #: Each cached value (functools.cached_property) and the fields it depends on besides ``mech``;
+    #: ``variant`` hands it on to a problem that agrees on them.
+    SHARED_CACHES = {"g": (), "symmetry_order": (), "margin_resolution": (), "vertex_sensitivity": (),
+                     "probes": ("roll_set", "stroke"), "class_thresholds": ("stroke",), "spread": ("min_well_depth",),
+                     "arcs": ("roll_set", "stroke", "min_margin", "min_well_depth")}
+
+    def variant(self, **changes):
+        """The same part's problem with some fields changed (``dataclasses.replace``), sharing every
+        cached value that does not depend on them: one symmetry computation and one arc table for
+        several start conventions."""
+        other = dataclasses.replace(self, caches={}, **changes)
+        for name, depends in self.SHARED_CACHES.items():
+            if name in self.__dict__ and all(getattr(other, f) == getattr(self, f) for f in depends):
+                other.__dict__[name] = self.__dict__[name]
+        return other
 
     @property
     def window(self):

@@ -21,7 +21,7 @@ from squeezeroll.planner.arcs import UNREACHABLE
 from squeezeroll.planner.dag import SetDag, add_squeeze, row_keys, set_node, start_node
 from squeezeroll.planner.lexicographic import best_path
 from squeezeroll.planner.operations import Roll, Squeeze
-from squeezeroll.planner.objectives import AGGREGATE, BETTER_AT, DEFAULT_OBJECTIVE, IDENTITY, WORST, resolve
+from squeezeroll.planner.objectives import AGGREGATE, BETTER_AT, DEFAULT_OBJECTIVE, IDENTITY, WORST, names, resolve
 from squeezeroll.planner.problem import Problem
 
 #: Sets the fallback search (no plan reaches one class) may visit before it gives up.
@@ -124,7 +124,8 @@ def shortest_length(problem):
 
 
 def search(problem, objective=DEFAULT_OBJECTIVE):
-    """The best shortest plan for ``problem`` under the lexicographic ``objective`` (criterion names).
+    """The best shortest plan for ``problem`` under the lexicographic ``objective`` (criterion names
+    or planner.objectives.Criterion objects).
 
     Layer t keeps the sets whose arc distance is at most the rolls left; with the exact arc
     table (no required margin) the first length tried, the true shortest, always succeeds.
@@ -210,4 +211,4 @@ def _result(problem, dag, start, goals, objective, criteria, one_class):
             ops.append(Squeeze())
         sets.append(problem.states_of(dag.classes(int(steps.dst[e]))).tolist())
     return SearchResult(problem=problem, ops=ops, sets=sets, reaches_one_class=one_class,
-                        objective=tuple(objective), objective_values=values)
+                        objective=names(objective), objective_values=values)

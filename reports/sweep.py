@@ -138,33 +138,29 @@ def random_hull(n, seed, index):
 def part_record(hull, conventions):
     """Per-part values of the sweep for one hull.
 
-    Builds the Mechanics once and one Problem per convention, sharing what does not depend on
-    the start convention: the mechanical symmetry order (one computation per part) and, per
-    roll set, the paper's probes and the arc table (planner/arcs.py depends on the mechanics,
-    classes, stroke, probes and minimum margin only; the defaults are used here).  Problem caches these as ``functools.cached_property``
-    values, so presetting them in the instance dict is how they are shared.
+    Builds the Mechanics once and one Problem per convention (``Problem.variant``), sharing what
+    does not depend on the start convention: the mechanical symmetry order (one computation per
+    part) and, per roll set, the paper's probes and the arc table.
 
     Returns {convention key: shortest length or None, "linear": linear plan length or None
     (a tie between classes), "states": m, "symmetry": mechanical symmetry order}.
     """
     mech = Mechanics(hull)
     base = Problem(mech, start="any", roll_set="exact")
-    shared = {"g": base.g}
-    per_roll_set = {}
+    symmetry = base.g  # computed once; every variant shares it
+    last = {}  # roll set -> the latest problem with it (its arc table is shared)
     out = {}
     for start, roll_set in conventions:
-        problem = Problem(mech, start=start, roll_set=roll_set)
-        problem.__dict__.update(shared)
-        problem.__dict__.update(per_roll_set.get(roll_set, {}))
+        problem = last.get(roll_set, base).variant(start=start, roll_set=roll_set)
         out[convention_key(start, roll_set)] = shortest_length(problem)
-        per_roll_set[roll_set] = {"probes": problem.probes, "arcs": problem.arcs}
+        last[roll_set] = problem
     try:
         _, _, n_rolls = linear_roll(base)
         out["linear"] = 1 + int(n_rolls)
     except SqueezeRollError:
         out["linear"] = None
     out["states"] = int(mech.m)
-    out["symmetry"] = int(shared["g"])
+    out["symmetry"] = int(symmetry)
     return out
 
 

@@ -1,17 +1,17 @@
 """The friction objective for the planner: each roll costs the closed-form friction its set
-of orientations needs (CONVENTIONS.md).  Importing this module registers the criterion
-``friction`` (min-max); the planner itself never imports verification."""
+of orientations needs (CONVENTIONS.md).  ``FRICTION`` (min-max) is passed to the planner as an
+object in the objective (FRICTION_OBJECTIVE); the planner itself never imports verification."""
 import numpy as np
 
-from squeezeroll.planner.objectives import Criterion, register
+from squeezeroll.planner.objectives import Criterion
 from squeezeroll.verify.closed_form import FrictionTable
 
 
 def friction_table(problem):
-    """The FrictionTable of a planning problem, built once."""
-    if getattr(problem, "_friction_table", None) is None:
-        problem._friction_table = FrictionTable(problem.mech)
-    return problem._friction_table
+    """The FrictionTable of a planning problem, built once (kept in its declared ``caches``)."""
+    if "friction_table" not in problem.caches:
+        problem.caches["friction_table"] = FrictionTable(problem.mech)
+    return problem.caches["friction_table"]
 
 
 def set_need(problem, positions, x):
@@ -30,7 +30,5 @@ def step_friction(steps):
 
 
 FRICTION = Criterion("friction", "min_max", step_friction, "least required friction (closed form)")
-register(FRICTION)
-
 #: Tie-breaks of a friction-aware plan: friction first, then the defaults.
-FRICTION_OBJECTIVE = ("friction", "rolls", "margin", "travel")
+FRICTION_OBJECTIVE = (FRICTION, "rolls", "margin", "travel")
