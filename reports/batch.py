@@ -114,7 +114,7 @@ def work_items(src, units):
     return items
 
 
-def run_batch(folder, out_dir, config, *, progress=True, simulator=None):
+def run_batch(folder, out_dir, config, *, progress=True, simulate=None):
     """Report every part in ``folder`` (a folder of part files, or one layout or drawing with
     several parts) into ``out_dir``; returns BatchResult."""
     from tqdm import tqdm
@@ -163,7 +163,7 @@ def run_batch(folder, out_dir, config, *, progress=True, simulator=None):
             digest = None
         if digest:
             try:
-                rep = make_report(path, out / sub, config, progress=False, simulator=simulator, select=select)
+                rep = make_report(path, out / sub, config, progress=False, simulate=simulate, select=select)
                 row = _row_of(name, sub, rep.data)
             except SqueezeRollError as exc:
                 row = _error_row(name, str(exc))

@@ -179,7 +179,7 @@ def _plan_friction_closed_form(plan, mech):
 
 
 # --------------------------------------------------------------------------- the report
-def make_report(part_path, out_dir, config=ReportConfig(), *, progress=False, simulator=None, select=WHOLE_FILE):
+def make_report(part_path, out_dir, config=ReportConfig(), *, progress=False, simulate=None, select=WHOLE_FILE):
     """Write the report of the part file ``part_path`` (the part ``select`` names in a file that
     holds several: models/selection.py) into ``out_dir``; returns ReportResult.
 
@@ -285,7 +285,7 @@ def make_report(part_path, out_dir, config=ReportConfig(), *, progress=False, si
         if config.simulate:
             step("simulation")
             from squeezeroll.reports.report_simulation import run_simulation
-            simulation = run_simulation(plan, mech, out / "simulation", progress=progress, simulator=simulator)
+            simulation = run_simulation(plan, mech, out / "simulation", **({"simulate": simulate} if simulate else {}))
             bar.update()
 
         step("page")
@@ -328,7 +328,7 @@ def make_report(part_path, out_dir, config=ReportConfig(), *, progress=False, si
             "verdict": {"certified": certified, "reasons": reasons,
                         "mu_judged": config.mu_available is not None,
                         "least_friction_plan_certified": bool(lf_cert["certified"]),
-                    "simulation_ok": None if not simulation or not simulation["available"] else simulation["ok"]},
+                    "simulation_ok": None if not simulation else simulation["ok"]},
         }
         data["time_s"] = time.perf_counter() - t0
         html = render_report(data)
@@ -359,8 +359,7 @@ def summary_lines(data):
                      f"weakest event: {t['weakest_event']['text']}")
     sim = data.get("simulation")
     if sim is not None:
-        lines.append(f"simulation: {sim['reason']}" if not sim["available"] else
-                     f"simulation ({sim['function']}) FAILED: {sim['error']}" if sim.get("error") else
+        lines.append(f"simulation ({sim['function']}) FAILED: {sim['error']}" if sim.get("error") else
                      f"simulation ({sim['function']}): {len(sim['per_start'])} starts, "
                      f"{'all ok' if sim['ok'] else 'NOT all ok' if sim['ok'] is False else 'no verdict'}"
                      + (f"; replay {sim['html']}" if sim.get("html") else ""))

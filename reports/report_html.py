@@ -301,8 +301,6 @@ def render_report(d):
     sim = d.get("simulation")
     if sim is None:
         add("<p>Not run (give <code>--simulate</code>).</p>")
-    elif not sim["available"]:
-        add(f"<p><b>Simulation unavailable:</b> {esc(sim['reason'])}.</p>")
     elif sim.get("error"):
         add(f"<p><b>Simulation failed</b> ({esc(sim['function'])}): {esc(sim['error'])}</p>")
     else:

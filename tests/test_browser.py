@@ -46,8 +46,8 @@ def meshcat_replay(out_dir):
     return path
 
 
-def simulator_with_meshcat(plan, *, out_dir):
-    html = meshcat_replay(out_dir)
+def simulator_with_meshcat(plan, mech, *, meshcat_html):
+    html = meshcat_replay(Path(meshcat_html).parent)
     return {"ok": True, "html": str(html), "per_start": [{"start": "[0,0]", "final_state": 0, "ok": True}]}
 
 
@@ -60,7 +60,7 @@ def site(tmp_path_factory):
     shutil.copy(PARTS / "trapezoid.json", src / "trapezoid.json")
     (src / "broken.svg").write_text("<svg")
     res = run_batch(src, root / "reports", ReportConfig(mu_available=1.5, simulate=True), progress=False,
-                    simulator=(simulator_with_meshcat, "tests.simulator_with_meshcat"))
+                    simulate=simulator_with_meshcat)
     assert [r["status"] for r in res.rows] == ["error", "ok"]
     return root / "reports"
 

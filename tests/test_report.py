@@ -27,9 +27,10 @@ TRAPEZOID = str(PARTS.joinpath("trapezoid.json"))
 RECTANGLE = str(PARTS.joinpath("rectangle.json"))
 
 
-def fake_simulator(plan, *, out_dir, progress=False):
-    """Stands in for squeezeroll.trajectories: one row per start and a replay page."""
-    (Path(out_dir) / "replay.html").write_text("<!DOCTYPE html><html><body><p>replay</p></body></html>")
+def fake_simulator(plan, mech, *, meshcat_html):
+    """Stands in for the Drake simulation (the real one runs in test_report_simulates_for_real):
+    one row per start and a replay page."""
+    Path(meshcat_html).write_text("<!DOCTYPE html><html><body><p>replay</p></body></html>")
     return {"ok": True, "per_start": [{"start": i, "final_state": 0, "ok": True} for i in range(3)]}
 
 
@@ -37,7 +38,7 @@ def fake_simulator(plan, *, out_dir, progress=False):
 def trapezoid(tmp_path_factory):
     out = tmp_path_factory.mktemp("report") / "trapezoid"
     rep = make_report(TRAPEZOID, out, ReportConfig(mu_available=1.5, simulate=True),
-                      simulator=(fake_simulator, "tests.fake_simulator"))
+                      simulate=fake_simulator)
     return rep
 
 
@@ -100,32 +101,37 @@ def test_report_page_shows_the_verdict_and_numbers(trapezoid):
     assert "CERTIFIED" in text and "NOT CERTIFIED" not in text
     assert "1.44444" in text           # the part's minimum friction coefficient, 13/9
     assert "x (um)" in text            # units on the tables
-    assert "simulation/replay.html" in text and "tests.fake_simulator" in text
+    assert "simulation/replay.html" in text and "fake_simulator" in text
 
 
 def test_report_simulation_rows(trapezoid):
     sim = trapezoid.data["simulation"]
-    assert sim["available"] and sim["ok"] is True and len(sim["per_start"]) == 3
+    assert sim["ok"] is True and len(sim["per_start"]) == 3
     assert sim["html"] == "simulation/replay.html"
 
 
-def test_simulation_unavailable_is_said(tmp_path, monkeypatch):
-    import squeezeroll.reports.report_simulation as rs
-    monkeypatch.setattr(rs, "SIMULATOR_NAMES", ("no_such_simulator",))
-    sim = run_simulation(None, None, tmp_path / "sim")
-    assert sim["available"] is False and "no plan simulator" in sim["reason"]
-    assert not (tmp_path / "sim").exists()
+@pytest.mark.slow
+def test_report_simulates_for_real(tmp_path):
+    # The real path: report --simulate runs trajectories.run_plan.simulate_plan_all_starts (Drake)
+    # and links its meshcat page; the trapezoid's plan is the grasp squeeze and one roll.
+    rep = make_report(TRAPEZOID, tmp_path / "real", ReportConfig(mu_available=1.5, simulate=True))
+    sim = rep.data["simulation"]
+    assert sim["function"] == "squeezeroll.trajectories.run_plan.simulate_plan_all_starts"
+    assert "error" not in sim and sim["ok"] is True and len(sim["per_start"]) >= 8
+    assert all(row["final_state"] in rep.data["plan"]["final_states"] for row in sim["per_start"])
+    assert sim["html"] == "simulation/replay.html" and (tmp_path / "real" / sim["html"]).stat().st_size > 10000
 
 
 def test_simulation_failure_is_reported_not_raised(trapezoid, tmp_path):
     from squeezeroll.reports.report_html import render_report
 
-    def broken(plan, *, out_dir):
+    def broken(plan, mech, *, meshcat_html):
         raise RuntimeError("solver diverged")
-    sim = run_simulation(None, None, tmp_path / "sim", simulator=(broken, "tests.broken"))
-    assert sim["available"] and sim["ok"] is False and sim["error"] == "RuntimeError: solver diverged"
+    sim = run_simulation(None, None, tmp_path / "sim", simulate=broken)
+    assert sim["ok"] is False and sim["error"] == "RuntimeError: solver diverged"
     data = dict(trapezoid.data, simulation=sim)
-    assert "Simulation failed</b> (tests.broken): RuntimeError: solver diverged" in render_report(data)
+    html = render_report(data)
+    assert "Simulation failed</b> (" in html and "broken): RuntimeError: solver diverged</p>" in html
 
 
 def test_report_gives_the_guaranteed_tolerance_and_the_breaking_part(trapezoid):

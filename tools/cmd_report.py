@@ -6,7 +6,6 @@ batch: some part file could not be reported; its row says why, the others are re
 """
 import argparse
 import json
-import sys
 import time
 from importlib import resources
 from pathlib import Path
@@ -29,12 +28,6 @@ def _config(args, *, simulate):
                         units=args.units, simulate=simulate)
 
 
-def _warn_simulation(data):
-    sim = data.get("simulation")
-    if sim is not None and not sim["available"]:
-        print(f"squeezeroll: warning: simulation unavailable: {sim['reason']}", file=sys.stderr)
-
-
 def _single(args, config):
     from squeezeroll.reports.report import make_report, summary_lines
 
@@ -46,7 +39,6 @@ def _single(args, config):
         for line in summary_lines(rep.data):
             print(line)
         print(f"wrote {rep.html} (with report.json, plan.json, certificate.json and figures/)")
-    _warn_simulation(rep.data)
     return status
 
 
@@ -121,7 +113,6 @@ def cmd_demo(args):
             print(line)
         print(f"demo finished in {time.perf_counter() - t0:.1f} s; open the report:")
         print(Path(rep.html).resolve())
-    _warn_simulation(rep.data)
     return status
 
 
