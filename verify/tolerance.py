@@ -170,7 +170,7 @@ def event_slack(event, hull, nominal):
     return float((below if side == "below" else above)[0])
 
 
-def smallest_breaking_part(plan, mech, events, *, samples=64, seed=0, equivalent=()):
+def smallest_breaking_part(plan, mech, events, *, samples=32, seed=0, equivalent=()):
     """The smallest vertex error found that breaks ``plan``: linearise every one of ``events``, push
     the ADVERSARY_EVENTS nearest (to first order) along their steepest directions (each vertex by
     the same distance), bisect on the replay, and sample ``samples`` random directions beside.
@@ -193,23 +193,25 @@ def smallest_breaking_part(plan, mech, events, *, samples=64, seed=0, equivalent
                 for c in range(2):
                     dp = np.zeros_like(hull)
                     dp[i, c] = h
-                    grad[i, c] = (event_slack(ev, hull + dp, mech) - event_slack(ev, hull - dp, mech)) / (2 * h)
+                    grad[i, c] = (event_slack(ev, hull + dp, mech) - g0) / h  # a direction only
         except (AssertionError, IndexError):
             continue
         norm = np.hypot(grad[:, 0], grad[:, 1])
         if g0 <= 0 or norm.sum() == 0:
             continue
         u = -grad / np.where(norm > 0, norm, 1.0)[:, None]
-        directions.append((u, g0 / norm.sum(), ev.text))
+        directions.append((u, g0 / norm.sum(), ev.text, ev.safe_D))
     # Line searches for the events nearest to first order (not the loosest bounds).
     directions = sorted(directions, key=lambda d: d[1])[:ADVERSARY_EVENTS]
     rng = np.random.default_rng(seed)
-    reach = max([s for _, s, _ in directions] + [1e-3 * size])
+    reach = max([d[1] for d in directions] + [1e-3 * size])
     for _ in range(samples):
         a = rng.uniform(0, 2 * np.pi, len(hull))
-        directions.append((np.column_stack([np.cos(a), np.sin(a)]), reach, "random direction"))
+        directions.append((np.column_stack([np.cos(a), np.sin(a)]), reach, "random direction", 0.0))
     best = None
-    for u, s0, why in directions:
+    for u, s0, why, safe_D in directions:
+        if best is not None and safe_D >= best.D:  # that event provably cannot happen below best.D
+            continue
         found = _break_along(plan, hull, want, u, s0, best.D if best else np.inf, equivalent)
         if found is not None:
             best = BreakingPart(D=found[0], hull=hull + found[0] * u, event=why, final_labels=found[1])
