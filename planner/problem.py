@@ -47,26 +47,26 @@ class Problem:
 
     def __post_init__(self):
         if self.start not in STARTS:
-            raise SqueezeRollError(f"--start must be one of {', '.join(STARTS)}; given {self.start!r}.")
+            raise SqueezeRollError(f"Problem: start must be one of {', '.join(STARTS)}; given {self.start!r}.")
         if self.roll_set not in ROLL_SETS:
-            raise SqueezeRollError(f"--rolls must be one of {', '.join(ROLL_SETS)}; given {self.roll_set!r}.")
+            raise SqueezeRollError(f"Problem: roll_set must be one of {', '.join(ROLL_SETS)}; given {self.roll_set!r}.")
         if self.stroke is None:
             self.stroke = self.mech.X_rev
         if not (isinstance(self.stroke, (int, float)) and math.isfinite(self.stroke) and self.stroke > 0):
-            raise SqueezeRollError(f"--stroke must be a positive length; given {self.stroke!r}.")
+            raise SqueezeRollError(f"Problem: stroke must be a positive length; given {self.stroke!r}.")
         self.stroke = float(self.stroke)
         if self.placement not in PLACEMENTS:
-            raise SqueezeRollError(f"placement must be one of {', '.join(PLACEMENTS)}; given {self.placement!r}.")
+            raise SqueezeRollError(f"Problem: placement must be one of {', '.join(PLACEMENTS)}; given {self.placement!r}.")
         if not (math.isfinite(self.min_margin) and self.min_margin >= 0):
-            raise SqueezeRollError(f"--margin must be a length >= 0; given {self.min_margin!r}.")
+            raise SqueezeRollError(f"Problem: min_margin must be a length >= 0; given {self.min_margin!r}.")
         if 0 < self.min_margin < self.margin_resolution:
             raise SqueezeRollError(
                 f"{self.name}: a jaw-error margin of {self.min_margin:.3g} is below what the mechanics resolve for "
                 f"this part ({self.margin_resolution:.3g}, part units); ask for a margin of at least that.")
         if not (math.isfinite(self.min_well_depth) and self.min_well_depth >= 0):
-            raise SqueezeRollError(f"--min-well-depth must be a length >= 0; given {self.min_well_depth!r}.")
+            raise SqueezeRollError(f"Problem: min_well_depth must be a length >= 0; given {self.min_well_depth!r}.")
         if self.placement == "inner" and self.min_margin <= 0:
-            raise SqueezeRollError("placing rolls at the inner end of their cells needs --margin > 0 "
+            raise SqueezeRollError("Problem: placing rolls at the inner end of their cells needs min_margin > 0 "
                                    "(a roll on a threshold has no defined outcome).")
 
     #: Each cached value (functools.cached_property) and the fields it depends on besides ``mech``;
