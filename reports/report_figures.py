@@ -306,8 +306,8 @@ def plot_vertex_tolerance(part, tolerance, margin, path, *, title=""):
         ax = fig.add_subplot(1, 1, 1)
         e = np.array([p["jaw_error"] for p in tolerance["tradeoff"]])
         D = np.array([p["vertex_tolerance"] for p in tolerance["tradeoff"]])
-        ax.plot(e, D, "-o", color="C0", ms=3.5, lw=1.6, label="guaranteed (proof): every part within D, every "
-                                                               "jaw error up to e")
+        ax.plot(e, D, "-", color="C0", lw=1.8, label="guaranteed (proof): every part within D, every "
+                                                        "jaw error up to e")
         b = tolerance.get("breaking_part")
         if b is not None:
             ax.axhline(b["vertex_error"], color="C3", ls="--", lw=1.2,
@@ -316,10 +316,11 @@ def plot_vertex_tolerance(part, tolerance, margin, path, *, title=""):
             ax.axvline(margin, color="0.4", ls=":", lw=1.0, label=f"jaw-error margin {margin:.3g} {part.units}")
         ax.set_xlabel(f"jaw error e ({part.units})")
         ax.set_ylabel(f"vertex tolerance D ({part.units})")
-        ax.set_ylim(bottom=0)
+        top = max([D.max()] + ([b["vertex_error"]] if b is not None else []))
+        ax.set_ylim(0, 1.45 * top if top > 0 else 1.0)  # room for the legend above the lines
         ax.set_xlim(left=0)
         ax.set_title(title or "Guaranteed vertex tolerance against the jaw error")
-        ax.legend(loc="upper right", frameon=False, fontsize=8)
+        ax.legend(loc="upper right", frameon=True, framealpha=0.9, edgecolor="none", fontsize=8)
         ax.grid(True, which="major", lw=0.3, alpha=0.5)
         save_png(fig, path)
     return {"points": len(e), "breaking": None if b is None else b["vertex_error"]}

@@ -17,7 +17,7 @@ from squeezeroll.models.sensitivity import Event, VertexSensitivity
 from squeezeroll.verify.evidence import orientations_before
 
 #: Jaw errors at which the trade-off curve D(e) is evaluated, as fractions of the margin.
-TRADEOFF_FRACTIONS = tuple(np.linspace(0.0, 1.0, 11))
+TRADEOFF_FRACTIONS = tuple(np.linspace(0.0, 1.0, 41))
 
 
 @dataclass(frozen=True)
