@@ -100,7 +100,7 @@ def test_adhesion_lowers_the_need(pentagon):
     part, mech, plan, _ = pentagon
     from squeezeroll.verify.contact_wrench import FrictionOptions
     bare = certify(plan, mech, CertifyConfig()).mu_required
-    sticky = certify(plan, mech, CertifyConfig(friction=FrictionOptions(adhesion=0.5))).mu_required
+    sticky = certify(plan, mech, CertifyConfig(friction=FrictionOptions(adhesion_N=0.5e-6))).mu_required
     assert sticky < bare
 
 

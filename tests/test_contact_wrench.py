@@ -28,8 +28,9 @@ def rect():
 
 
 def gravity_for(scene, ratio, direction):
-    """Acceleration (part units / s^2, jaw frame) whose weight is ``ratio`` x the preload 1."""
-    a = ratio / (scene.inertia.mass_kg * scene.scale.scene_per_part)
+    """Acceleration (part units / s^2, jaw frame) whose weight is ``ratio`` x the default preload."""
+    preload = float(scene.scale.force_from_N(FrictionOptions().preload_N))  # scene force units
+    a = ratio * preload / (scene.inertia.mass_kg * scene.scale.scene_per_part)
     return tuple(a * np.asarray(direction, dtype=float))
 
 
@@ -128,7 +129,7 @@ def test_adhesion_lowers_the_bound(rect):
     # The two forces still lie along the contact line: tangential 3 N, normal N per jaw, and the cone
     # |ft| <= mu (fn + a) gives mu = 3 N / (N + a) = 2 for a = 0.5, N = 1.
     part, mech, scene = rect
-    dut = roll_friction(mech, scene, 0.0, 2.0, FrictionOptions(adhesion=0.5))
+    dut = roll_friction(mech, scene, 0.0, 2.0, FrictionOptions(adhesion_N=0.5e-6))
     assert dut.mu == pytest.approx(2.0, rel=TOL_MU)
     assert dut.theta_worst == 0.0
 
@@ -187,7 +188,7 @@ def test_roll_with_gravity_is_no_less_than_dense_sampling():
 @pytest.mark.parametrize("preload", [1e-3, 1.0, 1e3])
 def test_preload_does_not_matter_without_gravity_or_adhesion(rect, preload):
     part, mech, scene = rect
-    assert roll_friction(mech, scene, 0.0, 2.0, FrictionOptions(preload=preload)).mu == pytest.approx(3.0, rel=TOL_MU)
+    assert roll_friction(mech, scene, 0.0, 2.0, FrictionOptions(preload_N=preload * 1e-6)).mu == pytest.approx(3.0, rel=TOL_MU)
 
 
 def test_scale_invariance():
@@ -195,7 +196,7 @@ def test_scale_invariance():
     def mu(vertices, units, x, adhesion=0.0):
         part = make_part(vertices, units=units)
         return roll_friction(Mechanics(part.hull), build_scene(part=part, time_step=0.0), 0.2, x,
-                             FrictionOptions(adhesion=adhesion)).mu
+                             FrictionOptions(adhesion_N=adhesion * 1e-6)).mu
     base = mu(TRAPEZOID, "um", 3.0)
     assert mu(TRAPEZOID, "mm", 3.0) == pytest.approx(base, rel=TOL_MU)
     assert mu(np.array(TRAPEZOID) * 1000.0, "um", 3000.0) == pytest.approx(base, rel=TOL_MU)
@@ -208,7 +209,7 @@ def test_drake_and_cvxpy_agree():
     context = scene.create_context()
     pose_scene(scene, context, 1.0)
     contacts = find_contacts(scene, context)
-    for opts in (FrictionOptions(), FrictionOptions(adhesion=0.2, gravity=gravity_for(scene, 0.3, (1, 0)))):
+    for opts in (FrictionOptions(), FrictionOptions(adhesion_N=0.2e-6, gravity=gravity_for(scene, 0.3, (1, 0)))):
         a = FrictionProgram(scene, context, contacts, opts).bound()
         b = FrictionProgram(scene, context, contacts, replace(opts, solver="cvxpy")).bound()
         assert a.mu == pytest.approx(b.mu, rel=TOL_MU)
@@ -222,8 +223,8 @@ def test_zero_roll_needs_nothing(rect):
 
 
 @pytest.mark.parametrize("kwargs, message", [
-    ({"preload": 0.0}, r"FrictionOptions: 'preload' must be a positive number; given 0.0"),
-    ({"adhesion": -1.0}, r"'adhesion' must be a non-negative number; given -1.0"),
+    ({"preload_N": 0.0}, r"FrictionOptions: 'preload_N' must be a positive force \(N\); given 0.0"),
+    ({"adhesion_N": -1.0}, r"'adhesion_N' must be a non-negative force \(N\); given -1.0"),
     ({"gravity": (1.0,)}, r"'gravity' must be two finite numbers"),
     ({"solver": "mosek"}, r"'solver' must be one of drake, cvxpy; given 'mosek'"),
 ])
@@ -233,7 +234,7 @@ def test_options_validate(kwargs, message):
 
 
 def test_options_round_trip():
-    opts = FrictionOptions(preload=2.0, gravity=(0.0, -9.81e6), adhesion=0.1)
+    opts = FrictionOptions(preload_N=2e-6, gravity=(0.0, -9.81e6), adhesion_N=1e-7)
     assert FrictionOptions.from_dict(opts.to_dict()) == opts
     with pytest.raises(SqueezeRollError, match=r"unknown FrictionOptions field\(s\) \['mu'\]"):
         FrictionOptions.from_dict({"mu": 1})

@@ -13,19 +13,16 @@ G_M_S2 = 9.80665
 
 
 def friction_options(args, part):
-    """FrictionOptions from --gravity / --adhesion / --preload (uN) for ``part``'s scene units."""
-    from squeezeroll.models.drake_scene import scene_scale
+    """FrictionOptions from --gravity (part units / s^2) / --adhesion / --preload (uN)."""
     from squeezeroll.models.units import metres_per
     from squeezeroll.verify.contact_wrench import FrictionOptions
 
-    scale = scene_scale(part)
     gravity = (0.0, 0.0)
     if args.gravity is not None:
         a = math.radians(args.gravity)
         g = G_M_S2 / metres_per(part.units)  # part units / s^2
         gravity = (g * math.cos(a), g * math.sin(a))
-    return FrictionOptions(preload=float(scale.force_from_N(args.preload * 1e-6)),
-                           adhesion=float(scale.force_from_N(args.adhesion * 1e-6)), gravity=gravity)
+    return FrictionOptions(preload_N=args.preload * 1e-6, adhesion_N=args.adhesion * 1e-6, gravity=gravity)
 
 
 def load_arguments(q):

@@ -313,7 +313,7 @@ class Checker:
 
     def _friction(self, needs):
         mu, loads = self.cert.get("mu_available"), self.cert["config"]["friction"]
-        if loads["adhesion"] > 0 or any(loads["gravity"]):
+        if loads["adhesion_N"] > 0 or any(loads["gravity"]):
             return self._forces_at_points(mu)
         worst = max((n for _, n in needs), key=lambda a: a.upper(), default=arb(0))
         if mu is None:

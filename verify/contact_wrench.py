@@ -19,7 +19,7 @@ feasibility problem degenerates; only the checked solution decides.
 
 Units: scene units inside (lengths ~ the part's size, forces in the scene's force unit =
 ``scene.scale.force_unit_N`` newtons); ``FrictionOptions.gravity`` is in part units / s^2 and
-``preload`` and ``adhesion`` in scene force units.  Angles rad.  The plant's own gravity field
+``preload_N`` and ``adhesion_N`` in newtons, converted to the scene's units here.  Angles rad.  The plant's own gravity field
 is not used (the default one is out of the jaw plane and does no work on the planar joint).
 
 Rolls, which pose this program along their motion, are in roll_friction.py.
@@ -43,10 +43,10 @@ SOLVERS = ("drake", "cvxpy")
 # ----------------------------------------------------------------------------- options
 @dataclass(frozen=True)
 class FrictionOptions:
-    """Options of the friction program.  Forces in scene force units (see the module docstring)."""
-    preload: float = 1.0                # scene force units: total normal force of the lower jaw (N > 0)
+    """Options of the friction program.  Forces in newtons, accelerations in part units / s^2."""
+    preload_N: float = 1e-6             # N: total normal force of the lower jaw (> 0; 1 uN)
     gravity: tuple = (0.0, 0.0)         # part units / s^2, jaw frame (in the jaw plane): acceleration on the part
-    adhesion: float = 0.0               # scene force units: pull-in force each jaw can exert, split over its points
+    adhesion_N: float = 0.0             # N: pull-in force each jaw can exert, split over its points
     mu_cap: float = 1e3                 # dimensionless: above this, report "not achievable" (inf)
     rel_tol: float = 5e-7               # relative width of the final bracket [mu_lo, mu_hi]
     interior_samples: int = 4           # samples inside each roll phase when gravity or adhesion is on
@@ -56,10 +56,10 @@ class FrictionOptions:
     def __post_init__(self):
         def bad(name, want):
             raise SqueezeRollError(f"FrictionOptions: '{name}' must be {want}; given {getattr(self, name)!r}.")
-        if not _finite(self.preload) or self.preload <= 0:
-            bad("preload", "a positive number")
-        if not _finite(self.adhesion) or self.adhesion < 0:
-            bad("adhesion", "a non-negative number")
+        if not _finite(self.preload_N) or self.preload_N <= 0:
+            bad("preload_N", "a positive force (N)")
+        if not _finite(self.adhesion_N) or self.adhesion_N < 0:
+            bad("adhesion_N", "a non-negative force (N)")
         try:
             g = np.asarray(self.gravity, dtype=float)
         except (TypeError, ValueError):
@@ -95,7 +95,7 @@ class FrictionOptions:
     @property
     def loads(self):
         """True when gravity or adhesion act (the need may then peak inside a roll phase)."""
-        return self.adhesion > 0 or any(self.gravity)
+        return self.adhesion_N > 0 or any(self.gravity)
 
 
 def _finite(x):
@@ -251,18 +251,21 @@ class FrictionProgram:
         J_cm = jacobian(scene.part_body, (X_WB.multiply(p_Bcm))[None, :])[:, S]
         tau_g = J_cm.T @ (mass * g_W)
         self.f_gravity_W, self.p_Wcm = mass * g_W, X_WB.multiply(p_Bcm)
-        # Adhesion: each jaw's pull-in split equally over its points.
+        # Adhesion: each jaw's pull-in split equally over its points; forces in scene units.
+        preload = float(scene.scale.force_from_N(options.preload_N))
+        adhesion = float(scene.scale.force_from_N(options.adhesion_N))
+        self.preload = preload
         a = np.zeros(m)
         for j in (0, 1):
             idx = np.flatnonzero(contacts.jaw == j)
             if len(idx):
-                a[idx] = options.adhesion / len(idx)
+                a[idx] = adhesion / len(idx)
         # Assemble A_u, A_g (4 x 3m), b (4); z = [u_0, g_01, g_02, u_1, ...].
         A_u = np.zeros((4, 3 * m))
         A_g = np.zeros((4, 3 * m))
         b = np.zeros(4)
         b[:3] = -tau_g
-        b[3] = options.preload
+        b[3] = preload
         for i in range(m):
             n, t1, t2 = contacts.n_W[i], contacts.t1_W[i], contacts.t2_W[i]
             A_u[:3, 3 * i] = J[i].T @ n
@@ -273,7 +276,7 @@ class FrictionProgram:
             A_g[3, 3 * i + 2] = e[i] @ t2
             b[:3] += a[i] * A_u[:3, 3 * i]
             b[3] += a[i] * A_u[3, 3 * i]
-        self.force_scale = max(options.preload, float(np.linalg.norm(tau_g)), options.adhesion)
+        self.force_scale = max(preload, float(np.linalg.norm(tau_g)), adhesion)
         self.A_u, self.A_g, self.b = A_u, A_g, b / self.force_scale
         self.tau_g = tau_g
         self.adhesion_per_point = a
@@ -325,7 +328,7 @@ class FrictionProgram:
         return {"mu": float(mu), "p_WC": c.p_WC[:, :2].tolist(), "n_W": c.n_W[:, :2].tolist(),
                 "t_W": c.t1_W[:, :2].tolist(), "f_C_W": f[:, :2].tolist(), "adhesion": self.adhesion_per_point.tolist(),
                 "lower": (c.jaw == 0).tolist(), "f_gravity_W": self.f_gravity_W[:2].tolist(),
-                "p_Wcm": self.p_Wcm[:2].tolist(), "preload": float(self.options.preload)}
+                "p_Wcm": self.p_Wcm[:2].tolist(), "preload": self.preload}
 
     def forces(self, mu):
         """Contact forces f_Ci_W ((m, 3), scene force units) of a checked solution at mu, or None."""

@@ -71,11 +71,12 @@ def main(argv=None):
     args = ap.parse_args(argv)
     configs = list(configurations(np.random.default_rng(args.seed), args.parts, args.rolls))
     run("two contact forces only", configs, {})
-    # Gravity in the jaw plane of about 0.3 x the preload, plus adhesion 0.2 per jaw.
+    # Gravity in the jaw plane of about 0.3 x the preload, plus adhesion 0.2 x the preload per jaw.
     scene = configs[0][0]
-    g = 0.3 / (scene.inertia.mass_kg * scene.scale.scene_per_part)
+    preload_N = FrictionOptions().preload_N
+    g = 0.3 * float(scene.scale.force_from_N(preload_N)) / (scene.inertia.mass_kg * scene.scale.scene_per_part)
     run("gravity (-x, y) and adhesion", [c for c in configs if c[0] is scene],
-        {"gravity": (-0.6 * g, 0.8 * g), "adhesion": 0.2})
+        {"gravity": (-0.6 * g, 0.8 * g), "adhesion_N": 0.2 * preload_N})
 
 
 if __name__ == "__main__":
