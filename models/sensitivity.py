@@ -27,6 +27,9 @@ While the order and stability hold, the states, maxima and contact phases keep t
 a roll whose translation stays strictly between the perturbed thresholds ends in the same labelled
 state.  Each event's largest safe D is found by bisection on its bound (monotone in D), and the
 value returned is one at which the bound was evaluated and holds: a proof, not an estimate.
+Order and stability gaps keep the mechanics' own resolution (ANGLE_TOL, COS_TOL,
+models/mechanics.py) and thresholds the round-off of F, so the tool's replay of any part of the
+family agrees with the proof.
 """
 import math
 from dataclasses import dataclass
@@ -34,6 +37,7 @@ from functools import cached_property
 
 import numpy as np
 
+from squeezeroll.models.mechanics import ANGLE_TOL, COS_TOL
 from squeezeroll.models.rollsets import ROUNDING_REL
 
 #: Bisection steps for the largest safe D (each halves the bracket: 2^-60 of the largest D).
@@ -169,7 +173,9 @@ class VertexSensitivity:
                                   ("before", (ka - 1) % K, mech.beta_start + mech.dtheta)):
             gap = np.abs(beta[phase] - 0.5 * math.pi)
             l = mech.l[phase]
-            safe = largest_safe(lambda D: angle_move(D, a[self.flat_edge]) + angle_move(D, l), gap, self.D_max)
+            # The mechanics takes |cos(beta)| <= COS_TOL as vertical: beta must stay that far off.
+            safe = largest_safe(lambda D: angle_move(D, a[self.flat_edge]) + angle_move(D, l), gap - COS_TOL,
+                                self.D_max)
             for k in range(K):
                 L, U = int(mech.L[phase[k]]), int(mech.U[phase[k]])
                 lab = labels[k]
@@ -185,7 +191,8 @@ class VertexSensitivity:
         edge's turn)."""
         a = self.edge_length
         ea, eb = self.flat_edge[ka], self.flat_edge[kb]
-        return largest_safe(lambda D: angle_move(D, a[ea]) + angle_move(D, a[eb]), self.mech.dtheta.copy(),
+        # The mechanics merges orientations nearer than ANGLE_TOL: they must stay that far apart.
+        return largest_safe(lambda D: angle_move(D, a[ea]) + angle_move(D, a[eb]), self.mech.dtheta - ANGLE_TOL,
                             self.D_max)
 
     def _harmless_swap(self, ka, kb, swap, unstable_starts):
@@ -241,7 +248,8 @@ class VertexSensitivity:
         if not pair:
             return harmless, relabel, state
         pair, edges, lengths, role, rises = map(np.array, (pair, edges, lengths, role, rises))
-        safe = largest_safe(lambda D: angle_move(D, edges) + angle_move(D, lengths), np.array(gaps), self.D_max)
+        safe = largest_safe(lambda D: angle_move(D, edges) + angle_move(D, lengths), np.array(gaps) - COS_TOL,
+                            self.D_max)
         cap = np.minimum(np.roll(swap, 1), np.roll(swap, -1))
         for i in np.unique(pair):
             sel = pair == i
