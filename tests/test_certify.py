@@ -96,6 +96,7 @@ def test_certificate_json_keeps_its_verdicts_apart(pentagon_cert):
     json.dumps(data, allow_nan=False)
 
 
+@pytest.mark.slow
 def test_adhesion_lowers_the_need(pentagon):
     part, mech, plan, _ = pentagon
     from squeezeroll.verify.contact_wrench import FrictionOptions
@@ -291,6 +292,7 @@ def test_without_mu_friction_is_not_judged_and_the_output_says_so(pentagon, caps
     assert "CERTIFIED: orients, records proven; not judged: friction, margin, vertex_tolerance" in out
 
 
+@pytest.mark.slow
 def test_required_margin_is_judged_on_the_replay(pentagon):
     part, mech, plan, _ = pentagon
     margin = plan.jaw_error_margin
@@ -309,6 +311,7 @@ def test_a_roll_on_a_threshold_is_not_decided(pentagon):
     assert not cert.orients.holds and any("its outcome is not decided" in r for r in cert.orients.reasons)
 
 
+@pytest.mark.slow
 def test_the_plan_must_be_for_the_given_part(pentagon, tmp_path, capsys):
     _, _, _, path = pentagon
     assert main(["certify", str(path), "--part", str(PARTS / "pentagon_fig6.json")]) == 0

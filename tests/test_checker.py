@@ -260,6 +260,7 @@ def _run_agreement(keys, combos, tally):
     return count, problems
 
 
+@pytest.mark.slow
 def test_agreement_on_random_and_bundled_parts():
     # Default subset: one random part of each n = 3..12 under two of the four conventions, and
     # every bundled part under one (25 plans; the slow test below has 1020).

@@ -92,6 +92,7 @@ def test_trapezoid_curve_reaches_the_infimum_13_over_9():
     assert curve.steps[-1].mu_min_lo == pytest.approx(13 / 9, rel=1e-6)
 
 
+@pytest.mark.slow
 def test_friction_curve_command_json_and_csv(tmp_path, capsys):
     out = tmp_path / "curve.csv"
     assert main(["friction", str(PARTS / "pentagon_fig6.json"), "--curve", "--json", "-o", str(out)]) == 0

@@ -197,6 +197,7 @@ def test_plan_drawing_has_a_column_per_operation(tmp_path):
 
 
 # ------------------------------------------------------------------------------ command line
+@pytest.mark.slow
 def test_cli_report_negative_verdict_and_json(tmp_path, capsys):
     out = tmp_path / "rect"
     status = main(["report", RECTANGLE, "--mu", "1.0", "-o", str(out), "--json"])
