@@ -1,4 +1,4 @@
-"""Shapes the tests share: regular polygons and plane rotations."""
+"""What the tests share: regular polygons, plane rotations, and a breadth-first search over sets."""
 import math
 
 import numpy as np
@@ -14,3 +14,19 @@ def rot(theta):
     """The 2 x 2 counter-clockwise rotation by theta (rad)."""
     c, s = math.cos(theta), math.sin(theta)
     return np.array([[c, -s], [s, c]])
+
+
+def bfs_depth(image, starts, m):
+    """Operations to first reach each of the 2^m sets of states (bitmasks; -1: never), from the
+    sets ``starts`` (reached in 1), each step any row of ``image`` ((maps, 2^m) bitmask -> bitmask)."""
+    depth = np.full(1 << m, -1)
+    frontier = np.array(sorted(starts))
+    depth[frontier] = 1
+    d = 1
+    while len(frontier):
+        nxt = np.unique(image[:, frontier])
+        nxt = nxt[depth[nxt] < 0]
+        d += 1
+        depth[nxt] = d
+        frontier = nxt
+    return depth

@@ -23,7 +23,7 @@ from squeezeroll.planner.plan import make_plan
 from squeezeroll.planner.replay import replay, start_orientations
 from squeezeroll.planner.problem import Problem
 from squeezeroll.planner.search import search, shortest_length
-from shapes import regular, rot
+from shapes import bfs_depth, regular, rot
 
 TOL = 1e-9
 TOL_PRINTED = 5e-7
@@ -93,20 +93,11 @@ def brute_shortest(mech, start, roll_set, stroke):
     image = np.zeros((len(maps), 1 << m), dtype=np.int64)
     for k, f in enumerate(maps):
         image[k] = np.bitwise_or.reduce(bits * (1 << f.astype(np.int64)), axis=1)
-    depth = np.full(1 << m, -1)
     starts = {mask_of(range(m))}  # the grasp squeeze (any), or a first squeeze (edges)
     if start == "edges":
         xe = probes_for(mech, mech.theta_E, roll_set, stroke)
         starts |= {mask_of(mech.roll_state(mech.theta_E, xi)) for xi in xe}
-    frontier = np.array(sorted(starts))
-    depth[frontier] = 1
-    d = 1
-    while len(frontier):
-        nxt = np.unique(image[:, frontier])
-        nxt = nxt[depth[nxt] < 0]
-        d += 1
-        depth[nxt] = d
-        frontier = nxt
+    depth = bfs_depth(image, starts, m)
     reached = np.flatnonzero(depth > 0)
     sizes = bits[reached].sum(axis=1)
     smallest = int(sizes.min())

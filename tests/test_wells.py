@@ -21,6 +21,7 @@ from squeezeroll.planner.problem import Problem
 from squeezeroll.planner.replay import replay, start_orientations
 from squeezeroll.planner.search import shortest_length
 from squeezeroll.tools.cli import main
+from shapes import bfs_depth
 
 #: The 3 x 1 rectangle of CONVENTIONS.md.
 RECT = [[0, 0], [3, 0], [3, 1], [0, 1]]
@@ -78,16 +79,7 @@ def brute_shortest(mech, start, H):
     if start == "edges":
         xe = exact_cells(mech, mech.F_E, mech.X_rev).x
         starts |= {mask(mech.roll_state(mech.theta_E, xi)) for xi in xe}
-    depth = np.full(1 << m, -1)
-    frontier = np.array(sorted(starts))
-    depth[frontier] = 1
-    d = 1
-    while len(frontier):
-        nxt = np.unique(image[:, frontier])
-        nxt = nxt[depth[nxt] < 0]
-        d += 1
-        depth[nxt] = d
-        frontier = nxt
+    depth = bfs_depth(image, starts, m)
     two = [b for b in np.flatnonzero(depth > 0) if bits[b].sum() == 2]
     return min(depth[two]) if two else None
 

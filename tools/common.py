@@ -18,30 +18,27 @@ def fmt(x, digits=6):
     return "-" if x is None else f"{x:.{digits}g}"
 
 
-def positive_float(name):
-    """argparse type: a finite number > 0, with a message naming the option."""
+def _finite_float(name, ok, want):
+    """argparse type: a finite number with ok(x), else a message naming the option and ``want``."""
     def parse(text):
         try:
             x = float(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} must be a positive number; given {text!r}") from None
-        if not np.isfinite(x) or x <= 0:
-            raise argparse.ArgumentTypeError(f"{name} must be a positive number; given {text!r}")
+            raise argparse.ArgumentTypeError(f"{name} must be {want}; given {text!r}") from None
+        if not np.isfinite(x) or not ok(x):
+            raise argparse.ArgumentTypeError(f"{name} must be {want}; given {text!r}")
         return x
     return parse
+
+
+def positive_float(name):
+    """argparse type: a finite number > 0, with a message naming the option."""
+    return _finite_float(name, lambda x: x > 0, "a positive number")
 
 
 def length_at_least_zero(name):
     """argparse type: a finite length >= 0, with a message naming the option."""
-    def parse(text):
-        try:
-            x = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} must be a length >= 0; given {text!r}") from None
-        if not np.isfinite(x) or x < 0:
-            raise argparse.ArgumentTypeError(f"{name} must be a length >= 0; given {text!r}")
-        return x
-    return parse
+    return _finite_float(name, lambda x: x >= 0, "a length >= 0")
 
 
 def int_at_least(name, low):
