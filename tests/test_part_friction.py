@@ -48,9 +48,10 @@ def test_margins_below_the_resolution_are_refused():
 
 def test_a_search_stopped_by_its_limit_is_refused_not_reported(monkeypatch):
     import functools
+    import importlib
 
     from squeezeroll.planner import bottleneck
-    from squeezeroll.verify import part_friction as module
+    module = importlib.import_module("squeezeroll.verify.part_friction")  # the module, not the function
 
     monkeypatch.setattr(module, "least_bottleneck", functools.partial(bottleneck.least_bottleneck, max_sets=0))
     part, mech = _part(12, 2002, 1)
