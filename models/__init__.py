@@ -8,8 +8,10 @@ expressed in W.  For example ``p_WV = R(theta_WP) @ p_PV + p_WPo`` places vertex
 Units: every length is in the part file's own ``units``; angles are radians.  Nothing here
 imports Drake; the mechanics need only numpy and scipy.
 """
-from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.models.part import Part, load_part
-from squeezeroll.models.mechanics import Mechanics
+from squeezeroll.models.lazy import lazy_exports
 
-__all__ = ["SqueezeRollError", "Part", "load_part", "Mechanics"]
+__all__ = lazy_exports(__name__, {
+    "SqueezeRollError": "squeezeroll.models.errors", "Part": "squeezeroll.models.part",
+    "load_part": "squeezeroll.models.part", "make_part": "squeezeroll.models.part",
+    "Mechanics": "squeezeroll.models.mechanics", "random_polygon": "squeezeroll.models.random_part",
+})

@@ -38,6 +38,7 @@ def test_every_public_name_of_a_stage_loads(stage):
 
 def test_the_checker_alone_imports_no_numerical_library():
     code = ("import sys, squeezeroll.verify.checker; print(sorted(m for m in sys.modules if m.split('.')[0] in "
-            "('numpy', 'scipy', 'pydrake', 'cvxpy') or m.startswith(('squeezeroll.models', 'squeezeroll.planner'))))")
+            "('numpy', 'scipy', 'pydrake', 'cvxpy') or m.startswith('squeezeroll.planner') or "
+            "m.startswith('squeezeroll.models.') and m != 'squeezeroll.models.lazy'))")
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert p.returncode == 0 and p.stdout.strip() == "[]", p.stdout + p.stderr
