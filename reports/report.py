@@ -233,7 +233,7 @@ def make_report(part_path, out_dir, config=ReportConfig(), *, progress=False, si
         out.mkdir(parents=True, exist_ok=True)
         (out / "figures").mkdir(exist_ok=True)
         cc = CertifyConfig(mu_available=config.mu_available, vertex_tolerance=config.vertex_tolerance,
-                           tolerance_samples=config.tolerance_samples)
+                           tolerance_samples=config.tolerance_samples, breaking_search=True)
         write_plan(plan, out / "plan.json", mech)
         cert = certify(plan, mech, cc, plan_path=out / "plan.json").to_dict()
         cert["plan"]["path"] = "plan.json"  # relative: the folder moves as a whole

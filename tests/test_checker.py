@@ -120,7 +120,7 @@ def _roundtrip(data):
 def _certify(key, plan, mu):
     """(certificate dict as read back from JSON, the Certificate) of ``plan`` at ``mu``."""
     part, mech, scene = _part(key)
-    c = certify(plan, mech, CertifyConfig(mu_available=mu, breaking_search=False), scene=scene)
+    c = certify(plan, mech, CertifyConfig(mu_available=mu), scene=scene)
     return _roundtrip(c.to_dict()), c
 
 

@@ -46,7 +46,7 @@ def cmd_certify(args):
     expected = load_part(args.part, units=args.units) if args.part else None
     config = CertifyConfig(mu_available=args.mu, margin_required=args.margin, friction=friction_options(args, plan.part),
                            vertex_tolerance=args.vertex_tolerance, jaw_error=args.jaw_error,
-                           tolerance_samples=args.samples)
+                           tolerance_samples=args.samples, breaking_search=args.breaking_part is not None)
     cert = certify(plan, mech, config, plan_path=args.plan, expected_part=expected)
     data = cert.to_dict()
     if args.output:
@@ -96,7 +96,8 @@ def _print_certificate(args, plan, cert):
         b = t["breaking_part"]
         print("smallest breaking vertex error found: "
               + (f"{fmt(b['vertex_error'], 4)} {u} (guaranteed / found = {t['guaranteed_over_breaking']:.3f})"
-                 if b else "none found" if t["breaking_searched"] else "not searched"))
+                 if b else "none found" if t["breaking_searched"] else
+                 "not searched (give --breaking-part FILE or --vertex-tolerance D)"))
         if "sampled" in t:
             sm = t["sampled"]
             print(f"sampled: {sm['samples'] - sm['failures']} of {sm['samples']} parts with vertices off by up to "
@@ -259,7 +260,8 @@ def register(sub):
                    help="together with rolls off by up to E (part units; default 0)")
     q.add_argument("--samples", type=positive_int("--samples"), default=200,
                    help="perturbed parts also sampled for --vertex-tolerance (evidence beside the proof)")
-    q.add_argument("--breaking-part", metavar="FILE", help="write the smallest breaking part found as a part file")
+    q.add_argument("--breaking-part", metavar="FILE",
+                   help="search for the smallest vertex error that breaks the plan and write that part here")
     q.add_argument("-o", "--output", help="write the certificate JSON here")
     q.add_argument("--json", action="store_true")
     q.set_defaults(func=cmd_certify)

@@ -53,15 +53,15 @@ class CertifyConfig:
     judged).  friction: FrictionOptions (see contact_wrench.py).  vertex_tolerance: the vertex error
     to prove, part units (None: not judged), together with jaw errors up to ``jaw_error`` (part
     units); tolerance_samples parts with that error are also sampled.  breaking_search: run the
-    adversarial search for the smallest breaking part beside the guarantee (always when judging
-    vertex_tolerance)."""
+    adversarial search for the smallest breaking part beside the guarantee (0.1-0.4 s; always when
+    judging vertex_tolerance)."""
     mu_available: float = None
     margin_required: float = None
     friction: FrictionOptions = field(default_factory=FrictionOptions)
     vertex_tolerance: float = None
     jaw_error: float = 0.0
     tolerance_samples: int = 200
-    breaking_search: bool = True
+    breaking_search: bool = False
     any_samples: int = 4096
     seed: int = 0
 
