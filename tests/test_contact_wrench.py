@@ -12,11 +12,10 @@ from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part
 from squeezeroll.verify.contact_wrench import FrictionOptions, FrictionProgram, find_contacts, min_friction_at
 from squeezeroll.verify.roll_friction import roll_friction, roll_friction_closed_form, roll_pieces
+from shapes import RECT, TRAPEZOID
 
 #: Relative accuracy of every friction bound (the bisection's bracket is 5e-7 wide).
 TOL_MU = 1e-6
-RECT = [[0, 0], [3, 0], [3, 1], [0, 1]]
-TRAPEZOID = [[0, 0], [5, 0], [4, 2], [0.5, 2.5]]
 #: g' = m |g| / N of the gravity cases below.
 G_RATIO = 0.4
 

@@ -10,13 +10,12 @@ from squeezeroll.models.drake_part import (part_convex, polygon_moments, prism_i
                                            write_part_model)
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.part import make_part
+from shapes import RECT, TRAPEZOID
 
 #: Closed forms against closed forms: round-off only.
 TOL_EXACT = 1e-12
 #: Against Drake's mesh integration (sums over the hull's triangles).
 TOL_DRAKE = 1e-9
-RECT = [[0, 0], [3, 0], [3, 1], [0, 1]]
-TRAPEZOID = [[0, 0], [5, 0], [4, 2], [0.5, 2.5]]
 
 
 def test_polygon_moments_of_rectangle_and_right_triangle():

@@ -13,9 +13,8 @@ from squeezeroll.models.drake_scene import (DEFAULT_GRIPPER_SDF, ContactConfig, 
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part
+from shapes import RECT, TRAPEZOID
 
-RECT = [[0, 0], [3, 0], [3, 1], [0, 1]]
-TRAPEZOID = [[0, 0], [5, 0], [4, 2], [0.5, 2.5]]
 #: "Touching": SceneGraph's signed distance, relative to the part's size.
 TOL_TOUCH = 1e-9
 

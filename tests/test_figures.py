@@ -10,13 +10,13 @@ from squeezeroll.models.part import make_part
 from squeezeroll.planner.operations import Roll
 from squeezeroll.reports import figures as fg
 from squeezeroll.reports.sweep import SweepConfig, sweep
+from shapes import RECT
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 #: A figure with axes, text and polygons is well over this; an empty canvas is far below.
 MIN_PNG_BYTES = 20_000
 #: Closed-form kinematics: round-off only.
 TOL = 1e-9
-RECT = [[0, 0], [3, 0], [3, 1], [0, 1]]
 TOP_KEYS = {"samples", "seed", "sizes", "starts", "roll_sets", "curves", "linear", "states", "unreachable",
             "not_two_final_states", "max_length"}
 CURVE_KEYS = {"n", "start", "roll_set", "cdf", "counts", "mean", "fraction_below_4", "unreachable"}

@@ -20,10 +20,9 @@ from squeezeroll.planner.plan import make_plan
 from squeezeroll.planner.replay import replay, start_orientations
 from squeezeroll.planner.problem import Problem
 from squeezeroll.planner.search import shortest_length
+from shapes import RECT, TRAPEZOID
 
 TOL = 1e-9
-RECT = [[0, 0], [3, 0], [3, 1], [0, 1]]
-TRAPEZOID = [[0, 0], [5, 0], [4, 2], [0.5, 2.5]]
 
 
 def part_of(vertices):

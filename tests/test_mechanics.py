@@ -19,6 +19,7 @@ from scipy.integrate import quad
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part
 from squeezeroll.models.random_part import random_polygon
+from shapes import RECT, TRAPEZOID
 
 #: Closed-form values (round-off only).
 TOL = 1e-9
@@ -33,8 +34,6 @@ GRID = 2 ** 17
 #: Quadrature of d (scipy quad with the kinks as break points), relative to X_rev.
 TOL_QUAD = 1e-8
 
-RECT = [[0, 0], [3, 0], [3, 1], [0, 1]]
-TRAPEZOID = [[0, 0], [5, 0], [4, 2], [0.5, 2.5]]
 
 
 def mech_of(vertices):

@@ -8,10 +8,10 @@ import pytest
 import squeezeroll.models
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.part import DEFAULT_DENSITY_KG_M3, load_part, make_part
+from shapes import RECT
 
 TOL = 1e-9
 PARTS = Path(squeezeroll.models.__file__).parent / "parts"
-RECT = [[0, 0], [3, 0], [3, 1], [0, 1]]
 
 
 def write(path, text):

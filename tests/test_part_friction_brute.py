@@ -23,6 +23,7 @@ from squeezeroll.models.symmetry import MARGIN_RESOLUTION_REL, mechanical_symmet
 from squeezeroll.tools.cli import main
 from squeezeroll.verify.closed_form import FrictionTable
 from squeezeroll.verify.part_friction import part_friction
+from shapes import TRAPEZOID
 
 #: Relative tolerance on friction coefficients compared with the brute force (both are the same
 #: closed form evaluated at translations that differ by the round-off of merged thresholds).
@@ -49,7 +50,6 @@ QUICK_SWEEP_PARTS = SWEEP_PARTS[::10]
 #: Small random parts per n = 3..6 for the brute force (32 parts).
 BRUTE_PER_N = 8
 
-TRAPEZOID = [[0, 0], [5, 0], [4, 2], [0.5, 2.5]]
 TRAPEZOID_FILE = Path(__file__).resolve().parents[1] / "models" / "parts" / "trapezoid.json"
 
 

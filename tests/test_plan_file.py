@@ -11,9 +11,9 @@ from squeezeroll.models.part import make_part
 from squeezeroll.models.random_part import random_polygon
 from squeezeroll.planner.plan import SCHEMA_ID, make_plan
 from squeezeroll.planner.plan_file import plan_schema, plan_to_dict, read_plan, write_plan
+from shapes import TRAPEZOID
 
 TOL = 1e-12
-TRAPEZOID = [[0, 0], [5, 0], [4, 2], [0.5, 2.5]]
 
 
 def trapezoid_plan(**kw):

@@ -14,11 +14,10 @@ from squeezeroll.models.part import make_part
 from squeezeroll.models.random_part import random_polygon
 from squeezeroll.models.rollsets import (MERGE_REL_TOL, distinct_roll_maps, exact_cells, margin_to_thresholds,
                                          paper_roll_set)
+from shapes import RECT, TRAPEZOID
 
 TOL = 1e-9
 TOL_PRINTED = 5e-7
-TRAPEZOID = [[0, 0], [5, 0], [4, 2], [0.5, 2.5]]
-RECT = [[0, 0], [3, 0], [3, 1], [0, 1]]
 #: Fractions of a cell at which a roll map is probed.
 PROBES = (1e-6, 0.01, 0.25, 0.5, 0.75, 0.99, 1 - 1e-6)
 

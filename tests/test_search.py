@@ -23,7 +23,7 @@ from squeezeroll.planner.plan import make_plan
 from squeezeroll.planner.replay import replay, start_orientations
 from squeezeroll.planner.problem import Problem
 from squeezeroll.planner.search import search, shortest_length
-from shapes import bfs_depth, regular, rot
+from shapes import RECT, TRAPEZOID, bfs_depth, regular, rot
 
 TOL = 1e-9
 TOL_PRINTED = 5e-7
@@ -31,8 +31,6 @@ TOL_PRINTED = 5e-7
 BRUTE_DTHETA = 4e-3
 #: Grid for the brute-force squeeze (rad per step = 2 pi / GRID).
 GRID = 2 ** 16
-RECT = [[0, 0], [3, 0], [3, 1], [0, 1]]
-TRAPEZOID = [[0, 0], [5, 0], [4, 2], [0.5, 2.5]]
 START_ROLL = [(s, r) for s in ("any", "edges") for r in ("exact", "paper")]
 #: Strokes (fractions of X_rev) cycled through by the brute-force comparison; the short ones
 #: leave some parts without a plan that reaches one class.

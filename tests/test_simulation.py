@@ -19,8 +19,8 @@ from squeezeroll.trajectories.jaw_trajectory import build_trajectory
 from squeezeroll.trajectories.run_plan import choose_starts, plan_friction_need, simulate_plan
 from squeezeroll.trajectories.sim_config import SimulationConfig, resolve_simulation
 from squeezeroll.trajectories.simulation import simulate_starts
+from shapes import TRAPEZOID
 
-TRAPEZOID = [[0, 0], [5, 0], [4, 2], [0.5, 2.5]]
 #: Simulated final orientation vs the state's (deg): measured 0.01 deg; the judge allows 0.5.
 TOL_FINAL_DEG = 0.1
 #: How far the grip sinks the jaws into the part at rest, fraction of the diagonal.

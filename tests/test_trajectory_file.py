@@ -12,8 +12,8 @@ from squeezeroll.planner.plan_file import write_plan
 from squeezeroll.tools.cli import main
 from squeezeroll.trajectories.jaw_trajectory import build_trajectory
 from squeezeroll.trajectories.traj_file import column_names, output_paths, write_trajectory
+from shapes import TRAPEZOID
 
-TRAPEZOID = [[0, 0], [5, 0], [4, 2], [0.5, 2.5]]
 RATE = 200.0
 
 

@@ -13,8 +13,8 @@ from squeezeroll.planner.replay import replay
 from squeezeroll.trajectories.config import TrajectoryConfig, TrajectoryLimits
 from squeezeroll.trajectories.jaw_trajectory import build_trajectory, grasp_widths
 from squeezeroll.trajectories.prediction import lifted_state_theta, predict
+from shapes import TRAPEZOID
 
-TRAPEZOID = [[0, 0], [5, 0], [4, 2], [0.5, 2.5]]
 #: Orientations compared after exact kinematics (rad).
 TOL_THETA = 1e-9
 

@@ -21,10 +21,9 @@ from squeezeroll.planner.problem import Problem
 from squeezeroll.planner.replay import replay, start_orientations
 from squeezeroll.planner.search import shortest_length
 from squeezeroll.tools.cli import main
-from shapes import bfs_depth
+from shapes import RECT, bfs_depth
 
 #: The 3 x 1 rectangle of CONVENTIONS.md.
-RECT = [[0, 0], [3, 0], [3, 1], [0, 1]]
 
 
 def test_rectangle_depths_in_closed_form():
