@@ -34,16 +34,12 @@ def squeeze_spread(mech, min_well_depth, mq):
         raise SqueezeRollError(f"min_well_depth: every state's well is shallower than {min_well_depth:g} "
                                f"(the deepest is {depth.max():.4g}, part units); nothing is reliable.")
     m = mech.m
-    left, right = np.zeros(mq, dtype=int), np.zeros(mq, dtype=int)
-    for c in range(mq):
-        if not shallow[c]:
-            continue
+
+    def run(c, step):  # states passed from c in one direction up to the first deep one
         k = 1
-        while shallow[(c - k) % m]:
+        while shallow[(c + step * k) % m]:
             k += 1
-        left[c] = k
-        k = 1
-        while shallow[(c + k) % m]:
-            k += 1
-        right[c] = k
+        return k
+    left = np.array([run(c, -1) if shallow[c] else 0 for c in range(mq)], dtype=int)
+    right = np.array([run(c, +1) if shallow[c] else 0 for c in range(mq)], dtype=int)
     return left, right

@@ -40,7 +40,7 @@ from squeezeroll.verify.contact_wrench import FrictionOptions
 from squeezeroll.verify.evidence import orientations_before, plan_evidence
 from squeezeroll.verify.roll_friction import roll_friction, roll_friction_closed_form
 from squeezeroll.verify.tolerance import check_vertex_tolerance, smallest_breaking_part
-from squeezeroll.verify.vertex_guarantee import plan_events, vertex_guarantee
+from squeezeroll.verify.vertex_guarantee import vertex_guarantee
 
 #: Hull vertices of two parts closer than this fraction of the part's size are the same part.
 SAME_PART_REL = 1e-9
@@ -267,13 +267,14 @@ def _vertex_tolerance(mech, plan, rep, orients, config):
     and the judged (D, jaw error) pair."""
     u, D = plan.part.units, config.vertex_tolerance
     if not orients.holds:
-        verdict = NOT_JUDGED if config.vertex_tolerance is None else Verdict.of(
-            ["no vertex tolerance: the plan does not orient the nominal part"])
+        verdict = NOT_JUDGED if D is None else Verdict.of(["no vertex tolerance: the plan does not orient the "
+                                                           "nominal part"])
         return None, verdict
     guarantee = vertex_guarantee(mech, plan, rep, config.jaw_error)
     breaking = None
-    if config.breaking_search or config.vertex_tolerance is not None:
-        breaking = smallest_breaking_part(plan, mech, plan_events(mech, plan, rep), seed=config.seed,
+    if config.breaking_search or D is not None:
+        # The events at the jaw error bound each event's onset no higher than at e = 0: still sound pruning.
+        breaking = smallest_breaking_part(plan, mech, guarantee.events, seed=config.seed,
                                           equivalent=guarantee.equivalent)
     out = {**guarantee.to_dict(), "breaking_searched": config.breaking_search or D is not None,
            "breaking_part": None if breaking is None else {

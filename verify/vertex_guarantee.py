@@ -9,7 +9,7 @@ errors in the plane.  D is the smallest safe D over the part's order and stabili
 threshold events of every roll from every orientation the replay puts before it; the weakest one
 is named.  ``tradeoff`` gives D(e) from e = 0 up to the plan's jaw-error margin (where D = 0).
 """
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -25,12 +25,14 @@ class VertexGuarantee:
     """vertex_tolerance: guaranteed D (part units) at jaw error ``jaw_error`` (part units).
     weakest: the Event that bounds it.  tradeoff: ((e, D(e)), ...), part units.  equivalent:
     ((label, label, angle rad), ...) final states that may rest on either of two edges within
-    that angle of each other (the same pose to within it) for some part of the family."""
+    that angle of each other (the same pose to within it) for some part of the family.  events:
+    every critical event at ``jaw_error`` (what the adversarial search pushes against)."""
     jaw_error: float
     vertex_tolerance: float
     weakest: Event
     tradeoff: tuple
     equivalent: tuple = ()
+    events: tuple = field(default=(), repr=False, compare=False)
 
     def to_dict(self):
         w = self.weakest
@@ -94,4 +96,4 @@ def vertex_guarantee(mech, plan, rep, jaw_error=0.0):
     equivalent = tuple((ev.equivalent[0], ev.equivalent[1], ev.gap) for ev in events
                        if ev.equivalent and ev.equivalent_from < claimed)
     return VertexGuarantee(jaw_error=float(jaw_error), vertex_tolerance=D, weakest=weakest,
-                           tradeoff=tuple(tradeoff), equivalent=equivalent)
+                           tradeoff=tuple(tradeoff), equivalent=equivalent, events=tuple(events))
