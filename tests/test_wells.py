@@ -136,3 +136,23 @@ def test_cli_rejects_a_negative_well_depth(capsys):
     err = capsys.readouterr().err
     assert code == 2
     assert "--min-well-depth must be a length >= 0" in err and "Traceback" not in err
+
+
+
+@pytest.mark.parametrize("H", [0.01, 0.06])
+def test_a_plan_that_relies_on_a_shallow_well_is_refused_and_the_well_aware_plan_is_certified(H):
+    # The Fig. 6 pentagon's state 2 (and its twin 7) has a well 0.0011 um deep.  Its default plan
+    # lands there; judged with wells under H as unreliable, that plan neither orients nor keeps
+    # its records, while the plan made with --min-well-depth H is certified.
+    import dataclasses
+
+    from squeezeroll.models.part import load_part
+    from squeezeroll.verify.certify import certify
+    part = load_part("models/parts/pentagon_fig6.json")
+    mech = Mechanics(part.hull)
+    reliable = make_plan(part, mech=mech)
+    judged = certify(dataclasses.replace(reliable, min_well_depth=H), mech)
+    assert not judged.orients.holds and not judged.records.holds and not judged.certified
+    aware = certify(make_plan(part, mech=mech, min_well_depth=H), mech)
+    assert aware.certified and aware.wells["min_well_depth"] == H
+    assert aware.wells["shallowest_depth"] >= H  # the wells it relies on are the deep ones
