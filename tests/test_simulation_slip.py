@@ -18,7 +18,7 @@ def run(p_x, p_y, theta, lower_y, upper_x, segment=None, window=1):
     n = len(p_x)
     segment = np.zeros(n, dtype=int) if segment is None else segment
     return contact_slip(SQUARE, np.asarray(p_x), np.asarray(p_y), np.asarray(theta), np.asarray(lower_y),
-                        np.asarray(upper_x), segment, int(segment.max()) + 1, TOL, window)
+                        np.asarray(upper_x), segment, int(segment.max()) + 1, TOL, window)[:3]
 
 
 def test_pivoting_on_a_vertex_is_no_slip():
@@ -83,3 +83,23 @@ def test_a_vertex_lifting_off_stops_counting():
     assert total[0, 0] == pytest.approx(x[first_off - 1], abs=1e-12)
     assert lost[0, 0] == n - first_off
     assert math.isclose(total[0, 1], 0.0, abs_tol=TOL_ROUND)
+
+
+def test_each_segment_has_its_own_window():
+    # The same steady slide of 1e-3 per step in two segments; windows of 10 and 100 steps.
+    x = np.cumsum(np.full(400, 1e-3))
+    z = np.zeros(400)
+    seg = np.array([0] * 200 + [1] * 200)
+    _, burst, _ = run(x, z - 1.0, z, z - 1.0, x, segment=seg, window=np.array([10, 100]))
+    assert burst[0, 0] == pytest.approx(10e-3) and burst[1, 0] == pytest.approx(100e-3)
+
+
+def test_free_flight_counts_the_samples_touching_neither_jaw():
+    # The square floats 0.5 below the upper jaw and 0.5 above the lower one for the last 30 samples.
+    n = 100
+    z = np.zeros(n)
+    p_y = np.where(np.arange(n) < 70, -1.0, -1.5)
+    lower = np.where(np.arange(n) < 70, -1.0, -2.0)
+    seg = np.array([0] * 50 + [1] * 50)
+    free = contact_slip(SQUARE, z, p_y, z, lower, z, seg, 2, TOL).free
+    assert free.tolist() == [0, 30]

@@ -3,7 +3,7 @@ import json
 import math
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.tools.common import EXIT_NEGATIVE, EXIT_OK, fmt, positive_float, positive_int
+from squeezeroll.tools.common import EXIT_NEGATIVE, EXIT_OK, fmt, length_at_least_zero, positive_float, positive_int
 
 
 def trajectory_config(args):
@@ -30,15 +30,27 @@ def cmd_trajectory(args):
     from squeezeroll.trajectories.traj_file import write_trajectory
 
     plan, mech = read_plan(args.plan)
-    traj = build_trajectory(plan, mech, trajectory_config(args))
+    config = trajectory_config(args)
+    choice = None
+    if args.dynamic_allowance is not None:
+        from squeezeroll.trajectories.dynamic_need import fastest_roll_speeds
+        choice = fastest_roll_speeds(plan, mech, config, args.dynamic_allowance)
+        config = choice.config
+    traj = build_trajectory(plan, mech, config)
     theta0 = float(traj.starts[0]) if args.theta0 is None else args.theta0
     if not math.isfinite(theta0):
         raise SqueezeRollError(f"--theta0 must be a finite angle in rad; given {args.theta0!r}.")
     check = traj.limit_check()
     csv_path, json_path = write_trajectory(traj, args.output, rate_hz=args.rate, theta0=theta0, plan_path=args.plan)
     if args.json:
-        print(json.dumps({"csv": str(csv_path), "json": str(json_path), "duration_s": traj.duration,
-                          "limit_check": check, "phases": [ph.to_dict() for ph in traj.phases]}, indent=2))
+        out = {"csv": str(csv_path), "json": str(json_path), "duration_s": traj.duration, "limit_check": check,
+               "phases": [ph.to_dict() for ph in traj.phases]}
+        if choice is not None:
+            out["dynamic_allowance"] = {"allowance": args.dynamic_allowance, "roll_vmax": list(config.roll_vmax),
+                                        "duration_full_speed_s": choice.duration_full_s,
+                                        "time_cost_s": choice.time_cost_s, "need": choice.need.to_dict(),
+                                        "need_full_speed": choice.need_full.to_dict()}
+        print(json.dumps(out, indent=2))
     else:
         u = plan.part.units
         r = traj.resolved
@@ -52,6 +64,13 @@ def cmd_trajectory(args):
         for axis, a in check["axes"].items():
             print(f"  {axis} jaw peaks: v {fmt(a['peak_v'], 4)}, a {fmt(a['peak_a'], 4)}, j {fmt(a['peak_j'], 4)}: "
                   f"{'within the limits' if a['ok'] else 'LIMIT EXCEEDED'}")
+        need = choice.need if choice is not None else None
+        if choice is not None:
+            speeds = ", ".join(fmt(v, 3) for v in config.roll_vmax)
+            print(f"dynamic allowance {args.dynamic_allowance:g}: roll speed limits {speeds} {u}/s (vmax "
+                  f"{fmt(r.vmax, 3)}); at speed the rolls need mu = {fmt(need.mu_dynamic)} against "
+                  f"{fmt(need.mu_static)} quasi-static (at full speed {fmt(choice.need_full.mu_dynamic)}); "
+                  f"this costs {choice.time_cost_s:.3f} s ({choice.duration_full_s:.3f} s at full speed)")
         print(f"wrote {csv_path} and {json_path} ({args.rate:g} Hz)")
     return EXIT_OK if check["ok"] else EXIT_NEGATIVE
 
@@ -85,18 +104,9 @@ def cmd_simulate(args):
         roll_ops = [i for i, op in enumerate(plan.operations) if op.kind == "roll"]
         lo = max((r.op_burst[i][0] for i in roll_ops), default=0.0)
         up = max((r.op_burst[i][1] for i in roll_ops), default=0.0)
-        why = []
-        if r.diverged:
-            why.append("diverged: " + r.diverged)
-        if not r.in_state and not r.diverged:
-            why.append("wrong state" if r.final_state != r.predicted_state else "off the state")
-        if r.grip_lost:
-            why.append("grip lost in " + ", ".join(f"{kind} (phase {i + 1})" for i, kind in r.grip_lost))
-        elif r.slipped:
-            why.append(f"slip > {fmt(r.slip_limit, 3)} {u}")
         print(f"{k:>3} {math.degrees(r.theta0):>10.3f} {r.predicted_state:>5d} {r.final_state:>4d} "
               f"{math.degrees(r.final_theta):>10.3f} {r.angle_error_deg:>10.4f}  {fmt(lo, 3) + ' / ' + fmt(up, 3):<28} "
-              f"{'OK' if r.ok else 'FAIL: ' + '; '.join(why)}")
+              f"{'OK' if r.ok else 'FAIL: ' + r.failure}")
     n_ok = sum(r.ok for r in rep.results)
     print(f"{n_ok} of {len(rep.results)} {'grippers' if rep.gang else 'starts'} end in the planned state without "
           f"slipping; {rep.wall_time_s:.2f} s wall on {rep.workers} process(es), {rep.sim_time_s:.1f} s simulated, "
@@ -120,6 +130,9 @@ def register(sub):
     limit_arguments(q)
     q.add_argument("--rate", type=positive_float("--rate"), default=100.0, metavar="HZ",
                    help="sample rate of the files, Hz (default 100)")
+    q.add_argument("--dynamic-allowance", type=length_at_least_zero("--dynamic-allowance"), metavar="F",
+                   help="slow each roll to the fastest speed at which its need at speed (edge landings) stays within "
+                        "(1 + F) x the plan's quasi-static need, e.g. 0.02")
     q.add_argument("--theta0", type=float, help="start orientation (rad) of the planned columns (default: the "
                                                    "first start of the plan's convention)")
     q.add_argument("-o", "--output", required=True, metavar="TRAJ", help="writes TRAJ.csv and TRAJ.json")

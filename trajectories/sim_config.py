@@ -31,8 +31,10 @@ Why these choices (measured; reports/simulation_agreement.md has the tables):
   in 50 ms, sliding for want of friction at least 7e-3 (at 0.8 x the bound); the threshold,
   1e-3, sits between them.  A 12-gon plan from its 24 edge starts takes 11 s wall on 2 cores.
 
-Units: the config is dimensionless except ``time_step`` and ``slip_window_s`` (s);
-``slip_threshold`` is a fraction of the part's diagonal slipped within ``slip_window_s``.
+Units: the config is dimensionless except ``time_step`` (s).  Slip is judged twice per operation:
+its largest *burst*, the slip within the time the roll takes to travel ``slip_window`` x diag at
+its peak speed (so that a slower roll is judged over the same travel, not the same time), against
+``slip_threshold`` x diag; and its *total*, against ``op_slip_threshold`` x diag.
 """
 import math
 from dataclasses import asdict, dataclass, replace
@@ -58,9 +60,10 @@ class SimulationConfig(ConfigDict):
     inertia_ratio: float = 3e-3            # the part's (scaled) mass x peak acceleration / preload
     jaw_mass_ratio: float = 1.0            # each jaw's (scaled) mass / the part's
     position_error: float = 1e-4           # a position-controlled jaw's error at mu x preload, fraction of diag
-    relaxation_steps: float = 3.0          # SAP contact relaxation time, in time steps (Drake's default is 0.1 s)
-    slip_window_s: float = 0.05            # s, the window of the slip burst that is judged
-    slip_threshold: float = 1e-3           # fraction of diag: a burst above this (in slip_window_s) is slip
+    relaxation_steps: float = 3.0          # SAP contact relaxation time, in time steps at vmax (Drake's default is 0.1 s)
+    slip_window: float = 0.0125            # fraction of diag the roll travels in the judged window (50 ms at 0.25 diag/s)
+    slip_threshold: float = 1e-3           # fraction of diag: a burst above this (in the window) is slip
+    op_slip_threshold: float = 5e-3        # fraction of diag: an operation's total slip above this is creep
     angle_tolerance_deg: float = 0.5       # deg: a final orientation this close to the state is in it
 
     def __post_init__(self):
@@ -70,7 +73,7 @@ class SimulationConfig(ConfigDict):
                                    f"given {self.contact_model!r}.")
         check_positive("SimulationConfig", "time_step", self.time_step, allow_none=True)
         for name in ("hydroelastic_stiffness", "step_fraction", "inertia_ratio", "jaw_mass_ratio", "position_error",
-                     "relaxation_steps", "slip_window_s", "slip_threshold", "angle_tolerance_deg"):
+                     "relaxation_steps", "slip_window", "slip_threshold", "op_slip_threshold", "angle_tolerance_deg"):
             check_positive("SimulationConfig", name, getattr(self, name))
 
     def with_mu(self, mu):
@@ -124,7 +127,11 @@ def resolve_simulation(config, traj):
     r = traj.resolved
     diag = part_diagonal(part)
     m_per = metres_per(part.units)
-    dt = config.time_step if config.time_step is not None else config.step_fraction * diag / r.vmax
+    dt_ref = config.time_step if config.time_step is not None else config.step_fraction * diag / r.vmax
+    # SAP creeps a sticking contact by about preload dt^2 / mass per step: a roll slowed below vmax
+    # (TrajectoryConfig.roll_vmax) gets a step as much shorter, so that it creeps no further.
+    slowest = min(traj.config.roll_vmax or (r.vmax,))
+    dt = dt_ref * min(1.0, slowest / r.vmax)
     peak_a = max(max(a["peak_a"] for a in traj.limit_check()["axes"].values()), 1e-3 * r.amax)
     from squeezeroll.models.drake_part import prism_inertia
     m_real = prism_inertia(part, length_unit_m=m_per).mass_kg
@@ -146,7 +153,7 @@ def resolve_simulation(config, traj):
     kd = 2.0 * math.sqrt(kp * jaw_mass)
     c = float(scale.force_from_N(r.damping_N_s)) / s
     return SimulationSetup(
-        config=config, time_step=float(dt), relaxation_time=float(config.relaxation_steps * dt),
+        config=config, time_step=float(dt), relaxation_time=float(config.relaxation_steps * dt_ref),
         mass_scale=float(lam), part=sim_part, gripper=gripper, contact=contact,
         scale=scale, hydroelastic_modulus_Pa=float(modulus), part_mass_kg=float(m_sim), jaw_mass_kg=float(jaw_mass),
         preload=N, position_gain=float(kp), position_damping=float(kd), compliant_damping=float(c),

@@ -47,10 +47,11 @@ class StartResult:
     """The outcome of one start.  Angles rad unless _deg; lengths part units.
 
     slip: (phases, 2) slip per phase at the lower and upper jaw.  op_slip: per plan operation,
-    the judged slip (lower, upper) in total; op_burst: its largest burst (within the window),
-    which is compared with slip_limit.  grip_lost: (phase, kind) of the rolls (and their
-    settling) in which a jaw touched the part nowhere for a sample.  diverged: the solver's
-    message if the run stopped early.
+    the judged slip (lower, upper) in total, compared with op_slip_limit; op_burst: its largest
+    burst (within the window), compared with slip_limit.  grip_lost: (phase, kind) of the rolls
+    (and their settling) in which a jaw touched the part nowhere for a sample; flew: the squeezes
+    in which neither jaw touched it.  op_states: (simulated, planned) state after each
+    operation.  diverged: the solver's message if the run stopped early.
     """
     theta0: float
     predicted_state: int
@@ -62,7 +63,10 @@ class StartResult:
     op_slip: list
     op_burst: list
     slip_limit: float
+    op_slip_limit: float
     grip_lost: list
+    flew: list
+    op_states: list
     in_state: bool
     slipped: bool
     diverged: str | None
@@ -74,6 +78,30 @@ class StartResult:
     def ok(self):
         return self.in_state and not self.slipped and self.diverged is None
 
+    @property
+    def failure(self):
+        """Why the start failed, in words (None when ok): the solver, a lost grip, slip (a burst),
+        creep (an operation's total), a squeeze that threw the part, or the kinematics (the
+        first operation whose simulated state differs from the plan's, with nothing slipping)."""
+        if self.ok:
+            return None
+        if self.diverged:
+            return f"solver: {self.diverged}"
+        if self.grip_lost:
+            return "lost grip in " + ", ".join(f"{kind} (phase {i + 1})" for i, kind in self.grip_lost)
+        for i, (burst, total) in enumerate(zip(self.op_burst, self.op_slip)):
+            if max(burst) > self.slip_limit:
+                return f"slip in operation {i + 1}: a burst of {max(burst):.3g} > {self.slip_limit:.3g}"
+            if max(total) > self.op_slip_limit:
+                return f"creep in operation {i + 1}: {max(total):.3g} in total > {self.op_slip_limit:.3g}"
+        wrong = [(i, s, p) for i, (s, p) in enumerate(self.op_states) if s != p]
+        thrown = ", ".join(f"{kind} (phase {i + 1})" for i, kind in self.flew)
+        if wrong:
+            i, s, p = wrong[0]
+            what = f"operation {i + 1} ends in state {s}, the plan in {p}"
+            return f"kinematics: {what}" + (f"; thrown off both jaws in {thrown}" if thrown else "")
+        return f"off the state by {self.angle_error_deg:.3g} deg"
+
     def to_dict(self):
         return {"theta0": self.theta0, "predicted_state": self.predicted_state,
                 "predicted_theta": self.predicted_theta, "final_theta": self.final_theta,
@@ -81,7 +109,11 @@ class StartResult:
                 "op_slip": [{"lower": float(a), "upper": float(b)} for a, b in self.op_slip],
                 "op_slip_burst": [{"lower": float(a), "upper": float(b)} for a, b in self.op_burst],
                 "slip_per_phase": self.slip.tolist(), "slip_limit": self.slip_limit,
-                "grip_lost": [{"phase": i, "kind": k} for i, k in self.grip_lost], "in_state": self.in_state,
+                "op_slip_limit": self.op_slip_limit,
+                "grip_lost": [{"phase": i, "kind": k} for i, k in self.grip_lost],
+                "flew": [{"phase": i, "kind": k} for i, k in self.flew],
+                "op_states": [{"simulated": a, "planned": b} for a, b in self.op_states],
+                "failure": self.failure, "in_state": self.in_state,
                 "slipped": self.slipped, "diverged": self.diverged, "ok": self.ok, "sim_time_s": self.sim_time_s,
                 "wall_time_s": self.wall_time_s}
 
@@ -181,24 +213,43 @@ def _read_log(rig, k, context, traj):
                   phase=traj.phase_at(t[:nf] - 1e-12))
 
 
+def roll_speeds(traj):
+    """(ops,) the peak speed (part units / s) of each roll's jaw motion; vmax for a squeeze."""
+    speeds = np.full(len(traj.operations), traj.resolved.vmax)
+    for ph in traj.phases:
+        if ph.kind == "roll":
+            speeds[ph.op] = float(ph.upper.profile.peaks()[0])
+    return speeds
+
+
+def phase_operations(traj):
+    """(phases,) the plan operation of each phase; the approach and a held grasp count for the first."""
+    return np.array([0 if ph.op is None else ph.op for ph in traj.phases])
+
+
 def judge(traj, config, theta0, log, diverged, sim_time, wall, predicted_state):
     """StartResult of one run."""
     mech = traj.mech
     diag = part_diagonal(traj.part)
-    window = int(round(config.slip_window_s / max(float(np.median(np.diff(log.times))), 1e-12))) \
-        if len(log.times) > 1 else 1
-    slip, burst, lost = contact_slip(traj.part.hull, log.part_x, log.part_y, log.theta, log.lower_y, log.upper_x,
-                                     log.phase, len(traj.phases), TOUCH_TOL * diag, window)
+    dt = max(float(np.median(np.diff(log.times))), 1e-12) if len(log.times) > 1 else 1.0
+    op_of = phase_operations(traj)
+    window_s = config.slip_window * diag / roll_speeds(traj)[op_of]  # the same travel at every roll speed
+    contact = contact_slip(traj.part.hull, log.part_x, log.part_y, log.theta, log.lower_y, log.upper_x,
+                           log.phase, len(traj.phases), TOUCH_TOL * diag, np.round(window_s / dt))
+    slip, burst, lost = contact.total, contact.burst, contact.lost
     judged = judged_phases(traj)
     gripped = gripped_phases(traj)
     grip_lost = [(ph.index, ph.kind) for ph in traj.phases if gripped[ph.index] and lost[ph.index].any()]
+    flew = [(ph.index, ph.kind) for ph in traj.phases if ph.kind == "squeeze" and contact.free[ph.index] > 0]
     op_slip, op_burst = [], []
     for i in range(len(traj.operations)):
-        sel = np.array([ph.op == i or (i == 0 and ph.op is None) for ph in traj.phases]) & judged
+        sel = (op_of == i) & judged
         op_slip.append(tuple(slip[sel].sum(axis=0)))  # a held grasp's slip counts for the first roll
         op_burst.append(tuple(burst[sel].max(axis=0)) if sel.any() else (0.0, 0.0))
     limit = config.slip_threshold * diag
-    slipped = any(max(pair) > limit for pair in op_burst) or bool(grip_lost)
+    op_limit = config.op_slip_threshold * diag
+    slipped = (any(max(pair) > limit for pair in op_burst) or any(max(pair) > op_limit for pair in op_slip)
+               or bool(grip_lost))
     final = float(log.theta[-1]) if len(log.theta) else float(theta0)
     final_state = int(mech.squeeze(final))
     target = float(mech.theta_S[predicted_state])
@@ -206,9 +257,24 @@ def judge(traj, config, theta0, log, diverged, sim_time, wall, predicted_state):
     in_state = final_state == predicted_state and abs(err) <= config.angle_tolerance_deg and diverged is None
     return StartResult(theta0=float(theta0), predicted_state=int(predicted_state), predicted_theta=target,
                        final_theta=float(final % (2 * math.pi)), final_state=final_state, angle_error_deg=float(err),
-                       slip=slip, op_slip=op_slip, op_burst=op_burst, slip_limit=float(limit), grip_lost=grip_lost,
-                       in_state=bool(in_state),
+                       slip=slip, op_slip=op_slip, op_burst=op_burst, slip_limit=float(limit),
+                       op_slip_limit=float(op_limit), grip_lost=grip_lost, flew=flew,
+                       op_states=_operation_states(traj, log, theta0), in_state=bool(in_state),
                        slipped=bool(slipped), diverged=diverged, sim_time_s=sim_time, wall_time_s=wall, log=log)
+
+
+def _operation_states(traj, log, theta0):
+    """[(simulated, planned)] state after each operation: the simulated orientation at the end of
+    the operation's last phase, squeezed (Mechanics.squeeze), against the plan's replay."""
+    mech = traj.mech
+    planned = replay(mech, traj.operations, np.array([float(theta0)])).state_after[0]
+    out = []
+    for i in range(len(traj.operations)):
+        last = max(ph.index for ph in traj.phases if ph.op == i)
+        at = np.flatnonzero(log.phase == last)
+        sim = int(mech.squeeze(float(log.theta[at[-1]]))) if len(at) else -1
+        out.append((sim, int(planned[i])))
+    return out
 
 
 def predicted_states(traj, thetas):

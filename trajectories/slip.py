@@ -17,7 +17,19 @@ This is independent of Drake's ContactResults slip speeds, whose integral under-
 that chatters between sticking and slipping.  The threshold (SimulationConfig.slip_threshold)
 is justified against the measured creep floor in reports/simulation_agreement.md.
 """
+from typing import NamedTuple
+
 import numpy as np
+
+
+class ContactSlip(NamedTuple):
+    """contact_slip's result, per segment: total, burst (n_segments, 2) part units and lost
+    (n_segments, 2) samples, column 0 the lower jaw; free (n_segments,) samples in which neither
+    jaw touches the part (it flies)."""
+    total: np.ndarray
+    burst: np.ndarray
+    lost: np.ndarray
+    free: np.ndarray
 
 
 def vertex_positions(hull, p_x, p_y, theta):
@@ -29,10 +41,11 @@ def vertex_positions(hull, p_x, p_y, theta):
 
 
 def contact_slip(hull, p_x, p_y, theta, lower_y, upper_x, segment, n_segments, touch_tol, window=1):
-    """Slip per segment and jaw, and contact losses: (total, burst, lost), each (n_segments, 2),
-    column 0 the lower jaw.  total: the slip over the segment; burst: the largest slip within
+    """ContactSlip: slip per segment and jaw, and contact losses (total, burst, lost), each
+    (n_segments, 2), column 0 the lower jaw, and free flight.  total: the slip over the segment; burst: the largest slip within
     ``window`` consecutive steps of it (part units; a segment shorter than the window gets its
-    total); lost: the number of samples in which no vertex touches the jaw.
+    total); lost: the number of samples in which no vertex touches the jaw.  window: steps, one
+    number or (n_segments,) one per segment.
 
     hull: (n, 2) part units, part frame.  p_x, p_y, theta, lower_y, upper_x: (T,) logged part
     pose and jaw positions (part units, rad; the upper jaw's face is at y = 0).  segment: (T,)
@@ -43,19 +56,22 @@ def contact_slip(hull, p_x, p_y, theta, lower_y, upper_x, segment, n_segments, t
     total = np.zeros((n_segments, 2))
     burst = np.zeros((n_segments, 2))
     lost = np.zeros((n_segments, 2), dtype=int)
+    free = np.ones(len(segment), dtype=bool)
     seg = segment[1:]
-    w = max(1, int(window))
+    windows = np.broadcast_to(np.maximum(1, np.asarray(window, dtype=int)), (n_segments,))
     for jaw, (gap, tangential) in enumerate(((y - lower_y[:, None], x), (-y, x - upper_x[:, None]))):
         touch = gap <= touch_tol
         both = touch[1:] & touch[:-1]
         move = np.where(both, np.abs(np.diff(tangential, axis=0)), 0.0).max(axis=1)
         np.add.at(total[:, jaw], seg, move)
         np.add.at(lost[:, jaw], segment, ~touch.any(axis=1))
+        free &= ~touch.any(axis=1)
         for k in np.unique(seg):  # windows inside one segment only
             m = move[seg == k]
+            w = int(windows[k])
             if len(m) <= w:
                 burst[k, jaw] = m.sum()
             else:
                 c = np.concatenate([[0.0], np.cumsum(m)])
                 burst[k, jaw] = (c[w:] - c[:-w]).max()
-    return total, burst, lost
+    return ContactSlip(total, burst, lost, np.bincount(segment[free], minlength=n_segments))
