@@ -43,3 +43,14 @@ def squeeze_spread(mech, min_well_depth, mq):
     left = np.array([run(c, -1) if shallow[c] else 0 for c in range(mq)], dtype=int)
     right = np.array([run(c, +1) if shallow[c] else 0 for c in range(mq)], dtype=int)
     return left, right
+
+
+def shallowest_well(mech, sets, min_well_depth=0.0):
+    """(state, depth part units) of the shallowest well a plan relies on: among the states its
+    sets (lists of state ids) pass through, those not planned as unreliable (shallower than
+    ``min_well_depth``); every state when the sets are empty."""
+    depth = well_depths(mech)
+    used = sorted({s for st in sets for s in st} or set(range(mech.m)))
+    used = [s for s in used if depth[s] >= min_well_depth] or used
+    s = min(used, key=lambda t: depth[t])
+    return int(s), float(depth[s])

@@ -47,7 +47,12 @@ def cmd_certify(args):
     config = CertifyConfig(mu_available=args.mu, margin_required=args.margin, friction=friction_options(args, plan.part),
                            vertex_tolerance=args.vertex_tolerance, jaw_error=args.jaw_error,
                            tolerance_samples=args.samples, breaking_search=args.breaking_part is not None)
-    cert = certify(plan, mech, config, plan_path=args.plan, expected_part=expected)
+    dynamic = None
+    if args.trajectory:
+        from squeezeroll.trajectories.dynamic_need import dynamic_need
+        from squeezeroll.trajectories.traj_file import read_trajectory
+        dynamic = dynamic_need(read_trajectory(args.trajectory, plan, mech))
+    cert = certify(plan, mech, config, plan_path=args.plan, expected_part=expected, dynamic=dynamic)
     data = cert.to_dict()
     if args.output:
         write_json(args.output, data)
@@ -83,6 +88,13 @@ def _print_certificate(args, plan, cert):
             lab = f"state {e.state}" if isinstance(e.state, int) else e.state
             print(f"{k:4d}  {r.operation:9d}  {r.x:9.4g}   {lab:<15s} {fmt(e.mu_required):>17s}  "
                   f"{fmt(e.mu_closed_form):>11s}")
+    if cert.dynamic:
+        d = cert.dynamic
+        for r in d["rolls"]:
+            print(f"  at speed: roll at operation {r['operation']} (peak {fmt(r['peak_speed'], 3)} {u}/s) needs "
+                  f"{fmt(r['mu_physical'])} (the part's own inertia), {fmt(r['mu_simulated'])} (as simulated)")
+        print(f"at the trajectory's speeds the plan needs mu = {fmt(cert.mu_required_dynamic)} "
+              f"(+{100 * (cert.mu_required_dynamic / max(cert.mu_required, 1e-300) - 1):.2f} %; edge landings)")
     print(f"plan needs mu = {fmt(cert.mu_required)}; jaw-error margin {fmt(cert.jaw_error_margin)} {u} "
           f"(resolution {cert.margin_resolution:.3g} {u})")
     w = cert.wells
@@ -262,6 +274,9 @@ def register(sub):
                    help="perturbed parts also sampled for --vertex-tolerance (evidence beside the proof)")
     q.add_argument("--breaking-part", metavar="FILE",
                    help="search for the smallest vertex error that breaks the plan and write that part here")
+    q.add_argument("--trajectory", metavar="TRAJ",
+                   help="the plan's trajectory ('squeezeroll trajectory -o TRAJ'): also judge the friction its rolls "
+                        "need at their speeds (edge landings)")
     q.add_argument("-o", "--output", help="write the certificate JSON here")
     q.add_argument("--json", action="store_true")
     q.set_defaults(func=cmd_certify)

@@ -68,6 +68,7 @@ class TrajectoryConfig:
     settle_s: float = 0.3               # s, hold after every motion for the compliant axis to settle
     guarded_speed_fraction: float = 1.0  # dimensionless, squeeze speed / vmax
     damping_fraction: float = 0.075     # dimensionless, compliant damping force at vmax / preload
+    roll_vmax: tuple | None = None      # part units / s, each roll's speed limit in plan order (<= vmax); None: vmax
 
     def __post_init__(self):
         if not isinstance(self.limits, TrajectoryLimits):
@@ -78,6 +79,15 @@ class TrajectoryConfig:
             check_positive("TrajectoryConfig", name, getattr(self, name), allow_none=True)
         check_positive("TrajectoryConfig", "settle_s", self.settle_s, allow_zero=True)
         check_positive("TrajectoryConfig", "damping_fraction", self.damping_fraction, allow_zero=True)
+        if self.roll_vmax is not None:
+            try:
+                speeds = tuple(float(v) for v in self.roll_vmax)
+            except (TypeError, ValueError):
+                raise SqueezeRollError(f"TrajectoryConfig: 'roll_vmax' must be a list of speeds (part units / s); "
+                                       f"given {self.roll_vmax!r}.") from None
+            for v in speeds:
+                check_positive("TrajectoryConfig", "roll_vmax", v)
+            object.__setattr__(self, "roll_vmax", speeds)
         g = self.guarded_speed_fraction
         if not (isinstance(g, (int, float)) and not isinstance(g, bool) and math.isfinite(g) and 0 < g <= 1):
             raise SqueezeRollError(f"TrajectoryConfig: 'guarded_speed_fraction' must be in (0, 1]; given {g!r}.")
@@ -85,7 +95,8 @@ class TrajectoryConfig:
     def to_dict(self):
         return {"limits": self.limits.to_dict(), "preload_N": self.preload_N, "clearance": self.clearance,
                 "approach_margin": self.approach_margin, "overtravel": self.overtravel, "settle_s": self.settle_s,
-                "guarded_speed_fraction": self.guarded_speed_fraction, "damping_fraction": self.damping_fraction}
+                "guarded_speed_fraction": self.guarded_speed_fraction, "damping_fraction": self.damping_fraction,
+                "roll_vmax": None if self.roll_vmax is None else list(self.roll_vmax)}
 
     @classmethod
     def from_dict(cls, data, *, where="TrajectoryConfig"):

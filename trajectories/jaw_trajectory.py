@@ -218,6 +218,7 @@ def build_trajectory(plan, mech, config=None, *, starts=None):
     theta0 = np.asarray(start_orientations(mech, plan.start) if starts is None else starts, dtype=float)
     before, _ = orientations_before(mech, ops, theta0)
     d_min, d_max = grasp_widths(mech)
+    roll_vmax = _roll_speed_limits(config, ops, r.vmax)
     N = r.preload_N
     phases = []
 
@@ -270,7 +271,7 @@ def build_trajectory(plan, mech, config=None, *, starts=None):
             continue
         x = op.x
         u = plan.part.units
-        move = AxisCommand("position", displacement=-x, profile=profile(-x, r.vmax))
+        move = AxisCommand("position", displacement=-x, profile=profile(-x, roll_vmax[i]))
         add("roll", i, f"roll by x = {x:+.4g} {u} (operation {i + 1}): the upper jaw moves "
             f"{'left' if x > 0 else 'right'}, the lower jaw compliant", compliant_lower, move, move.profile.duration)
         settle(i, f"roll {i + 1}")
@@ -282,6 +283,20 @@ def build_trajectory(plan, mech, config=None, *, starts=None):
     return JawTrajectory(part=plan.part, mech=mech, start=plan.start, starts=theta0, operations=ops,
                          final_states=list(plan.final_states), phases=phases, config=config, resolved=r,
                          y_open=-(d_max + r.clearance), d_min=d_min, d_max=d_max)
+
+
+def _roll_speed_limits(config, ops, vmax):
+    """{operation index: speed limit} of each roll (part units / s): config.roll_vmax in plan order, else vmax."""
+    rolls = [i for i, op in enumerate(ops) if op.kind == "roll"]
+    if config.roll_vmax is None:
+        return {i: vmax for i in rolls}
+    if len(config.roll_vmax) != len(rolls):
+        raise SqueezeRollError(f"TrajectoryConfig: 'roll_vmax' gives {len(config.roll_vmax)} speed(s) for a plan with "
+                               f"{len(rolls)} roll(s).")
+    fast = [v for v in config.roll_vmax if v > vmax * (1 + LIMIT_TOL)]
+    if fast:
+        raise SqueezeRollError(f"TrajectoryConfig: 'roll_vmax' {fast[0]:g} exceeds the speed limit vmax {vmax:g}.")
+    return dict(zip(rolls, config.roll_vmax))
 
 
 def _hold(cmd):

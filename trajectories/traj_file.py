@@ -22,6 +22,7 @@ import numpy as np
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.files import write_atomic
 from squeezeroll.planner.plan_file import tool_version
+from squeezeroll.trajectories.dynamic_need import dynamic_need
 from squeezeroll.trajectories.jaw_trajectory import AXES
 from squeezeroll.trajectories.prediction import predict
 
@@ -138,6 +139,7 @@ def trajectory_to_dict(traj, *, rate_hz, theta0, plan_path=None):
                      "overtravel": r.overtravel, "settle_s": r.settle_s, "guarded_vmax": r.guarded_vmax,
                      "damping_N_s": r.damping_N_s},
         "limit_check": traj.limit_check(),
+        "dynamic_need": dynamic_need(traj).to_dict(),
         "duration_s": traj.duration, "y_open": traj.y_open, "d_min": traj.d_min, "d_max": traj.d_max,
         "commands": "relative: a position move is relative to the axis's command at the phase start, or to its "
                     "measured position after a compliant phase; a guarded move stops where its force limit is reached",
@@ -148,6 +150,39 @@ def trajectory_to_dict(traj, *, rate_hz, theta0, plan_path=None):
         "rate_hz": rate_hz,
         "samples": sample(traj, rate_hz, theta0),
     }
+
+
+def read_trajectory(path, plan, mech):
+    """The JawTrajectory a trajectory file (its JSON) describes for ``plan``: rebuilt from the
+    file's TrajectoryConfig and checked against the file (the same part, operations and phase
+    times), so that nothing in the file is taken on trust.  Errors are SqueezeRollError."""
+    from squeezeroll.models.files import read_json
+    from squeezeroll.trajectories.config import TrajectoryConfig
+    from squeezeroll.trajectories.jaw_trajectory import build_trajectory
+    _, json_path = output_paths(path)
+    data = read_json(json_path, what="trajectory file")
+    where = f"trajectory file {json_path}"
+    if not isinstance(data, dict) or data.get("schema") != SCHEMA_ID:
+        raise SqueezeRollError(f"{where}: not a {SCHEMA_ID} file.")
+    try:
+        hull = np.asarray(data["part"]["hull"], dtype=float)
+        ops = data["operations"]
+        phases = [(float(ph["t0_s"]), float(ph["t1_s"])) for ph in data["phases"]]
+        config = TrajectoryConfig.from_dict(data["config"], where=f"{where}: config")
+    except (KeyError, TypeError, ValueError) as exc:
+        raise SqueezeRollError(f"{where}: missing or malformed field ({exc}).") from None
+    if data["part"].get("units") != plan.part.units or hull.shape != plan.part.hull.shape or \
+            not np.allclose(hull, plan.part.hull, rtol=0.0, atol=1e-12 * max(1.0, float(np.abs(hull).max()))):
+        raise SqueezeRollError(f"{where}: it is for part {data['part'].get('name')!r}, not the plan's "
+                               f"{plan.part.name!r}.")
+    if ops != [op.to_dict() for op in plan.operations]:
+        raise SqueezeRollError(f"{where}: its operations are not the plan's ({plan.paper_notation()}).")
+    traj = build_trajectory(plan, mech, config)
+    rebuilt = [(ph.t0, ph.t1) for ph in traj.phases]
+    if len(rebuilt) != len(phases) or not np.allclose(rebuilt, phases, rtol=1e-9, atol=1e-12):
+        raise SqueezeRollError(f"{where}: its phases do not follow from its config (edited, or written by another "
+                               f"version); write it again with 'squeezeroll trajectory'.")
+    return traj
 
 
 def csv_text(samples, units):

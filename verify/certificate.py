@@ -134,6 +134,10 @@ class Certificate:
     vertices: Tuple[Tuple[float, float], ...] = ()
     #: What verify/checker.py needs to re-derive every claim from the hull (verify/evidence.py).
     evidence: dict = field(default_factory=dict)
+    #: The friction the rolls need at a trajectory's speeds (verify/landing.py; None: no trajectory
+    #: given) and what it was computed from (trajectories/dynamic_need.py).
+    mu_required_dynamic: Optional[float] = None
+    dynamic: Optional[dict] = None
     time_s: float = field(default=0.0, compare=False)
 
     @property
@@ -177,6 +181,8 @@ class Certificate:
             "margin_required": self.margin_required,
             "mu_available": self.mu_available,
             "mu_required": self.mu_required,
+            "mu_required_dynamic": self.mu_required_dynamic,
+            "dynamic": self.dynamic,
             "rolls": [r.to_dict() for r in self.rolls],
             "vertex_tolerance": self.tolerance,
             "vertex_tolerance_guaranteed": (self.tolerance or {}).get("vertex_tolerance_guaranteed"),

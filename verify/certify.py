@@ -30,7 +30,7 @@ import numpy as np
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.files import sha256_file
 from squeezeroll.models.rollsets import ROUNDING_REL, threshold_gaps
-from squeezeroll.models.wells import well_depths
+from squeezeroll.models.wells import shallowest_well, well_depths
 from squeezeroll.models.symmetry import (class_states, hull_symmetry_order, is_one_class, margin_resolution,
                                          mechanical_symmetry_order)
 from squeezeroll.planner.plan_file import tool_version
@@ -209,9 +209,12 @@ def _friction(mech, plan, rep, config, scene):
     return tuple(rolls), mu_required, reasons
 
 
-def certify(plan, mech, config=CertifyConfig(), *, plan_path=None, scene=None, expected_part=None):
+def certify(plan, mech, config=CertifyConfig(), *, plan_path=None, scene=None, expected_part=None, dynamic=None):
     """The Certificate of ``plan`` (planner.plan.Plan) with Mechanics ``mech``.  expected_part: the
-    Part the plan must be for (None: the plan's own part)."""
+    Part the plan must be for (None: the plan's own part).  dynamic: the need of the plan's
+    trajectory at its speeds (trajectories.dynamic_need.DynamicNeed, or anything with
+    ``mu_dynamic`` and ``to_dict()``): friction is then judged against the larger of it and the
+    quasi-static need."""
     from squeezeroll.models.drake_scene import build_scene
 
     t0 = time.perf_counter()
@@ -224,6 +227,15 @@ def certify(plan, mech, config=CertifyConfig(), *, plan_path=None, scene=None, e
 
     scene = scene or build_scene(part=plan.part)
     rolls, mu_required, friction_reasons = _friction(mech, plan, rep, config, scene)
+    mu_dynamic = None
+    if dynamic is not None:
+        if config.friction.loads:
+            raise SqueezeRollError("certify: the landing model of a trajectory holds without gravity or adhesion; "
+                                   "certify a trajectory without them.")
+        mu_dynamic = float(dynamic.mu_dynamic)
+        if config.mu_available is not None and mu_dynamic > config.mu_available:
+            friction_reasons.append(f"at the trajectory's speeds the rolls need mu = {mu_dynamic:.6g} > "
+                                    f"{config.mu_available:g} (edge landings, verify/landing.py)")
     friction = NOT_JUDGED if config.mu_available is None else Verdict.of(friction_reasons)
 
     margin = rep.jaw_error_margin
@@ -249,7 +261,8 @@ def certify(plan, mech, config=CertifyConfig(), *, plan_path=None, scene=None, e
         mechanical_symmetry_order=g, starts=int(len(theta0)), replay_sets=tuple(tuple(s) for s in rep.sets),
         jaw_error_margin=margin, margin_resolution=resolution, margin_required=config.margin_required,
         mu_available=config.mu_available, mu_required=_num(mu_required), rolls=rolls, tolerance=tolerance,
-        wells=wells, config=config.to_dict(), generator={"tool": "squeezeroll", "version": tool_version()},
+        wells=wells, mu_required_dynamic=mu_dynamic, dynamic=None if dynamic is None else dynamic.to_dict(),
+        config=config.to_dict(), generator={"tool": "squeezeroll", "version": tool_version()},
         scene={"length_unit_m": scene.scale.length_unit_m, "force_unit_N": scene.scale.force_unit_N},
         time_s=time.perf_counter() - t0)
 
@@ -306,9 +319,7 @@ def _wells(mech, plan, rep):
     """The shallowest well the plan relies on: among the states its sets pass through, those not
     planned as unreliable (models/wells.py)."""
     depth = well_depths(mech)
-    used = sorted({s for st in rep.sets for s in st} or set(range(mech.m)))
-    used = [s for s in used if depth[s] >= plan.min_well_depth] or used
-    s = min(used, key=lambda t: depth[t])
+    s, _ = shallowest_well(mech, rep.sets, plan.min_well_depth)
     diameter = float(mech.jaw_distance(mech.theta_M).max())
     return {"shallowest_depth": float(depth[s]), "state": int(s), "label": list(mech.state_label[s]),
             "relative_to_diameter": float(depth[s]) / diameter, "min_well_depth": plan.min_well_depth,

@@ -1,0 +1,184 @@
+"""The friction a trajectory's rolls need at their planned speeds (verify/landing.py), and the
+fastest roll speeds that keep that need within an allowance of the quasi-static one.
+
+Two inertias are evaluated, because they differ by many orders of magnitude:
+
+- ``physical``: the part's own mass (its density and thickness) and the default gripper's
+  jaw mass, with a landing time of PHYSICAL_LANDING_TIME_S.  This is what the fabricated
+  gripper meets.  For a micro-part it adds nothing measurable (a 1 um silicon part's landing
+  impulse is about 1e-9 of its grip).
+- ``simulated``: the masses the Drake simulation gives the part and jaws (scaled up until the
+  part's peak inertial force is ``SimulationConfig.inertia_ratio`` x the preload, to keep the
+  solver well conditioned: trajectories/sim_config.py) and the SAP contact relaxation time as
+  the landing time.  This is what ``simulate`` meets, and it is validated against it
+  (reports/simulation_agreement.md).
+
+A DynamicNeed's ``mu_dynamic`` is the larger of the two.  Speeds: part units / s; travel: part
+units along the roll.
+"""
+from dataclasses import dataclass
+
+import numpy as np
+
+from squeezeroll.models.errors import SqueezeRollError
+from squeezeroll.models.units import metres_per
+from squeezeroll.trajectories.jaw_trajectory import build_trajectory, orientations_before
+from squeezeroll.trajectories.sim_config import SimulationConfig, resolve_simulation
+from squeezeroll.verify.landing import LandingInertia, dynamic_roll_friction
+from squeezeroll.verify.roll_friction import roll_friction_closed_form
+
+#: s, the time a real micro-contact takes to deliver a landing's impulse (short is conservative).
+PHYSICAL_LANDING_TIME_S = 1e-6
+#: Samples of a roll profile for its speed as a function of travel.
+PROFILE_SAMPLES = 4001
+#: Bisection steps of the fastest allowed roll speed (relative width 2^-steps).
+SPEED_STEPS = 30
+
+
+@dataclass(frozen=True)
+class RollNeed:
+    """One roll of a trajectory: its operation (1-based), x (part units), peak speed (part units
+    / s), the quasi-static need and the need at speed under each inertia (max over the
+    orientations the plan puts before it), and the orientation (rad) of its worst landing."""
+    operation: int
+    x: float
+    speed: float
+    mu_static: float
+    mu_physical: float
+    mu_simulated: float
+    theta_worst: float | None
+
+    def to_dict(self):
+        return {"operation": self.operation, "x": self.x, "peak_speed": self.speed, "mu_static": self.mu_static,
+                "mu_physical": self.mu_physical, "mu_simulated": self.mu_simulated, "theta_worst": self.theta_worst}
+
+
+@dataclass(frozen=True)
+class DynamicNeed:
+    """The friction a trajectory needs at its speeds.  mu_static: the plan's closed-form need;
+    mu_physical / mu_simulated: at speed with each inertia; mu_dynamic: the larger of them."""
+    mu_static: float
+    mu_physical: float
+    mu_simulated: float
+    rolls: tuple
+    physical: LandingInertia
+    simulated: LandingInertia
+
+    @property
+    def mu_dynamic(self):
+        return max(self.mu_physical, self.mu_simulated)
+
+    def to_dict(self):
+        return {"mu_static": self.mu_static, "mu_dynamic": self.mu_dynamic, "mu_physical": self.mu_physical,
+                "mu_simulated": self.mu_simulated, "rolls": [r.to_dict() for r in self.rolls],
+                "inertia": {"physical": self.physical.to_dict(), "simulated": self.simulated.to_dict()}}
+
+
+def speed_at_travel(profile):
+    """speed(travel): the jaw speed (part units / s) of a rest-to-rest ``profile`` after ``travel``
+    part units of it (the profile's position is monotone)."""
+    tau = np.linspace(0.0, profile.duration, PROFILE_SAMPLES)
+    p, v, _, _ = profile.evaluate(tau)
+    p, v = np.abs(p), np.abs(v)
+    return lambda travel: float(np.interp(travel, p, v))
+
+
+def physical_inertia(traj, landing_time_s=PHYSICAL_LANDING_TIME_S):
+    """LandingInertia of the real part and default jaws (their densities) for ``traj``."""
+    from squeezeroll.models.drake_part import prism_inertia
+    from squeezeroll.models.drake_scene import GripperConfig
+    part = traj.part
+    u = metres_per(part.units)
+    inertia = prism_inertia(part, length_unit_m=u)
+    gripper = GripperConfig()
+    dims = gripper.resolve(part)
+    jaw_kg = gripper.jaw_density_kg_m3 * dims.jaw_length * dims.jaw_thickness * dims.jaw_width * u ** 3
+    return LandingInertia(mass_kg=inertia.mass_kg, com_P=tuple(float(c) for c in inertia.p_PoPcm_P[:2]),
+                          jaw_mass_kg=float(jaw_kg), preload_N=traj.resolved.preload_N, landing_time_s=landing_time_s,
+                          length_unit_m=u)
+
+
+def simulated_inertia(traj, sim_config=None):
+    """LandingInertia of the simulation of ``traj`` (its scaled masses; the SAP relaxation time)."""
+    from squeezeroll.models.drake_part import prism_inertia
+    setup = resolve_simulation(sim_config or SimulationConfig(), traj)
+    u = metres_per(traj.part.units)
+    com = prism_inertia(setup.part, length_unit_m=u).p_PoPcm_P[:2]
+    return LandingInertia(mass_kg=setup.part_mass_kg, com_P=tuple(float(c) for c in com),
+                          jaw_mass_kg=setup.jaw_mass_kg, preload_N=traj.resolved.preload_N,
+                          landing_time_s=setup.relaxation_time, length_unit_m=u)
+
+
+def dynamic_need(traj, sim_config=None):
+    """DynamicNeed of JawTrajectory ``traj`` from every start it covers."""
+    mech = traj.mech
+    phys, sim = physical_inertia(traj), simulated_inertia(traj, sim_config)
+    before, _ = orientations_before(mech, traj.operations, traj.starts)
+    rolls = []
+    for ph in traj.phases:
+        if ph.kind != "roll":
+            continue
+        i, x = ph.op, traj.operations[ph.op].x
+        speed = speed_at_travel(ph.upper.profile)
+        static = mu_p = mu_s = 0.0
+        worst = None
+        for theta in np.unique(before[:, i]):
+            static = max(static, roll_friction_closed_form(mech, float(theta), x)[0])
+            mu_p = max(mu_p, dynamic_roll_friction(mech, float(theta), x, speed, phys)[0])
+            m, landings = dynamic_roll_friction(mech, float(theta), x, speed, sim)
+            if m > mu_s:
+                mu_s = m
+                hard = [lg for lg in landings if lg.mu >= m]
+                worst = hard[0].theta if hard else None
+        rolls.append(RollNeed(operation=i + 1, x=float(x), speed=float(ph.upper.profile.peaks()[0]),
+                              mu_static=float(static), mu_physical=float(mu_p), mu_simulated=float(mu_s),
+                              theta_worst=worst))
+    return DynamicNeed(mu_static=max((r.mu_static for r in rolls), default=0.0),
+                       mu_physical=max((r.mu_physical for r in rolls), default=0.0),
+                       mu_simulated=max((r.mu_simulated for r in rolls), default=0.0), rolls=tuple(rolls),
+                       physical=phys, simulated=sim)
+
+
+@dataclass(frozen=True)
+class SpeedChoice:
+    """What ``fastest_roll_speeds`` chose: the TrajectoryConfig with each roll's speed limit, the
+    trajectory's duration at the full speed limit and with the choice (s), and both needs."""
+    config: object
+    duration_full_s: float
+    duration_s: float
+    need_full: DynamicNeed
+    need: DynamicNeed
+
+    @property
+    def time_cost_s(self):
+        return self.duration_s - self.duration_full_s
+
+
+def fastest_roll_speeds(plan, mech, config, allowance, sim_config=None):
+    """SpeedChoice: the fastest speed limit of each roll (at most ``config``'s vmax) at which its
+    need at speed (the larger inertia) stays within (1 + allowance) x the plan's quasi-static need.
+    The need at speed grows with the speed, so each roll's limit is found by bisection."""
+    from dataclasses import replace
+    full = build_trajectory(plan, mech, replace(config, roll_vmax=None))
+    need_full = dynamic_need(full, sim_config)
+    cap = (1.0 + allowance) * need_full.mu_static
+    vmax = full.resolved.vmax
+    speeds = []
+    for k, roll in enumerate(need_full.rolls):
+        if max(roll.mu_physical, roll.mu_simulated) <= cap:
+            speeds.append(vmax)
+            continue
+        lo, hi = 0.0, vmax
+        for _ in range(SPEED_STEPS):
+            mid = 0.5 * (lo + hi)
+            trial = [vmax] * len(need_full.rolls)
+            trial[k] = mid
+            r = dynamic_need(build_trajectory(plan, mech, replace(config, roll_vmax=tuple(trial))), sim_config).rolls[k]
+            lo, hi = (mid, hi) if max(r.mu_physical, r.mu_simulated) <= cap else (lo, mid)
+        if lo == 0.0:
+            raise SqueezeRollError(f"dynamic allowance {allowance:g}: roll {roll.operation} exceeds it at every speed.")
+        speeds.append(lo)
+    chosen = replace(config, roll_vmax=tuple(speeds))
+    traj = build_trajectory(plan, mech, chosen)
+    return SpeedChoice(config=chosen, duration_full_s=full.duration, duration_s=traj.duration, need_full=need_full,
+                       need=dynamic_need(traj, sim_config))
