@@ -16,7 +16,8 @@ from squeezeroll.models.units import metres_per
 from squeezeroll.planner.plan import make_plan
 from squeezeroll.planner.replay import replay
 from squeezeroll.trajectories.jaw_trajectory import build_trajectory
-from squeezeroll.trajectories.run_plan import choose_starts, plan_friction_need, simulate_plan
+from squeezeroll.trajectories.dynamic_need import dynamic_need
+from squeezeroll.trajectories.run_plan import choose_starts, simulate_plan
 from squeezeroll.trajectories.sim_config import SimulationConfig, resolve_simulation
 from squeezeroll.trajectories.simulation import simulate_starts
 from shapes import TRAPEZOID
@@ -57,7 +58,7 @@ def test_two_starts_end_in_their_planned_states_without_slipping(trapezoid):
     plan = plans["edges"]
     traj = build_trajectory(plan, mech)
     thetas = traj.starts[[0, 5]]  # a state (theta = 0) and an unstable edge orientation (3.2835 rad)
-    need = plan_friction_need(plan, mech, thetas)
+    need = dynamic_need(traj).mu_simulated
     rep = simulate_starts(traj, SimulationConfig(mu=1.25 * need), thetas, workers=1, keep_logs=True)
     want = replay(mech, plan.operations, thetas).state_after[:, -1]
     for r, state in zip(rep.results, want):
@@ -119,11 +120,13 @@ def test_config_validates(trapezoid):
         SimulationConfig(inertia_ratio=0.0)
 
 
-def test_default_friction_is_a_margin_over_the_closed_form_need(trapezoid):
-    # The edges plan's roll needs 1.8 (= cot of the contact line from state 0); simulate_plan adds 25 %.
+def test_default_friction_is_a_margin_over_the_need_at_speed(trapezoid):
+    # The edges plan's roll needs 1.8 (= cot of the contact line from state 0) and lands no edge on the
+    # upper jaw, so nothing more at speed; simulate_plan adds 25 %.
     part, mech, plans = trapezoid
     sim = simulate_plan(plans["edges"], mech, starts="1", workers=1)
-    assert sim.need == pytest.approx(1.8, rel=1e-9) and sim.mu == pytest.approx(1.25 * 1.8)
+    assert sim.need.mu_static == pytest.approx(1.8, rel=1e-9) and sim.need.mu_simulated == sim.need.mu_static
+    assert sim.mu == pytest.approx(1.25 * 1.8)
     assert sim.ok and sim.to_dict()["per_start"][0]["ok"]
 
 

@@ -22,6 +22,19 @@ def limit_arguments(q):
                    help="scurve: time-optimal under the limits (default); minjerk: minimum-jerk quintic")
     q.add_argument("--preload", type=positive_float("--preload"), default=1.0, metavar="F_uN",
                    help="grip force: the compliant jaw's preload and the squeeze's stop force, uN (default 1)")
+    q.add_argument("--dynamic-allowance", type=length_at_least_zero("--dynamic-allowance"), metavar="F",
+                   help="slow each roll to the fastest speed at which its need at speed (edge landings) stays within "
+                        "(1 + F) x the plan's quasi-static need, e.g. 0.02")
+
+
+def planned_config(args, plan, mech):
+    """(TrajectoryConfig, SpeedChoice or None): the limit options, with --dynamic-allowance applied."""
+    config = trajectory_config(args)
+    if args.dynamic_allowance is None:
+        return config, None
+    from squeezeroll.trajectories.dynamic_need import fastest_roll_speeds
+    choice = fastest_roll_speeds(plan, mech, config, args.dynamic_allowance)
+    return choice.config, choice
 
 
 def cmd_trajectory(args):
@@ -30,12 +43,7 @@ def cmd_trajectory(args):
     from squeezeroll.trajectories.traj_file import write_trajectory
 
     plan, mech = read_plan(args.plan)
-    config = trajectory_config(args)
-    choice = None
-    if args.dynamic_allowance is not None:
-        from squeezeroll.trajectories.dynamic_need import fastest_roll_speeds
-        choice = fastest_roll_speeds(plan, mech, config, args.dynamic_allowance)
-        config = choice.config
+    config, choice = planned_config(args, plan, mech)
     traj = build_trajectory(plan, mech, config)
     theta0 = float(traj.starts[0]) if args.theta0 is None else args.theta0
     if not math.isfinite(theta0):
@@ -84,7 +92,7 @@ def cmd_simulate(args):
     if args.gang is not None and args.starts != "all":
         raise SqueezeRollError("--gang and --starts exclude each other; give one.")
     sim = simulate_plan(plan, mech, mu=args.mu, starts=args.starts, gang=args.gang,
-                        trajectory_config=trajectory_config(args),
+                        trajectory_config=planned_config(args, plan, mech)[0],
                         sim_config=SimulationConfig(contact_model=args.contact_model), meshcat_html=args.meshcat_html,
                         workers=args.workers)
     if args.json:
@@ -96,6 +104,12 @@ def cmd_simulate(args):
     what = f"a gang of {len(rep.results)} grippers driven together" if rep.gang else f"{len(rep.results)} starts"
     print(f"plan {args.plan}: {plan.paper_notation()} (start {plan.start}); {what}; "
           f"mu = {sim.mu:.4g} ({sim.mu_source})")
+    for note in sim.unresolved:
+        print(f"note: {note}; a wrong final state there is beyond what the simulation decides")
+    n = sim.need
+    if n.mu_static > 0:
+        print(f"friction need: {fmt(n.mu_static)} quasi-static; at the trajectory's speeds {fmt(n.mu_simulated)} with "
+              f"the simulation's inertia, {fmt(n.mu_physical)} with the part's own (edge landings)")
     print(f"Drake: {setup.contact.contact_model} contact, SAP, dt = {setup.time_step * 1e3:.3g} ms, "
           f"trajectory {sim.trajectory.duration:.2f} s, mass x {setup.mass_scale:.3g} (quasi-static)")
     print(f"{'#':>3} {'theta0 deg':>10} {'plan':>5} {'sim':>4} {'final deg':>10} {'error deg':>10}  "
@@ -130,9 +144,6 @@ def register(sub):
     limit_arguments(q)
     q.add_argument("--rate", type=positive_float("--rate"), default=100.0, metavar="HZ",
                    help="sample rate of the files, Hz (default 100)")
-    q.add_argument("--dynamic-allowance", type=length_at_least_zero("--dynamic-allowance"), metavar="F",
-                   help="slow each roll to the fastest speed at which its need at speed (edge landings) stays within "
-                        "(1 + F) x the plan's quasi-static need, e.g. 0.02")
     q.add_argument("--theta0", type=float, help="start orientation (rad) of the planned columns (default: the "
                                                    "first start of the plan's convention)")
     q.add_argument("-o", "--output", required=True, metavar="TRAJ", help="writes TRAJ.csv and TRAJ.json")

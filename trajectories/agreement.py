@@ -1,15 +1,17 @@
 """Physical agreement: the least friction at which a simulated roll does not slip, against the
-contact-wrench bound of verify/contact_wrench.py.
+contact-wrench bound of verify/contact_wrench.py and the need at speed of verify/landing.py.
 
 One roll = the trajectory of a one-roll plan from orientation theta0 (start ``edges``: the part
 is gripped in theta0 with the upper jaw holding, then rolled by x), simulated up to the end of
 the roll's settling (its squeeze needs no friction).  The simulated threshold is found by
-bisection on mu (static = dynamic) inside [lo, hi] x the bound: at each mu the roll either
-slips (StartResult.slipped: slip above the threshold or a lost grip) or not.  Rolls run in
-parallel over worker processes, each bisection in sequence.
+bisection on mu (static = dynamic) inside [lo x the bound, hi x the need at speed]: at each mu
+the roll either slips (StartResult.slipped: slip above the threshold or a lost grip) or not.
+Rolls run in parallel over worker processes, each bisection in sequence.
 """
 import math
 from dataclasses import dataclass
+
+import numpy as np
 
 from squeezeroll.planner.operations import Roll
 from squeezeroll.planner.plan import Plan
@@ -21,13 +23,15 @@ from squeezeroll.trajectories.sim_config import SimulationConfig
 @dataclass
 class AgreementRow:
     """One roll: part name, theta0 (rad), x (part units), the bound (contact_wrench.roll_friction),
-    the simulated threshold mu_sim (the bisection's upper end, which did not slip) and its
-    bracket, the slip at the bound's lo and hi factors, and the number of simulations."""
+    the need at the roll's speed as simulated (landing.py), the simulated threshold mu_sim (the
+    bisection's upper end, which did not slip) and its bracket, the slip at the bracket's ends,
+    and the number of simulations."""
     part: str
     theta0: float
     x: float
     bound: float
     closed_form: float
+    dynamic: float
     mu_sim: float
     mu_sim_lo: float
     slips_below: bool
@@ -38,12 +42,19 @@ class AgreementRow:
 
     @property
     def relative_error(self):
+        """Simulated threshold / the quasi-static bound - 1."""
         return self.mu_sim / self.bound - 1.0
+
+    @property
+    def dynamic_error(self):
+        """Simulated threshold / the need at speed - 1."""
+        return self.mu_sim / self.dynamic - 1.0
 
     def to_dict(self):
         return {"part": self.part, "theta0": self.theta0, "x": self.x, "bound": self.bound,
-                "closed_form": self.closed_form, "mu_sim": self.mu_sim, "mu_sim_lo": self.mu_sim_lo,
-                "relative_error": self.relative_error, "slips_below": self.slips_below,
+                "closed_form": self.closed_form, "dynamic": self.dynamic, "mu_sim": self.mu_sim,
+                "mu_sim_lo": self.mu_sim_lo, "relative_error": self.relative_error,
+                "dynamic_error": self.dynamic_error, "slips_below": self.slips_below,
                 "holds_above": self.holds_above, "slip_at_lo": self.slip_at_lo, "slip_at_hi": self.slip_at_hi,
                 "n_sims": self.n_sims}
 
@@ -59,6 +70,93 @@ def state_rolls(part, mech=None):
         th = float(mech.theta_S[s % mech.m])
         t = mech.thresholds(th, 0, 2 * mech.X_rev) if sign > 0 else -mech.thresholds(th, -2 * mech.X_rev, 0)[::-1]
         out.append((part, th, float(sign * 0.5 * (t[0] + t[1]))))
+    return out
+
+
+#: The seed of the random parts the agreement is measured on, and the largest plan need kept.
+AGREEMENT_SEED = 2002
+AGREEMENT_MAX_NEED = 2.0
+#: Wells shallower than this fraction of the diagonal are below what the simulated contact resolves
+#: (its compliance and the position loop's error: reports/simulation_agreement.md).
+WELL_RESOLUTION = 1e-3
+
+
+def agreement_plans(count, *, start="edges", seed=AGREEMENT_SEED, max_need=AGREEMENT_MAX_NEED,
+                    well_resolution=WELL_RESOLUTION):
+    """``count`` (part, mech, plan, note) of random n-gons by the paper's generator, n = 3..12 in
+    turn, indices 0, 1, ... of ``seed``, each with its shortest plan for ``start``, keeping those
+    whose plan needs friction in (0, max_need].  A plan that relies on a well shallower than
+    ``well_resolution`` x diag, or keeps less jaw-error margin than the creep the judge lets pass
+    (SimulationConfig.op_slip_threshold x diag), is made again with that min_well_depth and
+    min_margin (note says so): the simulation cannot decide it (resolution_notes).  A part
+    without such a plan is passed over."""
+    from squeezeroll.models.errors import SqueezeRollError
+    from squeezeroll.models.mechanics import Mechanics
+    from squeezeroll.models.part import make_part, part_diagonal
+    from squeezeroll.models.random_part import random_polygon
+    from squeezeroll.planner.plan import make_plan
+    from squeezeroll.trajectories.dynamic_need import dynamic_need
+    out, index = [], {n: 0 for n in range(3, 13)}
+    while len(out) < count:
+        for n in range(3, 13):
+            while len(out) < count:
+                i = index[n]
+                index[n] += 1
+                part = make_part(random_polygon(n, seed, i), units="um", name=f"{n}-gon #{i}")
+                mech = Mechanics(part.hull)
+                plan = make_plan(part, start=start, mech=mech)
+                note = ""
+                if resolution_notes(plan, mech):
+                    diag = part_diagonal(part)
+                    try:
+                        plan = make_plan(part, start=start, mech=mech, min_well_depth=well_resolution * diag,
+                                         min_margin=SimulationConfig().op_slip_threshold * diag)
+                    except SqueezeRollError:
+                        continue
+                    if not plan.reaches_one_class or resolution_notes(plan, mech):
+                        continue
+                    note = "replanned: resolution"
+                if 0.0 < dynamic_need(build_trajectory(plan, mech)).mu_static <= max_need:
+                    out.append((part, mech, plan, note))
+                    break
+    return out
+
+
+def resolution_notes(plan, mech, config=None, well_resolution=WELL_RESOLUTION):
+    """What of ``plan`` the simulation cannot resolve, in words ([] when nothing): a jaw-error
+    margin below the creep the judge passes as no slip (config.op_slip_threshold x diag: a roll
+    that creeps that far may cross a threshold the plan keeps nearer), or a well it relies on
+    shallower than ``well_resolution`` x diag (the contacts' compliance and the position loop's
+    error are of that order)."""
+    from squeezeroll.models.part import part_diagonal
+    from squeezeroll.models.wells import shallowest_well
+    config = config or SimulationConfig()
+    diag = part_diagonal(plan.part)
+    u = plan.part.units
+    notes = []
+    margin = plan.jaw_error_margin
+    creep = config.op_slip_threshold * diag
+    if margin is not None and plan.rolls and margin < creep:
+        notes.append(f"the plan keeps {margin:.3g} {u} from a threshold, less than the creep the simulation "
+                     f"passes as no slip ({creep:.3g} {u}): a roll may cross it")
+    state, depth = shallowest_well(mech, plan.sets, plan.min_well_depth)
+    if depth < well_resolution * diag:
+        notes.append(f"state {state}'s well is {depth:.3g} {u} deep, below what the simulated contact resolves "
+                     f"({well_resolution * diag:.3g} {u}): a squeeze may leave it")
+    return notes
+
+
+def plan_rolls(part, mech, plan):
+    """[(part, theta0 rad, x part units)]: every roll of ``plan`` from every distinct orientation
+    its replay puts before it (the states of its sets; for start ``edges`` the first roll's
+    edge orientations)."""
+    from squeezeroll.planner.replay import start_orientations
+    from squeezeroll.trajectories.jaw_trajectory import orientations_before
+    before, _ = orientations_before(mech, plan.operations, start_orientations(mech, plan.start))
+    out = []
+    for i, op in enumerate(plan.operations):
+        if op.kind == "roll":
+            out += [(part, float(th), float(op.x)) for th in np.unique(np.round(before[:, i], 12))]
     return out
 
 
@@ -88,12 +186,13 @@ def roll_slip(traj, mu, config):
     return (res.slipped or res.diverged is not None), float(worst)
 
 
-def simulated_threshold(traj, bound, config=None, *, lo=0.8, hi=1.25, iterations=7):
+def simulated_threshold(traj, bound, config=None, *, lo=0.8, hi=1.25, iterations=7, dynamic=None):
     """Bisection for the least mu (static = dynamic) at which the roll ``traj`` does not slip,
-    inside [lo, hi] x ``bound``.  Returns a dict with mu_sim (no slip), mu_sim_lo (slip), the
-    slips at the two ends (fractions of the diagonal) and the number of simulations."""
+    inside [lo x ``bound``, hi x ``dynamic``] (``dynamic``, the need at speed, defaults to the
+    bound).  Returns a dict with mu_sim (no slip), mu_sim_lo (slip), the slips at the two ends
+    (fractions of the diagonal) and the number of simulations."""
     config = config or SimulationConfig()
-    a, b = lo * bound, hi * bound
+    a, b = lo * bound, hi * (bound if dynamic is None else max(bound, dynamic))
     slipped_a, slip_a = roll_slip(traj, a, config)
     slipped_b, slip_b = roll_slip(traj, b, config)
     n = 2
@@ -117,14 +216,16 @@ def _agreement_job(args):
     part, theta0, x, config, traj_config, kw = args
     from squeezeroll.models.drake_scene import build_scene
     from squeezeroll.models.mechanics import Mechanics
+    from squeezeroll.trajectories.dynamic_need import dynamic_need
     from squeezeroll.verify.roll_friction import roll_friction, roll_friction_closed_form
     mech = Mechanics(part.hull)
     bound = roll_friction(mech, build_scene(part=part, time_step=0.0), theta0, x).mu
     closed = roll_friction_closed_form(mech, theta0, x)[0]
     traj = single_roll_trajectory(part, mech, theta0, x, traj_config)
-    r = simulated_threshold(traj, bound, config, **kw)
+    dynamic = dynamic_need(traj, config).mu_simulated
+    r = simulated_threshold(traj, bound, config, dynamic=dynamic, **kw)
     return AgreementRow(part=part.name, theta0=float(theta0), x=float(x), bound=float(bound),
-                        closed_form=float(closed), **r)
+                        closed_form=float(closed), dynamic=float(dynamic), **r)
 
 
 def agreement_table(rolls, config=None, traj_config=None, *, workers=None, **kw):

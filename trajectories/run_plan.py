@@ -1,9 +1,10 @@
 """Simulate a plan: its trajectory from the starts of its start convention, or a gang.
 
 This is what ``squeezeroll simulate`` and ``report --simulate`` call.  The friction
-coefficient defaults to ``DEFAULT_MU_MARGIN`` x the plan's closed-form need (the largest
-``max |cot beta|`` of its rolls from the orientations the replay puts before them), so that a
-plan is simulated with the friction it was certified for, plus a margin; pass ``mu`` to
+coefficient defaults to ``DEFAULT_MU_MARGIN`` x the need of the trajectory at its speeds
+(dynamic_need.py: the closed-form quasi-static need of every roll from the orientations the
+replay puts before it, raised by the edge landings as simulated), so that a plan is simulated
+with the friction ``certify --trajectory`` certifies it for, plus a margin; pass ``mu`` to
 simulate a given gripper.
 """
 import math
@@ -13,7 +14,7 @@ import numpy as np
 
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.trajectories.config import TrajectoryConfig
-from squeezeroll.trajectories.jaw_trajectory import build_trajectory, orientations_before
+from squeezeroll.trajectories.jaw_trajectory import build_trajectory
 from squeezeroll.trajectories.sim_config import SimulationConfig
 
 #: Default friction = this x the plan's closed-form need.
@@ -22,19 +23,6 @@ DEFAULT_MU_MARGIN = 1.25
 MU_NO_ROLL = 0.5
 #: Seed of the random start orientations (start ``any``) and of a gang's.
 START_SEED = 0
-
-
-def plan_friction_need(plan, mech, starts):
-    """The plan's closed-form friction need from ``starts`` (rad): max over rolls and over the
-    orientations before them of max |cot beta| (verify.roll_friction.roll_friction_closed_form)."""
-    from squeezeroll.verify.roll_friction import roll_friction_closed_form
-    before, _ = orientations_before(mech, plan.operations, np.asarray(starts, dtype=float))
-    need = 0.0
-    for i, op in enumerate(plan.operations):
-        if op.kind == "roll":
-            for th in np.unique(before[:, i]):
-                need = max(need, roll_friction_closed_form(mech, float(th), op.x)[0])
-    return need
 
 
 def choose_starts(plan, mech, starts="all", *, seed=START_SEED):
@@ -72,13 +60,14 @@ def gang_starts(plan, mech, n, *, seed=START_SEED):
 @dataclass
 class PlanSimulation:
     """What ``simulate_plan`` returns: the trajectory, the report (simulation.SimulationReport),
-    mu and how it was chosen, the need, and the HTML page written (or None)."""
+    mu and how it was chosen, the need (dynamic_need.DynamicNeed), and the HTML page written (or None)."""
     trajectory: object
     report: object
     mu: float
     mu_source: str
-    need: float
+    need: object
     html: str | None = None
+    unresolved: tuple = ()
 
     @property
     def ok(self):
@@ -94,8 +83,8 @@ class PlanSimulation:
 
     def to_dict(self):
         rep = self.report
-        return {"ok": self.ok, "mu": self.mu, "mu_source": self.mu_source, "need_closed_form": self.need,
-                "gang": rep.gang, "starts": len(rep.results), "workers": rep.workers,
+        return {"ok": self.ok, "mu": self.mu, "mu_source": self.mu_source, "need": self.need.to_dict(),
+                "unresolved": list(self.unresolved), "gang": rep.gang, "starts": len(rep.results), "workers": rep.workers,
                 "wall_time_s": rep.wall_time_s, "sim_time_s": rep.sim_time_s,
                 "real_time_factor": rep.real_time_factor, "duration_s": self.trajectory.duration,
                 "setup": rep.setup.to_dict(), "html": self.html, "per_start": self.per_start(),
@@ -111,13 +100,14 @@ def simulate_plan(plan, mech, *, mu=None, starts="all", gang=None, trajectory_co
     meshcat_html: write the recorded page there.
     """
     from squeezeroll.trajectories.simulation import simulate_gang, simulate_starts
+    from squeezeroll.trajectories.dynamic_need import dynamic_need
     traj = build_trajectory(plan, mech, trajectory_config or TrajectoryConfig())
     thetas = gang_starts(plan, mech, gang) if gang is not None else choose_starts(plan, mech, starts)
-    need = plan_friction_need(plan, mech, thetas)
+    need = dynamic_need(traj, sim_config)
     if mu is None:
-        mu = DEFAULT_MU_MARGIN * need if need > 0 else MU_NO_ROLL
-        source = (f"{DEFAULT_MU_MARGIN:g} x the plan's closed-form need {need:.4g}" if need > 0 else
-                  "the plan has no roll; squeezes need no friction")
+        mu = DEFAULT_MU_MARGIN * need.mu_simulated if need.mu_simulated > 0 else MU_NO_ROLL
+        source = (f"{DEFAULT_MU_MARGIN:g} x the trajectory's need {need.mu_simulated:.4g} (quasi-static "
+                  f"{need.mu_static:.4g})" if need.mu_static > 0 else "the plan has no roll; squeezes need no friction")
     else:
         if not (isinstance(mu, (int, float)) and math.isfinite(mu) and mu > 0):
             raise SqueezeRollError(f"--mu must be a positive number; given {mu!r}.")
@@ -128,7 +118,9 @@ def simulate_plan(plan, mech, *, mu=None, starts="all", gang=None, trajectory_co
         report = simulate_gang(traj, config, thetas, keep_logs=keep)
     else:
         report = simulate_starts(traj, config, thetas, workers=workers, keep_logs=keep)
-    out = PlanSimulation(trajectory=traj, report=report, mu=float(mu), mu_source=source, need=float(need))
+    from squeezeroll.trajectories.agreement import resolution_notes
+    out = PlanSimulation(trajectory=traj, report=report, mu=float(mu), mu_source=source, need=need,
+                         unresolved=tuple(resolution_notes(plan, mech, config)))
     if keep:
         from squeezeroll.trajectories.recording import record_html
         runs = [(f"{'gripper' if gang else 'start'} {k + 1}: theta0 = {math.degrees(r.theta0):.1f} deg",

@@ -1,16 +1,24 @@
-"""Benchmark: the least friction at which a simulated roll does not slip, against the bound of
-verify/roll_friction.py (the contact-wrench program), for rolls on several parts.
+"""Benchmark: the least friction at which a simulated roll does not slip, against the quasi-static
+bound of verify/roll_friction.py and the need at speed of verify/landing.py.
 
-For each roll the bisection (trajectories/agreement.py) brackets the simulated threshold inside
-[0.8, 1.25] x the bound to 0.4 %; the roll must slip at 0.8 x and hold at 1.25 x.  The creep
-floor is the judged slip of the roll at 1.25 x the bound (it sticks: what remains is SAP's
-regularised friction creeping); the slip below is the slip at 0.8 x.  Writes the table to
-reports/simulation_agreement.md (``--write``) and prints it.
+1. ``--parts N`` (default 40) random parts by the paper's generator (n = 3..12,
+   trajectories/agreement.agreement_plans), every roll of each one's shortest start-``any``
+   plan from every state it starts from (agreement.plan_rolls).  For each roll the bisection
+   (agreement.simulated_threshold) brackets the simulated threshold inside [0.9 x the bound,
+   1.15 x the need at speed] to 0.4 %.  Agreement: the threshold is never more than 5 % below
+   the bound, and at most 3 % above the need at speed.
+2. The speed study: three rolls on each of five bundled parts at ``--speeds`` (diagonals / s),
+   the simulated threshold beside the bound and the landing model.
+3. ``--hydroelastic``: the five parts' rolls with compliant hydroelastic contact.
 
-    /work/venv/bin/python tools/bench/sim_agreement.py [--speeds 1 0.25 0.1] [--hydroelastic] [--write]
+Rows are kept in ``--resume FILE`` (JSON lines) as they finish, so an interrupted run goes on
+where it stopped.  ``--write`` writes reports/simulation_agreement.md (its section "Plans",
+written by tools/bench/sim_plans.py, is kept).
+
+    python tools/bench/sim_agreement.py [--parts 40] [--speeds 1 0.25 0.1] [--hydroelastic] [--write]
 """
 import argparse
-import math
+import json
 import platform
 import time
 from datetime import date
@@ -19,18 +27,20 @@ from pathlib import Path
 
 import numpy as np
 
-from squeezeroll.models.part import load_part, make_part
+from squeezeroll.models.part import load_part, make_part, part_diagonal
 from squeezeroll.models.random_part import random_polygon
-from squeezeroll.models.part import part_diagonal
-from squeezeroll.trajectories.agreement import agreement_table, state_rolls
+from squeezeroll.trajectories.agreement import AgreementRow, agreement_plans, agreement_table, plan_rolls, state_rolls
 from squeezeroll.trajectories.config import TrajectoryConfig, TrajectoryLimits
 from squeezeroll.trajectories.sim_config import SimulationConfig
 
 REPORT = Path(__file__).resolve().parents[2] / "reports" / "simulation_agreement.md"
 PARTS = Path(str(resources.files("squeezeroll.models").joinpath("parts")))
-TOLERANCE = 0.05
+#: The threshold may lie this far below the bound, and this far above the need at speed.
+BELOW, ABOVE = 0.05, 0.03
 #: The trajectories' default speed limit, part diagonals per second (config.DEFAULT_VMAX_PER_DIAG).
 DEFAULT_VMAX_DIAG = 0.25
+#: Where tools/bench/sim_plans.py writes its section of the report.
+PLANS_MARK = "## Plans"
 
 
 def bench_parts():
@@ -39,119 +49,188 @@ def bench_parts():
             make_part(random_polygon(12, 0, 0), units="um", name="12-gon (seed 0, #0)")]
 
 
-def run(models, *, vmax_diag, time_step, workers=None):
-    """{model: (rows, wall s)}: the agreement of every bench roll, rolled at ``vmax_diag``
-    diagonals per second with the step ``time_step`` (s)."""
-    rolls = [r for p in bench_parts() for r in state_rolls(p)]
-    tables = {}
-    for model in models:
-        t0 = time.perf_counter()
-        rows = []
-        for part in {id(p): p for p, _, _ in rolls}.values():
-            limits = TrajectoryLimits(vmax=vmax_diag * part_diagonal(part))
-            rows += agreement_table([r for r in rolls if r[0] is part],
-                                    SimulationConfig(contact_model=model, time_step=time_step),
-                                    TrajectoryConfig(limits=limits), workers=workers)
-        tables[model] = (rows, time.perf_counter() - t0)
-    return tables
+def _key(part, theta0, x, tag):
+    return f"{tag}|{part.name}|{theta0:.12g}|{x:.12g}"
 
 
-def table(rows):
-    lines = ["| part | theta0 [rad] | x | bound | simulated | error | creep at 1.25x | slip at 0.8x |",
-             "|---|---|---|---|---|---|---|---|"]
+def rows_for(rolls, tag, *, config=None, traj_configs=None, resume=None, workers=None, **kw):
+    """AgreementRow of every (part, theta0, x) in ``rolls``; ``traj_configs``: {part name:
+    TrajectoryConfig}.  Rows already in the ``resume`` file (JSON lines) are read back; new ones
+    are appended as each part finishes."""
+    done = {}
+    if resume is not None and Path(resume).exists():
+        for line in Path(resume).read_text().splitlines():
+            d = json.loads(line)
+            done[d.pop("key")] = AgreementRow(**d)
+    out = []
+    by_part = {}
+    for r in rolls:
+        by_part.setdefault(r[0].name, []).append(r)
+    for name, group in by_part.items():
+        todo = [r for r in group if _key(*r, tag) not in done]
+        if todo:
+            tc = (traj_configs or {}).get(name)
+            new = agreement_table(todo, config, tc, workers=workers, **kw)
+            for r, row in zip(todo, new):
+                done[_key(*r, tag)] = row
+                if resume is not None:
+                    with open(resume, "a") as f:
+                        f.write(json.dumps({"key": _key(*r, tag), **_fields(row)}) + "\n")
+        out += [done[_key(*r, tag)] for r in group]
+    return out
+
+
+def _fields(row):
+    return {k: getattr(row, k) for k in AgreementRow.__dataclass_fields__}
+
+
+def bracketed(r):
+    return r.slips_below and r.holds_above
+
+
+def agrees(r):
+    return bracketed(r) and r.relative_error >= -BELOW and r.dynamic_error <= ABOVE
+
+
+def table(rows, *, dynamic=True):
+    head = "| part | theta0 [rad] | x | bound | at speed | simulated | vs bound | vs at speed | creep | slip below |"
+    lines = [head, "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
-        sim = "no bracket" if not (r.slips_below and r.holds_above) else f"{r.mu_sim:.4f}"
-        err = f"{100 * r.relative_error:+.2f} %" if math.isfinite(r.relative_error) else "-"
-        lines.append(f"| {r.part} | {r.theta0:.4f} | {r.x:+.4g} | {r.bound:.4f} | {sim} | {err} | "
-                     f"{r.slip_at_hi:.1e} | {r.slip_at_lo:.1e} |")
+        sim = f"{r.mu_sim:.4f}" if bracketed(r) else "no bracket"
+        e1 = f"{100 * r.relative_error:+.2f} %" if bracketed(r) else "-"
+        e2 = f"{100 * r.dynamic_error:+.2f} %" if bracketed(r) else "-"
+        lines.append(f"| {r.part} | {r.theta0:.4f} | {r.x:+.4g} | {r.bound:.4f} | {r.dynamic:.4f} | {sim} | {e1} | "
+                     f"{e2} | {r.slip_at_hi:.1e} | {r.slip_at_lo:.1e} |")
     return lines
 
 
 def summary(rows):
-    ok = [r for r in rows if r.slips_below and r.holds_above]
-    errs = np.array([r.relative_error for r in ok])
-    good = len(ok) == len(rows) and bool(np.all(np.abs(errs) <= TOLERANCE))
-    within = int(np.sum(np.abs(errs) <= TOLERANCE))
-    unbracketed = f", {len(rows) - len(ok)} not bracketed in [0.8, 1.25] x" if len(ok) < len(rows) else ""
-    return (f"{within} of {len(rows)} rolls within {100 * TOLERANCE:.0f} % (largest |error| "
-            f"{100 * np.max(np.abs(errs)):.2f} %, mean {100 * np.mean(errs):+.2f} % of the bracketed{unbracketed}); "
-            f"every roll slips at 0.8 x: "
-            f"{all(r.slips_below for r in rows)}.  Creep floor (slip burst at 1.25 x) at most "
-            f"{max(r.slip_at_hi for r in rows):.1e}, sliding at 0.8 x at least {min(r.slip_at_lo for r in rows):.1e} "
-            f"of the diagonal."), good
+    ok = [r for r in rows if bracketed(r)]
+    e1 = np.array([r.relative_error for r in ok]) if ok else np.zeros(1)
+    e2 = np.array([r.dynamic_error for r in ok]) if ok else np.zeros(1)
+    good = sum(agrees(r) for r in rows)
+    needs = np.array([r.bound for r in rows])
+    landing = [r for r in rows if r.dynamic > r.bound * (1 + 1e-6)]
+    text = (f"{good} of {len(rows)} rolls agree (simulated threshold >= {1 - BELOW:g} x the bound and <= "
+            f"{1 + ABOVE:g} x the need at speed); {len(rows) - len(ok)} not bracketed.  Bounds from "
+            f"{needs.min():.3g} to {needs.max():.3g}.  Simulated / bound - 1: min {100 * e1.min():+.2f} %, median "
+            f"{100 * np.median(e1):+.2f} %, max {100 * e1.max():+.2f} %; simulated / need at speed - 1: max "
+            f"{100 * e2.max():+.2f} %.  {len(landing)} rolls land an edge on the upper jaw and need more at speed "
+            f"(by up to {100 * max((r.dynamic / r.bound - 1 for r in landing), default=0):.1f} %).  Creep at the "
+            f"upper end at most {max(r.slip_at_hi for r in rows):.1e}, slip at the lower end at least "
+            f"{min(r.slip_at_lo for r in rows):.1e} of the diagonal.")
+    return text, good == len(rows)
 
 
-def markdown(results, *, time_step):
-    """results: {(model, vmax_diag): (rows, wall s)}."""
-    main = results[("point", DEFAULT_VMAX_DIAG)]
+def random_rows(count, *, resume, workers):
+    plans = agreement_plans(count, start="any")
+    rolls = [r for part, mech, plan, _ in plans for r in plan_rolls(part, mech, plan)]
+    t0 = time.perf_counter()
+    rows = rows_for(rolls, "random", resume=resume, workers=workers, lo=0.9, hi=1.15, iterations=6)
+    return rows, plans, time.perf_counter() - t0
+
+
+def speed_rows(speeds, *, resume, workers, model="point"):
+    rolls = [r for p in bench_parts() for r in state_rolls(p)]
+    out = {}
+    for v in speeds:
+        t0 = time.perf_counter()
+        tcs = {p.name: TrajectoryConfig(limits=TrajectoryLimits(vmax=v * part_diagonal(p))) for p in bench_parts()}
+        out[v] = (rows_for(rolls, f"{model}@{v:g}", config=SimulationConfig(contact_model=model), traj_configs=tcs,
+                           resume=resume, workers=workers, lo=0.8, hi=1.25, iterations=7), time.perf_counter() - t0)
+    return out
+
+
+def markdown(random, speeds, hydro, *, kept=""):
+    rows, plans, wall = random
+    cfg = SimulationConfig()
     lines = ["# Simulation against the friction bound", "",
              f"Machine: {platform.machine()}, Python {platform.python_version()}, 2 cores shared with other jobs; "
              f"measured {date.today().isoformat()} by `tools/bench/sim_agreement.py --write`.", "",
-             f"Settings: SAP, time step {time_step * 1e3:g} ms, every other setting the default of",
-             "TrajectoryConfig and SimulationConfig (point contact, relaxation 3 steps, mass scaled to an inertia",
-             "ratio of 3e-3, compliant damping 7.5 % of the preload at vmax), rolls at the default vmax of",
-             f"{DEFAULT_VMAX_DIAG:g} part diagonals per second unless a table says otherwise.", "",
+             "Settings: SAP, point contact, every setting the default of TrajectoryConfig and SimulationConfig",
+             f"(time step 1 ms at the default vmax of {DEFAULT_VMAX_DIAG:g} part diagonals per second, relaxation 3 steps,",
+             f"mass scaled to an inertia ratio of {cfg.inertia_ratio:g}, compliant damping "
+             f"{100 * TrajectoryConfig().damping_fraction:g} % of the preload at vmax) unless a table says otherwise.",
+             "",
              "Each roll: the part is gripped in a state (the upper jaw holding), rolled by x, and settled.  The",
-             "simulated threshold is the least mu (static = dynamic) at which the roll does not slip (a slip",
-             "burst above `SimulationConfig.slip_threshold` = 1e-3 of the diagonal within 50 ms, or a lost",
-             "grip), by bisection inside [0.8, 1.25] x the bound to 0.4 %.  The bound is `verify/roll_friction.py`",
-             "(Drake contact-wrench program, certified bisection); the closed form max |cot beta| is the same",
-             "number here (no gravity, no adhesion).  Creep: the largest slip burst at 1.25 x the bound (the roll",
-             "sticks; SAP's regularised friction creeps); sliding: at 0.8 x.  Slips are fractions of the part's",
-             "diagonal.", ""]
-    rows, wall = main
+             "simulated threshold is the least mu (static = dynamic) at which the roll does not slip: no slip burst",
+             f"above {cfg.slip_threshold:g} of the diagonal while the roll travels {cfg.slip_window:g} of it, no operation's",
+             f"total slip above {cfg.op_slip_threshold:g} of it, no lost grip.  The bound is `verify/roll_friction.py` (Drake",
+             "contact-wrench program, certified bisection; here the closed form max |cot beta|, no gravity or",
+             "adhesion).  The need at speed is `verify/landing.py` with the simulation's masses and the SAP",
+             "relaxation time as the landing time (`trajectories/dynamic_need.py`).  Creep: the largest slip",
+             "burst at the bracket's upper end (the roll sticks; SAP's regularised friction creeps); slip below: at",
+             "its lower end.  Slips are fractions of the part's diagonal.", ""]
     text, _ = summary(rows)
-    lines += [f"## Point contact, SAP: {len(rows)} rolls on {len({r.part for r in rows})} parts ({wall:.0f} s wall)",
-              ""] + table(rows) + ["", text, ""]
-    speeds = sorted({v for m, v in results if m == "point"}, reverse=True)
-    if len(speeds) > 1:
-        lines += ["## Roll speed", "",
-                  "The bound is quasi-static.  Where it is reached at an edge landing (the need jumps up as a",
-                  "new vertex lands on a jaw), the simulated part lands with some momentum and needs more",
-                  "friction for an instant; the excess vanishes as the roll slows (and would at a micro-part's",
-                  "true inertia, which the simulation scales up to stay well conditioned).", "",
-                  "| part | theta0 | x | bound | " + " | ".join(f"error at {v:g} diag/s" for v in speeds) + " |",
-                  "|---|---|---|---|" + "---|" * len(speeds)]
-        by_speed = {v: results[("point", v)][0] for v in speeds}
-        for i, r in enumerate(rows):
-            errs = [by_speed[v][i].relative_error for v in speeds]
-            cells = [f"{100 * e:+.2f} %" if math.isfinite(e) else "no bracket" for e in errs]
-            lines.append(f"| {r.part} | {r.theta0:.4f} | {r.x:+.4g} | {r.bound:.4f} | " + " | ".join(cells) + " |")
-        lines += [""] + [f"At {v:g} diag/s: " + summary(by_speed[v])[0] for v in speeds] + [""]
-    for (model, v), (rows_m, wall_m) in results.items():
-        if model == "point":
-            continue
-        lines += [f"## {model} contact, SAP, at {v:g} diag/s ({wall_m:.0f} s wall)", "",
+    lines += [f"## {len(rows)} rolls of {len(plans)} random parts ({wall:.0f} s wall)", "",
+              "Every roll of each part's shortest start-`any` plan, from every state the plan puts before it;",
+              "the parts are `agreement_plans` (paper generator, seed 2002, n = 3..12 in turn, plan needs up to 2;",
+              "plans the simulation cannot resolve made again with `--min-well-depth` and `--min-margin`:",
+              f"{sum(1 for p in plans if p[3])} of them).  The bracket is [0.9 x the bound, 1.15 x the need at speed].", "",
+              text, ""]
+    bad = [r for r in rows if not agrees(r)]
+    if bad:
+        lines += ["Rolls that do not agree:", ""] + table(bad) + [""]
+    speeds_sorted = sorted(speeds, reverse=True)
+    main = speeds[DEFAULT_VMAX_DIAG][0]
+    lines += ["## Roll speed: the landing model", "",
+              "Where an edge lands on the upper (held) jaw, the part's centre of mass and the compliant lower jaw",
+              "must change their vertical speed at once; the impulse, delivered over the contact's landing time,",
+              "adds to the quasi-static forces (`verify/landing.py`).  The need at speed grows with the speed and",
+              "with the (scaled) mass; other rolls need the bound at any speed.", "",
+              "| part | theta0 | x | bound | " + " | ".join(f"at speed / simulated, {v:g} diag/s" for v in speeds_sorted)
+              + " |", "|---|---|---|---|" + "---|" * len(speeds_sorted)]
+    for i, r in enumerate(main):
+        cells = []
+        for v in speeds_sorted:
+            q = speeds[v][0][i]
+            cells.append(f"{q.dynamic:.4f} / " + (f"{q.mu_sim:.4f}" if bracketed(q) else "no bracket"))
+        lines.append(f"| {r.part} | {r.theta0:.4f} | {r.x:+.4g} | {r.bound:.4f} | " + " | ".join(cells) + " |")
+    lines += [""] + [f"At {v:g} diag/s ({speeds[v][1]:.0f} s wall): " + summary(speeds[v][0])[0] for v in speeds_sorted]
+    lines += ["", f"### The five parts at {DEFAULT_VMAX_DIAG:g} diag/s", ""] + table(main) + [""]
+    if hydro is not None:
+        h_rows, h_wall = hydro
+        lines += [f"## hydroelastic_with_fallback contact, SAP, at {DEFAULT_VMAX_DIAG:g} diag/s ({h_wall:.0f} s wall)", "",
                   "The part compliant-hydroelastic (its modulus from `hydroelastic_stiffness` = 1e6), the jaws rigid.",
                   "Its patches spread an edge's support while the edge is about to lift, so rolls need less",
                   "friction than the bound, and sliding parts are thrown out of a stiff patch: the point model is",
-                  "the one that agrees.", ""] + table(rows_m) + ["", summary(rows_m)[0], ""]
-    return "\n".join(lines) + "\n"
+                  "the one that agrees.", ""] + table(h_rows) + ["", summary(h_rows)[0], ""]
+    lines += ["## All rolls of the random parts", ""] + table(rows) + [""]
+    return "\n".join(lines) + "\n" + kept
+
+
+def kept_sections(path):
+    """The report's Plans section (sim_plans.py's), to keep when this bench rewrites the rest."""
+    if not Path(path).exists():
+        return ""
+    text = Path(path).read_text()
+    i = text.find(PLANS_MARK)
+    return "\n" + text[i:] if i >= 0 else ""
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--parts", type=int, default=40, help="random parts of section 1")
     ap.add_argument("--speeds", nargs="+", type=float, default=[1.0, DEFAULT_VMAX_DIAG, 0.1],
-                    help="roll speed limits to study (diagonals per second) with point contact")
+                    help="roll speed limits of the speed study (diagonals per second)")
     ap.add_argument("--hydroelastic", action="store_true", help="also hydroelastic contact at the default speed")
-    ap.add_argument("--time-step", type=float, default=1e-3, help="s")
+    ap.add_argument("--resume", help="JSON-lines file of finished rows (read, then appended to)")
     ap.add_argument("--workers", type=int)
     ap.add_argument("--write", action="store_true", help=f"write {REPORT}")
     args = ap.parse_args(argv)
-    results = {}
-    for v in sorted(set(args.speeds) | {DEFAULT_VMAX_DIAG}, reverse=True):
-        results[("point", v)] = run(["point"], vmax_diag=v, time_step=args.time_step, workers=args.workers)["point"]
+    random = random_rows(args.parts, resume=args.resume, workers=args.workers)
+    speeds = speed_rows(sorted(set(args.speeds) | {DEFAULT_VMAX_DIAG}), resume=args.resume, workers=args.workers)
+    hydro = None
     if args.hydroelastic:
-        results[("hydroelastic_with_fallback", DEFAULT_VMAX_DIAG)] = run(
-            ["hydroelastic_with_fallback"], vmax_diag=DEFAULT_VMAX_DIAG, time_step=args.time_step,
-            workers=args.workers)["hydroelastic_with_fallback"]
-    text = markdown(results, time_step=args.time_step)
+        hydro = speed_rows([DEFAULT_VMAX_DIAG], resume=args.resume, workers=args.workers,
+                           model="hydroelastic_with_fallback")[DEFAULT_VMAX_DIAG]
+    text = markdown(random, speeds, hydro, kept=kept_sections(REPORT))
     print(text)
     if args.write:
         from squeezeroll.models.files import write_atomic
         write_atomic(REPORT, text)
         print(f"wrote {REPORT}")
-    return 0 if summary(results[("point", DEFAULT_VMAX_DIAG)][0])[1] else 1
+    return 0 if summary(random[0])[1] else 1
 
 
 if __name__ == "__main__":
