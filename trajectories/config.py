@@ -9,9 +9,11 @@ Why the defaults (measured in Drake, reports/simulation_agreement.md): the quasi
 mechanics assume no inertia.  At 0.25 diag / s a rolled part lands on its next edge gently
 enough that the least friction a simulated roll needs is the quasi-static bound within 2.2 %;
 at 1 diag / s an edge landing that raises the need costs up to 25 % more friction for an
-instant.  The compliant axes' damping (7.5 % of the preload at vmax) keeps a squeezed part
-from rolling on past a shallow state, and a squeeze lasts as long as the quasi-static roll to
-its state takes against that damping (jaw_trajectory.squeeze_time).
+instant (verify/landing.py models it).  The compliant axes' damping (15 % of the preload at
+vmax) keeps a squeezed part turning slowly enough that a vertex landing on the compliant upper
+jaw does not throw it off both jaws (at 7.5 %, 4 of 12 starts of a 6-gon's plan were thrown
+past their state; 10 % was the least that held them), and a squeeze lasts as long as the
+quasi-static roll to its state takes against that damping (jaw_trajectory.squeeze_time).
 """
 import math
 from dataclasses import dataclass, field
@@ -67,7 +69,7 @@ class TrajectoryConfig:
     overtravel: float | None = None     # part units, a squeeze's command goes this far past the narrowest; None: 0.02 x diag
     settle_s: float = 0.3               # s, hold after every motion for the compliant axis to settle
     guarded_speed_fraction: float = 1.0  # dimensionless, squeeze speed / vmax
-    damping_fraction: float = 0.075     # dimensionless, compliant damping force at vmax / preload
+    damping_fraction: float = 0.15      # dimensionless, compliant damping force at vmax / preload
     roll_vmax: tuple | None = None      # part units / s, each roll's speed limit in plan order (<= vmax); None: vmax
 
     def __post_init__(self):

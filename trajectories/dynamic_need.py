@@ -5,8 +5,8 @@ Two inertias are evaluated, because they differ by many orders of magnitude:
 
 - ``physical``: the part's own mass (its density and thickness) and the default gripper's
   jaw mass, with a landing time of PHYSICAL_LANDING_TIME_S.  This is what the fabricated
-  gripper meets.  For a micro-part it adds nothing measurable (a 1 um silicon part's landing
-  impulse is about 1e-9 of its grip).
+  gripper meets.  For a micro-part it adds little: the bundled 40 um triangle (6e-12 kg; the
+  default silicon jaw 3e-10 kg) needs 7e-5 more at the default speed.
 - ``simulated``: the masses the Drake simulation gives the part and jaws (scaled up until the
   part's peak inertial force is ``SimulationConfig.inertia_ratio`` x the preload, to keep the
   solver well conditioned: trajectories/sim_config.py) and the SAP contact relaxation time as

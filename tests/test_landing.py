@@ -1,0 +1,138 @@
+"""verify/landing.py and trajectories/dynamic_need.py: the friction a roll needs at speed.
+
+Independent truths: the quasi-static limit (the closed form of roll_friction), the jump of the
+centre of mass's vertical speed at a landing measured by finite differences of the exact roll
+kinematics, monotonicity in speed and mass, and the allowance's bisection against its own
+definition.  The simulation's agreement is in test_simulation_agreement.py.
+"""
+import math
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from squeezeroll.models.errors import SqueezeRollError
+from squeezeroll.models.mechanics import Mechanics
+from squeezeroll.models.part import load_part, make_part
+from squeezeroll.models.random_part import random_polygon
+from squeezeroll.planner.plan import make_plan
+from squeezeroll.trajectories.agreement import single_roll_trajectory, state_rolls
+from squeezeroll.trajectories.config import TrajectoryConfig
+from squeezeroll.trajectories.dynamic_need import dynamic_need, fastest_roll_speeds, simulated_inertia
+from squeezeroll.trajectories.jaw_trajectory import build_trajectory
+from squeezeroll.verify.landing import LandingInertia, dynamic_roll_friction, landing_need, landings
+from squeezeroll.verify.roll_friction import roll_friction_closed_form
+
+PARTS = Path(str(resources.files("squeezeroll.models").joinpath("parts")))
+#: Relative agreement of a finite-difference speed jump with the closed form.
+TOL_FD = 1e-4
+
+
+@pytest.fixture(scope="module")
+def triangle_roll():
+    """The triangle's roll from state 0 forward: an edge lands on the upper jaw (the need at speed
+    exceeds the bound there; reports/simulation_agreement.md)."""
+    part = load_part(PARTS / "triangle.json")
+    mech = Mechanics(part.hull)
+    _, theta0, x = state_rolls(part, mech)[0]
+    traj = single_roll_trajectory(part, mech, theta0, x)
+    return part, mech, theta0, x, traj, simulated_inertia(traj)
+
+
+def upper_landing(mech, theta0, x):
+    return next(lg for lg in landings(mech, theta0, x) if lg[2] == 1)
+
+
+def test_the_need_at_zero_speed_is_the_quasi_static_one(triangle_roll):
+    _, mech, theta0, x, _, inertia = triangle_roll
+    mu, found = dynamic_roll_friction(mech, theta0, x, lambda s: 0.0, inertia)
+    assert mu == pytest.approx(roll_friction_closed_form(mech, theta0, x)[0], rel=1e-12)
+    assert any(lg.jaw == 1 for lg in found)
+
+
+def test_the_need_grows_with_speed_and_mass(triangle_roll):
+    _, mech, theta0, x, _, inertia = triangle_roll
+    theta, _, _, verts = upper_landing(mech, theta0, x)
+    speeds = np.linspace(0.0, 2.0, 21)
+    needs = [landing_need(mech, theta, verts, v, inertia) for v in speeds]
+    assert np.all(np.diff(needs) > 0)
+    heavier = LandingInertia(**{**inertia.to_dict(), "mass_kg": 2 * inertia.mass_kg, "com_P": inertia.com_P})
+    assert landing_need(mech, theta, verts, 0.5, heavier) > landing_need(mech, theta, verts, 0.5, inertia)
+
+
+def test_the_speed_jump_matches_the_exact_kinematics(triangle_roll):
+    # The centre of mass's height below the upper jaw, y(theta) = (R com)_y - max_i (R v_i)_y, has a kink at
+    # an upper landing; the roll turns at omega = speed / d, so the vertical speed jumps by
+    # omega * (y'(theta+) - y'(theta-)), which must be the model's |b_x - c_x| omega.
+    part, mech, theta0, x, _, inertia = triangle_roll
+    theta, _, _, (a, b, c) = upper_landing(mech, theta0, x)
+    com = np.asarray(inertia.com_P)
+
+    def height(t):
+        R = np.array([[math.cos(t), -math.sin(t)], [math.sin(t), math.cos(t)]])
+        return (R @ com)[1] - (mech.hull @ R.T)[:, 1].max()
+    h = 1e-7
+    jump = (height(theta + 2 * h) - height(theta + h)) / h - (height(theta - h) - height(theta - 2 * h)) / h
+    R = np.array([[math.cos(theta), -math.sin(theta)], [math.sin(theta), math.cos(theta)]])
+    bx, cx = (R @ mech.hull[b])[0], (R @ mech.hull[c])[0]
+    assert abs(jump) == pytest.approx(abs(bx - cx), rel=TOL_FD)
+
+
+def test_a_landing_on_the_lower_jaw_needs_nothing_more():
+    # Rolls whose landings are all on the lower jaw need the quasi-static bound at any speed.
+    found = 0
+    for seed in range(30):
+        part = make_part(random_polygon(6, 7, seed), units="um", name=f"p{seed}")
+        mech = Mechanics(part.hull)
+        for _, theta0, x in state_rolls(part, mech):
+            if landings(mech, theta0, x) and all(lg[2] == 0 for lg in landings(mech, theta0, x)):
+                traj = single_roll_trajectory(part, mech, theta0, x)
+                mu, _ = dynamic_roll_friction(mech, theta0, x, lambda s: 1e3, simulated_inertia(traj))
+                assert mu == pytest.approx(roll_friction_closed_form(mech, theta0, x)[0], rel=1e-12)
+                found += 1
+    assert found >= 5
+
+
+def test_the_real_part_adds_little(triangle_roll):
+    # The 40 um triangle weighs 6e-12 kg and the default silicon jaw 3e-10 kg: landing in 1 us at the default
+    # speed, the jaw's impulse is 0.3 % of the grip and adds 7e-5 of the need.
+    *_, traj, _ = triangle_roll
+    need = dynamic_need(traj)
+    assert need.mu_static < need.mu_physical < need.mu_static * (1 + 1e-4)
+    assert need.mu_simulated > 1.05 * need.mu_static  # the simulation's scaled masses land hard
+    assert need.mu_dynamic == need.mu_simulated
+
+
+def test_inertia_is_validated():
+    with pytest.raises(SqueezeRollError, match="'landing_time_s' must be a positive number"):
+        LandingInertia(mass_kg=1.0, com_P=(0.0, 0.0), jaw_mass_kg=1.0, preload_N=1.0, landing_time_s=0.0,
+                       length_unit_m=1.0)
+
+
+@pytest.fixture(scope="module")
+def pentagon_plan():
+    part = make_part(random_polygon(5, 2002, 0), units="um", name="5-gon #0")
+    mech = Mechanics(part.hull)
+    return part, mech, make_plan(part, start="edges", mech=mech)
+
+
+def test_the_allowance_picks_the_fastest_speed_within_it(pentagon_plan):
+    _, mech, plan = pentagon_plan
+    choice = fastest_roll_speeds(plan, mech, TrajectoryConfig(), 0.02)
+    (v,) = choice.config.roll_vmax
+    assert choice.need_full.mu_dynamic > 1.1 * choice.need.mu_static  # it lands hard at full speed
+    assert choice.need.mu_dynamic <= 1.02 * choice.need.mu_static * (1 + 1e-9)
+    faster = build_trajectory(plan, mech, TrajectoryConfig(roll_vmax=(1.01 * v,)))
+    assert dynamic_need(faster).mu_dynamic > 1.02 * choice.need.mu_static
+    assert choice.time_cost_s > 0 and choice.duration_s == pytest.approx(choice.duration_full_s + choice.time_cost_s)
+
+
+def test_roll_speeds_are_validated(pentagon_plan):
+    _, mech, plan = pentagon_plan
+    with pytest.raises(SqueezeRollError, match="gives 2 speed"):
+        build_trajectory(plan, mech, TrajectoryConfig(roll_vmax=(0.1, 0.1)))
+    with pytest.raises(SqueezeRollError, match="exceeds the speed limit"):
+        build_trajectory(plan, mech, TrajectoryConfig(roll_vmax=(100.0,)))
+    with pytest.raises(SqueezeRollError, match="'roll_vmax' must be a positive number"):
+        TrajectoryConfig(roll_vmax=(-1.0,))
