@@ -192,6 +192,8 @@ def make_report(part_path, out_dir, config=ReportConfig(), *, progress=False, si
     from squeezeroll.planner.plan_file import plan_to_dict, tool_version, write_plan
     from squeezeroll.reports import report_figures as figs
     from squeezeroll.reports.report_html import render_report
+    from squeezeroll.trajectories.dynamic_need import dynamic_need
+    from squeezeroll.trajectories.jaw_trajectory import build_trajectory
     from squeezeroll.verify.certify import CertifyConfig, certify
     from squeezeroll.verify.checker import check as check_certificate
     from squeezeroll.verify.friction_curve import friction_curve
@@ -227,6 +229,7 @@ def make_report(part_path, out_dir, config=ReportConfig(), *, progress=False, si
         pf = part_friction(part, mech, start=config.start, stroke=config.stroke, margin=config.margin)
         curve = friction_curve(part, mech, start=config.start, stroke=config.stroke)
         at_1pct = curve.at(BATCH_MARGIN_FRACTION * mech.X_rev)
+        at_speed = dynamic_need(build_trajectory(plan, mech))
         bar.update()
 
         step("certificate")
@@ -310,6 +313,7 @@ def make_report(part_path, out_dir, config=ReportConfig(), *, progress=False, si
                 "mu_required": cert["mu_required"],
                 "mu_required_closed_form": max((e.get("mu_closed_form") or 0.0 for r in cert["rolls"]
                                                 for e in r["per_state"]), default=0.0),
+                "at_speed": at_speed.to_dict(),
                 "mu_min": pf.mu_min, "mu_min_shortest": pf.mu_min_shortest, "margin": pf.margin,
                 "least_friction_plan": {**plan_to_dict(pf.plan, mech), "file": "least_friction_plan.json",
                                         "certificate": lf_cert,

@@ -121,6 +121,9 @@ def render_report(d):
                                                    f"{plan['length']}")],
         ["final states", Raw(f"{esc(plan['final_states'])}: {esc(plan['oriented_up_to'])}")],
         ["friction the plan needs", f["mu_required"]],
+        ["... at the default trajectory's speeds (edge landings)",
+         Raw(f"{num(f['at_speed']['mu_physical'])} with the part's own inertia, "
+             f"{num(f['at_speed']['mu_simulated'])} as simulated (<code>certify --trajectory</code>)")],
         ["part's minimum friction coefficient", Raw(f"{num(f['mu_min'])} with <code>{esc(lf['paper_notation'])}"
                                                     f"</code> (length {lf['length']})")],
         ["jaws' friction coefficient (--mu)", cfg["mu_available"]],
