@@ -121,12 +121,14 @@ def test_config_validates(trapezoid):
 
 
 def test_default_friction_is_a_margin_over_the_need_at_speed(trapezoid):
-    # The edges plan's roll needs 1.8 (= cot of the contact line from state 0) and lands no edge on the
-    # upper jaw, so nothing more at speed; simulate_plan adds 25 %.
+    # The edges plan's roll needs 1.8 (= cot of the contact line from state 0); from some edge
+    # orientations it lands an edge on the upper jaw and needs more at speed as simulated (2.017).
+    # simulate_plan adds 25 % to the need at speed.
     part, mech, plans = trapezoid
     sim = simulate_plan(plans["edges"], mech, starts="1", workers=1)
-    assert sim.need.mu_static == pytest.approx(1.8, rel=1e-9) and sim.need.mu_simulated == sim.need.mu_static
-    assert sim.mu == pytest.approx(1.25 * 1.8)
+    assert sim.need.mu_static == pytest.approx(1.8, rel=1e-9)
+    assert sim.need.mu_simulated == pytest.approx(2.0168, rel=1e-4)
+    assert sim.mu == pytest.approx(1.25 * sim.need.mu_simulated)
     assert sim.ok and sim.to_dict()["per_start"][0]["ok"]
 
 

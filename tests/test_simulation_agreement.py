@@ -69,15 +69,18 @@ def test_ten_rolls_on_four_parts_agree_within_five_percent():
 
 
 @pytest.mark.slow
-def test_edge_landing_roll_agrees_when_rolled_slowly():
-    # The triangle's roll from state 0 forward: its need jumps up as an edge lands on a jaw, and the
-    # landing's momentum costs +8 % friction at the default 0.25 diagonal/s.  At 0.1 diagonal/s the
-    # quasi-static bound holds within 5 % (reports/simulation_agreement.md, "Roll speed").
-    from squeezeroll.models.part import part_diagonal
-    from squeezeroll.trajectories.config import TrajectoryConfig, TrajectoryLimits
+def test_edge_landing_roll_needs_what_the_landing_model_says():
+    # The triangle's roll from state 0 forward lands an edge on the upper jaw: at the default 0.25
+    # diagonal/s the landing model says it needs 10 % more than the bound, and the simulated roll slips
+    # at the bound and holds at 1.03 x the need at speed (reports/simulation_agreement.md, "Roll speed").
+    from squeezeroll.trajectories.dynamic_need import dynamic_need
 
     p = part("triangle")
-    slow = TrajectoryConfig(limits=TrajectoryLimits(vmax=0.1 * part_diagonal(p)))
-    rows = agreement_table(state_rolls(p)[:1], traj_config=slow)
-    assert rows[0].slips_below and rows[0].holds_above, rows[0]
-    assert abs(rows[0].relative_error) <= TOL_AGREEMENT, rows[0]
+    mech = Mechanics(p.hull)
+    _, theta0, x = state_rolls(p, mech)[0]
+    traj = single_roll_trajectory(p, mech, theta0, x)
+    bound = bound_of(p, theta0, x)
+    need = dynamic_need(traj).mu_simulated
+    assert need > 1.05 * bound
+    assert roll_slip(traj, bound, SimulationConfig())[0]
+    assert not roll_slip(traj, 1.03 * need, SimulationConfig())[0]

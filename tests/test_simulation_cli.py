@@ -1,5 +1,6 @@
 """The ``squeezeroll simulate`` command (tools/cmd_trajectories.py): verdicts, exit status, output."""
 import json
+import re
 from importlib import resources
 from pathlib import Path
 
@@ -26,7 +27,9 @@ def test_simulate_two_starts_ok(edges_plan, capsys):
     out = capsys.readouterr().out
     assert status == 0, out
     assert "2 of 2 starts end in the planned state without slipping" in out and out.rstrip().endswith("OK")
-    assert "point contact, SAP, dt = 1 ms" in out and "mu = 2.25 (1.25 x the plan's closed-form need 1.8)" in out
+    found = re.search(r"mu = ([\d.]+) \(1.25 x the trajectory's need ([\d.]+) \(quasi-static 1.8\)\)", out)
+    assert "point contact, SAP, dt = 1 ms" in out and found, out
+    assert float(found[1]) == pytest.approx(1.25 * float(found[2]), rel=1e-3)
 
 
 @pytest.mark.slow  # Drake simulation: CI runs it

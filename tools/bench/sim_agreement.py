@@ -3,10 +3,10 @@ bound of verify/roll_friction.py and the need at speed of verify/landing.py.
 
 1. ``--parts N`` (default 40) random parts by the paper's generator (n = 3..12,
    trajectories/agreement.agreement_plans), every roll of each one's shortest start-``any``
-   plan from every state it starts from (agreement.plan_rolls).  For each roll the bisection
-   (agreement.simulated_threshold) brackets the simulated threshold inside [0.9 x the bound,
-   1.15 x the need at speed] to 0.4 %.  Agreement: the threshold is never more than 5 % below
-   the bound, and at most 3 % above the need at speed.
+   plan from every state it starts from (agreement.plan_rolls).  Agreement: the roll slips at
+   0.95 x the bound and holds at 1.03 x the need at speed, so that its simulated threshold is
+   never more than 5 % below the bound and at most 3 % above the need at speed; a bisection in
+   between (agreement.simulated_threshold, 4 steps) gives the threshold to about 0.5 %.
 2. The speed study: three rolls on each of five bundled parts at ``--speeds`` (diagonals / s),
    the simulated threshold beside the bound and the landing model.
 3. ``--hydroelastic``: the five parts' rolls with compliant hydroelastic contact.
@@ -126,7 +126,7 @@ def random_rows(count, *, resume, workers):
     plans = agreement_plans(count, start="any")
     rolls = [r for part, mech, plan, _ in plans for r in plan_rolls(part, mech, plan)]
     t0 = time.perf_counter()
-    rows = rows_for(rolls, "random", resume=resume, workers=workers, lo=0.9, hi=1.15, iterations=6)
+    rows = rows_for(rolls, "random", resume=resume, workers=workers, lo=1 - BELOW, hi=1 + ABOVE, iterations=4)
     return rows, plans, time.perf_counter() - t0
 
 
@@ -166,7 +166,8 @@ def markdown(random, speeds, hydro, *, kept=""):
               "Every roll of each part's shortest start-`any` plan, from every state the plan puts before it;",
               "the parts are `agreement_plans` (paper generator, seed 2002, n = 3..12 in turn, plan needs up to 2;",
               "plans the simulation cannot resolve made again with `--min-well-depth` and `--min-margin`:",
-              f"{sum(1 for p in plans if p[3])} of them).  The bracket is [0.9 x the bound, 1.15 x the need at speed].", "",
+              f"{sum(1 for p in plans if p[3])} of them).  The bracket is [{1 - BELOW:g} x the bound, {1 + ABOVE:g} x the "
+              "need at speed]: a roll agrees when it slips at its lower end and holds at its upper end.", "",
               text, ""]
     bad = [r for r in rows if not agrees(r)]
     if bad:
