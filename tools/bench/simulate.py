@@ -7,7 +7,7 @@ wall time (target <= 60 s on the 2-core machine), the real-time factor (simulate
 wall second, over all starts), the per-start cost and the verdicts; ``--gang N`` also times a
 gang of N grippers (the trapezoid's start-any plan) in one diagram.
 
-    /work/venv/bin/python tools/bench/simulate.py [--seed 0] [--index 0] [--workers 2] [--gang 16]
+    python tools/bench/simulate.py [--seed 0] [--index 0] [--workers 2] [--gang 16] [--baseline-damping 0.075]
 """
 import argparse
 import os
@@ -30,6 +30,8 @@ def main(argv=None):
     ap.add_argument("--index", type=int, default=0)
     ap.add_argument("--workers", type=int)
     ap.add_argument("--gang", type=int, default=0, help="also time a gang of this many grippers")
+    ap.add_argument("--baseline-damping", type=float, metavar="F",
+                    help="also simulate the plan with the compliant damping F (e.g. the old 0.075), side by side")
     ap.add_argument("--compare-profiles", action="store_true",
                     help="also simulate the plan with minimum-jerk profiles (same limits)")
     args = ap.parse_args(argv)
@@ -55,6 +57,15 @@ def main(argv=None):
           f"{sim.trajectory.duration / (sum(per_start) / len(per_start)):.1f} x real time in one process")
     print(f"verdicts: {sum(r.ok for r in rep.results)} of {len(rep.results)} starts end in the planned state "
           f"without slipping")
+    if args.baseline_damping is not None:
+        from squeezeroll.trajectories.config import TrajectoryConfig
+        b = simulate_plan(plan, mech, starts="all", workers=args.workers,
+                          trajectory_config=TrajectoryConfig(damping_fraction=args.baseline_damping))
+        print(f"damping {args.baseline_damping:g} (baseline): trajectory {b.trajectory.duration:.2f} s, wall "
+              f"{b.report.wall_time_s:.2f} s, real-time factor {b.report.real_time_factor:.1f}, "
+              f"{sum(r.ok for r in b.report.results)} of {len(b.report.results)} ok; "
+              f"now / baseline: wall {rep.wall_time_s / b.report.wall_time_s:.3f}, "
+              f"real-time factor {rep.real_time_factor / b.report.real_time_factor:.3f}")
     if args.compare_profiles:
         from squeezeroll.models.part import part_diagonal
         from squeezeroll.trajectories.config import TrajectoryConfig, TrajectoryLimits
