@@ -12,8 +12,8 @@ bound of verify/roll_friction.py and the need at speed of verify/landing.py.
 3. ``--hydroelastic``: the five parts' rolls with compliant hydroelastic contact.
 
 Rows are kept in ``--resume FILE`` (JSON lines) as they finish, so an interrupted run goes on
-where it stopped.  ``--write`` writes reports/simulation_agreement.md (its section "Plans",
-written by tools/bench/sim_plans.py, is kept).
+where it stopped.  ``--write`` writes reports/simulation_agreement.md (its sections "Plans" and "Causes", written
+by tools/bench/sim_plans.py and sim_causes.py, are kept).
 
     python tools/bench/sim_agreement.py [--parts 40] [--speeds 1 0.25 0.1] [--hydroelastic] [--write]
 """
@@ -33,14 +33,16 @@ from squeezeroll.trajectories.agreement import AgreementRow, agreement_plans, ag
 from squeezeroll.trajectories.config import TrajectoryConfig, TrajectoryLimits
 from squeezeroll.trajectories.sim_config import SimulationConfig
 
+from report_sections import kept_sections  # noqa: E402 (tools/bench/report_sections.py, beside this script)
+
 REPORT = Path(__file__).resolve().parents[2] / "reports" / "simulation_agreement.md"
 PARTS = Path(str(resources.files("squeezeroll.models").joinpath("parts")))
 #: The threshold may lie this far below the bound, and this far above the need at speed.
 BELOW, ABOVE = 0.05, 0.03
 #: The trajectories' default speed limit, part diagonals per second (config.DEFAULT_VMAX_PER_DIAG).
 DEFAULT_VMAX_DIAG = 0.25
-#: Where tools/bench/sim_plans.py writes its section of the report.
-PLANS_MARK = "## Plans"
+#: The sections of the report that other benchmarks write (sim_plans.py, sim_causes.py).
+OTHERS = ("## Plans", "## Causes")
 
 
 def bench_parts():
@@ -197,16 +199,7 @@ def markdown(random, speeds, hydro, *, kept=""):
                   "friction than the bound, and sliding parts are thrown out of a stiff patch: the point model is",
                   "the one that agrees.", ""] + table(h_rows) + ["", summary(h_rows)[0], ""]
     lines += ["## All rolls of the random parts", ""] + table(rows) + [""]
-    return "\n".join(lines) + "\n" + kept
-
-
-def kept_sections(path):
-    """The report's Plans section (sim_plans.py's), to keep when this bench rewrites the rest."""
-    if not Path(path).exists():
-        return ""
-    text = Path(path).read_text()
-    i = text.find(PLANS_MARK)
-    return "\n" + text[i:] if i >= 0 else ""
+    return "\n".join(lines) + "\n" + ("\n" + kept if kept else "")
 
 
 def main(argv=None):
@@ -225,7 +218,7 @@ def main(argv=None):
     if args.hydroelastic:
         hydro = speed_rows([DEFAULT_VMAX_DIAG], resume=args.resume, workers=args.workers,
                            model="hydroelastic_with_fallback")[DEFAULT_VMAX_DIAG]
-    text = markdown(random, speeds, hydro, kept=kept_sections(REPORT))
+    text = markdown(random, speeds, hydro, kept=kept_sections(REPORT, OTHERS))
     print(text)
     if args.write:
         from squeezeroll.models.files import write_atomic
