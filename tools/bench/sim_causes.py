@@ -9,10 +9,16 @@ and SAP's relaxation, roll and squeeze speed, the scaled masses, the compliant d
 prints how many of the four end in the planned state, the roll's end orientation against the
 rigid model's, and the failure.
 
-    python tools/bench/sim_causes.py
+``--write`` puts the table in reports/simulation_agreement.md, section "Causes".
+
+    python tools/bench/sim_causes.py [--write]
 """
+import argparse
 import math
+import platform
 import time
+from datetime import date
+from pathlib import Path
 
 import numpy as np
 
@@ -25,6 +31,10 @@ from squeezeroll.trajectories.jaw_trajectory import build_trajectory
 from squeezeroll.trajectories.prediction import predict
 from squeezeroll.trajectories.sim_config import SimulationConfig
 from squeezeroll.trajectories.simulation import simulate_starts
+
+from report_sections import replace_section  # noqa: E402 (tools/bench/report_sections.py, beside this script)
+
+REPORT = Path(__file__).resolve().parents[2] / "reports" / "simulation_agreement.md"
 
 MU = 1.6134
 OLD_DAMPING = 0.075
@@ -43,7 +53,10 @@ VARIANTS = [
 ]
 
 
-def main():
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--write", action="store_true", help=f"write the table into {REPORT}")
+    args = ap.parse_args(argv)
     part = make_part(random_polygon(6, 2002, 5), units="um", name="6-gon #5")
     mech = Mechanics(part.hull)
     plan = make_plan(part, start="edges", mech=mech)
@@ -51,6 +64,8 @@ def main():
     print(f"{part.name}: {plan.paper_notation()}, mu = {MU}, starts "
           + ", ".join(f"{math.degrees(t):.1f}" for t in starts) + " deg")
     print(f"{'change':34s} {'ok':>4s}  {'roll end: sim - rigid [deg]':>28s}  {'wall s':>6s}  failure")
+    rows = ["| change from the old baseline | planned state | roll end, simulated - rigid [deg] | failure |",
+            "|---|---|---|---|"]
     for what, sim_kw, traj_kw in VARIANTS:
         traj_kw = {"damping_fraction": OLD_DAMPING, **traj_kw}
         factor = traj_kw.pop("vmax_factor", 1.0)
@@ -69,6 +84,14 @@ def main():
         fails = sorted({r.failure.split(";")[0] for r in rep.results if not r.ok})
         print(f"{what:34s} {sum(r.ok for r in rep.results):>2d}/4  {np.mean(errs):>+28.3f}  "
               f"{time.perf_counter() - t0:6.1f}  {'; '.join(fails)}", flush=True)
+        rows.append(f"| {what} | {sum(r.ok for r in rep.results)} of 4 | {np.mean(errs):+.3f} | {'; '.join(fails)} |")
+    if args.write:
+        body = ["", f"Measured {date.today().isoformat()} on {platform.machine()} by `python tools/bench/sim_causes.py "
+                "--write`.", "", f"`random_polygon(6, 2002, 5)` (um), plan `{plan.paper_notation()}` (start edges, need "
+                f"1.403, 0.037 um from its threshold), mu = {MU}, the four starts that squeeze into state 3; one setting "
+                "changed at a time from the old baseline (compliant damping 7.5 % of the preload at vmax).", "", *rows]
+        replace_section(REPORT, "## Causes: the hexagon of issue 10, one setting at a time", "\n".join(body))
+        print(f"wrote {REPORT}")
 
 
 if __name__ == "__main__":
