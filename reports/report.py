@@ -165,19 +165,6 @@ def operations_data(plan, cert):
     return rows
 
 
-def _plan_friction_closed_form(plan, mech):
-    """Closed-form need per roll (max over the set before it) of a plan."""
-    from squeezeroll.verify.roll_friction import roll_friction_closed_form
-    out, sets = [], [None] + list(plan.sets)
-    for i, op in enumerate(plan.operations):
-        if op.kind != "roll":
-            continue
-        thetas = mech.theta_E if i == 0 else mech.theta_S[sets[i]]
-        need = max(roll_friction_closed_form(mech, float(t), op.x)[0] for t in thetas)
-        out.append({"operation": i + 1, "x": op.x, "mu_closed_form": float(need)})
-    return out
-
-
 # --------------------------------------------------------------------------- the report
 def make_report(part_path, out_dir, config=ReportConfig(), *, progress=False, simulate=None, select=WHOLE_FILE):
     """Write the report of the part file ``part_path`` (the part ``select`` names in a file that
@@ -317,7 +304,9 @@ def make_report(part_path, out_dir, config=ReportConfig(), *, progress=False, si
                 "mu_min": pf.mu_min, "mu_min_shortest": pf.mu_min_shortest, "margin": pf.margin,
                 "least_friction_plan": {**plan_to_dict(pf.plan, mech), "file": "least_friction_plan.json",
                                         "certificate": lf_cert,
-                                        "closed_form": _plan_friction_closed_form(pf.plan, mech)},
+                                        "closed_form": [{"operation": r.operation, "x": r.x,
+                                                         "mu_closed_form": r.mu_static} for r in
+                                                        dynamic_need(build_trajectory(pf.plan, mech)).rolls]},
                 "curve": {**curve_data, "file": "friction_curve.csv"},
                 "mu_at_1pct_margin": None if at_1pct is None else at_1pct.mu_min,
                 "shortest_least_friction_plan": {"paper_notation": pf.shortest_plan.paper_notation(),

@@ -97,10 +97,3 @@ def _lifted_index(mech, X, side):
     q = np.floor((X - mech.F_E[0]) / mech.X_rev)
     r = X - q * mech.X_rev
     return (q * K).astype(np.int64) + np.searchsorted(mech.F_E, r, side=side)
-
-
-def plan_friction(table, positions_before, x):
-    """Friction one roll of a plan needs: the largest need over the orientations (positions,
-    F units) in the set before it."""
-    return float(table.need(positions_before, [x]).max())
-
