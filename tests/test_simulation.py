@@ -15,6 +15,7 @@ from squeezeroll.models.part import make_part
 from squeezeroll.models.units import metres_per
 from squeezeroll.planner.plan import make_plan
 from squeezeroll.planner.replay import replay
+from squeezeroll.trajectories.config import TrajectoryConfig
 from squeezeroll.trajectories.jaw_trajectory import build_trajectory
 from squeezeroll.trajectories.dynamic_need import dynamic_need
 from squeezeroll.trajectories.run_plan import choose_starts, simulate_plan
@@ -82,6 +83,46 @@ def test_too_little_friction_slips_and_fails(trapezoid):
     r = rep.results[0]
     assert r.slipped and not r.ok
     assert max(r.op_burst[0]) > 5 * r.slip_limit
+
+
+@pytest.mark.slow  # Drake simulation: CI runs it
+def test_creep_and_bursts_are_judged_per_operation(trapezoid):
+    # The same run judged three ways: as configured it holds; with an operation's total slip limit below
+    # the creep it measured it fails as creep; with a burst limit below its largest burst, as slip.
+    part, mech, plans = trapezoid
+    traj = build_trajectory(plans["edges"], mech)
+    config = SimulationConfig(mu=2.5)
+    (held,) = simulate_starts(traj, config, traj.starts[:1], workers=1, keep_logs=True).results
+    assert held.ok and held.failure is None
+    total, burst = max(held.op_slip[0]), max(held.op_burst[0])
+    diag = part_diagonal(part)
+    assert 0 < burst < total < held.op_slip_limit
+    from squeezeroll.trajectories.simulation import judge
+    log = held.log
+    crept = judge(traj, SimulationConfig(mu=2.5, op_slip_threshold=0.5 * total / diag), held.theta0, log, None,
+                  0.0, 0.0, held.predicted_state)
+    assert crept.slipped and crept.failure.startswith("creep in operation 1")
+    burst_cfg = SimulationConfig(mu=2.5, slip_threshold=0.5 * burst / diag)
+    slipped = judge(traj, burst_cfg, held.theta0, log, None, 0.0, 0.0, held.predicted_state)
+    assert slipped.failure.startswith("slip in operation 1: a burst")
+
+
+@pytest.mark.slow  # Drake simulation: CI runs it
+def test_a_slowed_roll_creeps_no_further(trapezoid):
+    # A roll at a third of vmax gets a step a third as long (sim_config.resolve_simulation): SAP's creep
+    # per step falls with dt^2, so the roll's total creep stays that of the full-speed roll.
+    part, mech, plans = trapezoid
+    plan = plans["edges"]
+    full = build_trajectory(plan, mech)
+    slow = build_trajectory(plan, mech, TrajectoryConfig(roll_vmax=(full.resolved.vmax / 3,)))
+    creep = []
+    for traj in (full, slow):
+        (r,) = simulate_starts(traj, SimulationConfig(mu=2.5), traj.starts[:1], workers=1).results
+        assert r.ok, r.failure
+        creep.append(max(r.op_slip[0]))
+    assert resolve_simulation(SimulationConfig(), slow).time_step == pytest.approx(
+        resolve_simulation(SimulationConfig(), full).time_step / 3)
+    assert creep[1] < 1.5 * creep[0]
 
 
 def test_relaxation_time_is_set_in_the_context(trapezoid):
