@@ -3,9 +3,9 @@
 Why these choices (measured; reports/simulation_agreement.md has the tables):
 
 - Contact: point contact, SAP.  A rolling part touches each jaw at a vertex, which point contact
-  models exactly: the least friction at which a simulated roll does not slip is the
-  contact-wrench bound within 2.2 % on 14 of 15 rolls of 5 parts (the 15th, whose need jumps at
-  an edge landing, within 4.3 % when rolled at 0.1 diag / s).  Compliant hydroelastic contact
+  models exactly: the least friction at which a simulated roll does not slip lies between 0.95 x
+  the contact-wrench bound and 1.03 x the need at speed of verify/landing.py (which exceeds the
+  bound where an edge lands on the upper jaw) for every roll of 40 random parts' plans.  Compliant hydroelastic contact
   (offered; the part compliant, its modulus from ``hydroelastic_stiffness`` = E x diag x
   thickness / preload) spreads an edge's support while the edge is about to lift: its rolls
   hold 0-6 % *below* the bound (mean -3.2 %), and a part sliding into a stiff patch is thrown
@@ -20,16 +20,21 @@ Why these choices (measured; reports/simulation_agreement.md has the tables):
   and its true dynamic time scale (microseconds) would need 1e3 x more steps.  So the masses are
   scaled (the densities multiplied, 1.2e10 x for the bundled trapezoid) until the part's peak
   inertial force, mass x the trajectory's peak commanded acceleration, is ``inertia_ratio`` x the
-  preload; the jaws get ``jaw_mass_ratio`` x the part's mass.  Much lighter (1e-3) lets a part
-  squeezed or rolled at a 1 ms step spit out of the jaws; heavier (1e-2) lets a squeezed part
-  roll on past a shallow state.  With the compliant damping of TrajectoryConfig, compliant
-  motion is then overdamped.
+  preload; the jaws get ``jaw_mass_ratio`` x the part's mass.  Lighter masses creep more (below);
+  heavier ones land harder (the need at speed grows with the mass) and let a squeezed part roll
+  on past a shallow state.  With the compliant damping of TrajectoryConfig, compliant motion is
+  then overdamped.
 - Time step 1 ms: ``step_fraction`` = 2.5e-4 of the part's diagonal travelled per step at vmax
   (the default 0.25 diag / s).  SAP regularises friction, so a sticking contact creeps at a
   speed that grows with the grip impulse per step over the mass (the quasi-static number
-  preload x dt^2 / (mass x diag), 7e-4 here): the creep bursts are at most 3e-4 of the diagonal
-  in 50 ms, sliding for want of friction at least 7e-3 (at 0.8 x the bound); the threshold,
-  1e-3, sits between them.  A 12-gon plan from its 24 edge starts takes 11 s wall on 2 cores.
+  preload x dt^2 / (mass x diag), 7e-4 here): a roll's creep bursts stay under 1e-3 of the
+  diagonal per window while sliding for want of friction exceeds it, and a roll's total creep is
+  1e-4 to 3e-3 of the diagonal, under the 5e-3 that counts as creep.  The total grows with dt x
+  the roll's duration, so a roll slowed below vmax (TrajectoryConfig.roll_vmax) gets a step as
+  much shorter.  A 12-gon plan from its 24 edge starts takes about 11 s wall on 2 cores.
+- What this model cannot resolve: a plan margin below the total creep it passes as no slip, and
+  a well shallower than about 1e-3 of the diagonal (each contact sinks 2-3e-4 of it under the
+  grip; the position loop errs by 1e-4).  trajectories/agreement.resolution_notes names both.
 
 Units: the config is dimensionless except ``time_step`` (s).  Slip is judged twice per operation:
 its largest *burst*, the slip within the time the roll takes to travel ``slip_window`` x diag at
