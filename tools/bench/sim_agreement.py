@@ -163,6 +163,23 @@ def markdown(random, speeds, hydro, *, kept=""):
              "relaxation time as the landing time (`trajectories/dynamic_need.py`).  Creep: the largest slip",
              "burst at the bracket's upper end (the roll sticks; SAP's regularised friction creeps); slip below: at",
              "its lower end.  Slips are fractions of the part's diagonal.", ""]
+    lines += ["## What the simulation resolves", "",
+              "- Rolls: point contact touches at the vertices the rigid model pivots on, and a roll ends within a",
+              "  few tenths of a degree of the rigid model's orientation (section Causes).  Its friction threshold is",
+              "  the quasi-static bound, raised where an edge lands on the upper jaw by the landing's impulse",
+              "  (`verify/landing.py`, with the simulation's scaled masses: the real micro-part's is negligible).",
+              "- Slip: SAP's regularised friction creeps a sticking contact, by about preload x dt^2 / mass per",
+              f"  step.  A burst above {cfg.slip_threshold:g} of the diagonal per {cfg.slip_window:g} of it travelled, or",
+              f"  a total above {cfg.op_slip_threshold:g} of it per operation, is slip; the creep at the upper end of",
+              "  each bracket below shows how far under that a holding roll stays.  A roll slowed below vmax gets a",
+              "  shorter step so that it creeps no further.",
+              "- Not resolved: a plan that keeps less jaw-error margin than that creep (a holding roll may still",
+              "  cross its threshold), and a well shallower than 1e-3 of the diagonal (each contact sinks 2-3e-4 of",
+              "  it under the grip, and the position loop errs by 1e-4).  `simulate` names both",
+              "  (`agreement.resolution_notes`); `plan --margin` and `--min-well-depth` make plans it resolves.",
+              "- Squeezes: with the upper jaw compliant along x, a vertex landing on it jolts the part; at a compliant",
+              "  damping of 7.5 % of the preload at vmax this threw a part past its state (section Causes); 15 %",
+              "  (the default) keeps squeezes slow enough.", ""]
     text, _ = summary(rows)
     lines += [f"## {len(rows)} rolls of {len(plans)} random parts ({wall:.0f} s wall)", "",
               "Every roll of each part's shortest start-`any` plan, from every state the plan puts before it;",
