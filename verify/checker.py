@@ -278,9 +278,13 @@ class Checker:
                 raise Refuted("a plan with no operation starts in unstable edge orientations")
             sets.append(sorted(h.states.index(k) for k in range(h.K)))
         facts = [self._goal(sets[-1]), *self._margin(margin), *self._friction(needs)]
+        dynamic = cert.get("mu_required_dynamic")
+        if dynamic is not None:
+            facts.append(f"the need at the trajectory's speeds, mu = {dynamic:.6g} (edge landings), is certify's own "
+                         f"model (verify/landing.py), not re-derived here")
         if not cert["certified"]:
             raise Undecided(f"the certificate itself is not certified, for what this checker does not check (the "
-                            f"plan's records, vertex tolerance): {'; '.join(cert['reasons'][:2])}")
+                            f"plan's records, vertex tolerance, the need at speed): {'; '.join(cert['reasons'][:2])}")
         return facts
 
     def _squeeze(self, k):
