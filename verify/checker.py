@@ -278,10 +278,8 @@ class Checker:
                 raise Refuted("a plan with no operation starts in unstable edge orientations")
             sets.append(sorted(h.states.index(k) for k in range(h.K)))
         facts = [self._goal(sets[-1]), *self._margin(margin), *self._friction(needs)]
-        dynamic = cert.get("mu_required_dynamic")
-        if dynamic is not None:
-            facts.append(f"the need at the trajectory's speeds, mu = {dynamic:.6g} (edge landings), is certify's own "
-                         f"model (verify/landing.py), not re-derived here")
+        if cert.get("mu_required_dynamic") is not None:  # the need at speed (verify/landing.py) is not re-derived
+            facts.append(f"the need at speed, mu = {cert['mu_required_dynamic']:.6g}, is certify's model, not checked")
         if not cert["certified"]:
             raise Undecided(f"the certificate itself is not certified, for what this checker does not check (the "
                             f"plan's records, vertex tolerance, the need at speed): {'; '.join(cert['reasons'][:2])}")
