@@ -277,9 +277,9 @@ class Checker:
             if not all(k in h.states for k in range(h.K)):
                 raise Refuted("a plan with no operation starts in unstable edge orientations")
             sets.append(sorted(h.states.index(k) for k in range(h.K)))
-        facts = [self._goal(sets[-1]), *self._margin(margin), *self._friction(needs)]
-        if cert.get("mu_required_dynamic") is not None:  # the need at speed (verify/landing.py) is not re-derived
-            facts.append(f"the need at speed, mu = {cert['mu_required_dynamic']:.6g}, is certify's model, not checked")
+        dyn = cert.get("mu_required_dynamic")  # the need at speed (verify/landing.py) is not re-derived
+        facts = [self._goal(sets[-1]), *self._margin(margin), *self._friction(needs)] + (
+            [] if dyn is None else [f"the need at speed, mu = {dyn:.6g}, is certify's model, not checked"])
         if not cert["certified"]:
             raise Undecided(f"the certificate itself is not certified, for what this checker does not check (the "
                             f"plan's records, vertex tolerance, the need at speed): {'; '.join(cert['reasons'][:2])}")
