@@ -277,12 +277,11 @@ class Checker:
             if not all(k in h.states for k in range(h.K)):
                 raise Refuted("a plan with no operation starts in unstable edge orientations")
             sets.append(sorted(h.states.index(k) for k in range(h.K)))
-        dyn = cert.get("mu_required_dynamic")  # the need at speed (verify/landing.py) is not re-derived
-        facts = [self._goal(sets[-1]), *self._margin(margin), *self._friction(needs)] + (
-            [] if dyn is None else [f"the need at speed, mu = {dyn:.6g}, is certify's model, not checked"])
+        facts = [self._goal(sets[-1]), *self._margin(margin), *self._friction(needs)]
+        dyn = cert.get("mu_required_dynamic")  # the need at speed (verify/landing.py): certify's model, not re-derived
+        facts += [f"the need at speed, mu = {dyn:.6g}, is certify's model, not checked"] if dyn is not None else []
         if not cert["certified"]:
-            raise Undecided(f"the certificate itself is not certified, for what this checker does not check (the "
-                            f"plan's records, vertex tolerance, the need at speed): {'; '.join(cert['reasons'][:2])}")
+            raise Undecided(f"not certified, for what this checker does not check: {cert['reasons'][0]}")
         return facts
 
     def _squeeze(self, k):
@@ -328,8 +327,7 @@ class Checker:
         return [f"no roll needs more than mu = {mu} (it needs at most {_num(worst.upper())}, two-force model)"]
 
     def _forces_at_points(self, mu):
-        """With gravity or adhesion the need is the Drake program's: check its recorded forces
-        (inside the cones, in equilibrium with gravity and the preload) at each configuration."""
+        """With gravity or adhesion: the Drake program's recorded forces, checked in the cones and in balance."""
         if mu is None:
             return ["friction under gravity or adhesion was not judged (no mu)"]
         count = 0
