@@ -24,6 +24,11 @@ ANGLE_TOL = 1e-9
 COS_TOL = 1e-9
 
 
+def wrap_angle(a):
+    """Angle(s) a (rad) wrapped to [-pi, pi): the signed difference of two orientations."""
+    return np.mod(np.asarray(a, dtype=float) + math.pi, TWO_PI) - math.pi
+
+
 class Mechanics:
     """Exact squeeze/roll mechanics of one convex hull.
 
@@ -73,7 +78,7 @@ class Mechanics:
         w = V[U] - V[L]
         self.L, self.U = L, U
         self.l = np.hypot(w[:, 0], w[:, 1])
-        beta = np.mod(np.arctan2(w[:, 1], w[:, 0]) + self.theta_E + math.pi, TWO_PI) - math.pi
+        beta = wrap_angle(np.arctan2(w[:, 1], w[:, 0]) + self.theta_E)
         self.beta_start = np.clip(beta, 0.0, math.pi)
         self.dtheta = np.diff(np.append(self.theta_E, self.theta_E[0] + TWO_PI))
         dF = _chord(self.l, self.beta_start, self.dtheta)

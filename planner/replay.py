@@ -9,6 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from squeezeroll.models.mechanics import wrap_angle
 from squeezeroll.models.rollsets import margin_to_thresholds
 from squeezeroll.models.wells import squeeze_spread
 
@@ -79,6 +80,6 @@ def replay(mech, operations, theta0, min_well_depth=0.0):
     state_after = np.stack(after, axis=1) if after else np.empty((len(theta), 0), dtype=int)
     theta0 = np.asarray(theta0, dtype=float)
     s0 = mech.squeeze(theta0)
-    off = np.abs(np.mod(mech.theta_S[s0] - theta0 + np.pi, 2 * np.pi) - np.pi)
+    off = np.abs(wrap_angle(mech.theta_S[s0] - theta0))
     initial = sorted(set(s0.tolist())) if len(theta0) and off.max() <= 1e-9 else None
     return Replay(start_theta=theta0, state_after=state_after, sets=sets, margins=margins, initial_states=initial)

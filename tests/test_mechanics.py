@@ -505,3 +505,12 @@ def test_outcome_steps_by_one_state_at_each_threshold(n, index):
     # and is constant between consecutive thresholds
     mids = 0.5 * (T[:-1] + T[1:])
     assert (mech.roll_state(theta, mids) == after[:-1]).all()
+
+
+def test_wrap_angle_is_the_signed_difference_in_minus_pi_to_pi():
+    from squeezeroll.models.mechanics import wrap_angle
+    a = np.linspace(-20.0, 20.0, 4001)
+    w = wrap_angle(a)
+    assert np.all(w >= -math.pi) and np.all(w < math.pi)
+    assert np.allclose(np.cos(w), np.cos(a)) and np.allclose(np.sin(w), np.sin(a))
+    assert wrap_angle(math.pi) == -math.pi and wrap_angle(0.25) == 0.25

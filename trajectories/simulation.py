@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from squeezeroll.models.mechanics import wrap_angle
 from squeezeroll.models.part import part_diagonal
 from squeezeroll.planner.replay import replay
 from squeezeroll.trajectories.sim_config import SimulationConfig, resolve_simulation
@@ -253,7 +254,7 @@ def judge(traj, config, theta0, log, diverged, sim_time, wall, predicted_state):
     final = float(log.theta[-1]) if len(log.theta) else float(theta0)
     final_state = int(mech.squeeze(final))
     target = float(mech.theta_S[predicted_state])
-    err = math.degrees((final - target + math.pi) % (2 * math.pi) - math.pi)
+    err = math.degrees(float(wrap_angle(final - target)))
     in_state = final_state == predicted_state and abs(err) <= config.angle_tolerance_deg and diverged is None
     return StartResult(theta0=float(theta0), predicted_state=int(predicted_state), predicted_theta=target,
                        final_theta=float(final % (2 * math.pi)), final_state=final_state, angle_error_deg=float(err),

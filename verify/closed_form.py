@@ -10,6 +10,8 @@ is what the planner's friction objective evaluates thousands of times.
 """
 import numpy as np
 
+from squeezeroll.models.mechanics import wrap_angle
+
 #: A start or end closer than this fraction of X_rev to an edge orientation is at it.
 TOUCH_REL = 1e-12
 
@@ -86,7 +88,7 @@ class FrictionTable:
         mech = self.mech
         q = np.floor((X - mech.F_E[0]) / mech.X_rev)
         k = np.clip(np.searchsorted(mech.F_E, X - q * mech.X_rev, side="right") - 1, 0, self.K - 1)
-        offset = np.mod(theta - mech.theta_E[k] + np.pi, 2 * np.pi) - np.pi
+        offset = wrap_angle(theta - mech.theta_E[k])
         return mech.beta_start[k] + offset
 
 

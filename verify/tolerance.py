@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.models.mechanics import Mechanics
+from squeezeroll.models.mechanics import Mechanics, wrap_angle
 from squeezeroll.models.rollsets import gaps_to_maxima
 from squeezeroll.planner.replay import replay, start_orientations
 
@@ -28,7 +28,7 @@ def state_identities(nominal, mech, tolerance):
     reach = np.minimum(0.5 * np.minimum(gap, np.roll(gap, 1)), turn)
     out = []
     for theta in mech.theta_S:
-        d = np.abs(np.mod(theta - ref + np.pi, 2 * np.pi) - np.pi)
+        d = np.abs(wrap_angle(theta - ref))
         k = int(np.argmin(d))
         out.append(k if d[k] < reach[k] else ("new", round(float(theta), 9)))
     return out
@@ -145,27 +145,23 @@ def _orientation(hull, label):
     return np.mod(-np.arctan2(d[1], d[0]) + j * np.pi, 2 * np.pi)
 
 
-def _wrap(a):
-    return np.mod(a + np.pi, 2 * np.pi) - np.pi
-
-
 def event_slack(event, hull, nominal):
     """Signed distance to ``event`` (models/sensitivity.Event) of the part with ``hull``: positive
     on the nominal side, rad (order, stability) or part units (threshold)."""
     kind = event.key[0]
     if kind == "order":
-        return float(_wrap(_orientation(hull, event.key[2]) - _orientation(hull, event.key[1])))
+        return float(wrap_angle(_orientation(hull, event.key[2]) - _orientation(hull, event.key[1])))
     if kind == "stability":
         _, label, L, U = event.key
         w = hull[U] - hull[L]
         beta = np.arctan2(w[1], w[0]) + _orientation(hull, label)
         w0 = nominal.hull[U] - nominal.hull[L]
-        side = np.sign(_wrap(np.arctan2(w0[1], w0[0]) + _orientation(nominal.hull, label) - np.pi / 2))
-        return float(side * _wrap(beta - np.pi / 2))
+        side = np.sign(wrap_angle(np.arctan2(w0[1], w0[0]) + _orientation(nominal.hull, label) - np.pi / 2))
+        return float(side * wrap_angle(beta - np.pi / 2))
     _, label, x, side = event.key
     m = Mechanics(hull)
     t0 = _orientation(nominal.hull, label)
-    t = t0 + _wrap(_orientation(hull, label) - t0)
+    t = t0 + wrap_angle(_orientation(hull, label) - t0)
     below, above = gaps_to_maxima(m, m.F(np.array([t])) + x)
     return float((below if side == "below" else above)[0])
 
