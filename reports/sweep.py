@@ -41,6 +41,7 @@ from squeezeroll.models.files import read_json, write_atomic, write_json
 from squeezeroll.models.hull import REL_TOL, bbox_diagonal, convex_hull
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.random_part import random_polygon
+from squeezeroll.models.workers import default_workers
 from squeezeroll.planner.linear import linear_roll
 from squeezeroll.planner.problem import ROLL_SETS, STARTS, Problem
 from squeezeroll.planner.search import shortest_length
@@ -306,13 +307,6 @@ class Checkpoint:
 
 
 # --------------------------------------------------------------------------- running
-def default_workers():
-    try:
-        return len(os.sched_getaffinity(0))
-    except AttributeError:  # not Linux
-        return os.cpu_count() or 1
-
-
 def ensure_output_dir(out_dir):
     """Create ``out_dir`` and check that files can be written there; SqueezeRollError if not."""
     path = Path(out_dir)

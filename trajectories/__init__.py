@@ -8,4 +8,7 @@ __all__ = lazy_exports(__name__, {
     "simulate_plan": "squeezeroll.trajectories.run_plan",
     "PlanSimulation": "squeezeroll.trajectories.run_plan",
     "record_html": "squeezeroll.trajectories.recording",
+    "dynamic_need": "squeezeroll.trajectories.dynamic_need", "DynamicNeed": "squeezeroll.trajectories.dynamic_need",
+    "fastest_roll_speeds": "squeezeroll.trajectories.dynamic_need",
+    "write_trajectory": "squeezeroll.trajectories.traj_file", "read_trajectory": "squeezeroll.trajectories.traj_file",
 })

@@ -230,7 +230,7 @@ def _agreement_job(args):
 
 def agreement_table(rolls, config=None, traj_config=None, *, workers=None, **kw):
     """AgreementRow for each (part, theta0, x) of ``rolls``, in worker processes."""
-    from squeezeroll.trajectories.simulation import default_workers, parallel_map
+    from squeezeroll.models.workers import default_workers, parallel_map
     config = config or SimulationConfig()
     jobs = [(part, th, x, config, traj_config, kw) for part, th, x in rolls]
     return parallel_map(_agreement_job, jobs, max(1, min(len(jobs), workers or default_workers())))

@@ -11,7 +11,6 @@ controlled (rolls, their settling, a held grasp).  A squeeze, with the upper jaw
 may slide (it is the paper's frictionless grasp); its slip is reported, not judged.
 """
 import math
-import os
 import time
 from dataclasses import dataclass
 
@@ -19,6 +18,7 @@ import numpy as np
 
 from squeezeroll.models.mechanics import wrap_angle
 from squeezeroll.models.part import part_diagonal
+from squeezeroll.models.workers import default_workers, parallel_map
 from squeezeroll.planner.replay import replay
 from squeezeroll.trajectories.sim_config import SimulationConfig, resolve_simulation
 from squeezeroll.trajectories.slip import contact_slip
@@ -301,27 +301,6 @@ def _run_chunk(args):
             res.log = None
         out.append(res)
     return out
-
-
-def default_workers():
-    """The cores this process may use."""
-    try:
-        return len(os.sched_getaffinity(0))
-    except AttributeError:  # pragma: no cover - not Linux
-        return os.cpu_count() or 1
-
-
-def parallel_map(fn, jobs, workers):
-    """[fn(job) for job in jobs] in ``workers`` forked processes (in this one when 1).
-
-    Fork, not spawn: a worker then needs no fresh import of pydrake; nothing here holds a
-    thread (Meshcat is only started after the simulations, in this process)."""
-    if workers <= 1 or len(jobs) <= 1:
-        return [fn(j) for j in jobs]
-    import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor
-    with ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("fork")) as pool:
-        return list(pool.map(fn, jobs))
 
 
 def simulate_starts(traj, config=None, thetas=None, *, workers=None, keep_logs=False):

@@ -14,7 +14,8 @@ import pstats
 import tempfile
 import time
 
-from squeezeroll.reports.sweep import DEFAULT_SEED, SweepConfig, default_workers, run_chunk, run_sweep, summarize
+from squeezeroll.models.workers import default_workers
+from squeezeroll.reports.sweep import DEFAULT_SEED, SweepConfig, run_chunk, run_sweep, summarize
 
 TARGET_S = 60.0
 
