@@ -6,23 +6,10 @@ import time
 from pathlib import Path
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.tools.common import EXIT_OK, positive_float
+from squeezeroll.tools.common import EXIT_OK, int_at_least, positive_float
 
 #: The largest n the sweep and the generator accept (a hull this size is already slow to plan).
 MAX_VERTICES = 200
-
-
-def int_at_least(name, low):
-    """argparse type: an integer >= low, with a message naming the argument."""
-    def parse(text):
-        try:
-            value = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} must be an integer >= {low}; given {text!r}") from None
-        if value < low:
-            raise argparse.ArgumentTypeError(f"{name} must be an integer >= {low}; given {text!r}")
-        return value
-    return parse
 
 
 def parse_sizes(text):
