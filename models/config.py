@@ -19,6 +19,13 @@ def check_positive(cls, name, value, *, allow_none=False, allow_zero=False):
         raise SqueezeRollError(f"{cls}: '{name}' must be {want} number{extra}; given {value!r}.")
 
 
+def check_one_of(cls, name, value, choices):
+    """Validate a config field against its ``choices``, else a SqueezeRollError naming the config
+    class, the field and every choice."""
+    if value not in choices:
+        raise SqueezeRollError(f"{cls}: '{name}' must be one of {', '.join(choices)}; given {value!r}.")
+
+
 class ConfigDict:
     """to_dict / from_dict for the flat config dataclasses (JSON-ready; unknown keys rejected)."""
 

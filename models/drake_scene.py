@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from squeezeroll.models.drake_part import part_convex, prism_inertia
-from squeezeroll.models.config import ConfigDict, check_positive
+from squeezeroll.models.config import ConfigDict, check_one_of, check_positive
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.files import write_atomic
 from squeezeroll.models.part import part_diagonal
@@ -93,12 +93,9 @@ class ContactConfig(ConfigDict):
         if self.mu_dynamic > self.mu_static:
             raise SqueezeRollError(f"ContactConfig: 'mu_dynamic' must not exceed 'mu_static' {self.mu_static!r}; "
                                    f"given {self.mu_dynamic!r}.")
-        if self.contact_model not in CONTACT_MODELS:
-            raise SqueezeRollError(f"ContactConfig: 'contact_model' must be one of {', '.join(CONTACT_MODELS)}; "
-                                   f"given {self.contact_model!r}.")
-        if self.discrete_contact_approximation not in DISCRETE_APPROXIMATIONS:
-            raise SqueezeRollError(f"ContactConfig: 'discrete_contact_approximation' must be one of "
-                                   f"{', '.join(DISCRETE_APPROXIMATIONS)}; given {self.discrete_contact_approximation!r}.")
+        check_one_of("ContactConfig", "contact_model", self.contact_model, CONTACT_MODELS)
+        check_one_of("ContactConfig", "discrete_contact_approximation", self.discrete_contact_approximation,
+                     DISCRETE_APPROXIMATIONS)
         check_positive("ContactConfig", "penetration_allowance", self.penetration_allowance, allow_none=True)
         check_positive("ContactConfig", "stiction_tolerance", self.stiction_tolerance, allow_none=True)
         check_positive("ContactConfig", "hydroelastic_modulus_Pa", self.hydroelastic_modulus_Pa)

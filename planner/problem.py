@@ -11,6 +11,7 @@ from functools import cached_property
 
 import numpy as np
 
+from squeezeroll.models.config import check_one_of
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.rollsets import (cells_of_thresholds, exact_cells, keeps_margin, paper_roll_set,
@@ -46,17 +47,14 @@ class Problem:
     caches: dict = field(default_factory=dict, repr=False, compare=False)
 
     def __post_init__(self):
-        if self.start not in STARTS:
-            raise SqueezeRollError(f"Problem: start must be one of {', '.join(STARTS)}; given {self.start!r}.")
-        if self.roll_set not in ROLL_SETS:
-            raise SqueezeRollError(f"Problem: roll_set must be one of {', '.join(ROLL_SETS)}; given {self.roll_set!r}.")
+        check_one_of("Problem", "start", self.start, STARTS)
+        check_one_of("Problem", "roll_set", self.roll_set, ROLL_SETS)
         if self.stroke is None:
             self.stroke = self.mech.X_rev
         if not (isinstance(self.stroke, (int, float)) and math.isfinite(self.stroke) and self.stroke > 0):
             raise SqueezeRollError(f"Problem: stroke must be a positive length; given {self.stroke!r}.")
         self.stroke = float(self.stroke)
-        if self.placement not in PLACEMENTS:
-            raise SqueezeRollError(f"Problem: placement must be one of {', '.join(PLACEMENTS)}; given {self.placement!r}.")
+        check_one_of("Problem", "placement", self.placement, PLACEMENTS)
         if not (math.isfinite(self.min_margin) and self.min_margin >= 0):
             raise SqueezeRollError(f"Problem: min_margin must be a length >= 0; given {self.min_margin!r}.")
         if 0 < self.min_margin < self.margin_resolution:

@@ -460,8 +460,8 @@ def test_plan_is_invariant_under_rotation_translation_and_scale(start, roll_set)
 
 # ------------------------------------------------------------------ problem validation and search result
 @pytest.mark.parametrize("kw, match", [
-    ({"start": "random"}, r"Problem: start must be one of any, edges; given 'random'"),
-    ({"roll_set": "all"}, r"Problem: roll_set must be one of exact, paper; given 'all'"),
+    ({"start": "random"}, r"Problem: 'start' must be one of any, edges; given 'random'"),
+    ({"roll_set": "all"}, r"Problem: 'roll_set' must be one of exact, paper; given 'all'"),
     ({"stroke": -1.0}, r"Problem: stroke must be a positive length; given -1\.0"),
     ({"stroke": float("nan")}, r"Problem: stroke must be a positive length"),
 ])

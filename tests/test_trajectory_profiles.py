@@ -70,7 +70,7 @@ def test_zero_move_has_no_duration():
 
 
 @pytest.mark.parametrize("args, message", [
-    (("trapezoid", 1.0, V, A, J), r"profile must be one of scurve, minjerk; given 'trapezoid'"),
+    (("trapezoid", 1.0, V, A, J), r"'kind' must be one of scurve, minjerk; given 'trapezoid'"),
     (("scurve", 1.0, -1.0, A, J), r"'vmax' must be a positive number; given -1.0"),
     (("minjerk", 1.0, V, A, math.inf), r"'jmax' must be a positive number; given inf"),
 ])

@@ -18,7 +18,7 @@ quasi-static roll to its state takes against that damping (jaw_trajectory.squeez
 import math
 from dataclasses import dataclass, field
 
-from squeezeroll.models.config import ConfigDict, check_positive
+from squeezeroll.models.config import ConfigDict, check_one_of, check_positive
 from squeezeroll.models.part import part_diagonal
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.trajectories.profiles import PROFILE_KINDS
@@ -41,9 +41,7 @@ class TrajectoryLimits(ConfigDict):
     def __post_init__(self):
         for name in ("vmax", "amax", "jmax"):
             check_positive("TrajectoryLimits", name, getattr(self, name), allow_none=True)
-        if self.profile not in PROFILE_KINDS:
-            raise SqueezeRollError(f"TrajectoryLimits: 'profile' must be one of {', '.join(PROFILE_KINDS)}; "
-                                   f"given {self.profile!r}.")
+        check_one_of("TrajectoryLimits", "profile", self.profile, PROFILE_KINDS)
 
     def resolve(self, part):
         """(vmax, amax, jmax) in part units for ``part``."""

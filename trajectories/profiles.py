@@ -27,6 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from squeezeroll.models.config import check_one_of
 from squeezeroll.models.errors import SqueezeRollError
 
 PROFILE_KINDS = ("scurve", "minjerk")
@@ -83,8 +84,7 @@ class Profile:
 
 def make_profile(kind, distance, vmax, amax, jmax):
     """The ``kind`` profile moving by ``distance`` (part units) under the limits (> 0)."""
-    if kind not in PROFILE_KINDS:
-        raise SqueezeRollError(f"profile must be one of {', '.join(PROFILE_KINDS)}; given {kind!r}.")
+    check_one_of("make_profile", "kind", kind, PROFILE_KINDS)
     for name, value in (("vmax", vmax), ("amax", amax), ("jmax", jmax)):
         if not (value > 0 and math.isfinite(value)):
             raise SqueezeRollError(f"'{name}' must be a positive number; given {value!r}.")

@@ -44,7 +44,7 @@ its peak speed (so that a slower roll is judged over the same travel, not the sa
 import math
 from dataclasses import asdict, dataclass, replace
 
-from squeezeroll.models.config import ConfigDict, check_positive
+from squeezeroll.models.config import ConfigDict, check_one_of, check_positive
 from squeezeroll.models.drake_scene import ContactConfig, GripperConfig, scene_scale
 from squeezeroll.models.part import part_diagonal
 from squeezeroll.models.errors import SqueezeRollError
@@ -73,9 +73,7 @@ class SimulationConfig(ConfigDict):
 
     def __post_init__(self):
         check_positive("SimulationConfig", "mu", self.mu)
-        if self.contact_model not in SIM_CONTACT_MODELS:
-            raise SqueezeRollError(f"SimulationConfig: 'contact_model' must be one of {', '.join(SIM_CONTACT_MODELS)}; "
-                                   f"given {self.contact_model!r}.")
+        check_one_of("SimulationConfig", "contact_model", self.contact_model, SIM_CONTACT_MODELS)
         check_positive("SimulationConfig", "time_step", self.time_step, allow_none=True)
         for name in ("hydroelastic_stiffness", "step_fraction", "inertia_ratio", "jaw_mass_ratio", "position_error",
                      "relaxation_steps", "slip_window", "slip_threshold", "op_slip_threshold", "angle_tolerance_deg"):
