@@ -122,8 +122,8 @@ def part_data(part, mech):
         d = V[(i + 1) % len(V)] - V[i]
         edges.append({"edge": i, "from_vertex": i, "to_vertex": (i + 1) % len(V), "length": float(np.hypot(*d)),
                       "direction_deg": float(np.degrees(np.arctan2(d[1], d[0])))})
-    x, y = V[:, 0], V[:, 1]
-    area = 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
+    from squeezeroll.models.hull import signed_area
+    area = signed_area(V)
     return {"name": part.name, "units": part.units, "source": part.source, "vertices": part.vertices.tolist(),
             "hull": V.tolist(), "hull_index": [int(i) for i in part.hull_index], "edges": edges,
             "perimeter": mech.perimeter, "area": area, "thickness": part.thickness,
