@@ -41,4 +41,9 @@ class ConfigDict:
         unknown = sorted(set(data) - names)
         if unknown:
             raise SqueezeRollError(f"{where}: unknown {cls.__name__} field(s) {unknown}; use {sorted(names)}.")
-        return cls(**data)
+        return cls(**cls._decode(dict(data), where))
+
+    @classmethod
+    def _decode(cls, data, where):
+        """The constructor's keywords from a JSON object's fields (a nested config decoded here)."""
+        return data

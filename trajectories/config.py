@@ -52,7 +52,7 @@ class TrajectoryLimits(ConfigDict):
 
 
 @dataclass(frozen=True)
-class TrajectoryConfig:
+class TrajectoryConfig(ConfigDict):
     """The jaw motion around a plan.  Lengths part units (None: relative to diag), time s, force N.
 
     preload_N: the compliant lower jaw's force during rolls, and the force at which a squeeze
@@ -99,18 +99,10 @@ class TrajectoryConfig:
                 "roll_vmax": None if self.roll_vmax is None else list(self.roll_vmax)}
 
     @classmethod
-    def from_dict(cls, data, *, where="TrajectoryConfig"):
-        if not isinstance(data, dict):
-            raise SqueezeRollError(f"{where}: must be an object of TrajectoryConfig fields; given "
-                                   f"{type(data).__name__}.")
-        names = set(cls.__dataclass_fields__)
-        unknown = sorted(set(data) - names)
-        if unknown:
-            raise SqueezeRollError(f"{where}: unknown TrajectoryConfig field(s) {unknown}; use {sorted(names)}.")
-        kw = dict(data)
-        if "limits" in kw:
-            kw["limits"] = TrajectoryLimits.from_dict(kw["limits"], where=f"{where}: limits")
-        return cls(**kw)
+    def _decode(cls, data, where):
+        if "limits" in data:
+            data["limits"] = TrajectoryLimits.from_dict(data["limits"], where=f"{where}: limits")
+        return data
 
 
 @dataclass(frozen=True)

@@ -30,6 +30,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from squeezeroll.models.config import ConfigDict
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.hull import bbox_diagonal
 
@@ -42,7 +43,7 @@ SOLVERS = ("drake", "cvxpy")
 
 # ----------------------------------------------------------------------------- options
 @dataclass(frozen=True)
-class FrictionOptions:
+class FrictionOptions(ConfigDict):
     """Options of the friction program.  Forces in newtons, accelerations in part units / s^2."""
     preload_N: float = 1e-6             # N: total normal force of the lower jaw (> 0; 1 uN)
     gravity: tuple = (0.0, 0.0)         # part units / s^2, jaw frame (in the jaw plane): acceleration on the part
@@ -81,16 +82,6 @@ class FrictionOptions:
         d = asdict(self)
         d["gravity"] = list(self.gravity)
         return d
-
-    @classmethod
-    def from_dict(cls, data, *, where="FrictionOptions"):
-        if not isinstance(data, dict):
-            raise SqueezeRollError(f"{where}: must be an object of FrictionOptions fields; given {type(data).__name__}.")
-        names = set(cls.__dataclass_fields__)
-        unknown = sorted(set(data) - names)
-        if unknown:
-            raise SqueezeRollError(f"{where}: unknown FrictionOptions field(s) {unknown}; use {sorted(names)}.")
-        return cls(**{k: tuple(v) if k == "gravity" and isinstance(v, list) else v for k, v in data.items()})
 
     @property
     def loads(self):
