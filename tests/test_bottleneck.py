@@ -10,6 +10,7 @@ from squeezeroll.planner.replay import replay
 from squeezeroll.planner.problem import Problem
 from squeezeroll.planner.search import search
 from squeezeroll.verify.friction_objective import FRICTION_OBJECTIVE, set_need
+from shapes import TRAPEZOID
 
 TOL_MU = 1e-9
 
@@ -77,14 +78,14 @@ def test_bottleneck_plan_replays_to_one_class_and_its_value():
 
 def test_trapezoid_minimum_friction_is_13_over_9():
     # CONVENTIONS.md worked example: the part's minimum friction coefficient (start any).
-    mech = Mechanics(np.array([[0, 0], [5, 0], [4, 2], [0.5, 2.5]], float))
+    mech = Mechanics(np.array(TRAPEZOID, float))
     problem = _problem(mech)
     best = least_bottleneck(problem, lambda pos, x: set_need(problem, pos, x))
     assert best.value == pytest.approx(13 / 9, abs=1e-9)
 
 
 def test_no_plan_within_a_tiny_stroke_gives_none():
-    mech = Mechanics(np.array([[0, 0], [5, 0], [4, 2], [0.5, 2.5]], float))
+    mech = Mechanics(np.array(TRAPEZOID, float))
     problem = Problem(mech=mech, stroke=0.1, placement="inner", min_margin=0.01)
     assert least_bottleneck(problem, lambda pos, x: set_need(problem, pos, x)) is None
 

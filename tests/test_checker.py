@@ -55,6 +55,7 @@ from squeezeroll.tools.cli import main as cli_main
 from squeezeroll.verify import checker
 from squeezeroll.verify.certify import CertifyConfig, certify
 
+import shapes
 from shapes import regular, rot
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -803,7 +804,7 @@ def _bent(eps):
     return ("given", f"bent {eps:g}", ((0, 0), (2.5, -2.5 * math.tan(eps)), (5, 0), (4, 2), (0.5, 2.5)))
 
 
-TRAPEZOID = ((0, 0), (5, 0), (4, 2), (0.5, 2.5))
+TRAPEZOID = tuple(map(tuple, shapes.TRAPEZOID))
 RECTANGLE = ("given", "rectangle 3 x 1", ((0, 0), (3, 0), (3, 1), (0, 1)))
 
 

@@ -10,9 +10,10 @@ from squeezeroll.models.random_part import random_polygon
 from squeezeroll.verify.closed_form import FrictionTable
 from squeezeroll.verify.roll_friction import roll_friction_closed_form
 
+import shapes
+
 TOL_MU = 1e-9
-RECT = np.array([[0, 0], [3, 0], [3, 1], [0, 1]], float)
-TRAP = np.array([[0, 0], [5, 0], [4, 2], [0.5, 2.5]], float)
+RECT, TRAP = np.array(shapes.RECT, float), np.array(shapes.TRAPEZOID, float)
 
 
 def test_rectangle_from_long_edge_needs_cot_of_diagonal():

@@ -15,7 +15,9 @@ from squeezeroll.models.format_stl import load_stl
 from squeezeroll.models.format_svg import load_svg
 from squeezeroll.models.part import FORMATS, load_part
 
-RECT = np.array([[0.0, 0.0], [3.0, 0.0], [3.0, 1.0], [0.0, 1.0]])
+import shapes
+
+RECT = np.array(shapes.RECT, float)
 TOL = 1e-9
 
 
@@ -263,7 +265,7 @@ def write_binary_stl(path, tris, header=b"binary stl made by the test suite"):
 
 
 def test_stl_ascii_prism(tmp_path):
-    trap = [[0, 0], [5, 0], [4, 2], [0.5, 2.5]]  # the trapezoid of CONVENTIONS.md
+    trap = shapes.TRAPEZOID  # the trapezoid of CONVENTIONS.md
     part = load_stl(write_ascii_stl(tmp_path / "trap.stl", prism_triangles(trap, 0.25)), "um")
     assert part.units == "um" and part.thickness == pytest.approx(0.25)
     assert np.allclose(part.hull, trap, atol=1e-6)

@@ -13,9 +13,10 @@ from squeezeroll.models.part import list_parts, load_part
 from squeezeroll.models.selection import Selector
 from squeezeroll.tools.cli import main
 
+import shapes
+
 TOL = 1e-9
-TRAPEZOID = np.array([[0, 0], [5, 0], [4, 2], [0.5, 2.5]], dtype=float)
-RECT = np.array([[0, 0], [3, 0], [3, 1], [0, 1]], dtype=float)
+TRAPEZOID, RECT = np.array(shapes.TRAPEZOID, dtype=float), np.array(shapes.RECT, dtype=float)
 
 
 @pytest.fixture

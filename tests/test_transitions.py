@@ -7,7 +7,9 @@ from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.random_part import random_polygon
 from squeezeroll.models.transitions import transition_graph
 
-TRAPEZOID = np.array([[0, 0], [5, 0], [4, 2], [0.5, 2.5]], float)
+import shapes
+
+TRAPEZOID = np.array(shapes.TRAPEZOID, float)
 
 
 def test_trapezoid_graph_counts():

@@ -32,6 +32,8 @@ from squeezeroll.verify.certify import CertifyConfig, certify
 from squeezeroll.verify.evidence import orientations_before
 from squeezeroll.verify.tolerance import event_slack, labelled_outcome, smallest_breaking_part
 from squeezeroll.verify.vertex_guarantee import plan_events, vertex_guarantee
+
+import shapes
 from shapes import TRAPEZOID
 
 SEED = 7
@@ -503,7 +505,7 @@ def test_vertex_guarantee_is_its_weakest_event_and_tradeoff_falls_to_zero_on_300
 
 
 # ---------------------------------------------------------------------- 6. worked examples
-RECTANGLE = [[0, 0], [3, 0], [3, 1], [0, 1]]
+RECTANGLE = shapes.RECT
 
 
 def _planned(vertices, start="any"):
