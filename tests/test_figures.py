@@ -66,14 +66,21 @@ def test_fig7_json_has_the_documented_keys_and_monotone_cdfs_ending_at_1(small_a
     assert data["unreachable"]["count"] == 0
 
 
-def test_readme_puts_our_numbers_next_to_the_papers_claims(small_all):
+def test_readme_tables_carry_the_sweeps_numbers(small_all):
+    # Every table row of the claims is the sweep's own numbers (fig7.json), recomputed here from its counts:
+    # the share of parts with at most 3 operations and the mean length, per n and way of counting.
     out, _, facts = small_all
     text = (out / "README.md").read_text()
-    for phrase in ("less than four operations", "increases slowly", "exactly two states", "n - 1",
-                   "Fig. 6", "start edges", "start any", "rolls after the grasp squeeze"):
-        assert phrase in text, phrase
-    assert facts["fig6"]["plan"] in text
-    assert "fig7.png" in text and "index 64" in text
+    rows = {line.split("|")[1].strip(): line for line in text.splitlines() if line.startswith("| ")}
+    data = json.loads((out / "fig7.json").read_text())
+    for c in data["curves"]:
+        counts = np.asarray(c["counts"], dtype=float)
+        at_most_3 = counts[1:4].sum() / c["samples"]  # counts[k]: parts whose shortest plan has k operations
+        mean = float(np.dot(np.arange(len(counts)), counts) / counts.sum())
+        assert mean == pytest.approx(c["mean"], abs=5e-4)
+        assert f"{100 * at_most_3:.1f} %" in text and f"{mean:.3f}" in text, (c["n"], c["start"], c["roll_set"])
+        assert str(c["n"]) in rows
+    assert facts["fig6"]["plan"] in text and "index 64" in text
 
 
 def test_fig6_search_finds_the_bundled_pentagon():
