@@ -8,7 +8,6 @@ smallest y; vertices run counter-clockwise; edge e runs from vertex e to e+1.
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.spatial import ConvexHull, QhullError, cKDTree
 
 from squeezeroll.models.errors import SqueezeRollError
 
@@ -96,6 +95,7 @@ def convex_hull(points, *, where="part"):
     centred = q - q.mean(axis=0)
     if np.linalg.svd(centred, compute_uv=False)[-1] <= tol * np.sqrt(len(q)):
         raise SqueezeRollError(f"{where}: 'vertices' are all collinear; a part needs area.")
+    from scipy.spatial import ConvexHull, QhullError  # here: the CLI starts without scipy
     try:
         hull = ConvexHull(q)
     except QhullError as exc:  # degenerate beyond the SVD test above
@@ -122,6 +122,7 @@ def _brief(indices, most=10):
 
 def _distinct(p, tol):
     """Indices of the first occurrence of each point, merging points within ``tol``."""
+    from scipy.spatial import cKDTree
     drop = set()
     for i, j in cKDTree(p).query_pairs(tol):
         drop.add(max(i, j))

@@ -258,3 +258,12 @@ def test_huge_stroke_is_planned_or_refused_cleanly():
     assert code in (0, 2)
     if code == 0:
         assert "s, r_3.92" in out
+
+
+def test_the_command_line_starts_without_scipy_drake_or_cvxpy():
+    # Building every command's parser (what `squeezeroll --help` does) loads no heavy library: each
+    # command imports what it needs when it runs.
+    code = ("import sys; from squeezeroll.tools.cli import build_parser; build_parser(); "
+            "print(sorted({m.split('.')[0] for m in sys.modules} & {'scipy', 'pydrake', 'cvxpy', 'matplotlib'}))")
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0 and p.stdout.strip() == "[]", p.stdout + p.stderr
