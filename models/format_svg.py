@@ -1,9 +1,12 @@
-"""SVG part files (stdlib XML): ``<polygon>``, ``<polyline>``, ``<rect>`` and ``<path>``
-elements with straight segments only (M/L/H/V/Z, absolute and relative), through every
-``transform``.  Units from the root's ``width``/``height`` in an absolute CSS unit together
-with its ``viewBox``, or from ``--units`` (user units are then taken in that unit).  SVG's
-y axis points down; it is flipped so that the part frame is right-handed and the part
-appears as drawn.
+"""SVG part files: ``<polygon>``, ``<polyline>``, ``<rect>`` (rounded or not), ``<circle>``,
+``<ellipse>`` and ``<path>`` elements (every command: lines, arcs, quadratic and cubic Béziers,
+absolute and relative, parsed by svgelements), through every ``transform``.  Curves are
+flattened under the chord-error rule of models/curves.py (the Béziers mapped through the
+transforms first: an affine map moves a Bézier's control points exactly).  Units from the
+root's ``width``/``height`` in an absolute CSS unit together with its ``viewBox``, or from
+``--units`` (user units are then taken in that unit): never from an assumed CSS px size, which
+is why the root is read here and not by svgelements.  SVG's y axis points down; it is flipped
+so that the part frame is right-handed and the part appears as drawn.
 """
 import math
 import re
@@ -11,6 +14,7 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 
+from squeezeroll.models.curves import CHORD_ERROR_REL, drawing_size, flatten
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.formats import drawing_entries, drawing_part, resolve_units
 from squeezeroll.models.selection import WHOLE_FILE
@@ -114,49 +118,72 @@ def _svg_points(where, text, tag):
     return np.array(nums).reshape(-1, 2)
 
 
-def _svg_path(where, d):
-    """Points of a path's straight segments (M/L/H/V/Z, absolute and relative)."""
-    tokens = re.findall(rf"[a-zA-Z]|{_NUMBER}", d or "")
-    if not tokens:
-        raise SqueezeRollError(f"{where}: <path> has no 'd' data.")
-    pts, cmd, i = [], None, 0
-    cur = np.zeros(2)
-    start = None
-    while i < len(tokens):
-        t = tokens[i]
-        if t.isalpha():
-            if t not in "MmLlHhVvZz":
-                raise SqueezeRollError(f"{where}: <path> uses the curve command {t!r}; only straight segments "
-                                       "(M, L, H, V, Z) are read: convert curves to lines first.")
-            cmd = t
-            i += 1
-            if cmd in "Zz":
-                if start is not None:
-                    cur = start.copy()
-                cmd = None
-            continue
-        if cmd is None:
-            raise SqueezeRollError(f"{where}: <path> data must start with M; given {d[:30]!r}.")
-        need = 1 if cmd in "HhVv" else 2
+def _svg_segments(where, tag, el):
+    """svgelements segments of a curved or path element (in its user units), or None for others."""
+    import svgelements as se
+
+    def num(name, default=None):
+        text = el.get(name)
+        if text is None:
+            if default is None:
+                raise SqueezeRollError(f"{where}: <{tag}> needs a numeric {name!r} (user units).")
+            return default
         try:
-            vals = [float(v) for v in tokens[i:i + need]]
+            return float(text)
         except ValueError:
-            vals = []
-        if len(vals) < need:
-            raise SqueezeRollError(f"{where}: <path> command {cmd!r} needs {need} number(s) at token {i}.")
-        i += need
-        rel = cmd.islower()
-        if cmd in "Hh":
-            cur = np.array([vals[0] + (cur[0] if rel else 0.0), cur[1]])
-        elif cmd in "Vv":
-            cur = np.array([cur[0], vals[0] + (cur[1] if rel else 0.0)])
-        else:
-            cur = np.array(vals) + (cur if rel else 0.0)
-        if cmd in "Mm":
-            start = cur.copy()
-            cmd = "l" if rel else "L"  # later pairs after a moveto are linetos
-        pts.append(cur.copy())
-    return np.array(pts)
+            raise SqueezeRollError(f"{where}: <{tag}> {name!r} must be a number in user units; given {text!r}.") \
+                from None
+    if tag == "path":
+        d = el.get("d")
+        if not d or not d.strip():
+            raise SqueezeRollError(f"{where}: <path> has no 'd' data.")
+        try:
+            path = se.Path(d)
+            segments = list(path)
+        except Exception as exc:  # svgelements raises ValueError, IndexError, ... on malformed data
+            raise SqueezeRollError(f"{where}: cannot read <path> d={d[:40]!r} ({exc.__class__.__name__}).") from None
+        if not segments or not isinstance(segments[0], se.Move):
+            raise SqueezeRollError(f"{where}: <path> data must start with M; given {d[:30]!r}.")
+        return segments
+    if tag == "rect":
+        shape = se.Rect(num("x", 0.0), num("y", 0.0), num("width"), num("height"), rx=el.get("rx"), ry=el.get("ry"))
+    elif tag == "circle":
+        r = num("r")
+        shape = se.Circle(num("cx", 0.0), num("cy", 0.0), r)
+    elif tag == "ellipse":
+        shape = se.Ellipse(num("cx", 0.0), num("cy", 0.0), num("rx"), num("ry"))
+    else:
+        return None
+    return list(se.Path(shape))
+
+
+def _bezier_path(segments, M):
+    """ezdxf.path.Path of svgelements ``segments`` mapped by the affine (3, 3) ``M``."""
+    import svgelements as se
+    from ezdxf.path import Path
+
+    def p(pt):
+        x, y, _ = M @ np.array([float(pt[0]), float(pt[1]), 1.0])
+        return (x, y)
+    out = None
+    for seg in segments:
+        if isinstance(seg, se.Move):
+            if out is None:
+                out = Path(p(seg.end))
+            else:
+                out.move_to(p(seg.end))
+        elif isinstance(seg, se.Close):
+            out.close_sub_path()
+        elif isinstance(seg, se.Line):
+            out.line_to(p(seg.end))
+        elif isinstance(seg, se.QuadraticBezier):
+            out.curve3_to(p(seg.end), p(seg.control))
+        elif isinstance(seg, se.CubicBezier):
+            out.curve4_to(p(seg.end), p(seg.control1), p(seg.control2))
+        elif isinstance(seg, se.Arc):
+            for c in seg.as_cubic_curves():  # pieces of at most 30 degrees
+                out.curve4_to(p(c.end), p(c.control1), p(c.control2))
+    return out
 
 
 def load_svg(path, units, select=WHOLE_FILE):
@@ -179,7 +206,7 @@ def _read_svg(path, units):
     if root.tag not in ("svg", _SVG_NS + "svg"):
         raise SqueezeRollError(f"{where}: the root element must be <svg>; given <{root.tag.split('}')[-1]}>.")
     part_units, M_root, unit_note = _svg_units(where, root, units)
-    points, counts = [], {}
+    paths = []
 
     def visit(el, M):
         tag = el.tag.split("}")[-1]
@@ -192,37 +219,35 @@ def _read_svg(path, units):
             raise SqueezeRollError(f"{where}: <use> elements (clones) are not read; unlink the clones first.")
         M = M @ _svg_transform(where, el.get("transform"))
         if tag in ("polygon", "polyline"):
-            p = _svg_points(where, el.get("points"), tag)
-        elif tag == "path":
-            p = _svg_path(where, el.get("d"))
-        elif tag == "rect":
-            if el.get("rx") or el.get("ry"):
-                raise SqueezeRollError(f"{where}: <rect> has rounded corners (rx/ry); only straight outlines are "
-                                       "read.")
-            try:
-                x, y = float(el.get("x", 0)), float(el.get("y", 0))
-                w, h = float(el.get("width")), float(el.get("height"))
-            except (TypeError, ValueError):
-                raise SqueezeRollError(f"{where}: <rect> needs numeric x, y, width and height (user units).") \
-                    from None
-            p = np.array([[x, y], [x + w, y], [x + w, y + h], [x, y + h]])
-        elif tag in ("circle", "ellipse"):
-            raise SqueezeRollError(f"{where}: <{tag}> is a curve; only straight outlines (polygon, polyline, rect, "
-                                   "path with M/L/H/V/Z) are read.")
+            from ezdxf.path import from_vertices
+            pts = _svg_points(where, el.get("points"), tag)
+            paths.append((tag, from_vertices([tuple((M @ np.array([x, y, 1.0]))[:2]) for x, y in pts])))
         else:
-            p = None
-        if p is not None and len(p):
-            points.append((np.column_stack([p, np.ones(len(p))]) @ M.T)[:, :2])
-            counts[tag] = counts.get(tag, 0) + 1
+            segments = _svg_segments(where, tag, el)
+            if segments is not None:
+                path = _bezier_path(segments, M)
+                if path is not None:
+                    paths.append((tag, path))
         for child in el:
             visit(child, M)
 
     visit(root, M_root)
-    if not points:
-        raise SqueezeRollError(f"{where}: no outline found (wanted a <polygon>, <polyline>, <rect> or <path> with "
-                               "straight segments).")
+    if not paths:
+        raise SqueezeRollError(f"{where}: no outline found (wanted a <polygon>, <polyline>, <rect>, <circle>, "
+                               "<ellipse> or <path>).")
+    size = drawing_size([p for _, p in paths])
+    if not np.isfinite(size):
+        raise SqueezeRollError(f"{where}: the outline has non-finite coordinates.")
+    chord = CHORD_ERROR_REL * size
+    points = [flatten(p, chord) for _, p in paths]
+    counts = {}
+    for tag, _ in paths:
+        counts[tag] = counts.get(tag, 0) + 1
+    curved = any(path.has_curves for _, path in paths)
     notes = [f"SVG: read {', '.join(f'{n} <{k}>' for k, n in sorted(counts.items()))}", unit_note,
              "SVG: y axis flipped (SVG's points down) so the part appears as drawn"]
-    return where, part_units, [(None, p) for p in points], notes
+    if curved:
+        notes.append(f"SVG: curves flattened with chord error {chord:.3g} {part_units} (models/curves.py)")
+    return where, part_units, [(None, p) for p in points if len(p)], notes
 
 

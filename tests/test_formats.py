@@ -68,8 +68,8 @@ def test_dxf_lines_and_arc_outline_is_sampled(tmp_path):
     part = load_dxf(str(path), None)
     right = part.hull[part.hull[:, 0] > 3 + 1e-9]
     assert len(right) >= 3
-    assert np.allclose(np.hypot(right[:, 0] - 3, right[:, 1] - 0.5), 0.5, atol=1e-9)
-    assert part.hull[:, 0].max() == pytest.approx(3.5, abs=1e-3)  # sampled: chord error <= 1e-3 x size
+    assert np.allclose(np.hypot(right[:, 0] - 3, right[:, 1] - 0.5), 0.5, rtol=0.0, atol=4.3e-6 * 0.5)
+    assert part.hull[:, 0].max() == pytest.approx(3.5, abs=1e-3)  # flattened: chord error 1e-3 x size
 
 
 def test_dxf_bulge_arcs(tmp_path):
@@ -83,7 +83,8 @@ def test_dxf_bulge_arcs(tmp_path):
         part = load_dxf(str(path), None)
         assert part.hull[:, 0].max() == pytest.approx(right, abs=1e-12)
         on_arc = part.hull[part.hull[:, 0] > 3 + 1e-9]
-        assert np.allclose(np.hypot(on_arc[:, 0] - 3, on_arc[:, 1] - 0.5), 0.5, atol=1e-12)
+        # On the arc to its Bezier form's error (45-degree pieces: 4.2e-6 x the radius, models/curves.py).
+        assert np.allclose(np.hypot(on_arc[:, 0] - 3, on_arc[:, 1] - 0.5), 0.5, rtol=0.0, atol=4.3e-6 * 0.5)
 
 
 def test_dxf_feet_are_converted_exactly(tmp_path):
@@ -138,10 +139,10 @@ def test_dxf_broken_files(tmp_path):
     with pytest.raises(SqueezeRollError, match=r"truncated.dxf: not a readable DXF file"):
         load_dxf(str(truncated), "mm")
     doc = dxf_doc(4)
-    doc.modelspace().add_circle((0, 0), 1)
-    empty = tmp_path / "circle.dxf"
+    doc.modelspace().add_text("a label")
+    empty = tmp_path / "text.dxf"
     doc.saveas(empty)
-    with pytest.raises(SqueezeRollError, match=r"circle.dxf: no outline in the model space .*found CIRCLE x1"):
+    with pytest.raises(SqueezeRollError, match=r"text.dxf: no outline in the model space .*found TEXT x1"):
         load_dxf(str(empty), None)
 
 
@@ -210,8 +211,8 @@ def test_svg_broken_files(tmp_path):
     bad_xml.write_text("<svg><polygon points='0,0 1,0'")
     with pytest.raises(SqueezeRollError, match=r"bad.svg: not a readable SVG file \(XML error"):
         load_svg(str(bad_xml), "mm")
-    with pytest.raises(SqueezeRollError, match=r"curve.svg: <path> uses the curve command 'C'"):
-        load_svg(svg(tmp_path, "curve.svg", '<path d="M0 0 C 1 1 2 1 3 0 Z"/>'), None)
+    with pytest.raises(SqueezeRollError, match=r"nod.svg: <path> has no 'd' data"):
+        load_svg(svg(tmp_path, "nod.svg", '<path d=" "/>'), None)
     with pytest.raises(SqueezeRollError, match=r"empty.svg: no outline found"):
         load_svg(svg(tmp_path, "empty.svg", "<text>hi</text>"), None)
     with pytest.raises(SqueezeRollError, match=r"odd.svg: <polygon> 'points' must be"):
