@@ -50,6 +50,7 @@ from squeezeroll.models.part import part_diagonal
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.part import make_part
 from squeezeroll.models.units import metres_per
+from squeezeroll.trajectories.config import DEFAULT_VMAX_PER_DIAG
 
 SIM_CONTACT_MODELS = ("point", "hydroelastic_with_fallback")
 
@@ -60,12 +61,12 @@ class SimulationConfig(ConfigDict):
     mu: float = 1.0                        # Coulomb friction of jaw-part contact (static = dynamic)
     contact_model: str = "point"           # one of SIM_CONTACT_MODELS
     hydroelastic_stiffness: float = 1e6    # E x diag x thickness / preload (the modulus, hydroelastic only)
-    time_step: float | None = None         # s; None: step_fraction x diag / vmax
+    time_step: float | None = None         # s; None: step_fraction x diag / vmax, shorter for slow rolls
     step_fraction: float = 2.5e-4          # diag travelled per step at vmax (1 ms at the default vmax)
     inertia_ratio: float = 3e-3            # the part's (scaled) mass x peak acceleration / preload
     jaw_mass_ratio: float = 1.0            # each jaw's (scaled) mass / the part's
     position_error: float = 1e-4           # a position-controlled jaw's error at mu x preload, fraction of diag
-    relaxation_steps: float = 3.0          # SAP contact relaxation time, in time steps at vmax (Drake's default is 0.1 s)
+    relaxation_steps: float = 3.0          # SAP relaxation time, in steps at max(vmax, 0.25 diag/s) (Drake: 0.1 s)
     slip_window: float = 0.0125            # fraction of diag the roll travels in the judged window (50 ms at 0.25 diag/s)
     slip_threshold: float = 1e-3           # fraction of diag: a burst above this (in the window) is slip
     op_slip_threshold: float = 5e-3        # fraction of diag: an operation's total slip above this is creep
@@ -130,11 +131,17 @@ def resolve_simulation(config, traj):
     r = traj.resolved
     diag = part_diagonal(part)
     m_per = metres_per(part.units)
-    dt_ref = config.time_step if config.time_step is not None else config.step_fraction * diag / r.vmax
-    # SAP creeps a sticking contact by about preload dt^2 / mass per step: a roll slowed below vmax
-    # (TrajectoryConfig.roll_vmax) gets a step as much shorter, so that it creeps no further.
-    slowest = min(traj.config.roll_vmax or (r.vmax,))
-    dt = dt_ref * min(1.0, slowest / r.vmax)
+    if config.time_step is not None:
+        dt = dt_ref = config.time_step
+    else:
+        # A step per step_fraction x diag travelled at vmax, and no longer than the default speed's step
+        # scaled by the slowest roll's speed over the default: SAP creeps a sticking contact by about
+        # preload dt^2 / mass per step, so a roll's creep grows with dt x its duration, and a slower
+        # roll (a lower vmax, or TrajectoryConfig.roll_vmax) gets a step as much shorter.
+        v_ref = DEFAULT_VMAX_PER_DIAG * diag
+        slowest = min(traj.config.roll_vmax or (r.vmax,))
+        dt = config.step_fraction * diag * min(1.0 / r.vmax, slowest / v_ref ** 2)
+        dt_ref = config.step_fraction * diag / max(r.vmax, v_ref)  # sets the relaxation time
     peak_a = max(max(a["peak_a"] for a in traj.limit_check()["axes"].values()), 1e-3 * r.amax)
     from squeezeroll.models.drake_part import prism_inertia
     m_real = prism_inertia(part, length_unit_m=m_per).mass_kg
