@@ -107,6 +107,25 @@ def test_creep_and_bursts_are_judged_per_operation(trapezoid):
     assert slipped.failure.startswith("slip in operation 1: a burst")
 
 
+def test_slow_rolls_get_shorter_steps(trapezoid):
+    # The step is step_fraction x diag per vmax, but no longer than the default speed's step scaled by the
+    # slowest roll's speed over the default (a slowed roll, or a slow vmax), so that a roll creeps no further.
+    from squeezeroll.trajectories.config import TrajectoryLimits
+    part, mech, plans = trapezoid
+    plan, diag = plans["edges"], part_diagonal(part)
+
+    def step(**kw):
+        return resolve_simulation(SimulationConfig(), build_trajectory(plan, mech, TrajectoryConfig(**kw)))
+    default = step()
+    assert default.time_step == pytest.approx(2.5e-4 * diag / (0.25 * diag))  # 1 ms
+    assert step(roll_vmax=(0.25 * diag / 4,)).time_step == pytest.approx(default.time_step / 4)
+    slow = step(limits=TrajectoryLimits(vmax=0.1 * diag))
+    assert slow.time_step == pytest.approx(default.time_step * 0.4) and slow.relaxation_time == default.relaxation_time
+    fast = step(limits=TrajectoryLimits(vmax=1.0 * diag))
+    assert fast.time_step == pytest.approx(default.time_step / 4)
+    assert fast.relaxation_time == pytest.approx(default.relaxation_time / 4)
+
+
 @pytest.mark.slow  # Drake simulation: CI runs it
 def test_a_slowed_roll_creeps_no_further(trapezoid):
     # A roll at a third of vmax gets a step a third as long (sim_config.resolve_simulation): SAP's creep
