@@ -19,7 +19,8 @@ Phases, in order (the paper's primitives, Fig. 3):
    squeeze: the upper jaw is compliant and the part turns to the state of its basin.  When it
    starts with a roll (start ``edges``) the upper jaw holds its position, so the part is
    gripped in the edge orientation it starts in (that needs the friction the roll needs there).
-3. per roll: ``roll`` (the upper jaw moves by -x: x > 0 moves it LEFT; the lower jaw compliant
+3. per roll: ``roll`` (the upper jaw moves by -x: x > 0 moves it LEFT, at most at the roll's
+   own speed limit ``TrajectoryConfig.roll_vmax`` when one is given; the lower jaw compliant
    with the preload), then ``squeeze`` (guarded close of the lower jaw, the upper compliant).
 4. after every motion a ``settle`` phase holds the modes for ``settle_s``.
 
