@@ -63,7 +63,8 @@ def rows_for(rolls, tag, *, config=None, traj_configs=None, resume=None, workers
     if resume is not None and Path(resume).exists():
         for line in Path(resume).read_text().splitlines():
             d = json.loads(line)
-            done[d.pop("key")] = AgreementRow(**d)
+            key = d.pop("key")
+            done[key] = AgreementRow(**d)
     out = []
     by_part = {}
     for r in rolls:
