@@ -1,9 +1,9 @@
 """Physical agreement: the least friction at which a simulated roll does not slip, against the
 contact-wrench bound of verify/contact_wrench.py and the need at speed of verify/landing.py.
 
-One roll = the trajectory of a one-roll plan from orientation theta0 (start ``edges``: the part
-is gripped in theta0 with the upper jaw holding, then rolled by x), simulated up to the end of
-the roll's settling (its squeeze needs no friction).  The simulated threshold is found by
+One roll = the trajectory of a squeeze and a roll from a state theta0 (the grasp squeeze, the
+upper jaw compliant, leaves the part in its state; then it is rolled by x), simulated up to the
+end of the roll's settling (the squeezes need no friction).  The simulated threshold is found by
 bisection on mu (static = dynamic) inside [lo x the bound, hi x the need at speed]: at each mu
 the roll either slips (StartResult.slipped: slip above the threshold or a lost grip) or not.
 Rolls run in parallel over worker processes, each bisection in sequence.
@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from squeezeroll.planner.operations import Roll
+from squeezeroll.planner.operations import Roll, Squeeze
 from squeezeroll.planner.plan import Plan
 from squeezeroll.trajectories.config import TrajectoryConfig
 from squeezeroll.trajectories.jaw_trajectory import build_trajectory
@@ -161,11 +161,12 @@ def plan_rolls(part, mech, plan):
 
 
 def single_roll_trajectory(part, mech, theta0, x, config=None):
-    """The JawTrajectory of gripping ``part`` at theta0 (rad) and rolling it by x (part units),
-    cut after the roll's settling."""
-    plan = Plan(part=part, start="edges", roll_set="exact", stroke=mech.X_rev, operations=(Roll(x=x),),
-                sets=[[int(mech.roll_state(theta0, x))]], jaw_error_margin=None, symmetry_order=1,
-                mechanical_symmetry_order=2)
+    """The JawTrajectory of ``part`` squeezed in the state it starts in (theta0, rad; the upper
+    jaw compliant, as every plan's rolls from a state follow a squeeze) and rolled by x (part
+    units), cut after the roll's settling: only the roll needs friction."""
+    plan = Plan(part=part, start="any", roll_set="exact", stroke=mech.X_rev, operations=(Squeeze(), Roll(x=x)),
+                sets=[[int(mech.squeeze(theta0))], [int(mech.roll_state(theta0, x))]], jaw_error_margin=None,
+                symmetry_order=1, mechanical_symmetry_order=2)
     traj = build_trajectory(plan, mech, config or TrajectoryConfig(), starts=[theta0])
     last = max(i for i, ph in enumerate(traj.phases) if ph.kind == "settle" and traj.phases[i - 1].kind == "roll")
     traj.phases = traj.phases[:last + 1]
