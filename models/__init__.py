@@ -5,6 +5,29 @@ the frames/points.  ``theta_WP`` is the part P's orientation in the jaw (world) 
 ``p_WC0`` the lower contact point (jaw 0) in W, ``f_C1_W`` the force at the upper contact
 expressed in W.  For example ``p_WV = R(theta_WP) @ p_PV + p_WPo`` places vertex V.
 
+The paper's notation and ours (models/mechanics.Mechanics; angles rad, lengths part units):
+
+==================  =====================================================================
+paper               here
+==================  =====================================================================
+d(theta)            ``jaw_distance(theta)``: the jaw distance (the part's height between
+                    the jaws after turning it by theta)
+squeeze function    ``squeeze(theta)``: the state id a squeeze takes theta to
+roll function       ``roll_theta(theta, x)`` (before the squeeze), ``roll_state(theta, x)``
+F(theta)            ``F(theta)``: the jaw travel that rolls the part from 0 to theta
+                    (``dx = d dtheta``), lifted; ``F_inverse`` its inverse
+X_rev               ``X_rev``: the travel of one full turn (2 x the perimeter)
+edge orientations   ``theta_E`` (sorted), ``F_E`` their F; ``edge_orientation_label`` [e, j]
+states [e, j]       ``theta_S``, ``F_S``, ``state_label``; ``m`` = how many; ``state_E`` their
+                    edge-orientation indices
+maxima of d         ``theta_M``, ``F_M`` (the basins' borders)
+critical points     ``thresholds(theta, lo, hi)``: the roll distances at which the outcome
+                    changes (a maximum of d reached)
+contact phase k     between ``theta_E[k]`` and the next: lower / upper contact vertices
+                    ``L[k]``, ``U[k]``, contact line length ``l[k]``, its angle ``beta``
+                    from +x (``beta_start[k]`` at the phase start), ``dtheta[k]`` long
+==================  =====================================================================
+
 Units: every length is in the part file's own ``units``; angles are radians.  Nothing here
 imports Drake; the mechanics need only numpy and scipy.
 """
