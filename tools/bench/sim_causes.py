@@ -63,8 +63,8 @@ def main(argv=None):
     starts = mech.theta_E[[4, 5, 6, 7]]
     print(f"{part.name}: {plan.paper_notation()}, mu = {MU}, starts "
           + ", ".join(f"{math.degrees(t):.1f}" for t in starts) + " deg")
-    print(f"{'change':34s} {'ok':>4s}  {'roll end: sim - rigid [deg]':>28s}  {'wall s':>6s}  failure")
-    rows = ["| change from the old baseline | planned state | roll end, simulated - rigid [deg] | failure |",
+    print(f"{'change':34s} {'ok':>4s}  {'turn: sim - rigid [deg]':>28s}  {'wall s':>6s}  failure")
+    rows = ["| change from the old baseline | planned state | the roll's turn, simulated - rigid [deg] | failure |",
             "|---|---|---|---|"]
     for what, sim_kw, traj_kw in VARIANTS:
         traj_kw = {"damping_fraction": OLD_DAMPING, **traj_kw}
@@ -80,7 +80,10 @@ def main(argv=None):
         errs = []
         for r in rep.results:
             i = np.flatnonzero(r.log.phase == roll.index)[-1]
-            errs.append(math.degrees(r.log.theta[i] - predict(traj, r.theta0, r.log.times[i:i + 1]).theta[0]))
+            rigid = predict(traj, r.theta0, r.log.times[i:i + 1]).theta[0]
+            start = predict(traj, r.theta0).theta_end[roll.index - 1]
+            # How much further (+) or less far (-) the simulated part turned than the rigid model's.
+            errs.append(math.degrees((r.log.theta[i] - rigid) * np.sign(rigid - start)))
         fails = sorted({r.failure.split(";")[0] for r in rep.results if not r.ok})
         print(f"{what:34s} {sum(r.ok for r in rep.results):>2d}/4  {np.mean(errs):>+28.3f}  "
               f"{time.perf_counter() - t0:6.1f}  {'; '.join(fails)}", flush=True)
@@ -89,7 +92,10 @@ def main(argv=None):
         body = ["", f"Measured {date.today().isoformat()} on {platform.machine()} by `python tools/bench/sim_causes.py "
                 "--write`.", "", f"`random_polygon(6, 2002, 5)` (um), plan `{plan.paper_notation()}` (start edges, need "
                 f"1.403, 0.037 um from its threshold), mu = {MU}, the four starts that squeeze into state 3; one setting "
-                "changed at a time from the old baseline (compliant damping 7.5 % of the preload at vmax).", "", *rows]
+                "changed at a time from the old baseline (compliant damping 7.5 % of the preload at vmax).  The roll "
+                "itself turns the part a few tenths of a degree *less* far than the rigid model (the plan keeps 2.6 "
+                "degrees), so the roll is not the cause: the squeeze after it is, where a vertex lands on the "
+                "compliant upper jaw and throws the part off both jaws past state 3 (the failures name it).", "", *rows]
         replace_section(REPORT, "## Causes: the hexagon of issue 10, one setting at a time", "\n".join(body))
         print(f"wrote {REPORT}")
 
