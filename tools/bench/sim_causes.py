@@ -84,7 +84,7 @@ def main(argv=None):
             start = predict(traj, r.theta0).theta_end[roll.index - 1]
             # How much further (+) or less far (-) the simulated part turned than the rigid model's.
             errs.append(math.degrees((r.log.theta[i] - rigid) * np.sign(rigid - start)))
-        fails = sorted({r.failure.split(";")[0] for r in rep.results if not r.ok})
+        fails = sorted({r.failure for r in rep.results if not r.ok})
         print(f"{what:34s} {sum(r.ok for r in rep.results):>2d}/4  {np.mean(errs):>+28.3f}  "
               f"{time.perf_counter() - t0:6.1f}  {'; '.join(fails)}", flush=True)
         rows.append(f"| {what} | {sum(r.ok for r in rep.results)} of 4 | {np.mean(errs):+.3f} | {'; '.join(fails)} |")
