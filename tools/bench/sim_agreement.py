@@ -11,8 +11,9 @@ bound of verify/roll_friction.py and the need at speed of verify/landing.py.
    the simulated threshold beside the bound and the landing model.
 3. ``--hydroelastic``: the five parts' rolls with compliant hydroelastic contact.
 
-Rows are kept in ``--resume FILE`` (JSON lines) as they finish, so an interrupted run goes on
-where it stopped.  ``--write`` writes reports/simulation_agreement.md (its sections "Plans" and "Causes", written
+Rows are kept in ``--resume FILE`` (JSON lines, each with its share of its part's wall time) as
+they finish, so an interrupted run goes on where it stopped and the tables report the wall
+time the rows took.  ``--write`` writes reports/simulation_agreement.md (its sections "Plans" and "Causes", written
 by tools/bench/sim_plans.py and sim_causes.py, are kept).
 
     python tools/bench/sim_agreement.py [--parts 40] [--speeds 1 0.25 0.1] [--hydroelastic] [--write]
@@ -59,11 +60,12 @@ def rows_for(rolls, tag, *, config=None, traj_configs=None, resume=None, workers
     """AgreementRow of every (part, theta0, x) in ``rolls``; ``traj_configs``: {part name:
     TrajectoryConfig}.  Rows already in the ``resume`` file (JSON lines) are read back; new ones
     are appended as each part finishes."""
-    done = {}
+    done, seconds = {}, {}
     if resume is not None and Path(resume).exists():
         for line in Path(resume).read_text().splitlines():
             d = json.loads(line)
             key = d.pop("key")
+            seconds[key] = d.pop("seconds", 0.0)
             done[key] = AgreementRow(**d)
     out = []
     by_part = {}
@@ -73,14 +75,17 @@ def rows_for(rolls, tag, *, config=None, traj_configs=None, resume=None, workers
         todo = [r for r in group if _key(*r, tag) not in done]
         if todo:
             tc = (traj_configs or {}).get(name)
+            t0 = time.perf_counter()
             new = agreement_table(todo, config, tc, workers=workers, **kw)
+            each = (time.perf_counter() - t0) / len(new)  # the wall time of this part's rows, shared out
             for r, row in zip(todo, new):
                 done[_key(*r, tag)] = row
+                seconds[_key(*r, tag)] = each
                 if resume is not None:
                     with open(resume, "a") as f:
-                        f.write(json.dumps({"key": _key(*r, tag), **_fields(row)}) + "\n")
+                        f.write(json.dumps({"key": _key(*r, tag), "seconds": each, **_fields(row)}) + "\n")
         out += [done[_key(*r, tag)] for r in group]
-    return out
+    return out, sum(seconds[_key(*r, tag)] for r in rolls)
 
 
 def _fields(row):
@@ -91,8 +96,12 @@ def bracketed(r):
     return r.slips_below and r.holds_above
 
 
+#: Allowed on the bracket's ends: the bound (certified to 5e-7) and the closed-form need at speed differ by that.
+END_TOL = 1e-6
+
+
 def agrees(r):
-    return bracketed(r) and r.relative_error >= -BELOW and r.dynamic_error <= ABOVE
+    return bracketed(r) and r.relative_error >= -BELOW - END_TOL and r.dynamic_error <= ABOVE + END_TOL
 
 
 def table(rows, *, dynamic=True):
@@ -120,27 +129,26 @@ def summary(rows):
             f"{100 * np.median(e1):+.2f} %, max {100 * e1.max():+.2f} %; simulated / need at speed - 1: max "
             f"{100 * e2.max():+.2f} %.  {len(landing)} rolls land an edge on the upper jaw and need more at speed "
             f"(by up to {100 * max((r.dynamic / r.bound - 1 for r in landing), default=0):.1f} %).  Creep at the "
-            f"upper end at most {max(r.slip_at_hi for r in rows):.1e}, slip at the lower end at least "
-            f"{min(r.slip_at_lo for r in rows):.1e} of the diagonal.")
+            f"upper end of the rolls that hold there at most {max(r.slip_at_hi for r in rows if r.holds_above):.1e}, "
+            f"slip at the lower end of those that slip there at least "
+            f"{min(r.slip_at_lo for r in rows if r.slips_below):.1e} of the diagonal.")
     return text, good == len(rows)
 
 
 def random_rows(count, *, resume, workers):
     plans = agreement_plans(count, start="any")
     rolls = [r for part, mech, plan, _ in plans for r in plan_rolls(part, mech, plan)]
-    t0 = time.perf_counter()
-    rows = rows_for(rolls, "random", resume=resume, workers=workers, lo=1 - BELOW, hi=1 + ABOVE, iterations=4)
-    return rows, plans, time.perf_counter() - t0
+    rows, wall = rows_for(rolls, "random", resume=resume, workers=workers, lo=1 - BELOW, hi=1 + ABOVE, iterations=4)
+    return rows, plans, wall
 
 
 def speed_rows(speeds, *, resume, workers, model="point"):
     rolls = [r for p in bench_parts() for r in state_rolls(p)]
     out = {}
     for v in speeds:
-        t0 = time.perf_counter()
         tcs = {p.name: TrajectoryConfig(limits=TrajectoryLimits(vmax=v * part_diagonal(p))) for p in bench_parts()}
-        out[v] = (rows_for(rolls, f"{model}@{v:g}", config=SimulationConfig(contact_model=model), traj_configs=tcs,
-                           resume=resume, workers=workers, lo=0.8, hi=1.25, iterations=7), time.perf_counter() - t0)
+        out[v] = rows_for(rolls, f"{model}@{v:g}", config=SimulationConfig(contact_model=model), traj_configs=tcs,
+                          resume=resume, workers=workers, lo=0.8, hi=1.25, iterations=7)
     return out
 
 
@@ -185,7 +193,7 @@ def markdown(random, speeds, hydro, *, kept=""):
     lines += [f"## {len(rows)} rolls of {len(plans)} random parts ({wall:.0f} s wall)", "",
               "Every roll of each part's shortest start-`any` plan, from every state the plan puts before it;",
               "the parts are `agreement_plans` (paper generator, seed 2002, n = 3..12 in turn, plan needs up to 2;",
-              "plans the simulation cannot resolve made again with `--min-well-depth` and `--min-margin`:",
+              "plans the simulation cannot resolve made again with `plan --min-well-depth` and `--margin`:",
               f"{sum(1 for p in plans if p[3])} of them).  The bracket is [{1 - BELOW:g} x the bound, {1 + ABOVE:g} x the "
               "need at speed]: a roll agrees when it slips at its lower end and holds at its upper end.", "",
               text, ""]

@@ -12,6 +12,8 @@ gang of N grippers (the trapezoid's start-any plan) in one diagram.
 import argparse
 import os
 import time
+
+import numpy as np
 from importlib import resources
 from pathlib import Path
 
@@ -32,6 +34,7 @@ def main(argv=None):
     ap.add_argument("--gang", type=int, default=0, help="also time a gang of this many grippers")
     ap.add_argument("--baseline-damping", type=float, metavar="F",
                     help="also simulate the plan with the compliant damping F (e.g. the old 0.075), side by side")
+    ap.add_argument("--rounds", type=int, default=3, help="interleaved rounds of --baseline-damping (default 3)")
     ap.add_argument("--compare-profiles", action="store_true",
                     help="also simulate the plan with minimum-jerk profiles (same limits)")
     args = ap.parse_args(argv)
@@ -58,14 +61,22 @@ def main(argv=None):
     print(f"verdicts: {sum(r.ok for r in rep.results)} of {len(rep.results)} starts end in the planned state "
           f"without slipping")
     if args.baseline_damping is not None:
+        # Interleaved rounds of the baseline and the default, so that the shared machine's drift hits both.
         from squeezeroll.trajectories.config import TrajectoryConfig
-        b = simulate_plan(plan, mech, starts="all", workers=args.workers,
-                          trajectory_config=TrajectoryConfig(damping_fraction=args.baseline_damping))
-        print(f"damping {args.baseline_damping:g} (baseline): trajectory {b.trajectory.duration:.2f} s, wall "
-              f"{b.report.wall_time_s:.2f} s, real-time factor {b.report.real_time_factor:.1f}, "
-              f"{sum(r.ok for r in b.report.results)} of {len(b.report.results)} ok; "
-              f"now / baseline: wall {rep.wall_time_s / b.report.wall_time_s:.3f}, "
-              f"real-time factor {rep.real_time_factor / b.report.real_time_factor:.3f}")
+        base_cfg = TrajectoryConfig(damping_fraction=args.baseline_damping)
+        walls = {"baseline": [], "default": []}
+        rtfs = {"baseline": [], "default": []}
+        for _ in range(args.rounds):
+            for name, cfg in (("baseline", base_cfg), ("default", TrajectoryConfig())):
+                s = simulate_plan(plan, mech, starts="all", workers=args.workers, trajectory_config=cfg)
+                walls[name].append(s.report.wall_time_s)
+                rtfs[name].append(s.report.real_time_factor)
+        med = {k: float(np.median(v)) for k, v in walls.items()}
+        med_rtf = {k: float(np.median(v)) for k, v in rtfs.items()}
+        print(f"damping {args.baseline_damping:g} (baseline) against the default, {args.rounds} interleaved rounds: "
+              f"median wall {med['baseline']:.2f} / {med['default']:.2f} s, median real-time factor "
+              f"{med_rtf['baseline']:.1f} / {med_rtf['default']:.1f}; default / baseline: wall "
+              f"{med['default'] / med['baseline']:.3f}, real-time factor {med_rtf['default'] / med_rtf['baseline']:.3f}")
     if args.compare_profiles:
         from squeezeroll.models.part import part_diagonal
         from squeezeroll.trajectories.config import TrajectoryConfig, TrajectoryLimits
