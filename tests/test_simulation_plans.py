@@ -110,3 +110,21 @@ def test_random_plans_hold_at_a_margin_over_the_need_at_speed():
     for part, mech, plan, need in chosen:
         sim = simulate_plan(plan, mech, mu=1.05 * need.mu_dynamic)
         assert sim.ok, (part.name, [(r.theta0, r.failure) for r in sim.report.results if not r.ok])
+
+
+@pytest.mark.slow
+def test_landing_rolls_of_random_plans_hold_at_1_03_x_the_need_at_speed():
+    # The three rolls (from states, start-any plans of the agreement parts) whose landings add the most
+    # at speed: each slips at the quasi-static bound and holds at 1.03 x the need at speed.
+    from squeezeroll.trajectories.agreement import plan_rolls
+    rolls = []
+    for part, mech, plan, _ in agreement_plans(10, start="any"):
+        for _, theta0, x in plan_rolls(part, mech, plan):
+            traj = single_roll_trajectory(part, mech, theta0, x)
+            need = dynamic_need(traj)
+            rolls.append((need.mu_simulated / need.mu_static, traj, need))
+    rolls.sort(key=lambda r: -r[0])
+    assert rolls[2][0] > 1.05
+    for _, traj, need in rolls[:3]:
+        assert roll_slip(traj, need.mu_static, SimulationConfig())[0], traj.part.name
+        assert not roll_slip(traj, 1.03 * need.mu_simulated, SimulationConfig())[0], traj.part.name
