@@ -30,8 +30,8 @@ Why these choices (measured; reports/simulation_agreement.md has the tables):
   preload x dt^2 / (mass x diag), 7e-4 here): a roll's creep bursts stay under 1e-3 of the
   diagonal per window while sliding for want of friction exceeds it, and a roll's total creep is
   1e-4 to 3e-3 of the diagonal, under the 5e-3 that counts as creep.  The total grows with dt x
-  the roll's duration, so a roll slowed below vmax (TrajectoryConfig.roll_vmax) gets a step as
-  much shorter.  A 12-gon plan from its 24 edge starts takes about 11 s wall on 2 cores.
+  the roll's duration, so a roll slower than the default speed (a low vmax, or
+  TrajectoryConfig.roll_vmax) gets a step as much shorter than the default speed's.  A 12-gon plan from its 24 edge starts takes about 11 s wall on 2 cores.
 - What this model cannot resolve: a plan margin below the total creep it passes as no slip, and
   a well shallower than about 1e-3 of the diagonal (each contact sinks 2-3e-4 of it under the
   grip; the position loop errs by 1e-4).  trajectories/agreement.resolution_notes names both.
