@@ -48,6 +48,10 @@ class GripperDims:
     jaw_thickness: float
     jaw_width: float
 
+    def jaw_volume_m3(self, length_unit_m):
+        """One jaw's volume, m^3, for lengths in units of ``length_unit_m`` metres."""
+        return self.jaw_length * self.jaw_thickness * self.jaw_width * length_unit_m ** 3
+
 
 @dataclass(frozen=True)
 class GripperConfig(ConfigDict):
@@ -314,7 +318,7 @@ def build_scene(*, part, gripper=GripperConfig(), contact=ContactConfig(), time_
     plant, scene_graph = AddMultibodyPlant(config, builder)
 
     # Gripper, from the SDF template in scene units.
-    jaw_m3 = dims.jaw_length * dims.jaw_thickness * dims.jaw_width * metres_per(part.units) ** 3
+    jaw_m3 = dims.jaw_volume_m3(metres_per(part.units))
     sdf = gripper_sdf_text(
         jaw_length=s * dims.jaw_length, jaw_thickness=s * dims.jaw_thickness, jaw_width=s * dims.jaw_width,
         jaw_mass_kg=gripper.jaw_density_kg_m3 * jaw_m3,

@@ -91,8 +91,7 @@ def physical_inertia(traj, landing_time_s=PHYSICAL_LANDING_TIME_S):
     u = metres_per(part.units)
     inertia = prism_inertia(part, length_unit_m=u)
     gripper = GripperConfig()
-    dims = gripper.resolve(part)
-    jaw_kg = gripper.jaw_density_kg_m3 * dims.jaw_length * dims.jaw_thickness * dims.jaw_width * u ** 3
+    jaw_kg = gripper.jaw_density_kg_m3 * gripper.resolve(part).jaw_volume_m3(u)
     return LandingInertia(mass_kg=inertia.mass_kg, com_P=tuple(float(c) for c in inertia.p_PoPcm_P[:2]),
                           jaw_mass_kg=float(jaw_kg), preload_N=traj.resolved.preload_N, landing_time_s=landing_time_s,
                           length_unit_m=u)

@@ -150,7 +150,7 @@ def resolve_simulation(config, traj):
     sim_part = make_part(part.vertices, units=part.units, name=part.name, thickness=part.thickness,
                          density=part.density_kg_m3 * lam, where=part.source or part.name)
     dims = GripperConfig().resolve(part)
-    jaw_volume_m3 = dims.jaw_length * dims.jaw_thickness * dims.jaw_width * m_per ** 3
+    jaw_volume_m3 = dims.jaw_volume_m3(m_per)
     jaw_mass = config.jaw_mass_ratio * m_sim
     gripper = GripperConfig(jaw_density_kg_m3=jaw_mass / jaw_volume_m3)
     modulus = config.hydroelastic_stiffness * r.preload_N / (diag * part.thickness * m_per ** 2)
