@@ -24,7 +24,7 @@ from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.units import metres_per
 from squeezeroll.trajectories.jaw_trajectory import build_trajectory, orientations_before
 from squeezeroll.trajectories.sim_config import SimulationConfig, resolve_simulation
-from squeezeroll.verify.landing import LandingInertia, dynamic_roll_friction
+from squeezeroll.verify.landing import LandingInertia, landing_needs
 from squeezeroll.verify.roll_friction import roll_friction_closed_form
 
 #: s, the time a real micro-contact takes to deliver a landing's impulse (short is conservative).
@@ -122,9 +122,11 @@ def dynamic_need(traj, sim_config=None):
         static = mu_p = mu_s = 0.0
         worst = None
         for theta in np.unique(before[:, i]):
-            static = max(static, roll_friction_closed_form(mech, float(theta), x)[0])
-            mu_p = max(mu_p, dynamic_roll_friction(mech, float(theta), x, speed, phys)[0])
-            m, landings = dynamic_roll_friction(mech, float(theta), x, speed, sim)
+            need = roll_friction_closed_form(mech, float(theta), x)[0]
+            static = max(static, need)
+            mu_p = max([mu_p, need] + [lg.mu for lg in landing_needs(mech, float(theta), x, speed, phys)])
+            landings = landing_needs(mech, float(theta), x, speed, sim)
+            m = max([need] + [lg.mu for lg in landings])
             if m > mu_s:
                 mu_s = m
                 hard = [lg for lg in landings if lg.mu >= m]

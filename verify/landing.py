@@ -120,15 +120,21 @@ def landing_need(mech, theta, vertices, speed, inertia):
     return max(abs(f_a[0]) / f_a[1], abs(f_c[0]) / -f_c[1])
 
 
-def dynamic_roll_friction(mech, theta0, x, speed_at, inertia):
-    """(mu, [Landing]): the friction a roll from theta0 (rad) by x (part units) needs when the
-    jaw moves at ``speed_at(travel)`` (part units / s at |travel| part units from the start):
-    the closed-form quasi-static need, or an upper landing's if larger."""
-    mu, _ = roll_friction_closed_form(mech, theta0, x)
+def landing_needs(mech, theta0, x, speed_at, inertia):
+    """[Landing] of a roll from theta0 (rad) by x (part units) when the jaw moves at
+    ``speed_at(travel)`` (part units / s at |travel| part units from the start); a landing on
+    the lower jaw needs 0 beyond the quasi-static need."""
     out = []
     for theta, travel, jaw, verts in landings(mech, theta0, x):
         v = float(speed_at(abs(travel)))
         need = landing_need(mech, theta, verts, v, inertia) if jaw == 1 else 0.0
         out.append(Landing(theta=float(theta), travel=travel, jaw=jaw, speed=v, mu=float(need)))
-        mu = max(mu, need)
-    return float(mu), out
+    return out
+
+
+def dynamic_roll_friction(mech, theta0, x, speed_at, inertia):
+    """(mu, [Landing]): the friction a roll from theta0 (rad) by x (part units) needs at speed
+    (landing_needs): the closed-form quasi-static need, or an upper landing's if larger."""
+    found = landing_needs(mech, theta0, x, speed_at, inertia)
+    mu = max([roll_friction_closed_form(mech, theta0, x)[0]] + [lg.mu for lg in found])
+    return float(mu), found
