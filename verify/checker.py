@@ -281,7 +281,7 @@ class Checker:
         dyn = cert.get("mu_required_dynamic")  # the need at speed (verify/landing.py): certify's model, not re-derived
         facts += [f"the need at speed, mu = {dyn:.6g}, is certify's model, not checked"] if dyn is not None else []
         if not cert["certified"]:
-            raise Undecided(f"not certified, for what this checker does not check: {cert['reasons'][0]}")
+            raise Undecided(f"not certified, for what this checker does not check: {'; '.join(cert['reasons'][:2])}")
         return facts
 
     def _squeeze(self, k):
