@@ -4,6 +4,5 @@ from squeezeroll.models.lazy import lazy_exports
 
 __all__ = lazy_exports(__name__, {
     "make_report": "squeezeroll.reports.report",
-    "ReportConfig": "squeezeroll.reports.report",
     "run_batch": "squeezeroll.reports.batch",
 })

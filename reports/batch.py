@@ -23,6 +23,7 @@ from pathlib import Path
 
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.files import write_atomic, write_json
+from squeezeroll.trajectories.run_plan import simulate_plan_all_starts
 
 SCHEMA_ID = "squeezeroll.batch/1"
 #: Files of a batch folder besides the parts' report folders.
@@ -114,9 +115,11 @@ def work_items(src, units):
     return items
 
 
-def run_batch(folder, out_dir, config, *, progress=True, simulate=None):
+def run_batch(folder, out_dir, config, *, progress=True, simulate=simulate_plan_all_starts):
     """Report every part in ``folder`` (a folder of part files, or one layout or drawing with
-    several parts) into ``out_dir``; returns BatchResult."""
+    several parts) into ``out_dir``, each through make_report (the pipeline, then its page);
+    config: trajectories.pipeline.PipelineConfig; simulate: the simulator (run_pipeline).
+    Returns BatchResult."""
     from tqdm import tqdm
 
     from squeezeroll.models.files import sha256_file

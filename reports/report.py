@@ -23,7 +23,7 @@ report.json holds a finished report.
 """
 import math
 import time
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -31,6 +31,12 @@ import numpy as np
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.files import sha256_file, write_atomic, write_json
 from squeezeroll.models.selection import WHOLE_FILE
+from squeezeroll.planner.plan_file import plan_to_dict, tool_version, write_plan
+from squeezeroll.reports import report_figures as figs
+from squeezeroll.reports.report_html import render_report
+from squeezeroll.reports.report_simulation import simulation_data
+from squeezeroll.trajectories.pipeline import STEPS, PipelineConfig, run_pipeline
+from squeezeroll.trajectories.run_plan import simulate_plan_all_starts
 
 SCHEMA_ID = "squeezeroll.report/1"
 #: Outputs of a report folder (an input file must not be one of them).
@@ -39,39 +45,6 @@ OUTPUT_NAMES = ("index.html", "report.json", "plan.json", "certificate.json", "l
 OUTPUT_DIRS = ("figures", "part", "simulation")
 #: The margin (fraction of X_rev) at which a batch compares parts' least friction: 1 %.
 BATCH_MARGIN_FRACTION = 0.01
-
-
-@dataclass(frozen=True)
-class ReportConfig:
-    """What a report computes.  mu_available: the jaws' friction coefficient (None: friction
-    not judged).  start: 'any' or 'edges'.  objective: 'margin' or 'friction' (as ``plan``).
-    stroke, margin, vertex_tolerance: part units (None: X_rev; 1e-3 x X_rev; not certified).
-    units: for part formats that carry none.  simulate: run the trajectories stage."""
-    mu_available: float = None
-    start: str = "any"
-    objective: str = "margin"
-    stroke: float = None
-    margin: float = None
-    vertex_tolerance: float = None
-    tolerance_samples: int = 200
-    units: str = None
-    simulate: bool = False
-
-    def __post_init__(self):
-        for name in ("mu_available", "stroke", "margin", "vertex_tolerance"):
-            v = getattr(self, name)
-            if v is not None and not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
-                raise SqueezeRollError(f"--{name.replace('_available', '').replace('_', '-')} must be a positive "
-                                       f"number; given {v!r}.")
-        if self.start not in ("any", "edges"):
-            raise SqueezeRollError(f"--start must be 'any' or 'edges'; given {self.start!r}.")
-        if self.objective not in ("margin", "friction"):
-            raise SqueezeRollError(f"--objective must be 'margin' or 'friction'; given {self.objective!r}.")
-        if not (isinstance(self.tolerance_samples, int) and self.tolerance_samples >= 1):
-            raise SqueezeRollError(f"--samples must be a positive integer; given {self.tolerance_samples!r}.")
-
-    def to_dict(self):
-        return asdict(self)
 
 
 @dataclass
@@ -166,171 +139,147 @@ def operations_data(plan, cert):
 
 
 # --------------------------------------------------------------------------- the report
-def make_report(part_path, out_dir, config=ReportConfig(), *, progress=False, simulate=None, select=WHOLE_FILE):
-    """Write the report of the part file ``part_path`` (the part ``select`` names in a file that
-    holds several: models/selection.py) into ``out_dir``; returns ReportResult.
+def make_report(part_path, out_dir, config=PipelineConfig(), *, progress=False, simulate=simulate_plan_all_starts,
+                select=WHOLE_FILE):
+    """Run the pipeline (trajectories/pipeline.py) on the part file ``part_path`` (the part
+    ``select`` names in a file that holds several: models/selection.py) and write its report
+    into ``out_dir``; returns ReportResult.  ``simulate``: the simulator (run_pipeline).
 
     Raises SqueezeRollError for a bad part file or option (nothing written then)."""
     from tqdm import tqdm
 
-    from squeezeroll.models.mechanics import Mechanics
-    from squeezeroll.models.part import load_part
-    from squeezeroll.planner.plan import make_plan
-    from squeezeroll.planner.plan_file import plan_to_dict, tool_version, write_plan
-    from squeezeroll.reports import report_figures as figs
-    from squeezeroll.reports.report_html import render_report
-    from squeezeroll.trajectories.dynamic_need import dynamic_need
-    from squeezeroll.trajectories.jaw_trajectory import build_trajectory
-    from squeezeroll.verify.certify import CertifyConfig, certify
-    from squeezeroll.verify.checker import check as check_certificate
-    from squeezeroll.verify.friction_curve import friction_curve
-    from squeezeroll.verify.part_friction import DEFAULT_MARGIN_FRACTION, part_friction
-
     t0 = time.perf_counter()
     out = check_output_dir(out_dir, [part_path])
-    steps = ["part", "plan", "friction", "certificate", "tolerance", "figures"] + (["simulation"] if config.simulate
-                                                                                    else []) + ["page"]
+    steps = [s for s in STEPS if config.simulate or s != "simulation"] + ["figures", "page"]
     bar = tqdm(total=len(steps), desc=f"report {Path(part_path).name}", unit="step", disable=not progress,
                leave=False)
 
     def step(name):
+        if bar.n < steps.index(name):
+            bar.update(steps.index(name) - bar.n)
         bar.set_postfix_str(name)
 
     try:
-        step("part")
-        part = load_part(part_path, units=config.units, select=select)
-        mech = Mechanics(part.hull)
-        stroke = config.stroke or mech.X_rev
-        bar.update()
-
-        step("plan")
-        kw = {}
-        if config.objective == "friction":
-            from squeezeroll.verify.friction_objective import FRICTION_OBJECTIVE
-            kw = {"objective": FRICTION_OBJECTIVE, "placement": "inner",
-                  "min_margin": config.margin or DEFAULT_MARGIN_FRACTION * mech.X_rev}
-        plan = make_plan(part, start=config.start, stroke=config.stroke, mech=mech, **kw)
-        bar.update()
-
-        step("friction")
-        pf = part_friction(part, mech, start=config.start, stroke=config.stroke, margin=config.margin)
-        curve = friction_curve(part, mech, start=config.start, stroke=config.stroke)
-        at_1pct = curve.at(BATCH_MARGIN_FRACTION * mech.X_rev)
-        at_speed = dynamic_need(build_trajectory(plan, mech))
-        bar.update()
-
-        step("certificate")
+        res = run_pipeline(part_path, config, select=select, replay_html=out / "simulation" / "replay.html",
+                           simulate=simulate, on_step=step)
+        step("figures")
         out.mkdir(parents=True, exist_ok=True)
         (out / "figures").mkdir(exist_ok=True)
-        cc = CertifyConfig(mu_available=config.mu_available, vertex_tolerance=config.vertex_tolerance,
-                           tolerance_samples=config.tolerance_samples, breaking_search=True)
-        write_plan(plan, out / "plan.json", mech)
-        cert = certify(plan, mech, cc, plan_path=out / "plan.json").to_dict()
-        cert["plan"]["path"] = "plan.json"  # relative: the folder moves as a whole
-        write_json(out / "certificate.json", cert)
-        checked = check_certificate(cert)
-        write_plan(pf.plan, out / "least_friction_plan.json", mech)
-        lf_cert = certify(pf.plan, mech, CertifyConfig(mu_available=config.mu_available),
-                          plan_path=out / "least_friction_plan.json").to_dict()
-        lf_cert["plan"]["path"] = "least_friction_plan.json"
-        bar.update()
-
-        step("tolerance")
-        tolerance = cert["vertex_tolerance"]
-        if tolerance and tolerance["breaking_part"]:
-            b = tolerance["breaking_part"]
-            write_json(out / "breaking_part.json", {
-                "name": f"{part.name}_breaking", "units": part.units, "vertices": b["hull"],
-                "thickness": part.thickness, "density": part.density_kg_m3})
-        bar.update()
-
-        step("figures")
-        fig = {k: f"figures/{k}.png" for k in ("part", "functions", "thresholds", "plan", "friction",
-                                               "least_friction_plan", "least_friction", "friction_curve",
-                                               "vertex_tolerance")}
-        drawn = {"part": figs.plot_part(part, out / fig["part"]),
-                 "functions": figs.plot_functions(part, mech, out / fig["functions"])}
-        rolls = [(i, op.x) for i, op in enumerate(plan.operations, start=1) if op.kind == "roll"]
-        figs.plot_thresholds(part, mech, stroke, rolls, out / fig["thresholds"])
-        drawn["plan"] = figs.plot_plan(part, mech, plan, out / fig["plan"],
-                                       title=f"Plan {plan.paper_notation()} ({part.units}), start {plan.start}")
-        drawn["least_friction_plan"] = figs.plot_plan(
-            part, mech, pf.plan, out / fig["least_friction_plan"],
-            title=f"Least-friction plan {pf.plan.paper_notation()} ({part.units}): needs mu = {pf.mu_min:.3g}")
-        figs.plot_friction(part, mech, cert, out / fig["friction"], mu_available=config.mu_available, mu_min=pf.mu_min,
-                           title=f"Friction each roll of {plan.paper_notation()} needs")
-        figs.plot_friction(part, mech, lf_cert, out / fig["least_friction"], mu_available=config.mu_available,
-                           mu_min=pf.mu_min, title="Friction each roll of the least-friction plan needs")
-        curve_data = curve.to_dict()
-        drawn["friction_curve"] = figs.plot_friction_curve(
-            part, mech, curve_data, out / fig["friction_curve"], plan_point=(cert["jaw_error_margin"], cert["mu_required"]),
-            title=f"Least friction against the jaw-error margin ({part.name}, start {config.start})")
-        drawn["vertex_tolerance"] = None if not tolerance else figs.plot_vertex_tolerance(
-            part, tolerance, cert["jaw_error_margin"], out / fig["vertex_tolerance"],
-            title=f"Guaranteed vertex tolerance of {plan.paper_notation()} ({part.name})")
-        write_atomic(out / "friction_curve.csv", curve.to_csv())
-        bar.update()
-
-        simulation = None
-        if config.simulate:
-            step("simulation")
-            from squeezeroll.reports.report_simulation import run_simulation
-            simulation = run_simulation(plan, mech, out / "simulation", **({"simulate": simulate} if simulate else {}))
-            bar.update()
-
+        cert, lf_cert = write_files(res, part_path, out)
+        fig, drawn = draw_figures(res, cert, lf_cert, out)
         step("page")
-        src = Path(part_path)
-        copy = out / "part" / src.name
-        write_atomic(copy, src.read_bytes())
-        reasons = list(cert["reasons"])
-        certified = bool(cert["certified"])
-        data = {
-            "schema": SCHEMA_ID,
-            "generator": {"tool": "squeezeroll", "version": tool_version()},
-            "input": {"path": str(part_path), "name": src.name, "sha256": sha256_file(part_path),
-                      "copy": copy.relative_to(out).as_posix()},
-            "config": config.to_dict(),
-            "part": part_data(part, mech),
-            "mechanics": mechanics_data(part, mech, stroke),
-            "plan": {**plan_to_dict(plan, mech), "file": "plan.json", "operations_table": operations_data(plan, cert),
-                     "oriented_up_to": plan.oriented_up_to()},
-            "certificate": {**cert, "file": "certificate.json"},
-            "checker": {"status": checked[0], "verified": checked[0] == 0, "lines": checked[1]},
-            "friction": {
-                "mu_required": cert["mu_required"],
-                "mu_required_closed_form": max((e.get("mu_closed_form") or 0.0 for r in cert["rolls"]
-                                                for e in r["per_state"]), default=0.0),
-                "at_speed": at_speed.to_dict(),
-                "mu_min": pf.mu_min, "mu_min_shortest": pf.mu_min_shortest, "margin": pf.margin,
-                "least_friction_plan": {**plan_to_dict(pf.plan, mech), "file": "least_friction_plan.json",
-                                        "certificate": lf_cert,
-                                        "closed_form": [{"operation": r.operation, "x": r.x,
-                                                         "mu_closed_form": r.mu_static} for r in
-                                                        dynamic_need(build_trajectory(pf.plan, mech)).rolls]},
-                "curve": {**curve_data, "file": "friction_curve.csv"},
-                "mu_at_1pct_margin": None if at_1pct is None else at_1pct.mu_min,
-                "shortest_least_friction_plan": {"paper_notation": pf.shortest_plan.paper_notation(),
-                                                 "length": pf.shortest_plan.length,
-                                                 "operations": [op.to_dict() for op in pf.shortest_plan.operations]},
-            },
-            "tolerance": {**(tolerance or {}), "breaking_part_file": "breaking_part.json"
-                          if tolerance and tolerance["breaking_part"] else None},
-            "simulation": simulation,
-            "figures": {k: v for k, v in fig.items()},
-            "figures_drawn": drawn,
-            "verdict": {"certified": certified, "reasons": reasons,
-                        "mu_judged": config.mu_available is not None,
-                        "least_friction_plan_certified": bool(lf_cert["certified"]),
-                    "simulation_ok": None if not simulation else simulation["ok"]},
-        }
+        data = report_data(res, cert, lf_cert, part_path, out, fig, drawn)
         data["time_s"] = time.perf_counter() - t0
         html = render_report(data)
         write_json(out / "report.json", data)
         write_atomic(out / "index.html", html)
-        bar.update()
+        bar.update(len(steps) - bar.n)
     finally:
         bar.close()
     return ReportResult(out_dir=out, html=out / "index.html", json=out / "report.json", data=data)
+
+
+def write_files(res, part_path, out):
+    """Write the plan, its certificate, the least-friction plan, the breaking part (when the
+    adversarial search found one), the friction curve's CSV and a copy of the part file into
+    ``out``; returns the two certificates as JSON data, each bound to its plan file (recorded by
+    its relative name)."""
+    part, mech = res.part, res.mech
+    write_atomic(out / "part" / Path(part_path).name, Path(part_path).read_bytes())
+    write_plan(res.plan, out / "plan.json", mech)
+    cert = res.certificate.for_plan_file(out / "plan.json", recorded_as="plan.json").to_dict()
+    write_json(out / "certificate.json", cert)
+    write_plan(res.part_friction.plan, out / "least_friction_plan.json", mech)
+    lf_cert = res.least_friction_certificate.for_plan_file(out / "least_friction_plan.json",
+                                                           recorded_as="least_friction_plan.json").to_dict()
+    tolerance = cert["vertex_tolerance"]
+    if tolerance and tolerance["breaking_part"]:
+        b = tolerance["breaking_part"]
+        write_json(out / "breaking_part.json", {
+            "name": f"{part.name}_breaking", "units": part.units, "vertices": b["hull"],
+            "thickness": part.thickness, "density": part.density_kg_m3})
+    write_atomic(out / "friction_curve.csv", res.curve.to_csv())
+    return cert, lf_cert
+
+
+def draw_figures(res, cert, lf_cert, out):
+    """Draw the report's figures into ``out/figures``; returns ({name: relative path}, {name:
+    what each drawing reports about itself})."""
+    part, mech, plan, pf, config = res.part, res.mech, res.plan, res.part_friction, res.config
+    fig = {k: f"figures/{k}.png" for k in ("part", "functions", "thresholds", "plan", "friction",
+                                           "least_friction_plan", "least_friction", "friction_curve",
+                                           "vertex_tolerance")}
+    drawn = {"part": figs.plot_part(part, out / fig["part"]),
+             "functions": figs.plot_functions(part, mech, out / fig["functions"])}
+    rolls = [(i, op.x) for i, op in enumerate(plan.operations, start=1) if op.kind == "roll"]
+    figs.plot_thresholds(part, mech, res.stroke, rolls, out / fig["thresholds"])
+    drawn["plan"] = figs.plot_plan(part, mech, plan, out / fig["plan"],
+                                   title=f"Plan {plan.paper_notation()} ({part.units}), start {plan.start}")
+    drawn["least_friction_plan"] = figs.plot_plan(
+        part, mech, pf.plan, out / fig["least_friction_plan"],
+        title=f"Least-friction plan {pf.plan.paper_notation()} ({part.units}): needs mu = {pf.mu_min:.3g}")
+    figs.plot_friction(part, mech, cert, out / fig["friction"], mu_available=config.mu_available, mu_min=pf.mu_min,
+                       title=f"Friction each roll of {plan.paper_notation()} needs")
+    figs.plot_friction(part, mech, lf_cert, out / fig["least_friction"], mu_available=config.mu_available,
+                       mu_min=pf.mu_min, title="Friction each roll of the least-friction plan needs")
+    drawn["friction_curve"] = figs.plot_friction_curve(
+        part, mech, res.curve.to_dict(), out / fig["friction_curve"],
+        plan_point=(cert["jaw_error_margin"], cert["mu_required"]),
+        title=f"Least friction against the jaw-error margin ({part.name}, start {config.start})")
+    tolerance = cert["vertex_tolerance"]
+    drawn["vertex_tolerance"] = None if not tolerance else figs.plot_vertex_tolerance(
+        part, tolerance, cert["jaw_error_margin"], out / fig["vertex_tolerance"],
+        title=f"Guaranteed vertex tolerance of {plan.paper_notation()} ({part.name})")
+    return fig, drawn
+
+
+def report_data(res, cert, lf_cert, part_path, out, fig, drawn):
+    """report.json: every number on the page (schema squeezeroll.report/1)."""
+    part, mech, plan, pf, config = res.part, res.mech, res.plan, res.part_friction, res.config
+    src = Path(part_path)
+    copy = out / "part" / src.name
+    simulation = None if res.simulation is None else simulation_data(res.simulation, out)
+    at_1pct = res.curve.at(BATCH_MARGIN_FRACTION * mech.X_rev)
+    tolerance = cert["vertex_tolerance"]
+    return {
+        "schema": SCHEMA_ID,
+        "generator": {"tool": "squeezeroll", "version": tool_version()},
+        "input": {"path": str(part_path), "name": src.name, "sha256": sha256_file(part_path),
+                  "copy": copy.relative_to(out).as_posix()},
+        "config": config.to_dict(),
+        "part": part_data(part, mech),
+        "mechanics": mechanics_data(part, mech, res.stroke),
+        "plan": {**plan_to_dict(plan, mech), "file": "plan.json", "operations_table": operations_data(plan, cert),
+                 "oriented_up_to": plan.oriented_up_to()},
+        "certificate": {**cert, "file": "certificate.json"},
+        "checker": {"status": res.checked[0], "verified": res.checked[0] == 0, "lines": res.checked[1]},
+        "friction": {
+            "mu_required": cert["mu_required"],
+            "mu_required_closed_form": max((e.get("mu_closed_form") or 0.0 for r in cert["rolls"]
+                                            for e in r["per_state"]), default=0.0),
+            "at_speed": res.at_speed.to_dict(),
+            "mu_min": pf.mu_min, "mu_min_shortest": pf.mu_min_shortest, "margin": pf.margin,
+            "least_friction_plan": {**plan_to_dict(pf.plan, mech), "file": "least_friction_plan.json",
+                                    "certificate": lf_cert,
+                                    "closed_form": [{"operation": r.operation, "x": r.x,
+                                                     "mu_closed_form": r.mu_static}
+                                                    for r in res.least_friction_at_speed.rolls]},
+            "curve": {**res.curve.to_dict(), "file": "friction_curve.csv"},
+            "mu_at_1pct_margin": None if at_1pct is None else at_1pct.mu_min,
+            "shortest_least_friction_plan": {"paper_notation": pf.shortest_plan.paper_notation(),
+                                             "length": pf.shortest_plan.length,
+                                             "operations": [op.to_dict() for op in pf.shortest_plan.operations]},
+        },
+        "tolerance": {**(tolerance or {}), "breaking_part_file": "breaking_part.json"
+                      if tolerance and tolerance["breaking_part"] else None},
+        "simulation": simulation,
+        "figures": dict(fig),
+        "figures_drawn": drawn,
+        "verdict": {"certified": bool(cert["certified"]), "reasons": list(cert["reasons"]),
+                    "mu_judged": config.mu_available is not None,
+                    "least_friction_plan_certified": bool(lf_cert["certified"]),
+                    "simulation_ok": None if not simulation else simulation["ok"]},
+    }
 
 
 def summary_lines(data):

@@ -19,7 +19,7 @@ sys.path.insert(0, str(Path(__file__).parent))
 from browser import Browser, find_chromium  # noqa: E402
 
 from squeezeroll.reports.batch import run_batch  # noqa: E402
-from squeezeroll.reports.report import ReportConfig  # noqa: E402
+from squeezeroll.trajectories.pipeline import PipelineConfig  # noqa: E402
 
 # Headless Chromium pages: run with the slow tests (the README's test command and .ci/run).
 pytestmark = [pytest.mark.slow,
@@ -59,7 +59,7 @@ def site(tmp_path_factory):
     src.mkdir()
     shutil.copy(PARTS / "trapezoid.json", src / "trapezoid.json")
     (src / "broken.svg").write_text("<svg")
-    res = run_batch(src, root / "reports", ReportConfig(mu_available=1.5, simulate=True), progress=False,
+    res = run_batch(src, root / "reports", PipelineConfig(mu_available=1.5, simulate=True), progress=False,
                     simulate=simulator_with_meshcat)
     assert [r["status"] for r in res.rows] == ["error", "ok"]
     return root / "reports"

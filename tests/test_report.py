@@ -16,8 +16,9 @@ import pytest
 
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.reports import report_figures
-from squeezeroll.reports.report import ReportConfig, make_report
-from squeezeroll.reports.report_simulation import run_simulation
+from squeezeroll.reports.report import make_report
+from squeezeroll.trajectories.pipeline import PipelineConfig
+from squeezeroll.reports.report_simulation import simulation_data
 from squeezeroll.tools.cli import main
 
 TOL_MU = 1e-6
@@ -37,7 +38,7 @@ def fake_simulator(plan, mech, *, meshcat_html):
 @pytest.fixture(scope="module")
 def trapezoid(tmp_path_factory):
     out = tmp_path_factory.mktemp("report") / "trapezoid"
-    rep = make_report(TRAPEZOID, out, ReportConfig(mu_available=1.5, simulate=True),
+    rep = make_report(TRAPEZOID, out, PipelineConfig(mu_available=1.5, simulate=True),
                       simulate=fake_simulator)
     return rep
 
@@ -114,7 +115,7 @@ def test_report_simulation_rows(trapezoid):
 def test_report_simulates_for_real(tmp_path):
     # The real path: report --simulate runs trajectories.run_plan.simulate_plan_all_starts (Drake)
     # and links its meshcat page; the trapezoid's plan is the grasp squeeze and one roll.
-    rep = make_report(TRAPEZOID, tmp_path / "real", ReportConfig(mu_available=1.5, simulate=True))
+    rep = make_report(TRAPEZOID, tmp_path / "real", PipelineConfig(mu_available=1.5, simulate=True))
     sim = rep.data["simulation"]
     assert sim["function"] == "squeezeroll.trajectories.run_plan.simulate_plan_all_starts"
     assert "error" not in sim and sim["ok"] is True and len(sim["per_start"]) >= 8
@@ -125,9 +126,13 @@ def test_report_simulates_for_real(tmp_path):
 def test_simulation_failure_is_reported_not_raised(trapezoid, tmp_path):
     from squeezeroll.reports.report_html import render_report
 
+    from squeezeroll.trajectories.pipeline import simulate_run
+
     def broken(plan, mech, *, meshcat_html):
         raise RuntimeError("solver diverged")
-    sim = run_simulation(None, None, tmp_path / "sim", simulate=broken)
+    run = simulate_run(None, None, tmp_path / "sim" / "replay.html", simulate=broken)
+    assert run.ok is False and run.error == "RuntimeError: solver diverged" and run.html is None
+    sim = simulation_data(run, tmp_path)
     assert sim["ok"] is False and sim["error"] == "RuntimeError: solver diverged"
     data = dict(trapezoid.data, simulation=sim)
     html = render_report(data)
@@ -174,10 +179,12 @@ def test_report_refuses_a_folder_of_other_files(tmp_path):
 
 
 def test_config_is_validated():
-    with pytest.raises(SqueezeRollError, match=r"--mu must be a positive number; given -0.2"):
-        ReportConfig(mu_available=-0.2)
-    with pytest.raises(SqueezeRollError, match=r"--start must be 'any' or 'edges'; given 'all'"):
-        ReportConfig(start="all")
+    # The library names the field; the command line refuses a bad --mu before (tools/common.py).
+    with pytest.raises(SqueezeRollError, match=r"PipelineConfig: 'mu_available' must be a positive number or null; "
+                                               r"given -0.2"):
+        PipelineConfig(mu_available=-0.2)
+    with pytest.raises(SqueezeRollError, match=r"PipelineConfig: 'start' must be one of any, edges; given 'all'"):
+        PipelineConfig(start="all")
 
 
 def test_plan_drawing_has_a_column_per_operation(tmp_path):

@@ -11,7 +11,7 @@ import pytest
 
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.reports.batch import report_names, run_batch
-from squeezeroll.reports.report import ReportConfig
+from squeezeroll.trajectories.pipeline import PipelineConfig
 from squeezeroll.tools.cli import main
 
 PARTS = Path(str(resources.files("squeezeroll.models").joinpath("parts")))
@@ -81,7 +81,7 @@ def test_batch_rerun_skips_unchanged_and_redoes_changed(batch, tmp_path):
     src, out, status, d = batch
     work = tmp_path / "reports"
     shutil.copytree(out, work)
-    config = ReportConfig()
+    config = PipelineConfig()
     again = run_batch(src, work, config, progress=False)
     assert again.computed == 0 and again.reused == len(d["rows"])
     before = (work / "pentagon_fig6" / "report.json").stat().st_mtime_ns
@@ -112,23 +112,23 @@ def test_batch_options_are_part_of_the_resume_key(batch, tmp_path, monkeypatch):
     monkeypatch.setattr(report, "make_report", stub)
     src = batch[0]
     n = len(batch[3]["rows"])
-    first = run_batch(src, tmp_path / "r", ReportConfig(mu_available=1.0), progress=False)
+    first = run_batch(src, tmp_path / "r", PipelineConfig(mu_available=1.0), progress=False)
     assert first.computed == n and len(made) == n and len(first.errors) == n
-    assert run_batch(src, tmp_path / "r", ReportConfig(mu_available=1.0), progress=False).reused == n
-    assert run_batch(src, tmp_path / "r", ReportConfig(mu_available=2.0), progress=False).computed == n
+    assert run_batch(src, tmp_path / "r", PipelineConfig(mu_available=1.0), progress=False).reused == n
+    assert run_batch(src, tmp_path / "r", PipelineConfig(mu_available=2.0), progress=False).computed == n
     assert len(made) == 2 * n
 
 
 def test_batch_refuses_its_own_folder_and_empty_folders(tmp_path):
     (tmp_path / "a.json").write_text("{}")
     with pytest.raises(SqueezeRollError, match=r"is the folder of the part files"):
-        run_batch(tmp_path, tmp_path, ReportConfig(), progress=False)
+        run_batch(tmp_path, tmp_path, PipelineConfig(), progress=False)
     empty = tmp_path / "empty"
     empty.mkdir()
     with pytest.raises(SqueezeRollError, match=r"empty: no part files"):
-        run_batch(empty, tmp_path / "out", ReportConfig(), progress=False)
+        run_batch(empty, tmp_path / "out", PipelineConfig(), progress=False)
     with pytest.raises(SqueezeRollError, match=r"nowhere: no such folder"):
-        run_batch(tmp_path / "nowhere", tmp_path / "out", ReportConfig(), progress=False)
+        run_batch(tmp_path / "nowhere", tmp_path / "out", PipelineConfig(), progress=False)
 
 
 def test_report_names_disambiguate_stems():

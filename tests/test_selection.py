@@ -159,16 +159,16 @@ def test_model_writes_the_part_as_a_gds_cell_with_the_jaws_at_a_state(tmp_path, 
 @pytest.mark.slow  # four whole reports
 def test_batch_of_a_drawing_reports_each_outline_in_its_row(sheet, tmp_path):
     from squeezeroll.reports.batch import run_batch
-    from squeezeroll.reports.report import ReportConfig
+    from squeezeroll.trajectories.pipeline import PipelineConfig
 
-    res = run_batch(sheet, tmp_path / "out", ReportConfig(mu_available=2.0), progress=False)
+    res = run_batch(sheet, tmp_path / "out", PipelineConfig(mu_available=2.0), progress=False)
     assert [r["file"] for r in res.rows] == [f"sheet.dxf --outline {i}" for i in range(3)]
     assert all(r["status"] == "ok" for r in res.rows)
     assert res.rows[0]["states"] == 4 and res.rows[0]["plan_length"] == 2  # the trapezoid
     html = (tmp_path / "out" / "index.html").read_text()
     for r in res.rows:
         assert f"href='{r['report']}'" in html and (tmp_path / "out" / r["report"]).is_file()
-    again = run_batch(sheet, tmp_path / "out", ReportConfig(mu_available=2.0), progress=False)
+    again = run_batch(sheet, tmp_path / "out", PipelineConfig(mu_available=2.0), progress=False)
     assert again.reused == 3 and again.computed == 0
 
 

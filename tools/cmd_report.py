@@ -22,8 +22,8 @@ DEMO_VERTEX_TOLERANCE = 0.02
 
 
 def _config(args, *, simulate):
-    from squeezeroll.reports.report import ReportConfig
-    return ReportConfig(mu_available=args.mu, start=args.start, objective=args.objective, stroke=args.stroke,
+    from squeezeroll.trajectories.pipeline import PipelineConfig
+    return PipelineConfig(mu_available=args.mu, start=args.start, objective=args.objective, stroke=args.stroke,
                         margin=args.margin, vertex_tolerance=args.vertex_tolerance, tolerance_samples=args.samples,
                         units=args.units, simulate=simulate)
 

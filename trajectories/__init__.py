@@ -10,5 +10,7 @@ __all__ = lazy_exports(__name__, {
     "record_html": "squeezeroll.trajectories.recording",
     "dynamic_need": "squeezeroll.trajectories.dynamic_need", "DynamicNeed": "squeezeroll.trajectories.dynamic_need",
     "fastest_roll_speeds": "squeezeroll.trajectories.dynamic_need",
+    "run_pipeline": "squeezeroll.trajectories.pipeline", "PipelineConfig": "squeezeroll.trajectories.pipeline",
+    "PipelineResult": "squeezeroll.trajectories.pipeline",
     "write_trajectory": "squeezeroll.trajectories.traj_file", "read_trajectory": "squeezeroll.trajectories.traj_file",
 })

@@ -22,8 +22,10 @@ not, and holds or fails with the reasons why:
 
 ``certified`` is true only when every judged verdict holds; ``not_judged`` names the rest.
 """
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Optional, Tuple, Union
+
+from squeezeroll.models.files import sha256_file
 
 SCHEMA_ID = "squeezeroll.certificate/2"
 VERDICTS = ("orients", "records", "friction", "margin", "vertex_tolerance")
@@ -159,6 +161,11 @@ class Certificate:
     @property
     def reasons(self):
         return [r for v in self.verdicts.values() for r in v.reasons]
+
+    def for_plan_file(self, path, *, recorded_as=None):
+        """This certificate bound to the plan file at ``path`` (its sha256), the path recorded as
+        ``recorded_as`` (default: ``path``; a report folder records its relative name)."""
+        return replace(self, plan_path=str(recorded_as or path), plan_sha256=sha256_file(path))
 
     def to_dict(self):
         return {

@@ -1,0 +1,172 @@
+"""The whole pipeline on one part file: load, plan, friction, certify, and (optionally) simulate.
+
+``run_pipeline`` computes; it writes nothing but the simulation's meshcat replay (when asked
+for one).  ``reports/report.py`` renders its PipelineResult, and ``squeezeroll report``,
+``report --batch`` and ``demo`` all go through it.  It lives in the trajectories stage because
+that is the last stage it needs (data flows part -> models -> planner -> verify -> trajectories).
+Lengths are in part units throughout.
+"""
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable, Optional
+
+from squeezeroll.models.config import ConfigDict, check_one_of, check_positive
+from squeezeroll.models.errors import SqueezeRollError
+from squeezeroll.models.selection import WHOLE_FILE
+from squeezeroll.trajectories.run_plan import simulate_plan_all_starts
+
+#: The steps of run_pipeline, in order (``on_step`` hears each name before it runs).
+STEPS = ("part", "plan", "friction", "certificate", "simulation")
+
+
+@dataclass(frozen=True)
+class PipelineConfig(ConfigDict):
+    """What the pipeline computes.  mu_available: the jaws' friction coefficient (None: friction
+    not judged).  start: 'any' or 'edges'.  objective: 'margin' or 'friction' (as ``plan``).
+    stroke, margin, vertex_tolerance: part units (None: X_rev; 1e-3 x X_rev; not certified).
+    tolerance_samples: perturbed parts of the sampled vertex-tolerance check.  units: for part
+    formats that carry none.  simulate: simulate the plan from every start (Drake)."""
+    mu_available: Optional[float] = None
+    start: str = "any"
+    objective: str = "margin"
+    stroke: Optional[float] = None
+    margin: Optional[float] = None
+    vertex_tolerance: Optional[float] = None
+    tolerance_samples: int = 200
+    units: Optional[str] = None
+    simulate: bool = False
+
+    def __post_init__(self):
+        for name in ("mu_available", "stroke", "margin", "vertex_tolerance"):
+            check_positive("PipelineConfig", name, getattr(self, name), allow_none=True)
+        check_one_of("PipelineConfig", "start", self.start, ("any", "edges"))
+        check_one_of("PipelineConfig", "objective", self.objective, ("margin", "friction"))
+        if not (isinstance(self.tolerance_samples, int) and self.tolerance_samples >= 1):
+            raise SqueezeRollError("PipelineConfig: 'tolerance_samples' must be a positive integer; given "
+                                   f"{self.tolerance_samples!r}.")
+
+
+@dataclass(frozen=True)
+class SimulationRun:
+    """The plan simulated from every start: ``function`` (module.name of the simulator),
+    ``time_s``, ``result`` (trajectories.run_plan.PlanSimulation.to_dict, or None when it failed),
+    ``error`` (the failure, or None) and ``html`` (the replay page written, or None)."""
+    function: str
+    time_s: float
+    result: Optional[dict]
+    error: Optional[str]
+    html: Optional[Path]
+
+    @property
+    def ok(self):
+        return self.error is None and bool(self.result["ok"])
+
+
+def simulate_run(plan, mech, replay_html, *, simulate=simulate_plan_all_starts):
+    """Simulate ``plan`` from every start with its meshcat replay at ``replay_html`` (a path).
+    ``simulate(plan, mech, meshcat_html=path)`` returns PlanSimulation.to_dict (a test may pass a
+    stand-in).  A simulation that fails (Drake's solver errors are RuntimeErrors, a bad
+    configuration a SqueezeRollError) is returned as the run's ``error``, not raised."""
+    replay_html = Path(replay_html)
+    replay_html.parent.mkdir(parents=True, exist_ok=True)
+    where = f"{simulate.__module__}.{simulate.__qualname__}"
+    t0 = time.perf_counter()
+    try:
+        result = simulate(plan, mech, meshcat_html=replay_html)
+    except (RuntimeError, SqueezeRollError) as exc:
+        return SimulationRun(where, time.perf_counter() - t0, None, f"{exc.__class__.__name__}: {exc}", None)
+    return SimulationRun(where, time.perf_counter() - t0, result, None,
+                         replay_html if replay_html.is_file() else None)
+
+
+@dataclass(frozen=True)
+class PipelineResult:
+    """Everything the pipeline computed for one part.  stroke: the largest |roll| (part units).
+    certificate / least_friction_certificate: verify.certificate.Certificate of the plan and of
+    the plan attaining the part's minimum friction coefficient (not yet bound to a plan file:
+    Certificate.for_plan_file).  checked: (exit status, lines) of verify/checker.py on the
+    certificate.  part_friction: verify.part_friction.PartFriction; curve: its trade-off with the
+    jaw-error margin (verify.friction_curve.FrictionCurve).  at_speed, least_friction_at_speed:
+    the trajectories' need at their speeds (dynamic_need.DynamicNeed).  simulation: SimulationRun
+    or None (not asked for)."""
+    config: PipelineConfig
+    part: object
+    mech: object
+    stroke: float
+    plan: object
+    certificate: object
+    checked: tuple
+    part_friction: object
+    curve: object
+    at_speed: object
+    least_friction_certificate: object
+    least_friction_at_speed: object
+    simulation: Optional[SimulationRun]
+    time_s: float
+
+    @property
+    def certified(self):
+        return self.certificate.certified
+
+    @property
+    def ok(self):
+        """Certified, and no simulation that was run says otherwise."""
+        return self.certified and (self.simulation is None or self.simulation.ok)
+
+
+def run_pipeline(part_path, config=PipelineConfig(), *, select=WHOLE_FILE, replay_html=None,
+                 simulate=simulate_plan_all_starts, on_step: Callable[[str], None] = None):
+    """The pipeline on the part file ``part_path`` (the part ``select`` names in a file that holds
+    several: models/selection.py).  With ``config.simulate`` the plan is simulated from every
+    start and its meshcat replay written to ``replay_html`` (required then).  ``on_step(name)`` is
+    called before each of STEPS.  Returns PipelineResult; raises SqueezeRollError for a bad part
+    file or option."""
+    from squeezeroll.models.mechanics import Mechanics
+    from squeezeroll.models.part import load_part
+    from squeezeroll.planner.plan import make_plan
+    from squeezeroll.trajectories.dynamic_need import dynamic_need
+    from squeezeroll.trajectories.jaw_trajectory import build_trajectory
+    from squeezeroll.verify.certify import CertifyConfig, certify
+    from squeezeroll.verify.checker import check as check_certificate
+    from squeezeroll.verify.friction_curve import friction_curve
+    from squeezeroll.verify.part_friction import DEFAULT_MARGIN_FRACTION, part_friction
+
+    if config.simulate and replay_html is None:
+        raise SqueezeRollError("run_pipeline: simulate needs replay_html, the path of the meshcat replay.")
+    step = on_step or (lambda name: None)
+    t0 = time.perf_counter()
+
+    step("part")
+    part = load_part(part_path, units=config.units, select=select)
+    mech = Mechanics(part.hull)
+
+    step("plan")
+    kw = {}
+    if config.objective == "friction":
+        from squeezeroll.verify.friction_objective import FRICTION_OBJECTIVE
+        kw = {"objective": FRICTION_OBJECTIVE, "placement": "inner",
+              "min_margin": config.margin or DEFAULT_MARGIN_FRACTION * mech.X_rev}
+    plan = make_plan(part, start=config.start, stroke=config.stroke, mech=mech, **kw)
+
+    step("friction")
+    pf = part_friction(part, mech, start=config.start, stroke=config.stroke, margin=config.margin)
+    curve = friction_curve(part, mech, start=config.start, stroke=config.stroke)
+    at_speed = dynamic_need(build_trajectory(plan, mech))
+    least_at_speed = dynamic_need(build_trajectory(pf.plan, mech))
+
+    step("certificate")
+    cert = certify(plan, mech, CertifyConfig(mu_available=config.mu_available,
+                                             vertex_tolerance=config.vertex_tolerance,
+                                             tolerance_samples=config.tolerance_samples, breaking_search=True))
+    checked = check_certificate(cert.to_dict())
+    least_cert = certify(pf.plan, mech, CertifyConfig(mu_available=config.mu_available))
+
+    simulation = None
+    if config.simulate:
+        step("simulation")
+        simulation = simulate_run(plan, mech, replay_html, simulate=simulate)
+    return PipelineResult(config=config, part=part, mech=mech, stroke=config.stroke or mech.X_rev, plan=plan,
+                          certificate=cert, checked=checked, part_friction=pf, curve=curve, at_speed=at_speed,
+                          least_friction_certificate=least_cert, least_friction_at_speed=least_at_speed,
+                          simulation=simulation, time_s=time.perf_counter() - t0)
