@@ -32,7 +32,7 @@ out.mkdir(parents=True, exist_ok=True)
 # %%
 part = load_part(resources.files("squeezeroll.models") / "parts" / "pentagon_fig6.json")
 mech = Mechanics(part.hull)
-print(f"{part.name}: {len(part.hull)} hull vertices, {mech.m} states, X_rev = {mech.X_rev:.4g} {part.units}")
+print(f"{part.name}: {len(part.hull)} hull vertices, {mech.num_states} states, X_rev = {mech.X_rev:.4g} {part.units}")
 figures.plot_part(part, out / "part.png")
 figures.plot_functions(part, mech, out / "functions.png")
 

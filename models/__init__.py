@@ -17,14 +17,15 @@ roll function       ``roll_theta(theta, x)`` (before the squeeze), ``roll_state(
 F(theta)            ``F(theta)``: the jaw travel that rolls the part from 0 to theta
                     (``dx = d dtheta``), lifted; ``F_inverse`` its inverse
 X_rev               ``X_rev``: the travel of one full turn (2 x the perimeter)
-edge orientations   ``theta_E`` (sorted), ``F_E`` their F; ``edge_orientation_label`` [e, j]
-states [e, j]       ``theta_S``, ``F_S``, ``state_label``; ``m`` = how many; ``state_E`` their
-                    edge-orientation indices
-maxima of d         ``theta_M``, ``F_M`` (the basins' borders)
+edge orientations   ``edge_theta`` (sorted), ``edge_F`` their F; ``edge_orientation_label`` [e, j]
+states [e, j]       ``state_theta``, ``state_F``, ``state_label``; ``num_states`` (the paper's m)
+                    = how many; ``state_edge`` their edge-orientation indices
+maxima of d         ``max_theta``, ``max_F`` (the basins' borders)
 critical points     ``thresholds(theta, lo, hi)``: the roll distances at which the outcome
                     changes (a maximum of d reached)
-contact phase k     between ``theta_E[k]`` and the next: lower / upper contact vertices
-                    ``L[k]``, ``U[k]``, contact line length ``l[k]``, its angle ``beta``
+contact phase k     between ``edge_theta[k]`` and the next: lower / upper contact vertices
+                    ``lower_vertex[k]``, ``upper_vertex[k]``, contact line length
+                    ``contact_length[k]``, its angle ``beta``
                     from +x (``beta_start[k]`` at the phase start), ``dtheta[k]`` long
 ==================  =====================================================================
 

@@ -35,12 +35,13 @@ class Mechanics:
     hull: (n, 2) array, part units, part frame, counter-clockwise (CONVENTIONS.md order).
 
     Arrays over edge orientations (index k, sorted by theta in [0, 2 pi)):
-      theta_E (rad), lower_edge / upper_edge (edge index flat on jaw 0 / 1, or -1),
-      F_E (translation from theta = 0, part units).
+      edge_theta (rad), lower_edge / upper_edge (edge index flat on jaw 0 / 1, or -1),
+      edge_F (translation from theta = 0, part units).
     Arrays over contact phases (phase k runs from edge orientation k to k+1):
-      L, U (vertex indices), l (part units), beta_start, dtheta (rad).
-    States (stable edge orientations, index s sorted by theta): state_E (edge-orientation
-    index), theta_S, F_S.  Maxima of d: theta_M, F_M (sorted, one period).
+      lower_vertex, upper_vertex (vertex indices), contact_length (part units), beta_start,
+      dtheta (rad).
+    States (stable edge orientations, index s sorted by theta): state_edge (edge-orientation
+    index), state_theta, state_F; num_states of them.  Maxima of d: max_theta, max_F (sorted, one period).
     """
 
     def __init__(self, hull):
@@ -65,7 +66,7 @@ class Mechanics:
         group = np.concatenate([[0], np.cumsum(np.diff(theta) > ANGLE_TOL)])
         K = int(group[-1]) + 1
         first = np.concatenate([[0], np.flatnonzero(np.diff(group)) + 1])
-        self.theta_E = theta[first]
+        self.edge_theta = theta[first]
         self.lower_edge = np.full(K, -1, dtype=int)
         self.upper_edge = np.full(K, -1, dtype=int)
         self.lower_edge[group[jaw == 0]] = edges[jaw == 0]
@@ -76,93 +77,103 @@ class Mechanics:
         L = _carry_forward(self.lower_edge)  # after [e, j] the contact on jaw j is vertex e
         U = _carry_forward(self.upper_edge)
         w = V[U] - V[L]
-        self.L, self.U = L, U
-        self.l = np.hypot(w[:, 0], w[:, 1])
-        beta = wrap_angle(np.arctan2(w[:, 1], w[:, 0]) + self.theta_E)
+        self.lower_vertex, self.upper_vertex = L, U
+        self.contact_length = np.hypot(w[:, 0], w[:, 1])
+        beta = wrap_angle(np.arctan2(w[:, 1], w[:, 0]) + self.edge_theta)
         self.beta_start = np.clip(beta, 0.0, math.pi)
-        self.dtheta = np.diff(np.append(self.theta_E, self.theta_E[0] + TWO_PI))
-        dF = _chord(self.l, self.beta_start, self.dtheta)
+        self.dtheta = np.diff(np.append(self.edge_theta, self.edge_theta[0] + TWO_PI))
+        dF = _chord(self.contact_length, self.beta_start, self.dtheta)
         self.X_rev = float(dF.sum())
         G = np.concatenate([[0.0], np.cumsum(dF)[:-1]])
         # F(0): theta = 0 (= 2 pi) lies in the last phase, one period after the origin.
-        G_2pi = G[-1] + _chord(self.l[-1], self.beta_start[-1], TWO_PI - self.theta_E[-1])
-        self.F_E = G - (G_2pi - self.X_rev)
+        G_2pi = G[-1] + _chord(self.contact_length[-1], self.beta_start[-1], TWO_PI - self.edge_theta[-1])
+        self.edge_F = G - (G_2pi - self.X_rev)
 
     def _build_extrema(self):
         cos_a = np.cos(self.beta_start)
         cos_b = np.cos(self.beta_start + self.dtheta)
         has_max = (cos_a > COS_TOL) & (cos_b < -COS_TOL)
-        self.theta_M = (self.theta_E + math.pi / 2 - self.beta_start)[has_max]
-        self.F_M = (self.F_E + self.l * cos_a)[has_max]
+        self.max_theta = (self.edge_theta + math.pi / 2 - self.beta_start)[has_max]
+        self.max_F = (self.edge_F + self.contact_length * cos_a)[has_max]
         stable = (cos_a > COS_TOL) & (np.roll(cos_b, 1) < -COS_TOL)
-        self.state_E = np.flatnonzero(stable)
-        self.theta_S = self.theta_E[self.state_E]
-        self.F_S = self.F_E[self.state_E]
-        self.m = len(self.state_E)
-        if self.m == 0 or self.m != len(self.F_M) or self.m % 2:
-            raise AssertionError(f"states and maxima must alternate: {self.m} states, {len(self.F_M)} maxima")
-        # Sort maxima by F over one period starting at the first one; B(F_S[0]) = 0.
-        order = np.argsort(self.F_M)
-        self.F_M, self.theta_M = self.F_M[order], self.theta_M[order]
-        self._c0 = int(self._count_maxima(self.F_S[:1])[0])
-        if not np.array_equal(self.basin(self.F_S), np.arange(self.m)):
+        self.state_edge = np.flatnonzero(stable)
+        self.state_theta = self.edge_theta[self.state_edge]
+        self.state_F = self.edge_F[self.state_edge]
+        self.num_states = len(self.state_edge)
+        if self.num_states == 0 or self.num_states != len(self.max_F) or self.num_states % 2:
+            raise AssertionError(f"states and maxima must alternate: {self.num_states} states, {len(self.max_F)} maxima")
+        # Sort maxima by F over one period starting at the first one; B(state_F[0]) = 0.
+        order = np.argsort(self.max_F)
+        self.max_F, self.max_theta = self.max_F[order], self.max_theta[order]
+        self._c0 = int(self._count_maxima(self.state_F[:1])[0])
+        if not np.array_equal(self.basin(self.state_F), np.arange(self.num_states)):
             raise AssertionError("each basin of d must hold exactly one state")
 
     # ----------------------------------------------------------------- the function F
     def _phase_of(self, theta, side="right"):
         theta = np.asarray(theta, dtype=float)
-        q = np.floor((theta - self.theta_E[0]) / TWO_PI)
+        q = np.floor((theta - self.edge_theta[0]) / TWO_PI)
         r = theta - q * TWO_PI
-        k = np.searchsorted(self.theta_E, r, side=side) - 1
+        k = np.searchsorted(self.edge_theta, r, side=side) - 1
         if side == "left":  # at a breakpoint, the phase that ends there
             q = np.where(k < 0, q - 1, q)
             r = np.where(k < 0, r + TWO_PI, r)
-            k = np.where(k < 0, len(self.theta_E) - 1, k)
-        return q, r, np.clip(k, 0, len(self.theta_E) - 1)
+            k = np.where(k < 0, len(self.edge_theta) - 1, k)
+        return q, r, np.clip(k, 0, len(self.edge_theta) - 1)
 
     def F(self, theta):
         """Translation F(theta) = integral of d from 0 to theta (part units), lifted to all reals."""
         q, r, k = self._phase_of(theta)
-        return q * self.X_rev + self.F_E[k] + _chord(self.l[k], self.beta_start[k], r - self.theta_E[k])
+        return q * self.X_rev + self.edge_F[k] + _chord(self.contact_length[k], self.beta_start[k], r - self.edge_theta[k])
 
     def F_inverse(self, X):
         """The orientation (rad, lifted) at which F equals X (part units)."""
         X = np.asarray(X, dtype=float)
-        q = np.floor((X - self.F_E[0]) / self.X_rev)
+        q = np.floor((X - self.edge_F[0]) / self.X_rev)
         r = X - q * self.X_rev
-        k = np.clip(np.searchsorted(self.F_E, r, side="right") - 1, 0, len(self.F_E) - 1)
-        s = (r - self.F_E[k]) / self.l[k]
+        k = np.clip(np.searchsorted(self.edge_F, r, side="right") - 1, 0, len(self.edge_F) - 1)
+        s = (r - self.edge_F[k]) / self.contact_length[k]
         ba = self.beta_start[k]
         # cos(beta) = cos(ba) - s, with 1 -/+ cos(beta) formed without cancellation.
         one_minus = np.maximum(2.0 * np.sin(ba / 2) ** 2 + s, 0.0)
         one_plus = np.maximum(2.0 * np.cos(ba / 2) ** 2 - s, 0.0)
         beta = np.arctan2(np.sqrt(one_minus * one_plus), 0.5 * (one_plus - one_minus))
         delta = np.clip(beta - ba, 0.0, self.dtheta[k])
-        return self.theta_E[k] + delta + q * TWO_PI
+        return self.edge_theta[k] + delta + q * TWO_PI
 
     def jaw_distance(self, theta):
         """Jaw distance d(theta) (part units): max y - min y of the rotated hull."""
         q, r, k = self._phase_of(theta)
-        return self.l[k] * np.sin(self.beta_start[k] + r - self.theta_E[k])
+        return self.contact_length[k] * np.sin(self.beta_start[k] + r - self.edge_theta[k])
 
     # ----------------------------------------------------------------- basins and states
     def _count_maxima(self, X):
         X = np.asarray(X, dtype=float)
-        q = np.floor((X - self.F_M[0]) / self.X_rev)
-        return q.astype(np.int64) * self.m + np.searchsorted(self.F_M, X - q * self.X_rev, side="right")
+        q = np.floor((X - self.max_F[0]) / self.X_rev)
+        return q.astype(np.int64) * self.num_states + np.searchsorted(self.max_F, X - q * self.X_rev, side="right")
 
     def basin(self, X):
         """Lifted state index of the basin that holds translation-coordinate X (F units).
 
-        State s (0 <= s < m) has basin(F_S[s]) = s; the index grows by one at each maximum
+        State s (0 <= s < num_states) has basin(state_F[s]) = s; the index grows by one at each maximum
         of d, so ``basin(F(theta) + x) - basin(F(theta))`` counts the maxima a roll by x
         crosses.  Take it modulo m for a state id.
         """
         return self._count_maxima(X) - self._c0
 
+    def basin_theta(self, b):
+        """Orientation (rad, lifted) of the state of lifted basin index ``b`` (basin)."""
+        b = np.asarray(b)
+        return self.state_theta[np.mod(b, self.num_states)] + TWO_PI * np.floor_divide(b, self.num_states)
+
+    def squeeze_theta(self, theta):
+        """Orientation (rad) of the state a squeeze takes ``theta`` to, lifted to the same turn
+        (basin(F(theta + 2 pi)) = basin(F(theta)) + num_states)."""
+        return self.basin_theta(self.basin(self.F(theta)))
+
     def squeeze(self, theta):
         """State id (0..m-1) a squeeze takes orientation theta (rad) to."""
-        return np.mod(self.basin(self.F(theta)), self.m)
+        return np.mod(self.basin(self.F(theta)), self.num_states)
 
     def roll_theta(self, theta, x):
         """Orientation (rad, lifted) after rolling from theta by translation x, before the squeeze."""
@@ -170,7 +181,7 @@ class Mechanics:
 
     def roll_state(self, theta, x):
         """State id after a roll by x from theta, squeeze included."""
-        return np.mod(self.basin(self.F(theta) + np.asarray(x, dtype=float)), self.m)
+        return np.mod(self.basin(self.F(theta) + np.asarray(x, dtype=float)), self.num_states)
 
     def translation(self, theta0, theta1):
         """Translation x (part units) that rolls the part from theta0 to theta1 (lifted, rad)."""
@@ -183,9 +194,9 @@ class Mechanics:
         maximum of d ahead of it; negative ones likewise behind it.
         """
         f = float(self.F(theta))
-        q0 = math.floor((f + lo - self.F_M[0]) / self.X_rev)
-        q1 = math.floor((f + hi - self.F_M[0]) / self.X_rev)
-        t = (self.F_M[None, :] + self.X_rev * np.arange(q0, q1 + 1)[:, None]).ravel() - f
+        q0 = math.floor((f + lo - self.max_F[0]) / self.X_rev)
+        q1 = math.floor((f + hi - self.max_F[0]) / self.X_rev)
+        t = (self.max_F[None, :] + self.X_rev * np.arange(q0, q1 + 1)[:, None]).ravel() - f
         return t[(t >= lo) & (t <= hi)]
 
     # ----------------------------------------------------------------- labels
@@ -197,18 +208,18 @@ class Mechanics:
     @cached_property
     def state_label(self):
         """[e, j] of each state."""
-        return [self.edge_orientation_label[k] for k in self.state_E]
+        return [self.edge_orientation_label[k] for k in self.state_edge]
 
     @cached_property
     def edge_orientation_base(self):
         """State id that a squeeze takes each edge orientation to."""
-        return np.mod(self.basin(self.F_E), self.m)
+        return np.mod(self.basin(self.edge_F), self.num_states)
 
     def contact_points(self, theta, direction=1):
         """Vertex indices (L, U) in contact at theta; at an edge orientation, those valid just past
         it in the roll direction (``direction`` > 0: theta increasing)."""
         _, _, k = self._phase_of(theta, side="right" if direction > 0 else "left")
-        return self.L[k], self.U[k]
+        return self.lower_vertex[k], self.upper_vertex[k]
 
 
 def _carry_forward(edge):

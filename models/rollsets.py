@@ -42,10 +42,10 @@ def threshold_window(mech, X, lo, hi):
     by x from X[p] lands in basin ``base + #(T[p] <= x)``.
     """
     X = np.asarray(X, dtype=float)
-    q0 = math.floor((float(X.min()) + lo - mech.F_M[0]) / mech.X_rev)
-    q1 = math.floor((float(X.max()) + hi - mech.F_M[0]) / mech.X_rev) + 1
-    lifted = (mech.F_M[None, :] + mech.X_rev * np.arange(q0, q1 + 1)[:, None]).ravel()
-    below = mech.F_M[-1] + mech.X_rev * (q0 - 1)  # the maximum just before lifted[0]
+    q0 = math.floor((float(X.min()) + lo - mech.max_F[0]) / mech.X_rev)
+    q1 = math.floor((float(X.max()) + hi - mech.max_F[0]) / mech.X_rev) + 1
+    lifted = (mech.max_F[None, :] + mech.X_rev * np.arange(q0, q1 + 1)[:, None]).ravel()
+    below = mech.max_F[-1] + mech.X_rev * (q0 - 1)  # the maximum just before lifted[0]
     base = int(mech.basin(np.array([0.5 * (below + lifted[0])]))[0])
     return lifted[None, :] - X[:, None], base
 
@@ -110,7 +110,7 @@ def first_thresholds(mech, X):
 def paper_roll_set(mech):
     """The paper's finite roll set: midpoints between consecutive first-two thresholds (both
     directions) of every edge orientation, the identity midpoint left out.  Sorted, part units."""
-    t = merged_thresholds(mech, first_thresholds(mech, mech.F_E))
+    t = merged_thresholds(mech, first_thresholds(mech, mech.edge_F))
     mid = 0.5 * (t[:-1] + t[1:])
     identity = (t[:-1] < 0) & (t[1:] > 0)
     return mid[~identity]
@@ -120,11 +120,11 @@ def gaps_to_maxima(mech, Y):
     """(below, above): distances (F units) from each position in the array Y to the nearest
     lifted maximum of d at or below it and above it."""
     Y = np.asarray(Y, dtype=float)
-    q = np.floor((Y - mech.F_M[0]) / mech.X_rev)
+    q = np.floor((Y - mech.max_F[0]) / mech.X_rev)
     r = Y - q * mech.X_rev
-    i = np.clip(np.searchsorted(mech.F_M, r, side="right"), 1, mech.m)
-    above = np.where(i < mech.m, mech.F_M[np.minimum(i, mech.m - 1)], mech.F_M[0] + mech.X_rev)
-    return r - mech.F_M[i - 1], above - r
+    i = np.clip(np.searchsorted(mech.max_F, r, side="right"), 1, mech.num_states)
+    above = np.where(i < mech.num_states, mech.max_F[np.minimum(i, mech.num_states - 1)], mech.max_F[0] + mech.X_rev)
+    return r - mech.max_F[i - 1], above - r
 
 
 def distance_to_maxima(mech, Y):
@@ -158,9 +158,9 @@ def distinct_roll_maps(mech, stroke):
     distinct map (the first cell that gives it; x is that cell's safest translation), the
     identity left out.
     """
-    cells = exact_cells(mech, mech.F_S, stroke)
-    images = np.mod(mech.basin(mech.F_S[:, None] + cells.x[None, :]), mech.m).T
+    cells = exact_cells(mech, mech.state_F, stroke)
+    images = np.mod(mech.basin(mech.state_F[:, None] + cells.x[None, :]), mech.num_states).T
     _, first = np.unique(images, axis=0, return_index=True)
-    ident = np.arange(mech.m)
+    ident = np.arange(mech.num_states)
     return [(float(cells.x[i]), float(cells.lo[i]), float(cells.hi[i]), images[i])
             for i in sorted(first) if not np.array_equal(images[i], ident)]

@@ -114,9 +114,9 @@ class VertexSensitivity:
         self.edge_length = np.hypot(e[:, 0], e[:, 1])
         #: (K,) the edge that lies flat at each edge orientation (lower jaw first).
         self.flat_edge = np.where(mech.lower_edge >= 0, mech.lower_edge, mech.upper_edge)
-        self.diameter = float(mech.jaw_distance(mech.theta_M).max())
+        self.diameter = float(mech.jaw_distance(mech.max_theta).max())
         #: (m,) length of the contact line at each maximum of d (= d there), part units.
-        self.max_length = mech.jaw_distance(mech.theta_M)
+        self.max_length = mech.jaw_distance(mech.max_theta)
         #: D at which some edge may collapse (every angle bound is infinite from there).
         self.D_max = 0.5 * float(self.edge_length.min())
         self.x_round = 4.0 * ROUNDING_REL * mech.X_rev
@@ -135,7 +135,7 @@ class VertexSensitivity:
 
     def _structure_events(self, unstable_starts, final_labels):
         mech, a = self.mech, self.edge_length
-        K = len(mech.theta_E)
+        K = len(mech.edge_theta)
         labels = mech.edge_orientation_label
         events = []
         merged = np.flatnonzero((mech.lower_edge >= 0) & (mech.upper_edge >= 0))
@@ -172,12 +172,12 @@ class VertexSensitivity:
         for side, phase, beta in (("after", ka, mech.beta_start),
                                   ("before", (ka - 1) % K, mech.beta_start + mech.dtheta)):
             gap = np.abs(beta[phase] - 0.5 * math.pi)
-            l = mech.l[phase]
+            l = mech.contact_length[phase]
             # The mechanics takes |cos(beta)| <= COS_TOL as vertical: beta must stay that far off.
             safe = largest_safe(lambda D: angle_move(D, a[self.flat_edge]) + angle_move(D, l), gap - COS_TOL,
                                 self.D_max)
             for k in range(K):
-                L, U = int(mech.L[phase[k]]), int(mech.U[phase[k]])
+                L, U = int(mech.lower_vertex[phase[k]]), int(mech.upper_vertex[phase[k]])
                 lab = labels[k]
                 events.append(Event("stability", float(safe[k]), float(gap[k]),
                                     tuple(sorted({L, U, *_edge_vertices(int(self.flat_edge[k]), self.n)})),
@@ -227,14 +227,14 @@ class VertexSensitivity:
                         "P1'": ((e_a + 1) % n, e_b), "P2": (e_a, e_b)}  # the jaw, after it its start
                 lines = {r: (va, vb) if jaw_a == 0 else (vb, va) for r, (va, vb) in ends.items()}
             elif not unstable_starts:  # from the contact on this jaw to the other jaw's contact
-                other = int(mech.U[A] if jaw_a == 0 else mech.L[A])
+                other = int(mech.upper_vertex[A] if jaw_a == 0 else mech.lower_vertex[A])
                 ends = {"P0": (e_a + 1) % n, "P1": e_a, "P2": e_b}
                 lines = {r: (v, other) if jaw_a == 0 else (other, v) for r, v in ends.items()}
             else:  # a start at either orientation would merge with the other: not covered
                 continue
             for r, (lv, uv) in lines.items():
                 w = V[uv] - V[lv]
-                c0 = math.atan2(w[1], w[0]) + mech.theta_E[A]  # beta of this line over the pair: [c0, c1]
+                c0 = math.atan2(w[1], w[0]) + mech.edge_theta[A]  # beta of this line over the pair: [c0, c1]
                 c1 = c0 + mech.dtheta[A]
                 z_lo = math.pi / 2 + math.pi * math.floor((c0 - math.pi / 2) / math.pi)
                 for gap, edge in ((c0 - z_lo, a[e_a]), (z_lo + math.pi - c1, a[e_b])):
@@ -275,7 +275,7 @@ class VertexSensitivity:
         """{state orientation index: (pair gap rad, the other flat edge's length, swap-safe D)} for
         the pairs whose swap may move the state to its neighbour (see _harmless_swap)."""
         mech, a = self.mech, self.edge_length
-        K = len(mech.theta_E)
+        K = len(mech.edge_theta)
         ka, kb = np.arange(K), (np.arange(K) + 1) % K
         swap = self._swap_safe(ka, kb)
         _, relabel, state = self._harmless_swap(ka, kb, swap, False)
@@ -291,7 +291,7 @@ class VertexSensitivity:
         edge orientations or states), with the jaw off by up to ``jaw_error``: the roll ends in the
         same basin for every part of the family.  Returns (safe_D, below, above, k_o): below / above
         are dicts of the threshold on each side (``gap``: nominal distance, part units; ``maximum``:
-        its index in ``mech.F_M``; ``safe``: safe D for that side), k_o the edge-orientation index of
+        its index in ``mech.max_F``; ``safe``: safe D for that side), k_o the edge-orientation index of
         each start."""
         mech = self.mech
         X, x = np.broadcast_arrays(np.asarray(X, dtype=float), np.asarray(x, dtype=float))
@@ -309,17 +309,17 @@ class VertexSensitivity:
             return np.where(D > swap_at, np.maximum(own, far + angle_move(D, a_far)), own)
         d_o = mech.jaw_distance(theta_o)
         Y = X + x
-        q = np.floor((Y - mech.F_M[0]) / mech.X_rev)
+        q = np.floor((Y - mech.max_F[0]) / mech.X_rev)
         r = Y - q * mech.X_rev
-        i = np.searchsorted(mech.F_M, r, side="right")  # maxima [0, i) are at or below r
+        i = np.searchsorted(mech.max_F, r, side="right")  # maxima [0, i) are at or below r
         sides = {}
         for name, idx, lift in (("below", i - 1, q), ("above", i, q)):
-            wrap = idx >= mech.m
-            idx = np.where(wrap, idx - mech.m, idx)
+            wrap = idx >= mech.num_states
+            idx = np.where(wrap, idx - mech.num_states, idx)
             lift = np.where(wrap, lift + 1, lift)
-            T_pos = mech.F_M[idx] + lift * mech.X_rev
+            T_pos = mech.max_F[idx] + lift * mech.X_rev
             gap = np.abs(Y - T_pos) - jaw_error - self.x_round
-            theta_M = mech.theta_M[idx] + 2 * math.pi * lift
+            theta_M = mech.max_theta[idx] + 2 * math.pi * lift
             span = np.abs(theta_M - theta_o)
             d_M = self.max_length[idx]  # the contact line's length there
 
@@ -334,12 +334,12 @@ class VertexSensitivity:
     def orientation_index(self, theta):
         """Index of the edge orientation at each ``theta`` (rad, lifted; nearest one)."""
         r = np.mod(np.asarray(theta, dtype=float), 2 * math.pi)
-        d = np.abs(np.mod(r[..., None] - self.mech.theta_E + math.pi, 2 * math.pi) - math.pi)
+        d = np.abs(np.mod(r[..., None] - self.mech.edge_theta + math.pi, 2 * math.pi) - math.pi)
         return np.argmin(d, axis=-1)
 
     def maximum_contacts(self, idx):
         """Contact vertices (L, U) of the phase that holds maximum ``idx``."""
-        L, U = self.mech.contact_points(self.mech.theta_M[idx])
+        L, U = self.mech.contact_points(self.mech.max_theta[idx])
         return int(L), int(U)
 
 

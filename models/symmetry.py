@@ -50,7 +50,7 @@ def symmetry_defect(mech, g):
     symmetric within SYM_TOL it measures what the tolerance hid."""
     k = np.arange(g)[:, None]
     out = 0.0
-    for F in (mech.F_S, mech.F_M):  # both sorted over one period, len divisible by g
+    for F in (mech.state_F, mech.max_F):  # both sorted over one period, len divisible by g
         q = len(F) // g
         copies = F[np.arange(q)[None, :] + q * k]
         out = max(out, float(np.abs(copies - F[None, :q] - k * mech.X_rev / g).max()))
@@ -86,9 +86,9 @@ def is_one_class(states, m, g):
 def mechanical_symmetry_order(mech):
     """Largest g with d(theta + 2 pi / g) = d(theta), from the contact phases of ``mech``."""
     K = len(mech.dtheta)
-    scale = float(mech.l.max())
-    rows = np.column_stack([mech.dtheta, mech.l / scale, mech.beta_start])
+    scale = float(mech.contact_length.max())
+    rows = np.column_stack([mech.dtheta, mech.contact_length / scale, mech.beta_start])
     for g in range(K, 1, -1):
-        if K % g == 0 and mech.m % g == 0 and _periodic(rows, K // g, 1.0):
+        if K % g == 0 and mech.num_states % g == 0 and _periodic(rows, K // g, 1.0):
             return g
     raise AssertionError("d always has period pi")

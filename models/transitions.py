@@ -40,13 +40,13 @@ class TransitionGraph:
 def transition_graph(mech, stroke=None):
     """The TransitionGraph of ``mech`` with the roll functions of [-stroke, stroke] (default X_rev)."""
     stroke = mech.X_rev if stroke is None else stroke
-    state_of = {int(k): s for s, k in enumerate(mech.state_E)}
+    state_of = {int(k): s for s, k in enumerate(mech.state_edge)}
     nodes = [{"theta": float(t), "edge": e, "jaw": j, "state": state_of.get(k)}
-             for k, (t, (e, j)) in enumerate(zip(mech.theta_E, mech.edge_orientation_label))]
-    edges = [Transition(k, int(mech.state_E[mech.edge_orientation_base[k]]), "squeeze")
+             for k, (t, (e, j)) in enumerate(zip(mech.edge_theta, mech.edge_orientation_label))]
+    edges = [Transition(k, int(mech.state_edge[mech.edge_orientation_base[k]]), "squeeze")
              for k in range(len(nodes)) if k not in state_of]
     rolls = distinct_roll_maps(mech, stroke)
     for r, (x, lo, hi, image) in enumerate(rolls):
-        edges += [Transition(int(mech.state_E[s]), int(mech.state_E[t]), "roll", r, x, lo, hi)
+        edges += [Transition(int(mech.state_edge[s]), int(mech.state_edge[t]), "roll", r, x, lo, hi)
                   for s, t in enumerate(image.tolist()) if t != s]
     return TransitionGraph(nodes=nodes, rolls=rolls, edges=edges)

@@ -16,10 +16,10 @@ from squeezeroll.models.rollsets import gaps_to_maxima
 
 def well_depths(mech):
     """(m,) depth of each state's well, part units."""
-    below, above = gaps_to_maxima(mech, mech.F_S)
-    d_lo = mech.jaw_distance(mech.F_inverse(mech.F_S - below))
-    d_hi = mech.jaw_distance(mech.F_inverse(mech.F_S + above))
-    return np.minimum(d_lo, d_hi) - mech.jaw_distance(mech.theta_S)
+    below, above = gaps_to_maxima(mech, mech.state_F)
+    d_lo = mech.jaw_distance(mech.F_inverse(mech.state_F - below))
+    d_hi = mech.jaw_distance(mech.F_inverse(mech.state_F + above))
+    return np.minimum(d_lo, d_hi) - mech.jaw_distance(mech.state_theta)
 
 
 def squeeze_spread(mech, min_well_depth, mq):
@@ -33,7 +33,7 @@ def squeeze_spread(mech, min_well_depth, mq):
     if shallow.all():
         raise SqueezeRollError(f"min_well_depth: every state's well is shallower than {min_well_depth:g} "
                                f"(the deepest is {depth.max():.4g}, part units); nothing is reliable.")
-    m = mech.m
+    m = mech.num_states
 
     def run(c, step):  # states passed from c in one direction up to the first deep one
         k = 1
@@ -50,7 +50,7 @@ def shallowest_well(mech, sets, min_well_depth=0.0):
     sets (lists of state ids) pass through, those not planned as unreliable (shallower than
     ``min_well_depth``); every state when the sets are empty."""
     depth = well_depths(mech)
-    used = sorted({s for st in sets for s in st} or set(range(mech.m)))
+    used = sorted({s for st in sets for s in st} or set(range(mech.num_states)))
     used = [s for s in used if depth[s] >= min_well_depth] or used
     s = min(used, key=lambda t: depth[t])
     return int(s), float(depth[s])

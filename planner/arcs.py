@@ -2,9 +2,9 @@
 
 The roll maps are monotone, degree-one circle maps on the states, and they commute with
 the part's mechanical symmetry (the pi turn at least).  Work on *classes*: states modulo
-that symmetry, ``mq = m / g`` of them, class c represented by state c.  A roll by x sends
-state s to ``basin(F_S[s] + x)`` on the lift, so an arc ``[a, a + L - 1]`` of classes goes
-into the arc ``[A', B']`` with ``A' = basin(F_S[a] + x)``, ``B' = basin(F_S[a + L - 1] + x)``,
+that symmetry, ``mq = num_classes = num_states / g`` of them, class c represented by state c.  A roll by x sends
+state s to ``basin(state_F[s] + x)`` on the lift, so an arc ``[a, a + L - 1]`` of classes goes
+into the arc ``[A', B']`` with ``A' = basin(state_F[a] + x)``, ``B' = basin(state_F[a + L - 1] + x)``,
 and both ends are images of the ends (Eppstein 1990, for monotone automata).
 
 A set S collapses to one class under a plan exactly when, for one of its gaps, the arc that
@@ -30,13 +30,13 @@ class ArcTable:
     spread: (left, right) per class, how far a squeeze ending there may miss it (models/wells.py),
     or None.  The outcome of each end then widens to an arc, so the image of an arc is still
     the arc between its ends' outermost outcomes.
-    ``dist[a, L]``: rolls that collapse arc [a, a + L - 1] (L = 1..mq), UNREACHABLE if none.
+    ``dist[a, L]``: rolls that collapse arc [a, a + L - 1] (L = 1..num_classes), UNREACHABLE if none.
     Exact for min_margin = 0; with a margin it is a lower bound for real sets (their cells
     are cut by their inner states' thresholds too).
     """
 
     def __init__(self, mech, mq, stroke, probes=None, min_margin=0.0, spread=None):
-        self.mech, self.mq, self.stroke, self.min_margin = mech, mq, float(stroke), float(min_margin)
+        self.mech, self.num_classes, self.stroke, self.min_margin = mech, mq, float(stroke), float(min_margin)
         self.spread = spread
         self.probes = None if probes is None else np.asarray(probes, dtype=float)
         src, dst = self._edges()
@@ -44,12 +44,12 @@ class ArcTable:
 
     # Arc (a, L) has node id a * (mq + 1) + L.
     def _edges(self):
-        mech, mq = self.mech, self.mq
+        mech, mq = self.mech, self.num_classes
         a_all, L_all = np.meshgrid(np.arange(mq), np.arange(2, mq + 1), indexing="ij")
         a_all, L_all = a_all.ravel(), L_all.ravel()
         if len(a_all) == 0:
             return np.empty(0, np.int64), np.empty(0, np.int64)
-        f = mech.F_S[: 2 * mq - 1]
+        f = mech.state_F[: 2 * mq - 1]
         if self.probes is None:
             T, base = threshold_window(mech, f, -self.stroke, self.stroke)
             Q = T.shape[1]
@@ -95,7 +95,7 @@ class ArcTable:
         return np.concatenate(srcs), np.concatenate(dsts)
 
     def _distances(self, src, dst):
-        mq = self.mq
+        mq = self.num_classes
         n_nodes = mq * (mq + 1)
         dist = np.full(n_nodes, UNREACHABLE, dtype=np.int64)
         dist[np.arange(mq) * (mq + 1) + 1] = 0
@@ -115,7 +115,7 @@ class ArcTable:
     def set_distances(self, member):
         """Rolls needed to collapse each set: member is a (U, mq) bool matrix, one set a row."""
         member = np.atleast_2d(member)
-        mq = self.mq
+        mq = self.num_classes
         U = len(member)
         pos = np.arange(2 * mq)
         idx = np.where(np.concatenate([member, member], axis=1), pos, 4 * mq)
@@ -129,6 +129,6 @@ class ArcTable:
 
     def set_distance(self, classes):
         """Rolls needed to collapse the set of classes (unique ints in [0, mq))."""
-        member = np.zeros((1, self.mq), dtype=bool)
+        member = np.zeros((1, self.num_classes), dtype=bool)
         member[0, np.asarray(classes, dtype=int)] = True
         return int(self.set_distances(member)[0])

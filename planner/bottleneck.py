@@ -37,7 +37,7 @@ class BottleneckPlan:
 
 
 def least_bottleneck(problem, step_cost, max_sets=MAX_SETS, max_length=None, below=None):
-    """The plan minimising the largest ``step_cost(positions, x) -> (C,)`` over its rolls, among
+    """The plan minimising the largest ``step_cost(F_values, x) -> (C,)`` over its rolls, among
     plans of at most ``max_length`` operations (None: any length) whose every roll costs less
     than ``below`` (None: no bound; a bound only prunes, so the answer is the same or None).
 
@@ -45,7 +45,7 @@ def least_bottleneck(problem, step_cost, max_sets=MAX_SETS, max_length=None, bel
     the length).  When ``max_sets`` sets were taken off the queue first, the BottleneckPlan has
     no operations, ``exact`` False and ``value`` a lower bound of the optimum.
     """
-    mq = problem.mq
+    mq = problem.num_classes
     counter = itertools.count()
     full = np.ones(mq, dtype=bool)
     best, parent, rows, heap = {}, {}, {}, []
@@ -62,7 +62,7 @@ def least_bottleneck(problem, step_cost, max_sets=MAX_SETS, max_length=None, bel
 
     push(full, 0.0, 1, None, Squeeze())
     if problem.start == "edges":
-        _push_rolls(problem, step_cost, problem.edge_positions, None, 0.0, 0, None, push, max_length)
+        _push_rolls(problem, step_cost, problem.edge_F_values, None, 0.0, 0, None, push, max_length)
     popped = 0
     while heap:
         value, length, _, key = heapq.heappop(heap)
@@ -75,15 +75,15 @@ def least_bottleneck(problem, step_cost, max_sets=MAX_SETS, max_length=None, bel
         if popped > max_sets:
             return BottleneckPlan(problem=problem, ops=[], sets=[], value=value, exact=False)
         classes = np.flatnonzero(row)
-        _push_rolls(problem, step_cost, problem.mech.F_S[classes], classes, value, length, key, push, max_length)
+        _push_rolls(problem, step_cost, problem.mech.state_F[classes], classes, value, length, key, push, max_length)
     return None
 
 
-def _push_rolls(problem, step_cost, positions, classes, value, length, key, push, max_length=None):
-    x, lo, hi, margin, images = problem.steps_from(positions, classes)
+def _push_rolls(problem, step_cost, F_values, classes, value, length, key, push, max_length=None):
+    x, lo, hi, margin, images = problem.steps_from(F_values, classes)
     if not len(x):
         return
-    cost = step_cost(positions, x)
+    cost = step_cost(F_values, x)
     member = problem.image_members(images)
     order = np.argsort(cost, kind="stable")
     _, first = np.unique(row_keys(member[order]), return_index=True)

@@ -1,6 +1,6 @@
 """The layered DAG the search builds: sets of classes as nodes, candidate operations as edges.
 
-Nodes are stored as membership rows over the classes (their class ids and positions are
+Nodes are stored as membership rows over the classes (their class ids and F_values are
 made on demand, since most nodes are never expanded); edges are columns (``Steps``) that
 the objectives score.
 """
@@ -14,7 +14,7 @@ class Steps:
     """Candidate operations of the search DAG (columns over E candidates).
 
     src, dst: node ids; layer: layer of src; is_roll: bool; x, lo, hi, margin: part units
-    (x = 0 and margin = inf for a squeeze).  ``positions(src)`` gives the set before (F
+    (x = 0 and margin = inf for a squeeze).  ``F_values(src)`` gives the set before (F
     values, or None for the unknown orientation before a grasp squeeze).
     """
     problem: object  # planner.problem.Problem
@@ -26,18 +26,18 @@ class Steps:
     lo: np.ndarray
     hi: np.ndarray
     margin: np.ndarray
-    positions: object = None
+    F_values: object = None
 
 
 class SetDag:
-    """Nodes (sets of classes, stored as membership rows; classes and positions made on
+    """Nodes (sets of classes, stored as membership rows; classes and F_values made on
     demand) and candidate steps, layer by layer."""
 
     def __init__(self, problem):
         self.problem = problem
         self.keys, self.rows, self.layer_of, self.layers = {}, [], [], []
         self._classes = {}
-        self.start_positions = None
+        self.start_F_values = None
         self.cols = {k: [] for k in ("src", "dst", "layer", "is_roll", "x", "lo", "hi", "margin")}
         self.fwd = []  # forward partial objective per criterion, over nodes (beam ranking)
 
@@ -65,10 +65,10 @@ class SetDag:
             self._classes[i] = None if self.rows[i] is None else np.flatnonzero(self.rows[i])
         return self._classes[i]
 
-    def positions(self, i):
+    def F_values(self, i):
         """F values of node i's orientations: class representatives, or the start's."""
         c = self.classes(i)
-        return self.start_positions if c is None else self.problem.mech.F_S[c]
+        return self.start_F_values if c is None else self.problem.mech.state_F[c]
 
     def merge_batches(self):
         """Join all batches added so far into one (so that batch -1 is the whole first layer)."""
@@ -88,7 +88,7 @@ class SetDag:
         return Steps(problem=self.problem, src=c["src"].astype(int), dst=c["dst"].astype(int),
                      layer=c["layer"].astype(int), is_roll=c["is_roll"].astype(bool), x=c["x"].astype(float),
                      lo=c["lo"].astype(float), hi=c["hi"].astype(float), margin=c["margin"].astype(float),
-                     positions=self.positions)
+                     F_values=self.F_values)
 
 
 def row_keys(member):
@@ -107,7 +107,7 @@ def set_node(dag, row, layer):
 def start_node(dag):
     """The start: the unknown orientation (``any``) or every edge orientation (``edges``)."""
     if dag.problem.start == "edges":
-        dag.start_positions = dag.problem.edge_positions
+        dag.start_F_values = dag.problem.edge_F_values
     return dag.node("start", None, 0)
 
 

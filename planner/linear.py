@@ -14,14 +14,14 @@ from squeezeroll.models.rollsets import margin_to_thresholds
 
 def first_thresholds_of_states(mech):
     """(m,) smallest positive threshold of each state (part units)."""
-    j = np.searchsorted(mech.F_M, mech.F_S, side="right")
-    nxt = np.where(j < mech.m, mech.F_M[np.minimum(j, mech.m - 1)], mech.F_M[0] + mech.X_rev)
-    return nxt - mech.F_S
+    j = np.searchsorted(mech.max_F, mech.state_F, side="right")
+    nxt = np.where(j < mech.num_states, mech.max_F[np.minimum(j, mech.num_states - 1)], mech.max_F[0] + mech.X_rev)
+    return nxt - mech.state_F
 
 
 def linear_roll(problem):
     """(x, margin, rolls): the repeated translation, its jaw-error margin and the roll count."""
-    mech, mq = problem.mech, problem.mq
+    mech, mq = problem.mech, problem.num_classes
     if mq == 1:
         return None, None, 0
     t1 = first_thresholds_of_states(mech)[:mq]
@@ -36,5 +36,5 @@ def linear_roll(problem):
         raise SqueezeRollError(f"{problem.name}: the linear plan rolls by {x:.6g}, beyond --stroke "
                                f"{problem.stroke:.6g}.")
     # Every set the plan meets is a subset of all states, whose thresholds bound the margin.
-    margin = float(margin_to_thresholds(mech, mech.F_S, [x])[0])
+    margin = float(margin_to_thresholds(mech, mech.state_F, [x])[0])
     return float(x), margin, mq - 1

@@ -50,7 +50,7 @@ def step_vertex_tolerance(steps):
     rolls = steps.is_roll
     for src in np.unique(steps.src[rolls]):
         sel = rolls & (steps.src == src)
-        X = steps.positions(int(src))
+        X = steps.F_values(int(src))
         out[sel] = sens.threshold_safe(X[None, :], steps.x[sel][:, None])[0].min(axis=1)
     return out
 

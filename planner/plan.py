@@ -93,10 +93,10 @@ def make_plan(part, *, start="any", roll_set="exact", stroke=None, objective=DEF
             raise SqueezeRollError("the linear plan takes every well as reliable; plan with min_well_depth 0.")
         x, _, n_rolls = linear_roll(problem)
         ops = (Squeeze(),) + ((Roll(x=x),) * n_rolls if n_rolls else ())
-        rep = replay(problem.mech, ops, problem.mech.theta_E)
+        rep = replay(problem.mech, ops, problem.mech.edge_theta)
         return Plan(part=part, start=start, roll_set=roll_set, stroke=problem.stroke, operations=ops,
                     sets=rep.sets, jaw_error_margin=rep.jaw_error_margin, symmetry_order=problem.symmetry_order,
-                    mechanical_symmetry_order=problem.g, objective=(), linear=True)
+                    mechanical_symmetry_order=problem.mechanical_symmetry_order, objective=(), linear=True)
     return plan_from_search(part, search(problem, objective))
 
 
@@ -109,7 +109,7 @@ def plan_from_search(part, res):
         problem.edges_start_is_goal() else None
     return Plan(part=part, initial_states=initial, start=problem.start, roll_set=problem.roll_set, stroke=problem.stroke, operations=ops,
                 sets=res.sets, jaw_error_margin=min(margins) if margins else None,
-                symmetry_order=problem.symmetry_order, mechanical_symmetry_order=problem.g,
+                symmetry_order=problem.symmetry_order, mechanical_symmetry_order=problem.mechanical_symmetry_order,
                 objective=tuple(res.objective), objective_values=res.objective_values,
                 tie_break_exact=res.tie_break_exact, reaches_one_class=res.reaches_one_class,
                 min_well_depth=problem.min_well_depth)

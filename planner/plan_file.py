@@ -46,7 +46,7 @@ def plan_to_dict(plan, mech=None):
     """The JSON form of a Plan (see plan.schema.json)."""
     mech = mech or Mechanics(plan.part.hull)
     states = [{"id": i, "theta": float(t), "theta_deg": float(np.degrees(t)), "edge": e, "jaw": j}
-              for i, (t, (e, j)) in enumerate(zip(mech.theta_S, mech.state_label))]
+              for i, (t, (e, j)) in enumerate(zip(mech.state_theta, mech.state_label))]
     return {
         "schema": SCHEMA_ID,
         "generator": {"tool": "squeezeroll", "version": tool_version()},
@@ -104,16 +104,16 @@ def read_plan(path):
            np.allclose(p["hull"], part.hull, atol=REL_CHECK * size, rtol=0),
            "part/hull is not the convex hull of part/vertices (was the plan edited?)")
     theta = np.array([s["theta"] for s in data["states"]])
-    _check(where, len(theta) == mech.m and [s["id"] for s in data["states"]] == list(range(mech.m)) and
-           np.allclose(theta, mech.theta_S, atol=REL_CHECK) and
+    _check(where, len(theta) == mech.num_states and [s["id"] for s in data["states"]] == list(range(mech.num_states)) and
+           np.allclose(theta, mech.state_theta, atol=REL_CHECK) and
            [(s["edge"], s["jaw"]) for s in data["states"]] == [tuple(lab) for lab in mech.state_label],
-           f"states do not match the part (the part has {mech.m} states)")
+           f"states do not match the part (the part has {mech.num_states} states)")
     _check(where, abs(data["X_rev"] - mech.X_rev) <= REL_CHECK * mech.X_rev, "X_rev does not match the part")
     _check(where, p.get("sha256", part.sha256) == part.sha256,
            "part/sha256 is not the fingerprint of part/units and part/vertices (was the part edited?)")
     ops = data["operations"]
     _check(where, len(data["sets"]) == len(ops), f"{len(data['sets'])} sets recorded for {len(ops)} operations")
-    _check(where, all(0 <= s < mech.m for st in data["sets"] for s in st), f"a set names a state beyond {mech.m - 1}")
+    _check(where, all(0 <= s < mech.num_states for st in data["sets"] for s in st), f"a set names a state beyond {mech.num_states - 1}")
     plan = Plan(part=part, start=data["start"], roll_set=data["roll_set"], stroke=float(data["stroke"]),
                 operations=tuple(operation_from_dict(op) for op in ops), sets=data["sets"], jaw_error_margin=data["jaw_error_margin"],
                 symmetry_order=data["symmetry_order"],

@@ -1,7 +1,7 @@
 """A planning problem: a part's mechanics under a start convention, a roll set and a stroke.
 
 It owns what the search needs to know about the part: the classes (states modulo the
-part's mechanical symmetry, ``mq`` of them, class c represented by state c), the arc table,
+part's mechanical symmetry, ``num_classes`` of them (``mq`` in the arithmetic), class c represented by state c), the arc table,
 and every distinct roll from a set of orientations with its cell, margin and placement.
 """
 import dataclasses
@@ -93,7 +93,7 @@ class Problem:
     @cached_property
     def margin_resolution(self):
         """Smallest jaw-error margin (part units) the mechanics resolve (models/symmetry.py)."""
-        return margin_resolution(self.mech, self.g)
+        return margin_resolution(self.mech, self.mechanical_symmetry_order)
 
     @cached_property
     def vertex_sensitivity(self):
@@ -107,14 +107,14 @@ class Problem:
         return hull_symmetry_order(self.mech.hull)
 
     @cached_property
-    def g(self):
+    def mechanical_symmetry_order(self):
         """Mechanical symmetry order: d(theta + 2 pi / g) = d(theta)."""
         return mechanical_symmetry_order(self.mech)
 
     @property
-    def mq(self):
+    def num_classes(self):
         """Number of classes (states modulo the mechanical symmetry)."""
-        return self.mech.m // self.g
+        return self.mech.num_states // self.mechanical_symmetry_order
 
     @cached_property
     def probes(self):
@@ -128,17 +128,17 @@ class Problem:
     def spread(self):
         """(left, right) classes a squeeze ending in each class may miss it by (models/wells.py), or
         None when every well is reliable."""
-        return squeeze_spread(self.mech, self.min_well_depth, self.mq) if self.min_well_depth > 0 else None
+        return squeeze_spread(self.mech, self.min_well_depth, self.num_classes) if self.min_well_depth > 0 else None
 
     @cached_property
     def arcs(self):
-        return ArcTable(self.mech, self.mq, self.window, self.probes, self.min_margin, self.spread)
+        return ArcTable(self.mech, self.num_classes, self.window, self.probes, self.min_margin, self.spread)
 
     def image_members(self, images):
         """(C, mq) bool: the classes each roll (a row of ``images``, the class each position lands
         in) may end in, the unreliable wells' neighbours included."""
         C = len(images)
-        member = np.zeros((C, self.mq), dtype=bool)
+        member = np.zeros((C, self.num_classes), dtype=bool)
         rows = np.repeat(np.arange(C), images.shape[1])
         cols = images.ravel()
         member[rows, cols] = True
@@ -147,29 +147,29 @@ class Problem:
             for k in range(1, int(max(left.max(), right.max())) + 1):
                 for ext, sign in ((left, -1), (right, 1)):
                     sel = ext[cols] >= k
-                    member[rows[sel], np.mod(cols[sel] + sign * k, self.mq)] = True
+                    member[rows[sel], np.mod(cols[sel] + sign * k, self.num_classes)] = True
         return member
 
     def states_of(self, classes):
         """Sorted state ids of a set of classes."""
         c = np.asarray(classes, dtype=int)
-        return np.sort((c[None, :] + self.mq * np.arange(self.g)[:, None]).ravel())
+        return np.sort((c[None, :] + self.num_classes * np.arange(self.mechanical_symmetry_order)[:, None]).ravel())
 
     @cached_property
     def class_thresholds(self):
         """(mq, Q) thresholds of each class's representative state, covering the stroke."""
-        return threshold_matrix(self.mech, self.mech.F_S[: self.mq], -self.window, self.window)
+        return threshold_matrix(self.mech, self.mech.state_F[: self.num_classes], -self.window, self.window)
 
-    def steps_from(self, positions, classes=None):
-        """Every distinct roll from a set of positions (F values): (x, lo, hi, margin, images).
+    def steps_from(self, F_values, classes=None):
+        """Every distinct roll from a set of F_values (F values): (x, lo, hi, margin, images).
 
-        classes: the class ids when the positions are those of class representatives (their
+        classes: the class ids when the F_values are those of class representatives (their
         thresholds are cached).  images: (C, P) class of each position after each roll.
         """
         mech = self.mech
         if self.probes is None:
             if classes is None:
-                cells = exact_cells(mech, positions, self.window)
+                cells = exact_cells(mech, F_values, self.window)
             else:
                 cells = cells_of_thresholds(mech, self.class_thresholds[classes], self.window)
             x, lo, hi, margin = cells.x, cells.lo, cells.hi, cells.margin
@@ -179,21 +179,21 @@ class Problem:
             keep = usable_cells(lo, hi, self.min_margin, self.window)
         else:
             x = self.probes
-            below, above = threshold_gaps(mech, positions, x)
+            below, above = threshold_gaps(mech, F_values, x)
             lo, hi, margin = x - below, x + above, np.minimum(below, above)
             keep = keeps_margin(margin, self.min_margin, mech.X_rev)
         x, lo, hi, margin = x[keep], lo[keep], hi[keep], margin[keep]
-        images = np.mod(mech.basin(positions[None, :] + x[:, None]), self.mq)
+        images = np.mod(mech.basin(F_values[None, :] + x[:, None]), self.num_classes)
         return x, lo, hi, margin, images
 
     @property
-    def edge_positions(self):
-        return self.mech.F_E
+    def edge_F_values(self):
+        return self.mech.edge_F
 
     @property
     def all_classes(self):
-        return np.arange(self.mq)
+        return np.arange(self.num_classes)
 
     def edges_start_is_goal(self):
         """True when every edge orientation is already a state of one class (empty plan)."""
-        return self.mq == 1 and len(self.mech.theta_E) == self.mech.m
+        return self.num_classes == 1 and len(self.mech.edge_theta) == self.mech.num_states

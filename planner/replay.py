@@ -44,10 +44,10 @@ def start_orientations(mech, start, samples=DENSE_SAMPLES, seed=0):
     """Start orientations (rad) of a start convention: every edge orientation (``edges``), or
     those, the midpoints between them and ``samples`` seeded random orientations (``any``)."""
     if start == "edges":
-        return mech.theta_E.copy()
-    mids = mech.theta_E + 0.5 * mech.dtheta
+        return mech.edge_theta.copy()
+    mids = mech.edge_theta + 0.5 * mech.dtheta
     rand = np.random.default_rng(seed).uniform(0.0, 2 * np.pi, samples)
-    return np.concatenate([mech.theta_E, mids, rand])
+    return np.concatenate([mech.edge_theta, mids, rand])
 
 
 def replay(mech, operations, theta0, min_well_depth=0.0):
@@ -56,7 +56,7 @@ def replay(mech, operations, theta0, min_well_depth=0.0):
     min_well_depth (part units): wells shallower than this are unreliable (models/wells.py): each
     set then also holds the neighbours a squeeze may end in instead, and the next operation
     starts from them too; ``state_after`` follows each start along its nominal outcomes."""
-    spread = squeeze_spread(mech, min_well_depth, mech.m) if min_well_depth > 0 else None
+    spread = squeeze_spread(mech, min_well_depth, mech.num_states) if min_well_depth > 0 else None
     theta = np.asarray(theta0, dtype=float)
     extra = np.empty(0)  # orientations present only through an unreliable well
     after, sets, margins = [], [], []
@@ -72,14 +72,14 @@ def replay(mech, operations, theta0, min_well_depth=0.0):
         s = s_all[:len(theta)]
         states = set(s_all.tolist())
         if spread is not None:
-            states = {int(t) % mech.m for u in states for t in range(u - spread[0][u], u + spread[1][u] + 1)}
-        theta = mech.theta_S[s]
-        extra = mech.theta_S[sorted(states)] if spread is not None else extra
+            states = {int(t) % mech.num_states for u in states for t in range(u - spread[0][u], u + spread[1][u] + 1)}
+        theta = mech.state_theta[s]
+        extra = mech.state_theta[sorted(states)] if spread is not None else extra
         after.append(s)
         sets.append(sorted(states))
     state_after = np.stack(after, axis=1) if after else np.empty((len(theta), 0), dtype=int)
     theta0 = np.asarray(theta0, dtype=float)
     s0 = mech.squeeze(theta0)
-    off = np.abs(wrap_angle(mech.theta_S[s0] - theta0))
+    off = np.abs(wrap_angle(mech.state_theta[s0] - theta0))
     initial = sorted(set(s0.tolist())) if len(theta0) and off.max() <= 1e-9 else None
     return Replay(start_theta=theta0, state_after=state_after, sets=sets, margins=margins, initial_states=initial)

@@ -58,8 +58,8 @@ def _expand(problem, dag, nodes, layer, want, budget=math.inf):
     for i, node in enumerate(nodes):
         if i and work > budget:
             break
-        x, lo, hi, margin, images = problem.steps_from(dag.positions(node), dag.classes(node))
-        work += images.size + len(x) * problem.mq  # image lookups, then membership rows
+        x, lo, hi, margin, images = problem.steps_from(dag.F_values(node), dag.classes(node))
+        work += images.size + len(x) * problem.num_classes  # image lookups, then membership rows
         if len(x):
             found.append((np.full(len(x), node), x, lo, hi, margin, images))
     truncated = i + 1 < len(nodes) if nodes else False
@@ -114,7 +114,7 @@ def shortest_length(problem):
     if problem.start == "edges":
         if problem.edges_start_is_goal():
             return 0
-        _, _, _, _, images = problem.steps_from(problem.edge_positions)
+        _, _, _, _, images = problem.steps_from(problem.edge_F_values)
         if len(images):
             member = problem.image_members(images)
             h = int(problem.arcs.set_distances(member).min())
@@ -154,7 +154,7 @@ def _layered(problem, criteria, objective, ell):
         goal = problem.start == "edges" and problem.edges_start_is_goal()
         return (_result(problem, dag, start, [start], objective, criteria, True) if goal else None), False
     if problem.start == "any" or 1 + arcs.set_distance(problem.all_classes) <= ell:
-        add_squeeze(dag, start, set_node(dag, np.ones(problem.mq, dtype=bool), 1), 0)
+        add_squeeze(dag, start, set_node(dag, np.ones(problem.num_classes, dtype=bool), 1), 0)
     if problem.start == "edges":
         _expand(problem, dag, [start], 0, ell - 1)
     frontier = dag.layer(1)
@@ -179,7 +179,7 @@ def _fallback(problem, objective):
     """Breadth-first search over real sets when no plan reaches one class: the smallest set."""
     dag = SetDag(problem)
     start = start_node(dag)
-    add_squeeze(dag, start, set_node(dag, np.ones(problem.mq, dtype=bool), 1), 0)
+    add_squeeze(dag, start, set_node(dag, np.ones(problem.num_classes, dtype=bool), 1), 0)
     if problem.start == "edges":
         _expand(problem, dag, [start], 0, None)
     layer = 1

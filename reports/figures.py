@@ -154,8 +154,8 @@ def plan_columns(mech, start_thetas, start_labels, operations, start_title):
         ids = sorted(set(np.asarray(s).tolist()))
         pos = {sid: k for k, sid in enumerate(ids)}
         arrows.append([(i, pos[int(sid)]) for i, sid in enumerate(np.asarray(s))])
-        cols.append(Column(title, mech.theta_S[ids], [labels[k] for k in ids], ids))
-        theta = mech.theta_S[ids]
+        cols.append(Column(title, mech.state_theta[ids], [labels[k] for k in ids], ids))
+        theta = mech.state_theta[ids]
     return cols, arrows
 
 
@@ -197,7 +197,7 @@ def find_fig1_part(seed, *, n=4, states=6, length=3, limit=SEARCH_LIMIT):
     for index in range(limit):
         hull = random_hull(n, seed, index)
         mech = Mechanics(hull)
-        if mech.m == states and shortest_length(Problem(mech, start="any")) == length:
+        if mech.num_states == states and shortest_length(Problem(mech, start="any")) == length:
             return index, hull * RANDOM_PART_SCALE
     raise LookupError(f"no {n}-gon with {states} states and plan length {length} in {limit} parts of seed {seed}")
 
@@ -211,30 +211,24 @@ def plot_fig1(path, *, seed=2002):
     plan = make_plan(part, start="any", mech=mech)
     labels = [f"[{e},{j}]" for e, j in mech.state_label]
     rolls = plan.operations[1:]
-    cols, arrows = plan_columns(mech, mech.theta_S, labels, rolls, "after the\ngrasp squeeze s")
+    cols, arrows = plan_columns(mech, mech.state_theta, labels, rolls, "after the\ngrasp squeeze s")
     fig = new_figure(6.2, 5.6)
     ax = fig.add_subplot(1, 1, 1)
     draw_plan_columns(ax, part.hull, cols, arrows)
     roll_text = ", ".join(op.notation() for op in rolls)
     _caption(fig, f"Fig. 1 (recomputed). Random quadrilateral no. {index} of seed {seed} ({part.n} edges, "
-             f"{len(mech.theta_E)} edge orientations, {mech.m} of them stable). After the grasp squeeze the part is "
-             f"in one of {mech.m} orientations (left); the rolls {roll_text} ({part.units}) leave it in "
+             f"{len(mech.edge_theta)} edge orientations, {mech.num_states} of them stable). After the grasp squeeze the part is "
+             f"in one of {mech.num_states} orientations (left); the rolls {roll_text} ({part.units}) leave it in "
              f"{len(plan.final_states)} orientations half a turn apart (right), which parallel jaws cannot tell "
              f"apart. Plan {plan.paper_notation()}: {plan.length} operations counting the grasp squeeze (start "
              f"any), {len(rolls)} after it. Labels [e, j]: edge e flat on jaw j; the dot marks vertex 0.", width=100)
     save_png(fig, path)
-    return {"index": index, "seed": seed, "states": int(mech.m), "plan": plan.paper_notation(),
+    return {"index": index, "seed": seed, "states": int(mech.num_states), "plan": plan.paper_notation(),
             "length": plan.length, "rolls": len(rolls), "final_states": plan.final_states,
             "edges_length": shortest_length(Problem(mech, start="edges"))}
 
 
 # --------------------------------------------------------------------------- Fig. 2
-def _lifted_state_theta(mech, b):
-    """Orientation (rad, lifted) of lifted basin index b."""
-    b = np.asarray(b)
-    return mech.theta_S[np.mod(b, mech.m)] + 2 * math.pi * np.floor_divide(b, mech.m)
-
-
 def _steps(theta, y):
     """Break a step curve at its jumps (NaN between) so that no vertical lines are drawn."""
     jump = np.flatnonzero(np.abs(np.diff(y)) > 1e-9) + 1
@@ -248,24 +242,24 @@ def plot_fig2(path, part=None, *, samples=4000):
     mech = Mechanics(part.hull)
     u = part.units
     theta = np.linspace(0.0, 2 * math.pi, samples, endpoint=False)
-    theta = np.unique(np.concatenate([theta, mech.theta_E, mech.theta_M % (2 * math.pi)]))
-    t0 = mech.thresholds(mech.theta_S[0], 0.0, mech.X_rev)
+    theta = np.unique(np.concatenate([theta, mech.edge_theta, mech.max_theta % (2 * math.pi)]))
+    t0 = mech.thresholds(mech.state_theta[0], 0.0, mech.X_rev)
     xs = [0.5 * (t0[0] + t0[1]), 0.5 * (t0[1] + t0[2])]
     fig = new_figure(5.0, 6.4)
     axes = fig.subplots(3, 1, sharex=True)
     ax = axes[0]
     ax.plot(theta, mech.jaw_distance(theta), color="k")
-    ax.plot(mech.theta_S, mech.jaw_distance(mech.theta_S), "o", ms=3.5, color="C0", label="states (minima of d)")
-    ax.plot(np.mod(mech.theta_M, 2 * math.pi), mech.jaw_distance(mech.theta_M), "v", ms=3.5, color="C3",
+    ax.plot(mech.state_theta, mech.jaw_distance(mech.state_theta), "o", ms=3.5, color="C0", label="states (minima of d)")
+    ax.plot(np.mod(mech.max_theta, 2 * math.pi), mech.jaw_distance(mech.max_theta), "v", ms=3.5, color="C3",
             label="maxima of d")
     ax.set_ylabel(f"jaw distance d ({u})")
-    ax.set_ylim(0, 1.3 * float(mech.jaw_distance(mech.theta_M).max()))
+    ax.set_ylim(0, 1.3 * float(mech.jaw_distance(mech.max_theta).max()))
     ax.set_title(f"(a) diameter function of the {part.name} "
                  f"({np.ptp(part.hull[:, 0]):g} x {np.ptp(part.hull[:, 1]):g} {u})")
     ax.legend(loc="upper center", ncol=2, framealpha=0.9)
     ax = axes[1]
     b = mech.basin(mech.F(theta))
-    ax.plot(*_steps(theta, _lifted_state_theta(mech, b)), color="k", label=r"$s(\theta)$")
+    ax.plot(*_steps(theta, mech.basin_theta(b)), color="k", label=r"$s(\theta)$")
     ax.plot(theta, theta, ":", color="0.5", lw=0.8, label=r"identity")
     ax.set_ylabel("orientation after (rad)")
     ax.set_title(r"(b) squeeze function $s(\theta)$ (monotone)")
@@ -274,7 +268,7 @@ def plot_fig2(path, part=None, *, samples=4000):
     ax = axes[2]
     for x, color in zip(xs, ("C0", "C1")):
         b = mech.basin(mech.F(theta) + x)
-        ax.plot(*_steps(theta, _lifted_state_theta(mech, b)), color=color,
+        ax.plot(*_steps(theta, mech.basin_theta(b)), color=color,
                 label=rf"$r_{{{x:g}}}(\theta)$, x = {x:g} {u}")
     ax.plot(theta, theta, ":", color="0.5", lw=0.8)
     ax.set_ylabel("orientation after (rad)")
@@ -286,7 +280,7 @@ def plot_fig2(path, part=None, *, samples=4000):
     ax.set_xlim(0, 2 * math.pi)
     fig.align_ylabels(axes)
     save_png(fig, path)
-    return {"part": part.name, "states": int(mech.m), "X_rev": mech.X_rev, "rolls": xs}
+    return {"part": part.name, "states": int(mech.num_states), "X_rev": mech.X_rev, "rolls": xs}
 
 
 # --------------------------------------------------------------------------- Fig. 5
@@ -308,9 +302,9 @@ def roll_pose(mech, theta0, x):
     t0 = p_L - _rot(theta0) @ V[L]
     mark = _rot(theta0) @ V[U] + t0
     lo, hi = sorted((theta0, theta1))
-    q = np.arange(math.floor((lo - mech.theta_E[0]) / (2 * math.pi)) - 1,
-                  math.ceil((hi - mech.theta_E[0]) / (2 * math.pi)) + 2)
-    lifted = (mech.theta_E[None, :] + 2 * math.pi * q[:, None]).ravel()
+    q = np.arange(math.floor((lo - mech.edge_theta[0]) / (2 * math.pi)) - 1,
+                  math.ceil((hi - mech.edge_theta[0]) / (2 * math.pi)) + 2)
+    lifted = (mech.edge_theta[None, :] + 2 * math.pi * q[:, None]).ravel()
     crossings = np.sort(lifted[(lifted > lo + 1e-12) & (lifted < hi - 1e-12)])
     for th in (crossings if sign > 0 else crossings[::-1]):
         L_new, _ = mech.contact_points(th, sign)
@@ -327,7 +321,7 @@ def choose_fig5_roll(mech, maps):
     """The roll drawn in Fig. 5(b): the smallest |x| that takes state 0 to a state on the
     other jaw that is not its pi twin (like the paper's [0, 0] to [3, 1]); else the smallest |x|
     that moves state 0 at all."""
-    twin = int(mech.squeeze(mech.theta_S[0] + math.pi))
+    twin = int(mech.squeeze(mech.state_theta[0] + math.pi))
     jaw = [j for _, j in mech.state_label]
     moving = sorted((m for m in maps if m[3][0] != 0), key=lambda m: abs(m[0]))
     best = [m for m in moving if jaw[int(m[3][0])] != jaw[0] and int(m[3][0]) != twin]
@@ -377,7 +371,7 @@ def plot_fig5(path, part=None):
         ax.add_patch(Circle(P[k], node, facecolor=PART_FACE if k in stable else "white", edgecolor=PART_EDGE,
                             lw=1.0, zorder=3))
         ax.text(*P[k], labels[k], ha="center", va="center", fontsize=7, zorder=4)
-        ax.text(*(1.33 * P[k]), rf"$\theta$ = {mech.theta_E[k]:.2f}", ha="center", va="center", fontsize=6,
+        ax.text(*(1.33 * P[k]), rf"$\theta$ = {mech.edge_theta[k]:.2f}", ha="center", va="center", fontsize=6,
                 color="0.35")
     ax.legend(handles=handles, loc="center left", bbox_to_anchor=(1.0, 0.5), frameon=False,
               title="distinct roll functions\n(arrow labels)")
@@ -386,16 +380,16 @@ def plot_fig5(path, part=None):
     ax.set_ylim(-1.45, 1.45)
     ax.axis("off")
     ax.set_title(f"(a) transition graph of the {part.name}: nodes are its edge orientations [e, j] "
-                 f"(filled: the {mech.m} states)", fontsize=8)
+                 f"(filled: the {mech.num_states} states)", fontsize=8)
     # (b) the chosen roll.
     x, lo, hi, image = choose_fig5_roll(mech, maps)
     s0, s1 = 0, int(image[0])
-    th0 = mech.theta_S[s0]
+    th0 = mech.state_theta[s0]
     th1, t, mark = roll_pose(mech, th0, x)
     poses = [(th0, -_rot(th0) @ mech.hull[mech.contact_points(th0, np.sign(x))[0]], mark + np.array([x, 0.0]),
               f"state [{mech.state_label[s0][0]},{mech.state_label[s0][1]}]"),
              (th1, t, mark, f"after rolling by x = {x:.2f} {u}"),
-             (mech.theta_S[s1], None, None,
+             (mech.state_theta[s1], None, None,
               f"after the squeeze: [{mech.state_label[s1][0]},{mech.state_label[s1][1]}]")]
     size = float(np.max(np.linalg.norm(mech.hull[:, None] - mech.hull[None, :], axis=-1)))
     lim_x = (-1.3 * size - abs(x), 1.3 * size + abs(x))
@@ -442,7 +436,7 @@ def plot_fig5(path, part=None):
              "part), the part rolls on both jaws without slip, then the squeeze that ends every roll settles it. "
              "Vertex numbers as in the part file's hull.", width=120)
     save_png(fig, path)
-    return {"part": part.name, "edge_orientations": K, "states": int(mech.m), "roll_maps": len(maps),
+    return {"part": part.name, "edge_orientations": K, "states": int(mech.num_states), "roll_maps": len(maps),
             "roll": x, "from": list(mech.state_label[s0]), "to": list(mech.state_label[s1])}
 
 
@@ -454,7 +448,7 @@ def find_fig6_part(seed, *, n=5, length=4, limit=SEARCH_LIMIT):
     for index in range(limit):
         hull = random_hull(n, seed, index)
         mech = Mechanics(hull)
-        if mech.m == 2 * n and shortest_length(Problem(mech, start="edges")) == length:
+        if mech.num_states == 2 * n and shortest_length(Problem(mech, start="edges")) == length:
             return index, hull * RANDOM_PART_SCALE, index + 1
     raise LookupError(f"no {n}-gon with {2 * n} states and plan length {length} in {limit} parts of seed {seed}")
 
@@ -468,7 +462,7 @@ def plot_fig6(path, *, seed=2002):
     plan = make_plan(part, start="edges", mech=mech)
     plan_any = make_plan(part, start="any", mech=mech)
     labels = [f"[{e},{j}]" for e, j in mech.edge_orientation_label]
-    cols, arrows = plan_columns(mech, mech.theta_E, labels, plan.operations, "start: every\nedge orientation")
+    cols, arrows = plan_columns(mech, mech.edge_theta, labels, plan.operations, "start: every\nedge orientation")
     fig = new_figure(8.2, 7.4)
     gs = fig.add_gridspec(1, 2, width_ratios=[1.0, 3.2], wspace=0.02)
     ax = fig.add_subplot(gs[0, 0])
@@ -490,7 +484,7 @@ def plot_fig6(path, *, seed=2002):
     draw_plan_columns(ax2, V, cols, arrows)
     _caption(fig, f"Fig. 6 (recomputed). Random pentagon no. {index} of seed {seed}, scaled to "
              f"{RANDOM_PART_SCALE:g} {part.units} per generator unit: the first of the seed's pentagons "
-             f"(searched {searched}) with {mech.m} states (every edge orientation stable, so a squeeze does "
+             f"(searched {searched}) with {mech.num_states} states (every edge orientation stable, so a squeeze does "
              f"nothing) whose shortest plan has {plan.length} operations (start edges). Plan: "
              f"{plan.paper_notation()} ({part.units}), jaw-error margin {plan.jaw_error_margin:.2f} {part.units}. "
              f"From an unknown orientation (start any) the grasp squeeze comes first: "
@@ -499,7 +493,7 @@ def plot_fig6(path, *, seed=2002):
     save_png(fig, path)
     bundled = bundled_part("pentagon_fig6")
     same = bundled.n == part.n and np.allclose(bundled.hull, part.hull, atol=1e-3)
-    return {"index": index, "seed": seed, "searched": searched, "states": int(mech.m),
+    return {"index": index, "seed": seed, "searched": searched, "states": int(mech.num_states),
             "plan": plan.paper_notation(), "length_edges": plan.length, "length_any": plan_any.length,
             "plan_any": plan_any.paper_notation(), "final_states": plan.final_states,
             "matches_bundled": bool(same), "margin": plan.jaw_error_margin,

@@ -105,7 +105,7 @@ def part_data(part, mech):
 
 def mechanics_data(part, mech, stroke):
     from squeezeroll.models.symmetry import hull_symmetry_order, mechanical_symmetry_order
-    stable = set(mech.state_E.tolist())
+    stable = set(mech.state_edge.tolist())
     return {
         "X_rev": mech.X_rev, "stroke": stroke,
         "symmetry_order": int(hull_symmetry_order(part.hull)),
@@ -113,14 +113,14 @@ def mechanics_data(part, mech, stroke):
         "edge_orientations": [{"index": k, "theta": float(t), "theta_deg": float(np.degrees(t)), "edge": e, "jaw": j,
                                "stable": k in stable, "jaw_distance": float(mech.jaw_distance(t)),
                                "squeezes_to": int(mech.edge_orientation_base[k])}
-                              for k, (t, (e, j)) in enumerate(zip(mech.theta_E, mech.edge_orientation_label))],
+                              for k, (t, (e, j)) in enumerate(zip(mech.edge_theta, mech.edge_orientation_label))],
         "states": [{"id": s, "theta": float(t), "theta_deg": float(np.degrees(t)), "edge": e, "jaw": j,
                     "jaw_distance": float(mech.jaw_distance(t)),
                     "thresholds_positive": mech.thresholds(t, 0.0, stroke).tolist(),
                     "thresholds_negative": mech.thresholds(t, -stroke, 0.0).tolist()[::-1]}
-                   for s, (t, (e, j)) in enumerate(zip(mech.theta_S, mech.state_label))],
+                   for s, (t, (e, j)) in enumerate(zip(mech.state_theta, mech.state_label))],
         "maxima": [{"theta": float(np.mod(t, 2 * math.pi)), "jaw_distance": float(mech.jaw_distance(t))}
-                   for t in mech.theta_M],
+                   for t in mech.max_theta],
     }
 
 

@@ -111,27 +111,27 @@ def plot_functions(part, mech, path, *, samples=3000):
     with _rc():
         u = part.units
         theta = np.linspace(0.0, 2 * math.pi, samples, endpoint=False)
-        theta = np.unique(np.concatenate([theta, mech.theta_E, np.mod(mech.theta_M, 2 * math.pi)]))
+        theta = np.unique(np.concatenate([theta, mech.edge_theta, np.mod(mech.max_theta, 2 * math.pi)]))
         fig = new_figure(6.0, 5.0)
         ax, bx = fig.subplots(2, 1, sharex=True)
         d = mech.jaw_distance(theta)
         ax.plot(theta, d, color="k", label=r"jaw distance $d(\theta)$")
-        ax.plot(mech.theta_E, mech.jaw_distance(mech.theta_E), "|", ms=8, color="0.45",
+        ax.plot(mech.edge_theta, mech.jaw_distance(mech.edge_theta), "|", ms=8, color="0.45",
                 label="edge orientations [e, j]")
-        ax.plot(mech.theta_S, mech.jaw_distance(mech.theta_S), "o", ms=4, color="C0", label="states (minima of d)")
-        ax.plot(np.mod(mech.theta_M, 2 * math.pi), mech.jaw_distance(mech.theta_M), "v", ms=4, color="C3",
+        ax.plot(mech.state_theta, mech.jaw_distance(mech.state_theta), "o", ms=4, color="C0", label="states (minima of d)")
+        ax.plot(np.mod(mech.max_theta, 2 * math.pi), mech.jaw_distance(mech.max_theta), "v", ms=4, color="C3",
                 label="maxima of d")
-        for s, (t, (e, j)) in enumerate(zip(mech.theta_S, mech.state_label)):
+        for s, (t, (e, j)) in enumerate(zip(mech.state_theta, mech.state_label)):
             ax.annotate(f"{s}", (t, float(mech.jaw_distance(t))), textcoords="offset points", xytext=(0, -10),
                         ha="center", fontsize=6.5, color="C0")
         ax.set_ylabel(f"jaw distance d ({u})")
         ax.set_ylim(0.0, 1.25 * float(d.max()))
-        ax.set_title(f"(a) jaw-distance (diameter) function: {mech.m} states, X_rev = {mech.X_rev:.4g} {u}")
+        ax.set_title(f"(a) jaw-distance (diameter) function: {mech.num_states} states, X_rev = {mech.X_rev:.4g} {u}")
         ax.legend(loc="lower center", ncol=2, framealpha=0.9)
-        sq = mech.theta_S[mech.squeeze(theta)]
+        sq = mech.state_theta[mech.squeeze(theta)]
         bx.plot(*_steps(theta, sq), color="k", label=r"squeeze $s(\theta)$")
         bx.plot(theta, theta, ":", color="0.5", lw=0.8, label="identity")
-        bx.plot(mech.theta_S, mech.theta_S, "o", ms=3.5, color="C0", label="states (fixed points)")
+        bx.plot(mech.state_theta, mech.state_theta, "o", ms=3.5, color="C0", label="states (fixed points)")
         bx.set_ylabel("orientation after the squeeze (rad)")
         bx.set_xlabel(r"part orientation $\theta$ (rad)")
         bx.set_title(r"(b) squeeze function $s(\theta)$ (monotone; each basin goes to its state)")
@@ -152,12 +152,12 @@ def plot_thresholds(part, mech, stroke, rolls, path):
     rolls: list of (operation number, x) (x in part units)."""
     with _rc():
         u = part.units
-        m = mech.m
+        m = mech.num_states
         colors = _state_colors(m)
         fig = new_figure(7.0, 1.2 + 0.32 * m)
         ax = fig.add_subplot(1, 1, 1)
         for s in range(m):
-            th = float(mech.theta_S[s])
+            th = float(mech.state_theta[s])
             t = mech.thresholds(th, -stroke, stroke)
             edges = np.concatenate([[-stroke], t, [stroke]])
             for a, b in zip(edges[:-1], edges[1:]):
@@ -198,7 +198,7 @@ def plot_plan(part, mech, plan, path, *, title):
     with _rc():
         if plan.start == "edges":
             labels = [f"[{e},{j}]" for e, j in mech.edge_orientation_label]
-            cols, arrows = plan_columns(mech, mech.theta_E, labels, plan.operations, "start: every\nedge orientation")
+            cols, arrows = plan_columns(mech, mech.edge_theta, labels, plan.operations, "start: every\nedge orientation")
             shown = plan.operations
         else:
             # Start any: the grasp squeeze takes every orientation to one of the states (left column).
@@ -206,7 +206,7 @@ def plot_plan(part, mech, plan, path, *, title):
             shown = plan.operations[1:] if plan.operations and plan.operations[0].kind == "squeeze" \
                 else plan.operations
             first = "1: after the\ngrasp squeeze s" if len(shown) < len(plan.operations) else "start"
-            cols, arrows = plan_columns(mech, mech.theta_S, labels, shown, first)
+            cols, arrows = plan_columns(mech, mech.state_theta, labels, shown, first)
             if len(shown) < len(plan.operations):
                 for k, col in enumerate(cols[1:], start=2):  # number the columns by operation
                     col.title = f"{k}:" + col.title.split(":", 1)[1]
@@ -225,7 +225,7 @@ def plot_friction(part, mech, cert, path, *, mu_available=None, mu_min=None, tit
     contact-wrench bound), the closed form as markers, and the reference levels."""
     with _rc():
         rolls = cert["rolls"]
-        colors = _state_colors(max(mech.m, 1))
+        colors = _state_colors(max(mech.num_states, 1))
         fig = new_figure(max(4.5, 1.2 + 1.1 * len(rolls)), 3.4)
         ax = fig.add_subplot(1, 1, 1)
         seen = set()

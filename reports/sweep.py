@@ -148,7 +148,7 @@ def part_record(hull, conventions):
     """
     mech = Mechanics(hull)
     base = Problem(mech, start="any", roll_set="exact")
-    symmetry = base.g  # computed once; every variant shares it
+    symmetry = base.mechanical_symmetry_order  # computed once; every variant shares it
     last = {}  # roll set -> the latest problem with it (its arc table is shared)
     out = {}
     for start, roll_set in conventions:
@@ -160,7 +160,7 @@ def part_record(hull, conventions):
         out["linear"] = 1 + int(n_rolls)
     except SqueezeRollError:
         out["linear"] = None
-    out["states"] = int(mech.m)
+    out["states"] = int(mech.num_states)
     out["symmetry"] = int(symmetry)
     return out
 

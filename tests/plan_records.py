@@ -30,7 +30,7 @@ def rewrite_records(data, *, keep_cells=False):
                 operations=tuple(ops), sets=rep.sets, jaw_error_margin=rep.jaw_error_margin,
                 symmetry_order=hull_symmetry_order(mech.hull), mechanical_symmetry_order=g,
                 objective=tuple(data.get("objective", ())), linear=data.get("linear", False),
-                reaches_one_class=is_one_class(final, mech.m, g),
+                reaches_one_class=is_one_class(final, mech.num_states, g),
                 initial_states=None if ops else list(final))
     out = plan_to_dict(plan, mech)
     out["objective_values"] = data.get("objective_values", [])

@@ -22,7 +22,7 @@ def _problem(mech, margin_fraction=1e-3):
 def _brute_force_min_max(problem, depth):
     """min over roll sequences of length <= depth (after the grasp squeeze) that collapse the
     states to one class, of the largest per-roll need; exhaustive over every cell."""
-    mq = problem.mq
+    mq = problem.num_classes
     if mq == 1:
         return 0.0  # the grasp squeeze alone orients it
     best = np.inf
@@ -30,7 +30,7 @@ def _brute_force_min_max(problem, depth):
     for _ in range(depth):
         nxt = {}
         for classes, value in frontier:
-            pos = problem.mech.F_S[list(classes)]
+            pos = problem.mech.state_F[list(classes)]
             x, lo, hi, margin, images = problem.steps_from(pos, np.array(classes))
             cost = set_need(problem, pos, x)
             for c in range(len(x)):
@@ -68,10 +68,10 @@ def test_bottleneck_plan_replays_to_one_class_and_its_value():
     problem = _problem(mech)
     best = least_bottleneck(problem, lambda pos, x: set_need(problem, pos, x))
     ops = best.ops
-    rep = replay(mech, ops, mech.theta_E)
-    assert len({s % problem.mq for s in rep.final_states}) == 1
+    rep = replay(mech, ops, mech.edge_theta)
+    assert len({s % problem.num_classes for s in rep.final_states}) == 1
     # The value is the largest need of the rolls over the replayed sets before them.
-    needs = [set_need(problem, mech.F_S[rep.sets[i - 1]], [op.x])[0]
+    needs = [set_need(problem, mech.state_F[rep.sets[i - 1]], [op.x])[0]
              for i, op in enumerate(ops) if op.kind == "roll"]
     assert max(needs) == pytest.approx(best.value, abs=TOL_MU)
 

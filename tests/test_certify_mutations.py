@@ -104,7 +104,7 @@ def _parts():
     for n in RANDOM_N:
         for index in range(64):
             part = make_part(random_polygon(n, SEED, index), units="um", name=f"random_n{n}_i{index}")
-            if Mechanics(part.hull).m >= RANDOM_MIN_STATES:
+            if Mechanics(part.hull).num_states >= RANDOM_MIN_STATES:
                 out.append((part.name, part))
                 break
     return out
@@ -152,9 +152,9 @@ def _true_cell(mech, X, x):
     """(lo, hi): the thresholds of the positions X (F units) around the translation x, from the
     lifted maxima of d (a threshold of X_p is a lifted maximum minus X_p)."""
     X = np.asarray(X, dtype=float)
-    k0 = math.floor((float(X.min()) + x - mech.F_M[-1]) / mech.X_rev) - 1
-    k1 = math.floor((float(X.max()) + x - mech.F_M[0]) / mech.X_rev) + 2
-    lifted = (mech.F_M[None, :] + mech.X_rev * np.arange(k0, k1 + 1)[:, None]).ravel()
+    k0 = math.floor((float(X.min()) + x - mech.max_F[-1]) / mech.X_rev) - 1
+    k1 = math.floor((float(X.max()) + x - mech.max_F[0]) / mech.X_rev) + 2
+    lifted = (mech.max_F[None, :] + mech.X_rev * np.arange(k0, k1 + 1)[:, None]).ravel()
     t = (lifted[None, :] - X[:, None]).ravel()
     return float(t[t <= x].max()), float(t[t > x].min())
 
@@ -179,7 +179,7 @@ def truth(data):
     for i, (op, margin) in enumerate(zip(ops, rep.margins), start=1):
         if op.kind == "roll" and margin < res:
             why.append(f"roll {i} is {margin:.3g} from a threshold (resolution {res:.3g}): undecided")
-    if not is_one_class(final, mech.m, g):
+    if not is_one_class(final, mech.num_states, g):
         why.append(f"ends in {final}, not one class of the {g}-fold symmetry")
 
     bad = []
@@ -188,8 +188,8 @@ def truth(data):
             np.allclose(p["hull"], part.hull, atol=REL_GEOMETRY * size, rtol=0)):
         bad.append("hull")
     st = data["states"]
-    if not (len(st) == mech.m and [s["id"] for s in st] == list(range(mech.m)) and
-            np.allclose([s["theta"] for s in st], mech.theta_S, atol=REL_GEOMETRY) and
+    if not (len(st) == mech.num_states and [s["id"] for s in st] == list(range(mech.num_states)) and
+            np.allclose([s["theta"] for s in st], mech.state_theta, atol=REL_GEOMETRY) and
             [(s["edge"], s["jaw"]) for s in st] == [tuple(lab) for lab in mech.state_label]):
         bad.append("states")
     if abs(data["X_rev"] - mech.X_rev) > REL_GEOMETRY * mech.X_rev:
@@ -224,9 +224,9 @@ def truth(data):
         if i == 0:
             if data["start"] != "edges":
                 continue  # a roll from an unknown orientation: no cell to speak of
-            X = mech.F_E
+            X = mech.edge_F
         else:
-            X = mech.F_S[rep.sets[i - 1]]
+            X = mech.state_F[rep.sets[i - 1]]
         lo, hi = _true_cell(mech, X, float(op["x"]))
         if max(abs(op["cell"][0] - lo), abs(op["cell"][1] - hi)) > CELL_TOL_RESOLUTIONS * res:
             bad.append(f"cell of operation {i + 1}")
@@ -247,8 +247,8 @@ class Mutant:
 def _roll_positions(base, i):
     """Positions (F units) of the orientations before operation i of the (unmutated) base plan."""
     if i == 0:
-        return base.mech.F_E if base.data["start"] == "edges" else None
-    return base.mech.F_S[base.data["sets"][i - 1]]
+        return base.mech.edge_F if base.data["start"] == "edges" else None
+    return base.mech.state_F[base.data["sets"][i - 1]]
 
 
 def _with_ops(base, ops):
@@ -412,7 +412,7 @@ def _edit_set(d, base, rng):
         return None
     i = int(rng.integers(len(d["sets"])))
     s = set(d["sets"][i])
-    missing = sorted(set(range(base.mech.m)) - s)
+    missing = sorted(set(range(base.mech.num_states)) - s)
     if missing and (len(s) == 1 or rng.random() < 0.5):
         s.add(int(rng.choice(missing)))
     else:
@@ -422,7 +422,7 @@ def _edit_set(d, base, rng):
 
 
 def _edit_final(d, base, rng):
-    m = base.mech.m
+    m = base.mech.num_states
     f = sorted(d["final_states"])
     other = sorted(set(range(m)) - set(f))
     if not other:

@@ -175,7 +175,7 @@ def _forge(hull, ops, start="any", mu=None):
     current, margin = ([("edge", k) for k in range(h.K)] if start == "edges" else None), None
     for op in ops:
         if op["op"] == "squeeze":
-            after = set(range(ch.m)) if current is None else \
+            after = set(range(ch.num_states)) if current is None else \
                 {k if kind == "state" else ch._squeeze(k) for kind, k in current}
             d["evidence"]["operations"].append({"op": "squeeze"})
         else:
@@ -191,7 +191,7 @@ def _forge(hull, ops, start="any", mu=None):
             d["evidence"]["operations"].append(entry)
         current = [("state", s) for s in sorted(after)]
         d["replay"]["sets"].append(sorted(after))
-    final = d["replay"]["sets"][-1] if ops else sorted(range(ch.m))
+    final = d["replay"]["sets"][-1] if ops else sorted(range(ch.num_states))
     d["final_states"], d["evidence"]["goal_states"], d["jaw_error_margin"] = final, list(final), margin
     return d
 

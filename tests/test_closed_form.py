@@ -34,12 +34,12 @@ def test_trapezoid_worst_roll_needs_13_over_9():
     # CONVENTIONS.md: the upper contact switches to vertex (4, 2) at theta = atan(1/7), where
     # cot(beta) = 26/18; a roll of 3.9 from the state at 0 passes it.
     mech = Mechanics(TRAP)
-    assert FrictionTable(mech).need(mech.F_S[:1], [3.9]).item() == pytest.approx(13 / 9, abs=TOL_MU)
+    assert FrictionTable(mech).need(mech.state_F[:1], [3.9]).item() == pytest.approx(13 / 9, abs=TOL_MU)
 
 
 def test_zero_translation_needs_nothing():
     mech = Mechanics(TRAP)
-    assert np.all(FrictionTable(mech).need(mech.F_S, [0.0]) == 0.0)
+    assert np.all(FrictionTable(mech).need(mech.state_F, [0.0]) == 0.0)
 
 
 def test_equals_phase_by_phase_reference_on_random_rolls():
@@ -47,7 +47,7 @@ def test_equals_phase_by_phase_reference_on_random_rolls():
     worst = 0.0
     for i in range(40):
         mech = Mechanics(convex_hull(random_polygon(int(rng.integers(3, 13)), 11, i)).vertices)
-        starts = np.concatenate([mech.theta_S, mech.theta_E, rng.uniform(0, 2 * np.pi, 3)])
+        starts = np.concatenate([mech.state_theta, mech.edge_theta, rng.uniform(0, 2 * np.pi, 3)])
         xs = rng.uniform(-1.3, 1.3, 5) * mech.X_rev
         got = FrictionTable(mech).need(mech.F(starts), xs)
         for a, theta in enumerate(starts):
@@ -62,5 +62,5 @@ def test_need_grows_with_translation():
     mech = Mechanics(convex_hull(random_polygon(9, 4, 0)).vertices)
     xs = np.linspace(0.01, mech.X_rev, 60)
     for sign in (1, -1):
-        need = FrictionTable(mech).need(mech.F_S, sign * xs)
+        need = FrictionTable(mech).need(mech.state_F, sign * xs)
         assert np.all(np.diff(need, axis=0) >= -1e-12)

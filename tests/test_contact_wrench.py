@@ -243,7 +243,7 @@ def test_lifted_start_orientations_give_the_same_need():
     # theta and theta + 2 pi k are one orientation; round-off of the lifted angle must not add a phase.
     part = make_part(TRAPEZOID, units="um")
     mech = Mechanics(part.hull)
-    for theta in mech.theta_E:
+    for theta in mech.edge_theta:
         for x in (2.0, -2.0, 30.0, -30.0):
             expect = roll_friction_closed_form(mech, theta, x)[0]
             for k in (1, -2, 5):

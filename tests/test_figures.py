@@ -133,7 +133,7 @@ def test_roll_pose_of_the_rectangle_matches_the_closed_form():
 def test_roll_pose_keeps_the_part_on_the_lower_jaw():
     mech = Mechanics(fg.bundled_part("trapezoid").hull)
     for x in (-11.0, -5.77, -0.5, 0.7, 3.0, 9.0):
-        theta1, t, _ = fg.roll_pose(mech, mech.theta_S[0], x)
+        theta1, t, _ = fg.roll_pose(mech, mech.state_theta[0], x)
         P = (fg._rot(theta1) @ mech.hull.T).T + t
         assert P[:, 1].min() == pytest.approx(0.0, abs=TOL)
 
@@ -142,7 +142,7 @@ def test_plan_columns_follow_the_mechanics():
     part = fg.bundled_part("pentagon_fig6")
     mech = Mechanics(part.hull)
     ops = [Roll(x=-3.24), Roll(x=7.70), Roll(x=-3.24), Roll(x=-2.06)]
-    cols, arrows = fg.plan_columns(mech, mech.theta_E, ["?"] * len(mech.theta_E), ops, "start")
+    cols, arrows = fg.plan_columns(mech, mech.edge_theta, ["?"] * len(mech.edge_theta), ops, "start")
     assert [len(c.thetas) for c in cols] == [10, 6, 4, 4, 2]
     for k, pairs in enumerate(arrows):
         assert sorted({j for _, j in pairs}) == list(range(len(cols[k + 1].thetas)))  # every state is hit

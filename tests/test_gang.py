@@ -39,7 +39,7 @@ def test_gang_starts_are_random_and_reproducible(trapezoid):
     a, b = gang_starts(plan, mech, 16), gang_starts(plan, mech, 16)
     assert np.array_equal(a, b) and len(np.unique(a)) == 16
     edges = gang_starts(make_plan(part, start="edges", mech=mech), mech, 16)
-    assert set(np.round(edges, 12)) <= set(np.round(mech.theta_E, 12))  # an edges plan assumes edge orientations
+    assert set(np.round(edges, 12)) <= set(np.round(mech.edge_theta, 12))  # an edges plan assumes edge orientations
 
 
 @pytest.mark.slow

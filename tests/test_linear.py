@@ -39,7 +39,7 @@ def test_linear_plan_orients_random_asymmetric_parts(n, index, start):
     final = rep.final_states
     # one state and its pi twin
     assert len(final) == 2
-    assert final[1] - final[0] == mech.m // 2
+    assert final[1] - final[0] == mech.num_states // 2
     assert rep.sets == plan.sets
 
 
@@ -49,7 +49,7 @@ def test_linear_plan_length_is_the_squeeze_and_mq_minus_one_rolls(n, index):
     part = part_of(random_polygon(n, 3, index))
     mech = Mechanics(part.hull)
     plan = make_plan(part, linear=True, mech=mech)
-    mq = mech.m // 2  # asymmetric: classes are states modulo the pi turn
+    mq = mech.num_states // 2  # asymmetric: classes are states modulo the pi turn
     assert plan.length == 1 + (mq - 1)
     assert [op.kind for op in plan.operations] == ["squeeze"] + ["roll"] * (mq - 1)
     assert len(set(plan.rolls)) <= 1
@@ -62,17 +62,17 @@ def test_linear_plan_length_is_the_squeeze_and_mq_minus_one_rolls(n, index):
 def test_linear_roll_lies_between_the_two_largest_first_thresholds(n, index):
     mech = Mechanics(part_of(random_polygon(n, 3, index)).hull)
     x, margin, rolls = linear_roll(Problem(mech))
-    mq = mech.m // 2
+    mq = mech.num_states // 2
     if mq == 1:
         assert (x, margin, rolls) == (None, None, 0)
         return
     # first positive thresholds of the class representatives, from Mechanics.thresholds
-    t1 = np.sort([mech.thresholds(t, 0.0, mech.X_rev)[0] for t in mech.theta_S[:mq]])
+    t1 = np.sort([mech.thresholds(t, 0.0, mech.X_rev)[0] for t in mech.state_theta[:mq]])
     assert t1[-2] < x < t1[-1]
     assert x == pytest.approx(0.5 * (t1[-2] + t1[-1]), abs=TOL * mech.X_rev)
     assert rolls == mq - 1
     np.testing.assert_allclose(first_thresholds_of_states(mech)[:mq], [mech.thresholds(t, 0.0, mech.X_rev)[0]
-                                                                     for t in mech.theta_S[:mq]], atol=TOL)
+                                                                     for t in mech.state_theta[:mq]], atol=TOL)
 
 
 def test_rectangle_linear_plan():

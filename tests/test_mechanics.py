@@ -157,15 +157,15 @@ def refine_maximum(hull, t0, h):
 
 # ------------------------------------------------------------------ worked example: 3 x 1 rectangle
 def test_rectangle_has_four_states_at_quarter_turns(rect):
-    np.testing.assert_allclose(rect.theta_S, [0, math.pi / 2, math.pi, 3 * math.pi / 2], atol=TOL)
-    assert rect.m == 4
+    np.testing.assert_allclose(rect.state_theta, [0, math.pi / 2, math.pi, 3 * math.pi / 2], atol=TOL)
+    assert rect.num_states == 4
 
 
 def test_rectangle_states_are_labelled_by_the_edge_on_the_lower_jaw(rect):
     # Parallel edges lie flat on both jaws at once: one state each, labelled by the lower edge.
     # At theta = pi/2 edge 3 ((0,1) -> (0,0), direction -y) turns to +x: it is the lower edge.
     assert rect.state_label == [(0, 0), (3, 0), (2, 0), (1, 0)]
-    assert len(rect.theta_E) == 4
+    assert len(rect.edge_theta) == 4
 
 
 def test_rectangle_x_rev_is_16(rect):
@@ -212,13 +212,13 @@ TRAP_EDGE_ORIENTATIONS = [0, 0.141897, 1.107149, 1.768192, math.pi, 3.283490, 4.
 
 
 def test_trapezoid_has_eight_edge_orientations(trap):
-    np.testing.assert_allclose(trap.theta_E, TRAP_EDGE_ORIENTATIONS, atol=TOL_PRINTED)
+    np.testing.assert_allclose(trap.edge_theta, TRAP_EDGE_ORIENTATIONS, atol=TOL_PRINTED)
     # Exactly -phi_e and pi - phi_e of its four edges.
-    np.testing.assert_allclose(trap.theta_E, edge_orientation_angles(np.array(TRAPEZOID, float)), atol=TOL)
+    np.testing.assert_allclose(trap.edge_theta, edge_orientation_angles(np.array(TRAPEZOID, float)), atol=TOL)
 
 
 def test_trapezoid_has_four_states(trap):
-    np.testing.assert_allclose(trap.theta_S, [0, 1.768192, math.pi, 4.909785], atol=TOL_PRINTED)
+    np.testing.assert_allclose(trap.state_theta, [0, 1.768192, math.pi, 4.909785], atol=TOL_PRINTED)
     assert trap.state_label == [(0, 0), (3, 0), (0, 1), (3, 1)]
 
 
@@ -236,7 +236,7 @@ def test_trapezoid_x_rev_is_twice_the_perimeter(trap):
 ])
 def test_trapezoid_thresholds(trap, theta, positive, negative):
     # Use the exact edge orientation nearest to the printed angle.
-    t = float(trap.theta_E[np.argmin(circular_gap(trap.theta_E, theta))])
+    t = float(trap.edge_theta[np.argmin(circular_gap(trap.edge_theta, theta))])
     pos = trap.thresholds(t, 0.0, trap.X_rev)
     neg = trap.thresholds(t, -trap.X_rev, 0.0)[::-1]
     np.testing.assert_allclose(pos[:len(positive)], positive, atol=TOL_PRINTED)
@@ -246,7 +246,7 @@ def test_trapezoid_thresholds(trap, theta, positive, negative):
 def test_trapezoid_closed_form_thresholds(trap):
     # From the unstable [2, 1] at atan(2): sqrt(5) (edge 1's length) to the first maximum, and a
     # further |edge 3| = sqrt(6.5) to the next.
-    t = float(trap.theta_E[2])
+    t = float(trap.edge_theta[2])
     np.testing.assert_allclose(trap.thresholds(t, 0.0, 5.0), [math.sqrt(5), math.sqrt(5) + math.sqrt(6.5)], atol=TOL)
     # From the state at 0 backwards: -4.5.
     assert trap.thresholds(0.0, -5.0, 0.0)[-1] == pytest.approx(-4.5, abs=TOL)
@@ -304,7 +304,7 @@ def test_F_is_strictly_increasing_and_lifted(n, index):
 def test_F_inverse_inverts_F(n, index):
     _, mech = random_mech(n, index)
     theta = np.random.default_rng(index).uniform(-10, 10, 300)
-    theta = np.concatenate([theta, mech.theta_E, mech.theta_E + 2 * math.pi])
+    theta = np.concatenate([theta, mech.edge_theta, mech.edge_theta + 2 * math.pi])
     np.testing.assert_allclose(mech.F_inverse(mech.F(theta)), theta, rtol=0, atol=1e-8)
 
 
@@ -317,26 +317,26 @@ def test_states_are_the_strict_local_minima_of_explicit_d(n, index):
     eps = 1e-6
     d0, dm, dp = d_explicit(hull, E), d_explicit(hull, E - eps), d_explicit(hull, E + eps)
     stable = E[(dm > d0) & (dp > d0)]
-    np.testing.assert_allclose(mech.theta_S, stable, atol=TOL)
-    np.testing.assert_allclose(mech.theta_E, E, atol=TOL)
+    np.testing.assert_allclose(mech.state_theta, stable, atol=TOL)
+    np.testing.assert_allclose(mech.edge_theta, E, atol=TOL)
 
 
 @settings(max_examples=20, deadline=None)
 @given(n=st.integers(3, 12), index=st.integers(0, 100_000))
 def test_every_state_has_its_pi_twin(n, index):
     _, mech = random_mech(n, index)
-    m = mech.m
-    np.testing.assert_allclose(np.mod(mech.theta_S[np.arange(m) + m // 2 - m * (np.arange(m) >= m // 2)]
-                                      - mech.theta_S, 2 * math.pi), math.pi, atol=TOL)
+    m = mech.num_states
+    np.testing.assert_allclose(np.mod(mech.state_theta[np.arange(m) + m // 2 - m * (np.arange(m) >= m // 2)]
+                                      - mech.state_theta, 2 * math.pi), math.pi, atol=TOL)
 
 
 def test_edge_orientation_with_vertical_contact_line_is_not_a_state():
     # Right triangle: with leg 0 flat, the top vertex (0,1) stands right above (0,0), so d decreases
     # one way and increases the other: neither a minimum nor a maximum.  Only the hypotenuse states.
     mech = mech_of([[0, 0], [1, 0], [0, 1]])
-    assert mech.m == 2
+    assert mech.num_states == 2
     hyp = 3 * math.pi / 4  # the hypotenuse (1,0)->(0,1) at angle 3 pi / 4 lies flat at -3pi/4 mod 2pi
-    np.testing.assert_allclose(sorted(mech.theta_S), sorted([2 * math.pi - hyp, math.pi - hyp]), atol=TOL)
+    np.testing.assert_allclose(sorted(mech.state_theta), sorted([2 * math.pi - hyp, math.pi - hyp]), atol=TOL)
     assert int(mech.squeeze(0.0)) == int(mech.squeeze(0.3))  # the squeeze moves it on, CCW
 
 
@@ -344,7 +344,7 @@ def test_edge_orientation_with_vertical_contact_line_is_not_a_state_after_any_ro
     # Same right triangle, rotated: the vertical contact line is vertical only up to rounding.
     for angle in np.random.default_rng(3).uniform(0, 2 * math.pi, 10):
         mech = mech_of((np.array([[0, 0], [1, 0], [0, 1]], float) @ rot(angle).T).tolist())
-        assert mech.m == 2
+        assert mech.num_states == 2
 
 
 # ------------------------------------------------------------------ roll
@@ -362,10 +362,10 @@ def test_roll_from_an_edge_orientation_agrees_with_brute_force(index):
     # At an edge orientation the contacts are those just past it in the roll direction.
     hull, mech = random_mech(4 + index, index, seed=6)
     rng = np.random.default_rng(100 + index)
-    for k in rng.choice(len(mech.theta_E), 2, replace=False):
+    for k in rng.choice(len(mech.edge_theta), 2, replace=False):
         for sign in (+1, -1):
             x = sign * rng.uniform(0.05, 0.5) * mech.X_rev
-            theta0 = float(mech.theta_E[k])
+            theta0 = float(mech.edge_theta[k])
             assert float(mech.roll_theta(theta0, x)) == pytest.approx(brute_roll(hull, theta0, x),
                                                                       abs=TOL_BRUTE_ROLL)
 
@@ -407,7 +407,7 @@ def test_roll_periodicity_full_and_half_translation(n, index):
     _, mech = random_mech(n, index)
     rng = np.random.default_rng(index)
     theta0, x = rng.uniform(0, 2 * math.pi, 100), rng.uniform(-1, 1, 100) * mech.X_rev
-    m = mech.m
+    m = mech.num_states
     # A full X_rev turns the part once more; half of it turns it by pi (d has period pi).
     np.testing.assert_allclose(mech.roll_theta(theta0, x + mech.X_rev), mech.roll_theta(theta0, x) + 2 * math.pi,
                                atol=1e-8)
@@ -423,7 +423,7 @@ def test_roll_commutes_with_the_pi_turn(n, index):
     _, mech = random_mech(n, index)
     rng = np.random.default_rng(index)
     theta0, x = rng.uniform(0, 2 * math.pi, 200), rng.uniform(-2, 2, 200) * mech.X_rev
-    m = mech.m
+    m = mech.num_states
     assert (mech.roll_state(theta0 + math.pi, x) == (mech.roll_state(theta0, x) + m // 2) % m).all()
 
 
@@ -436,8 +436,8 @@ def test_roll_state_is_a_monotone_degree_one_circle_map(n, index, xr):
     s = mech.roll_state(theta, x)
     # Going once round the circle in theta, the image goes once round the states, never back:
     # the forward steps (mod m) add up to exactly m.
-    steps = np.mod(np.diff(np.append(s, s[0])), mech.m)
-    assert int(steps.sum()) == mech.m
+    steps = np.mod(np.diff(np.append(s, s[0])), mech.num_states)
+    assert int(steps.sum()) == mech.num_states
 
 
 @settings(max_examples=30, deadline=None)
@@ -455,16 +455,16 @@ def test_squeeze_agrees_with_brute_force_descent_of_d(index):
     g = GridDescent(hull)
     theta = np.random.default_rng(index).uniform(0, 2 * math.pi, 400)
     theta = theta[~g.near_maximum(theta)]
-    got = mech.theta_S[mech.squeeze(theta)]
+    got = mech.state_theta[mech.squeeze(theta)]
     assert (circular_gap(got, g.squeeze_angle(theta)) < 2 * g.h).all()
 
 
 def test_squeeze_of_trapezoid_edge_orientations(trap):
     # The unstable [2, 1] (1.107149) and [2, 0] (3.283490) turn to the states at 1.768192 and pi.
-    assert trap.squeeze(trap.theta_E).tolist() == trap.edge_orientation_base.tolist()
+    assert trap.squeeze(trap.edge_theta).tolist() == trap.edge_orientation_base.tolist()
     hull = np.array(TRAPEZOID, float)
     g = GridDescent(hull)
-    np.testing.assert_allclose(circular_gap(trap.theta_S[trap.squeeze(trap.theta_E)], g.squeeze_angle(trap.theta_E)),
+    np.testing.assert_allclose(circular_gap(trap.state_theta[trap.squeeze(trap.edge_theta)], g.squeeze_angle(trap.edge_theta)),
                                0, atol=2 * g.h)
 
 
@@ -472,7 +472,7 @@ def test_squeeze_of_trapezoid_edge_orientations(trap):
 @given(n=st.integers(3, 12), index=st.integers(0, 100_000))
 def test_squeeze_fixes_every_state(n, index):
     _, mech = random_mech(n, index)
-    assert mech.squeeze(mech.theta_S).tolist() == list(range(mech.m))
+    assert mech.squeeze(mech.state_theta).tolist() == list(range(mech.num_states))
 
 
 # ------------------------------------------------------------------ thresholds
@@ -481,8 +481,8 @@ def test_thresholds_are_the_translations_to_the_maxima_of_d(index):
     hull, mech = random_mech(4 + index, index, seed=12)
     g = GridDescent(hull)
     maxima = np.array([refine_maximum(hull, t, g.h) for t in g.maxima])
-    assert len(maxima) == mech.m
-    for theta in [float(mech.theta_S[0]), float(mech.theta_E[-1]), 1.2345]:
+    assert len(maxima) == mech.num_states
+    for theta in [float(mech.state_theta[0]), float(mech.edge_theta[-1]), 1.2345]:
         lifted = np.concatenate([maxima + 2 * math.pi * k for k in (-1, 0, 1)])
         ahead = np.sort(lifted[lifted > theta])[:3]
         behind = np.sort(lifted[lifted < theta])[::-1][:3]
@@ -501,7 +501,7 @@ def test_outcome_steps_by_one_state_at_each_threshold(n, index):
     T = mech.thresholds(theta, -mech.X_rev, mech.X_rev)
     eps = 1e-7 * mech.X_rev
     before, after = mech.roll_state(theta, T - eps), mech.roll_state(theta, T + eps)
-    assert (np.mod(after - before, mech.m) == 1).all()
+    assert (np.mod(after - before, mech.num_states) == 1).all()
     # and is constant between consecutive thresholds
     mids = 0.5 * (T[:-1] + T[1:])
     assert (mech.roll_state(theta, mids) == after[:-1]).all()

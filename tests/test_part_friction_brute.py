@@ -63,7 +63,7 @@ def _parts_with_rolls(n, count, seed=SEED):
     oriented by the grasp squeeze alone, which leaves the brute force nothing to enumerate."""
     out, index = [], 0
     while len(out) < count:
-        if _random(n, seed, index)[1].m >= 4:
+        if _random(n, seed, index)[1].num_states >= 4:
             out.append((n, seed, index))
         index += 1
     return out
@@ -123,17 +123,17 @@ class BruteForce:
         self.mech, self.margin = mech, margin
         self.table = FrictionTable(mech)
         g = mechanical_symmetry_order(mech)
-        q = mech.m // g
+        q = mech.num_states // g
         # The goal (CONVENTIONS.md, "Plans"): one class of the mechanical symmetry.
-        self.goals = {frozenset(range(c, mech.m, q)) for c in range(q)}
+        self.goals = {frozenset(range(c, mech.num_states, q)) for c in range(q)}
         self._rolls = {}
-        everything = frozenset(range(mech.m))
+        everything = frozenset(range(mech.num_states))
         if start == "any":
             first = {everything: 0.0}  # the grasp squeeze: every orientation to its state
         else:
             # edges: a squeeze, or a first roll from every edge orientation (stable or not).
             first = {everything: 0.0}
-            for image, need in self._rolls_from(mech.F_E):
+            for image, need in self._rolls_from(mech.edge_F):
                 _keep_least(first, image, need)
         self.layers = [None, first]
         self.shortest = 1 if self._goal_need(1) is not None else None
@@ -162,13 +162,13 @@ class BruteForce:
         x = np.where(lo >= 0, lo + m, hi - m)
         usable = (hi - lo >= 2 * m) & (np.abs(x) <= mech.X_rev)
         x = x[usable]
-        images = np.mod(mech.basin(X[None, :] + x[:, None]), mech.m)  # (cells, positions)
+        images = np.mod(mech.basin(X[None, :] + x[:, None]), mech.num_states)  # (cells, positions)
         needs = self.table.need(X, x).max(axis=1)  # row c: the roll by x[c] from every position
         return [(frozenset(row.tolist()), float(need)) for row, need in zip(images, needs)]
 
     def rolls_from_states(self, states):
         if states not in self._rolls:
-            self._rolls[states] = self._rolls_from(self.mech.F_S[sorted(states)])
+            self._rolls[states] = self._rolls_from(self.mech.state_F[sorted(states)])
         return self._rolls[states]
 
     def _goal_need(self, t):

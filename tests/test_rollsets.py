@@ -59,7 +59,7 @@ def test_trapezoid_paper_set_has_a_roll_between_minus_4_5_and_minus_0_980581(tra
 
 def test_paper_set_is_the_midpoints_of_the_first_two_thresholds_of_every_edge_orientation(trap):
     firsts = []
-    for t in trap.theta_E:
+    for t in trap.edge_theta:
         T = trap.thresholds(t, -2 * trap.X_rev, 2 * trap.X_rev)
         firsts += list(T[T < 0][-2:]) + list(T[T > 0][:2])
     t = merged(firsts, trap)
@@ -74,10 +74,10 @@ def test_paper_set_holds_no_threshold_and_no_identity(n, index):
     mech = random_mech(n, index)
     p = paper_roll_set(mech)
     assert (np.diff(p) > 0).all()
-    margin = margin_to_thresholds(mech, mech.F_E, p)
+    margin = margin_to_thresholds(mech, mech.edge_F, p)
     assert (margin > 0).all()
     # the identity midpoint lies between the nearest thresholds either side of 0
-    T = all_thresholds(mech, mech.theta_E, -mech.X_rev, mech.X_rev)
+    T = all_thresholds(mech, mech.edge_theta, -mech.X_rev, mech.X_rev)
     assert not ((p > T[T < 0].max()) & (p < T[T > 0].min())).any()
 
 
@@ -93,7 +93,7 @@ def test_rectangle_paper_set():
 def test_roll_maps_are_constant_within_each_exact_cell(n, index, frac, edges):
     mech = random_mech(n, index)
     stroke = frac * mech.X_rev
-    thetas = mech.theta_E if edges else mech.theta_S
+    thetas = mech.edge_theta if edges else mech.state_theta
     cells = exact_cells(mech, mech.F(thetas), stroke)
     for lo, hi, x in zip(cells.lo, cells.hi, cells.x):
         a, b = max(lo, -stroke), min(hi, stroke)
@@ -108,8 +108,8 @@ def test_roll_maps_are_constant_within_each_exact_cell(n, index, frac, edges):
 def test_exact_cells_tile_the_stroke_but_the_identity_cell(n, index, frac):
     mech = random_mech(n, index)
     stroke = frac * mech.X_rev
-    cells = exact_cells(mech, mech.F_S, stroke)
-    T = all_thresholds(mech, mech.theta_S, -stroke - mech.X_rev, stroke + mech.X_rev)
+    cells = exact_cells(mech, mech.state_F, stroke)
+    T = all_thresholds(mech, mech.state_theta, -stroke - mech.X_rev, stroke + mech.X_rev)
     inside = T[(T > -stroke) & (T < stroke)]
     ends = np.union1d(cells.lo, cells.hi)
     # every threshold in the stroke is a cell end, every cell end a threshold
@@ -129,22 +129,22 @@ def test_exact_cells_tile_the_stroke_but_the_identity_cell(n, index, frac):
 @given(n=st.integers(3, 12), index=st.integers(0, 100_000))
 def test_exact_cell_margin_is_the_distance_to_the_nearer_end(n, index):
     mech = random_mech(n, index)
-    cells = exact_cells(mech, mech.F_S, mech.X_rev)
+    cells = exact_cells(mech, mech.state_F, mech.X_rev)
     np.testing.assert_allclose(cells.margin, np.minimum(cells.x - cells.lo, cells.hi - cells.x), atol=TOL)
-    np.testing.assert_allclose(margin_to_thresholds(mech, mech.F_S, cells.x), cells.margin,
+    np.testing.assert_allclose(margin_to_thresholds(mech, mech.state_F, cells.x), cells.margin,
                                atol=TOL * mech.X_rev)
 
 
 def test_trapezoid_edge_cells_split_where_unstable_orientations_cross_a_maximum(trap):
     # (1.568929, 6.271602) is one cell for the states but three for the edge orientations:
     # 2.236068 and 4.785578 are thresholds of the unstable [2, 1] at 1.107149.
-    cells = exact_cells(trap, trap.F_E, trap.X_rev)
+    cells = exact_cells(trap, trap.edge_F, trap.X_rev)
     inner = [(lo, hi) for lo, hi in zip(cells.lo, cells.hi) if 1.5 < lo < 6.0]
     np.testing.assert_allclose([lo for lo, _ in inner][:4], [1.568929, 2.236068, 4.785578, 5.913023],
                                atol=TOL_PRINTED)
-    state_maps = roll_maps(trap, trap.theta_S, [1.9, 3.5, 5.5, 6.1])
+    state_maps = roll_maps(trap, trap.state_theta, [1.9, 3.5, 5.5, 6.1])
     assert (state_maps == state_maps[0]).all()
-    edge_sets = [sorted(set(r)) for r in roll_maps(trap, trap.theta_E, [1.9, 3.5, 5.5, 6.1])]
+    edge_sets = [sorted(set(r)) for r in roll_maps(trap, trap.edge_theta, [1.9, 3.5, 5.5, 6.1])]
     assert edge_sets[0] == [0, 2] and edge_sets[2] == [0, 2]
     assert edge_sets[1] != [0, 2] and edge_sets[3] != [0, 2]
 
@@ -157,16 +157,16 @@ def test_distinct_roll_maps_have_no_duplicates_and_no_identity(n, index, frac):
     maps = distinct_roll_maps(mech, frac * mech.X_rev)
     images = [tuple(int(v) for v in img) for _, _, _, img in maps]
     assert len(set(images)) == len(images)
-    assert tuple(range(mech.m)) not in images
+    assert tuple(range(mech.num_states)) not in images
     for x, lo, hi, img in maps:
         assert lo < x < hi or x == frac * mech.X_rev or x == -frac * mech.X_rev
-        assert roll_maps(mech, mech.theta_S, [x])[0].tolist() == list(img)
+        assert roll_maps(mech, mech.state_theta, [x])[0].tolist() == list(img)
 
 
 def grid_maps(mech, stroke, points):
     x = np.linspace(-stroke, stroke, points)
-    maps = {tuple(r) for r in roll_maps(mech, mech.theta_S, x).tolist()}
-    maps.discard(tuple(range(mech.m)))
+    maps = {tuple(r) for r in roll_maps(mech, mech.state_theta, x).tolist()}
+    maps.discard(tuple(range(mech.num_states)))
     return maps
 
 
@@ -186,7 +186,7 @@ def test_distinct_roll_maps_match_a_fine_scan_on_random_parts():
         stroke = mech.X_rev * (1.0 if index % 2 else 0.45)
         points = 40001
         step = 2 * stroke / (points - 1)
-        T = all_thresholds(mech, mech.theta_S, -stroke, stroke)
+        T = all_thresholds(mech, mech.state_theta, -stroke, stroke)
         if np.diff(T).min() < 4 * step:  # a cell too narrow for the scan to be sure to hit
             continue
         maps = {tuple(int(v) for v in img) for *_, img in distinct_roll_maps(mech, stroke)}

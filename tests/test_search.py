@@ -51,7 +51,7 @@ def random_parts(count, max_states=12, seed=31):
     while len(out) < count:
         part = part_of(random_polygon(3 + index % 8, seed, index))
         mech = Mechanics(part.hull)
-        if mech.m <= max_states:
+        if mech.num_states <= max_states:
             out.append((index, part, mech))
         index += 1
     return out
@@ -83,9 +83,9 @@ def mask_of(states):
 
 def brute_shortest(mech, start, roll_set, stroke):
     """(smallest reachable set size, operations to first reach one) by BFS over all 2^m sets."""
-    m = mech.m
-    x = probes_for(mech, mech.theta_S, roll_set, stroke)
-    maps = np.unique(mech.roll_state(mech.theta_S[None, :], x[:, None]), axis=0) if len(x) else np.zeros((0, m), int)
+    m = mech.num_states
+    x = probes_for(mech, mech.state_theta, roll_set, stroke)
+    maps = np.unique(mech.roll_state(mech.state_theta[None, :], x[:, None]), axis=0) if len(x) else np.zeros((0, m), int)
     masks = np.arange(1 << m)
     bits = (masks[:, None] >> np.arange(m)) & 1
     image = np.zeros((len(maps), 1 << m), dtype=np.int64)
@@ -93,14 +93,14 @@ def brute_shortest(mech, start, roll_set, stroke):
         image[k] = np.bitwise_or.reduce(bits * (1 << f.astype(np.int64)), axis=1)
     starts = {mask_of(range(m))}  # the grasp squeeze (any), or a first squeeze (edges)
     if start == "edges":
-        xe = probes_for(mech, mech.theta_E, roll_set, stroke)
-        starts |= {mask_of(mech.roll_state(mech.theta_E, xi)) for xi in xe}
+        xe = probes_for(mech, mech.edge_theta, roll_set, stroke)
+        starts |= {mask_of(mech.roll_state(mech.edge_theta, xi)) for xi in xe}
     depth = bfs_depth(image, starts, m)
     reached = np.flatnonzero(depth > 0)
     sizes = bits[reached].sum(axis=1)
     smallest = int(sizes.min())
     length = int(depth[reached[sizes == smallest]].min())
-    if start == "edges" and len(mech.theta_E) == m and m == smallest:
+    if start == "edges" and len(mech.edge_theta) == m and m == smallest:
         length = 0  # already in the goal without any operation
     return smallest, length
 
@@ -193,13 +193,13 @@ def test_trapezoid_any_is_length_2_with_roll_in_the_worked_interval():
     assert x == pytest.approx(0.5 * (1.568929 + 6.271602), abs=TOL_PRINTED)
     assert plan.sets == [[0, 1, 2, 3], [0, 2]]
     mech = Mechanics(part.hull)
-    assert replay(mech, plan.operations[1:], mech.theta_S).state_after[:, 0].tolist() == [0, 2, 2, 0]
+    assert replay(mech, plan.operations[1:], mech.state_theta).state_after[:, 0].tolist() == [0, 2, 2, 0]
 
 
 @pytest.mark.parametrize("x", [1.6, 3.9, 6.2])
 def test_trapezoid_worked_interval_collapses_states(x):
     mech = mech_of(TRAPEZOID)
-    assert mech.roll_state(mech.theta_S, x).tolist() == [0, 2, 2, 0]
+    assert mech.roll_state(mech.state_theta, x).tolist() == [0, 2, 2, 0]
 
 
 def test_trapezoid_edges_is_one_roll_in_an_allowed_interval():
@@ -244,7 +244,7 @@ def test_symmetric_part_is_oriented_up_to_its_symmetry(name, start):
     if plan.length:
         assert len(plan.final_states) == size
         # the final states are one orbit: equally spaced by 2 pi / lcm(k, 2)
-        theta = np.sort(mech.theta_S[plan.final_states])
+        theta = np.sort(mech.state_theta[plan.final_states])
         np.testing.assert_allclose(np.diff(np.append(theta, theta[0] + 2 * math.pi)), 2 * math.pi / size, atol=TOL)
     if k > 2 and plan.length:
         assert f"oriented up to its {k}-fold symmetry ({size} states)" in plan.oriented_up_to()
@@ -288,7 +288,7 @@ def test_any_plan_replays_from_orientations_near_every_edge_orientation():
     # The most delicate starts: just either side of each edge orientation.
     for index, part, mech in random_parts(30, seed=43):
         plan = make_plan(part, start="any", mech=mech)
-        theta0 = np.concatenate([mech.theta_E - 1e-9, mech.theta_E + 1e-9])
+        theta0 = np.concatenate([mech.edge_theta - 1e-9, mech.edge_theta + 1e-9])
         assert replay(mech, plan.operations, theta0).final_states == plan.final_states
 
 
@@ -359,14 +359,14 @@ class BruteForce:
 
 @pytest.mark.parametrize("case", range(5))
 def test_plans_replay_with_brute_force_kinematics(case):
-    index, part, mech = [p for p in random_parts(40, seed=47) if p[2].m >= 6][case]
+    index, part, mech = [p for p in random_parts(40, seed=47) if p[2].num_states >= 6][case]
     start = ("any", "edges")[case % 2]
     plan = make_plan(part, start=start, roll_set=("exact", "paper")[case // 3], mech=mech)
     brute = BruteForce(part.hull)
     rng = np.random.default_rng(case)
     theta0 = brute.E.copy() if start == "edges" else rng.uniform(0, 2 * math.pi, 40)
     final = brute.replay(plan.operations, theta0)
-    want = mech.theta_S[plan.final_states]
+    want = mech.state_theta[plan.final_states]
     gap = np.abs(np.mod(final[:, None] - want[None, :] + math.pi, 2 * math.pi) - math.pi).min(axis=1)
     assert (gap < 1e-6).all()
     assert len(plan.rolls) >= 1
@@ -383,7 +383,7 @@ def margins_by_hand(mech, plan, replayed_sets):
     out = []
     for k, op in enumerate(plan.operations):
         if op.kind == "roll":
-            before = mech.theta_S[replayed_sets[k - 1]] if k else mech.theta_E
+            before = mech.state_theta[replayed_sets[k - 1]] if k else mech.edge_theta
             out.append(float(np.min(np.abs(set_thresholds(mech, before, op.x) - op.x))))
     return out
 
@@ -419,7 +419,7 @@ def test_a_roll_moved_across_a_threshold_changes_the_outcome(start):
             continue
         k = rolls[-1]
         x = plan.operations[k].x
-        before = mech.theta_S[plan.sets[k - 1]] if k else mech.theta_E
+        before = mech.state_theta[plan.sets[k - 1]] if k else mech.edge_theta
         T = np.unique(set_thresholds(mech, before, x))
         above = T[T > x]
         assert above[0] - x >= plan.jaw_error_margin - TOL
@@ -446,8 +446,8 @@ def test_plan_is_invariant_under_rotation_translation_and_scale(start, roll_set)
         mech2 = Mechanics(moved.hull)
         assert mech2.X_rev == pytest.approx(scale * mech.X_rev, rel=1e-9)
         # thresholds (over all states) scale with the part
-        T1 = np.sort(np.concatenate([mech.thresholds(t, -mech.X_rev, mech.X_rev) for t in mech.theta_S]))
-        T2 = np.sort(np.concatenate([mech2.thresholds(t, -mech2.X_rev, mech2.X_rev) for t in mech2.theta_S]))
+        T1 = np.sort(np.concatenate([mech.thresholds(t, -mech.X_rev, mech.X_rev) for t in mech.state_theta]))
+        T2 = np.sort(np.concatenate([mech2.thresholds(t, -mech2.X_rev, mech2.X_rev) for t in mech2.state_theta]))
         np.testing.assert_allclose(T2 / scale, T1, rtol=0, atol=1e-8 * mech.X_rev)
         p1 = make_plan(part, start=start, roll_set=roll_set, mech=mech)
         p2 = make_plan(moved, start=start, roll_set=roll_set, mech=mech2)
@@ -476,7 +476,7 @@ def test_search_sets_follow_the_operations():
         res = search(Problem(mech, start="any"))
         assert len(res.sets) == len(res.ops)
         assert res.ops[0] == Squeeze()
-        assert res.sets[0] == list(range(mech.m))
+        assert res.sets[0] == list(range(mech.num_states))
         assert res.reaches_one_class
 
 

@@ -69,7 +69,7 @@ def test_two_starts_end_in_their_planned_states_without_slipping(trapezoid):
         # The log: the lower jaw starts open and ends on the state's width under the upper jaw, less the
         # contacts' compliance (measured 3e-3 um at the 1 uN grip: 6e-4 of the diagonal).
         assert r.log.lower_y[0] == pytest.approx(traj.y_open)
-        width = float(mech.jaw_distance(mech.theta_S[state]))
+        width = float(mech.jaw_distance(mech.state_theta[state]))
         assert -r.log.lower_y[-1] == pytest.approx(width, abs=TOL_SINK * part_diagonal(part))
     assert rep.real_time_factor > 1.0
 
@@ -165,10 +165,10 @@ def test_relaxation_time_is_set_in_the_context(trapezoid):
 
 def test_start_choices(trapezoid):
     part, mech, plans = trapezoid
-    assert np.array_equal(choose_starts(plans["edges"], mech, "all"), mech.theta_E)
+    assert np.array_equal(choose_starts(plans["edges"], mech, "all"), mech.edge_theta)
     assert len(choose_starts(plans["edges"], mech, "3")) == 3
     any_starts = choose_starts(plans["any"], mech, "all")
-    assert len(any_starts) == len(mech.theta_E) and np.all((0 <= any_starts) & (any_starts < 2 * math.pi))
+    assert len(any_starts) == len(mech.edge_theta) and np.all((0 <= any_starts) & (any_starts < 2 * math.pi))
     with pytest.raises(SqueezeRollError, match=r"--starts must be 'all' or a positive integer; given 'some'"):
         choose_starts(plans["any"], mech, "some")
 
@@ -200,4 +200,4 @@ def test_every_start_of_the_trapezoid_plans(trapezoid, start):
     bad = [(r.theta0, r.final_state, r.predicted_state, r.op_burst, r.grip_lost)
            for r in sim.report.results if not r.ok]
     assert sim.ok, bad
-    assert len(sim.report.results) == len(mech.theta_E)
+    assert len(sim.report.results) == len(mech.edge_theta)

@@ -40,7 +40,7 @@ def bound_of(p, theta0, x):
 def test_roll_slips_below_the_bound_and_holds_above(name, theta0, x):
     p = part(name)
     mech = Mechanics(p.hull)
-    theta0 = float(mech.theta_S[int(mech.squeeze(theta0))])  # the state itself
+    theta0 = float(mech.state_theta[int(mech.squeeze(theta0))])  # the state itself
     bound = bound_of(p, theta0, x)
     traj = single_roll_trajectory(p, mech, theta0, x)
     below, slip_below = roll_slip(traj, (1 - TOL_AGREEMENT) * bound, SimulationConfig())

@@ -50,7 +50,7 @@ def test_the_hexagon_ends_in_its_planned_state_from_every_start(hexagon):
 def test_a_thrown_part_is_named_as_such(hexagon):
     part, mech, plan = hexagon
     traj = build_trajectory(plan, mech, TrajectoryConfig(damping_fraction=0.075))
-    starts = mech.theta_E[[4, 5]]  # 147.9 and 166.2 deg, which squeeze into state 3
+    starts = mech.edge_theta[[4, 5]]  # 147.9 and 166.2 deg, which squeeze into state 3
     rep = simulate_starts(traj, SimulationConfig(mu=1.6134), starts, workers=2)
     for r in rep.results:
         assert not r.ok and r.failure.startswith("kinematics: operation 2 ends in state 4, the plan in 3")
@@ -90,8 +90,8 @@ def test_the_need_at_speed_is_what_the_simulation_needs():
     assert any(r.failure and r.failure.startswith("slip in operation 1") for r in low.report.results)
     high = simulate_plan(plan, mech, mu=1.05 * need.mu_dynamic)
     assert high.ok, [(r.theta0, r.failure) for r in high.report.results if not r.ok]
-    before = mech.theta_E[np.argmax([dynamic_need(build_trajectory(plan, mech, starts=[t])).mu_simulated
-                                     for t in mech.theta_E])]
+    before = mech.edge_theta[np.argmax([dynamic_need(build_trajectory(plan, mech, starts=[t])).mu_simulated
+                                     for t in mech.edge_theta])]
     traj = single_roll_trajectory(part, mech, float(before), plan.operations[0].x)
     assert not roll_slip(traj, 1.03 * need.mu_simulated, SimulationConfig())[0]
 

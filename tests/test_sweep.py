@@ -58,7 +58,7 @@ def test_part_record_matches_the_planner_called_one_convention_at_a_time():
         for start, roll_set in SMALL.conventions:
             assert rec[f"{start}/{roll_set}"] == shortest_length(Problem(mech, start=start, roll_set=roll_set))
         assert rec["linear"] == 1 + linear_roll(Problem(mech))[2]
-        assert rec["states"] == mech.m
+        assert rec["states"] == mech.num_states
 
 
 def test_bundled_pentagon_is_index_64_of_seed_2002():

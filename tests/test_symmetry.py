@@ -66,7 +66,7 @@ def test_random_part_orders_are_rotation_invariant(n, index, angle):
 def test_mechanical_order_divides_the_number_of_states():
     for vertices, k, g in SHAPES.values():
         mech = Mechanics(make_part(vertices, units="um").hull)
-        assert mech.m % g == 0
+        assert mech.num_states % g == 0
         # d really is periodic with 2 pi / g
         theta = np.linspace(0, 2 * math.pi, 997)
         np.testing.assert_allclose(mech.jaw_distance(theta + 2 * math.pi / g), mech.jaw_distance(theta), atol=TOL)

@@ -71,7 +71,7 @@ def test_planned_orientation_ends_in_the_planned_state(written):
     theta = column(rows, "theta_rad")
     mech = traj.mech
     assert int(mech.squeeze(theta[-1])) in plan.final_states
-    assert theta[-1] % (2 * np.pi) == pytest.approx(mech.theta_S[int(mech.squeeze(theta[-1]))], abs=1e-9)
+    assert theta[-1] % (2 * np.pi) == pytest.approx(mech.state_theta[int(mech.squeeze(theta[-1]))], abs=1e-9)
 
 
 def test_json_holds_the_same_samples_with_units_phases_and_predictions(written):
@@ -83,7 +83,7 @@ def test_json_holds_the_same_samples_with_units_phases_and_predictions(written):
     assert len(data["phases"]) == len(traj.phases) and data["phases"][3]["upper"]["relative"] is True
     assert data["limit_check"]["ok"] is True
     finals = {p["final_state"] for p in data["predictions"]}
-    assert finals <= set(plan.final_states) and len(data["predictions"]) == len(traj.mech.theta_E)
+    assert finals <= set(plan.final_states) and len(data["predictions"]) == len(traj.mech.edge_theta)
 
 
 def test_output_suffix_is_replaced(tmp_path):

@@ -12,7 +12,7 @@ from squeezeroll.planner.plan import make_plan
 from squeezeroll.planner.replay import replay
 from squeezeroll.trajectories.config import TrajectoryConfig, TrajectoryLimits
 from squeezeroll.trajectories.jaw_trajectory import build_trajectory, grasp_widths
-from squeezeroll.trajectories.prediction import lifted_state_theta, predict
+from squeezeroll.trajectories.prediction import predict
 from shapes import TRAPEZOID
 
 #: Orientations compared after exact kinematics (rad).
@@ -87,7 +87,7 @@ def test_prediction_of_a_roll_follows_the_exact_roll_map(trapezoid, plans):
     dut = build_trajectory(plan, mech)
     th0 = 0.3
     pred = predict(dut, th0)
-    state = lifted_state_theta(mech, th0)  # the grasp squeeze takes 0.3 rad to state 0 (basin of theta = 0)
+    state = mech.squeeze_theta(th0)  # the grasp squeeze takes 0.3 rad to state 0 (basin of theta = 0)
     assert pred.theta_end[2] == pytest.approx(float(state), abs=TOL_THETA) and pred.state_after[2] == 0
     x = plan.operations[1].x
     assert pred.theta_end[3] == pytest.approx(float(mech.roll_theta(state, x)), abs=TOL_THETA)

@@ -343,10 +343,10 @@ def _threshold_bound(D, span, a_o, d_o, d_M, diam):
 
 def _nominal_thresholds(mech, X, x):
     """For a start at F = X rolled by x: {side: (T, idx, lift)} of the nearest maximum of d at or below
-    X + x and above it (T: the threshold, part units; idx into mech.F_M; lift in periods)."""
+    X + x and above it (T: the threshold, part units; idx into mech.max_F; lift in periods)."""
     Y = X + x
-    q0 = math.floor((Y - mech.F_M[0]) / mech.X_rev)
-    cands = [(float(mech.F_M[k] + q * mech.X_rev), k, q) for q in (q0 - 1, q0, q0 + 1) for k in range(mech.m)]
+    q0 = math.floor((Y - mech.max_F[0]) / mech.X_rev)
+    cands = [(float(mech.max_F[k] + q * mech.X_rev), k, q) for q in (q0 - 1, q0, q0 + 1) for k in range(mech.num_states)]
     below = max((c for c in cands if c[0] <= Y), key=lambda c: c[0])
     above = min((c for c in cands if c[0] > Y), key=lambda c: c[0])
     return {"below": (below[0] - X, below[1], below[2]), "above": (above[0] - X, above[1], above[2])}
@@ -377,9 +377,9 @@ def _threshold_problems(c, rng, samples):
                 if int(lib["maximum"][p]) != idx:
                     problems.append(f"part {c.index}: op {i + 1} from {label}: threshold_safe's {side} maximum is "
                                     f"{int(lib['maximum'][p])}, the nearest is {idx}")
-                theta_M = float(mech.theta_M[idx]) + 2 * math.pi * lift
-                L, U = (int(v) for v in mech.contact_points(float(mech.theta_M[idx])))
-                span = abs(theta_M - float(mech.theta_E[k_o]))
+                theta_M = float(mech.max_theta[idx]) + 2 * math.pi * lift
+                L, U = (int(v) for v in mech.contact_points(float(mech.max_theta[idx])))
+                span = abs(theta_M - float(mech.edge_theta[k_o]))
                 d_o, d_M = _width(hull, float(theta_o)), _width(hull, theta_M)
                 D = min(D_struct, float(lib["safe"][p]))
                 if D <= 0:
@@ -399,7 +399,7 @@ def _threshold_problems(c, rng, samples):
                     t_o = float(theta_o) + _wrap(_orientation(h2, label) - float(theta_o))
                     w = h2[U] - h2[L]
                     t_M = theta_M + _wrap(math.pi / 2 - math.atan2(w[1], w[0]) - theta_M)
-                    off = np.abs(np.mod(m2.theta_M - t_M + math.pi, 2 * math.pi) - math.pi).min()
+                    off = np.abs(np.mod(m2.max_theta - t_M + math.pi, 2 * math.pi) - math.pi).min()
                     if off > 1e-9:
                         problems.append(f"part {c.index}: D = {D:.6g}: the maximum with contacts {L}-{U} is gone")
                         continue
@@ -521,18 +521,18 @@ def test_rectangle_has_no_guarantee_because_its_parallel_edges_split(start):
     g = vertex_guarantee(mech, plan, rep)
     assert g.vertex_tolerance == 0.0
     assert g.weakest.kind == "order" and "parallel" in g.weakest.text
-    assert len(mech.theta_E) == 4
+    assert len(mech.edge_theta) == 4
     # Genuine: any error of one vertex splits each orientation with two edges flat into two.
     for move in ([0, 1e-6], [1e-6, 0], [-1e-6, 1e-6]):
         bent = mech.hull.copy()
         bent[2] += move
-        assert len(Mechanics(bent).theta_E) > 4
+        assert len(Mechanics(bent).edge_theta) > 4
 
 
 @pytest.mark.parametrize("start", STARTS)
 def test_trapezoid_has_no_guarantee_because_a_contact_line_is_vertical(start):
     part, mech, plan, rep = _planned(TRAPEZOID, start)
-    assert mech.m == 4
+    assert mech.num_states == 4
     g = vertex_guarantee(mech, plan, rep)
     assert g.vertex_tolerance == 0.0
     assert g.weakest.kind == "stability"
@@ -545,8 +545,8 @@ def test_trapezoid_has_no_guarantee_because_a_contact_line_is_vertical(start):
     for sign in (1, -1):
         bent = mech.hull.copy()
         bent[2] += sign * 1e-6 * normal
-        counts.append(Mechanics(bent).m)
-    assert any(m != mech.m for m in counts), counts
+        counts.append(Mechanics(bent).num_states)
+    assert any(m != mech.num_states for m in counts), counts
 
 
 @pytest.mark.parametrize("start", STARTS)

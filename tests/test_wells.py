@@ -35,17 +35,17 @@ def test_rectangle_depths_in_closed_form():
 
 def test_spread_walks_through_shallow_neighbours_to_the_first_deep_state():
     mech = Mechanics(np.array(RECT, dtype=float))
-    left, right = squeeze_spread(mech, 0.5, mech.m)  # the short-edge wells (0.16) are shallow
+    left, right = squeeze_spread(mech, 0.5, mech.num_states)  # the short-edge wells (0.16) are shallow
     assert left.tolist() == [0, 1, 0, 1] and right.tolist() == [0, 1, 0, 1]
-    assert squeeze_spread(mech, 0.1, mech.m) is None
+    assert squeeze_spread(mech, 0.1, mech.num_states) is None
     with pytest.raises(SqueezeRollError, match="every state's well is shallower"):
-        squeeze_spread(mech, 3.0, mech.m)
+        squeeze_spread(mech, 3.0, mech.num_states)
 
 
 def _closure(mech, H):
     """(m, m) bool: the states a squeeze ending in state s may end in, walked state by state."""
     depth = well_depths(mech)
-    m = mech.m
+    m = mech.num_states
     out = np.eye(m, dtype=bool)
     for s in range(m):
         if depth[s] >= H:
@@ -62,10 +62,10 @@ def _closure(mech, H):
 def brute_shortest(mech, start, H):
     """Operations to first reach a set of two states (one and its pi twin), or None: BFS over all
     2^m sets, each roll map widened by the unreliable wells."""
-    m = mech.m
+    m = mech.num_states
     close = _closure(mech, H)
-    x = exact_cells(mech, mech.F_S, mech.X_rev).x
-    maps = np.unique(mech.roll_state(mech.theta_S[None, :], x[:, None]), axis=0)
+    x = exact_cells(mech, mech.state_F, mech.X_rev).x
+    maps = np.unique(mech.roll_state(mech.state_theta[None, :], x[:, None]), axis=0)
     bits = (np.arange(1 << m)[:, None] >> np.arange(m)) & 1
     weight = (1 << np.arange(m)).astype(np.int64)
     close_mask = close.astype(np.int64) @ weight  # bitmask of the states each state may end in
@@ -76,8 +76,8 @@ def brute_shortest(mech, start, H):
     image = np.array([np.bitwise_or.reduce(bits * close_mask[f][None, :], axis=1) for f in maps])
     starts = {(1 << m) - 1}
     if start == "edges":
-        xe = exact_cells(mech, mech.F_E, mech.X_rev).x
-        starts |= {mask(mech.roll_state(mech.theta_E, xi)) for xi in xe}
+        xe = exact_cells(mech, mech.edge_F, mech.X_rev).x
+        starts |= {mask(mech.roll_state(mech.edge_theta, xi)) for xi in xe}
     depth = bfs_depth(image, starts, m)
     two = [b for b in np.flatnonzero(depth > 0) if bits[b].sum() == 2]
     return min(depth[two]) if two else None
@@ -88,8 +88,8 @@ def _parts(count, n_max=7):
     for i in range(count):
         n = 3 + i % (n_max - 2)
         mech = Mechanics(make_part(random_polygon(n, seed=31, index=i), units="um").hull)
-        depth = np.sort(well_depths(mech)[: mech.m // 2])
-        if mech.m > 12 or len(depth) < 2:
+        depth = np.sort(well_depths(mech)[: mech.num_states // 2])
+        if mech.num_states > 12 or len(depth) < 2:
             continue
         k = max(1, len(depth) // 2)  # the k shallowest classes unreliable, the rest not
         out.append((i, mech, 0.5 * float(depth[k - 1] + depth[k])))
@@ -120,7 +120,7 @@ def test_unreliable_plan_replays_into_one_class_even_when_every_shallow_well_is_
             continue
         rep = replay(mech, plan.operations, start_orientations(mech, plan.start), min_well_depth=H)
         assert rep.sets == plan.sets, i
-        assert is_one_class(rep.final_states, mech.m, 2), i
+        assert is_one_class(rep.final_states, mech.num_states, 2), i
         # The deterministic replay ends inside the widened final set.
         assert set(replay(mech, plan.operations, start_orientations(mech, plan.start)).final_states) \
             <= set(rep.final_states)

@@ -39,14 +39,14 @@ def cmd_info(args):
         "part": part.name, "units": u, "hull": part.hull.tolist(), "notes": part.notes,
         "X_rev": mech.X_rev, "perimeter": mech.perimeter, "stroke": stroke,
         "symmetry_order": hull_symmetry_order(part.hull), "mechanical_symmetry_order": mechanical_symmetry_order(mech),
-        "edge_orientations": [{"theta": float(t), "edge": e, "jaw": j, "stable": bool(k in set(mech.state_E))}
-                              for k, (t, (e, j)) in enumerate(zip(mech.theta_E, mech.edge_orientation_label))],
+        "edge_orientations": [{"theta": float(t), "edge": e, "jaw": j, "stable": bool(k in set(mech.state_edge))}
+                              for k, (t, (e, j)) in enumerate(zip(mech.edge_theta, mech.edge_orientation_label))],
         "states": [{"id": i, "theta": float(t), "edge": e, "jaw": j,
                     "thresholds_positive": mech.thresholds(t, 0, window).tolist(),
                     "thresholds_negative": mech.thresholds(t, -window, 0).tolist()[::-1]}
-                   for i, (t, (e, j)) in enumerate(zip(mech.theta_S, mech.state_label))],
+                   for i, (t, (e, j)) in enumerate(zip(mech.state_theta, mech.state_label))],
         "roll_sets": {"paper": int(len(paper_roll_set(mech))),
-                      "exact_cells": int(len(exact_cells(mech, mech.F_S, window).x)),
+                      "exact_cells": int(len(exact_cells(mech, mech.state_F, window).x)),
                       "distinct_roll_maps": len(distinct_roll_maps(mech, window))},
         "thresholds_window": window,
     }
@@ -62,11 +62,11 @@ def cmd_info(args):
     print("hull vertices:")
     for i, (x, y) in enumerate(part.hull):
         print(f"  v{i}: ({_fmt(x)}, {_fmt(y)})")
-    print(f"edge orientations ({len(mech.theta_E)}):")
+    print(f"edge orientations ({len(mech.edge_theta)}):")
     for eo in info["edge_orientations"]:
         print(f"  [{eo['edge']}, {eo['jaw']}] theta = {eo['theta']:.6f} rad ({np.degrees(eo['theta']):8.3f} deg)"
               f"{'  state' if eo['stable'] else ''}")
-    print(f"states ({mech.m}), thresholds within {_fmt(window)} {u}"
+    print(f"states ({mech.num_states}), thresholds within {_fmt(window)} {u}"
           + (" (one period X_rev; outcomes repeat beyond it):" if window < stroke else " (the stroke):"))
     for st in info["states"]:
         pos = ", ".join(_fmt(t) for t in st["thresholds_positive"][:4])
@@ -105,7 +105,7 @@ def cmd_plan(args):
         print(json.dumps(plan_to_dict(plan, mech), indent=2))
         return EXIT_OK
     u = part.units
-    print(f"part {part.name!r} ({u}): {part.n} hull vertices, {mech.m} states, X_rev = {_fmt(mech.X_rev)} {u}")
+    print(f"part {part.name!r} ({u}): {part.n} hull vertices, {mech.num_states} states, X_rev = {_fmt(mech.X_rev)} {u}")
     for note in part.notes:
         print(f"  note: {note}")
     kind = "linear plan (paper Sec. IV)" if plan.linear else "shortest plan"

@@ -250,9 +250,9 @@ def _write_gds(part, args):
     jaws = None
     if args.jaws_at is not None:
         mech = Mechanics(part.hull)
-        if args.jaws_at >= mech.m:
-            raise SqueezeRollError(f"--jaws-at must be a state id from 0 to {mech.m - 1}; given {args.jaws_at}.")
-        jaws = (float(mech.theta_S[args.jaws_at]), mech)
+        if args.jaws_at >= mech.num_states:
+            raise SqueezeRollError(f"--jaws-at must be a state id from 0 to {mech.num_states - 1}; given {args.jaws_at}.")
+        jaws = (float(mech.state_theta[args.jaws_at]), mech)
     return write_gds(part, f"{args.output}/{part.name}.gds", jaws=jaws)
 
 

@@ -67,7 +67,7 @@ def state_rolls(part, mech=None):
     mech = mech or Mechanics(part.hull)
     out = []
     for s, sign in ((0, +1), (0, -1), (1, +1)):
-        th = float(mech.theta_S[s % mech.m])
+        th = float(mech.state_theta[s % mech.num_states])
         t = mech.thresholds(th, 0, 2 * mech.X_rev) if sign > 0 else -mech.thresholds(th, -2 * mech.X_rev, 0)[::-1]
         out.append((part, th, float(sign * 0.5 * (t[0] + t[1]))))
     return out

@@ -157,7 +157,7 @@ class JawTrajectory:
 def grasp_widths(mech):
     """(d_min, d_max): the jaw distance of the narrowest state and of the widest orientation
     (the largest maximum of d), part units."""
-    return float(np.min(mech.jaw_distance(mech.theta_S))), float(np.max(mech.jaw_distance(mech.theta_M)))
+    return float(np.min(mech.jaw_distance(mech.state_theta))), float(np.max(mech.jaw_distance(mech.max_theta)))
 
 
 def orientations_before(mech, operations, theta0):
@@ -166,13 +166,13 @@ def orientations_before(mech, operations, theta0):
     before = np.empty((len(theta0), len(operations)))
     if len(operations):
         before[:, 0] = theta0
-        before[:, 1:] = mech.theta_S[rep.state_after[:, :-1]]
+        before[:, 1:] = mech.state_theta[rep.state_after[:, :-1]]
     return before, rep
 
 
 def squeeze_closing(mech, theta):
     """Lower-jaw travel (part units, >= 0) of the squeeze from each orientation ``theta`` to its state."""
-    return np.maximum(mech.jaw_distance(theta) - mech.jaw_distance(mech.theta_S[mech.squeeze(theta)]), 0.0)
+    return np.maximum(mech.jaw_distance(theta) - mech.jaw_distance(mech.state_theta[mech.squeeze(theta)]), 0.0)
 
 
 def squeeze_time(mech, theta, *, damping_N_s, force_N, speed, samples=400):
@@ -185,10 +185,9 @@ def squeeze_time(mech, theta, *, damping_N_s, force_N, speed, samples=400):
     force balances the damping: force |d'| omega = damping (d omega)^2).  The slope |d'| is
     floored at 1e-3 x d: a part balanced on a maximum of d leaves it in its own time.
     """
-    from squeezeroll.trajectories.prediction import lifted_state_theta
     worst = 0.0
     for th in np.unique(np.round(np.asarray(theta, dtype=float), 12)):
-        target = float(lifted_state_theta(mech, th))
+        target = float(mech.squeeze_theta(th))
         if abs(target - th) < 1e-12:
             continue
         path = np.linspace(th, target, samples)

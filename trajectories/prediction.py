@@ -37,13 +37,6 @@ class Prediction:
         return int(self.state_after[-1])
 
 
-def lifted_state_theta(mech, theta):
-    """Orientation of the state a squeeze takes ``theta`` to, lifted to the same turn (the basin
-    index counts states over turns: basin(F(theta + 2 pi)) = basin(F(theta)) + m)."""
-    b = mech.basin(mech.F(theta))
-    return mech.theta_S[np.mod(b, mech.m)] + 2.0 * np.pi * np.floor_divide(b, mech.m)
-
-
 def predict(traj, theta0, times=None):
     """Prediction of JawTrajectory ``traj`` from start orientation ``theta0`` (rad) at ``times``
     (s; default the phase boundaries only)."""
@@ -87,13 +80,13 @@ def predict(traj, theta0, times=None):
 
 
 def _at_state(mech, theta, tol=1e-9):
-    return abs(float(lifted_state_theta(mech, theta)) - theta) <= tol
+    return abs(float(mech.squeeze_theta(theta)) - theta) <= tol
 
 
 def _squeeze(mech, theta, x, gap):
     """Orientation and upper-jaw x while a closing gap ``gap`` (part units, array) squeezes a part
     at ``theta`` (rad) with the upper jaw at ``x``; and the gap at which the grasp is reached."""
-    target = float(lifted_state_theta(mech, theta))
+    target = float(mech.squeeze_theta(theta))
     path = np.linspace(theta, target, PATH_SAMPLES)
     d = np.asarray(mech.jaw_distance(path), dtype=float)
     d = np.minimum.accumulate(d)  # monotone along the path (equal up to round-off)

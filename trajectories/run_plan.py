@@ -29,7 +29,7 @@ def choose_starts(plan, mech, starts="all", *, seed=START_SEED):
     """Start orientations (rad) to simulate.  ``starts``: ``all`` (start ``edges``: every edge
     orientation; start ``any``: as many seeded random orientations) or a positive count
     (``edges``: that many of the edge orientations, spread over them; ``any``: random)."""
-    edges = mech.theta_E
+    edges = mech.edge_theta
     if starts == "all":
         n = len(edges)
     else:
@@ -53,7 +53,7 @@ def gang_starts(plan, mech, n, *, seed=START_SEED):
         raise SqueezeRollError(f"--gang must be a positive integer; given {n!r}.")
     rng = np.random.default_rng(seed)
     if plan.start == "edges":
-        return mech.theta_E[rng.integers(0, len(mech.theta_E), n)]
+        return mech.edge_theta[rng.integers(0, len(mech.edge_theta), n)]
     return rng.uniform(0.0, 2.0 * math.pi, n)
 
 

@@ -253,7 +253,7 @@ def judge(traj, config, theta0, log, diverged, sim_time, wall, predicted_state):
                or bool(grip_lost))
     final = float(log.theta[-1]) if len(log.theta) else float(theta0)
     final_state = int(mech.squeeze(final))
-    target = float(mech.theta_S[predicted_state])
+    target = float(mech.state_theta[predicted_state])
     err = math.degrees(float(wrap_angle(final - target)))
     in_state = final_state == predicted_state and abs(err) <= config.angle_tolerance_deg and diverged is None
     return StartResult(theta0=float(theta0), predicted_state=int(predicted_state), predicted_theta=target,

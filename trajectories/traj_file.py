@@ -116,7 +116,7 @@ def trajectory_to_dict(traj, *, rate_hz, theta0, plan_path=None):
     u = traj.part.units
     mech = traj.mech
     per_start = []
-    for th in mech.theta_E:  # every edge orientation (all the starts of ``edges``; samples of ``any``)
+    for th in mech.edge_theta:  # every edge orientation (all the starts of ``edges``; samples of ``any``)
         p = predict(traj, th)
         per_start.append({"theta0": float(th), "phase_end_theta": p.theta_end.tolist(),
                           "final_state": p.final_state,
@@ -132,7 +132,7 @@ def trajectory_to_dict(traj, *, rate_hz, theta0, plan_path=None):
         "frames": ("jaw frame: x right, y up; the upper jaw's face is at y = 0 and it moves along x; the lower "
                    "jaw moves along y and lower_y is the height of its face; x > 0 rolls move the upper jaw left"),
         "start": traj.start, "operations": [op.to_dict() for op in traj.operations], "final_states": traj.final_states,
-        "states_theta": mech.theta_S.tolist(),
+        "states_theta": mech.state_theta.tolist(),
         "config": traj.config.to_dict(),
         "resolved": {"vmax": r.vmax, "amax": r.amax, "jmax": r.jmax, "profile": r.profile,
                      "preload_N": r.preload_N, "clearance": r.clearance, "approach_margin": r.approach_margin,

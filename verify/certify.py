@@ -103,9 +103,9 @@ def _orients(mech, plan, rep, g, resolution):
             reasons.append(f"operation {i} rolls by x = {op.x:.9g} {plan.part.units}, {margin:.3g} from a threshold: "
                            f"within the resolution {resolution:.3g}, its outcome is not decided")
     final = rep.final_states or []
-    if not is_one_class(final, mech.m, g):
+    if not is_one_class(final, mech.num_states, g):
         reasons.append(f"the plan ends in states {list(final)}, not in one class of the part's {g}-fold "
-                       f"mechanical symmetry ({mech.m // g} classes of {g} states, e.g. {class_states(mech.m, g, 0)}); "
+                       f"mechanical symmetry ({mech.num_states // g} classes of {g} states, e.g. {class_states(mech.num_states, g, 0)}); "
                        f"it does not orient the part")
     return Verdict.of(reasons)
 
@@ -123,7 +123,7 @@ def _records(mech, plan, rep, g, resolution, expected_part):
     if sorted(plan.final_states) != final:
         reasons.append(f"the plan claims the final states {sorted(plan.final_states)}; the replay ends in {final}")
     reasons += _recorded_figures(plan)
-    truly = is_one_class(final, mech.m, g)
+    truly = is_one_class(final, mech.num_states, g)
     if plan.reaches_one_class != truly:
         reasons.append(f"the plan claims reaches_one_class = {plan.reaches_one_class}; the replay "
                        f"{'does' if truly else 'does not'} end in one class")
@@ -249,7 +249,7 @@ def certify(plan, mech, config=CertifyConfig(), *, plan_path=None, scene=None, e
 
     wells = _wells(mech, plan, rep)
     final = tuple(int(s) for s in (rep.final_states or []))
-    goal = tuple(class_states(mech.m, g, final[0])) if final else ()
+    goal = tuple(class_states(mech.num_states, g, final[0])) if final else ()
     return Certificate(
         plan_path=str(plan_path) if plan_path else None, plan_sha256=sha256_file(plan_path) if plan_path else None,
         paper_notation=plan.paper_notation(), start=plan.start, length=plan.length,
@@ -320,7 +320,7 @@ def _wells(mech, plan, rep):
     planned as unreliable (models/wells.py)."""
     depth = well_depths(mech)
     s, _ = shallowest_well(mech, rep.sets, plan.min_well_depth)
-    diameter = float(mech.jaw_distance(mech.theta_M).max())
+    diameter = float(mech.jaw_distance(mech.max_theta).max())
     return {"shallowest_depth": float(depth[s]), "state": int(s), "label": list(mech.state_label[s]),
             "relative_to_diameter": float(depth[s]) / diameter, "min_well_depth": plan.min_well_depth,
             "depths": [float(d) for d in depth]}

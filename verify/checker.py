@@ -192,7 +192,7 @@ class Checker:
                 any(v not in part["vertices"] for v in part["hull"]):
             raise Refuted("the hull is not made of the part's vertices, or the part's sha256 is not theirs")
         h = self.h = Hull(part["hull"])
-        self.m = len(h.states)
+        self.num_states = len(h.states)
         if self.ev["states"] != [h.label[k] for k in h.states]:
             raise Refuted(f"the evidence's states {self.ev['states']} are not the hull's "
                           f"{[h.label[k] for k in h.states]}")
@@ -209,7 +209,7 @@ class Checker:
             if not _lt(h.F[k], hi, "a state against a maximum of d"):
                 raise Refuted(f"state {i} has no maximum of d above it in its basin")
             self.basins.append((j, lo, hi))
-        if sorted(b[0] for b in self.basins) != list(range(self.m)):
+        if sorted(b[0] for b in self.basins) != list(range(self.num_states)):
             raise Refuted("each basin of d must hold exactly one state")
 
     def basin_of(self, Y):
@@ -227,8 +227,8 @@ class Checker:
         h, cert, ev = self.h, self.cert, self.ev
         if ev.get("min_well_depth", 0):
             raise Undecided("the plan treats shallow wells as unreliable; this checker replays reliable squeezes only")
-        if len(ev["basins"]) != self.m:
-            raise Refuted(f"the evidence has {len(ev['basins'])} basins for {self.m} states")
+        if len(ev["basins"]) != self.num_states:
+            raise Refuted(f"the evidence has {len(ev['basins'])} basins for {self.num_states} states")
         for i, ((lo, hi), (_, blo, bhi)) in enumerate(zip(ev["basins"], self.basins)):
             _agree(lo, blo - h.F[h.states[i]], h.X_rev.mid(), f"the basin of state {i} (below)")
             _agree(hi, bhi - h.F[h.states[i]], h.X_rev.mid(), f"the basin of state {i} (above)")
@@ -245,7 +245,7 @@ class Checker:
             if eop.get("op") != op["op"]:
                 raise Refuted(f"operation {i}: the evidence is for a {eop.get('op')}, the plan has a {op['op']}")
             if op["op"] == "squeeze":  # a set of states stays; an edge orientation goes to its basin's state
-                after = set(range(self.m)) if current is None else \
+                after = set(range(self.num_states)) if current is None else \
                     {k if kind == "state" else self._squeeze(k) for kind, k in current}
             else:
                 if eop.get("x") != op["x"] or len(eop["from"]) != len(current):

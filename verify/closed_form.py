@@ -1,8 +1,8 @@
 """Closed-form friction of rolls, vectorised (CONVENTIONS.md, "Friction").
 
-With only the two contact forces acting, a roll from position X0 (F units) by x needs
+With only the two contact forces acting, a roll from position F_start (F units) by x needs
 ``max |cot(beta)|`` over the motion, and |cot(beta)| is largest at phase ends.  So the need
-is the largest of: the start (contacts valid just past X0 in the roll direction), the end,
+is the largest of: the start (contacts valid just past F_start in the roll direction), the end,
 and both sides of every edge orientation strictly inside the motion.  The last term is a
 range maximum, answered in O(1) per roll by a sparse table over the lifted edge
 orientations.  The Drake contact-wrench program (contact_wrench.py) is the reference; this
@@ -25,7 +25,7 @@ class FrictionTable:
 
     def __init__(self, mech):
         self.mech = mech
-        K = len(mech.theta_E)
+        K = len(mech.edge_theta)
         self.K = K
         end_beta = mech.beta_start + mech.dtheta
         # Both sides of edge orientation k: the end of phase k-1 and the start of phase k.
@@ -59,25 +59,25 @@ class FrictionTable:
                 out[idx] = out_part
         return out
 
-    def need(self, X0, x):
-        """Friction coefficient each roll needs: X0 (P,) start positions (F units), x (C,)
+    def need(self, F_start, x):
+        """Friction coefficient each roll needs: F_start (P,) start positions (F units), x (C,)
         translations (part units).  Returns (C, P); a zero translation needs 0."""
         mech = self.mech
-        X0 = np.asarray(X0, dtype=float)[None, :]
+        F_start = np.asarray(F_start, dtype=float)[None, :]
         x = np.asarray(x, dtype=float)[:, None]
-        X1 = X0 + x
-        theta0 = mech.F_inverse(np.broadcast_to(X0, X1.shape))
+        X1 = F_start + x
+        theta0 = mech.F_inverse(np.broadcast_to(F_start, X1.shape))
         theta1 = mech.F_inverse(X1)
         fwd = x > 0
         # Edge orientations strictly inside the motion (by more than the round-off of a
         # position recomputed from its angle), as a range of lifted indices.
         tol = TOUCH_REL * mech.X_rev
-        a, b = np.minimum(X0, X1) + tol, np.maximum(X0, X1) - tol
+        a, b = np.minimum(F_start, X1) + tol, np.maximum(F_start, X1) - tol
         lo = _lifted_index(mech, a, "right")
         hi = _lifted_index(mech, b, "left") - 1
         inner = self._range_max(lo.ravel(), hi.ravel()).reshape(X1.shape)
         step = np.where(fwd, tol, -tol)  # into the motion from each end
-        start = self._beta_in_phase_of(X0 + step, theta0)
+        start = self._beta_in_phase_of(F_start + step, theta0)
         end = self._beta_in_phase_of(X1 - step, theta1)
         out = np.maximum(np.maximum(_abs_cot(start), _abs_cot(end)), inner)
         return np.where(x == 0, 0.0, out)
@@ -86,16 +86,16 @@ class FrictionTable:
         """beta (rad) at orientation theta, in the contact phase that holds position X (F
         units) -- the side of an edge orientation is decided in F, free of angle round-off."""
         mech = self.mech
-        q = np.floor((X - mech.F_E[0]) / mech.X_rev)
-        k = np.clip(np.searchsorted(mech.F_E, X - q * mech.X_rev, side="right") - 1, 0, self.K - 1)
-        offset = wrap_angle(theta - mech.theta_E[k])
+        q = np.floor((X - mech.edge_F[0]) / mech.X_rev)
+        k = np.clip(np.searchsorted(mech.edge_F, X - q * mech.X_rev, side="right") - 1, 0, self.K - 1)
+        offset = wrap_angle(theta - mech.edge_theta[k])
         return mech.beta_start[k] + offset
 
 
 def _lifted_index(mech, X, side):
     """Number of lifted edge orientations (index j at F_E[j mod K] + (j div K) X_rev, counted
     from the origin's period) below X (side='left') or at or below X (side='right')."""
-    K = len(mech.F_E)
-    q = np.floor((X - mech.F_E[0]) / mech.X_rev)
+    K = len(mech.edge_F)
+    q = np.floor((X - mech.edge_F[0]) / mech.X_rev)
     r = X - q * mech.X_rev
-    return (q * K).astype(np.int64) + np.searchsorted(mech.F_E, r, side=side)
+    return (q * K).astype(np.int64) + np.searchsorted(mech.edge_F, r, side=side)

@@ -218,7 +218,7 @@ class FrictionProgram:
         pc = scene.plant_context(context)
         world = plant.world_frame()
         m = len(contacts.jaw)
-        self.m = m
+        self.num_contacts = m
         S = slice(scene.part_joint.velocity_start(), scene.part_joint.velocity_start() + 3)
 
         def jacobian(body, p_W):
@@ -291,7 +291,7 @@ class FrictionProgram:
         z = z + dz
         if np.linalg.norm(A @ z - self.b) > CHECK_TOL * (1.0 + np.linalg.norm(self.b)):
             return None
-        Z = z.reshape(self.m, 3)
+        Z = z.reshape(self.num_contacts, 3)
         if (np.linalg.norm(Z[:, 1:], axis=1) - Z[:, 0] > CHECK_TOL * (1.0 + np.abs(Z[:, 0]))).any():
             return None
         return z
@@ -327,7 +327,7 @@ class FrictionProgram:
         z = self._last_z if ok else None
         if z is None:
             return None
-        Z = z.reshape(self.m, 3) * self.force_scale
+        Z = z.reshape(self.num_contacts, 3) * self.force_scale
         c = self.contacts
         return ((Z[:, 0] - self.adhesion_per_point)[:, None] * c.n_W + mu * (Z[:, 1:2] * c.t1_W + Z[:, 2:3] * c.t2_W))
 
@@ -374,10 +374,10 @@ class _DrakeOracle:
         from pydrake.solvers import ClarabelSolver, MathematicalProgram
         self.p = problem
         prog = MathematicalProgram()
-        z = prog.NewContinuousVariables(3 * problem.m, "z")
+        z = prog.NewContinuousVariables(3 * problem.num_contacts, "z")
         s = prog.NewContinuousVariables(1, "s")
         A = np.array([[1.0, 0.0, 0.0, -1.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]])
-        for i in range(problem.m):
+        for i in range(problem.num_contacts):
             prog.AddLorentzConeConstraint(A, np.zeros(3), np.concatenate([z[3 * i:3 * i + 3], s]))
         self.eq = prog.AddLinearEqualityConstraint(problem.A(1.0), problem.b, z)
         prog.AddLinearCost(np.array([-1.0]), 0.0, s)
@@ -403,10 +403,10 @@ class _CvxpyOracle:
         import cvxpy as cp
         self.cp = cp
         self.p = problem
-        self.z = cp.Variable(3 * problem.m)
+        self.z = cp.Variable(3 * problem.num_contacts)
         self.s = cp.Variable()
         self.mu = cp.Parameter(nonneg=True)
-        cons = [cp.SOC(self.z[3 * i] - self.s, self.z[3 * i + 1:3 * i + 3]) for i in range(problem.m)]
+        cons = [cp.SOC(self.z[3 * i] - self.s, self.z[3 * i + 1:3 * i + 3]) for i in range(problem.num_contacts)]
         cons += [problem.A_u @ self.z + self.mu * (problem.A_g @ self.z) == problem.b, self.s <= 1.0]
         self.prob = cp.Problem(cp.Maximize(self.s), cons)
 

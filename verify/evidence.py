@@ -26,16 +26,16 @@ def orientations_before(mech, plan, rep, i):
     if i == 0:
         if plan.start != "edges":
             return None
-        return [list(lab) for lab in mech.edge_orientation_label], mech.F_E, mech.theta_E
+        return [list(lab) for lab in mech.edge_orientation_label], mech.edge_F, mech.edge_theta
     states = rep.sets[i - 1]
-    return [int(s) for s in states], mech.F_S[states], mech.theta_S[states]
+    return [int(s) for s in states], mech.state_F[states], mech.state_theta[states]
 
 SCHEMA_ID = "squeezeroll.evidence/1"
 
 
 def plan_evidence(mech, plan, rep, goal_states):
     """The evidence dict of ``plan`` (planner.plan.Plan) replayed as ``rep`` (planner.replay.Replay)."""
-    below, above = gaps_to_maxima(mech, mech.F_S)  # from each state to the maxima around it
+    below, above = gaps_to_maxima(mech, mech.state_F)  # from each state to the maxima around it
     ops = []
     for i, op in enumerate(plan.operations):
         if op.kind == "squeeze":
@@ -47,7 +47,7 @@ def plan_evidence(mech, plan, rep, goal_states):
             lo, hi = threshold_gaps(mech, [position], [op.x])
             pieces = roll_pieces(mech, float(theta), op.x)
             entry["from"].append({
-                "from": label, "phases": [[int(mech.L[p.k]), int(mech.U[p.k])] for p in pieces],
+                "from": label, "phases": [[int(mech.lower_vertex[p.k]), int(mech.upper_vertex[p.k])] for p in pieces],
                 "cell": [op.x - float(lo[0]), op.x + float(hi[0])],
                 "end_state": int(mech.roll_state(float(theta), op.x))})
         ops.append(entry)

@@ -14,9 +14,9 @@ def friction_table(problem):
     return problem.caches["friction_table"]
 
 
-def set_need(problem, positions, x):
-    """(C,) friction each roll by x (part units) needs from the set at ``positions`` (F units)."""
-    return friction_table(problem).need(positions, x).max(axis=1)
+def set_need(problem, F_values, x):
+    """(C,) friction each roll by x (part units) needs from the set at ``F_values`` (F units)."""
+    return friction_table(problem).need(F_values, x).max(axis=1)
 
 
 def step_friction(steps):
@@ -25,7 +25,7 @@ def step_friction(steps):
     rolls = steps.is_roll
     for src in np.unique(steps.src[rolls]):
         sel = rolls & (steps.src == src)
-        out[sel] = set_need(steps.problem, steps.positions(int(src)), steps.x[sel])
+        out[sel] = set_need(steps.problem, steps.F_values(int(src)), steps.x[sel])
     return out
 
 

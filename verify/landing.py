@@ -82,7 +82,7 @@ def landings(mech, theta0, x):
     for p, nxt in zip(pieces, pieces[1:]):
         theta = p.theta_b if forward else p.theta_a
         k0, k1 = p.k, nxt.k
-        L0, U0, L1, U1 = (int(mech.L[k0]), int(mech.U[k0]), int(mech.L[k1]), int(mech.U[k1]))
+        L0, U0, L1, U1 = (int(mech.lower_vertex[k0]), int(mech.upper_vertex[k0]), int(mech.lower_vertex[k1]), int(mech.upper_vertex[k1]))
         travel = float(mech.translation(theta0, theta))
         if U0 != U1:
             out.append((theta, travel, 1, (L0, U0, U1)))

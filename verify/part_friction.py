@@ -86,7 +86,7 @@ def shortest_need(problem, length, units="part units", below=None):
 
 
 def _need(problem):
-    return lambda positions, x: set_need(problem, positions, x)
+    return lambda F_values, x: set_need(problem, F_values, x)
 
 
 def part_friction(part, mech, *, start="any", stroke=None, margin=None):

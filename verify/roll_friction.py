@@ -39,14 +39,14 @@ def roll_pieces(mech, theta0, x):
     if x == 0:
         return []
     theta1 = float(mech.roll_theta(theta0, x))
-    K = len(mech.theta_E)
+    K = len(mech.edge_theta)
     forward = x > 0
     q, _, k = mech._phase_of(theta0, side="right" if forward else "left")
     q, k = int(q), int(k)
     pieces = []
     a = float(theta0)
     for _ in range(4 * K * (2 + int(abs(x) / mech.X_rev))):
-        start = mech.theta_E[k] + q * TWO_PI
+        start = mech.edge_theta[k] + q * TWO_PI
         end = start + mech.dtheta[k]
         if forward:
             last = theta1 <= end + PHASE_END_TOL
@@ -70,7 +70,7 @@ def roll_pieces(mech, theta0, x):
 
 
 def _cot_beta(mech, piece, theta):
-    beta = mech.beta_start[piece.k] + (theta - mech.theta_E[piece.k] - piece.q * TWO_PI)
+    beta = mech.beta_start[piece.k] + (theta - mech.edge_theta[piece.k] - piece.q * TWO_PI)
     return abs(math.cos(beta) / math.sin(beta))
 
 

@@ -21,13 +21,13 @@ def state_identities(nominal, mech, tolerance):
     of the nominal Mechanics' state nearest to it in orientation when the two are as close as
     the vertex error can turn an edge (4 x tolerance / the shortest edge, rad) and closer than
     half the gap to that state's neighbours; else ("new", theta)."""
-    ref = nominal.theta_S
+    ref = nominal.state_theta
     gap = np.diff(np.concatenate([ref, ref[:1] + 2 * np.pi]))
     edges = np.roll(nominal.hull, -1, axis=0) - nominal.hull
     turn = 4.0 * tolerance / float(np.hypot(edges[:, 0], edges[:, 1]).min())
     reach = np.minimum(0.5 * np.minimum(gap, np.roll(gap, 1)), turn)
     out = []
-    for theta in mech.theta_S:
+    for theta in mech.state_theta:
         d = np.abs(wrap_angle(theta - ref))
         k = int(np.argmin(d))
         out.append(k if d[k] < reach[k] else ("new", round(float(theta), 9)))
@@ -132,7 +132,7 @@ def labelled_outcome(plan, hull, equivalent=(), prefer=()):
     prefer = set(prefer)
 
     def label(s):
-        k = m.state_E[s]
+        k = m.state_edge[s]
         both = [(int(m.lower_edge[k]), 0), (int(m.upper_edge[k]), 1)]
         lab = next((b for b in both if b[0] >= 0 and b in prefer), m.state_label[s])
         return same.get(lab, lab)

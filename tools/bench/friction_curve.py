@@ -41,7 +41,7 @@ def main():
         steps.append(len(curve.steps))
         evals.append(curve.evaluations)
         sloped += sum(not (s.flat and s.flat_shortest) for s in curve.steps)
-        print(f"  {args.n}-gon {i:2d}: {mech.m:2d} states, {len(curve.steps):2d} steps, {curve.evaluations:4d} exact "
+        print(f"  {args.n}-gon {i:2d}: {mech.num_states:2d} states, {len(curve.steps):2d} steps, {curve.evaluations:4d} exact "
               f"evaluations, curve {curve_t[-1]:.2f} s, friction at one margin {fric_t[-1]:.3f} s")
     print(f"friction --curve on a random {args.n}-gon: mean {np.mean(curve_t):.2f} s, median {np.median(curve_t):.2f} s, "
           f"max {np.max(curve_t):.2f} s; {np.mean(steps):.1f} steps on average ({sloped} of {sum(steps)} not flat); "

@@ -34,7 +34,7 @@ def near_circular(states, seed=0):
         t = 2 * np.pi * (np.arange(n) + rng.uniform(-0.02, 0.02, n)) / n
         r = 1 + rng.uniform(-1e-4, 1e-4, n)
         v = np.column_stack([r * np.cos(t), r * np.sin(t)])
-        if Mechanics(convex_hull(v).vertices).m == states:
+        if Mechanics(convex_hull(v).vertices).num_states == states:
             return v
     raise RuntimeError(f"no near-circular polygon with {states} states")
 
@@ -54,7 +54,7 @@ def bench_scaling(sizes, repeats=3):
     rows = []
     for target in sizes:
         v = near_circular(target)
-        m = Mechanics(convex_hull(v).vertices).m
+        m = Mechanics(convex_hull(v).vertices).num_states
         best = np.inf
         for _ in range(repeats if m <= 128 else 1):
             t0 = time.perf_counter()
@@ -75,7 +75,7 @@ def bench_linear(n_vertices):
     t0 = time.perf_counter()
     mech = Mechanics(convex_hull(v).vertices)
     x, margin, rolls = linear_roll(Problem(mech))
-    return time.perf_counter() - t0, len(mech.hull), mech.m, x, margin, rolls
+    return time.perf_counter() - t0, len(mech.hull), mech.num_states, x, margin, rolls
 
 
 def main():

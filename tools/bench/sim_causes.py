@@ -60,7 +60,7 @@ def main(argv=None):
     part = make_part(random_polygon(6, 2002, 5), units="um", name="6-gon #5")
     mech = Mechanics(part.hull)
     plan = make_plan(part, start="edges", mech=mech)
-    starts = mech.theta_E[[4, 5, 6, 7]]
+    starts = mech.edge_theta[[4, 5, 6, 7]]
     print(f"{part.name}: {plan.paper_notation()}, mu = {MU}, starts "
           + ", ".join(f"{math.degrees(t):.1f}" for t in starts) + " deg")
     print(f"{'change':34s} {'ok':>4s}  {'turn: sim - rigid [deg]':>28s}  {'wall s':>6s}  failure")

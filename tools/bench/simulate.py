@@ -48,7 +48,7 @@ def main(argv=None):
     t_total = time.perf_counter() - t0
     rep = sim.report
     per_start = [r.wall_time_s for r in rep.results]
-    print(f"part {part.name}: {part.n} vertices, {len(mech.theta_E)} edge orientations, {mech.m} states; "
+    print(f"part {part.name}: {part.n} vertices, {len(mech.edge_theta)} edge orientations, {mech.num_states} states; "
           f"plan {plan.paper_notation()} (length {plan.length})")
     print(f"trajectory {sim.trajectory.duration:.2f} s, dt {rep.setup.time_step * 1e3:g} ms "
           f"({sim.trajectory.duration / rep.setup.time_step:.0f} steps per start), mu {sim.mu:.3g}")

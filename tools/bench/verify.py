@@ -40,7 +40,7 @@ def main():
         t0 = time.perf_counter()
         pf = part_friction(part, mech)
         fric_t.append(time.perf_counter() - t0)
-        print(f"  12-gon {i}: {mech.m} states, plan {plan.paper_notation()}: certify {cert_t[-1]:.3f} s "
+        print(f"  12-gon {i}: {mech.num_states} states, plan {plan.paper_notation()}: certify {cert_t[-1]:.3f} s "
               f"({n_cfg} roll-state pairs, mu_required {cert['mu_required']:.4g}); friction {fric_t[-1]:.3f} s "
               f"(mu_min {pf.mu_min:.4g}, shortest {pf.mu_min_shortest:.4g}, plan length {pf.plan.length})")
         configs += n_cfg
