@@ -12,10 +12,9 @@
 
 # %%
 import os
-from importlib import resources
 from pathlib import Path
 
-from squeezeroll.models import Mechanics, load_part
+from squeezeroll.models import Mechanics, bundled_part
 from squeezeroll.planner import make_plan
 from squeezeroll.reports import report_figures as figures
 from squeezeroll.trajectories import TrajectoryConfig, build_trajectory, dynamic_need, simulate_plan
@@ -30,7 +29,7 @@ out.mkdir(parents=True, exist_ok=True)
 # each roll: `models/__init__.py` lists the paper's notation beside ours.
 
 # %%
-part = load_part(resources.files("squeezeroll.models") / "parts" / "pentagon_fig6.json")
+part = bundled_part("pentagon_fig6")   # models/parts/pentagon_fig6.json; load_part(path) reads yours
 mech = Mechanics(part.hull)
 print(f"{part.name}: {len(part.hull)} hull vertices, {mech.num_states} states, X_rev = {mech.X_rev:.4g} {part.units}")
 figures.plot_part(part, out / "part.png")

@@ -37,6 +37,7 @@ from squeezeroll.models.lazy import lazy_exports
 __all__ = lazy_exports(__name__, {
     "SqueezeRollError": "squeezeroll.models.errors", "Part": "squeezeroll.models.part",
     "load_part": "squeezeroll.models.part", "make_part": "squeezeroll.models.part",
+    "bundled_part": "squeezeroll.models.part",
     "Mechanics": "squeezeroll.models.mechanics", "wrap_angle": "squeezeroll.models.mechanics",
     "random_polygon": "squeezeroll.models.random_part",
 })

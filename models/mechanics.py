@@ -29,6 +29,13 @@ def wrap_angle(a):
     return np.mod(np.asarray(a, dtype=float) + math.pi, TWO_PI) - math.pi
 
 
+def rotation(theta):
+    """R(theta): the (2, 2) rotation by theta (rad); a vertex p_PV of a part turned by theta
+    is at R(theta) @ p_PV in the jaw frame (before its translation)."""
+    c, s = math.cos(theta), math.sin(theta)
+    return np.array([[c, -s], [s, c]])
+
+
 class Mechanics:
     """Exact squeeze/roll mechanics of one convex hull.
 

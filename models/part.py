@@ -190,6 +190,17 @@ def load_part(path, *, units=None, select=WHOLE_FILE):
     return _dispatch(path, lambda load, _, where: load(where, units, select))
 
 
+def bundled_part_path(name):
+    """Path of a part bundled in models/parts/ (e.g. ``"rectangle"``: rectangle.json)."""
+    from importlib import resources
+    return str(resources.files("squeezeroll.models").joinpath("parts", f"{name}.json"))
+
+
+def bundled_part(name):
+    """A part bundled in models/parts/ (e.g. ``"rectangle"``)."""
+    return load_part(bundled_part_path(name))
+
+
 def list_parts(path, *, units=None):
     """Every part a file holds, with the selector that names it (models.selection.PartEntry)."""
     return _dispatch(path, lambda _, lister, where: lister(where, units))

@@ -83,3 +83,36 @@ def replay(mech, operations, theta0, min_well_depth=0.0):
     off = np.abs(wrap_angle(mech.state_theta[s0] - theta0))
     initial = sorted(set(s0.tolist())) if len(theta0) and off.max() <= 1e-9 else None
     return Replay(start_theta=theta0, state_after=state_after, sets=sets, margins=margins, initial_states=initial)
+
+
+@dataclass
+class Column:
+    """One column of a plan drawing: orientations (rad), their labels and the state id each
+    squeeze would take them to (the colour of the arrows into them)."""
+    title: str
+    thetas: np.ndarray
+    labels: list
+    ids: list
+
+
+def plan_columns(mech, start_thetas, start_labels, operations, start_title):
+    """Columns of possible orientations before and after each operation, and the arrows.
+
+    Returns (columns, arrows) with arrows[k] a list of (i, j): item i of column k goes to
+    item j of column k + 1.  The transitions come from the mechanics (replay), not the plan.
+    """
+    labels = [f"[{e},{j}]" for e, j in mech.state_label]
+    theta = np.asarray(start_thetas, dtype=float)
+    cols = [Column(start_title, theta, list(start_labels), np.asarray(mech.squeeze(theta)).tolist())]
+    arrows = []
+    for k, op in enumerate(operations, start=1):
+        if op.kind == "squeeze":
+            s, title = mech.squeeze(theta), f"{k}: after\ns"
+        else:
+            s, title = mech.roll_state(theta, op.x), f"{k}: after\n" + rf"$r_{{{op.x:.2f}}}$"
+        ids = sorted(set(np.asarray(s).tolist()))
+        pos = {sid: k for k, sid in enumerate(ids)}
+        arrows.append([(i, pos[int(sid)]) for i, sid in enumerate(np.asarray(s))])
+        cols.append(Column(title, mech.state_theta[ids], [labels[k] for k in ids], ids))
+        theta = mech.state_theta[ids]
+    return cols, arrows

@@ -5,15 +5,16 @@ returns what it drew as a dict (for report.json).  Lengths are in the part's uni
 radians, friction coefficients dimensionless.
 
 The plan drawing (the paper's Fig. 1: the possible orientations before and after each
-operation, with the transitions as arrows) reuses ``reports.figures.plan_columns`` and
-``draw_plan_columns`` when that module has them, and a small local copy otherwise.
+operation, with the transitions as arrows) is ``planner.replay.plan_columns`` drawn by
+``reports.figures.draw_plan_columns``.
 """
 import math
 
 import numpy as np
 from matplotlib.patches import Polygon, Rectangle
 
-from squeezeroll.reports.figures import PAPER_RC, draw_plan_columns, new_figure, plan_columns, save_png
+from squeezeroll.planner.replay import plan_columns
+from squeezeroll.reports.figures import PAPER_RC, draw_plan_columns, new_figure, save_png
 
 PART_FACE, PART_EDGE, JAW_COLOR = "#c9d6e8", "#1f3b63", "#6b6b6b"
 

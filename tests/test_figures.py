@@ -1,15 +1,20 @@
-"""reports/figures.py: the recomputed figures, their facts and the README written from them."""
+"""The recomputed figures (reports/figures.py), the examples they show (planner/paper_examples.py), the
+roll pose they draw (models/roll_pose.py) and the README written from them (reports/figures_readme.py)."""
 import json
 import math
 
 import numpy as np
 import pytest
 
-from squeezeroll.models.mechanics import Mechanics
-from squeezeroll.models.part import make_part
+from squeezeroll.models.mechanics import Mechanics, rotation
+from squeezeroll.models.part import bundled_part, make_part
+from squeezeroll.models.roll_pose import roll_pose
 from squeezeroll.planner.operations import Roll
+from squeezeroll.planner.paper_examples import fig1_example, fig6_example, find_fig6_part
+from squeezeroll.planner.replay import plan_columns
+from squeezeroll.planner.sweep import SweepConfig, sweep
 from squeezeroll.reports import figures as fg
-from squeezeroll.reports.sweep import SweepConfig, sweep
+from squeezeroll.tools.cmd_figures import make_all
 from shapes import RECT
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
@@ -31,7 +36,7 @@ def _is_png(path):
 def small_all(tmp_path_factory):
     """make_all on a small sample: every figure, fig7.json and README.md."""
     out = tmp_path_factory.mktemp("figures")
-    written, facts = fg.make_all(out, samples=20, seed=2002, workers=1, progress=False)
+    written, facts = make_all(out, samples=20, seed=2002, workers=1, progress=False)
     return out, written, facts
 
 
@@ -84,9 +89,9 @@ def test_readme_tables_carry_the_sweeps_numbers(small_all):
 
 
 def test_fig6_search_finds_the_bundled_pentagon():
-    index, hull, searched = fg.find_fig6_part(2002)
+    index, hull, searched = find_fig6_part(2002)
     assert (index, searched) == (64, 65)
-    bundled = fg.bundled_part("pentagon_fig6")
+    bundled = bundled_part("pentagon_fig6")
     assert np.allclose(bundled.hull, hull, atol=1e-3)  # the file rounds to 3 decimals
 
 
@@ -107,8 +112,8 @@ def test_fig1_part_has_six_states_and_two_rolls(small_all):
 def test_each_figure_function_writes_a_png(tmp_path):
     assert fg.plot_fig2(tmp_path / "f2.png")["states"] == 4
     assert fg.plot_fig5(tmp_path / "f5.png")["to"] == [3, 1]  # the paper's example, on the trapezoid
-    fg.plot_fig1(tmp_path / "f1.png")
-    fg.plot_fig6(tmp_path / "f6.png")
+    fg.plot_fig1(tmp_path / "f1.png", fig1_example(2002))
+    fg.plot_fig6(tmp_path / "f6.png", fig6_example(2002))
     summary, _ = sweep(SweepConfig(samples=8, seed=1, sizes=(3, 4), starts=("edges",), roll_sets=("exact",)),
                        tmp_path, workers=1, progress=False)
     fg.plot_fig7(summary, tmp_path)
@@ -122,27 +127,27 @@ def test_roll_pose_of_the_rectangle_matches_the_closed_form():
     # goes to (3 cos a - sin a, 3 sin a + cos a) = (1, 3); the upper jaw, moved left by 2 from
     # x = 3, still touches it there (no slip), at height d = 3.
     mech = Mechanics(make_part(RECT, units="um").hull)
-    theta1, t, mark = fg.roll_pose(mech, 0.0, 2.0)
+    theta1, t, mark = roll_pose(mech, 0.0, 2.0)
     assert theta1 == pytest.approx(math.acos(0.6), abs=TOL)
-    P = (fg._rot(theta1) @ mech.hull.T).T + t
+    P = (rotation(theta1) @ mech.hull.T).T + t
     assert np.allclose(P[0], [0, 0], atol=TOL) and np.allclose(P[2], [1, 3], atol=TOL)
     assert np.allclose(mark, [1, 3], atol=TOL)
     assert P[:, 1].max() - P[:, 1].min() == pytest.approx(float(mech.jaw_distance(theta1)), abs=TOL)
 
 
 def test_roll_pose_keeps_the_part_on_the_lower_jaw():
-    mech = Mechanics(fg.bundled_part("trapezoid").hull)
+    mech = Mechanics(bundled_part("trapezoid").hull)
     for x in (-11.0, -5.77, -0.5, 0.7, 3.0, 9.0):
-        theta1, t, _ = fg.roll_pose(mech, mech.state_theta[0], x)
-        P = (fg._rot(theta1) @ mech.hull.T).T + t
+        theta1, t, _ = roll_pose(mech, mech.state_theta[0], x)
+        P = (rotation(theta1) @ mech.hull.T).T + t
         assert P[:, 1].min() == pytest.approx(0.0, abs=TOL)
 
 
 def test_plan_columns_follow_the_mechanics():
-    part = fg.bundled_part("pentagon_fig6")
+    part = bundled_part("pentagon_fig6")
     mech = Mechanics(part.hull)
     ops = [Roll(x=-3.24), Roll(x=7.70), Roll(x=-3.24), Roll(x=-2.06)]
-    cols, arrows = fg.plan_columns(mech, mech.edge_theta, ["?"] * len(mech.edge_theta), ops, "start")
+    cols, arrows = plan_columns(mech, mech.edge_theta, ["?"] * len(mech.edge_theta), ops, "start")
     assert [len(c.thetas) for c in cols] == [10, 6, 4, 4, 2]
     for k, pairs in enumerate(arrows):
         assert sorted({j for _, j in pairs}) == list(range(len(cols[k + 1].thetas)))  # every state is hit

@@ -1,4 +1,4 @@
-"""reports/sweep.py: the Fig. 7 sweep, its parallel, resumable and distributed execution, and the CLI."""
+"""planner/sweep.py: the Fig. 7 sweep, its parallel, resumable and distributed execution, and the CLI."""
 import json
 import os
 import signal
@@ -16,7 +16,7 @@ from squeezeroll.models.random_part import random_polygon
 from squeezeroll.planner.linear import linear_roll
 from squeezeroll.planner.problem import Problem
 from squeezeroll.planner.search import shortest_length
-from squeezeroll.reports import sweep as sw
+from squeezeroll.planner import sweep as sw
 from squeezeroll.tools.cli import main as cli_main
 
 #: A small sweep: every convention, three sizes, several chunks per size.

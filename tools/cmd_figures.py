@@ -1,4 +1,4 @@
-"""Commands of the reports stage: ``random-part``, ``figure7``, ``figures``."""
+"""Commands of the paper's figures: ``random-part``, ``figure7`` (the sweep) and ``figures`` (every figure and its README)."""
 import argparse
 import json
 import re
@@ -53,7 +53,7 @@ def cmd_random_part(args):
     from squeezeroll.models.files import write_atomic
     from squeezeroll.models.part import make_part
     from squeezeroll.models.random_part import random_polygon
-    from squeezeroll.reports.sweep import ensure_output_dir
+    from squeezeroll.planner.sweep import ensure_output_dir
 
     v = random_polygon(args.n, seed=args.seed, index=args.index) * args.scale
     if args.digits is not None:
@@ -91,6 +91,8 @@ def part_json_text(data):
 
 
 def _sweep_summary_lines(summary, run, out_dir):
+    from squeezeroll.planner.sweep import summary_curves
+
     lines = [f"Fig. 7 sweep: {summary['samples']} parts x n = {summary['sizes'][0]}..{summary['sizes'][-1]}, seed "
              f"{summary['seed']}: computed {run.computed_parts} parts ({run.computed_chunks} chunks) in "
              f"{run.wall_s:.1f} s"
@@ -99,7 +101,7 @@ def _sweep_summary_lines(summary, run, out_dir):
     lines += [f"  note: {note}" for note in run.notes]
     for start in summary["starts"]:
         for roll_set in summary["roll_sets"]:
-            cs = [c for c in summary["curves"] if c["start"] == start and c["roll_set"] == roll_set]
+            cs = summary_curves(summary, start, roll_set)
             means = " ".join(f"{c['mean']:.2f}" for c in cs)
             low = min(c["fraction_below_4"] for c in cs)
             lines.append(f"  start {start:5s} {roll_set:5s}: mean length per n {means}; < 4 operations: "
@@ -112,7 +114,7 @@ def _sweep_summary_lines(summary, run, out_dir):
 
 def cmd_figure7(args):
     from squeezeroll.reports.figures import plot_fig7
-    from squeezeroll.reports.sweep import SweepConfig, ensure_output_dir, sweep
+    from squeezeroll.planner.sweep import SweepConfig, ensure_output_dir, sweep
 
     config = SweepConfig(samples=args.samples, seed=args.seed, sizes=args.sizes, starts=args.starts,
                          roll_sets=args.rolls)
@@ -127,9 +129,30 @@ def cmd_figure7(args):
     return EXIT_OK
 
 
-def cmd_figures(args):
-    from squeezeroll.reports.figures import make_all
+def make_all(out_dir, *, samples, seed, workers=None, scheduler=None, progress=True):
+    """Regenerate every figure and README.md in ``out_dir``: the sweep and the paper's examples
+    (planner), drawn (reports/figures.py) and described (reports/figures_readme.py).  Returns
+    (written paths, facts)."""
+    from squeezeroll.models.files import write_atomic
+    from squeezeroll.planner.paper_examples import fig1_example, fig6_example
+    from squeezeroll.planner.sweep import SweepConfig, ensure_output_dir, sweep
+    from squeezeroll.reports import figures
+    from squeezeroll.reports.figures_readme import readme_text
 
+    out = ensure_output_dir(out_dir)
+    summary, run = sweep(SweepConfig(samples=samples, seed=seed), out, workers=workers, scheduler=scheduler,
+                         progress=progress)
+    written = [out / "fig7.json", out / "fig7.csv", *figures.plot_fig7(summary, out)]
+    facts = {"summary": summary, "sweep": run, "fig1": figures.plot_fig1(out / "fig1.png", fig1_example(seed)),
+             "fig2": figures.plot_fig2(out / "fig2.png"), "fig5": figures.plot_fig5(out / "fig5.png"),
+             "fig6": figures.plot_fig6(out / "fig6.png", fig6_example(seed))}
+    written += [out / f"fig{k}.png" for k in (1, 2, 5, 6)]
+    write_atomic(out / "README.md", readme_text(summary, facts))
+    written.append(out / "README.md")
+    return written, facts
+
+
+def cmd_figures(args):
     t0 = time.perf_counter()
     written, facts = make_all(args.output, samples=args.samples, seed=args.seed, workers=args.workers,
                               scheduler=args.scheduler, progress=not args.quiet)
@@ -148,7 +171,7 @@ def cmd_figures(args):
 
 
 def _sweep_arguments(q, samples_default, output_default):
-    from squeezeroll.reports.sweep import DEFAULT_SEED
+    from squeezeroll.planner.sweep import DEFAULT_SEED
     q.add_argument("--samples", type=int_at_least("--samples", 1), default=samples_default,
                    help=f"random parts per n (default {samples_default}; the paper used 5000)")
     q.add_argument("--seed", type=int_at_least("--seed", 0), default=DEFAULT_SEED,
@@ -176,7 +199,7 @@ def register(sub):
     q.set_defaults(func=cmd_random_part)
 
     from squeezeroll.planner.problem import ROLL_SETS, STARTS
-    from squeezeroll.reports.sweep import DEFAULT_SIZES
+    from squeezeroll.planner.sweep import DEFAULT_SIZES
 
     q = sub.add_parser("figure7", help="the Fig. 7 sweep: shortest plan lengths of random n-gons",
                        epilog="Example: squeezeroll figure7 --samples 500 --sizes 3-8 --starts edges -o fig7")

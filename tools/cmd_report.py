@@ -7,7 +7,6 @@ batch: some part file could not be reported; its row says why, the others are re
 import argparse
 import json
 import time
-from importlib import resources
 from pathlib import Path
 
 from squeezeroll.models.errors import SqueezeRollError
@@ -86,7 +85,8 @@ def cmd_report(args):
 
 def demo_part_path():
     """Path of the bundled demo part (models/parts/pentagon_fig6.json)."""
-    return str(resources.files("squeezeroll.models").joinpath("parts", f"{DEMO_PART}.json"))
+    from squeezeroll.models.part import bundled_part_path
+    return bundled_part_path(DEMO_PART)
 
 
 def cmd_demo(args):

@@ -28,6 +28,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from squeezeroll.models.errors import SqueezeRollError
+from squeezeroll.models.mechanics import rotation
 from squeezeroll.verify.roll_friction import roll_friction_closed_form, roll_pieces
 
 
@@ -95,8 +96,7 @@ def landing_need(mech, theta, vertices, speed, inertia):
     """Friction an upper-jaw landing at orientation ``theta`` (rad) needs at jaw speed ``speed``
     (part units / s, >= 0): ``vertices`` = (a, b, c) as in ``landings``."""
     a_i, b_i, c_i = vertices
-    c, s = math.cos(theta), math.sin(theta)
-    R = np.array([[c, -s], [s, c]])
+    R = rotation(theta)
     a, b, cc = (R @ mech.hull[i] for i in (a_i, b_i, c_i))
     com = R @ np.asarray(inertia.com_P, dtype=float)
     d = float(cc[1] - a[1])

@@ -15,7 +15,7 @@ import tempfile
 import time
 
 from squeezeroll.models.workers import default_workers
-from squeezeroll.reports.sweep import DEFAULT_SEED, SweepConfig, run_chunk, run_sweep, summarize
+from squeezeroll.planner.sweep import DEFAULT_SEED, SweepConfig, run_chunk, run_sweep, summarize
 
 TARGET_S = 60.0
 

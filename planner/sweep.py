@@ -402,7 +402,7 @@ def _execute(tasks, workers, scheduler):
     # forkserver: workers fork from a clean preloaded server, never from this (maybe threaded)
     # process; each imports squeezeroll once.
     ctx = multiprocessing.get_context("forkserver")
-    ctx.set_forkserver_preload(["squeezeroll.reports.sweep"])
+    ctx.set_forkserver_preload(["squeezeroll.planner.sweep"])
     pool = ProcessPoolExecutor(max_workers=min(workers, len(tasks)), mp_context=ctx)
     try:
         pending = {pool.submit(run_chunk, t) for t in tasks}
@@ -582,6 +582,11 @@ def sweep(config, out_dir, *, workers=None, scheduler=None, progress=True):
     summary = summarize(config, run)
     write_outputs(summary, out_dir)
     return summary, run
+
+
+def summary_curves(summary, start, roll_set):
+    """The curves (one per n) of the summary ``summary`` (fig7.json) for one convention."""
+    return [c for c in summary["curves"] if c["start"] == start and c["roll_set"] == roll_set]
 
 
 def load_summary(path):
