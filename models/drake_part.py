@@ -197,7 +197,7 @@ def write_part_model(part, out_dir, *, length_unit="m"):
     reader expects).  Both files land together or not at all (models/files.write_all_atomic).
     Returns PartModelPaths.  Raises SqueezeRollError when ``out_dir`` cannot be used.
     """
-    unit = canonical_unit(length_unit, where="--length-unit")
+    unit = canonical_unit(length_unit, where="write_part_model length_unit")
     out = Path(out_dir)
     if out.exists() and not out.is_dir():
         raise SqueezeRollError(f"{out}: the output must be a directory; a file is there.")

@@ -1,4 +1,4 @@
-"""The project's one error type, for every bad input a user can give."""
+"""The project's error type, for every bad input a user can give (and its one refinement)."""
 
 
 class SqueezeRollError(ValueError):
@@ -6,3 +6,8 @@ class SqueezeRollError(ValueError):
 
     The command line prints ``str(error)`` and exits with status 2; no traceback.
     """
+
+
+class DegenerateMechanics(SqueezeRollError):
+    """A hull too close to degenerate for exact mechanics: its states and the maxima of its jaw
+    distance do not alternate (a vertical contact line within the tolerances of models/mechanics.py)."""

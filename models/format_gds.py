@@ -184,9 +184,9 @@ def _read_layout(path, units):
         part_units = resolve_units(where, named, units, what)
     else:
         if units is not None:
-            given = canonical_unit(units, where="--units")
-            raise SqueezeRollError(f"{where}: the file says its user unit is {unit_m:g} m ({what}) but --units says "
-                                   f"{units!r} ({metres_per(given):g} m); leave out --units: the coordinates are "
+            given = canonical_unit(units, where=f"{where}: the units given")
+            raise SqueezeRollError(f"{where}: the file says its user unit is {unit_m:g} m ({what}) but the units "
+                                   f"given are {units!r} ({metres_per(given):g} m); give none: the coordinates are "
                                    f"converted exactly to um.")
         part_units = "um"
         notes.append(f"{kind}: the user unit {unit_m:g} m is none of "

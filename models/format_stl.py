@@ -12,6 +12,7 @@ import numpy as np
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.formats import make_outline_part, resolve_units
 from squeezeroll.models.selection import WHOLE_FILE, refuse_selector
+from squeezeroll.models.units import GIVE_UNITS
 
 #: Facet normals within this angle (rad) of parallel / perpendicular to the axis count as such
 #: (more for facets whose rounded coordinates make their normal uncertain, up to MAX_NORMAL_TOL_RAD;
@@ -48,12 +49,12 @@ def _read_stl_triangles(where, data):
         words = line.split()
         if words and words[0].lower() == "vertex":
             try:
-                if len(words) != 4:
-                    raise ValueError
-                verts.append([float(w) for w in words[1:]])
+                xyz = [float(w) for w in words[1:]]
             except ValueError:
-                raise SqueezeRollError(f"{where}: line {lineno} must be 'vertex x y z'; given {line.strip()!r}.") \
-                    from None
+                xyz = []
+            if len(xyz) != 3:
+                raise SqueezeRollError(f"{where}: line {lineno} must be 'vertex x y z'; given {line.strip()!r}.")
+            verts.append(xyz)
     if not verts:
         raise SqueezeRollError(f"{where}: the ASCII STL has no facets.")
     if len(verts) % 3:
@@ -110,7 +111,7 @@ def load_stl(path, units, select=WHOLE_FILE):
     if not np.isfinite(tri).all():
         raise SqueezeRollError(f"{where}: the STL has non-finite vertex coordinates.")
     if units is None:
-        raise SqueezeRollError(f"{where}: STL files carry no units; give --units (nm, um, mm, cm, m, mil, in).")
+        raise SqueezeRollError(f"{where}: STL files carry no units; {GIVE_UNITS}.")
     part_units = resolve_units(where, None, units, "STL carries none")
     axis = extrusion_axis(where, tri)
     e = np.eye(3)[int(np.argmin(np.abs(axis)))]

@@ -18,6 +18,7 @@ from squeezeroll.models.curves import CHORD_ERROR_REL, drawing_size, flatten
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.formats import drawing_entries, drawing_part, resolve_units
 from squeezeroll.models.selection import WHOLE_FILE
+from squeezeroll.models.units import GIVE_UNITS
 
 SVG_UNITS = {"mm": ("mm", 1.0), "cm": ("cm", 1.0), "in": ("in", 1.0), "pt": ("in", 1.0 / 72.0),
              "pc": ("in", 1.0 / 6.0), "q": ("mm", 0.25)}
@@ -50,7 +51,7 @@ def _svg_units(where, root, units):
         if wu in SVG_UNITS:
             if vb is None:
                 raise SqueezeRollError(f"{where}: the <svg> has width {w!r} but no viewBox, so its user units are "
-                                       "CSS px, whose size programs disagree on; add a viewBox or give --units.")
+                                       f"CSS px, whose size programs disagree on; add a viewBox or {GIVE_UNITS}.")
             try:
                 vx, vy, vw, vh = (float(t) for t in re.split(r"[\s,]+", vb.strip()))
             except ValueError:
@@ -67,7 +68,7 @@ def _svg_units(where, root, units):
             note = f"SVG: {scale:g} {file_units} per user unit (width {w}, viewBox {vb})"
     part_units = resolve_units(where, file_units, units, "width and height in mm, cm, in, pt or pc with a viewBox")
     if file_units is None:
-        note = f"SVG: user units taken as {part_units} (--units)"
+        note = f"SVG: user units taken as {part_units} (the units given)"
     return part_units, np.diag([scale, -scale, 1.0]), note
 
 

@@ -6,7 +6,7 @@ come from the file where it carries them, or from ``--units``; never a guess.  E
 SqueezeRollError with one line that names the file.
 """
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.models.units import canonical_unit
+from squeezeroll.models.units import GIVE_UNITS, canonical_unit
 
 
 def make_outline_part(where, points, units, **kw):
@@ -18,16 +18,16 @@ def make_outline_part(where, points, units, **kw):
 
 def resolve_units(where, file_units, given, what):
     """The part's units from the file (``file_units``, canonical or None; ``what`` says where in
-    the file they come from) and ``--units`` (``given``); they must agree when both are there."""
+    the file they come from) and the units given (``given``); they must agree when both are there."""
     if given is not None:
-        given_c = canonical_unit(given, where="--units")
+        given_c = canonical_unit(given, where=f"{where}: the units given")
         if file_units is not None and file_units != given_c:
-            raise SqueezeRollError(f"{where}: the file says units {file_units!r} ({what}) but --units says "
-                                   f"{given!r}.")
+            raise SqueezeRollError(f"{where}: the file says units {file_units!r} ({what}) but the units "
+                                   f"given are {given!r}.")
         return given_c
     if file_units is None:
-        raise SqueezeRollError(f"{where}: the file does not say its units ({what}); give --units (nm, um, mm, "
-                               "cm, m, mil, in); squeezeroll never guesses units.")
+        raise SqueezeRollError(f"{where}: the file does not say its units ({what}); {GIVE_UNITS}; squeezeroll "
+                               "never guesses units.")
     return file_units
 
 

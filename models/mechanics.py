@@ -17,6 +17,8 @@ from functools import cached_property
 
 import numpy as np
 
+from squeezeroll.models.errors import DegenerateMechanics
+
 TWO_PI = 2.0 * math.pi
 #: Edge orientations closer than this (rad) are one orientation.
 ANGLE_TOL = 1e-9
@@ -108,13 +110,14 @@ class Mechanics:
         self.state_F = self.edge_F[self.state_edge]
         self.num_states = len(self.state_edge)
         if self.num_states == 0 or self.num_states != len(self.max_F) or self.num_states % 2:
-            raise AssertionError(f"states and maxima must alternate: {self.num_states} states, {len(self.max_F)} maxima")
+            raise DegenerateMechanics(f"the hull is too close to degenerate: its states and the maxima of d must "
+                                      f"alternate; {self.num_states} states, {len(self.max_F)} maxima")
         # Sort maxima by F over one period starting at the first one; B(state_F[0]) = 0.
         order = np.argsort(self.max_F)
         self.max_F, self.max_theta = self.max_F[order], self.max_theta[order]
         self._c0 = int(self._count_maxima(self.state_F[:1])[0])
         if not np.array_equal(self.basin(self.state_F), np.arange(self.num_states)):
-            raise AssertionError("each basin of d must hold exactly one state")
+            raise DegenerateMechanics("the hull is too close to degenerate: each basin of d must hold exactly one state")
 
     # ----------------------------------------------------------------- the function F
     def _phase_of(self, theta, side="right"):

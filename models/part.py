@@ -119,8 +119,9 @@ def _load_json(path, units, select):
     if file_units is None:
         raise SqueezeRollError(f"{path}: 'units' is required in a JSON part file (CONVENTIONS.md: the file must "
                                f"say which); none given, and squeezeroll never guesses units.")
-    if units is not None and canonical_unit(units, where="--units") != canonical_unit(file_units, where=str(path)):
-        raise SqueezeRollError(f"{path}: the file says units {file_units!r} but --units says {units!r}.")
+    if units is not None and canonical_unit(units, where=f"{path}: the units given") != \
+            canonical_unit(file_units, where=str(path)):
+        raise SqueezeRollError(f"{path}: the file says units {file_units!r} but the units given are {units!r}.")
     return make_part(verts, units=file_units,
                      name=data.get("name", Path(path).stem), thickness=data.get("thickness"),
                      density=data.get("density"), where=str(path))

@@ -10,6 +10,8 @@ the same whatever the order or the number of workers that draw it.
 """
 import numpy as np
 
+from squeezeroll.models.errors import SqueezeRollError
+
 
 def hyperplane_basis(n):
     """(n, n-1) orthonormal basis of {v in R^n : sum(v) = 0} (Helmert's).  Column j is the
@@ -39,7 +41,7 @@ def edge_vectors(rng, n):
 def random_polygon(n, seed=0, index=0):
     """Vertices ((n, 2), counter-clockwise) of the random n-gon number ``index`` of ``seed``."""
     if n < 3:
-        raise ValueError(f"a polygon needs n >= 3 vertices; given {n}")
+        raise SqueezeRollError(f"random_polygon: a polygon needs n >= 3 vertices; given {n}.")
     rng = np.random.default_rng(np.random.SeedSequence([int(seed), int(n), int(index)]))
     e = edge_vectors(rng, n)
     e = e[np.argsort(np.arctan2(e[:, 1], e[:, 0]), kind="stable")]

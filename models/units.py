@@ -18,6 +18,10 @@ METRES_PER_UNIT = {
 CANONICAL = {"µm": "um", "μm": "um"}
 
 
+#: How to give a part file's units, for the loaders' errors: the library's argument and the CLI's flag.
+GIVE_UNITS = "give its units (the units argument; --units on the command line: nm, um, mm, cm, m, mil, in)"
+
+
 def canonical_unit(unit, *, where):
     """Return the canonical spelling of ``unit``; raise SqueezeRollError naming ``where``."""
     if unit is None or unit == "":

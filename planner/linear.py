@@ -33,7 +33,7 @@ def linear_roll(problem):
             f"{int(np.sum(t1 >= t_max - 1e-12 * mech.X_rev))} classes tie at {t_max:.6g}.")
     x = 0.5 * (t_max + t_second)
     if x > problem.stroke:
-        raise SqueezeRollError(f"{problem.name}: the linear plan rolls by {x:.6g}, beyond --stroke "
+        raise SqueezeRollError(f"{problem.name}: the linear plan rolls by {x:.6g}, beyond the stroke "
                                f"{problem.stroke:.6g}.")
     # Every set the plan meets is a subset of all states, whose thresholds bound the margin.
     margin = float(margin_to_thresholds(mech, mech.state_F, [x])[0])

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import bundled_part, make_part
 from squeezeroll.models.transitions import transition_graph
@@ -40,7 +41,7 @@ def find_fig1_part(seed, *, n=4, states=6, length=3, limit=SEARCH_LIMIT):
         mech = Mechanics(hull)
         if mech.num_states == states and shortest_length(Problem(mech, start="any")) == length:
             return index, hull * RANDOM_PART_SCALE
-    raise LookupError(f"no {n}-gon with {states} states and plan length {length} in {limit} parts of seed {seed}")
+    raise SqueezeRollError(f"no {n}-gon with {states} states and plan length {length} in {limit} parts of seed {seed}")
 
 
 def find_fig6_part(seed, *, n=5, length=4, limit=SEARCH_LIMIT):
@@ -52,7 +53,7 @@ def find_fig6_part(seed, *, n=5, length=4, limit=SEARCH_LIMIT):
         mech = Mechanics(hull)
         if mech.num_states == 2 * n and shortest_length(Problem(mech, start="edges")) == length:
             return index, hull * RANDOM_PART_SCALE, index + 1
-    raise LookupError(f"no {n}-gon with {2 * n} states and plan length {length} in {limit} parts of seed {seed}")
+    raise SqueezeRollError(f"no {n}-gon with {2 * n} states and plan length {length} in {limit} parts of seed {seed}")
 
 
 @dataclass(frozen=True)

@@ -80,19 +80,19 @@ class SweepConfig:
 
     def __post_init__(self):
         if isinstance(self.samples, bool) or not isinstance(self.samples, (int, np.integer)) or self.samples < 1:
-            raise SqueezeRollError(f"--samples must be an integer >= 1; given {self.samples!r}.")
+            raise SqueezeRollError(f"SweepConfig: 'samples' must be an integer >= 1; given {self.samples!r}.")
         if isinstance(self.seed, bool) or not isinstance(self.seed, (int, np.integer)) or self.seed < 0:
-            raise SqueezeRollError(f"--seed must be an integer >= 0; given {self.seed!r}.")
+            raise SqueezeRollError(f"SweepConfig: 'seed' must be an integer >= 0; given {self.seed!r}.")
         sizes = tuple(self.sizes)
         if not sizes or any(isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 3 for n in sizes):
-            raise SqueezeRollError(f"--sizes must be vertex counts >= 3; given {list(sizes)!r}.")
-        for name, values, allowed in (("--starts", self.starts, STARTS), ("--rolls", self.roll_sets, ROLL_SETS)):
+            raise SqueezeRollError(f"SweepConfig: 'sizes' must be vertex counts >= 3; given {list(sizes)!r}.")
+        for name, values, allowed in (("starts", self.starts, STARTS), ("roll_sets", self.roll_sets, ROLL_SETS)):
             bad = [v for v in values if v not in allowed]
             if bad or not values:
-                raise SqueezeRollError(f"{name} must be a comma-separated list of {', '.join(allowed)}; "
-                                       f"given {','.join(values) or '(nothing)'!r}.")
+                raise SqueezeRollError(f"SweepConfig: '{name}' must be a non-empty list of {', '.join(allowed)}; "
+                                       f"given {list(values)!r}.")
         if self.chunk_size < 1:
-            raise SqueezeRollError(f"chunk size must be >= 1; given {self.chunk_size!r}.")
+            raise SqueezeRollError(f"SweepConfig: 'chunk_size' must be >= 1; given {self.chunk_size!r}.")
         object.__setattr__(self, "sizes", tuple(sorted(set(int(n) for n in sizes))))
         object.__setattr__(self, "starts", tuple(dict.fromkeys(self.starts)))
         object.__setattr__(self, "roll_sets", tuple(dict.fromkeys(self.roll_sets)))
@@ -394,7 +394,7 @@ def _execute(tasks, workers, scheduler):
         return
     workers = default_workers() if workers is None else int(workers)
     if workers < 1:
-        raise SqueezeRollError(f"--workers must be an integer >= 1; given {workers!r}.")
+        raise SqueezeRollError(f"workers must be an integer >= 1; given {workers!r}.")
     if workers == 1 or len(tasks) == 1:
         for task in tasks:
             yield run_chunk(task)
@@ -418,11 +418,11 @@ def _execute_dask(tasks, scheduler):
     try:
         from dask.distributed import Client, as_completed
     except ImportError:
-        raise SqueezeRollError("--scheduler needs dask.distributed (pip install 'dask[distributed]').") from None
+        raise SqueezeRollError("a Dask scheduler needs dask.distributed (pip install 'dask[distributed]').") from None
     try:
         client = Client(scheduler, timeout="10s")
     except (OSError, TimeoutError, ValueError) as exc:
-        raise SqueezeRollError(f"--scheduler {scheduler}: cannot connect to a Dask scheduler "
+        raise SqueezeRollError(f"scheduler {scheduler}: cannot connect to a Dask scheduler "
                                f"({exc.__class__.__name__}: {str(exc).splitlines()[0] if str(exc) else ''}).") \
             from None
     try:
@@ -437,7 +437,7 @@ def _execute_dask(tasks, scheduler):
 def summarize(config, run):
     """The fig7.json object from a complete run (deterministic for the config)."""
     if not run.complete:
-        raise ValueError("the sweep is not complete")
+        raise SqueezeRollError("summarize: the sweep is not complete (run_sweep has chunks left).")
     keys = config.keys
     lengths = {(n, k): run.values[(n, k)] for n in config.sizes for k in keys + ["linear"]}
     top = max([v for (n, k), vals in lengths.items() if k != "linear" for v in vals if v is not None] + [1])

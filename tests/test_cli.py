@@ -207,7 +207,7 @@ MESSAGES = {
     "--start bad": r"argument --start: invalid choice: 'random'",
     "missing part file": r"nothere\.json: no such file",
     "unknown format": r"part\.step: unknown part format '\.step'",
-    "linear beyond stroke": r"the linear plan rolls by 3\.92027, beyond --stroke 1",
+    "linear beyond stroke": r"the linear plan rolls by 3\.92027, beyond the stroke 1",
 }
 
 

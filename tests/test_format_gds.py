@@ -89,8 +89,8 @@ def test_other_user_unit_is_converted_exactly_to_um(tmp_path):
     assert part.units == "um"
     assert part.vertices.tolist() == [[0.0, 0.0], [0.5, 0.0], [0.4, 0.2], [0.07, 0.25]]
     assert any("converted to um" in n for n in part.notes)
-    with pytest.raises(SqueezeRollError, match=r"odd\.gds: the file says its user unit is 1e-07 m .* but --units "
-                                               r"says 'um' \(1e-06 m\); leave out --units"):
+    with pytest.raises(SqueezeRollError, match=r"odd\.gds: the file says its user unit is 1e-07 m .* but the units "
+                                               r"given are 'um' \(1e-06 m\); give none"):
         load_gds(path, "um", ANY)
 
 
@@ -99,7 +99,7 @@ def test_units_given_must_agree_with_the_library(tmp_path):
     assert load_gds(path, "um", ANY).units == "um"
     assert load_gds(path, "µm", ANY).units == "um"
     with pytest.raises(SqueezeRollError, match=r"trap\.gds: the file says units 'um' \(library unit 1e-06 m, grid "
-                                               r"1e-09 m\) but --units says 'nm'\."):
+                                               r"1e-09 m\) but the units given are 'nm'\."):
         load_gds(path, "nm", ANY)
 
 
@@ -118,7 +118,7 @@ def test_oasis_user_unit_is_the_micrometre(tmp_path):
     assert part.units == "um"
     assert part.hull.tolist() == (TRAP / 1000).tolist()
     with pytest.raises(SqueezeRollError, match=r"nm\.oas: the file says units 'um' \(micrometres by the OASIS "
-                                               r"standard, grid 1e-12 m\) but --units says 'nm'\."):
+                                               r"standard, grid 1e-12 m\) but the units given are 'nm'\."):
         load_gds(path, "nm", ANY)
 
 

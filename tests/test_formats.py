@@ -102,7 +102,7 @@ def test_dxf_without_units_needs_units(tmp_path):
         doc.modelspace().add_lwpolyline(RECT.tolist(), close=True)
         path = tmp_path / name
         doc.saveas(path)
-        with pytest.raises(SqueezeRollError, match=rf"{name}: the file does not say its units .*give --units"):
+        with pytest.raises(SqueezeRollError, match=rf"{name}: the file does not say its units .*give its units \(the units argument; --units on the command line"):
             load_dxf(str(path), None)
         part = load_dxf(str(path), "um")
         assert part.units == "um" and hull_is_rect(part)
@@ -113,7 +113,7 @@ def test_dxf_units_conflict(tmp_path):
     doc.modelspace().add_lwpolyline(RECT.tolist(), close=True)
     path = tmp_path / "mm.dxf"
     doc.saveas(path)
-    with pytest.raises(SqueezeRollError, match=r"mm.dxf: the file says units 'mm' .* but --units says 'um'"):
+    with pytest.raises(SqueezeRollError, match=r"mm.dxf: the file says units 'mm' .* but the units given are 'um'"):
         load_dxf(str(path), "um")
 
 
@@ -197,7 +197,7 @@ def test_svg_transform_and_viewbox_scale(tmp_path):
 
 def test_svg_without_physical_units_needs_units(tmp_path):
     path = svg(tmp_path, "px.svg", '<polyline points="0,0 3,0 3,1 0,1"/>', size='width="300" height="100"')
-    with pytest.raises(SqueezeRollError, match=r"px.svg: the file does not say its units .*give --units"):
+    with pytest.raises(SqueezeRollError, match=r"px.svg: the file does not say its units .*give its units \(the units argument; --units on the command line"):
         load_svg(path, None)
     part = load_svg(path, "um")
     assert part.units == "um" and hull_is_rect(part, offset=(0.0, -1.0))
@@ -311,7 +311,7 @@ def test_stl_rounded_coordinates_and_slivers(tmp_path):
 
 def test_stl_needs_units(tmp_path):
     path = write_ascii_stl(tmp_path / "nounits.stl", box_triangles((3, 1, 0.1)))
-    with pytest.raises(SqueezeRollError, match=r"nounits.stl: STL files carry no units; give --units"):
+    with pytest.raises(SqueezeRollError, match=r"nounits.stl: STL files carry no units; give its units \(the units argument; --units"):
         load_stl(path, None)
 
 

@@ -100,5 +100,5 @@ def test_square_linear_plan_is_the_grasp_squeeze():
 
 def test_linear_plan_beyond_the_stroke_is_an_error():
     # The rectangle's linear roll is 2; a stroke of 1.5 cannot do it.
-    with pytest.raises(SqueezeRollError, match=r"the linear plan rolls by 2, beyond --stroke 1\.5"):
+    with pytest.raises(SqueezeRollError, match=r"the linear plan rolls by 2, beyond the stroke 1\.5"):
         make_plan(part_of(RECT), linear=True, stroke=1.5)

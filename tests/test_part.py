@@ -107,7 +107,7 @@ def test_unknown_units_is_an_error_naming_the_value(tmp_path):
 
 def test_units_in_file_and_option_that_disagree_is_an_error(tmp_path):
     f = write_json_part(tmp_path / "p.json", units="um", vertices=RECT)
-    with pytest.raises(SqueezeRollError, match=r"the file says units 'um' but --units says 'mm'"):
+    with pytest.raises(SqueezeRollError, match=r"the file says units 'um' but the units given are 'mm'"):
         load_part(f, units="mm")
 
 

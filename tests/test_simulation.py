@@ -169,7 +169,7 @@ def test_start_choices(trapezoid):
     assert len(choose_starts(plans["edges"], mech, "3")) == 3
     any_starts = choose_starts(plans["any"], mech, "all")
     assert len(any_starts) == len(mech.edge_theta) and np.all((0 <= any_starts) & (any_starts < 2 * math.pi))
-    with pytest.raises(SqueezeRollError, match=r"--starts must be 'all' or a positive integer; given 'some'"):
+    with pytest.raises(SqueezeRollError, match=r"starts must be 'all' or a positive integer; given 'some'"):
         choose_starts(plans["any"], mech, "some")
 
 

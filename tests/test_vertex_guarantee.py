@@ -21,6 +21,7 @@ from typing import NamedTuple
 import numpy as np
 import pytest
 
+from squeezeroll.models.errors import DegenerateMechanics
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import load_part, make_part
 from squeezeroll.models.random_part import random_polygon
@@ -146,7 +147,7 @@ def _steepest_moves(mech, events, D, rng, count=5):
                     dp = np.zeros_like(hull)
                     dp[i, k] = h
                     grad[i, k] = (event_slack(ev, hull + dp, mech) - event_slack(ev, hull - dp, mech)) / (2 * h)
-        except (AssertionError, IndexError):
+        except (DegenerateMechanics, IndexError):
             continue
         norm = np.hypot(grad[:, 0], grad[:, 1])
         if not np.all(np.isfinite(norm)) or norm.max() == 0:
@@ -392,7 +393,7 @@ def _threshold_problems(c, rng, samples):
                         continue
                     try:
                         m2 = Mechanics(h2)
-                    except AssertionError as exc:
+                    except DegenerateMechanics as exc:
                         problems.append(f"part {c.index}: D = {D:.6g} <= structural {D_struct:.6g} breaks the "
                                         f"mechanics: {exc}")
                         continue

@@ -65,7 +65,7 @@ def record_html(path, traj, setup, runs, *, title, fps=30.0, forces=True):
 
     from squeezeroll.models.drake_part import part_convex
     if not runs:
-        raise SqueezeRollError("--meshcat-html: there is no simulated run to record.")
+        raise SqueezeRollError("record_html: there is no simulated run to record.")
     part = traj.part
     s = setup.scale.scene_per_part
     diag = part_diagonal(part) * s

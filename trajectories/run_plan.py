@@ -38,7 +38,7 @@ def choose_starts(plan, mech, starts="all", *, seed=START_SEED):
         except (TypeError, ValueError):
             n = 0
         if n <= 0 or str(starts).strip() != str(n):
-            raise SqueezeRollError(f"--starts must be 'all' or a positive integer; given {starts!r}.")
+            raise SqueezeRollError(f"starts must be 'all' or a positive integer; given {starts!r}.")
     if plan.start == "edges":
         if n >= len(edges):
             return edges.copy()
@@ -50,7 +50,7 @@ def gang_starts(plan, mech, n, *, seed=START_SEED):
     """Random start orientations of a gang of ``n`` grippers: uniform (start ``any``) or random
     edge orientations (start ``edges``, the plan's assumption)."""
     if not (isinstance(n, int) and n >= 1):
-        raise SqueezeRollError(f"--gang must be a positive integer; given {n!r}.")
+        raise SqueezeRollError(f"gang must be a positive integer; given {n!r}.")
     rng = np.random.default_rng(seed)
     if plan.start == "edges":
         return mech.edge_theta[rng.integers(0, len(mech.edge_theta), n)]
@@ -110,7 +110,7 @@ def simulate_plan(plan, mech, *, mu=None, starts="all", gang=None, trajectory_co
                   f"{need.mu_static:.4g})" if need.mu_static > 0 else "the plan has no roll; squeezes need no friction")
     else:
         if not (isinstance(mu, (int, float)) and math.isfinite(mu) and mu > 0):
-            raise SqueezeRollError(f"--mu must be a positive number; given {mu!r}.")
+            raise SqueezeRollError(f"mu must be a positive number; given {mu!r}.")
         source = "given"
     config = (sim_config or SimulationConfig()).with_mu(mu)
     keep = meshcat_html is not None

@@ -45,7 +45,7 @@ def column_names(units):
 def sample_times(traj, rate_hz):
     """Uniform times at ``rate_hz`` from 0 to the end (the end included), s."""
     if not (rate_hz > 0 and math.isfinite(rate_hz)):
-        raise SqueezeRollError(f"--rate must be a positive number of samples per second; given {rate_hz!r}.")
+        raise SqueezeRollError(f"sample_times: 'rate_hz' must be a positive number of samples per second; given {rate_hz!r}.")
     n = int(math.floor(traj.duration * rate_hz + 1e-9))
     t = np.arange(n + 1) / rate_hz
     return t if t[-1] == traj.duration else np.append(t, traj.duration)

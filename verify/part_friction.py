@@ -96,7 +96,7 @@ def part_friction(part, mech, *, start="any", stroke=None, margin=None):
     shortest = shortest_plan(problem, part.units)
     if shortest is None:
         raise SqueezeRollError(f"{problem.name}: no plan orients the part with a jaw-error margin of {margin:g} "
-                               f"{part.units} within the stroke {problem.stroke:g} {part.units}; try a smaller --margin.")
+                               f"{part.units} within the stroke {problem.stroke:g} {part.units}; try a smaller margin.")
     length = len(shortest.ops)
     best, best_shortest = any_length_need(problem, part.units), shortest_need(problem, length, part.units)
     # The planner's tie-breaks (fewest rolls, margin, travel) among the least-friction shortest

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from squeezeroll.models.errors import SqueezeRollError
+from squeezeroll.models.errors import DegenerateMechanics, SqueezeRollError
 from squeezeroll.models.mechanics import Mechanics, wrap_angle
 from squeezeroll.models.rollsets import gaps_to_maxima
 from squeezeroll.planner.replay import replay, start_orientations
@@ -62,7 +62,7 @@ class ToleranceResult:
 def check_vertex_tolerance(plan, mech, tolerance, *, samples=200, seed=0, any_samples=512):
     """Replay ``plan`` on ``samples`` perturbed copies of its part (vertices moved <= tolerance)."""
     if not (np.isfinite(tolerance) and tolerance > 0):
-        raise SqueezeRollError(f"--vertex-tolerance must be a positive length; given {tolerance!r}.")
+        raise SqueezeRollError(f"check_vertex_tolerance: 'tolerance' must be a positive length; given {tolerance!r}.")
     part = plan.part
     nominal = replay(mech, plan.operations, start_orientations(mech, plan.start, samples=any_samples, seed=seed))
     want = _named_sets(mech, mech, nominal.sets, tolerance)
@@ -125,7 +125,7 @@ def labelled_outcome(plan, hull, equivalent=(), prefer=()):
         return None
     try:
         m = Mechanics(hull)
-    except AssertionError:
+    except DegenerateMechanics:
         return None
     rep = replay(m, plan.operations, start_orientations(m, plan.start, samples=512))
     same = {tuple(b): tuple(a) for a, b, *_ in equivalent}
