@@ -63,11 +63,17 @@ print(f"quasi-static {need.mu_static:.4f}; at speed {need.mu_physical:.4f} (the 
 
 # %% [markdown]
 # ## A Drake simulation and its meshcat replay
-# One start, at 1.2 x the need at speed; the replay is one self-contained HTML page.  In a
-# notebook, `IPython.display.IFrame(sim.html, 800, 450)` shows it inline.
+# One start, at 1.2 x the need at speed; the replay is one self-contained HTML page, shown
+# inline in a notebook.
 
 # %%
 sim = simulate_plan(plan, mech, mu=1.2 * need.mu_dynamic, starts=1, meshcat_html=str(out / "replay.html"))
 r = sim.report.results[0]
 print(f"start {r.theta0:.3f} rad ends in state {r.final_state} (plan: {r.predicted_state}): "
       f"{'OK' if sim.ok else r.failure}; replay {sim.html}")
+
+# %%
+# In a notebook the replay shows inline (the page is self-contained: no network needed).
+from IPython.display import IFrame  # noqa: E402
+
+IFrame(os.path.relpath(sim.html), width=800, height=450)
