@@ -21,16 +21,14 @@ Folder layout (every link on the page is relative and stays inside it):
 Every file is written atomically; index.html and report.json last, so a folder with a
 report.json holds a finished report.
 """
-import math
 import time
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
-
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.files import sha256_file, write_atomic, write_json
 from squeezeroll.models.selection import WHOLE_FILE
+from squeezeroll.models.summary import mechanics_summary, part_summary
 from squeezeroll.planner.plan_file import plan_to_dict, tool_version, write_plan
 from squeezeroll.reports import report_figures as figs
 from squeezeroll.reports.report_html import render_report
@@ -88,42 +86,6 @@ def check_output_dir(out_dir, inputs=(), *, own=OUTPUT_NAMES + OUTPUT_DIRS):
 
 
 # --------------------------------------------------------------------------- the numbers
-def part_data(part, mech):
-    V = part.hull
-    edges = []
-    for i in range(len(V)):
-        d = V[(i + 1) % len(V)] - V[i]
-        edges.append({"edge": i, "from_vertex": i, "to_vertex": (i + 1) % len(V), "length": float(np.hypot(*d)),
-                      "direction_deg": float(np.degrees(np.arctan2(d[1], d[0])))})
-    from squeezeroll.models.hull import signed_area
-    area = signed_area(V)
-    return {"name": part.name, "units": part.units, "source": part.source, "vertices": part.vertices.tolist(),
-            "hull": V.tolist(), "hull_index": [int(i) for i in part.hull_index], "edges": edges,
-            "perimeter": mech.perimeter, "area": area, "thickness": part.thickness,
-            "density_kg_m3": part.density_kg_m3, "notes": list(part.notes)}
-
-
-def mechanics_data(part, mech, stroke):
-    from squeezeroll.models.symmetry import hull_symmetry_order, mechanical_symmetry_order
-    stable = set(mech.state_edge.tolist())
-    return {
-        "X_rev": mech.X_rev, "stroke": stroke,
-        "symmetry_order": int(hull_symmetry_order(part.hull)),
-        "mechanical_symmetry_order": int(mechanical_symmetry_order(mech)),
-        "edge_orientations": [{"index": k, "theta": float(t), "theta_deg": float(np.degrees(t)), "edge": e, "jaw": j,
-                               "stable": k in stable, "jaw_distance": float(mech.jaw_distance(t)),
-                               "squeezes_to": int(mech.edge_orientation_base[k])}
-                              for k, (t, (e, j)) in enumerate(zip(mech.edge_theta, mech.edge_orientation_label))],
-        "states": [{"id": s, "theta": float(t), "theta_deg": float(np.degrees(t)), "edge": e, "jaw": j,
-                    "jaw_distance": float(mech.jaw_distance(t)),
-                    "thresholds_positive": mech.thresholds(t, 0.0, stroke).tolist(),
-                    "thresholds_negative": mech.thresholds(t, -stroke, 0.0).tolist()[::-1]}
-                   for s, (t, (e, j)) in enumerate(zip(mech.state_theta, mech.state_label))],
-        "maxima": [{"theta": float(np.mod(t, 2 * math.pi)), "jaw_distance": float(mech.jaw_distance(t))}
-                   for t in mech.max_theta],
-    }
-
-
 def operations_data(plan, cert):
     """One row per operation: what it is, the set after it, its margin and friction."""
     rolls = {r["operation"]: r for r in cert["rolls"]}
@@ -247,8 +209,8 @@ def report_data(res, cert, lf_cert, part_path, out, fig, drawn):
         "input": {"path": str(part_path), "name": src.name, "sha256": sha256_file(part_path),
                   "copy": copy.relative_to(out).as_posix()},
         "config": config.to_dict(),
-        "part": part_data(part, mech),
-        "mechanics": mechanics_data(part, mech, res.stroke),
+        "part": part_summary(part, mech),
+        "mechanics": mechanics_summary(part, mech, res.stroke),
         "plan": {**plan_to_dict(plan, mech), "file": "plan.json", "operations_table": operations_data(plan, cert),
                  "oriented_up_to": plan.oriented_up_to()},
         "certificate": {**cert, "file": "certificate.json"},
