@@ -69,7 +69,7 @@ class Problem:
 
     #: Each cached value (functools.cached_property) and the fields it depends on besides ``mech``;
     #: ``variant`` hands it on to a problem that agrees on them.
-    SHARED_CACHES = {"g": (), "symmetry_order": (), "margin_resolution": (), "vertex_sensitivity": (),
+    SHARED_CACHES = {"mechanical_symmetry_order": (), "symmetry_order": (), "margin_resolution": (), "vertex_sensitivity": (),
                      "probes": ("roll_set", "stroke"), "class_thresholds": ("stroke",), "spread": ("min_well_depth",),
                      "arcs": ("roll_set", "stroke", "min_margin", "min_well_depth")}
 

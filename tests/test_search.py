@@ -488,3 +488,18 @@ def test_short_stroke_without_a_collapsing_plan_reports_the_smallest_set():
     assert not plan.reaches_one_class
     assert plan.final_states == [0, 1, 2, 3]
     assert "not fully oriented" in plan.oriented_up_to()
+
+
+def test_a_variant_shares_the_caches_that_do_not_depend_on_what_changed():
+    # Problem.SHARED_CACHES names cached properties of Problem; variant hands each one on when
+    # the fields it depends on agree, and computes it afresh when they do not.
+    import functools
+    base = Problem(Mechanics(make_part(TRAPEZOID, units="um").hull), start="any")
+    for name in Problem.SHARED_CACHES:
+        assert isinstance(getattr(Problem, name), functools.cached_property), name
+        getattr(base, name)
+    other = base.variant(start="edges")
+    assert all(other.__dict__[name] is base.__dict__[name] for name in Problem.SHARED_CACHES)
+    paper = base.variant(roll_set="paper")
+    assert paper.__dict__["mechanical_symmetry_order"] == base.mechanical_symmetry_order
+    assert "arcs" not in paper.__dict__ and "probes" not in paper.__dict__
