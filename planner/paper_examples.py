@@ -3,7 +3,7 @@ draws them).
 
 - Fig. 1: the first random quadrilateral of a seed with six states whose shortest plan from an
   unknown orientation has three operations (the grasp squeeze and two rolls).
-- Fig. 5(b): the roll drawn from state 0 of the bundled trapezoid.
+- Fig. 5: the transition graph of the bundled trapezoid and the roll drawn from its state 0.
 - Fig. 6: the first random pentagon of a seed whose ten edge orientations are all states and
   whose shortest plan (start edges) has four operations.
 
@@ -18,6 +18,7 @@ import numpy as np
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import bundled_part, make_part
+from squeezeroll.models.roll_pose import roll_pose
 from squeezeroll.models.transitions import transition_graph
 from squeezeroll.planner.plan import make_plan
 from squeezeroll.planner.problem import Problem
@@ -101,6 +102,34 @@ def fig6_example(seed):
                        plan=make_plan(part, start="edges", mech=mech), plan_any=make_plan(part, start="any", mech=mech),
                        paper_edges_length=shortest_length(Problem(mech, start="edges", roll_set="paper")),
                        matches_bundled=bool(bundled.n == part.n and np.allclose(bundled.hull, part.hull, atol=1e-3)))
+
+
+@dataclass(frozen=True)
+class Fig5Example:
+    """The Fig. 5 part, its transition graph (models.transitions.TransitionGraph) and the roll
+    drawn in (b): (x, lo, hi, image) from state ``from_state`` to ``to_state``, with the part's
+    pose after the roll (``theta1`` rad, placement ``t`` and the upper jaw's mark, part units:
+    models/roll_pose.py)."""
+    part: object
+    mech: Mechanics
+    graph: object
+    roll: tuple
+    from_state: int
+    to_state: int
+    theta1: float
+    t: np.ndarray
+    mark: np.ndarray
+
+
+def fig5_example(part=None):
+    """Fig. 5 of ``part`` (default: the bundled trapezoid, the paper's example)."""
+    part = part or bundled_part("trapezoid")
+    mech = Mechanics(part.hull)
+    graph = transition_graph(mech)
+    roll = fig5_roll(mech, graph.rolls)
+    theta1, t, mark = roll_pose(mech, mech.state_theta[0], roll[0])
+    return Fig5Example(part=part, mech=mech, graph=graph, roll=roll, from_state=0, to_state=int(roll[3][0]),
+                       theta1=theta1, t=t, mark=mark)
 
 
 def fig5_roll(mech, maps=None):

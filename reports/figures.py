@@ -31,9 +31,7 @@ from matplotlib.patches import Circle, FancyArrowPatch, Polygon, Rectangle
 from squeezeroll.models.files import write_atomic
 from squeezeroll.models.mechanics import Mechanics, rotation
 from squeezeroll.models.part import bundled_part
-from squeezeroll.models.roll_pose import roll_pose
-from squeezeroll.models.transitions import transition_graph
-from squeezeroll.planner.paper_examples import RANDOM_PART_SCALE, fig5_roll
+from squeezeroll.planner.paper_examples import RANDOM_PART_SCALE
 from squeezeroll.planner.replay import plan_columns
 from squeezeroll.planner.sweep import summary_curves
 
@@ -222,12 +220,11 @@ def plot_fig2(path, part=None, *, samples=4000):
 
 # --------------------------------------------------------------------------- Fig. 5
 @_rc
-def plot_fig5(path, part=None):
-    """Fig. 5: (a) transition graph on the edge orientations, (b) one roll transition."""
-    part = part or bundled_part("trapezoid")
-    mech = Mechanics(part.hull)
+def plot_fig5(path, example):
+    """Fig. 5: (a) transition graph on the edge orientations, (b) one roll transition
+    (``example``: planner.paper_examples.Fig5Example).  Returns a dict of facts."""
+    part, mech, graph = example.part, example.mech, example.graph
     u = part.units
-    graph = transition_graph(mech)
     maps = graph.rolls
     labels = [f"[{e},{j}]" for e, j in mech.edge_orientation_label]
     K = len(graph.nodes)
@@ -275,10 +272,10 @@ def plot_fig5(path, part=None):
     ax.set_title(f"(a) transition graph of the {part.name}: nodes are its edge orientations [e, j] "
                  f"(filled: the {mech.num_states} states)", fontsize=8)
     # (b) the chosen roll.
-    x, lo, hi, image = fig5_roll(mech, maps)
-    s0, s1 = 0, int(image[0])
+    x = example.roll[0]
+    s0, s1 = example.from_state, example.to_state
     th0 = mech.state_theta[s0]
-    th1, t, mark = roll_pose(mech, th0, x)
+    th1, t, mark = example.theta1, example.t, example.mark
     poses = [(th0, -rotation(th0) @ mech.hull[mech.contact_points(th0, np.sign(x))[0]], mark + np.array([x, 0.0]),
               f"state [{mech.state_label[s0][0]},{mech.state_label[s0][1]}]"),
              (th1, t, mark, f"after rolling by x = {x:.2f} {u}"),

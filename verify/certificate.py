@@ -131,8 +131,9 @@ class Certificate:
     config: dict
     scene: dict
     generator: dict = field(default_factory=dict)
-    #: The plan's operations (JSON form: x exact, part units) and the part's input vertices.
-    operations: Tuple[dict, ...] = ()
+    #: The plan's operations (planner.operations Squeeze / Roll; x exact, part units) and the
+    #: part's input vertices.
+    operations: Tuple[object, ...] = ()
     vertices: Tuple[Tuple[float, float], ...] = ()
     #: What verify/checker.py needs to re-derive every claim from the hull (verify/evidence.py).
     evidence: dict = field(default_factory=dict)
@@ -172,7 +173,7 @@ class Certificate:
             "schema": SCHEMA_ID,
             "generator": self.generator,
             "plan": {"path": self.plan_path, "sha256": self.plan_sha256, "paper_notation": self.paper_notation,
-                     "start": self.start, "length": self.length, "operations": list(self.operations)},
+                     "start": self.start, "length": self.length, "operations": [op.to_dict() for op in self.operations]},
             "part": {"name": self.part_name, "sha256": self.part_sha256, "units": self.units,
                      "vertices": [list(v) for v in self.vertices], "hull": [list(v) for v in self.hull]},
             "certified": self.certified,
