@@ -42,8 +42,9 @@ class Problem:
     #: Wells shallower than this (part units) are unreliable: a squeeze ending in one may end in
     #: a neighbour instead (models/wells.py); 0: every well holds.
     min_well_depth: float = 0.0
-    #: Tables that criteria of later stages build once per problem (verify.friction_objective's
-    #: FrictionTable under "friction_table"), so that the planner never imports them.
+    #: Tables of the mechanics alone that criteria of later stages build once (verify.friction_objective's
+    #: FrictionTable under "friction_table"), so that the planner never imports them; ``variant``
+    #: shares them (a variant has the same mechanics).
     caches: dict = field(default_factory=dict, repr=False, compare=False)
 
     def __post_init__(self):
@@ -77,7 +78,7 @@ class Problem:
         """The same part's problem with some fields changed (``dataclasses.replace``), sharing every
         cached value that does not depend on them: one symmetry computation and one arc table for
         several start conventions."""
-        other = dataclasses.replace(self, caches={}, **changes)
+        other = dataclasses.replace(self, caches=self.caches if "mech" not in changes else {}, **changes)
         for name, depends in self.SHARED_CACHES.items():
             if name in self.__dict__ and all(getattr(other, f) == getattr(self, f) for f in depends):
                 other.__dict__[name] = self.__dict__[name]

@@ -30,7 +30,7 @@ from matplotlib.patches import Circle, FancyArrowPatch, Polygon, Rectangle
 
 from squeezeroll.models.files import write_atomic
 from squeezeroll.models.mechanics import Mechanics, rotation
-from squeezeroll.models.part import bundled_part
+from squeezeroll.models.part_files import bundled_part
 from squeezeroll.planner.paper_examples import RANDOM_PART_SCALE
 from squeezeroll.planner.replay import plan_columns
 from squeezeroll.planner.sweep import summary_curves
@@ -58,11 +58,16 @@ def save_png(fig, path):
     return Path(path)
 
 
+def paper_style():
+    """A context in which matplotlib draws in the paper style (PAPER_RC)."""
+    return matplotlib.rc_context(PAPER_RC)
+
+
 def _rc(fn):
-    """Run a drawing function under the paper style (PAPER_RC)."""
+    """Run a drawing function under the paper style."""
     @functools.wraps(fn)
     def wrapped(*args, **kwargs):
-        with matplotlib.rc_context(PAPER_RC):
+        with paper_style():
             return fn(*args, **kwargs)
     return wrapped
 
@@ -76,13 +81,18 @@ def _caption(fig, text, width=125):
              va="top", fontsize=7.5)
 
 
-def _pi_ticks(ax, axis="x", upto=2.0):
-    ticks = np.arange(0, upto + 1e-9, 0.5) * math.pi
-    names = {0: "0", 1: r"$\pi/2$", 2: r"$\pi$", 3: r"$3\pi/2$", 4: r"$2\pi$", 5: r"$5\pi/2$", 6: r"$3\pi$",
-             7: r"$7\pi/2$", 8: r"$4\pi$"}
-    labels = [names.get(int(round(2 * t / math.pi)), "") for t in ticks]
-    (ax.set_xticks if axis == "x" else ax.set_yticks)(ticks)
-    (ax.set_xticklabels if axis == "x" else ax.set_yticklabels)(labels)
+def pi_ticks(ax, axis, lo, hi):
+    """Ticks at the multiples of pi/2 in [lo, hi] (rad) on ``axis`` ("x" or "y"), labelled in pi."""
+    k0, k1 = math.ceil(2 * lo / math.pi - 1e-9), math.floor(2 * hi / math.pi + 1e-9)
+    ks = list(range(k0, k1 + 1))
+    names = {0: "0", 1: r"$\pi/2$", 2: r"$\pi$", -1: r"$-\pi/2$", -2: r"$-\pi$"}
+
+    def name(k):
+        if k in names:
+            return names[k]
+        return rf"${k // 2}\pi$" if k % 2 == 0 else rf"${k}\pi/2$"
+    (ax.set_xticks if axis == "x" else ax.set_yticks)([k * math.pi / 2 for k in ks])
+    (ax.set_xticklabels if axis == "x" else ax.set_yticklabels)([name(k) for k in ks])
 
 
 # --------------------------------------------------------------------------- drawing parts
@@ -164,7 +174,7 @@ def plot_fig1(path, example):
 
 
 # --------------------------------------------------------------------------- Fig. 2
-def _steps(theta, y):
+def break_at_jumps(theta, y):
     """Break a step curve at its jumps (NaN between) so that no vertical lines are drawn."""
     jump = np.flatnonzero(np.abs(np.diff(y)) > 1e-9) + 1
     return np.insert(theta, jump, np.nan), np.insert(y, jump, np.nan)
@@ -194,24 +204,24 @@ def plot_fig2(path, part=None, *, samples=4000):
     ax.legend(loc="upper center", ncol=2, framealpha=0.9)
     ax = axes[1]
     b = mech.basin(mech.F(theta))
-    ax.plot(*_steps(theta, mech.basin_theta(b)), color="k", label=r"$s(\theta)$")
+    ax.plot(*break_at_jumps(theta, mech.basin_theta(b)), color="k", label=r"$s(\theta)$")
     ax.plot(theta, theta, ":", color="0.5", lw=0.8, label=r"identity")
     ax.set_ylabel("orientation after (rad)")
     ax.set_title(r"(b) squeeze function $s(\theta)$ (monotone)")
     ax.legend(loc="upper left", framealpha=0.9)
-    _pi_ticks(ax, "y", 2.0)
+    pi_ticks(ax, "y", 0.0, 2 * math.pi)
     ax = axes[2]
     for x, color in zip(xs, ("C0", "C1")):
         b = mech.basin(mech.F(theta) + x)
-        ax.plot(*_steps(theta, mech.basin_theta(b)), color=color,
+        ax.plot(*break_at_jumps(theta, mech.basin_theta(b)), color=color,
                 label=rf"$r_{{{x:g}}}(\theta)$, x = {x:g} {u}")
     ax.plot(theta, theta, ":", color="0.5", lw=0.8)
     ax.set_ylabel("orientation after (rad)")
     ax.set_xlabel(r"part orientation $\theta$ (rad)")
     ax.set_title(r"(c) roll functions $r_x(\theta)$: roll by x, then squeeze (monotone)")
     ax.legend(loc="upper left", framealpha=0.9)
-    _pi_ticks(ax, "y", 4.0)
-    _pi_ticks(ax, "x", 2.0)
+    pi_ticks(ax, "y", 0.0, 4 * math.pi)
+    pi_ticks(ax, "x", 0.0, 2 * math.pi)
     ax.set_xlim(0, 2 * math.pi)
     fig.align_ylabels(axes)
     save_png(fig, path)

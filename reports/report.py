@@ -35,6 +35,7 @@ from squeezeroll.reports.report_html import render_report
 from squeezeroll.reports.report_simulation import simulation_data
 from squeezeroll.trajectories.pipeline import STEPS, PipelineConfig, run_pipeline
 from squeezeroll.trajectories.run_plan import simulate_plan_all_starts
+from squeezeroll.verify.tolerance import breaking_part_file
 
 SCHEMA_ID = "squeezeroll.report/1"
 #: Outputs of a report folder (an input file must not be one of them).
@@ -156,10 +157,7 @@ def write_files(res, part_path, out):
                                                            recorded_as="least_friction_plan.json").to_dict()
     tolerance = cert["vertex_tolerance"]
     if tolerance and tolerance["breaking_part"]:
-        b = tolerance["breaking_part"]
-        write_json(out / "breaking_part.json", {
-            "name": f"{part.name}_breaking", "units": part.units, "vertices": b["hull"],
-            "thickness": part.thickness, "density": part.density_kg_m3})
+        write_json(out / "breaking_part.json", breaking_part_file(part, tolerance["breaking_part"]))
     write_atomic(out / "friction_curve.csv", res.curve.to_csv())
     return cert, lf_cert
 

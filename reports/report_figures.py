@@ -14,33 +14,13 @@ import numpy as np
 from matplotlib.patches import Polygon, Rectangle
 
 from squeezeroll.planner.replay import plan_columns
-from squeezeroll.reports.figures import PAPER_RC, draw_plan_columns, new_figure, save_png
-
-PART_FACE, PART_EDGE, JAW_COLOR = "#c9d6e8", "#1f3b63", "#6b6b6b"
-
-
-def _rc():
-    import matplotlib
-    return matplotlib.rc_context(PAPER_RC)
-
+from squeezeroll.reports.figures import (PART_EDGE, PART_FACE, break_at_jumps, draw_plan_columns, new_figure,
+                                         paper_style, pi_ticks, save_png)
 
 def _state_colors(m):
     import matplotlib
     cmap = matplotlib.colormaps["tab10" if m <= 10 else "tab20"]
     return [cmap(i % cmap.N) for i in range(m)]
-
-
-def _pi_ticks(ax, axis, lo, hi):
-    k0, k1 = math.ceil(2 * lo / math.pi - 1e-9), math.floor(2 * hi / math.pi + 1e-9)
-    ks = list(range(k0, k1 + 1))
-    names = {0: "0", 1: r"$\pi/2$", 2: r"$\pi$", -1: r"$-\pi/2$", -2: r"$-\pi$"}
-
-    def name(k):
-        if k in names:
-            return names[k]
-        return rf"${k // 2}\pi$" if k % 2 == 0 else rf"${k}\pi/2$"
-    (ax.set_xticks if axis == "x" else ax.set_yticks)([k * math.pi / 2 for k in ks])
-    (ax.set_xticklabels if axis == "x" else ax.set_yticklabels)([name(k) for k in ks])
 
 
 # --------------------------------------------------------------------------- the part
@@ -64,7 +44,7 @@ def _is_simple_polygon(P, most=400):
 
 def plot_part(part, path):
     """The part's input vertices and its convex hull with vertex and edge numbers (part frame)."""
-    with _rc():
+    with paper_style():
         V, P = part.hull, part.vertices
         fig = new_figure(4.6, 4.0)
         ax = fig.add_subplot(1, 1, 1)
@@ -102,14 +82,9 @@ def plot_part(part, path):
 
 
 # --------------------------------------------------------------------------- d(theta) and s(theta)
-def _steps(x, y):
-    jump = np.flatnonzero(np.abs(np.diff(y)) > 1e-9) + 1
-    return np.insert(x, jump, np.nan), np.insert(y, jump, np.nan)
-
-
 def plot_functions(part, mech, path, *, samples=3000):
     """(a) the jaw distance d(theta) with states and maxima, (b) the squeeze function s(theta)."""
-    with _rc():
+    with paper_style():
         u = part.units
         theta = np.linspace(0.0, 2 * math.pi, samples, endpoint=False)
         theta = np.unique(np.concatenate([theta, mech.edge_theta, np.mod(mech.max_theta, 2 * math.pi)]))
@@ -130,15 +105,15 @@ def plot_functions(part, mech, path, *, samples=3000):
         ax.set_title(f"(a) jaw-distance (diameter) function: {mech.num_states} states, X_rev = {mech.X_rev:.4g} {u}")
         ax.legend(loc="lower center", ncol=2, framealpha=0.9)
         sq = mech.state_theta[mech.squeeze(theta)]
-        bx.plot(*_steps(theta, sq), color="k", label=r"squeeze $s(\theta)$")
+        bx.plot(*break_at_jumps(theta, sq), color="k", label=r"squeeze $s(\theta)$")
         bx.plot(theta, theta, ":", color="0.5", lw=0.8, label="identity")
         bx.plot(mech.state_theta, mech.state_theta, "o", ms=3.5, color="C0", label="states (fixed points)")
         bx.set_ylabel("orientation after the squeeze (rad)")
         bx.set_xlabel(r"part orientation $\theta$ (rad)")
         bx.set_title(r"(b) squeeze function $s(\theta)$ (monotone; each basin goes to its state)")
         bx.legend(loc="upper left", framealpha=0.9)
-        _pi_ticks(bx, "x", 0.0, 2 * math.pi)
-        _pi_ticks(bx, "y", 0.0, 2 * math.pi)
+        pi_ticks(bx, "x", 0.0, 2 * math.pi)
+        pi_ticks(bx, "y", 0.0, 2 * math.pi)
         bx.set_xlim(0.0, 2 * math.pi)
         fig.align_ylabels([ax, bx])
         save_png(fig, path)
@@ -151,7 +126,7 @@ def plot_thresholds(part, mech, stroke, rolls, path):
     state roll-then-squeeze ends in, cut at the state's thresholds; the plan's rolls dashed.
 
     rolls: list of (operation number, x) (x in part units)."""
-    with _rc():
+    with paper_style():
         u = part.units
         m = mech.num_states
         colors = _state_colors(m)
@@ -196,7 +171,7 @@ def plot_thresholds(part, mech, stroke, rolls, path):
 # --------------------------------------------------------------------------- the plan (Fig. 1)
 def plot_plan(part, mech, plan, path, *, title):
     """The paper's Fig. 1 for ``plan``: possible orientations before and after each operation."""
-    with _rc():
+    with paper_style():
         if plan.start == "edges":
             labels = [f"[{e},{j}]" for e, j in mech.edge_orientation_label]
             cols, arrows = plan_columns(mech, mech.edge_theta, labels, plan.operations, "start: every\nedge orientation")
@@ -224,7 +199,7 @@ def plot_plan(part, mech, plan, path, *, title):
 def plot_friction(part, mech, cert, path, *, mu_available=None, mu_min=None, title=""):
     """Grouped bars: the friction each roll needs from each orientation before it (Drake
     contact-wrench bound), the closed form as markers, and the reference levels."""
-    with _rc():
+    with paper_style():
         rolls = cert["rolls"]
         colors = _state_colors(max(mech.num_states, 1))
         fig = new_figure(max(4.5, 1.2 + 1.1 * len(rolls)), 3.4)
@@ -272,7 +247,7 @@ def plot_friction_curve(part, mech, curve, path, *, plan_point=None, title=""):
     """The least friction against the required jaw-error margin (verify/friction_curve.py, its JSON
     form): both minima as exact steps on a log margin axis (% of X_rev), sloped steps through their
     exact interior points, and the plan's own point (margin, friction it needs)."""
-    with _rc():
+    with paper_style():
         fig = new_figure(6.4, 3.6)
         ax = fig.add_subplot(1, 1, 1)
         pct = 100.0 / mech.X_rev
@@ -302,7 +277,7 @@ def plot_vertex_tolerance(part, tolerance, margin, path, *, title=""):
     """The guaranteed vertex tolerance D against the jaw error e (the certificate's ``tradeoff``,
     part units on both axes), with the smallest breaking vertex error the adversarial search found
     (an upper bound on the true tolerance at e = 0)."""
-    with _rc():
+    with paper_style():
         fig = new_figure(6.4, 3.6)
         ax = fig.add_subplot(1, 1, 1)
         e = np.array([p["jaw_error"] for p in tolerance["tradeoff"]])

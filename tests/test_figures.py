@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 from squeezeroll.models.mechanics import Mechanics, rotation
-from squeezeroll.models.part import bundled_part, make_part
+from squeezeroll.models.part import make_part
+from squeezeroll.models.part_files import bundled_part
 from squeezeroll.models.roll_pose import roll_pose
 from squeezeroll.planner.operations import Roll
 from squeezeroll.planner.paper_examples import fig1_example, fig5_example, fig6_example, find_fig6_part

@@ -16,7 +16,8 @@ from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.format_gds import first_crossing, list_gds, load_gds
 from squeezeroll.models.gds_write import write_gds
 from squeezeroll.models.mechanics import Mechanics
-from squeezeroll.models.part import load_part, make_part
+from squeezeroll.models.part import make_part
+from squeezeroll.models.part_files import load_part
 from squeezeroll.models.selection import PartEntry, Selector
 
 TRAP = np.array([[0.0, 0.0], [5.0, 0.0], [4.0, 2.0], [0.5, 2.5]])

@@ -13,7 +13,7 @@ from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.format_dxf import load_dxf
 from squeezeroll.models.format_stl import load_stl
 from squeezeroll.models.format_svg import load_svg
-from squeezeroll.models.part import FORMATS, load_part
+from squeezeroll.models.part_files import FORMATS, load_part
 
 import shapes
 

@@ -9,7 +9,7 @@ import pytest
 
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.hull import convex_hull
-from squeezeroll.models.part import list_parts, load_part
+from squeezeroll.models.part_files import list_parts, load_part
 from squeezeroll.models.selection import Selector
 from squeezeroll.tools.cli import main
 

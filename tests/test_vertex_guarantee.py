@@ -23,7 +23,8 @@ import pytest
 
 from squeezeroll.models.errors import DegenerateMechanics
 from squeezeroll.models.mechanics import Mechanics
-from squeezeroll.models.part import load_part, make_part
+from squeezeroll.models.part import make_part
+from squeezeroll.models.part_files import load_part
 from squeezeroll.models.random_part import random_polygon
 from squeezeroll.models.sensitivity import VertexSensitivity, angle_move, largest_safe
 from squeezeroll.planner.plan import make_plan

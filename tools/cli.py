@@ -1,24 +1,25 @@
 """The ``squeezeroll`` command line: wires the pipeline stages together, nothing more.
 
-Each ``tools/cmd_*.py`` module registers its commands.  Exit status: 0 success, 1 a
+Each ``tools/cmd_*.py`` module registers its commands (COMMAND_MODULES, in help order).  Exit status: 0 success, 1 a
 negative verdict (a plan that does not do what it claims), 2 bad input (one line on
 stderr, never a traceback).
 """
-import importlib
-import pkgutil
 import sys
 
-from squeezeroll import tools
 from squeezeroll.models.errors import SqueezeRollError
+from squeezeroll.tools import cmd_figures, cmd_plan, cmd_report, cmd_trajectories, cmd_verify
 from squeezeroll.tools.common import EXIT_BAD_INPUT, Parser
+
+#: The modules whose ``register(sub)`` adds their commands (each imports its stage lazily).
+COMMAND_MODULES = (cmd_figures, cmd_plan, cmd_report, cmd_trajectories, cmd_verify)
 
 
 def build_parser():
     p = Parser(prog="squeezeroll", description="Plan, certify and simulate squeeze-roll orienting of prism parts.",
                epilog="Example: squeezeroll plan models/parts/trapezoid.json -o plan.json")
     sub = p.add_subparsers(dest="command", required=True, parser_class=Parser)
-    for mod in sorted(m.name for m in pkgutil.iter_modules(tools.__path__) if m.name.startswith("cmd_")):
-        importlib.import_module(f"squeezeroll.tools.{mod}").register(sub)
+    for module in COMMAND_MODULES:
+        module.register(sub)
     return p
 
 

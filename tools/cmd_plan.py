@@ -8,7 +8,7 @@ from squeezeroll.tools.common import (EXIT_NEGATIVE, EXIT_OK, fmt as _fmt, lengt
 
 
 def _list_parts(args):
-    from squeezeroll.models.part import list_parts
+    from squeezeroll.models.part_files import list_parts
 
     entries = list_parts(args.part, units=args.units)
     if args.json:
@@ -24,7 +24,7 @@ def _list_parts(args):
 
 def cmd_info(args):
     from squeezeroll.models.mechanics import Mechanics
-    from squeezeroll.models.part import load_part
+    from squeezeroll.models.part_files import load_part
     from squeezeroll.models.rollsets import distinct_roll_maps, exact_cells, paper_roll_set
     from squeezeroll.models.symmetry import hull_symmetry_order, mechanical_symmetry_order
 
@@ -82,7 +82,7 @@ def cmd_info(args):
 
 def cmd_plan(args):
     from squeezeroll.models.mechanics import Mechanics
-    from squeezeroll.models.part import load_part
+    from squeezeroll.models.part_files import load_part
     from squeezeroll.planner.plan import make_plan
     from squeezeroll.planner.plan_file import plan_to_dict, write_plan
 
@@ -90,10 +90,8 @@ def cmd_plan(args):
     mech = Mechanics(part.hull)
     kw = {"min_margin": args.margin or 0.0, "min_well_depth": args.min_well_depth}
     if args.objective == "friction":
-        from squeezeroll.verify.friction_objective import FRICTION_OBJECTIVE
-        from squeezeroll.verify.part_friction import DEFAULT_MARGIN_FRACTION
-        kw = {"objective": FRICTION_OBJECTIVE, "placement": "inner", "min_well_depth": args.min_well_depth,
-              "min_margin": args.margin or DEFAULT_MARGIN_FRACTION * mech.X_rev}
+        from squeezeroll.verify.part_friction import friction_plan_options
+        kw = {**friction_plan_options(mech, args.margin), "min_well_depth": args.min_well_depth}
     elif args.objective == "tolerance":
         from squeezeroll.planner.objectives import TOLERANCE_OBJECTIVE
         kw["objective"] = TOLERANCE_OBJECTIVE

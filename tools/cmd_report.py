@@ -50,7 +50,7 @@ def _json_summary(rep, status):
             "mu_min_plan": d["friction"]["least_friction_plan"]["paper_notation"],
             "jaw_error_margin": d["certificate"]["jaw_error_margin"], "reasons": d["verdict"]["reasons"],
             "simulation": None if d["simulation"] is None else
-            {k: d["simulation"].get(k) for k in ("available", "reason", "ok", "html")}}
+            {k: d["simulation"].get(k) for k in ("function", "ok", "html", "error")}}
 
 
 def _batch(args, config):
@@ -85,7 +85,7 @@ def cmd_report(args):
 
 def demo_part_path():
     """Path of the bundled demo part (models/parts/pentagon_fig6.json)."""
-    from squeezeroll.models.part import bundled_part_path
+    from squeezeroll.models.part_files import bundled_part_path
     return bundled_part_path(DEMO_PART)
 
 

@@ -36,7 +36,7 @@ def load_arguments(q):
 
 def cmd_certify(args):
     from squeezeroll.models.files import write_json
-    from squeezeroll.models.part import load_part
+    from squeezeroll.models.part_files import load_part
     from squeezeroll.planner.plan_file import read_plan
     from squeezeroll.verify.certify import CertifyConfig, certify
 
@@ -134,14 +134,12 @@ def _print_certificate(args, plan, cert):
 def _write_breaking_part(path, plan, cert):
     """Write the adversarial search's breaking part as a part file (or say there is none)."""
     from squeezeroll.models.files import write_json
+    from squeezeroll.verify.tolerance import breaking_part_file
 
     b = (cert.tolerance or {}).get("breaking_part")
     if b is None:
         raise SqueezeRollError(f"{path}: not written; the search found no part that breaks the plan.")
-    write_json(path, {"name": f"{plan.part.name}_breaking", "units": plan.part.units, "vertices": b["hull"],
-                      "thickness": plan.part.thickness, "density": plan.part.density_kg_m3,
-                      "note": f"hull vertices within {b['vertex_error']:.6g} {plan.part.units} of {plan.part.name}'s; "
-                              f"the plan ends in {b['final_labels']} instead"})
+    write_json(path, breaking_part_file(plan.part, b))
 
 
 def cmd_check(args):
@@ -157,7 +155,7 @@ def cmd_check(args):
 
 def cmd_friction(args):
     from squeezeroll.models.mechanics import Mechanics
-    from squeezeroll.models.part import load_part
+    from squeezeroll.models.part_files import load_part
     from squeezeroll.planner.plan_file import plan_to_dict, write_plan
     from squeezeroll.verify.part_friction import part_friction
 
@@ -224,7 +222,7 @@ def _range(lo, hi):
 def cmd_model(args):
     from squeezeroll.models.drake_part import write_part_model
     from squeezeroll.models.drake_scene import write_gripper_sdf
-    from squeezeroll.models.part import load_part
+    from squeezeroll.models.part_files import load_part
 
     part = load_part(args.part, units=args.units, select=selector(args))
     if args.jaws_at is not None and not args.gds:

@@ -123,14 +123,14 @@ def run_pipeline(part_path, config=PipelineConfig(), *, select=WHOLE_FILE, repla
     called before each of STEPS.  Returns PipelineResult; raises SqueezeRollError for a bad part
     file or option."""
     from squeezeroll.models.mechanics import Mechanics
-    from squeezeroll.models.part import load_part
+    from squeezeroll.models.part_files import load_part
     from squeezeroll.planner.plan import make_plan
     from squeezeroll.trajectories.dynamic_need import dynamic_need
     from squeezeroll.trajectories.jaw_trajectory import build_trajectory
     from squeezeroll.verify.certify import CertifyConfig, certify
     from squeezeroll.verify.checker import check as check_certificate
     from squeezeroll.verify.friction_curve import friction_curve
-    from squeezeroll.verify.part_friction import DEFAULT_MARGIN_FRACTION, part_friction
+    from squeezeroll.verify.part_friction import friction_plan_options, part_friction
 
     if config.simulate and replay_html is None:
         raise SqueezeRollError("run_pipeline: simulate needs replay_html, the path of the meshcat replay.")
@@ -142,11 +142,7 @@ def run_pipeline(part_path, config=PipelineConfig(), *, select=WHOLE_FILE, repla
     mech = Mechanics(part.hull)
 
     step("plan")
-    kw = {}
-    if config.objective == "friction":
-        from squeezeroll.verify.friction_objective import FRICTION_OBJECTIVE
-        kw = {"objective": FRICTION_OBJECTIVE, "placement": "inner",
-              "min_margin": config.margin or DEFAULT_MARGIN_FRACTION * mech.X_rev}
+    kw = friction_plan_options(mech, config.margin) if config.objective == "friction" else {}
     plan = make_plan(part, start=config.start, stroke=config.stroke, mech=mech, **kw)
 
     step("friction")

@@ -42,6 +42,14 @@ class PartFriction:
     margin: float
 
 
+def friction_plan_options(mech, margin=None):
+    """``make_plan`` keywords of a least-friction plan (``plan --objective friction``): friction
+    first in the tie-breaks (FRICTION_OBJECTIVE), each roll at the inner end of its cell keeping
+    the jaw-error margin ``margin`` (part units; None: DEFAULT_MARGIN_FRACTION x X_rev)."""
+    return {"objective": FRICTION_OBJECTIVE, "placement": "inner",
+            "min_margin": margin or DEFAULT_MARGIN_FRACTION * mech.X_rev}
+
+
 def friction_problem(part, mech, *, start="any", stroke=None, margin):
     """The planning problem of a part's minimum friction at a required margin (part units)."""
     return Problem(mech=mech, start=start, roll_set="exact", stroke=stroke, name=part.source or part.name,

@@ -78,7 +78,7 @@ def check_vertex_tolerance(plan, mech, tolerance, *, samples=200, seed=0, any_sa
             rep = replay(bent_mech, plan.operations,
                          start_orientations(bent_mech, plan.start, samples=any_samples, seed=seed))
             got = _named_sets(mech, bent_mech, rep.sets, tolerance)
-        except (SqueezeRollError, AssertionError):  # the hull itself broke apart
+        except SqueezeRollError:  # the hull itself broke apart (DegenerateMechanics among them)
             got = None
         if got is not None and got[-1:] == want[-1:]:
             if rep.jaw_error_margin is not None:
@@ -112,6 +112,16 @@ class BreakingPart:
     hull: np.ndarray
     event: str
     final_labels: tuple
+
+
+def breaking_part_file(part, breaking):
+    """The part file (JSON data, part units) of the adversarial search's breaking part
+    (a certificate's ``vertex_tolerance.breaking_part``: vertex_error, hull, final_labels) of
+    ``part``."""
+    return {"name": f"{part.name}_breaking", "units": part.units, "vertices": breaking["hull"],
+            "thickness": part.thickness, "density": part.density_kg_m3,
+            "note": f"hull vertices within {breaking['vertex_error']:.6g} {part.units} of {part.name}'s; "
+                    f"the plan ends in {breaking['final_labels']} instead"}
 
 
 def labelled_outcome(plan, hull, equivalent=(), prefer=()):
@@ -190,7 +200,7 @@ def smallest_breaking_part(plan, mech, events, *, samples=32, seed=0, equivalent
                     dp = np.zeros_like(hull)
                     dp[i, c] = h
                     grad[i, c] = (event_slack(ev, hull + dp, mech) - g0) / h  # a direction only
-        except (AssertionError, IndexError):
+        except (DegenerateMechanics, IndexError):
             continue
         norm = np.hypot(grad[:, 0], grad[:, 1])
         if g0 <= 0 or norm.sum() == 0:

@@ -13,7 +13,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from squeezeroll.models.part import list_parts, load_part
+from squeezeroll.models.part_files import list_parts, load_part
 from squeezeroll.models.selection import Selector
 
 

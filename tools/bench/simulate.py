@@ -18,7 +18,8 @@ from importlib import resources
 from pathlib import Path
 
 from squeezeroll.models.mechanics import Mechanics
-from squeezeroll.models.part import load_part, make_part
+from squeezeroll.models.part import make_part
+from squeezeroll.models.part_files import load_part
 from squeezeroll.models.random_part import random_polygon
 from squeezeroll.planner.plan import make_plan
 from squeezeroll.trajectories.run_plan import simulate_plan
