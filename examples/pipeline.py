@@ -16,7 +16,7 @@ from pathlib import Path
 
 from squeezeroll.models import Mechanics, bundled_part
 from squeezeroll.planner import make_plan
-from squeezeroll.reports import report_figures as figures
+from squeezeroll.reports import plot_friction, plot_functions, plot_part, plot_plan
 from squeezeroll.trajectories import TrajectoryConfig, build_trajectory, dynamic_need, simulate_plan
 from squeezeroll.verify import CertifyConfig, certify
 
@@ -32,8 +32,8 @@ out.mkdir(parents=True, exist_ok=True)
 part = bundled_part("pentagon_fig6")   # models/parts/pentagon_fig6.json; load_part(path) reads yours
 mech = Mechanics(part.hull)
 print(f"{part.name}: {len(part.hull)} hull vertices, {mech.num_states} states, X_rev = {mech.X_rev:.4g} {part.units}")
-figures.plot_part(part, out / "part.png")
-figures.plot_functions(part, mech, out / "functions.png")
+plot_part(part, out / "part.png")
+plot_functions(part, mech, out / "functions.png")
 
 # %% [markdown]
 # ## The shortest plan, and its certificate
@@ -47,8 +47,8 @@ cert = certify(plan, mech, CertifyConfig(mu_available=0.6))
 print(plan.paper_notation(), "- final states", plan.final_states, "- certified for mu = 0.6:", cert.certified)
 print(f"needs mu = {cert.mu_required:.4f}; guaranteed vertex tolerance "
       f"{cert.tolerance['vertex_tolerance_guaranteed']:.3g} {part.units}")
-figures.plot_plan(part, mech, plan, out / "plan.png", title=plan.paper_notation())
-figures.plot_friction(part, mech, cert.to_dict(), out / "friction.png", mu_available=0.6)
+plot_plan(part, mech, plan, out / "plan.png", title=plan.paper_notation())
+plot_friction(part, mech, cert.to_dict(), out / "friction.png", mu_available=0.6)
 
 # %% [markdown]
 # ## Friction at speed

@@ -120,7 +120,10 @@ class Mechanics:
             raise DegenerateMechanics("the hull is too close to degenerate: each basin of d must hold exactly one state")
 
     # ----------------------------------------------------------------- the function F
-    def _phase_of(self, theta, side="right"):
+    def phase_of(self, theta, side="right"):
+        """(turns q, theta - 2 pi q, contact phase k) of orientation(s) theta (rad): phase k runs from
+        edge_theta[k] to the next; at a phase boundary ``side`` "right" gives the phase that starts
+        there, "left" the one that ends there."""
         theta = np.asarray(theta, dtype=float)
         q = np.floor((theta - self.edge_theta[0]) / TWO_PI)
         r = theta - q * TWO_PI
@@ -133,7 +136,7 @@ class Mechanics:
 
     def F(self, theta):
         """Translation F(theta) = integral of d from 0 to theta (part units), lifted to all reals."""
-        q, r, k = self._phase_of(theta)
+        q, r, k = self.phase_of(theta)
         return q * self.X_rev + self.edge_F[k] + _chord(self.contact_length[k], self.beta_start[k], r - self.edge_theta[k])
 
     def F_inverse(self, X):
@@ -153,7 +156,7 @@ class Mechanics:
 
     def jaw_distance(self, theta):
         """Jaw distance d(theta) (part units): max y - min y of the rotated hull."""
-        q, r, k = self._phase_of(theta)
+        q, r, k = self.phase_of(theta)
         return self.contact_length[k] * np.sin(self.beta_start[k] + r - self.edge_theta[k])
 
     # ----------------------------------------------------------------- basins and states
@@ -167,7 +170,7 @@ class Mechanics:
 
         State s (0 <= s < num_states) has basin(state_F[s]) = s; the index grows by one at each maximum
         of d, so ``basin(F(theta) + x) - basin(F(theta))`` counts the maxima a roll by x
-        crosses.  Take it modulo m for a state id.
+        crosses.  Take it modulo num_states for a state id.
         """
         return self._count_maxima(X) - self._c0
 
@@ -182,7 +185,7 @@ class Mechanics:
         return self.basin_theta(self.basin(self.F(theta)))
 
     def squeeze(self, theta):
-        """State id (0..m-1) a squeeze takes orientation theta (rad) to."""
+        """State id (0..num_states-1) a squeeze takes orientation theta (rad) to."""
         return np.mod(self.basin(self.F(theta)), self.num_states)
 
     def roll_theta(self, theta, x):
@@ -228,7 +231,7 @@ class Mechanics:
     def contact_points(self, theta, direction=1):
         """Vertex indices (L, U) in contact at theta; at an edge orientation, those valid just past
         it in the roll direction (``direction`` > 0: theta increasing)."""
-        _, _, k = self._phase_of(theta, side="right" if direction > 0 else "left")
+        _, _, k = self.phase_of(theta, side="right" if direction > 0 else "left")
         return self.lower_vertex[k], self.upper_vertex[k]
 
 

@@ -27,7 +27,7 @@ def merged_thresholds(mech, T):
 
 
 def threshold_matrix(mech, X, lo, hi):
-    """Thresholds of every position in ``X`` (array (P,), F units) covering [lo, hi].
+    """Thresholds of every F value in ``X`` (array (P,), F units) covering [lo, hi].
 
     Returns a (P, Q) array, each row sorted, with at least every threshold in [lo, hi] and
     the nearest one beyond each end (entries outside may be present).
@@ -52,7 +52,7 @@ def threshold_window(mech, X, lo, hi):
 
 @dataclass(frozen=True)
 class Cells:
-    """Cells of roll translations within a stroke, for one set of positions.
+    """Cells of roll translations within a stroke, for one set of F values.
 
     lo, hi: (C,) cell ends, part units (thresholds; the outermost may lie beyond the stroke).
     x: (C,) the safest translation in each cell (its middle, kept within the stroke).
@@ -65,7 +65,7 @@ class Cells:
 
 
 def exact_cells(mech, X, stroke):
-    """Every cell of [-stroke, stroke] cut by the thresholds of the positions X, the identity cell
+    """Every cell of [-stroke, stroke] cut by the thresholds of the F values X, the identity cell
     (the one holding x = 0) left out."""
     return cells_of_thresholds(mech, threshold_matrix(mech, X, -stroke, stroke), stroke)
 
@@ -97,7 +97,7 @@ def keeps_margin(gap, min_margin, x_rev):
 
 
 def first_thresholds(mech, X):
-    """First and second thresholds of each position in each direction: (P, 4) array
+    """First and second thresholds of each F value in each direction: (P, 4) array
     [second negative, first negative, first positive, second positive], part units."""
     T = threshold_matrix(mech, X, -2 * mech.X_rev, 2 * mech.X_rev)
     rows = []
@@ -117,7 +117,7 @@ def paper_roll_set(mech):
 
 
 def gaps_to_maxima(mech, Y):
-    """(below, above): distances (F units) from each position in the array Y to the nearest
+    """(below, above): distances (F units) from each F value in the array Y to the nearest
     lifted maximum of d at or below it and above it."""
     Y = np.asarray(Y, dtype=float)
     q = np.floor((Y - mech.max_F[0]) / mech.X_rev)
@@ -128,24 +128,24 @@ def gaps_to_maxima(mech, Y):
 
 
 def distance_to_maxima(mech, Y):
-    """Distance (F units) from each position in the array Y to the nearest lifted maximum of d."""
+    """Distance (F units) from each F value in the array Y to the nearest lifted maximum of d."""
     below, above = gaps_to_maxima(mech, Y)
     return np.minimum(below, above)
 
 
 def threshold_gaps(mech, X, x):
     """(below, above): for each translation in ``x``, the distance down to the nearest threshold
-    of any position in X and up to the nearest one (the cell of the set that holds x)."""
+    of any F value in X and up to the nearest one (the cell of the set that holds x)."""
     x = np.atleast_1d(np.asarray(x, dtype=float))
     below, above = gaps_to_maxima(mech, np.asarray(X, dtype=float)[None, :] + x[:, None])
     return below.min(axis=1), above.min(axis=1)
 
 
 def margin_to_thresholds(mech, X, x):
-    """Distance from each translation in ``x`` to the nearest threshold of any position in X.
+    """Distance from each translation in ``x`` to the nearest threshold of any F value in X.
 
     A threshold of X_p is where X_p + x meets a maximum of d, so this is the distance from
-    each X_p + x to the nearest (lifted) maximum, minimised over p.  O(len(x) len(X) log m).
+    each X_p + x to the nearest (lifted) maximum, minimised over p.  O(len(x) len(X) log num_states).
     """
     x = np.atleast_1d(np.asarray(x, dtype=float))
     return distance_to_maxima(mech, np.asarray(X, dtype=float)[None, :] + x[:, None]).min(axis=1)
@@ -154,7 +154,7 @@ def margin_to_thresholds(mech, X, x):
 def distinct_roll_maps(mech, stroke):
     """The complete set of distinct roll functions on the states within [-stroke, stroke].
 
-    Returns a list of (x, lo, hi, image) with image an (m,) array of state ids, one entry per
+    Returns a list of (x, lo, hi, image) with image a (num_states,) array of state ids, one entry per
     distinct map (the first cell that gives it; x is that cell's safest translation), the
     identity left out.
     """

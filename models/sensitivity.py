@@ -115,7 +115,7 @@ class VertexSensitivity:
         #: (K,) the edge that lies flat at each edge orientation (lower jaw first).
         self.flat_edge = np.where(mech.lower_edge >= 0, mech.lower_edge, mech.upper_edge)
         self.diameter = float(mech.jaw_distance(mech.max_theta).max())
-        #: (m,) length of the contact line at each maximum of d (= d there), part units.
+        #: (num_states,) length of the contact line at each maximum of d (= d there), part units.
         self.max_length = mech.jaw_distance(mech.max_theta)
         #: D at which some edge may collapse (every angle bound is infinite from there).
         self.D_max = 0.5 * float(self.edge_length.min())
@@ -287,7 +287,7 @@ class VertexSensitivity:
 
     # ------------------------------------------------------------------ thresholds
     def threshold_safe(self, X, x, jaw_error=0.0):
-        """Largest safe D for rolls by ``x`` (part units, broadcast) from positions ``X`` (F units of
+        """Largest safe D for rolls by ``x`` (part units, broadcast) from F values ``X`` (F units of
         edge orientations or states), with the jaw off by up to ``jaw_error``: the roll ends in the
         same basin for every part of the family.  Returns (safe_D, below, above, k_o): below / above
         are dicts of the threshold on each side (``gap``: nominal distance, part units; ``maximum``:

@@ -70,17 +70,18 @@ def margin_resolution(mech, g):
     return max(MARGIN_RESOLUTION_REL * mech.X_rev, 2.0 * symmetry_defect(mech, g))
 
 
-def class_states(m, g, c):
-    """Sorted state ids of class c (0 <= c < m / g): the states a g-fold symmetry maps onto state c."""
-    q = m // g
+def class_states(num_states, g, c):
+    """Sorted state ids of class c (0 <= c < num_states / g): the states a g-fold symmetry maps onto
+    state c."""
+    q = num_states // g
     return sorted((c % q) + q * k for k in range(g))
 
 
-def is_one_class(states, m, g):
+def is_one_class(states, num_states, g):
     """True when ``states`` (state ids) are exactly one class of the g-fold mechanical symmetry:
     the planner's goal (CONVENTIONS.md: a state and its pi twin for an asymmetric part)."""
     states = sorted(set(int(s) for s in states))
-    return bool(states) and states == class_states(m, g, states[0])
+    return bool(states) and states == class_states(num_states, g, states[0])
 
 
 def mechanical_symmetry_order(mech):

@@ -15,15 +15,15 @@ from squeezeroll.models.rollsets import gaps_to_maxima
 
 
 def well_depths(mech):
-    """(m,) depth of each state's well, part units."""
+    """(num_states,) depth of each state's well, part units."""
     below, above = gaps_to_maxima(mech, mech.state_F)
     d_lo = mech.jaw_distance(mech.F_inverse(mech.state_F - below))
     d_hi = mech.jaw_distance(mech.F_inverse(mech.state_F + above))
     return np.minimum(d_lo, d_hi) - mech.jaw_distance(mech.state_theta)
 
 
-def squeeze_spread(mech, min_well_depth, mq):
-    """(left, right): (mq,) int arrays, how many states below / above class c (state c) a squeeze
+def squeeze_spread(mech, min_well_depth, num_classes):
+    """(left, right): (num_classes,) int arrays, how many states below / above class c (state c) a squeeze
     that ends there may end instead, when wells shallower than ``min_well_depth`` (part units) are
     unreliable; None when no well is that shallow."""
     depth = well_depths(mech)
@@ -40,8 +40,8 @@ def squeeze_spread(mech, min_well_depth, mq):
         while shallow[(c + step * k) % m]:
             k += 1
         return k
-    left = np.array([run(c, -1) if shallow[c] else 0 for c in range(mq)], dtype=int)
-    right = np.array([run(c, +1) if shallow[c] else 0 for c in range(mq)], dtype=int)
+    left = np.array([run(c, -1) if shallow[c] else 0 for c in range(num_classes)], dtype=int)
+    right = np.array([run(c, +1) if shallow[c] else 0 for c in range(num_classes)], dtype=int)
     return left, right
 
 

@@ -24,7 +24,7 @@ CHUNK = 4_000_000
 class ArcTable:
     """Distance (number of rolls) from every arc of classes to a single class.
 
-    mech: Mechanics.  mq: number of classes.  stroke: largest |x| (part units).
+    mech: Mechanics.  num_classes: number of classes (``mq`` in the arithmetic).  stroke: largest |x| (part units).
     probes: fixed roll translations (the paper's set), or None for every cell (exact).
     min_margin: rolls closer than this (part units) to a threshold of an end are not used.
     spread: (left, right) per class, how far a squeeze ending there may miss it (models/wells.py),
@@ -35,8 +35,8 @@ class ArcTable:
     are cut by their inner states' thresholds too).
     """
 
-    def __init__(self, mech, mq, stroke, probes=None, min_margin=0.0, spread=None):
-        self.mech, self.num_classes, self.stroke, self.min_margin = mech, mq, float(stroke), float(min_margin)
+    def __init__(self, mech, num_classes, stroke, probes=None, min_margin=0.0, spread=None):
+        self.mech, self.num_classes, self.stroke, self.min_margin = mech, num_classes, float(stroke), float(min_margin)
         self.spread = spread
         self.probes = None if probes is None else np.asarray(probes, dtype=float)
         src, dst = self._edges()

@@ -4,7 +4,7 @@ Let t1(s) be the smallest translation that takes state s to its neighbour (its f
 positive threshold).  With x strictly between the second largest and the largest t1 (over
 the classes), every class but the one with the largest t1 moves at least one class forward
 per roll and none passes it, so after the squeeze and ``mq - 1`` rolls everything is there.
-Computing it is O(m log m); it needs the largest t1 to be unique among the classes.
+Computing it is O(m log m) for m = num_states; it needs the largest t1 to be unique among the classes.
 """
 import numpy as np
 
@@ -13,7 +13,7 @@ from squeezeroll.models.rollsets import margin_to_thresholds
 
 
 def first_thresholds_of_states(mech):
-    """(m,) smallest positive threshold of each state (part units)."""
+    """(num_states,) smallest positive threshold of each state (part units)."""
     j = np.searchsorted(mech.max_F, mech.state_F, side="right")
     nxt = np.where(j < mech.num_states, mech.max_F[np.minimum(j, mech.num_states - 1)], mech.max_F[0] + mech.X_rev)
     return nxt - mech.state_F

@@ -25,7 +25,7 @@ from squeezeroll.models.errors import SqueezeRollError
 
 @dataclass(frozen=True)
 class Criterion:
-    """One objective.  cost(steps) -> (E,) array over the candidate steps (planner.search.Steps)."""
+    """One objective.  cost(steps) -> (E,) array over the candidate steps (planner.dag.Steps)."""
     name: str
     kind: str
     cost: Callable

@@ -18,7 +18,7 @@ from squeezeroll.models.rollsets import (cells_of_thresholds, exact_cells, keeps
                                          threshold_gaps, threshold_matrix, usable_cells)
 from squeezeroll.models.sensitivity import VertexSensitivity
 from squeezeroll.models.wells import squeeze_spread
-from squeezeroll.models.symmetry import hull_symmetry_order, margin_resolution, mechanical_symmetry_order
+from squeezeroll.models.symmetry import class_states, hull_symmetry_order, margin_resolution, mechanical_symmetry_order
 from squeezeroll.planner.arcs import ArcTable
 
 STARTS = ("any", "edges")
@@ -136,7 +136,7 @@ class Problem:
         return ArcTable(self.mech, self.num_classes, self.window, self.probes, self.min_margin, self.spread)
 
     def image_members(self, images):
-        """(C, mq) bool: the classes each roll (a row of ``images``, the class each position lands
+        """(C, num_classes) bool: the classes each roll (a row of ``images``, the class each F value lands
         in) may end in, the unreliable wells' neighbours included."""
         C = len(images)
         member = np.zeros((C, self.num_classes), dtype=bool)
@@ -153,19 +153,20 @@ class Problem:
 
     def states_of(self, classes):
         """Sorted state ids of a set of classes."""
-        c = np.asarray(classes, dtype=int)
-        return np.sort((c[None, :] + self.num_classes * np.arange(self.mechanical_symmetry_order)[:, None]).ravel())
+        g = self.mechanical_symmetry_order
+        return np.sort(np.array([s for c in np.asarray(classes, dtype=int) for s in class_states(self.mech.num_states, g, c)],
+                                dtype=int))
 
     @cached_property
     def class_thresholds(self):
-        """(mq, Q) thresholds of each class's representative state, covering the stroke."""
+        """(num_classes, Q) thresholds of each class's representative state, covering the stroke."""
         return threshold_matrix(self.mech, self.mech.state_F[: self.num_classes], -self.window, self.window)
 
     def steps_from(self, F_values, classes=None):
-        """Every distinct roll from a set of F_values (F values): (x, lo, hi, margin, images).
+        """Every distinct roll from a set of F values ``F_values``: (x, lo, hi, margin, images).
 
         classes: the class ids when the F_values are those of class representatives (their
-        thresholds are cached).  images: (C, P) class of each position after each roll.
+        thresholds are cached).  images: (C, P) class of each F value after each roll.
         """
         mech = self.mech
         if self.probes is None:

@@ -144,7 +144,7 @@ def part_record(hull, conventions):
     part) and, per roll set, the paper's probes and the arc table.
 
     Returns {convention key: shortest length or None, "linear": linear plan length or None
-    (a tie between classes), "states": m, "symmetry": mechanical symmetry order}.
+    (a tie between classes), "states": num_states, "symmetry": mechanical symmetry order}.
     """
     mech = Mechanics(hull)
     base = Problem(mech, start="any", roll_set="exact")
@@ -186,7 +186,8 @@ def run_chunk(task):
 #: Modules whose code decides a record's values (besides this module's per-part functions).
 FINGERPRINT_MODULES = ("squeezeroll.models.random_part", "squeezeroll.models.hull", "squeezeroll.models.mechanics",
                        "squeezeroll.models.rollsets", "squeezeroll.models.symmetry", "squeezeroll.planner.search",
-                       "squeezeroll.planner.arcs", "squeezeroll.planner.linear")
+                       "squeezeroll.planner.arcs", "squeezeroll.planner.linear", "squeezeroll.planner.problem",
+                       "squeezeroll.planner.dag")
 
 
 @functools.lru_cache(maxsize=1)

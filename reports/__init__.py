@@ -5,4 +5,6 @@ from squeezeroll.models.lazy import lazy_exports
 __all__ = lazy_exports(__name__, {
     "make_report": "squeezeroll.reports.report",
     "run_batch": "squeezeroll.reports.batch",
+    "plot_part": "squeezeroll.reports.report_figures", "plot_functions": "squeezeroll.reports.report_figures",
+    "plot_plan": "squeezeroll.reports.report_figures", "plot_friction": "squeezeroll.reports.report_figures",
 })

@@ -44,7 +44,6 @@ PAPER_RC = {
 PART_FACE, PART_EDGE, JAW_COLOR = "#c9d6e8", "#1f3b63", "#6b6b6b"
 
 
-#BUNDLED
 def new_figure(w, h):
     """A figure w x h inches (no pyplot: nothing global, any backend)."""
     return Figure(figsize=(w, h), dpi=DPI)

@@ -215,8 +215,7 @@ def report_data(res, cert, lf_cert, part_path, out, fig, drawn):
         "checker": {"status": res.checked[0], "verified": res.checked[0] == 0, "lines": res.checked[1]},
         "friction": {
             "mu_required": cert["mu_required"],
-            "mu_required_closed_form": max((e.get("mu_closed_form") or 0.0 for r in cert["rolls"]
-                                            for e in r["per_state"]), default=0.0),
+            "mu_required_closed_form": res.certificate.mu_required_closed_form,
             "at_speed": res.at_speed.to_dict(),
             "mu_min": pf.mu_min, "mu_min_shortest": pf.mu_min_shortest, "margin": pf.margin,
             "least_friction_plan": {**plan_to_dict(pf.plan, mech), "file": "least_friction_plan.json",

@@ -6,15 +6,26 @@ for one).  ``reports/report.py`` renders its PipelineResult, and ``squeezeroll r
 that is the last stage it needs (data flows part -> models -> planner -> verify -> trajectories).
 Lengths are in part units throughout.
 """
+from __future__ import annotations
+
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable, Optional
+from typing import TYPE_CHECKING, Callable, Optional
 
 from squeezeroll.models.config import ConfigDict, check_one_of, check_positive
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.selection import WHOLE_FILE
 from squeezeroll.trajectories.run_plan import simulate_plan_all_starts
+
+if TYPE_CHECKING:
+    from squeezeroll.models.mechanics import Mechanics
+    from squeezeroll.models.part import Part
+    from squeezeroll.planner.plan import Plan
+    from squeezeroll.trajectories.dynamic_need import DynamicNeed
+    from squeezeroll.verify.certificate import Certificate
+    from squeezeroll.verify.friction_curve import FrictionCurve
+    from squeezeroll.verify.part_friction import PartFriction
 
 #: The steps of run_pipeline, in order (``on_step`` hears each name before it runs).
 STEPS = ("part", "plan", "friction", "certificate", "simulation")
@@ -91,17 +102,17 @@ class PipelineResult:
     the trajectories' need at their speeds (dynamic_need.DynamicNeed).  simulation: SimulationRun
     or None (not asked for)."""
     config: PipelineConfig
-    part: object
-    mech: object
+    part: Part
+    mech: Mechanics
     stroke: float
-    plan: object
-    certificate: object
-    checked: tuple
-    part_friction: object
-    curve: object
-    at_speed: object
-    least_friction_certificate: object
-    least_friction_at_speed: object
+    plan: Plan
+    certificate: Certificate
+    checked: tuple[int, list]
+    part_friction: PartFriction
+    curve: FrictionCurve
+    at_speed: DynamicNeed
+    least_friction_certificate: Certificate
+    least_friction_at_speed: DynamicNeed
     simulation: Optional[SimulationRun]
     time_s: float
 

@@ -160,6 +160,12 @@ class Certificate:
         return [name for name, v in self.verdicts.items() if not v.judged]
 
     @property
+    def mu_required_closed_form(self):
+        """The largest closed-form (two-force, |cot beta|) need over every roll of the plan from every
+        orientation before it (0 without rolls)."""
+        return max((e.mu_closed_form or 0.0 for r in self.rolls for e in r.per_state), default=0.0)
+
+    @property
     def reasons(self):
         return [r for v in self.verdicts.values() for r in v.reasons]
 

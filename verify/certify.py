@@ -83,7 +83,7 @@ class CertifyConfig:
 
 
 def _before(mech, plan, rep, i):
-    """(labels, positions F, thetas) of the orientations before operation i (evidence.py), edge
+    """(labels, F values, thetas) of the orientations before operation i (evidence.py), edge
     orientations labelled in words, or None before a first roll of an ``any`` plan."""
     before = orientations_before(mech, plan, rep, i)
     if before is None:

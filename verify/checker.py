@@ -156,7 +156,7 @@ class Hull:
         return arb(gx * wx - gy * wy) / arb(gx * gx + gy * gy).sqrt()
 
     def roll(self, k0, x):
-        """(end position Y, phases passed, two-force needs) of a roll by x (exact) from group k0: the
+        """(end F value Y, phases passed, two-force needs) of a roll by x (exact) from group k0: the
         needs are the largest |cot beta| at the start and the phase ends inside, and at the end."""
         K, Y = self.K, self.F[k0] + arb(x)
         forward = x > 0
@@ -213,15 +213,15 @@ class Checker:
             raise Refuted("each basin of d must hold exactly one state")
 
     def basin_of(self, Y):
-        """(state, distance down to the maximum below, up to the one above) of position Y."""
+        """(state, distance down to the maximum below, up to the one above) of the F value Y."""
         h = self.h
         q0 = int(float((Y - self.basins[0][1]).mid()) // float(h.X_rev.mid()))
         for q in (q0 - 1, q0, q0 + 1):
             for i, (_, lo, hi) in enumerate(self.basins):
-                if _lt(lo + q * h.X_rev, Y, "a position against a maximum of d") and \
-                        _lt(Y, hi + q * h.X_rev, "a position against a maximum of d"):
+                if _lt(lo + q * h.X_rev, Y, "an F value against a maximum of d") and \
+                        _lt(Y, hi + q * h.X_rev, "an F value against a maximum of d"):
                     return i, Y - lo - q * h.X_rev, hi + q * h.X_rev - Y
-        raise Refuted("a position lies in no basin")
+        raise Refuted("an F value lies in no basin")
 
     def run(self):
         h, cert, ev = self.h, self.cert, self.ev

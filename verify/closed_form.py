@@ -1,6 +1,6 @@
 """Closed-form friction of rolls, vectorised (CONVENTIONS.md, "Friction").
 
-With only the two contact forces acting, a roll from position F_start (F units) by x needs
+With only the two contact forces acting, a roll from F value F_start (F units) by x needs
 ``max |cot(beta)|`` over the motion, and |cot(beta)| is largest at phase ends.  So the need
 is the largest of: the start (contacts valid just past F_start in the roll direction), the end,
 and both sides of every edge orientation strictly inside the motion.  The last term is a
@@ -60,7 +60,7 @@ class FrictionTable:
         return out
 
     def need(self, F_start, x):
-        """Friction coefficient each roll needs: F_start (P,) start positions (F units), x (C,)
+        """Friction coefficient each roll needs: F_start (P,) start F values (F units), x (C,)
         translations (part units).  Returns (C, P); a zero translation needs 0."""
         mech = self.mech
         F_start = np.asarray(F_start, dtype=float)[None, :]
@@ -70,7 +70,7 @@ class FrictionTable:
         theta1 = mech.F_inverse(X1)
         fwd = x > 0
         # Edge orientations strictly inside the motion (by more than the round-off of a
-        # position recomputed from its angle), as a range of lifted indices.
+        # F value recomputed from its angle), as a range of lifted indices.
         tol = TOUCH_REL * mech.X_rev
         a, b = np.minimum(F_start, X1) + tol, np.maximum(F_start, X1) - tol
         lo = _lifted_index(mech, a, "right")
@@ -83,7 +83,7 @@ class FrictionTable:
         return np.where(x == 0, 0.0, out)
 
     def _beta_in_phase_of(self, X, theta):
-        """beta (rad) at orientation theta, in the contact phase that holds position X (F
+        """beta (rad) at orientation theta, in the contact phase that holds the F value X (F
         units) -- the side of an edge orientation is decided in F, free of angle round-off."""
         mech = self.mech
         q = np.floor((X - mech.edge_F[0]) / mech.X_rev)
@@ -93,7 +93,7 @@ class FrictionTable:
 
 
 def _lifted_index(mech, X, side):
-    """Number of lifted edge orientations (index j at F_E[j mod K] + (j div K) X_rev, counted
+    """Number of lifted edge orientations (index j at edge_F[j mod K] + (j div K) X_rev, counted
     from the origin's period) below X (side='left') or at or below X (side='right')."""
     K = len(mech.edge_F)
     q = np.floor((X - mech.edge_F[0]) / mech.X_rev)

@@ -1,7 +1,7 @@
 """The evidence a certificate carries so that a separate checker (verify/checker.py) can re-derive
 every claim from the hull's vertices alone (``Certificate.evidence``, README "The checker").
 
-All lengths are translations along the roll in part units and are differences of positions
+All lengths are translations along the roll in part units and are differences of F values
 (``F`` values), so they do not depend on where F is measured from:
 
 - ``states``: the [edge, jaw] of each state, by id; ``basins``: for each state, the translation
@@ -20,7 +20,7 @@ from squeezeroll.verify.roll_friction import roll_pieces
 
 
 def orientations_before(mech, plan, rep, i):
-    """(labels, positions F, thetas) of the distinct orientations the replay has before operation
+    """(labels, F values, thetas) of the distinct orientations the replay has before operation
     i: every edge orientation ([e, j] labels) before a first roll of an ``edges`` plan, else the
     states (ids) of the set before; None before a first roll of an ``any`` plan (unknown)."""
     if i == 0:
@@ -43,8 +43,8 @@ def plan_evidence(mech, plan, rep, goal_states):
             continue
         entry = {"op": "roll", "x": op.x, "from": []}
         before = orientations_before(mech, plan, rep, i)
-        for label, position, theta in zip(*before) if before else ():
-            lo, hi = threshold_gaps(mech, [position], [op.x])
+        for label, F_value, theta in zip(*before) if before else ():
+            lo, hi = threshold_gaps(mech, [F_value], [op.x])
             pieces = roll_pieces(mech, float(theta), op.x)
             entry["from"].append({
                 "from": label, "phases": [[int(mech.lower_vertex[p.k]), int(mech.upper_vertex[p.k])] for p in pieces],

@@ -41,7 +41,7 @@ def roll_pieces(mech, theta0, x):
     theta1 = float(mech.roll_theta(theta0, x))
     K = len(mech.edge_theta)
     forward = x > 0
-    q, _, k = mech._phase_of(theta0, side="right" if forward else "left")
+    q, _, k = mech.phase_of(theta0, side="right" if forward else "left")
     q, k = int(q), int(k)
     pieces = []
     a = float(theta0)

@@ -23,14 +23,13 @@ import json
 import platform
 import time
 from datetime import date
-from importlib import resources
 from pathlib import Path
 
 import numpy as np
 
 from squeezeroll.models.part import make_part, part_diagonal
 
-from squeezeroll.models.part_files import load_part
+from squeezeroll.models.part_files import bundled_part
 from squeezeroll.models.random_part import random_polygon
 from squeezeroll.trajectories.agreement import AgreementRow, agreement_plans, agreement_table, plan_rolls, state_rolls
 from squeezeroll.trajectories.config import TrajectoryConfig, TrajectoryLimits
@@ -39,7 +38,6 @@ from squeezeroll.trajectories.sim_config import SimulationConfig
 from report_sections import kept_sections  # noqa: E402 (tools/bench/report_sections.py, beside this script)
 
 REPORT = Path(__file__).resolve().parents[2] / "reports" / "simulation_agreement.md"
-PARTS = Path(str(resources.files("squeezeroll.models").joinpath("parts")))
 #: The threshold may lie this far below the bound, and this far above the need at speed.
 BELOW, ABOVE = 0.05, 0.03
 #: The trajectories' default speed limit, part diagonals per second (config.DEFAULT_VMAX_PER_DIAG).
@@ -49,8 +47,8 @@ OTHERS = ("## Plans", "## Causes")
 
 
 def bench_parts():
-    return [load_part(PARTS / "rectangle.json"), load_part(PARTS / "trapezoid.json"),
-            load_part(PARTS / "pentagon_fig6.json"), load_part(PARTS / "triangle.json"),
+    return [bundled_part("rectangle"), bundled_part("trapezoid"),
+            bundled_part("pentagon_fig6"), bundled_part("triangle"),
             make_part(random_polygon(12, 0, 0), units="um", name="12-gon (seed 0, #0)")]
 
 

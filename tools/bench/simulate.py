@@ -14,12 +14,10 @@ import os
 import time
 
 import numpy as np
-from importlib import resources
-from pathlib import Path
 
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part
-from squeezeroll.models.part_files import load_part
+from squeezeroll.models.part_files import bundled_part
 from squeezeroll.models.random_part import random_polygon
 from squeezeroll.planner.plan import make_plan
 from squeezeroll.trajectories.run_plan import simulate_plan
@@ -95,7 +93,7 @@ def main(argv=None):
                   f"{sum(r.ok for r in s.report.results)}/{len(s.report.results)} ok, largest slip burst "
                   f"{burst:.1e} diag, largest final error {err:.3f} deg, {s.report.wall_time_s:.1f} s wall")
     if args.gang:
-        trapezoid = load_part(Path(str(resources.files("squeezeroll.models").joinpath("parts"))) / "trapezoid.json")
+        trapezoid = bundled_part("trapezoid")
         tmech = Mechanics(trapezoid.hull)
         tplan = make_plan(trapezoid, start="any", mech=tmech)
         g = simulate_plan(tplan, tmech, gang=args.gang)
