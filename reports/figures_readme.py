@@ -2,13 +2,10 @@
 measured numbers, every number taken from the Fig. 7 summary (fig7.json) and the facts the
 figure functions return (reports/figures.py); each agree / differ verdict is decided by the
 numbers, not written by hand."""
-import numpy as np
-
 from squeezeroll.planner.paper_examples import RANDOM_PART_SCALE
-from squeezeroll.planner.sweep import summary_curves
+from squeezeroll.planner.sweep_claims import (ALMOST_ALL, below_four, count_views, fraction_at_most, mean_trend,
+                                              pooled_by_state_pairs, symmetry_counts)
 
-#: "Almost all": the fraction we read the paper's words as (stated in the README).
-ALMOST_ALL = 0.95
 #: The paper's Fig. 6 caption, quoted for comparison (the paper's part, not ours).
 PAPER_FIG6_CAPTION = "r_2.44, r_1.97, r_1.18, r_3.53"
 
@@ -24,28 +21,6 @@ def _table(header, rows, align=None):
     out = ["| " + " | ".join(header) + " |", "|" + "|".join(rule[a] for a in align) + "|"]
     out += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
     return "\n".join(out)
-
-
-def _fraction_at_most(curve, k):
-    cdf = curve["cdf"]
-    return 0.0 if k < 1 else (cdf[k - 1] if k <= len(cdf) else cdf[-1])
-
-
-def count_views(summary):
-    """The ways to count operations compared with the paper: (name, description, {n: curve-like
-    dict with 'cdf', 'mean'}).  'rolls after the grasp squeeze' is start any minus one."""
-    views = []
-    for start in summary["starts"]:
-        for roll_set in summary["roll_sets"]:
-            cs = {c["n"]: c for c in summary_curves(summary, start, roll_set)}
-            views.append((f"{start}/{roll_set}", f"start {start}, {roll_set} rolls", cs))
-    for roll_set in summary["roll_sets"]:
-        cs = {c["n"]: c for c in summary_curves(summary, "any", roll_set)}
-        if cs:
-            derived = {n: {"cdf": c["cdf"][1:] + [c["cdf"][-1]], "mean": c["mean"] - 1.0} for n, c in cs.items()}
-            views.append((f"rolls/{roll_set}", f"rolls after the grasp squeeze ({roll_set}; = start any - 1)",
-                          derived))
-    return views
 
 
 def readme_text(summary, facts):
@@ -98,22 +73,15 @@ def readme_text(summary, facts):
     add("## \"Almost all random polygonal part shapes can be oriented in less than four operations\"\n")
     add(f"Fraction of parts with a plan of at most 3 operations (we read \"almost all\" as at least "
         f"{100 * ALMOST_ALL:.0f} %):\n")
-    rows = [[n] + [_pct(_fraction_at_most(cs[n], 3)) for _, _, cs in views] for n in sizes]
+    rows = [[n] + [_pct(fraction_at_most(cs[n], 3)) for _, _, cs in views] for n in sizes]
     add(_table(["n"] + [name for _, name, _ in views], rows))
     add("")
-    verdicts = {}
+    verdicts = below_four(views, sizes)
     for key, name, cs in views:
-        fr = {n: _fraction_at_most(cs[n], 3) for n in sizes}
-        low = min(fr, key=fr.get)
-        upto = None
-        for n in sizes:
-            if fr[n] < ALMOST_ALL:
-                break
-            upto = n
-        verdicts[key] = (fr[low], low, upto)
+        fr_low, low, upto = verdicts[key]
         holds = ("holds for every n" if upto == sizes[-1] else
                  f"holds for n <= {upto} only" if upto is not None else f"does not hold even for n = {sizes[0]}")
-        add(f"- {name}: lowest {_pct(fr[low])} (n = {low}); the claim {holds}.")
+        add(f"- {name}: lowest {_pct(fr_low)} (n = {low}); the claim {holds}.")
     add("")
     # Claim 2.
     add("## \"The expected number of operations is small and increases slowly with n\"\n")
@@ -122,9 +90,7 @@ def readme_text(summary, facts):
                [[n] + [f"{cs[n]['mean']:.3f}" for _, _, cs in views] for n in sizes]))
     add("")
     for key, name, cs in views:
-        ns = [n for n in sizes if n >= 4]
-        slope = float(np.polyfit(ns, [cs[n]["mean"] for n in ns], 1)[0]) if len(ns) >= 2 else float("nan")
-        drops = [n for a, n in zip(sizes, sizes[1:]) if cs[n]["mean"] < cs[a]["mean"] - 1e-12]
+        slope, drops = mean_trend(cs, sizes)
         add(f"- {name}: from {cs[sizes[0]]['mean']:.2f} (n = {sizes[0]}) to {cs[sizes[-1]]['mean']:.2f} "
             f"(n = {sizes[-1]}), {slope:+.3f} operations per added vertex (least squares, n >= 4)"
             + (f"; the mean falls at n = {', '.join(map(str, drops))}" if drops else "; never falls") + ".")
@@ -133,11 +99,7 @@ def readme_text(summary, facts):
     # More stable grasps, more operations.
     ref = next((k for k in ("edges/exact", "any/exact") if any(v[0] == k for v in views)), views[0][0])
     st, rs = ref.split("/")
-    pooled = {}
-    for c in summary_curves(S, st, rs):
-        for q, v in c["by_state_pairs"].items():
-            cnt, tot = pooled.get(int(q), (0, 0.0))
-            pooled[int(q)] = (cnt + v["count"], tot + v["count"] * v["mean"])
+    pooled = pooled_by_state_pairs(S, st, rs)
     add("## \"The more stable grasps a part has, the more operations will be needed\"\n")
     add(f"Mean plan length ({st}/{rs}) by the number of state pairs (states modulo the half turn), all n "
         "pooled:\n")
@@ -163,9 +125,9 @@ def readme_text(summary, facts):
     if st5 and "exact/edges" in c5:
         all_stable = st5["counts"].get("10", 0) / S["samples"]
         add(f"Among the {S['samples']} random pentagons, {_pct(all_stable)} have all 10 edge orientations "
-            f"stable; {_pct(1 - _fraction_at_most(c5['exact/edges'], 3))} need 4 or more operations under start "
+            f"stable; {_pct(1 - fraction_at_most(c5['exact/edges'], 3))} need 4 or more operations under start "
             f"edges"
-            + (f" and {_pct(1 - _fraction_at_most(c5['exact/any'], 3))} under start any (grasp squeeze counted)"
+            + (f" and {_pct(1 - fraction_at_most(c5['exact/any'], 3))} under start any (grasp squeeze counted)"
                if "exact/any" in c5 else "") + ".\n")
     add("Agreement: a 4-operation pentagon with many stable grasps exists and is rare, as the paper says. "
         f"With all edge orientations stable a squeeze does nothing, so our plan is {f6['length_edges']} rolls, "
@@ -182,10 +144,7 @@ def readme_text(summary, facts):
         "states (no plan to one pair, or a jaw-distance function with more than 2-fold symmetry). "
         + ("**Agrees**: every random part ends in exactly two states, a half turn apart." if nt == 0 else
            "**Differs**: see `not_two_final_states` in fig7.json for the parts.") + "\n")
-    sym = {}
-    for r in S["states"]:
-        for g, cnt in r["symmetry_counts"].items():
-            sym[g] = sym.get(g, 0) + cnt
+    sym = symmetry_counts(S)
     add("Mechanical symmetry orders seen: " + ", ".join(f"{g}-fold: {c}" for g, c in sorted(sym.items())) + ".\n")
     # Linear plan.
     add("## The linear plan: \"it *always* requires n - 1 operations\"\n")

@@ -152,3 +152,22 @@ def test_plan_columns_follow_the_mechanics():
     assert [len(c.thetas) for c in cols] == [10, 6, 4, 4, 2]
     for k, pairs in enumerate(arrows):
         assert sorted({j for _, j in pairs}) == list(range(len(cols[k + 1].thetas)))  # every state is hit
+
+
+def test_the_claims_statistics_on_a_hand_made_summary():
+    from squeezeroll.planner.sweep_claims import (below_four, count_views, fraction_at_most, mean_trend,
+                                                  pooled_by_state_pairs)
+    # Two sizes, one convention: n = 4 orients 96 % within 3 operations, n = 5 only 90 %.
+    curves = [{"n": 4, "start": "edges", "roll_set": "exact", "cdf": [0.5, 0.8, 0.96, 1.0], "mean": 1.74,
+               "by_state_pairs": {"2": {"count": 3, "mean": 1.0}, "3": {"count": 1, "mean": 3.0}}},
+              {"n": 5, "start": "edges", "roll_set": "exact", "cdf": [0.4, 0.7, 0.9, 1.0], "mean": 2.0,
+               "by_state_pairs": {"2": {"count": 1, "mean": 2.0}}}]
+    summary = {"starts": ["edges"], "roll_sets": ["exact"], "curves": curves}
+    assert fraction_at_most(curves[0], 3) == 0.96 and fraction_at_most(curves[0], 9) == 1.0
+    assert fraction_at_most(curves[0], 0) == 0.0
+    views = count_views(summary)
+    assert [k for k, _, _ in views] == ["edges/exact"]
+    assert below_four(views, [4, 5]) == {"edges/exact": (0.9, 5, 4)}  # holds up to n = 4 at 95 %
+    slope, drops = mean_trend(views[0][2], [4, 5])
+    assert slope == pytest.approx(0.26) and drops == []
+    assert pooled_by_state_pairs(summary, "edges", "exact") == {2: (4, 5.0), 3: (1, 3.0)}
