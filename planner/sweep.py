@@ -313,7 +313,7 @@ def ensure_output_dir(out_dir):
     path = Path(out_dir)
     try:
         if path.exists() and not path.is_dir():
-            raise SqueezeRollError(f"{out_dir}: the output folder is a file; give a folder with -o.")
+            raise SqueezeRollError(f"{out_dir}: the output folder is a file; give a folder.")
         path.mkdir(parents=True, exist_ok=True)
         probe = path / f".write-test-{os.getpid()}"
         probe.write_bytes(b"")

@@ -129,10 +129,10 @@ def run_batch(folder, out_dir, config, *, progress=True, simulate=simulate_plan_
     t0 = time.perf_counter()
     src = Path(folder)
     if not src.exists():
-        raise SqueezeRollError(f"{folder}: no such folder or file; --batch takes a folder of part files, or a "
+        raise SqueezeRollError(f"{folder}: no such folder or file; a batch takes a folder of part files, or a "
                                "layout or drawing with several parts.")
     if Path(out_dir).exists() and Path(out_dir).resolve() == (src if src.is_dir() else src.parent).resolve():
-        raise SqueezeRollError(f"{out_dir}: is the folder of the part files; write the reports elsewhere (-o).")
+        raise SqueezeRollError(f"{out_dir}: is the folder of the part files; write the reports into another folder.")
     items = work_items(src, config.units)
     previous = _load_state(Path(out_dir) / "batch.json")
     out = check_output_dir(out_dir, own=BATCH_NAMES + tuple(sub for *_, sub in items) +
@@ -162,7 +162,7 @@ def run_batch(folder, out_dir, config, *, progress=True, simulate=simulate_plan_
             continue
         if digest and (out / sub).resolve() == src.resolve():
             row = _error_row(name, f"{path}: its report folder {out / sub} is the folder of the part files; "
-                                   "choose another -o.")
+                                   "choose another output folder.")
             digest = None
         if digest:
             try:

@@ -69,7 +69,7 @@ def check_output_dir(out_dir, inputs=(), *, own=OUTPUT_NAMES + OUTPUT_DIRS):
     would overwrite an input."""
     out = Path(out_dir)
     if out.exists() and not out.is_dir():
-        raise SqueezeRollError(f"{out_dir}: exists and is not a folder; -o takes a folder for the report.")
+        raise SqueezeRollError(f"{out_dir}: exists and is not a folder; a report is written into a folder.")
     if out.is_dir():
         other = sorted(p.name for p in out.iterdir() if not p.name.startswith(".") and p.name not in own)
         if other:
@@ -82,7 +82,7 @@ def check_output_dir(out_dir, inputs=(), *, own=OUTPUT_NAMES + OUTPUT_DIRS):
         if rp.parent == root and rp.name in OUTPUT_NAMES or any(
                 rp.is_relative_to(root / d) for d in OUTPUT_DIRS):
             raise SqueezeRollError(f"{p}: is inside the report folder {out_dir} where the report would overwrite "
-                                   "it; choose another -o.")
+                                   "it; choose another output folder.")
     return out
 
 
