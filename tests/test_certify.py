@@ -16,6 +16,7 @@ from squeezeroll.planner.plan import make_plan
 from squeezeroll.planner.plan_file import plan_to_dict, read_plan, write_plan
 from squeezeroll.tools.cli import main
 from squeezeroll.verify.certify import CertifyConfig, certify
+from shapes import RECT
 
 from plan_records import rewrite_records
 
@@ -58,7 +59,7 @@ def _rejected(path, **config):
 
 def test_rectangle_roll_needs_cot_of_diagonal_and_is_judged_against_mu(tmp_path):
     # 3 x 1 rectangle: the shortest plan rolls from the long edge, needing cot(atan(1/3)) = 3.
-    part = make_part([[0, 0], [3, 0], [3, 1], [0, 1]], units="um", thickness=0.5)
+    part = make_part(RECT, units="um", thickness=0.5)
     mech = Mechanics(part.hull)
     plan = make_plan(part, mech=mech)
     ok = certify(plan, mech, CertifyConfig(mu_available=3.0 * (1 + 1e-3)))

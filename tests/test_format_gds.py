@@ -17,10 +17,11 @@ from squeezeroll.models.format_gds import first_crossing, list_gds, load_gds
 from squeezeroll.models.gds_write import write_gds
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part
+from shapes import TRAPEZOID
 from squeezeroll.models.part_files import load_part
 from squeezeroll.models.selection import PartEntry, Selector
 
-TRAP = np.array([[0.0, 0.0], [5.0, 0.0], [4.0, 2.0], [0.5, 2.5]])
+TRAP = np.array(TRAPEZOID, dtype=float)
 TRAP_JSON = os.path.join(os.path.dirname(__file__), "..", "models", "parts", "trapezoid.json")
 X_REV_TRAP = 26.642223  # CONVENTIONS.md: 2 x perimeter of the trapezoid
 TOL = 1e-9              # part units, for geometry computed through a transform

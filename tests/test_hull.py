@@ -14,6 +14,7 @@ from hypothesis import given, settings, strategies as st
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.hull import REL_TOL, convex_hull, signed_area
 from squeezeroll.models.random_part import random_polygon
+from shapes import RECT
 
 #: Exact arithmetic on the test's own coordinates (copies of input points).
 TOL = 1e-9
@@ -214,12 +215,12 @@ def test_wrong_shape_is_an_error():
 def test_a_part_beyond_double_precision_gets_a_one_line_size_error(scale, words):
     # Issue 9: coordinates near 1e200 ended in a scipy message ("value of p too large").
     with pytest.raises(SqueezeRollError, match=words):
-        convex_hull(scale * np.array([[0, 0], [3, 0], [3, 1], [0, 1]]))
+        convex_hull(scale * np.array(RECT))
 
 
 def test_a_part_too_far_from_its_origin_to_resolve_is_refused():
     with pytest.raises(SqueezeRollError, match="too far for its coordinates to resolve its shape"):
-        convex_hull(1e12 + np.array([[0, 0], [3, 0], [3, 1], [0, 1]]))
+        convex_hull(1e12 + np.array(RECT))
 
 
 @pytest.mark.parametrize("scale", [1e-90, 1e90])
@@ -228,7 +229,7 @@ def test_parts_at_the_ends_of_the_size_range_plan_like_the_unit_part(scale):
     # set at any size, and its rolls scale with it.
     from squeezeroll.models.part import make_part
     from squeezeroll.planner.plan import make_plan
-    rect = np.array([[0, 0], [3, 0], [3, 1], [0, 1]], dtype=float)
+    rect = np.array(RECT, dtype=float)
     unit, scaled = make_plan(make_part(rect, units="um")), make_plan(make_part(scale * rect, units="um"))
     assert scaled.length == unit.length and scaled.final_states == unit.final_states
     assert np.allclose(np.array(scaled.rolls) / scale, unit.rolls, rtol=1e-9)
