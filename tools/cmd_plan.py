@@ -26,7 +26,7 @@ def cmd_info(args):
     from squeezeroll.models.mechanics import Mechanics
     from squeezeroll.models.part_files import load_part
     from squeezeroll.models.rollsets import distinct_roll_maps, exact_cells, paper_roll_set
-    from squeezeroll.models.symmetry import hull_symmetry_order, mechanical_symmetry_order
+    from squeezeroll.models.summary import mechanics_summary
 
     if args.list:
         return _list_parts(args)
@@ -35,16 +35,11 @@ def cmd_info(args):
     stroke = args.stroke or mech.X_rev
     window = min(stroke, mech.X_rev)  # outcomes repeat with period X_rev: list one period at most
     u = part.units
+    summary = mechanics_summary(part, mech, window)  # thresholds within the window
     info = {
         "part": part.name, "units": u, "hull": part.hull.tolist(), "notes": part.notes,
         "X_rev": mech.X_rev, "perimeter": mech.perimeter, "stroke": stroke,
-        "symmetry_order": hull_symmetry_order(part.hull), "mechanical_symmetry_order": mechanical_symmetry_order(mech),
-        "edge_orientations": [{"theta": float(t), "edge": e, "jaw": j, "stable": bool(k in set(mech.state_edge))}
-                              for k, (t, (e, j)) in enumerate(zip(mech.edge_theta, mech.edge_orientation_label))],
-        "states": [{"id": i, "theta": float(t), "edge": e, "jaw": j,
-                    "thresholds_positive": mech.thresholds(t, 0, window).tolist(),
-                    "thresholds_negative": mech.thresholds(t, -window, 0).tolist()[::-1]}
-                   for i, (t, (e, j)) in enumerate(zip(mech.state_theta, mech.state_label))],
+        **{k: summary[k] for k in ("symmetry_order", "mechanical_symmetry_order", "edge_orientations", "states")},
         "roll_sets": {"paper": int(len(paper_roll_set(mech))),
                       "exact_cells": int(len(exact_cells(mech, mech.state_F, window).x)),
                       "distinct_roll_maps": len(distinct_roll_maps(mech, window))},
