@@ -184,6 +184,11 @@ class Mechanics:
         (basin(F(theta + 2 pi)) = basin(F(theta)) + num_states)."""
         return self.basin_theta(self.basin(self.F(theta)))
 
+    def roll_squeeze_theta(self, theta, x):
+        """Orientation (rad, lifted to theta's turn) of the state a roll by x from ``theta`` ends in,
+        its squeeze included: the paper's roll function r_x(theta), lifted."""
+        return self.basin_theta(self.basin(self.F(theta) + np.asarray(x, dtype=float)))
+
     def squeeze(self, theta):
         """State id (0..num_states-1) a squeeze takes orientation theta (rad) to."""
         return np.mod(self.basin(self.F(theta)), self.num_states)

@@ -3,6 +3,7 @@ draws them).
 
 - Fig. 1: the first random quadrilateral of a seed with six states whose shortest plan from an
   unknown orientation has three operations (the grasp squeeze and two rolls).
+- Fig. 2: the two rolls drawn for the bundled rectangle.
 - Fig. 5: the transition graph of the bundled trapezoid and the roll drawn from its state 0.
 - Fig. 6: the first random pentagon of a seed whose ten edge orientations are all states and
   whose shortest plan (start edges) has four operations.
@@ -103,6 +104,23 @@ def fig6_example(seed):
                        plan=make_plan(part, start="edges", mech=mech), plan_any=make_plan(part, start="any", mech=mech),
                        paper_edges_length=shortest_length(Problem(mech, start="edges", roll_set="paper")),
                        matches_bundled=bool(bundled.n == part.n and np.allclose(bundled.hull, part.hull, atol=1e-3)))
+
+
+@dataclass(frozen=True)
+class Fig2Example:
+    """The Fig. 2 part and the two rolls drawn (part units): x between the first and second, and
+    between the second and third thresholds of state 0, so each lands in a different state."""
+    part: object
+    mech: Mechanics
+    rolls: tuple
+
+
+def fig2_example(part=None):
+    """Fig. 2 of ``part`` (default: the bundled rectangle)."""
+    part = part or bundled_part("rectangle")
+    mech = Mechanics(part.hull)
+    t0 = mech.thresholds(mech.state_theta[0], 0.0, mech.X_rev)
+    return Fig2Example(part=part, mech=mech, rolls=(0.5 * (t0[0] + t0[1]), 0.5 * (t0[1] + t0[2])))
 
 
 @dataclass(frozen=True)

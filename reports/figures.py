@@ -29,8 +29,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Circle, FancyArrowPatch, Polygon, Rectangle
 
 from squeezeroll.models.files import write_atomic
-from squeezeroll.models.mechanics import Mechanics, rotation
-from squeezeroll.models.part_files import bundled_part
+from squeezeroll.models.mechanics import rotation
 from squeezeroll.planner.paper_examples import RANDOM_PART_SCALE
 from squeezeroll.planner.replay import plan_columns
 from squeezeroll.planner.sweep import summary_curves
@@ -180,15 +179,13 @@ def break_at_jumps(theta, y):
 
 
 @_rc
-def plot_fig2(path, part=None, *, samples=4000):
-    """Fig. 2: d(theta), s(theta) and r_x(theta) of a part (default: the bundled rectangle)."""
-    part = part or bundled_part("rectangle")
-    mech = Mechanics(part.hull)
+def plot_fig2(path, example, *, samples=4000):
+    """Fig. 2: d(theta), s(theta) and r_x(theta) of a part (``example``:
+    planner.paper_examples.Fig2Example).  Returns a dict of facts."""
+    part, mech, xs = example.part, example.mech, example.rolls
     u = part.units
     theta = np.linspace(0.0, 2 * math.pi, samples, endpoint=False)
     theta = np.unique(np.concatenate([theta, mech.edge_theta, mech.max_theta % (2 * math.pi)]))
-    t0 = mech.thresholds(mech.state_theta[0], 0.0, mech.X_rev)
-    xs = [0.5 * (t0[0] + t0[1]), 0.5 * (t0[1] + t0[2])]
     fig = new_figure(5.0, 6.4)
     axes = fig.subplots(3, 1, sharex=True)
     ax = axes[0]
@@ -202,8 +199,7 @@ def plot_fig2(path, part=None, *, samples=4000):
                  f"({np.ptp(part.hull[:, 0]):g} x {np.ptp(part.hull[:, 1]):g} {u})")
     ax.legend(loc="upper center", ncol=2, framealpha=0.9)
     ax = axes[1]
-    b = mech.basin(mech.F(theta))
-    ax.plot(*break_at_jumps(theta, mech.basin_theta(b)), color="k", label=r"$s(\theta)$")
+    ax.plot(*break_at_jumps(theta, mech.squeeze_theta(theta)), color="k", label=r"$s(\theta)$")
     ax.plot(theta, theta, ":", color="0.5", lw=0.8, label=r"identity")
     ax.set_ylabel("orientation after (rad)")
     ax.set_title(r"(b) squeeze function $s(\theta)$ (monotone)")
@@ -211,8 +207,7 @@ def plot_fig2(path, part=None, *, samples=4000):
     pi_ticks(ax, "y", 0.0, 2 * math.pi)
     ax = axes[2]
     for x, color in zip(xs, ("C0", "C1")):
-        b = mech.basin(mech.F(theta) + x)
-        ax.plot(*break_at_jumps(theta, mech.basin_theta(b)), color=color,
+        ax.plot(*break_at_jumps(theta, mech.roll_squeeze_theta(theta, x)), color=color,
                 label=rf"$r_{{{x:g}}}(\theta)$, x = {x:g} {u}")
     ax.plot(theta, theta, ":", color="0.5", lw=0.8)
     ax.set_ylabel("orientation after (rad)")
@@ -224,7 +219,7 @@ def plot_fig2(path, part=None, *, samples=4000):
     ax.set_xlim(0, 2 * math.pi)
     fig.align_ylabels(axes)
     save_png(fig, path)
-    return {"part": part.name, "states": int(mech.num_states), "X_rev": mech.X_rev, "rolls": xs}
+    return {"part": part.name, "states": int(mech.num_states), "X_rev": mech.X_rev, "rolls": list(xs)}
 
 
 # --------------------------------------------------------------------------- Fig. 5

@@ -11,7 +11,7 @@ from squeezeroll.models.part import make_part
 from squeezeroll.models.part_files import bundled_part
 from squeezeroll.models.roll_pose import roll_pose
 from squeezeroll.planner.operations import Roll
-from squeezeroll.planner.paper_examples import fig1_example, fig5_example, fig6_example, find_fig6_part
+from squeezeroll.planner.paper_examples import fig1_example, fig2_example, fig5_example, fig6_example, find_fig6_part
 from squeezeroll.planner.replay import plan_columns
 from squeezeroll.planner.sweep import SweepConfig, sweep
 from squeezeroll.reports import figures as fg
@@ -111,7 +111,7 @@ def test_fig1_part_has_six_states_and_two_rolls(small_all):
 
 @pytest.mark.slow  # the figures of a sample sweep: CI runs it
 def test_each_figure_function_writes_a_png(tmp_path):
-    assert fg.plot_fig2(tmp_path / "f2.png")["states"] == 4
+    assert fg.plot_fig2(tmp_path / "f2.png", fig2_example())["states"] == 4
     assert fg.plot_fig5(tmp_path / "f5.png", fig5_example())["to"] == [3, 1]  # the paper's example, on the trapezoid
     fg.plot_fig1(tmp_path / "f1.png", fig1_example(2002))
     fg.plot_fig6(tmp_path / "f6.png", fig6_example(2002))

@@ -134,7 +134,7 @@ def make_all(out_dir, *, samples, seed, workers=None, scheduler=None, progress=T
     (planner), drawn (reports/figures.py) and described (reports/figures_readme.py).  Returns
     (written paths, facts)."""
     from squeezeroll.models.files import write_atomic
-    from squeezeroll.planner.paper_examples import fig1_example, fig5_example, fig6_example
+    from squeezeroll.planner.paper_examples import fig1_example, fig2_example, fig5_example, fig6_example
     from squeezeroll.planner.sweep import SweepConfig, ensure_output_dir, sweep
     from squeezeroll.reports import figures
     from squeezeroll.reports.figures_readme import readme_text
@@ -144,7 +144,7 @@ def make_all(out_dir, *, samples, seed, workers=None, scheduler=None, progress=T
                          progress=progress)
     written = [out / "fig7.json", out / "fig7.csv", *figures.plot_fig7(summary, out)]
     facts = {"summary": summary, "sweep": run, "fig1": figures.plot_fig1(out / "fig1.png", fig1_example(seed)),
-             "fig2": figures.plot_fig2(out / "fig2.png"), "fig5": figures.plot_fig5(out / "fig5.png", fig5_example()),
+             "fig2": figures.plot_fig2(out / "fig2.png", fig2_example()), "fig5": figures.plot_fig5(out / "fig5.png", fig5_example()),
              "fig6": figures.plot_fig6(out / "fig6.png", fig6_example(seed))}
     written += [out / f"fig{k}.png" for k in (1, 2, 5, 6)]
     write_atomic(out / "README.md", readme_text(summary, facts))
