@@ -13,6 +13,7 @@ import math
 import numpy as np
 from matplotlib.patches import Polygon, Rectangle
 
+from squeezeroll.models.outline import first_crossing
 from squeezeroll.planner.replay import plan_columns
 from squeezeroll.reports.figures import (PART_EDGE, PART_FACE, break_at_jumps, draw_plan_columns, new_figure,
                                          paper_style, pi_ticks, save_png)
@@ -24,24 +25,6 @@ def _state_colors(m):
 
 
 # --------------------------------------------------------------------------- the part
-def _is_simple_polygon(P, most=400):
-    """Whether the closed polygon P ((N, 2), in order) has no two non-adjacent edges crossing
-    (so that drawing it shows the part's outline); False for more than ``most`` vertices."""
-    n = len(P)
-    if n < 3 or n > most:
-        return False
-    a, b = P, np.roll(P, -1, axis=0)
-
-    def cross(o, p, q):
-        return (p[..., 0] - o[..., 0]) * (q[..., 1] - o[..., 1]) - (p[..., 1] - o[..., 1]) * (q[..., 0] - o[..., 0])
-    i, j = np.triu_indices(n, k=2)
-    keep = ~((i == 0) & (j == n - 1))
-    i, j = i[keep], j[keep]
-    d1, d2 = cross(a[i], b[i], a[j]), cross(a[i], b[i], b[j])
-    d3, d4 = cross(a[j], b[j], a[i]), cross(a[j], b[j], b[i])
-    return not np.any((d1 * d2 < 0) & (d3 * d4 < 0))
-
-
 def plot_part(part, path):
     """The part's input vertices and its convex hull with vertex and edge numbers (part frame)."""
     with paper_style():
@@ -51,7 +34,7 @@ def plot_part(part, path):
         ax.add_patch(Polygon(V, closed=True, facecolor=PART_FACE, edgecolor=PART_EDGE, lw=1.2,
                              label=f"convex hull ({len(V)} vertices)"))
         inside = np.setdiff1d(np.arange(len(P)), part.hull_index) if part.hull_index is not None else []
-        if len(inside) and _is_simple_polygon(P):
+        if len(inside) and first_crossing(P) is None:
             ax.add_patch(Polygon(P, closed=True, fill=False, edgecolor="0.35", lw=0.9, ls="--",
                                  label="part outline (vertices in file order)"))
         ax.plot(*P[part.hull_index].T, "o", ms=3, color=PART_EDGE, label="hull vertices v_i")

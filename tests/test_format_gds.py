@@ -13,9 +13,10 @@ import numpy as np
 import pytest
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.models.format_gds import first_crossing, list_gds, load_gds
+from squeezeroll.models.format_gds import list_gds, load_gds
 from squeezeroll.models.gds_write import write_gds
 from squeezeroll.models.mechanics import Mechanics
+from squeezeroll.models.outline import first_crossing
 from squeezeroll.models.part import make_part
 from shapes import TRAPEZOID
 from squeezeroll.models.part_files import load_part
