@@ -36,8 +36,8 @@ def readme_text(summary, facts):
     add("Moll, Goldberg, Erdmann, Fearing, *Orienting Micro-Scale Parts with Squeeze and Roll Primitives*, "
         "ICRA 2002, Fig. 1, 2, 5, 6 and 7, recomputed with squeezeroll. **Generated** by\n")
     add(f"    squeezeroll figures --samples {S['samples']} --seed {S['seed']} -o reports/figures\n")
-    add("from the measured numbers (reports/figures.py); do not edit by hand. Every figure is computed by our "
-        "mechanics and planner; nothing is copied from the paper except the quoted claims.\n")
+    add("from the measured numbers (written by reports/figures_readme.py); do not edit by hand. Every figure is "
+        "computed by our mechanics and planner; nothing is copied from the paper except the quoted claims.\n")
     add("## Files\n")
     add(_table(["file", "what"], [
         ["fig7.png", "Fig. 7: CDF of the shortest plan length, one curve per n = "
