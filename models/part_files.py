@@ -11,6 +11,10 @@ from pathlib import Path
 
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.files import read_json
+from squeezeroll.models.format_dxf import list_dxf, load_dxf
+from squeezeroll.models.format_gds import list_gds, load_gds
+from squeezeroll.models.format_stl import load_stl
+from squeezeroll.models.format_svg import list_svg, load_svg
 from squeezeroll.models.hull import bbox_diagonal
 from squeezeroll.models.part import make_part
 from squeezeroll.models.selection import WHOLE_FILE, PartEntry, refuse_selector
@@ -66,42 +70,6 @@ def _is_number(text):
     return True
 
 
-# The CAD format modules (models/format_*.py) are imported when first used: most runs read JSON only.
-def _load_dxf(*args):
-    from squeezeroll.models.format_dxf import load_dxf
-    return load_dxf(*args)
-
-
-def _list_dxf(*args):
-    from squeezeroll.models.format_dxf import list_dxf
-    return list_dxf(*args)
-
-
-def _load_svg(*args):
-    from squeezeroll.models.format_svg import load_svg
-    return load_svg(*args)
-
-
-def _list_svg(*args):
-    from squeezeroll.models.format_svg import list_svg
-    return list_svg(*args)
-
-
-def _load_stl(*args):
-    from squeezeroll.models.format_stl import load_stl
-    return load_stl(*args)
-
-
-def _load_gds(*args):
-    from squeezeroll.models.format_gds import load_gds
-    return load_gds(*args)
-
-
-def _list_gds(*args):
-    from squeezeroll.models.format_gds import list_gds
-    return list_gds(*args)
-
-
 def _single(load):
     """The lister of a format that holds one part: that part, as an entry."""
     def list_one(path, units):
@@ -117,11 +85,11 @@ def _single(load):
 FORMATS = {
     ".json": (_load_json, _single(_load_json)),
     ".csv": (_load_csv, _single(_load_csv)),
-    ".dxf": (_load_dxf, _list_dxf),
-    ".svg": (_load_svg, _list_svg),
-    ".stl": (_load_stl, _single(_load_stl)),
-    ".gds": (_load_gds, _list_gds),
-    ".oas": (_load_gds, _list_gds),
+    ".dxf": (load_dxf, list_dxf),
+    ".svg": (load_svg, list_svg),
+    ".stl": (load_stl, _single(load_stl)),
+    ".gds": (load_gds, list_gds),
+    ".oas": (load_gds, list_gds),
 }
 
 
