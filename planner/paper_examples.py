@@ -151,12 +151,11 @@ def fig5_example(part=None):
                        theta1=theta1, t=t, mark=mark)
 
 
-def fig5_roll(mech, maps=None):
+def fig5_roll(mech, maps):
     """The roll drawn in Fig. 5(b), as (x, lo, hi, image) of the distinct roll functions ``maps``
-    (default: the transition graph's): the smallest |x| that takes state 0 to a state on the other
-    jaw that is not its pi twin (like the paper's [0, 0] to [3, 1]); else the smallest |x| that
-    moves state 0 at all."""
-    maps = transition_graph(mech).rolls if maps is None else maps
+    (models.transitions.TransitionGraph.rolls): the smallest |x| that takes state 0 to a state on
+    the other jaw that is not its pi twin (like the paper's [0, 0] to [3, 1]); else the smallest
+    |x| that moves state 0 at all."""
     twin = int(mech.squeeze(mech.state_theta[0] + math.pi))
     jaw = [j for _, j in mech.state_label]
     moving = sorted((m for m in maps if m[3][0] != 0), key=lambda m: abs(m[0]))
