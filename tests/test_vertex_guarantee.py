@@ -664,3 +664,25 @@ def test_cli_certify_negative_jaw_error_is_one_line_of_bad_input(small_plan_file
     assert "Traceback" not in p.stderr + p.stdout
     lines = p.stderr.strip().splitlines()
     assert len(lines) == 1 and "--jaw-error" in lines[0], p.stderr
+
+
+def test_a_degenerate_perturbed_hull_is_skipped_and_nothing_else_is(small, monkeypatch):
+    # A perturbed hull the exact mechanics refuse (DegenerateMechanics) has no outcome: the
+    # breaking-part search skips it and goes on.  Any other error is a bug and surfaces.
+    from squeezeroll.verify import tolerance
+    part, mech, plan, _, g, b = small
+    rep = replay(mech, plan.operations, start_orientations(mech, plan.start))
+    events = plan_events(mech, plan, rep)
+
+    def refusing(error):
+        def build(hull):
+            if np.array_equal(np.asarray(hull, dtype=float), mech.hull):
+                return Mechanics(hull)
+            raise error
+        return build
+    monkeypatch.setattr(tolerance, "Mechanics", refusing(DegenerateMechanics("too close to degenerate")))
+    assert labelled_outcome(plan, mech.hull + 1e-3) is None
+    assert smallest_breaking_part(plan, mech, events, equivalent=g.equivalent) is None  # nothing else breaks it
+    monkeypatch.setattr(tolerance, "Mechanics", refusing(AssertionError("a bug")))
+    with pytest.raises(AssertionError, match="a bug"):
+        smallest_breaking_part(plan, mech, events, equivalent=g.equivalent)
