@@ -36,8 +36,8 @@ from squeezeroll.models.lazy import lazy_exports
 
 __all__ = lazy_exports(__name__, {
     "SqueezeRollError": "squeezeroll.models.errors", "Part": "squeezeroll.models.part",
-    "load_part": "squeezeroll.models.part_files", "make_part": "squeezeroll.models.part",
-    "bundled_part": "squeezeroll.models.part_files",
+    "load_part": "squeezeroll.models.formats.part_files", "make_part": "squeezeroll.models.part",
+    "bundled_part": "squeezeroll.models.formats.part_files",
     "Mechanics": "squeezeroll.models.mechanics", "wrap_angle": "squeezeroll.models.mechanics",
     "random_polygon": "squeezeroll.models.random_part",
 })

@@ -2,7 +2,7 @@
 
 ``thickness`` is in part units (default one tenth of the hull's bounding-box diagonal, a thin
 MEMS plate), ``density`` in kg/m^3 (default 2329, silicon).  Part files are read by
-models/part_files.py.
+models/formats/part_files.py.
 """
 import hashlib
 import json

@@ -19,7 +19,7 @@ import numpy as np
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part
-from squeezeroll.models.part_files import bundled_part
+from squeezeroll.models.formats.part_files import bundled_part
 from squeezeroll.models.roll_pose import roll_pose
 from squeezeroll.models.transitions import transition_graph
 from squeezeroll.planner.plan import make_plan

@@ -2,7 +2,7 @@
 several (``squeezeroll report --batch FOLDER|FILE -o DIR``).
 
 Each part file (every extension the loaders read; the folder only, not its subfolders), or
-each part of the file with the selector that names it (models/selection.py), gets its own
+each part of the file with the selector that names it (models/formats/selection.py), gets its own
 report in ``DIR/<name>/``; ``DIR/index.html`` has one row per part (states, plan
 length, required and minimum friction, certified or not, links) and ``DIR/index.csv`` the
 same.  A part file that cannot be read, or whose report fails, is reported in its row and
@@ -53,7 +53,7 @@ class BatchResult:
 
 def part_files(folder):
     """Part files directly in ``folder`` (sorted by name), by extension."""
-    from squeezeroll.models.part_files import FORMATS
+    from squeezeroll.models.formats.part_files import FORMATS
     return sorted((p for p in Path(folder).iterdir()
                    if p.is_file() and not p.name.startswith(".") and p.suffix.lower() in FORMATS), key=lambda p: p.name)
 
@@ -99,9 +99,9 @@ def _load_state(path):
 
 def work_items(src, units):
     """[(row name, path, Selector, report folder)]: every part file of a folder, or every part of
-    a layout or drawing that holds several (models/part_files.py list_parts)."""
-    from squeezeroll.models.part_files import list_parts
-    from squeezeroll.models.selection import WHOLE_FILE
+    a layout or drawing that holds several (models/formats/part_files.py list_parts)."""
+    from squeezeroll.models.formats.part_files import list_parts
+    from squeezeroll.models.formats.selection import WHOLE_FILE
 
     if src.is_dir():
         files = part_files(src)
@@ -138,7 +138,7 @@ def run_batch(folder, out_dir, config, *, progress=True, simulate=simulate_plan_
     out = check_output_dir(out_dir, own=BATCH_NAMES + tuple(sub for *_, sub in items) +
                            tuple(v.get("report", "") for v in previous.values()))
     if not items:
-        from squeezeroll.models.part_files import FORMATS
+        from squeezeroll.models.formats.part_files import FORMATS
         raise SqueezeRollError(f"{folder}: no part files ({', '.join(sorted(FORMATS))}) in the folder.")
     out.mkdir(parents=True, exist_ok=True)
     state_path = out / "batch.json"

@@ -27,7 +27,7 @@ from pathlib import Path
 
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.files import sha256_file, write_atomic, write_json
-from squeezeroll.models.selection import WHOLE_FILE
+from squeezeroll.models.formats.selection import WHOLE_FILE
 from squeezeroll.models.summary import mechanics_summary, part_summary
 from squeezeroll.planner.plan_file import plan_to_dict, tool_version, write_plan
 from squeezeroll.reports import report_figures as figs
@@ -105,7 +105,7 @@ def operations_data(plan, cert):
 def make_report(part_path, out_dir, config=PipelineConfig(), *, progress=False, simulate=simulate_plan_all_starts,
                 select=WHOLE_FILE):
     """Run the pipeline (trajectories/pipeline.py) on the part file ``part_path`` (the part
-    ``select`` names in a file that holds several: models/selection.py) and write its report
+    ``select`` names in a file that holds several: models/formats/selection.py) and write its report
     into ``out_dir``; returns ReportResult.  ``simulate``: the simulator (run_pipeline).
 
     Raises SqueezeRollError for a bad part file or option (nothing written then)."""

@@ -13,7 +13,7 @@ import math
 import numpy as np
 from matplotlib.patches import Polygon, Rectangle
 
-from squeezeroll.models.outline import first_crossing
+from squeezeroll.models.formats.outline import first_crossing
 from squeezeroll.planner.replay import plan_columns
 from squeezeroll.reports.figures import (PART_EDGE, PART_FACE, break_at_jumps, draw_plan_columns, new_figure,
                                          paper_style, pi_ticks, save_png)

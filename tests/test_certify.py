@@ -11,7 +11,7 @@ import pytest
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part
-from squeezeroll.models.part_files import load_part
+from squeezeroll.models.formats.part_files import load_part
 from squeezeroll.planner.plan import make_plan
 from squeezeroll.planner.plan_file import plan_to_dict, read_plan, write_plan
 from squeezeroll.tools.cli import main

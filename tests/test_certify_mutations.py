@@ -39,11 +39,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from squeezeroll.models.drake_scene import build_scene
+from squeezeroll.models.drake.scene import build_scene
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part
-from squeezeroll.models.part_files import load_part
+from squeezeroll.models.formats.part_files import load_part
 from squeezeroll.models.random_part import random_polygon
 from squeezeroll.models.rollsets import exact_cells
 from squeezeroll.models.symmetry import (hull_symmetry_order, is_one_class, margin_resolution,

@@ -44,10 +44,10 @@ import numpy as np
 import pytest
 from flint import arb, fmpq
 
-from squeezeroll.models.drake_scene import build_scene
+from squeezeroll.models.drake.scene import build_scene
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part
-from squeezeroll.models.part_files import load_part
+from squeezeroll.models.formats.part_files import load_part
 from squeezeroll.models.random_part import random_polygon
 from squeezeroll.planner.operations import Roll, Squeeze
 from squeezeroll.planner.plan import make_plan

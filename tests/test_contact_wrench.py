@@ -6,7 +6,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from squeezeroll.models.drake_scene import build_scene, pose_scene
+from squeezeroll.models.drake.scene import build_scene, pose_scene
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part

@@ -1,4 +1,4 @@
-"""Curved outlines (models/curves.py through format_dxf.py and format_svg.py): circles, fillets,
+"""Curved outlines (models/formats/curves.py through format_dxf.py and format_svg.py): circles, fillets,
 arcs and Béziers flattened under one chord-error rule, checked against the true curves.
 
 Independent truths: a flattened vertex lies on the true circle to the Bézier form's error
@@ -11,9 +11,9 @@ import math
 import numpy as np
 import pytest
 
-from squeezeroll.models.curves import CHORD_ERROR_REL
-from squeezeroll.models.format_dxf import load_dxf
-from squeezeroll.models.format_svg import load_svg
+from squeezeroll.models.formats.curves import CHORD_ERROR_REL
+from squeezeroll.models.formats.dxf import load_dxf
+from squeezeroll.models.formats.svg import load_svg
 from squeezeroll.models.mechanics import Mechanics
 
 #: Distance of a <= 45 degree cubic Bézier arc from its circle, per unit radius.

@@ -1,4 +1,4 @@
-"""models/drake_part.py: closed-form mass and inertia of the extruded hull, OBJ and SDF files."""
+"""models/drake/prism.py: closed-form mass and inertia of the extruded hull, OBJ and SDF files."""
 import numpy as np
 import pytest
 from pydrake.geometry import Convex, ReadObjToTriangleSurfaceMesh, SceneGraph
@@ -6,7 +6,7 @@ from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import CalcSpatialInertia, SpatialInertia
 
-from squeezeroll.models.drake_part import (part_convex, polygon_moments, prism_inertia, prism_obj_text,
+from squeezeroll.models.drake.prism import (part_convex, polygon_moments, prism_inertia, prism_obj_text,
                                            write_part_model)
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.part import make_part

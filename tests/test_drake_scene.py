@@ -1,4 +1,4 @@
-"""models/drake_scene.py: the gripper + part scene, its units, configs and grasp pose."""
+"""models/drake/scene.py: the gripper + part scene, its units, configs and grasp pose."""
 import math
 
 import numpy as np
@@ -8,7 +8,7 @@ from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.framework import DiagramBuilder
 
-from squeezeroll.models.drake_scene import (DEFAULT_GRIPPER_SDF, ContactConfig, GripperConfig, build_scene,
+from squeezeroll.models.drake.scene import (DEFAULT_GRIPPER_SDF, ContactConfig, GripperConfig, build_scene,
                                             default_gripper_sdf_text, pose_scene, scene_scale)
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.mechanics import Mechanics

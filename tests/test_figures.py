@@ -8,7 +8,7 @@ import pytest
 
 from squeezeroll.models.mechanics import Mechanics, rotation
 from squeezeroll.models.part import make_part
-from squeezeroll.models.part_files import bundled_part
+from squeezeroll.models.formats.part_files import bundled_part
 from squeezeroll.models.roll_pose import roll_pose
 from squeezeroll.planner.operations import Roll
 from squeezeroll.planner.paper_examples import fig1_example, fig2_example, fig5_example, fig6_example, find_fig6_part

@@ -1,4 +1,4 @@
-"""GDSII and OASIS layouts (models/format_gds.py), from real files that gdstk writes here.
+"""GDSII and OASIS layouts (models/formats/gds.py), from real files that gdstk writes here.
 
 Truth: the trapezoid of CONVENTIONS.md [[0,0],[5,0],[4,2],[0.5,2.5]] (um) has that hull and
 X_rev = 26.642223 (2 x perimeter); a reference maps a point v of its cell to
@@ -13,14 +13,14 @@ import numpy as np
 import pytest
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.models.format_gds import list_gds, load_gds
-from squeezeroll.models.gds_write import write_gds
+from squeezeroll.models.formats.gds import list_gds, load_gds
+from squeezeroll.models.formats.gds_write import write_gds
 from squeezeroll.models.mechanics import Mechanics
-from squeezeroll.models.outline import first_crossing
+from squeezeroll.models.formats.outline import first_crossing
 from squeezeroll.models.part import make_part
 from shapes import TRAPEZOID
-from squeezeroll.models.part_files import load_part
-from squeezeroll.models.selection import PartEntry, Selector
+from squeezeroll.models.formats.part_files import load_part
+from squeezeroll.models.formats.selection import PartEntry, Selector
 
 TRAP = np.array(TRAPEZOID, dtype=float)
 TRAP_JSON = os.path.join(os.path.dirname(__file__), "..", "models", "parts", "trapezoid.json")

@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.models.format_dxf import load_dxf
-from squeezeroll.models.format_stl import load_stl
-from squeezeroll.models.format_svg import load_svg
-from squeezeroll.models.part_files import FORMATS, load_part
+from squeezeroll.models.formats.dxf import load_dxf
+from squeezeroll.models.formats.stl import load_stl
+from squeezeroll.models.formats.svg import load_svg
+from squeezeroll.models.formats.part_files import FORMATS, load_part
 
 import shapes
 
@@ -83,7 +83,7 @@ def test_dxf_bulge_arcs(tmp_path):
         part = load_dxf(str(path), None)
         assert part.hull[:, 0].max() == pytest.approx(right, abs=1e-12)
         on_arc = part.hull[part.hull[:, 0] > 3 + 1e-9]
-        # On the arc to its Bezier form's error (45-degree pieces: 4.2e-6 x the radius, models/curves.py).
+        # On the arc to its Bezier form's error (45-degree pieces: 4.2e-6 x the radius, models/formats/curves.py).
         assert np.allclose(np.hypot(on_arc[:, 0] - 3, on_arc[:, 1] - 0.5), 0.5, rtol=0.0, atol=4.3e-6 * 0.5)
 
 

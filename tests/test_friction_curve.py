@@ -9,7 +9,7 @@ import pytest
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part
-from squeezeroll.models.part_files import load_part
+from squeezeroll.models.formats.part_files import load_part
 from squeezeroll.models.random_part import random_polygon
 from squeezeroll.tools.cli import main
 from squeezeroll.models.rollsets import ROUNDING_REL as BRACKET_REL

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from squeezeroll.models.mechanics import Mechanics
-from squeezeroll.models.part_files import load_part
+from squeezeroll.models.formats.part_files import load_part
 from squeezeroll.planner.plan import make_plan
 from squeezeroll.trajectories.run_plan import gang_starts, simulate_plan
 

@@ -15,7 +15,7 @@ import pytest
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part
-from squeezeroll.models.part_files import load_part
+from squeezeroll.models.formats.part_files import load_part
 from squeezeroll.models.random_part import random_polygon
 from squeezeroll.planner.plan import make_plan
 from squeezeroll.trajectories.agreement import single_roll_trajectory, state_rolls

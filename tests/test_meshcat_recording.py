@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from squeezeroll.models.mechanics import Mechanics
-from squeezeroll.models.part_files import load_part
+from squeezeroll.models.formats.part_files import load_part
 from squeezeroll.planner.plan import make_plan
 from squeezeroll.trajectories.recording import start_meshcat
 from squeezeroll.trajectories.run_plan import simulate_plan

@@ -1,4 +1,4 @@
-"""models/part.py and models/part_files.py: parts, part files (JSON, CSV), validation and one-line errors."""
+"""models/part.py and models/formats/part_files.py: parts, part files (JSON, CSV), validation and one-line errors."""
 import json
 from pathlib import Path
 
@@ -8,7 +8,7 @@ import pytest
 import squeezeroll.models
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.part import DEFAULT_DENSITY_KG_M3, make_part
-from squeezeroll.models.part_files import load_part
+from squeezeroll.models.formats.part_files import load_part
 from shapes import RECT
 
 TOL = 1e-9

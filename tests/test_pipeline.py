@@ -10,7 +10,7 @@ import os
 import pytest
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.models.part_files import bundled_part_path
+from squeezeroll.models.formats.part_files import bundled_part_path
 from squeezeroll.trajectories.pipeline import PipelineConfig, run_pipeline
 from squeezeroll.verify.certificate import Certificate
 

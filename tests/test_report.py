@@ -150,7 +150,7 @@ def test_report_gives_the_guaranteed_tolerance_and_the_breaking_part(trapezoid):
     assert "guaranteed vertex tolerance (proof" in html and "weakest critical event" in html
     b = t["breaking_part"]
     if b is not None:  # the breaking part file is a part the plan does not orient as claimed
-        from squeezeroll.models.part_files import load_part
+        from squeezeroll.models.formats.part_files import load_part
         assert load_part(trapezoid.out_dir / "breaking_part.json").n == 4
 
 
@@ -189,7 +189,7 @@ def test_config_is_validated():
 
 def test_plan_drawing_has_a_column_per_operation(tmp_path):
     from squeezeroll.models.mechanics import Mechanics
-    from squeezeroll.models.part_files import load_part
+    from squeezeroll.models.formats.part_files import load_part
     from squeezeroll.planner.plan import make_plan
     part = load_part(TRAPEZOID)
     mech = Mechanics(part.hull)

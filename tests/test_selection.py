@@ -1,4 +1,4 @@
-"""models/selection.py and the selectors of multi-part files: a DXF sheet or an SVG drawing with
+"""models/formats/selection.py and the selectors of multi-part files: a DXF sheet or an SVG drawing with
 several outlines is read one outline at a time (--outline N, --layer NAME) or as the hull of all
 (--merge), never silently merged; 'info --list' names every part with its selector."""
 import json
@@ -9,8 +9,8 @@ import pytest
 
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.hull import convex_hull
-from squeezeroll.models.part_files import list_parts, load_part
-from squeezeroll.models.selection import Selector
+from squeezeroll.models.formats.part_files import list_parts, load_part
+from squeezeroll.models.formats.selection import Selector
 from squeezeroll.tools.cli import main
 
 import shapes
@@ -144,7 +144,7 @@ def test_the_same_part_from_json_dxf_svg_and_gds_has_the_same_hull_x_rev_and_pla
 
 
 def test_model_writes_the_part_as_a_gds_cell_with_the_jaws_at_a_state(tmp_path, capsys):
-    from squeezeroll.models.format_gds import list_gds
+    from squeezeroll.models.formats.gds import list_gds
     path = tmp_path / "t.json"
     path.write_text(json.dumps({"name": "t", "units": "um", "vertices": TRAPEZOID.tolist()}))
     assert main(["model", str(path), "-o", str(tmp_path / "m"), "--gds", "--jaws-at", "1"]) == 0

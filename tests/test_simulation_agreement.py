@@ -11,10 +11,10 @@ from pathlib import Path
 
 import pytest
 
-from squeezeroll.models.drake_scene import build_scene
+from squeezeroll.models.drake.scene import build_scene
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part
-from squeezeroll.models.part_files import load_part
+from squeezeroll.models.formats.part_files import load_part
 from squeezeroll.models.random_part import random_polygon
 from squeezeroll.trajectories.agreement import agreement_table, roll_slip, single_roll_trajectory, state_rolls
 from squeezeroll.trajectories.sim_config import SimulationConfig

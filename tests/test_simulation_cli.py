@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from squeezeroll.models.part_files import load_part
+from squeezeroll.models.formats.part_files import load_part
 from squeezeroll.planner.plan import make_plan
 from squeezeroll.planner.plan_file import write_plan
 from squeezeroll.tools.cli import main

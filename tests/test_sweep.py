@@ -253,7 +253,7 @@ def test_unwritable_output_folder_exits_2_and_writes_nothing(tmp_path, capsys):
 
 
 def test_random_part_command_writes_a_loadable_part(tmp_path, capsys):
-    from squeezeroll.models.part_files import load_part
+    from squeezeroll.models.formats.part_files import load_part
     path = tmp_path / "p.json"
     code, out, _ = _cli(["random-part", "5", "--seed", "2002", "--index", "64", "--scale", "10", "-o", str(path)],
                         capsys)

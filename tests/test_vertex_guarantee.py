@@ -24,7 +24,7 @@ import pytest
 from squeezeroll.models.errors import DegenerateMechanics
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part
-from squeezeroll.models.part_files import load_part
+from squeezeroll.models.formats.part_files import load_part
 from squeezeroll.models.random_part import random_polygon
 from squeezeroll.models.sensitivity import VertexSensitivity, angle_move, largest_safe
 from squeezeroll.planner.plan import make_plan
@@ -565,7 +565,7 @@ SMALL = (4, 4)  # random_polygon(4, seed=7, index=4): a roll, a positive guarant
 @pytest.fixture(scope="module")
 def small():
     """(part, mech, plan, scene, G, B): the guarantee and the smallest breaking part found."""
-    from squeezeroll.models.drake_scene import build_scene
+    from squeezeroll.models.drake.scene import build_scene
 
     part = make_part(random_polygon(SMALL[0], seed=SEED, index=SMALL[1]), units="um")
     mech = Mechanics(part.hull)

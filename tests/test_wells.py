@@ -146,7 +146,7 @@ def test_a_plan_that_relies_on_a_shallow_well_is_refused_and_the_well_aware_plan
     # its records, while the plan made with --min-well-depth H is certified.
     import dataclasses
 
-    from squeezeroll.models.part_files import load_part
+    from squeezeroll.models.formats.part_files import load_part
     from squeezeroll.verify.certify import certify
     part = load_part("models/parts/pentagon_fig6.json")
     mech = Mechanics(part.hull)

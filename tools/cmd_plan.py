@@ -8,7 +8,7 @@ from squeezeroll.tools.common import (EXIT_NEGATIVE, EXIT_OK, fmt as _fmt, lengt
 
 
 def _list_parts(args):
-    from squeezeroll.models.part_files import list_parts
+    from squeezeroll.models.formats.part_files import list_parts
 
     entries = list_parts(args.part, units=args.units)
     if args.json:
@@ -24,7 +24,7 @@ def _list_parts(args):
 
 def cmd_info(args):
     from squeezeroll.models.mechanics import Mechanics
-    from squeezeroll.models.part_files import load_part
+    from squeezeroll.models.formats.part_files import load_part
     from squeezeroll.models.rollsets import distinct_roll_maps, exact_cells, paper_roll_set
     from squeezeroll.models.summary import mechanics_summary
 
@@ -77,7 +77,7 @@ def cmd_info(args):
 
 def cmd_plan(args):
     from squeezeroll.models.mechanics import Mechanics
-    from squeezeroll.models.part_files import load_part
+    from squeezeroll.models.formats.part_files import load_part
     from squeezeroll.planner.plan import make_plan
     from squeezeroll.planner.plan_file import plan_to_dict, write_plan
 

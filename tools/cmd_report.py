@@ -85,7 +85,7 @@ def cmd_report(args):
 
 def demo_part_path():
     """Path of the bundled demo part (models/parts/pentagon_fig6.json)."""
-    from squeezeroll.models.part_files import bundled_part_path
+    from squeezeroll.models.formats.part_files import bundled_part_path
     return bundled_part_path(DEMO_PART)
 
 

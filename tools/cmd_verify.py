@@ -36,7 +36,7 @@ def load_arguments(q):
 
 def cmd_certify(args):
     from squeezeroll.models.files import write_json
-    from squeezeroll.models.part_files import load_part
+    from squeezeroll.models.formats.part_files import load_part
     from squeezeroll.planner.plan_file import read_plan
     from squeezeroll.verify.certify import CertifyConfig, certify
 
@@ -155,7 +155,7 @@ def cmd_check(args):
 
 def cmd_friction(args):
     from squeezeroll.models.mechanics import Mechanics
-    from squeezeroll.models.part_files import load_part
+    from squeezeroll.models.formats.part_files import load_part
     from squeezeroll.planner.plan_file import plan_to_dict, write_plan
     from squeezeroll.verify.part_friction import part_friction
 
@@ -220,9 +220,9 @@ def _range(lo, hi):
 
 
 def cmd_model(args):
-    from squeezeroll.models.drake_part import write_part_model
-    from squeezeroll.models.drake_scene import write_gripper_sdf
-    from squeezeroll.models.part_files import load_part
+    from squeezeroll.models.drake.prism import write_part_model
+    from squeezeroll.models.drake.scene import write_gripper_sdf
+    from squeezeroll.models.formats.part_files import load_part
 
     part = load_part(args.part, units=args.units, select=selector(args))
     if args.jaws_at is not None and not args.gds:
@@ -242,7 +242,7 @@ def cmd_model(args):
 
 def _write_gds(part, args):
     """The part as a GDS cell in DIR/<name>.gds, with the jaws at state --jaws-at when asked."""
-    from squeezeroll.models.gds_write import write_gds
+    from squeezeroll.models.formats.gds_write import write_gds
     from squeezeroll.models.mechanics import Mechanics
 
     jaws = None

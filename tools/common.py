@@ -63,7 +63,7 @@ def positive_int(name):
 
 def selector(args):
     """The models.selection.Selector of --cell / --layer / --outline / --merge."""
-    from squeezeroll.models.selection import Selector
+    from squeezeroll.models.formats.selection import Selector
     return Selector(cell=args.cell, layer=args.layer, outline=args.outline, merge=args.merge)
 
 
@@ -77,7 +77,7 @@ def part_arguments(q):
 
 
 def selector_arguments(q):
-    """--cell / --layer / --outline / --merge: which part of a layout or drawing (models/selection.py)."""
+    """--cell / --layer / --outline / --merge: which part of a layout or drawing (models/formats/selection.py)."""
     q.add_argument("--cell", help="layout cell of the part (.gds, .oas; default: the single top cell)")
     q.add_argument("--layer", help="layer of the part: L/D in a layout, a layer name in a DXF drawing "
                                    "(default: the only one)")

@@ -215,7 +215,7 @@ def simulated_threshold(traj, bound, config=None, *, lo=0.8, hi=1.25, iterations
 
 def _agreement_job(args):
     part, theta0, x, config, traj_config, kw = args
-    from squeezeroll.models.drake_scene import build_scene
+    from squeezeroll.models.drake.scene import build_scene
     from squeezeroll.models.mechanics import Mechanics
     from squeezeroll.trajectories.dynamic_need import dynamic_need
     from squeezeroll.verify.roll_friction import roll_friction, roll_friction_closed_form

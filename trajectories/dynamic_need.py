@@ -85,8 +85,8 @@ def speed_at_travel(profile):
 
 def physical_inertia(traj, landing_time_s=PHYSICAL_LANDING_TIME_S):
     """LandingInertia of the real part and default jaws (their densities) for ``traj``."""
-    from squeezeroll.models.drake_part import prism_inertia
-    from squeezeroll.models.drake_scene import GripperConfig
+    from squeezeroll.models.drake.prism import prism_inertia
+    from squeezeroll.models.drake.scene import GripperConfig
     part = traj.part
     u = metres_per(part.units)
     inertia = prism_inertia(part, length_unit_m=u)
@@ -99,7 +99,7 @@ def physical_inertia(traj, landing_time_s=PHYSICAL_LANDING_TIME_S):
 
 def simulated_inertia(traj, sim_config=None):
     """LandingInertia of the simulation of ``traj`` (its scaled masses; the SAP relaxation time)."""
-    from squeezeroll.models.drake_part import prism_inertia
+    from squeezeroll.models.drake.prism import prism_inertia
     setup = resolve_simulation(sim_config or SimulationConfig(), traj)
     u = metres_per(traj.part.units)
     com = prism_inertia(setup.part, length_unit_m=u).p_PoPcm_P[:2]

@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Callable, Optional
 
 from squeezeroll.models.config import ConfigDict, check_one_of, check_positive
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.models.selection import WHOLE_FILE
+from squeezeroll.models.formats.selection import WHOLE_FILE
 from squeezeroll.trajectories.run_plan import simulate_plan_all_starts
 
 if TYPE_CHECKING:
@@ -129,12 +129,12 @@ class PipelineResult:
 def run_pipeline(part_path, config=PipelineConfig(), *, select=WHOLE_FILE, replay_html=None,
                  simulate=simulate_plan_all_starts, on_step: Callable[[str], None] = None):
     """The pipeline on the part file ``part_path`` (the part ``select`` names in a file that holds
-    several: models/selection.py).  With ``config.simulate`` the plan is simulated from every
+    several: models/formats/selection.py).  With ``config.simulate`` the plan is simulated from every
     start and its meshcat replay written to ``replay_html`` (required then).  ``on_step(name)`` is
     called before each of STEPS.  Returns PipelineResult; raises SqueezeRollError for a bad part
     file or option."""
     from squeezeroll.models.mechanics import Mechanics
-    from squeezeroll.models.part_files import load_part
+    from squeezeroll.models.formats.part_files import load_part
     from squeezeroll.planner.plan import make_plan
     from squeezeroll.trajectories.dynamic_need import dynamic_need
     from squeezeroll.trajectories.jaw_trajectory import build_trajectory

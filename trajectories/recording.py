@@ -63,7 +63,7 @@ def record_html(path, traj, setup, runs, *, title, fps=30.0, forces=True):
     """
     from pydrake.geometry import Box, Rgba
 
-    from squeezeroll.models.drake_part import part_convex
+    from squeezeroll.models.drake.prism import part_convex
     if not runs:
         raise SqueezeRollError("record_html: there is no simulated run to record.")
     part = traj.part

@@ -45,7 +45,7 @@ import math
 from dataclasses import asdict, dataclass, replace
 
 from squeezeroll.models.config import ConfigDict, check_one_of, check_positive
-from squeezeroll.models.drake_scene import ContactConfig, GripperConfig, scene_scale
+from squeezeroll.models.drake.scene import ContactConfig, GripperConfig, scene_scale
 from squeezeroll.models.part import part_diagonal
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.part import make_part
@@ -143,7 +143,7 @@ def resolve_simulation(config, traj):
         dt = config.step_fraction * diag * min(1.0 / r.vmax, slowest / v_ref ** 2)
         dt_ref = config.step_fraction * diag / max(r.vmax, v_ref)  # sets the relaxation time
     peak_a = max(max(a["peak_a"] for a in traj.limit_check()["axes"].values()), 1e-3 * r.amax)
-    from squeezeroll.models.drake_part import prism_inertia
+    from squeezeroll.models.drake.prism import prism_inertia
     m_real = prism_inertia(part, length_unit_m=m_per).mass_kg
     m_sim = r.preload_N * config.inertia_ratio / (peak_a * m_per)  # kg: m a_peak = ratio x preload
     lam = m_sim / m_real

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from squeezeroll.models.drake_scene import build_scene, pose_scene
+from squeezeroll.models.drake.scene import build_scene, pose_scene
 from squeezeroll.trajectories.jaw_trajectory import AXES
 
 _JOINT = {"lower": "lower_jaw_y", "upper": "upper_jaw_x"}

@@ -215,7 +215,7 @@ def certify(plan, mech, config=CertifyConfig(), *, plan_path=None, scene=None, e
     trajectory at its speeds (trajectories.dynamic_need.DynamicNeed, or anything with
     ``mu_dynamic`` and ``to_dict()``): friction is then judged against the larger of it and the
     quasi-static need."""
-    from squeezeroll.models.drake_scene import build_scene
+    from squeezeroll.models.drake.scene import build_scene
 
     t0 = time.perf_counter()
     g = mechanical_symmetry_order(mech)

@@ -1,6 +1,6 @@
 """Friction a grasp needs: the contact-wrench program on the Drake scene, and its closed form.
 
-For a posed scene (``squeezeroll.models.drake_scene``) the contacts come from the geometry in
+For a posed scene (``squeezeroll.models.drake.scene``) the contacts come from the geometry in
 SceneGraph: the part's Convex hull vertices (posed through the QueryObject) that touch each
 jaw's contact face.  A vertex of the prism outline is a segment along z, so it gives the two
 3-D points at z = -/+ thickness/2; an edge flat on a jaw gives its two end vertices, four
@@ -437,7 +437,7 @@ def min_friction(scene, context, *, dtheta_sign=0, options=None):
 
 def min_friction_at(scene, theta_WP, *, dtheta_sign=0, options=None, context=None):
     """Pose ``scene`` at orientation theta_WP (rad; ``pose_scene``) and return its FrictionBound."""
-    from squeezeroll.models.drake_scene import pose_scene
+    from squeezeroll.models.drake.scene import pose_scene
     context = context if context is not None else scene.create_context()
     pose_scene(scene, context, theta_WP)
     return min_friction(scene, context, dtheta_sign=dtheta_sign, options=options)

@@ -130,7 +130,7 @@ def roll_friction(mech, scene, theta0, x, options=None, *, context=None, forces_
     configuration also records contact forces that hold it at that coefficient.  Returns
     RollFriction.
     """
-    from squeezeroll.models.drake_scene import pose_scene
+    from squeezeroll.models.drake.scene import pose_scene
     options = options or FrictionOptions()
     if mech.hull.shape != scene.part.hull.shape or not np.allclose(mech.hull, scene.part.hull):
         raise SqueezeRollError("roll_friction: the Mechanics and the scene must be of the same part hull.")

@@ -14,7 +14,7 @@ import time
 
 import numpy as np
 
-from squeezeroll.models.drake_scene import build_scene, pose_scene
+from squeezeroll.models.drake.scene import build_scene, pose_scene
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part
 from squeezeroll.verify.contact_wrench import FrictionOptions, FrictionProgram, find_contacts

@@ -13,8 +13,8 @@ import tempfile
 import time
 from pathlib import Path
 
-from squeezeroll.models.part_files import list_parts, load_part
-from squeezeroll.models.selection import Selector
+from squeezeroll.models.formats.part_files import list_parts, load_part
+from squeezeroll.models.formats.selection import Selector
 
 
 def make_layout(path, cells):

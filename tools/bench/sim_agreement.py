@@ -29,7 +29,7 @@ import numpy as np
 
 from squeezeroll.models.part import make_part, part_diagonal
 
-from squeezeroll.models.part_files import bundled_part
+from squeezeroll.models.formats.part_files import bundled_part
 from squeezeroll.models.random_part import random_polygon
 from squeezeroll.trajectories.agreement import AgreementRow, agreement_plans, agreement_table, plan_rolls, state_rolls
 from squeezeroll.trajectories.config import TrajectoryConfig, TrajectoryLimits

@@ -17,7 +17,7 @@ import numpy as np
 
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part
-from squeezeroll.models.part_files import bundled_part
+from squeezeroll.models.formats.part_files import bundled_part
 from squeezeroll.models.random_part import random_polygon
 from squeezeroll.planner.plan import make_plan
 from squeezeroll.trajectories.run_plan import simulate_plan

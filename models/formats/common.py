@@ -51,7 +51,7 @@ def select_outlines(where, outlines, select):
     them.  Returns ((N, 2) points, a note saying what was read)."""
     import numpy as np
 
-    from squeezeroll.models.selection import describe_outlines
+    from squeezeroll.models.formats.selection import describe_outlines
 
     if select.cell is not None:
         raise SqueezeRollError(f"{where}: --cell names a cell of a layout (.gds, .oas); a drawing has outlines "
@@ -84,7 +84,7 @@ def select_outlines(where, outlines, select):
 def drawing_entries(drawing):
     """One models.selection.PartEntry per outline of a drawing (as drawing_part takes it)."""
     from squeezeroll.models.hull import bbox_diagonal, convex_hull
-    from squeezeroll.models.selection import PartEntry, Selector
+    from squeezeroll.models.formats.selection import PartEntry, Selector
 
     _, units, outlines, _ = drawing
     out = []

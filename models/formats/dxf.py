@@ -1,8 +1,8 @@
 """DXF part files (ezdxf): the model space's closed LWPOLYLINE / POLYLINE / CIRCLE / ELLIPSE /
 SPLINE outlines, and the outlines that its LINE / ARC (and open polyline, arc or spline)
 entities close, each on its layer, numbered in that order; a sheet with several is read one
-outline at a time (models/selection.py).  Every curve (arcs, bulges, ellipses, splines) is
-flattened by ezdxf's own path flattening under the chord-error rule of models/curves.py.
+outline at a time (models/formats/selection.py).  Every curve (arcs, bulges, ellipses, splines) is
+flattened by ezdxf's own path flattening under the chord-error rule of models/formats/curves.py.
 Units from the header's ``$INSUNITS``; when the file has none (or 0, unitless), ``--units``
 must say.
 """
@@ -10,10 +10,10 @@ from pathlib import Path
 
 import numpy as np
 
-from squeezeroll.models.curves import ARC_SEGMENTS, CHORD_ERROR_REL, drawing_size, flatten
+from squeezeroll.models.formats.curves import ARC_SEGMENTS, CHORD_ERROR_REL, drawing_size, flatten
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.models.formats import drawing_entries, drawing_part, resolve_units
-from squeezeroll.models.selection import WHOLE_FILE
+from squeezeroll.models.formats.common import drawing_entries, drawing_part, resolve_units
+from squeezeroll.models.formats.selection import WHOLE_FILE
 
 #: Endpoints of outline pieces closer than this (relative to the drawing's size) are joined.
 JOIN_REL = 1e-6
@@ -32,7 +32,7 @@ DXF_OUTLINE_TYPES = ("LWPOLYLINE", "POLYLINE", "LINE", "ARC", "CIRCLE", "ELLIPSE
 
 
 def load_dxf(path, units, select=WHOLE_FILE):
-    """Part from a DXF drawing: the outline the Selector (models/selection.py) names."""
+    """Part from a DXF drawing: the outline the Selector (models/formats/selection.py) names."""
     return drawing_part(_read_dxf(path, units), select, "DXF")
 
 
@@ -98,7 +98,7 @@ def _read_dxf(path, units):
     loops += _chain(where, opens, JOIN_REL * size)
     notes = [f"DXF: read {len(pieces)} outline entit{'y' if len(pieces) == 1 else 'ies'} "
              f"({', '.join(sorted({k for k, _ in pieces}))}) as {len(loops)} closed outline(s); curves flattened "
-             f"with chord error {chord * factor:.3g} {part_units} (models/curves.py)"]
+             f"with chord error {chord * factor:.3g} {part_units} (models/formats/curves.py)"]
     if factor != 1.0:
         notes.append(f"DXF: coordinates in {DXF_UNIT_NAMES[code]} converted to {part_units} (x {factor:g})")
     if skipped:

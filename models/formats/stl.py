@@ -10,8 +10,8 @@ from pathlib import Path
 import numpy as np
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.models.formats import make_outline_part, resolve_units
-from squeezeroll.models.selection import WHOLE_FILE, refuse_selector
+from squeezeroll.models.formats.common import make_outline_part, resolve_units
+from squeezeroll.models.formats.selection import WHOLE_FILE, refuse_selector
 from squeezeroll.models.units import GIVE_UNITS
 
 #: Facet normals within this angle (rad) of parallel / perpendicular to the axis count as such

@@ -1,6 +1,6 @@
 """Writing a part as a GDSII cell (gdstk), so that a designer can overlay a plan's key
 orientations on the layout: the hull on layer 1/0 and, optionally, the part turned to an
-orientation between the two jaws.  Reading layouts is models/format_gds.py.
+orientation between the two jaws.  Reading layouts is models/formats/gds.py.
 """
 import datetime
 import math

@@ -1,7 +1,7 @@
 """SVG part files: ``<polygon>``, ``<polyline>``, ``<rect>`` (rounded or not), ``<circle>``,
 ``<ellipse>`` and ``<path>`` elements (every command: lines, arcs, quadratic and cubic Béziers,
 absolute and relative, parsed by svgelements), through every ``transform``.  Curves are
-flattened under the chord-error rule of models/curves.py (the Béziers mapped through the
+flattened under the chord-error rule of models/formats/curves.py (the Béziers mapped through the
 transforms first: an affine map moves a Bézier's control points exactly).  Units from the
 root's ``width``/``height`` in an absolute CSS unit together with its ``viewBox``, or from
 ``--units`` (user units are then taken in that unit): never from an assumed CSS px size, which
@@ -14,10 +14,10 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 
-from squeezeroll.models.curves import CHORD_ERROR_REL, drawing_size, flatten
+from squeezeroll.models.formats.curves import CHORD_ERROR_REL, drawing_size, flatten
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.models.formats import drawing_entries, drawing_part, resolve_units
-from squeezeroll.models.selection import WHOLE_FILE
+from squeezeroll.models.formats.common import drawing_entries, drawing_part, resolve_units
+from squeezeroll.models.formats.selection import WHOLE_FILE
 from squeezeroll.models.units import GIVE_UNITS
 
 SVG_UNITS = {"mm": ("mm", 1.0), "cm": ("cm", 1.0), "in": ("in", 1.0), "pt": ("in", 1.0 / 72.0),
@@ -188,7 +188,7 @@ def _bezier_path(segments, M):
 
 
 def load_svg(path, units, select=WHOLE_FILE):
-    """Part from an SVG drawing: the outline the Selector (models/selection.py) names."""
+    """Part from an SVG drawing: the outline the Selector (models/formats/selection.py) names."""
     return drawing_part(_read_svg(path, units), select, "SVG")
 
 
@@ -248,7 +248,7 @@ def _read_svg(path, units):
     notes = [f"SVG: read {', '.join(f'{n} <{k}>' for k, n in sorted(counts.items()))}", unit_note,
              "SVG: y axis flipped (SVG's points down) so the part appears as drawn"]
     if curved:
-        notes.append(f"SVG: curves flattened with chord error {chord:.3g} {part_units} (models/curves.py)")
+        notes.append(f"SVG: curves flattened with chord error {chord:.3g} {part_units} (models/formats/curves.py)")
     return where, part_units, [(None, p) for p in points if len(p)], notes
 
 

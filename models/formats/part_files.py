@@ -11,13 +11,13 @@ from pathlib import Path
 
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.files import read_json
-from squeezeroll.models.format_dxf import list_dxf, load_dxf
-from squeezeroll.models.format_gds import list_gds, load_gds
-from squeezeroll.models.format_stl import load_stl
-from squeezeroll.models.format_svg import list_svg, load_svg
+from squeezeroll.models.formats.dxf import list_dxf, load_dxf
+from squeezeroll.models.formats.gds import list_gds, load_gds
+from squeezeroll.models.formats.stl import load_stl
+from squeezeroll.models.formats.svg import list_svg, load_svg
 from squeezeroll.models.hull import bbox_diagonal
 from squeezeroll.models.part import make_part
-from squeezeroll.models.selection import WHOLE_FILE, PartEntry, refuse_selector
+from squeezeroll.models.formats.selection import WHOLE_FILE, PartEntry, refuse_selector
 from squeezeroll.models.units import canonical_unit
 
 
@@ -81,7 +81,7 @@ def _single(load):
 
 
 #: For each file extension: (loader (path, units or None, Selector) -> Part, lister (path, units)
-#: -> [PartEntry]) (models/selection.py).
+#: -> [PartEntry]) (models/formats/selection.py).
 FORMATS = {
     ".json": (_load_json, _single(_load_json)),
     ".csv": (_load_csv, _single(_load_csv)),
@@ -95,7 +95,7 @@ FORMATS = {
 
 def load_part(path, *, units=None, select=WHOLE_FILE):
     """Read a part file; ``units`` is required for formats that do not carry them; ``select``
-    names one part of a layout or drawing that holds several (models/selection.py)."""
+    names one part of a layout or drawing that holds several (models/formats/selection.py)."""
     return _dispatch(path, lambda load, _, where: load(where, units, select))
 
 

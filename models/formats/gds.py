@@ -21,7 +21,7 @@ Coordinates on the grid are read exactly: gdstk scales the file's integers by a 
 part unit (0.7 exactly).  Flattened geometry that a rotation takes off the grid is kept as
 gdstk computes it.
 
-Selection (models/selection.py): ``--cell`` (default the single top-level cell), ``--layer L/D``
+Selection (models/formats/selection.py): ``--cell`` (default the single top-level cell), ``--layer L/D``
 (default the only layer/datatype of the flattened cell), ``--merge`` for the hull of several
 polygons (= the hull of their union).  Each selected polygon must have area and must not cross
 itself; polygons that touch themselves (GDSII's keyhole form of a polygon with holes, whose
@@ -38,8 +38,8 @@ from pathlib import Path
 import numpy as np
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.models.formats import make_outline_part, resolve_units
-from squeezeroll.models.outline import first_crossing
+from squeezeroll.models.formats.common import make_outline_part, resolve_units
+from squeezeroll.models.formats.outline import first_crossing
 from squeezeroll.models.units import CANONICAL, METRES_PER_UNIT, canonical_unit, metres_per
 
 #: First bytes of a GDSII stream (a HEADER record: length 6, type 0x00, data type 0x02) and of
@@ -118,7 +118,7 @@ def list_gds(path, units):
     """One models.selection.PartEntry per (cell, layer/datatype) with polygons, for every cell of
     the library in file order, each flattened; sizes and centres in part units."""
     from squeezeroll.models.hull import bbox_diagonal, convex_hull
-    from squeezeroll.models.selection import PartEntry, Selector
+    from squeezeroll.models.formats.selection import PartEntry, Selector
 
     lay = _read_layout(path, units)
     out = []
