@@ -42,6 +42,12 @@ class Mechanics:
     """Exact squeeze/roll mechanics of one convex hull.
 
     hull: (n, 2) array, part units, part frame, counter-clockwise (CONVENTIONS.md order).
+    upper_tilt_rad: the upper jaw's face turned by this angle (counter-clockwise positive,
+    CONVENTIONS.md "Jaw tilt"); 0 for parallel jaws.  The upper contact is then the vertex
+    furthest along the face's normal, an edge lies flat on it at ``pi + tilt - phi_e``, and ``d``
+    is the vertical extent of the contact line: a roll still obeys ``dx = d dtheta`` (no slip at
+    both contacts) and a squeeze ends at a local minimum of that ``d`` (the frictionless-grasp model
+    for a small tilt).  A tilted part has no pi twins, so its number of states may be odd.
 
     Arrays over edge orientations (index k, sorted by theta in [0, 2 pi)):
       edge_theta (rad), lower_edge / upper_edge (edge index flat on jaw 0 / 1, or -1),
@@ -53,8 +59,9 @@ class Mechanics:
     index), state_theta, state_F; num_states of them.  Maxima of d: max_theta, max_F (sorted, one period).
     """
 
-    def __init__(self, hull):
+    def __init__(self, hull, upper_tilt_rad=0.0):
         self.hull = np.asarray(hull, dtype=float)
+        self.upper_tilt_rad = float(upper_tilt_rad)
         self._build_edge_orientations()
         self._build_phases()
         self._build_extrema()
@@ -66,7 +73,7 @@ class Mechanics:
         edge = np.roll(V, -1, axis=0) - V
         phi = np.arctan2(edge[:, 1], edge[:, 0])
         self.perimeter = float(np.hypot(edge[:, 0], edge[:, 1]).sum())
-        theta = np.concatenate([np.mod(-phi, TWO_PI), np.mod(math.pi - phi, TWO_PI)])
+        theta = np.concatenate([np.mod(-phi, TWO_PI), np.mod(math.pi + self.upper_tilt_rad - phi, TWO_PI)])
         theta[theta >= TWO_PI - ANGLE_TOL] = 0.0
         jaw = np.repeat([0, 1], n)
         edges = np.tile(np.arange(n), 2)
@@ -109,7 +116,7 @@ class Mechanics:
         self.state_theta = self.edge_theta[self.state_edge]
         self.state_F = self.edge_F[self.state_edge]
         self.num_states = len(self.state_edge)
-        if self.num_states == 0 or self.num_states != len(self.max_F) or self.num_states % 2:
+        if self.num_states == 0 or self.num_states != len(self.max_F) or (self.num_states % 2 and not self.upper_tilt_rad):
             raise DegenerateMechanics(f"the hull is too close to degenerate: its states and the maxima of d must "
                                       f"alternate; {self.num_states} states, {len(self.max_F)} maxima")
         # Sort maxima by F over one period starting at the first one; B(state_F[0]) = 0.

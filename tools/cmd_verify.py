@@ -45,8 +45,9 @@ def cmd_certify(args):
     plan, mech = read_plan(args.plan)
     expected = load_part(args.part, units=args.units) if args.part else None
     config = CertifyConfig(mu_available=args.mu, margin_required=args.margin, friction=friction_options(args, plan.part),
-                           vertex_tolerance=args.vertex_tolerance, jaw_error=args.jaw_error,
-                           tolerance_samples=args.samples, breaking_search=args.breaking_part is not None)
+                           vertex_tolerance=args.vertex_tolerance, etch_bias=args.etch_bias,
+                           jaw_tilt_rad=args.jaw_tilt, jaw_error=args.jaw_error, tolerance_samples=args.samples,
+                           breaking_search=args.breaking_part is not None, tolerance_curves=args.curves)
     dynamic = None
     if args.trajectory:
         from squeezeroll.trajectories.dynamic_need import dynamic_need
@@ -71,8 +72,8 @@ VERDICT_WORDS = {
     "records": ("the plan's records are true", None),
     "friction": ("no roll slips at mu = {mu}", "friction not judged (give --mu)"),
     "margin": ("jaw-error margin >= {margin} {u}", "required margin not judged (give --margin)"),
-    "vertex_tolerance": ("proven: hull vertices off by up to {tol} {u} with jaw errors up to {jaw} {u} change nothing",
-                         "vertex tolerance not judged (give --vertex-tolerance)"),
+    "vertex_tolerance": ("proven for the class ({cls}): every member ends within {pose} rad of the nominal final "
+                         "pose", "tolerance class not judged (give --vertex-tolerance, --etch-bias or --jaw-tilt)"),
 }
 
 
@@ -102,20 +103,10 @@ def _print_certificate(args, plan, cert):
           f"({100 * w['relative_to_diameter']:.3g} % of the diameter)"
           + (f"; wells under {fmt(w['min_well_depth'])} {u} planned as unreliable" if w["min_well_depth"] else ""))
     if cert.tolerance:
-        t = cert.tolerance
-        print(f"guaranteed vertex tolerance {fmt(t['vertex_tolerance_guaranteed'], 4)} {u} at jaw error "
-              f"{fmt(t['jaw_error'])} {u} (proof); weakest event: {t['weakest_event']['text']}")
-        b = t["breaking_part"]
-        print("smallest breaking vertex error found: "
-              + (f"{fmt(b['vertex_error'], 4)} {u} (guaranteed / found = {t['guaranteed_over_breaking']:.3f})"
-                 if b else "none found" if t["breaking_searched"] else
-                 "not searched (give --breaking-part FILE or --vertex-tolerance D)"))
-        if "sampled" in t:
-            sm = t["sampled"]
-            print(f"sampled: {sm['samples'] - sm['failures']} of {sm['samples']} parts with vertices off by up to "
-                  f"{sm['vertex_tolerance']:g} {u} end in the same set (evidence)")
-    words = {"mu": fmt(args.mu), "margin": fmt(args.margin), "tol": fmt(args.vertex_tolerance),
-             "jaw": fmt(args.jaw_error), "u": u}
+        _print_tolerance(cert.tolerance, u)
+    t = cert.tolerance or {}
+    words = {"mu": fmt(args.mu), "margin": fmt(args.margin), "u": u,
+             "cls": _class_words(args, u), "pose": fmt((t.get("checked") or {}).get("pose_within_rad"), 3)}
     for name, v in cert.verdicts.items():
         judged, unjudged = VERDICT_WORDS[name]
         if v.judged:
@@ -129,6 +120,42 @@ def _print_certificate(args, plan, cert):
           + (f"; not judged: {', '.join(cert.not_judged)}" if cert.not_judged else ""))
     if args.output:
         print(f"wrote {args.output}")
+
+
+def _class_words(args, u):
+    parts = [f"vertices within {fmt(args.vertex_tolerance)} {u}" if args.vertex_tolerance else "",
+             f"etch bias within {fmt(args.etch_bias)} {u}" if args.etch_bias else "",
+             f"jaw tilt within {fmt(args.jaw_tilt)} rad" if args.jaw_tilt else "",
+             f"rolls off by up to {fmt(args.jaw_error)} {u}" if args.jaw_error else ""]
+    return ", ".join(p for p in parts if p)
+
+
+def _print_tolerance(t, u):
+    """The guaranteed tolerances (proofs), what holds each open, and the breaking members found."""
+    pose = t["pose_within_rad"]
+    print(f"guaranteed vertex tolerance {fmt(t['vertex_tolerance_guaranteed'], 4)} {u} at jaw error "
+          f"{fmt(t['jaw_error'])} {u} (proof): every such part ends within "
+          + (f"{fmt(pose, 3)} rad of the nominal final pose" if pose is not None else "- (none is proven)"))
+    print(f"  held open by: {t['weakest_event']['text']}")
+    for m in t["marginal_states"]:
+        print(f"  marginal: [{m['edge']}, {m['jaw']}]: {m['why']}")
+    b = t["breaking_part"]
+    print("  smallest breaking vertex error found: "
+          + (f"{fmt(b['vertex_error'], 4)} {u} (ends {fmt(b['pose_error_rad'], 3)} rad off; guaranteed / found = "
+             f"{t['guaranteed_over_breaking']:.3f})" if b else "none found" if t["breaking_searched"] else
+             "not searched (give --breaking-part FILE or a class to judge)"))
+    for key, name, unit in (("etch_bias", "etch bias", u), ("jaw_tilt", "jaw tilt", "rad")):
+        s = t[key]
+        found = s.get("breaking")
+        print(f"guaranteed {name} {fmt(s['guaranteed'], 4)} {unit}"
+              + (f" (every member within {fmt(s['pose_within_rad'], 3)} rad)" if s["pose_within_rad"] is not None
+                 else "")
+              + (f"; smallest breaking {name} found {fmt(found['value'], 4)} {unit} (guaranteed / found = "
+                 f"{s['guaranteed_over_breaking']:.3f})" if found else ""))
+    if "sampled" in t:
+        sm = t["sampled"]
+        print(f"sampled: {sm['samples'] - sm['failures']} of {sm['samples']} members of the class end within "
+              f"{fmt(sm['band_rad'], 3)} rad of the nominal final pose (evidence)")
 
 
 def _write_breaking_part(path, plan, cert):
@@ -266,12 +293,20 @@ def register(sub):
     load_arguments(q)
     q.add_argument("--vertex-tolerance", type=positive_float("--vertex-tolerance"), metavar="D",
                    help="prove the plan for every part whose hull vertices are off by up to D (part units)")
+    q.add_argument("--etch-bias", type=positive_float("--etch-bias"), metavar="B",
+                   help="... and every edge moved along its normal by one b in [-B, B] (part units; over- or "
+                        "under-etch)")
+    q.add_argument("--jaw-tilt", type=positive_float("--jaw-tilt"), metavar="G",
+                   help="... between jaws out of parallel by up to G (rad; the upper face turned)")
     q.add_argument("--jaw-error", type=length_at_least_zero("--jaw-error"), default=0.0, metavar="E",
                    help="together with rolls off by up to E (part units; default 0)")
     q.add_argument("--samples", type=positive_int("--samples"), default=200,
-                   help="perturbed parts also sampled for --vertex-tolerance (evidence beside the proof)")
+                   help="members of the class also sampled (evidence beside the proof)")
+    q.add_argument("--curves", action="store_true",
+                   help="also give the trade-off curves D(e) (jaw error) and D(G) (jaw tilt)")
     q.add_argument("--breaking-part", metavar="FILE",
-                   help="search for the smallest vertex error that breaks the plan and write that part here")
+                   help="search for the smallest vertex error, bias and tilt that break the plan and write the "
+                        "breaking vertex part here")
     q.add_argument("--trajectory", metavar="TRAJ",
                    help="the plan's trajectory ('squeezeroll trajectory -o TRAJ'): also judge the friction its rolls "
                         "need at their speeds (edge landings)")

@@ -165,7 +165,8 @@ def run_pipeline(part_path, config=PipelineConfig(), *, select=WHOLE_FILE, repla
     step("certificate")
     cert = certify(plan, mech, CertifyConfig(mu_available=config.mu_available,
                                              vertex_tolerance=config.vertex_tolerance,
-                                             tolerance_samples=config.tolerance_samples, breaking_search=True))
+                                             tolerance_samples=config.tolerance_samples, breaking_search=True,
+                                             tolerance_curves=True))
     checked = check_certificate(cert.to_dict())
     least_cert = certify(pf.plan, mech, CertifyConfig(mu_available=config.mu_available))
 

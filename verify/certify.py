@@ -39,8 +39,10 @@ from squeezeroll.verify.certificate import NOT_JUDGED, Certificate, RollFriction
 from squeezeroll.verify.contact_wrench import FrictionOptions
 from squeezeroll.verify.evidence import orientations_before, plan_evidence
 from squeezeroll.verify.roll_friction import roll_friction, roll_friction_closed_form
-from squeezeroll.verify.tolerance import check_vertex_tolerance, smallest_breaking_part
-from squeezeroll.verify.vertex_guarantee import vertex_guarantee
+from squeezeroll.models.pose_bands import ToleranceClass, biased_hull
+from squeezeroll.verify.tolerance import (breaks, plan_events, sample_class, smallest_breaking_part,
+                                          smallest_breaking_scalar)
+from squeezeroll.verify.vertex_guarantee import TILT_MAX_RAD, largest_upper, prove_class, vertex_guarantee
 
 #: Hull vertices of two parts closer than this fraction of the part's size are the same part.
 SAME_PART_REL = 1e-9
@@ -50,28 +52,35 @@ SAME_PART_REL = 1e-9
 class CertifyConfig:
     """What a certificate checks.  mu_available: the jaws' friction coefficient (None: friction
     not judged).  margin_required: jaw-error margin the gripper needs, part units (None: not
-    judged).  friction: FrictionOptions (see contact_wrench.py).  vertex_tolerance: the vertex error
-    to prove, part units (None: not judged), together with jaw errors up to ``jaw_error`` (part
-    units); tolerance_samples parts with that error are also sampled.  breaking_search: run the
-    adversarial search for the smallest breaking part beside the guarantee (0.1-0.4 s; always when
-    judging vertex_tolerance)."""
+    judged).  friction: FrictionOptions (see contact_wrench.py).  The tolerance class to judge
+    (None each: not part of it; none given: not judged): vertex_tolerance D and etch_bias B (part
+    units), jaw_tilt_rad G, together with jaw errors up to ``jaw_error`` (part units);
+    tolerance_samples members of it are also sampled.  breaking_search: run the adversarial
+    searches for the smallest breaking vertex error, bias and tilt beside the guarantees (always
+    when judging a class).  tolerance_curves: the trade-offs D(e) and D(G) (a second or so)."""
     mu_available: float = None
     margin_required: float = None
     friction: FrictionOptions = field(default_factory=FrictionOptions)
     vertex_tolerance: float = None
+    etch_bias: float = None
+    jaw_tilt_rad: float = None
     jaw_error: float = 0.0
     tolerance_samples: int = 200
     breaking_search: bool = False
+    tolerance_curves: bool = False
     any_samples: int = 4096
     seed: int = 0
 
     def __post_init__(self):
-        for name in ("mu_available", "margin_required", "vertex_tolerance"):
+        for name in ("mu_available", "margin_required", "vertex_tolerance", "etch_bias", "jaw_tilt_rad"):
             v = getattr(self, name)
             if v is not None and not (isinstance(v, (int, float)) and np.isfinite(v) and v > 0):
                 raise SqueezeRollError(f"CertifyConfig: {name} must be a positive number; given {v!r}.")
         if not (isinstance(self.jaw_error, (int, float)) and np.isfinite(self.jaw_error) and self.jaw_error >= 0):
             raise SqueezeRollError(f"CertifyConfig: jaw_error must be a length >= 0; given {self.jaw_error!r}.")
+        if self.jaw_tilt_rad is not None and self.jaw_tilt_rad > TILT_MAX_RAD:
+            raise SqueezeRollError(f"CertifyConfig: jaw_tilt_rad must be at most {TILT_MAX_RAD} rad (the model of a "
+                                   f"small tilt); given {self.jaw_tilt_rad!r}.")
         if not (isinstance(self.tolerance_samples, int) and self.tolerance_samples >= 1):
             raise SqueezeRollError(f"CertifyConfig: tolerance_samples must be a positive integer; "
                                    f"given {self.tolerance_samples!r}.")
@@ -79,7 +88,15 @@ class CertifyConfig:
     def to_dict(self):
         return {"mu_available": self.mu_available, "margin_required": self.margin_required,
                 "friction": self.friction.to_dict(), "vertex_tolerance": self.vertex_tolerance,
-                "jaw_error": self.jaw_error, "tolerance_samples": self.tolerance_samples, "any_samples": self.any_samples, "seed": self.seed}
+                "etch_bias": self.etch_bias, "jaw_tilt_rad": self.jaw_tilt_rad, "jaw_error": self.jaw_error, "tolerance_samples": self.tolerance_samples, "any_samples": self.any_samples, "seed": self.seed}
+
+    @property
+    def tolerance_class(self):
+        """The ToleranceClass to judge, or None."""
+        if self.vertex_tolerance is None and self.etch_bias is None and self.jaw_tilt_rad is None:
+            return None
+        return ToleranceClass(vertex_error=self.vertex_tolerance or 0.0, etch_bias=self.etch_bias or 0.0,
+                              jaw_tilt_rad=self.jaw_tilt_rad or 0.0, jaw_error=self.jaw_error)
 
 
 def _before(mech, plan, rep, i):
@@ -276,43 +293,80 @@ def _label(state):
 
 
 def _vertex_tolerance(mech, plan, rep, orients, config):
-    """(tolerance dict or None, Verdict): the guarantee and the breaking part when the plan orients,
-    and the judged (D, jaw error) pair."""
-    u, D = plan.part.units, config.vertex_tolerance
+    """(tolerance dict or None, Verdict): the guarantees and the breaking members when the plan
+    orients, and the judged class."""
+    u, tol = plan.part.units, config.tolerance_class
     if not orients.holds:
-        verdict = NOT_JUDGED if D is None else Verdict.of(["no vertex tolerance: the plan does not orient the "
-                                                           "nominal part"])
+        verdict = NOT_JUDGED if tol is None else Verdict.of(["no tolerance: the plan does not orient the "
+                                                             "nominal part"])
         return None, verdict
-    guarantee = vertex_guarantee(mech, plan, rep, config.jaw_error)
-    breaking = None
-    if config.breaking_search or D is not None:
-        # The events at the jaw error bound each event's onset no higher than at e = 0: still sound pruning.
-        breaking = smallest_breaking_part(plan, mech, guarantee.events, seed=config.seed,
-                                          equivalent=guarantee.equivalent)
-    out = {**guarantee.to_dict(), "breaking_searched": config.breaking_search or D is not None,
-           "breaking_part": None if breaking is None else {
-        "vertex_error": breaking.D, "hull": breaking.hull.tolist(), "final_labels": [list(x) for x in breaking.final_labels],
-        "found_by": breaking.event, "method": "adversarial search (an upper bound on the true tolerance)"}}
-    if breaking is not None:
-        out["guaranteed_over_breaking"] = guarantee.vertex_tolerance / breaking.D
-    if D is None:
+    guarantee = vertex_guarantee(mech, plan, rep, config.jaw_error, curves=config.tolerance_curves)
+    out = guarantee.to_dict()
+    searched = config.breaking_search or tol is not None
+    out["breaking_searched"] = searched
+    found = {}
+    if searched:
+        found["vertex_error"] = smallest_breaking_part(plan, mech, rep, plan_events(mech, plan, rep), seed=config.seed)
+        upper = largest_upper(mech)
+        found["etch_bias"] = smallest_breaking_scalar(plan, mech, rep, "etch_bias", upper["etch_bias"])
+        found["jaw_tilt_rad"] = smallest_breaking_scalar(plan, mech, rep, "jaw_tilt_rad", TILT_MAX_RAD)
+    b = found.get("vertex_error")
+    out["breaking_part"] = None if b is None else {"vertex_error": b.D, **b.to_dict(u)}
+    if b is not None:
+        out["guaranteed_over_breaking"] = guarantee.vertex.value / b.D
+    for axis, key in (("etch_bias", "etch_bias"), ("jaw_tilt_rad", "jaw_tilt")):
+        m = found.get(axis)
+        out[key]["breaking"] = None if m is None else m.to_dict(u)
+        if m is not None:
+            out[key]["guaranteed_over_breaking"] = out[key]["guaranteed"] / abs(m.value)
+    if tol is None:
         return out, NOT_JUDGED
-    sampled = check_vertex_tolerance(plan, mech, D, samples=config.tolerance_samples, seed=config.seed)
-    out["sampled"] = {**sampled.to_dict(), "method": "sampled (evidence, not proof)"}
-    out["checked"] = {"vertex_tolerance": D, "jaw_error": config.jaw_error}
-    if D <= guarantee.vertex_tolerance:
+    out["checked"] = tol.to_dict()
+    proof = prove_class(mech, plan, rep, tol)
+    if proof.proven:
+        out["checked"].update(verdict="proven", pose_within_rad=proof.pose_within_rad)
         return out, Verdict.of([])
-    if breaking is not None and breaking.D <= D:
-        why = (f"refuted: a part with hull vertices off by {breaking.D:.4g} {u} <= {D:g} {u} ends in "
-               f"{[list(x) for x in breaking.final_labels]} (found pushing: {breaking.event})")
+    sampled = sample_class(plan, mech, rep, tol, samples=config.tolerance_samples, seed=config.seed)
+    out["sampled"] = sampled.to_dict()
+    refuting = _refuting_member(plan, mech, rep, tol, found)
+    if refuting is not None:
+        why = f"refuted: {refuting}"
     elif sampled.failures:
-        op = min(sampled.first_failing_operation)
-        why = (f"refuted: {sampled.failures} of {sampled.samples} sampled parts with vertices off by up to {D:g} {u} "
-               f"end elsewhere; the first operation to fail is {op} ({plan.operations[op - 1].kind})")
+        why = (f"refuted: {sampled.failures} of {sampled.samples} sampled members of the class end more than "
+               f"{sampled.band_rad:.3g} rad from the nominal final pose (worst {sampled.worst_pose_error_rad:.4g} rad)")
     else:
-        why = (f"not proven: the guarantee at jaw error {config.jaw_error:g} {u} is {guarantee.vertex_tolerance:.4g} {u} "
-               f"< {D:g} {u} (weakest event: {guarantee.weakest.text}); no breaking part was found")
+        why = f"not proven: {proof.reason}; no breaking member was found"
+    out["checked"].update(verdict=why.split(":")[0])
     return out, Verdict.of([why])
+
+
+def _refuting_member(plan, mech, rep, tol, found):
+    """A description of a member of ``tol`` that breaks the plan, from the searches' findings and
+    the class's corners (bias +-B with tilt +-G, on the nominal hull and on the breaking vertex
+    direction scaled to D), or None."""
+    hull = mech.hull
+    b = found.get("vertex_error")
+    shapes = [("the nominal hull", np.zeros_like(hull))]
+    if b is not None and tol.vertex_error > 0:
+        step = np.minimum(1.0, tol.vertex_error / b.D) * (b.hull - hull)
+        shapes.append((f"the breaking vertex direction at {min(b.D, tol.vertex_error):.4g}", step))
+    for axis in ("etch_bias", "jaw_tilt_rad"):
+        m = found.get(axis)
+        if m is not None and abs(m.value) <= getattr(tol, axis):
+            bias, tilt = (m.value, 0.0) if axis == "etch_bias" else (0.0, m.value)
+            got = breaks(plan, mech, rep, biased_hull(hull, bias), tol, tilt)
+            if got is not None:
+                return f"{axis.replace('_', ' ')} {m.value:.4g} ends {got[0]:.4g} rad from the nominal final pose"
+    for what, move in shapes:
+        for bias in sorted({-tol.etch_bias, 0.0, tol.etch_bias}):
+            for tilt in sorted({-tol.jaw_tilt_rad, 0.0, tol.jaw_tilt_rad}):
+                if not move.any() and bias == 0 and tilt == 0:
+                    continue
+                got = breaks(plan, mech, rep, biased_hull(hull, bias) + move, tol, tilt)
+                if got is not None:
+                    return (f"{what} with bias {bias:.4g} and tilt {tilt:.4g} rad ends {got[0]:.4g} rad from the "
+                            f"nominal final pose (the class allows {got[1]:.3g})")
+    return None
 
 
 def _wells(mech, plan, rep):

@@ -1,152 +1,185 @@
-"""Robustness of a plan to manufacturing: does it still orient parts whose vertices are off?
+"""Refuting fabrication tolerances: members of a tolerance class that a plan does not orient.
 
-Each sample moves every input vertex by a uniform random vector of the disc of radius D
-(part units), re-derives the hull and the mechanics, and replays the plan's operations
-from that part's own starts.  A sample passes when it ends in the same final set; when it
-does not, the first operation whose set differs from the nominal part's is recorded.  States are compared by what they are physically, not by
-number: the input vertex that starts the edge lying flat, and the jaw it lies on.
+A member (models/pose_bands.ToleranceClass: hull vertices moved, edges biased, the upper jaw
+tilted, rolls off by the jaw error) is replayed with its own mechanics from its own starts.  Its
+outcome is its final *poses*: it breaks the plan when some start ends farther from every
+orientation of the nominal final class than the class's pose band (how far an edge of the class
+can turn: PoseBands.pose_band) allows, whatever the states are labelled.  Three searches:
+
+- ``sample_class``: random members, half of them on the class's boundary (every vertex moved by
+  exactly D, the bias at +-B, the tilt at +-G, every roll off by +-E);
+- ``smallest_breaking_part``: vertex errors pushed along the linearised steepest direction of
+  each critical event (models/sensitivity.py), bisected on the replay;
+- ``smallest_breaking_scalar``: the bias or the tilt scanned outwards from 0 and bisected.
+
+Each finding is an upper bound on the true tolerance (evidence, not proof).
 """
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
 
 from squeezeroll.models.errors import DegenerateMechanics, SqueezeRollError
 from squeezeroll.models.mechanics import Mechanics, wrap_angle
+from squeezeroll.models.pose_bands import PoseBands, ToleranceClass, biased_hull
 from squeezeroll.models.rollsets import gaps_to_maxima
+from squeezeroll.models.sensitivity import Event, VertexSensitivity
 from squeezeroll.planner.replay import replay, start_orientations
+from squeezeroll.verify.evidence import orientations_before
+from squeezeroll.verify.vertex_guarantee import final_class
+
+#: Starts sampled for the ``any`` convention of a member.
+MEMBER_SAMPLES = 512
 
 
-def state_identities(nominal, mech, tolerance):
-    """Identity of each state of ``mech`` (a part with vertices off by up to ``tolerance``): the id
-    of the nominal Mechanics' state nearest to it in orientation when the two are as close as
-    the vertex error can turn an edge (4 x tolerance / the shortest edge, rad) and closer than
-    half the gap to that state's neighbours; else ("new", theta)."""
-    ref = nominal.state_theta
-    gap = np.diff(np.concatenate([ref, ref[:1] + 2 * np.pi]))
-    edges = np.roll(nominal.hull, -1, axis=0) - nominal.hull
-    turn = 4.0 * tolerance / float(np.hypot(edges[:, 0], edges[:, 1]).min())
-    reach = np.minimum(0.5 * np.minimum(gap, np.roll(gap, 1)), turn)
-    out = []
-    for theta in mech.state_theta:
-        d = np.abs(wrap_angle(theta - ref))
-        k = int(np.argmin(d))
-        out.append(k if d[k] < reach[k] else ("new", round(float(theta), 9)))
-    return out
+def member_poses(plan, hull, tilt_rad=0.0, x_offset=0.0):
+    """Final orientations (rad, [0, 2 pi)) the member with hull vertices ``hull`` (nominal
+    numbering, CCW, part units) reaches from every start of the plan's convention, between jaws
+    tilted by ``tilt_rad``, every roll off by ``x_offset``; None when the vertices are not a
+    strictly convex polygon (outside the class)."""
+    e0 = np.roll(hull, -1, axis=0) - hull
+    if np.any(e0[:, 0] * np.roll(e0, -1, axis=0)[:, 1] - e0[:, 1] * np.roll(e0, -1, axis=0)[:, 0] <= 0):
+        return None
+    try:
+        m = Mechanics(hull, upper_tilt_rad=tilt_rad)
+    except DegenerateMechanics:
+        return None
+    ops = plan.operations if not x_offset else tuple(
+        dataclasses.replace(op, x=op.x + x_offset) if op.kind == "roll" else op for op in plan.operations)
+    rep = replay(m, ops, start_orientations(m, plan.start, samples=MEMBER_SAMPLES))
+    return np.mod(m.state_theta[list(rep.final_states)], 2 * np.pi)
 
 
-def _named_sets(nominal, mech, sets, tolerance):
-    ids = state_identities(nominal, mech, tolerance)
-    # Two states of a perturbed part may be one nominal state (parallel edges split): a set.
-    return [sorted({ids[s] for s in st}, key=str) for st in sets]
+def pose_error(mech, rep, poses):
+    """Largest distance (rad) from ``poses`` to the nearest orientation of the nominal final class."""
+    want = mech.state_theta[list(final_class(mech, rep))]
+    return float(np.max(np.min(np.abs(wrap_angle(np.asarray(poses)[:, None] - want[None, :])), axis=1)))
+
+
+def class_band(mech, rep, tol):
+    """The pose band (rad) of the class: how far a member's final state may rest from the nominal."""
+    return PoseBands(mech, tol).pose_band(final_class(mech, rep))
+
+
+@dataclass(frozen=True)
+class Member:
+    """A member of a class that breaks the plan.  kind: "vertex_error", "etch_bias" or
+    "jaw_tilt_rad"; value: its error (part units, or rad for a tilt; signed for bias and tilt);
+    hull: its hull (part units, nominal numbering); tilt_rad; pose_error_rad: how far its final
+    pose is from the nominal final class; band_rad: the class's band it exceeds; found_by."""
+    kind: str
+    value: float
+    hull: np.ndarray
+    tilt_rad: float
+    pose_error_rad: float
+    band_rad: float
+    found_by: str
+
+    @property
+    def D(self):  # the vertex error of a vertex member
+        return abs(self.value)
+
+    def to_dict(self, units):
+        return {"kind": self.kind, "value": self.value, "hull": self.hull.tolist(), "tilt_rad": self.tilt_rad,
+                "pose_error_rad": self.pose_error_rad, "band_rad": self.band_rad, "found_by": self.found_by,
+                "units": units, "method": "adversarial search (an upper bound on the true tolerance)"}
+
+
+def breaks(plan, mech, rep, hull, tol, tilt_rad=0.0, x_offset=0.0):
+    """(pose error, band) when the member breaks the plan, else None."""
+    poses = member_poses(plan, hull, tilt_rad, x_offset)
+    if poses is None:
+        return None
+    err, band = pose_error(mech, rep, poses), class_band(mech, rep, tol)
+    return (err, band) if err > band else None
 
 
 @dataclass
-class ToleranceResult:
-    """D (part units), samples, failures; first_failing_operation per failure (1-based);
-    smallest_failing_displacement (part units, the largest vertex move of the mildest failure);
-    smallest_margin among the passing samples (part units)."""
-    tolerance: float
+class SampledCheck:
+    """tol: the class; samples, failures; worst: the largest pose error (rad) seen; band_rad."""
+    tol: ToleranceClass
     samples: int
     failures: int
-    first_failing_operation: dict
-    smallest_failing_displacement: float
-    smallest_margin: float
+    worst_pose_error_rad: float
+    band_rad: float
 
     def to_dict(self):
-        return {"vertex_tolerance": self.tolerance, "samples": self.samples, "failures": self.failures,
-                "first_failing_operation": {str(k): v for k, v in sorted(self.first_failing_operation.items())},
-                "smallest_failing_displacement": self.smallest_failing_displacement,
-                "smallest_margin": self.smallest_margin}
+        return {"class": self.tol.to_dict(), "samples": self.samples, "failures": self.failures,
+                "worst_pose_error_rad": self.worst_pose_error_rad, "band_rad": self.band_rad,
+                "method": "sampled (evidence, not proof)"}
 
 
-def check_vertex_tolerance(plan, mech, tolerance, *, samples=200, seed=0, any_samples=512):
-    """Replay ``plan`` on ``samples`` perturbed copies of its part (vertices moved <= tolerance)."""
-    if not (np.isfinite(tolerance) and tolerance > 0):
-        raise SqueezeRollError(f"check_vertex_tolerance: 'tolerance' must be a positive length; given {tolerance!r}.")
-    part = plan.part
-    nominal = replay(mech, plan.operations, start_orientations(mech, plan.start, samples=any_samples, seed=seed))
-    want = _named_sets(mech, mech, nominal.sets, tolerance)
+def sample_class(plan, mech, rep, tol, *, samples=200, seed=0):
+    """Replay ``samples`` random members of ``tol`` (half on its boundary) and count the broken."""
+    if samples < 1:
+        raise SqueezeRollError(f"sample_class: 'samples' must be a positive integer; given {samples!r}.")
     rng = np.random.default_rng(seed)
-    failures, first, mildest, smallest_margin = 0, {}, np.inf, np.inf
-    for _ in range(samples):
-        r = tolerance * np.sqrt(rng.random(len(part.vertices)))
-        a = rng.uniform(0, 2 * np.pi, len(part.vertices))
-        move = np.column_stack([r * np.cos(a), r * np.sin(a)])
-        try:
-            bent = part.with_vertices(part.vertices + move)
-            bent_mech = Mechanics(bent.hull)
-            rep = replay(bent_mech, plan.operations,
-                         start_orientations(bent_mech, plan.start, samples=any_samples, seed=seed))
-            got = _named_sets(mech, bent_mech, rep.sets, tolerance)
-        except SqueezeRollError:  # the hull itself broke apart (DegenerateMechanics among them)
-            got = None
-        if got is not None and got[-1:] == want[-1:]:
-            if rep.jaw_error_margin is not None:
-                smallest_margin = min(smallest_margin, rep.jaw_error_margin)
+    hull = mech.hull
+    n = len(hull)
+    band = class_band(mech, rep, tol)
+    failures, worst = 0, 0.0
+    for k in range(samples):
+        edge = k % 2 == 0  # every other member on the class's boundary
+        r = tol.vertex_error * (np.ones(n) if edge else np.sqrt(rng.random(n)))
+        a = rng.uniform(0, 2 * np.pi, n)
+        b = tol.etch_bias * (rng.choice([-1.0, 1.0]) if edge else rng.uniform(-1, 1))
+        g = tol.jaw_tilt_rad * (rng.choice([-1.0, 1.0]) if edge else rng.uniform(-1, 1))
+        x = tol.jaw_error * (rng.choice([-1.0, 1.0]) if edge else rng.uniform(-1, 1))
+        moved = biased_hull(hull, b) + np.column_stack([r * np.cos(a), r * np.sin(a)])
+        poses = member_poses(plan, moved, g, x)
+        if poses is None:
             continue
-        failures += 1
-        op = 1 if got is None else next(i + 1 for i, (g, w) in enumerate(zip(got, want)) if g != w)
-        # (the first operation whose set differs from the nominal part's)
-        first[op] = first.get(op, 0) + 1
-        mildest = min(mildest, float(np.hypot(move[:, 0], move[:, 1]).max()))
-    return ToleranceResult(tolerance=float(tolerance), samples=samples, failures=failures,
-                           first_failing_operation=first,
-                           smallest_failing_displacement=None if failures == 0 else mildest,
-                           smallest_margin=None if not np.isfinite(smallest_margin) else float(smallest_margin))
+        err = pose_error(mech, rep, poses)
+        worst = max(worst, err)
+        failures += err > band
+    return SampledCheck(tol=tol, samples=samples, failures=failures, worst_pose_error_rad=worst, band_rad=band)
 
 
 # ---------------------------------------------------------------------- the adversarial search
 #: Events (nearest to first order) the adversary pushes against with a line search.
 ADVERSARY_EVENTS = 16
-#: Bisection steps along each pushed direction.
+#: Bisection steps along each pushed direction, and of a scalar error.
 ADVERSARY_STEPS = 30
+#: Grid points of the scan outwards from 0 of a bias or a tilt.
+SCAN_POINTS = 48
 
 
-@dataclass(frozen=True)
-class BreakingPart:
-    """A part of the family that the plan does not orient as claimed.  D: its largest vertex error
-    (part units); hull: its hull vertices (part units, nominal numbering); event: the critical
-    event the search pushed against (models/sensitivity.Event.text); final_labels: the [e, j] it
-    ends in, or None when its replay fails to collapse."""
-    D: float
-    hull: np.ndarray
-    event: str
-    final_labels: tuple
+def plan_events(mech, plan, rep, jaw_error=0.0, sens=None):
+    """Every critical event of ``plan`` replayed as ``rep``, at jaw error ``jaw_error``: the part's
+    order and stability events and the threshold events of every roll from every orientation
+    before it (models/sensitivity.py): what the adversary pushes against."""
+    sens = sens or VertexSensitivity(mech)
+    final = [mech.state_label[s] for s in (rep.final_states or [])]
+    events = list(sens.structure_events(unstable_starts=plan.start == "edges", final_labels=final))
+    for i, op in enumerate(plan.operations):
+        if op.kind != "roll":
+            continue
+        before = orientations_before(mech, plan, rep, i)
+        if before is None:
+            continue
+        labels, X, _ = before
+        safe, below, above, k_o = sens.threshold_safe(np.asarray(X), op.x, jaw_error)
+        for p, label in enumerate(labels):
+            side = below if below["safe"][p] <= above["safe"][p] else above
+            L, U = sens.maximum_contacts(int(side["maximum"][p]))
+            e = int(sens.flat_edge[k_o[p]])
+            where = f"[{label[0]}, {label[1]}]" if isinstance(label, list) else f"state {label}"
+            events.append(Event(
+                "threshold", float(safe[p]), float(side["gap"][p]), tuple(sorted({e, (e + 1) % sens.n, L, U})),
+                f"roll at operation {i + 1} (x = {op.x:.6g}) from {where}: the threshold where contact line "
+                f"{L}-{U} stands vertical is {side['gap'][p]:.4g} away", operation=i + 1,
+                key=("threshold", mech.edge_orientation_label[k_o[p]], op.x, "below" if side is below else "above")))
+    return events
 
 
 def breaking_part_file(part, breaking):
-    """The part file (JSON data, part units) of the adversarial search's breaking part
-    (a certificate's ``vertex_tolerance.breaking_part``: vertex_error, hull, final_labels) of
-    ``part``."""
+    """The part file (JSON data, part units) of a breaking vertex member (a certificate's
+    ``vertex_tolerance.breaking_part``) of ``part``."""
     return {"name": f"{part.name}_breaking", "units": part.units, "vertices": breaking["hull"],
             "thickness": part.thickness, "density": part.density_kg_m3,
-            "note": f"hull vertices within {breaking['vertex_error']:.6g} {part.units} of {part.name}'s; "
-                    f"the plan ends in {breaking['final_labels']} instead"}
-
-
-def labelled_outcome(plan, hull, equivalent=(), prefer=()):
-    """[e, j] labels of the final set a part with hull vertices ``hull`` (nominal numbering, CCW)
-    reaches under ``plan``, or None when the vertices are not a strictly convex polygon.
-    equivalent: (label, label, ...) pairs counted as one state (the first names both).  A state
-    with parallel edges flat on both jaws has two labels: the one in ``prefer`` when it is there
-    (else the lower jaw's, CONVENTIONS.md)."""
-    e0 = np.roll(hull, -1, axis=0) - hull
-    if np.any(e0[:, 0] * np.roll(e0, -1, axis=0)[:, 1] - e0[:, 1] * np.roll(e0, -1, axis=0)[:, 0] <= 0):
-        return None
-    try:
-        m = Mechanics(hull)
-    except DegenerateMechanics:
-        return None
-    rep = replay(m, plan.operations, start_orientations(m, plan.start, samples=512))
-    same = {tuple(b): tuple(a) for a, b, *_ in equivalent}
-    prefer = set(prefer)
-
-    def label(s):
-        k = m.state_edge[s]
-        both = [(int(m.lower_edge[k]), 0), (int(m.upper_edge[k]), 1)]
-        lab = next((b for b in both if b[0] >= 0 and b in prefer), m.state_label[s])
-        return same.get(lab, lab)
-    return tuple(sorted({label(s) for s in rep.final_states}))
+            "note": f"hull vertices within {breaking['value']:.6g} {part.units} of {part.name}'s; from some start "
+                    f"the plan ends {breaking['pose_error_rad']:.4g} rad from the nominal final pose "
+                    f"(the class allows {breaking['band_rad']:.3g} rad)"}
 
 
 def _orientation(hull, label):
@@ -176,14 +209,12 @@ def event_slack(event, hull, nominal):
     return float((below if side == "below" else above)[0])
 
 
-def smallest_breaking_part(plan, mech, events, *, samples=32, seed=0, equivalent=()):
-    """The smallest vertex error found that breaks ``plan``: linearise every one of ``events``, push
-    the ADVERSARY_EVENTS nearest (to first order) along their steepest directions (each vertex by
-    the same distance), bisect on the replay, and sample ``samples`` random directions beside.
-    equivalent: final states counted as one (VertexGuarantee.equivalent).  Returns a BreakingPart
-    or None."""
+def smallest_breaking_part(plan, mech, rep, events, *, samples=32, seed=0):
+    """The smallest vertex error found that breaks ``plan`` (poses, see the module): linearise
+    every one of ``events``, push the ADVERSARY_EVENTS nearest (to first order) along their
+    steepest directions (each vertex by the same distance), bisect on the replay, and sample
+    ``samples`` random directions beside.  Returns a Member or None."""
     hull = mech.hull
-    want = labelled_outcome(plan, hull, equivalent)
     size = float(np.ptp(hull, axis=0).max())
     h = 1e-7 * size
     directions, seen = [], set()
@@ -206,47 +237,77 @@ def smallest_breaking_part(plan, mech, events, *, samples=32, seed=0, equivalent
         if g0 <= 0 or norm.sum() == 0:
             continue
         u = -grad / np.where(norm > 0, norm, 1.0)[:, None]
-        directions.append((u, g0 / norm.sum(), ev.text, ev.safe_D))
-    # Line searches for the events nearest to first order (not the loosest bounds).
+        directions.append((u, g0 / norm.sum(), ev.text))
     directions = sorted(directions, key=lambda d: d[1])[:ADVERSARY_EVENTS]
     rng = np.random.default_rng(seed)
     reach = max([d[1] for d in directions] + [1e-3 * size])
     for _ in range(samples):
         a = rng.uniform(0, 2 * np.pi, len(hull))
-        directions.append((np.column_stack([np.cos(a), np.sin(a)]), reach, "random direction", 0.0))
+        directions.append((np.column_stack([np.cos(a), np.sin(a)]), reach, "random direction"))
     best = None
-    for u, s0, why, safe_D in directions:
-        if best is not None and safe_D >= best.D:  # that event provably cannot happen below best.D
-            continue
-        found = _break_along(plan, hull, want, u, s0, best.D if best else np.inf, equivalent)
+
+    def broken(s, u):
+        return breaks(plan, mech, rep, hull + s * u, ToleranceClass(vertex_error=float(s)))
+    for u, s0, why in directions:
+        found = _break_along(lambda s: broken(s, u), s0, best.value if best else np.inf)
         if found is not None:
-            best = BreakingPart(D=found[0], hull=hull + found[0] * u, event=why, final_labels=found[1])
+            s, (err, band) = found
+            best = Member(kind="vertex_error", value=float(s), hull=hull + s * u, tilt_rad=0.0,
+                          pose_error_rad=err, band_rad=band, found_by=why)
     return best
 
 
-def _break_along(plan, hull, want, u, s0, below, equivalent):
-    """(s, labels): the smallest breaking scale found along the direction u (unit per vertex),
-    searched from s0, if it is below ``below``; else None."""
+def _break_along(broken, s0, below):
+    """(s, (pose error, band)): the smallest breaking scale found by ``broken(s)`` from s0 outwards
+    (0.25 s0 ... 8 s0), bisected, if below ``below``; else None."""
     passed, fail = 0.0, None
     for f in (0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 3.0, 5.0, 8.0):
         s = f * s0
         if s >= below:
             break
-        got = labelled_outcome(plan, hull + s * u, equivalent, want)
-        if got is None:
-            break
-        if got != want:
+        got = broken(s)
+        if got is not None:
             fail = (s, got)
             break
         passed = s
     if fail is None:
         return None
-    lo, hi, labels = passed, fail[0], fail[1]
+    return _bisect(broken, passed, fail)
+
+
+def _bisect(broken, passed, fail):
+    lo, (hi, got) = passed, fail
     for _ in range(ADVERSARY_STEPS):
         mid = 0.5 * (lo + hi)
-        got = labelled_outcome(plan, hull + mid * u, equivalent, want)
-        if got is not None and got != want:
-            hi, labels = mid, got
+        r = broken(mid)
+        if r is not None:
+            hi, got = mid, r
         else:
             lo = mid
-    return hi, labels
+    return hi, got
+
+
+def smallest_breaking_scalar(plan, mech, rep, axis, upper):
+    """The smallest |bias| (axis "etch_bias", part units) or |tilt| (axis "jaw_tilt_rad", rad) found
+    that breaks ``plan``: a scan of SCAN_POINTS steps outwards from 0 to ``upper`` on both signs,
+    bisected at the first break.  Returns a Member or None."""
+    def member(v):
+        if axis == "etch_bias":
+            return biased_hull(mech.hull, v), 0.0
+        return mech.hull, v
+
+    def broken(v):
+        hull, tilt = member(v)
+        return breaks(plan, mech, rep, hull, ToleranceClass(**{axis: abs(float(v))}), tilt)
+    passed = 0.0
+    for k in range(1, SCAN_POINTS + 1):
+        v = upper * k / SCAN_POINTS
+        for sign in (1.0, -1.0):
+            got = broken(sign * v)
+            if got is not None:
+                s, (err, band) = _bisect(lambda a: broken(sign * a), passed, (v, got))
+                hull, tilt = member(sign * s)
+                return Member(kind=axis, value=float(sign * s), hull=hull, tilt_rad=float(tilt),
+                              pose_error_rad=err, band_rad=band, found_by=f"scan of the {axis.replace('_', ' ')}")
+        passed = v
+    return None

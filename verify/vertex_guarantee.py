@@ -1,99 +1,173 @@
-"""The guaranteed vertex tolerance of a plan: a proof, not samples (models/sensitivity.py).
+"""Guaranteed fabrication tolerances of a plan: proofs on pose bands (planner/band_replay.py).
 
-``vertex_tolerance_guaranteed`` D: every convex part whose hull vertex i lies within D (part
-units) of nominal hull vertex i, for all i at once, is taken by the plan from every start of its
-convention into the same labelled final set, also when every roll's translation is off by up to
-the jaw error e; a final state on one of two nearly parallel edges (or on the two edges of a nearly
-flat vertex) may rest on either, which ``equivalent`` lists with the angle between them.  Assumes the paper's quasi-static model (rigid convex hull, no slip) and vertex
-errors in the plane.  D is the smallest safe D over the part's order and stability events and the
-threshold events of every roll from every orientation the replay puts before it; the weakest one
-is named.  ``tradeoff`` gives D(e) from e = 0 up to the plan's jaw-error margin (where D = 0).
+For each error a process has (CONVENTIONS.md "Fabrication and gripper errors") the certificate
+gives the largest bound it proves, by bisection on the band replay (sound, and monotone in the
+bound: a class inside a proven one is proven):
+
+- ``vertex_tolerance_guaranteed`` D (part units): every part whose hull vertices lie within D of
+  the nominal ones, with every roll off by up to the jaw error e, ends from every start within
+  ``pose_within_rad`` of the nominal final state or its pi twin (of the final class, for a
+  symmetric part).  Labels may differ: a split pair of parallel edges is the same pose.
+- ``etch_bias_guaranteed`` B (part units): the same for every edge moved along its normal by one
+  b in [-B, B] (edge directions kept, so it is a separate, larger figure).
+- ``jaw_tilt_guaranteed_rad`` G: the same with the upper jaw's face turned by gamma in [-G, G].
+
+Each names what holds it open: the reason the band replay gives just above the bound (which
+operation may take which band where the nominal part does not go).  ``marginal_states`` are the
+drawn part's edge orientations on a bifurcation (a contact line exactly vertical there): any
+error may make them stable or not, and a plan that meets one has no tolerance.  The trade-offs
+D(e) (jaw error) and D(G) (jaw tilt) are evaluated on a grid.
 """
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from squeezeroll.models.sensitivity import Event, VertexSensitivity
-from squeezeroll.verify.evidence import orientations_before
+from squeezeroll.models.mechanics import COS_TOL
+from squeezeroll.models.pose_bands import PoseBands, ToleranceClass
+from squeezeroll.models.symmetry import class_states, mechanical_symmetry_order
+from squeezeroll.planner.band_replay import band_replay
 
-#: Jaw errors at which the trade-off curve D(e) is evaluated, as fractions of the margin.
-TRADEOFF_FRACTIONS = tuple(np.linspace(0.0, 1.0, 41))
+#: Bisection steps for the largest proven bound (each halves the bracket).
+BISECTION_STEPS = 24
+#: Points of the trade-off curves D(e) and D(G).
+TRADEOFF_POINTS = 9
+#: The largest jaw tilt searched (rad): beyond it the model of a small tilt does not hold.
+TILT_MAX_RAD = 0.25
+#: An edge orientation whose contact line on one side has |cos(beta)| at or below this is on a
+#: bifurcation (the mechanics' own verticality test, models/mechanics.py).
+MARGINAL_COS = COS_TOL
+
+
+def final_class(mech, rep):
+    """The nominal final class (state ids) of a plan replayed as ``rep``."""
+    g = mechanical_symmetry_order(mech)
+    return tuple(class_states(mech.num_states, g, rep.final_states[0]))
+
+
+def prove_class(mech, plan, rep, tol):
+    """The BandReplay of ``plan`` (it must orient: see certify.py) for the ToleranceClass ``tol``."""
+    return band_replay(PoseBands(mech, tol), plan.operations, plan.start, final_class(mech, rep), rep.sets,
+                       plan.min_well_depth)
+
+
+def largest_upper(mech):
+    """Upper ends of the bisections: a vertex error or bias at which an edge may collapse, and
+    TILT_MAX_RAD."""
+    V = mech.hull
+    e = np.roll(V, -1, axis=0) - V
+    a_min = float(np.hypot(e[:, 0], e[:, 1]).min())
+    return {"vertex_error": 0.5 * a_min, "etch_bias": a_min, "jaw_tilt_rad": TILT_MAX_RAD}
 
 
 @dataclass(frozen=True)
-class VertexGuarantee:
-    """vertex_tolerance: guaranteed D (part units) at jaw error ``jaw_error`` (part units).
-    weakest: the Event that bounds it.  tradeoff: ((e, D(e)), ...), part units.  equivalent:
-    ((label, label, angle rad), ...) final states that may rest on either of two edges within
-    that angle of each other (the same pose to within it) for some part of the family.  events:
-    every critical event at ``jaw_error`` (what the adversarial search pushes against)."""
-    jaw_error: float
-    vertex_tolerance: float
-    weakest: Event
-    tradeoff: tuple
-    equivalent: tuple = ()
-    events: tuple = field(default=(), repr=False, compare=False)
+class Bound:
+    """The largest proven value of one error (``axis``: a ToleranceClass field) with the others
+    at ``base``: value, the pose band there (rad, None when value = 0 and even the drawn part is
+    not proven), and holds_open: why the next larger value is not proven."""
+    axis: str
+    value: float
+    pose_within_rad: float
+    holds_open: str
+    base: ToleranceClass
 
     def to_dict(self):
-        w = self.weakest
-        return {"vertex_tolerance_guaranteed": self.vertex_tolerance, "jaw_error": self.jaw_error,
-                "method": "proof (closed-form bounds per critical event, models/sensitivity.py)",
-                "weakest_event": {"kind": w.kind, "text": w.text, "vertices": list(w.vertices),
-                                  "operation": w.operation, "safe_D": w.safe_D, "gap": w.gap},
+        return {"guaranteed": self.value, "pose_within_rad": self.pose_within_rad, "holds_open": self.holds_open,
+                "with": self.base.to_dict(), "method": "proof on pose bands (planner/band_replay.py)"}
+
+
+def largest_proven(mech, plan, rep, base, axis, hi=None):
+    """Bound: the largest value of ``axis`` proven with the other errors at ``base``, by
+    bisection; the value returned is one at which the band replay proved the class."""
+    hi = largest_upper(mech)[axis] if hi is None else hi
+    at_hi = prove_class(mech, plan, rep, base.with_(**{axis: hi}))
+    if at_hi.proven:
+        return Bound(axis, float(hi), at_hi.pose_within_rad, "the search's upper end", base)
+    lo, best, why = 0.0, prove_class(mech, plan, rep, base.with_(**{axis: 0.0})), at_hi.reason
+    if not best.proven:
+        return Bound(axis, 0.0, None, best.reason, base)
+    for _ in range(BISECTION_STEPS):
+        mid = 0.5 * (lo + hi)
+        r = prove_class(mech, plan, rep, base.with_(**{axis: mid}))
+        if r.proven:
+            lo, best = mid, r
+        else:
+            hi, why = mid, r.reason
+    return Bound(axis, float(lo), best.pose_within_rad, why, base)
+
+
+def marginal_states(mech):
+    """The drawn part's edge orientations on a bifurcation: [{edge, jaw, theta, contact_line,
+    side, why}], a contact line before or after them exactly vertical (to MARGINAL_COS)."""
+    out = []
+    K = len(mech.edge_theta)
+    for k in range(K):
+        for side, p, beta in (("after", k, mech.beta_start[k]),
+                              ("before", (k - 1) % K, mech.beta_start[(k - 1) % K] + mech.dtheta[(k - 1) % K])):
+            if abs(math.cos(beta)) <= MARGINAL_COS:
+                e, j = mech.edge_orientation_label[k]
+                L, U = int(mech.lower_vertex[p]), int(mech.upper_vertex[p])
+                out.append({"edge": e, "jaw": j, "theta": float(mech.edge_theta[k]), "contact_line": [L, U],
+                            "side": side,
+                            "why": f"the contact line {L}-{U} is vertical {side} edge {e} lies flat on the "
+                                   f"{'lower' if j == 0 else 'upper'} jaw: any fabrication error makes that "
+                                   f"orientation stable or not"})
+    return out
+
+
+@dataclass(frozen=True)
+class Guarantee:
+    """The guaranteed tolerances of a plan at jaw error ``jaw_error`` (part units): vertex,
+    etch_bias, jaw_tilt (Bound), tradeoff ((e, D(e)), ...) from e = 0 to the jaw-error margin,
+    tilt_tradeoff ((G, D(G)), ...) from 0 to the guaranteed tilt, marginal (marginal_states)."""
+    jaw_error: float
+    vertex: Bound
+    etch_bias: Bound
+    jaw_tilt: Bound
+    tradeoff: tuple
+    tilt_tradeoff: tuple
+    marginal: tuple = field(default=())
+
+    @property
+    def vertex_tolerance(self):
+        return self.vertex.value
+
+    def to_dict(self):
+        v = self.vertex
+        return {"vertex_tolerance_guaranteed": v.value, "jaw_error": self.jaw_error,
+                "method": "proof on pose bands (models/pose_bands.py, planner/band_replay.py)",
+                "pose_within_rad": v.pose_within_rad, "marginal_states": list(self.marginal),
+                "weakest_event": {"kind": "band", "text": v.holds_open},
                 "tradeoff": [{"jaw_error": e, "vertex_tolerance": d} for e, d in self.tradeoff],
-                "equivalent_final_states": [{"labels": [list(a), list(b)], "angle_rad": g}
-                                            for a, b, g in self.equivalent]}
+                "tilt_tradeoff": [{"jaw_tilt_rad": g, "vertex_tolerance": d} for g, d in self.tilt_tradeoff],
+                "etch_bias_guaranteed": self.etch_bias.value, "etch_bias": self.etch_bias.to_dict(),
+                "jaw_tilt_guaranteed_rad": self.jaw_tilt.value, "jaw_tilt": self.jaw_tilt.to_dict()}
 
 
-def plan_events(mech, plan, rep, jaw_error=0.0, sens=None):
-    """Every critical event of ``plan`` replayed as ``rep``, at jaw error ``jaw_error``."""
-    sens = sens or VertexSensitivity(mech)
-    final = [mech.state_label[s] for s in (rep.final_states or [])]
-    events = list(sens.structure_events(unstable_starts=plan.start == "edges", final_labels=final))
-    for i, op in enumerate(plan.operations):
-        if op.kind != "roll":
-            continue
-        before = orientations_before(mech, plan, rep, i)
-        if before is None:  # a first roll of an `any` plan: the orientation is unknown
-            events.append(Event("threshold", 0.0, 0.0, (), f"operation {i + 1} rolls an orientation that is "
-                                "not known (no grasp squeeze first)", operation=i + 1))
-            continue
-        labels, X, _ = before
-        safe, below, above, k_o = sens.threshold_safe(np.asarray(X), op.x, jaw_error)
-        for p, label in enumerate(labels):
-            side = below if below["safe"][p] <= above["safe"][p] else above
-            L, U = sens.maximum_contacts(int(side["maximum"][p]))
-            e = int(sens.flat_edge[k_o[p]])
-            where = f"[{label[0]}, {label[1]}]" if isinstance(label, list) else f"state {label}"
-            events.append(Event(
-                "threshold", float(safe[p]), float(side["gap"][p]),
-                tuple(sorted({e, (e + 1) % sens.n, L, U})),
-                f"roll at operation {i + 1} (x = {op.x:.6g}) from {where}: the threshold where contact line "
-                f"{L}-{U} stands vertical is {side['gap'][p]:.4g} away", operation=i + 1,
-                key=("threshold", mech.edge_orientation_label[k_o[p]], op.x,
-                     "below" if side is below else "above")))
-    return events
-
-
-def vertex_guarantee(mech, plan, rep, jaw_error=0.0):
-    """The VertexGuarantee of ``plan`` (it must orient: see certify.py) at ``jaw_error``."""
-    sens = VertexSensitivity(mech)
-    events = plan_events(mech, plan, rep, jaw_error, sens)
-    weakest = min(events, key=lambda ev: ev.safe_D)
+def vertex_guarantee(mech, plan, rep, jaw_error=0.0, curves=False):
+    """The Guarantee of ``plan`` (it must orient: see certify.py) at ``jaw_error``; with
+    ``curves``, the trade-offs D(e) and D(G) too (TRADEOFF_POINTS bisections each)."""
+    base = ToleranceClass(jaw_error=float(jaw_error))
+    vertex = largest_proven(mech, plan, rep, base, "vertex_error")
+    bias = largest_proven(mech, plan, rep, base, "etch_bias")
+    tilt = largest_proven(mech, plan, rep, base, "jaw_tilt_rad")
+    tradeoff, tilt_tradeoff = [], []
     margin = rep.jaw_error_margin
-    tradeoff = []
-    if margin is not None:
-        e = np.array(TRADEOFF_FRACTIONS) * margin
-        D_e = np.full(len(e), min(ev.safe_D for ev in events if ev.kind != "threshold"))
-        for i, op in enumerate(plan.operations):
-            before = orientations_before(mech, plan, rep, i) if op.kind == "roll" else None
-            if before is not None:  # every jaw error at once: (E, P)
-                safe = sens.threshold_safe(np.asarray(before[1])[None, :], op.x, e[:, None])[0]
-                D_e = np.minimum(D_e, safe.min(axis=1))
-        tradeoff = [(float(a), float(b)) for a, b in zip(e, D_e)]
-    D = float(weakest.safe_D)
-    claimed = max([D] + [d for _, d in tradeoff])
-    equivalent = tuple((ev.equivalent[0], ev.equivalent[1], ev.gap) for ev in events
-                       if ev.equivalent and ev.equivalent_from < claimed)
-    return VertexGuarantee(jaw_error=float(jaw_error), vertex_tolerance=D, weakest=weakest,
-                           tradeoff=tuple(tradeoff), equivalent=equivalent, events=tuple(events))
+    if curves and margin is not None:
+        hi = None
+        for e in np.linspace(0.0, margin, TRADEOFF_POINTS):
+            b = largest_proven(mech, plan, rep, ToleranceClass(jaw_error=float(e)), "vertex_error", hi)
+            tradeoff.append((float(e), b.value))
+            hi = b.value if b.value > 0 else None  # D(e) falls as e grows: the bracket shrinks
+            if b.value == 0:
+                tradeoff += [(float(x), 0.0) for x in np.linspace(0.0, margin, TRADEOFF_POINTS)[len(tradeoff):]]
+                break
+    if curves and tilt.value > 0:
+        hi = None
+        for G in np.linspace(0.0, tilt.value, TRADEOFF_POINTS):
+            b = largest_proven(mech, plan, rep, base.with_(jaw_tilt_rad=float(G)), "vertex_error", hi)
+            tilt_tradeoff.append((float(G), b.value))
+            hi = b.value if b.value > 0 else None
+    return Guarantee(jaw_error=float(jaw_error), vertex=vertex, etch_bias=bias, jaw_tilt=tilt,
+                     tradeoff=tuple(tradeoff), tilt_tradeoff=tuple(tilt_tradeoff),
+                     marginal=tuple(marginal_states(mech)))
