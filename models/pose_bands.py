@@ -155,7 +155,7 @@ class PoseBands:
         half = np.zeros(len(m.edge_theta))
         for edges in (m.lower_edge, m.upper_edge):
             on = edges >= 0
-            r = 2 * D / self.edge_min[edges[on]]
+            r = 2 * D / np.maximum(self.edge_min[edges[on]], 1e-300)  # (an invalid class: inf)
             half[on] = np.maximum(half[on], np.where(r < 1, np.arcsin(np.minimum(r, 1.0)), np.inf))
         return half + np.where(m.upper_edge >= 0, self.tol.jaw_tilt_rad, 0.0) + RESOLUTION_RAD
 
@@ -311,7 +311,7 @@ class PoseBands:
         from it: the largest distance from each state to the ends of the cluster (of windows and
         maxima) that holds it, the zone a squeeze would leave it in (inf when the class covers
         every orientation)."""
-        if self.clusters is None:
+        if not self.valid or self.clusters is None:
             return math.inf
         out = 0.0
         for s in states:

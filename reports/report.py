@@ -255,9 +255,15 @@ def summary_lines(data):
     t = data["tolerance"]
     if t.get("vertex_tolerance_guaranteed") is not None:
         b = t["breaking_part"]
-        lines.append(f"guaranteed vertex tolerance {t['vertex_tolerance_guaranteed']:.4g} {u} (proof); smallest "
-                     f"breaking vertex error found {'none' if b is None else format(b['vertex_error'], '.4g') + ' ' + u}; "
-                     f"weakest event: {t['weakest_event']['text']}")
+        pose = t["pose_within_rad"]
+        lines.append(f"guaranteed vertex tolerance {t['vertex_tolerance_guaranteed']:.4g} {u} (proof"
+                     + (f": every such part ends within {pose:.3g} rad of the nominal pose" if pose is not None else "")
+                     + f"); smallest breaking vertex error found "
+                     f"{'none' if b is None else format(b['vertex_error'], '.4g') + ' ' + u}; "
+                     f"held open by: {t['weakest_event']['text']}")
+        lines.append(f"guaranteed etch bias {t['etch_bias_guaranteed']:.4g} {u}, jaw tilt "
+                     f"{t['jaw_tilt_guaranteed_rad']:.4g} rad (proofs)")
+        lines += [f"marginal state [{m['edge']}, {m['jaw']}]: {m['why']}" for m in t["marginal_states"]]
     sim = data.get("simulation")
     if sim is not None:
         lines.append(f"simulation ({sim['function']}) FAILED: {sim['error']}" if sim.get("error") else

@@ -274,19 +274,31 @@ def render_report(d):
     t = d["tolerance"]
     rows = [["jaw-error margin (commanded x may err by less)", Raw(f"{num(cert['jaw_error_margin'])} {esc(u)}")]]
     if t.get("vertex_tolerance_guaranteed") is not None:
-        w, b = t["weakest_event"], t["breaking_part"]
-        rows += [["guaranteed vertex tolerance (proof: every part whose hull vertices lie within D of these)",
-                  Raw(f"{num(t['vertex_tolerance_guaranteed'])} {esc(u)}")],
-                 ["weakest critical event", Raw(f"{esc(w['kind'])}: {esc(w['text'])} (vertices {esc(w['vertices'])}"
-                                                + (f", operation {w['operation']}" if w["operation"] else "") + ")")],
+        b = t["breaking_part"]
+        pose = t["pose_within_rad"]
+        rows += [["guaranteed vertex tolerance (proof: every part whose hull vertices lie within D of these ends "
+                  "within the pose band of the nominal final pose)",
+                  Raw(f"{num(t['vertex_tolerance_guaranteed'])} {esc(u)}"
+                      + (f", within {num(pose)} rad" if pose is not None else ""))],
+                 ["what holds it open", esc(t["weakest_event"]["text"])],
                  ["smallest breaking vertex error found (adversarial search, an upper bound)",
                   Raw("none found" if b is None else
-                      f"{num(b['vertex_error'])} {esc(u)}: ends in {esc(b['final_labels'])}; "
+                      f"{num(b['vertex_error'])} {esc(u)}: ends {num(b['pose_error_rad'])} rad off; "
                       f"{link(t['breaking_part_file'], t['breaking_part_file'])}")]]
+        for key, name, unit in (("etch_bias", "etch bias (every edge moved along its normal by one b in [-B, B])",
+                                 u), ("jaw_tilt", "jaw tilt (the upper face turned by up to G)", "rad")):
+            s = t[key]
+            found = s.get("breaking")
+            rows.append([f"guaranteed {name}",
+                         Raw(f"{num(s['guaranteed'])} {esc(unit)}"
+                             + (f", within {num(s['pose_within_rad'])} rad" if s["pose_within_rad"] is not None else "")
+                             + ("" if not found else f"; smallest breaking found {num(abs(found['value']))} "
+                                                     f"{esc(unit)}"))])
+        rows += [[f"marginal state [{m['edge']}, {m['jaw']}]", esc(m["why"])] for m in t["marginal_states"]]
         if t.get("sampled"):
             sm = t["sampled"]
-            rows.append([f"sampled parts within {num(sm['vertex_tolerance'])} {esc(u)} (evidence)",
-                         f"{sm['samples'] - sm['failures']} of {sm['samples']} end in the same set"])
+            rows.append(["sampled members of the class (evidence)",
+                         f"{sm['samples'] - sm['failures']} of {sm['samples']} end within {num(sm['band_rad'])} rad"])
     else:
         rows.append(["guaranteed vertex tolerance", "none: the plan does not orient the part"])
     wl = cert["wells"]

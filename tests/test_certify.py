@@ -184,13 +184,15 @@ def test_part_and_hull_changed_together_is_rejected(pentagon, tmp_path):
 
 # --------------------------------------------------------------------------- tolerance
 def test_vertex_tolerance_proven_small_and_refuted_large(pentagon):
+    # The pentagon's guarantee is 0.0987 um and the smallest breaking vertex error found 0.118 um
+    # (tests/test_tolerance_classes.py): 1e-3 is proven, 0.2 refuted by a member ending off its pose.
     part, mech, plan, _ = pentagon
     small = certify(plan, mech, CertifyConfig(vertex_tolerance=1e-3, tolerance_samples=30))
-    large = certify(plan, mech, CertifyConfig(vertex_tolerance=1.5, tolerance_samples=30))
+    large = certify(plan, mech, CertifyConfig(vertex_tolerance=0.2, tolerance_samples=30))
     assert 1e-3 <= small.tolerance["vertex_tolerance_guaranteed"]
-    assert small.tolerance["sampled"]["failures"] == 0 and small.certified
-    assert large.tolerance["sampled"]["failures"] > 0 and not large.certified
-    assert large.tolerance["sampled"]["smallest_failing_displacement"] <= 1.5
+    assert small.tolerance["checked"]["verdict"] == "proven" and small.certified
+    assert "sampled" not in small.tolerance  # a proven class needs no evidence
+    assert large.tolerance["sampled"]["samples"] == 30 and not large.certified
     assert large.vertex_tolerance.reasons[0].startswith("refuted")
 
 

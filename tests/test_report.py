@@ -142,12 +142,14 @@ def test_simulation_failure_is_reported_not_raised(trapezoid, tmp_path):
 def test_report_gives_the_guaranteed_tolerance_and_the_breaking_part(trapezoid):
     # The trapezoid's edge orientation [1, 0] has its upper contact exactly above the end of the
     # flat edge (a vertical contact line, CONVENTIONS.md): any vertex error can make it a state, so
-    # nothing is guaranteed, and the weakest event says where.
+    # nothing is guaranteed; the report names the marginal state and what holds the bound open.
     t = trapezoid.data["tolerance"]
     assert t["vertex_tolerance_guaranteed"] == 0.0
-    assert t["weakest_event"]["kind"] == "stability" and "[1, " in t["weakest_event"]["text"]
+    assert {(m["edge"], m["jaw"]) for m in t["marginal_states"]} == {(1, 0), (1, 1)}
+    assert "0-2" in t["weakest_event"]["text"]
     html = (trapezoid.out_dir / "index.html").read_text()
-    assert "guaranteed vertex tolerance (proof" in html and "weakest critical event" in html
+    assert "guaranteed vertex tolerance (proof" in html and "what holds it open" in html
+    assert "marginal state [1, 0]" in html and "guaranteed etch bias" in html and "guaranteed jaw tilt" in html
     b = t["breaking_part"]
     if b is not None:  # the breaking part file is a part the plan does not orient as claimed
         from squeezeroll.models.formats.part_files import load_part

@@ -312,17 +312,22 @@ def test_members_of_each_proven_class_end_within_its_pose_band(index):
     assert not failures, "\n".join(failures[:5])
 
 
+#: The slow runs' parts in chunks, so that the workers share them.
+CHUNKS = [range(k, min(k + 50, SLOW_PARTS)) for k in range(0, SLOW_PARTS, 50)]
+
+
 @pytest.mark.slow
-def test_members_of_each_proven_class_end_within_its_pose_band_on_300_parts():
+@pytest.mark.parametrize("chunk", CHUNKS, ids=lambda r: f"parts{r.start}-{r.stop - 1}")
+def test_members_of_each_proven_class_end_within_its_pose_band_on_300_parts(chunk):
     failures, positive = [], {"vertex": 0, "bias": 0, "tilt": 0}
-    for index in range(SLOW_PARTS):
+    for index in chunk:
         c = case(index, STARTS[index % 2])
         failures += _soundness(c, np.random.default_rng([index, 3]))
         g = guarantee(c.index, c.start)
         positive["vertex"] += g.vertex.value > 0
         positive["bias"] += g.etch_bias.value > 0
         positive["tilt"] += g.jaw_tilt.value > 0
-    assert all(v > 0.8 * SLOW_PARTS for v in positive.values()), positive  # the test tests something
+    assert all(v > 0.8 * len(chunk) for v in positive.values()), positive  # the test tests something
     assert not failures, f"{len(failures)} failures, e.g.\n" + "\n".join(failures[:10])
 
 
@@ -350,9 +355,10 @@ def test_no_breaking_member_is_found_below_a_guarantee():
 
 
 @pytest.mark.slow
-def test_no_breaking_member_is_found_below_a_guarantee_on_300_parts():
-    problems, ratios = _below_breaking(range(SLOW_PARTS))
-    assert len(ratios) > 100 and not problems, "\n".join(problems[:10])
+@pytest.mark.parametrize("chunk", CHUNKS, ids=lambda r: f"parts{r.start}-{r.stop - 1}")
+def test_no_breaking_member_is_found_below_a_guarantee_on_300_parts(chunk):
+    problems, ratios = _below_breaking(chunk)
+    assert len(ratios) > len(chunk) // 3 and not problems, "\n".join(problems[:10])
 
 
 # ---------------------------------------------------------------------- verdicts of a judged class

@@ -302,6 +302,12 @@ def _vertex_tolerance(mech, plan, rep, orients, config):
         return None, verdict
     guarantee = vertex_guarantee(mech, plan, rep, config.jaw_error, curves=config.tolerance_curves)
     out = guarantee.to_dict()
+    e, j = mech.state_label[rep.final_states[0]]
+    v = guarantee.vertex
+    out["statement"] = (f"every part whose hull vertices lie within {v.value:.6g} {u} of these, with every roll off by "
+                        f"up to {config.jaw_error:g} {u}, ends within {v.pose_within_rad:.3g} rad of state [{e}, {j}] "
+                        f"or its pi twin" if v.pose_within_rad is not None else
+                        "no vertex error is proven: " + v.holds_open)
     searched = config.breaking_search or tol is not None
     out["breaking_searched"] = searched
     found = {}

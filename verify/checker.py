@@ -15,8 +15,8 @@ state and its pi twin (symmetry within a tolerance is never exact, so it is unde
 positive (and the required) margin; the need at every phase end and roll end is at most mu. A comparison the
 balls cannot decide is named, never guessed, so VERIFIED is a proof, with one exception said in words: with
 gravity or adhesion the need is the Drake program's, whose recorded contact forces are checked (in the cones,
-holding the part) at the recorded configurations only. The plan file's records, the vertex tolerance and
-unreliable wells are certify's; a certificate not certified is never VERIFIED.
+holding the part) at the recorded configurations only. The plan file's records, the tolerance classes and
+unreliable wells are certify's (and named so); a certificate not certified is never VERIFIED.
 """
 import functools
 import hashlib
@@ -278,8 +278,8 @@ class Checker:
                 raise Refuted("a plan with no operation starts in unstable edge orientations")
             sets.append(sorted(h.states.index(k) for k in range(h.K)))
         facts = [self._goal(sets[-1]), *self._margin(margin), *self._friction(needs)]
-        dyn = cert.get("mu_required_dynamic")  # the need at speed (verify/landing.py): certify's model, not re-derived
-        facts += [f"the need at speed, mu = {dyn:.6g}, is certify's model, not checked"] if dyn is not None else []
+        for key, what in (("mu_required_dynamic", "the need at speed"), ("vertex_tolerance_guaranteed", "each tolerance")):
+            facts += [f"{what} ({cert[key]:.6g}) is certify's own model, not checked"] if cert.get(key) is not None else []
         if not cert["certified"]:
             raise Undecided(f"not certified, for what this checker does not check: {'; '.join(cert['reasons'][:2])}")
         return facts

@@ -28,10 +28,15 @@ from squeezeroll.models.pose_bands import PoseBands, ToleranceClass
 from squeezeroll.models.symmetry import class_states, mechanical_symmetry_order
 from squeezeroll.planner.band_replay import band_replay
 
-#: Bisection steps for the largest proven bound (each halves the bracket).
-BISECTION_STEPS = 24
+#: Bisection steps (on a log scale) for the largest proven bound: the bracket [1e-12 hi, hi]
+#: narrows to a factor of exp(ln(1e12) / 2^16) = 1.0004.
+BISECTION_STEPS = 16
+#: The smallest bound tried, relative to the search's upper end; below it a bound counts as 0.
+RELATIVE_FLOOR = 1e-12
+#: Bisection steps of each point of the trade-off curves (a factor of 1.007 of the bracket).
+CURVE_STEPS = 12
 #: Points of the trade-off curves D(e) and D(G).
-TRADEOFF_POINTS = 9
+TRADEOFF_POINTS = 7
 #: The largest jaw tilt searched (rad): beyond it the model of a small tilt does not hold.
 TILT_MAX_RAD = 0.25
 #: An edge orientation whose contact line on one side has |cos(beta)| at or below this is on a
@@ -76,18 +81,21 @@ class Bound:
                 "with": self.base.to_dict(), "method": "proof on pose bands (planner/band_replay.py)"}
 
 
-def largest_proven(mech, plan, rep, base, axis, hi=None):
-    """Bound: the largest value of ``axis`` proven with the other errors at ``base``, by
-    bisection; the value returned is one at which the band replay proved the class."""
+def largest_proven(mech, plan, rep, base, axis, hi=None, steps=BISECTION_STEPS):
+    """Bound: the largest value of ``axis`` proven with the other errors at ``base``, by bisection
+    on a log scale from RELATIVE_FLOOR x ``hi`` (so every scale gets the same relative
+    precision); the value returned is one at which the band replay proved the class."""
     hi = largest_upper(mech)[axis] if hi is None else hi
     at_hi = prove_class(mech, plan, rep, base.with_(**{axis: hi}))
     if at_hi.proven:
         return Bound(axis, float(hi), at_hi.pose_within_rad, "the search's upper end", base)
-    lo, best, why = 0.0, prove_class(mech, plan, rep, base.with_(**{axis: 0.0})), at_hi.reason
+    lo = RELATIVE_FLOOR * hi
+    best, why = prove_class(mech, plan, rep, base.with_(**{axis: lo})), at_hi.reason
     if not best.proven:
-        return Bound(axis, 0.0, None, best.reason, base)
-    for _ in range(BISECTION_STEPS):
-        mid = 0.5 * (lo + hi)
+        zero = prove_class(mech, plan, rep, base.with_(**{axis: 0.0}))
+        return Bound(axis, 0.0, zero.pose_within_rad, best.reason, base)
+    for _ in range(steps):
+        mid = math.sqrt(lo * hi)
         r = prove_class(mech, plan, rep, base.with_(**{axis: mid}))
         if r.proven:
             lo, best = mid, r
@@ -156,7 +164,7 @@ def vertex_guarantee(mech, plan, rep, jaw_error=0.0, curves=False):
     if curves and margin is not None:
         hi = None
         for e in np.linspace(0.0, margin, TRADEOFF_POINTS):
-            b = largest_proven(mech, plan, rep, ToleranceClass(jaw_error=float(e)), "vertex_error", hi)
+            b = largest_proven(mech, plan, rep, ToleranceClass(jaw_error=float(e)), "vertex_error", hi, CURVE_STEPS)
             tradeoff.append((float(e), b.value))
             hi = b.value if b.value > 0 else None  # D(e) falls as e grows: the bracket shrinks
             if b.value == 0:
@@ -165,7 +173,7 @@ def vertex_guarantee(mech, plan, rep, jaw_error=0.0, curves=False):
     if curves and tilt.value > 0:
         hi = None
         for G in np.linspace(0.0, tilt.value, TRADEOFF_POINTS):
-            b = largest_proven(mech, plan, rep, base.with_(jaw_tilt_rad=float(G)), "vertex_error", hi)
+            b = largest_proven(mech, plan, rep, base.with_(jaw_tilt_rad=float(G)), "vertex_error", hi, CURVE_STEPS)
             tilt_tradeoff.append((float(G), b.value))
             hi = b.value if b.value > 0 else None
     return Guarantee(jaw_error=float(jaw_error), vertex=vertex, etch_bias=bias, jaw_tilt=tilt,
