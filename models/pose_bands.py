@@ -206,22 +206,23 @@ class PoseBands:
         if clusters is None:
             self.invalid_reason, self.valid = "the class's windows cover every orientation", False
             return ()
-        zones = []
-        for lo, hi, members in clusters:
-            windows = [k for kind, k in members if kind == "window"]
-            maxima = [p for kind, p in members if kind == "maximum"]
-            if not maxima and self._certain(lo, hi, windows):
-                continue
-            zones.append((lo, hi, windows, maxima))
+        state_of = {int(k): s for s, k in enumerate(m.state_edge)}
+        parts = [(lo, hi, [k for kind, k in members if kind == "window"],
+                  [p for kind, p in members if kind == "maximum"]) for lo, hi, members in clusters]
+        # A cluster with a maximum or a state in it is uncertain: d turns inside it.
+        ask = [i for i, (_, _, windows, maxima) in enumerate(parts)
+               if not maxima and not any(k in state_of for k in windows)]
+        certain = set(np.asarray(ask)[self._certain([parts[i][:3] for i in ask])].tolist()) if ask else set()
+        zones = [z for i, z in enumerate(parts) if i not in certain]
         if not zones:
             raise SqueezeRollError("PoseBands: no zone: the jaw distance would have no minimum")
         zones.sort(key=lambda z: np.mod(z[0], TWO_PI))
-        rises = [self._region_rises(zones[j][1], zones[(j + 1) % len(zones)][0]) for j in range(len(zones))]
+        rises = self._regions_rise([z[1] for z in zones], [z[0] for z in zones[1:] + zones[:1]])
         out = []
         for j, (lo, hi, windows, maxima) in enumerate(zones):
             before, after = rises[j - 1], rises[j]
             shift = TWO_PI * math.floor(lo / TWO_PI)
-            states = tuple(int(s) for s in np.flatnonzero(np.isin(m.state_edge, windows)))
+            states = tuple(sorted(state_of[k] for k in windows if k in state_of))
             why = self._why(windows, maxima)
             out.append(Zone(lo=float(lo - shift), hi=float(hi - shift), rise_before=before, rise_after=after,
                             can_stop=bool(windows) or (not before and after), states=states, why=why))
@@ -232,40 +233,55 @@ class PoseBands:
         K = len(self.mech.edge_theta)
         return sorted({(k - 1) % K for k in windows} | set(windows))
 
-    def _certain(self, lo, hi, windows):
-        """Whether every candidate contact line over [lo, hi] keeps one side of vertical, the same
-        for all (then no member has a minimum or a maximum there)."""
+    def _certain(self, clusters):
+        """(C,) bool: for each cluster (lo, hi, windows) of windows, whether every candidate contact
+        line over [lo, hi] keeps one side of vertical, the same for all (then no member has a
+        minimum or a maximum there)."""
         m, V = self.mech, self.mech.hull
-        phases = self._candidates(windows)
-        L = np.array(sorted({int(m.lower_vertex[p]) for p in phases}))
-        U = np.array(sorted({int(m.upper_vertex[p]) for p in phases}))
-        LL, UU = np.meshgrid(L, U, indexing="ij")
-        LL, UU = LL.ravel(), UU.ravel()
+        rows, lo, width = [], [], []
+        for c, (a, b, windows) in enumerate(clusters):
+            phases = self._candidates(windows)
+            L = sorted({int(m.lower_vertex[p]) for p in phases})
+            U = sorted({int(m.upper_vertex[p]) for p in phases})
+            rows += [(c, l, u) for l in L for u in U]
+        owner, LL, UU = (np.array(x) for x in zip(*rows))
+        lo = np.array([clusters[c][0] for c in owner])
+        span = np.array([clusters[c][1] - clusters[c][0] for c in owner])
         wv = V[UU] - V[LL]
         tau = self.line_turn(LL, UU)
-        if not np.all(np.isfinite(tau)):  # a contact line may collapse: any sign
-            return False
+        finite = np.isfinite(tau)  # a contact line that may collapse may point anywhere
+        tau = np.where(finite, tau, 0.0)
         start = np.arctan2(wv[:, 1], wv[:, 0]) + lo - tau
-        width = (hi - lo) + 2 * tau
-        rising = _within(start, width, 0.0)
-        falling = _within(start, width, math.pi)
-        return bool(rising.all() or falling.all())
+        rising = _within(start, span + 2 * tau, 0.0) & finite
+        falling = _within(start, span + 2 * tau, math.pi) & finite
+        first = np.flatnonzero(np.r_[True, owner[1:] != owner[:-1]])
+        return np.logical_and.reduceat(rising, first) | np.logical_and.reduceat(falling, first)
 
-    def _region_rises(self, a, b):
-        """Whether d rises over the region (a, b) between two zones (lifted, b may be < a: + 2 pi).
-        Every piece of it must agree: the nominal line's sign at each piece's middle."""
+    def _regions_rise(self, starts, ends):
+        """(Z,) bool: whether d rises over each region (starts[j], ends[j]) between two zones
+        (lifted; an end below its start is one turn later).  Every piece of a region (between
+        edge orientations) must agree: the nominal line's sign at each piece's middle."""
         m = self.mech
-        b = b + TWO_PI * math.ceil((a - b) / TWO_PI) if b <= a else b
-        cuts = m.edge_theta[None, :] + TWO_PI * np.arange(math.floor(a / TWO_PI) - 1, math.floor(b / TWO_PI) + 2)[:, None]
-        cuts = np.sort(cuts.ravel())
-        pts = np.concatenate([[a], cuts[(cuts > a) & (cuts < b)], [b]])
-        mid = 0.5 * (pts[:-1] + pts[1:])
-        q, r, k = m.phase_of(mid)
+        a = np.asarray(starts, dtype=float)
+        b = np.asarray(ends, dtype=float)
+        b = np.where(b <= a, b + TWO_PI * np.ceil((a - b) / TWO_PI), b)
+        lifts = np.arange(math.floor(a.min() / TWO_PI) - 1, math.floor(b.max() / TWO_PI) + 2)
+        cuts = np.sort((m.edge_theta[None, :] + TWO_PI * lifts[:, None]).ravel())
+        mids, owner = [], []
+        for j in range(len(a)):
+            pts = np.concatenate([[a[j]], cuts[(cuts > a[j]) & (cuts < b[j])], [b[j]]])
+            mids.append(0.5 * (pts[:-1] + pts[1:]))
+            owner.append(np.full(len(pts) - 1, j))
+        mid, owner = np.concatenate(mids), np.concatenate(owner)
+        _, r, k = m.phase_of(mid)
         signs = np.cos(m.beta_start[k] + r - m.edge_theta[k]) > 0
-        if not (signs.all() or not signs.any()):
-            raise SqueezeRollError(f"PoseBands: d changes direction between zones at {a:.6g}..{b:.6g} rad "
+        first = np.flatnonzero(np.r_[True, owner[1:] != owner[:-1]])
+        rising = np.logical_and.reduceat(signs, first)
+        if not np.array_equal(rising, np.logical_or.reduceat(signs, first)):
+            j = int(np.flatnonzero(rising != np.logical_or.reduceat(signs, first))[0])
+            raise SqueezeRollError(f"PoseBands: d changes direction between zones at {a[j]:.6g}..{b[j]:.6g} rad "
                                    f"(the bands are inconsistent)")
-        return bool(signs[0])
+        return rising.tolist()
 
     def _why(self, windows, maxima):
         m = self.mech

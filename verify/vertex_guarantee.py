@@ -152,6 +152,21 @@ class Guarantee:
                 "jaw_tilt_guaranteed_rad": self.jaw_tilt.value, "jaw_tilt": self.jaw_tilt.to_dict()}
 
 
+def _curve(mech, plan, rep, at, values, first=None):
+    """((value, D), ...): the largest proven vertex error at each of ``values`` of another error
+    (``at(value)``: its ToleranceClass), each bracketed by the one before (D falls as the other
+    error grows); ``first``: the Bound already known at values[0]."""
+    out, hi = [], None
+    for k, v in enumerate(values):
+        b = first if k == 0 and first is not None else largest_proven(mech, plan, rep, at(float(v)), "vertex_error",
+                                                                     hi, CURVE_STEPS)
+        out.append((float(v), b.value))
+        if b.value == 0:  # and so beyond
+            return tuple(out + [(float(x), 0.0) for x in values[k + 1:]])
+        hi = b.value
+    return tuple(out)
+
+
 def vertex_guarantee(mech, plan, rep, jaw_error=0.0, curves=False):
     """The Guarantee of ``plan`` (it must orient: see certify.py) at ``jaw_error``; with
     ``curves``, the trade-offs D(e) and D(G) too (TRADEOFF_POINTS bisections each)."""
@@ -159,23 +174,14 @@ def vertex_guarantee(mech, plan, rep, jaw_error=0.0, curves=False):
     vertex = largest_proven(mech, plan, rep, base, "vertex_error")
     bias = largest_proven(mech, plan, rep, base, "etch_bias")
     tilt = largest_proven(mech, plan, rep, base, "jaw_tilt_rad")
-    tradeoff, tilt_tradeoff = [], []
+    tradeoff, tilt_tradeoff = (), ()
     margin = rep.jaw_error_margin
     if curves and margin is not None:
-        hi = None
-        for e in np.linspace(0.0, margin, TRADEOFF_POINTS):
-            b = largest_proven(mech, plan, rep, ToleranceClass(jaw_error=float(e)), "vertex_error", hi, CURVE_STEPS)
-            tradeoff.append((float(e), b.value))
-            hi = b.value if b.value > 0 else None  # D(e) falls as e grows: the bracket shrinks
-            if b.value == 0:
-                tradeoff += [(float(x), 0.0) for x in np.linspace(0.0, margin, TRADEOFF_POINTS)[len(tradeoff):]]
-                break
+        tradeoff = _curve(mech, plan, rep, lambda e: ToleranceClass(jaw_error=e), np.linspace(0.0, margin, TRADEOFF_POINTS),
+                          vertex if jaw_error == 0 else None)
     if curves and tilt.value > 0:
-        hi = None
-        for G in np.linspace(0.0, tilt.value, TRADEOFF_POINTS):
-            b = largest_proven(mech, plan, rep, base.with_(jaw_tilt_rad=float(G)), "vertex_error", hi, CURVE_STEPS)
-            tilt_tradeoff.append((float(G), b.value))
-            hi = b.value if b.value > 0 else None
+        tilt_tradeoff = _curve(mech, plan, rep, lambda g: base.with_(jaw_tilt_rad=g),
+                               np.linspace(0.0, tilt.value, TRADEOFF_POINTS), vertex)
     return Guarantee(jaw_error=float(jaw_error), vertex=vertex, etch_bias=bias, jaw_tilt=tilt,
-                     tradeoff=tuple(tradeoff), tilt_tradeoff=tuple(tilt_tradeoff),
+                     tradeoff=tradeoff, tilt_tradeoff=tilt_tradeoff,
                      marginal=tuple(marginal_states(mech)))
