@@ -39,5 +39,6 @@ __all__ = lazy_exports(__name__, {
     "load_part": "squeezeroll.models.formats.part_files", "make_part": "squeezeroll.models.part",
     "bundled_part": "squeezeroll.models.formats.part_files",
     "Mechanics": "squeezeroll.models.mechanics", "wrap_angle": "squeezeroll.models.mechanics",
-    "random_polygon": "squeezeroll.models.random_part",
+    "random_polygon": "squeezeroll.models.random_part", "ToleranceClass": "squeezeroll.models.pose_bands",
+    "PoseBands": "squeezeroll.models.pose_bands",
 })

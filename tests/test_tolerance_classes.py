@@ -24,14 +24,14 @@ from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part
 from squeezeroll.models.pose_bands import PoseBands, ToleranceClass, bias_moves, biased_hull
 from squeezeroll.models.random_part import random_polygon
-from squeezeroll.planner.band_replay import roll_ends
+from squeezeroll.planner.band_replay import band_replay, roll_ends
 from squeezeroll.planner.plan import make_plan
 from squeezeroll.planner.replay import replay, start_orientations
 from squeezeroll.tools.cli import main
 from squeezeroll.verify.certify import CertifyConfig, certify
 from squeezeroll.verify.tolerance import (event_slack, member_poses, plan_events, pose_error, smallest_breaking_part,
                                           smallest_breaking_scalar)
-from squeezeroll.verify.vertex_guarantee import largest_proven, prove_class, vertex_guarantee
+from squeezeroll.verify.vertex_guarantee import final_class, largest_proven, prove_class, vertex_guarantee
 
 import shapes
 
@@ -234,6 +234,25 @@ def test_proof_is_monotone_in_the_vertex_error():
     proven = [prove_class(c.mech, c.plan, c.rep, ToleranceClass(vertex_error=float(D))).proven for D in Ds]
     first_fail = proven.index(False) if False in proven else len(proven)
     assert all(proven[:first_fail]) and not any(proven[first_fail:])
+
+
+def test_unreliable_wells_are_followed_both_ways():
+    # The Fig. 6 pentagon's state 2 has a well 0.0011 um deep.  Its default plan lands there: with
+    # wells under H = 0.01 unreliable (a squeeze may overshoot them) the band replay follows the
+    # overshoot and the class is no longer proven, while the plan made with --min-well-depth H is.
+    part = bundled_part("pentagon_fig6")
+    mech = Mechanics(part.hull)
+    H = 0.01
+    reliant = make_plan(part, mech=mech)
+    rep = replay(mech, reliant.operations, start_orientations(mech, reliant.start))
+    bands = PoseBands(mech, ToleranceClass(vertex_error=1e-4))
+    trusting = band_replay(bands, reliant.operations, reliant.start, final_class(mech, rep), rep.sets, 0.0)
+    wary = band_replay(bands, reliant.operations, reliant.start, final_class(mech, rep), rep.sets, H)
+    assert trusting.proven and not wary.proven
+    assert all(set(a) <= set(b) for a, b in zip(trusting.sets, wary.sets))
+    aware = make_plan(part, mech=mech, min_well_depth=H)
+    rep_h = replay(mech, aware.operations, start_orientations(mech, aware.start), min_well_depth=H)
+    assert vertex_guarantee(mech, aware, rep_h).vertex.value > 0
 
 
 # ---------------------------------------------------------------------- the parts designers make
