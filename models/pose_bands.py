@@ -60,6 +60,16 @@ class ToleranceClass:
                 "jaw_error": self.jaw_error}
 
 
+def pose_limits(mech):
+    """(num_states,) rad: half the angle from each state to the nearest other state.  A part that
+    rests nearer state s than that is in s's pose; farther, it is nearer another state (another
+    pose): the line between "within delta of s" and "broken", fixed by the drawing alone."""
+    th = mech.state_theta
+    gap = np.abs(wrap_angle(th[:, None] - th[None, :]))
+    np.fill_diagonal(gap, np.inf)
+    return 0.5 * gap.min(axis=1)
+
+
 def bias_moves(hull):
     """(n, 2) array: each hull vertex's move per unit etch bias (every edge line moved outwards by
     1 along its normal); |w_i| = 1 / cos(half the exterior angle at i)."""
@@ -320,20 +330,6 @@ class PoseBands:
         out = set(np.flatnonzero(_meets(a, b, lo, hi)).tolist())
         j = np.flatnonzero(_meets(a, b, r_lo, r_hi))
         out.update(np.where(self.region_rises[j], j, (j + 1) % Z).tolist())
-        return out
-
-    def pose_band(self, states):
-        """How far (rad) a member of the class resting near one of the nominal ``states`` may be
-        from it: the largest distance from each state to the ends of the cluster (of windows and
-        maxima) that holds it, the zone a squeeze would leave it in (inf when the class covers
-        every orientation)."""
-        if not self.valid or self.clusters is None:
-            return math.inf
-        out = 0.0
-        for s in states:
-            theta = float(self.mech.state_theta[s])
-            lo, hi, _ = next(c for c in self.clusters if float(np.mod(theta - c[0], TWO_PI)) <= c[1] - c[0])
-            out = max(out, abs(float(wrap_angle(lo - theta))), abs(float(wrap_angle(hi - theta))))
         return out
 
     def half_width_about(self, j, theta):

@@ -10,8 +10,9 @@ by x (off by up to the jaw error E) from a zone [lo, hi] ends, before its squeez
 
 (the roll obeys dx = d dtheta for every member and |d_member - d| <= envelope; a tilt adds its
 windows' height change), then squeezes.  Every member's state label may differ from the nominal one;
-what is proven is the pose: the final zones each hold one nominal state of the final class, so
-every member ends within ``pose_within_rad`` of it.  Members are not followed one by one, so
+what is proven is the pose: every final zone lies nearer a state of the nominal final class than
+half the angle to the next state (models/pose_bands.pose_limits), so every member ends within
+``pose_within_rad`` of it, in its pose.  Members are not followed one by one, so
 the replay is sound and may be cautious (a "not proven" is not a refutation).
 """
 import math
@@ -20,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from squeezeroll.models.mechanics import TWO_PI
+from squeezeroll.models.pose_bands import pose_limits
 from squeezeroll.models.rollsets import ROUNDING_REL
 from squeezeroll.models.wells import well_depths
 
@@ -30,7 +32,8 @@ NEWTON_STEPS = 4
 @dataclass(frozen=True)
 class BandReplay:
     """sets: per operation, the zone indices (PoseBands.zones) the class may rest in.  proven:
-    every final zone holds exactly one nominal state, of the final class.  pose_within_rad: how
+    every final zone lies in the pose of a state of the final class (nearer it than half the angle
+    to the next state).  pose_within_rad: how
     far (rad) a member may end from that state (None unless proven).  reason: why not proven."""
     sets: tuple
     proven: bool
@@ -126,14 +129,16 @@ def band_replay(bands, operations, start, final_states, nominal_sets, min_well_d
         origin = order
     if not sets:
         return BandReplay(sets=(), proven=False, reason="the plan has no operation")
-    final = set(final_states)
+    limit = pose_limits(m)
     width = 0.0
     for j in sets[-1]:
-        z = bands.zones[j]
-        if len(z.states) != 1 or z.states[0] not in final:
+        # The final state nearest the whole zone; the zone must lie within its pose.
+        s = min(final_states, key=lambda f: bands.half_width_about(j, m.state_theta[f]))
+        far = bands.half_width_about(j, m.state_theta[s])
+        if not far < limit[s]:
             return BandReplay(sets=tuple(sets), proven=False,
-                              reason=_trace(bands, operations, links, nominal_sets, j))
-        width = max(width, bands.half_width_about(j, m.state_theta[z.states[0]]))
+                              reason=_trace(bands, operations, links, nominal_sets, j, final_states))
+        width = max(width, far)
     return BandReplay(sets=tuple(sets), proven=True, pose_within_rad=width)
 
 
@@ -190,7 +195,7 @@ def _unreliable(bands, min_well_depth):
                      for z in bands.zones])
 
 
-def _trace(bands, operations, links, nominal_sets, j):
+def _trace(bands, operations, links, nominal_sets, j, final_states):
     """Why the final zone j spoils the proof: the first operation on its way that reaches a zone
     holding no state of the nominal part's set there, in words."""
     chain = [j]
@@ -211,7 +216,8 @@ def _trace(bands, operations, links, nominal_sets, j):
             came = (f" from the band {_band(bands, chain[k - 1])}" if k > 0 else "")
             return (f"operation {i + 1} ({what}){came} may end in the band {_band(bands, zj)}; "
                     f"the nominal part ends in states {sorted(expected)} there")
-    return f"the final band {_band(bands, j)} is not one state of the final class"
+    return (f"the final band {_band(bands, j)} reaches farther from the final states {sorted(final_states)} than "
+            f"half the angle to the next state")
 
 
 def _band(bands, j):

@@ -298,7 +298,7 @@ def render_report(d):
         if t.get("sampled"):
             sm = t["sampled"]
             rows.append(["sampled members of the class (evidence)",
-                         f"{sm['samples'] - sm['failures']} of {sm['samples']} end within {num(sm['band_rad'])} rad"])
+                         f"{sm['samples'] - sm['failures']} of {sm['samples']} end in the nominal final pose"])
     else:
         rows.append(["guaranteed vertex tolerance", "none: the plan does not orient the part"])
     wl = cert["wells"]

@@ -154,8 +154,8 @@ def _print_tolerance(t, u):
                  f"{s['guaranteed_over_breaking']:.3f})" if found else ""))
     if "sampled" in t:
         sm = t["sampled"]
-        print(f"sampled: {sm['samples'] - sm['failures']} of {sm['samples']} members of the class end within "
-              f"{fmt(sm['band_rad'], 3)} rad of the nominal final pose (evidence)")
+        print(f"sampled: {sm['samples'] - sm['failures']} of {sm['samples']} members of the class end in the nominal "
+              f"final pose (evidence; the farthest {fmt(sm['worst_pose_error_rad'], 3)} rad from it)")
 
 
 def _write_breaking_part(path, plan, cert):

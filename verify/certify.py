@@ -338,8 +338,8 @@ def _vertex_tolerance(mech, plan, rep, orients, config):
     if refuting is not None:
         why = f"refuted: {refuting}"
     elif sampled.failures:
-        why = (f"refuted: {sampled.failures} of {sampled.samples} sampled members of the class end more than "
-               f"{sampled.band_rad:.3g} rad from the nominal final pose (worst {sampled.worst_pose_error_rad:.4g} rad)")
+        why = (f"refuted: {sampled.failures} of {sampled.samples} sampled members of the class end out of the "
+               f"nominal final pose, nearer another state (worst {sampled.worst_pose_error_rad:.4g} rad off)")
     else:
         why = f"not proven: {proof.reason}; no breaking member was found"
     out["checked"].update(verdict=why.split(":")[0])
@@ -360,7 +360,7 @@ def _refuting_member(plan, mech, rep, tol, found):
         m = found.get(axis)
         if m is not None and abs(m.value) <= getattr(tol, axis):
             bias, tilt = (m.value, 0.0) if axis == "etch_bias" else (0.0, m.value)
-            got = breaks(plan, mech, rep, biased_hull(hull, bias), tol, tilt)
+            got = breaks(plan, mech, rep, biased_hull(hull, bias), tilt)
             if got is not None:
                 return f"{axis.replace('_', ' ')} {m.value:.4g} ends {got[0]:.4g} rad from the nominal final pose"
     for what, move in shapes:
@@ -368,10 +368,10 @@ def _refuting_member(plan, mech, rep, tol, found):
             for tilt in sorted({-tol.jaw_tilt_rad, 0.0, tol.jaw_tilt_rad}):
                 if not move.any() and bias == 0 and tilt == 0:
                     continue
-                got = breaks(plan, mech, rep, biased_hull(hull, bias) + move, tol, tilt)
+                got = breaks(plan, mech, rep, biased_hull(hull, bias) + move, tilt)
                 if got is not None:
                     return (f"{what} with bias {bias:.4g} and tilt {tilt:.4g} rad ends {got[0]:.4g} rad from the "
-                            f"nominal final pose (the class allows {got[1]:.3g})")
+                            f"nominal final pose, nearer another state (its pose ends {got[1]:.3g} rad away)")
     return None
 
 

@@ -2,9 +2,9 @@
 
 A member (models/pose_bands.ToleranceClass: hull vertices moved, edges biased, the upper jaw
 tilted, rolls off by the jaw error) is replayed with its own mechanics from its own starts.  Its
-outcome is its final *poses*: it breaks the plan when some start ends farther from every
-orientation of the nominal final class than the class's pose band (how far an edge of the class
-can turn: PoseBands.pose_band) allows, whatever the states are labelled.  Three searches:
+outcome is its final *poses*: it breaks the plan when some start ends out of the nominal final
+pose, nearer another state than the final one (models/pose_bands.pose_limits), whatever the
+states are labelled.  Three searches:
 
 - ``sample_class``: random members, half of them on the class's boundary (every vertex moved by
   exactly D, the bias at +-B, the tilt at +-G, every roll off by +-E);
@@ -21,7 +21,7 @@ import numpy as np
 
 from squeezeroll.models.errors import DegenerateMechanics, SqueezeRollError
 from squeezeroll.models.mechanics import Mechanics, wrap_angle
-from squeezeroll.models.pose_bands import PoseBands, ToleranceClass, biased_hull
+from squeezeroll.models.pose_bands import ToleranceClass, biased_hull, pose_limits
 from squeezeroll.models.rollsets import gaps_to_maxima
 from squeezeroll.models.sensitivity import Event, VertexSensitivity
 from squeezeroll.planner.replay import replay, start_orientations
@@ -50,15 +50,19 @@ def member_poses(plan, hull, tilt_rad=0.0, x_offset=0.0):
     return np.mod(m.state_theta[list(rep.final_states)], 2 * np.pi)
 
 
+def pose_errors(mech, rep, poses):
+    """(errors, limits): for each of ``poses`` (rad), its distance to the nearest orientation of the
+    nominal final class and that state's pose limit (models/pose_bands.pose_limits): a pose at or
+    beyond its limit is nearer another state, another pose."""
+    fin = np.asarray(final_class(mech, rep))
+    d = np.abs(wrap_angle(np.asarray(poses)[:, None] - mech.state_theta[fin][None, :]))
+    near = np.argmin(d, axis=1)
+    return d[np.arange(len(near)), near], pose_limits(mech)[fin[near]]
+
+
 def pose_error(mech, rep, poses):
-    """Largest distance (rad) from ``poses`` to the nearest orientation of the nominal final class."""
-    want = mech.state_theta[list(final_class(mech, rep))]
-    return float(np.max(np.min(np.abs(wrap_angle(np.asarray(poses)[:, None] - want[None, :])), axis=1)))
-
-
-def class_band(mech, rep, tol):
-    """The pose band (rad) of the class: how far a member's final state may rest from the nominal."""
-    return PoseBands(mech, tol).pose_band(final_class(mech, rep))
+    """The largest distance (rad) from ``poses`` to the nearest orientation of the nominal final class."""
+    return float(pose_errors(mech, rep, poses)[0].max())
 
 
 @dataclass(frozen=True)
@@ -66,13 +70,13 @@ class Member:
     """A member of a class that breaks the plan.  kind: "vertex_error", "etch_bias" or
     "jaw_tilt_rad"; value: its error (part units, or rad for a tilt; signed for bias and tilt);
     hull: its hull (part units, nominal numbering); tilt_rad; pose_error_rad: how far its final
-    pose is from the nominal final class; band_rad: the class's band it exceeds; found_by."""
+    pose is from the nominal final class; limit_rad: the pose limit it reaches (pose_limits); found_by."""
     kind: str
     value: float
     hull: np.ndarray
     tilt_rad: float
     pose_error_rad: float
-    band_rad: float
+    limit_rad: float
     found_by: str
 
     @property
@@ -81,32 +85,33 @@ class Member:
 
     def to_dict(self, units):
         return {"kind": self.kind, "value": self.value, "hull": self.hull.tolist(), "tilt_rad": self.tilt_rad,
-                "pose_error_rad": self.pose_error_rad, "band_rad": self.band_rad, "found_by": self.found_by,
+                "pose_error_rad": self.pose_error_rad, "limit_rad": self.limit_rad, "found_by": self.found_by,
                 "units": units, "method": "adversarial search (an upper bound on the true tolerance)"}
 
 
-def breaks(plan, mech, rep, hull, tol, tilt_rad=0.0, x_offset=0.0):
-    """(pose error, band) when the member breaks the plan, else None."""
+def breaks(plan, mech, rep, hull, tilt_rad=0.0, x_offset=0.0):
+    """(pose error, its limit) rad when the member ends, from some start, out of the nominal final
+    pose (nearer another state), else None."""
     poses = member_poses(plan, hull, tilt_rad, x_offset)
     if poses is None:
         return None
-    err, band = pose_error(mech, rep, poses), class_band(mech, rep, tol)
-    return (err, band) if err > band else None
+    err, limit = pose_errors(mech, rep, poses)
+    k = int(np.argmax(err - limit))
+    return (float(err[k]), float(limit[k])) if err[k] >= limit[k] else None
 
 
 @dataclass
 class SampledCheck:
-    """tol: the class; samples, failures; worst: the largest pose error (rad) seen; band_rad."""
+    """tol: the class; samples; failures: members ending out of the nominal final pose; worst: the
+    largest distance (rad) from it seen."""
     tol: ToleranceClass
     samples: int
     failures: int
     worst_pose_error_rad: float
-    band_rad: float
 
     def to_dict(self):
         return {"class": self.tol.to_dict(), "samples": self.samples, "failures": self.failures,
-                "worst_pose_error_rad": self.worst_pose_error_rad, "band_rad": self.band_rad,
-                "method": "sampled (evidence, not proof)"}
+                "worst_pose_error_rad": self.worst_pose_error_rad, "method": "sampled (evidence, not proof)"}
 
 
 def sample_class(plan, mech, rep, tol, *, samples=200, seed=0):
@@ -116,7 +121,6 @@ def sample_class(plan, mech, rep, tol, *, samples=200, seed=0):
     rng = np.random.default_rng(seed)
     hull = mech.hull
     n = len(hull)
-    band = class_band(mech, rep, tol)
     failures, worst = 0, 0.0
     for k in range(samples):
         edge = k % 2 == 0  # every other member on the class's boundary
@@ -125,14 +129,13 @@ def sample_class(plan, mech, rep, tol, *, samples=200, seed=0):
         b = tol.etch_bias * (rng.choice([-1.0, 1.0]) if edge else rng.uniform(-1, 1))
         g = tol.jaw_tilt_rad * (rng.choice([-1.0, 1.0]) if edge else rng.uniform(-1, 1))
         x = tol.jaw_error * (rng.choice([-1.0, 1.0]) if edge else rng.uniform(-1, 1))
-        moved = biased_hull(hull, b) + np.column_stack([r * np.cos(a), r * np.sin(a)])
-        poses = member_poses(plan, moved, g, x)
+        poses = member_poses(plan, biased_hull(hull, b) + np.column_stack([r * np.cos(a), r * np.sin(a)]), g, x)
         if poses is None:
             continue
-        err = pose_error(mech, rep, poses)
-        worst = max(worst, err)
-        failures += err > band
-    return SampledCheck(tol=tol, samples=samples, failures=failures, worst_pose_error_rad=worst, band_rad=band)
+        err, limit = pose_errors(mech, rep, poses)
+        worst = max(worst, float(err.max()))
+        failures += bool(np.any(err >= limit))
+    return SampledCheck(tol=tol, samples=samples, failures=failures, worst_pose_error_rad=worst)
 
 
 # ---------------------------------------------------------------------- the adversarial search
@@ -178,8 +181,8 @@ def breaking_part_file(part, breaking):
     return {"name": f"{part.name}_breaking", "units": part.units, "vertices": breaking["hull"],
             "thickness": part.thickness, "density": part.density_kg_m3,
             "note": f"hull vertices within {breaking['value']:.6g} {part.units} of {part.name}'s; from some start "
-                    f"the plan ends {breaking['pose_error_rad']:.4g} rad from the nominal final pose "
-                    f"(the class allows {breaking['band_rad']:.3g} rad)"}
+                    f"the plan ends {breaking['pose_error_rad']:.4g} rad from the nominal final pose, nearer "
+                    f"another state (its pose ends {breaking['limit_rad']:.3g} rad away)"}
 
 
 def _orientation(hull, label):
@@ -247,13 +250,13 @@ def smallest_breaking_part(plan, mech, rep, events, *, samples=32, seed=0):
     best = None
 
     def broken(s, u):
-        return breaks(plan, mech, rep, hull + s * u, ToleranceClass(vertex_error=float(s)))
+        return breaks(plan, mech, rep, hull + s * u)
     for u, s0, why in directions:
         found = _break_along(lambda s: broken(s, u), s0, best.value if best else np.inf)
         if found is not None:
-            s, (err, band) = found
+            s, (err, limit) = found
             best = Member(kind="vertex_error", value=float(s), hull=hull + s * u, tilt_rad=0.0,
-                          pose_error_rad=err, band_rad=band, found_by=why)
+                          pose_error_rad=err, limit_rad=limit, found_by=why)
     return best
 
 
@@ -298,16 +301,16 @@ def smallest_breaking_scalar(plan, mech, rep, axis, upper):
 
     def broken(v):
         hull, tilt = member(v)
-        return breaks(plan, mech, rep, hull, ToleranceClass(**{axis: abs(float(v))}), tilt)
+        return breaks(plan, mech, rep, hull, tilt)
     passed = 0.0
     for k in range(1, SCAN_POINTS + 1):
         v = upper * k / SCAN_POINTS
         for sign in (1.0, -1.0):
             got = broken(sign * v)
             if got is not None:
-                s, (err, band) = _bisect(lambda a: broken(sign * a), passed, (v, got))
+                s, (err, limit) = _bisect(lambda a: broken(sign * a), passed, (v, got))
                 hull, tilt = member(sign * s)
                 return Member(kind=axis, value=float(sign * s), hull=hull, tilt_rad=float(tilt),
-                              pose_error_rad=err, band_rad=band, found_by=f"scan of the {axis.replace('_', ' ')}")
+                              pose_error_rad=err, limit_rad=limit, found_by=f"scan of the {axis.replace('_', ' ')}")
         passed = v
     return None
