@@ -238,25 +238,48 @@ class PoseBands:
                             can_stop=bool(windows) or (not before and after), states=states, why=why))
         return tuple(out)
 
-    def _candidates(self, windows):
-        """Phases whose contacts may touch inside a cluster of windows (edge orientations k)."""
-        K = len(self.mech.edge_theta)
-        return sorted({(k - 1) % K for k in windows} | set(windows))
+    def _contact_ranges(self, lo, hi, windows):
+        """{("L" or "U", vertex): (a, b)}: the orientations (lifted near [lo, hi]) where each vertex
+        may be a member's contact on that jaw inside a cluster of windows: from the window of the
+        edge orientation where it becomes the contact to that of the one where it stops (a member's
+        contact changes only where one of its edges lies flat, inside those windows)."""
+        m = self.mech
+        K = len(m.edge_theta)
+        mid = 0.5 * (lo + hi)
+        ks = sorted(windows, key=lambda k: m.edge_theta[k] + TWO_PI * round((mid - m.edge_theta[k]) / TWO_PI))
+        phases = [(ks[0] - 1) % K] + list(ks)  # the phase before the cluster, then those after each window
+
+        def at(k):  # the lifted orientation k and its window
+            theta = m.edge_theta[k] + TWO_PI * round((mid - m.edge_theta[k]) / TWO_PI)
+            return theta - self.window[k], theta + self.window[k]
+        out = {}
+        for jaw, vertex in (("L", m.lower_vertex), ("U", m.upper_vertex)):
+            for i, p in enumerate(phases):
+                key = (jaw, int(vertex[p]))
+                starts = i > 0 and int(vertex[phases[i - 1]]) != key[1]  # it becomes the contact at p
+                a = at(p)[0] if starts else -math.inf if i == 0 else out[key][0]
+                b = math.inf if i == len(phases) - 1 else at(phases[i + 1])[1]  # (a later phase may extend it)
+                out[key] = (a, b)
+        return out
 
     def _certain(self, clusters):
         """(C,) bool: for each cluster (lo, hi, windows) of windows, whether every candidate contact
-        line over [lo, hi] keeps one side of vertical, the same for all (then no member has a
-        minimum or a maximum there)."""
+        line keeps one side of vertical over the orientations where both its ends may be contacts,
+        the same for all (then no member has a minimum or a maximum there)."""
         m, V = self.mech, self.mech.hull
-        rows, lo, width = [], [], []
+        rows, lo, span = [], [], []
         for c, (a, b, windows) in enumerate(clusters):
-            phases = self._candidates(windows)
-            L = sorted({int(m.lower_vertex[p]) for p in phases})
-            U = sorted({int(m.upper_vertex[p]) for p in phases})
-            rows += [(c, l, u) for l in L for u in U]
+            ranges = self._contact_ranges(a, b, windows)
+            for (jl, l), (la, lb) in ranges.items():
+                for (ju, u), (ua, ub) in ranges.items():
+                    if jl == "L" and ju == "U":
+                        r0, r1 = max(a, la, ua), min(b, lb, ub)
+                        if r0 <= r1:
+                            rows.append((c, l, u))
+                            lo.append(r0)
+                            span.append(r1 - r0)
         owner, LL, UU = (np.array(x) for x in zip(*rows))
-        lo = np.array([clusters[c][0] for c in owner])
-        span = np.array([clusters[c][1] - clusters[c][0] for c in owner])
+        lo, span = np.array(lo), np.array(span)
         wv = V[UU] - V[LL]
         tau = self.line_turn(LL, UU)
         finite = np.isfinite(tau)  # a contact line that may collapse may point anywhere
@@ -265,6 +288,8 @@ class PoseBands:
         rising = _within(start, span + 2 * tau, 0.0) & finite
         falling = _within(start, span + 2 * tau, math.pi) & finite
         first = np.flatnonzero(np.r_[True, owner[1:] != owner[:-1]])
+        if len(first) != len(clusters):  # a cluster without a candidate line: nothing is known there
+            return np.zeros(len(clusters), dtype=bool)
         return np.logical_and.reduceat(rising, first) | np.logical_and.reduceat(falling, first)
 
     def _regions_rise(self, starts, ends):
