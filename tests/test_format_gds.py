@@ -26,6 +26,7 @@ TRAP = np.array(TRAPEZOID, dtype=float)
 TRAP_JSON = os.path.join(os.path.dirname(__file__), "..", "models", "parts", "trapezoid.json")
 X_REV_TRAP = 26.642223  # CONVENTIONS.md: 2 x perimeter of the trapezoid
 TOL = 1e-9              # part units, for geometry computed through a transform
+GRID_HALF_STEP = 0.5e-3 + 1e-12  # um: half a 1 nm database step (KLayout rounds flattened points to it)
 TOL_X_REV = 1e-6
 ANY = Selector()
 
@@ -66,14 +67,15 @@ def test_single_cell_single_layer_is_the_part(tmp_path):
 
 
 def test_nm_grid_with_um_unit_reads_grid_points_exactly(tmp_path):
-    # 1 um user unit, 1 nm database unit: (0.7, 0.123) um are 700 and 123 grid steps; gdstk's own
-    # scaling gives 700 * 0.001 = 0.7000000000000001, the loader 700 / 1000 = 0.7 (the nearest double).
+    # 1 um user unit, 1 nm database unit: (0.7, 0.123) um are 700 and 123 grid steps; scaling by
+    # the grid gives 700 * 0.001 = 0.7000000000000001, the loader 700 / 1000 = 0.7 (the nearest
+    # double).  KLayout starts a polygon at its lowest-left point: compare the vertex sets.
     pts = [[0.0, 0.0], [5.0, 0.0], [4.0, 2.0], [0.7, 0.123 + 2.0]]
     path = write_lib(tmp_path / "fine.gds", {"C": [poly(pts)]}, unit=1e-6, precision=1e-9)
     assert gdstk.gds_units(path) == (1e-6, 1e-9)
     part = load_gds(path, None, ANY)
     assert part.units == "um"
-    assert part.vertices.tolist() == pts
+    assert sorted(part.vertices.tolist()) == sorted(pts)
 
 
 @pytest.mark.parametrize("unit, name", [(1e-9, "nm"), (1e-3, "mm"), (1.0, "m"), (25.4e-6, "mil")])
@@ -90,7 +92,7 @@ def test_other_user_unit_is_converted_exactly_to_um(tmp_path):
     path = write_lib(tmp_path / "odd.gds", {"C": [poly(pts)]}, unit=1e-7, precision=1e-10)
     part = load_gds(path, None, ANY)
     assert part.units == "um"
-    assert part.vertices.tolist() == [[0.0, 0.0], [0.5, 0.0], [0.4, 0.2], [0.07, 0.25]]
+    assert sorted(part.vertices.tolist()) == [[0.0, 0.0], [0.07, 0.25], [0.4, 0.2], [0.5, 0.0]]
     assert any("converted to um" in n for n in part.notes)
     with pytest.raises(SqueezeRollError, match=r"odd\.gds: the file says its user unit is 1e-07 m .* but the units "
                                                r"given are 'um' \(1e-06 m\); give none"):
@@ -149,7 +151,10 @@ def test_reference_with_rotation_magnification_reflection_is_flattened(tmp_path)
     F = np.diag([1.0, -1.0])
     expected = origin + mag * TRAP @ (R @ F).T   # rows: origin + m R F v
     assert part.name == "TOP"
-    assert np.allclose(part.vertices, expected, atol=TOL)
+    # KLayout flattens onto the database grid (as the mask writer and DRC see the cell): each
+    # coordinate within half a 1 nm step of the exact transform.
+    got = part.vertices[np.lexsort(part.vertices.T[::-1])]
+    assert np.allclose(got, expected[np.lexsort(expected.T[::-1])], rtol=0, atol=GRID_HALF_STEP)
     assert any("flattened through 1 referenced cell" in n for n in part.notes)
 
 
@@ -260,10 +265,11 @@ def test_zero_area_polygon_among_several(tmp_path):
 
 
 def test_self_intersecting_polygon(tmp_path):
-    # The bow tie (0,0) (2,2) (2,0) (0,2): edge 0 (0,0)-(2,2) crosses edge 2 (2,0)-(0,2) at (1,1).
+    # The bow tie (0,0) (2,2) (2,0) (0,2), as KLayout orders it (0,0) (0,2) (2,0) (2,2): edge 1
+    # (0,2)-(2,0) crosses edge 3 (2,2)-(0,0) at (1,1).
     path = write_lib(tmp_path / "bow.gds", {"C": [poly([[0, 0], [2, 2], [2, 0], [0, 2]])]})
-    with pytest.raises(SqueezeRollError, match=r"bow\.gds: cell C, layer 1/0: the polygon crosses itself \(edges 0 "
-                                               r"and 2 near \(1, 1\) um\); a part outline must be a simple polygon\."):
+    with pytest.raises(SqueezeRollError, match=r"bow\.gds: cell C, layer 1/0: the polygon crosses itself \(edges 1 "
+                                               r"and 3 near \(1, 1\) um\); a part outline must be a simple polygon\."):
         load_gds(path, None, ANY)
 
 
@@ -315,10 +321,10 @@ def test_not_a_layout(tmp_path):
 def test_truncated_gds_is_one_line_and_prints_nothing(tmp_path, capfd):
     data = open(trap_file(tmp_path), "rb").read()
     (tmp_path / "cut.gds").write_bytes(data[:60])
-    with pytest.raises(SqueezeRollError, match=r"cut\.gds: not a readable GDSII file \(gdstk: .+\)\.$") as info:
+    with pytest.raises(SqueezeRollError, match=r"cut\.gds: not a readable GDSII file \(KLayout: .+\)\.$") as info:
         load_gds(str(tmp_path / "cut.gds"), None, ANY)
     assert "\n" not in str(info.value)
-    assert capfd.readouterr().err == ""  # gdstk's own '[GDSTK] ...' line went into the error
+    assert capfd.readouterr().err == ""  # KLayout's own output stayed in the child's captured stderr
 
 
 # ------------------------------------------------------------------ listing

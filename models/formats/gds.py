@@ -1,25 +1,20 @@
-"""GDSII (.gds) and OASIS (.oas) layouts (gdstk): a part is one cell, flattened, on one layer.
+"""GDSII and OASIS layouts (plain or gzip-compressed): a part is one cell, flattened, on one layer.
 
-Why gdstk and not KLayout's ``klayout.db`` module: gdstk is a small pip wheel (a few MB, numpy
-its only dependency) against KLayout's much larger one, it reads both GDSII and OASIS, and
-``Cell.get_polygons`` flattens references and arrays with their transforms (rotation,
-magnification, x reflection) and turns paths with a width into polygons: everything this
-loader needs, in one call.
+The file is read as KLayout reads it (models/formats/layout_read.py: ``klayout.db`` in a child
+process, so that no file can take the caller down): every cell but KLayout's meta cells, each
+flattened per layer/datatype with references, arrays, boxes and paths made polygons on the
+database grid; texts are not parts.
 
-Units come from the file, never from a guess.  A GDSII library says its user unit in metres
-(gdstk's ``lib.unit``) and its grid, the database unit (``lib.precision``); gdstk gives polygon
-coordinates in user units.  OASIS stores only the grid (steps per micrometre): its user unit is
-the micrometre by the standard, and gdstk's ``read_oas`` reports ``lib.unit = 1e-6`` (a library
-drawn in nm and written to OASIS reads back in um, coordinates / 1000).  The part's units are
-the canonical unit (models/units.py) equal to the user unit when there is one (1e-6 m: um,
-1e-9 m: nm, ...); otherwise coordinates are converted exactly to um (noted).  ``--units``, when
-given, must agree with the file.
+Units come from the file, never from a guess.  A GDSII library says its user unit in metres and
+its grid, the database unit; OASIS stores only the grid (steps per micrometre) and its user unit
+is the micrometre by the standard (a library drawn in nm and written to OASIS reads back in um,
+coordinates / 1000).  The part's units are the canonical unit (models/units.py) equal to the
+user unit when there is one (1e-6 m: um, 1e-9 m: nm, ...); otherwise coordinates are converted
+exactly to um (noted).  ``--units``, when given, must agree with the file.
 
-Coordinates on the grid are read exactly: gdstk scales the file's integers by a floating factor
-(700 grid steps of 1 nm come back as 0.7000000000000001 um), so coordinates within
-``GRID_SNAP`` steps of the grid are put back on it and divided by the whole number of steps per
-part unit (0.7 exactly).  Flattened geometry that a rotation takes off the grid is kept as
-gdstk computes it.
+Coordinates are read exactly: KLayout gives whole database units, and they are divided by the
+whole number of grid steps per part unit (700 steps of 1 nm are 0.7 um, the double nearest it);
+when a part unit is no whole number of steps they are multiplied by the step.
 
 Selection (models/formats/selection.py): ``--cell`` (default the single top-level cell), ``--layer L/D``
 (default the only layer/datatype of the flattened cell), ``--merge`` for the hull of several
@@ -27,29 +22,30 @@ polygons (= the hull of their union).  Each selected polygon must have area and 
 itself; polygons that touch themselves (GDSII's keyhole form of a polygon with holes, whose
 cut line runs there and back) are accepted: only the hull matters to the gripper.
 """
+import gzip
 import math
-import os
 import re
-import sys
-import tempfile
+import zlib
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.formats.common import make_outline_part, resolve_units
+from squeezeroll.models.formats.layout_read import LayoutReadError, read_layout
 from squeezeroll.models.formats.outline import first_crossing
 from squeezeroll.models.units import CANONICAL, METRES_PER_UNIT, canonical_unit, metres_per
 
-#: First bytes of a GDSII stream (a HEADER record: length 6, type 0x00, data type 0x02) and of
-#: an OASIS file.
+#: First bytes of a GDSII stream (a HEADER record: length 6, type 0x00, data type 0x02), of an
+#: OASIS file and of a gzip stream.
 GDS_MAGIC = b"\x00\x06\x00\x02"
 OAS_MAGIC = b"%SEMI-OASIS\r\n"
+GZIP_MAGIC = b"\x1f\x8b"
+#: GDSII record types: UNITS (the library's units), BGNSTR (a cell begins); the UNITS record is
+#: looked for among this many first records.
+GDS_UNITS, GDS_BGNSTR, GDS_HEADER_RECORDS = 0x03, 0x05, 64
 #: A library unit within this (relative) of a canonical unit is that unit.
 UNIT_REL_TOL = 1e-9
-#: Coordinates within this many grid steps (plus round-off) of the grid are on it.
-GRID_SNAP = 1e-6
 #: |area| at or below this x size^2 is zero.
 ZERO_AREA_REL = 1e-12
 #: Names shown in one error message before "and N more".
@@ -58,21 +54,19 @@ LIST_MOST = 10
 
 @dataclass
 class _Layout:
-    """A read layout: gdstk library, part units and the map from gdstk's coordinates to them."""
+    """A read layout: KLayout's reading (layout_read.LayoutData), part units and the number of
+    grid steps per part unit."""
     where: str
     kind: str            # "GDSII" or "OASIS"
-    lib: object          # gdstk.Library
+    data: object         # layout_read.LayoutData
     units: str           # part units (canonical)
-    steps_user: float    # grid steps per user unit (lib.unit / lib.precision)
     steps_part: float    # grid steps per part unit
     notes: list = field(default_factory=list)
 
-    def to_part(self, p):
-        """(k, 2) gdstk coordinates (user units) -> (k, 2) part units; grid points exactly."""
-        q = np.asarray(p, dtype=float) * self.steps_user           # grid steps
-        r = np.round(q)
-        on_grid = np.abs(q - r) <= GRID_SNAP + 16 * np.finfo(float).eps * np.abs(q)
-        q = np.where(on_grid, r, q)
+    def to_part(self, flat):
+        """[x0, y0, x1, y1, ...] database units -> (k, 2) part units, exactly when a part unit
+        is a whole number of grid steps."""
+        q = np.asarray(flat, dtype=float).reshape(-1, 2)
         n = round(self.steps_part)
         if n >= 1 and abs(self.steps_part - n) <= UNIT_REL_TOL * n:
             return q / n  # dividing by a whole number: the double nearest the true value
@@ -87,26 +81,25 @@ def load_gds(path, units, select):
     models.selection.Selector (cell, layer "L/D", merge; outline is refused).  The part's name
     is the cell's, with the layer when the cell has several.
     """
-    lay = _read_layout(path, units)
-    where = lay.where
+    where = str(path)
     if select.outline is not None:
         raise SqueezeRollError(f"{where}: --outline numbers the outlines of a drawing (.dxf, .svg); a layout's part "
                                f"is a cell (--cell NAME) on a layer (--layer L/D).")
+    lay = _read_layout(path, units, cell=select.cell, top=True)
     cell = _pick_cell(lay, select.cell)
-    groups = _layer_groups(cell)
+    groups = cell.layers
     key = _pick_layer(lay, cell, groups, select.layer)
-    polys = groups[key]
     ctx = f"{where}: cell {cell.name}, layer {key[0]}/{key[1]}"
-    pts = [lay.to_part(p.points) for p in polys]
-    if len(polys) > 1 and not select.merge:
-        raise SqueezeRollError(f"{ctx} holds {len(polys)} polygons ({_describe_boxes(pts, lay.units)}); ask for the "
+    pts = [lay.to_part(p) for p in groups[key]]
+    if len(pts) > 1 and not select.merge:
+        raise SqueezeRollError(f"{ctx} holds {len(pts)} polygons ({_describe_boxes(pts, lay.units)}); ask for the "
                                f"hull of all with --merge, or put the part in a cell of its own.")
     for i, p in enumerate(pts):
         which = "the polygon" if len(pts) == 1 else f"polygon {i} of {len(pts)} ({_box_words(p, lay.units)})"
         _check_polygon(ctx, which, p, lay.units)
     name = cell.name if len(groups) == 1 else f"{cell.name} {key[0]}/{key[1]}"
     part = make_outline_part(where, np.concatenate(pts), lay.units, name=name)
-    refs = len(cell.dependencies(True))
+    refs = cell.called
     part.notes[:0] = lay.notes + [
         f"{lay.kind}: the part is cell {cell.name}, layer {key[0]}/{key[1]}: "
         + ("1 polygon" if len(pts) == 1 else f"the hull of {len(pts)} polygons (--merge)")
@@ -116,15 +109,16 @@ def load_gds(path, units, select):
 
 def list_gds(path, units):
     """One models.selection.PartEntry per (cell, layer/datatype) with polygons, for every cell of
-    the library in file order, each flattened; sizes and centres in part units."""
+    the layout in KLayout's order (the order the file first names them), each flattened; sizes
+    and centres in part units."""
     from squeezeroll.models.hull import bbox_diagonal, convex_hull
     from squeezeroll.models.formats.selection import PartEntry, Selector
 
     lay = _read_layout(path, units)
     out = []
-    for cell in lay.lib.cells:
-        for (layer, datatype), polys in sorted(_layer_groups(cell).items()):
-            pts = lay.to_part(np.concatenate([p.points for p in polys]))
+    for cell in lay.data.cells:
+        for (layer, datatype), polys in cell.layers.items():
+            pts = lay.to_part(np.concatenate(polys))
             try:
                 n = len(convex_hull(pts).vertices)
             except SqueezeRollError:
@@ -138,35 +132,72 @@ def list_gds(path, units):
     return out
 
 
-def _read_layout(path, units):
-    """The _Layout of a GDSII or OASIS file (format from its first bytes)."""
-    import gdstk
-
+def _layout_header(path):
+    """(kind "GDSII" or "OASIS", gzip-compressed or not, (user unit m, grid m) of a GDSII
+    library, or None: OASIS, or a GDSII stream without them) of a layout file, from its first
+    bytes."""
     where = str(path)
-    p = Path(path)
     try:
-        with open(p, "rb") as fh:
-            head = fh.read(len(OAS_MAGIC))
+        with open(path, "rb") as fh:
+            packed = fh.read(len(GZIP_MAGIC)) == GZIP_MAGIC
+            fh.seek(0)
+            with (gzip.GzipFile(fileobj=fh) if packed else fh) as stream:
+                head = stream.read(len(OAS_MAGIC))
+                if head.startswith(GDS_MAGIC):
+                    stream.seek(0)
+                    return "GDSII", packed, _gds_units(stream)
     except FileNotFoundError:
         raise SqueezeRollError(f"{where}: no such file.") from None
     except IsADirectoryError:
         raise SqueezeRollError(f"{where}: is a folder, not a layout file.") from None
+    except (EOFError, zlib.error, gzip.BadGzipFile) as exc:
+        raise SqueezeRollError(f"{where}: not a readable gzip stream ({exc.__class__.__name__}: {exc}).") from None
     except OSError as exc:
         raise SqueezeRollError(f"{where}: cannot read the file ({exc.__class__.__name__}).") from None
-    if head.startswith(GDS_MAGIC):
-        kind, reader = "GDSII", gdstk.read_gds
-    elif head == OAS_MAGIC:
-        kind, reader = "OASIS", gdstk.read_oas
-    else:
-        what = "the file is empty" if not head else f"it starts {head[:8]!r}"
-        raise SqueezeRollError(f"{where}: not a GDSII or OASIS layout ({what}; a GDSII stream starts with a HEADER "
-                               f"record, an OASIS file with '%SEMI-OASIS').")
-    lib, exc, messages = _gdstk_call(reader, where)
-    if exc is not None:
-        detail = messages[0].removeprefix("[GDSTK]").strip() if messages else str(exc) or exc.__class__.__name__
-        detail = detail.rstrip(".")
-        raise SqueezeRollError(f"{where}: not a readable {kind} file (gdstk: {detail}).")
-    unit_m, grid_m = float(lib.unit), float(lib.precision)
+    if head == OAS_MAGIC:
+        return "OASIS", packed, None
+    what = "the file is empty" if not head else f"it starts {head[:8]!r}"
+    raise SqueezeRollError(f"{where}: not a GDSII or OASIS layout ({what}{' once unzipped' if packed else ''}; a "
+                           f"GDSII stream starts with a HEADER record, an OASIS file with '%SEMI-OASIS').")
+
+
+def _gds_units(stream):
+    """(user unit m, grid m) from the UNITS record of a GDSII stream (read from its start):
+    the database unit in user units and in metres, two 8-byte GDSII reals, exactly; None if
+    the stream has none before its first cell."""
+    for _ in range(GDS_HEADER_RECORDS):
+        head = stream.read(4)
+        if len(head) < 4:
+            break
+        size, rec_type = int.from_bytes(head[:2], "big"), head[2]
+        body = stream.read(max(size - 4, 0))
+        if rec_type == GDS_UNITS and len(body) == 16:
+            dbu_user, dbu_m = _gds_real8(body[:8]), _gds_real8(body[8:])
+            return (dbu_m / dbu_user if dbu_user else math.inf), dbu_m
+        if rec_type == GDS_BGNSTR or size < 4:
+            break
+    return None
+
+
+def _gds_real8(b):
+    """A GDSII 8-byte real: sign, 7-bit excess-64 base-16 exponent, 56-bit fraction."""
+    sign = -1.0 if b[0] & 0x80 else 1.0
+    return sign * float(int.from_bytes(b[1:], "big")) * 2.0 ** (4 * ((b[0] & 0x7F) - 64) - 56)
+
+
+def _read_layout(path, units, *, cell=None, top=False):
+    """The _Layout of a GDSII or OASIS file (format from its first bytes), flattened as
+    layout_read.read_layout's ``cell`` and ``top`` say."""
+    where = str(path)
+    kind, packed, gds_units = _layout_header(path)
+    try:
+        data = read_layout(where, cell=cell, top=top)
+    except LayoutReadError as exc:
+        raise SqueezeRollError(f"{where}: not a readable {kind} file (KLayout: {exc}).") from None
+    if kind == "GDSII" and gds_units is None:
+        raise SqueezeRollError(f"{where}: not a readable GDSII file (no UNITS record before the first cell; the "
+                               f"library must say its user unit and grid).")
+    unit_m, grid_m = gds_units or (1e-6, data.dbu_um * 1e-6)
     if not (math.isfinite(unit_m) and math.isfinite(grid_m) and unit_m > 0 and grid_m > 0):
         raise SqueezeRollError(f"{where}: the {kind} library's unit ({unit_m:g} m) and grid ({grid_m:g} m) must be "
                                f"positive lengths.")
@@ -175,7 +206,8 @@ def _read_layout(path, units):
         what = f"micrometres by the OASIS standard, grid {grid_m:g} m"
     else:
         what = f"library unit {unit_m:g} m, grid {grid_m:g} m"
-    notes = [f"gdstk: {m}" for m in messages]
+    notes = [f"KLayout: {m}" for m in data.warnings]
+    notes += [f"{kind}: cell {name} is not a part: {why}" for name, why in data.skipped]
     if named is not None:
         part_units = resolve_units(where, named, units, what)
     else:
@@ -188,11 +220,9 @@ def _read_layout(path, units):
         notes.append(f"{kind}: the user unit {unit_m:g} m is none of "
                      f"{', '.join(sorted(set(METRES_PER_UNIT) - set(CANONICAL)))}: coordinates converted to um "
                      f"(x {unit_m / 1e-6:.12g}), from the {grid_m:g} m grid")
-    steps_user = _whole(unit_m / grid_m)
-    steps_part = _whole(metres_per(part_units) / grid_m)
-    notes.insert(0, f"{kind}: {what}; part units {part_units}")
-    return _Layout(where=where, kind=kind, lib=lib, units=part_units, steps_user=steps_user,
-                   steps_part=steps_part, notes=notes)
+    notes.insert(0, f"{kind}{' (gzip-compressed)' if packed else ''}: {what}; part units {part_units}")
+    return _Layout(where=where, kind=kind, data=data, units=part_units,
+                   steps_part=_whole(metres_per(part_units) / grid_m), notes=notes)
 
 
 def _canonical_of(unit_m):
@@ -209,61 +239,22 @@ def _whole(x):
     return float(n) if n >= 1 and abs(x - n) <= UNIT_REL_TOL * n else x
 
 
-def _gdstk_call(fn, *args):
-    """(fn(*args) or None, the exception or None, the lines gdstk printed).
-
-    gdstk prints '[GDSTK] ...' to the C-level stderr before it raises, and the command line
-    promises one line per error: the stream is captured here for the duration of the call
-    and the text goes into the error (or, after a read that worked, the part's notes).
-    Output of other threads during the call lands there too; reads are short.
-    """
-    try:
-        sys.stderr.flush()
-        saved = os.dup(2)
-    except (OSError, ValueError, AttributeError):  # no usable stderr: call as it is
-        try:
-            return fn(*args), None, []
-        except (OSError, RuntimeError, ValueError) as exc:
-            return None, exc, []
-    result, error = None, None
-    with tempfile.TemporaryFile() as tmp:
-        os.dup2(tmp.fileno(), 2)
-        try:
-            result = fn(*args)
-        except (OSError, RuntimeError, ValueError) as exc:
-            error = exc
-        finally:
-            os.dup2(saved, 2)
-            os.close(saved)
-        tmp.seek(0)
-        text = tmp.read().decode(errors="replace")
-    return result, error, [line.strip() for line in text.splitlines() if line.strip()]
-
-
 def _pick_cell(lay, name):
-    """The cell named ``name``, or the single top-level cell."""
+    """The layout_read.LayoutCell named ``name``, or the single top-level cell."""
     where = lay.where
+    cells = lay.data.cells
     if name is not None:
-        for cell in lay.lib.cells:
+        for cell in cells:
             if cell.name == name:
                 return cell
-        names = [c.name for c in lay.lib.cells]
-        raise SqueezeRollError(f"{where}: no cell {name!r}; the cells are {_names(names) or 'none'}.")
-    tops = lay.lib.top_level()
+        raise SqueezeRollError(f"{where}: no cell {name!r}; the cells are {_names([c.name for c in cells]) or 'none'}.")
+    tops = [c for c in cells if c.top]
     if len(tops) == 1:
         return tops[0]
     if not tops:
         raise SqueezeRollError(f"{where}: the library has no cells.")
     raise SqueezeRollError(f"{where}: the library has {len(tops)} top-level cells ({_names([c.name for c in tops])}); "
                            f"pick one with --cell NAME ('squeezeroll info {where} --list' lists every cell and layer).")
-
-
-def _layer_groups(cell):
-    """{(layer, datatype): [gdstk.Polygon, ...]} of the cell flattened (references, arrays, paths)."""
-    groups = {}
-    for poly in cell.get_polygons(apply_repetitions=True, include_paths=True, depth=None):
-        groups.setdefault((int(poly.layer), int(poly.datatype)), []).append(poly)
-    return groups
 
 
 def _pick_layer(lay, cell, groups, layer):
@@ -283,8 +274,8 @@ def _pick_layer(lay, cell, groups, layer):
     if len(groups) == 1:
         return next(iter(groups))
     if not groups:
-        raise SqueezeRollError(f"{where}: cell {cell.name} holds no polygons (references and paths flattened); nothing "
-                               f"to read as a part.")
+        raise SqueezeRollError(f"{where}: cell {cell.name} holds no polygons (references, boxes and paths flattened; "
+                               f"texts are not parts); nothing to read as a part.")
     raise SqueezeRollError(f"{where}: cell {cell.name} has polygons on {len(groups)} layers ({found}); pick one with "
                            f"--layer L/D.")
 
@@ -333,6 +324,3 @@ def _clean_ring(p):
         return p
     keep = np.any(p != np.roll(p, 1, axis=0), axis=1)
     return p[keep] if keep.any() else p[:1]
-
-
-# ----------------------------------------------------------------------------------- writing

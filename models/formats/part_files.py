@@ -3,8 +3,9 @@
 A part file is JSON ``{"name", "units", "vertices": [[x, y], ...]}`` with optional
 ``thickness`` (part units) and ``density`` (kg/m^3).  A CSV file holds ``x,y`` rows and needs
 its units from the caller; DXF, SVG, STL and GDS/OASIS outlines are read by
-models/format_*.py.  Loaders dispatch on the file extension through FORMATS; paths are kept
-as given for messages.
+models/formats/*.py (GDSII and OASIS also gzip-compressed).  Loaders dispatch on the file
+extension through FORMATS (the longest that the name ends in); paths are kept as given for
+messages.
 """
 import csv
 from pathlib import Path
@@ -80,6 +81,9 @@ def _single(load):
     return list_one
 
 
+#: Names a GDSII or OASIS layout file ends in (each also gzip-compressed, + ".gz").
+LAYOUT_EXTENSIONS = (".gds", ".gds2", ".gdsii", ".oas", ".oasis")
+
 #: For each file extension: (loader (path, units or None, Selector) -> Part, lister (path, units)
 #: -> [PartEntry]) (models/formats/selection.py).
 FORMATS = {
@@ -88,8 +92,7 @@ FORMATS = {
     ".dxf": (load_dxf, list_dxf),
     ".svg": (load_svg, list_svg),
     ".stl": (load_stl, _single(load_stl)),
-    ".gds": (load_gds, list_gds),
-    ".oas": (load_gds, list_gds),
+    **{ext + gz: (load_gds, list_gds) for ext in LAYOUT_EXTENSIONS for gz in ("", ".gz")},
 }
 
 
@@ -115,9 +118,17 @@ def list_parts(path, *, units=None):
     return _dispatch(path, lambda _, lister, where: lister(where, units))
 
 
+def format_extension(path):
+    """The FORMATS key a file name ends in (the longest: ``chip.gds.gz`` is ``.gds.gz``), else
+    its last suffix (lower case)."""
+    name = Path(path).name.lower()
+    found = [ext for ext in FORMATS if name.endswith(ext)]
+    return max(found, key=len) if found else Path(path).suffix.lower()
+
+
 def _dispatch(path, call):
     where = str(path)
-    suffix = Path(path).suffix.lower()
+    suffix = format_extension(path)
     if suffix not in FORMATS:
         raise SqueezeRollError(f"{where}: unknown part format {suffix!r}; use one of {', '.join(sorted(FORMATS))}.")
     try:
