@@ -1,5 +1,7 @@
-"""Layout benchmark (issue 14): reading a 1000-cell GDSII layout, as a MEMS designer keeps many
-parts to a file: listing every cell x layer, reading one cell, and the hull of all of them.
+"""Layout benchmark (issues 14, 23): reading a 1000-cell GDSII layout, as a MEMS designer keeps
+many parts to a file: listing every cell x layer, reading one cell, and the hull of all of them;
+and what reading in a child process costs (models/formats/layout_read.py: the same KLayout read
+and flattening of every cell, in this process and through the child).
 
     python tools/bench/layout.py [--cells 1000]
 
@@ -13,6 +15,7 @@ import tempfile
 import time
 from pathlib import Path
 
+from squeezeroll.models.formats.layout_read import read_here, read_layout
 from squeezeroll.models.formats.part_files import list_parts, load_part
 from squeezeroll.models.formats.selection import Selector
 
@@ -46,10 +49,14 @@ def main():
         entries, t_list = timed(lambda: list_parts(path))
         one, t_one = timed(lambda: load_part(path, select=Selector(cell=f"C{args.cells // 2}")))
         merged, t_all = timed(lambda: load_part(path, select=Selector(cell="TOP", merge=True)))
+        _, t_child = timed(lambda: read_layout(str(path)))
+        _, t_here = timed(lambda: read_here(str(path), "", "all"))
         size_kib = path.stat().st_size / 1024
     print(f"{args.cells}-cell layout ({size_kib:.0f} KiB): info --list {t_list:.3f} s ({len(entries)} parts); "
           f"one cell {t_one:.4f} s ({one.n} hull vertices); the hull of TOP's {args.cells} polygons "
           f"{t_all:.3f} s ({merged.n} hull vertices)")
+    print(f"KLayout's read and flattening of every cell: {t_here:.3f} s in this process, {t_child:.3f} s through the "
+          f"child process (isolation costs {t_child - t_here:.3f} s a read)")
 
 
 if __name__ == "__main__":
