@@ -423,3 +423,306 @@ def test_gds_trapezoid_matches_the_json_part(tmp_path):
     assert np.array_equal(gds_part.hull, json_part.hull)
     assert Mechanics(gds_part.hull).X_rev == pytest.approx(X_REV_TRAP, abs=TOL_X_REV)
     assert Mechanics(gds_part.hull).X_rev == Mechanics(json_part.hull).X_rev
+
+
+# ------------------------------------------------------- files KLayout writes, read as KLayout reads them
+def kl_layout(dbu=0.001):
+    import klayout.db as kdb
+
+    layout = kdb.Layout()
+    layout.dbu = dbu
+    return layout
+
+
+def kl_write(layout, path, **options):
+    """Write with KLayout (format from the name; ``.gz`` gzip-compressed); options: SaveLayoutOptions."""
+    import klayout.db as kdb
+
+    opt = kdb.SaveLayoutOptions()
+    opt.format = "OASIS" if ".oas" in path.name else "GDS2"
+    for key, value in options.items():
+        setattr(opt, key, value)
+    layout.write(str(path), opt)
+    return str(path)
+
+
+def assert_reads_as_klayout(path):
+    """The listing has KLayout's (cell, layer) parts, shape counts and bbox centres
+    (tools/bench/layout_corpus.py, which reads the file with klayout.db directly)."""
+    from squeezeroll.tools.bench.layout_corpus import compare, klayout_parts
+
+    entries = [e.to_dict() for e in list_gds(path, None)]
+    reference = klayout_parts(path)
+    assert entries and compare(entries, reference) == []
+    return entries
+
+
+def test_klayout_skewed_array_is_the_hull_of_its_copies(tmp_path):
+    import klayout.db as kdb
+
+    layout = kl_layout()
+    top, sub = layout.create_cell("TOP"), layout.create_cell("SUB")
+    sub.shapes(layout.layer(1, 0)).insert(kdb.Box(0, 0, 1000, 500))   # (0,0)-(1,0.5) um
+    # array vectors a = (3, 1) um and b = (1, 2) um (not orthogonal), 2 x 2: copies at 0, a, b, a + b
+    top.insert(kdb.CellInstArray(sub.cell_index(), kdb.Trans(), kdb.Vector(3000, 1000), kdb.Vector(1000, 2000), 2, 2))
+    path = kl_write(layout, tmp_path / "skew.gds")
+    assert_reads_as_klayout(path)
+    part = load_gds(path, None, Selector(cell="TOP", merge=True))
+    # hull of the four boxes' corners, by hand: (1,2.5) lies above the line (4,3.5)-(0,0.5), (2,2.5) below
+    # the line (4,3.5)-(1,2.5); (4,1) is the first corner seen turning from (1,0).
+    assert part.hull.tolist() == [[0, 0], [1, 0], [4, 1], [5, 3], [5, 3.5], [4, 3.5], [1, 2.5], [0, 0.5]]
+
+
+def test_klayout_paths_with_every_end_type(tmp_path):
+    import klayout.db as kdb
+
+    layout = kl_layout()
+    cell = layout.create_cell("P")
+    spine = [kdb.Point(0, 0), kdb.Point(10000, 0)]        # (0,0)-(10,0) um, width 2 um
+    ends = {0: (0, 0, False), 1: (1000, 1000, False), 2: (500, 1500, False), 3: (1000, 1000, True)}
+    for datatype, (bgn, end, round_) in ends.items():     # flush, square, variable, round
+        cell.shapes(layout.layer(3, datatype)).insert(kdb.Path(spine, 2000, bgn, end, round_))
+    path = kl_write(layout, tmp_path / "paths.gds")   # GDSII path types 0, 2, 4 (extensions given), 1 (round)
+    assert_reads_as_klayout(path)
+    # OASIS has no round ends: KLayout writes the round path as a flush path and two CIRCLEs (3 shapes)
+    assert "3 polygons" in assert_reads_as_klayout(kl_write(layout, tmp_path / "paths.oas"))[3]["where"]
+    hull = {d: load_gds(path, None, Selector(layer=f"3/{d}")).hull for d in ends}
+    assert hull[0].tolist() == box(0, -1, 10, 1)          # flush: the spine's length
+    assert hull[1].tolist() == box(-1, -1, 11, 1)         # square: half the width beyond each end
+    assert hull[2].tolist() == box(-0.5, -1, 11.5, 1)     # variable: 0.5 um before, 1.5 um after
+    caps = hull[3][np.abs(hull[3][:, 0] - 5) > 5]         # the round caps' points beyond the spine's ends
+    r = np.hypot(caps[:, 0] - np.where(caps[:, 0] < 5, 0, 10), caps[:, 1])
+    assert len(caps) >= 8 and np.all(np.abs(r - 1) < 0.05)  # on the 1 um end circles, as KLayout approximates them
+
+
+def test_klayout_boxes_properties_and_texts(tmp_path):
+    import klayout.db as kdb
+
+    layout = kl_layout()
+    cell = layout.create_cell("C")
+    shape = cell.shapes(layout.layer(1, 0)).insert(kdb.Box(0, 0, 3000, 1000))   # the 3 x 1 rectangle
+    shape.set_property("role", "part")
+    cell.shapes(layout.layer(1, 0)).insert(kdb.Text("label", kdb.Trans(kdb.Point(500, 500))))
+    cell.shapes(layout.layer(2, 0)).insert(kdb.Text("only text", kdb.Trans(kdb.Point(0, 0))))
+    path = kl_write(layout, tmp_path / "props.gds")
+    (entry,) = assert_reads_as_klayout(path)   # texts are not parts: layer 2/0 is not listed
+    assert entry["where"] == "cell C, layer 1/0, 1 polygon"
+    assert load_gds(path, None, ANY).hull.tolist() == box(0, 0, 3, 1)
+
+
+@pytest.mark.parametrize("dbu_um, steps_per_um", [(0.00025, 4000), (1e-4, 10000)])
+@pytest.mark.parametrize("name", ["odd.gds", "odd.oas"])
+def test_klayout_odd_database_units_read_exactly(tmp_path, dbu_um, steps_per_um, name):
+    import klayout.db as kdb
+
+    layout = kl_layout(dbu_um)
+    steps = [[0, 0], [5 * steps_per_um, 0], [4 * steps_per_um, 2 * steps_per_um], [2801, 10001]]
+    layout.create_cell("T").shapes(layout.layer(1, 0)).insert(kdb.Polygon([kdb.Point(x, y) for x, y in steps]))
+    path = kl_write(layout, tmp_path / name)
+    assert_reads_as_klayout(path)
+    part = load_gds(path, None, ANY)
+    assert part.units == "um"
+    # whole grid steps / steps per um: the double nearest each true coordinate (2801 / 4000 = 0.70025)
+    assert sorted(part.vertices.tolist()) == sorted([[x / steps_per_um, y / steps_per_um] for x, y in steps])
+
+
+@pytest.mark.parametrize("name", ["trap.gds.gz", "trap.oas.gz"])
+def test_gzip_compressed_layouts(tmp_path, name):
+    import klayout.db as kdb
+
+    layout = kl_layout()
+    layout.create_cell("TRAP").shapes(layout.layer(1, 0)).insert(
+        kdb.Polygon([kdb.Point(round(x * 1000), round(y * 1000)) for x, y in TRAP]))
+    path = kl_write(layout, tmp_path / name)
+    assert open(path, "rb").read(2) == b"\x1f\x8b"
+    assert_reads_as_klayout(path)
+    part = load_part(path)              # through the loader table: .gds.gz and .oas.gz are layouts
+    assert np.array_equal(part.hull, TRAP)
+    assert any("(gzip-compressed)" in n for n in part.notes)
+
+
+def cblock_sizes(data):
+    """[(uncompressed, compressed) byte counts] of the OASIS CBLOCK records (id 34, comp-type 0:
+    raw deflate) found in ``data``, each checked by inflating it."""
+    import zlib
+
+    def varint(i):
+        n, shift = 0, 0
+        while True:
+            n |= (data[i] & 0x7F) << shift
+            shift += 7
+            i += 1
+            if not data[i - 1] & 0x80:
+                return n, i
+
+    found, i = [], data.find(b"\x22\x00")
+    while i >= 0:
+        try:
+            size, j = varint(i + 2)
+            packed_size, j = varint(j)
+            if len(zlib.decompress(data[j:j + packed_size], -15)) == size:
+                found.append((size, packed_size))
+        except (zlib.error, IndexError):
+            pass
+        i = data.find(b"\x22\x00", i + 1)
+    return found
+
+
+def test_cblock_compressed_oasis(tmp_path):
+    import klayout.db as kdb
+
+    layout = kl_layout()
+    cell = layout.create_cell("TRAP")
+    cell.shapes(layout.layer(1, 0)).insert(kdb.Polygon([kdb.Point(round(x * 1000), round(y * 1000)) for x, y in TRAP]))
+    packed = kl_write(layout, tmp_path / "cblock.oas", oasis_compression_level=10, oasis_write_cblocks=True)
+    assert cblock_sizes(open(packed, "rb").read())   # the cell's records are in a deflated CBLOCK
+    assert_reads_as_klayout(packed)
+    assert np.array_equal(load_gds(packed, None, ANY).hull, TRAP)
+
+
+def test_pcell_context_info_cell_is_not_a_part(tmp_path):
+    # KLayout writes a PCell's context into a $$$CONTEXT_INFO$$$ cell; gdstk shows it as a cell.
+    import klayout.db as kdb
+
+    class Square(kdb.PCellDeclarationHelper):
+        def __init__(self):
+            super().__init__()
+            self.param("side", self.TypeDouble, "side (um)", default=2.0)
+
+        def produce_impl(self):
+            s = round(self.side / self.layout.dbu)
+            self.cell.shapes(self.layout.layer(1, 0)).insert(kdb.Box(0, 0, s, s))
+
+    lib = kdb.Library()
+    lib.layout().register_pcell("SQUARE", Square())
+    lib.register("SQUEEZEROLL_TEST")
+    layout = kl_layout()
+    top = layout.create_cell("TOP")
+    square = layout.create_cell("SQUARE", "SQUEEZEROLL_TEST", {"side": 3.0})
+    top.insert(kdb.CellInstArray(square.cell_index(), kdb.Trans(kdb.Point(10000, 0))))
+    path = kl_write(layout, tmp_path / "pcell.gds")
+    assert "$$$CONTEXT_INFO$$$" in [c.name for c in gdstk.read_gds(path).cells]
+    entries = assert_reads_as_klayout(path)
+    assert [e["selector"] for e in entries] == ["--cell SQUARE --layer 1/0", "--cell TOP --layer 1/0"]
+    assert load_gds(path, None, ANY).hull.tolist() == box(10, 0, 13, 3)
+
+
+def test_oasis_context_info_and_ghost_cells_are_not_parts(tmp_path):
+    # KLayout keeps an OASIS file's $$$CONTEXT_INFO$$$ cell as a cell, and makes a referenced but
+    # undefined cell a ghost cell: neither is a part, and the part's notes say why.
+    lib = gdstk.Library(unit=1e-6, precision=1e-9)
+    lib.new_cell("$$$CONTEXT_INFO$$$").add(poly(box(0, 0, 1, 1)))
+    lib.new_cell("T").add(poly(TRAP), gdstk.Reference("MISSING"))
+    path = str(tmp_path / "meta.oas")
+    lib.write_oas(path)
+    assert [e.selector.cell for e in list_gds(path, None)] == ["T"]
+    part = load_gds(path, None, ANY)
+    assert np.array_equal(part.hull, TRAP)
+    assert "OASIS: cell $$$CONTEXT_INFO$$$ is not a part: a KLayout meta cell" in part.notes
+    assert "OASIS: cell MISSING is not a part: referenced but not defined in the file" in part.notes
+
+
+def test_a_dying_or_hanging_reader_is_one_line(tmp_path, monkeypatch):
+    import signal
+    import subprocess
+
+    from squeezeroll.models.formats import layout_read
+
+    path = trap_file(tmp_path)
+    dead = subprocess.CompletedProcess([], returncode=-signal.SIGSEGV, stdout=b"", stderr=b"")
+    monkeypatch.setattr(layout_read.subprocess, "run", lambda *a, **k: dead)
+    with pytest.raises(SqueezeRollError, match=r"trap\.gds: not a readable GDSII file \(KLayout: KLayout's reader "
+                                               r"died with SIGSEGV\)\.$"):
+        load_gds(path, None, ANY)
+    monkeypatch.undo()
+    with pytest.raises(layout_read.LayoutReadError, match=r"^the read took over 0\.001 s and was stopped$"):
+        layout_read.read_layout(path, timeout_s=0.001)
+
+
+# -------------------------------------------------------------------------- fuzzing: never a crash
+FUZZ_SCRIPT = """
+import json, sys
+from squeezeroll.models.errors import SqueezeRollError
+from squeezeroll.models.formats.part_files import list_parts
+for path in sys.argv[1:]:
+    try:
+        print(json.dumps({"path": path, "parts": len(list_parts(path))}), flush=True)
+    except SqueezeRollError as exc:
+        print(json.dumps({"path": path, "error": str(exc)}), flush=True)
+"""
+
+
+def fuzz_bases(tmp_path):
+    """Layouts of both formats with references, skewed arrays, paths, texts and properties (bytes)."""
+    import klayout.db as kdb
+
+    layout = kl_layout()
+    top, sub = layout.create_cell("TOP"), layout.create_cell("SUB")
+    sub.shapes(layout.layer(1, 0)).insert(kdb.Polygon([kdb.Point(round(x * 1000), round(y * 1000)) for x, y in TRAP]))
+    sub.shapes(layout.layer(2, 5)).insert(kdb.Box(0, 0, 1000, 3000)).set_property("k", "v")
+    top.shapes(layout.layer(3, 0)).insert(kdb.Path([kdb.Point(0, 0), kdb.Point(9000, 0), kdb.Point(9000, 4000)], 2000,
+                                                   1000, 1000, True))
+    top.shapes(layout.layer(1, 0)).insert(kdb.Text("t", kdb.Trans(kdb.Point(1, 2))))
+    top.insert(kdb.CellInstArray(sub.cell_index(), kdb.Trans(kdb.Point(50000, 0)), kdb.Vector(20000, 3000),
+                                 kdb.Vector(-2000, 15000), 3, 2))
+    top.insert(kdb.CellInstArray(sub.cell_index(), kdb.ICplxTrans(2.0, 30.0, True, kdb.Vector(-50000, 7000))))
+    names = ["base.gds", "base.oas", "cblock.oas"]
+    paths = [kl_write(layout, tmp_path / names[0]), kl_write(layout, tmp_path / names[1]),
+             kl_write(layout, tmp_path / names[2], oasis_compression_level=10, oasis_write_cblocks=True)]
+    return [(name, open(p, "rb").read()) for name, p in zip(names, paths)]
+
+
+def mutate(data, rng):
+    """Truncated, bit-flipped, overwritten, cut-and-spliced or repeated bytes of a layout."""
+    b = bytearray(data)
+    how = rng.integers(5)
+    if how == 0:
+        return bytes(b[:rng.integers(1, len(b))])
+    if how == 1:
+        for i in rng.integers(0, len(b), rng.integers(1, 6)):
+            b[i] ^= 1 << int(rng.integers(8))
+    elif how == 2:
+        for i in rng.integers(0, len(b), rng.integers(1, 4)):
+            b[i] = int(rng.integers(256))
+    elif how == 3:
+        i, j = sorted(rng.integers(0, len(b), 2))
+        b = b[:i] + b[j:]
+    else:
+        i, j = sorted(rng.integers(0, len(b), 2))
+        b = b[:j] + b[i:j] + b[j:]
+    return bytes(b)
+
+
+def run_fuzz(tmp_path, count, seed):
+    import json
+    import subprocess
+    import sys
+
+    rng = np.random.default_rng(seed)
+    bases = fuzz_bases(tmp_path)
+    paths = []
+    for k in range(count):
+        name, data = bases[k % len(bases)]
+        path = tmp_path / f"fuzz{k}_{name}"
+        path.write_bytes(mutate(data, rng))
+        paths.append(str(path))
+    # The reader runs in a process of its own: a crash is this test's failure, not a dead pytest worker.
+    run = subprocess.run([sys.executable, "-c", FUZZ_SCRIPT, *paths], capture_output=True, text=True, timeout=3600)
+    assert run.returncode == 0, f"the reader died (exit status {run.returncode}): {run.stderr[-2000:]}"
+    results = [json.loads(line) for line in run.stdout.splitlines()]
+    assert [r["path"] for r in results] == paths
+    for r in results:
+        if "error" in r:   # a one-line error naming the file
+            assert r["error"].startswith(r["path"] + ": ") and "\n" not in r["error"], r
+    return results
+
+
+def test_fuzzed_layouts_are_read_or_refused_in_one_line(tmp_path):
+    results = run_fuzz(tmp_path, 12, seed=23)
+    assert any("error" in r for r in results) and any("parts" in r for r in results)
+
+
+@pytest.mark.slow  # a few hundred reads, each in a child process
+def test_many_fuzzed_layouts_are_read_or_refused_in_one_line(tmp_path):
+    results = run_fuzz(tmp_path, 360, seed=2002)
+    assert sum("error" in r for r in results) > 50 and sum("parts" in r for r in results) > 50

@@ -159,7 +159,8 @@ def read_here(path, cell_name, mode):
                 return {"error": f"cell {cell.name} flattens to {n} shapes; at most {MAX_FLAT_SHAPES} are read "
                                  f"(a part is a few polygons)"}
             layers = _flatten(layout, cell)
-        cells.append({"name": cell.name, "top": cell.is_top(), "called": len(cell.called_cells()),
+        called = sum(1 for ci in cell.called_cells() if not layout.cell(ci).is_ghost_cell())
+        cells.append({"name": cell.name, "top": cell.is_top(), "called": called,
                       "layers": layers})
     return {"dbu_um": layout.dbu, "cells": cells, "skipped": skipped}
 

@@ -4,7 +4,7 @@ fatal), and compare with klayout.db read directly in this process.
 
     python tools/bench/layout_corpus.py CORPUS_DIR
 
-KLayout's view of a file: every cell, every layer/datatype holding polygons, boxes or paths,
+KLayout's view of a file: every cell but its meta cells, every layer/datatype holding polygons, boxes or paths,
 flattened (klayout.db.RecursiveShapeIterator: each shape made a polygon through its
 transformation): the (cell, layer) parts, their shape counts, the centres of their bounding boxes
 (um; compared in the listing's part units to BBOX_REL of the part's size).  Prints the files,
@@ -22,6 +22,7 @@ import sys
 import time
 from pathlib import Path
 
+from squeezeroll.models.formats.layout_read import META_CELLS
 from squeezeroll.models.formats.part_files import FORMATS, LAYOUT_EXTENSIONS, format_extension
 from squeezeroll.models.units import metres_per
 
@@ -60,6 +61,8 @@ def klayout_parts(path):
         return str(exc).splitlines()[0]
     out = {}
     for cell in layout.each_cell():
+        if cell.name in META_CELLS:   # KLayout keeps an OASIS file's $$$CONTEXT_INFO$$$ as a cell: not a part
+            continue
         for li in layout.layer_indexes():
             it = kdb.RecursiveShapeIterator(layout, cell, li)
             count, box = 0, kdb.Box()
