@@ -510,6 +510,18 @@ def test_klayout_boxes_properties_and_texts(tmp_path):
     assert load_gds(path, None, ANY).hull.tolist() == box(0, 0, 3, 1)
 
 
+def test_klayout_zero_width_path_is_listed_and_refused_as_a_part(tmp_path):
+    import klayout.db as kdb
+
+    layout = kl_layout()
+    layout.create_cell("Z").shapes(layout.layer(1, 0)).insert(
+        kdb.Path([kdb.Point(0, 0), kdb.Point(5000, 0), kdb.Point(5000, 3000)], 0))   # an L of width 0
+    path = kl_write(layout, tmp_path / "zero.gds")
+    assert_reads_as_klayout(path)   # KLayout makes it a polygon there and back along the spine
+    with pytest.raises(SqueezeRollError, match=r"zero\.gds: cell Z, layer 1/0: the polygon has zero area"):
+        load_gds(path, None, ANY)
+
+
 @pytest.mark.parametrize("dbu_um, steps_per_um", [(0.00025, 4000), (1e-4, 10000)])
 @pytest.mark.parametrize("name", ["odd.gds", "odd.oas"])
 def test_klayout_odd_database_units_read_exactly(tmp_path, dbu_um, steps_per_um, name):
