@@ -634,6 +634,25 @@ def test_oasis_context_info_and_ghost_cells_are_not_parts(tmp_path):
     assert "OASIS: cell MISSING is not a part: referenced but not defined in the file" in part.notes
 
 
+def test_klayout_warnings_become_the_parts_notes(tmp_path, monkeypatch):
+    # KLayout prints its warnings to stdout before the child's JSON line (this one is what it says
+    # for a duplicate OASIS cell name, e.g. in its own testdata/oasis/duplicate_cellname.oas).
+    import subprocess
+    import sys
+
+    from squeezeroll.models.formats import layout_read
+
+    path = trap_file(tmp_path)
+    real = subprocess.run([sys.executable, "-m", layout_read.__name__, path, "", "top"], capture_output=True)
+    said = (b"Warning: In file " + path.encode() + b":\nWarning: Same cell name TRAP, but different IDs: 3 and 0, "
+            b"renaming first to TRAP_id$3 (position=1070)\n")
+    monkeypatch.setattr(layout_read.subprocess, "run", lambda *a, **k: subprocess.CompletedProcess(
+        [], returncode=0, stdout=said + real.stdout, stderr=b""))
+    part = load_gds(path, None, ANY)
+    assert ("KLayout: Same cell name TRAP, but different IDs: 3 and 0, renaming first to TRAP_id$3 (position=1070)"
+            in part.notes)
+
+
 def test_a_dying_or_hanging_reader_is_one_line(tmp_path, monkeypatch):
     import signal
     import subprocess

@@ -10,8 +10,9 @@ polygons, texts left out.  Coordinates stay integers: database units (``dbu_um``
 
 The read runs in a child process (``python -m squeezeroll.models.formats.layout_read``) with a
 timeout: a file that makes the C++ reader crash or hang ends as a one-line error naming it and
-never takes the caller down (reports/benchmarks.md measures the cost, about 0.3 s a read).  The
-child imports only the standard library and klayout.db, and prints one JSON line.
+never takes the caller down (reports/benchmarks.md measures the cost, about 0.1 s a read).  The
+child imports only the standard library and klayout.db, and prints one JSON line after any
+warnings KLayout prints.
 """
 import json
 import signal
@@ -74,19 +75,17 @@ def read_layout(path, *, cell=None, top=False, timeout_s=READ_TIMEOUT_S):
     cells = [LayoutCell(name=c["name"], top=c["top"], called=c["called"],
                         layers=None if c["layers"] is None else {(a, b): polys for a, b, polys in c["layers"]})
              for c in reply["cells"]]
-    return LayoutData(dbu_um=reply["dbu_um"], cells=cells,
-                      skipped=[tuple(s) for s in reply["skipped"]],
-                      warnings=_warnings(run.stderr.decode(errors="replace"), str(path)))
+    return LayoutData(dbu_um=reply["dbu_um"], cells=cells, skipped=[tuple(s) for s in reply["skipped"]],
+                      warnings=_warnings(out[:-1]))
 
 
-def _warnings(text, path):
-    """KLayout's warning lines, without their 'Warning: In file PATH: Warning: ' lead."""
+def _warnings(lines):
+    """KLayout's warnings (it prints them to stdout, each after a 'Warning: In file PATH:' line),
+    without their 'Warning: ' lead."""
     out = []
-    for line in text.splitlines():
-        line = line.strip()
-        for lead in ("Warning: In file " + path + ": ", "Warning: "):
-            line = line.removeprefix(lead)
-        if line:
+    for line in lines:
+        line = line.strip().removeprefix("Warning: ")
+        if line and not (line.startswith("In file ") and line.endswith(":")):
             out.append(line)
     return out
 
