@@ -1,4 +1,6 @@
-"""GDSII and OASIS layouts (models/formats/gds.py), from real files that gdstk writes here.
+"""GDSII and OASIS layouts (models/formats/gds.py, read through models/formats/layout_read.py),
+from real files that gdstk and KLayout write here; KLayout's own reading (klayout.db, as
+tools/bench/layout_corpus.py reads a file) is the reference for the files KLayout writes.
 
 Truth: the trapezoid of CONVENTIONS.md [[0,0],[5,0],[4,2],[0.5,2.5]] (um) has that hull and
 X_rev = 26.642223 (2 x perimeter); a reference maps a point v of its cell to
@@ -634,6 +636,19 @@ def test_oasis_context_info_and_ghost_cells_are_not_parts(tmp_path):
     assert "OASIS: cell MISSING is not a part: referenced but not defined in the file" in part.notes
 
 
+def test_an_array_of_a_billion_copies_is_refused_before_flattening(tmp_path):
+    # A GDSII AREF of 32767 x 32767 copies (the most its 16-bit counts hold; what a bit flip in an
+    # OASIS repetition asks for too): 1073676289 shapes, beyond MAX_FLAT_SHAPES.
+    from squeezeroll.models.formats.layout_read import MAX_FLAT_SHAPES
+
+    path = write_lib(tmp_path / "huge.gds", {
+        "TOP": [("P", dict(origin=(0, 0), columns=32767, rows=32767, spacing=(10, 10)))], "P": [poly(TRAP)]})
+    assert 32767 ** 2 > MAX_FLAT_SHAPES
+    with pytest.raises(SqueezeRollError, match=r"huge\.gds: not a readable GDSII file \(cell TOP flattens to 1073676289 "
+                                               r"shapes; at most 10000000 are read, and a part is a few polygons\)\.$"):
+        list_gds(path, None)
+
+
 def test_klayout_warnings_become_the_parts_notes(tmp_path, monkeypatch):
     # KLayout prints its warnings to stdout before the child's JSON line (this one is what it says
     # for a duplicate OASIS cell name, e.g. in its own testdata/oasis/duplicate_cellname.oas).
@@ -662,8 +677,8 @@ def test_a_dying_or_hanging_reader_is_one_line(tmp_path, monkeypatch):
     path = trap_file(tmp_path)
     dead = subprocess.CompletedProcess([], returncode=-signal.SIGSEGV, stdout=b"", stderr=b"")
     monkeypatch.setattr(layout_read.subprocess, "run", lambda *a, **k: dead)
-    with pytest.raises(SqueezeRollError, match=r"trap\.gds: not a readable GDSII file \(KLayout: KLayout's reader "
-                                               r"died with SIGSEGV\)\.$"):
+    with pytest.raises(SqueezeRollError, match=r"trap\.gds: not a readable GDSII file \(KLayout's reader died with "
+                                               r"SIGSEGV\)\.$"):
         load_gds(path, None, ANY)
     monkeypatch.undo()
     with pytest.raises(layout_read.LayoutReadError, match=r"^the read took over 0\.001 s and was stopped$"):

@@ -193,7 +193,7 @@ def _read_layout(path, units, *, cell=None, top=False):
     try:
         data = read_layout(where, cell=cell, top=top)
     except LayoutReadError as exc:
-        raise SqueezeRollError(f"{where}: not a readable {kind} file (KLayout: {exc}).") from None
+        raise SqueezeRollError(f"{where}: not a readable {kind} file ({exc}).") from None
     if kind == "GDSII" and gds_units is None:
         raise SqueezeRollError(f"{where}: not a readable GDSII file (no UNITS record before the first cell; the "
                                f"library must say its user unit and grid).")

@@ -30,7 +30,8 @@ META_CELLS = ("$$$CONTEXT_INFO$$$",)
 
 
 class LayoutReadError(Exception):
-    """The reader refused the file; the message is KLayout's (or the child's fate), one line."""
+    """The file was not read; the message (one line) says why: KLayout's words, the child's fate
+    or a cell too large to flatten."""
 
 
 @dataclass
@@ -92,9 +93,9 @@ def _warnings(lines):
 
 # ------------------------------------------------------------------------- the child's side
 def _klayout_message(exc):
-    """KLayout's exception text as one line, without its ', in file: ...' and API tail."""
+    """'KLayout: ' and its exception text as one line, without its ', in file: ...' and API tail."""
     text = (str(exc).strip().splitlines() or [exc.__class__.__name__])[0]
-    return text.split(", in file:")[0].removesuffix(" in Layout.read").strip().rstrip(".")
+    return "KLayout: " + text.split(", in file:")[0].removesuffix(" in Layout.read").strip().rstrip(".")
 
 
 def _flat_shapes(layout):
@@ -155,8 +156,8 @@ def read_here(path, cell_name, mode):
         if cell.name in wanted:
             n = flat[cell.cell_index()]
             if n > MAX_FLAT_SHAPES:
-                return {"error": f"cell {cell.name} flattens to {n} shapes; at most {MAX_FLAT_SHAPES} are read "
-                                 f"(a part is a few polygons)"}
+                return {"error": f"cell {cell.name} flattens to {n} shapes; at most {MAX_FLAT_SHAPES} are read, "
+                                 f"and a part is a few polygons"}
             layers = _flatten(layout, cell)
         called = sum(1 for ci in cell.called_cells() if not layout.cell(ci).is_ghost_cell())
         cells.append({"name": cell.name, "top": cell.is_top(), "called": called,
