@@ -66,7 +66,9 @@ def read_layout(path, *, cell=None, top=False, timeout_s=READ_TIMEOUT_S):
         raise LayoutReadError(f"the read took over {timeout_s:g} s and was stopped") from None
     out = run.stdout.decode(errors="replace").strip().splitlines()
     if run.returncode < 0:
-        raise LayoutReadError(f"KLayout's reader died with {signal.Signals(-run.returncode).name}")
+        number = -run.returncode
+        name = signal.Signals(number).name if number in signal.valid_signals() else f"signal {number}"
+        raise LayoutReadError(f"KLayout's reader died with {name}")
     if run.returncode != 0 or not out:
         err = [line for line in run.stderr.decode(errors="replace").splitlines() if line.strip()]
         raise LayoutReadError(f"the reader failed ({err[-1].strip() if err else f'exit status {run.returncode}'})")
