@@ -2,14 +2,15 @@
 ``squeezeroll info FILE --list --json`` does, each in its own process (a crash is counted, not
 fatal), and compare with klayout.db read directly in this process.
 
-    python tools/bench/layout_corpus.py CORPUS_DIR
+    python tools/bench/layout_corpus.py CORPUS_DIR [--seconds S]
 
 KLayout's view of a file: every cell but its meta cells, every layer/datatype holding polygons, boxes or paths,
 flattened (klayout.db.RecursiveShapeIterator: each shape made a polygon through its
 transformation): the (cell, layer) parts, their shape counts, the centres of their bounding boxes
 (um; compared in the listing's part units to BBOX_REL of the part's size).  Prints the files,
 how many were listed, refused cleanly (exit 2, one line) or crashed, and how many agree with
-KLayout, naming each disagreement with its reason.
+KLayout, naming each disagreement with its reason as it is found.  With ``--seconds`` the files
+not begun within S seconds are left out (and counted as such).
 """
 import argparse
 import json
@@ -111,14 +112,18 @@ def main():
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("corpus", help="folder searched recursively for .gds, .oas, .gds.gz, ... files")
+    ap.add_argument("--seconds", type=float, default=None, help="begin no file after this long (s)")
     args = ap.parse_args()
     files = sorted(p for p in Path(args.corpus).rglob("*") if p.is_file() and format_extension(p) in LAYOUT_KEYS)
     print(f"machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
           f"klayout {klayout.__version__}")
     tally = {"listed": 0, "refused": 0, "crashed": 0}
-    agree, both_refuse, disagree = 0, 0, []
+    agree, both_refuse, disagree, done, shown = 0, 0, [], 0, 0
     t0 = time.perf_counter()
     for path in files:
+        if args.seconds is not None and time.perf_counter() - t0 > args.seconds:
+            break
+        done += 1
         name = str(path.relative_to(args.corpus))
         fate, what = squeezeroll_listing(path)
         tally[fate] += 1
@@ -138,12 +143,14 @@ def main():
                 disagree.append((name, "; ".join(reasons)))
             else:
                 agree += 1
+        if len(disagree) > shown:
+            print(f"  disagreeing: {disagree[-1][0]}: {disagree[-1][1]}", flush=True)
+            shown = len(disagree)
     elapsed = time.perf_counter() - t0
-    print(f"{len(files)} files: {tally['listed']} listed, {tally['refused']} refused cleanly, {tally['crashed']} "
-          f"crashed; agreeing with KLayout: {agree} listed the same + {both_refuse} refused by both; "
-          f"disagreeing: {len(disagree)} ({elapsed:.0f} s)")
-    for name, why in disagree:
-        print(f"  {name}: {why}")
+    left = f" ({len(files) - done} not begun within {args.seconds:g} s)" if done < len(files) else ""
+    print(f"{done} of {len(files)} files{left}: {tally['listed']} listed, {tally['refused']} refused cleanly, "
+          f"{tally['crashed']} crashed; agreeing with KLayout: {agree} listed the same + {both_refuse} refused by "
+          f"both; disagreeing: {len(disagree)} ({elapsed:.0f} s)")
 
 
 if __name__ == "__main__":
