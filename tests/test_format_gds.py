@@ -690,11 +690,16 @@ FUZZ_SCRIPT = """
 import json, sys
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.formats.part_files import list_parts
+from squeezeroll.tools.bench.layout_corpus import compare, klayout_parts
 for path in sys.argv[1:]:
     try:
-        print(json.dumps({"path": path, "parts": len(list_parts(path))}), flush=True)
+        entries = [e.to_dict() for e in list_parts(path)]
     except SqueezeRollError as exc:
         print(json.dumps({"path": path, "error": str(exc)}), flush=True)
+        continue
+    reference = klayout_parts(path)
+    differ = [reference] if isinstance(reference, str) else compare(entries, reference)
+    print(json.dumps({"path": path, "parts": len(entries), "differ": differ}), flush=True)
 """
 
 
@@ -740,6 +745,8 @@ def mutate(data, rng):
 
 
 def run_fuzz(tmp_path, count, seed):
+    """Read ``count`` mutated layouts in one child process: each is a one-line error naming it,
+    or parts that agree with klayout.db's reading of the same bytes."""
     import json
     import subprocess
     import sys
@@ -755,11 +762,14 @@ def run_fuzz(tmp_path, count, seed):
     # The reader runs in a process of its own: a crash is this test's failure, not a dead pytest worker.
     run = subprocess.run([sys.executable, "-c", FUZZ_SCRIPT, *paths], capture_output=True, text=True, timeout=3600)
     assert run.returncode == 0, f"the reader died (exit status {run.returncode}): {run.stderr[-2000:]}"
-    results = [json.loads(line) for line in run.stdout.splitlines()]
+    # (klayout.db, read in that process for the comparison, prints its warnings there too)
+    results = [json.loads(line) for line in run.stdout.splitlines() if line.startswith("{")]
     assert [r["path"] for r in results] == paths
     for r in results:
         if "error" in r:   # a one-line error naming the file
             assert r["error"].startswith(r["path"] + ": ") and "\n" not in r["error"], r
+        else:              # or read as klayout.db reads it
+            assert r["differ"] == [], r
     return results
 
 
