@@ -216,13 +216,14 @@ def report_data(res, cert, lf_cert, part_path, out, fig, drawn):
         "friction": {
             "mu_required": cert["mu_required"],
             "mu_required_closed_form": res.certificate.mu_required_closed_form,
-            "at_speed": res.at_speed.to_dict(),
+            "at_speed": None if res.at_speed is None else res.at_speed.to_dict(),
             "mu_min": pf.mu_min, "mu_min_shortest": pf.mu_min_shortest, "margin": pf.margin,
             "least_friction_plan": {**plan_to_dict(pf.plan, mech), "file": "least_friction_plan.json",
                                     "certificate": lf_cert,
                                     "closed_form": [{"operation": r.operation, "x": r.x,
                                                      "mu_closed_form": r.mu_static}
-                                                    for r in res.least_friction_at_speed.rolls]},
+                                                    for r in (res.least_friction_at_speed.rolls
+                                                              if res.least_friction_at_speed else ())]},
             "curve": {**res.curve.to_dict(), "file": "friction_curve.csv"},
             "mu_at_1pct_margin": None if at_1pct is None else at_1pct.mu_min,
             "shortest_least_friction_plan": {"paper_notation": pf.shortest_plan.paper_notation(),

@@ -265,8 +265,13 @@ def plot_vertex_tolerance(part, tolerance, margin, path, *, title=""):
         ax = fig.add_subplot(1, 1, 1)
         e = np.array([p["jaw_error"] for p in tolerance["tradeoff"]])
         D = np.array([p["vertex_tolerance"] for p in tolerance["tradeoff"]])
-        ax.plot(e, D, "-", color="C0", lw=1.8, label="guaranteed (proof): every part within D, every "
-                                                        "jaw error up to e")
+        if len(e):
+            ax.plot(e, D, "-", color="C0", lw=1.8, label="guaranteed (proof): every part within D, every "
+                                                            "jaw error up to e")
+        else:  # a plan without a roll: no jaw error matters, the tolerance is one number
+            D = np.array([tolerance["vertex_tolerance_guaranteed"]])
+            ax.axhline(D[0], color="C0", lw=1.8, label="guaranteed (proof): every part within D; the plan has "
+                                                       "no roll, so no jaw error matters")
         b = tolerance.get("breaking_part")
         if b is not None:
             ax.axhline(b["vertex_error"], color="C3", ls="--", lw=1.2,

@@ -122,6 +122,7 @@ def render_report(d):
         ["final states", Raw(f"{esc(plan['final_states'])}: {esc(plan['oriented_up_to'])}")],
         ["friction the plan needs", f["mu_required"]],
         ["... at the default trajectory's speeds (edge landings)",
+         "none: the plan has no operation" if f["at_speed"] is None else
          Raw(f"{num(f['at_speed']['mu_physical'])} with the part's own inertia, "
              f"{num(f['at_speed']['mu_simulated'])} as simulated (<code>certify --trajectory</code>)")],
         ["part's minimum friction coefficient", Raw(f"{num(f['mu_min'])} with <code>{esc(lf['paper_notation'])}"
@@ -303,7 +304,8 @@ def render_report(d):
     add("<h2 id='simulation'>Simulation</h2>")
     sim = d.get("simulation")
     if sim is None:
-        add("<p>Not run (give <code>--simulate</code>).</p>")
+        add("<p>Not run: the plan has no operation, nothing moves.</p>" if cfg["simulate"] and not plan["length"]
+            else "<p>Not run (give <code>--simulate</code>).</p>")
     elif sim.get("error"):
         add(f"<p><b>Simulation failed</b> ({esc(sim['function'])}): {esc(sim['error'])}</p>")
     else:

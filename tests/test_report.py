@@ -268,3 +268,63 @@ def test_report_says_the_independent_checker_verified_the_certificate(trapezoid)
     # mu 1.5 >= 13/9, the trapezoid's need: certified, and re-verified from the hull alone.
     assert trapezoid.data["verdict"]["certified"] and trapezoid.data["checker"]["verified"]
     assert "VERIFIED by the independent checker" in (trapezoid.out_dir / "index.html").read_text()
+
+
+# --------------------------------------------------------------------------- every plan length
+def _part_file(tmp_path, name, vertices):
+    path = tmp_path / f"{name}.json"
+    path.write_text(json.dumps({"name": name, "units": "um", "vertices": [list(map(float, v)) for v in vertices]}))
+    return path
+
+
+def _random_part_file(tmp_path, n, index, states):
+    """The random n-gon ``index`` of seed 0 at 80 um, checked to have ``states`` states."""
+    from squeezeroll.models import Mechanics, load_part, random_polygon
+    path = _part_file(tmp_path, f"random{n}-{index}", 80 * random_polygon(n, 0, index))
+    assert Mechanics(load_part(path).hull).num_states == states
+    return path
+
+
+def _assert_complete_report(rep, length, *, simulated):
+    """Every section of the page is there, every figure a PNG, the plan of ``length``."""
+    d, out = rep.data, rep.out_dir
+    assert d["plan"]["length"] == len(d["plan"]["operations_table"]) == length
+    for key, fig in d["figures"].items():
+        assert (out / fig).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", key
+    html = (out / "index.html").read_text()
+    for anchor in ("part", "functions", "states", "plan", "friction", "minimum", "certificate", "simulation", "files"):
+        assert f"id='{anchor}'" in html, anchor
+    assert (d["simulation"] is not None) == simulated
+    assert json.loads((out / "report.json").read_text())["plan"]["length"] == length
+
+
+# Plans of length 0, 1 and 2.  A state and its pi twin are two states, so every part has an even
+# number of them: 2 and 4 here, 3 does not exist.  A square (4 states, all edge orientations
+# stable and one class) needs no operation from the edges start (CONVENTIONS: it ends in
+# lcm(4, 2) = 4 states); with start any, the grasp squeeze alone.  A two-state part is oriented
+# by the grasp squeeze alone (after it the part is in a state or its twin), from either start.
+@pytest.mark.parametrize("case, start, length", [
+    ("square", "edges", 0), ("square", "any", 1), ("two", "any", 1), ("two", "edges", 1), ("four", "any", 2)])
+def test_report_handles_every_plan_length(case, start, length, tmp_path):
+    path = {"square": lambda: _part_file(tmp_path, "square", [[0, 0], [10, 0], [10, 10], [0, 10]]),
+            "two": lambda: _random_part_file(tmp_path, 6, 3, 2),
+            "four": lambda: _random_part_file(tmp_path, 6, 7, 4)}[case]()
+    rep = make_report(path, tmp_path / "out", PipelineConfig(start=start, simulate=True), simulate=fake_simulator)
+    _assert_complete_report(rep, length, simulated=length > 0)  # an empty plan moves nothing: no simulation
+    if length == 0:
+        assert rep.data["friction"]["at_speed"] is None and rep.data["plan"]["paper_notation"] == "(no operation)"
+        assert "Not run: the plan has no operation" in (rep.out_dir / "index.html").read_text()
+    if not any(op["op"] == "roll" for op in rep.data["plan"]["operations_table"]):
+        assert rep.data["figures_drawn"]["vertex_tolerance"]["points"] == 0  # no roll: no trade-off curve
+
+
+@pytest.mark.slow  # ten whole reports: CI runs it
+@pytest.mark.parametrize("start", ["any", "edges"])
+@pytest.mark.parametrize("name", sorted(p.name for p in PARTS.iterdir() if p.name.endswith(".json")))
+def test_report_of_every_bundled_part(name, start, tmp_path):
+    from squeezeroll.planner.plan import make_plan
+    from squeezeroll.models import bundled_part
+    rep = make_report(PARTS.joinpath(name), tmp_path / "out", PipelineConfig(start=start, simulate=True),
+                      simulate=fake_simulator)
+    length = make_plan(bundled_part(name[:-5]), start=start).length  # the planner's shortest plan
+    _assert_complete_report(rep, length, simulated=length > 0)

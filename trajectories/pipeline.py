@@ -99,8 +99,8 @@ class PipelineResult:
     Certificate.for_plan_file).  checked: (exit status, lines) of verify/checker.py on the
     certificate.  part_friction: verify.part_friction.PartFriction; curve: its trade-off with the
     jaw-error margin (verify.friction_curve.FrictionCurve).  at_speed, least_friction_at_speed:
-    the trajectories' need at their speeds (dynamic_need.DynamicNeed).  simulation: SimulationRun
-    or None (not asked for)."""
+    the trajectories' need at their speeds (dynamic_need.DynamicNeed; None for a plan with no
+    operation).  simulation: SimulationRun or None (not asked for, or a plan with no operation)."""
     config: PipelineConfig
     part: Part
     mech: Mechanics
@@ -110,9 +110,9 @@ class PipelineResult:
     checked: tuple[int, list]
     part_friction: PartFriction
     curve: FrictionCurve
-    at_speed: DynamicNeed
+    at_speed: Optional[DynamicNeed]
     least_friction_certificate: Certificate
-    least_friction_at_speed: DynamicNeed
+    least_friction_at_speed: Optional[DynamicNeed]
     simulation: Optional[SimulationRun]
     time_s: float
 
@@ -159,8 +159,9 @@ def run_pipeline(part_path, config=PipelineConfig(), *, select=WHOLE_FILE, repla
     step("friction")
     pf = part_friction(part, mech, start=config.start, stroke=config.stroke, margin=config.margin)
     curve = friction_curve(part, mech, start=config.start, stroke=config.stroke)
-    at_speed = dynamic_need(build_trajectory(plan, mech))
-    least_at_speed = dynamic_need(build_trajectory(pf.plan, mech))
+    # An empty plan (every edge orientation already a goal state) has no trajectory and needs no friction.
+    at_speed = dynamic_need(build_trajectory(plan, mech)) if plan.operations else None
+    least_at_speed = dynamic_need(build_trajectory(pf.plan, mech)) if pf.plan.operations else None
 
     step("certificate")
     cert = certify(plan, mech, CertifyConfig(mu_available=config.mu_available,
@@ -170,7 +171,7 @@ def run_pipeline(part_path, config=PipelineConfig(), *, select=WHOLE_FILE, repla
     least_cert = certify(pf.plan, mech, CertifyConfig(mu_available=config.mu_available))
 
     simulation = None
-    if config.simulate:
+    if config.simulate and plan.operations:  # an empty plan moves nothing: nothing to simulate
         step("simulation")
         simulation = simulate_run(plan, mech, replay_html, simulate=simulate)
     return PipelineResult(config=config, part=part, mech=mech, stroke=config.stroke or mech.X_rev, plan=plan,
