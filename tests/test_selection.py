@@ -188,3 +188,47 @@ def test_layout_errors_through_the_cli_are_one_line_naming_file_cell_and_layer(t
     assert main(["info", str(path), "--merge", "--json"]) == 0
     # The hull of both polygons: (0, 0), (23, 0), (23, 1), (0.5, 2.5); the other corners lie inside.
     assert json.loads(capsys.readouterr().out)["hull"] == [[0.0, 0.0], [23.0, 0.0], [23.0, 1.0], [0.5, 2.5]]
+
+
+def test_every_command_that_reads_a_part_takes_the_selectors():
+    from squeezeroll.tools.cli import build_parser
+
+    sub = next(a for a in build_parser()._actions if a.dest == "command")
+    readers = {name: {a.dest for a in p._actions} for name, p in sub.choices.items()
+               if any(a.dest == "part" for a in p._actions)}
+    assert set(readers) == {"info", "plan", "friction", "model", "certify", "report"}
+    for name, dests in readers.items():
+        assert {"units", "cell", "layer", "outline", "merge"} <= dests, name
+
+
+@pytest.fixture
+def chip(tmp_path):
+    """A layout with the trapezoid on layer 1/0 and the 3 x 1 rectangle on layer 2/0."""
+    import gdstk
+
+    lib = gdstk.Library(unit=1e-6, precision=1e-9)
+    lib.new_cell("TOP").add(gdstk.Polygon(TRAPEZOID.tolist(), layer=1),
+                            gdstk.Polygon((RECT + [20, 0]).tolist(), layer=2))
+    path = tmp_path / "chip.gds"
+    lib.write_gds(str(path))
+    return path
+
+
+def test_every_part_command_reads_the_part_its_selectors_name(chip, tmp_path, capsys):
+    plan = tmp_path / "plan.json"
+    commands = (["info", str(chip)], ["plan", str(chip), "-o", str(plan)], ["friction", str(chip)],
+                ["model", str(chip), "-o", str(tmp_path / "m")], ["report", str(chip), "-q", "-o", str(tmp_path / "r")])
+    for argv in commands:  # a layer the layout lacks: the selector reaches the reader
+        assert main([*argv, "--layer", "5/0"]) == 2, argv
+        err = capsys.readouterr().err
+        assert "no polygon on that layer" in err and len(err.strip().splitlines()) == 1, err
+    assert main(["plan", str(chip), "--layer", "1/0", "-o", str(plan)]) == 0
+    assert "4 states" in capsys.readouterr().out  # the trapezoid (CONVENTIONS)
+    # The plan is for the trapezoid on 1/0, not for the rectangle on 2/0.
+    assert main(["certify", str(plan), "--part", str(chip), "--layer", "1/0"]) == 0
+    assert main(["certify", str(plan), "--part", str(chip), "--layer", "2/0"]) == 1
+    capsys.readouterr()
+    assert main(["certify", str(plan), "--layer", "1/0"]) == 2
+    assert "--layer 1/0 select a part of a part file; given no part file" in capsys.readouterr().err
+    assert main(["report", "--batch", str(chip), "--layer", "1/0", "-o", str(tmp_path / "b")]) == 2
+    assert "select one part" in capsys.readouterr().err

@@ -4,7 +4,7 @@ import json
 import numpy as np
 
 from squeezeroll.tools.common import (EXIT_NEGATIVE, EXIT_OK, fmt as _fmt, length_at_least_zero, part_arguments,
-                                      positive_float, positive_int, selector)
+                                      positive_float, positive_int, read_part)
 
 
 def _list_parts(args):
@@ -24,13 +24,12 @@ def _list_parts(args):
 
 def cmd_info(args):
     from squeezeroll.models.mechanics import Mechanics
-    from squeezeroll.models.formats.part_files import load_part
     from squeezeroll.models.rollsets import distinct_roll_maps, exact_cells, paper_roll_set
     from squeezeroll.models.summary import mechanics_summary
 
     if args.list:
         return _list_parts(args)
-    part = load_part(args.part, units=args.units, select=selector(args))
+    part = read_part(args)
     mech = Mechanics(part.hull)
     stroke = args.stroke or mech.X_rev
     window = min(stroke, mech.X_rev)  # outcomes repeat with period X_rev: list one period at most
@@ -77,11 +76,10 @@ def cmd_info(args):
 
 def cmd_plan(args):
     from squeezeroll.models.mechanics import Mechanics
-    from squeezeroll.models.formats.part_files import load_part
     from squeezeroll.planner.plan import make_plan
     from squeezeroll.planner.plan_file import plan_to_dict, write_plan
 
-    part = load_part(args.part, units=args.units, select=selector(args))
+    part = read_part(args)
     mech = Mechanics(part.hull)
     kw = {"min_margin": args.margin or 0.0, "min_well_depth": args.min_well_depth}
     if args.objective == "friction":

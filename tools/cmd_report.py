@@ -10,7 +10,8 @@ import time
 from pathlib import Path
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.tools.common import EXIT_BAD_INPUT, EXIT_NEGATIVE, EXIT_OK, positive_float
+from squeezeroll.tools.common import (EXIT_BAD_INPUT, EXIT_NEGATIVE, EXIT_OK, part_file_arguments, positive_float,
+                                      selector)
 
 DEMO_PART = "pentagon_fig6"
 #: The jaws' friction coefficient the demo certifies for (a dry silicon-on-silicon order of magnitude).
@@ -30,7 +31,8 @@ def _config(args, *, simulate):
 def _single(args, config):
     from squeezeroll.reports.report import make_report, summary_lines
 
-    rep = make_report(args.part, args.output, config, progress=not args.quiet and not args.json)
+    rep = make_report(args.part, args.output, config, progress=not args.quiet and not args.json,
+                      select=selector(args))
     status = EXIT_OK if rep.ok else EXIT_NEGATIVE
     if args.json:
         print(json.dumps(_json_summary(rep, status), indent=2))
@@ -79,6 +81,9 @@ def _batch(args, config):
 def cmd_report(args):
     if (args.part is None) == (args.batch is None):
         raise SqueezeRollError("report: give either a part file or --batch FOLDER (not both).")
+    if args.batch and selector(args).given:
+        raise SqueezeRollError(f"report --batch reports every part of {args.batch}; {selector(args).words()} select "
+                               "one part: give it as 'report FILE' instead.")
     config = _config(args, simulate=args.simulate)
     return _single(args, config) if args.part else _batch(args, config)
 
@@ -152,11 +157,9 @@ def register(sub):
                "  squeezeroll report models/parts/trapezoid.json --mu 1.5 -o out/trapezoid\n"
                "  squeezeroll report part.dxf --mu 0.6 --vertex-tolerance 0.05 --simulate -o out/part\n"
                "  squeezeroll report --batch models/parts --mu 1.0 -o out/parts")
-    q.add_argument("part", nargs="?", help="part file (.json, .csv, .dxf, .svg, .stl; --units for csv, stl and "
-                                           "drawings without units)")
+    part_file_arguments(q, optional=True)
     q.add_argument("--batch", metavar="FOLDER", help="report every part file in FOLDER instead, or every part of a "
                                                      "layout or drawing that holds several (.gds, .oas, .dxf, .svg)")
-    q.add_argument("--units", help="length unit for part files that carry none (csv, stl, unitless dxf/svg)")
     q.add_argument("--simulate", action="store_true",
                    help="simulate the plan from every start (trajectories stage) and link the meshcat replay")
     _report_options(q)

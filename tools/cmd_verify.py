@@ -4,7 +4,7 @@ import math
 
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.tools.common import (EXIT_BAD_INPUT, EXIT_NEGATIVE, EXIT_OK, fmt, int_at_least, length_at_least_zero,
-                                      part_arguments, positive_float, positive_int, selector, selector_arguments)
+                                      part_arguments, part_file_arguments, positive_float, positive_int, read_part)
 
 from squeezeroll.verify.part_friction import MU_PLAUSIBLE
 
@@ -36,14 +36,13 @@ def load_arguments(q):
 
 def cmd_certify(args):
     from squeezeroll.models.files import write_json
-    from squeezeroll.models.formats.part_files import load_part
     from squeezeroll.planner.plan_file import read_plan
     from squeezeroll.verify.certify import CertifyConfig, certify
 
     if args.adhesion < 0:
         raise SqueezeRollError(f"--adhesion must be >= 0 uN; given {args.adhesion!r}.")
     plan, mech = read_plan(args.plan)
-    expected = load_part(args.part, units=args.units) if args.part else None
+    expected = read_part(args)
     config = CertifyConfig(mu_available=args.mu, margin_required=args.margin, friction=friction_options(args, plan.part),
                            vertex_tolerance=args.vertex_tolerance, jaw_error=args.jaw_error,
                            tolerance_samples=args.samples, breaking_search=args.breaking_part is not None)
@@ -155,11 +154,10 @@ def cmd_check(args):
 
 def cmd_friction(args):
     from squeezeroll.models.mechanics import Mechanics
-    from squeezeroll.models.formats.part_files import load_part
     from squeezeroll.planner.plan_file import plan_to_dict, write_plan
     from squeezeroll.verify.part_friction import part_friction
 
-    part = load_part(args.part, units=args.units, select=selector(args))
+    part = read_part(args)
     mech = Mechanics(part.hull)
     if args.curve:
         if args.margin is not None:
@@ -222,9 +220,8 @@ def _range(lo, hi):
 def cmd_model(args):
     from squeezeroll.models.drake.prism import write_part_model
     from squeezeroll.models.drake.scene import write_gripper_sdf
-    from squeezeroll.models.formats.part_files import load_part
 
-    part = load_part(args.part, units=args.units, select=selector(args))
+    part = read_part(args)
     if args.jaws_at is not None and not args.gds:
         raise SqueezeRollError("--jaws-at draws the jaws into the GDS cell; give it with --gds.")
     gds = _write_gds(part, args) if args.gds else None
@@ -261,8 +258,8 @@ def register(sub):
     q.add_argument("--mu", type=positive_float("--mu"), help="friction coefficient the jaws have")
     q.add_argument("--margin", type=positive_float("--margin"), metavar="D",
                    help="jaw-error margin the gripper needs, part units (the plan's must be at least D)")
-    q.add_argument("--part", help="the part file the plan must be for (default: the part stored in the plan)")
-    q.add_argument("--units", help="length unit for --part files that carry none (csv, stl, unitless dxf/svg)")
+    part_file_arguments(q, flag="--part", help="the part file the plan must be for (default: the part stored in the "
+                                               "plan)")
     load_arguments(q)
     q.add_argument("--vertex-tolerance", type=positive_float("--vertex-tolerance"), metavar="D",
                    help="prove the plan for every part whose hull vertices are off by up to D (part units)")
@@ -301,9 +298,7 @@ def register(sub):
 
     q = sub.add_parser("model", help="write the part's Drake SDF + OBJ mesh and the gripper SDF",
                        epilog="Example: squeezeroll model models/parts/rectangle.json -o out/rectangle_model")
-    q.add_argument("part")
-    selector_arguments(q)
-    q.add_argument("--units", help="length unit for formats that do not carry one (csv)")
+    part_file_arguments(q)
     q.add_argument("--length-unit", default="m", help="length unit of the written files (default m, SDF's)")
     q.add_argument("--gds", action="store_true", help="also write the part as a GDS cell (in its own units)")
     q.add_argument("--jaws-at", type=int_at_least("--jaws-at", 0), metavar="STATE",

@@ -3,6 +3,8 @@ import argparse
 
 import numpy as np
 
+from squeezeroll.models.errors import SqueezeRollError
+
 EXIT_OK, EXIT_NEGATIVE, EXIT_BAD_INPUT = 0, 1, 2
 
 
@@ -61,23 +63,35 @@ def positive_int(name):
     return int_at_least(name, 1)
 
 
+PART_FILE_HELP = "part file (.json, .csv, .dxf, .svg, .stl, .gds, .oas)"
+
+
 def selector(args):
     """The models.selection.Selector of --cell / --layer / --outline / --merge."""
     from squeezeroll.models.formats.selection import Selector
     return Selector(cell=args.cell, layer=args.layer, outline=args.outline, merge=args.merge)
 
 
-def part_arguments(q):
-    """The arguments every command that reads a part takes."""
-    q.add_argument("part", help="part file (.json, .csv, .dxf, .svg, .stl, .gds, .oas)")
-    selector_arguments(q)
-    q.add_argument("--units", help="length unit for files that carry none (csv, stl, unitless dxf/svg)")
-    q.add_argument("--stroke", type=positive_float("--stroke"), help="largest |roll| (part units; default X_rev)")
-    q.add_argument("--json", action="store_true", help="machine-readable output")
+def read_part(args):
+    """The part the command line names (``args.part`` read with --units and the selectors), or None
+    when no part file is given (then no selector may be)."""
+    from squeezeroll.models.formats.part_files import load_part
+    select = selector(args)
+    if args.part is None:
+        if select.given:
+            raise SqueezeRollError(f"{select.words()} select a part of a part file; given no part file.")
+        return None
+    return load_part(args.part, units=args.units, select=select)
 
 
-def selector_arguments(q):
-    """--cell / --layer / --outline / --merge: which part of a layout or drawing (models/formats/selection.py)."""
+def part_file_arguments(q, *, flag="part", optional=False, help=PART_FILE_HELP):
+    """The part file (the positional ``part``, or an option such as ``--part``), --units and the
+    selectors: every command that reads a part takes these (read them with read_part)."""
+    if flag.startswith("-"):
+        q.add_argument(flag, help=help)
+    else:
+        q.add_argument(flag, nargs="?" if optional else None, help=help)
+    q.add_argument("--units", help="length unit for part files that carry none (csv, stl, unitless dxf/svg)")
     q.add_argument("--cell", help="layout cell of the part (.gds, .oas; default: the single top cell)")
     q.add_argument("--layer", help="layer of the part: L/D in a layout, a layer name in a DXF drawing "
                                    "(default: the only one)")
@@ -85,3 +99,10 @@ def selector_arguments(q):
                    help="outline N of a drawing with several (.dxf, .svg; numbered as 'info FILE --list' prints)")
     q.add_argument("--merge", action="store_true",
                    help="the part is the hull of every polygon or outline the other selectors leave")
+
+
+def part_arguments(q):
+    """The arguments of the commands that analyse a part (info, plan, friction)."""
+    part_file_arguments(q)
+    q.add_argument("--stroke", type=positive_float("--stroke"), help="largest |roll| (part units; default X_rev)")
+    q.add_argument("--json", action="store_true", help="machine-readable output")
