@@ -83,12 +83,12 @@ def pi_ticks(ax, axis, lo, hi):
     """Ticks at the multiples of pi/2 in [lo, hi] (rad) on ``axis`` ("x" or "y"), labelled in pi."""
     k0, k1 = math.ceil(2 * lo / math.pi - 1e-9), math.floor(2 * hi / math.pi + 1e-9)
     ks = list(range(k0, k1 + 1))
-    names = {0: "0", 1: r"$\pi/2$", 2: r"$\pi$", -1: r"$-\pi/2$", -2: r"$-\pi$"}
+    names = {0: "0", 1: "π/2", 2: "π", -1: "−π/2", -2: "−π"}  # plain text: mathtext parsing is slow
 
     def name(k):
         if k in names:
             return names[k]
-        return rf"${k // 2}\pi$" if k % 2 == 0 else rf"${k}\pi/2$"
+        return f"{k // 2}π" if k % 2 == 0 else f"{k}π/2"
     (ax.set_xticks if axis == "x" else ax.set_yticks)([k * math.pi / 2 for k in ks])
     (ax.set_xticklabels if axis == "x" else ax.set_yticklabels)([name(k) for k in ks])
 

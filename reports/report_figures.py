@@ -12,6 +12,7 @@ import math
 
 import numpy as np
 from matplotlib.patches import Polygon, Rectangle
+from matplotlib.ticker import FormatStrFormatter, NullFormatter
 
 from squeezeroll.models.formats.outline import first_crossing
 from squeezeroll.planner.replay import plan_columns
@@ -74,7 +75,7 @@ def plot_functions(part, mech, path, *, samples=3000):
         fig = new_figure(6.0, 5.0)
         ax, bx = fig.subplots(2, 1, sharex=True)
         d = mech.jaw_distance(theta)
-        ax.plot(theta, d, color="k", label=r"jaw distance $d(\theta)$")
+        ax.plot(theta, d, color="k", label="jaw distance d(θ)")
         ax.plot(mech.edge_theta, mech.jaw_distance(mech.edge_theta), "|", ms=8, color="0.45",
                 label="edge orientations [e, j]")
         ax.plot(mech.state_theta, mech.jaw_distance(mech.state_theta), "o", ms=4, color="C0", label="states (minima of d)")
@@ -88,12 +89,12 @@ def plot_functions(part, mech, path, *, samples=3000):
         ax.set_title(f"(a) jaw-distance (diameter) function: {mech.num_states} states, X_rev = {mech.X_rev:.4g} {u}")
         ax.legend(loc="lower center", ncol=2, framealpha=0.9)
         sq = mech.state_theta[mech.squeeze(theta)]
-        bx.plot(*break_at_jumps(theta, sq), color="k", label=r"squeeze $s(\theta)$")
+        bx.plot(*break_at_jumps(theta, sq), color="k", label="squeeze s(θ)")
         bx.plot(theta, theta, ":", color="0.5", lw=0.8, label="identity")
         bx.plot(mech.state_theta, mech.state_theta, "o", ms=3.5, color="C0", label="states (fixed points)")
         bx.set_ylabel("orientation after the squeeze (rad)")
-        bx.set_xlabel(r"part orientation $\theta$ (rad)")
-        bx.set_title(r"(b) squeeze function $s(\theta)$ (monotone; each basin goes to its state)")
+        bx.set_xlabel("part orientation θ (rad)")
+        bx.set_title("(b) squeeze function s(θ) (monotone; each basin goes to its state)")
         bx.legend(loc="upper left", framealpha=0.9)
         pi_ticks(bx, "x", 0.0, 2 * math.pi)
         pi_ticks(bx, "y", 0.0, 2 * math.pi)
@@ -217,7 +218,7 @@ def plot_friction(part, mech, cert, path, *, mu_available=None, mu_min=None, tit
         levels = [v for v in (need, mu_min, mu_available, top) if v is not None]
         ax.set_ylim(0.0, 1.18 * max(levels + [1e-3]))
         ax.set_xticks(range(len(rolls)))
-        ax.set_xticklabels([f"op {r['operation']}\n" + rf"$r_{{{r['x']:.2f}}}$" for r in rolls])
+        ax.set_xticklabels([f"op {r['operation']}\nr({r['x']:.2f})" for r in rolls])
         ax.set_xlim(-0.6, len(rolls) - 0.4)
         ax.set_xlabel(f"roll (operation number, translation x in {part.units})")
         ax.set_ylabel("friction coefficient needed (-)")
@@ -247,7 +248,9 @@ def plot_friction_curve(part, mech, curve, path, *, plan_point=None, title=""):
             ax.plot(plan_point[0] * pct, plan_point[1], "o", ms=6, mfc="none", mec="k", mew=1.4,
                     label=f"the plan: margin {plan_point[0]:.3g} {part.units}, mu {plan_point[1]:.3g}")
         ax.set_xscale("log")
-        ax.set_xlabel(r"required jaw-error margin (% of $X_{rev}$ = " + f"{mech.X_rev:.4g} {part.units})")
+        ax.xaxis.set_major_formatter(FormatStrFormatter("%g"))  # plain numbers: no mathtext to parse per part
+        ax.xaxis.set_minor_formatter(NullFormatter())
+        ax.set_xlabel("required jaw-error margin (% of X_rev = " + f"{mech.X_rev:.4g} {part.units})")
         ax.set_ylabel("least friction coefficient (-)")
         ax.set_title(title or "Least friction against the required jaw-error margin")
         ax.legend(loc="upper left", frameon=False)

@@ -175,6 +175,10 @@ def squeeze_closing(mech, theta):
     return np.maximum(mech.jaw_distance(theta) - mech.jaw_distance(mech.state_theta[mech.squeeze(theta)]), 0.0)
 
 
+#: Squeeze paths evaluated together by squeeze_time (bounds its memory: block x samples floats).
+SQUEEZE_TIME_BLOCK = 512
+
+
 def squeeze_time(mech, theta, *, damping_N_s, force_N, speed, samples=400):
     """Longest time (s) a squeeze takes from the orientations ``theta`` (rad) to their states.
 
@@ -185,16 +189,18 @@ def squeeze_time(mech, theta, *, damping_N_s, force_N, speed, samples=400):
     force balances the damping: force |d'| omega = damping (d omega)^2).  The slope |d'| is
     floored at 1e-3 x d: a part balanced on a maximum of d leaves it in its own time.
     """
+    th = np.unique(np.round(np.asarray(theta, dtype=float), 12))
+    target = np.asarray(mech.squeeze_theta(th), dtype=float)
+    moving = np.abs(target - th) >= 1e-12
     worst = 0.0
-    for th in np.unique(np.round(np.asarray(theta, dtype=float), 12)):
-        target = float(mech.squeeze_theta(th))
-        if abs(target - th) < 1e-12:
-            continue
-        path = np.linspace(th, target, samples)
-        d = np.asarray(mech.jaw_distance(path), dtype=float)
-        slope = np.maximum(np.abs(np.gradient(d, path)), 1e-3 * d)
+    for lo in range(0, int(moving.sum()), SQUEEZE_TIME_BLOCK):  # every path of a block at once
+        a, b = th[moving][lo:lo + SQUEEZE_TIME_BLOCK], target[moving][lo:lo + SQUEEZE_TIME_BLOCK]
+        path = np.linspace(a, b, samples, axis=1)  # (K, samples) rad
+        d = np.asarray(mech.jaw_distance(path.ravel()), dtype=float).reshape(path.shape)
+        slope = np.maximum(np.abs(np.gradient(d, axis=1) / np.gradient(path, axis=1)), 1e-3 * d)
         dt_dtheta = np.maximum(slope / speed, damping_N_s * d * d / (force_N * slope))
-        worst = max(worst, float(np.sum(0.5 * (dt_dtheta[1:] + dt_dtheta[:-1]) * np.abs(np.diff(path)))))
+        seconds = np.sum(0.5 * (dt_dtheta[:, 1:] + dt_dtheta[:, :-1]) * np.abs(np.diff(path, axis=1)), axis=1)
+        worst = max(worst, float(seconds.max()))
     return worst
 
 
