@@ -42,6 +42,9 @@ SCHEMA_ID = "squeezeroll.report/1"
 OUTPUT_NAMES = ("index.html", "report.json", "plan.json", "certificate.json", "least_friction_plan.json",
                 "friction_curve.csv", "breaking_part.json")
 OUTPUT_DIRS = ("figures", "part", "simulation")
+#: The report's figures (figures/<name>.png), in page order; make_report(figures=...) draws a subset.
+FIGURES = ("part", "functions", "thresholds", "plan", "friction", "least_friction_plan", "least_friction",
+           "friction_curve", "vertex_tolerance")
 #: The margin (fraction of X_rev) at which a batch compares parts' least friction: 1 %.
 BATCH_MARGIN_FRACTION = 0.01
 
@@ -103,15 +106,17 @@ def operations_data(plan, cert):
 
 # --------------------------------------------------------------------------- the report
 def make_report(part_path, out_dir, config=PipelineConfig(), *, progress=False, simulate=simulate_plan_all_starts,
-                select=WHOLE_FILE):
+                select=WHOLE_FILE, figures=FIGURES):
     """Run the pipeline (trajectories/pipeline.py) on the part file ``part_path`` (the part
     ``select`` names in a file that holds several: models/formats/selection.py) and write its report
     into ``out_dir``; returns ReportResult.  ``simulate``: the simulator (run_pipeline).
+    ``figures``: the names (of FIGURES) to draw; the page and report.json name the others as skipped.
 
     Raises SqueezeRollError for a bad part file or option (nothing written then)."""
     from tqdm import tqdm
 
     t0 = time.perf_counter()
+    check_figures(figures)
     out = check_output_dir(out_dir, [part_path])
     steps = [s for s in STEPS if config.simulate or s != "simulation"] + ["figures", "page"]
     bar = tqdm(total=len(steps), desc=f"report {Path(part_path).name}", unit="step", disable=not progress,
@@ -129,7 +134,7 @@ def make_report(part_path, out_dir, config=PipelineConfig(), *, progress=False, 
         out.mkdir(parents=True, exist_ok=True)
         (out / "figures").mkdir(exist_ok=True)
         cert, lf_cert = write_files(res, part_path, out)
-        fig, drawn = draw_figures(res, cert, lf_cert, out)
+        fig, drawn = draw_figures(res, cert, lf_cert, out, figures)
         step("page")
         data = report_data(res, cert, lf_cert, part_path, out, fig, drawn)
         data["time_s"] = time.perf_counter() - t0
@@ -162,34 +167,50 @@ def write_files(res, part_path, out):
     return cert, lf_cert
 
 
-def draw_figures(res, cert, lf_cert, out):
-    """Draw the report's figures into ``out/figures``; returns ({name: relative path}, {name:
+def check_figures(figures):
+    """Refuses names that are not of FIGURES (one line: what was wanted; what was given)."""
+    bad = [name for name in figures if name not in FIGURES]
+    if bad:
+        raise SqueezeRollError(f"figures must be names from {', '.join(FIGURES)}; given {', '.join(map(str, bad))}.")
+
+
+def draw_figures(res, cert, lf_cert, out, figures=FIGURES):
+    """Draw the report's ``figures`` (names of FIGURES) into ``out/figures``, removing a skipped
+    one a previous report left there; returns ({name: relative path, None when skipped}, {name:
     what each drawing reports about itself})."""
     part, mech, plan, pf, config = res.part, res.mech, res.plan, res.part_friction, res.config
-    fig = {k: f"figures/{k}.png" for k in ("part", "functions", "thresholds", "plan", "friction",
-                                           "least_friction_plan", "least_friction", "friction_curve",
-                                           "vertex_tolerance")}
-    drawn = {"part": figs.plot_part(part, out / fig["part"]),
-             "functions": figs.plot_functions(part, mech, out / fig["functions"])}
     rolls = [(i, op.x) for i, op in enumerate(plan.operations, start=1) if op.kind == "roll"]
-    figs.plot_thresholds(part, mech, res.stroke, rolls, out / fig["thresholds"])
-    drawn["plan"] = figs.plot_plan(part, mech, plan, out / fig["plan"],
-                                   title=f"Plan {plan.paper_notation()} ({part.units}), start {plan.start}")
-    drawn["least_friction_plan"] = figs.plot_plan(
-        part, mech, pf.plan, out / fig["least_friction_plan"],
-        title=f"Least-friction plan {pf.plan.paper_notation()} ({part.units}): needs mu = {pf.mu_min:.3g}")
-    figs.plot_friction(part, mech, cert, out / fig["friction"], mu_available=config.mu_available, mu_min=pf.mu_min,
-                       title=f"Friction each roll of {plan.paper_notation()} needs")
-    figs.plot_friction(part, mech, lf_cert, out / fig["least_friction"], mu_available=config.mu_available,
-                       mu_min=pf.mu_min, title="Friction each roll of the least-friction plan needs")
-    drawn["friction_curve"] = figs.plot_friction_curve(
-        part, mech, res.curve.to_dict(), out / fig["friction_curve"],
-        plan_point=(cert["jaw_error_margin"], cert["mu_required"]),
-        title=f"Least friction against the jaw-error margin ({part.name}, start {config.start})")
     tolerance = cert["vertex_tolerance"]
-    drawn["vertex_tolerance"] = None if not tolerance else figs.plot_vertex_tolerance(
-        part, tolerance, cert["jaw_error_margin"], out / fig["vertex_tolerance"],
-        title=f"Guaranteed vertex tolerance of {plan.paper_notation()} ({part.name})")
+    draw = {
+        "part": lambda path: figs.plot_part(part, path),
+        "functions": lambda path: figs.plot_functions(part, mech, path),
+        "thresholds": lambda path: figs.plot_thresholds(part, mech, res.stroke, rolls, path),
+        "plan": lambda path: figs.plot_plan(part, mech, plan, path,
+                                            title=f"Plan {plan.paper_notation()} ({part.units}), start {plan.start}"),
+        "friction": lambda path: figs.plot_friction(part, mech, cert, path, mu_available=config.mu_available,
+                                                    mu_min=pf.mu_min,
+                                                    title=f"Friction each roll of {plan.paper_notation()} needs"),
+        "least_friction_plan": lambda path: figs.plot_plan(
+            part, mech, pf.plan, path,
+            title=f"Least-friction plan {pf.plan.paper_notation()} ({part.units}): needs mu = {pf.mu_min:.3g}"),
+        "least_friction": lambda path: figs.plot_friction(
+            part, mech, lf_cert, path, mu_available=config.mu_available, mu_min=pf.mu_min,
+            title="Friction each roll of the least-friction plan needs"),
+        "friction_curve": lambda path: figs.plot_friction_curve(
+            part, mech, res.curve.to_dict(), path, plan_point=(cert["jaw_error_margin"], cert["mu_required"]),
+            title=f"Least friction against the jaw-error margin ({part.name}, start {config.start})"),
+        "vertex_tolerance": lambda path: None if not tolerance else figs.plot_vertex_tolerance(
+            part, tolerance, cert["jaw_error_margin"], path,
+            title=f"Guaranteed vertex tolerance of {plan.paper_notation()} ({part.name})"),
+    }
+    fig, drawn = {}, {}
+    for name in FIGURES:
+        path = f"figures/{name}.png"
+        if name in figures:
+            fig[name], drawn[name] = path, draw[name](out / path)
+        else:
+            fig[name] = None
+            (out / path).unlink(missing_ok=True)
     return fig, drawn
 
 
@@ -235,6 +256,7 @@ def report_data(res, cert, lf_cert, part_path, out, fig, drawn):
         "simulation": simulation,
         "figures": dict(fig),
         "figures_drawn": drawn,
+        "figures_skipped": [name for name in FIGURES if fig[name] is None],
         "verdict": {"certified": bool(cert["certified"]), "reasons": list(cert["reasons"]),
                     "mu_judged": config.mu_available is not None,
                     "least_friction_plan_certified": bool(lf_cert["certified"]),

@@ -59,6 +59,9 @@ class Raw:
 
 
 def figure(src, alt, caption):
+    """A figure with its caption; src None: a line saying that it was not drawn (report --figures)."""
+    if src is None:
+        return f"<p class='small skipped'>Figure not drawn in this report ({esc(alt)}; report --figures).</p>"
     return (f"<figure><img src='{esc(src)}' alt='{esc(alt)}'>"
             f"<figcaption>{esc(caption)}</figcaption></figure>")
 
@@ -295,7 +298,7 @@ def render_report(d):
                  Raw(f"state {wl['state']} {esc(wl['label'])}: {num(wl['shallowest_depth'])} {esc(u)} "
                      f"({num(100 * wl['relative_to_diameter'], 3)} % of the diameter)")])
     add(table(["check", "result"], rows, left=(0, 1)))
-    if d["figures_drawn"].get("vertex_tolerance"):
+    if d["figures_drawn"].get("vertex_tolerance") or "vertex_tolerance" in d["figures_skipped"]:
         add(figure(d["figures"]["vertex_tolerance"], "guaranteed vertex tolerance against the jaw error",
                    "The guaranteed vertex tolerance against the jaw error (a proof at every point; the dashed "
                    "line is the smallest breaking vertex error found)."))
@@ -343,6 +346,10 @@ def render_index(rows, title, config):
     body = [f"<h1>{esc(title)}</h1>",
             f"<p class='small'>{len(rows)} part files; options: {esc(options)}. Also as "
             f"{link('index.csv', 'index.csv')}.</p>"]
+    skipped = sorted({r["figures_skipped"] for r in rows if r.get("figures_skipped")})
+    if skipped:  # a batch that skips figures says so
+        body.append(f"<p class='small'>Figures not drawn in these reports (report --figures): "
+                    f"{esc('; '.join(skipped))}.</p>")
     trs = []
     for r in rows:
         name = Raw(link(r["report"], r["file"]) if r.get("report") else esc(r["file"]))

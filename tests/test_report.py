@@ -328,3 +328,19 @@ def test_report_of_every_bundled_part(name, start, tmp_path):
                       simulate=fake_simulator)
     length = make_plan(bundled_part(name[:-5]), start=start).length  # the planner's shortest plan
     _assert_complete_report(rep, length, simulated=length > 0)
+
+
+def test_report_without_some_figures_says_which_and_leaves_no_stale_file(trapezoid, tmp_path):
+    from squeezeroll.reports.report import FIGURES
+    out = tmp_path / "r"
+    shutil.copytree(trapezoid.out_dir, out)  # a full report first: its PNGs must not outlive a re-run
+    rep = make_report(TRAPEZOID, out, PipelineConfig(mu_available=1.5), figures=("plan",))
+    skipped = [k for k in FIGURES if k != "plan"]
+    assert rep.data["figures_skipped"] == skipped and rep.data["figures"]["plan"] == "figures/plan.png"
+    assert sorted(p.name for p in (out / "figures").iterdir()) == ["plan.png"]
+    html = (out / "index.html").read_text()
+    assert html.count("Figure not drawn in this report") == len(skipped)
+    assert all(f"figures/{k}.png" not in html for k in skipped)
+    with pytest.raises(SqueezeRollError, match=r"figures must be names from part, functions, .*; given nope\."):
+        make_report(TRAPEZOID, tmp_path / "bad", PipelineConfig(), figures=("nope",))
+    assert not (tmp_path / "bad").exists()
