@@ -27,10 +27,8 @@ import importlib
 import inspect
 import io
 import json
-import multiprocessing
 import os
 import time
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -41,7 +39,7 @@ from squeezeroll.models.files import read_json, write_atomic, write_json
 from squeezeroll.models.hull import REL_TOL, bbox_diagonal, convex_hull
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.random_part import random_polygon
-from squeezeroll.models.workers import default_workers
+from squeezeroll.models.workers import run_tasks
 from squeezeroll.planner.linear import linear_roll
 from squeezeroll.planner.problem import ROLL_SETS, STARTS, Problem
 from squeezeroll.planner.search import shortest_length
@@ -389,49 +387,12 @@ def _progress_bar(total, enabled):
 
 
 def _execute(tasks, workers, scheduler):
-    """Yield the records of ``tasks`` as they finish (any order)."""
-    if scheduler is not None:
-        yield from _execute_dask(tasks, scheduler)
-        return
-    workers = default_workers() if workers is None else int(workers)
-    if workers < 1:
-        raise SqueezeRollError(f"workers must be an integer >= 1; given {workers!r}.")
-    if workers == 1 or len(tasks) == 1:
-        for task in tasks:
-            yield run_chunk(task)
-        return
-    # forkserver: workers fork from a clean preloaded server, never from this (maybe threaded)
-    # process; each imports squeezeroll once.
-    ctx = multiprocessing.get_context("forkserver")
-    ctx.set_forkserver_preload(["squeezeroll.planner.sweep"])
-    pool = ProcessPoolExecutor(max_workers=min(workers, len(tasks)), mp_context=ctx)
-    try:
-        pending = {pool.submit(run_chunk, t) for t in tasks}
-        while pending:
-            done, pending = wait(pending, return_when=FIRST_COMPLETED)
-            for fut in done:
-                yield fut.result()
-    finally:
-        pool.shutdown(wait=True, cancel_futures=True)
-
-
-def _execute_dask(tasks, scheduler):
-    try:
-        from dask.distributed import Client, as_completed
-    except ImportError:
-        raise SqueezeRollError("a Dask scheduler needs dask.distributed (pip install 'dask[distributed]').") from None
-    try:
-        client = Client(scheduler, timeout="10s")
-    except (OSError, TimeoutError, ValueError) as exc:
-        raise SqueezeRollError(f"scheduler {scheduler}: cannot connect to a Dask scheduler "
-                               f"({exc.__class__.__name__}: {str(exc).splitlines()[0] if str(exc) else ''}).") \
-            from None
-    try:
-        futures = client.map(run_chunk, tasks, pure=False)
-        for fut in as_completed(futures):
-            yield fut.result()
-    finally:
-        client.close()
+    """Yield the records of ``tasks`` as they finish (any order); a failed chunk ends the sweep."""
+    for _, rec, error in run_tasks(run_chunk, tasks, workers=workers, scheduler=scheduler,
+                                   preload=["squeezeroll.planner.sweep"]):
+        if error is not None:
+            raise error
+        yield rec
 
 
 # --------------------------------------------------------------------------- summary

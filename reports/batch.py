@@ -29,7 +29,8 @@ SCHEMA_ID = "squeezeroll.batch/1"
 #: Files of a batch folder besides the parts' report folders.
 BATCH_NAMES = ("batch.json", "index.html", "index.csv")
 CSV_COLUMNS = ("file", "status", "error", "units", "hull_vertices", "states", "plan", "plan_length", "mu_required",
-               "mu_min", "mu_min_plan", "mu_at_1pct_margin", "certified", "simulation_ok", "jaw_error_margin", "report")
+               "mu_min", "mu_min_plan", "mu_at_1pct_margin", "certified", "simulation_ok", "jaw_error_margin",
+               "figures_skipped", "report", "time_s")
 
 
 @dataclass
@@ -77,14 +78,14 @@ def _row_of(name, sub, data):
             "certified": data["verdict"]["certified"],
             "mu_judged": data["verdict"]["mu_judged"], "simulation_ok": data["verdict"]["simulation_ok"],
             "jaw_error_margin": data["certificate"]["jaw_error_margin"],
-            "report": f"{sub}/index.html"}
+            "figures_skipped": ",".join(data["figures_skipped"]), "report": f"{sub}/index.html"}
 
 
 def _error_row(name, message):
     return {"file": name, "status": "error", "error": message, "units": "", "hull_vertices": None, "states": None,
             "plan": "", "plan_length": None, "mu_required": None, "mu_min": None, "mu_min_plan": "",
             "mu_at_1pct_margin": None,
-            "certified": False, "mu_judged": True, "jaw_error_margin": None, "report": ""}
+            "certified": False, "mu_judged": True, "jaw_error_margin": None, "figures_skipped": "", "report": ""}
 
 
 def _load_state(path):
@@ -115,18 +116,47 @@ def work_items(src, units):
     return items
 
 
-def run_batch(folder, out_dir, config, *, progress=True, simulate=simulate_plan_all_starts):
+def report_task(task):
+    """One part's report and its row: ``task`` = (row name, part path, Selector, report folder,
+    PipelineConfig, figures, simulator).  A top-level function of plain data, for process pools
+    and Dask workers; a part that fails is an error row, never an exception."""
+    from squeezeroll.reports import report
+
+    name, path, select, out, config, figures, simulate = task
+    t0 = time.perf_counter()
+    try:
+        rep = report.make_report(path, out, config, progress=False, simulate=simulate, select=select,
+                                 figures=figures)
+        row = _row_of(name, Path(out).name, rep.data)
+    except SqueezeRollError as exc:
+        row = _error_row(name, str(exc))
+    except Exception as exc:  # one part's failure must not stop the batch; keep its story
+        row = _error_row(name, f"{path}: internal error ({exc.__class__.__name__}: {exc}); "
+                               "please report it with the part file.")
+        row["traceback"] = traceback.format_exc(limit=8)
+    row["time_s"] = time.perf_counter() - t0
+    return row
+
+
+def run_batch(folder, out_dir, config, *, progress=True, simulate=simulate_plan_all_starts, figures=None,
+              workers=1, scheduler=None):
     """Report every part in ``folder`` (a folder of part files, or one layout or drawing with
     several parts) into ``out_dir``, each through make_report (the pipeline, then its page);
-    config: trajectories.pipeline.PipelineConfig; simulate: the simulator (run_pipeline).
-    Returns BatchResult."""
+    config: trajectories.pipeline.PipelineConfig; simulate: the simulator (run_pipeline);
+    figures: the names of reports.report.FIGURES to draw (default all).  Each part is a task
+    (report_task) run here (workers 1), on ``workers`` local processes or on the Dask cluster at
+    ``scheduler`` (models/workers.py run_tasks); its row is recorded in batch.json as it finishes.
+    Returns BatchResult, rows in the order of the parts."""
     from tqdm import tqdm
 
     from squeezeroll.models.files import sha256_file
-    from squeezeroll.reports.report import check_output_dir, make_report
+    from squeezeroll.models.workers import run_tasks
+    from squeezeroll.reports.report import FIGURES, check_figures, check_output_dir
     from squeezeroll.reports.report_html import render_index
 
     t0 = time.perf_counter()
+    figures = FIGURES if figures is None else tuple(figures)
+    check_figures(figures)
     src = Path(folder)
     if not src.exists():
         raise SqueezeRollError(f"{folder}: no such folder or file; a batch takes a folder of part files, or a "
@@ -143,42 +173,47 @@ def run_batch(folder, out_dir, config, *, progress=True, simulate=simulate_plan_
     out.mkdir(parents=True, exist_ok=True)
     state_path = out / "batch.json"
     state = previous
-    cfg = config.to_dict()
+    cfg = {**config.to_dict(), "figures": list(figures)}
     write_json(state_path, {"schema": SCHEMA_ID, "folder": str(src), "parts": state})  # marks the folder as ours
     result = BatchResult(out_dir=out, rows=[])
-    bar = tqdm(items, desc="reports", unit="part", disable=not progress)
-    for name, path, select, sub in bar:
-        bar.set_postfix_str(name)
+    rows, todo = {}, []
+    # Workers elsewhere get paths they can open wherever they run (on a shared file system).
+    where = Path if scheduler is None else (lambda p: Path(p).resolve())
+    for name, path, select, sub in items:
         try:
             digest = sha256_file(path)
         except OSError as exc:
             digest = None
-            row = _error_row(name, f"{path}: cannot read the file ({exc.__class__.__name__}).")
+            rows[name] = _error_row(name, f"{path}: cannot read the file ({exc.__class__.__name__}).")
         old = state.get(name)
         if digest and old and old.get("sha256") == digest and old.get("config") == cfg and old.get("report") == sub \
                 and (old["row"]["status"] == "error" or (out / sub / "report.json").is_file()):
-            result.rows.append(old["row"])
+            rows[name] = old["row"]
             result.reused += 1
             continue
         if digest and (out / sub).resolve() == src.resolve():
-            row = _error_row(name, f"{path}: its report folder {out / sub} is the folder of the part files; "
-                                   "choose another output folder.")
+            rows[name] = _error_row(name, f"{path}: its report folder {out / sub} is the folder of the part files; "
+                                          "choose another output folder.")
             digest = None
         if digest:
-            try:
-                rep = make_report(path, out / sub, config, progress=False, simulate=simulate, select=select)
-                row = _row_of(name, sub, rep.data)
-            except SqueezeRollError as exc:
-                row = _error_row(name, str(exc))
-            except Exception as exc:  # one part's failure must not stop the batch; keep its story
-                row = _error_row(name, f"{path}: internal error ({exc.__class__.__name__}: {exc}); "
-                                       "please report it with the part file.")
-                row["traceback"] = traceback.format_exc(limit=8)
-        result.rows.append(row)
+            todo.append((name, digest, sub, (name, where(path), select, where(out / sub), config, figures, simulate)))
+        else:
+            result.computed += 1
+            state[name] = {"sha256": None, "config": cfg, "report": sub, "row": rows[name]}
+    bar = tqdm(total=len(todo), desc="reports", unit="part", disable=not progress)
+    for i, row, error in run_tasks(report_task, [t for *_, t in todo], workers=workers, scheduler=scheduler,
+                                   preload=["squeezeroll.reports.batch"]):
+        name, digest, sub, (_, path, *_) = todo[i]
+        if error is not None:  # the worker itself failed (died, or the task could not reach it)
+            row = _error_row(name, f"{path}: the report's worker failed ({error.__class__.__name__}: {error}).")
+        rows[name] = row
         result.computed += 1
         state[name] = {"sha256": digest, "config": cfg, "report": sub, "row": row}
         write_json(state_path, {"schema": SCHEMA_ID, "folder": str(src), "parts": state})
+        bar.set_postfix_str(name)
+        bar.update(1)
     bar.close()
+    result.rows = [rows[name] for name, *_ in items]
     current = {name for name, *_ in items}
     state = {k: v for k, v in state.items() if k in current}  # files removed from the folder leave the index
     write_json(state_path, {"schema": SCHEMA_ID, "folder": str(src), "parts": state})

@@ -134,3 +134,93 @@ def test_batch_refuses_its_own_folder_and_empty_folders(tmp_path):
 def test_report_names_disambiguate_stems():
     files = [Path("a.json"), Path("a.dxf"), Path("b.svg")]
     assert report_names(files) == {"a.json": "a-json", "a.dxf": "a-dxf", "b.svg": "b"}
+
+
+# --------------------------------------------------------------------------- in parallel
+def _random_parts_folder(root):
+    """Two random 80 um parts (the 6-gon 3 of seed 0 has two states: its plan is the grasp squeeze
+    alone) and a broken part file."""
+    from squeezeroll.models import random_polygon
+    src = root / "parts"
+    src.mkdir()
+    for n, index in ((6, 3), (8, 0)):
+        (src / f"r{n}-{index}.json").write_text(json.dumps(
+            {"name": f"r{n}-{index}", "units": "um", "vertices": (80 * random_polygon(n, 0, index)).tolist()}))
+    (src / "broken.json").write_text('{"units": "um", "vertices": [[0, 0], [1, 1]')
+    return src
+
+
+def _rows_without_timings(res):
+    return [{k: v for k, v in r.items() if k != "time_s"} for r in res.rows]
+
+
+@pytest.mark.slow  # starts a Dask cluster: CI runs it
+def test_batch_on_a_local_dask_cluster_gives_the_rows_of_the_sequential_batch(tmp_path):
+    distributed = pytest.importorskip("dask.distributed")
+    src = _random_parts_folder(tmp_path)
+    config = PipelineConfig(mu_available=1.0)
+    # No figures: the rows do not depend on them, and in-process workers are threads that would
+    # share matplotlib's global style.
+    seq = run_batch(src, tmp_path / "seq", config, progress=False, figures=())
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False, protocol="tcp",
+                                  host="127.0.0.1", dashboard_address=None) as cluster:
+        par = run_batch(src, tmp_path / "dask", config, progress=False, figures=(),
+                        scheduler=cluster.scheduler_address)
+    assert _rows_without_timings(par) == _rows_without_timings(seq)
+    assert [r["status"] for r in par.rows] == ["error", "ok", "ok"]  # broken.json: a failed row, not a failed run
+    assert par.rows[1]["plan"] == "s" and par.rows[1]["states"] == 2
+    assert all(r["figures_skipped"] == ",".join(report_figures_names()) for r in par.rows[1:])
+    state = json.loads((tmp_path / "dask" / "batch.json").read_text())["parts"]
+    assert {k: v["row"]["status"] for k, v in state.items()} == {"broken.json": "error", "r6-3.json": "ok",
+                                                                 "r8-0.json": "ok"}
+    again = run_batch(src, tmp_path / "dask", config, progress=False, figures=(), workers=2)
+    assert again.computed == 0 and again.reused == 3  # resumed: nothing to do
+
+
+def report_figures_names():
+    from squeezeroll.reports.report import FIGURES
+    return FIGURES
+
+
+@pytest.mark.slow  # two forked worker processes import the pipeline: CI runs it
+def test_batch_on_local_processes_gives_the_rows_of_the_sequential_batch(tmp_path):
+    src = _random_parts_folder(tmp_path)
+    seq = run_batch(src, tmp_path / "seq", PipelineConfig(), progress=False, figures=("part", "plan"))
+    par = run_batch(src, tmp_path / "par", PipelineConfig(), progress=False, figures=("part", "plan"), workers=2)
+    assert _rows_without_timings(par) == _rows_without_timings(seq)
+    assert sorted(p.name for p in (tmp_path / "par" / "r8-0" / "figures").iterdir()) == ["part.png", "plan.png"]
+
+
+def test_batch_passes_the_figures_to_each_report_and_keys_its_resume_on_them(tmp_path, monkeypatch):
+    import squeezeroll.reports.report as report
+    seen = []
+
+    def stub(path, out_dir, config, *, figures, **kw):
+        seen.append(figures)
+        raise SqueezeRollError(f"{path}: stub")
+    monkeypatch.setattr(report, "make_report", stub)
+    src = _random_parts_folder(tmp_path)
+    with pytest.raises(SqueezeRollError, match=r"figures must be names from part, .*; given nope"):
+        run_batch(src, tmp_path / "out", PipelineConfig(), progress=False, figures=("nope",))
+    res = run_batch(src, tmp_path / "out", PipelineConfig(), progress=False, figures=("plan",))
+    assert seen == [("plan",)] * 3  # one call per part file, the broken one too
+    assert json.loads((tmp_path / "out" / "batch.json").read_text())["parts"]["r6-3.json"]["config"]["figures"] \
+        == ["plan"]
+    assert len(res.errors) == 3 and "figures=[&#x27;plan&#x27;]" in (tmp_path / "out" / "index.html").read_text()
+    assert run_batch(src, tmp_path / "out", PipelineConfig(), progress=False, figures=("plan",)).reused == 3
+    assert run_batch(src, tmp_path / "out", PipelineConfig(), progress=False).computed == 3  # other figures
+
+
+@pytest.mark.parametrize("argv, match", [
+    (["report", "p.json", "--workers", "2", "-o", "x"], "give them with --batch FOLDER"),
+    (["report", "--batch", "d", "--scheduler", "localhost", "-o", "x"], "--scheduler must be a Dask scheduler"),
+    (["report", "--batch", "d", "--workers", "0", "-o", "x"], "--workers must be a positive integer"),
+    (["report", "p.json", "--figures", "part,nope", "-o", "x"], "--figures must be all, none or a comma"),
+])
+def test_cli_parallel_and_figure_options_are_checked(argv, match, capsys):
+    try:
+        code = main(argv)
+    except SystemExit as exc:
+        code = exc.code
+    err = capsys.readouterr().err
+    assert code == 2 and match in err and len(err.strip().splitlines()) == 1, err

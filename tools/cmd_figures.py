@@ -6,7 +6,7 @@ import time
 from pathlib import Path
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.tools.common import EXIT_OK, int_at_least, positive_float
+from squeezeroll.tools.common import EXIT_OK, int_at_least, positive_float, scheduler_address
 
 #: The largest n the sweep and the generator accept (a hull this size is already slow to plan).
 MAX_VERTICES = 200
@@ -40,13 +40,6 @@ def choice_list(name, allowed):
                                              f"given {text!r}")
         return tuple(dict.fromkeys(items))
     return parse
-
-
-def scheduler_address(text):
-    if not re.fullmatch(r"(tcp|tls|inproc|ucx|ws|wss)://\S+", text):
-        raise argparse.ArgumentTypeError(f"--scheduler must be a Dask scheduler address such as "
-                                         f"tcp://host:8786; given {text!r}")
-    return text
 
 
 def cmd_random_part(args):

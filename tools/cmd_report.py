@@ -11,7 +11,7 @@ from pathlib import Path
 
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.tools.common import (EXIT_BAD_INPUT, EXIT_NEGATIVE, EXIT_OK, part_file_arguments, positive_float,
-                                      selector)
+                                      positive_int, scheduler_address, selector)
 
 DEMO_PART = "pentagon_fig6"
 #: The jaws' friction coefficient the demo certifies for (a dry silicon-on-silicon order of magnitude).
@@ -28,11 +28,28 @@ def _config(args, *, simulate):
                         units=args.units, simulate=simulate)
 
 
+def figure_names(text):
+    """argparse type of --figures: ``all``, ``none`` or a comma-separated list of the report's figures."""
+    from squeezeroll.reports.report import FIGURES
+    if text.strip() in ("all", "none"):
+        return FIGURES if text.strip() == "all" else ()
+    names = tuple(dict.fromkeys(t.strip() for t in text.split(",") if t.strip()))
+    if not names or any(n not in FIGURES for n in names):
+        raise argparse.ArgumentTypeError(f"--figures must be all, none or a comma-separated list of "
+                                         f"{', '.join(FIGURES)}; given {text!r}")
+    return names
+
+
+def _figures(args):
+    from squeezeroll.reports.report import FIGURES
+    return FIGURES if args.figures is None else args.figures
+
+
 def _single(args, config):
     from squeezeroll.reports.report import make_report, summary_lines
 
     rep = make_report(args.part, args.output, config, progress=not args.quiet and not args.json,
-                      select=selector(args))
+                      select=selector(args), figures=_figures(args))
     status = EXIT_OK if rep.ok else EXIT_NEGATIVE
     if args.json:
         print(json.dumps(_json_summary(rep, status), indent=2))
@@ -58,7 +75,8 @@ def _json_summary(rep, status):
 def _batch(args, config):
     from squeezeroll.reports.batch import run_batch
 
-    res = run_batch(args.batch, args.output, config, progress=not args.quiet and not args.json)
+    res = run_batch(args.batch, args.output, config, progress=not args.quiet and not args.json,
+                    figures=_figures(args), workers=args.workers, scheduler=args.scheduler)
     status = EXIT_BAD_INPUT if res.errors else EXIT_NEGATIVE if res.negative else EXIT_OK
     if args.json:
         print(json.dumps({"index": str(res.files["index"]), "csv": str(res.files["csv"]), "exit_status": status,
@@ -81,6 +99,9 @@ def _batch(args, config):
 def cmd_report(args):
     if (args.part is None) == (args.batch is None):
         raise SqueezeRollError("report: give either a part file or --batch FOLDER (not both).")
+    if not args.batch and (args.workers != 1 or args.scheduler):
+        raise SqueezeRollError("--workers and --scheduler run the parts of a batch in parallel; give them with "
+                               f"--batch FOLDER; given the one part {args.part}.")
     if args.batch and selector(args).given:
         raise SqueezeRollError(f"report --batch reports every part of {args.batch}; {selector(args).words()} select "
                                "one part: give it as 'report FILE' instead.")
@@ -156,12 +177,23 @@ def register(sub):
         epilog="Examples:\n"
                "  squeezeroll report models/parts/trapezoid.json --mu 1.5 -o out/trapezoid\n"
                "  squeezeroll report part.dxf --mu 0.6 --vertex-tolerance 0.05 --simulate -o out/part\n"
-               "  squeezeroll report --batch models/parts --mu 1.0 -o out/parts")
+               "  squeezeroll report --batch models/parts --mu 1.0 -o out/parts\n"
+               "  squeezeroll report --batch wafer.gds --workers 2 --figures none -o out/wafer\n"
+               "  squeezeroll report --batch wafer.gds --scheduler tcp://head:8786 -o /shared/wafer")
     part_file_arguments(q, optional=True)
     q.add_argument("--batch", metavar="FOLDER", help="report every part file in FOLDER instead, or every part of a "
                                                      "layout or drawing that holds several (.gds, .oas, .dxf, .svg)")
     q.add_argument("--simulate", action="store_true",
                    help="simulate the plan from every start (trajectories stage) and link the meshcat replay")
+    q.add_argument("--workers", type=positive_int("--workers"), default=1,
+                   help="with --batch: local processes reporting parts at once (default 1)")
+    q.add_argument("--scheduler", type=scheduler_address,
+                   help="with --batch: report the parts on a Dask distributed cluster at this address "
+                        "(tcp://host:8786; the workers must see the part and report folders)")
+    q.add_argument("--figures", type=figure_names, metavar="all|none|NAME,...",
+                   help="the figures to draw (default all: part, functions, thresholds, plan, friction, "
+                        "least_friction_plan, least_friction, friction_curve, vertex_tolerance); the page, "
+                        "report.json and a batch's rows name the ones skipped")
     _report_options(q)
     q.set_defaults(func=cmd_report)
 

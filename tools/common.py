@@ -1,5 +1,6 @@
 """Helpers shared by the command modules: exit codes, argument types, number formatting."""
 import argparse
+import re
 
 import numpy as np
 
@@ -56,6 +57,14 @@ def int_at_least(name, low):
             raise argparse.ArgumentTypeError(f"{name} must be {want}; given {text!r}")
         return n
     return parse
+
+
+def scheduler_address(text):
+    """argparse type of --scheduler: a Dask scheduler address (tcp://host:8786)."""
+    if not re.fullmatch(r"(tcp|tls|inproc|ucx|ws|wss)://\S+", text):
+        raise argparse.ArgumentTypeError(f"--scheduler must be a Dask scheduler address such as "
+                                         f"tcp://host:8786; given {text!r}")
+    return text
 
 
 def positive_int(name):
