@@ -49,3 +49,24 @@ def test_simulate_bad_starts_is_a_usage_error(edges_plan, capsys):
     with pytest.raises(SystemExit) as exc:
         main(["simulate", str(edges_plan), "--starts", "-3"])
     assert exc.value.code == 2 and "--starts must be a positive integer; given '-3'" in capsys.readouterr().err
+
+
+@pytest.mark.slow  # Drake simulation on a Dask cluster: CI runs it
+def test_simulate_on_a_local_dask_cluster_gives_the_sequential_results(edges_plan, capsys):
+    distributed = pytest.importorskip("dask.distributed")
+
+    def per_start(argv):
+        assert main(["simulate", str(edges_plan), "--starts", "2", "--json", *argv]) == 0
+        rows = json.loads(capsys.readouterr().out)["per_start"]
+        return [{k: v for k, v in r.items() if "wall" not in k} for r in rows]
+    sequential = per_start(["--workers", "1"])
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False, protocol="tcp",
+                                  host="127.0.0.1", dashboard_address=None) as cluster:
+        assert per_start(["--scheduler", cluster.scheduler_address]) == sequential
+    assert len(sequential) == 2 and all(r["ok"] for r in sequential)
+
+
+def test_simulate_refuses_a_gang_on_a_scheduler(edges_plan, capsys):
+    assert main(["simulate", str(edges_plan), "--gang", "3", "--scheduler", "tcp://127.0.0.1:1"]) == 2
+    err = capsys.readouterr().err
+    assert "a gang is one simulation" in err and len(err.strip().splitlines()) == 1

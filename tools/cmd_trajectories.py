@@ -3,7 +3,8 @@ import json
 import math
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.tools.common import EXIT_NEGATIVE, EXIT_OK, fmt, length_at_least_zero, positive_float, positive_int
+from squeezeroll.tools.common import (EXIT_NEGATIVE, EXIT_OK, fmt, length_at_least_zero, positive_float, positive_int,
+                                      scheduler_address)
 
 
 def trajectory_config(args):
@@ -94,7 +95,7 @@ def cmd_simulate(args):
     sim = simulate_plan(plan, mech, mu=args.mu, starts=args.starts, gang=args.gang,
                         trajectory_config=planned_config(args, plan, mech)[0],
                         sim_config=SimulationConfig(contact_model=args.contact_model), meshcat_html=args.meshcat_html,
-                        workers=args.workers)
+                        workers=args.workers, scheduler=args.scheduler)
     if args.json:
         print(json.dumps(sim.to_dict(), indent=2, allow_nan=False))
         return EXIT_OK if sim.ok else EXIT_NEGATIVE
@@ -163,6 +164,9 @@ def register(sub):
     q.add_argument("--contact-model", choices=("point", "hydroelastic_with_fallback"), default="point",
                    help="Drake contact model (default point; see reports/simulation_agreement.md)")
     q.add_argument("--workers", type=positive_int("--workers"), help="processes for the starts (default: the cores)")
+    q.add_argument("--scheduler", type=scheduler_address,
+                   help="simulate each start as a task on a Dask distributed cluster at this address "
+                        "(tcp://host:8786; not with --gang)")
     limit_arguments(q)
     q.add_argument("--json", action="store_true")
     q.set_defaults(func=cmd_simulate)

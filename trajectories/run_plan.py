@@ -92,15 +92,20 @@ class PlanSimulation:
 
 
 def simulate_plan(plan, mech, *, mu=None, starts="all", gang=None, trajectory_config=None, sim_config=None,
-                  meshcat_html=None, workers=None, title=None):
+                  meshcat_html=None, workers=None, scheduler=None, title=None):
     """Simulate ``plan`` (planner.plan.Plan) and judge every start.  Returns PlanSimulation.
 
     mu: friction coefficient (None: DEFAULT_MU_MARGIN x the closed-form need).  starts:
     ``all`` or a count (choose_starts).  gang: simulate that many grippers together instead.
-    meshcat_html: write the recorded page there.
+    meshcat_html: write the recorded page there.  workers: local processes for the starts;
+    scheduler: a Dask scheduler address instead (each start a task; not for a gang, which is one
+    simulation).
     """
     from squeezeroll.trajectories.simulation import simulate_gang, simulate_starts
     from squeezeroll.trajectories.dynamic_need import dynamic_need
+    if gang is not None and scheduler is not None:
+        raise SqueezeRollError("a gang is one simulation of every gripper together; it runs in this process, "
+                               f"not on a Dask scheduler; given gang {gang} and scheduler {scheduler}.")
     traj = build_trajectory(plan, mech, trajectory_config or TrajectoryConfig())
     thetas = gang_starts(plan, mech, gang) if gang is not None else choose_starts(plan, mech, starts)
     need = dynamic_need(traj, sim_config)
@@ -117,7 +122,7 @@ def simulate_plan(plan, mech, *, mu=None, starts="all", gang=None, trajectory_co
     if gang is not None:
         report = simulate_gang(traj, config, thetas, keep_logs=keep)
     else:
-        report = simulate_starts(traj, config, thetas, workers=workers, keep_logs=keep)
+        report = simulate_starts(traj, config, thetas, workers=workers, keep_logs=keep, scheduler=scheduler)
     from squeezeroll.trajectories.agreement import resolution_notes
     out = PlanSimulation(trajectory=traj, report=report, mu=float(mu), mu_source=source, need=need,
                          unresolved=tuple(resolution_notes(plan, mech, config)))

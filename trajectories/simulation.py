@@ -16,9 +16,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.mechanics import wrap_angle
 from squeezeroll.models.part import part_diagonal
-from squeezeroll.models.workers import default_workers, parallel_map
+from squeezeroll.models.workers import default_workers, parallel_map, run_tasks
 from squeezeroll.planner.replay import replay
 from squeezeroll.trajectories.sim_config import SimulationConfig, resolve_simulation
 from squeezeroll.trajectories.slip import contact_slip
@@ -303,13 +304,24 @@ def _run_chunk(args):
     return out
 
 
-def simulate_starts(traj, config=None, thetas=None, *, workers=None, keep_logs=False):
+def simulate_starts(traj, config=None, thetas=None, *, workers=None, keep_logs=False, scheduler=None):
     """SimulationReport of ``traj`` from each start (default: the trajectory's starts), one
-    diagram per start, in ``workers`` processes (default: the cores available)."""
+    diagram per start, in ``workers`` processes (default: the cores available), or each start a
+    task on the Dask cluster at ``scheduler`` (``tcp://host:8786``; models/workers.py run_tasks)."""
     config = config or SimulationConfig()
     thetas = np.asarray(traj.starts if thetas is None else thetas, dtype=float)
-    workers = max(1, min(len(thetas), workers or default_workers()))
     t0 = time.perf_counter()
+    if scheduler is not None:
+        results = [None] * len(thetas)
+        for i, part, error in run_tasks(_run_chunk, [(traj, config, thetas[i:i + 1], keep_logs)
+                                                     for i in range(len(thetas))], scheduler=scheduler):
+            if error is not None:
+                raise SqueezeRollError(f"scheduler {scheduler}: the simulation of start {i} failed "
+                                       f"({error.__class__.__name__}: {error}).")
+            results[i] = part[0]
+        return SimulationReport(results=results, setup=resolve_simulation(config, traj),
+                                wall_time_s=time.perf_counter() - t0, workers=len(thetas))
+    workers = max(1, min(len(thetas), workers or default_workers()))
     chunks = [thetas[i::workers] for i in range(workers)]  # striped: neighbouring starts cost alike
     parts = parallel_map(_run_chunk, [(traj, config, c, keep_logs) for c in chunks], workers)
     # Undo the striping so results follow ``thetas``.
