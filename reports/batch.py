@@ -8,8 +8,11 @@ length, required and minimum friction, certified or not, links) and ``DIR/index.
 same.  A part file that cannot be read, or whose report fails, is reported in its row and
 does not stop the others.
 
-Resumable: ``DIR/batch.json`` records, per part file, its sha256, the options and its row,
-rewritten atomically after every part.  A re-run skips a part whose file and options are
+Each part is a task (report_task), run in this process, on local processes or on a Dask
+cluster (models/workers.py run_tasks); the rows are the same whichever runs them.
+
+Resumable: ``DIR/batch.json`` records, per part file, its sha256, the options (the figures
+drawn among them) and its row, rewritten atomically as each part finishes.  A re-run skips a part whose file and options are
 unchanged and whose report is still there (an unchanged bad file keeps its error row).
 """
 import csv
