@@ -9,7 +9,7 @@ turn, ``random_polygon(n, 0, i)`` scaled to 80 um) on layer 1/0, no top cell; 1 
 first BATCH_CELLS cells (a layout of their own, the same parts), and the 1000-cell batch time is
 extrapolated from them (printed as such).  The Dask cluster is a ``dask scheduler`` and two
 ``dask worker`` processes (one thread each, ``--preload squeezeroll.reports.batch`` as a
-long-running cluster would be) started here on localhost.
+long-running cluster would be, Dask's profiler off) started here on localhost.
 """
 import argparse
 import os
@@ -70,6 +70,9 @@ def dask_cluster(tmp, workers):
     from dask.distributed import Client
 
     dask = str(Path(sys.executable).with_name("dask"))
+    # Dask's statistical profiler samples every worker thread each 10 ms; it made this pure-Python
+    # work 2 to 3 times slower (measured on this box), so these workers run without it.
+    env = {**os.environ, "DASK_DISTRIBUTED__WORKER__PROFILE__ENABLED": "False"}
     info = Path(tmp) / "scheduler.json"
     procs = [subprocess.Popen([dask, "scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard",
                                "--scheduler-file", str(info)], stderr=subprocess.DEVNULL, stdout=subprocess.DEVNULL)]
@@ -79,7 +82,7 @@ def dask_cluster(tmp, workers):
         procs.append(subprocess.Popen([dask, "worker", "--scheduler-file", str(info), "--nthreads", "1",
                                        "--nworkers", "1", "--no-dashboard", "--host", "127.0.0.1",
                                        "--preload", "squeezeroll.reports.batch"],
-                                      stderr=subprocess.DEVNULL, stdout=subprocess.DEVNULL))
+                                      stderr=subprocess.DEVNULL, stdout=subprocess.DEVNULL, env=env))
     with Client(scheduler_file=str(info), timeout="30s") as client:
         client.wait_for_workers(workers, timeout=120)
         return client.scheduler.address, procs
