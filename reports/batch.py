@@ -33,7 +33,7 @@ SCHEMA_ID = "squeezeroll.batch/1"
 BATCH_NAMES = ("batch.json", "index.html", "index.csv")
 CSV_COLUMNS = ("file", "status", "error", "units", "hull_vertices", "states", "plan", "plan_length", "mu_required",
                "mu_min", "mu_min_plan", "mu_at_1pct_margin", "certified", "simulation_ok", "jaw_error_margin",
-               "figures_skipped", "report", "time_s")
+               "figures_skipped", "report", "time_s", "cpu_s")
 
 
 @dataclass
@@ -126,7 +126,7 @@ def report_task(task):
     from squeezeroll.reports import report
 
     name, path, select, out, config, figures, simulate = task
-    t0 = time.perf_counter()
+    t0, cpu0 = time.perf_counter(), time.process_time()
     try:
         rep = report.make_report(path, out, config, progress=False, simulate=simulate, select=select,
                                  figures=figures)
@@ -137,7 +137,7 @@ def report_task(task):
         row = _error_row(name, f"{path}: internal error ({exc.__class__.__name__}: {exc}); "
                                "please report it with the part file.")
         row["traceback"] = traceback.format_exc(limit=8)
-    row["time_s"] = time.perf_counter() - t0
+    row["time_s"], row["cpu_s"] = time.perf_counter() - t0, time.process_time() - cpu0  # wall, this process's CPU
     return row
 
 

@@ -151,7 +151,7 @@ def _random_parts_folder(root):
 
 
 def _rows_without_timings(res):
-    return [{k: v for k, v in r.items() if k != "time_s"} for r in res.rows]
+    return [{k: v for k, v in r.items() if k not in ("time_s", "cpu_s")} for r in res.rows]
 
 
 @pytest.mark.slow  # starts a Dask cluster: CI runs it

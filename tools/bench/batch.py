@@ -142,9 +142,11 @@ def main():
               f"{np.mean(per_part):.2f} s, max {np.max(per_part):.2f} s (1 process)")
         seq = runs["1 process (this one)"][0]
         for label, (wall, res, load) in runs.items():
+            cpu = sum(r["cpu_s"] for r in res.rows)
             print(f"  {label}: {wall:.1f} s, {args.batch_cells / wall:.2f} parts/s, speed-up {seq / wall:.2f} "
-                  f"(load average {load:.1f} at its end); {args.cells} cells extrapolated: "
-                  f"{wall * args.cells / args.batch_cells / 60:.0f} min")
+                  f"(load average {load:.1f} at its end); CPU in the reports {cpu:.1f} s ({cpu / wall:.2f} cores "
+                  f"busy on average); {args.cells} cells extrapolated: {wall * args.cells / args.batch_cells / 60:.0f} "
+                  f"min at this speed, {cpu * args.cells / args.batch_cells / 2 / 60:.0f} min on 2 free cores")
 
 
 if __name__ == "__main__":
