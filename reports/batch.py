@@ -57,9 +57,10 @@ class BatchResult:
 
 def part_files(folder):
     """Part files directly in ``folder`` (sorted by name), by extension."""
-    from squeezeroll.models.formats.part_files import FORMATS
+    from squeezeroll.models.formats.part_files import FORMATS, format_extension
     return sorted((p for p in Path(folder).iterdir()
-                   if p.is_file() and not p.name.startswith(".") and p.suffix.lower() in FORMATS), key=lambda p: p.name)
+                   if p.is_file() and not p.name.startswith(".") and format_extension(p) in FORMATS),
+                  key=lambda p: p.name)
 
 
 def report_names(files):

@@ -261,11 +261,12 @@ def plot_friction_curve(part, mech, curve, path, *, plan_point=None, title=""):
 
 def plot_vertex_tolerance(part, tolerance, margin, path, *, title=""):
     """The guaranteed vertex tolerance D against the jaw error e (the certificate's ``tradeoff``,
-    part units on both axes), with the smallest breaking vertex error the adversarial search found
-    (an upper bound on the true tolerance at e = 0)."""
+    part units on both axes) and against the jaw tilt G (``tilt_tradeoff``, rad), with the
+    smallest breaking vertex error the adversarial search found (an upper bound on the true
+    tolerance at e = G = 0)."""
     with paper_style():
-        fig = new_figure(6.4, 3.6)
-        ax = fig.add_subplot(1, 1, 1)
+        fig = new_figure(9.6, 3.6)
+        ax, ax_g = fig.add_subplot(1, 2, 1), fig.add_subplot(1, 2, 2)
         e = np.array([p["jaw_error"] for p in tolerance["tradeoff"]])
         D = np.array([p["vertex_tolerance"] for p in tolerance["tradeoff"]])
         if len(e):
@@ -275,19 +276,31 @@ def plot_vertex_tolerance(part, tolerance, margin, path, *, title=""):
             D = np.array([tolerance["vertex_tolerance_guaranteed"]])
             ax.axhline(D[0], color="C0", lw=1.8, label="guaranteed (proof): every part within D; the plan has "
                                                        "no roll, so no jaw error matters")
+        G = np.array([p["jaw_tilt_rad"] for p in tolerance.get("tilt_tradeoff", [])])
+        D_G = np.array([p["vertex_tolerance"] for p in tolerance.get("tilt_tradeoff", [])])
+        if len(G):
+            ax_g.plot(G, D_G, "-", color="C2", lw=1.8, label="guaranteed (proof): every part within D, jaws "
+                                                             "tilted by up to G")
+        else:
+            ax_g.text(0.5, 0.5, "no jaw tilt is proven", ha="center", va="center", transform=ax_g.transAxes)
         b = tolerance.get("breaking_part")
-        if b is not None:
-            ax.axhline(b["vertex_error"], color="C3", ls="--", lw=1.2,
-                       label=f"smallest breaking vertex error found: {b['vertex_error']:.3g} {part.units}")
+        for a in (ax, ax_g):
+            if b is not None:
+                a.axhline(b["vertex_error"], color="C3", ls="--", lw=1.2,
+                          label=f"smallest breaking vertex error found: {b['vertex_error']:.3g} {part.units}")
         if margin is not None:
             ax.axvline(margin, color="0.4", ls=":", lw=1.0, label=f"jaw-error margin {margin:.3g} {part.units}")
         ax.set_xlabel(f"jaw error e ({part.units})")
-        ax.set_ylabel(f"vertex tolerance D ({part.units})")
-        top = max([D.max()] + ([b["vertex_error"]] if b is not None else []))
-        ax.set_ylim(0, 1.45 * top if top > 0 else 1.0)  # room for the legend above the lines
-        ax.set_xlim(left=0)
-        ax.set_title(title or "Guaranteed vertex tolerance against the jaw error")
-        ax.legend(loc="upper right", frameon=True, framealpha=0.9, edgecolor="none", fontsize=8)
-        ax.grid(True, which="major", lw=0.3, alpha=0.5)
+        ax_g.set_xlabel("jaw tilt G (rad)")
+        top = max([D.max()] + list(D_G) + ([b["vertex_error"]] if b is not None else []))
+        for a in (ax, ax_g):
+            a.set_ylabel(f"vertex tolerance D ({part.units})")
+            a.set_ylim(0, 1.45 * top if top > 0 else 1.0)  # room for the legend above the lines
+            a.set_xlim(left=0)
+            a.legend(loc="upper right", frameon=True, framealpha=0.9, edgecolor="none", fontsize=7)
+            a.grid(True, which="major", lw=0.3, alpha=0.5)
+        ax.set_title("against the jaw error")
+        ax_g.set_title("against the jaw tilt")
+        fig.suptitle(title or "Guaranteed vertex tolerance")
         save_png(fig, path)
-    return {"points": len(e), "breaking": None if b is None else b["vertex_error"]}
+    return {"points": len(e), "tilt_points": len(G), "breaking": None if b is None else b["vertex_error"]}

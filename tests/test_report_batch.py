@@ -224,3 +224,18 @@ def test_cli_parallel_and_figure_options_are_checked(argv, match, capsys):
         code = exc.code
     err = capsys.readouterr().err
     assert code == 2 and match in err and len(err.strip().splitlines()) == 1, err
+
+
+def test_a_folder_lists_gzip_compressed_layouts_by_their_whole_extension(tmp_path):
+    # chip.gds.gz is a GDSII layout (models/formats/part_files.format_extension), not a '.gz' file.
+    import gzip
+
+    import gdstk
+
+    from squeezeroll.reports.batch import part_files
+    lib = gdstk.Library(unit=1e-6, precision=1e-9)
+    lib.new_cell("PART").add(gdstk.Polygon([(0, 0), (4, 0), (3, 2), (0, 1)]))
+    lib.write_gds(tmp_path / "plain.gds")
+    (tmp_path / "chip.gds.gz").write_bytes(gzip.compress((tmp_path / "plain.gds").read_bytes()))
+    (tmp_path / "notes.txt.gz").write_bytes(gzip.compress(b"not a part"))
+    assert [p.name for p in part_files(tmp_path)] == ["chip.gds.gz", "plain.gds"]

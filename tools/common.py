@@ -72,7 +72,7 @@ def positive_int(name):
     return int_at_least(name, 1)
 
 
-PART_FILE_HELP = "part file (.json, .csv, .dxf, .svg, .stl, .gds, .oas)"
+PART_FILE_HELP = "part file (.json, .csv, .dxf, .svg, .stl, .gds, .oas, and .gds.gz, .oas.gz)"
 
 
 def selector(args):
@@ -101,7 +101,7 @@ def part_file_arguments(q, *, flag="part", optional=False, help=PART_FILE_HELP):
     else:
         q.add_argument(flag, nargs="?" if optional else None, help=help)
     q.add_argument("--units", help="length unit for part files that carry none (csv, stl, unitless dxf/svg)")
-    q.add_argument("--cell", help="layout cell of the part (.gds, .oas; default: the single top cell)")
+    q.add_argument("--cell", help="layout cell of the part (GDSII, OASIS; default: the single top cell)")
     q.add_argument("--layer", help="layer of the part: L/D in a layout, a layer name in a DXF drawing "
                                    "(default: the only one)")
     q.add_argument("--outline", type=int_at_least("--outline", 0), metavar="N",
