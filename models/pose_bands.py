@@ -128,7 +128,7 @@ class PoseBands:
         self.mech, self.tol = mech, tol
         V = mech.hull
         self.n = len(V)
-        D, B, G = tol.vertex_error, tol.etch_bias, tol.jaw_tilt_rad
+        D, B = tol.vertex_error, tol.etch_bias
         w = bias_moves(V)
         self.w_norm = np.hypot(w[:, 0], w[:, 1])
         e = np.roll(V, -1, axis=0) - V
@@ -266,7 +266,7 @@ class PoseBands:
         """(C,) bool: for each cluster (lo, hi, windows) of windows, whether every candidate contact
         line keeps one side of vertical over the orientations where both its ends may be contacts,
         the same for all (then no member has a minimum or a maximum there)."""
-        m, V = self.mech, self.mech.hull
+        V = self.mech.hull
         rows, lo, span = [], [], []
         for c, (a, b, windows) in enumerate(clusters):
             ranges = self._contact_ranges(a, b, windows)

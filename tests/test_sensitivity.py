@@ -2,54 +2,20 @@
 adversarial search (verify/tolerance.py) and the planner's ``tolerance`` objective push against:
 a segment's largest turn, the bisection for the largest safe D, and how far a roll's threshold
 moves under vertex errors, each against an independent measurement."""
-import functools
 import math
-from typing import NamedTuple
 
 import numpy as np
 import pytest
 
 from squeezeroll.models.errors import DegenerateMechanics
 from squeezeroll.models.mechanics import Mechanics
-from squeezeroll.models.part import make_part
-from squeezeroll.models.random_part import random_polygon
 from squeezeroll.models.sensitivity import VertexSensitivity, angle_move, largest_safe
-from squeezeroll.planner.plan import make_plan
-from squeezeroll.planner.replay import replay, start_orientations
 from squeezeroll.verify.evidence import orientations_before
 
-SEED = 7
-STARTS = ("any", "edges")
+from random_cases import STARTS, case, quick_start
+
 #: Relative slack for comparing bounds with floating-point measurements.
 REL = 1e-9
-
-
-class Case(NamedTuple):
-    index: int
-    start: str
-    part: object
-    mech: Mechanics
-    plan: object
-    rep: object
-
-
-def _n(index):
-    return 3 + index % 10
-
-
-def quick_start(index):
-    """The start the default run gives part ``index``: both starts, for parts with odd and even n."""
-    return STARTS[(index + index // 10) % 2]
-
-
-@functools.lru_cache(maxsize=None)
-def case(index, start):
-    """Random part ``index`` (random_polygon(3 + index % 10, seed=7, index=index)), its default plan."""
-    part = make_part(random_polygon(_n(index), seed=SEED, index=index), units="um")
-    mech = Mechanics(part.hull)
-    plan = make_plan(part, start=start, mech=mech)
-    rep = replay(mech, plan.operations, start_orientations(mech, plan.start))
-    return Case(index, start, part, mech, plan, rep)
 
 
 def _random_moves(rng, n, D, count):

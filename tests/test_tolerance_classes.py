@@ -13,7 +13,6 @@ import dataclasses
 import functools
 import json
 import math
-from typing import NamedTuple
 
 import numpy as np
 import pytest
@@ -34,36 +33,12 @@ from squeezeroll.verify.tolerance import (event_slack, member_poses, plan_events
 from squeezeroll.verify.vertex_guarantee import final_class, largest_proven, prove_class, vertex_guarantee
 
 import shapes
+from random_cases import SEED, STARTS, case, quick_start
 
-SEED = 7
-STARTS = ("any", "edges")
 QUICK_PARTS = 12
 SLOW_PARTS = 300
 #: Round-off allowed between the proven band and a member's replayed pose (rad).
 POSE_TOL = 1e-9
-
-
-class Case(NamedTuple):
-    index: int
-    start: str
-    part: object
-    mech: Mechanics
-    plan: object
-    rep: object
-
-
-@functools.lru_cache(maxsize=None)
-def case(index, start):
-    """Random part ``index`` (random_polygon(3 + index % 10, seed=7, index)), its default plan."""
-    part = make_part(random_polygon(3 + index % 10, seed=SEED, index=index), units="um")
-    mech = Mechanics(part.hull)
-    plan = make_plan(part, start=start, mech=mech)
-    rep = replay(mech, plan.operations, start_orientations(mech, plan.start))
-    return Case(index, start, part, mech, plan, rep)
-
-
-def quick_start(index):
-    return STARTS[(index + index // 10) % 2]
 
 
 @functools.lru_cache(maxsize=None)
