@@ -357,10 +357,6 @@ class PoseBands:
         out.update(np.where(self.region_rises[j], j, (j + 1) % Z).tolist())
         return out
 
-    def half_width_about(self, j, theta):
-        """Largest distance (rad) from ``theta`` to a point of zone j."""
-        z = self.zones[j]
-        return float(max(abs(wrap_angle(z.lo - theta)), abs(wrap_angle(z.hi - theta))))
 
 
 def _meets(a, b, lo, hi):

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from squeezeroll.models.mechanics import TWO_PI
+from squeezeroll.models.mechanics import TWO_PI, wrap_angle
 from squeezeroll.models.pose_bands import pose_limits
 from squeezeroll.models.rollsets import ROUNDING_REL
 from squeezeroll.models.wells import well_depths
@@ -127,19 +127,25 @@ def band_replay(bands, operations, start, final_states, nominal_sets, min_well_d
         order = sorted(stops)
         current = [(bands.zones[j].lo, bands.zones[j].hi) for j in order]
         origin = order
-    if not sets:
-        return BandReplay(sets=(), proven=False, reason="the plan has no operation")
+    if current is None:
+        return BandReplay(sets=(), proven=False, reason="the plan has no operation and the orientation is not known")
     limit = pose_limits(m)
     width = 0.0
-    for j in sets[-1]:
-        # The final state nearest the whole zone; the zone must lie within its pose.
-        s = min(final_states, key=lambda f: bands.half_width_about(j, m.state_theta[f]))
-        far = bands.half_width_about(j, m.state_theta[s])
+    for k, (lo, hi) in enumerate(current):  # the final zones (or, with no operation, the starts' windows)
+        # The final state nearest the whole interval; the interval must lie within its pose.
+        s = min(final_states, key=lambda f: _reach(lo, hi, m.state_theta[f]))
+        far = _reach(lo, hi, m.state_theta[s])
         if not far < limit[s]:
-            return BandReplay(sets=tuple(sets), proven=False,
-                              reason=_trace(bands, operations, links, nominal_sets, j, final_states))
+            reason = (_trace(bands, operations, links, nominal_sets, origin[k], final_states) if sets else
+                      f"the start window {lo:.6g}..{hi:.6g} rad reaches out of every final state's pose")
+            return BandReplay(sets=tuple(sets), proven=False, reason=reason)
         width = max(width, far)
     return BandReplay(sets=tuple(sets), proven=True, pose_within_rad=width)
+
+
+def _reach(lo, hi, theta):
+    """Largest distance (rad) from ``theta`` to a point of [lo, hi]."""
+    return float(max(abs(wrap_angle(lo - theta)), abs(wrap_angle(hi - theta))))
 
 
 def _entries(bands, intervals, origin):

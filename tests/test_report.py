@@ -246,8 +246,8 @@ def test_demo(tmp_path, capsys):
     assert Path(lines[-1]) == (out / "index.html").resolve() and Path(lines[-1]).is_file()
     d = json.loads((out / "report.json").read_text())
     assert d["part"]["name"] == "pentagon_fig6" and len(d["mechanics"]["states"]) == 10
-    assert d["verdict"]["certified"] and d["tolerance"]["sampled"]["failures"] == 0
-    assert d["tolerance"]["checked"]["vertex_tolerance"] <= d["tolerance"]["vertex_tolerance_guaranteed"]
+    assert d["verdict"]["certified"] and d["tolerance"]["checked"]["verdict"] == "proven"
+    assert d["tolerance"]["checked"]["vertex_error"] <= d["tolerance"]["vertex_tolerance_guaranteed"]
 
 
 def test_report_has_the_friction_curve_chart_table_and_csv(trapezoid):

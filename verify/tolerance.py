@@ -44,9 +44,12 @@ def member_poses(plan, hull, tilt_rad=0.0, x_offset=0.0):
         m = Mechanics(hull, upper_tilt_rad=tilt_rad)
     except DegenerateMechanics:
         return None
+    starts = start_orientations(m, plan.start, samples=MEMBER_SAMPLES)
+    if not plan.operations:  # the part stays where it starts
+        return np.mod(starts, 2 * np.pi)
     ops = plan.operations if not x_offset else tuple(
         dataclasses.replace(op, x=op.x + x_offset) if op.kind == "roll" else op for op in plan.operations)
-    rep = replay(m, ops, start_orientations(m, plan.start, samples=MEMBER_SAMPLES))
+    rep = replay(m, ops, starts)
     return np.mod(m.state_theta[list(rep.final_states)], 2 * np.pi)
 
 
