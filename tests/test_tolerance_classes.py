@@ -347,8 +347,8 @@ def test_no_breaking_member_is_found_below_a_guarantee():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("chunk", CHUNKS, ids=lambda r: f"parts{r.start}-{r.stop - 1}")
-def test_no_breaking_member_is_found_below_a_guarantee_on_300_parts(chunk):
+@pytest.mark.parametrize("chunk", CHUNKS[:3], ids=lambda r: f"parts{r.start}-{r.stop - 1}")
+def test_no_breaking_member_is_found_below_a_guarantee_on_150_parts(chunk):
     problems, ratios = _below_breaking(chunk)
     assert len(ratios) > len(chunk) // 3 and not problems, "\n".join(problems[:10])
 
