@@ -169,7 +169,8 @@ def run_pipeline(part_path, config=PipelineConfig(), *, select=WHOLE_FILE, repla
                                              tolerance_samples=config.tolerance_samples, breaking_search=True,
                                              tolerance_curves=True))
     checked = check_certificate(cert.to_dict())
-    least_cert = certify(pf.plan, mech, CertifyConfig(mu_available=config.mu_available))
+    # (the report shows the least-friction plan's friction, not its tolerances)
+    least_cert = certify(pf.plan, mech, CertifyConfig(mu_available=config.mu_available, tolerances=False))
 
     simulation = None
     if config.simulate and plan.operations:  # an empty plan moves nothing: nothing to simulate

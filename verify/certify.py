@@ -57,7 +57,9 @@ class CertifyConfig:
     units), jaw_tilt_rad G, together with jaw errors up to ``jaw_error`` (part units);
     tolerance_samples members of it are also sampled.  breaking_search: run the adversarial
     searches for the smallest breaking vertex error, bias and tilt beside the guarantees (always
-    when judging a class).  tolerance_curves: the trade-offs D(e) and D(G) (a second or so)."""
+    when judging a class).  tolerance_curves: the trade-offs D(e) and D(G) (a second or so).
+    tolerances: give the guaranteed tolerances at all (False: ``vertex_tolerance`` is None; a class
+    cannot then be judged)."""
     mu_available: float = None
     margin_required: float = None
     friction: FrictionOptions = field(default_factory=FrictionOptions)
@@ -68,6 +70,7 @@ class CertifyConfig:
     tolerance_samples: int = 200
     breaking_search: bool = False
     tolerance_curves: bool = False
+    tolerances: bool = True
     any_samples: int = 4096
     seed: int = 0
 
@@ -81,6 +84,9 @@ class CertifyConfig:
         if self.jaw_tilt_rad is not None and self.jaw_tilt_rad > TILT_MAX_RAD:
             raise SqueezeRollError(f"CertifyConfig: jaw_tilt_rad must be at most {TILT_MAX_RAD} rad (the model of a "
                                    f"small tilt); given {self.jaw_tilt_rad!r}.")
+        if not self.tolerances and self.tolerance_class is not None:
+            raise SqueezeRollError("CertifyConfig: a tolerance class is judged only with tolerances on; given "
+                                   "tolerances=False.")
         if not (isinstance(self.tolerance_samples, int) and self.tolerance_samples >= 1):
             raise SqueezeRollError(f"CertifyConfig: tolerance_samples must be a positive integer; "
                                    f"given {self.tolerance_samples!r}.")
@@ -296,6 +302,8 @@ def _vertex_tolerance(mech, plan, rep, orients, config):
     """(tolerance dict or None, Verdict): the guarantees and the breaking members when the plan
     orients, and the judged class."""
     u, tol = plan.part.units, config.tolerance_class
+    if not config.tolerances:
+        return None, NOT_JUDGED
     if not orients.holds:
         verdict = NOT_JUDGED if tol is None else Verdict.of(["no tolerance: the plan does not orient the "
                                                              "nominal part"])
