@@ -9,6 +9,8 @@ reflect about x, magnify, rotate, translate), computed by hand below.
 """
 import math
 import os
+import sys
+from pathlib import Path
 
 import gdstk
 import numpy as np
@@ -23,6 +25,11 @@ from squeezeroll.models.part import make_part
 from shapes import TRAPEZOID
 from squeezeroll.models.formats.part_files import load_part
 from squeezeroll.models.formats.selection import PartEntry, Selector
+
+#: tools/bench/ (not installed): its layout_corpus.py reads a layout with klayout.db directly, the
+#: reference this file compares with.
+BENCH = Path(__file__).resolve().parents[1] / "tools" / "bench"
+sys.path.insert(0, str(BENCH))
 
 TRAP = np.array(TRAPEZOID, dtype=float)
 TRAP_JSON = os.path.join(os.path.dirname(__file__), "..", "models", "parts", "trapezoid.json")
@@ -451,7 +458,7 @@ def kl_write(layout, path, **options):
 def assert_reads_as_klayout(path):
     """The listing has KLayout's (cell, layer) parts, shape counts and bbox centres
     (tools/bench/layout_corpus.py, which reads the file with klayout.db directly)."""
-    from squeezeroll.tools.bench.layout_corpus import compare, klayout_parts
+    from layout_corpus import compare, klayout_parts  # tools/bench/, on the path below
 
     entries = [e.to_dict() for e in list_gds(path, None)]
     reference = klayout_parts(path)
@@ -688,9 +695,10 @@ def test_a_dying_or_hanging_reader_is_one_line(tmp_path, monkeypatch):
 # -------------------------------------------------------------------------- fuzzing: never a crash
 FUZZ_SCRIPT = """
 import json, sys
+sys.path.insert(0, %r)
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.formats.part_files import list_parts
-from squeezeroll.tools.bench.layout_corpus import compare, klayout_parts
+from layout_corpus import compare, klayout_parts
 for path in sys.argv[1:]:
     try:
         entries = [e.to_dict() for e in list_parts(path)]
@@ -760,7 +768,8 @@ def run_fuzz(tmp_path, count, seed):
         path.write_bytes(mutate(data, rng))
         paths.append(str(path))
     # The reader runs in a process of its own: a crash is this test's failure, not a dead pytest worker.
-    run = subprocess.run([sys.executable, "-c", FUZZ_SCRIPT, *paths], capture_output=True, text=True, timeout=3600)
+    run = subprocess.run([sys.executable, "-c", FUZZ_SCRIPT % str(BENCH), *paths], capture_output=True, text=True,
+                         timeout=3600)
     assert run.returncode == 0, f"the reader died (exit status {run.returncode}): {run.stderr[-2000:]}"
     # (klayout.db, read in that process for the comparison, prints its warnings there too)
     results = [json.loads(line) for line in run.stdout.splitlines() if line.startswith("{")]
