@@ -113,9 +113,6 @@ class Zone:
     def exits_after(self):
         return not self.rise_after
 
-    def contains(self, theta):
-        return float(np.mod(theta - self.lo, TWO_PI)) <= self.hi - self.lo
-
 
 class PoseBands:
     """The zones of one Mechanics (models/mechanics.py) and one ToleranceClass.
@@ -127,7 +124,6 @@ class PoseBands:
     def __init__(self, mech, tol):
         self.mech, self.tol = mech, tol
         V = mech.hull
-        self.n = len(V)
         D, B = tol.vertex_error, tol.etch_bias
         w = bias_moves(V)
         self.w_norm = np.hypot(w[:, 0], w[:, 1])
@@ -143,8 +139,9 @@ class PoseBands:
             self.invalid_reason = f"edge {k} may collapse (length {a[k]:.4g}, vertex error {D:.4g}, bias {B:.4g})"
         #: |d_member - d| at every orientation is at most this (part units).
         self.envelope = 2 * D + B * float(np.max(self.w_norm[mech.lower_vertex] + self.w_norm[mech.upper_vertex]))
-        d_min = float(np.min(mech.jaw_distance(mech.edge_theta)))
-        if self.invalid_reason is None and self.envelope + self.tilt_height >= 0.5 * d_min:
+        #: The drawing's least jaw distance (part units; d is least at an edge orientation).
+        self.d_min = float(np.min(mech.jaw_distance(mech.edge_theta)))
+        if self.invalid_reason is None and self.envelope + self.tilt_height >= 0.5 * self.d_min:
             self.invalid_reason = f"the jaw distance may change by {self.envelope:.4g}, half its least value"
         self.valid = self.invalid_reason is None
 

@@ -62,7 +62,7 @@ def _solve(bands, theta0, x, lowest):
     least_turn = lowest == (x >= 0)
     sign = 1.0 if least_turn else -1.0  # more d turns less
     target = abs(x)
-    slope_min = float(np.min(m.jaw_distance(m.edge_theta))) - bands.envelope - bands.tilt_height
+    slope_min = bands.d_min - bands.envelope - bands.tilt_height
 
     F0 = m.F(theta0)
 
