@@ -15,5 +15,6 @@ __all__ = lazy_exports(__name__, {
     "Squeeze": "squeezeroll.planner.operations",
     "Roll": "squeezeroll.planner.operations",
     "DEFAULT_OBJECTIVE": "squeezeroll.planner.objectives",
-    "TOLERANCE_OBJECTIVE": "squeezeroll.planner.objectives",
+    "plan_for_class": "squeezeroll.planner.class_plan",
+    "most_tolerant_plan": "squeezeroll.planner.class_plan",
 })

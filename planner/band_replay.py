@@ -68,7 +68,7 @@ def _solve(bands, theta0, x, lowest):
 
     def residual(t):
         theta = theta0 + direction * t
-        return direction * (m.F(theta) - F0) + sign * (bands.envelope * t + _tilt(bands, theta0, theta)) - target
+        return direction * (m.F(theta) - F0) + sign * (bands.envelope * t + tilt_integral(bands, theta0, theta)) - target
     t = direction * (m.F_inverse(F0 + direction * target) - theta0)
     for _ in range(NEWTON_STEPS):
         slope = np.maximum(m.jaw_distance(theta0 + direction * t) + sign * bands.envelope, slope_min)
@@ -81,7 +81,7 @@ def _solve(bands, theta0, x, lowest):
     return theta0 + direction * np.maximum(t, 0.0)
 
 
-def _tilt(bands, u, v):
+def tilt_integral(bands, u, v):
     """The most a tilt changes the integral of d between u and v (arrays, lifted; part units x
     rad): the upper windows' overlap with [u, v] (at most G of each) times the flat edge's
     height change there."""
@@ -104,7 +104,7 @@ def band_replay(bands, operations, start, final_states, nominal_sets, min_well_d
     if not bands.zones:  # computed first: the zones may find the class outside the model
         return BandReplay(sets=(), proven=False, reason=f"outside the model: {bands.invalid_reason}")
     Z = len(bands.zones)
-    unreliable = _unreliable(bands, min_well_depth)
+    unreliable = unreliable_zones(bands, min_well_depth)
     current = None  # intervals before the first operation: unknown (any) or the edge orientations
     if start == "edges":
         current = [(float(t - w), float(t + w)) for t, w in zip(m.edge_theta, bands.window)]
@@ -121,7 +121,7 @@ def band_replay(bands, operations, start, final_states, nominal_sets, min_well_d
             hi = np.array([b for _, b in current])
             a, b = roll_ends(bands, lo, hi, op.x, bands.tol.jaw_error)
             entry = _entries(bands, list(zip(a.tolist(), b.tolist())), origin)
-        stops = _settle(bands, entry, unreliable)
+        stops = settle(bands, entry, unreliable)
         links.append(stops)
         sets.append(tuple(sorted(stops)))
         order = sorted(stops)
@@ -133,8 +133,8 @@ def band_replay(bands, operations, start, final_states, nominal_sets, min_well_d
     width = 0.0
     for k, (lo, hi) in enumerate(current):  # the final zones (or, with no operation, the starts' windows)
         # The final state nearest the whole interval; the interval must lie within its pose.
-        s = min(final_states, key=lambda f: _reach(lo, hi, m.state_theta[f]))
-        far = _reach(lo, hi, m.state_theta[s])
+        s = min(final_states, key=lambda f: reach(lo, hi, m.state_theta[f]))
+        far = reach(lo, hi, m.state_theta[s])
         if not far < limit[s]:
             reason = (_trace(bands, operations, links, nominal_sets, origin[k], final_states) if sets else
                       f"the start window {lo:.6g}..{hi:.6g} rad reaches out of every final state's pose")
@@ -143,7 +143,7 @@ def band_replay(bands, operations, start, final_states, nominal_sets, min_well_d
     return BandReplay(sets=tuple(sets), proven=True, pose_within_rad=width)
 
 
-def _reach(lo, hi, theta):
+def reach(lo, hi, theta):
     """Largest distance (rad) from ``theta`` to a point of [lo, hi]."""
     return float(max(abs(wrap_angle(lo - theta)), abs(wrap_angle(hi - theta))))
 
@@ -157,7 +157,7 @@ def _entries(bands, intervals, origin):
     return out
 
 
-def _settle(bands, entry, unreliable):
+def settle(bands, entry, unreliable):
     """{zone: (zone it was entered from or came through, source)}: the zones a squeeze comes to
     rest in, from the zones it first arrives in."""
     Z = len(bands.zones)
@@ -190,7 +190,7 @@ def _next_stop(bands, j, step):
     return k
 
 
-def _unreliable(bands, min_well_depth):
+def unreliable_zones(bands, min_well_depth):
     """(Z,) bool: with ``min_well_depth`` H > 0, the zones where a compliant squeeze may overshoot:
     no nominal state, or a well the class can make shallower than H (depth - 2 envelope)."""
     Z = len(bands.zones)

@@ -7,9 +7,8 @@ aggregates over the plan in one of three ways:
 - ``max_min``: maximise the smallest (largest jaw-error margin);
 - ``min_max``: minimise the largest (least required friction).
 
-``tolerance`` scores a roll by the largest vertex error (part units) proven not to move any
-threshold of its set across x (models/sensitivity.py); the plan's guaranteed vertex tolerance
-is the smallest over its rolls and the part's structure events, which all plans share.
+Plans for a fabrication tolerance are not a criterion here: they are searched over sets of
+pose-band zones (planner/class_plan.py).
 
 The planner first finds the shortest plans, then applies the criteria in order, each
 among the plans optimal for the ones before it.  An objective is a sequence of criterion names
@@ -43,29 +42,14 @@ WORST = {"min_sum": np.inf, "max_min": -np.inf, "min_max": np.inf}
 #: In-place "keep the better value" for each kind (ufunc.at).
 BETTER_AT = {"min_sum": np.minimum.at, "max_min": np.maximum.at, "min_max": np.minimum.at}
 
-def step_vertex_tolerance(steps):
-    """Criterion cost: the guaranteed vertex tolerance of each candidate roll (inf for a squeeze)."""
-    out = np.full(len(steps.src), np.inf)
-    sens = steps.problem.vertex_sensitivity
-    rolls = steps.is_roll
-    for src in np.unique(steps.src[rolls]):
-        sel = rolls & (steps.src == src)
-        X = steps.F_values(int(src))
-        out[sel] = sens.threshold_safe(X[None, :], steps.x[sel][:, None])[0].min(axis=1)
-    return out
-
-
 CRITERIA = {
     "rolls": Criterion("rolls", "min_sum", lambda s: s.is_roll.astype(float), "fewest rolls"),
     "margin": Criterion("margin", "max_min", lambda s: s.margin, "largest jaw-error margin"),
     "travel": Criterion("travel", "min_sum", lambda s: np.abs(s.x), "least total translation"),
-    "tolerance": Criterion("tolerance", "max_min", step_vertex_tolerance, "largest guaranteed vertex tolerance"),
 }
 
 #: Tie-breaks among shortest plans, in order (CONVENTIONS.md, issue 2).
 DEFAULT_OBJECTIVE = ("rolls", "margin", "travel")
-#: Tie-breaks of a plan chosen to be robust to fabrication (issue 11).
-TOLERANCE_OBJECTIVE = ("tolerance", "margin", "travel")
 
 
 def resolve(objective):

@@ -44,6 +44,12 @@ class Plan:
     recorded: dict = None
     #: Wells shallower than this (part units) were planned as unreliable (models/wells.py); 0: none.
     min_well_depth: float = 0.0
+    #: The process it was planned for (models/pose_bands.ToleranceClass; planner/class_plan.py), or
+    #: None: certify judges this class unless told another.
+    tolerance_class: object = None
+    #: The ``tolerance`` objective's figures: ({"length": L, "vertex_tolerance": D}, ...), the
+    #: largest vertex error (part units) proven by a plan of at most L operations.
+    tolerance_by_length: tuple = ()
 
     @property
     def length(self):

@@ -16,6 +16,7 @@ from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.files import read_json, write_json
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part
+from squeezeroll.models.pose_bands import ToleranceClass
 from squeezeroll.planner.operations import operation_from_dict
 from squeezeroll.planner.plan import SCHEMA_ID, Plan
 
@@ -73,6 +74,8 @@ def plan_to_dict(plan, mech=None):
         "linear": plan.linear,
         "min_well_depth": plan.min_well_depth,
         "paper_notation": plan.paper_notation(),
+        **({"tolerance_class": plan.tolerance_class.to_dict()} if plan.tolerance_class is not None else {}),
+        **({"tolerance_by_length": list(plan.tolerance_by_length)} if plan.tolerance_by_length else {}),
     }
 
 
@@ -122,8 +125,20 @@ def read_plan(path):
                 linear=data.get("linear", False), reaches_one_class=data.get("reaches_one_class", True),
                 initial_states=None if ops else data["final_states"],
                 min_well_depth=float(data.get("min_well_depth", 0.0)),
+                tolerance_class=_tolerance_class(where, data.get("tolerance_class")),
+                tolerance_by_length=tuple(data.get("tolerance_by_length", ())),
                 recorded={k: data[k] for k in RECORDED if k in data})
     return plan, mech
+
+
+def _tolerance_class(where, data):
+    """The ToleranceClass a plan was planned for (validated by the schema), or None."""
+    if data is None:
+        return None
+    try:
+        return ToleranceClass(**data)
+    except SqueezeRollError as exc:
+        raise SqueezeRollError(f"{where}: tolerance_class: {exc}") from None
 
 
 def _check_operations(where, ops):

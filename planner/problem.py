@@ -16,7 +16,6 @@ from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.rollsets import (cells_of_thresholds, exact_cells, keeps_margin, paper_roll_set,
                                          threshold_gaps, threshold_matrix, usable_cells)
-from squeezeroll.models.sensitivity import VertexSensitivity
 from squeezeroll.models.wells import squeeze_spread
 from squeezeroll.models.symmetry import class_states, hull_symmetry_order, margin_resolution, mechanical_symmetry_order
 from squeezeroll.planner.arcs import ArcTable
@@ -70,7 +69,7 @@ class Problem:
 
     #: Each cached value (functools.cached_property) and the fields it depends on besides ``mech``;
     #: ``variant`` hands it on to a problem that agrees on them.
-    SHARED_CACHES = {"mechanical_symmetry_order": (), "symmetry_order": (), "margin_resolution": (), "vertex_sensitivity": (),
+    SHARED_CACHES = {"mechanical_symmetry_order": (), "symmetry_order": (), "margin_resolution": (),
                      "probes": ("roll_set", "stroke"), "class_thresholds": ("stroke",), "spread": ("min_well_depth",),
                      "arcs": ("roll_set", "stroke", "min_margin", "min_well_depth")}
 
@@ -95,12 +94,6 @@ class Problem:
     def margin_resolution(self):
         """Smallest jaw-error margin (part units) the mechanics resolve (models/symmetry.py)."""
         return margin_resolution(self.mech, self.mechanical_symmetry_order)
-
-    @cached_property
-    def vertex_sensitivity(self):
-        """Bounds on the part's outcomes under vertex errors (models/sensitivity.py), for the
-        ``tolerance`` objective."""
-        return VertexSensitivity(self.mech)
 
     @cached_property
     def symmetry_order(self):

@@ -454,19 +454,12 @@ def test_cli_certify_names_the_trapezoids_marginal_state(capsys, tmp_path):
 
 
 @pytest.mark.parametrize("argv, message", [
-    (["--jaw-tilt", "-0.1"], "--jaw-tilt"), (["--etch-bias", "nan"], "--etch-bias"), (["--jaw-tilt", "0.5"], "jaw_tilt"),
+    (["--jaw-tilt", "-0.1"], "--jaw-tilt"), (["--etch-bias", "nan"], "--etch-bias"), (["--jaw-tilt", "0.5"], "0.25"),
 ])
 def test_cli_certify_refuses_a_bad_class_in_one_line(capsys, tmp_path, argv, message):
     plan_path = tmp_path / "plan.json"
     assert _run(capsys, "plan", "models/parts/triangle.json", "-o", str(plan_path))[0] == 0
-    with pytest.raises(SystemExit) if message.startswith("--") else _no_raise():
-        code, out, err = _run(capsys, "certify", str(plan_path), *argv)
-        assert code == 2 and message in err and len(err.strip().splitlines()) == 1
-
-
-class _no_raise:
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        return False
+    with pytest.raises(SystemExit) as exit_:
+        _run(capsys, "certify", str(plan_path), *argv)
+    err = capsys.readouterr().err
+    assert exit_.value.code == 2 and message in err and len(err.strip().splitlines()) == 1

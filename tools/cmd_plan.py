@@ -3,8 +3,10 @@ import json
 
 import numpy as np
 
+from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.tools.common import (EXIT_NEGATIVE, EXIT_OK, fmt as _fmt, length_at_least_zero, part_arguments,
-                                      positive_float, positive_int, read_part)
+                                      positive_float, positive_int, read_part, tolerance_class,
+                                      tolerance_class_arguments)
 
 
 def _list_parts(args):
@@ -81,15 +83,20 @@ def cmd_plan(args):
 
     part = read_part(args)
     mech = Mechanics(part.hull)
-    kw = {"min_margin": args.margin or 0.0, "min_well_depth": args.min_well_depth}
-    if args.objective == "friction":
-        from squeezeroll.verify.part_friction import friction_plan_options
-        kw = {**friction_plan_options(mech, args.margin), "min_well_depth": args.min_well_depth}
-    elif args.objective == "tolerance":
-        from squeezeroll.planner.objectives import TOLERANCE_OBJECTIVE
-        kw["objective"] = TOLERANCE_OBJECTIVE
-    plan = make_plan(part, start=args.start, roll_set=args.rolls, stroke=args.stroke, linear=args.linear, mech=mech,
-                     **kw)
+    tol = tolerance_class(args)
+    if tol is not None or args.objective == "tolerance":
+        result = _class_plan(args, part, mech, tol)
+        if result.plan is None:
+            print(f"{part.name}: {result.refusal}")
+            return EXIT_NEGATIVE
+        plan = result.plan
+    else:
+        kw = {"min_margin": args.margin or 0.0, "min_well_depth": args.min_well_depth}
+        if args.objective == "friction":
+            from squeezeroll.verify.part_friction import friction_plan_options
+            kw = {**friction_plan_options(mech, args.margin), "min_well_depth": args.min_well_depth}
+        plan = make_plan(part, start=args.start, roll_set=args.rolls, stroke=args.stroke, linear=args.linear, mech=mech,
+                         **kw)
     if args.output:
         write_plan(plan, args.output, mech)
     if args.json:
@@ -100,24 +107,47 @@ def cmd_plan(args):
     for note in part.notes:
         print(f"  note: {note}")
     kind = "linear plan (paper Sec. IV)" if plan.linear else "shortest plan"
+    if plan.tolerance_class is not None:
+        from squeezeroll.planner.class_plan import describe_class
+        kind = (("most tolerant plan" if args.objective == "tolerance" else "shortest plan") +
+                f" proven for the class ({describe_class(plan.tolerance_class, u)})")
     print(f"{kind}, start {plan.start}, {plan.roll_set} rolls, stroke {_fmt(plan.stroke)} {u}: "
-          f"length {plan.length}")
+          f"length {plan.length}" + (f" (the drawing's shortest: {result.shortest})" if tol is not None or
+                                     args.objective == "tolerance" else ""))
     print(f"  {plan.paper_notation()}")
     print(f"final set: states {plan.final_states}: {plan.oriented_up_to()}")
     if plan.min_well_depth:
         print(f"wells shallower than {_fmt(plan.min_well_depth)} {u} planned as unreliable")
-    if args.objective == "tolerance" and plan.reaches_one_class:
-        from squeezeroll.planner.replay import replay, start_orientations
-        from squeezeroll.verify.vertex_guarantee import vertex_guarantee
-        g = vertex_guarantee(mech, plan, replay(mech, plan.operations, start_orientations(mech, plan.start),
-                                                plan.min_well_depth))
-        print(f"guaranteed vertex tolerance {_fmt(g.vertex_tolerance, 4)} {u} (its rolls' thresholds alone: "
-              f"{_fmt(plan.objective_values[0], 4)} {u}); weakest event: {g.weakest.text}")
+    for row in plan.tolerance_by_length:
+        D = row["vertex_tolerance"]
+        print(f"  at most {row['length']} operations: vertex error up to "
+              + (f"{_fmt(D, 4)} {u} proven" if D is not None else "- (no plan is proven even for the drawing)"))
     print(f"jaw-error margin {_fmt(plan.jaw_error_margin)} {u}, total travel {_fmt(plan.total_travel)} {u}"
-          + ("" if plan.tie_break_exact else " (tie-breaks from a bounded search; length is exact)"))
+          + ("" if plan.tie_break_exact else " (tie-breaks from a bounded search; length is exact)"
+             if plan.tolerance_class is None else " (from a bounded search: a shorter plan may exist)"))
     if args.output:
         print(f"wrote {args.output}")
     return EXIT_OK
+
+
+def _class_plan(args, part, mech, tol):
+    """A plan proven for the class ``tol`` (or, with --objective tolerance, the most tolerant one)."""
+    from squeezeroll.models.pose_bands import ToleranceClass
+    from squeezeroll.planner.class_plan import check_class_options, most_tolerant_plan, plan_for_class
+
+    check_class_options(tol, args.linear, args.objective)
+    if args.margin:
+        raise SqueezeRollError("--margin places rolls for the drawing; a plan for a tolerance class places each roll "
+                               "in the middle of the class's own cell (give the jaw error with --jaw-error).")
+    kw = {"start": args.start, "roll_set": args.rolls, "stroke": args.stroke, "min_well_depth": args.min_well_depth,
+          "mech": mech}
+    if args.objective == "tolerance":
+        if tol is not None and tol.vertex_error:
+            raise SqueezeRollError("--objective tolerance finds the largest vertex error itself; give the other "
+                                   "errors (--etch-bias, --jaw-tilt, --jaw-error) without --vertex-tolerance.")
+        base = tol if tol is not None else ToleranceClass(jaw_error=args.jaw_error)
+        return most_tolerant_plan(part, base, **kw)
+    return plan_for_class(part, tol, **kw)
 
 
 def cmd_replay(args):
@@ -164,13 +194,15 @@ def register(sub):
     q.add_argument("--linear", action="store_true", help="the paper's linear plan: one roll distance repeated")
     q.add_argument("--objective", choices=("margin", "friction", "tolerance"), default="margin",
                    help="margin: fewest rolls, largest jaw-error margin, least travel; friction: least "
-                        "required friction first, each roll nearest x = 0 within --margin; tolerance: largest "
-                        "guaranteed vertex tolerance, then margin, then travel")
+                        "required friction first, each roll nearest x = 0 within --margin; tolerance: the largest "
+                        "vertex error proven by a plan of at most the shortest length + 2 (with the other errors "
+                        "given), and what each extra operation buys")
     q.add_argument("--margin", type=positive_float("--margin"),
                    help="smallest jaw-error margin a roll may have, part units")
     q.add_argument("--min-well-depth", type=length_at_least_zero("--min-well-depth"), default=0.0, metavar="H",
                    help="treat states whose well is shallower than H (part units) as unreliable: a squeeze "
                         "ending there may end in a neighbour instead")
+    tolerance_class_arguments(q, "plan for the process: the shortest plan proven")
     q.add_argument("-o", "--output", help="write the plan file here")
     q.set_defaults(func=cmd_plan)
 

@@ -3,8 +3,9 @@ import json
 import math
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.tools.common import (EXIT_BAD_INPUT, EXIT_NEGATIVE, EXIT_OK, fmt, int_at_least, length_at_least_zero,
-                                      part_arguments, part_file_arguments, positive_float, positive_int, read_part)
+from squeezeroll.tools.common import (EXIT_BAD_INPUT, EXIT_NEGATIVE, EXIT_OK, fmt, int_at_least,
+                                      part_arguments, part_file_arguments, positive_float, positive_int, read_part,
+                                      tolerance_class_arguments)
 
 from squeezeroll.verify.part_friction import MU_PLAUSIBLE
 
@@ -105,7 +106,7 @@ def _print_certificate(args, plan, cert):
         _print_tolerance(cert.tolerance, u)
     t = cert.tolerance or {}
     words = {"mu": fmt(args.mu), "margin": fmt(args.margin), "u": u,
-             "cls": _class_words(args, u), "pose": fmt((t.get("checked") or {}).get("pose_within_rad"), 3)}
+             "cls": _class_words(t.get("checked"), u), "pose": fmt((t.get("checked") or {}).get("pose_within_rad"), 3)}
     for name, v in cert.verdicts.items():
         judged, unjudged = VERDICT_WORDS[name]
         if v.judged:
@@ -121,12 +122,16 @@ def _print_certificate(args, plan, cert):
         print(f"wrote {args.output}")
 
 
-def _class_words(args, u):
-    parts = [f"vertices within {fmt(args.vertex_tolerance)} {u}" if args.vertex_tolerance else "",
-             f"etch bias within {fmt(args.etch_bias)} {u}" if args.etch_bias else "",
-             f"jaw tilt within {fmt(args.jaw_tilt)} rad" if args.jaw_tilt else "",
-             f"rolls off by up to {fmt(args.jaw_error)} {u}" if args.jaw_error else ""]
-    return ", ".join(p for p in parts if p)
+def _class_words(checked, u):
+    """The judged class in words (from the certificate's tolerance.checked)."""
+    from squeezeroll.models.pose_bands import ToleranceClass
+    from squeezeroll.planner.class_plan import describe_class
+
+    if not checked:
+        return ""
+    tol = ToleranceClass(**{k: checked[k] for k in ToleranceClass().to_dict()})
+    return describe_class(tol, u) + ("; the class the plan was planned for" if checked["class_from"].startswith("the plan")
+                                     else "")
 
 
 def _print_tolerance(t, u):
@@ -288,15 +293,7 @@ def register(sub):
     part_file_arguments(q, flag="--part", help="the part file the plan must be for (default: the part stored in the "
                                                "plan)")
     load_arguments(q)
-    q.add_argument("--vertex-tolerance", type=positive_float("--vertex-tolerance"), metavar="D",
-                   help="prove the plan for every part whose hull vertices are off by up to D (part units)")
-    q.add_argument("--etch-bias", type=positive_float("--etch-bias"), metavar="B",
-                   help="... and every edge moved along its normal by one b in [-B, B] (part units; over- or "
-                        "under-etch)")
-    q.add_argument("--jaw-tilt", type=positive_float("--jaw-tilt"), metavar="G",
-                   help="... between jaws out of parallel by up to G (rad; the upper face turned)")
-    q.add_argument("--jaw-error", type=length_at_least_zero("--jaw-error"), default=0.0, metavar="E",
-                   help="together with rolls off by up to E (part units; default 0)")
+    tolerance_class_arguments(q, "prove the plan")
     q.add_argument("--samples", type=positive_int("--samples"), default=200,
                    help="members of the class also sampled (evidence beside the proof)")
     q.add_argument("--curves", action="store_true",

@@ -115,3 +115,31 @@ def part_arguments(q):
     part_file_arguments(q)
     q.add_argument("--stroke", type=positive_float("--stroke"), help="largest |roll| (part units; default X_rev)")
     q.add_argument("--json", action="store_true", help="machine-readable output")
+
+
+def tolerance_class_arguments(q, verb):
+    """--vertex-tolerance, --etch-bias, --jaw-tilt, --jaw-error: a process's ToleranceClass
+    (models/pose_bands.py); ``verb`` says what the command does with it ("prove the plan")."""
+    q.add_argument("--vertex-tolerance", type=positive_float("--vertex-tolerance"), metavar="D",
+                   help=f"{verb} for every part whose hull vertices are off by up to D (part units)")
+    q.add_argument("--etch-bias", type=positive_float("--etch-bias"), metavar="B",
+                   help="... and every edge moved along its normal by one b in [-B, B] (part units; over- or "
+                        "under-etch)")
+    from squeezeroll.models.pose_bands import TILT_MAX_RAD
+
+    q.add_argument("--jaw-tilt", type=_finite_float("--jaw-tilt", lambda x: 0 < x <= TILT_MAX_RAD,
+                                                    f"an angle in (0, {TILT_MAX_RAD}] rad (the model of a small tilt)"),
+                   metavar="G", help=f"... between jaws out of parallel by up to G (rad, at most {TILT_MAX_RAD}; the "
+                                     f"upper face turned)")
+    q.add_argument("--jaw-error", type=length_at_least_zero("--jaw-error"), default=0.0, metavar="E",
+                   help="together with rolls off by up to E (part units; default 0)")
+
+
+def tolerance_class(args):
+    """The ToleranceClass of tolerance_class_arguments, or None when no error bound is given."""
+    from squeezeroll.models.pose_bands import ToleranceClass
+
+    if args.vertex_tolerance is None and args.etch_bias is None and args.jaw_tilt is None:
+        return None
+    return ToleranceClass(vertex_error=args.vertex_tolerance or 0.0, etch_bias=args.etch_bias or 0.0,
+                          jaw_tilt_rad=args.jaw_tilt or 0.0, jaw_error=args.jaw_error)

@@ -301,19 +301,23 @@ def _label(state):
 def _vertex_tolerance(mech, plan, rep, orients, config):
     """(tolerance dict or None, Verdict): the guarantees and the breaking members when the plan
     orients, and the judged class."""
-    u, tol = plan.part.units, config.tolerance_class
+    u, tol, jaw_error = plan.part.units, config.tolerance_class, config.jaw_error
     if not config.tolerances:
         return None, NOT_JUDGED
+    planned_for = tol is None and plan.tolerance_class is not None
+    if planned_for:  # the process the plan was planned for (planner/class_plan.py), unless told another
+        tol = plan.tolerance_class if not jaw_error else plan.tolerance_class.with_(jaw_error=jaw_error)
+        jaw_error = tol.jaw_error
     if not orients.holds:
         verdict = NOT_JUDGED if tol is None else Verdict.of(["no tolerance: the plan does not orient the "
                                                              "nominal part"])
         return None, verdict
-    guarantee = vertex_guarantee(mech, plan, rep, config.jaw_error, curves=config.tolerance_curves)
+    guarantee = vertex_guarantee(mech, plan, rep, jaw_error, curves=config.tolerance_curves)
     out = guarantee.to_dict()
     e, j = mech.state_label[rep.final_states[0]]
     v = guarantee.vertex
     out["statement"] = (f"every part whose hull vertices lie within {v.value:.6g} {u} of these, with every roll off by "
-                        f"up to {config.jaw_error:g} {u}, ends within {v.pose_within_rad:.3g} rad of state [{e}, {j}] "
+                        f"up to {jaw_error:g} {u}, ends within {v.pose_within_rad:.3g} rad of state [{e}, {j}] "
                         f"or its pi twin" if v.pose_within_rad is not None else
                         "no vertex error is proven: " + v.holds_open)
     searched = config.breaking_search or tol is not None
@@ -335,7 +339,7 @@ def _vertex_tolerance(mech, plan, rep, orients, config):
             out[key]["guaranteed_over_breaking"] = out[key]["guaranteed"] / abs(m.value)
     if tol is None:
         return out, NOT_JUDGED
-    out["checked"] = tol.to_dict()
+    out["checked"] = {**tol.to_dict(), "class_from": "the plan (planned for it)" if planned_for else "the configuration"}
     proof = prove_class(mech, plan, rep, tol)
     if proof.proven:
         out["checked"].update(verdict="proven", pose_within_rad=proof.pose_within_rad)

@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from squeezeroll.models.mechanics import COS_TOL
-from squeezeroll.models.pose_bands import PoseBands, ToleranceClass
+from squeezeroll.models.pose_bands import TILT_MAX_RAD, PoseBands, ToleranceClass
 from squeezeroll.models.symmetry import class_states, mechanical_symmetry_order
 from squeezeroll.planner.band_replay import band_replay
 
@@ -37,8 +37,6 @@ RELATIVE_FLOOR = 1e-12
 CURVE_STEPS = 12
 #: Points of the trade-off curves D(e) and D(G).
 TRADEOFF_POINTS = 7
-#: The largest jaw tilt searched (rad): beyond it the model of a small tilt does not hold.
-TILT_MAX_RAD = 0.25
 #: An edge orientation whose contact line on one side has |cos(beta)| at or below this is on a
 #: bifurcation (the mechanics' own verticality test, models/mechanics.py).
 MARGINAL_COS = COS_TOL
