@@ -77,7 +77,7 @@ def _refusal(tol, search, why, units):
     if why:
         return f"no plan is proven for the class ({cls}): {why}"
     if search.searched_up_to is None and search.reason:
-        return f"no plan is proven for the class ({cls}): {search.reason}"
+        return f"{search.reason} for the class ({cls})"
     if search.searched_up_to is None:
         return f"no plan is proven for the class ({cls}) within the search's bounds"
     return (f"no plan of at most {search.searched_up_to} operations is proven for the class ({cls})"

@@ -263,9 +263,8 @@ def class_search(maps, start, window, probes=None, max_length=12, verify=None):
     for layer in range(1, max_length + 1):
         frontier = [i for i in range(1, len(rows)) if layer_of[i] == layer]
         if not frontier:
-            return ClassSearch(searched_up_to=None if complete else searched, sets=len(rows) - 1, reason=(
-                "no plan of any length is proven for the class: every set of zones it can reach was reached "
-                "by a shorter plan" if complete else None))
+            return ClassSearch(searched_up_to=None if complete else searched, sets=len(rows) - 1,
+                               reason=_exhausted(maps, rows[1:]) if complete else None)
         goals = [i for i in frontier if maps.goal_class(rows[i][None, :])[0] >= 0]
         if goals:
             plan = _best(len(rows), goals, src, dst, xs, slacks, is_roll, elayer, verify)
@@ -285,6 +284,18 @@ def class_search(maps, start, window, probes=None, max_length=12, verify=None):
             if len(x):
                 add(i, layer + 1, x, slack, out, True)
     return ClassSearch(searched_up_to=searched, sets=len(rows) - 1, length_exact=complete)
+
+
+def _exhausted(maps, rows):
+    """Why no plan of any length exists when every set reachable has been reached: a zone every
+    reachable set holds that lies in no pose (it holds states of several classes), or in general."""
+    always = np.logical_and.reduce(rows)
+    for j in np.flatnonzero(always & (maps.zone_class < 0)):
+        z = maps.bands.zones[j]
+        if len(z.states) > 1:
+            return (f"no plan of any length is proven: a member may rest anywhere in {z.lo:.4g}..{z.hi:.4g} rad, "
+                    f"which holds states {list(z.states)} ({z.why}), and no roll takes every member out of it")
+    return "no plan of any length is proven: every set of zones the class can reach was reached by a shorter plan"
 
 
 def _best(n_nodes, goals, src, dst, xs, slacks, is_roll, elayer, verify):
