@@ -77,7 +77,7 @@ def _refusal(tol, search, why, units):
     if why:
         return f"no plan is proven for the class ({cls}): {why}"
     if search.searched_up_to is None and search.reason:
-        return f"{search.reason} for the class ({cls})"
+        return f"no plan of any length is proven for the class ({cls}): {search.reason}"
     if search.searched_up_to is None:
         return f"no plan is proven for the class ({cls}) within the search's bounds"
     return (f"no plan of at most {search.searched_up_to} operations is proven for the class ({cls})"
@@ -171,9 +171,9 @@ def most_tolerant_plan(part, base=ToleranceClass(), *, start="any", roll_set="ex
         return ClassPlanResult(None, at(0.0), shortest, refusal=_refusal(base, at(0.0), None, part.units))
     s = at(best[1])
     p = s.plan
-    plan = _plan(part, problem, p.operations, base.with_(vertex_error=best[1]), ("tolerance", "slack", "travel"),
-                 (best[1], p.slack, p.travel), s.length_exact, by_length)
-    return ClassPlanResult(plan, s, shortest)
+    chosen = _plan(part, problem, p.operations, base.with_(vertex_error=best[1]), ("tolerance", "slack", "travel"),
+                   (best[1], p.slack, p.travel), s.length_exact, by_length)
+    return ClassPlanResult(chosen, s, shortest)
 
 
 def check_class_options(tol, linear, objective):

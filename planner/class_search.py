@@ -287,15 +287,15 @@ def class_search(maps, start, window, probes=None, max_length=12, verify=None):
 
 
 def _exhausted(maps, rows):
-    """Why no plan of any length exists when every set reachable has been reached: a zone every
+    """Why no plan of any length is proven when every set reachable has been reached: a zone every
     reachable set holds that lies in no pose (it holds states of several classes), or in general."""
     always = np.logical_and.reduce(rows)
     for j in np.flatnonzero(always & (maps.zone_class < 0)):
         z = maps.bands.zones[j]
         if len(z.states) > 1:
-            return (f"no plan of any length is proven: a member may rest anywhere in {z.lo:.4g}..{z.hi:.4g} rad, "
-                    f"which holds states {list(z.states)} ({z.why}), and no roll takes every member out of it")
-    return "no plan of any length is proven: every set of zones the class can reach was reached by a shorter plan"
+            return (f"a member may rest anywhere in {z.lo:.4g}..{z.hi:.4g} rad, which holds states {list(z.states)} "
+                    f"({z.why}), and no roll takes every member out of it")
+    return "every set of zones the class can reach was reached by a shorter plan"
 
 
 def _best(n_nodes, goals, src, dst, xs, slacks, is_roll, elayer, verify):

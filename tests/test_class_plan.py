@@ -241,11 +241,12 @@ def test_the_tolerance_objective_buys_tolerance_with_operations():
     assert [r["length"] for r in rows] == [5, 6, 7]
     D = [r["vertex_tolerance"] for r in rows]
     assert D == sorted(D) and D[-1] > D[0] > 0
-    # The figure of the shortest length beats the default plan's own guarantee, and is the
-    # largest: a plan of that length is proven at it, none at 1 % more.
+    # The figure of the shortest length is at least the default plan's own guarantee (to the
+    # bisection's precision, a factor of 1.0008), and the largest: a plan of that length is
+    # proven at it, none at 1 % more.
     default = make_plan(part, mech=mech)
     rep = replay(mech, default.operations, start_orientations(mech, "any"))
-    assert D[0] >= largest_proven(mech, default, rep, ToleranceClass(), "vertex_error").value
+    assert D[0] >= (1 - 1e-3) * largest_proven(mech, default, rep, ToleranceClass(), "vertex_error").value
     for L, d in zip((5, 6, 7), D):
         at = plan_for_class(part, ToleranceClass(vertex_error=d), mech=mech).plan
         assert at is not None and at.length <= L
@@ -254,7 +255,7 @@ def test_the_tolerance_objective_buys_tolerance_with_operations():
     # The plan chosen is the shortest one reaching the largest D, and certify proves its class.
     assert res.plan.length == 7 and res.plan.tolerance_class.vertex_error == D[-1]
     rep = replay(mech, res.plan.operations, start_orientations(mech, "any"))
-    assert largest_proven(mech, res.plan, rep, ToleranceClass(), "vertex_error").value >= D[-1]
+    assert prove_class(mech, res.plan, rep, ToleranceClass(vertex_error=D[-1])).proven
 
 
 def test_cli_plans_for_a_class_and_refuses_in_one_line(tmp_path, capsys):
