@@ -231,7 +231,7 @@ def report_data(res, cert, lf_cert, part_path, out, fig, drawn):
         "part": part_summary(part, mech),
         "mechanics": mechanics_summary(part, mech, res.stroke),
         "plan": {**plan_to_dict(plan, mech), "file": "plan.json", "operations_table": operations_data(plan, cert),
-                 "oriented_up_to": plan.oriented_up_to()},
+                 "oriented_up_to": plan.oriented_up_to(), "class_refusal": res.class_refusal},
         "certificate": {**cert, "file": "certificate.json"},
         "checker": {"status": res.checked[0], "verified": res.checked[0] == 0, "lines": res.checked[1]},
         "friction": {

@@ -276,6 +276,13 @@ def render_report(d):
             add(f"<p>The least-friction plan <code>{esc(lf['paper_notation'])}</code> is certified: use it "
                 "(<code>squeezeroll plan --objective friction</code> gives the shortest with least friction).</p>")
     t = d["tolerance"]
+    planned = d["plan"].get("tolerance_class")
+    if planned:
+        add(f"<p>The plan is the shortest proven for the class asked (vertices within "
+            f"{num(planned['vertex_error'])} {esc(u)}; <code>plan --vertex-tolerance</code>).</p>")
+    elif d["plan"].get("class_refusal"):
+        add(f"<p>No plan is proven for the class asked, so this is the drawing's default plan: "
+            f"{esc(d['plan']['class_refusal'])}.</p>")
     rows = [["jaw-error margin (commanded x may err by less)", Raw(f"{num(cert['jaw_error_margin'])} {esc(u)}")]]
     if t.get("vertex_tolerance_guaranteed") is not None:
         b = t["breaking_part"]

@@ -302,3 +302,14 @@ def test_class_plans_on_random_parts_hold_for_their_members(D):
             continue
         assert res.plan.length >= _nominal_length(part, mech, "any")
         _assert_members_in_pose(res.plan, mech, tol, count=16, seed=n * 100 + i)
+
+
+@pytest.mark.slow
+def test_the_pipeline_plans_for_the_class_or_says_why_not(tmp_path):
+    from squeezeroll.trajectories.pipeline import PipelineConfig, run_pipeline
+    proven = run_pipeline("models/parts/pentagon_fig6.json", PipelineConfig(vertex_tolerance=0.1))
+    assert proven.plan.tolerance_class == ToleranceClass(vertex_error=0.1) and proven.class_refusal is None
+    assert proven.certificate.tolerance["checked"]["verdict"] == "proven"
+    refused = run_pipeline("models/parts/pentagon_fig6.json", PipelineConfig(vertex_tolerance=2.0))
+    assert refused.plan.tolerance_class is None and "no plan" in refused.class_refusal
+    assert refused.plan.operations == make_plan(bundled_part("pentagon_fig6")).operations

@@ -248,6 +248,9 @@ def test_demo(tmp_path, capsys):
     assert d["part"]["name"] == "pentagon_fig6" and len(d["mechanics"]["states"]) == 10
     assert d["verdict"]["certified"] and d["tolerance"]["checked"]["verdict"] == "proven"
     assert d["tolerance"]["checked"]["vertex_error"] <= d["tolerance"]["vertex_tolerance_guaranteed"]
+    # The demo's class is planned for (planner/class_plan.py), and the report says so.
+    assert d["plan"]["tolerance_class"]["vertex_error"] == d["tolerance"]["checked"]["vertex_error"]
+    assert "the shortest proven for the class asked" in (out / "index.html").read_text()
 
 
 def test_report_has_the_friction_curve_chart_table_and_csv(trapezoid):

@@ -155,7 +155,9 @@ def _report_options(q, *, mu_default=None, output_default=None, tolerance_defaul
                    help="jaw-error margin the least-friction search keeps, part units (default 1e-3 x X_rev)")
     q.add_argument("--vertex-tolerance", type=positive_float("--vertex-tolerance"), metavar="D",
                    default=tolerance_default,
-                   help="certify parts whose vertices are off by up to D (part units)"
+                   help="plan for and certify every part whose vertices are off by up to D (part units): the "
+                        "shortest plan proven for that class (the drawing's default plan, with the reason, "
+                        "when none is)"
                         + (f" (default {tolerance_default:g})" if tolerance_default else ""))
     q.add_argument("--samples", type=int, default=200, help="perturbed parts per vertex-tolerance check (default 200)")
     q.add_argument("-o", "--output", required=output_default is None, default=output_default,

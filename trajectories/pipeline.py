@@ -115,6 +115,9 @@ class PipelineResult:
     least_friction_at_speed: Optional[DynamicNeed]
     simulation: Optional[SimulationRun]
     time_s: float
+    #: With config.vertex_tolerance the plan is the shortest proven for that class
+    #: (planner/class_plan.py); when none is, the default plan, and this says why (one line).
+    class_refusal: Optional[str] = None
 
     @property
     def certified(self):
@@ -135,6 +138,8 @@ def run_pipeline(part_path, config=PipelineConfig(), *, select=WHOLE_FILE, repla
     file or option."""
     from squeezeroll.models.mechanics import Mechanics
     from squeezeroll.models.formats.part_files import load_part
+    from squeezeroll.models.pose_bands import ToleranceClass
+    from squeezeroll.planner.class_plan import plan_for_class
     from squeezeroll.planner.plan import make_plan
     from squeezeroll.trajectories.dynamic_need import dynamic_need
     from squeezeroll.trajectories.jaw_trajectory import build_trajectory
@@ -154,7 +159,13 @@ def run_pipeline(part_path, config=PipelineConfig(), *, select=WHOLE_FILE, repla
 
     step("plan")
     kw = friction_plan_options(mech, config.margin) if config.objective == "friction" else {}
-    plan = make_plan(part, start=config.start, stroke=config.stroke, mech=mech, **kw)
+    plan, class_refusal = None, None
+    if config.vertex_tolerance is not None and config.objective == "margin":  # plan for the process
+        planned = plan_for_class(part, ToleranceClass(vertex_error=config.vertex_tolerance), start=config.start,
+                                 stroke=config.stroke, mech=mech)
+        plan, class_refusal = planned.plan, planned.refusal
+    if plan is None:
+        plan = make_plan(part, start=config.start, stroke=config.stroke, mech=mech, **kw)
 
     step("friction")
     pf = part_friction(part, mech, start=config.start, stroke=config.stroke, margin=config.margin)
@@ -179,4 +190,4 @@ def run_pipeline(part_path, config=PipelineConfig(), *, select=WHOLE_FILE, repla
     return PipelineResult(config=config, part=part, mech=mech, stroke=config.stroke or mech.X_rev, plan=plan,
                           certificate=cert, checked=checked, part_friction=pf, curve=curve, at_speed=at_speed,
                           least_friction_certificate=least_cert, least_friction_at_speed=least_at_speed,
-                          simulation=simulation, time_s=time.perf_counter() - t0)
+                          simulation=simulation, time_s=time.perf_counter() - t0, class_refusal=class_refusal)
