@@ -28,9 +28,9 @@ from squeezeroll.planner.search import shortest_length
 MAX_EXTRA_LENGTH = 6
 #: Operations beyond the shortest length the ``tolerance`` objective searches.
 EXTRA_OPERATIONS = 2
-#: Log-scale bisection steps of the largest proven vertex error per length (a factor of
-#: exp(ln(1e6) / 2^14) = 1.0008 of the bracket).
-BISECTION_STEPS = 14
+#: The objective's bisection stops when its bracket of the largest proven vertex error is this
+#: narrow (relative; on a log scale).
+PRECISION = 1e-3
 #: The smallest vertex error the objective tries, relative to its upper end.
 RELATIVE_FLOOR = 1e-6
 
@@ -153,17 +153,18 @@ def most_tolerant_plan(part, base=ToleranceClass(), *, start="any", roll_set="ex
     def length_at(D):
         s = at(D)
         return math.inf if s is None or s.plan is None else len(s.plan.operations)
-    by_length, best = [], None
+    by_length, best, floor = [], None, RELATIVE_FLOOR * hi_D
     for L in range(shortest, shortest + extra + 1):
-        lo, hi = RELATIVE_FLOOR * hi_D, hi_D
+        lo, hi = floor, hi_D  # D grows with L: the last length's D is proven here too
         if length_at(hi) <= L:
             lo = hi
         elif length_at(lo) > L:
             lo = 0.0 if length_at(0.0) <= L else None
         else:
-            for _ in range(BISECTION_STEPS):
+            while hi > lo * (1 + PRECISION):
                 mid = math.sqrt(lo * hi)
                 lo, hi = (mid, hi) if length_at(mid) <= L else (lo, mid)
+            floor = lo
         by_length.append({"length": L, "vertex_tolerance": lo})
         if lo is not None and (best is None or lo > best[1] * (1 + 1e-9)):
             best = (L, lo)

@@ -58,9 +58,9 @@ class ClassPlan:
 @dataclass(frozen=True)
 class ClassSearch:
     """plan: the ClassPlan, or None.  length_exact: no shorter plan is proven for the class (every
-    shorter layer was searched in full).  searched_up_to: with no plan, every plan of at most this
-    many operations was searched in full (None when not even the first layer was).  sets: sets
-    reached.  reason: why there is no plan, in words."""
+    shorter layer was searched in full).  searched_up_to: every plan of at most this many
+    operations was searched in full and none is proven; None with a ``reason``: no plan of any
+    length is (every set the class can reach was reached).  sets: sets reached."""
     plan: ClassPlan = None
     length_exact: bool = True
     searched_up_to: int = None

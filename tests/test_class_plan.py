@@ -242,11 +242,11 @@ def test_the_tolerance_objective_buys_tolerance_with_operations():
     D = [r["vertex_tolerance"] for r in rows]
     assert D == sorted(D) and D[-1] > D[0] > 0
     # The figure of the shortest length is at least the default plan's own guarantee (to the
-    # bisection's precision, a factor of 1.0008), and the largest: a plan of that length is
+    # bisection's precision, a factor of 1.001), and the largest: a plan of that length is
     # proven at it, none at 1 % more.
     default = make_plan(part, mech=mech)
     rep = replay(mech, default.operations, start_orientations(mech, "any"))
-    assert D[0] >= (1 - 1e-3) * largest_proven(mech, default, rep, ToleranceClass(), "vertex_error").value
+    assert D[0] >= (1 - 2e-3) * largest_proven(mech, default, rep, ToleranceClass(), "vertex_error").value
     for L, d in zip((5, 6, 7), D):
         at = plan_for_class(part, ToleranceClass(vertex_error=d), mech=mech).plan
         assert at is not None and at.length <= L
