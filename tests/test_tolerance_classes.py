@@ -368,12 +368,17 @@ def test_a_class_is_proven_inside_its_guarantee_and_refuted_past_its_breaking_me
     t = cert.tolerance
     D, brk = t["vertex_tolerance_guaranteed"], t["breaking_part"]["vertex_error"]
     assert 0 < D <= brk
-    inside = certify(plan, mech, CertifyConfig(vertex_tolerance=0.99 * D))
-    assert inside.vertex_tolerance.holds and inside.tolerance["checked"]["verdict"] == "proven"
-    assert inside.tolerance["checked"]["pose_within_rad"] <= t["pose_within_rad"]
+    rep = replay(mech, plan.operations, start_orientations(mech, plan.start))
+    inside = prove_class(mech, plan, rep, ToleranceClass(vertex_error=0.99 * D))
+    assert inside.proven and inside.pose_within_rad <= t["pose_within_rad"]
     past = certify(plan, mech, CertifyConfig(vertex_tolerance=1.01 * brk, tolerance_samples=20))
     assert not past.vertex_tolerance.holds and past.vertex_tolerance.reasons[0].startswith("refuted")
-    # The bias and the tilt flip the same way.
+
+
+@pytest.mark.slow
+def test_a_bias_and_a_tilt_class_flip_at_the_guarantee_and_the_breaking_member(pentagon):
+    part, mech, plan = pentagon
+    t = certify(plan, mech, CertifyConfig(breaking_search=True)).tolerance
     for key, field in (("etch_bias", "etch_bias"), ("jaw_tilt", "jaw_tilt_rad")):
         bound, found = t[key]["guaranteed"], t[key]["breaking"]
         assert bound > 0
@@ -383,6 +388,7 @@ def test_a_class_is_proven_inside_its_guarantee_and_refuted_past_its_breaking_me
             assert c.vertex_tolerance.reasons[0].startswith("refuted")
 
 
+@pytest.mark.slow
 def test_a_combined_class_is_judged_as_a_whole(pentagon):
     part, mech, plan = pentagon
     g = certify(plan, mech, CertifyConfig()).tolerance
