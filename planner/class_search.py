@@ -295,7 +295,8 @@ def _exhausted(maps, rows):
         if len(z.states) > 1:
             return (f"a member may rest anywhere in {z.lo:.4g}..{z.hi:.4g} rad, which holds states {list(z.states)} "
                     f"({z.why}), and no roll takes every member out of it")
-    return "every set of zones the class can reach was reached by a shorter plan"
+    return (f"the search reached every set of zones plans can bring the class to ({len(rows)}), and none lies "
+            f"in the pose of one class")
 
 
 def _best(n_nodes, goals, src, dst, xs, slacks, is_roll, elayer, verify):
