@@ -26,6 +26,7 @@ def test_readme_library_example_runs_as_printed(tmp_path):
     assert lines[0].endswith("certified: True")
     assert float(lines[1].split(":")[1].split()[0]) > 0
     assert lines[2].startswith("simulated start ends where planned: True")
+    assert lines[3].startswith("proven for the process: s, r_")
     assert (tmp_path / "pentagon_replay.html").stat().st_size > 10000
 
 
