@@ -57,6 +57,22 @@ def symmetry_defect(mech, g):
     return out
 
 
+def rotation_defect(hull, k):
+    """How far (part units) the hull is from k-fold rotational symmetry: the least, over the
+    cyclic renumberings that a turn by 2 pi / k about the centroid could map it onto itself with,
+    of the largest distance between a turned vertex and its image's vertex (inf when k does not
+    divide the number of vertices)."""
+    V = np.asarray(hull, dtype=float)
+    n = len(V)
+    if n % k:
+        return math.inf
+    c = V.mean(axis=0)  # the vertex centroid: a symmetry maps it onto itself
+    a = 2 * math.pi / k
+    R = np.array([[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]])
+    turned = (V - c) @ R.T + c
+    return min(float(np.hypot(*(turned - np.roll(V, -s, axis=0)).T).max()) for s in range(n))
+
+
 #: Smallest honest jaw-error margin, as a fraction of X_rev: twice the distance within which
 #: thresholds are merged into one (models/rollsets.py), far above the round-off of F.
 MARGIN_RESOLUTION_REL = 2 * MERGE_REL_TOL

@@ -72,8 +72,34 @@ def _search(problem, tol, max_length):
     return class_search(maps, problem.start, problem.window, problem.probes, max_length, _prover(problem, bands)), None
 
 
-def _refusal(tol, search, why, units):
+def _refusal(tol, search, why, units, hull=None):
     cls = describe_class(tol, units)
+    found = symmetric_member(hull, tol) if hull is not None else None
+    if found is not None:
+        k, move = found
+        return (f"no plan exists for the class ({cls}): it holds an exactly {k}-fold symmetric part (every vertex "
+                f"moved by at most {move:.3g} {units}), which ends from some starts {360 / k:g} deg away from "
+                f"others, out of any one pose; draw the part exactly symmetric to orient it up to that symmetry")
+    return _refused(cls, search, why)
+
+
+def symmetric_member(hull, tol):
+    """(k, move): the class holds a part exactly k-fold symmetric (k > 2, more than the drawing),
+    its vertices moved by ``move`` <= D (part units); or None.  Averaging the k turned copies of
+    the hull moves each vertex by at most (k - 1) / 2 x the one-turn defect
+    (models/symmetry.rotation_defect): each turn moves a vertex by one defect more."""
+    from squeezeroll.models.symmetry import hull_symmetry_order, rotation_defect
+
+    n, k0 = len(hull), hull_symmetry_order(hull)
+    for k in range(n, 2, -1):
+        if k % k0 == 0 and k != k0:
+            move = 0.5 * (k - 1) * rotation_defect(hull, k)
+            if move <= tol.vertex_error:
+                return k, move
+    return None
+
+
+def _refused(cls, search, why):
     if why:
         return f"no plan is proven for the class ({cls}): {why}"
     if search.searched_up_to is None and search.reason:
@@ -124,7 +150,7 @@ def plan_for_class(part, tol, *, start="any", roll_set="exact", stroke=None, min
                                                          f"is proven for the class ({describe_class(tol, part.units)})")
     search, why = _search(problem, tol, shortest + MAX_EXTRA_LENGTH)
     if search is None or search.plan is None:
-        return ClassPlanResult(None, search, shortest, refusal=_refusal(tol, search, why, part.units))
+        return ClassPlanResult(None, search, shortest, refusal=_refusal(tol, search, why, part.units, part.hull))
     p = search.plan
     plan = _plan(part, problem, p.operations, tol, ("slack", "travel"), (p.slack, p.travel), search.length_exact)
     return ClassPlanResult(plan, search, shortest)

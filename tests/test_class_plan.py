@@ -313,3 +313,25 @@ def test_the_pipeline_plans_for_the_class_or_says_why_not(tmp_path):
     refused = run_pipeline("models/parts/pentagon_fig6.json", PipelineConfig(vertex_tolerance=2.0))
     assert refused.plan.tolerance_class is None and "no plan" in refused.class_refusal
     assert refused.plan.operations == make_plan(bundled_part("pentagon_fig6")).operations
+
+
+def test_a_class_that_holds_an_exactly_symmetric_part_is_refused_with_it():
+    """A regular hexagon on a 1 nm grid is 6-fold symmetric only to 2.5e-4 um: the tool orients
+    it up to 2-fold symmetry.  The class of 0.01 um holds the exactly symmetric hexagon (each
+    vertex within 6.4e-4 um), which ends 60 deg apart from starts 60 deg apart: no plan exists,
+    and the refusal says so.  Checked by replaying that member."""
+    angles = 2 * np.pi * np.arange(6) / 6
+    grid = np.round(10 * np.column_stack([np.cos(angles), np.sin(angles)]), 3)
+    part = make_part(grid, units="um", name="hexagon_on_a_grid")
+    mech = Mechanics(part.hull)
+    plan = make_plan(part, mech=mech)
+    assert plan.symmetry_order == 2 and plan.reaches_one_class
+    res = plan_for_class(part, ToleranceClass(vertex_error=0.01), mech=mech)
+    assert res.plan is None and "exactly 6-fold symmetric" in res.refusal
+    exact = 10 * np.column_stack([np.cos(angles), np.sin(angles)])
+    order = np.argmin(np.hypot(*(mech.hull[:, None] - exact[None]).transpose(2, 0, 1)), axis=1)
+    member = exact[order]  # the drawing's numbering
+    assert np.abs(member - mech.hull).max() <= 0.01
+    rep = replay(mech, plan.operations, start_orientations(mech, "any"))
+    err, limit = pose_errors(mech, rep, member_poses(plan, member))
+    assert np.any(err >= limit)  # the symmetric member breaks the drawing's plan
