@@ -3,8 +3,8 @@ import json
 import math
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.tools.common import (EXIT_NEGATIVE, EXIT_OK, fmt, length_at_least_zero, positive_float, positive_int,
-                                      scheduler_address)
+from squeezeroll.tools.common import (EXIT_NEGATIVE, EXIT_OK, fmt, int_at_least, length_at_least_zero, positive_float,
+                                      positive_int, scheduler_address)
 
 
 def trajectory_config(args):
@@ -84,6 +84,9 @@ def cmd_trajectory(args):
     return EXIT_OK if check["ok"] else EXIT_NEGATIVE
 
 
+CLASS_OPTIONS = ("vertex_tolerance", "etch_bias", "jaw_tilt")
+
+
 def cmd_simulate(args):
     from squeezeroll.planner.plan_file import read_plan
     from squeezeroll.trajectories.run_plan import simulate_plan
@@ -92,6 +95,11 @@ def cmd_simulate(args):
     plan, mech = read_plan(args.plan)
     if args.gang is not None and args.starts != "all":
         raise SqueezeRollError("--gang and --starts exclude each other; give one.")
+    if args.fabricated is not None or args.fabricated_part is not None:
+        return cmd_simulate_fabricated(args, plan, mech)
+    if any(getattr(args, name) is not None for name in CLASS_OPTIONS):
+        raise SqueezeRollError("--vertex-tolerance, --etch-bias and --jaw-tilt state the class the parts of "
+                               "--fabricated N are drawn from; give --fabricated N.")
     sim = simulate_plan(plan, mech, mu=args.mu, starts=args.starts, gang=args.gang,
                         trajectory_config=planned_config(args, plan, mech)[0],
                         sim_config=SimulationConfig(contact_model=args.contact_model), meshcat_html=args.meshcat_html,
@@ -132,6 +140,59 @@ def cmd_simulate(args):
     return EXIT_OK if sim.ok else EXIT_NEGATIVE
 
 
+def cmd_simulate_fabricated(args, plan, mech):
+    """simulate --fabricated N (parts drawn from a class) or --fabricated-part FILE (one part)."""
+    from squeezeroll.models.pose_bands import ToleranceClass
+    from squeezeroll.trajectories.fabricated import given_member, simulate_fabricated
+    from squeezeroll.trajectories.sim_config import SimulationConfig
+
+    given = [name for name in CLASS_OPTIONS if getattr(args, name) is not None]
+    if args.gang is not None or args.starts != "all":
+        raise SqueezeRollError("fabricated parts are simulated from every start, one gripper each; "
+                               "--gang and --starts do not apply.")
+    if args.fabricated_part is not None:
+        if args.fabricated is not None or given:
+            raise SqueezeRollError("--fabricated-part FILE simulates that one part; --fabricated N and its class "
+                                   "options exclude it.")
+        from squeezeroll.models.formats.part_files import load_part
+        tol, members, count = None, [given_member(plan, load_part(args.fabricated_part))], None
+    else:
+        if not given:
+            raise SqueezeRollError("--fabricated N draws its parts from a tolerance class; give --vertex-tolerance, "
+                                   "--etch-bias or --jaw-tilt.")
+        tol = ToleranceClass(vertex_error=args.vertex_tolerance or 0.0, etch_bias=args.etch_bias or 0.0,
+                             jaw_tilt_rad=args.jaw_tilt or 0.0)
+        members, count = None, args.fabricated
+    fab = simulate_fabricated(plan, mech, tol=tol, count=count, members=members, seed=args.seed, mu=args.mu,
+                              trajectory_config=planned_config(args, plan, mech)[0],
+                              sim_config=SimulationConfig(contact_model=args.contact_model),
+                              workers=args.workers, scheduler=args.scheduler, meshcat_html=args.meshcat_html)
+    ok = fab.oriented == len(fab.parts)
+    if args.json:
+        print(json.dumps({"plan": args.plan, "ok": ok, "fabricated": fab.to_dict()}, indent=2, allow_nan=False))
+        return EXIT_OK if ok else EXIT_NEGATIVE
+    u = plan.part.units
+    what = (f"{len(fab.parts)} parts drawn from the class (" + ", ".join(
+        f"{name.replace('_', ' ')} {fmt(getattr(args, name))} {'rad' if name == 'jaw_tilt' else u}" for name in given)
+        + f"; seed {args.seed}, every other on its boundary)") if tol else f"the part {args.fabricated_part}"
+    print(f"plan {args.plan}: {plan.paper_notation()} (start {plan.start}); {what}; mu = {fab.mu:.4g} "
+          f"({fab.mu_source})")
+    print(f"{'#':>3} {'tilt rad':>9} {'boundary':>8} {'starts ok':>9} {'worst pose error rad':>21} {'limit rad':>9} "
+          f"{'kinematics':>10}  verdict")
+    for p in fab.parts:
+        k = p.worst_start
+        print(f"{p.index + 1:>3} {p.member.tilt_rad:>9.4g} {'yes' if p.member.on_boundary else 'no':>8} "
+              f"{int((p.pose_error_rad < p.limit_rad).sum()):>4} / {len(p.results):<3} {p.pose_error_rad[k]:>21.4g} "
+              f"{p.limit_rad[k]:>9.4g} {'orients' if p.predicted_oriented else 'breaks':>10}  "
+              f"{'oriented' if p.oriented else 'NOT oriented: ' + (p.results[k].failure or 'out of the final pose')}")
+    print(f"yield: {fab.oriented} of {len(fab.parts)} parts ({100 * fab.yield_fraction:.3g} %) end in the nominal final "
+          f"pose from every start; {fab.wall_time_s:.1f} s wall ({fab.wall_time_s / len(fab.parts):.1f} s per part)")
+    if fab.html:
+        print(f"wrote {fab.html} (the worst part's worst start)")
+    print("OK" if ok else "FAIL")
+    return EXIT_OK if ok else EXIT_NEGATIVE
+
+
 def starts_argument(text):
     if text == "all":
         return text
@@ -167,6 +228,19 @@ def register(sub):
     q.add_argument("--scheduler", type=scheduler_address,
                    help="simulate each start as a task on a Dask distributed cluster at this address "
                         "(tcp://host:8786; not with --gang)")
+    q.add_argument("--fabricated", type=positive_int("--fabricated"), metavar="N",
+                   help="simulate N parts drawn from the tolerance class below (seeded; every other one on its "
+                        "boundary) with the plan's motion, each from every start; prints the yield")
+    q.add_argument("--vertex-tolerance", type=positive_float("--vertex-tolerance"), metavar="D",
+                   help="class of --fabricated: every hull vertex within D (part units) of the drawing's")
+    q.add_argument("--etch-bias", type=positive_float("--etch-bias"), metavar="B",
+                   help="class of --fabricated: every edge moved out or in by up to B (part units)")
+    q.add_argument("--jaw-tilt", type=positive_float("--jaw-tilt"), metavar="G",
+                   help="class of --fabricated: the upper jaw's face turned by up to G (rad), tilted in the Drake scene")
+    q.add_argument("--seed", type=int_at_least("--seed", 0), default=0, help="seed of the fabricated parts (default 0)")
+    q.add_argument("--fabricated-part", metavar="FILE",
+                   help="simulate this fabricated part (a part file in the plan's units and vertex count, e.g. "
+                        "certify --breaking-part's) with the plan's motion, from every start")
     limit_arguments(q)
     q.add_argument("--json", action="store_true")
     q.set_defaults(func=cmd_simulate)

@@ -7,7 +7,8 @@ default listens on every interface), used to build the scene and an animation, a
 again before this function returns; ``Meshcat.StaticHtml()`` inlines its javascript and the
 part's mesh, so the page needs neither a server nor a network.
 
-Shown: each jaw (a box, drawn at most 3 part diagonals long; the simulated jaws are longer),
+Shown: each jaw (a box, drawn at most 3 part diagonals long; the simulated jaws are longer; the
+upper one turned by the scene's jaw tilt),
 the part (the extruded hull), and the contact force on the part at each jaw's contact vertex
 as an arrow (from the jaws' measured joint forces: the normal one from the lower jaw, the
 tangential one from the upper jaw, which quasi-statically act at both contacts).  A banner
@@ -73,6 +74,7 @@ def record_html(path, traj, setup, runs, *, title, fps=30.0, forces=True):
     jaw_len = min(dims.jaw_length * s, JAW_DRAWN_DIAGONALS * diag)
     jaw_thk = min(dims.jaw_thickness * s, 0.3 * diag)
     jaw_w = dims.jaw_width * s
+    tilt = setup.gripper.upper_jaw_tilt_rad
     travel = max(float(np.abs(log.upper_x).max()) for _, log, _ in runs) * s  # the upper jaws' excursion
     width = jaw_len + 2.0 * travel + 0.5 * diag
     height = (traj.d_max - traj.y_open) * s + 2.5 * jaw_thk + 0.5 * diag
@@ -90,7 +92,8 @@ def record_html(path, traj, setup, runs, *, title, fps=30.0, forces=True):
             meshcat.SetObject(f"{root}/lower_jaw/shape", Box(jaw_len, jaw_thk, jaw_w), Rgba(*JAW_RGBA))
             meshcat.SetTransform(f"{root}/lower_jaw/shape", _rigid([0.0, -0.5 * jaw_thk, 0.0]))
             meshcat.SetObject(f"{root}/upper_jaw/shape", Box(jaw_len, jaw_thk, jaw_w), Rgba(*JAW_RGBA))
-            meshcat.SetTransform(f"{root}/upper_jaw/shape", _rigid([0.0, 0.5 * jaw_thk, 0.0]))
+            meshcat.SetTransform(f"{root}/upper_jaw/shape", _rigid(  # its face turned by the jaw tilt
+                [-math.sin(tilt) * 0.5 * jaw_thk, math.cos(tilt) * 0.5 * jaw_thk, 0.0], tilt))
             if forces:
                 for j in ("lower", "upper"):
                     meshcat.SetObject(f"{root}/force_{j}/arrow/bar", Box(1.0, arrow_w, arrow_w), Rgba(*FORCE_RGBA))

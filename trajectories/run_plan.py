@@ -57,6 +57,23 @@ def gang_starts(plan, mech, n, *, seed=START_SEED):
     return rng.uniform(0.0, 2.0 * math.pi, n)
 
 
+def choose_mu(traj, mu=None, sim_config=None):
+    """(mu, how it was chosen, dynamic_need.DynamicNeed of ``traj``): ``mu`` when given (a
+    positive number), else DEFAULT_MU_MARGIN x the trajectory's need at its speeds (MU_NO_ROLL
+    for a plan without a roll)."""
+    from squeezeroll.trajectories.dynamic_need import dynamic_need
+    need = dynamic_need(traj, sim_config)
+    if mu is None:
+        mu = DEFAULT_MU_MARGIN * need.mu_simulated if need.mu_simulated > 0 else MU_NO_ROLL
+        source = (f"{DEFAULT_MU_MARGIN:g} x the trajectory's need {need.mu_simulated:.4g} (quasi-static "
+                  f"{need.mu_static:.4g})" if need.mu_static > 0 else "the plan has no roll; squeezes need no friction")
+    else:
+        if not (isinstance(mu, (int, float)) and math.isfinite(mu) and mu > 0):
+            raise SqueezeRollError(f"mu must be a positive number; given {mu!r}.")
+        source = "given"
+    return mu, source, need
+
+
 @dataclass
 class PlanSimulation:
     """What ``simulate_plan`` returns: the trajectory, the report (simulation.SimulationReport),
@@ -102,21 +119,12 @@ def simulate_plan(plan, mech, *, mu=None, starts="all", gang=None, trajectory_co
     simulation).
     """
     from squeezeroll.trajectories.simulation import simulate_gang, simulate_starts
-    from squeezeroll.trajectories.dynamic_need import dynamic_need
     if gang is not None and scheduler is not None:
         raise SqueezeRollError("a gang is one simulation of every gripper together; it runs in this process, "
                                f"not on a Dask scheduler; given gang {gang} and scheduler {scheduler}.")
     traj = build_trajectory(plan, mech, trajectory_config or TrajectoryConfig())
     thetas = gang_starts(plan, mech, gang) if gang is not None else choose_starts(plan, mech, starts)
-    need = dynamic_need(traj, sim_config)
-    if mu is None:
-        mu = DEFAULT_MU_MARGIN * need.mu_simulated if need.mu_simulated > 0 else MU_NO_ROLL
-        source = (f"{DEFAULT_MU_MARGIN:g} x the trajectory's need {need.mu_simulated:.4g} (quasi-static "
-                  f"{need.mu_static:.4g})" if need.mu_static > 0 else "the plan has no roll; squeezes need no friction")
-    else:
-        if not (isinstance(mu, (int, float)) and math.isfinite(mu) and mu > 0):
-            raise SqueezeRollError(f"mu must be a positive number; given {mu!r}.")
-        source = "given"
+    mu, source, need = choose_mu(traj, mu, sim_config)
     config = (sim_config or SimulationConfig()).with_mu(mu)
     keep = meshcat_html is not None
     if gang is not None:

@@ -45,7 +45,7 @@ import math
 from dataclasses import asdict, dataclass, replace
 
 from squeezeroll.models.config import ConfigDict, check_one_of, check_positive
-from squeezeroll.models.drake.scene import ContactConfig, GripperConfig, scene_scale
+from squeezeroll.models.drake.scene import MAX_TILT_RAD, ContactConfig, GripperConfig, scene_scale
 from squeezeroll.models.part import part_diagonal
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.part import make_part
@@ -71,6 +71,7 @@ class SimulationConfig(ConfigDict):
     slip_threshold: float = 1e-3           # fraction of diag: a burst above this (in the window) is slip
     op_slip_threshold: float = 5e-3        # fraction of diag: an operation's total slip above this is creep
     angle_tolerance_deg: float = 0.5       # deg: a final orientation this close to the state is in it
+    jaw_tilt_rad: float = 0.0              # rad: the upper jaw's face turned by this (CONVENTIONS.md "Jaw tilt")
 
     def __post_init__(self):
         check_positive("SimulationConfig", "mu", self.mu)
@@ -79,6 +80,9 @@ class SimulationConfig(ConfigDict):
         for name in ("hydroelastic_stiffness", "step_fraction", "inertia_ratio", "jaw_mass_ratio", "position_error",
                      "relaxation_steps", "slip_window", "slip_threshold", "op_slip_threshold", "angle_tolerance_deg"):
             check_positive("SimulationConfig", name, getattr(self, name))
+        if not (isinstance(self.jaw_tilt_rad, (int, float)) and abs(self.jaw_tilt_rad) < MAX_TILT_RAD):
+            raise SqueezeRollError(f"SimulationConfig: 'jaw_tilt_rad' must be a number of rad below {MAX_TILT_RAD:g} "
+                                   f"in size; given {self.jaw_tilt_rad!r}.")
 
     def with_mu(self, mu):
         return replace(self, mu=float(mu))
@@ -152,7 +156,7 @@ def resolve_simulation(config, traj):
     dims = GripperConfig().resolve(part)
     jaw_volume_m3 = dims.jaw_volume_m3(m_per)
     jaw_mass = config.jaw_mass_ratio * m_sim
-    gripper = GripperConfig(jaw_density_kg_m3=jaw_mass / jaw_volume_m3)
+    gripper = GripperConfig(jaw_density_kg_m3=jaw_mass / jaw_volume_m3, upper_jaw_tilt_rad=config.jaw_tilt_rad)
     modulus = config.hydroelastic_stiffness * r.preload_N / (diag * part.thickness * m_per ** 2)
     contact = ContactConfig(mu_static=config.mu, mu_dynamic=config.mu, contact_model=config.contact_model,
                             discrete_contact_approximation="sap", hydroelastic_modulus_Pa=modulus)

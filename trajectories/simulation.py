@@ -237,7 +237,8 @@ def judge(traj, config, theta0, log, diverged, sim_time, wall, predicted_state):
     op_of = phase_operations(traj)
     window_s = config.slip_window * diag / roll_speeds(traj)[op_of]  # the same travel at every roll speed
     contact = contact_slip(traj.part.hull, log.part_x, log.part_y, log.theta, log.lower_y, log.upper_x,
-                           log.phase, len(traj.phases), TOUCH_TOL * diag, np.round(window_s / dt))
+                           log.phase, len(traj.phases), TOUCH_TOL * diag, np.round(window_s / dt),
+                           upper_tilt_rad=config.jaw_tilt_rad)
     slip, burst, lost = contact.total, contact.burst, contact.lost
     judged = judged_phases(traj)
     gripped = gripped_phases(traj)
@@ -290,8 +291,9 @@ def run_start(rig, traj, config, theta0, predicted_state):
     return judge(traj, config, theta0, logs[0], diverged, sim_time, wall, predicted_state)
 
 
-def _run_chunk(args):
-    """Worker: simulate some starts one by one on one one-gripper rig."""
+def run_chunk(args):
+    """Worker: simulate some starts one by one on one one-gripper rig.  args: (JawTrajectory,
+    SimulationConfig, start orientations (rad), keep_logs); returns their StartResults."""
     traj, config, thetas, keep_logs = args
     from squeezeroll.trajectories.sim_rig import Rig
     rig = Rig(resolve_simulation(config, traj), 1)
@@ -313,7 +315,7 @@ def simulate_starts(traj, config=None, thetas=None, *, workers=None, keep_logs=F
     t0 = time.perf_counter()
     if scheduler is not None:
         results = [None] * len(thetas)
-        for i, part, error in run_tasks(_run_chunk, [(traj, config, thetas[i:i + 1], keep_logs)
+        for i, part, error in run_tasks(run_chunk, [(traj, config, thetas[i:i + 1], keep_logs)
                                                      for i in range(len(thetas))], scheduler=scheduler):
             if error is not None:
                 raise SqueezeRollError(f"scheduler {scheduler}: the simulation of start {i} failed "
@@ -323,7 +325,7 @@ def simulate_starts(traj, config=None, thetas=None, *, workers=None, keep_logs=F
                                 wall_time_s=time.perf_counter() - t0, workers=len(thetas))
     workers = max(1, min(len(thetas), workers or default_workers()))
     chunks = [thetas[i::workers] for i in range(workers)]  # striped: neighbouring starts cost alike
-    parts = parallel_map(_run_chunk, [(traj, config, c, keep_logs) for c in chunks], workers)
+    parts = parallel_map(run_chunk, [(traj, config, c, keep_logs) for c in chunks], workers)
     # Undo the striping so results follow ``thetas``.
     results = [None] * len(thetas)
     for i, part in enumerate(parts):

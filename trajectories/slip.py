@@ -40,7 +40,8 @@ def vertex_positions(hull, p_x, p_y, theta):
     return x, y
 
 
-def contact_slip(hull, p_x, p_y, theta, lower_y, upper_x, segment, n_segments, touch_tol, window=1):
+def contact_slip(hull, p_x, p_y, theta, lower_y, upper_x, segment, n_segments, touch_tol, window=1,
+                 upper_tilt_rad=0.0):
     """ContactSlip: slip per segment and jaw, and contact losses (total, burst, lost), each
     (n_segments, 2), column 0 the lower jaw, and free flight.  total: the slip over the segment; burst: the largest slip within
     ``window`` consecutive steps of it (part units; a segment shorter than the window gets its
@@ -48,18 +49,22 @@ def contact_slip(hull, p_x, p_y, theta, lower_y, upper_x, segment, n_segments, t
     number or (n_segments,) one per segment.
 
     hull: (n, 2) part units, part frame.  p_x, p_y, theta, lower_y, upper_x: (T,) logged part
-    pose and jaw positions (part units, rad; the upper jaw's face is at y = 0).  segment: (T,)
-    the segment (phase) of each sample; a step belongs to the segment of its end.
-    touch_tol: part units.
+    pose and jaw positions (part units, rad; the upper jaw's face passes through (upper_x, 0),
+    turned by ``upper_tilt_rad``: y = 0 untilted).  segment: (T,) the segment (phase) of each
+    sample; a step belongs to the segment of its end.  touch_tol: part units.  Gaps and
+    tangential coordinates at the upper jaw are measured along and across its (tilted) face.
     """
     x, y = vertex_positions(hull, p_x, p_y, theta)
+    c, s = np.cos(upper_tilt_rad), np.sin(upper_tilt_rad)
+    x_U, y_U = x - upper_x[:, None], y  # from the upper face's origin, in the jaw frame
+    upper_gap, upper_along = s * x_U - c * y_U, c * x_U + s * y_U  # below the face; along it
     total = np.zeros((n_segments, 2))
     burst = np.zeros((n_segments, 2))
     lost = np.zeros((n_segments, 2), dtype=int)
     free = np.ones(len(segment), dtype=bool)
     seg = segment[1:]
     windows = np.broadcast_to(np.maximum(1, np.asarray(window, dtype=int)), (n_segments,))
-    for jaw, (gap, tangential) in enumerate(((y - lower_y[:, None], x), (-y, x - upper_x[:, None]))):
+    for jaw, (gap, tangential) in enumerate(((y - lower_y[:, None], x), (upper_gap, upper_along))):
         touch = gap <= touch_tol
         both = touch[1:] & touch[:-1]
         move = np.where(both, np.abs(np.diff(tangential, axis=0)), 0.0).max(axis=1)

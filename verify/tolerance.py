@@ -6,8 +6,8 @@ outcome is its final *poses*: it breaks the plan when some start ends out of the
 pose, nearer another state than the final one (models/pose_bands.pose_limits), whatever the
 states are labelled.  Three searches:
 
-- ``sample_class``: random members, half of them on the class's boundary (every vertex moved by
-  exactly D, the bias at +-B, the tilt at +-G, every roll off by +-E);
+- ``sample_class``: random members (``draw_members``), half of them on the class's boundary
+  (every vertex moved by exactly D, the bias at +-B, the tilt at +-G, every roll off by +-E);
 - ``smallest_breaking_part``: vertex errors pushed along the linearised steepest direction of
   each critical event (models/sensitivity.py), bisected on the replay;
 - ``smallest_breaking_scalar``: the bias or the tilt scanned outwards from 0 and bisected.
@@ -117,22 +117,43 @@ class SampledCheck:
                 "worst_pose_error_rad": self.worst_pose_error_rad, "method": "sampled (evidence, not proof)"}
 
 
-def sample_class(plan, mech, rep, tol, *, samples=200, seed=0):
-    """Replay ``samples`` random members of ``tol`` (half on its boundary) and count the broken."""
-    if samples < 1:
-        raise SqueezeRollError(f"sample_class: 'samples' must be a positive integer; given {samples!r}.")
+@dataclass(frozen=True)
+class DrawnMember:
+    """A random member of a class (draw_members).  hull: (n, 2) part units, part frame, nominal
+    numbering; tilt_rad: the upper jaw's tilt; x_offset: every roll's error (part units);
+    on_boundary: every vertex moved by exactly D, the bias, tilt and roll error at their bounds."""
+    hull: np.ndarray
+    tilt_rad: float
+    x_offset: float
+    on_boundary: bool
+
+
+def draw_members(hull, tol, count, *, seed=0):
+    """``count`` random members (DrawnMember) of the class ``tol`` around ``hull`` ((n, 2), part
+    units), seeded: every other one (the first included) on the class's boundary, the others
+    uniform inside it (vertices uniform in their discs)."""
+    if not (isinstance(count, (int, np.integer)) and count >= 1):
+        raise SqueezeRollError(f"the number of members must be a positive integer; given {count!r}.")
     rng = np.random.default_rng(seed)
-    hull = mech.hull
     n = len(hull)
-    failures, worst = 0, 0.0
-    for k in range(samples):
+    for k in range(count):
         edge = k % 2 == 0  # every other member on the class's boundary
         r = tol.vertex_error * (np.ones(n) if edge else np.sqrt(rng.random(n)))
         a = rng.uniform(0, 2 * np.pi, n)
         b = tol.etch_bias * (rng.choice([-1.0, 1.0]) if edge else rng.uniform(-1, 1))
         g = tol.jaw_tilt_rad * (rng.choice([-1.0, 1.0]) if edge else rng.uniform(-1, 1))
         x = tol.jaw_error * (rng.choice([-1.0, 1.0]) if edge else rng.uniform(-1, 1))
-        poses = member_poses(plan, biased_hull(hull, b) + np.column_stack([r * np.cos(a), r * np.sin(a)]), g, x)
+        yield DrawnMember(hull=biased_hull(hull, b) + np.column_stack([r * np.cos(a), r * np.sin(a)]),
+                          tilt_rad=float(g), x_offset=float(x), on_boundary=edge)
+
+
+def sample_class(plan, mech, rep, tol, *, samples=200, seed=0):
+    """Replay ``samples`` random members of ``tol`` (half on its boundary) and count the broken."""
+    if samples < 1:
+        raise SqueezeRollError(f"sample_class: 'samples' must be a positive integer; given {samples!r}.")
+    failures, worst = 0, 0.0
+    for m in draw_members(mech.hull, tol, samples, seed=seed):
+        poses = member_poses(plan, m.hull, m.tilt_rad, m.x_offset)
         if poses is None:
             continue
         err, limit = pose_errors(mech, rep, poses)

@@ -36,6 +36,9 @@ from squeezeroll.models.units import metres_per
 #: The default gripper SDF committed next to this module.
 DEFAULT_GRIPPER_SDF = Path(__file__).with_name("gripper.sdf")
 
+#: The largest jaw tilt (rad) a scene takes: a face turned further is no parallel-jaw gripper.
+MAX_TILT_RAD = 0.5
+
 CONTACT_MODELS = ("point", "hydroelastic", "hydroelastic_with_fallback")
 DISCRETE_APPROXIMATIONS = ("sap", "tamsi", "similar", "lagged")
 
@@ -61,11 +64,15 @@ class GripperConfig(ConfigDict):
     jaw_width: float | None = None      # part units, along z (> the part's thickness); None: 2 x the thickness
     jaw_density_kg_m3: float = 2329.0   # kg/m^3, sets the jaws' mass (silicon)
     effort_limit_N: float | None = None  # N, each jaw actuator's force limit; None: unlimited
+    upper_jaw_tilt_rad: float = 0.0     # rad, the upper jaw's face turned about z (CCW +; CONVENTIONS.md "Jaw tilt")
 
     def __post_init__(self):
         for name in ("jaw_length", "jaw_thickness", "jaw_width", "effort_limit_N"):
             check_positive("GripperConfig", name, getattr(self, name), allow_none=True)
         check_positive("GripperConfig", "jaw_density_kg_m3", self.jaw_density_kg_m3)
+        if not (isinstance(self.upper_jaw_tilt_rad, (int, float)) and abs(self.upper_jaw_tilt_rad) < MAX_TILT_RAD):
+            raise SqueezeRollError(f"GripperConfig: 'upper_jaw_tilt_rad' must be a number of rad below {MAX_TILT_RAD:g} "
+                                   f"in size; given {self.upper_jaw_tilt_rad!r}.")
 
     def resolve(self, part):
         """GripperDims for ``part`` (part units), the ``None`` fields sized from the part."""
@@ -160,33 +167,44 @@ def _box_inertia_xml(mass, lx, ly, lz):
     return (f"<ixx>{ixx!r}</ixx><ixy>0</ixy><ixz>0</ixz><iyy>{iyy!r}</iyy><iyz>0</iyz><izz>{izz!r}</izz>")
 
 
+def _box_pose(y_box, yaw):
+    """SDF <pose> text of a jaw box whose face (at y = 0 when untilted) passes through the body
+    origin turned by ``yaw`` rad about z: the box centre (0, y_box) turned by yaw."""
+    if yaw == 0.0:
+        return f"0 {y_box!r} 0 0 0 0"
+    return f"{-math.sin(yaw) * y_box!r} {math.cos(yaw) * y_box!r} 0 0 0 {yaw!r}"
+
+
 def gripper_sdf_text(*, jaw_length, jaw_thickness, jaw_width, jaw_mass_kg, effort_limit=None,
-                     mu_static=1.0, mu_dynamic=1.0, unit_note="scene length units"):
+                     mu_static=1.0, mu_dynamic=1.0, unit_note="scene length units", upper_tilt_rad=0.0):
     """SDFormat 1.9 text of the gripper model ``gripper``.
 
     Lengths in one consistent unit (``unit_note`` says which, for the file's comment), mass in
     kg, inertia kg * unit^2, ``effort_limit`` in kg * unit / s^2 (None: unlimited).  Each
     prismatic joint gets a Drake actuator: Drake's SDF parser adds one for every joint whose
-    ``<effort>`` limit is not 0 (a negative value, here -1, means unlimited).
+    ``<effort>`` limit is not 0 (a negative value, here -1, means unlimited).  upper_tilt_rad:
+    the upper jaw's box (face, collision, visual and inertia) turned by this angle about the
+    centre of its face (CONVENTIONS.md "Jaw tilt"); it still slides along x.
     """
     L, T, W = (float(v) for v in (jaw_length, jaw_thickness, jaw_width))
     effort = -1.0 if effort_limit is None else float(effort_limit)
     inertia = _box_inertia_xml(float(jaw_mass_kg), L, T, W)
 
-    def jaw(name, y_box, color):
+    def jaw(name, y_box, color, yaw=0.0):
         geometry = f"<geometry><box><size>{L!r} {T!r} {W!r}</size></box></geometry>"
+        pose = _box_pose(y_box, float(yaw))
         return f"""    <link name="{name}">
-      <inertial><pose>0 {y_box!r} 0 0 0 0</pose><mass>{float(jaw_mass_kg)!r}</mass>
+      <inertial><pose>{pose}</pose><mass>{float(jaw_mass_kg)!r}</mass>
         <inertia>{inertia}</inertia></inertial>
       <collision name="{name}_collision">
-        <pose>0 {y_box!r} 0 0 0 0</pose>{geometry}
+        <pose>{pose}</pose>{geometry}
         <drake:proximity_properties>
           <drake:mu_static>{float(mu_static)!r}</drake:mu_static>
           <drake:mu_dynamic>{float(mu_dynamic)!r}</drake:mu_dynamic>
           <drake:rigid_hydroelastic/>
         </drake:proximity_properties>
       </collision>
-      <visual name="{name}_visual"><pose>0 {y_box!r} 0 0 0 0</pose>{geometry}
+      <visual name="{name}_visual"><pose>{pose}</pose>{geometry}
         <material><diffuse>{color}</diffuse></material></visual>
     </link>"""
 
@@ -203,7 +221,7 @@ def gripper_sdf_text(*, jaw_length, jaw_thickness, jaw_width, jaw_mass_kg, effor
 <sdf version="1.9" xmlns:drake="http://drake.mit.edu">
   <model name="gripper">
 {jaw("lower_jaw", -0.5 * T, "0.3 0.3 0.35 1")}
-{jaw("upper_jaw", 0.5 * T, "0.35 0.3 0.3 1")}
+{jaw("upper_jaw", 0.5 * T, "0.35 0.3 0.3 1", upper_tilt_rad)}
 {joint("lower_jaw_y", "lower_jaw", "0 1 0")}
 {joint("upper_jaw_x", "upper_jaw", "1 0 0")}
     <drake:collision_filter_group name="jaws">
@@ -323,7 +341,7 @@ def build_scene(*, part, gripper=GripperConfig(), contact=ContactConfig(), time_
         jaw_length=s * dims.jaw_length, jaw_thickness=s * dims.jaw_thickness, jaw_width=s * dims.jaw_width,
         jaw_mass_kg=gripper.jaw_density_kg_m3 * jaw_m3,
         effort_limit=None if gripper.effort_limit_N is None else float(scale.force_from_N(gripper.effort_limit_N)),
-        mu_static=contact.mu_static, mu_dynamic=contact.mu_dynamic)
+        mu_static=contact.mu_static, mu_dynamic=contact.mu_dynamic, upper_tilt_rad=gripper.upper_jaw_tilt_rad)
     (gripper_instance,) = Parser(plant).AddModelsFromString(sdf, "sdf")
 
     # Part: a rigid body with closed-form inertia and the extruded hull as Convex geometry.
@@ -371,24 +389,31 @@ class ScenePose:
     jaw_distance: float
 
 
-def grasp_pose(part, theta_WP, *, x_center=0.0, upper_jaw_x=None):
-    """The grasp at orientation theta_WP (rad), part units: the rotated hull's top at y = 0 (the
-    upper jaw's face), its bounding box centred at ``x_center``, the lower jaw's face at its
-    lowest point.  upper_jaw_x: the upper jaw's x (default ``x_center``)."""
+def grasp_pose(part, theta_WP, *, x_center=0.0, upper_jaw_x=None, upper_tilt_rad=0.0):
+    """The grasp at orientation theta_WP (rad), part units: the rotated hull touching the upper
+    jaw's face (the line through (upper_jaw_x, 0) turned by ``upper_tilt_rad``; y = 0 untilted)
+    from below, its bounding box centred at ``x_center``, the lower jaw's face at its lowest
+    point.  upper_jaw_x: the upper jaw's x (default ``x_center``).  jaw_distance: the height of
+    the upper contact over the lower face (= d(theta) of Mechanics(hull, upper_tilt_rad))."""
     c, s = math.cos(theta_WP), math.sin(theta_WP)
     P = part.hull @ np.array([[c, s], [-s, c]])  # rows R(theta) @ v
-    y_top, y_bot = P[:, 1].max(), P[:, 1].min()
     x_mid = 0.5 * (P[:, 0].max() + P[:, 0].min())
-    p = np.array([x_center - x_mid, -y_top])
-    return ScenePose(theta_WP=float(theta_WP), p_WPo=p, lower_jaw_y=float(y_bot - y_top),
-                     upper_jaw_x=float(x_center if upper_jaw_x is None else upper_jaw_x),
-                     jaw_distance=float(y_top - y_bot))
+    ux = float(x_center if upper_jaw_x is None else upper_jaw_x)
+    P = P + np.array([x_center - x_mid, 0.0])
+    n_W = np.array([-math.sin(upper_tilt_rad), math.cos(upper_tilt_rad)])  # the upper face's normal (up)
+    i_top = int(np.argmax((P - [ux, 0.0]) @ n_W))
+    y_shift = -float((P[i_top] - [ux, 0.0]) @ n_W) / n_W[1]  # lifts the upper contact onto the face
+    y_bot = P[:, 1].min() + y_shift
+    return ScenePose(theta_WP=float(theta_WP), p_WPo=np.array([x_center - x_mid, y_shift]), lower_jaw_y=float(y_bot),
+                     upper_jaw_x=ux, jaw_distance=float(P[i_top, 1] + y_shift - y_bot))
 
 
 def pose_scene(scene, context, theta_WP, *, x_center=0.0, upper_jaw_x=None):
-    """Pose ``scene`` in ``context`` (root or plant context) at the grasp ``grasp_pose`` gives:
-    both jaws touching the part, all velocities zero.  Lengths in part units.  Returns ScenePose."""
-    pose = grasp_pose(scene.part, theta_WP, x_center=x_center, upper_jaw_x=upper_jaw_x)
+    """Pose ``scene`` in ``context`` (root or plant context) at the grasp ``grasp_pose`` gives
+    (touching the scene's upper jaw face, tilted or not): both jaws touching the part, all
+    velocities zero.  Lengths in part units.  Returns ScenePose."""
+    pose = grasp_pose(scene.part, theta_WP, x_center=x_center, upper_jaw_x=upper_jaw_x,
+                      upper_tilt_rad=scene.gripper.upper_jaw_tilt_rad)
     s = scene.scale.scene_per_part
     pc = scene.plant_context(context)
     scene.part_joint.set_pose(pc, s * pose.p_WPo, pose.theta_WP)
