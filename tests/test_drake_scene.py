@@ -152,3 +152,42 @@ def test_scene_in_a_callers_builder_with_hydroelastic_contact():
     pc = dut.plant.GetMyContextFromRoot(context)
     assert dut.part_joint.get_rotation(pc) == pytest.approx(0.4)
     assert dut.plant.time_step() == 1e-3  # a discrete plant
+
+
+@pytest.fixture(scope="module")
+def tilted_trapezoid_scene():
+    return build_scene(part=make_part(TRAPEZOID, units="um"), gripper=GripperConfig(upper_jaw_tilt_rad=0.05),
+                       time_step=0.0)
+
+
+@pytest.mark.parametrize("theta", [0.0, 0.7, 1.768191886644777, 4.0])
+def test_a_tilted_upper_jaw_is_touched_at_the_tilted_mechanics_jaw_distance(tilted_trapezoid_scene, theta):
+    # Posed against the upper face turned by 0.05 rad, the part touches both jaws (SceneGraph's
+    # distances), and the height of its upper contact over the lower face is d(theta) of the tilted
+    # mechanics (Mechanics(hull, upper_tilt_rad), independent of the scene).
+    dut = tilted_trapezoid_scene
+    context = dut.create_context()
+    pose = pose_scene(dut, context, theta)
+    pc = dut.plant_context(context)
+    query = dut.plant.get_geometry_query_input_port().Eval(pc)
+    for jaw in (dut.lower_jaw_geometry, dut.upper_jaw_geometry):
+        d = query.ComputeSignedDistancePairClosestPoints(dut.part_geometry, jaw).distance
+        assert abs(d) <= TOL_TOUCH * math.hypot(5, 2.5)
+    assert pose.jaw_distance == pytest.approx(float(Mechanics(dut.part.hull, upper_tilt_rad=0.05).jaw_distance(theta)),
+                                              rel=1e-12)
+
+
+def test_the_tilted_upper_face_turns_about_its_centre():
+    # The upper jaw's collision box turned by the tilt: its bottom face's normal is R(0.05) (0, -1), and
+    # the face still passes through the jaw's body origin (the box centre is R(0.05) (0, T/2)).
+    dut = build_scene(part=make_part(TRAPEZOID, units="um"), gripper=GripperConfig(upper_jaw_tilt_rad=0.05),
+                      time_step=0.0)
+    X_BG = dut.scene_graph.model_inspector().GetPoseInFrame(dut.upper_jaw_geometry)
+    T = dut.dims.jaw_thickness * dut.scale.scene_per_part
+    assert np.allclose(X_BG.translation()[:2], [-math.sin(0.05) * T / 2, math.cos(0.05) * T / 2], rtol=1e-12)
+    assert X_BG.rotation().ToRollPitchYaw().yaw_angle() == pytest.approx(0.05, rel=1e-12)
+
+
+def test_a_jaw_tilt_beyond_half_a_radian_is_refused():
+    with pytest.raises(SqueezeRollError, match="'upper_jaw_tilt_rad' must be a number of rad below 0.5"):
+        GripperConfig(upper_jaw_tilt_rad=0.7)

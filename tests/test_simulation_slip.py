@@ -103,3 +103,40 @@ def test_free_flight_counts_the_samples_touching_neither_jaw():
     seg = np.array([0] * 50 + [1] * 50)
     free = contact_slip(SQUARE, z, p_y, z, lower, z, seg, 2, TOL).free
     assert free.tolist() == [0, 30]
+
+
+def tilted_run(p_x, p_y, theta, lower_y, upper_x, tilt):
+    z = np.zeros(len(p_x), dtype=int)
+    return contact_slip(SQUARE, np.asarray(p_x), np.asarray(p_y), np.asarray(theta), np.asarray(lower_y),
+                        np.asarray(upper_x), z, 1, TOL, 1, upper_tilt_rad=tilt)[:3]
+
+
+@pytest.mark.parametrize("tilt", [0.05, -0.1])
+def test_a_tilted_upper_face_measures_along_itself(tilt):
+    # The square turned by the tilt sits with its top edge flat on the tilted face through (0, 0)
+    # (vertex 3 at the origin: p = -R(tilt) (0, 1)).  The upper jaw moves along x by 0.2 while the
+    # square stays: along the tilted face the contact moves 0.2 cos(tilt) (the face's direction
+    # is (cos, sin)), and the face stays on the edge only to first order: the gap grows by
+    # 0.2 sin(tilt), beyond the touch tolerance, so only the steps before it count.  Over a
+    # hundredth of that travel every vertex of the edge stays within the tolerance: the slip is
+    # 0.002 cos(tilt); the untilted measure would see no contact at all on the far vertex.
+    c, s = math.cos(tilt), math.sin(tilt)
+    n = 21
+    p = -np.array([-s, c])
+    z = np.zeros(n)
+    ux = np.linspace(0.0, -0.002, n)
+    total, _, lost = tilted_run(z + p[0], z + p[1], z + tilt, z - 2.0, ux, tilt)
+    assert total[0, 1] == pytest.approx(0.002 * c, rel=1e-9)
+    assert lost[0, 1] == 0
+
+
+def test_pivoting_on_a_tilted_face_is_no_slip():
+    # The square, its top edge flat on the tilted face, turns clockwise about vertex 3 (the edge's
+    # left end, at the origin), so vertex 2 drops off the face at once: vertex 3 stays put, no slip.
+    tilt = 0.08
+    theta = np.linspace(tilt, tilt - 0.4, 100)
+    c, s = np.cos(theta), np.sin(theta)
+    p_x, p_y = s * 1.0, -c * 1.0  # vertex 3 = (0, 1) in the part frame maps to the origin
+    z = np.zeros(100)
+    total, _, lost = tilted_run(p_x, p_y, theta, z - 5.0, z, tilt)
+    assert total[0, 1] == pytest.approx(0.0, abs=TOL_ROUND) and lost[0, 1] == 0

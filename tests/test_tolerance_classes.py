@@ -17,7 +17,7 @@ import math
 import numpy as np
 import pytest
 
-from squeezeroll.models.errors import DegenerateMechanics
+from squeezeroll.models.errors import DegenerateMechanics, SqueezeRollError
 from squeezeroll.models.formats.part_files import bundled_part, load_part
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part
@@ -28,7 +28,7 @@ from squeezeroll.planner.plan import make_plan
 from squeezeroll.planner.replay import replay, start_orientations
 from squeezeroll.tools.cli import main
 from squeezeroll.verify.certify import CertifyConfig, certify
-from squeezeroll.verify.tolerance import (event_slack, member_poses, plan_events, pose_error, smallest_breaking_part,
+from squeezeroll.verify.tolerance import (draw_members, event_slack, member_poses, plan_events, pose_error, smallest_breaking_part,
                                           smallest_breaking_scalar)
 from squeezeroll.verify.vertex_guarantee import final_class, largest_proven, prove_class, vertex_guarantee
 
@@ -470,3 +470,24 @@ class _no_raise:
 
     def __exit__(self, *exc):
         return False
+
+
+def test_drawn_members_alternate_between_the_class_boundary_and_its_inside():
+    # Every other member (the first included) has each vertex exactly D from the drawing's and the tilt
+    # at +-G; the others lie inside (vertices within D, |tilt| < G); the same seed draws the same parts.
+    hull = np.array(shapes.TRAPEZOID, dtype=float)
+    tol = ToleranceClass(vertex_error=0.1, jaw_tilt_rad=0.02)
+    members = list(draw_members(hull, tol, 6, seed=3))
+    moved = [np.hypot(*(m.hull - hull).T) for m in members]
+    for k, (m, r) in enumerate(zip(members, moved)):
+        if k % 2 == 0:
+            assert m.on_boundary and np.allclose(r, 0.1, rtol=1e-12) and abs(m.tilt_rad) == pytest.approx(0.02)
+        else:
+            assert not m.on_boundary and np.all(r < 0.1) and abs(m.tilt_rad) < 0.02
+    again = list(draw_members(hull, tol, 6, seed=3))
+    assert all(np.array_equal(a.hull, b.hull) and a.tilt_rad == b.tilt_rad for a, b in zip(members, again))
+
+
+def test_drawing_no_member_is_refused():
+    with pytest.raises(SqueezeRollError, match="must be a positive integer; given 0"):
+        list(draw_members(np.array(shapes.TRAPEZOID, dtype=float), ToleranceClass(vertex_error=0.1), 0))

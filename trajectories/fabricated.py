@@ -81,6 +81,7 @@ class FabricatedPart:
                 "tilt_rad": self.member.tilt_rad, "on_boundary": self.member.on_boundary, "oriented": self.oriented,
                 "predicted_oriented": self.predicted_oriented, "starts": len(self.results),
                 "starts_oriented": int(np.sum(self.pose_error_rad < self.limit_rad)),
+                "starts_in_own_kinematic_state": int(sum(r.in_state for r in self.results)),
                 "worst_start": {"theta0": r.theta0, "final_theta": r.final_theta,
                                 "pose_error_rad": float(self.pose_error_rad[k]), "limit_rad": float(self.limit_rad[k]),
                                 "in_own_kinematic_state": r.in_state, "failure": r.failure},
