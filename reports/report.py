@@ -63,7 +63,8 @@ class ReportResult:
     @property
     def ok(self):
         """Certified, and no simulation that was run says otherwise."""
-        return self.certified and self.data["verdict"]["simulation_ok"] is not False
+        v = self.data["verdict"]
+        return self.certified and v["simulation_ok"] is not False and v.get("fabricated_ok") is not False
 
 
 def check_output_dir(out_dir, inputs=(), *, own=OUTPUT_NAMES + OUTPUT_DIRS):
@@ -118,7 +119,8 @@ def make_report(part_path, out_dir, config=PipelineConfig(), *, progress=False, 
     t0 = time.perf_counter()
     check_figures(figures)
     out = check_output_dir(out_dir, [part_path])
-    steps = [s for s in STEPS if config.simulate or s != "simulation"] + ["figures", "page"]
+    steps = [s for s in STEPS if (config.simulate or s != "simulation") and (config.fabricated or s != "fabricated")]
+    steps += ["figures", "page"]
     bar = tqdm(total=len(steps), desc=f"report {Path(part_path).name}", unit="step", disable=not progress,
                leave=False)
 
@@ -129,7 +131,8 @@ def make_report(part_path, out_dir, config=PipelineConfig(), *, progress=False, 
 
     try:
         res = run_pipeline(part_path, config, select=select, replay_html=out / "simulation" / "replay.html",
-                           simulate=simulate, on_step=step)
+                           fabricated_html=out / "simulation" / "fabricated_worst.html", simulate=simulate,
+                           on_step=step)
         step("figures")
         out.mkdir(parents=True, exist_ok=True)
         (out / "figures").mkdir(exist_ok=True)
@@ -254,14 +257,26 @@ def report_data(res, cert, lf_cert, part_path, out, fig, drawn):
         "tolerance": {**(tolerance or {}), "breaking_part_file": "breaking_part.json"
                       if tolerance and tolerance["breaking_part"] else None},
         "simulation": simulation,
+        "fabricated": fabricated_data(res.fabricated, out),
         "figures": dict(fig),
         "figures_drawn": drawn,
         "figures_skipped": [name for name in FIGURES if fig[name] is None],
         "verdict": {"certified": bool(cert["certified"]), "reasons": list(cert["reasons"]),
                     "mu_judged": config.mu_available is not None,
                     "least_friction_plan_certified": bool(lf_cert["certified"]),
-                    "simulation_ok": None if not simulation else simulation["ok"]},
+                    "simulation_ok": None if not simulation else simulation["ok"],
+                    "fabricated_ok": None if res.fabricated is None else
+                    res.fabricated["error"] is None and res.fabricated["oriented"] == res.fabricated["parts"]},
     }
+
+
+def fabricated_data(fab, out):
+    """The pipeline's fabricated-part yield (trajectories/pipeline.fabricated_run) for report.json,
+    its replay's path relative to the report folder ``out``; None when none were simulated."""
+    if fab is None:
+        return None
+    html = None if not fab.get("html") else Path(fab["html"]).relative_to(Path(out)).as_posix()
+    return {**fab, "html": html}
 
 
 def summary_lines(data):
@@ -287,6 +302,13 @@ def summary_lines(data):
         lines.append(f"guaranteed etch bias {t['etch_bias_guaranteed']:.4g} {u}, jaw tilt "
                      f"{t['jaw_tilt_guaranteed_rad']:.4g} rad (proofs)")
         lines += [f"marginal state [{m['edge']}, {m['jaw']}]: {m['why']}" for m in t["marginal_states"]]
+    fab = data.get("fabricated")
+    if fab is not None:
+        lines.append(f"fabricated parts (simulation) FAILED: {fab['error']}" if fab["error"] else
+                     f"yield in simulation: {fab['oriented']} of {fab['parts']} parts drawn from the class "
+                     f"({100 * fab['yield']:.3g} %) end in the nominal final pose from every start; worst part ends "
+                     f"{fab['worst']['worst_start']['pose_error_rad']:.3g} rad off (limit "
+                     f"{fab['worst']['worst_start']['limit_rad']:.3g}); replay {fab['html']}")
     sim = data.get("simulation")
     if sim is not None:
         lines.append(f"simulation ({sim['function']}) FAILED: {sim['error']}" if sim.get("error") else

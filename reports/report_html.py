@@ -303,6 +303,16 @@ def render_report(d):
             sm = t["sampled"]
             rows.append(["sampled members of the class (evidence)",
                          f"{sm['samples'] - sm['failures']} of {sm['samples']} end in the nominal final pose"])
+        fab = d.get("fabricated")
+        if fab is not None:
+            rows.append(["yield in simulation (fabricated parts drawn from the class, half on its boundary, "
+                         "simulated in Drake from every start with the plan's motion)",
+                         Raw(f"failed: {esc(fab['error'])}" if fab["error"] else
+                             f"{fab['oriented']} of {fab['parts']} parts ({num(100 * fab['yield'], 3)} %) end in the "
+                             f"nominal final pose; the worst ends {num(fab['worst']['worst_start']['pose_error_rad'], 3)}"
+                             f" rad off (limit {num(fab['worst']['worst_start']['limit_rad'], 3)}); "
+                             + (f"meshcat replay of the worst part: {link(fab['html'], fab['html'])}"
+                                if fab["html"] else "no replay written"))])
     else:
         rows.append(["guaranteed vertex tolerance", "none: the plan does not orient the part"])
     wl = cert["wells"]

@@ -180,6 +180,34 @@ def test_report_refuses_a_folder_of_other_files(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["notes.txt"]
 
 
+@pytest.mark.slow  # Drake: one fabricated part from 8 starts, and the whole pipeline (about 50 s)
+def test_report_shows_the_yield_beside_the_guarantee_and_replays_the_worst_part(tmp_path):
+    # The rectangle's start-edges plan is proven for vertex errors up to 1.06 um (the certificate), so
+    # the part drawn from the class of 0.5 um (on its boundary) ends in the nominal final pose from
+    # every start in Drake; the page shows the yield in the guarantee's table and the worst replay.
+    rep = make_report(RECTANGLE, tmp_path / "fab", PipelineConfig(start="edges", vertex_tolerance=0.5, fabricated=1))
+    fab, t = rep.data["fabricated"], rep.data["tolerance"]
+    assert t["vertex_tolerance_guaranteed"] > 0.5 and rep.data["verdict"]["certified"]
+    assert (fab["parts"], fab["oriented"], fab["yield"], fab["error"]) == (1, 1, 1.0, None)
+    assert fab["class"]["vertex_error"] == 0.5 and fab["per_part"][0]["on_boundary"]
+    assert rep.ok and rep.data["verdict"]["fabricated_ok"] is True
+    page = rep.html.read_text()
+    guarantee = page.index("guaranteed vertex tolerance (proof")
+    yield_row = page.index("yield in simulation")
+    assert guarantee < yield_row < page.index("<h2 id='simulation'>")  # in the guarantee's table
+    assert "1 of 1 parts (100 %) end in the" in page and "href='simulation/fabricated_worst.html'" in page
+    replay = (tmp_path / "fab" / fab["html"]).read_text()
+    assert fab["html"] == "simulation/fabricated_worst.html" and "fabricated part 1" in replay
+    assert "<script" in replay and "src=\"http" not in replay  # a self-contained Meshcat.StaticHtml page
+
+
+def test_fabricated_parts_need_a_class():
+    with pytest.raises(SqueezeRollError, match=r"'fabricated' parts are drawn from the vertex-tolerance class"):
+        PipelineConfig(fabricated=3)
+    with pytest.raises(SqueezeRollError, match=r"'fabricated' must be an integer >= 0; given -1"):
+        PipelineConfig(fabricated=-1, vertex_tolerance=0.1)
+
+
 def test_config_is_validated():
     # The library names the field; the command line refuses a bad --mu before (tools/common.py).
     with pytest.raises(SqueezeRollError, match=r"PipelineConfig: 'mu_available' must be a positive number or null; "

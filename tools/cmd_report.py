@@ -25,7 +25,7 @@ def _config(args, *, simulate):
     from squeezeroll.trajectories.pipeline import PipelineConfig
     return PipelineConfig(mu_available=args.mu, start=args.start, objective=args.objective, stroke=args.stroke,
                         margin=args.margin, vertex_tolerance=args.vertex_tolerance, tolerance_samples=args.samples,
-                        units=args.units, simulate=simulate)
+                        units=args.units, simulate=simulate, fabricated=args.fabricated)
 
 
 def figure_names(text):
@@ -69,7 +69,9 @@ def _json_summary(rep, status):
             "mu_min_plan": d["friction"]["least_friction_plan"]["paper_notation"],
             "jaw_error_margin": d["certificate"]["jaw_error_margin"], "reasons": d["verdict"]["reasons"],
             "simulation": None if d["simulation"] is None else
-            {k: d["simulation"].get(k) for k in ("function", "ok", "html", "error")}}
+            {k: d["simulation"].get(k) for k in ("function", "ok", "html", "error")},
+            "fabricated": None if d["fabricated"] is None else
+            {k: d["fabricated"].get(k) for k in ("parts", "oriented", "yield", "html", "error")}}
 
 
 def _batch(args, config):
@@ -158,6 +160,9 @@ def _report_options(q, *, mu_default=None, output_default=None, tolerance_defaul
                    help="certify parts whose vertices are off by up to D (part units)"
                         + (f" (default {tolerance_default:g})" if tolerance_default else ""))
     q.add_argument("--samples", type=int, default=200, help="perturbed parts per vertex-tolerance check (default 200)")
+    q.add_argument("--fabricated", type=positive_int("--fabricated"), default=0, metavar="N",
+                   help="simulate N parts drawn from the --vertex-tolerance class from every start (Drake) and show "
+                        "the yield beside the guarantee, with a meshcat replay of the worst part")
     q.add_argument("-o", "--output", required=output_default is None, default=output_default,
                    help="report folder" + (f" (default {output_default})" if output_default else ""))
     q.add_argument("--json", action="store_true", help="machine-readable summary on stdout")

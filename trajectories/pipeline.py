@@ -28,7 +28,7 @@ if TYPE_CHECKING:
     from squeezeroll.verify.part_friction import PartFriction
 
 #: The steps of run_pipeline, in order (``on_step`` hears each name before it runs).
-STEPS = ("part", "plan", "friction", "certificate", "simulation")
+STEPS = ("part", "plan", "friction", "certificate", "simulation", "fabricated")
 
 
 @dataclass(frozen=True)
@@ -37,7 +37,8 @@ class PipelineConfig(ConfigDict):
     not judged).  start: 'any' or 'edges'.  objective: 'margin' or 'friction' (as ``plan``).
     stroke, margin, vertex_tolerance: part units (None: X_rev; 1e-3 x X_rev; not certified).
     tolerance_samples: perturbed parts of the sampled vertex-tolerance check.  units: for part
-    formats that carry none.  simulate: simulate the plan from every start (Drake)."""
+    formats that carry none.  simulate: simulate the plan from every start (Drake).  fabricated:
+    parts drawn from the vertex-tolerance class simulated from every start (Drake; 0: none)."""
     mu_available: Optional[float] = None
     start: str = "any"
     objective: str = "margin"
@@ -47,6 +48,7 @@ class PipelineConfig(ConfigDict):
     tolerance_samples: int = 200
     units: Optional[str] = None
     simulate: bool = False
+    fabricated: int = 0
 
     def __post_init__(self):
         for name in ("mu_available", "stroke", "margin", "vertex_tolerance"):
@@ -56,6 +58,11 @@ class PipelineConfig(ConfigDict):
         if not (isinstance(self.tolerance_samples, int) and self.tolerance_samples >= 1):
             raise SqueezeRollError("PipelineConfig: 'tolerance_samples' must be a positive integer; given "
                                    f"{self.tolerance_samples!r}.")
+        if not (isinstance(self.fabricated, int) and self.fabricated >= 0):
+            raise SqueezeRollError(f"PipelineConfig: 'fabricated' must be an integer >= 0; given {self.fabricated!r}.")
+        if self.fabricated and self.vertex_tolerance is None:
+            raise SqueezeRollError("PipelineConfig: the 'fabricated' parts are drawn from the vertex-tolerance class; "
+                                   "give 'vertex_tolerance'.")
 
 
 @dataclass(frozen=True)
@@ -91,6 +98,23 @@ def simulate_run(plan, mech, replay_html, *, simulate=simulate_plan_all_starts):
                          replay_html if replay_html.is_file() else None)
 
 
+def fabricated_run(plan, mech, config, replay_html):
+    """The yield of ``config.fabricated`` parts drawn from the vertex-tolerance class, simulated
+    (trajectories/fabricated.py), as plain data with ``time_s``, ``html`` (the worst part's replay
+    written at ``replay_html``, or None) and ``error`` (a failed simulation, not raised)."""
+    from squeezeroll.models.pose_bands import ToleranceClass
+    from squeezeroll.trajectories.fabricated import simulate_fabricated
+    replay_html = Path(replay_html)
+    replay_html.parent.mkdir(parents=True, exist_ok=True)
+    t0 = time.perf_counter()
+    try:
+        fab = simulate_fabricated(plan, mech, tol=ToleranceClass(vertex_error=config.vertex_tolerance),
+                                  count=config.fabricated, meshcat_html=replay_html)
+    except (RuntimeError, SqueezeRollError) as exc:
+        return {"error": f"{exc.__class__.__name__}: {exc}", "time_s": time.perf_counter() - t0, "html": None}
+    return {**fab.to_dict(), "error": None, "time_s": time.perf_counter() - t0}
+
+
 @dataclass(frozen=True)
 class PipelineResult:
     """Everything the pipeline computed for one part.  stroke: the largest |roll| (part units).
@@ -100,7 +124,8 @@ class PipelineResult:
     certificate.  part_friction: verify.part_friction.PartFriction; curve: its trade-off with the
     jaw-error margin (verify.friction_curve.FrictionCurve).  at_speed, least_friction_at_speed:
     the trajectories' need at their speeds (dynamic_need.DynamicNeed; None for a plan with no
-    operation).  simulation: SimulationRun or None (not asked for, or a plan with no operation)."""
+    operation).  simulation: SimulationRun or None (not asked for, or a plan with no operation).
+    fabricated: fabricated_run's data, or None (not asked for, or a plan with no operation)."""
     config: PipelineConfig
     part: Part
     mech: Mechanics
@@ -115,6 +140,7 @@ class PipelineResult:
     least_friction_at_speed: Optional[DynamicNeed]
     simulation: Optional[SimulationRun]
     time_s: float
+    fabricated: Optional[dict] = None
 
     @property
     def certified(self):
@@ -122,15 +148,19 @@ class PipelineResult:
 
     @property
     def ok(self):
-        """Certified, and no simulation that was run says otherwise."""
-        return self.certified and (self.simulation is None or self.simulation.ok)
+        """Certified, and no simulation that was run says otherwise (fabricated parts: all oriented)."""
+        fab = self.fabricated
+        return (self.certified and (self.simulation is None or self.simulation.ok)
+                and (fab is None or (fab["error"] is None and fab["oriented"] == fab["parts"])))
 
 
-def run_pipeline(part_path, config=PipelineConfig(), *, select=WHOLE_FILE, replay_html=None,
+def run_pipeline(part_path, config=PipelineConfig(), *, select=WHOLE_FILE, replay_html=None, fabricated_html=None,
                  simulate=simulate_plan_all_starts, on_step: Callable[[str], None] = None):
     """The pipeline on the part file ``part_path`` (the part ``select`` names in a file that holds
     several: models/formats/selection.py).  With ``config.simulate`` the plan is simulated from every
-    start and its meshcat replay written to ``replay_html`` (required then).  ``on_step(name)`` is
+    start and its meshcat replay written to ``replay_html`` (required then); with
+    ``config.fabricated`` the worst fabricated part's replay goes to ``fabricated_html`` (required
+    then).  ``on_step(name)`` is
     called before each of STEPS.  Returns PipelineResult; raises SqueezeRollError for a bad part
     file or option."""
     from squeezeroll.models.mechanics import Mechanics
@@ -145,6 +175,8 @@ def run_pipeline(part_path, config=PipelineConfig(), *, select=WHOLE_FILE, repla
 
     if config.simulate and replay_html is None:
         raise SqueezeRollError("run_pipeline: simulate needs replay_html, the path of the meshcat replay.")
+    if config.fabricated and fabricated_html is None:
+        raise SqueezeRollError("run_pipeline: fabricated needs fabricated_html, the path of the worst part's replay.")
     step = on_step or (lambda name: None)
     t0 = time.perf_counter()
 
@@ -176,7 +208,11 @@ def run_pipeline(part_path, config=PipelineConfig(), *, select=WHOLE_FILE, repla
     if config.simulate and plan.operations:  # an empty plan moves nothing: nothing to simulate
         step("simulation")
         simulation = simulate_run(plan, mech, replay_html, simulate=simulate)
-    return PipelineResult(config=config, part=part, mech=mech, stroke=config.stroke or mech.X_rev, plan=plan,
+    fabricated = None
+    if config.fabricated and plan.operations:
+        step("fabricated")
+        fabricated = fabricated_run(plan, mech, config, fabricated_html)
+    return PipelineResult(fabricated=fabricated, config=config, part=part, mech=mech, stroke=config.stroke or mech.X_rev, plan=plan,
                           certificate=cert, checked=checked, part_friction=pf, curve=curve, at_speed=at_speed,
                           least_friction_certificate=least_cert, least_friction_at_speed=least_at_speed,
                           simulation=simulation, time_s=time.perf_counter() - t0)
