@@ -26,8 +26,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from squeezeroll.models.errors import DegenerateMechanics, SqueezeRollError
-from squeezeroll.models.mechanics import Mechanics
+from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.part import make_part
 from squeezeroll.models.workers import run_tasks
 from squeezeroll.planner.replay import replay, start_orientations
@@ -36,7 +35,7 @@ from squeezeroll.trajectories.jaw_trajectory import build_trajectory
 from squeezeroll.trajectories.run_plan import choose_mu, choose_starts
 from squeezeroll.trajectories.sim_config import SimulationConfig
 from squeezeroll.trajectories.simulation import run_chunk
-from squeezeroll.verify.tolerance import DrawnMember, breaks, draw_members, pose_errors
+from squeezeroll.verify.tolerance import DrawnMember, breaks, draw_members, member_mechanics, pose_errors
 
 #: Seed of the fabricated parts drawn from a class.
 FABRICATION_SEED = 0
@@ -134,7 +133,7 @@ def class_members(mech, tol, count, *, seed=FABRICATION_SEED):
     ``tol`` (verify/tolerance.draw_members) and how many were passed over."""
     members, skipped = [], 0
     for m in draw_members(mech.hull, tol, DRAWS_PER_PART * count, seed=seed):
-        if _member_mechanics(m) is None:
+        if member_mechanics(m.hull, m.tilt_rad) is None:
             skipped += 1
             continue
         members.append(m)
@@ -142,17 +141,6 @@ def class_members(mech, tol, count, *, seed=FABRICATION_SEED):
             return members, skipped
     raise SqueezeRollError(f"only {len(members)} of {DRAWS_PER_PART * count} parts drawn from the class are convex; "
                            f"the class is too wide for this part.")
-
-
-def _member_mechanics(member):
-    """Mechanics of ``member`` between its tilted jaws, or None when it is not a strictly convex polygon."""
-    e = np.roll(member.hull, -1, axis=0) - member.hull
-    if np.any(e[:, 0] * np.roll(e, -1, axis=0)[:, 1] - e[:, 1] * np.roll(e, -1, axis=0)[:, 0] <= 0):
-        return None
-    try:
-        return Mechanics(member.hull, upper_tilt_rad=member.tilt_rad)
-    except DegenerateMechanics:
-        return None
 
 
 #: Orientations (over one turn) at which the jaw distances of the parts are compared.
@@ -167,7 +155,7 @@ def reaching_config(plan, mech, members, config):
     from squeezeroll.trajectories.config import resolve
     theta = np.linspace(0.0, 2 * math.pi, JAW_DISTANCE_SAMPLES, endpoint=False)
     d = mech.jaw_distance(theta)
-    extra = max(float(np.max(np.abs(_member_mechanics(m).jaw_distance(theta) - d))) for m in members)
+    extra = max(float(np.max(np.abs(member_mechanics(m.hull, m.tilt_rad).jaw_distance(theta) - d))) for m in members)
     r = resolve(config, plan.part)
     return replace(config, clearance=r.clearance + extra, approach_margin=r.approach_margin + extra,
                    overtravel=r.overtravel + extra)
@@ -184,13 +172,17 @@ def given_member(plan, part):
     if len(part.hull) != len(nominal.hull):
         raise SqueezeRollError(f"{where}: a fabricated part must have the {len(nominal.hull)} hull vertices of "
                                f"{nominal.name}; given {len(part.hull)}.")
-    return DrawnMember(hull=np.asarray(part.hull, dtype=float), tilt_rad=0.0, x_offset=0.0, on_boundary=False)
+    hull = np.asarray(part.hull, dtype=float)
+    if member_mechanics(hull) is None:
+        raise SqueezeRollError(f"{where}: a fabricated part must be a strictly convex polygon whose states and "
+                               f"maxima of the jaw distance alternate; given one too close to degenerate.")
+    return DrawnMember(hull=hull, tilt_rad=0.0, x_offset=0.0, on_boundary=False)
 
 
 def member_trajectory(traj, plan, member):
     """(JawTrajectory, starts): the nominal trajectory ``traj`` with ``member`` between the jaws
     (its part, its own Mechanics for the per-start kinematic judgement) and its starts (rad)."""
-    mech = _member_mechanics(member)
+    mech = member_mechanics(member.hull, member.tilt_rad)
     if mech is None:
         raise SqueezeRollError("a fabricated part must be a strictly convex polygon with the nominal vertex count.")
     p = traj.part

@@ -32,17 +32,26 @@ from squeezeroll.verify.vertex_guarantee import final_class
 MEMBER_SAMPLES = 512
 
 
+def member_mechanics(hull, tilt_rad=0.0):
+    """Mechanics of the member with hull vertices ``hull`` ((n, 2), nominal numbering, CCW, part
+    units) between jaws tilted by ``tilt_rad``; None when the vertices are not a strictly convex
+    polygon (outside the class) or too close to degenerate."""
+    e0 = np.roll(hull, -1, axis=0) - hull
+    if np.any(e0[:, 0] * np.roll(e0, -1, axis=0)[:, 1] - e0[:, 1] * np.roll(e0, -1, axis=0)[:, 0] <= 0):
+        return None
+    try:
+        return Mechanics(hull, upper_tilt_rad=tilt_rad)
+    except DegenerateMechanics:
+        return None
+
+
 def member_poses(plan, hull, tilt_rad=0.0, x_offset=0.0):
     """Final orientations (rad, [0, 2 pi)) the member with hull vertices ``hull`` (nominal
     numbering, CCW, part units) reaches from every start of the plan's convention, between jaws
     tilted by ``tilt_rad``, every roll off by ``x_offset``; None when the vertices are not a
     strictly convex polygon (outside the class)."""
-    e0 = np.roll(hull, -1, axis=0) - hull
-    if np.any(e0[:, 0] * np.roll(e0, -1, axis=0)[:, 1] - e0[:, 1] * np.roll(e0, -1, axis=0)[:, 0] <= 0):
-        return None
-    try:
-        m = Mechanics(hull, upper_tilt_rad=tilt_rad)
-    except DegenerateMechanics:
+    m = member_mechanics(hull, tilt_rad)
+    if m is None:
         return None
     starts = start_orientations(m, plan.start, samples=MEMBER_SAMPLES)
     if not plan.operations:  # the part stays where it starts
