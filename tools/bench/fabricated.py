@@ -6,10 +6,11 @@ For each case (a bundled part, its default plan for a start convention, a tolera
 other on the class's boundary) and simulates each from every start in Drake, one start a task on
 ``--workers`` local processes.  For a refuted class the certificate's breaking vertex member,
 pushed along its own direction to the class bound, is simulated too.  Prints one Markdown row per
-run: the verdict, the yield, the parts the kinematic replay says orient, the worst pose error
+run: the verdict, the yield, the parts the kinematic replay says orient (and on how many parts
+the two agree), the worst pose error
 against its limit, the wall time per part and per simulated start, and the load average.
 
-    python tools/bench/fabricated.py [--parts 4] [--workers 2]
+    python tools/bench/fabricated.py [--parts 3] [--workers 2]
 """
 import argparse
 import os
@@ -45,20 +46,20 @@ def row(what, verdict, fab):
     w = d["worst"]["worst_start"]
     starts = sum(len(p.results) for p in fab.parts)
     return (f"| {what} | {verdict} | {d['oriented']} / {d['parts']} ({100 * d['yield']:.0f} %) | "
-            f"{d['predicted_oriented']} / {d['parts']} | {w['pose_error_rad']:.3g} / {w['limit_rad']:.3g} | "
+            f"{d['predicted_oriented']} / {d['parts']} | {d['agree_with_kinematics']} / {d['parts']} | {w['pose_error_rad']:.3g} / {w['limit_rad']:.3g} | "
             f"{d['time_per_part_s']:.1f} s | {fab.wall_time_s / starts:.2f} s | {os.getloadavg()[0]:.1f} |")
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--parts", type=int, default=4)
+    ap.add_argument("--parts", type=int, default=3)
     ap.add_argument("--workers", type=int, default=2)
     args = ap.parse_args(argv)
     print(f"{platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
           f"{args.workers} worker processes")
-    print("| case | certificate | oriented in simulation | oriented by the replay | worst pose error / limit (rad) "
-          "| wall per part | wall per start | load |")
-    print("|---|---|---|---|---|---|---|---|")
+    print("| case | certificate | oriented in simulation | oriented by the replay | parts on which both agree "
+          "| worst pose error / limit (rad) | wall per part | wall per start | load |")
+    print("|---|---|---|---|---|---|---|---|---|")
     t0 = time.perf_counter()
     for name, start, D, G in CASES:
         part = bundled_part(name)
