@@ -17,7 +17,8 @@ parts; the *worst* part is the one whose start ends furthest out, relative to it
 (verify/tolerance.breaks on the member's own Mechanics), so that the simulation can be held
 against the certificate part by part.
 
-Each part is one task (models/workers.run_tasks): local processes, or a Dask cluster.
+Each start of each part is one task (models/workers.run_tasks): local processes, or a Dask
+cluster.
 Angles rad, lengths part units, times s.
 """
 import math
@@ -87,6 +88,11 @@ class FabricatedPart:
                 "slipped_starts": int(sum(r.slipped for r in self.results)), "wall_time_s": self.wall_time_s}
 
 
+def _rank(part):
+    """How far out ``part`` ends (its worst pose error / limit), the lower index first on a tie."""
+    return float(np.max(part.badness)), -part.index
+
+
 @dataclass
 class FabricatedYield:
     """The fabricated parts of a class simulated with the nominal plan's motion.  tol: the
@@ -114,7 +120,8 @@ class FabricatedYield:
 
     @property
     def worst(self):
-        return max(self.parts, key=lambda p: float(np.max(p.badness)))
+        """The part whose start ends furthest out (the first such part on a tie)."""
+        return max(self.parts, key=_rank)
 
     def to_dict(self):
         return {"parts": len(self.parts), "oriented": self.oriented, "yield": self.yield_fraction,
@@ -196,7 +203,7 @@ def simulate_fabricated(plan, mech, *, tol=None, count=None, members=None, seed=
     """FabricatedYield of ``plan`` (nominal Mechanics ``mech``) over ``count`` parts drawn from the
     ToleranceClass ``tol`` (seeded), or over the given ``members`` (DrawnMember list).  mu: the
     jaws' friction (None: run_plan.choose_mu of the nominal trajectory).  workers / scheduler:
-    local processes / a Dask scheduler address, one part a task.  meshcat_html: write the
+    local processes / a Dask scheduler address, one start a task.  meshcat_html: write the
     replay of the worst part's worst start there."""
     if tol is not None and tol.jaw_error:
         raise SqueezeRollError("simulate: a jaw error is not simulated (the rolls play as planned); "
@@ -237,10 +244,9 @@ def simulate_fabricated(plan, mech, *, tol=None, count=None, members=None, seed=
         parts[i] = FabricatedPart(index=i, member=members[i], results=results, pose_error_rad=err, limit_rad=limit,
                                   predicted_oriented=breaks(plan, mech, rep, members[i].hull, members[i].tilt_rad)
                                   is None, wall_time_s=float(sum(r.wall_time_s for r in results)))
-        if keep:  # keep only the worst start of the worst part so far
-            k = parts[i].worst_start
-            if worst_log is None or parts[i].badness[k] > worst_log[0]:
-                worst_log = (parts[i].badness[k], i, results[k].log)
+        if keep:  # keep only the worst start of the worst part so far (parts finish in any order)
+            if worst_log is None or _rank(parts[i]) > worst_log[0]:
+                worst_log = (_rank(parts[i]), i, results[parts[i].worst_start].log)
             for r in results:
                 r.log = None
     out = FabricatedYield(tol=tol, parts=parts, skipped=skipped, seed=seed, mu=float(mu), mu_source=source,
@@ -265,7 +271,8 @@ def _record_worst(path, plan, out, setups, worst_log):
     runs = [(f"fabricated part {i + 1} (tilt {part.member.tilt_rad:.3g} rad): theta0 = {math.degrees(r.theta0):.1f} deg",
              log, f"ends {part.pose_error_rad[k]:.3g} rad from the nominal final class (limit "
                   f"{part.limit_rad[k]:.3g}): {verdict}")]
-    what = "class " + ", ".join(f"{k} {v:g}" for k, v in out.tol.to_dict().items() if v) if out.tol else "given part"
+    what = "class " + ", ".join(f"{name} {v:g}" for name, v in out.tol.to_dict().items() if v) if out.tol else \
+        "given part"
     record_html(path, traj, resolve_simulation(config, traj), runs,
                 title=f"{plan.part.name}: {plan.paper_notation()}, the worst of {len(out.parts)} fabricated parts "
                       f"({what}), mu = {out.mu:.3g}")

@@ -7,8 +7,8 @@ other on the class's boundary) and simulates each from every start in Drake, one
 ``--workers`` local processes.  For a refuted class the certificate's breaking vertex member,
 pushed along its own direction to the class bound, is simulated too.  Prints one Markdown row per
 run: the verdict, the yield, the parts the kinematic replay says orient (and on how many parts
-the two agree), the worst pose error
-against its limit, the wall time per part and per simulated start, and the load average.
+the two agree), the worst pose error against its limit, the wall time per part and per
+simulated start, and the load average.
 
     python tools/bench/fabricated.py [--parts 3] [--workers 2]
 """
