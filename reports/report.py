@@ -5,7 +5,8 @@ The page shows the part and its hull (vertex and edge numbers, units), the jaw-d
 squeeze functions, the states and the roll thresholds of every state, the plan drawn like the
 paper's Fig. 1, the friction each roll needs from each orientation (table and chart), the
 plan's required friction, the part's minimum friction coefficient with the plan that attains
-it, the certificate's verdict with the jaw-error margin and the vertex tolerance, and, with
+it, the certificate's verdict with the jaw-error margin and the vertex tolerance (with
+``fabricated``, the yield of that many parts of the class in simulation beside it), and, with
 ``simulate``, the per-start simulation results beside the meshcat replay.
 
 Folder layout (every link on the page is relative and stays inside it):
@@ -16,7 +17,8 @@ Folder layout (every link on the page is relative and stays inside it):
     least_friction_plan.json   the plan that attains the part's minimum friction coefficient
     figures/*.png         part, functions, thresholds, plan, friction (, least_friction_plan)
     part/<file>           a copy of the part file
-    simulation/           the simulation's files (with simulate)
+    simulation/           the simulation's files (with simulate: replay.html; with fabricated:
+                          fabricated_worst.html, the worst fabricated part's replay)
 
 Every file is written atomically; index.html and report.json last, so a folder with a
 report.json holds a finished report.
