@@ -177,6 +177,8 @@ def cmd_simulate_fabricated(args, plan, mech):
         + f"; seed {args.seed}, every other on its boundary)") if tol else f"the part {args.fabricated_part}"
     print(f"plan {args.plan}: {plan.paper_notation()} (start {plan.start}); {what}; mu = {fab.mu:.4g} "
           f"({fab.mu_source})")
+    for note in fab.unresolved:
+        print(f"note: {note}; a part that ends elsewhere there is beyond what the simulation decides")
     print(f"{'#':>3} {'tilt rad':>9} {'boundary':>8} {'starts ok':>9} {'worst pose error rad':>21} {'limit rad':>9} "
           f"{'kinematics':>10}  verdict")
     for p in fab.parts:

@@ -31,6 +31,7 @@ from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.part import make_part
 from squeezeroll.models.workers import run_tasks
 from squeezeroll.planner.replay import replay, start_orientations
+from squeezeroll.trajectories.agreement import resolution_notes
 from squeezeroll.trajectories.config import TrajectoryConfig
 from squeezeroll.trajectories.jaw_trajectory import build_trajectory
 from squeezeroll.trajectories.run_plan import choose_mu, choose_starts
@@ -98,7 +99,9 @@ class FabricatedYield:
     """The fabricated parts of a class simulated with the nominal plan's motion.  tol: the
     ToleranceClass (None for one given part); parts: FabricatedPart list; skipped: members drawn
     that are not strictly convex (outside the class); mu and how it was chosen; wall_time_s: the
-    whole run; workers: local processes (or 'dask'); html: the worst part's replay page, or None."""
+    whole run; workers: local processes (or 'dask'); html: the worst part's replay page, or None;
+    unresolved: what of the plan the simulation cannot resolve (agreement.resolution_notes of the
+    drawing: a part that ends elsewhere there is beyond what the simulation decides)."""
     tol: object
     parts: list
     skipped: int
@@ -109,6 +112,7 @@ class FabricatedYield:
     workers: object
     units: str
     html: str | None = None
+    unresolved: tuple = ()
 
     @property
     def oriented(self):
@@ -131,7 +135,7 @@ class FabricatedYield:
                 "class": None if self.tol is None else self.tol.to_dict(), "seed": self.seed,
                 "skipped_not_convex": self.skipped, "mu": self.mu, "mu_source": self.mu_source,
                 "wall_time_s": self.wall_time_s, "time_per_part_s": self.wall_time_s / len(self.parts),
-                "workers": self.workers, "html": self.html,
+                "workers": self.workers, "html": self.html, "unresolved": list(self.unresolved),
                 "per_part": [p.to_dict(self.units) for p in self.parts]}
 
 
@@ -251,7 +255,8 @@ def simulate_fabricated(plan, mech, *, tol=None, count=None, members=None, seed=
                 r.log = None
     out = FabricatedYield(tol=tol, parts=parts, skipped=skipped, seed=seed, mu=float(mu), mu_source=source,
                           wall_time_s=time.perf_counter() - t0, units=plan.part.units,
-                          workers="dask" if scheduler is not None else workers or "all cores")
+                          workers="dask" if scheduler is not None else workers or "all cores",
+                          unresolved=tuple(resolution_notes(plan, mech, base)))
     if keep:
         _record_worst(meshcat_html, plan, out, setups, worst_log)
         out.html = str(meshcat_html)
