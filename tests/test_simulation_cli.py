@@ -86,6 +86,7 @@ def rectangle_plan(tmp_path_factory):
 @pytest.mark.parametrize("argv, message", [
     (["--fabricated", "2"], "--fabricated N draws its parts from a tolerance class; give --vertex-tolerance"),
     (["--vertex-tolerance", "0.5"], "state the class the parts of --fabricated N are drawn from"),
+    (["--seed", "3"], "state the class the parts of --fabricated N are drawn from"),
     (["--fabricated", "2", "--vertex-tolerance", "0.5", "--gang", "3"], "--gang and --starts do not apply"),
     (["--fabricated", "2", "--vertex-tolerance", "0.5", "--fabricated-part", "x.json"], "--fabricated N and its class options exclude it"),
 ])

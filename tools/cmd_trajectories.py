@@ -97,8 +97,8 @@ def cmd_simulate(args):
         raise SqueezeRollError("--gang and --starts exclude each other; give one.")
     if args.fabricated is not None or args.fabricated_part is not None:
         return cmd_simulate_fabricated(args, plan, mech)
-    if any(getattr(args, name) is not None for name in CLASS_OPTIONS):
-        raise SqueezeRollError("--vertex-tolerance, --etch-bias and --jaw-tilt state the class the parts of "
+    if any(getattr(args, name) is not None for name in CLASS_OPTIONS + ("seed",)):
+        raise SqueezeRollError("--vertex-tolerance, --etch-bias, --jaw-tilt and --seed state the class the parts of "
                                "--fabricated N are drawn from; give --fabricated N.")
     sim = simulate_plan(plan, mech, mu=args.mu, starts=args.starts, gang=args.gang,
                         trajectory_config=planned_config(args, plan, mech)[0],
@@ -143,15 +143,16 @@ def cmd_simulate(args):
 def cmd_simulate_fabricated(args, plan, mech):
     """simulate --fabricated N (parts drawn from a class) or --fabricated-part FILE (one part)."""
     from squeezeroll.models.pose_bands import ToleranceClass
-    from squeezeroll.trajectories.fabricated import given_member, simulate_fabricated
+    from squeezeroll.trajectories.fabricated import FABRICATION_SEED, given_member, simulate_fabricated
     from squeezeroll.trajectories.sim_config import SimulationConfig
 
     given = [name for name in CLASS_OPTIONS if getattr(args, name) is not None]
     if args.gang is not None or args.starts != "all":
         raise SqueezeRollError("fabricated parts are simulated from every start, one gripper each; "
                                "--gang and --starts do not apply.")
+    seed = FABRICATION_SEED if args.seed is None else args.seed
     if args.fabricated_part is not None:
-        if args.fabricated is not None or given:
+        if args.fabricated is not None or given or args.seed is not None:
             raise SqueezeRollError("--fabricated-part FILE simulates that one part; --fabricated N and its class "
                                    "options exclude it.")
         from squeezeroll.models.formats.part_files import load_part
@@ -163,7 +164,7 @@ def cmd_simulate_fabricated(args, plan, mech):
         tol = ToleranceClass(vertex_error=args.vertex_tolerance or 0.0, etch_bias=args.etch_bias or 0.0,
                              jaw_tilt_rad=args.jaw_tilt or 0.0)
         members, count = None, args.fabricated
-    fab = simulate_fabricated(plan, mech, tol=tol, count=count, members=members, seed=args.seed, mu=args.mu,
+    fab = simulate_fabricated(plan, mech, tol=tol, count=count, members=members, seed=seed, mu=args.mu,
                               trajectory_config=planned_config(args, plan, mech)[0],
                               sim_config=SimulationConfig(contact_model=args.contact_model),
                               workers=args.workers, scheduler=args.scheduler, meshcat_html=args.meshcat_html)
@@ -174,7 +175,7 @@ def cmd_simulate_fabricated(args, plan, mech):
     u = plan.part.units
     what = (f"{len(fab.parts)} parts drawn from the class (" + ", ".join(
         f"{name.replace('_', ' ')} {fmt(getattr(args, name))} {'rad' if name == 'jaw_tilt' else u}" for name in given)
-        + f"; seed {args.seed}, every other on its boundary)") if tol else f"the part {args.fabricated_part}"
+        + f"; seed {seed}, every other on its boundary)") if tol else f"the part {args.fabricated_part}"
     print(f"plan {args.plan}: {plan.paper_notation()} (start {plan.start}); {what}; mu = {fab.mu:.4g} "
           f"({fab.mu_source})")
     for note in fab.unresolved:
@@ -239,7 +240,7 @@ def register(sub):
                    help="class of --fabricated: every edge moved out or in by up to B (part units)")
     q.add_argument("--jaw-tilt", type=positive_float("--jaw-tilt"), metavar="G",
                    help="class of --fabricated: the upper jaw's face turned by up to G (rad), tilted in the Drake scene")
-    q.add_argument("--seed", type=int_at_least("--seed", 0), default=0, help="seed of the fabricated parts (default 0)")
+    q.add_argument("--seed", type=int_at_least("--seed", 0), help="seed of the fabricated parts (default 0)")
     q.add_argument("--fabricated-part", metavar="FILE",
                    help="simulate this fabricated part (a part file in the plan's units and vertex count, e.g. "
                         "certify --breaking-part's) with the plan's motion, from every start")
