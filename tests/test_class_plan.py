@@ -32,7 +32,7 @@ from squeezeroll.planner.plan_file import read_plan, write_plan
 from squeezeroll.planner.replay import replay, start_orientations
 from squeezeroll.tools.cli import main
 from squeezeroll.verify.certify import CertifyConfig, certify
-from squeezeroll.verify.tolerance import breaks, member_poses, pose_errors
+from squeezeroll.verify.tolerance import breaks, draw_members, member_poses, pose_errors
 from squeezeroll.verify.vertex_guarantee import final_class, largest_proven, prove_class
 
 #: Parts are scaled to this size (um) across, as in the benchmark (tools/bench/class_plans.py).
@@ -49,28 +49,13 @@ def scaled_part(n, i, seed=0):
     return make_part(V, units="um", name=f"random_{n}_{i}")
 
 
-def _members(tol, hull, rng, count):
-    """(hull, tilt, x offset) of ``count`` members: the class's boundary (every vertex moved by
-    exactly D, b = +-B, gamma = +-G, rolls off by +-E) every other one, inside otherwise."""
-    from squeezeroll.models.pose_bands import biased_hull
-    n = len(hull)
-    for k in range(count):
-        edge = k % 2 == 0
-        r = tol.vertex_error * (np.ones(n) if edge else np.sqrt(rng.random(n)))
-        a = rng.uniform(0, 2 * np.pi, n)
-        sign = (lambda: rng.choice([-1.0, 1.0])) if edge else (lambda: rng.uniform(-1, 1))
-        yield (biased_hull(hull, tol.etch_bias * sign()) + np.column_stack([r * np.cos(a), r * np.sin(a)]),
-               tol.jaw_tilt_rad * sign(), tol.jaw_error * sign())
-
-
 def _assert_members_in_pose(plan, mech, tol, count=24, seed=0):
     rep = replay(mech, plan.operations, start_orientations(mech, plan.start), plan.min_well_depth)
     proof = prove_class(mech, plan, rep, tol)
     assert proof.proven, proof.reason
-    rng = np.random.default_rng(seed)
     replayed = 0
-    for hull, tilt, dx in _members(tol, mech.hull, rng, count):
-        poses = member_poses(plan, hull, tilt, dx)
+    for m in draw_members(mech.hull, tol, count, seed=seed):  # every other one on the class's boundary
+        poses = member_poses(plan, m.hull, m.tilt_rad, m.x_offset)
         if poses is None:  # not strictly convex with the drawing's vertices: outside the class
             continue
         replayed += 1

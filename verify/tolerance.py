@@ -6,8 +6,8 @@ outcome is its final *poses*: it breaks the plan when some start ends out of the
 pose, nearer another state than the final one (models/pose_bands.pose_limits), whatever the
 states are labelled.  Three searches:
 
-- ``sample_class``: random members, half of them on the class's boundary (every vertex moved by
-  exactly D, the bias at +-B, the tilt at +-G, every roll off by +-E);
+- ``sample_class``: random members (``draw_members``), half of them on the class's boundary
+  (every vertex moved by exactly D, the bias at +-B, the tilt at +-G, every roll off by +-E);
 - ``smallest_breaking_part``: vertex errors pushed along the linearised steepest direction of
   each critical event (models/sensitivity.py), bisected on the replay;
 - ``smallest_breaking_scalar``: the bias or the tilt scanned outwards from 0 and bisected.
@@ -32,17 +32,26 @@ from squeezeroll.verify.vertex_guarantee import final_class
 MEMBER_SAMPLES = 512
 
 
+def member_mechanics(hull, tilt_rad=0.0):
+    """Mechanics of the member with hull vertices ``hull`` ((n, 2), nominal numbering, CCW, part
+    units) between jaws tilted by ``tilt_rad``; None when the vertices are not a strictly convex
+    polygon (outside the class) or too close to degenerate."""
+    e0 = np.roll(hull, -1, axis=0) - hull
+    if np.any(e0[:, 0] * np.roll(e0, -1, axis=0)[:, 1] - e0[:, 1] * np.roll(e0, -1, axis=0)[:, 0] <= 0):
+        return None
+    try:
+        return Mechanics(hull, upper_tilt_rad=tilt_rad)
+    except DegenerateMechanics:
+        return None
+
+
 def member_poses(plan, hull, tilt_rad=0.0, x_offset=0.0):
     """Final orientations (rad, [0, 2 pi)) the member with hull vertices ``hull`` (nominal
     numbering, CCW, part units) reaches from every start of the plan's convention, between jaws
     tilted by ``tilt_rad``, every roll off by ``x_offset``; None when the vertices are not a
     strictly convex polygon (outside the class)."""
-    e0 = np.roll(hull, -1, axis=0) - hull
-    if np.any(e0[:, 0] * np.roll(e0, -1, axis=0)[:, 1] - e0[:, 1] * np.roll(e0, -1, axis=0)[:, 0] <= 0):
-        return None
-    try:
-        m = Mechanics(hull, upper_tilt_rad=tilt_rad)
-    except DegenerateMechanics:
+    m = member_mechanics(hull, tilt_rad)
+    if m is None:
         return None
     starts = start_orientations(m, plan.start, samples=MEMBER_SAMPLES)
     if not plan.operations:  # the part stays where it starts
@@ -117,22 +126,43 @@ class SampledCheck:
                 "worst_pose_error_rad": self.worst_pose_error_rad, "method": "sampled (evidence, not proof)"}
 
 
-def sample_class(plan, mech, rep, tol, *, samples=200, seed=0):
-    """Replay ``samples`` random members of ``tol`` (half on its boundary) and count the broken."""
-    if samples < 1:
-        raise SqueezeRollError(f"sample_class: 'samples' must be a positive integer; given {samples!r}.")
+@dataclass(frozen=True)
+class DrawnMember:
+    """A random member of a class (draw_members).  hull: (n, 2) part units, part frame, nominal
+    numbering; tilt_rad: the upper jaw's tilt; x_offset: every roll's error (part units);
+    on_boundary: every vertex moved by exactly D, the bias, tilt and roll error at their bounds."""
+    hull: np.ndarray
+    tilt_rad: float
+    x_offset: float
+    on_boundary: bool
+
+
+def draw_members(hull, tol, count, *, seed=0):
+    """``count`` random members (DrawnMember) of the class ``tol`` around ``hull`` ((n, 2), part
+    units), seeded: every other one (the first included) on the class's boundary, the others
+    uniform inside it (vertices uniform in their discs)."""
+    if not (isinstance(count, (int, np.integer)) and count >= 1):
+        raise SqueezeRollError(f"the number of members must be a positive integer; given {count!r}.")
     rng = np.random.default_rng(seed)
-    hull = mech.hull
     n = len(hull)
-    failures, worst = 0, 0.0
-    for k in range(samples):
+    for k in range(count):
         edge = k % 2 == 0  # every other member on the class's boundary
         r = tol.vertex_error * (np.ones(n) if edge else np.sqrt(rng.random(n)))
         a = rng.uniform(0, 2 * np.pi, n)
         b = tol.etch_bias * (rng.choice([-1.0, 1.0]) if edge else rng.uniform(-1, 1))
         g = tol.jaw_tilt_rad * (rng.choice([-1.0, 1.0]) if edge else rng.uniform(-1, 1))
         x = tol.jaw_error * (rng.choice([-1.0, 1.0]) if edge else rng.uniform(-1, 1))
-        poses = member_poses(plan, biased_hull(hull, b) + np.column_stack([r * np.cos(a), r * np.sin(a)]), g, x)
+        yield DrawnMember(hull=biased_hull(hull, b) + np.column_stack([r * np.cos(a), r * np.sin(a)]),
+                          tilt_rad=float(g), x_offset=float(x), on_boundary=edge)
+
+
+def sample_class(plan, mech, rep, tol, *, samples=200, seed=0):
+    """Replay ``samples`` random members of ``tol`` (half on its boundary) and count the broken."""
+    if samples < 1:
+        raise SqueezeRollError(f"sample_class: 'samples' must be a positive integer; given {samples!r}.")
+    failures, worst = 0, 0.0
+    for m in draw_members(mech.hull, tol, samples, seed=seed):
+        poses = member_poses(plan, m.hull, m.tilt_rad, m.x_offset)
         if poses is None:
             continue
         err, limit = pose_errors(mech, rep, poses)
