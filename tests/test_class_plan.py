@@ -320,3 +320,15 @@ def test_a_class_that_holds_an_exactly_symmetric_part_is_refused_with_it():
     rep = replay(mech, plan.operations, start_orientations(mech, "any"))
     err, limit = pose_errors(mech, rep, member_poses(plan, member))
     assert np.any(err >= limit)  # the symmetric member breaks the drawing's plan
+
+
+@pytest.mark.slow
+def test_simulate_fabricated_draws_from_the_class_the_plan_was_planned_for(tmp_path, capsys):
+    """A class plan's members, drawn from the class the plan file records, orient in Drake."""
+    out = tmp_path / "plan.json"
+    assert main(["plan", "models/parts/rectangle.json", "--start", "edges", "--vertex-tolerance", "0.5",
+                 "--jaw-tilt", "0.02", "-o", str(out)]) == 0
+    capsys.readouterr()
+    assert main(["simulate", str(out), "--fabricated", "1", "--workers", "2", "--json"]) == 0
+    fab = json.loads(capsys.readouterr().out)["fabricated"]
+    assert fab["parts"] == 1 and fab["oriented"] == 1 and fab["yield"] == 1.0
