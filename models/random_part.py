@@ -47,3 +47,11 @@ def random_polygon(n, seed=0, index=0):
     e = e[np.argsort(np.arctan2(e[:, 1], e[:, 0]), kind="stable")]
     v = np.cumsum(e, axis=0)
     return v - v.mean(axis=0)
+
+
+def scaled_random_polygon(n, seed, index, across):
+    """``random_polygon(n, seed, index)`` scaled so that its two farthest vertices are ``across``
+    apart (the same units as ``across``)."""
+    v = random_polygon(n, seed, index)
+    diameter = float(np.max(np.linalg.norm(v[:, None, :] - v[None, :, :], axis=-1)))
+    return v * (across / diameter)

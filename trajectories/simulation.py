@@ -12,7 +12,7 @@ may slide (it is the paper's frictionless grasp); its slip is reported, not judg
 """
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -23,6 +23,7 @@ from squeezeroll.models.workers import default_workers, parallel_map, run_tasks
 from squeezeroll.planner.replay import replay
 from squeezeroll.trajectories.sim_config import SimulationConfig, resolve_simulation
 from squeezeroll.trajectories.slip import contact_slip
+from squeezeroll.trajectories.squeeze_throw import squeeze_catch_up
 
 #: A vertex this close to a jaw's face (fraction of the diagonal) touches it.
 TOUCH_TOL = 1e-3
@@ -53,7 +54,8 @@ class StartResult:
     burst (within the window), compared with slip_limit.  grip_lost: (phase, kind) of the rolls
     (and their settling) in which a jaw touched the part nowhere for a sample; flew: the squeezes
     in which neither jaw touched it.  op_states: (simulated, planned) state after each
-    operation.  diverged: the solver's message if the run stopped early.
+    operation.  diverged: the solver's message if the run stopped early.  catch_ups: {phase:
+    squeeze_throw.CatchUp} of the thrown squeezes whose guarded jaw caught up its ramp.
     """
     theta0: float
     predicted_state: int
@@ -75,6 +77,7 @@ class StartResult:
     sim_time_s: float
     wall_time_s: float
     log: RunLog | None = None
+    catch_ups: dict = field(default_factory=dict)
 
     @property
     def ok(self):
@@ -91,18 +94,28 @@ class StartResult:
             return f"solver: {self.diverged}"
         if self.grip_lost:
             return "lost grip in " + ", ".join(f"{kind} (phase {i + 1})" for i, kind in self.grip_lost)
+        # The first operation that goes wrong names the failure: a squeeze that ends in the wrong
+        # state makes the next roll start where the plan does not hold the part (issue 24).
         for i, (burst, total) in enumerate(zip(self.op_burst, self.op_slip)):
             if max(burst) > self.slip_limit:
                 return f"slip in operation {i + 1}: a burst of {max(burst):.3g} > {self.slip_limit:.3g}"
             if max(total) > self.op_slip_limit:
                 return f"creep in operation {i + 1}: {max(total):.3g} in total > {self.op_slip_limit:.3g}"
-        wrong = [(i, s, p) for i, (s, p) in enumerate(self.op_states) if s != p]
-        thrown = ", ".join(f"{kind} (phase {i + 1})" for i, kind in self.flew)
-        if wrong:
-            i, s, p = wrong[0]
-            what = f"operation {i + 1} ends in state {s}, the plan in {p}"
-            return f"kinematics: {what}" + (f"; thrown off both jaws in {thrown}" if thrown else "")
+            s, p = self.op_states[i] if i < len(self.op_states) else (None, None)
+            if s != p:
+                thrown = "; ".join(self._thrown(k, kind) for k, kind in self.flew)
+                what = f"operation {i + 1} ends in state {s}, the plan in {p}"
+                return f"kinematics: {what}" + (f"; thrown off both jaws in {thrown}" if thrown else "")
         return f"off the state by {self.angle_error_deg:.3g} deg"
+
+    def _thrown(self, phase, kind):
+        """A thrown phase in words, with the catch-up that threw it when squeeze_throw finds one."""
+        c = self.catch_ups.get(phase)
+        if c is None:
+            return f"{kind} (phase {phase + 1})"
+        return (f"{kind} (phase {phase + 1}; its jaw, {c.lag_max:.3g} behind the ramp, caught up at "
+                f"{math.degrees(c.theta) % 360:.1f} deg spinning the part at {c.omega_force:.3g} rad/s, the ramp's "
+                f"{c.omega_ramp:.3g})")
 
     def to_dict(self):
         return {"theta0": self.theta0, "predicted_state": self.predicted_state,
@@ -243,6 +256,13 @@ def judge(traj, config, theta0, log, diverged, sim_time, wall, predicted_state):
     gripped = gripped_phases(traj)
     grip_lost = [(ph.index, ph.kind) for ph in traj.phases if gripped[ph.index] and lost[ph.index].any()]
     flew = [(ph.index, ph.kind) for ph in traj.phases if ph.kind == "squeeze" and contact.free[ph.index] > 0]
+    catch_ups = {}
+    for i, _ in flew:
+        at = np.flatnonzero(log.phase == i)
+        ph = traj.phases[i]
+        if len(at) and ph.lower.profile is not None:
+            catch_ups[i] = squeeze_catch_up(mech, float(log.theta[at[0]]), ph.lower.profile,
+                                            force_N=ph.lower.force_limit_N, damping_N_s=ph.upper.damping_N_s)
     op_slip, op_burst = [], []
     for i in range(len(traj.operations)):
         sel = (op_of == i) & judged
@@ -262,6 +282,7 @@ def judge(traj, config, theta0, log, diverged, sim_time, wall, predicted_state):
                        slip=slip, op_slip=op_slip, op_burst=op_burst, slip_limit=float(limit),
                        op_slip_limit=float(op_limit), grip_lost=grip_lost, flew=flew,
                        op_states=_operation_states(traj, log, theta0), in_state=bool(in_state),
+                       catch_ups={k: c for k, c in catch_ups.items() if c is not None},
                        slipped=bool(slipped), diverged=diverged, sim_time_s=sim_time, wall_time_s=wall, log=log)
 
 
