@@ -55,7 +55,8 @@ class StartResult:
     (and their settling) in which a jaw touched the part nowhere for a sample; flew: the squeezes
     in which neither jaw touched it.  op_states: (simulated, planned) state after each
     operation.  diverged: the solver's message if the run stopped early.  catch_ups: {phase:
-    squeeze_throw.CatchUp} of the thrown squeezes whose guarded jaw caught up its ramp.
+    squeeze_throw.CatchUp} of the thrown squeezes whose guarded jaw caught up its ramp.  phase_ops:
+    the plan operation of each phase (phase_operations).
     """
     theta0: float
     predicted_state: int
@@ -78,6 +79,7 @@ class StartResult:
     wall_time_s: float
     log: RunLog | None = None
     catch_ups: dict = field(default_factory=dict)
+    phase_ops: tuple = ()
 
     @property
     def ok(self):
@@ -92,11 +94,12 @@ class StartResult:
             return None
         if self.diverged:
             return f"solver: {self.diverged}"
-        if self.grip_lost:
-            return "lost grip in " + ", ".join(f"{kind} (phase {i + 1})" for i, kind in self.grip_lost)
         # The first operation that goes wrong names the failure: a squeeze that ends in the wrong
         # state makes the next roll start where the plan does not hold the part (issue 24).
         for i, (burst, total) in enumerate(zip(self.op_burst, self.op_slip)):
+            lost = [(k, kind) for k, kind in self.grip_lost if self.phase_ops[k] == i]
+            if lost:
+                return "lost grip in " + ", ".join(f"{kind} (phase {k + 1})" for k, kind in lost)
             if max(burst) > self.slip_limit:
                 return f"slip in operation {i + 1}: a burst of {max(burst):.3g} > {self.slip_limit:.3g}"
             if max(total) > self.op_slip_limit:
@@ -283,6 +286,7 @@ def judge(traj, config, theta0, log, diverged, sim_time, wall, predicted_state):
                        op_slip_limit=float(op_limit), grip_lost=grip_lost, flew=flew,
                        op_states=_operation_states(traj, log, theta0), in_state=bool(in_state),
                        catch_ups={k: c for k, c in catch_ups.items() if c is not None},
+                       phase_ops=tuple(int(o) for o in op_of),
                        slipped=bool(slipped), diverged=diverged, sim_time_s=sim_time, wall_time_s=wall, log=log)
 
 
