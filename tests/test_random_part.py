@@ -7,7 +7,7 @@ import pytest
 from scipy import stats
 
 from squeezeroll.models.part import make_part
-from squeezeroll.models.random_part import edge_vectors, hyperplane_basis, random_polygon, uniform_in_ball
+from squeezeroll.models.random_part import edge_vectors, hyperplane_basis, random_polygon, scaled_random_polygon, uniform_in_ball
 
 #: Round-off on sums of O(1) numbers.
 TOL_SUM = 1e-12
@@ -101,3 +101,11 @@ def test_parts_do_not_depend_on_worker_count_or_order():
 def test_fewer_than_three_vertices_is_an_error():
     with pytest.raises(ValueError, match="n >= 3"):
         random_polygon(2)
+
+
+def test_a_scaled_part_is_the_same_polygon_its_farthest_vertices_the_size_apart():
+    v = random_polygon(8, 4321, 17)
+    dut = scaled_random_polygon(8, 4321, 17, 40.0)
+    far = max(np.linalg.norm(a - b) for a in dut for b in dut)
+    assert far == pytest.approx(40.0, rel=1e-12)
+    assert np.allclose(dut / 40.0, v / max(np.linalg.norm(a - b) for a in v for b in v), rtol=0, atol=1e-12)

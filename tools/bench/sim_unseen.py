@@ -21,6 +21,7 @@ run resumes where it stopped (``--plans`` may grow between runs).  ``--write`` p
 reports/benchmarks.md.  Plans run in parallel, one task each (models/workers.run_tasks).
 
     python tools/bench/sim_unseen.py --plans 200 --workers 2 [--write]
+    python tools/bench/sim_unseen.py --plans 200 --report-only --write   # the table of the rows so far
 """
 import argparse
 import json
@@ -195,17 +196,19 @@ def main(argv=None):
     ap.add_argument("--plans", type=int, default=200)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--write", action="store_true", help=f"write the table into {REPORT}")
+    ap.add_argument("--report-only", action="store_true", help="run nothing: the table of the rows kept so far")
     args = ap.parse_args(argv)
     from squeezeroll.models.workers import run_tasks
     data = load()
     if data.get("seed") != SEED:
         raise SystemExit(f"{RESULTS}: rows of seed {data.get('seed')}, not {SEED}; move it away to start afresh.")
-    todo = [k for k in range(args.plans) if str(k) not in data["rows"]]
+    todo = [] if args.report_only else [k for k in range(args.plans) if str(k) not in data["rows"]]
     print(f"machine: {platform.machine()}, Python {platform.python_version()}; seed {SEED}; {len(todo)} of "
           f"{args.plans} plans to run on {args.workers} workers", flush=True)
     run = {"started": datetime.now(timezone.utc).isoformat(timespec="seconds"), "workers": args.workers,
            "plans_done": 0, "wall_s": 0.0}
-    data["runs"].append(run)
+    if todo:
+        data["runs"].append(run)
     t0 = time.perf_counter()
     for i, row, error in run_tasks(plan_task, todo, workers=args.workers,
                                    preload=("squeezeroll.trajectories.simulation",)):
