@@ -56,7 +56,7 @@ class StartResult:
     in which neither jaw touched it.  op_states: (simulated, planned) state after each
     operation.  diverged: the solver's message if the run stopped early.  catch_ups: {phase:
     squeeze_throw.CatchUp} of the thrown squeezes whose guarded jaw caught up its ramp.  phase_ops:
-    the plan operation of each phase (phase_operations).
+    the plan operation of each phase (phase_operations).  units: the part's length unit.
     """
     theta0: float
     predicted_state: int
@@ -80,6 +80,7 @@ class StartResult:
     log: RunLog | None = None
     catch_ups: dict = field(default_factory=dict)
     phase_ops: tuple = ()
+    units: str = ""
 
     @property
     def ok(self):
@@ -116,7 +117,7 @@ class StartResult:
         c = self.catch_ups.get(phase)
         if c is None:
             return f"{kind} (phase {phase + 1})"
-        return (f"{kind} (phase {phase + 1}; its jaw, {c.lag_max:.3g} behind the ramp, caught up at "
+        return (f"{kind} (phase {phase + 1}; its jaw, {c.lag_max:.3g} {self.units} behind the ramp, caught up at "
                 f"{math.degrees(c.theta) % 360:.1f} deg spinning the part at {c.omega_force:.3g} rad/s, the ramp's "
                 f"{c.omega_ramp:.3g})")
 
@@ -286,7 +287,7 @@ def judge(traj, config, theta0, log, diverged, sim_time, wall, predicted_state):
                        op_slip_limit=float(op_limit), grip_lost=grip_lost, flew=flew,
                        op_states=_operation_states(traj, log, theta0), in_state=bool(in_state),
                        catch_ups={k: c for k, c in catch_ups.items() if c is not None},
-                       phase_ops=tuple(int(o) for o in op_of),
+                       phase_ops=tuple(int(o) for o in op_of), units=traj.part.units,
                        slipped=bool(slipped), diverged=diverged, sim_time_s=sim_time, wall_time_s=wall, log=log)
 
 
