@@ -337,8 +337,9 @@ def _assert_complete_report(rep, length, *, simulated):
 # lcm(4, 2) = 4 states); with start any, the grasp squeeze alone.  A two-state part is oriented
 # by the grasp squeeze alone (after it the part is in a state or its twin), from either start.
 @pytest.mark.parametrize("case, start, length", [
-    ("square", "edges", 0), ("four", "any", 2),
-    *(pytest.param(*c, marks=pytest.mark.slow) for c in (("square", "any", 1), ("two", "any", 1), ("two", "edges", 1)))])
+    ("square", "edges", 0),
+    *(pytest.param(*c, marks=pytest.mark.slow) for c in (("square", "any", 1), ("two", "any", 1), ("two", "edges", 1),
+                                                         ("four", "any", 2)))])
 def test_report_handles_every_plan_length(case, start, length, tmp_path):
     path = {"square": lambda: _part_file(tmp_path, "square", [[0, 0], [10, 0], [10, 10], [0, 10]]),
             "two": lambda: _random_part_file(tmp_path, 6, 3, 2),

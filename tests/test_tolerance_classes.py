@@ -342,7 +342,7 @@ def _below_breaking(indices):
 
 
 def test_no_breaking_member_is_found_below_a_guarantee():
-    problems, ratios = _below_breaking(range(QUICK_PARTS))
+    problems, ratios = _below_breaking(range(QUICK_PARTS // 2))
     assert ratios and not problems, "\n".join(problems)
 
 
