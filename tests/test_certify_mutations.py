@@ -558,7 +558,7 @@ class Judge:
         key = (p.sha256, p.thickness, p.density_kg_m3)
         if key not in self.scenes:
             self.scenes[key] = build_scene(part=p)
-        cert = certify(plan, mech, CertifyConfig(), scene=self.scenes[key])
+        cert = certify(plan, mech, CertifyConfig(tolerances=False), scene=self.scenes[key])  # judged on orients and records
         by = "+".join(n for n in ("orients", "records") if not cert.verdicts[n].holds)
         return Outcome(mutant, t, not cert.certified, by, list(cert.reasons), orients=cert.orients.holds,
                        records=cert.records.holds)

@@ -39,6 +39,9 @@ NEAR_PARALLEL_RAD = 1e-8
 FORCE_REL = 1e-9
 #: Rolls longer than this many turns are beyond any plan squeezeroll makes; not checked.
 MAX_TURNS = 4
+#: models/symmetry.py SYM_TOL: a part whose phases repeat to this (rad, and relative lengths) is
+#: taken as symmetric; a rational part can be exactly so only by pi or pi/2 (Niven's theorem).
+SYM_TOL = 1e-7
 
 
 class Refuted(Exception):
@@ -137,6 +140,42 @@ class Hull:
                        if self.cot_after[k] > 0 > self.cot_before[(k + 1) % K]]
         if not self.states or len(self.maxima) != len(self.states):
             raise Refuted("the states and the maxima of d do not alternate")
+        self.norm_w = [arb(wx * wx + wy * wy).sqrt() for wx, wy in self.w]  # |w_k|: d at a maximum in phase k
+        self.theta = theta
+
+    def d_at(self, k):
+        """The jaw distance d at group k (part units): |w| sin beta with the contacts of phase k."""
+        (gx, gy), (wx, wy) = self.g[k], self.w[k]
+        return arb(gy * wx + gx * wy) / arb(gx * gx + gy * gy).sqrt()
+
+    def symmetric(self, order):
+        """How d is ``order``-fold symmetric (d(theta + 2 pi / order) = d(theta)): "exactly" when the
+        rotation is rational (order 2 or 4) and maps every phase's contact vector onto the phase
+        K / order on, else "within SYM_TOL" when the model's test (models/symmetry.py: each phase's
+        angle span, |w| / max |w| and starting beta agree with those K / order on to SYM_TOL) holds
+        in balls; Refuted when neither holds."""
+        K = self.K
+        if order < 2 or K % order or len(self.states) % order:
+            raise Refuted(f"{order}-fold symmetry: {K} edge orientations and {len(self.states)} states do not divide")
+        s = K // order
+        if {(k + s) % K for k in self.states} != set(self.states):
+            raise Refuted(f"{order}-fold symmetry: turning by 2 pi / {order} does not map the states onto states")
+        if order in (2, 4):  # R(2 pi / order) is rational: compare exactly (R(-phi) w_k = w_(k+s))
+            turn = (lambda v: (-v[0], -v[1])) if order == 2 else (lambda v: (-v[1], v[0]))
+            back = (lambda v: (-v[0], -v[1])) if order == 2 else (lambda v: (v[1], -v[0]))
+            if all(self.w[(k + s) % K] == back(self.w[k]) and _arg_cmp(turn(self.g[k]), self.g[(k + s) % K]) == 0
+                   for k in range(K)):
+                return "exactly"
+        top = max(self.norm_w, key=lambda a: a.mid())
+        rows = [(self.theta[k + 1] - self.theta[k], self.norm_w[k] / top,
+                 (self.wcos(k, k) / self.norm_w[k]).acos()) for k in range(K)]
+        worst = max((abs(a - b) for k in range(K) for a, b in zip(rows[k], rows[(k + s) % K])), key=lambda a: a.upper())
+        if worst <= arb(SYM_TOL):
+            return f"within the model's tolerance {SYM_TOL:g} (phases differ by at most {_num(worst.upper())})"
+        if worst > arb(SYM_TOL):
+            raise Refuted(f"the part is not {order}-fold symmetric: its phases differ by {_num(worst)} > {SYM_TOL:g}, "
+                          f"the model's tolerance")
+        raise Undecided(f"whether the part is {order}-fold symmetric to {SYM_TOL:g} ({worst})")
 
     @staticmethod
     def _theta(g):
@@ -211,6 +250,10 @@ class Checker:
             self.basins.append((j, lo, hi))
         if sorted(b[0] for b in self.basins) != list(range(self.num_states)):
             raise Refuted("each basin of d must hold exactly one state")
+        # A state's well: d at the lower of the maxima around it less d at it (part units).
+        phase = [k for k, _ in sorted(h.maxima, key=lambda km: km[1].mid())]
+        self.depths = [h.norm_w[phase[j]].min(h.norm_w[phase[(j + 1) % len(phase)]]) - h.d_at(k)
+                       for (j, _, _), k in zip(self.basins, h.states)]
 
     def basin_of(self, Y):
         """(state, distance down to the maximum below, up to the one above) of the F value Y."""
@@ -225,8 +268,7 @@ class Checker:
 
     def run(self):
         h, cert, ev = self.h, self.cert, self.ev
-        if ev.get("min_well_depth", 0):
-            raise Undecided("the plan treats shallow wells as unreliable; this checker replays reliable squeezes only")
+        spread = self._spread(ev["min_well_depth"])
         if len(ev["basins"]) != self.num_states:
             raise Refuted(f"the evidence has {len(ev['basins'])} basins for {self.num_states} states")
         for i, ((lo, hi), (_, blo, bhi)) in enumerate(zip(ev["basins"], self.basins)):
@@ -268,6 +310,9 @@ class Checker:
                         margin = gap if margin is None or gap.mid() < margin.mid() else margin
                     needs += [(what, n) for n in need]
                     after.add(t)
+            if spread:  # a squeeze ending in a shallow well may end in the run of shallow neighbours around it
+                m = self.num_states
+                after = {t % m for u in after for t in range(u - spread[u][0], u + spread[u][1] + 1)}
             current = [("state", s) for s in sorted(after)]
             sets.append(sorted(after))
             if sets[-1] != cert["replay"]["sets"][i - 1]:
@@ -277,27 +322,73 @@ class Checker:
             if not all(k in h.states for k in range(h.K)):
                 raise Refuted("a plan with no operation starts in unstable edge orientations")
             sets.append(sorted(h.states.index(k) for k in range(h.K)))
-        facts = [self._goal(sets[-1]), *self._margin(margin), *self._friction(needs)]
+        facts = [self._goal(sets[-1]), *self._margin(margin), *self._friction(needs), self._shallowest(sets)]
         for key, what in (("mu_required_dynamic", "the need at speed"), ("vertex_tolerance_guaranteed", "each tolerance")):
             facts += [f"{what} ({cert[key]:.6g}) is certify's own model, not checked"] if cert.get(key) is not None else []
         if not cert["certified"]:
             raise Undecided(f"not certified, for what this checker does not check: {'; '.join(cert['reasons'][:2])}")
         return facts
 
+    def _spread(self, min_depth):
+        """[(below, above)] per state: how many states a squeeze ending in it may end beyond it, when
+        wells shallower than ``min_depth`` (part units) are unreliable (models/wells.py); None for 0.
+        The depths, d at the lower maximum around a state less d at the state, are derived in balls
+        and must agree with the certificate's."""
+        h, m = self.h, self.num_states
+        said = self.cert["wells"]
+        if len(said["depths"]) != m or said["min_well_depth"] != min_depth:
+            raise Refuted(f"the certificate's wells are for {len(said['depths'])} states and a depth of "
+                          f"{said['min_well_depth']}, not {m} and {min_depth}")
+        for i, (d, true) in enumerate(zip(said["depths"], self.depths)):
+            _agree(d, true, h.X_rev.mid(), f"the well depth of state {i}")
+        self.shallow = [False] * m
+        if not min_depth:
+            return None
+        if not min_depth > 0:
+            raise Refuted(f"a least well depth must be positive; given {min_depth}")
+        self.shallow = [_lt(d, Q(min_depth), f"the well of state {i} against the least depth")
+                        for i, d in enumerate(self.depths)]
+        if all(self.shallow):
+            raise Refuted(f"every well is shallower than {min_depth}: no squeeze is reliable")
+
+        def run(c, step):  # states passed from c up to the first deep one
+            k = 1
+            while self.shallow[(c + step * k) % m]:
+                k += 1
+            return k if self.shallow[c] else 0
+        return [(run(c, -1), run(c, 1)) for c in range(m)]
+
+    def _shallowest(self, sets):
+        """The shallowest well the sets rely on (those not planned as unreliable), against the certificate's."""
+        used = sorted({s for st in sets for s in st} or range(self.num_states))
+        reliable = [s for s in used if not self.shallow[s]] or used
+        low = min((self.depths[s] for s in reliable), key=lambda a: a.mid())
+        _agree(self.cert["wells"]["shallowest_depth"], low, self.h.X_rev.mid(), "the shallowest well the plan relies on")
+        if not low > 0:
+            raise Undecided(f"whether the shallowest well the plan relies on is a well ({low})")
+        unreliable = "" if not self.ev["min_well_depth"] else \
+            f"; wells under {self.ev['min_well_depth']} were replayed as unreliable, the squeeze ending in their neighbours"
+        return f"the shallowest well the plan relies on is {_num(low)} deep (part units){unreliable}"
+
     def _squeeze(self, k):
         """The state a squeeze takes group k to: itself when stable, else the basin holding it."""
         return self.h.states.index(k) if k in self.h.states else self.basin_of(self.h.F[k])[0]
 
     def _goal(self, final):
-        if final != self.ev["goal_states"] or final != self.cert["final_states"]:
+        cert = self.cert
+        if final != self.ev["goal_states"] or final != cert["final_states"]:
             raise Refuted(f"the final set is {final}; the certificate's goal is {self.ev['goal_states']}")
-        h = self.h
-        if len(final) == 2:
-            g = h.g[h.states[final[0]]]
-            if h.g[h.states[final[1]]] == (-g[0], -g[1]):  # the pi twin: the opposite direction
-                return f"the plan ends in states {final}: one state and its pi twin (parallel jaws cannot tell them apart)"
-        raise Undecided(f"whether the final set {final} is one class: this checker proves a state and its pi "
-                        f"twin only (symmetry within a tolerance is not exact)")
+        order = cert["mechanical_symmetry_order"]
+        how = self.h.symmetric(order)
+        q = self.num_states // order
+        if not final or final != sorted((final[0] % q) + q * j for j in range(order)):
+            raise Refuted(f"the final set {final} is not one class of the part's {order}-fold symmetry")
+        if order == 2:
+            return f"the plan ends in states {final}: one state and its pi twin (parallel jaws cannot tell them apart)"
+        why = ("a quarter turn is rational: it maps each contact phase exactly onto the one K / 4 on" if how == "exactly"
+               else "not exact in its coordinates: the model's tolerance decides" if order == 4 else
+               f"a rational polygon cannot be exactly {order}-fold symmetric (Niven's theorem): the model's tolerance decides")
+        return f"the plan ends in states {final}: one class of the part's {order}-fold symmetry of d, {how} ({why})"
 
     def _margin(self, margin):
         if margin is None:
