@@ -174,6 +174,7 @@ def _forge(hull, ops, start="any", mu=None):
          "margin_required": None, "config": CertifyConfig(mu_available=mu).to_dict(), "rolls": []}
     ch = checker.Checker(d)
     d["mechanical_symmetry_order"], d["evidence"]["min_well_depth"] = 2, 0.0
+    d["dynamic"] = d["mu_required_dynamic"] = None
     d["wells"] = {"depths": [float(w.mid()) for w in ch.depths], "min_well_depth": 0.0}
     d["evidence"]["basins"] = [[float((lo - h.F[k]).mid()), float((hi - h.F[k]).mid())]
                                for (_, lo, hi), k in zip(ch.basins, h.states)]
@@ -186,7 +187,7 @@ def _forge(hull, ops, start="any", mu=None):
         else:
             entry, after = {"op": "roll", "x": op["x"], "from": []}, set()
             for kind, idx in current:
-                Y, phases, _ = h.roll(h.states[idx] if kind == "state" else idx, checker.Q(op["x"]))
+                Y, phases, *_ = h.roll(h.states[idx] if kind == "state" else idx, checker.Q(op["x"]))
                 t, down, up = ch.basin_of(Y)
                 down, up = float(down.mid()), float(up.mid())
                 entry["from"].append({"from": idx if kind == "state" else h.label[idx], "phases": phases,
@@ -1107,6 +1108,7 @@ def test_trapezoid_x_rev_and_thresholds_are_the_conventions():
     d = _base(("bundled", "trapezoid"), "any")
     ch = checker.Checker(d)
     d["mechanical_symmetry_order"], d["evidence"]["min_well_depth"] = 2, 0.0
+    d["dynamic"] = d["mu_required_dynamic"] = None
     d["wells"] = {"depths": [float(w.mid()) for w in ch.depths], "min_well_depth": 0.0}
     h = ch.h
     perimeter = 5 + arb(5).sqrt() + arb(fmpq(25, 2)).sqrt() + arb(fmpq(13, 2)).sqrt()

@@ -39,7 +39,9 @@ SPEED_STEPS = 30
 class RollNeed:
     """One roll of a trajectory: its operation (1-based), x (part units), peak speed (part units
     / s), the quasi-static need and the need at speed under each inertia (max over the
-    orientations the plan puts before it), and the orientation (rad) of its worst landing."""
+    orientations the plan puts before it), the orientation (rad) of its worst landing, and the
+    jaw speed at each upper-jaw landing ((travel part units, speed part units / s) pairs, for the
+    checker: verify/checker.py re-evaluates the landing model from them)."""
     operation: int
     x: float
     speed: float
@@ -47,10 +49,12 @@ class RollNeed:
     mu_physical: float
     mu_simulated: float
     theta_worst: float | None
+    landing_speeds: tuple = ()
 
     def to_dict(self):
         return {"operation": self.operation, "x": self.x, "peak_speed": self.speed, "mu_static": self.mu_static,
-                "mu_physical": self.mu_physical, "mu_simulated": self.mu_simulated, "theta_worst": self.theta_worst}
+                "mu_physical": self.mu_physical, "mu_simulated": self.mu_simulated, "theta_worst": self.theta_worst,
+                "landing_speeds": [list(p) for p in self.landing_speeds]}
 
 
 @dataclass(frozen=True)
@@ -121,11 +125,13 @@ def dynamic_need(traj, sim_config=None):
         speed = speed_at_travel(ph.upper.profile)
         static = mu_p = mu_s = 0.0
         worst = None
+        speeds = set()
         for theta in np.unique(before[:, i]):
             need = roll_friction_closed_form(mech, float(theta), x)[0]
             static = max(static, need)
             mu_p = max([mu_p, need] + [lg.mu for lg in landing_needs(mech, float(theta), x, speed, phys)])
             landings = landing_needs(mech, float(theta), x, speed, sim)
+            speeds |= {(abs(float(lg.travel)), float(lg.speed)) for lg in landings if lg.jaw == 1}
             m = max([need] + [lg.mu for lg in landings])
             if m > mu_s:
                 mu_s = m
@@ -133,7 +139,7 @@ def dynamic_need(traj, sim_config=None):
                 worst = hard[0].theta if hard else None
         rolls.append(RollNeed(operation=i + 1, x=float(x), speed=float(ph.upper.profile.peaks()[0]),
                               mu_static=float(static), mu_physical=float(mu_p), mu_simulated=float(mu_s),
-                              theta_worst=worst))
+                              theta_worst=worst, landing_speeds=tuple(sorted(speeds))))
     return DynamicNeed(mu_static=max((r.mu_static for r in rolls), default=0.0),
                        mu_physical=max((r.mu_physical for r in rolls), default=0.0),
                        mu_simulated=max((r.mu_simulated for r in rolls), default=0.0), rolls=tuple(rolls),

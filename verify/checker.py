@@ -37,6 +37,8 @@ AGREE_REL = 1e-11
 NEAR_PARALLEL_RAD = 1e-8
 #: Recorded contact forces hold the part to this fraction of the largest force (a solver's).
 FORCE_REL = 1e-9
+#: The need at speed is written in floating point: it must agree with the balls to this (relative).
+NEED_REL = 1e-9
 #: Rolls longer than this many turns are beyond any plan squeezeroll makes; not checked.
 MAX_TURNS = 4
 #: models/symmetry.py SYM_TOL: a part whose phases repeat to this (rad, and relative lengths) is
@@ -195,14 +197,15 @@ class Hull:
         return arb(gx * wx - gy * wy) / arb(gx * gx + gy * gy).sqrt()
 
     def roll(self, k0, x):
-        """(end F value Y, phases passed, two-force needs) of a roll by x (exact) from group k0: the
-        needs are the largest |cot beta| at the start and the phase ends inside, and at the end."""
+        """(end F value Y, phases passed, two-force needs, landings) of a roll by x (exact) from group
+        k0: the needs are the largest |cot beta| at the start and the phase ends inside, and at the
+        end; a landing is (group, travel) of each phase end inside (travel = |F there - F at k0|)."""
         K, Y = self.K, self.F[k0] + arb(x)
         forward = x > 0
         if abs(arb(x)) > MAX_TURNS * self.X_rev:
             raise Undecided(f"a roll by {float(x):g}: longer than {MAX_TURNS} turns, beyond any plan")
         k, q = k0, 0
-        phases = [k0 if forward else (k0 - 1) % K]
+        phases, landings = [k0 if forward else (k0 - 1) % K], []
         need = arb(abs(self.cot_after[k0] if forward else self.cot_before[k0]))
         while True:
             nk, nq = ((k + 1) % K, q + (k + 1 == K)) if forward else ((k - 1) % K, q - (k == 0))
@@ -213,13 +216,42 @@ class Hull:
             need = max(need, arb(abs(self.cot_before[nk])), arb(abs(self.cot_after[nk])), key=lambda a: a.mid())
             k, q = nk, nq
             phases.append(k if forward else (k - 1) % K)
+            landings.append((nk, abs(pos - self.F[k0])))
         p = phases[-1]
         start, sq = (k, q) if forward else (nk, nq)  # the group where phase p begins
         wx, wy = self.w[p]
         wn = arb(wx * wx + wy * wy).sqrt()
         c = (self.wcos(start, p) - (Y - self.F[start] - sq * self.X_rev)) / wn  # cos beta at the roll's end
         end = abs(c) / (1 - c * c).sqrt()
-        return Y, [self.LU[i] for i in phases], (need, end)
+        return Y, [self.LU[i] for i in phases], (need, end), landings
+
+    def landing_need(self, k, a, b, c, speed, inertia):
+        """The friction (a ball; None: unbounded) an upper-jaw landing at group k needs at jaw speed
+        ``speed`` (part units / s): the upper contact moves from vertex b to c, the lower stays at a.
+        verify/landing.py's closed form: the jump dv = omega |b_x - c_x| (omega = speed / d) is
+        delivered over the landing time by impulses at a (the jaw's momentum) and c (no moment about
+        the centre of mass), added to the quasi-static pair N (c - a) / d."""
+        gx, gy = (arb(v) for v in self.g[k])
+        norm = (gx * gx + gy * gy).sqrt()
+        cos, sin = gx / norm, gy / norm  # theta is the argument of g
+
+        def turned(p):  # R(theta) p, jaw frame
+            return (cos * arb(p[0]) - sin * arb(p[1]), sin * arb(p[0]) + cos * arb(p[1]))
+        pa, pb, pc = (turned(self.V[i]) for i in (a, b, c))
+        com = turned([Q(v) for v in inertia["com_P"]])
+        m, mj, t = (arb(Q(inertia[key])) for key in ("mass_kg", "jaw_mass_kg", "landing_time_s"))
+        d = pc[1] - pa[1]
+        dv = arb(Q(speed)) / d * abs(pb[0] - pc[0])
+        P_ay, P_cy = mj * dv, -(m + mj) * dv
+        P_ax = ((pa[0] - com[0]) * P_ay + (pc[0] - com[0]) * P_cy) / ((pa[1] - com[1]) - (pc[1] - com[1]))
+        N = arb(Q(inertia["preload_N"])) / arb(Q(inertia["length_unit_m"]))
+        f_a = (N * (pc[0] - pa[0]) / d + P_ax / t, N * (pc[1] - pa[1]) / d + P_ay / t)
+        f_c = (-N * (pc[0] - pa[0]) / d - P_ax / t, -N * (pc[1] - pa[1]) / d + P_cy / t)
+        if f_a[1] > 0 and f_c[1] < 0:
+            return (abs(f_a[0]) / f_a[1]).max(abs(f_c[0]) / -f_c[1])
+        if f_a[1] <= 0 or f_c[1] >= 0:
+            return None
+        raise Undecided(f"whether a landing at the edge orientation {self.label[k]} presses both contacts")
 
 
 class Checker:
@@ -282,7 +314,7 @@ class Checker:
             current = None  # unknown: the grasp squeeze takes it to some state, and every state is met
         else:
             raise Refuted("a plan for start 'any' must begin with the grasp squeeze")
-        margin, needs, sets = None, [], []
+        margin, needs, sets, rolls = None, [], [], {}
         for i, (op, eop) in enumerate(zip(self.ops, ev["operations"]), start=1):
             if eop.get("op") != op["op"]:
                 raise Refuted(f"operation {i}: the evidence is for a {eop.get('op')}, the plan has a {op['op']}")
@@ -299,7 +331,7 @@ class Checker:
                     what = f"operation {i} from {'state' if kind == 'state' else 'edge orientation'} {label}"
                     if e["from"] != label:
                         raise Refuted(f"{what}: the evidence rolls from {e['from']}")
-                    Y, phases, need = h.roll(k0, Q(op["x"]))
+                    Y, phases, need, landed = h.roll(k0, Q(op["x"]))
                     t, down, up = self.basin_of(Y)
                     if e["end_state"] != t or e["phases"] != phases:
                         raise Refuted(f"{what}: the roll passes {phases} and ends in state {t}; the evidence "
@@ -309,6 +341,7 @@ class Checker:
                     for gap in (down, up):
                         margin = gap if margin is None or gap.mid() < margin.mid() else margin
                     needs += [(what, n) for n in need]
+                    rolls.setdefault(i, []).append((what, max(need, key=lambda a: a.mid()), self._upper(landed, forward=op["x"] > 0)))
                     after.add(t)
             if spread:  # a squeeze ending in a shallow well may end in the run of shallow neighbours around it
                 m = self.num_states
@@ -323,11 +356,61 @@ class Checker:
                 raise Refuted("a plan with no operation starts in unstable edge orientations")
             sets.append(sorted(h.states.index(k) for k in range(h.K)))
         facts = [self._goal(sets[-1]), *self._margin(margin), *self._friction(needs), self._shallowest(sets)]
-        for key, what in (("mu_required_dynamic", "the need at speed"), ("vertex_tolerance_guaranteed", "each tolerance")):
-            facts += [f"{what} ({cert[key]:.6g}) is certify's own model, not checked"] if cert.get(key) is not None else []
+        facts += self._at_speed(rolls)
+        if cert.get("vertex_tolerance_guaranteed") is not None:
+            facts.append(f"each tolerance ({cert['vertex_tolerance_guaranteed']:.6g}) is certify's own proof, not checked")
         if not cert["certified"]:
             raise Undecided(f"not certified, for what this checker does not check: {'; '.join(cert['reasons'][:2])}")
         return facts
+
+    def _upper(self, landed, forward):
+        """[(group, travel, (a, b, c))] of the landings on the upper jaw among ``landed`` (Hull.roll):
+        where the upper contact changes from b to c and the lower stays at a."""
+        K, out = self.h.K, []
+        for k, travel in landed:
+            (L0, U0), (L1, U1) = (self.h.LU[(k - 1) % K], self.h.LU[k]) if forward else (self.h.LU[k], self.h.LU[(k - 1) % K])
+            if U0 != U1:
+                out.append((k, travel, (L0, U0, U1)))
+        return out
+
+    def _at_speed(self, rolls):
+        """The need at the trajectory's speeds (``mu_required_dynamic``), re-evaluated in balls from the
+        plan, the jaw speed recorded at each upper landing and the two recorded inertias: each roll
+        needs the larger of its two-force need and its upper landings' (Hull.landing_need)."""
+        cert, h = self.cert, self.h
+        dyn, said = cert["dynamic"], cert["mu_required_dynamic"]
+        if dyn is None and said is None:
+            return []
+        records = {r["operation"]: r for r in dyn["rolls"]}
+        if sorted(records) != sorted(rolls) or said != dyn["mu_dynamic"]:
+            raise Refuted(f"the need at speed is recorded for operations {sorted(records)}, the plan rolls at {sorted(rolls)}")
+        inertias = [dyn["inertia"][key] for key in ("physical", "simulated")]
+        worst, tol = arb(0), NEED_REL * max(1.0, abs(float(said)))
+        for op, entries in sorted(rolls.items()):
+            rec, per = records[op], [arb(0), arb(0)]
+            for what, static, upper in entries:
+                for j, inertia in enumerate(inertias):
+                    per[j] = per[j].max(static)
+                    for k, travel, verts in upper:
+                        speed = [v for t, v in rec["landing_speeds"] if abs(arb(t) - travel) <= AGREE_REL * float(h.X_rev.mid())]
+                        if len(speed) != 1 or not 0 <= speed[0] <= rec["peak_speed"]:
+                            raise Refuted(f"{what}: no jaw speed (at most the peak) is recorded for its landing "
+                                          f"{_num(travel)} into the roll")
+                        need = h.landing_need(k, *verts, speed[0], inertia)
+                        if need is None:
+                            raise Refuted(f"{what}: a landing at speed {speed[0]} lets a contact go: no friction holds it")
+                        per[j] = per[j].max(need)
+            for j, key in enumerate(("mu_physical", "mu_simulated")):
+                if not abs(arb(rec[key]) - per[j]) <= tol:
+                    raise Refuted(f"operation {op} at speed ({key}): the certificate says {rec[key]}, the checker derives {per[j]}")
+            worst = worst.max(per[0]).max(per[1])
+        if not abs(arb(said) - worst) <= tol:
+            raise Refuted(f"the need at speed: the certificate says {said}, the checker derives {worst}")
+        mu = cert["mu_available"]
+        if mu is not None and not worst <= arb(mu):
+            raise (Refuted if worst > arb(mu) else Undecided)(f"at the trajectory's speeds the rolls need mu = {worst} against {mu}")
+        return [f"at the trajectory's speeds the rolls need mu = {_num(worst.upper())} (the landing model, from the "
+                f"recorded speeds and inertias){'' if mu is None else f', at most {mu}'}"]
 
     def _spread(self, min_depth):
         """[(below, above)] per state: how many states a squeeze ending in it may end beyond it, when
