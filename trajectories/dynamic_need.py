@@ -39,9 +39,9 @@ SPEED_STEPS = 30
 class RollNeed:
     """One roll of a trajectory: its operation (1-based), x (part units), peak speed (part units
     / s), the quasi-static need and the need at speed under each inertia (max over the
-    orientations the plan puts before it), the orientation (rad) of its worst landing, and the
-    jaw speed at each upper-jaw landing ((travel part units, speed part units / s) pairs, for the
-    checker: verify/checker.py re-evaluates the landing model from them)."""
+    orientations the plan puts before it), the orientation (rad) of its worst landing, and each
+    upper-jaw landing from those orientations as (travel part units, jaw speed part units / s, need
+    physical, need simulated), sorted: verify/checker.py re-evaluates every one from its speed."""
     operation: int
     x: float
     speed: float
@@ -129,9 +129,11 @@ def dynamic_need(traj, sim_config=None):
         for theta in np.unique(before[:, i]):
             need = roll_friction_closed_form(mech, float(theta), x)[0]
             static = max(static, need)
-            mu_p = max([mu_p, need] + [lg.mu for lg in landing_needs(mech, float(theta), x, speed, phys)])
+            physical = landing_needs(mech, float(theta), x, speed, phys)
+            mu_p = max([mu_p, need] + [lg.mu for lg in physical])
             landings = landing_needs(mech, float(theta), x, speed, sim)
-            speeds |= {(abs(float(lg.travel)), float(lg.speed)) for lg in landings if lg.jaw == 1}
+            speeds |= {(abs(float(lp.travel)), float(lp.speed), lp.mu, ls.mu)
+                       for lp, ls in zip(physical, landings) if lp.jaw == 1}
             m = max([need] + [lg.mu for lg in landings])
             if m > mu_s:
                 mu_s = m

@@ -387,19 +387,28 @@ class Checker:
         inertias = [dyn["inertia"][key] for key in ("physical", "simulated")]
         worst, tol = arb(0), NEED_REL * max(1.0, abs(float(said)))
         for op, entries in sorted(rolls.items()):
-            rec, per = records[op], [arb(0), arb(0)]
+            rec, per, met = records[op], [arb(0), arb(0)], set()
             for what, static, upper in entries:
-                for j, inertia in enumerate(inertias):
-                    per[j] = per[j].max(static)
-                    for k, travel, verts in upper:
-                        speed = [v for t, v in rec["landing_speeds"] if abs(arb(t) - travel) <= AGREE_REL * float(h.X_rev.mid())]
-                        if len(speed) != 1 or not 0 <= speed[0] <= rec["peak_speed"]:
-                            raise Refuted(f"{what}: no jaw speed (at most the peak) is recorded for its landing "
-                                          f"{_num(travel)} into the roll")
-                        need = h.landing_need(k, *verts, speed[0], inertia)
+                per = [p.max(static) for p in per]
+                for k, travel, verts in upper:
+                    at = [i for i, (t, *_) in enumerate(rec["landing_speeds"])
+                          if abs(arb(t) - travel) <= AGREE_REL * float(h.X_rev.mid())]
+                    speeds = {rec["landing_speeds"][i][1] for i in at}
+                    if len(speeds) != 1 or not 0 <= min(speeds) <= rec["peak_speed"]:
+                        raise Refuted(f"{what}: no one jaw speed (at most the peak) is recorded for its landing "
+                                      f"{_num(travel)} into the roll")
+                    for j, inertia in enumerate(inertias):
+                        need = h.landing_need(k, *verts, min(speeds), inertia)
                         if need is None:
-                            raise Refuted(f"{what}: a landing at speed {speed[0]} lets a contact go: no friction holds it")
+                            raise Refuted(f"{what}: a landing at speed {min(speeds)} lets a contact go")
+                        for i in at:  # each recorded landing's need, as the certificate has it
+                            if not abs(arb(rec["landing_speeds"][i][2 + j]) - need) <= tol:
+                                raise Refuted(f"{what}: its landing {_num(travel)} into the roll needs {need}; the "
+                                              f"certificate says {rec['landing_speeds'][i][2 + j]}")
                         per[j] = per[j].max(need)
+                    met |= set(at)
+            if met != set(range(len(rec["landing_speeds"]))):
+                raise Refuted(f"operation {op}: the certificate records landings the rolls do not have")
             for j, key in enumerate(("mu_physical", "mu_simulated")):
                 if not abs(arb(rec[key]) - per[j]) <= tol:
                     raise Refuted(f"operation {op} at speed ({key}): the certificate says {rec[key]}, the checker derives {per[j]}")
