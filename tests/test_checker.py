@@ -45,14 +45,18 @@ import pytest
 from flint import arb, fmpq
 
 from squeezeroll.models.drake.scene import build_scene
+from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part
 from squeezeroll.models.formats.part_files import load_part
 from squeezeroll.models.random_part import random_polygon
+from squeezeroll.models.wells import well_depths
 from squeezeroll.planner.operations import Roll, Squeeze
 from squeezeroll.planner.plan import make_plan
 from squeezeroll.planner.replay import replay, start_orientations
 from squeezeroll.tools.cli import main as cli_main
+from squeezeroll.trajectories.dynamic_need import dynamic_need
+from squeezeroll.trajectories.jaw_trajectory import build_trajectory
 from squeezeroll.verify import checker
 from squeezeroll.verify.certify import CertifyConfig, certify
 
@@ -85,6 +89,9 @@ NEAR_REL = 1e-9
 PRINTED_REL = 1e-8
 #: The checker's balls carry 128 bits; known rationals are met to this.
 BALL_TOL = 1e-25
+#: The least well depth of the "wells" plans (um): the Fig. 6 pentagon's states 2 and 7 have wells
+#: 0.0011 deep (tests/test_wells.py), so its plan made with this avoids them.
+WELL_H = 0.01
 #: Seconds a single check may take: an ordinary certificate takes milliseconds.
 CHECK_SECONDS = 5
 
@@ -133,8 +140,34 @@ def _cert_cached(key, start, roll_set, mu):
     return _certify(key, _plan(key, start, roll_set), mu)
 
 
+def _well_depth_of(key, mech):
+    """The least well depth of a "wells" plan (um): WELL_H for the Fig. 6 pentagon, else half-way
+    between the two shallowest wells of a state class, so that some wells are unreliable."""
+    if key == ("bundled", "pentagon_fig6"):
+        return WELL_H
+    depth = np.unique(np.round(well_depths(mech), 12))
+    return 0.5 * float(depth[0] + depth[1]) if len(depth) > 1 else 0.5 * float(depth[0])
+
+
+@functools.lru_cache(maxsize=64)
+def _special_cached(kind, key, start, roll_set, mu):
+    """A part's plan certified at ``mu``: made with its shallow wells unreliable (kind "wells",
+    _well_depth_of), or with its trajectory's need at speed (kind "speed", default TrajectoryConfig)."""
+    part, mech, scene = _part(key)
+    config = CertifyConfig(mu_available=mu, tolerances=False)
+    if kind == "wells":
+        plan = make_plan(part, start=start, roll_set=roll_set, mech=mech, min_well_depth=_well_depth_of(key, mech))
+        c = certify(plan, mech, config, scene=scene)
+    else:
+        plan = _plan(key, start, roll_set)
+        c = certify(plan, mech, config, scene=scene, dynamic=dynamic_need(build_trajectory(plan, mech)))
+    return _roundtrip(c.to_dict()), c
+
+
 def _cert(key, start="any", roll_set="exact", mu=BASE_MU):
-    d, c = _cert_cached(key, start, roll_set, mu)
+    """(certificate dict, Certificate) of a part key, or of ("wells" | "speed", part key)."""
+    d, c = _special_cached(key[0], key[1], start, roll_set, mu) if key[0] in ("wells", "speed") else \
+        _cert_cached(key, start, roll_set, mu)
     return copy.deepcopy(d), c
 
 
@@ -222,7 +255,12 @@ def _agreement_problem(key, start, roll_set, mu, tally):
     """None when the checker's verdict on certify's certificate of this plan is the one required,
     else a line saying what went wrong.  ``tally`` counts the outcomes."""
     label = f"{key} start={start} rolls={roll_set} mu={mu}"
-    d, c = _certify(key, _plan(key, start, roll_set), mu)
+    try:
+        d, c = _cert(key, start, roll_set, mu) if key[0] in ("wells", "speed") else \
+            _certify(key, _plan(key, start, roll_set), mu)
+    except SqueezeRollError as exc:  # no plan (with unreliable wells): nothing to check
+        tally["no plan"] += 1
+        return None
     try:
         status, lines = _check(d)
     except Exception as exc:  # noqa: BLE001 - a crash is a wrong verdict
@@ -233,10 +271,12 @@ def _agreement_problem(key, start, roll_set, mu, tally):
     if status == 1 and lines[0].startswith("UNDECIDED") and "lie within" in lines[0] and key in NEAR_PARALLEL_KEYS:
         tally["near-parallel edges"] += 1  # floating-point regular polygons: opposite edges 1e-16 rad apart
         return None
-    need = c.mu_required or 0.0
-    if need > 0 and abs(mu - need) <= MU_GAP_REL * need:
+    if key[0] == "wells":
+        tally["unreliable wells"] += 1
+    if any(need and abs(mu - need) <= MU_GAP_REL * need for need in (c.mu_required, c.mu_required_dynamic)):
         tally["mu too near the need"] += 1
         return None
+    need = max(c.mu_required or 0.0, c.mu_required_dynamic or 0.0)
     friction_only = not c.friction.holds and c.orients.holds and c.records.holds
     tally["certified" if c.certified else ("friction fails" if friction_only else "other failure")] += 1
     if status == 2:
@@ -307,6 +347,21 @@ def test_symmetric_parts_are_decided():
     assert tally["near-parallel edges"] <= 2 * len(NEAR_PARALLEL_KEYS)
 
 
+WELL_KEYS = [("wells", ("bundled", "pentagon_fig6"))] + [("wells", ("random", n, 1)) for n in range(5, 10)]
+SPEED_KEYS = [("speed", ("bundled", b)) for b in BUNDLED]
+
+
+def test_plans_with_unreliable_wells_and_needs_at_speed_agree():
+    # Plans made with their shallow wells unreliable (the squeeze may end in a shallow well's
+    # neighbours) and certificates with a trajectory's need at speed: VERIFIED exactly when certified.
+    # (A few of each here; all of them, on four conventions, in test_agreement_on_1000_plans.)
+    tally = Counter()
+    count, problems = _run_agreement(WELL_KEYS[:3] + SPEED_KEYS[1::2], [("any", "exact"), ("edges", "exact")], tally)
+    print(f"\n{count} plans: {dict(tally)}")
+    assert not problems, "\n".join(problems)
+    assert tally["unreliable wells"] >= 5 and tally["agree"] >= 8 and tally["certified"] > 0
+
+
 @pytest.mark.parametrize("key, order, how", [
     (("given", "square", ((0, 0), (1, 0), (1, 1), (0, 1))), 4, "exactly"),
     (("grid", 8, 1e-3), 4, "exactly"),  # (x, y) -> (-y, x) commutes with rounding to the grid
@@ -340,7 +395,9 @@ def test_a_symmetry_the_part_does_not_have_is_refuted():
 @pytest.mark.slow
 def test_agreement_on_1000_plans():
     tally = Counter()
-    keys = _random_keys(range(25)) + [("bundled", b) for b in BUNDLED]
+    keys = _random_keys(range(25)) + [("bundled", b) for b in BUNDLED] + SYMMETRIC_KEYS
+    keys += [("wells", ("random", n, i)) for n in range(4, 13) for i in range(5)] + [("wells", ("bundled", "pentagon_fig6"))]
+    keys += SPEED_KEYS + [("speed", ("random", n, 2)) for n in range(3, 13)]
     count, problems = _run_agreement(keys, COMBOS, tally)
     print(f"\n{count} plans: {dict(tally)}")
     assert count >= 1000
@@ -610,7 +667,77 @@ def _mutants_incomplete_evidence(d):
     return out
 
 
+def _mutants_wells(d):
+    """The wells: every state's depth, the shallowest the plan relies on, the least depth."""
+    X, wells = _x_rev(d), d["wells"]
+    out = [(f"well depth of state {s} moved", _edited(d, lambda c, s=s: c["wells"]["depths"].__setitem__(
+        s, c["wells"]["depths"][s] + EDIT_REL * X)), REFUSE) for s in range(len(wells["depths"]))]
+    out += [("shallowest well moved", _edited(d, lambda c: c["wells"].update(shallowest_depth=wells["shallowest_depth"] * (1 + EDIT_REL))), REFUSE),
+            ("a well depth dropped", _edited(d, lambda c: c["wells"]["depths"].pop()), REFUSE),
+            ("least well depth above every well", _edited(d, lambda c: (c["evidence"].update(min_well_depth=10 * X), c["wells"].update(min_well_depth=10 * X))), REFUSE),
+            ("least well depth negative", _edited(d, lambda c: (c["evidence"].update(min_well_depth=-1.0), c["wells"].update(min_well_depth=-1.0))), REFUSE),
+            ("least well depth edited in the evidence only", _edited(d, lambda c: c["evidence"].update(min_well_depth=wells["min_well_depth"] + 1e-3)), REFUSE)]
+    if wells["min_well_depth"]:  # unreliable wells: replayed as reliable, the sets are wrong
+        out.append(("least well depth 0 (wells taken as reliable)",
+                    _edited(d, lambda c: (c["evidence"].update(min_well_depth=0.0), c["wells"].update(min_well_depth=0.0))), REFUSE))
+    out += [(f"field {'.'.join(p)} deleted", _edited(d, _delete(p)), MALFORMED)
+            for p in (("wells",), ("wells", "depths"), ("wells", "shallowest_depth"), ("evidence", "min_well_depth"))]
+    return out
+
+
+def _mutants_speed(d):
+    """The need at speed: every recorded landing's travel, speed and needs, the inertias, the totals."""
+    if d["dynamic"] is None:
+        return [("a need at speed claimed without its record", _edited(d, lambda c: c.update(mu_required_dynamic=1.0)), MALFORMED)]
+    X, out = _x_rev(d), []
+    for r, roll in enumerate(d["dynamic"]["rolls"]):
+        def rec(c, r=r):
+            return c["dynamic"]["rolls"][r]
+        for j, _ in enumerate(roll["landing_speeds"]):
+            for k, what in enumerate(("travel", "speed", "need (physical)", "need (simulated)")):
+                out.append((f"roll {r}: landing {j}'s {what} x (1 + 1e-6)", _edited(d, lambda c, rec=rec, j=j, k=k: rec(c)["landing_speeds"][j].__setitem__(
+                    k, rec(c)["landing_speeds"][j][k] * (1 + EDIT_REL) + (EDIT_REL * X if k == 0 else 0.0))), REFUSE))
+            out.append((f"roll {r}: landing {j} dropped", _edited(d, lambda c, rec=rec, j=j: rec(c)["landing_speeds"].pop(j)), REFUSE))
+        if roll["landing_speeds"]:
+            out.append((f"roll {r}: peak speed below a landing's", _edited(d, lambda c, rec=rec: rec(c).update(
+                peak_speed=0.5 * min(v for _, v, *_ in rec(c)["landing_speeds"]))), REFUSE))
+        for key in ("mu_physical", "mu_simulated"):
+            out.append((f"roll {r}: {key} x (1 + 1e-6)", _edited(d, lambda c, rec=rec, key=key: rec(c).update({key: rec(c)[key] * (1 + EDIT_REL)})), REFUSE))
+        out.append((f"roll {r}: landing_speeds deleted", _edited(d, _delete(("dynamic", "rolls", r, "landing_speeds"))), MALFORMED))
+    for which in ("physical", "simulated"):
+        for key in ("mass_kg", "jaw_mass_kg", "preload_N", "landing_time_s", "length_unit_m"):
+            # The real part's landing adds only ~2e-8 of the need (the jaw's mass ~3e-14 per doubling),
+            # so a small edit moves it by less than the round-off the checker allows (checker.NEED_REL).
+            f = 1000 if key == "jaw_mass_kg" else 2
+            out.append((f"{which} {key} x {f}", _edited(d, lambda c, w=which, k=key, f=f: c["dynamic"]["inertia"][w].update(
+                {k: c["dynamic"]["inertia"][w][k] * f})), REFUSE))
+        out.append((f"{which} centre of mass moved", _edited(d, lambda c, w=which: c["dynamic"]["inertia"][w]["com_P"].__setitem__(
+            0, c["dynamic"]["inertia"][w]["com_P"][0] + 0.1 * _size(d))), REFUSE))
+    need = d["mu_required_dynamic"]
+    static = max(e["mu_closed_form"] for r in d["rolls"] for e in r["per_state"])
+    out += [("mu_required_dynamic x (1 + 1e-6)", _edited(d, lambda c: (c.update(mu_required_dynamic=need * (1 + EDIT_REL)),
+                                                                        c["dynamic"].update(mu_dynamic=need * (1 + EDIT_REL)))), REFUSE),
+            ("mu_required_dynamic edited alone", _edited(d, lambda c: c.update(mu_required_dynamic=need * 0.99)), REFUSE),
+            ("mu_available between the static need and the need at speed",
+             _edited(d, lambda c: c.update(mu_available=0.5 * (static + need))), REFUSE),
+            ("a roll's record dropped", _edited(d, lambda c: c["dynamic"]["rolls"].pop()), REFUSE)]
+    out += [(f"field {'.'.join(p)} deleted", _edited(d, _delete(p)), MALFORMED)
+            for p in (("dynamic",), ("dynamic", "rolls"), ("dynamic", "inertia"), ("mu_required_dynamic",))]
+    return out
+
+
+def _mutants_symmetry(d):
+    """The symmetry order claimed: doubled, halved, 3, 1, 0, deleted."""
+    g = d["mechanical_symmetry_order"]
+    out = [(f"mechanical_symmetry_order {v}", _edited(d, lambda c, v=v: c.update(mechanical_symmetry_order=v)), REFUSE)
+           for v in sorted({2 * g, g // 2, 3, 1, 0} - {g})]
+    return out + [("mechanical_symmetry_order deleted", _edited(d, _delete(("mechanical_symmetry_order",))), MALFORMED)]
+
+
 MUTANT_FAMILIES = {
+    "wells": _mutants_wells,
+    "speed": _mutants_speed,
+    "symmetry": _mutants_symmetry,
     "incomplete-evidence": _mutants_incomplete_evidence,
     "x": _mutants_x,
     "operations": _mutants_operations,
@@ -623,11 +750,19 @@ MUTANT_FAMILIES = {
 }
 
 #: (part key, start) of the certified certificates mutated (roll set exact, mu BASE_MU).
-BASES_DEFAULT = [(("bundled", "trapezoid"), "any"), (("random", 8, 0), "edges")]
+BASES_DEFAULT = [(("bundled", "trapezoid"), "any"), (("random", 8, 0), "edges"), (("wells", ("bundled", "pentagon_fig6")), "any"),
+                 (("speed", ("bundled", "trapezoid")), "any")]
 BASES_SLOW = BASES_DEFAULT + [(("bundled", "trapezoid"), "edges"), (("bundled", "pentagon_fig6"), "any"),
                               (("bundled", "comb_drive_L"), "edges"), (("bundled", "rectangle"), "any"),
                               (("bundled", "triangle"), "edges"), (("random", 8, 0), "any"),
-                              (("random", 12, 1), "edges"), (("random", 9, 0), "any"), (("random", 11, 0), "edges")]
+                              (("random", 12, 1), "edges"), (("random", 9, 0), "any"), (("random", 11, 0), "edges"),
+                              (("wells", ("bundled", "pentagon_fig6")), "edges"), (("wells", ("random", 9, 1)), "any"),
+                              (("speed", ("bundled", "pentagon_fig6")), "edges"), (("speed", ("bundled", "triangle")), "any")]
+#: Symmetric certified parts (the square and the grid octagon exactly 4-fold, the float triangle
+#: 6-fold within SYM_TOL) for the families whose mutants stay false on them.
+BASES_SYMMETRIC = [(("given", "square", ((0, 0), (1, 0), (1, 1), (0, 1))), "any"), (("grid", 8, 1e-3), "edges"),
+                   (("regular", 3, 0.0), "any")]
+SYMMETRIC_FAMILIES = ("symmetry", "hull", "x", "wells", "claims")
 
 
 def _base(key, start):
@@ -669,6 +804,12 @@ def _run_mutants(bases, families):
 def test_mutants_are_refused(family):
     count, problems = _run_mutants(BASES_DEFAULT, [family])
     assert count > 0
+    assert not problems, f"{len(problems)} of {count}:\n" + "\n".join(problems)
+
+
+def test_mutants_of_symmetric_parts_are_refused():
+    count, problems = _run_mutants(BASES_SYMMETRIC, SYMMETRIC_FAMILIES)
+    assert count > 50
     assert not problems, f"{len(problems)} of {count}:\n" + "\n".join(problems)
 
 

@@ -38,7 +38,7 @@ NEAR_PARALLEL_RAD = 1e-8
 #: Recorded contact forces hold the part to this fraction of the largest force (a solver's).
 FORCE_REL = 1e-9
 #: The need at speed is written in floating point: it must agree with the balls to this (relative).
-NEED_REL = 1e-9
+NEED_REL = 1e-12
 #: Rolls longer than this many turns are beyond any plan squeezeroll makes; not checked.
 MAX_TURNS = 4
 #: models/symmetry.py SYM_TOL: a part whose phases repeat to this (rad, and relative lengths) is
@@ -417,7 +417,8 @@ class Checker:
             raise Refuted(f"the need at speed: the certificate says {said}, the checker derives {worst}")
         mu = cert["mu_available"]
         if mu is not None and not worst <= arb(mu):
-            raise (Refuted if worst > arb(mu) else Undecided)(f"at the trajectory's speeds the rolls need mu = {worst} against {mu}")
+            raise (Refuted if worst > arb(mu) else Undecided)(f"at the trajectory's speeds the plan needs mu = {worst}, "
+                                                               f"{'>' if worst > arb(mu) else 'against'} {mu}")
         return [f"at the trajectory's speeds the rolls need mu = {_num(worst.upper())} (the landing model, from the "
                 f"recorded speeds and inertias){'' if mu is None else f', at most {mu}'}"]
 
