@@ -21,12 +21,14 @@ unreliable wells are certify's (and named so); a certificate not certified is ne
 import functools
 import hashlib
 import json
+import math
 import sys
 from fractions import Fraction
 
 from flint import arb, ctx, fmpq
 
 ctx.prec = 128
+TWO_PI = 2 * arb.pi()
 #: The certificates this checker reads (verify/certificate.py writes them).
 SCHEMA = "squeezeroll.certificate/2"
 #: The certificate's own numbers (margins, thresholds, basins, written in floating point) must
@@ -39,6 +41,14 @@ NEAR_PARALLEL_RAD = 1e-8
 FORCE_REL = 1e-9
 #: The need at speed is written in floating point: it must agree with the balls to this (relative).
 NEED_REL = 1e-12
+#: models/pose_bands.py RESOLUTION_RAD: every window and contact line's turn is widened by it.
+BAND_PAD = arb(fmpq(*Fraction(4e-9).as_integer_ratio()))
+#: planner/band_replay.py: each roll's jaw error is widened by this fraction of X_rev (its round-off).
+BAND_ROUND_REL = arb(fmpq(*Fraction(4e-12).as_integer_ratio()))
+#: Steps of the search for a tolerance class's roll ends, and then of making them safe.
+NEWTON_STEPS = 8
+#: A pose band (rad) the certificate claims must agree with the balls to this.
+POSE_AGREE_RAD = 1e-9
 #: Rolls longer than this many turns are beyond any plan squeezeroll makes; not checked.
 MAX_TURNS = 4
 #: models/symmetry.py SYM_TOL: a part whose phases repeat to this (rad, and relative lengths) is
@@ -114,6 +124,7 @@ class Hull:
                 jaws.append({j: e})
         self.K = K = len(self.g)
         self.label = [[d[0], 0] if 0 in d else [d[1], 1] for d in jaws]
+        self.flat = jaws  # per group {jaw: the edge flat on it}
         theta = [self._theta(g) for g in self.g] + [self._theta(self.g[0]) + 2 * arb.pi()]
         for k in range(K):
             if not theta[k + 1] - theta[k] > NEAR_PARALLEL_RAD:
@@ -254,6 +265,291 @@ class Hull:
         raise Undecided(f"whether a landing at the edge orientation {self.label[k]} presses both contacts")
 
 
+def _asin(r):
+    """asin of a ball r >= 0, or None (an unbounded turn) unless r < 1 is proven."""
+    return r.asin() if r < 1 else None
+
+
+def _top(balls):
+    """A ball holding the largest of ``balls``."""
+    return functools.reduce(arb.max, list(balls))
+
+
+def _near(t, centre):
+    """t lifted by whole turns to within half a turn of centre (decided on midpoints)."""
+    return t + TWO_PI * round(float(((centre - t) / TWO_PI).mid()))
+
+
+def _within(lo, width, centre):
+    """Whether the angles [lo, lo + width] lie strictly within pi/2 of centre, proven."""
+    t = lo - centre + arb.pi() / 2
+    t -= TWO_PI * int(float((t / TWO_PI).mid()) // 1)
+    return bool(t > 0 and t + width < arb.pi())
+
+
+def _meets(a, b, lo, hi):
+    """Whether [a, b] may meet [lo, hi] + 2 pi k for some k (not proven apart)."""
+    k0 = round(float(((a - hi) / TWO_PI).mid()))
+    return any(not (lo + k * TWO_PI > b) and not (hi + k * TWO_PI < a) for k in (k0 - 1, k0, k0 + 1))
+
+
+class Bands:
+    """The pose bands of models/pose_bands.py for a tolerance class (vertex error D and etch bias B,
+    part units; jaw tilt G, rad), derived in balls: windows around the edge orientations, the
+    envelope of d, the zones where a member's d' may differ in sign from the drawing's, and the band
+    replay of planner/band_replay.py on them.  Choices made on midpoints (merging, lifting) only
+    ever widen what may happen; every sign the proof rests on is proven."""
+
+    def __init__(self, h, D, B, G):
+        self.h, K, n = h, h.K, h.n
+        D, B, self.G = arb(Q(D)), arb(Q(B)), arb(Q(G))
+        self.D, self.B = D, B
+        V = self.V = [(arb(x), arb(y)) for x, y in h.V]
+        e = [(V[(i + 1) % n][0] - V[i][0], V[(i + 1) % n][1] - V[i][1]) for i in range(n)]
+        a = [(ex * ex + ey * ey).sqrt() for ex, ey in e]
+        nrm = [(ey / ai, -ex / ai) for (ex, ey), ai in zip(e, a)]  # outward normals
+        w = [tuple((nrm[i - 1][c] + nrm[i][c]) / (1 + nrm[i - 1][0] * nrm[i][0] + nrm[i - 1][1] * nrm[i][1]) for c in (0, 1))
+             for i in range(n)]  # each vertex's move per unit bias
+        self.wn = [(x * x + y * y).sqrt() for x, y in w]
+        growth = [abs(((w[(i + 1) % n][0] - w[i][0]) * e[i][0] + (w[(i + 1) % n][1] - w[i][1]) * e[i][1]) / a[i]) for i in range(n)]
+        emin = [ai - B * gi for ai, gi in zip(a, growth)]
+        emax = [ai + B * gi + 2 * D for ai, gi in zip(a, growth)]
+        self.reason = None if all(m > 2 * D for m in emin) else "an edge may collapse"
+        self.env = 2 * D + B * _top(self.wn[L] + self.wn[U] for L, U in h.LU)
+        self.d_min = functools.reduce(arb.min, (h.d_at(k) for k in range(K)))
+        self.half, self.rate = [], []
+        for k in range(K):
+            turns = [_asin(2 * D / emin[edge]) if emin[edge] > 0 else None for edge in h.flat[k].values()]
+            self.half.append(None if None in turns else _top(turns) + (self.G if 1 in h.flat[k] else 0) + BAND_PAD)
+            self.rate.append(emax[h.flat[k][1]] * self.G.sin() if 1 in h.flat[k] else arb(0))
+        self.tilt_h = _top(self.rate)
+        if self.reason is None and (None in self.half or not self.env + self.tilt_h < self.d_min / 2):
+            self.reason = "the jaw distance may change by half its least value"
+        self.beta = [(h.wcos(p, p) / h.norm_w[p]).acos() for p in range(K)]
+        self.zones = self._zones() if self.reason is None else []
+
+    def turn(self, L, U):
+        """The largest turn (rad) of the contact line from vertex L to U over the class, or None."""
+        (xl, yl), (xu, yu) = self.V[L], self.V[U]
+        length = ((xu - xl) ** 2 + (yu - yl) ** 2).sqrt()
+        grow = self.B * (self.wn[L] + self.wn[U])
+        t = _asin((2 * self.D + grow) / (length - grow)) if length - grow > 0 else None
+        return None if t is None else t + BAND_PAD
+
+    def phase_of(self, t):
+        """(phase p, t - theta_p, turns q) of the orientation t."""
+        th = self.h.theta
+        q = int(float(((t - th[0]) / TWO_PI).mid()) // 1)
+        u = t - q * TWO_PI
+        p = max([k for k in range(self.h.K) if th[k].mid() <= u.mid()], default=0)
+        return p, u - th[p], q
+
+    def F(self, t):
+        """F at the orientation t (part units): F_p + |w_p| (cos beta_p - cos(beta_p + t - theta_p))."""
+        h = self.h
+        p, r, q = self.phase_of(t)
+        if not (r >= 0 and r <= h.theta[p + 1] - h.theta[p]):
+            raise Undecided("the phase of an end of a pose band")
+        return h.F[p] + q * h.X_rev + h.wcos(p, p) - h.norm_w[p] * (self.beta[p] + r).cos()
+
+    def _zones(self):
+        h, K = self.h, self.h.K
+        pieces = [(h.theta[k] - self.half[k], h.theta[k] + self.half[k], [k], []) for k in range(K)]
+        for p in range(K):  # where the turned contact line of phase p may be vertical
+            tau = self.turn(*h.LU[p])
+            if tau is None:
+                self.reason = "a contact line may collapse"
+                return []
+            lo = (h.theta[p] + arb.pi() / 2 - tau - self.beta[p]).max(h.theta[p])
+            hi = (h.theta[p] + arb.pi() / 2 + tau - self.beta[p]).min(h.theta[p + 1])
+            if not lo > hi:
+                pieces.append((lo, hi, [], [p]))
+        shifted = [(lo - q, hi - q, ks, ps) for lo, hi, ks, ps in pieces
+                   for q in [TWO_PI * int(float((lo / TWO_PI).mid()) // 1)]]
+        merged = []  # on the circle, as pose_bands._merge_circular
+        for lo, hi, ks, ps in sorted(shifted, key=lambda z: z[0].mid()):
+            if merged and not lo > merged[-1][1]:
+                merged[-1][1] = merged[-1][1].max(hi)
+                merged[-1][2] += ks
+                merged[-1][3] += ps
+            else:
+                merged.append([lo, hi, list(ks), list(ps)])
+        while len(merged) > 1 and not merged[-1][1] < merged[0][0] + TWO_PI:
+            first = merged.pop(0)
+            merged[-1][1] = merged[-1][1].max(first[1] + TWO_PI)
+            merged[-1][2] += first[2]
+            merged[-1][3] += first[3]
+        if not merged[-1][1] - merged[-1][0] < TWO_PI:
+            self.reason = "the windows cover every orientation"
+            return []
+        ask = [c for c in merged if not c[3] and not any(k in h.states for k in c[2])]
+        certain = self._certain(ask)
+        zones = [c for c in merged if not any(c is a for a, sure in zip(ask, certain) if sure)]
+        rises = [self._rises(z[1], nxt[0] + (TWO_PI if j == len(zones) - 1 else 0))
+                 for j, (z, nxt) in enumerate(zip(zones, zones[1:] + zones[:1]))]
+        return [(lo, hi, rises[j - 1], rises[j], bool(ks) or (not rises[j - 1] and rises[j]),
+                 sorted(h.states.index(k) for k in ks if k in h.states)) for j, (lo, hi, ks, _) in enumerate(zones)]
+
+    def _certain(self, clusters):
+        """For each cluster of windows: whether every candidate contact line, where both its ends may
+        be contacts, keeps one side of vertical, the same side for all (proven)."""
+        h, K, out = self.h, self.h.K, []
+        for lo, hi, ks, _ in clusters:
+            mid = (lo + hi) / 2
+            ks = sorted(ks, key=lambda k: _near(h.theta[k], mid).mid())
+            phases = [(ks[0] - 1) % K] + ks
+            ranges = {}
+            for jaw in (0, 1):
+                for i, p in enumerate(phases):
+                    key, v = (jaw, h.LU[p][jaw]), h.LU[p][jaw]
+                    at = _near(h.theta[p], mid)
+                    begin = at - self.half[p] if i > 0 and h.LU[phases[i - 1]][jaw] != v else None if i == 0 else ranges[key][0]
+                    end = None if i == len(phases) - 1 else _near(h.theta[phases[i + 1]], mid) + self.half[phases[i + 1]]
+                    ranges[key] = (begin, end)
+            rising = falling = True
+            rows = 0
+            for (jl, l), (la, lb) in ranges.items():
+                for (ju, u), (ua, ub) in ranges.items():
+                    if jl != 0 or ju != 1:
+                        continue
+                    r0 = functools.reduce(arb.max, [lo] + [x for x in (la, ua) if x is not None])
+                    r1 = functools.reduce(arb.min, [hi] + [x for x in (lb, ub) if x is not None])
+                    if r0 > r1:
+                        continue
+                    rows += 1
+                    tau = self.turn(l, u)
+                    if tau is None:
+                        rising = falling = False
+                        continue
+                    wx, wy = h.V[u][0] - h.V[l][0], h.V[u][1] - h.V[l][1]
+                    start = arb.atan2(arb(wy), arb(wx)) + r0 - tau
+                    rising &= _within(start, r1 - r0 + 2 * tau, arb(0))
+                    falling &= _within(start, r1 - r0 + 2 * tau, arb.pi())
+            out.append((rising or falling, rows > 0))
+        # a cluster without a candidate line knows nothing, and then (as certify) none is certain
+        return [sure for sure, _ in out] if all(rows for _, rows in out) else [False] * len(out)
+
+    def _rises(self, a, b):
+        """Whether d rises over the region (a, b) between two zones: the drawing's d' at the middle of
+        each piece between edge orientations, each sign proven and all the same."""
+        h = self.h
+        cuts = sorted((_near(h.theta[k], (a + b) / 2) for k in range(h.K)), key=lambda c: c.mid())
+        pts = [a] + [c for c in cuts if a.mid() < c.mid() < b.mid()] + [b]
+        signs = set()
+        for u, v in zip(pts, pts[1:]):
+            p, r, _ = self.phase_of((u + v) / 2)
+            c = (self.beta[p] + r).cos()
+            if not (c > 0 or c < 0):
+                raise Undecided("the sign of d' between two pose bands")
+            signs.add(bool(c > 0))
+        if len(signs) != 1:
+            raise Undecided("d changes direction between two pose bands")
+        return signs.pop()
+
+
+    def tilt(self, u, v):
+        """The most a tilt changes the integral of d between u and v: the upper windows' overlap with
+        [u, v] (at most G of each) times the flat edge's height change there."""
+        if not self.G > 0:
+            return arb(0)
+        a, b, out = u.min(v), u.max(v), arb(0)
+        for k in range(self.h.K):
+            if self.rate[k] > 0:
+                for lift in (-1, 0, 1, 2):
+                    c = _near(self.h.theta[k], a) + lift * TWO_PI
+                    out += (b.min(c + self.half[k]) - a.max(c - self.half[k])).max(arb(0)).min(self.G) * self.rate[k]
+        return out
+
+    def roll_end(self, theta0, x, lowest):
+        """An orientation no member rolled from theta0 by x (balls; part units) ends below (lowest) or
+        above: where the bound on the travel (d +- envelope, the tilt's windows) reaches x, proven
+        on the safe side (the bound's slope is at least d_min - envelope - tilt)."""
+        forward = x > 0
+        step, sign = (1 if forward else -1), (1 if lowest == forward else -1)
+        target, slope = abs(x), self.d_min - self.env - self.tilt_h
+        F0 = self.F(theta0)
+
+        def residual(t):
+            theta = theta0 + step * t
+            return step * (self.F(theta) - F0) + sign * (self.env * t + self.tilt(theta0, theta)) - target
+        t = float((target / self.d_min).mid())
+        for _ in range(NEWTON_STEPS):  # on midpoints: where to look (the slope: d there +- the envelope)
+            p, r, _ = self.phase_of(theta0 + step * arb(t))
+            rate = (self.h.norm_w[p] * (self.beta[p] + r).sin() + sign * self.env).max(slope)
+            t = max(t - float((residual(arb(t)) / rate).mid()), 0.0)
+        for _ in range(NEWTON_STEPS):  # proven: residual <= 0 (the least turn) or >= 0 (the most)
+            r = residual(arb(t))
+            if (r <= 0) if sign > 0 else (r >= 0):
+                return theta0 + step * arb(t)
+            delta = float(((r.upper() if sign > 0 else r.lower()) / slope.lower()).mid()) * (1 + 1e-9)
+            t = max(t - delta, 0.0) if t - delta != t else math.nextafter(t, -math.inf if delta > 0 else math.inf)
+        raise Undecided("where a tolerance class's roll ends")
+
+    def meeting(self, a, b):
+        """Zones a squeeze from orientations in [a, b] may first arrive in: those [a, b] meets and
+        those its regions run into downhill."""
+        Z = len(self.zones)
+        if not b - a < TWO_PI:
+            return set(range(Z))
+        out = set()
+        for j, (lo, hi, _, rise_after, _, _) in enumerate(self.zones):
+            nxt = self.zones[(j + 1) % Z][0] + (TWO_PI if j == Z - 1 else 0)
+            if _meets(a, b, lo, hi):
+                out.add(j)
+            if _meets(a, b, hi, nxt):
+                out.add(j if rise_after else (j + 1) % Z)
+        return out
+
+    def replay(self, ops, start, final, jaw_error, depths, min_depth):
+        """planner/band_replay.py: the largest distance (rad) a member ends from the final class's
+        nearest state, or None when some final zone reaches out of its pose."""
+        h, Z = self.h, len(self.zones)
+        if not Z:
+            return None
+        shallow = [min_depth > 0 and (len(z[5]) != 1 or not depths[z[5][0]] - 2 * self.env >= arb(Q(min_depth)))
+                   for z in self.zones]
+        current = [(h.theta[k] - self.half[k], h.theta[k] + self.half[k]) for k in range(h.K)] if start == "edges" else None
+        e = arb(Q(jaw_error)) + BAND_ROUND_REL * h.X_rev
+        for op in ops:
+            if op["op"] == "squeeze":
+                entry = set(range(Z)) if current is None else set().union(*(self.meeting(a, b) for a, b in current))
+            elif current is None:
+                return None
+            else:
+                x = arb(Q(op["x"]))
+                entry = set().union(*(self.meeting(self.roll_end(a, x - e, True), self.roll_end(b, x + e, False))
+                                      for a, b in current))
+            stops, stack, seen = set(), list(entry), set()
+            while stack:  # settle: downhill out of each zone, and past an unreliable well
+                j = stack.pop()
+                if j in seen:
+                    continue
+                seen.add(j)
+                _, _, before, after, can_stop, _ = self.zones[j]
+                stack += [(j + 1) % Z] * (not after) + [(j - 1) % Z] * before
+                if can_stop:
+                    stops.add(j)
+                    for step in (1, -1) if shallow[j] else ():
+                        k = (j + step) % Z
+                        while not self.zones[k][4] and k != j:
+                            k = (k + step) % Z
+                        stack.append(k)
+            current = [self.zones[j][:2] for j in sorted(stops)]
+        if current is None:
+            return None
+        th = [h.theta[k] for k in h.states]
+        wrap = lambda t: abs(t - TWO_PI * round(float((t / TWO_PI).mid())))  # noqa: E731 - |t| on the circle
+        limit = [functools.reduce(arb.min, [wrap(th[s] - th[t]) for t in range(len(th)) if t != s]) / 2 for s in final]
+        width = arb(0)
+        for lo, hi in current:
+            far = [wrap(lo - th[s]).max(wrap(hi - th[s])) for s in final]
+            i = min(range(len(final)), key=lambda i: far[i].mid())
+            if not far[i] < limit[i]:
+                return None
+            width = width.max(far[i])
+        return width
+
+
 class Checker:
     def __init__(self, cert):
         self.cert, self.ev, part = cert, cert["evidence"], cert["part"]
@@ -356,12 +652,49 @@ class Checker:
                 raise Refuted("a plan with no operation starts in unstable edge orientations")
             sets.append(sorted(h.states.index(k) for k in range(h.K)))
         facts = [self._goal(sets[-1]), *self._margin(margin), *self._friction(needs), self._shallowest(sets)]
-        facts += self._at_speed(rolls)
-        if cert.get("vertex_tolerance_guaranteed") is not None:
-            facts.append(f"each tolerance ({cert['vertex_tolerance_guaranteed']:.6g}) is certify's own proof, not checked")
+        facts += self._at_speed(rolls) + self._tolerances()
         if not cert["certified"]:
             raise Undecided(f"not certified, for what this checker does not check: {'; '.join(cert['reasons'][:2])}")
         return facts
+
+    def _tolerances(self):
+        """Each guaranteed tolerance (vertex error, etch bias, jaw tilt, each with the jaw error) and a
+        judged class certify proved: the band replay re-run in balls at the claimed bound proves it,
+        and the claimed pose band agrees.  That each bound is the largest provable is not checked."""
+        tol, cert = self.cert["vertex_tolerance"], self.cert
+        if tol is None:
+            if cert["vertex_tolerance_guaranteed"] is not None:
+                raise Refuted("a vertex tolerance is claimed without its record")
+            return []
+        if cert["vertex_tolerance_guaranteed"] != tol["vertex_tolerance_guaranteed"]:
+            raise Refuted("the certificate's vertex tolerance is not its record's")
+        e = tol["jaw_error"]
+        claims = [("vertex error", {"vertex_error": tol["vertex_tolerance_guaranteed"], "jaw_error": e}, tol["pose_within_rad"]),
+                  ("etch bias", {**tol["etch_bias"]["with"], "etch_bias": tol["etch_bias_guaranteed"]}, tol["etch_bias"]["pose_within_rad"]),
+                  ("jaw tilt", {**tol["jaw_tilt"]["with"], "jaw_tilt_rad": tol["jaw_tilt_guaranteed_rad"]}, tol["jaw_tilt"]["pose_within_rad"])]
+        if tol.get("checked", {}).get("verdict") == "proven":
+            claims.append(("the judged class", tol["checked"], tol["checked"]["pose_within_rad"]))
+        out = []
+        for what, c, said in claims:
+            bound = {k: c.get(k, 0.0) for k in ("vertex_error", "etch_bias", "jaw_tilt_rad", "jaw_error")}
+            if said is None:  # nothing is claimed proven: the bound must be 0
+                if any(bound[k] for k in ("vertex_error", "etch_bias", "jaw_tilt_rad")):
+                    raise Refuted(f"the {what} guarantee {bound} is claimed without a pose band")
+                continue
+            if not all(isinstance(v, (int, float)) and 0 <= v < float("inf") for v in bound.values()):
+                raise Refuted(f"the {what} guarantee: bounds must be numbers >= 0; given {bound}")
+            bands = Bands(self.h, bound["vertex_error"], bound["etch_bias"], bound["jaw_tilt_rad"])
+            width = bands.replay(self.ops, self.start, self.ev["goal_states"], bound["jaw_error"], self.depths,
+                                 self.ev["min_well_depth"])
+            if width is None:
+                raise Refuted(f"the {what} guarantee {bound}: the band replay in balls does not prove it"
+                              + (f" ({bands.reason})" if bands.reason else ""))
+            if not abs(arb(said) - width) <= POSE_AGREE_RAD:
+                raise Refuted(f"the {what} guarantee: every member ends within {_num(width)} rad; the certificate says {said}")
+            out.append(f"{what} {', '.join(f'{k} {v:g}' for k, v in bound.items() if v)}: every member ends within "
+                       f"{_num(width.upper())} rad of the final class (the band replay re-run in balls)")
+        return out + ["each tolerance is proven at its bound; that it is the largest provable, the trade-off curves and "
+                      "the breaking members are certify's own"]
 
     def _upper(self, landed, forward):
         """[(group, travel, (a, b, c))] of the landings on the upper jaw among ``landed`` (Hull.roll):
