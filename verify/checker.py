@@ -1,25 +1,24 @@
 """An independent checker of squeezeroll certificates (``squeezeroll check CERT``): it re-derives
 every claim from the hull's vertices, importing only the standard library and python-flint.
 
-Trusted: the vertices and each roll's x as written (floats are exact rationals); exact rational
-arithmetic; FLINT's ball arithmetic (``arb``, outward rounding, 128 bits); and the model: a
-rigid convex polygon between parallel jaws, the paper's quasi-static rolling without slip (a
-roll by x moves F = integral of the jaw distance d to F + x), a squeeze into the state whose
-basin holds the part, jaw positions as written, and the two-force need |cot beta|.
-
-Derived: the hull is strictly convex, counter-clockwise, turning once, from its smallest (x, y), and made of
-the part's vertices (whose sha256 is the part's); the edge orientations, sorted and grouped exactly; each
-phase's contact vertices; states and maxima of d from exact signs; F as sums of rationals over square roots;
-the replay from every start, each roll's phases, end state and cell (against the evidence); the final set is a
-state and its pi twin (symmetry within a tolerance is never exact, so it is undecided); every roll keeps a
-positive (and the required) margin; the need at every phase end and roll end is at most mu. A comparison the
-balls cannot decide is named, never guessed, so VERIFIED is a proof, with one exception said in words: with
-gravity or adhesion the need is the Drake program's, whose recorded contact forces are checked (in the cones,
-holding the part) at the recorded configurations only. The plan file's records, the tolerance classes and
-unreliable wells are certify's (and named so); a certificate not certified is never VERIFIED.
+Trusted: the vertices, each roll's x, the trajectory's jaw speed at each landing and the inertias
+as written (floats are exact rationals); rational arithmetic; FLINT's balls (``arb``, outward
+rounding, 128 bits); and the model: a rigid convex polygon between parallel jaws rolling without
+slip (F = integral of d moves by x), squeezes into the basin's state, the two-force need |cot beta|,
+verify/landing.py's landing impulses, and models/pose_bands.py's bounds for a tolerance class.
+Derived: the hull (convex, its vertices the part's, by sha256), edge orientations, contacts, states
+and maxima from exact signs; the replay from every start (unreliable wells: a squeeze may end in the
+run of shallow neighbours, depths in balls) with each roll's phases, end state and cell; the final set
+is one class of the claimed symmetry (exactly by a half or quarter turn in rationals, else within
+SYM_TOL in balls); margins; the need at every phase end and at speed; each guaranteed tolerance by
+the band replay re-run in balls at its bound.  A comparison the balls cannot decide is named, never
+guessed.  Not derived, and said so: that a tolerance is the largest provable, and with gravity or
+adhesion the need between the Drake program's recorded configurations.
 """
+import bisect
 import functools
 import hashlib
+import itertools
 import json
 import math
 import sys
@@ -230,9 +229,7 @@ class Hull:
             landings.append((nk, abs(pos - self.F[k0])))
         p = phases[-1]
         start, sq = (k, q) if forward else (nk, nq)  # the group where phase p begins
-        wx, wy = self.w[p]
-        wn = arb(wx * wx + wy * wy).sqrt()
-        c = (self.wcos(start, p) - (Y - self.F[start] - sq * self.X_rev)) / wn  # cos beta at the roll's end
+        c = (self.wcos(start, p) - (Y - self.F[start] - sq * self.X_rev)) / self.norm_w[p]  # cos beta at the end
         end = abs(c) / (1 - c * c).sqrt()
         return Y, [self.LU[i] for i in phases], (need, end), landings
 
@@ -326,6 +323,7 @@ class Bands:
         if self.reason is None and (None in self.half or not self.env + self.tilt_h < self.d_min / 2):
             self.reason = "the jaw distance may change by half its least value"
         self.beta = [(h.wcos(p, p) / h.norm_w[p]).acos() for p in range(K)]
+        self.th_f = [float(t.mid()) for t in h.theta[:K]]
         self.zones = self._zones() if self.reason is None else []
 
     def turn(self, L, U):
@@ -339,9 +337,9 @@ class Bands:
     def phase_of(self, t):
         """(phase p, t - theta_p, turns q) of the orientation t."""
         th = self.h.theta
-        q = int(float(((t - th[0]) / TWO_PI).mid()) // 1)
+        q = math.floor(float(((t - th[0]) / TWO_PI).mid()))
         u = t - q * TWO_PI
-        p = max([k for k in range(self.h.K) if th[k].mid() <= u.mid()], default=0)
+        p = max(bisect.bisect_right(self.th_f, float(u.mid())) - 1, 0)
         return p, u - th[p], q
 
     def F(self, t):
@@ -366,19 +364,18 @@ class Bands:
                 pieces.append((lo, hi, [], [p]))
         shifted = [(lo - q, hi - q, ks, ps) for lo, hi, ks, ps in pieces
                    for q in [TWO_PI * int(float((lo / TWO_PI).mid()) // 1)]]
-        merged = []  # on the circle, as pose_bands._merge_circular
+        merged = []  # on the circle, as pose_bands._merge_circular: joined unless proven apart
+
+        def join(into, hi, ks, ps):
+            into[1], into[2], into[3] = into[1].max(hi), into[2] + ks, into[3] + ps
         for lo, hi, ks, ps in sorted(shifted, key=lambda z: z[0].mid()):
             if merged and not lo > merged[-1][1]:
-                merged[-1][1] = merged[-1][1].max(hi)
-                merged[-1][2] += ks
-                merged[-1][3] += ps
+                join(merged[-1], hi, ks, ps)
             else:
                 merged.append([lo, hi, list(ks), list(ps)])
         while len(merged) > 1 and not merged[-1][1] < merged[0][0] + TWO_PI:
             first = merged.pop(0)
-            merged[-1][1] = merged[-1][1].max(first[1] + TWO_PI)
-            merged[-1][2] += first[2]
-            merged[-1][3] += first[3]
+            join(merged[-1], first[1] + TWO_PI, first[2], first[3])
         if not merged[-1][1] - merged[-1][0] < TWO_PI:
             self.reason = "the windows cover every orientation"
             return []
@@ -408,23 +405,19 @@ class Bands:
                     ranges[key] = (begin, end)
             rising = falling = True
             rows = 0
-            for (jl, l), (la, lb) in ranges.items():
-                for (ju, u), (ua, ub) in ranges.items():
-                    if jl != 0 or ju != 1:
-                        continue
-                    r0 = functools.reduce(arb.max, [lo] + [x for x in (la, ua) if x is not None])
-                    r1 = functools.reduce(arb.min, [hi] + [x for x in (lb, ub) if x is not None])
-                    if r0 > r1:
-                        continue
-                    rows += 1
-                    tau = self.turn(l, u)
-                    if tau is None:
-                        rising = falling = False
-                        continue
-                    wx, wy = h.V[u][0] - h.V[l][0], h.V[u][1] - h.V[l][1]
-                    start = arb.atan2(arb(wy), arb(wx)) + r0 - tau
-                    rising &= _within(start, r1 - r0 + 2 * tau, arb(0))
-                    falling &= _within(start, r1 - r0 + 2 * tau, arb.pi())
+            for (l, (la, lb)), (u, (ua, ub)) in itertools.product(*([(v, r) for (j, v), r in ranges.items() if j == jaw]
+                                                                    for jaw in (0, 1))):
+                r0 = functools.reduce(arb.max, [lo] + [x for x in (la, ua) if x is not None])
+                r1 = functools.reduce(arb.min, [hi] + [x for x in (lb, ub) if x is not None])
+                if r0 > r1:  # not both contacts anywhere in the cluster
+                    continue
+                rows, tau = rows + 1, self.turn(l, u)
+                if tau is None:
+                    rising = falling = False
+                    continue
+                start = arb.atan2(arb(h.V[u][1] - h.V[l][1]), arb(h.V[u][0] - h.V[l][0])) + r0 - tau
+                rising &= _within(start, r1 - r0 + 2 * tau, arb(0))
+                falling &= _within(start, r1 - r0 + 2 * tau, arb.pi())
             out.append((rising or falling, rows > 0))
         # a cluster without a candidate line knows nothing, and then (as certify) none is certain
         return [sure for sure, _ in out] if all(rows for _, rows in out) else [False] * len(out)
@@ -453,10 +446,12 @@ class Bands:
         if not self.G > 0:
             return arb(0)
         a, b, out = u.min(v), u.max(v), arb(0)
-        for k in range(self.h.K):
-            if self.rate[k] > 0:
-                for lift in (-1, 0, 1, 2):
-                    c = _near(self.h.theta[k], a) + lift * TWO_PI
+        af, bf = float(a.mid()), float(b.mid())
+        for k in (k for k in range(self.h.K) if self.rate[k] > 0):
+            for lift in range(math.floor(af / math.tau) - 1, math.floor(bf / math.tau) + 2):
+                cf, hf = self.th_f[k] + lift * math.tau, float(self.half[k].mid())
+                if cf - hf < bf + 1e-6 and cf + hf > af - 1e-6:  # (else far apart: no overlap)
+                    c = self.h.theta[k] + lift * TWO_PI
                     out += (b.min(c + self.half[k]) - a.max(c - self.half[k])).max(arb(0)).min(self.G) * self.rate[k]
         return out
 
@@ -666,12 +661,14 @@ class Checker:
             if cert["vertex_tolerance_guaranteed"] is not None:
                 raise Refuted("a vertex tolerance is claimed without its record")
             return []
-        if cert["vertex_tolerance_guaranteed"] != tol["vertex_tolerance_guaranteed"]:
-            raise Refuted("the certificate's vertex tolerance is not its record's")
-        e = tol["jaw_error"]
-        claims = [("vertex error", {"vertex_error": tol["vertex_tolerance_guaranteed"], "jaw_error": e}, tol["pose_within_rad"]),
-                  ("etch bias", {**tol["etch_bias"]["with"], "etch_bias": tol["etch_bias_guaranteed"]}, tol["etch_bias"]["pose_within_rad"]),
-                  ("jaw tilt", {**tol["jaw_tilt"]["with"], "jaw_tilt_rad": tol["jaw_tilt_guaranteed_rad"]}, tol["jaw_tilt"]["pose_within_rad"])]
+        if cert["vertex_tolerance_guaranteed"] != tol["vertex_tolerance_guaranteed"] or \
+                tol["etch_bias_guaranteed"] != tol["etch_bias"]["guaranteed"] or \
+                tol["jaw_tilt_guaranteed_rad"] != tol["jaw_tilt"]["guaranteed"]:
+            raise Refuted("the certificate's guaranteed tolerances are not its records'")
+        claims = [("vertex error", {"vertex_error": tol["vertex_tolerance_guaranteed"], "jaw_error": tol["jaw_error"]},
+                   tol["pose_within_rad"])]
+        claims += [(what.replace("_", " "), {**tol[what]["with"], axis: tol[what]["guaranteed"]}, tol[what]["pose_within_rad"])
+                   for what, axis in (("etch_bias", "etch_bias"), ("jaw_tilt", "jaw_tilt_rad"))]
         if tol.get("checked", {}).get("verdict") == "proven":
             claims.append(("the judged class", tol["checked"], tol["checked"]["pose_within_rad"]))
         out = []
@@ -680,6 +677,7 @@ class Checker:
             if said is None:  # nothing is claimed proven: the bound must be 0
                 if any(bound[k] for k in ("vertex_error", "etch_bias", "jaw_tilt_rad")):
                     raise Refuted(f"the {what} guarantee {bound} is claimed without a pose band")
+                out.append(f"{what}: no tolerance is claimed (certify proves none)")
                 continue
             if not all(isinstance(v, (int, float)) and 0 <= v < float("inf") for v in bound.values()):
                 raise Refuted(f"the {what} guarantee: bounds must be numbers >= 0; given {bound}")
@@ -693,8 +691,8 @@ class Checker:
                 raise Refuted(f"the {what} guarantee: every member ends within {_num(width)} rad; the certificate says {said}")
             out.append(f"{what} {', '.join(f'{k} {v:g}' for k, v in bound.items() if v)}: every member ends within "
                        f"{_num(width.upper())} rad of the final class (the band replay re-run in balls)")
-        return out + ["each tolerance is proven at its bound; that it is the largest provable, the trade-off curves and "
-                      "the breaking members are certify's own"]
+        return out + ["that each tolerance is the largest provable, the trade-off curves and the breaking members are "
+                      "certify's own (not checked)"]
 
     def _upper(self, landed, forward):
         """[(group, travel, (a, b, c))] of the landings on the upper jaw among ``landed`` (Hull.roll):
