@@ -207,7 +207,7 @@ def _forge(hull, ops, start="any", mu=None):
          "margin_required": None, "config": CertifyConfig(mu_available=mu).to_dict(), "rolls": []}
     ch = checker.Checker(d)
     d["mechanical_symmetry_order"], d["evidence"]["min_well_depth"] = 2, 0.0
-    d["dynamic"] = d["mu_required_dynamic"] = None
+    d["dynamic"] = d["mu_required_dynamic"] = d["vertex_tolerance"] = d["vertex_tolerance_guaranteed"] = None
     d["wells"] = {"depths": [float(w.mid()) for w in ch.depths], "min_well_depth": 0.0}
     d["evidence"]["basins"] = [[float((lo - h.F[k]).mid()), float((hi - h.F[k]).mid())]
                                for (_, lo, hi), k in zip(ch.basins, h.states)]
@@ -1249,7 +1249,7 @@ def test_trapezoid_x_rev_and_thresholds_are_the_conventions():
     d = _base(("bundled", "trapezoid"), "any")
     ch = checker.Checker(d)
     d["mechanical_symmetry_order"], d["evidence"]["min_well_depth"] = 2, 0.0
-    d["dynamic"] = d["mu_required_dynamic"] = None
+    d["dynamic"] = d["mu_required_dynamic"] = d["vertex_tolerance"] = d["vertex_tolerance_guaranteed"] = None
     d["wells"] = {"depths": [float(w.mid()) for w in ch.depths], "min_well_depth": 0.0}
     h = ch.h
     perimeter = 5 + arb(5).sqrt() + arb(fmpq(25, 2)).sqrt() + arb(fmpq(13, 2)).sqrt()

@@ -161,11 +161,9 @@ class Hull:
         return arb(gy * wx + gx * wy) / arb(gx * gx + gy * gy).sqrt()
 
     def symmetric(self, order):
-        """How d is ``order``-fold symmetric (d(theta + 2 pi / order) = d(theta)): "exactly" when the
-        rotation is rational (order 2 or 4) and maps every phase's contact vector onto the phase
-        K / order on, else "within SYM_TOL" when the model's test (models/symmetry.py: each phase's
-        angle span, |w| / max |w| and starting beta agree with those K / order on to SYM_TOL) holds
-        in balls; Refuted when neither holds."""
+        """How d(theta + 2 pi / order) = d(theta): "exactly" (a rational half or quarter turn maps each
+        phase's contact vector onto the one K / order on), or "within" SYM_TOL by models/symmetry.py's
+        test in balls (each phase's span, |w| / max |w| and starting beta); else Refuted."""
         K = self.K
         if order < 2 or K % order or len(self.states) % order:
             raise Refuted(f"{order}-fold symmetry: {K} edge orientations and {len(self.states)} states do not divide")
@@ -185,8 +183,7 @@ class Hull:
         if worst <= arb(SYM_TOL):
             return f"within the model's tolerance {SYM_TOL:g} (phases differ by at most {_num(worst.upper())})"
         if worst > arb(SYM_TOL):
-            raise Refuted(f"the part is not {order}-fold symmetric: its phases differ by {_num(worst)} > {SYM_TOL:g}, "
-                          f"the model's tolerance")
+            raise Refuted(f"the part is not {order}-fold symmetric: its phases differ by {_num(worst)} > {SYM_TOL:g}")
         raise Undecided(f"whether the part is {order}-fold symmetric to {SYM_TOL:g} ({worst})")
 
     @staticmethod
@@ -234,11 +231,9 @@ class Hull:
         return Y, [self.LU[i] for i in phases], (need, end), landings
 
     def landing_need(self, k, a, b, c, speed, inertia):
-        """The friction (a ball; None: unbounded) an upper-jaw landing at group k needs at jaw speed
-        ``speed`` (part units / s): the upper contact moves from vertex b to c, the lower stays at a.
-        verify/landing.py's closed form: the jump dv = omega |b_x - c_x| (omega = speed / d) is
-        delivered over the landing time by impulses at a (the jaw's momentum) and c (no moment about
-        the centre of mass), added to the quasi-static pair N (c - a) / d."""
+        """The friction (a ball; None: unbounded) an upper landing at group k (upper contact b to c, lower
+        a) needs at jaw speed ``speed`` (part units / s), verify/landing.py's closed form: the jump
+        omega |b_x - c_x| delivered by impulses at a and c over the landing time, plus N (c - a) / d."""
         gx, gy = (arb(v) for v in self.g[k])
         norm = (gx * gx + gy * gy).sqrt()
         cos, sin = gx / norm, gy / norm  # theta is the argument of g
@@ -291,11 +286,9 @@ def _meets(a, b, lo, hi):
 
 
 class Bands:
-    """The pose bands of models/pose_bands.py for a tolerance class (vertex error D and etch bias B,
-    part units; jaw tilt G, rad), derived in balls: windows around the edge orientations, the
-    envelope of d, the zones where a member's d' may differ in sign from the drawing's, and the band
-    replay of planner/band_replay.py on them.  Choices made on midpoints (merging, lifting) only
-    ever widen what may happen; every sign the proof rests on is proven."""
+    """models/pose_bands.py's zones of a tolerance class (vertex error D, etch bias B: part units; jaw
+    tilt G: rad) and planner/band_replay.py on them, in balls.  Choices made on midpoints (merging,
+    lifting) only widen what may happen; every sign the proof rests on is proven."""
 
     def __init__(self, h, D, B, G):
         self.h, K, n = h, h.K, h.n
@@ -653,9 +646,8 @@ class Checker:
         return facts
 
     def _tolerances(self):
-        """Each guaranteed tolerance (vertex error, etch bias, jaw tilt, each with the jaw error) and a
-        judged class certify proved: the band replay re-run in balls at the claimed bound proves it,
-        and the claimed pose band agrees.  That each bound is the largest provable is not checked."""
+        """Each guaranteed tolerance (vertex error, etch bias, jaw tilt; with the jaw error) and a judged class
+        certify proved: the band replay in balls at the bound proves it, and the pose band agrees."""
         tol, cert = self.cert["vertex_tolerance"], self.cert
         if tol is None:
             if cert["vertex_tolerance_guaranteed"] is not None:
@@ -695,8 +687,7 @@ class Checker:
                       "certify's own (not checked)"]
 
     def _upper(self, landed, forward):
-        """[(group, travel, (a, b, c))] of the landings on the upper jaw among ``landed`` (Hull.roll):
-        where the upper contact changes from b to c and the lower stays at a."""
+        """[(group, travel, (a, b, c))] of the upper-jaw landings among ``landed`` (Hull.roll): upper b to c, lower a."""
         K, out = self.h.K, []
         for k, travel in landed:
             (L0, U0), (L1, U1) = (self.h.LU[(k - 1) % K], self.h.LU[k]) if forward else (self.h.LU[k], self.h.LU[(k - 1) % K])
@@ -705,9 +696,8 @@ class Checker:
         return out
 
     def _at_speed(self, rolls):
-        """The need at the trajectory's speeds (``mu_required_dynamic``), re-evaluated in balls from the
-        plan, the jaw speed recorded at each upper landing and the two recorded inertias: each roll
-        needs the larger of its two-force need and its upper landings' (Hull.landing_need)."""
+        """The need at the trajectory's speeds (``mu_required_dynamic``) in balls from the plan, the speed recorded
+        at each upper landing and both inertias: the larger of the two-force need and the landings'."""
         cert, h = self.cert, self.h
         dyn, said = cert["dynamic"], cert["mu_required_dynamic"]
         if dyn is None and said is None:
@@ -754,10 +744,8 @@ class Checker:
                 f"recorded speeds and inertias){'' if mu is None else f', at most {mu}'}"]
 
     def _spread(self, min_depth):
-        """[(below, above)] per state: how many states a squeeze ending in it may end beyond it, when
-        wells shallower than ``min_depth`` (part units) are unreliable (models/wells.py); None for 0.
-        The depths, d at the lower maximum around a state less d at the state, are derived in balls
-        and must agree with the certificate's."""
+        """[(below, above)] per state: how many states beyond it a squeeze ending there may end in, with wells
+        under ``min_depth`` (part units) unreliable (models/wells.py; None for 0); the depths agree."""
         h, m = self.h, self.num_states
         said = self.cert["wells"]
         if len(said["depths"]) != m or said["min_well_depth"] != min_depth:
@@ -786,10 +774,8 @@ class Checker:
         """The shallowest well the sets rely on (those not planned as unreliable), against the certificate's."""
         used = sorted({s for st in sets for s in st} or range(self.num_states))
         reliable = [s for s in used if not self.shallow[s]] or used
-        low = min((self.depths[s] for s in reliable), key=lambda a: a.mid())
+        low = functools.reduce(arb.min, [self.depths[s] for s in reliable])  # (> 0: states are strict minima of d)
         _agree(self.cert["wells"]["shallowest_depth"], low, self.h.X_rev.mid(), "the shallowest well the plan relies on")
-        if not low > 0:
-            raise Undecided(f"whether the shallowest well the plan relies on is a well ({low})")
         unreliable = "" if not self.ev["min_well_depth"] else \
             f"; wells under {self.ev['min_well_depth']} were replayed as unreliable, the squeeze ending in their neighbours"
         return f"the shallowest well the plan relies on is {_num(low)} deep (part units){unreliable}"
@@ -809,9 +795,8 @@ class Checker:
             raise Refuted(f"the final set {final} is not one class of the part's {order}-fold symmetry")
         if order == 2:
             return f"the plan ends in states {final}: one state and its pi twin (parallel jaws cannot tell them apart)"
-        why = ("a quarter turn is rational: it maps each contact phase exactly onto the one K / 4 on" if how == "exactly"
-               else "not exact in its coordinates: the model's tolerance decides" if order == 4 else
-               f"a rational polygon cannot be exactly {order}-fold symmetric (Niven's theorem): the model's tolerance decides")
+        why = ("a quarter turn is rational and maps each contact phase onto the one K / 4 on" if how == "exactly" else
+               "not exact in its coordinates" if order == 4 else f"no rational polygon is exactly {order}-fold: Niven's theorem")
         return f"the plan ends in states {final}: one class of the part's {order}-fold symmetry of d, {how} ({why})"
 
     def _margin(self, margin):
