@@ -50,6 +50,7 @@ from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part
 from squeezeroll.models.formats.part_files import load_part
 from squeezeroll.models.random_part import random_polygon
+from squeezeroll.models.pose_bands import ToleranceClass
 from squeezeroll.models.wells import well_depths
 from squeezeroll.planner.operations import Roll, Squeeze
 from squeezeroll.planner.plan import make_plan
@@ -59,6 +60,7 @@ from squeezeroll.trajectories.dynamic_need import dynamic_need
 from squeezeroll.trajectories.jaw_trajectory import build_trajectory
 from squeezeroll.verify import checker
 from squeezeroll.verify.certify import CertifyConfig, certify
+from squeezeroll.verify.vertex_guarantee import prove_class
 
 import shapes
 from shapes import regular, rot
@@ -403,6 +405,160 @@ def test_agreement_on_1000_plans():
     assert count >= 1000
     assert tally["friction fails"] > 0 and tally["certified"] > 0
     assert tally["mu too near the need"] <= count // 100
+    assert not problems, f"{len(problems)} of {count}:\n" + "\n".join(problems[:40])
+
+
+# --------------------------------------------------------------------------- 1b. tolerances
+@functools.lru_cache(maxsize=32)
+def _tol_cert_cached(key, start, judged):
+    """A plan certified with its guaranteed tolerances (certify's band replay and bisection) and, when
+    ``judged``, with a judged class of a quarter of each guarantee at a tenth of the jaw-error margin."""
+    part, mech, scene = _part(key[1]) if key[0] == "wells" else _part(key)
+    plan = make_plan(part, start=start, mech=mech, min_well_depth=_well_depth_of(key[1], mech)) if key[0] == "wells" \
+        else _plan(key, start, "exact")
+    config = CertifyConfig(mu_available=BASE_MU)
+    if judged:
+        tol = certify(plan, mech, config, scene=scene).tolerance
+        config = CertifyConfig(mu_available=BASE_MU, vertex_tolerance=0.25 * tol["vertex_tolerance_guaranteed"],
+                               etch_bias=0.25 * tol["etch_bias_guaranteed"], jaw_tilt_rad=0.25 * tol["jaw_tilt_guaranteed_rad"],
+                               jaw_error=0.1 * (certify(plan, mech, CertifyConfig(tolerances=False)).jaw_error_margin or 0.0))
+    c = certify(plan, mech, config, scene=scene)
+    return _roundtrip(c.to_dict()), c, plan, mech
+
+
+def _tol_cert(key, start="any", judged=False):
+    d, c, plan, mech = _tol_cert_cached(key, start, judged)
+    return copy.deepcopy(d), c, plan, mech
+
+
+def _tolerance_problem(key, start, judged, tally):
+    d, c, _, _ = _tol_cert(key, start, judged)
+    status, lines = _check(d)
+    claims = [t for t in (d["vertex_tolerance_guaranteed"], d["vertex_tolerance"]["etch_bias_guaranteed"],
+                          d["vertex_tolerance"]["jaw_tilt_guaranteed_rad"]) if t]
+    tally["tolerances claimed"] += len(claims) + (d["vertex_tolerance"].get("checked", {}).get("verdict") == "proven")
+    if (status == 0) != c.certified:
+        return f"{key} {start} judged={judged}: certified={c.certified} ({c.reasons[:1]}), the checker says {lines[0][:300]}"
+    if status == 0:
+        tally["verified"] += 1
+        proven = sum("the band replay re-run in balls" in line for line in lines)
+        if proven != len(claims) + (d["vertex_tolerance"].get("checked", {}).get("verdict") == "proven"):
+            return f"{key} {start}: {proven} tolerances re-proven of {len(claims)} claimed: {lines}"
+    return None
+
+
+#: (part key, judged) of the quick run's tolerance certificates (the slow run has 50 more).
+TOL_QUICK = [(("bundled", "pentagon_fig6"), False), (("random", 12, 0), True)]
+
+
+def test_guaranteed_tolerances_are_re_proven():
+    # certify's guarantees (vertex error, etch bias, jaw tilt) and a judged class of half of each with
+    # a jaw error: the checker's own band replay in balls proves each at its bound (the truth:
+    # certify's band replay proved them there), and VERIFIED exactly when certified.
+    tally, problems = Counter(), []
+    for key, judged in TOL_QUICK:
+        p = _tolerance_problem(key, "any", judged, tally)
+        problems += [p] if p else []
+    assert not problems, "\n".join(problems)
+    assert tally["verified"] == 2 and tally["tolerances claimed"] >= 7
+
+
+@pytest.mark.slow
+def test_guaranteed_tolerances_are_re_proven_on_many_plans():
+    tally, problems = Counter(), []
+    keys = [("bundled", b) for b in BUNDLED] + [("random", n, i) for n in range(3, 13) for i in range(2)]
+    for key in keys:
+        for start in STARTS:
+            for judged in (False, True) if key[0] == "bundled" else (False,):
+                p = _tolerance_problem(key, start, judged, tally)
+                problems += [p] if p else []
+    for start in STARTS:  # with unreliable wells
+        p = _tolerance_problem(("wells", ("bundled", "pentagon_fig6")), start, False, tally)
+        problems += [p] if p else []
+    print(f"\n{dict(tally)}")
+    assert not problems, "\n".join(problems)
+    assert tally["verified"] >= 40
+
+
+def _proven_by_certify(plan, mech, bound):
+    """Whether certify's band replay (planner/band_replay.py) proves ``bound`` (a ToleranceClass dict)."""
+    rep = replay(mech, plan.operations, start_orientations(mech, plan.start), plan.min_well_depth)
+    return prove_class(mech, plan, rep, ToleranceClass(**bound)).proven
+
+
+def _mutants_tolerance(d, plan, mech):
+    """(label, mutant, expect): each guarantee scaled (refused exactly when certify's own band replay
+    does not prove the scaled class), its pose band moved, its records made inconsistent or deleted."""
+    tol, out = d["vertex_tolerance"], []
+    classes = {"vertex_tolerance_guaranteed": ("vertex_error", {"jaw_error": tol["jaw_error"]}),
+               "etch_bias_guaranteed": ("etch_bias", tol["etch_bias"]["with"]),
+               "jaw_tilt_guaranteed_rad": ("jaw_tilt_rad", tol["jaw_tilt"]["with"])}
+    for key, (axis, base) in classes.items():
+        value = tol[key]
+        if not value:
+            continue
+        node = {"vertex_tolerance_guaranteed": None, "etch_bias_guaranteed": "etch_bias", "jaw_tilt_guaranteed_rad": "jaw_tilt"}[key]
+
+        def scaled(c, key=key, node=node, f=1.0):
+            c["vertex_tolerance"][key] *= f
+            if node is None:
+                c["vertex_tolerance_guaranteed"] *= f
+            else:
+                c["vertex_tolerance"][node]["guaranteed"] *= f
+        for f in (1.5, 3.0):
+            bound = {**{k: 0.0 for k in ("vertex_error", "etch_bias", "jaw_tilt_rad", "jaw_error")}, **base, axis: value * f}
+            expect = REFUSE if not _proven_by_certify(plan, mech, bound) else None
+            if expect:  # (a class certify also proves is no false claim)
+                out.append((f"{key} x {f}", _edited(d, lambda c, s=scaled, f=f: s(c, f=f)), expect))
+        pose = ("vertex_tolerance", "pose_within_rad") if node is None else ("vertex_tolerance", node, "pose_within_rad")
+
+        def moved(c, pose=pose):  # (1e-6 rad: 1000 x the checker's agreement, checker.POSE_AGREE_RAD)
+            parent = functools.reduce(lambda n, k: n[k], pose[:-1], c)
+            parent[pose[-1]] += 1e-6
+        out += [(f"{key}: its pose band + 1e-6 rad", _edited(d, moved), REFUSE),
+                (f"{key}: its pose band deleted", _edited(d, _delete(pose)), MALFORMED),
+                (f"{key}: no pose band", _edited(d, lambda c, pose=pose: functools.reduce(lambda n, k: n[k], pose[:-1], c).update(
+                    {pose[-1]: None})), REFUSE),
+                (f"{key} edited alone", _edited(d, lambda c, key=key: c["vertex_tolerance"].update({key: 2 * c["vertex_tolerance"][key]})), REFUSE)]
+    out += [("vertex_tolerance_guaranteed (top level) doubled", _edited(d, lambda c: c.update(
+        vertex_tolerance_guaranteed=2 * c["vertex_tolerance_guaranteed"] + 1.0)), REFUSE),
+            ("jaw_error NaN", _edited(d, lambda c: c["vertex_tolerance"].update(jaw_error=math.nan)), REFUSE)]
+    if tol.get("checked", {}).get("verdict") == "proven":
+        for axis in ("vertex_error", "etch_bias", "jaw_tilt_rad", "jaw_error"):
+            bound = {**{k: tol["checked"][k] for k in ("vertex_error", "etch_bias", "jaw_tilt_rad", "jaw_error")}}
+            bound[axis] = 3.0 * bound[axis] + (0.0 if bound[axis] else 1e-3 * _size(d))
+            if not _proven_by_certify(plan, mech, bound):
+                out.append((f"judged class: {axis} raised to {bound[axis]:.3g}",
+                            _edited(d, lambda c, b=bound: c["vertex_tolerance"]["checked"].update(b)), REFUSE))
+    out += [(f"field {'.'.join(p)} deleted", _edited(d, _delete(p)), MALFORMED)
+            for p in (("vertex_tolerance",), ("vertex_tolerance", "jaw_error"), ("vertex_tolerance", "etch_bias"),
+                      ("vertex_tolerance", "jaw_tilt"), ("vertex_tolerance_guaranteed",))]
+    return out
+
+
+def _run_tolerance_mutants(bases):
+    count, problems = 0, []
+    for key, start, judged in bases:
+        d, c, plan, mech = _tol_cert(key, start, judged)
+        assert c.certified and _check(d)[0] == 0, f"base {key} {start}: not a certified, verified certificate"
+        for label, mutant, expect in _mutants_tolerance(d, plan, mech):
+            count += 1
+            p = _wrong(f"[tolerance] {key} {start}: {label}", mutant, expect)
+            problems += [p] if p else []
+    return count, problems
+
+
+def test_tolerance_mutants_are_refused():
+    count, problems = _run_tolerance_mutants([(("random", 12, 0), "any", True)])
+    assert count >= 15
+    assert not problems, f"{len(problems)} of {count}:\n" + "\n".join(problems)
+
+
+@pytest.mark.slow
+def test_tolerance_mutants_are_refused_on_every_base():
+    bases = [(("bundled", b), s, j) for b in ("pentagon_fig6", "triangle", "comb_drive_L") for s in STARTS for j in (False, True)]
+    count, problems = _run_tolerance_mutants(bases + [(("wells", ("bundled", "pentagon_fig6")), "any", False)])
+    print(f"\n{count} tolerance mutants")
     assert not problems, f"{len(problems)} of {count}:\n" + "\n".join(problems[:40])
 
 
