@@ -7,6 +7,8 @@ figures (report.json keeps them all).
 import html
 import math
 
+from squeezeroll.verify.checker import NOT_CHECKED
+
 CSS = """
 body{font-family:Georgia,'DejaVu Serif',serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#1b1b1b;
 line-height:1.4}
@@ -262,7 +264,12 @@ def render_report(d):
     chk = d["checker"]
     add(f"<p><b>{'VERIFIED by the independent checker' if chk['verified'] else 'Not verified by the independent checker'}"
         f"</b> (<code>squeezeroll check certificate.json</code>: exact rationals and interval arithmetic, sharing no "
-        f"code with the planner): " + "; ".join(esc(line.strip(" -")) for line in chk["lines"]) + "</p>")
+        f"code with the planner)" + ("." if chk["verified"] else ": " + esc(chk["lines"][0])) + "</p>")
+    if chk["verified"]:  # each claim the checker decided, and those it names as not checked
+        claims = [line.strip(" -") for line in chk["lines"][1:]]
+        add(table(["claim", "independent checker"],
+                  [[line[len(NOT_CHECKED):], "not checked"] if line.startswith(NOT_CHECKED) else [line, "VERIFIED"]
+                   for line in claims], left=(0, 1)))
     words = {"orients": "orients the part (one class of its mechanical symmetry, from every start)",
              "records": "the plan's own records are true", "friction": "no roll slips with the jaws' mu",
              "margin": "the jaw-error margin is at least the required one",

@@ -269,7 +269,14 @@ def test_report_has_the_friction_curve_chart_table_and_csv(trapezoid):
 def test_report_says_the_independent_checker_verified_the_certificate(trapezoid):
     # mu 1.5 >= 13/9, the trapezoid's need: certified, and re-verified from the hull alone.
     assert trapezoid.data["verdict"]["certified"] and trapezoid.data["checker"]["verified"]
-    assert "VERIFIED by the independent checker" in (trapezoid.out_dir / "index.html").read_text()
+    text = (trapezoid.out_dir / "index.html").read_text()
+    assert "VERIFIED by the independent checker" in text
+    # One row per claim the checker decided (VERIFIED) and per claim it names as not checked.
+    claims = [line.strip(" -") for line in trapezoid.data["checker"]["lines"][1:]]
+    unchecked = [c for c in claims if c.startswith("not checked: ")]
+    assert len(claims) >= 5 and unchecked  # (the tolerances' maximality is certify's own)
+    assert text.count(">VERIFIED</td>") == len(claims) - len(unchecked)
+    assert text.count(">not checked</td>") == len(unchecked)
 
 
 # --------------------------------------------------------------------------- every plan length

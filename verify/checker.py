@@ -55,6 +55,10 @@ MAX_TURNS = 4
 SYM_TOL = 1e-7
 
 
+#: How a fact line names a claim this checker does not decide (the report shows it so).
+NOT_CHECKED = "not checked: "
+
+
 class Refuted(Exception):
     """A claim that is false (exit 1)."""
 
@@ -683,8 +687,7 @@ class Checker:
                 raise Refuted(f"the {what} guarantee: every member ends within {_num(width)} rad; the certificate says {said}")
             out.append(f"{what} {', '.join(f'{k} {v:g}' for k, v in bound.items() if v)}: every member ends within "
                        f"{_num(width.upper())} rad of the final class (the band replay re-run in balls)")
-        return out + ["that each tolerance is the largest provable, the trade-off curves and the breaking members are "
-                      "certify's own (not checked)"]
+        return out + [f"{NOT_CHECKED}that each tolerance is the largest provable, the trade-off curves, the breaking members"]
 
     def _upper(self, landed, forward):
         """[(group, travel, (a, b, c))] of the upper-jaw landings among ``landed`` (Hull.roll): upper b to c, lower a."""
@@ -838,8 +841,8 @@ class Checker:
                 for rec in entry["forces"]:
                     _forces_hold(rec, mu, f"operation {roll['operation']} from {entry['state']}")
                     count += 1
-        return [f"friction under gravity or adhesion: at {count} configurations recorded contact forces lie in "
-                f"the cones of mu = {mu} and hold the part (checked at those points, not proven between them)"]
+        return [f"friction under gravity or adhesion: at {count} configurations recorded contact forces lie in the cones "
+                f"of mu = {mu} and hold the part", f"{NOT_CHECKED}the need under gravity or adhesion between those configurations"]
 
 
 def _forces_hold(rec, mu, what):
