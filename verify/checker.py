@@ -675,8 +675,8 @@ class Checker:
                     raise Refuted(f"the {what} guarantee {bound} is claimed without a pose band")
                 out.append(f"{what}: no tolerance is claimed (certify proves none)")
                 continue
-            if not all(isinstance(v, (int, float)) and 0 <= v < float("inf") for v in bound.values()):
-                raise Refuted(f"the {what} guarantee: bounds must be numbers >= 0; given {bound}")
+            if not all(v >= 0 for v in bound.values()):  # (a NaN or infinity is malformed: not a rational)
+                raise Refuted(f"the {what} guarantee: bounds must be >= 0; given {bound}")
             bands = Bands(self.h, bound["vertex_error"], bound["etch_bias"], bound["jaw_tilt_rad"])
             width = bands.replay(self.ops, self.start, self.ev["goal_states"], bound["jaw_error"], self.depths,
                                  self.ev["min_well_depth"])
@@ -752,8 +752,7 @@ class Checker:
         h, m = self.h, self.num_states
         said = self.cert["wells"]
         if len(said["depths"]) != m or said["min_well_depth"] != min_depth:
-            raise Refuted(f"the certificate's wells are for {len(said['depths'])} states and a depth of "
-                          f"{said['min_well_depth']}, not {m} and {min_depth}")
+            raise Refuted(f"the wells are for {len(said['depths'])} states and depth {said['min_well_depth']}, not {m} and {min_depth}")
         for i, (d, true) in enumerate(zip(said["depths"], self.depths)):
             _agree(d, true, h.X_rev.mid(), f"the well depth of state {i}")
         self.shallow = [False] * m
@@ -779,8 +778,7 @@ class Checker:
         reliable = [s for s in used if not self.shallow[s]] or used
         low = functools.reduce(arb.min, [self.depths[s] for s in reliable])  # (> 0: states are strict minima of d)
         _agree(self.cert["wells"]["shallowest_depth"], low, self.h.X_rev.mid(), "the shallowest well the plan relies on")
-        unreliable = "" if not self.ev["min_well_depth"] else \
-            f"; wells under {self.ev['min_well_depth']} were replayed as unreliable, the squeeze ending in their neighbours"
+        unreliable = f"; wells under {self.ev['min_well_depth']} replayed as unreliable" if self.ev["min_well_depth"] else ""
         return f"the shallowest well the plan relies on is {_num(low)} deep (part units){unreliable}"
 
     def _squeeze(self, k):
