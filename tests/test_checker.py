@@ -60,6 +60,7 @@ from squeezeroll.trajectories.dynamic_need import dynamic_need
 from squeezeroll.trajectories.jaw_trajectory import build_trajectory
 from squeezeroll.verify import checker
 from squeezeroll.verify.certify import CertifyConfig, certify
+from squeezeroll.verify.contact_wrench import FrictionOptions
 from squeezeroll.verify.vertex_guarantee import prove_class
 
 import shapes
@@ -94,6 +95,11 @@ BALL_TOL = 1e-25
 #: The least well depth of the "wells" plans (um): the Fig. 6 pentagon's states 2 and 7 have wells
 #: 0.0011 deep (tests/test_wells.py), so its plan made with this avoids them.
 WELL_H = 0.01
+#: Gravity along -y strong enough to matter against the 1 uN preload of a micro-part (1e5 g), and
+#: adhesion: the need is the Drake program's, checked by the recorded forces.
+LOADS = FrictionOptions(gravity=(0.0, -9.81e11), adhesion_N=2e-7)
+#: Kinds of certificate other than a plain one (_special_cached).
+SPECIAL = ("wells", "speed", "gravity")
 #: Seconds a single check may take: an ordinary certificate takes milliseconds.
 CHECK_SECONDS = 5
 
@@ -154,12 +160,15 @@ def _well_depth_of(key, mech):
 @functools.lru_cache(maxsize=64)
 def _special_cached(kind, key, start, roll_set, mu):
     """A part's plan certified at ``mu``: made with its shallow wells unreliable (kind "wells",
-    _well_depth_of), or with its trajectory's need at speed (kind "speed", default TrajectoryConfig)."""
+    _well_depth_of), with its trajectory's need at speed (kind "speed", default TrajectoryConfig), or
+    under gravity and adhesion (kind "gravity", LOADS: the Drake program's need)."""
     part, mech, scene = _part(key)
-    config = CertifyConfig(mu_available=mu, tolerances=False)
+    config = CertifyConfig(mu_available=mu, tolerances=False, friction=LOADS if kind == "gravity" else FrictionOptions())
     if kind == "wells":
         plan = make_plan(part, start=start, roll_set=roll_set, mech=mech, min_well_depth=_well_depth_of(key, mech))
         c = certify(plan, mech, config, scene=scene)
+    elif kind == "gravity":
+        c = certify(_plan(key, start, roll_set), mech, config, scene=scene)
     else:
         plan = _plan(key, start, roll_set)
         c = certify(plan, mech, config, scene=scene, dynamic=dynamic_need(build_trajectory(plan, mech)))
@@ -168,7 +177,7 @@ def _special_cached(kind, key, start, roll_set, mu):
 
 def _cert(key, start="any", roll_set="exact", mu=BASE_MU):
     """(certificate dict, Certificate) of a part key, or of ("wells" | "speed", part key)."""
-    d, c = _special_cached(key[0], key[1], start, roll_set, mu) if key[0] in ("wells", "speed") else \
+    d, c = _special_cached(key[0], key[1], start, roll_set, mu) if key[0] in SPECIAL else \
         _cert_cached(key, start, roll_set, mu)
     return copy.deepcopy(d), c
 
@@ -258,7 +267,7 @@ def _agreement_problem(key, start, roll_set, mu, tally):
     else a line saying what went wrong.  ``tally`` counts the outcomes."""
     label = f"{key} start={start} rolls={roll_set} mu={mu}"
     try:
-        d, c = _cert(key, start, roll_set, mu) if key[0] in ("wells", "speed") else \
+        d, c = _cert(key, start, roll_set, mu) if key[0] in SPECIAL else \
             _certify(key, _plan(key, start, roll_set), mu)
     except SqueezeRollError as exc:  # no plan (with unreliable wells): nothing to check
         tally["no plan"] += 1
@@ -285,7 +294,7 @@ def _agreement_problem(key, start, roll_set, mu, tally):
         return f"{label}: the checker calls certify's certificate malformed: {lines[0][:300]}"
     if (status == 0) != c.certified:
         return f"{label}: certified={c.certified} ({c.reasons[:2]}), the checker says {lines[0][:300]}"
-    if friction_only and not (lines[0].startswith("REFUTED") and "needs mu" in lines[0]):
+    if friction_only and key[0] != "gravity" and not (lines[0].startswith("REFUTED") and "needs mu" in lines[0]):
         return f"{label}: friction fails (need {need:.6g} > {mu}), the checker says {lines[0][:300]}"
     tally["agree"] += 1
     return None
@@ -350,15 +359,17 @@ def test_symmetric_parts_are_decided():
 
 
 WELL_KEYS = [("wells", ("bundled", "pentagon_fig6"))] + [("wells", ("random", n, 1)) for n in range(5, 10)]
+GRAVITY_KEYS = [("gravity", ("bundled", b)) for b in BUNDLED]
 SPEED_KEYS = [("speed", ("bundled", b)) for b in BUNDLED]
 
 
 def test_plans_with_unreliable_wells_and_needs_at_speed_agree():
     # Plans made with their shallow wells unreliable (the squeeze may end in a shallow well's
-    # neighbours) and certificates with a trajectory's need at speed: VERIFIED exactly when certified.
+    # neighbours), certificates with a trajectory's need at speed and under gravity and adhesion:
+    # VERIFIED exactly when certified.
     # (A few of each here; all of them, on four conventions, in test_agreement_on_1000_plans.)
     tally = Counter()
-    count, problems = _run_agreement(WELL_KEYS[:3] + SPEED_KEYS[1::2], [("any", "exact"), ("edges", "exact")], tally)
+    count, problems = _run_agreement(WELL_KEYS[:3] + SPEED_KEYS[1::2] + GRAVITY_KEYS[3:4], [("any", "exact"), ("edges", "exact")], tally)
     print(f"\n{count} plans: {dict(tally)}")
     assert not problems, "\n".join(problems)
     assert tally["unreliable wells"] >= 5 and tally["agree"] >= 8 and tally["certified"] > 0
@@ -400,6 +411,7 @@ def test_agreement_on_1000_plans():
     keys = _random_keys(range(25)) + [("bundled", b) for b in BUNDLED] + SYMMETRIC_KEYS
     keys += [("wells", ("random", n, i)) for n in range(4, 13) for i in range(5)] + [("wells", ("bundled", "pentagon_fig6"))]
     keys += SPEED_KEYS + [("speed", ("random", n, 2)) for n in range(3, 13)]
+    keys += GRAVITY_KEYS + [("gravity", ("random", n, 3)) for n in range(3, 13, 3)]
     count, problems = _run_agreement(keys, COMBOS, tally)
     print(f"\n{count} plans: {dict(tally)}")
     assert count >= 1000
