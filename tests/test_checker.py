@@ -96,7 +96,7 @@ BALL_TOL = 1e-25
 #: 0.0011 deep (tests/test_wells.py), so its plan made with this avoids them.
 WELL_H = 0.01
 #: Gravity along -y strong enough to matter against the 1 uN preload of a micro-part (1e5 g), and
-#: adhesion: the need is the Drake program's, checked by the recorded forces.
+#: adhesion: the need is the Drake program's, and the checker's closed form over each whole phase.
 LOADS = FrictionOptions(gravity=(0.0, -9.81e11), adhesion_N=2e-7)
 #: Kinds of certificate other than a plain one (_special_cached).
 SPECIAL = ("wells", "speed", "gravity")
@@ -894,6 +894,21 @@ def _mutants_speed(d):
     return out
 
 
+def _mutants_loads(d):
+    """Under gravity and adhesion: the mass, the loads and mu edited so that the need over a whole
+    phase exceeds mu or a contact lets go (the closed form of the two unique contact forces)."""
+    if not d["config"]["friction"]["adhesion_N"] and not any(d["config"]["friction"]["gravity"]):
+        return []
+    need = d["mu_required"]  # certify's (Drake) need, within 5e-7 of the exact one
+    return [("density x 100 (m g above the preload: the upper contact lets go)",
+             _edited(d, lambda c: c["evidence"]["loads"].update(density_kg_m3=100 * c["evidence"]["loads"]["density_kg_m3"])), REFUSE),
+            ("gravity x 100", _edited(d, lambda c: c["config"]["friction"].update(gravity=[100 * g for g in c["config"]["friction"]["gravity"]])), REFUSE),
+            ("mu_available 1e-3 below the need", _edited(d, lambda c: c.update(mu_available=need * (1 - 1e-3))), FRICTION),
+            ("mu_available half the need", _edited(d, lambda c: c.update(mu_available=need * 0.5)), FRICTION)] + \
+        [(f"field {'.'.join(p)} deleted", _edited(d, _delete(p)), MALFORMED)
+         for p in (("evidence", "loads"), ("evidence", "loads", "thickness"), ("config", "friction", "gravity"))]
+
+
 def _mutants_symmetry(d):
     """The symmetry order claimed: doubled, halved, 3, 1, 0, deleted."""
     g = d["mechanical_symmetry_order"]
@@ -903,6 +918,7 @@ def _mutants_symmetry(d):
 
 
 MUTANT_FAMILIES = {
+    "loads": _mutants_loads,
     "wells": _mutants_wells,
     "speed": _mutants_speed,
     "symmetry": _mutants_symmetry,
@@ -919,13 +935,14 @@ MUTANT_FAMILIES = {
 
 #: (part key, start) of the certified certificates mutated (roll set exact, mu BASE_MU).
 BASES_DEFAULT = [(("bundled", "trapezoid"), "any"), (("random", 8, 0), "edges"), (("wells", ("bundled", "pentagon_fig6")), "any"),
-                 (("speed", ("bundled", "trapezoid")), "any")]
+                 (("speed", ("bundled", "trapezoid")), "any"), (("gravity", ("bundled", "trapezoid")), "any")]
 BASES_SLOW = BASES_DEFAULT + [(("bundled", "trapezoid"), "edges"), (("bundled", "pentagon_fig6"), "any"),
                               (("bundled", "comb_drive_L"), "edges"), (("bundled", "rectangle"), "any"),
                               (("bundled", "triangle"), "edges"), (("random", 8, 0), "any"),
                               (("random", 12, 1), "edges"), (("random", 9, 0), "any"), (("random", 11, 0), "edges"),
                               (("wells", ("bundled", "pentagon_fig6")), "edges"), (("wells", ("random", 9, 1)), "any"),
-                              (("speed", ("bundled", "pentagon_fig6")), "edges"), (("speed", ("bundled", "triangle")), "any")]
+                              (("speed", ("bundled", "pentagon_fig6")), "edges"), (("speed", ("bundled", "triangle")), "any"),
+                              (("gravity", ("bundled", "pentagon_fig6")), "edges"), (("gravity", ("random", 7, 3)), "any")]
 #: Symmetric certified parts (the square and the grid octagon exactly 4-fold, the float triangle
 #: 6-fold within SYM_TOL) for the families whose mutants stay false on them.
 BASES_SYMMETRIC = [(("given", "square", ((0, 0), (1, 0), (1, 1), (0, 1))), "any"), (("grid", 8, 1e-3), "edges"),

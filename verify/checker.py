@@ -12,8 +12,8 @@ run of shallow neighbours, depths in balls) with each roll's phases, end state a
 is one class of the claimed symmetry (exactly by a half or quarter turn in rationals, else within
 SYM_TOL in balls); margins; the need at every phase end and at speed; each guaranteed tolerance by
 the band replay re-run in balls at its bound.  A comparison the balls cannot decide is named, never
-guessed.  Not derived, and said so: that a tolerance is the largest provable, and with gravity or
-adhesion the need between the Drake program's recorded configurations.
+guessed; with gravity or adhesion the need over each whole phase by subdivision (the two contact
+forces are unique).  Not derived, and said so: that a tolerance is the largest provable.
 """
 import bisect
 import functools
@@ -36,8 +36,9 @@ AGREE_REL = 1e-11
 #: squeezeroll takes edge orientations closer than 1e-9 rad as one (parallel edges); nearer than
 #: this the certificate's model and the exact hull may differ, so the checker does not decide.
 NEAR_PARALLEL_RAD = 1e-8
-#: Recorded contact forces hold the part to this fraction of the largest force (a solver's).
-FORCE_REL = 1e-9
+#: Under gravity or adhesion, the need over a phase is bounded to this fraction (without mu), halving
+#: each phase at most LOAD_DEPTH times.
+LOAD_REL, LOAD_DEPTH = 1e-6, 40
 #: The need at speed is written in floating point: it must agree with the balls to this (relative).
 NEED_REL = 1e-12
 #: models/pose_bands.py RESOLUTION_RAD: every window and contact line's turn is widened by it.
@@ -175,8 +176,7 @@ class Hull:
         if {(k + s) % K for k in self.states} != set(self.states):
             raise Refuted(f"{order}-fold symmetry: turning by 2 pi / {order} does not map the states onto states")
         if order in (2, 4):  # R(2 pi / order) is rational: compare exactly (R(-phi) w_k = w_(k+s))
-            turn = (lambda v: (-v[0], -v[1])) if order == 2 else (lambda v: (-v[1], v[0]))
-            back = (lambda v: (-v[0], -v[1])) if order == 2 else (lambda v: (v[1], -v[0]))
+            turn, back = ((lambda v: (-v[0], -v[1])),) * 2 if order == 2 else ((lambda v: (-v[1], v[0])), (lambda v: (v[1], -v[0])))
             if all(self.w[(k + s) % K] == back(self.w[k]) and _arg_cmp(turn(self.g[k]), self.g[(k + s) % K]) == 0
                    for k in range(K)):
                 return "exactly"
@@ -232,6 +232,9 @@ class Hull:
         start, sq = (k, q) if forward else (nk, nq)  # the group where phase p begins
         c = (self.wcos(start, p) - (Y - self.F[start] - sq * self.X_rev)) / self.norm_w[p]  # cos beta at the end
         end = abs(c) / (1 - c * c).sqrt()
+        turn = c.acos() - (self.wcos(p, p) / self.norm_w[p]).acos()  # from theta_p to the roll's end
+        self.arcs = [(i, self.theta[i], self.theta[i + 1]) for i in phases[:-1]] + \
+            [(p, self.theta[p], self.theta[p] + turn) if forward else (p, self.theta[p] + turn, self.theta[p + 1])]
         return Y, [self.LU[i] for i in phases], (need, end), landings
 
     def landing_need(self, k, a, b, c, speed, inertia):
@@ -239,8 +242,7 @@ class Hull:
         a) needs at jaw speed ``speed`` (part units / s), verify/landing.py's closed form: the jump
         omega |b_x - c_x| delivered by impulses at a and c over the landing time, plus N (c - a) / d."""
         gx, gy = (arb(v) for v in self.g[k])
-        norm = (gx * gx + gy * gy).sqrt()
-        cos, sin = gx / norm, gy / norm  # theta is the argument of g
+        cos, sin = gx / (gx * gx + gy * gy).sqrt(), gy / (gx * gx + gy * gy).sqrt()  # theta is the argument of g
 
         def turned(p):  # R(theta) p, jaw frame
             return (cos * arb(p[0]) - sin * arb(p[1]), sin * arb(p[0]) + cos * arb(p[1]))
@@ -295,9 +297,8 @@ class Bands:
     lifting) only widen what may happen; every sign the proof rests on is proven."""
 
     def __init__(self, h, D, B, G):
-        self.h, K, n = h, h.K, h.n
-        D, B, self.G = arb(Q(D)), arb(Q(B)), arb(Q(G))
-        self.D, self.B = D, B
+        D, B, G = (arb(Q(v)) for v in (D, B, G))
+        self.h, self.D, self.B, self.G, K, n = h, D, B, G, h.K, h.n
         V = self.V = [(arb(x), arb(y)) for x, y in h.V]
         e = [(V[(i + 1) % n][0] - V[i][0], V[(i + 1) % n][1] - V[i][1]) for i in range(n)]
         a = [(ex * ex + ey * ey).sqrt() for ex, ey in e]
@@ -443,7 +444,7 @@ class Bands:
         if not self.G > 0:
             return arb(0)
         a, b, out = u.min(v), u.max(v), arb(0)
-        af, bf = float(a.mid()), float(b.mid())
+        af, bf = float(a.mid()), float(b.mid())  # (which lifts of each window may meet [a, b])
         for k in (k for k in range(self.h.K) if self.rate[k] > 0):
             for lift in range(math.floor(af / math.tau) - 1, math.floor(bf / math.tau) + 2):
                 cf, hf = self.th_f[k] + lift * math.tau, float(self.half[k].mid())
@@ -480,15 +481,12 @@ class Bands:
     def meeting(self, a, b):
         """Zones a squeeze from orientations in [a, b] may first arrive in: those [a, b] meets and
         those its regions run into downhill."""
-        Z = len(self.zones)
+        Z, out = len(self.zones), set()
         if not b - a < TWO_PI:
             return set(range(Z))
-        out = set()
         for j, (lo, hi, _, rise_after, _, _) in enumerate(self.zones):
-            nxt = self.zones[(j + 1) % Z][0] + (TWO_PI if j == Z - 1 else 0)
-            if _meets(a, b, lo, hi):
-                out.add(j)
-            if _meets(a, b, hi, nxt):
+            out |= {j} if _meets(a, b, lo, hi) else set()
+            if _meets(a, b, hi, self.zones[(j + 1) % Z][0] + (TWO_PI if j == Z - 1 else 0)):  # the region after zone j
                 out.add(j if rise_after else (j + 1) % Z)
         return out
 
@@ -602,7 +600,7 @@ class Checker:
             current = None  # unknown: the grasp squeeze takes it to some state, and every state is met
         else:
             raise Refuted("a plan for start 'any' must begin with the grasp squeeze")
-        margin, needs, sets, rolls = None, [], [], {}
+        margin, needs, sets, rolls, arcs = None, [], [], {}, []
         for i, (op, eop) in enumerate(zip(self.ops, ev["operations"]), start=1):
             if eop.get("op") != op["op"]:
                 raise Refuted(f"operation {i}: the evidence is for a {eop.get('op')}, the plan has a {op['op']}")
@@ -629,6 +627,7 @@ class Checker:
                     for gap in (down, up):
                         margin = gap if margin is None or gap.mid() < margin.mid() else margin
                     needs += [(what, n) for n in need]
+                    arcs.append((what, h.arcs))
                     rolls.setdefault(i, []).append((what, max(need, key=lambda a: a.mid()), self._upper(landed, forward=op["x"] > 0)))
                     after.add(t)
             if spread:  # a squeeze ending in a shallow well may end in the run of shallow neighbours around it
@@ -643,7 +642,7 @@ class Checker:
             if not all(k in h.states for k in range(h.K)):
                 raise Refuted("a plan with no operation starts in unstable edge orientations")
             sets.append(sorted(h.states.index(k) for k in range(h.K)))
-        facts = [self._goal(sets[-1]), *self._margin(margin), *self._friction(needs), self._shallowest(sets)]
+        facts = [self._goal(sets[-1]), *self._margin(margin), *self._friction(needs, arcs), self._shallowest(sets)]
         facts += self._at_speed(rolls) + self._tolerances()
         if not cert["certified"]:
             raise Undecided(f"not certified, for what this checker does not check: {'; '.join(cert['reasons'][:2])}")
@@ -701,8 +700,7 @@ class Checker:
     def _at_speed(self, rolls):
         """The need at the trajectory's speeds (``mu_required_dynamic``) in balls from the plan, the speed recorded
         at each upper landing and both inertias: the larger of the two-force need and the landings'."""
-        cert, h = self.cert, self.h
-        dyn, said = cert["dynamic"], cert["mu_required_dynamic"]
+        cert, h, dyn, said = self.cert, self.h, self.cert["dynamic"], self.cert["mu_required_dynamic"]
         if dyn is None and said is None:
             return []
         records = {r["operation"]: r for r in dyn["rolls"]}
@@ -813,10 +811,10 @@ class Checker:
         return [f"every roll keeps at least {_num(margin.lower())} (part units) from each threshold"
                 + (f", at least the required {req} to {AGREE_REL:g} of it" if req is not None else "")]
 
-    def _friction(self, needs):
+    def _friction(self, needs, arcs):
         mu, loads = self.cert.get("mu_available"), self.cert["config"]["friction"]
         if loads["adhesion_N"] > 0 or any(loads["gravity"]):
-            return self._forces_at_points(mu)
+            return self._loaded(mu, arcs)
         worst = max((n for _, n in needs), key=lambda a: a.upper(), default=arb(0))
         if mu is None:
             return [f"the rolls need mu <= {_num(worst.upper())} (two-force model; friction was not judged)"]
@@ -827,41 +825,42 @@ class Checker:
                 raise Undecided(f"whether the roll at {what} needs at most mu = {mu} (it needs {need})")
         return [f"no roll needs more than mu = {mu} (it needs at most {_num(worst.upper())}, two-force model)"]
 
-    def _forces_at_points(self, mu):
-        """With gravity or adhesion: the Drake program's recorded forces, checked in the cones and in balance."""
-        if mu is None:
-            return ["friction under gravity or adhesion was not judged (no mu)"]
-        count = 0
-        for roll in self.cert["rolls"]:
-            for entry in roll["per_state"]:
-                if not entry.get("forces"):
-                    raise Refuted(f"operation {roll['operation']} from {entry['state']}: no contact forces recorded")
-                for rec in entry["forces"]:
-                    _forces_hold(rec, mu, f"operation {roll['operation']} from {entry['state']}")
-                    count += 1
-        return [f"friction under gravity or adhesion: at {count} configurations recorded contact forces lie in the cones "
-                f"of mu = {mu} and hold the part", f"{NOT_CHECKED}the need under gravity or adhesion between those configurations"]
+    def _loaded(self, mu, arcs):
+        """With gravity or adhesion: the need over every whole phase of every roll (the contact forces are
+        unique: force and moment balance with the preload), bounded in balls by subdivision."""
+        loads, ev, h = self.cert["config"]["friction"], self.ev["loads"], self.h
+        u, V = arb(Q(ev["length_unit_m"])), h.V
+        cross = [V[i - 1][0] * V[i][1] - V[i][0] * V[i - 1][1] for i in range(h.n)]  # the hull's centroid, exact
+        area = sum(cross) / 2
+        com = [sum((V[i][c] + V[i - 1][c]) * cross[i] for i in range(h.n)) / (6 * area) for c in (0, 1)]
+        mass = arb(Q(ev["density_kg_m3"])) * arb(Q(ev["thickness"])) * arb(area) * u ** 3
+        N, a = arb(Q(loads["preload_N"])), arb(Q(loads["adhesion_N"]))
+        G = [mass * arb(Q(g)) * u for g in loads["gravity"]]  # m g, N, jaw frame
+        worst, top, stack = arb(0), arb(0), [(what, p, lo, hi, 0) for what, arc in arcs for p, lo, hi in arc]
 
-
-def _forces_hold(rec, mu, what):
-    """Cones |f.t| <= mu (f.n + adhesion), force and moment balance with gravity, the preload."""
-    f = [[arb(c) for c in v] for v in rec["f_C_W"]]
-    p = [[arb(c) for c in v] for v in rec["p_WC"]]
-    scale, size = (max([abs(float(c)) for v in rec[key] for c in v] + [1e-300]) for key in ("f_C_W", "p_WC"))
-    if rec["mu"] != mu or rec["preload"] <= 0:
-        raise Refuted(f"{what}: forces recorded at mu = {rec['mu']} (not {mu}) or preload {rec['preload']}")
-    for fi, n, t, a in zip(f, rec["n_W"], rec["t_W"], rec["adhesion"]):
-        fn = fi[0] * arb(n[0]) + fi[1] * arb(n[1])
-        ft = fi[0] * arb(t[0]) + fi[1] * arb(t[1])
-        if not abs(ft) <= arb(mu) * (fn + arb(a)) + FORCE_REL * scale:
-            raise Refuted(f"{what}: a contact force leaves its friction cone")
-    g, cm = [arb(c) for c in rec["f_gravity_W"]], [arb(c) for c in rec["p_Wcm"]]
-    residual = [sum((fi[k] for fi in f), arb(0)) + g[k] for k in (0, 1)]
-    moment = sum((pi[0] * fi[1] - pi[1] * fi[0] for pi, fi in zip(p, f)), arb(0)) + cm[0] * g[1] - cm[1] * g[0]
-    lower = sum((fi[1] for fi, low in zip(f, rec["lower"]) if low), arb(0)) - arb(rec["preload"])
-    for r, s in ((residual[0], scale), (residual[1], scale), (moment, scale * size), (lower, scale)):
-        if not abs(r) <= FORCE_REL * s:
-            raise Refuted(f"{what}: the recorded forces do not hold the part (residual {r})")
+        def need(p, T):  # lower and upper contact: |f_t| / (f_n + adhesion); None if a contact may let go
+            c, s_ = T.cos(), T.sin()
+            (Lx, Ly), (Ux, Uy) = ((c * (V[i][0] - com[0]) - s_ * (V[i][1] - com[1]), s_ * (V[i][0] - com[0]) + c * (V[i][1] - com[1]))
+                                  for i in h.LU[p])
+            fx = (Ux * (N + G[1]) - Lx * N - Uy * G[0]) / (Uy - Ly)
+            return (abs(fx) / (N + a)).max(abs(fx + G[0]) / (N + G[1] + a)) if N + G[1] + a > 0 else None
+        while stack:
+            what, p, lo, hi, depth = stack.pop()
+            enc, at = need(p, lo.union(hi)), need(p, (lo + hi) / 2)
+            if at is None and mu is None:
+                return [f"under gravity or adhesion a contact lets go at {what}: no mu holds the part (not judged)"]
+            if at is None or at > arb(mu if mu is not None else "inf"):
+                raise Refuted(f"{what}: under gravity or adhesion " + ("a contact lets go" if at is None else f"the roll needs mu = {at} > {mu}"))
+            worst = worst.max(at)
+            if enc is not None and (enc.upper() <= (arb(mu) if mu is not None else worst * (1 + LOAD_REL))):
+                top = top.max(enc)
+            elif depth < LOAD_DEPTH:
+                stack += [(what, p, lo, (lo + hi) / 2, depth + 1), (what, p, (lo + hi) / 2, hi, depth + 1)]
+            else:
+                raise Undecided(f"{what}: whether the need under gravity or adhesion stays at most mu = {mu} ({enc})")
+        return [f"under gravity or adhesion no roll needs more than mu = {mu} over any whole phase (subdivision in balls)"
+                if mu is not None else f"under gravity or adhesion the rolls need mu <= {_num(top.upper())} over every whole "
+                f"phase, and {_num(worst.lower())} somewhere (subdivision in balls; friction was not judged)"]
 
 
 def _num(ball):
