@@ -294,8 +294,13 @@ def _agreement_problem(key, start, roll_set, mu, tally):
         return f"{label}: the checker calls certify's certificate malformed: {lines[0][:300]}"
     if (status == 0) != c.certified:
         return f"{label}: certified={c.certified} ({c.reasons[:2]}), the checker says {lines[0][:300]}"
-    if friction_only and key[0] != "gravity" and not (lines[0].startswith("REFUTED") and "needs mu" in lines[0]):
-        return f"{label}: friction fails (need {need:.6g} > {mu}), the checker says {lines[0][:300]}"
+    if friction_only and not (lines[0].startswith("REFUTED") and "needs mu" in lines[0]):
+        if not lines[0].startswith("REFUTED"):
+            return f"{label}: friction fails (need {need:.6g} > {mu}), the checker says {lines[0][:300]}"
+        # refuted first for another claim: a roll ending within round-off of an edge orientation
+        # (the evidence's phases are off by a phase the balls prove it enters), or a contact under
+        # gravity letting go
+        tally["friction fails, refuted first for another claim"] += 1
     tally["agree"] += 1
     return None
 
@@ -417,6 +422,7 @@ def test_agreement_on_1000_plans():
     assert count >= 1000
     assert tally["friction fails"] > 0 and tally["certified"] > 0
     assert tally["mu too near the need"] <= count // 100
+    assert tally["friction fails, refuted first for another claim"] <= count // 100
     assert not problems, f"{len(problems)} of {count}:\n" + "\n".join(problems[:40])
 
 
@@ -835,6 +841,13 @@ def _mutants_incomplete_evidence(d):
     return out
 
 
+def _reliable_sets(d):
+    """The sets of certificate d's plan replayed by planner/replay.py with every well reliable."""
+    mech = Mechanics(np.asarray(d["part"]["hull"], dtype=float))
+    ops = [Squeeze() if op["op"] == "squeeze" else Roll(x=op["x"]) for op in d["plan"]["operations"]]
+    return [list(map(int, st)) for st in replay(mech, ops, start_orientations(mech, d["plan"]["start"])).sets]
+
+
 def _mutants_wells(d):
     """The wells: every state's depth, the shallowest the plan relies on, the least depth."""
     X, wells = _x_rev(d), d["wells"]
@@ -845,7 +858,7 @@ def _mutants_wells(d):
             ("least well depth above every well", _edited(d, lambda c: (c["evidence"].update(min_well_depth=10 * X), c["wells"].update(min_well_depth=10 * X))), REFUSE),
             ("least well depth negative", _edited(d, lambda c: (c["evidence"].update(min_well_depth=-1.0), c["wells"].update(min_well_depth=-1.0))), REFUSE),
             ("least well depth edited in the evidence only", _edited(d, lambda c: c["evidence"].update(min_well_depth=wells["min_well_depth"] + 1e-3)), REFUSE)]
-    if wells["min_well_depth"]:  # unreliable wells: replayed as reliable, the sets are wrong
+    if wells["min_well_depth"] and _reliable_sets(d) != d["replay"]["sets"]:  # replayed as reliable, the sets are wrong
         out.append(("least well depth 0 (wells taken as reliable)",
                     _edited(d, lambda c: (c["evidence"].update(min_well_depth=0.0), c["wells"].update(min_well_depth=0.0))), REFUSE))
     out += [(f"field {'.'.join(p)} deleted", _edited(d, _delete(p)), MALFORMED)
@@ -1031,7 +1044,7 @@ def _consistent_edit_problems(bases, which=None):
     certify's certificate of the edited plan: unless the mutant's claims are that certificate's
     and it orients within friction, the checker must refuse; if they are and it does, VERIFY."""
     count, problems, verified = 0, [], 0
-    for key, start in bases:
+    for key, start in [(k, s) for k, s in bases if k[0] not in SPECIAL]:  # (certify_plan of a plain plan)
         d = _base(key, start)
         plan = _plan(key, start, "exact")
         for label, mutant in _consistent_operation_edits(d, which):

@@ -719,16 +719,14 @@ class Checker:
                     if len(speeds) != 1 or not 0 <= min(speeds) <= rec["peak_speed"]:
                         raise Refuted(f"{what}: no one jaw speed (at most the peak) is recorded for its landing "
                                       f"{_num(travel)} into the roll")
-                    for j, inertia in enumerate(inertias):
-                        need = h.landing_need(k, *verts, min(speeds), inertia)
-                        if need is None:
-                            raise Refuted(f"{what}: a landing at speed {min(speeds)} lets a contact go")
-                        for i in at:  # each recorded landing's need, as the certificate has it
-                            if not abs(arb(rec["landing_speeds"][i][2 + j]) - need) <= tol:
-                                raise Refuted(f"{what}: its landing {_num(travel)} into the roll needs {need}; the "
-                                              f"certificate says {rec['landing_speeds'][i][2 + j]}")
-                        per[j] = per[j].max(need)
-                    met |= set(at)
+                    needs = [h.landing_need(k, *verts, min(speeds), inertia) for inertia in inertias]
+                    if None in needs:
+                        raise Refuted(f"{what}: a landing at speed {min(speeds)} lets a contact go")
+                    hit = [i for i in at if all(abs(arb(rec["landing_speeds"][i][2 + j]) - needs[j]) <= tol for j in (0, 1))]
+                    if not hit:  # (another start may land at the same travel with other vertices)
+                        raise Refuted(f"{what}: its landing {_num(travel)} into the roll needs {needs}; the certificate "
+                                      f"records {[rec['landing_speeds'][i][2:] for i in at]}")
+                    per, met = [per[j].max(needs[j]) for j in (0, 1)], met | set(hit)
             if met != set(range(len(rec["landing_speeds"]))):
                 raise Refuted(f"operation {op}: the certificate records landings the rolls do not have")
             for j, key in enumerate(("mu_physical", "mu_simulated")):
