@@ -33,7 +33,7 @@ def main():
     lines = len(Path(checker.__file__).read_text().splitlines())
     print(f"machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
           f"load average {os.getloadavg()[0]:.2f} (shared: times are noisy)")
-    times, sizes, whole, verified, proven, claimed = [], [], [], 0, 0, 0
+    times, cpu, sizes, whole, verified, proven, claimed = [], [], [], [], 0, 0, 0
     for i in range(args.parts):
         part = make_part(random_polygon(12, args.seed, i), units="um")
         mech = Mechanics(part.hull)
@@ -43,17 +43,19 @@ def main():
         claimed += sum(bool(tol.get(k)) for k in ("vertex_tolerance_guaranteed", "etch_bias_guaranteed",
                                                   "jaw_tilt_guaranteed_rad"))
         text = json.dumps(cert)
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         status, out = checker.check(json.loads(text))
         times.append(time.perf_counter() - t0)
+        cpu.append(time.process_time() - c0)
         proven += sum("the band replay re-run in balls" in line for line in out)
         sizes.append(len(json.dumps(cert["evidence"])))
         whole.append(len(text))
         verified += status == 0
     print(f"checker: {lines} lines (limit 900), imports the standard library and python-flint only")
     print(f"check a random 12-gon's certificate with its tolerances (shortest plan, start any, mu 2): "
-          f"mean {1e3 * np.mean(times):.0f} ms, median {1e3 * np.median(times):.0f} ms, max {1e3 * np.max(times):.0f} ms "
-          f"(target < 1 s); {verified} of {args.parts} VERIFIED; {proven} of {claimed} positive guarantees re-proven")
+          f"wall mean {1e3 * np.mean(times):.0f} ms, median {1e3 * np.median(times):.0f} ms, max {1e3 * np.max(times):.0f} ms; "
+          f"CPU mean {1e3 * np.mean(cpu):.0f} ms, max {1e3 * np.max(cpu):.0f} ms (target < 1 s); {verified} of {args.parts} "
+          f"VERIFIED; {proven} of {claimed} positive guarantees re-proven")
     print(f"evidence: mean {np.mean(sizes) / 1024:.1f} KiB, max {np.max(sizes) / 1024:.1f} KiB "
           f"(whole certificate: mean {np.mean(whole) / 1024:.1f} KiB)")
 
