@@ -915,6 +915,7 @@ def _mutants_loads(d):
     need = d["mu_required"]  # certify's (Drake) need, within 5e-7 of the exact one
     return [("density x 100 (m g above the preload: the upper contact lets go)",
              _edited(d, lambda c: c["evidence"]["loads"].update(density_kg_m3=100 * c["evidence"]["loads"]["density_kg_m3"])), REFUSE),
+            ("thickness negative", _edited(d, lambda c: c["evidence"]["loads"].update(thickness=-1.0)), REFUSE),
             ("gravity x 100", _edited(d, lambda c: c["config"]["friction"].update(gravity=[100 * g for g in c["config"]["friction"]["gravity"]])), REFUSE),
             ("mu_available 1e-3 below the need", _edited(d, lambda c: c.update(mu_available=need * (1 - 1e-3))), FRICTION),
             ("mu_available half the need", _edited(d, lambda c: c.update(mu_available=need * 0.5)), FRICTION)] + \

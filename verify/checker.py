@@ -828,6 +828,8 @@ class Checker:
         unique: force and moment balance with the preload), bounded in balls by subdivision."""
         loads, ev, h = self.cert["config"]["friction"], self.ev["loads"], self.h
         u, V = arb(Q(ev["length_unit_m"])), h.V
+        if not (ev["thickness"] > 0 and ev["density_kg_m3"] > 0 and ev["length_unit_m"] > 0):
+            raise Refuted(f"the loads need a positive thickness, density and unit; given {ev}")
         cross = [V[i - 1][0] * V[i][1] - V[i][0] * V[i - 1][1] for i in range(h.n)]  # the hull's centroid, exact
         area = sum(cross) / 2
         com = [sum((V[i][c] + V[i - 1][c]) * cross[i] for i in range(h.n)) / (6 * area) for c in (0, 1)]
