@@ -269,7 +269,7 @@ def _agreement_problem(key, start, roll_set, mu, tally):
     try:
         d, c = _cert(key, start, roll_set, mu) if key[0] in SPECIAL else \
             _certify(key, _plan(key, start, roll_set), mu)
-    except SqueezeRollError as exc:  # no plan (with unreliable wells): nothing to check
+    except SqueezeRollError:  # no plan (with unreliable wells): nothing to check
         tally["no plan"] += 1
         return None
     try:
