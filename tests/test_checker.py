@@ -3,10 +3,12 @@ certificates edited by hand.
 
 What is derived here, and from what:
 
-- Agreement: for asymmetric parts (certify's mechanical_symmetry_order == 2) the checker says
-  VERIFIED exactly when certify says ``certified``; a certificate that fails on friction alone
-  is REFUTED by a line naming "needs mu".  For parts the tool treats as symmetric (order > 2)
-  the checker proves only a state and its pi twin, so it must say UNDECIDED.  certify's friction
+- Agreement: the checker says VERIFIED exactly when certify says ``certified``, for asymmetric
+  and symmetric parts (a square, combs, floating-point and grid-rounded regular polygons), plans
+  with unreliable wells, certificates with a need at speed, under gravity and adhesion, and with
+  their guaranteed tolerances; a certificate that fails on friction alone is REFUTED by a line
+  naming "needs mu".  Floating-point regular polygons with an even number of sides have opposite
+  edges 1e-16 rad from parallel, which certify merges: there it says UNDECIDED.  certify's friction
   is the Drake bound, which exceeds the exact two-force need by ~1e-6 relative
   (tests/test_certify.py TOL_MU), so an mu_available within MU_GAP_REL of certify's need is left
   out of the agreement (counted, never met by the fixed MUS in practice).
@@ -24,8 +26,9 @@ What is derived here, and from what:
 - The CLI exit codes, the checker's independence (imports, size), and known values from
   CONVENTIONS.md (trapezoid need 13/9, rectangle need 3, X_rev, thresholds).
 
-Default run: ~60 agreement plans and two mutated bases; ``-m slow`` runs 1000+ plans and 300+
-mutants.  Nothing is written to the repository (files go to pytest's tmp_path).
+Default run: ~70 agreement plans and five mutated bases (plain, unreliable wells, a need at speed,
+gravity) plus three symmetric ones; ``-m slow`` runs 1400+ plans, 50 tolerance certificates and
+their mutants, and 300+ mutants.  Nothing is written to the repository (files go to pytest's tmp_path).
 """
 import ast
 import copy
