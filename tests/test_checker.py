@@ -300,10 +300,11 @@ def _agreement_problem(key, start, roll_set, mu, tally):
     if friction_only and not (lines[0].startswith("REFUTED") and "needs mu" in lines[0]):
         if not lines[0].startswith("REFUTED"):
             return f"{label}: friction fails (need {need:.6g} > {mu}), the checker says {lines[0][:300]}"
-        # refuted first for another claim: a roll ending within round-off of an edge orientation
-        # (the evidence's phases are off by a phase the balls prove it enters), or a contact under
-        # gravity letting go
-        tally["friction fails, refuted first for another claim"] += 1
+        # refuted first for another claim: a contact under gravity letting go, or a roll ending within
+        # round-off of an edge orientation (the evidence's phases are off by a phase the balls prove
+        # it enters)
+        tally["friction fails: a contact lets go" if "lets go" in lines[0] else
+              "friction fails, refuted first for another claim"] += 1
     tally["agree"] += 1
     return None
 
@@ -440,8 +441,9 @@ def _tol_cert_cached(key, start, judged):
     config = CertifyConfig(mu_available=BASE_MU)
     if judged:
         tol = certify(plan, mech, config, scene=scene).tolerance
-        config = CertifyConfig(mu_available=BASE_MU, vertex_tolerance=0.25 * tol["vertex_tolerance_guaranteed"],
-                               etch_bias=0.25 * tol["etch_bias_guaranteed"], jaw_tilt_rad=0.25 * tol["jaw_tilt_guaranteed_rad"],
+        config = CertifyConfig(mu_available=BASE_MU, vertex_tolerance=0.25 * tol["vertex_tolerance_guaranteed"] or None,
+                               etch_bias=0.25 * tol["etch_bias_guaranteed"] or None,
+                               jaw_tilt_rad=0.25 * tol["jaw_tilt_guaranteed_rad"] or None,
                                jaw_error=0.1 * (certify(plan, mech, CertifyConfig(tolerances=False)).jaw_error_margin or 0.0))
     c = certify(plan, mech, config, scene=scene)
     return _roundtrip(c.to_dict()), c, plan, mech
@@ -915,11 +917,15 @@ def _mutants_loads(d):
     phase exceeds mu or a contact lets go (the closed form of the two unique contact forces)."""
     if not d["config"]["friction"]["adhesion_N"] and not any(d["config"]["friction"]["gravity"]):
         return []
-    need = d["mu_required"]  # certify's (Drake) need, within 5e-7 of the exact one
-    return [("density x 100 (m g above the preload: the upper contact lets go)",
-             _edited(d, lambda c: c["evidence"]["loads"].update(density_kg_m3=100 * c["evidence"]["loads"]["density_kg_m3"])), REFUSE),
+    need, loads, friction = d["mu_required"], d["evidence"]["loads"], d["config"]["friction"]  # (Drake's need)
+    h = np.asarray(d["part"]["hull"], dtype=float)
+    area = 0.5 * abs(np.sum(h[:, 0] * np.roll(h[:, 1], -1) - np.roll(h[:, 0], -1) * h[:, 1]))
+    weight_N = loads["density_kg_m3"] * loads["thickness"] * area * loads["length_unit_m"] ** 4 * abs(friction["gravity"][1])
+    f = 10 * (friction["preload_N"] + friction["adhesion_N"]) / weight_N  # then m g is 10 x the grip and the pull-in
+    return [(f"density x {f:.3g} (m g 10 x the preload and adhesion: the upper contact lets go)",
+             _edited(d, lambda c: c["evidence"]["loads"].update(density_kg_m3=f * loads["density_kg_m3"])), REFUSE),
             ("thickness negative", _edited(d, lambda c: c["evidence"]["loads"].update(thickness=-1.0)), REFUSE),
-            ("gravity x 100", _edited(d, lambda c: c["config"]["friction"].update(gravity=[100 * g for g in c["config"]["friction"]["gravity"]])), REFUSE),
+            (f"gravity x {f:.3g}", _edited(d, lambda c: c["config"]["friction"].update(gravity=[f * g for g in friction["gravity"]])), REFUSE),
             ("mu_available 1e-3 below the need", _edited(d, lambda c: c.update(mu_available=need * (1 - 1e-3))), FRICTION),
             ("mu_available half the need", _edited(d, lambda c: c.update(mu_available=need * 0.5)), FRICTION)] + \
         [(f"field {'.'.join(p)} deleted", _edited(d, _delete(p)), MALFORMED)

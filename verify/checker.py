@@ -465,11 +465,15 @@ class Bands:
         def residual(t):
             theta = theta0 + step * t
             return step * (self.F(theta) - F0) + sign * (self.env * t + self.tilt(theta0, theta)) - target
-        t = float((target / self.d_min).mid())
-        for _ in range(NEWTON_STEPS):  # on midpoints: where to look (the slope: d there +- the envelope)
-            p, r, _ = self.phase_of(theta0 + step * arb(t))
-            rate = (self.h.norm_w[p] * (self.beta[p] + r).sin() + sign * self.env).max(slope)
-            t = max(t - float((residual(arb(t)) / rate).mid()), 0.0)
+        t, below, above = 0.0, 0.0, float((target / slope).mid()) * 2  # the residual rises at least at slope
+        for _ in range(4 * NEWTON_STEPS):  # on midpoints: where to look; Newton kept in its bracket
+            res, (p, r, _) = float(residual(arb(t)).mid()), self.phase_of(theta0 + step * arb(t))
+            below, above = (t, above) if res < 0 else (below, t)
+            new = t - res / float((self.h.norm_w[p] * (self.beta[p] + r).sin() + sign * self.env).max(slope).mid())
+            new = new if below < new < above else 0.5 * (below + above)
+            t, done = new, abs(new - t) <= 1e-15 * (1 + t)
+            if done:
+                break
         for _ in range(NEWTON_STEPS):  # proven: residual <= 0 (the least turn) or >= 0 (the most)
             r = residual(arb(t))
             if (r <= 0) if sign > 0 else (r >= 0):
@@ -690,12 +694,9 @@ class Checker:
 
     def _upper(self, landed, forward):
         """[(group, travel, (a, b, c))] of the upper-jaw landings among ``landed`` (Hull.roll): upper b to c, lower a."""
-        K, out = self.h.K, []
-        for k, travel in landed:
-            (L0, U0), (L1, U1) = (self.h.LU[(k - 1) % K], self.h.LU[k]) if forward else (self.h.LU[k], self.h.LU[(k - 1) % K])
-            if U0 != U1:
-                out.append((k, travel, (L0, U0, U1)))
-        return out
+        K, LU = self.h.K, self.h.LU
+        pairs = [(k, t) + ((LU[(k - 1) % K], LU[k]) if forward else (LU[k], LU[(k - 1) % K])) for k, t in landed]
+        return [(k, t, (a[0], a[1], b[1])) for k, t, a, b in pairs if a[1] != b[1]]
 
     def _at_speed(self, rolls):
         """The need at the trajectory's speeds (``mu_required_dynamic``) in balls from the plan, the speed recorded
