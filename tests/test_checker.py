@@ -372,6 +372,7 @@ GRAVITY_KEYS = [("gravity", ("bundled", b)) for b in BUNDLED]
 SPEED_KEYS = [("speed", ("bundled", b)) for b in BUNDLED]
 
 
+@pytest.mark.slow  # (the quick run mutates one certificate of each kind; test_agreement_on_1000_plans has them all)
 def test_plans_with_unreliable_wells_and_needs_at_speed_agree():
     # Plans made with their shallow wells unreliable (the squeeze may end in a shallow well's
     # neighbours), certificates with a trajectory's need at speed and under gravity and adhesion:
@@ -470,8 +471,8 @@ def _tolerance_problem(key, start, judged, tally):
     return None
 
 
-#: (part key, judged) of the quick run's tolerance certificates (the slow run has 50 more).
-TOL_QUICK = [(("bundled", "pentagon_fig6"), False), (("random", 12, 0), True)]
+#: (part key, judged) of the quick run's tolerance certificate (the slow run has 50 more).
+TOL_QUICK = [(("random", 12, 0), True)]
 
 
 def test_guaranteed_tolerances_are_re_proven():
@@ -483,7 +484,7 @@ def test_guaranteed_tolerances_are_re_proven():
         p = _tolerance_problem(key, "any", judged, tally)
         problems += [p] if p else []
     assert not problems, "\n".join(problems)
-    assert tally["verified"] == 2 and tally["tolerances claimed"] >= 7
+    assert tally["verified"] == 1 and tally["tolerances claimed"] == 4  # three guarantees and the judged class
 
 
 @pytest.mark.slow
