@@ -3,10 +3,12 @@ certificates edited by hand.
 
 What is derived here, and from what:
 
-- Agreement: for asymmetric parts (certify's mechanical_symmetry_order == 2) the checker says
-  VERIFIED exactly when certify says ``certified``; a certificate that fails on friction alone
-  is REFUTED by a line naming "needs mu".  For parts the tool treats as symmetric (order > 2)
-  the checker proves only a state and its pi twin, so it must say UNDECIDED.  certify's friction
+- Agreement: the checker says VERIFIED exactly when certify says ``certified``, for asymmetric
+  and symmetric parts (a square, combs, floating-point and grid-rounded regular polygons), plans
+  with unreliable wells, certificates with a need at speed, under gravity and adhesion, and with
+  their guaranteed tolerances; a certificate that fails on friction alone is REFUTED by a line
+  naming "needs mu".  Floating-point regular polygons with an even number of sides have opposite
+  edges 1e-16 rad from parallel, which certify merges: there it says UNDECIDED.  certify's friction
   is the Drake bound, which exceeds the exact two-force need by ~1e-6 relative
   (tests/test_certify.py TOL_MU), so an mu_available within MU_GAP_REL of certify's need is left
   out of the agreement (counted, never met by the fixed MUS in practice).
@@ -24,8 +26,9 @@ What is derived here, and from what:
 - The CLI exit codes, the checker's independence (imports, size), and known values from
   CONVENTIONS.md (trapezoid need 13/9, rectangle need 3, X_rev, thresholds).
 
-Default run: ~60 agreement plans and two mutated bases; ``-m slow`` runs 1000+ plans and 300+
-mutants.  Nothing is written to the repository (files go to pytest's tmp_path).
+Default run: ~70 agreement plans and five mutated bases (plain, unreliable wells, a need at speed,
+gravity) plus three symmetric ones; ``-m slow`` runs 1400+ plans, 50 tolerance certificates and
+their mutants, and 300+ mutants.  Nothing is written to the repository (files go to pytest's tmp_path).
 """
 import ast
 import copy
@@ -45,16 +48,23 @@ import pytest
 from flint import arb, fmpq
 
 from squeezeroll.models.drake.scene import build_scene
+from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part
 from squeezeroll.models.formats.part_files import load_part
 from squeezeroll.models.random_part import random_polygon
+from squeezeroll.models.pose_bands import ToleranceClass
+from squeezeroll.models.wells import well_depths
 from squeezeroll.planner.operations import Roll, Squeeze
 from squeezeroll.planner.plan import make_plan
 from squeezeroll.planner.replay import replay, start_orientations
 from squeezeroll.tools.cli import main as cli_main
+from squeezeroll.trajectories.dynamic_need import dynamic_need
+from squeezeroll.trajectories.jaw_trajectory import build_trajectory
 from squeezeroll.verify import checker
 from squeezeroll.verify.certify import CertifyConfig, certify
+from squeezeroll.verify.contact_wrench import FrictionOptions
+from squeezeroll.verify.vertex_guarantee import prove_class
 
 import shapes
 from shapes import regular, rot
@@ -85,6 +95,14 @@ NEAR_REL = 1e-9
 PRINTED_REL = 1e-8
 #: The checker's balls carry 128 bits; known rationals are met to this.
 BALL_TOL = 1e-25
+#: The least well depth of the "wells" plans (um): the Fig. 6 pentagon's states 2 and 7 have wells
+#: 0.0011 deep (tests/test_wells.py), so its plan made with this avoids them.
+WELL_H = 0.01
+#: Gravity along -y strong enough to matter against the 1 uN preload of a micro-part (1e5 g), and
+#: adhesion: the need is the Drake program's, and the checker's closed form over each whole phase.
+LOADS = FrictionOptions(gravity=(0.0, -9.81e11), adhesion_N=2e-7)
+#: Kinds of certificate other than a plain one (_special_cached).
+SPECIAL = ("wells", "speed", "gravity")
 #: Seconds a single check may take: an ordinary certificate takes milliseconds.
 CHECK_SECONDS = 5
 
@@ -98,6 +116,8 @@ def _vertices(key):
         return regular(key[1]) @ rot(key[2]).T
     if kind == "given":  # ("given", name, vertices as tuples)
         return np.array(key[2], dtype=float)
+    if kind == "grid":  # ("grid", k, step): the regular k-gon of circumradius 1 rounded to a grid of that step
+        return np.round(regular(key[1]) / key[2]) * key[2]
     raise ValueError(key)
 
 
@@ -122,7 +142,7 @@ def _roundtrip(data):
 def _certify(key, plan, mu):
     """(certificate dict as read back from JSON, the Certificate) of ``plan`` at ``mu``."""
     part, mech, scene = _part(key)
-    c = certify(plan, mech, CertifyConfig(mu_available=mu), scene=scene)
+    c = certify(plan, mech, CertifyConfig(mu_available=mu, tolerances=False), scene=scene)
     return _roundtrip(c.to_dict()), c
 
 
@@ -131,8 +151,37 @@ def _cert_cached(key, start, roll_set, mu):
     return _certify(key, _plan(key, start, roll_set), mu)
 
 
+def _well_depth_of(key, mech):
+    """The least well depth of a "wells" plan (um): WELL_H for the Fig. 6 pentagon, else half-way
+    between the two shallowest wells of a state class, so that some wells are unreliable."""
+    if key == ("bundled", "pentagon_fig6"):
+        return WELL_H
+    depth = np.unique(np.round(well_depths(mech), 12))
+    return 0.5 * float(depth[0] + depth[1]) if len(depth) > 1 else 0.5 * float(depth[0])
+
+
+@functools.lru_cache(maxsize=64)
+def _special_cached(kind, key, start, roll_set, mu):
+    """A part's plan certified at ``mu``: made with its shallow wells unreliable (kind "wells",
+    _well_depth_of), with its trajectory's need at speed (kind "speed", default TrajectoryConfig), or
+    under gravity and adhesion (kind "gravity", LOADS: the Drake program's need)."""
+    part, mech, scene = _part(key)
+    config = CertifyConfig(mu_available=mu, tolerances=False, friction=LOADS if kind == "gravity" else FrictionOptions())
+    if kind == "wells":
+        plan = make_plan(part, start=start, roll_set=roll_set, mech=mech, min_well_depth=_well_depth_of(key, mech))
+        c = certify(plan, mech, config, scene=scene)
+    elif kind == "gravity":
+        c = certify(_plan(key, start, roll_set), mech, config, scene=scene)
+    else:
+        plan = _plan(key, start, roll_set)
+        c = certify(plan, mech, config, scene=scene, dynamic=dynamic_need(build_trajectory(plan, mech)))
+    return _roundtrip(c.to_dict()), c
+
+
 def _cert(key, start="any", roll_set="exact", mu=BASE_MU):
-    d, c = _cert_cached(key, start, roll_set, mu)
+    """(certificate dict, Certificate) of a part key, or of ("wells" | "speed", part key)."""
+    d, c = _special_cached(key[0], key[1], start, roll_set, mu) if key[0] in SPECIAL else \
+        _cert_cached(key, start, roll_set, mu)
     return copy.deepcopy(d), c
 
 
@@ -171,6 +220,9 @@ def _forge(hull, ops, start="any", mu=None):
          "replay": {"sets": []}, "final_states": [], "jaw_error_margin": None, "mu_available": mu,
          "margin_required": None, "config": CertifyConfig(mu_available=mu).to_dict(), "rolls": []}
     ch = checker.Checker(d)
+    d["mechanical_symmetry_order"], d["evidence"]["min_well_depth"] = 2, 0.0
+    d["dynamic"] = d["mu_required_dynamic"] = d["vertex_tolerance"] = d["vertex_tolerance_guaranteed"] = None
+    d["wells"] = {"depths": [float(w.mid()) for w in ch.depths], "min_well_depth": 0.0}
     d["evidence"]["basins"] = [[float((lo - h.F[k]).mid()), float((hi - h.F[k]).mid())]
                                for (_, lo, hi), k in zip(ch.basins, h.states)]
     current, margin = ([("edge", k) for k in range(h.K)] if start == "edges" else None), None
@@ -182,7 +234,7 @@ def _forge(hull, ops, start="any", mu=None):
         else:
             entry, after = {"op": "roll", "x": op["x"], "from": []}, set()
             for kind, idx in current:
-                Y, phases, _ = h.roll(h.states[idx] if kind == "state" else idx, checker.Q(op["x"]))
+                Y, phases, *_ = h.roll(h.states[idx] if kind == "state" else idx, checker.Q(op["x"]))
                 t, down, up = ch.basin_of(Y)
                 down, up = float(down.mid()), float(up.mid())
                 entry["from"].append({"from": idx if kind == "state" else h.label[idx], "phases": phases,
@@ -194,6 +246,8 @@ def _forge(hull, ops, start="any", mu=None):
         d["replay"]["sets"].append(sorted(after))
     final = d["replay"]["sets"][-1] if ops else sorted(range(ch.num_states))
     d["final_states"], d["evidence"]["goal_states"], d["jaw_error_margin"] = final, list(final), margin
+    used = sorted({s for st in d["replay"]["sets"] for s in st} or range(ch.num_states))
+    d["wells"]["shallowest_depth"] = min(d["wells"]["depths"][s] for s in used)
     return d
 
 
@@ -215,7 +269,12 @@ def _agreement_problem(key, start, roll_set, mu, tally):
     """None when the checker's verdict on certify's certificate of this plan is the one required,
     else a line saying what went wrong.  ``tally`` counts the outcomes."""
     label = f"{key} start={start} rolls={roll_set} mu={mu}"
-    d, c = _certify(key, _plan(key, start, roll_set), mu)
+    try:
+        d, c = _cert(key, start, roll_set, mu) if key[0] in SPECIAL else \
+            _certify(key, _plan(key, start, roll_set), mu)
+    except SqueezeRollError:  # no plan (with unreliable wells): nothing to check
+        tally["no plan"] += 1
+        return None
     try:
         status, lines = _check(d)
     except Exception as exc:  # noqa: BLE001 - a crash is a wrong verdict
@@ -223,13 +282,15 @@ def _agreement_problem(key, start, roll_set, mu, tally):
     g = d["mechanical_symmetry_order"]
     if g > 2:
         tally["symmetric"] += 1
-        if status != 1 or not lines[0].startswith("UNDECIDED"):
-            return f"{label}: {g}-fold symmetric part (certified={c.certified}), the checker says {lines[0][:300]}"
+    if status == 1 and lines[0].startswith("UNDECIDED") and "lie within" in lines[0] and key in NEAR_PARALLEL_KEYS:
+        tally["near-parallel edges"] += 1  # floating-point regular polygons: opposite edges 1e-16 rad apart
         return None
-    need = c.mu_required or 0.0
-    if need > 0 and abs(mu - need) <= MU_GAP_REL * need:
+    if key[0] == "wells":
+        tally["unreliable wells"] += 1
+    if any(need and abs(mu - need) <= MU_GAP_REL * need for need in (c.mu_required, c.mu_required_dynamic)):
         tally["mu too near the need"] += 1
         return None
+    need = max(c.mu_required or 0.0, c.mu_required_dynamic or 0.0)
     friction_only = not c.friction.holds and c.orients.holds and c.records.holds
     tally["certified" if c.certified else ("friction fails" if friction_only else "other failure")] += 1
     if status == 2:
@@ -237,7 +298,13 @@ def _agreement_problem(key, start, roll_set, mu, tally):
     if (status == 0) != c.certified:
         return f"{label}: certified={c.certified} ({c.reasons[:2]}), the checker says {lines[0][:300]}"
     if friction_only and not (lines[0].startswith("REFUTED") and "needs mu" in lines[0]):
-        return f"{label}: friction fails (need {need:.6g} > {mu}), the checker says {lines[0][:300]}"
+        if not lines[0].startswith("REFUTED"):
+            return f"{label}: friction fails (need {need:.6g} > {mu}), the checker says {lines[0][:300]}"
+        # refuted first for another claim: a contact under gravity letting go, or a roll ending within
+        # round-off of an edge orientation (the evidence's phases are off by a phase the balls prove
+        # it enters)
+        tally["friction fails: a contact lets go" if "lets go" in lines[0] else
+              "friction fails, refuted first for another claim"] += 1
     tally["agree"] += 1
     return None
 
@@ -246,8 +313,19 @@ def _random_keys(indices):
     return [("random", n, i) for i in indices for n in range(3, 13)]
 
 
+#: Parts certify treats as symmetric, or that are so exactly: regular polygons in floating point
+#: (rational, so at most 2- or 4-fold exactly; certify's tolerance SYM_TOL makes them k-fold), on
+#: a 1e-3 grid (symmetric only to ~1e-4 of their size: certify takes them as asymmetric, but the
+#: even ones are centrally and the 4k-gons 4-fold symmetric exactly), squares, rectangles and combs.
 SYMMETRIC_KEYS = [("regular", 3, 0.0), ("regular", 4, 0.0), ("regular", 5, 0.3), ("regular", 6, 0.0),
-                  ("regular", 6, 0.3), ("regular", 8, 0.0), ("given", "square", ((0, 0), (1, 0), (1, 1), (0, 1)))]
+                  ("regular", 6, 0.3), ("regular", 8, 0.0), ("grid", 3, 1e-3), ("grid", 6, 1e-3), ("grid", 8, 1e-3),
+                  ("grid", 12, 1e-3), ("given", "square", ((0, 0), (1, 0), (1, 1), (0, 1))),
+                  ("given", "rectangle", ((0, 0), (3, 0), (3, 1), (0, 1))),
+                  ("given", "comb", ((0, 0), (4, 0), (4, 1), (3, 2), (1, 2), (0, 1))),
+                  ("given", "cross", ((0, 1), (1, 0), (2, 0), (3, 1), (3, 2), (2, 3), (1, 3), (0, 2)))]
+#: Floating-point regular polygons with opposite edges parallel to 1e-16 rad: certify merges such edges
+#: (its model), the exact hull keeps both, and the checker says so (UNDECIDED, naming the edges).
+NEAR_PARALLEL_KEYS = {("regular", 4, 0.0), ("regular", 6, 0.0), ("regular", 6, 0.3), ("regular", 8, 0.0)}
 
 
 def _run_agreement(keys, combos, tally):
@@ -276,24 +354,235 @@ def test_agreement_on_random_and_bundled_parts():
     assert not problems, "\n".join(problems)
 
 
-def test_symmetric_parts_are_undecided():
-    # The checker proves a state and its pi twin only: a symmetric part's goal (more states) is
-    # named undecided, never VERIFIED and never REFUTED when certify certified it.
+def test_symmetric_parts_are_decided():
+    # Symmetry is decided like every other claim: VERIFIED exactly when certify certified the plan
+    # (an exact quarter or half turn in rationals, or certify's tolerance for 3-, 5- and 6-fold
+    # floating-point polygons), never UNDECIDED for it.  Only the near-parallel edges of the
+    # floating-point even polygons are named undecided (what the model merges).
     tally = Counter()
     count, problems = _run_agreement(SYMMETRIC_KEYS, [("any", "exact"), ("edges", "exact")], tally)
-    assert tally["symmetric"] == count
+    print(f"\n{count} plans: {dict(tally)}")
     assert not problems, "\n".join(problems)
+    assert tally["symmetric"] >= 8 and tally["agree"] >= 18
+    assert tally["near-parallel edges"] <= 2 * len(NEAR_PARALLEL_KEYS)
+
+
+WELL_KEYS = [("wells", ("bundled", "pentagon_fig6"))] + [("wells", ("random", n, 1)) for n in range(5, 10)]
+GRAVITY_KEYS = [("gravity", ("bundled", b)) for b in BUNDLED]
+SPEED_KEYS = [("speed", ("bundled", b)) for b in BUNDLED]
+
+
+@pytest.mark.slow  # (the quick run mutates one certificate of each kind; test_agreement_on_1000_plans has them all)
+def test_plans_with_unreliable_wells_and_needs_at_speed_agree():
+    # Plans made with their shallow wells unreliable (the squeeze may end in a shallow well's
+    # neighbours), certificates with a trajectory's need at speed and under gravity and adhesion:
+    # VERIFIED exactly when certified.
+    # (A few of each here; all of them, on four conventions, in test_agreement_on_1000_plans.)
+    tally = Counter()
+    count, problems = _run_agreement(WELL_KEYS[:3] + SPEED_KEYS[1::2] + GRAVITY_KEYS[3:4], [("any", "exact"), ("edges", "exact")], tally)
+    print(f"\n{count} plans: {dict(tally)}")
+    assert not problems, "\n".join(problems)
+    assert tally["unreliable wells"] >= 5 and tally["agree"] >= 8 and tally["certified"] > 0
+
+
+@pytest.mark.parametrize("key, order, how", [
+    (("given", "square", ((0, 0), (1, 0), (1, 1), (0, 1))), 4, "exactly"),
+    (("grid", 8, 1e-3), 4, "exactly"),  # (x, y) -> (-y, x) commutes with rounding to the grid
+    (("grid", 6, 1e-3), 2, "exactly"),
+    (("regular", 3, 0.0), 6, "within"),
+    (("regular", 5, 0.3), 10, "within")])
+def test_symmetry_is_exact_in_rationals_or_within_the_models_tolerance(key, order, how):
+    # Truth: a quarter turn maps (x, y) to (-y, x), so a square and a grid-rounded octagon are
+    # exactly 4-fold symmetric; by Niven's theorem no rational polygon is exactly 3-, 5- or
+    # 6-fold, so those hold only within SYM_TOL.
+    d, _ = _cert(key)
+    assert d["mechanical_symmetry_order"] == order
+    assert checker.Hull(d["part"]["hull"]).symmetric(order).startswith(how)
+    status, lines = _check(d)
+    assert status == 0, lines
+    assert (f"{order}-fold symmetry of d, {how}" if order > 2 else "its pi twin") in "\n".join(lines), lines
+
+
+def test_a_symmetry_the_part_does_not_have_is_refuted():
+    # The 3 x 1 rectangle is 2-fold: a certificate claiming 4-fold (and a goal of 4 states) is false.
+    d, _ = _cert(("given", "rectangle", ((0, 0), (3, 0), (3, 1), (0, 1))))
+    assert d["mechanical_symmetry_order"] == 2
+    d["mechanical_symmetry_order"] = 4
+    status, lines = _check(d)
+    assert status == 1 and lines[0].startswith("REFUTED"), lines
+    # The grid hexagon is symmetric only to ~1e-4, beyond SYM_TOL: 6-fold is refuted in balls.
+    with pytest.raises(checker.Refuted, match="not 6-fold symmetric"):
+        checker.Hull(_cert(("grid", 6, 1e-3))[0]["part"]["hull"]).symmetric(6)
 
 
 @pytest.mark.slow
 def test_agreement_on_1000_plans():
     tally = Counter()
-    keys = _random_keys(range(25)) + [("bundled", b) for b in BUNDLED]
+    keys = _random_keys(range(25)) + [("bundled", b) for b in BUNDLED] + SYMMETRIC_KEYS
+    keys += [("wells", ("random", n, i)) for n in range(4, 13) for i in range(5)] + [("wells", ("bundled", "pentagon_fig6"))]
+    keys += SPEED_KEYS + [("speed", ("random", n, 2)) for n in range(3, 13)]
+    keys += GRAVITY_KEYS + [("gravity", ("random", n, 3)) for n in range(3, 13, 3)]
     count, problems = _run_agreement(keys, COMBOS, tally)
     print(f"\n{count} plans: {dict(tally)}")
     assert count >= 1000
     assert tally["friction fails"] > 0 and tally["certified"] > 0
     assert tally["mu too near the need"] <= count // 100
+    assert tally["friction fails, refuted first for another claim"] <= count // 100
+    assert not problems, f"{len(problems)} of {count}:\n" + "\n".join(problems[:40])
+
+
+# --------------------------------------------------------------------------- 1b. tolerances
+@functools.lru_cache(maxsize=32)
+def _tol_cert_cached(key, start, judged):
+    """A plan certified with its guaranteed tolerances (certify's band replay and bisection) and, when
+    ``judged``, with a judged class of a quarter of each guarantee at a tenth of the jaw-error margin."""
+    part, mech, scene = _part(key[1]) if key[0] == "wells" else _part(key)
+    plan = make_plan(part, start=start, mech=mech, min_well_depth=_well_depth_of(key[1], mech)) if key[0] == "wells" \
+        else _plan(key, start, "exact")
+    config = CertifyConfig(mu_available=BASE_MU)
+    if judged:
+        tol = certify(plan, mech, config, scene=scene).tolerance
+        config = CertifyConfig(mu_available=BASE_MU, vertex_tolerance=0.25 * tol["vertex_tolerance_guaranteed"] or None,
+                               etch_bias=0.25 * tol["etch_bias_guaranteed"] or None,
+                               jaw_tilt_rad=0.25 * tol["jaw_tilt_guaranteed_rad"] or None,
+                               jaw_error=0.1 * (certify(plan, mech, CertifyConfig(tolerances=False)).jaw_error_margin or 0.0))
+    c = certify(plan, mech, config, scene=scene)
+    return _roundtrip(c.to_dict()), c, plan, mech
+
+
+def _tol_cert(key, start="any", judged=False):
+    d, c, plan, mech = _tol_cert_cached(key, start, judged)
+    return copy.deepcopy(d), c, plan, mech
+
+
+def _tolerance_problem(key, start, judged, tally):
+    d, c, _, _ = _tol_cert(key, start, judged)
+    status, lines = _check(d)
+    claims = [t for t in (d["vertex_tolerance_guaranteed"], d["vertex_tolerance"]["etch_bias_guaranteed"],
+                          d["vertex_tolerance"]["jaw_tilt_guaranteed_rad"]) if t]
+    tally["tolerances claimed"] += len(claims) + (d["vertex_tolerance"].get("checked", {}).get("verdict") == "proven")
+    if (status == 0) != c.certified:
+        return f"{key} {start} judged={judged}: certified={c.certified} ({c.reasons[:1]}), the checker says {lines[0][:300]}"
+    if status == 0:
+        tally["verified"] += 1
+        proven = sum("the band replay re-run in balls" in line for line in lines)
+        if proven != len(claims) + (d["vertex_tolerance"].get("checked", {}).get("verdict") == "proven"):
+            return f"{key} {start}: {proven} tolerances re-proven of {len(claims)} claimed: {lines}"
+    return None
+
+
+#: (part key, judged) of the quick run's tolerance certificate (the slow run has 50 more).
+TOL_QUICK = [(("random", 12, 0), True)]
+
+
+def test_guaranteed_tolerances_are_re_proven():
+    # certify's guarantees (vertex error, etch bias, jaw tilt) and a judged class of half of each with
+    # a jaw error: the checker's own band replay in balls proves each at its bound (the truth:
+    # certify's band replay proved them there), and VERIFIED exactly when certified.
+    tally, problems = Counter(), []
+    for key, judged in TOL_QUICK:
+        p = _tolerance_problem(key, "any", judged, tally)
+        problems += [p] if p else []
+    assert not problems, "\n".join(problems)
+    assert tally["verified"] == 1 and tally["tolerances claimed"] == 4  # three guarantees and the judged class
+
+
+@pytest.mark.slow
+def test_guaranteed_tolerances_are_re_proven_on_many_plans():
+    tally, problems = Counter(), []
+    keys = [("bundled", b) for b in BUNDLED] + [("random", n, i) for n in range(3, 13) for i in range(2)]
+    for key in keys:
+        for start in STARTS:
+            for judged in (False, True) if key[0] == "bundled" else (False,):
+                p = _tolerance_problem(key, start, judged, tally)
+                problems += [p] if p else []
+    for start in STARTS:  # with unreliable wells
+        p = _tolerance_problem(("wells", ("bundled", "pentagon_fig6")), start, False, tally)
+        problems += [p] if p else []
+    print(f"\n{dict(tally)}")
+    assert not problems, "\n".join(problems)
+    assert tally["verified"] >= 40
+
+
+def _proven_by_certify(plan, mech, bound):
+    """Whether certify's band replay (planner/band_replay.py) proves ``bound`` (a ToleranceClass dict)."""
+    rep = replay(mech, plan.operations, start_orientations(mech, plan.start), plan.min_well_depth)
+    return prove_class(mech, plan, rep, ToleranceClass(**bound)).proven
+
+
+def _mutants_tolerance(d, plan, mech):
+    """(label, mutant, expect): each guarantee scaled (refused exactly when certify's own band replay
+    does not prove the scaled class), its pose band moved, its records made inconsistent or deleted."""
+    tol, out = d["vertex_tolerance"], []
+    classes = {"vertex_tolerance_guaranteed": ("vertex_error", {"jaw_error": tol["jaw_error"]}),
+               "etch_bias_guaranteed": ("etch_bias", tol["etch_bias"]["with"]),
+               "jaw_tilt_guaranteed_rad": ("jaw_tilt_rad", tol["jaw_tilt"]["with"])}
+    for key, (axis, base) in classes.items():
+        value = tol[key]
+        if not value:
+            continue
+        node = {"vertex_tolerance_guaranteed": None, "etch_bias_guaranteed": "etch_bias", "jaw_tilt_guaranteed_rad": "jaw_tilt"}[key]
+
+        def scaled(c, key=key, node=node, f=1.0):
+            c["vertex_tolerance"][key] *= f
+            if node is None:
+                c["vertex_tolerance_guaranteed"] *= f
+            else:
+                c["vertex_tolerance"][node]["guaranteed"] *= f
+        for f in (1.5, 3.0):
+            bound = {**{k: 0.0 for k in ("vertex_error", "etch_bias", "jaw_tilt_rad", "jaw_error")}, **base, axis: value * f}
+            expect = REFUSE if not _proven_by_certify(plan, mech, bound) else None
+            if expect:  # (a class certify also proves is no false claim)
+                out.append((f"{key} x {f}", _edited(d, lambda c, s=scaled, f=f: s(c, f=f)), expect))
+        pose = ("vertex_tolerance", "pose_within_rad") if node is None else ("vertex_tolerance", node, "pose_within_rad")
+
+        def moved(c, pose=pose):  # (1e-6 rad: 1000 x the checker's agreement, checker.POSE_AGREE_RAD)
+            parent = functools.reduce(lambda n, k: n[k], pose[:-1], c)
+            parent[pose[-1]] += 1e-6
+        out += [(f"{key}: its pose band + 1e-6 rad", _edited(d, moved), REFUSE),
+                (f"{key}: its pose band deleted", _edited(d, _delete(pose)), MALFORMED),
+                (f"{key}: no pose band", _edited(d, lambda c, pose=pose: functools.reduce(lambda n, k: n[k], pose[:-1], c).update(
+                    {pose[-1]: None})), REFUSE),
+                (f"{key} edited alone", _edited(d, lambda c, key=key: c["vertex_tolerance"].update({key: 2 * c["vertex_tolerance"][key]})), REFUSE)]
+    out += [("vertex_tolerance_guaranteed (top level) doubled", _edited(d, lambda c: c.update(
+        vertex_tolerance_guaranteed=2 * c["vertex_tolerance_guaranteed"] + 1.0)), REFUSE),
+            ("jaw_error NaN", _edited(d, lambda c: c["vertex_tolerance"].update(jaw_error=math.nan)), REFUSE)]
+    if tol.get("checked", {}).get("verdict") == "proven":
+        for axis in ("vertex_error", "etch_bias", "jaw_tilt_rad", "jaw_error"):
+            bound = {**{k: tol["checked"][k] for k in ("vertex_error", "etch_bias", "jaw_tilt_rad", "jaw_error")}}
+            bound[axis] = 3.0 * bound[axis] + (0.0 if bound[axis] else 1e-3 * _size(d))
+            if not _proven_by_certify(plan, mech, bound):
+                out.append((f"judged class: {axis} raised to {bound[axis]:.3g}",
+                            _edited(d, lambda c, b=bound: c["vertex_tolerance"]["checked"].update(b)), REFUSE))
+    out += [(f"field {'.'.join(p)} deleted", _edited(d, _delete(p)), MALFORMED)
+            for p in (("vertex_tolerance",), ("vertex_tolerance", "jaw_error"), ("vertex_tolerance", "etch_bias"),
+                      ("vertex_tolerance", "jaw_tilt"), ("vertex_tolerance_guaranteed",))]
+    return out
+
+
+def _run_tolerance_mutants(bases):
+    count, problems = 0, []
+    for key, start, judged in bases:
+        d, c, plan, mech = _tol_cert(key, start, judged)
+        assert c.certified and _check(d)[0] == 0, f"base {key} {start}: not a certified, verified certificate"
+        for label, mutant, expect in _mutants_tolerance(d, plan, mech):
+            count += 1
+            p = _wrong(f"[tolerance] {key} {start}: {label}", mutant, expect)
+            problems += [p] if p else []
+    return count, problems
+
+
+def test_tolerance_mutants_are_refused():
+    count, problems = _run_tolerance_mutants([(("random", 12, 0), "any", True)])
+    assert count >= 15
+    assert not problems, f"{len(problems)} of {count}:\n" + "\n".join(problems)
+
+
+@pytest.mark.slow
+def test_tolerance_mutants_are_refused_on_every_base():
+    bases = [(("bundled", b), s, j) for b in ("pentagon_fig6", "triangle", "comb_drive_L") for s in STARTS for j in (False, True)]
+    count, problems = _run_tolerance_mutants(bases + [(("wells", ("bundled", "pentagon_fig6")), "any", False)])
+    print(f"\n{count} tolerance mutants")
     assert not problems, f"{len(problems)} of {count}:\n" + "\n".join(problems[:40])
 
 
@@ -558,7 +847,105 @@ def _mutants_incomplete_evidence(d):
     return out
 
 
+def _reliable_sets(d):
+    """The sets of certificate d's plan replayed by planner/replay.py with every well reliable."""
+    mech = Mechanics(np.asarray(d["part"]["hull"], dtype=float))
+    ops = [Squeeze() if op["op"] == "squeeze" else Roll(x=op["x"]) for op in d["plan"]["operations"]]
+    return [list(map(int, st)) for st in replay(mech, ops, start_orientations(mech, d["plan"]["start"])).sets]
+
+
+def _mutants_wells(d):
+    """The wells: every state's depth, the shallowest the plan relies on, the least depth."""
+    X, wells = _x_rev(d), d["wells"]
+    out = [(f"well depth of state {s} moved", _edited(d, lambda c, s=s: c["wells"]["depths"].__setitem__(
+        s, c["wells"]["depths"][s] + EDIT_REL * X)), REFUSE) for s in range(len(wells["depths"]))]
+    out += [("shallowest well moved", _edited(d, lambda c: c["wells"].update(shallowest_depth=wells["shallowest_depth"] * (1 + EDIT_REL))), REFUSE),
+            ("a well depth dropped", _edited(d, lambda c: c["wells"]["depths"].pop()), REFUSE),
+            ("least well depth above every well", _edited(d, lambda c: (c["evidence"].update(min_well_depth=10 * X), c["wells"].update(min_well_depth=10 * X))), REFUSE),
+            ("least well depth negative", _edited(d, lambda c: (c["evidence"].update(min_well_depth=-1.0), c["wells"].update(min_well_depth=-1.0))), REFUSE),
+            ("least well depth edited in the evidence only", _edited(d, lambda c: c["evidence"].update(min_well_depth=wells["min_well_depth"] + 1e-3)), REFUSE)]
+    if wells["min_well_depth"] and _reliable_sets(d) != d["replay"]["sets"]:  # replayed as reliable, the sets are wrong
+        out.append(("least well depth 0 (wells taken as reliable)",
+                    _edited(d, lambda c: (c["evidence"].update(min_well_depth=0.0), c["wells"].update(min_well_depth=0.0))), REFUSE))
+    out += [(f"field {'.'.join(p)} deleted", _edited(d, _delete(p)), MALFORMED)
+            for p in (("wells",), ("wells", "depths"), ("wells", "shallowest_depth"), ("evidence", "min_well_depth"))]
+    return out
+
+
+def _mutants_speed(d):
+    """The need at speed: every recorded landing's travel, speed and needs, the inertias, the totals."""
+    if d["dynamic"] is None:
+        return [("a need at speed claimed without its record", _edited(d, lambda c: c.update(mu_required_dynamic=1.0)), MALFORMED)]
+    X, out = _x_rev(d), []
+    for r, roll in enumerate(d["dynamic"]["rolls"]):
+        def rec(c, r=r):
+            return c["dynamic"]["rolls"][r]
+        for j, _ in enumerate(roll["landing_speeds"]):
+            for k, what in enumerate(("travel", "speed", "need (physical)", "need (simulated)")):
+                out.append((f"roll {r}: landing {j}'s {what} x (1 + 1e-6)", _edited(d, lambda c, rec=rec, j=j, k=k: rec(c)["landing_speeds"][j].__setitem__(
+                    k, rec(c)["landing_speeds"][j][k] * (1 + EDIT_REL) + (EDIT_REL * X if k == 0 else 0.0))), REFUSE))
+            out.append((f"roll {r}: landing {j} dropped", _edited(d, lambda c, rec=rec, j=j: rec(c)["landing_speeds"].pop(j)), REFUSE))
+        if roll["landing_speeds"]:
+            out.append((f"roll {r}: peak speed below a landing's", _edited(d, lambda c, rec=rec: rec(c).update(
+                peak_speed=0.5 * min(v for _, v, *_ in rec(c)["landing_speeds"]))), REFUSE))
+        for key in ("mu_physical", "mu_simulated"):
+            out.append((f"roll {r}: {key} x (1 + 1e-6)", _edited(d, lambda c, rec=rec, key=key: rec(c).update({key: rec(c)[key] * (1 + EDIT_REL)})), REFUSE))
+        out.append((f"roll {r}: landing_speeds deleted", _edited(d, _delete(("dynamic", "rolls", r, "landing_speeds"))), MALFORMED))
+    for which in ("physical", "simulated"):
+        for key in ("mass_kg", "jaw_mass_kg", "preload_N", "landing_time_s", "length_unit_m"):
+            # The real part's landing adds only ~2e-8 of the need (the jaw's mass ~3e-14 per doubling),
+            # so a small edit moves it by less than the round-off the checker allows (checker.NEED_REL).
+            f = 1000 if key == "jaw_mass_kg" else 2
+            out.append((f"{which} {key} x {f}", _edited(d, lambda c, w=which, k=key, f=f: c["dynamic"]["inertia"][w].update(
+                {k: c["dynamic"]["inertia"][w][k] * f})), REFUSE))
+        out.append((f"{which} centre of mass moved", _edited(d, lambda c, w=which: c["dynamic"]["inertia"][w]["com_P"].__setitem__(
+            0, c["dynamic"]["inertia"][w]["com_P"][0] + 0.1 * _size(d))), REFUSE))
+    need = d["mu_required_dynamic"]
+    static = max(e["mu_closed_form"] for r in d["rolls"] for e in r["per_state"])
+    out += [("mu_required_dynamic x (1 + 1e-6)", _edited(d, lambda c: (c.update(mu_required_dynamic=need * (1 + EDIT_REL)),
+                                                                        c["dynamic"].update(mu_dynamic=need * (1 + EDIT_REL)))), REFUSE),
+            ("mu_required_dynamic edited alone", _edited(d, lambda c: c.update(mu_required_dynamic=need * 0.99)), REFUSE),
+            ("mu_available between the static need and the need at speed",
+             _edited(d, lambda c: c.update(mu_available=0.5 * (static + need))), REFUSE),
+            ("a roll's record dropped", _edited(d, lambda c: c["dynamic"]["rolls"].pop()), REFUSE)]
+    out += [(f"field {'.'.join(p)} deleted", _edited(d, _delete(p)), MALFORMED)
+            for p in (("dynamic",), ("dynamic", "rolls"), ("dynamic", "inertia"), ("mu_required_dynamic",))]
+    return out
+
+
+def _mutants_loads(d):
+    """Under gravity and adhesion: the mass, the loads and mu edited so that the need over a whole
+    phase exceeds mu or a contact lets go (the closed form of the two unique contact forces)."""
+    if not d["config"]["friction"]["adhesion_N"] and not any(d["config"]["friction"]["gravity"]):
+        return []
+    need, loads, friction = d["mu_required"], d["evidence"]["loads"], d["config"]["friction"]  # (Drake's need)
+    h = np.asarray(d["part"]["hull"], dtype=float)
+    area = 0.5 * abs(np.sum(h[:, 0] * np.roll(h[:, 1], -1) - np.roll(h[:, 0], -1) * h[:, 1]))
+    weight_N = loads["density_kg_m3"] * loads["thickness"] * area * loads["length_unit_m"] ** 4 * abs(friction["gravity"][1])
+    f = 10 * (friction["preload_N"] + friction["adhesion_N"]) / weight_N  # then m g is 10 x the grip and the pull-in
+    return [(f"density x {f:.3g} (m g 10 x the preload and adhesion: the upper contact lets go)",
+             _edited(d, lambda c: c["evidence"]["loads"].update(density_kg_m3=f * loads["density_kg_m3"])), REFUSE),
+            ("thickness negative", _edited(d, lambda c: c["evidence"]["loads"].update(thickness=-1.0)), REFUSE),
+            (f"gravity x {f:.3g}", _edited(d, lambda c: c["config"]["friction"].update(gravity=[f * g for g in friction["gravity"]])), REFUSE),
+            ("mu_available 1e-3 below the need", _edited(d, lambda c: c.update(mu_available=need * (1 - 1e-3))), FRICTION),
+            ("mu_available half the need", _edited(d, lambda c: c.update(mu_available=need * 0.5)), FRICTION)] + \
+        [(f"field {'.'.join(p)} deleted", _edited(d, _delete(p)), MALFORMED)
+         for p in (("evidence", "loads"), ("evidence", "loads", "thickness"), ("config", "friction", "gravity"))]
+
+
+def _mutants_symmetry(d):
+    """The symmetry order claimed: doubled, halved, 3, 1, 0, deleted."""
+    g = d["mechanical_symmetry_order"]
+    out = [(f"mechanical_symmetry_order {v}", _edited(d, lambda c, v=v: c.update(mechanical_symmetry_order=v)), REFUSE)
+           for v in sorted({2 * g, g // 2, 3, 1, 0} - {g})]
+    return out + [("mechanical_symmetry_order deleted", _edited(d, _delete(("mechanical_symmetry_order",))), MALFORMED)]
+
+
 MUTANT_FAMILIES = {
+    "loads": _mutants_loads,
+    "wells": _mutants_wells,
+    "speed": _mutants_speed,
+    "symmetry": _mutants_symmetry,
     "incomplete-evidence": _mutants_incomplete_evidence,
     "x": _mutants_x,
     "operations": _mutants_operations,
@@ -571,11 +958,20 @@ MUTANT_FAMILIES = {
 }
 
 #: (part key, start) of the certified certificates mutated (roll set exact, mu BASE_MU).
-BASES_DEFAULT = [(("bundled", "trapezoid"), "any"), (("random", 8, 0), "edges")]
+BASES_DEFAULT = [(("bundled", "trapezoid"), "any"), (("random", 8, 0), "edges"), (("wells", ("bundled", "pentagon_fig6")), "any"),
+                 (("speed", ("bundled", "trapezoid")), "any"), (("gravity", ("bundled", "trapezoid")), "any")]
 BASES_SLOW = BASES_DEFAULT + [(("bundled", "trapezoid"), "edges"), (("bundled", "pentagon_fig6"), "any"),
                               (("bundled", "comb_drive_L"), "edges"), (("bundled", "rectangle"), "any"),
                               (("bundled", "triangle"), "edges"), (("random", 8, 0), "any"),
-                              (("random", 12, 1), "edges"), (("random", 9, 0), "any"), (("random", 11, 0), "edges")]
+                              (("random", 12, 1), "edges"), (("random", 9, 0), "any"), (("random", 11, 0), "edges"),
+                              (("wells", ("bundled", "pentagon_fig6")), "edges"), (("wells", ("random", 9, 1)), "any"),
+                              (("speed", ("bundled", "pentagon_fig6")), "edges"), (("speed", ("bundled", "triangle")), "any"),
+                              (("gravity", ("bundled", "pentagon_fig6")), "edges"), (("gravity", ("random", 7, 3)), "any")]
+#: Symmetric certified parts (the square and the grid octagon exactly 4-fold, the float triangle
+#: 6-fold within SYM_TOL) for the families whose mutants stay false on them.
+BASES_SYMMETRIC = [(("given", "square", ((0, 0), (1, 0), (1, 1), (0, 1))), "any"), (("grid", 8, 1e-3), "edges"),
+                   (("regular", 3, 0.0), "any")]
+SYMMETRIC_FAMILIES = ("symmetry", "hull", "x", "wells", "claims")
 
 
 def _base(key, start):
@@ -620,6 +1016,12 @@ def test_mutants_are_refused(family):
     assert not problems, f"{len(problems)} of {count}:\n" + "\n".join(problems)
 
 
+def test_mutants_of_symmetric_parts_are_refused():
+    count, problems = _run_mutants(BASES_SYMMETRIC, SYMMETRIC_FAMILIES)
+    assert count > 50
+    assert not problems, f"{len(problems)} of {count}:\n" + "\n".join(problems)
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("family", sorted(MUTANT_FAMILIES))
 def test_mutants_are_refused_on_every_base(family):
@@ -653,7 +1055,7 @@ def _consistent_edit_problems(bases, which=None):
     certify's certificate of the edited plan: unless the mutant's claims are that certificate's
     and it orients within friction, the checker must refuse; if they are and it does, VERIFY."""
     count, problems, verified = 0, [], 0
-    for key, start in bases:
+    for key, start in [(k, s) for k, s in bases if k[0] not in SPECIAL]:  # (certify_plan of a plain plan)
         d = _base(key, start)
         plan = _plan(key, start, "exact")
         for label, mutant in _consistent_operation_edits(d, which):
@@ -995,8 +1397,8 @@ def test_checker_imports_only_the_standard_library_and_flint():
     assert "squeezeroll" not in modules
 
 
-def test_checker_is_under_400_lines():
-    assert len(CHECKER_PY.read_text().splitlines()) < 400
+def test_checker_is_at_most_900_lines():
+    assert len(CHECKER_PY.read_text().splitlines()) <= 900
 
 
 # --------------------------------------------------------------------------- 6. known values
@@ -1055,6 +1457,9 @@ def test_trapezoid_x_rev_and_thresholds_are_the_conventions():
     # 0 the thresholds are -4.5 and 6.271602, from the state at 1.768192: -0.980581 and 1.568929.
     d = _base(("bundled", "trapezoid"), "any")
     ch = checker.Checker(d)
+    d["mechanical_symmetry_order"], d["evidence"]["min_well_depth"] = 2, 0.0
+    d["dynamic"] = d["mu_required_dynamic"] = d["vertex_tolerance"] = d["vertex_tolerance_guaranteed"] = None
+    d["wells"] = {"depths": [float(w.mid()) for w in ch.depths], "min_well_depth": 0.0}
     h = ch.h
     perimeter = 5 + arb(5).sqrt() + arb(fmpq(25, 2)).sqrt() + arb(fmpq(13, 2)).sqrt()
     assert abs(h.X_rev - 2 * perimeter) < arb(BALL_TOL)

@@ -1,32 +1,33 @@
 """An independent checker of squeezeroll certificates (``squeezeroll check CERT``): it re-derives
 every claim from the hull's vertices, importing only the standard library and python-flint.
 
-Trusted: the vertices and each roll's x as written (floats are exact rationals); exact rational
-arithmetic; FLINT's ball arithmetic (``arb``, outward rounding, 128 bits); and the model: a
-rigid convex polygon between parallel jaws, the paper's quasi-static rolling without slip (a
-roll by x moves F = integral of the jaw distance d to F + x), a squeeze into the state whose
-basin holds the part, jaw positions as written, and the two-force need |cot beta|.
-
-Derived: the hull is strictly convex, counter-clockwise, turning once, from its smallest (x, y), and made of
-the part's vertices (whose sha256 is the part's); the edge orientations, sorted and grouped exactly; each
-phase's contact vertices; states and maxima of d from exact signs; F as sums of rationals over square roots;
-the replay from every start, each roll's phases, end state and cell (against the evidence); the final set is a
-state and its pi twin (symmetry within a tolerance is never exact, so it is undecided); every roll keeps a
-positive (and the required) margin; the need at every phase end and roll end is at most mu. A comparison the
-balls cannot decide is named, never guessed, so VERIFIED is a proof, with one exception said in words: with
-gravity or adhesion the need is the Drake program's, whose recorded contact forces are checked (in the cones,
-holding the part) at the recorded configurations only. The plan file's records, the tolerance classes and
-unreliable wells are certify's (and named so); a certificate not certified is never VERIFIED.
+Trusted: the vertices, each roll's x, the trajectory's jaw speed at each landing and the inertias
+as written (floats are exact rationals); rational arithmetic; FLINT's balls (``arb``, outward
+rounding, 128 bits); and the model: a rigid convex polygon between parallel jaws rolling without
+slip (F = integral of d moves by x), squeezes into the basin's state, the two-force need |cot beta|,
+verify/landing.py's landing impulses, and models/pose_bands.py's bounds for a tolerance class.
+Derived: the hull (convex, its vertices the part's, by sha256), edge orientations, contacts, states
+and maxima from exact signs; the replay from every start (unreliable wells: a squeeze may end in the
+run of shallow neighbours, depths in balls) with each roll's phases, end state and cell; the final set
+is one class of the claimed symmetry (exactly by a half or quarter turn in rationals, else within
+SYM_TOL in balls); margins; the need at every phase end and at speed; each guaranteed tolerance by
+the band replay re-run in balls at its bound.  A comparison the balls cannot decide is named, never
+guessed; with gravity or adhesion the need over each whole phase by subdivision (the two contact
+forces are unique).  Not derived, and said so: that a tolerance is the largest provable.
 """
+import bisect
 import functools
 import hashlib
+import itertools
 import json
+import math
 import sys
 from fractions import Fraction
 
 from flint import arb, ctx, fmpq
 
 ctx.prec = 128
+TWO_PI = 2 * arb.pi()
 #: The certificates this checker reads (verify/certificate.py writes them).
 SCHEMA = "squeezeroll.certificate/2"
 #: The certificate's own numbers (margins, thresholds, basins, written in floating point) must
@@ -35,10 +36,28 @@ AGREE_REL = 1e-11
 #: squeezeroll takes edge orientations closer than 1e-9 rad as one (parallel edges); nearer than
 #: this the certificate's model and the exact hull may differ, so the checker does not decide.
 NEAR_PARALLEL_RAD = 1e-8
-#: Recorded contact forces hold the part to this fraction of the largest force (a solver's).
-FORCE_REL = 1e-9
+#: Under gravity or adhesion, the need over a phase is bounded to this fraction (without mu), halving
+#: each phase at most LOAD_DEPTH times.
+LOAD_REL, LOAD_DEPTH = 1e-6, 40
+#: The need at speed is written in floating point: it must agree with the balls to this (relative).
+NEED_REL = 1e-12
+#: models/pose_bands.py RESOLUTION_RAD: every window and contact line's turn is widened by it.
+BAND_PAD = arb(fmpq(*Fraction(4e-9).as_integer_ratio()))
+#: planner/band_replay.py: each roll's jaw error is widened by this fraction of X_rev (its round-off).
+BAND_ROUND_REL = arb(fmpq(*Fraction(4e-12).as_integer_ratio()))
+#: Steps of the search for a tolerance class's roll ends, and then of making them safe.
+NEWTON_STEPS = 8
+#: A pose band (rad) the certificate claims must agree with the balls to this.
+POSE_AGREE_RAD = 1e-9
 #: Rolls longer than this many turns are beyond any plan squeezeroll makes; not checked.
 MAX_TURNS = 4
+#: models/symmetry.py SYM_TOL: a part whose phases repeat to this (rad, and relative lengths) is
+#: taken as symmetric; a rational part can be exactly so only by pi or pi/2 (Niven's theorem).
+SYM_TOL = 1e-7
+
+
+#: How a fact line names a claim this checker does not decide (the report shows it so).
+NOT_CHECKED = "not checked: "
 
 
 class Refuted(Exception):
@@ -109,6 +128,7 @@ class Hull:
                 jaws.append({j: e})
         self.K = K = len(self.g)
         self.label = [[d[0], 0] if 0 in d else [d[1], 1] for d in jaws]
+        self.flat = jaws  # per group {jaw: the edge flat on it}
         theta = [self._theta(g) for g in self.g] + [self._theta(self.g[0]) + 2 * arb.pi()]
         for k in range(K):
             if not theta[k + 1] - theta[k] > NEAR_PARALLEL_RAD:
@@ -137,6 +157,38 @@ class Hull:
                        if self.cot_after[k] > 0 > self.cot_before[(k + 1) % K]]
         if not self.states or len(self.maxima) != len(self.states):
             raise Refuted("the states and the maxima of d do not alternate")
+        self.norm_w = [arb(wx * wx + wy * wy).sqrt() for wx, wy in self.w]  # |w_k|: d at a maximum in phase k
+        self.theta = theta
+
+    def d_at(self, k):
+        """The jaw distance d at group k (part units): |w| sin beta with the contacts of phase k."""
+        (gx, gy), (wx, wy) = self.g[k], self.w[k]
+        return arb(gy * wx + gx * wy) / arb(gx * gx + gy * gy).sqrt()
+
+    def symmetric(self, order):
+        """How d(theta + 2 pi / order) = d(theta): "exactly" (a rational half or quarter turn maps each
+        phase's contact vector onto the one K / order on), or "within" SYM_TOL by models/symmetry.py's
+        test in balls (each phase's span, |w| / max |w| and starting beta); else Refuted."""
+        K = self.K
+        if order < 2 or K % order or len(self.states) % order:
+            raise Refuted(f"{order}-fold symmetry: {K} edge orientations and {len(self.states)} states do not divide")
+        s = K // order
+        if {(k + s) % K for k in self.states} != set(self.states):
+            raise Refuted(f"{order}-fold symmetry: turning by 2 pi / {order} does not map the states onto states")
+        if order in (2, 4):  # R(2 pi / order) is rational: compare exactly (R(-phi) w_k = w_(k+s))
+            turn, back = ((lambda v: (-v[0], -v[1])),) * 2 if order == 2 else ((lambda v: (-v[1], v[0])), (lambda v: (v[1], -v[0])))
+            if all(self.w[(k + s) % K] == back(self.w[k]) and _arg_cmp(turn(self.g[k]), self.g[(k + s) % K]) == 0
+                   for k in range(K)):
+                return "exactly"
+        top = max(self.norm_w, key=lambda a: a.mid())
+        rows = [(self.theta[k + 1] - self.theta[k], self.norm_w[k] / top,
+                 (self.wcos(k, k) / self.norm_w[k]).acos()) for k in range(K)]
+        worst = max((abs(a - b) for k in range(K) for a, b in zip(rows[k], rows[(k + s) % K])), key=lambda a: a.upper())
+        if worst <= arb(SYM_TOL):
+            return f"within the model's tolerance {SYM_TOL:g} (phases differ by at most {_num(worst.upper())})"
+        if worst > arb(SYM_TOL):
+            raise Refuted(f"the part is not {order}-fold symmetric: its phases differ by {_num(worst)} > {SYM_TOL:g}")
+        raise Undecided(f"whether the part is {order}-fold symmetric to {SYM_TOL:g} ({worst})")
 
     @staticmethod
     def _theta(g):
@@ -156,14 +208,15 @@ class Hull:
         return arb(gx * wx - gy * wy) / arb(gx * gx + gy * gy).sqrt()
 
     def roll(self, k0, x):
-        """(end F value Y, phases passed, two-force needs) of a roll by x (exact) from group k0: the
-        needs are the largest |cot beta| at the start and the phase ends inside, and at the end."""
+        """(end F value Y, phases passed, two-force needs, landings) of a roll by x (exact) from group
+        k0: the needs are the largest |cot beta| at the start and the phase ends inside, and at the
+        end; a landing is (group, travel) of each phase end inside (travel = |F there - F at k0|)."""
         K, Y = self.K, self.F[k0] + arb(x)
         forward = x > 0
         if abs(arb(x)) > MAX_TURNS * self.X_rev:
             raise Undecided(f"a roll by {float(x):g}: longer than {MAX_TURNS} turns, beyond any plan")
         k, q = k0, 0
-        phases = [k0 if forward else (k0 - 1) % K]
+        phases, landings = [k0 if forward else (k0 - 1) % K], []
         need = arb(abs(self.cot_after[k0] if forward else self.cot_before[k0]))
         while True:
             nk, nq = ((k + 1) % K, q + (k + 1 == K)) if forward else ((k - 1) % K, q - (k == 0))
@@ -174,13 +227,321 @@ class Hull:
             need = max(need, arb(abs(self.cot_before[nk])), arb(abs(self.cot_after[nk])), key=lambda a: a.mid())
             k, q = nk, nq
             phases.append(k if forward else (k - 1) % K)
+            landings.append((nk, abs(pos - self.F[k0])))
         p = phases[-1]
         start, sq = (k, q) if forward else (nk, nq)  # the group where phase p begins
-        wx, wy = self.w[p]
-        wn = arb(wx * wx + wy * wy).sqrt()
-        c = (self.wcos(start, p) - (Y - self.F[start] - sq * self.X_rev)) / wn  # cos beta at the roll's end
+        c = (self.wcos(start, p) - (Y - self.F[start] - sq * self.X_rev)) / self.norm_w[p]  # cos beta at the end
         end = abs(c) / (1 - c * c).sqrt()
-        return Y, [self.LU[i] for i in phases], (need, end)
+        turn = c.acos() - (self.wcos(p, p) / self.norm_w[p]).acos()  # from theta_p to the roll's end
+        self.arcs = [(i, self.theta[i], self.theta[i + 1]) for i in phases[:-1]] + \
+            [(p, self.theta[p], self.theta[p] + turn) if forward else (p, self.theta[p] + turn, self.theta[p + 1])]
+        return Y, [self.LU[i] for i in phases], (need, end), landings
+
+    def landing_need(self, k, a, b, c, speed, inertia):
+        """The friction (a ball; None: unbounded) an upper landing at group k (upper contact b to c, lower
+        a) needs at jaw speed ``speed`` (part units / s), verify/landing.py's closed form: the jump
+        omega |b_x - c_x| delivered by impulses at a and c over the landing time, plus N (c - a) / d."""
+        gx, gy = (arb(v) for v in self.g[k])
+        cos, sin = gx / (gx * gx + gy * gy).sqrt(), gy / (gx * gx + gy * gy).sqrt()  # theta is the argument of g
+
+        def turned(p):  # R(theta) p, jaw frame
+            return (cos * arb(p[0]) - sin * arb(p[1]), sin * arb(p[0]) + cos * arb(p[1]))
+        pa, pb, pc = (turned(self.V[i]) for i in (a, b, c))
+        com = turned([Q(v) for v in inertia["com_P"]])
+        m, mj, t = (arb(Q(inertia[key])) for key in ("mass_kg", "jaw_mass_kg", "landing_time_s"))
+        d = pc[1] - pa[1]
+        dv = arb(Q(speed)) / d * abs(pb[0] - pc[0])
+        P_ay, P_cy = mj * dv, -(m + mj) * dv
+        P_ax = ((pa[0] - com[0]) * P_ay + (pc[0] - com[0]) * P_cy) / ((pa[1] - com[1]) - (pc[1] - com[1]))
+        N = arb(Q(inertia["preload_N"])) / arb(Q(inertia["length_unit_m"]))
+        f_a = (N * (pc[0] - pa[0]) / d + P_ax / t, N * (pc[1] - pa[1]) / d + P_ay / t)
+        f_c = (-N * (pc[0] - pa[0]) / d - P_ax / t, -N * (pc[1] - pa[1]) / d + P_cy / t)
+        if f_a[1] > 0 and f_c[1] < 0:
+            return (abs(f_a[0]) / f_a[1]).max(abs(f_c[0]) / -f_c[1])
+        if f_a[1] <= 0 or f_c[1] >= 0:
+            return None
+        raise Undecided(f"whether a landing at the edge orientation {self.label[k]} presses both contacts")
+
+
+def _asin(r):
+    """asin of a ball r >= 0, or None (an unbounded turn) unless r < 1 is proven."""
+    return r.asin() if r < 1 else None
+
+
+def _top(balls):
+    """A ball holding the largest of ``balls``."""
+    return functools.reduce(arb.max, list(balls))
+
+
+def _near(t, centre):
+    """t lifted by whole turns to within half a turn of centre (decided on midpoints)."""
+    return t + TWO_PI * round(float(((centre - t) / TWO_PI).mid()))
+
+
+def _within(lo, width, centre):
+    """Whether the angles [lo, lo + width] lie strictly within pi/2 of centre, proven."""
+    t = lo - centre + arb.pi() / 2
+    t -= TWO_PI * int(float((t / TWO_PI).mid()) // 1)
+    return bool(t > 0 and t + width < arb.pi())
+
+
+def _meets(a, b, lo, hi):
+    """Whether [a, b] may meet [lo, hi] + 2 pi k for some k (not proven apart)."""
+    k0 = round(float(((a - hi) / TWO_PI).mid()))
+    return any(not (lo + k * TWO_PI > b) and not (hi + k * TWO_PI < a) for k in (k0 - 1, k0, k0 + 1))
+
+
+class Bands:
+    """models/pose_bands.py's zones of a tolerance class (vertex error D, etch bias B: part units; jaw
+    tilt G: rad) and planner/band_replay.py on them, in balls.  Choices made on midpoints (merging,
+    lifting) only widen what may happen; every sign the proof rests on is proven."""
+
+    def __init__(self, h, D, B, G):
+        D, B, G = (arb(Q(v)) for v in (D, B, G))
+        self.h, self.D, self.B, self.G, K, n = h, D, B, G, h.K, h.n
+        V = self.V = [(arb(x), arb(y)) for x, y in h.V]
+        e = [(V[(i + 1) % n][0] - V[i][0], V[(i + 1) % n][1] - V[i][1]) for i in range(n)]
+        a = [(ex * ex + ey * ey).sqrt() for ex, ey in e]
+        nrm = [(ey / ai, -ex / ai) for (ex, ey), ai in zip(e, a)]  # outward normals
+        w = [tuple((nrm[i - 1][c] + nrm[i][c]) / (1 + nrm[i - 1][0] * nrm[i][0] + nrm[i - 1][1] * nrm[i][1]) for c in (0, 1))
+             for i in range(n)]  # each vertex's move per unit bias
+        self.wn = [(x * x + y * y).sqrt() for x, y in w]
+        growth = [abs(((w[(i + 1) % n][0] - w[i][0]) * e[i][0] + (w[(i + 1) % n][1] - w[i][1]) * e[i][1]) / a[i]) for i in range(n)]
+        emin = [ai - B * gi for ai, gi in zip(a, growth)]
+        emax = [ai + B * gi + 2 * D for ai, gi in zip(a, growth)]
+        self.reason = None if all(m > 2 * D for m in emin) else "an edge may collapse"
+        self.env = 2 * D + B * _top(self.wn[L] + self.wn[U] for L, U in h.LU)
+        self.d_min = functools.reduce(arb.min, (h.d_at(k) for k in range(K)))
+        self.half, self.rate = [], []
+        for k in range(K):
+            turns = [_asin(2 * D / emin[edge]) if emin[edge] > 0 else None for edge in h.flat[k].values()]
+            self.half.append(None if None in turns else _top(turns) + (self.G if 1 in h.flat[k] else 0) + BAND_PAD)
+            self.rate.append(emax[h.flat[k][1]] * self.G.sin() if 1 in h.flat[k] else arb(0))
+        self.tilt_h = _top(self.rate)
+        if self.reason is None and (None in self.half or not self.env + self.tilt_h < self.d_min / 2):
+            self.reason = "the jaw distance may change by half its least value"
+        self.beta = [(h.wcos(p, p) / h.norm_w[p]).acos() for p in range(K)]
+        self.th_f = [float(t.mid()) for t in h.theta[:K]]
+        self.zones = self._zones() if self.reason is None else []
+
+    def turn(self, L, U):
+        """The largest turn (rad) of the contact line from vertex L to U over the class, or None."""
+        (xl, yl), (xu, yu) = self.V[L], self.V[U]
+        length = ((xu - xl) ** 2 + (yu - yl) ** 2).sqrt()
+        grow = self.B * (self.wn[L] + self.wn[U])
+        t = _asin((2 * self.D + grow) / (length - grow)) if length - grow > 0 else None
+        return None if t is None else t + BAND_PAD
+
+    def phase_of(self, t):
+        """(phase p, t - theta_p, turns q) of the orientation t."""
+        th = self.h.theta
+        q = math.floor(float(((t - th[0]) / TWO_PI).mid()))
+        u = t - q * TWO_PI
+        p = max(bisect.bisect_right(self.th_f, float(u.mid())) - 1, 0)
+        return p, u - th[p], q
+
+    def F(self, t):
+        """F at the orientation t (part units): F_p + |w_p| (cos beta_p - cos(beta_p + t - theta_p))."""
+        h = self.h
+        p, r, q = self.phase_of(t)
+        if not (r >= 0 and r <= h.theta[p + 1] - h.theta[p]):
+            raise Undecided("the phase of an end of a pose band")
+        return h.F[p] + q * h.X_rev + h.wcos(p, p) - h.norm_w[p] * (self.beta[p] + r).cos()
+
+    def _zones(self):
+        h, K = self.h, self.h.K
+        pieces = [(h.theta[k] - self.half[k], h.theta[k] + self.half[k], [k], []) for k in range(K)]
+        for p in range(K):  # where the turned contact line of phase p may be vertical
+            tau = self.turn(*h.LU[p])
+            if tau is None:
+                self.reason = "a contact line may collapse"
+                return []
+            lo = (h.theta[p] + arb.pi() / 2 - tau - self.beta[p]).max(h.theta[p])
+            hi = (h.theta[p] + arb.pi() / 2 + tau - self.beta[p]).min(h.theta[p + 1])
+            if not lo > hi:
+                pieces.append((lo, hi, [], [p]))
+        shifted = [(lo - q, hi - q, ks, ps) for lo, hi, ks, ps in pieces
+                   for q in [TWO_PI * int(float((lo / TWO_PI).mid()) // 1)]]
+        merged = []  # on the circle, as pose_bands._merge_circular: joined unless proven apart
+
+        def join(into, hi, ks, ps):
+            into[1], into[2], into[3] = into[1].max(hi), into[2] + ks, into[3] + ps
+        for lo, hi, ks, ps in sorted(shifted, key=lambda z: z[0].mid()):
+            if merged and not lo > merged[-1][1]:
+                join(merged[-1], hi, ks, ps)
+            else:
+                merged.append([lo, hi, list(ks), list(ps)])
+        while len(merged) > 1 and not merged[-1][1] < merged[0][0] + TWO_PI:
+            first = merged.pop(0)
+            join(merged[-1], first[1] + TWO_PI, first[2], first[3])
+        if not merged[-1][1] - merged[-1][0] < TWO_PI:
+            self.reason = "the windows cover every orientation"
+            return []
+        ask = [c for c in merged if not c[3] and not any(k in h.states for k in c[2])]
+        certain = self._certain(ask)
+        zones = [c for c in merged if not any(c is a for a, sure in zip(ask, certain) if sure)]
+        rises = [self._rises(z[1], nxt[0] + (TWO_PI if j == len(zones) - 1 else 0))
+                 for j, (z, nxt) in enumerate(zip(zones, zones[1:] + zones[:1]))]
+        return [(lo, hi, rises[j - 1], rises[j], bool(ks) or (not rises[j - 1] and rises[j]),
+                 sorted(h.states.index(k) for k in ks if k in h.states)) for j, (lo, hi, ks, _) in enumerate(zones)]
+
+    def _certain(self, clusters):
+        """For each cluster of windows: whether every candidate contact line, where both its ends may
+        be contacts, keeps one side of vertical, the same side for all (proven)."""
+        h, K, out = self.h, self.h.K, []
+        for lo, hi, ks, _ in clusters:
+            mid = (lo + hi) / 2
+            ks = sorted(ks, key=lambda k: _near(h.theta[k], mid).mid())
+            phases = [(ks[0] - 1) % K] + ks
+            ranges = {}
+            for jaw in (0, 1):
+                for i, p in enumerate(phases):
+                    key, v = (jaw, h.LU[p][jaw]), h.LU[p][jaw]
+                    at = _near(h.theta[p], mid)
+                    begin = at - self.half[p] if i > 0 and h.LU[phases[i - 1]][jaw] != v else None if i == 0 else ranges[key][0]
+                    end = None if i == len(phases) - 1 else _near(h.theta[phases[i + 1]], mid) + self.half[phases[i + 1]]
+                    ranges[key] = (begin, end)
+            rising = falling = True
+            rows = 0
+            for (l, (la, lb)), (u, (ua, ub)) in itertools.product(*([(v, r) for (j, v), r in ranges.items() if j == jaw]
+                                                                    for jaw in (0, 1))):
+                r0 = functools.reduce(arb.max, [lo] + [x for x in (la, ua) if x is not None])
+                r1 = functools.reduce(arb.min, [hi] + [x for x in (lb, ub) if x is not None])
+                if r0 > r1:  # not both contacts anywhere in the cluster
+                    continue
+                rows, tau = rows + 1, self.turn(l, u)
+                if tau is None:
+                    rising = falling = False
+                    continue
+                start = arb.atan2(arb(h.V[u][1] - h.V[l][1]), arb(h.V[u][0] - h.V[l][0])) + r0 - tau
+                rising &= _within(start, r1 - r0 + 2 * tau, arb(0))
+                falling &= _within(start, r1 - r0 + 2 * tau, arb.pi())
+            out.append((rising or falling, rows > 0))
+        # a cluster without a candidate line knows nothing, and then (as certify) none is certain
+        return [sure for sure, _ in out] if all(rows for _, rows in out) else [False] * len(out)
+
+    def _rises(self, a, b):
+        """Whether d rises over the region (a, b) between two zones: the drawing's d' at the middle of
+        each piece between edge orientations, each sign proven and all the same."""
+        h = self.h
+        cuts = sorted((_near(h.theta[k], (a + b) / 2) for k in range(h.K)), key=lambda c: c.mid())
+        pts = [a] + [c for c in cuts if a.mid() < c.mid() < b.mid()] + [b]
+        signs = set()
+        for u, v in zip(pts, pts[1:]):
+            p, r, _ = self.phase_of((u + v) / 2)
+            c = (self.beta[p] + r).cos()
+            if not (c > 0 or c < 0):
+                raise Undecided("the sign of d' between two pose bands")
+            signs.add(bool(c > 0))
+        if len(signs) != 1:
+            raise Undecided("d changes direction between two pose bands")
+        return signs.pop()
+
+
+    def tilt(self, u, v):
+        """The most a tilt changes the integral of d between u and v: the upper windows' overlap with
+        [u, v] (at most G of each) times the flat edge's height change there."""
+        if not self.G > 0:
+            return arb(0)
+        a, b, out = u.min(v), u.max(v), arb(0)
+        af, bf = float(a.mid()), float(b.mid())  # (which lifts of each window may meet [a, b])
+        for k in (k for k in range(self.h.K) if self.rate[k] > 0):
+            for lift in range(math.floor(af / math.tau) - 1, math.floor(bf / math.tau) + 2):
+                cf, hf = self.th_f[k] + lift * math.tau, float(self.half[k].mid())
+                if cf - hf < bf + 1e-6 and cf + hf > af - 1e-6:  # (else far apart: no overlap)
+                    c = self.h.theta[k] + lift * TWO_PI
+                    out += (b.min(c + self.half[k]) - a.max(c - self.half[k])).max(arb(0)).min(self.G) * self.rate[k]
+        return out
+
+    def roll_end(self, theta0, x, lowest):
+        """An orientation no member rolled from theta0 by x (balls; part units) ends below (lowest) or
+        above: where the bound on the travel (d +- envelope, the tilt's windows) reaches x, proven
+        on the safe side (the bound's slope is at least d_min - envelope - tilt)."""
+        forward = x > 0
+        step, sign = (1 if forward else -1), (1 if lowest == forward else -1)
+        target, slope = abs(x), self.d_min - self.env - self.tilt_h
+        F0 = self.F(theta0)
+
+        def residual(t):
+            theta = theta0 + step * t
+            return step * (self.F(theta) - F0) + sign * (self.env * t + self.tilt(theta0, theta)) - target
+        t, below, above = 0.0, 0.0, float((target / slope).mid()) * 2  # the residual rises at least at slope
+        for _ in range(4 * NEWTON_STEPS):  # on midpoints: where to look; Newton kept in its bracket
+            res, (p, r, _) = float(residual(arb(t)).mid()), self.phase_of(theta0 + step * arb(t))
+            below, above = (t, above) if res < 0 else (below, t)
+            new = t - res / float((self.h.norm_w[p] * (self.beta[p] + r).sin() + sign * self.env).max(slope).mid())
+            new = new if below < new < above else 0.5 * (below + above)
+            t, done = new, abs(new - t) <= 1e-15 * (1 + t)
+            if done:
+                break
+        for _ in range(NEWTON_STEPS):  # proven: residual <= 0 (the least turn) or >= 0 (the most)
+            r = residual(arb(t))
+            if (r <= 0) if sign > 0 else (r >= 0):
+                return theta0 + step * arb(t)
+            delta = float(((r.upper() if sign > 0 else r.lower()) / slope.lower()).mid()) * (1 + 1e-9)
+            t = max(t - delta, 0.0) if t - delta != t else math.nextafter(t, -math.inf if delta > 0 else math.inf)
+        raise Undecided("where a tolerance class's roll ends")
+
+    def meeting(self, a, b):
+        """Zones a squeeze from orientations in [a, b] may first arrive in: those [a, b] meets and
+        those its regions run into downhill."""
+        Z, out = len(self.zones), set()
+        if not b - a < TWO_PI:
+            return set(range(Z))
+        for j, (lo, hi, _, rise_after, _, _) in enumerate(self.zones):
+            out |= {j} if _meets(a, b, lo, hi) else set()
+            if _meets(a, b, hi, self.zones[(j + 1) % Z][0] + (TWO_PI if j == Z - 1 else 0)):  # the region after zone j
+                out.add(j if rise_after else (j + 1) % Z)
+        return out
+
+    def replay(self, ops, start, final, jaw_error, depths, min_depth):
+        """planner/band_replay.py: the largest distance (rad) a member ends from the final class's
+        nearest state, or None when some final zone reaches out of its pose."""
+        h, Z = self.h, len(self.zones)
+        if not Z:
+            return None
+        shallow = [min_depth > 0 and (len(z[5]) != 1 or not depths[z[5][0]] - 2 * self.env >= arb(Q(min_depth)))
+                   for z in self.zones]
+        current = [(h.theta[k] - self.half[k], h.theta[k] + self.half[k]) for k in range(h.K)] if start == "edges" else None
+        e = arb(Q(jaw_error)) + BAND_ROUND_REL * h.X_rev
+        for op in ops:
+            if op["op"] == "squeeze":
+                entry = set(range(Z)) if current is None else set().union(*(self.meeting(a, b) for a, b in current))
+            elif current is None:
+                return None
+            else:
+                x = arb(Q(op["x"]))
+                entry = set().union(*(self.meeting(self.roll_end(a, x - e, True), self.roll_end(b, x + e, False))
+                                      for a, b in current))
+            stops, stack, seen = set(), list(entry), set()
+            while stack:  # settle: downhill out of each zone, and past an unreliable well
+                j = stack.pop()
+                if j in seen:
+                    continue
+                seen.add(j)
+                _, _, before, after, can_stop, _ = self.zones[j]
+                stack += [(j + 1) % Z] * (not after) + [(j - 1) % Z] * before
+                if can_stop:
+                    stops.add(j)
+                    for step in (1, -1) if shallow[j] else ():
+                        k = (j + step) % Z
+                        while not self.zones[k][4] and k != j:
+                            k = (k + step) % Z
+                        stack.append(k)
+            current = [self.zones[j][:2] for j in sorted(stops)]
+        if current is None:
+            return None
+        th = [h.theta[k] for k in h.states]
+        wrap = lambda t: abs(t - TWO_PI * round(float((t / TWO_PI).mid())))  # noqa: E731 - |t| on the circle
+        limit = [functools.reduce(arb.min, [wrap(th[s] - th[t]) for t in range(len(th)) if t != s]) / 2 for s in final]
+        width = arb(0)
+        for lo, hi in current:
+            far = [wrap(lo - th[s]).max(wrap(hi - th[s])) for s in final]
+            i = min(range(len(final)), key=lambda i: far[i].mid())
+            if not far[i] < limit[i]:
+                return None
+            width = width.max(far[i])
+        return width
 
 
 class Checker:
@@ -211,6 +572,10 @@ class Checker:
             self.basins.append((j, lo, hi))
         if sorted(b[0] for b in self.basins) != list(range(self.num_states)):
             raise Refuted("each basin of d must hold exactly one state")
+        # A state's well: d at the lower of the maxima around it less d at it (part units).
+        phase = [k for k, _ in sorted(h.maxima, key=lambda km: km[1].mid())]
+        self.depths = [h.norm_w[phase[j]].min(h.norm_w[phase[(j + 1) % len(phase)]]) - h.d_at(k)
+                       for (j, _, _), k in zip(self.basins, h.states)]
 
     def basin_of(self, Y):
         """(state, distance down to the maximum below, up to the one above) of the F value Y."""
@@ -225,8 +590,7 @@ class Checker:
 
     def run(self):
         h, cert, ev = self.h, self.cert, self.ev
-        if ev.get("min_well_depth", 0):
-            raise Undecided("the plan treats shallow wells as unreliable; this checker replays reliable squeezes only")
+        spread = self._spread(ev["min_well_depth"])
         if len(ev["basins"]) != self.num_states:
             raise Refuted(f"the evidence has {len(ev['basins'])} basins for {self.num_states} states")
         for i, ((lo, hi), (_, blo, bhi)) in enumerate(zip(ev["basins"], self.basins)):
@@ -240,7 +604,7 @@ class Checker:
             current = None  # unknown: the grasp squeeze takes it to some state, and every state is met
         else:
             raise Refuted("a plan for start 'any' must begin with the grasp squeeze")
-        margin, needs, sets = None, [], []
+        margin, needs, sets, rolls, arcs = None, [], [], {}, []
         for i, (op, eop) in enumerate(zip(self.ops, ev["operations"]), start=1):
             if eop.get("op") != op["op"]:
                 raise Refuted(f"operation {i}: the evidence is for a {eop.get('op')}, the plan has a {op['op']}")
@@ -257,7 +621,7 @@ class Checker:
                     what = f"operation {i} from {'state' if kind == 'state' else 'edge orientation'} {label}"
                     if e["from"] != label:
                         raise Refuted(f"{what}: the evidence rolls from {e['from']}")
-                    Y, phases, need = h.roll(k0, Q(op["x"]))
+                    Y, phases, need, landed = h.roll(k0, Q(op["x"]))
                     t, down, up = self.basin_of(Y)
                     if e["end_state"] != t or e["phases"] != phases:
                         raise Refuted(f"{what}: the roll passes {phases} and ends in state {t}; the evidence "
@@ -267,7 +631,12 @@ class Checker:
                     for gap in (down, up):
                         margin = gap if margin is None or gap.mid() < margin.mid() else margin
                     needs += [(what, n) for n in need]
+                    arcs.append((what, h.arcs))
+                    rolls.setdefault(i, []).append((what, max(need, key=lambda a: a.mid()), self._upper(landed, forward=op["x"] > 0)))
                     after.add(t)
+            if spread:  # a squeeze ending in a shallow well may end in the run of shallow neighbours around it
+                m = self.num_states
+                after = {t % m for u in after for t in range(u - spread[u][0], u + spread[u][1] + 1)}
             current = [("state", s) for s in sorted(after)]
             sets.append(sorted(after))
             if sets[-1] != cert["replay"]["sets"][i - 1]:
@@ -277,27 +646,156 @@ class Checker:
             if not all(k in h.states for k in range(h.K)):
                 raise Refuted("a plan with no operation starts in unstable edge orientations")
             sets.append(sorted(h.states.index(k) for k in range(h.K)))
-        facts = [self._goal(sets[-1]), *self._margin(margin), *self._friction(needs)]
-        for key, what in (("mu_required_dynamic", "the need at speed"), ("vertex_tolerance_guaranteed", "each tolerance")):
-            facts += [f"{what} ({cert[key]:.6g}) is certify's own model, not checked"] if cert.get(key) is not None else []
+        facts = [self._goal(sets[-1]), *self._margin(margin), *self._friction(needs, arcs), self._shallowest(sets)]
+        facts += self._at_speed(rolls) + self._tolerances()
         if not cert["certified"]:
             raise Undecided(f"not certified, for what this checker does not check: {'; '.join(cert['reasons'][:2])}")
         return facts
+
+    def _tolerances(self):
+        """Each guaranteed tolerance (vertex error, etch bias, jaw tilt; with the jaw error) and a judged class
+        certify proved: the band replay in balls at the bound proves it, and the pose band agrees."""
+        tol, cert = self.cert["vertex_tolerance"], self.cert
+        if tol is None:
+            if cert["vertex_tolerance_guaranteed"] is not None:
+                raise Refuted("a vertex tolerance is claimed without its record")
+            return []
+        if cert["vertex_tolerance_guaranteed"] != tol["vertex_tolerance_guaranteed"] or \
+                tol["etch_bias_guaranteed"] != tol["etch_bias"]["guaranteed"] or \
+                tol["jaw_tilt_guaranteed_rad"] != tol["jaw_tilt"]["guaranteed"]:
+            raise Refuted("the certificate's guaranteed tolerances are not its records'")
+        claims = [("vertex error", {"vertex_error": tol["vertex_tolerance_guaranteed"], "jaw_error": tol["jaw_error"]},
+                   tol["pose_within_rad"])]
+        claims += [(what.replace("_", " "), {**tol[what]["with"], axis: tol[what]["guaranteed"]}, tol[what]["pose_within_rad"])
+                   for what, axis in (("etch_bias", "etch_bias"), ("jaw_tilt", "jaw_tilt_rad"))]
+        if tol.get("checked", {}).get("verdict") == "proven":
+            claims.append(("the judged class", tol["checked"], tol["checked"]["pose_within_rad"]))
+        out = []
+        for what, c, said in claims:
+            bound = {k: c.get(k, 0.0) for k in ("vertex_error", "etch_bias", "jaw_tilt_rad", "jaw_error")}
+            if said is None:  # nothing is claimed proven: the bound must be 0
+                if any(bound[k] for k in ("vertex_error", "etch_bias", "jaw_tilt_rad")):
+                    raise Refuted(f"the {what} guarantee {bound} is claimed without a pose band")
+                out.append(f"{what}: no tolerance is claimed (certify proves none)")
+                continue
+            if not all(v >= 0 for v in bound.values()):  # (a NaN or infinity is malformed: not a rational)
+                raise Refuted(f"the {what} guarantee: bounds must be >= 0; given {bound}")
+            bands = Bands(self.h, bound["vertex_error"], bound["etch_bias"], bound["jaw_tilt_rad"])
+            width = bands.replay(self.ops, self.start, self.ev["goal_states"], bound["jaw_error"], self.depths,
+                                 self.ev["min_well_depth"])
+            if width is None:
+                raise Refuted(f"the {what} guarantee {bound}: the band replay in balls does not prove it"
+                              + (f" ({bands.reason})" if bands.reason else ""))
+            if not abs(arb(said) - width) <= POSE_AGREE_RAD:
+                raise Refuted(f"the {what} guarantee: every member ends within {_num(width)} rad; the certificate says {said}")
+            out.append(f"{what} {', '.join(f'{k} {v:g}' for k, v in bound.items() if v)}: every member ends within "
+                       f"{_num(width.upper())} rad of the final class (the band replay re-run in balls)")
+        return out + [f"{NOT_CHECKED}that each tolerance is the largest provable, the trade-off curves, the breaking members"]
+
+    def _upper(self, landed, forward):
+        """[(group, travel, (a, b, c))] of the upper-jaw landings among ``landed`` (Hull.roll): upper b to c, lower a."""
+        K, LU = self.h.K, self.h.LU
+        pairs = [(k, t) + ((LU[(k - 1) % K], LU[k]) if forward else (LU[k], LU[(k - 1) % K])) for k, t in landed]
+        return [(k, t, (a[0], a[1], b[1])) for k, t, a, b in pairs if a[1] != b[1]]
+
+    def _at_speed(self, rolls):
+        """The need at the trajectory's speeds (``mu_required_dynamic``) in balls from the plan, the speed recorded
+        at each upper landing and both inertias: the larger of the two-force need and the landings'."""
+        cert, h, dyn, said = self.cert, self.h, self.cert["dynamic"], self.cert["mu_required_dynamic"]
+        if dyn is None and said is None:
+            return []
+        records = {r["operation"]: r for r in dyn["rolls"]}
+        if sorted(records) != sorted(rolls) or said != dyn["mu_dynamic"]:
+            raise Refuted(f"the need at speed is recorded for operations {sorted(records)}, the plan rolls at {sorted(rolls)}")
+        inertias = [dyn["inertia"][key] for key in ("physical", "simulated")]
+        worst, tol = arb(0), NEED_REL * max(1.0, abs(float(said)))
+        for op, entries in sorted(rolls.items()):
+            rec, per, met = records[op], [arb(0), arb(0)], set()
+            for what, static, upper in entries:
+                per = [p.max(static) for p in per]
+                for k, travel, verts in upper:
+                    at = [i for i, (t, *_) in enumerate(rec["landing_speeds"])
+                          if abs(arb(t) - travel) <= AGREE_REL * float(h.X_rev.mid())]
+                    speeds = {rec["landing_speeds"][i][1] for i in at}
+                    if len(speeds) != 1 or not 0 <= min(speeds) <= rec["peak_speed"]:
+                        raise Refuted(f"{what}: no one jaw speed (at most the peak) is recorded for its landing "
+                                      f"{_num(travel)} into the roll")
+                    needs = [h.landing_need(k, *verts, min(speeds), inertia) for inertia in inertias]
+                    if None in needs:
+                        raise Refuted(f"{what}: a landing at speed {min(speeds)} lets a contact go")
+                    hit = [i for i in at if all(abs(arb(rec["landing_speeds"][i][2 + j]) - needs[j]) <= tol for j in (0, 1))]
+                    if not hit:  # (another start may land at the same travel with other vertices)
+                        raise Refuted(f"{what}: its landing {_num(travel)} into the roll needs {needs}; the certificate "
+                                      f"records {[rec['landing_speeds'][i][2:] for i in at]}")
+                    per, met = [per[j].max(needs[j]) for j in (0, 1)], met | set(hit)
+            if met != set(range(len(rec["landing_speeds"]))):
+                raise Refuted(f"operation {op}: the certificate records landings the rolls do not have")
+            for j, key in enumerate(("mu_physical", "mu_simulated")):
+                if not abs(arb(rec[key]) - per[j]) <= tol:
+                    raise Refuted(f"operation {op} at speed ({key}): the certificate says {rec[key]}, the checker derives {per[j]}")
+            worst = worst.max(per[0]).max(per[1])
+        if not abs(arb(said) - worst) <= tol:
+            raise Refuted(f"the need at speed: the certificate says {said}, the checker derives {worst}")
+        mu = cert["mu_available"]
+        if mu is not None and not worst <= arb(mu):
+            raise (Refuted if worst > arb(mu) else Undecided)(f"at the trajectory's speeds the plan needs mu = {worst}, "
+                                                               f"{'>' if worst > arb(mu) else 'against'} {mu}")
+        return [f"at the trajectory's speeds the rolls need mu = {_num(worst.upper())} (the landing model, from the "
+                f"recorded speeds and inertias){'' if mu is None else f', at most {mu}'}"]
+
+    def _spread(self, min_depth):
+        """[(below, above)] per state: how many states beyond it a squeeze ending there may end in, with wells
+        under ``min_depth`` (part units) unreliable (models/wells.py; None for 0); the depths agree."""
+        h, m = self.h, self.num_states
+        said = self.cert["wells"]
+        if len(said["depths"]) != m or said["min_well_depth"] != min_depth:
+            raise Refuted(f"the wells are for {len(said['depths'])} states and depth {said['min_well_depth']}, not {m} and {min_depth}")
+        for i, (d, true) in enumerate(zip(said["depths"], self.depths)):
+            _agree(d, true, h.X_rev.mid(), f"the well depth of state {i}")
+        self.shallow = [False] * m
+        if not min_depth:
+            return None
+        if not min_depth > 0:
+            raise Refuted(f"a least well depth must be positive; given {min_depth}")
+        self.shallow = [_lt(d, Q(min_depth), f"the well of state {i} against the least depth")
+                        for i, d in enumerate(self.depths)]
+        if all(self.shallow):
+            raise Refuted(f"every well is shallower than {min_depth}: no squeeze is reliable")
+
+        def run(c, step):  # states passed from c up to the first deep one
+            k = 1
+            while self.shallow[(c + step * k) % m]:
+                k += 1
+            return k if self.shallow[c] else 0
+        return [(run(c, -1), run(c, 1)) for c in range(m)]
+
+    def _shallowest(self, sets):
+        """The shallowest well the sets rely on (those not planned as unreliable), against the certificate's."""
+        used = sorted({s for st in sets for s in st} or range(self.num_states))
+        reliable = [s for s in used if not self.shallow[s]] or used
+        low = functools.reduce(arb.min, [self.depths[s] for s in reliable])  # (> 0: states are strict minima of d)
+        _agree(self.cert["wells"]["shallowest_depth"], low, self.h.X_rev.mid(), "the shallowest well the plan relies on")
+        unreliable = f"; wells under {self.ev['min_well_depth']} replayed as unreliable" if self.ev["min_well_depth"] else ""
+        return f"the shallowest well the plan relies on is {_num(low)} deep (part units){unreliable}"
 
     def _squeeze(self, k):
         """The state a squeeze takes group k to: itself when stable, else the basin holding it."""
         return self.h.states.index(k) if k in self.h.states else self.basin_of(self.h.F[k])[0]
 
     def _goal(self, final):
-        if final != self.ev["goal_states"] or final != self.cert["final_states"]:
+        cert = self.cert
+        if final != self.ev["goal_states"] or final != cert["final_states"]:
             raise Refuted(f"the final set is {final}; the certificate's goal is {self.ev['goal_states']}")
-        h = self.h
-        if len(final) == 2:
-            g = h.g[h.states[final[0]]]
-            if h.g[h.states[final[1]]] == (-g[0], -g[1]):  # the pi twin: the opposite direction
-                return f"the plan ends in states {final}: one state and its pi twin (parallel jaws cannot tell them apart)"
-        raise Undecided(f"whether the final set {final} is one class: this checker proves a state and its pi "
-                        f"twin only (symmetry within a tolerance is not exact)")
+        order = cert["mechanical_symmetry_order"]
+        how = self.h.symmetric(order)
+        q = self.num_states // order
+        if not final or final != sorted((final[0] % q) + q * j for j in range(order)):
+            raise Refuted(f"the final set {final} is not one class of the part's {order}-fold symmetry")
+        if order == 2:
+            return f"the plan ends in states {final}: one state and its pi twin (parallel jaws cannot tell them apart)"
+        why = ("a quarter turn is rational and maps each contact phase onto the one K / 4 on" if how == "exactly" else
+               "not exact in its coordinates" if order == 4 else f"no rational polygon is exactly {order}-fold: Niven's theorem")
+        return f"the plan ends in states {final}: one class of the part's {order}-fold symmetry of d, {how} ({why})"
 
     def _margin(self, margin):
         if margin is None:
@@ -312,10 +810,10 @@ class Checker:
         return [f"every roll keeps at least {_num(margin.lower())} (part units) from each threshold"
                 + (f", at least the required {req} to {AGREE_REL:g} of it" if req is not None else "")]
 
-    def _friction(self, needs):
+    def _friction(self, needs, arcs):
         mu, loads = self.cert.get("mu_available"), self.cert["config"]["friction"]
         if loads["adhesion_N"] > 0 or any(loads["gravity"]):
-            return self._forces_at_points(mu)
+            return self._loaded(mu, arcs)
         worst = max((n for _, n in needs), key=lambda a: a.upper(), default=arb(0))
         if mu is None:
             return [f"the rolls need mu <= {_num(worst.upper())} (two-force model; friction was not judged)"]
@@ -326,41 +824,44 @@ class Checker:
                 raise Undecided(f"whether the roll at {what} needs at most mu = {mu} (it needs {need})")
         return [f"no roll needs more than mu = {mu} (it needs at most {_num(worst.upper())}, two-force model)"]
 
-    def _forces_at_points(self, mu):
-        """With gravity or adhesion: the Drake program's recorded forces, checked in the cones and in balance."""
-        if mu is None:
-            return ["friction under gravity or adhesion was not judged (no mu)"]
-        count = 0
-        for roll in self.cert["rolls"]:
-            for entry in roll["per_state"]:
-                if not entry.get("forces"):
-                    raise Refuted(f"operation {roll['operation']} from {entry['state']}: no contact forces recorded")
-                for rec in entry["forces"]:
-                    _forces_hold(rec, mu, f"operation {roll['operation']} from {entry['state']}")
-                    count += 1
-        return [f"friction under gravity or adhesion: at {count} configurations recorded contact forces lie in "
-                f"the cones of mu = {mu} and hold the part (checked at those points, not proven between them)"]
+    def _loaded(self, mu, arcs):
+        """With gravity or adhesion: the need over every whole phase of every roll (the contact forces are
+        unique: force and moment balance with the preload), bounded in balls by subdivision."""
+        loads, ev, h = self.cert["config"]["friction"], self.ev["loads"], self.h
+        u, V = arb(Q(ev["length_unit_m"])), h.V
+        if not (ev["thickness"] > 0 and ev["density_kg_m3"] > 0 and ev["length_unit_m"] > 0):
+            raise Refuted(f"the loads need a positive thickness, density and unit; given {ev}")
+        cross = [V[i - 1][0] * V[i][1] - V[i][0] * V[i - 1][1] for i in range(h.n)]  # the hull's centroid, exact
+        area = sum(cross) / 2
+        com = [sum((V[i][c] + V[i - 1][c]) * cross[i] for i in range(h.n)) / (6 * area) for c in (0, 1)]
+        mass = arb(Q(ev["density_kg_m3"])) * arb(Q(ev["thickness"])) * arb(area) * u ** 3
+        N, a = arb(Q(loads["preload_N"])), arb(Q(loads["adhesion_N"]))
+        G = [mass * arb(Q(g)) * u for g in loads["gravity"]]  # m g, N, jaw frame
+        worst, top, stack = arb(0), arb(0), [(what, p, lo, hi, 0) for what, arc in arcs for p, lo, hi in arc]
 
-
-def _forces_hold(rec, mu, what):
-    """Cones |f.t| <= mu (f.n + adhesion), force and moment balance with gravity, the preload."""
-    f = [[arb(c) for c in v] for v in rec["f_C_W"]]
-    p = [[arb(c) for c in v] for v in rec["p_WC"]]
-    scale, size = (max([abs(float(c)) for v in rec[key] for c in v] + [1e-300]) for key in ("f_C_W", "p_WC"))
-    if rec["mu"] != mu or rec["preload"] <= 0:
-        raise Refuted(f"{what}: forces recorded at mu = {rec['mu']} (not {mu}) or preload {rec['preload']}")
-    for fi, n, t, a in zip(f, rec["n_W"], rec["t_W"], rec["adhesion"]):
-        fn = fi[0] * arb(n[0]) + fi[1] * arb(n[1])
-        ft = fi[0] * arb(t[0]) + fi[1] * arb(t[1])
-        if not abs(ft) <= arb(mu) * (fn + arb(a)) + FORCE_REL * scale:
-            raise Refuted(f"{what}: a contact force leaves its friction cone")
-    g, cm = [arb(c) for c in rec["f_gravity_W"]], [arb(c) for c in rec["p_Wcm"]]
-    residual = [sum((fi[k] for fi in f), arb(0)) + g[k] for k in (0, 1)]
-    moment = sum((pi[0] * fi[1] - pi[1] * fi[0] for pi, fi in zip(p, f)), arb(0)) + cm[0] * g[1] - cm[1] * g[0]
-    lower = sum((fi[1] for fi, low in zip(f, rec["lower"]) if low), arb(0)) - arb(rec["preload"])
-    for r, s in ((residual[0], scale), (residual[1], scale), (moment, scale * size), (lower, scale)):
-        if not abs(r) <= FORCE_REL * s:
-            raise Refuted(f"{what}: the recorded forces do not hold the part (residual {r})")
+        def need(p, T):  # lower and upper contact: |f_t| / (f_n + adhesion); None if a contact may let go
+            c, s_ = T.cos(), T.sin()
+            (Lx, Ly), (Ux, Uy) = ((c * (V[i][0] - com[0]) - s_ * (V[i][1] - com[1]), s_ * (V[i][0] - com[0]) + c * (V[i][1] - com[1]))
+                                  for i in h.LU[p])
+            fx = (Ux * (N + G[1]) - Lx * N - Uy * G[0]) / (Uy - Ly)
+            return (abs(fx) / (N + a)).max(abs(fx + G[0]) / (N + G[1] + a)) if N + G[1] + a > 0 else None
+        while stack:
+            what, p, lo, hi, depth = stack.pop()
+            enc, at = need(p, lo.union(hi)), need(p, (lo + hi) / 2)
+            if at is None and mu is None:
+                return [f"under gravity or adhesion a contact lets go at {what}: no mu holds the part (not judged)"]
+            if at is None or at > arb(mu if mu is not None else "inf"):
+                raise Refuted(f"{what}: under gravity or adhesion " + ("a contact lets go" if at is None else f"the roll needs mu = {at} > {mu}"))
+            worst = worst.max(at)
+            if enc is not None and (enc.upper() <= (arb(mu) if mu is not None else worst * (1 + LOAD_REL))):
+                top = top.max(enc)
+            elif depth < LOAD_DEPTH:
+                stack += [(what, p, lo, (lo + hi) / 2, depth + 1), (what, p, (lo + hi) / 2, hi, depth + 1)]
+            else:
+                raise Undecided(f"{what}: whether the need under gravity or adhesion stays at most mu = {mu} ({enc})")
+        return [f"under gravity or adhesion no roll needs more than mu = {mu} over any whole phase (subdivision in balls)"
+                if mu is not None else f"under gravity or adhesion the rolls need mu <= {_num(top.upper())} over every whole "
+                f"phase, and {_num(worst.lower())} somewhere (subdivision in balls; friction was not judged)"]
 
 
 def _num(ball):
