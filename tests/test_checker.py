@@ -8,7 +8,7 @@ What is derived here, and from what:
   with unreliable wells, certificates with a need at speed, under gravity and adhesion, and with
   their guaranteed tolerances; a certificate that fails on friction alone is REFUTED by a line
   naming "needs mu".  Floating-point regular polygons with an even number of sides have opposite
-  edges 1e-16 rad from parallel, which certify merges: there it says UNDECIDED.  certify's friction
+  edges 1e-16 rad from parallel, which certify merges, and so does the checker.  certify's friction
   is the Drake bound, which exceeds the exact two-force need by ~1e-6 relative
   (tests/test_certify.py TOL_MU), so an mu_available within MU_GAP_REL of certify's need is left
   out of the agreement (counted, never met by the fixed MUS in practice).
@@ -282,9 +282,6 @@ def _agreement_problem(key, start, roll_set, mu, tally):
     g = d["mechanical_symmetry_order"]
     if g > 2:
         tally["symmetric"] += 1
-    if status == 1 and lines[0].startswith("UNDECIDED") and "lie within" in lines[0] and key in NEAR_PARALLEL_KEYS:
-        tally["near-parallel edges"] += 1  # floating-point regular polygons: opposite edges 1e-16 rad apart
-        return None
     if key[0] == "wells":
         tally["unreliable wells"] += 1
     if any(need and abs(mu - need) <= MU_GAP_REL * need for need in (c.mu_required, c.mu_required_dynamic)):
@@ -323,9 +320,6 @@ SYMMETRIC_KEYS = [("regular", 3, 0.0), ("regular", 4, 0.0), ("regular", 5, 0.3),
                   ("given", "rectangle", ((0, 0), (3, 0), (3, 1), (0, 1))),
                   ("given", "comb", ((0, 0), (4, 0), (4, 1), (3, 2), (1, 2), (0, 1))),
                   ("given", "cross", ((0, 1), (1, 0), (2, 0), (3, 1), (3, 2), (2, 3), (1, 3), (0, 2)))]
-#: Floating-point regular polygons with opposite edges parallel to 1e-16 rad: certify merges such edges
-#: (its model), the exact hull keeps both, and the checker says so (UNDECIDED, naming the edges).
-NEAR_PARALLEL_KEYS = {("regular", 4, 0.0), ("regular", 6, 0.0), ("regular", 6, 0.3), ("regular", 8, 0.0)}
 
 
 def _run_agreement(keys, combos, tally):
@@ -357,14 +351,13 @@ def test_agreement_on_random_and_bundled_parts():
 def test_symmetric_parts_are_decided():
     # Symmetry is decided like every other claim: VERIFIED exactly when certify certified the plan
     # (an exact quarter or half turn in rationals, or certify's tolerance for 3-, 5- and 6-fold
-    # floating-point polygons), never UNDECIDED for it.  Only the near-parallel edges of the
-    # floating-point even polygons are named undecided (what the model merges).
+    # floating-point polygons), never UNDECIDED for it.  The floating-point even polygons' opposite
+    # edges, 1e-16 rad from parallel, are one edge orientation as in the model (checker.MERGE_RAD).
     tally = Counter()
     count, problems = _run_agreement(SYMMETRIC_KEYS, [("any", "exact"), ("edges", "exact")], tally)
     print(f"\n{count} plans: {dict(tally)}")
     assert not problems, "\n".join(problems)
     assert tally["symmetric"] >= 8 and tally["agree"] >= 18
-    assert tally["near-parallel edges"] <= 2 * len(NEAR_PARALLEL_KEYS)
 
 
 WELL_KEYS = [("wells", ("bundled", "pentagon_fig6"))] + [("wells", ("random", n, 1)) for n in range(5, 10)]

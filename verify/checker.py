@@ -33,9 +33,9 @@ SCHEMA = "squeezeroll.certificate/2"
 #: The certificate's own numbers (margins, thresholds, basins, written in floating point) must
 #: agree with the rigorous ones to this fraction of X_rev (their round-off is near 1e-15).
 AGREE_REL = 1e-11
-#: squeezeroll takes edge orientations closer than 1e-9 rad as one (parallel edges); nearer than
-#: this the certificate's model and the exact hull may differ, so the checker does not decide.
-NEAR_PARALLEL_RAD = 1e-8
+#: squeezeroll takes edge orientations closer than 1e-9 rad as one: the checker too when certainly
+#: within MERGE_RAD (the two agree to round-off), apart beyond NEAR_PARALLEL_RAD; between, undecided.
+MERGE_RAD, NEAR_PARALLEL_RAD = 1e-13, 1e-8
 #: Under gravity or adhesion, the need over a phase is bounded to this fraction (without mu), halving
 #: each phase at most LOAD_DEPTH times.
 LOAD_REL, LOAD_DEPTH = 1e-6, 40
@@ -114,18 +114,18 @@ class Hull:
         self.V, self.n = V, n
         # [e, j]: R(theta) u points along +x for u = edge e (j = 0) or its opposite (j = 1), so
         # theta is the argument of g = (u_x, -u_y).
-        items = []
-        for e in range(n):
-            u = (V[(e + 1) % n][0] - V[e][0], V[(e + 1) % n][1] - V[e][1])
-            items += [(e, 0, (u[0], -u[1])), (e, 1, (-u[0], u[1]))]
+        items = [it for e, u in enumerate(E) for it in ((e, 0, (u[0], -u[1])), (e, 1, (-u[0], u[1])))]
         items.sort(key=functools.cmp_to_key(lambda a, b: _arg_cmp(a[2], b[2])))
         self.g, jaws = [], []
-        for e, j, g in items:
-            if self.g and _arg_cmp(self.g[-1], g) == 0:
+        for e, j, g in items:  # one group when certainly nearer than the tool's 1e-9 rad (MERGE_RAD)
+            if self.g and (_arg_cmp(self.g[-1], g) == 0 or self._theta(g) - self._theta(self.g[-1]) < MERGE_RAD):
                 jaws[-1][j] = e
-            else:
-                self.g.append(g)
-                jaws.append({j: e})
+                continue
+            self.g.append(g)
+            jaws.append({j: e})
+        if len(self.g) > 1 and self._theta(self.g[0]) + TWO_PI - self._theta(self.g[-1]) < MERGE_RAD:
+            jaws[0] = {**jaws.pop(), **jaws[0]}  # across 2 pi: the tool's group at 0 (its last edge on a jaw)
+            self.g.pop()
         self.K = K = len(self.g)
         self.label = [[d[0], 0] if 0 in d else [d[1], 1] for d in jaws]
         self.flat = jaws  # per group {jaw: the edge flat on it}
