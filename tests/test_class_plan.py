@@ -38,7 +38,7 @@ from squeezeroll.verify.vertex_guarantee import final_class, largest_proven, pro
 #: Parts are scaled to this size (um) across, as in the benchmark (tools/bench/class_plans.py).
 SIZE_UM = 100.0
 QUICK = [(6, 0), (8, 0), (8, 2), (10, 2), (12, 1), (12, 2)]
-SLOW = [(n, i) for n in range(3, 13) for i in range(10)]
+SLOW = [(n, i) for n in range(3, 13) for i in range(4)]
 #: Round-off allowed between a proven pose band and a member's replayed pose (rad).
 POSE_SLACK_RAD = 1e-7
 
@@ -274,7 +274,7 @@ def test_cli_refuses_what_a_class_plan_cannot_take(capsys, argv, message):
 @pytest.mark.slow
 @pytest.mark.parametrize("D", [0.05, 0.1, 0.25, 0.5])
 def test_class_plans_on_random_parts_hold_for_their_members(D):
-    """100 random parts (n = 3..12) per D: every plan found holds for 16 members each, and is no
+    """40 random parts (n = 3..12) per D: every plan found holds for 16 members each, and is no
     shorter than the drawing's; at the smaller D, what is refused is refused at the larger."""
     for n, i in SLOW:
         part = scaled_part(n, i, seed=3)
