@@ -35,7 +35,8 @@ from squeezeroll.models.mechanics import ANGLE_TOL, COS_TOL, TWO_PI, wrap_angle
 #: Angle (rad) by which every window and every contact line's turn is widened: the mechanics'
 #: own resolution, so that the tool's replay of any member agrees with the bands.
 RESOLUTION_RAD = 4.0 * max(ANGLE_TOL, COS_TOL)
-#: The largest jaw tilt (rad) of a class: beyond it the model of a small tilt does not hold.
+#: The largest jaw tilt (rad) a class may be judged or planned for (certify, plan): beyond it the model
+#: of a small tilt does not hold.
 TILT_MAX_RAD = 0.25
 
 
@@ -53,9 +54,6 @@ class ToleranceClass:
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
                 raise SqueezeRollError(f"ToleranceClass: {name} must be a number >= 0; given {v!r}.")
-        if self.jaw_tilt_rad > TILT_MAX_RAD:
-            raise SqueezeRollError(f"ToleranceClass: jaw_tilt_rad must be at most {TILT_MAX_RAD} rad (the model of a "
-                                   f"small tilt); given {self.jaw_tilt_rad!r}.")
 
     def with_(self, **kw):
         return ToleranceClass(**{**self.to_dict(), **kw})
