@@ -90,11 +90,9 @@ def agreement_plans(count, *, start="edges", seed=AGREEMENT_SEED, max_need=AGREE
     (SimulationConfig.op_slip_threshold x diag), is made again with that min_well_depth and
     min_margin (note says so): the simulation cannot decide it (resolution_notes).  A part
     without such a plan is passed over."""
-    from squeezeroll.models.errors import SqueezeRollError
     from squeezeroll.models.mechanics import Mechanics
-    from squeezeroll.models.part import make_part, part_diagonal
+    from squeezeroll.models.part import make_part
     from squeezeroll.models.random_part import random_polygon
-    from squeezeroll.planner.plan import make_plan
     from squeezeroll.trajectories.dynamic_need import dynamic_need
     out, index = [], {n: 0 for n in range(3, 13)}
     while len(out) < count:
@@ -104,22 +102,35 @@ def agreement_plans(count, *, start="edges", seed=AGREEMENT_SEED, max_need=AGREE
                 index[n] += 1
                 part = make_part(random_polygon(n, seed, i), units="um", name=f"{n}-gon #{i}")
                 mech = Mechanics(part.hull)
-                plan = make_plan(part, start=start, mech=mech)
-                note = ""
-                if resolution_notes(plan, mech):
-                    diag = part_diagonal(part)
-                    try:
-                        plan = make_plan(part, start=start, mech=mech, min_well_depth=well_resolution * diag,
-                                         min_margin=SimulationConfig().op_slip_threshold * diag)
-                    except SqueezeRollError:
-                        continue
-                    if not plan.reaches_one_class or resolution_notes(plan, mech):
-                        continue
-                    note = "replanned: resolution"
+                plan, note = resolvable_plan(part, mech, start, well_resolution)
+                if plan is None:
+                    continue
                 if 0.0 < dynamic_need(build_trajectory(plan, mech)).mu_static <= max_need:
                     out.append((part, mech, plan, note))
                     break
     return out
+
+
+def resolvable_plan(part, mech, start, well_resolution=WELL_RESOLUTION):
+    """(plan, note): the shortest plan of ``part`` for ``start``, or, when the simulation cannot
+    decide it (resolution_notes), the plan made again with wells under ``well_resolution`` x diag
+    unreliable and the judge's creep (SimulationConfig.op_slip_threshold x diag) as its least
+    margin (note "replanned: resolution"); (None, why) when there is no such plan."""
+    from squeezeroll.models.errors import SqueezeRollError
+    from squeezeroll.models.part import part_diagonal
+    from squeezeroll.planner.plan import make_plan
+    plan = make_plan(part, start=start, mech=mech)
+    if not resolution_notes(plan, mech):
+        return plan, ""
+    diag = part_diagonal(part)
+    try:
+        plan = make_plan(part, start=start, mech=mech, min_well_depth=well_resolution * diag,
+                         min_margin=SimulationConfig().op_slip_threshold * diag)
+    except SqueezeRollError as exc:
+        return None, f"no plan the simulation resolves ({exc})"
+    if not plan.reaches_one_class or resolution_notes(plan, mech):
+        return None, "no plan the simulation resolves"
+    return plan, "replanned: resolution"
 
 
 def resolution_notes(plan, mech, config=None, well_resolution=WELL_RESOLUTION):

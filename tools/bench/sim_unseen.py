@@ -53,27 +53,13 @@ def plan_spec(k):
 
 
 def _make_plan(n, k, start):
-    from squeezeroll.models.errors import SqueezeRollError
     from squeezeroll.models.mechanics import Mechanics
-    from squeezeroll.models.part import make_part, part_diagonal
+    from squeezeroll.models.part import make_part
     from squeezeroll.models.random_part import scaled_random_polygon
-    from squeezeroll.planner.plan import make_plan
-    from squeezeroll.trajectories.agreement import WELL_RESOLUTION, resolution_notes
-    from squeezeroll.trajectories.sim_config import SimulationConfig
+    from squeezeroll.trajectories.agreement import resolvable_plan
     part = make_part(scaled_random_polygon(n, SEED, k, ACROSS_UM), units="um", name=f"{n}-gon #{k}")
     mech = Mechanics(part.hull)
-    plan = make_plan(part, start=start, mech=mech)
-    note = ""
-    if resolution_notes(plan, mech):
-        diag = part_diagonal(part)
-        try:
-            plan = make_plan(part, start=start, mech=mech, min_well_depth=WELL_RESOLUTION * diag,
-                             min_margin=SimulationConfig().op_slip_threshold * diag)
-        except SqueezeRollError as exc:
-            return part, mech, None, f"no plan the simulation resolves ({exc})"
-        if not plan.reaches_one_class or resolution_notes(plan, mech):
-            return part, mech, None, "no plan the simulation resolves"
-        note = "replanned: resolution"
+    plan, note = resolvable_plan(part, mech, start)
     return part, mech, plan, note
 
 
