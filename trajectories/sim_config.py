@@ -3,9 +3,13 @@
 Why these choices (measured; reports/simulation_agreement.md has the tables):
 
 - Contact: point contact, SAP.  A rolling part touches each jaw at a vertex, which point contact
-  models exactly: the least friction at which a simulated roll does not slip lies between 0.95 x
-  the contact-wrench bound and 1.03 x the need at speed of verify/landing.py (which exceeds the
-  bound where an edge lands on the upper jaw) for every roll of 40 random parts' plans.  Compliant hydroelastic contact
+  models exactly.  The part touches by a sphere of radius 1e-5 diag at each hull vertex
+  (``part_contact`` "vertices"): the hull as one Convex has a single deepest point, which hops
+  between the corners of an edge lying flat, so that the edge rocks (0.04 deg; the grip force
+  chatters by 20 %) and locks tangential forces in, up to the friction cone; with a sphere per
+  vertex both corners carry their share, and the friction a roll uses (simulation.py, from the
+  contact forces) is its closed-form need within 0.5 % (issue 24; tools/bench/sim_unseen.py).
+  Compliant hydroelastic contact
   (offered; the part compliant, its modulus from ``hydroelastic_stiffness`` = E x diag x
   thickness / preload) spreads an edge's support while the edge is about to lift: its rolls
   hold 0-6 % *below* the bound (mean -3.2 %), and a part sliding into a stiff patch is thrown
@@ -45,7 +49,7 @@ import math
 from dataclasses import asdict, dataclass, replace
 
 from squeezeroll.models.config import ConfigDict, check_one_of, check_positive
-from squeezeroll.models.drake.scene import MAX_TILT_RAD, ContactConfig, GripperConfig, scene_scale
+from squeezeroll.models.drake.scene import MAX_TILT_RAD, PART_CONTACTS, ContactConfig, GripperConfig, scene_scale
 from squeezeroll.models.part import part_diagonal
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.part import make_part
@@ -60,6 +64,7 @@ class SimulationConfig(ConfigDict):
     """The simulation of a trajectory.  Dimensionless unless said."""
     mu: float = 1.0                        # Coulomb friction of jaw-part contact (static = dynamic)
     contact_model: str = "point"           # one of SIM_CONTACT_MODELS
+    part_contact: str = "vertices"         # models.drake.scene.PART_CONTACTS; "vertices" needs point contact
     hydroelastic_stiffness: float = 1e6    # E x diag x thickness / preload (the modulus, hydroelastic only)
     time_step: float | None = None         # s; None: step_fraction x diag / vmax, shorter for slow rolls
     step_fraction: float = 2.5e-4          # diag travelled per step at vmax (1 ms at the default vmax)
@@ -76,6 +81,7 @@ class SimulationConfig(ConfigDict):
     def __post_init__(self):
         check_positive("SimulationConfig", "mu", self.mu)
         check_one_of("SimulationConfig", "contact_model", self.contact_model, SIM_CONTACT_MODELS)
+        check_one_of("SimulationConfig", "part_contact", self.part_contact, PART_CONTACTS)
         check_positive("SimulationConfig", "time_step", self.time_step, allow_none=True)
         for name in ("hydroelastic_stiffness", "step_fraction", "inertia_ratio", "jaw_mass_ratio", "position_error",
                      "relaxation_steps", "slip_window", "slip_threshold", "op_slip_threshold", "angle_tolerance_deg"):
@@ -95,7 +101,7 @@ class SimulationSetup:
     time_step, relaxation_time: s.  mass_scale: factor on the part's and jaws' densities.  part: the Part with
     the scaled density.  gripper, contact: the scene builder's configs.  Scene units
     (``scale``): position_gain (force / length), position_damping (force s / length),
-    preload, compliant_damping; quasi_static_number: preload x dt^2 / (mass x diag).
+    preload; quasi_static_number: preload x dt^2 / (mass x diag).
     """
     config: SimulationConfig
     time_step: float
@@ -111,11 +117,14 @@ class SimulationSetup:
     preload: float
     position_gain: float
     position_damping: float
-    compliant_damping: float
     quasi_static_number: float
 
     def force_to_scene(self, f_N):
         return float(self.scale.force_from_N(f_N))
+
+    def damping_to_scene(self, c_N_s):
+        """A viscous damping in N s / part unit, in scene units (force s / length)."""
+        return float(self.scale.force_from_N(c_N_s)) / self.scale.scene_per_part
 
     def to_dict(self):
         return {"config": self.config.to_dict(), "time_step_s": self.time_step,
@@ -123,7 +132,7 @@ class SimulationSetup:
                 "hydroelastic_modulus_Pa": self.hydroelastic_modulus_Pa, "part_mass_kg": self.part_mass_kg,
                 "jaw_mass_kg": self.jaw_mass_kg, "scene_length_unit_m": self.scale.length_unit_m,
                 "preload_scene": self.preload, "position_gain_scene": self.position_gain,
-                "position_damping_scene": self.position_damping, "compliant_damping_scene": self.compliant_damping,
+                "position_damping_scene": self.position_damping,
                 "quasi_static_number": self.quasi_static_number, "contact": asdict(self.contact)}
 
 
@@ -159,16 +168,16 @@ def resolve_simulation(config, traj):
     gripper = GripperConfig(jaw_density_kg_m3=jaw_mass / jaw_volume_m3, upper_jaw_tilt_rad=config.jaw_tilt_rad)
     modulus = config.hydroelastic_stiffness * r.preload_N / (diag * part.thickness * m_per ** 2)
     contact = ContactConfig(mu_static=config.mu, mu_dynamic=config.mu, contact_model=config.contact_model,
-                            discrete_contact_approximation="sap", hydroelastic_modulus_Pa=modulus)
+                            discrete_contact_approximation="sap", hydroelastic_modulus_Pa=modulus,
+                            part_contact=config.part_contact if config.contact_model == "point" else "hull")
     scale = scene_scale(part)
     s = scale.scene_per_part
     N = float(scale.force_from_N(r.preload_N))
     kp = max(1.0, config.mu) * N / (config.position_error * diag * s)
     kd = 2.0 * math.sqrt(kp * jaw_mass)
-    c = float(scale.force_from_N(r.damping_N_s)) / s
     return SimulationSetup(
         config=config, time_step=float(dt), relaxation_time=float(config.relaxation_steps * dt_ref),
         mass_scale=float(lam), part=sim_part, gripper=gripper, contact=contact,
         scale=scale, hydroelastic_modulus_Pa=float(modulus), part_mass_kg=float(m_sim), jaw_mass_kg=float(jaw_mass),
-        preload=N, position_gain=float(kp), position_damping=float(kd), compliant_damping=float(c),
+        preload=N, position_gain=float(kp), position_damping=float(kd),
         quasi_static_number=float(r.preload_N * dt * dt / (m_sim * diag * m_per)))

@@ -10,11 +10,11 @@ to be, or was measured, when the phase started) and feeds its plant's desired-st
 The jaw axes are SAP's implicit PD-controlled actuators, so that a stiff position loop (an error
 of 1e-4 of the part's diagonal at mu x the grip force; Kp dt^2 / m is about 7 mu, beyond what an
 explicit PD controller tolerates) stays stable at a millisecond step:
-- position mode: gains (Kp, Kd) and, for a guarded move, an effort limit = its stop force
-  with the same feed-forward, so it pushes with exactly that force where it is blocked;
-- compliant mode: gains (0, c), feed-forward = the preload: a constant force with implicit
-  viscous damping.
-Gains and limits live in the (finalised) model, not the context, so the driver sets them
+- position mode: gains (Kp, Kd);
+- compliant mode: gains (0, c) with the command's own damping c, feed-forward = its force: a
+  constant force with implicit viscous damping (a squeeze's push: the preload, and a damping
+  that stops a free jaw at the squeeze speed).
+Gains live in the (finalised) model, not the context, so the driver sets them
 between phases (``apply_phase``) and then touches the state so that nothing cached survives.
 
 Units: scene units inside (``SimulationSetup.scale``); the logs are converted back.
@@ -32,12 +32,13 @@ _JOINT = {"lower": "lower_jaw_y", "upper": "upper_jaw_x"}
 @dataclass
 class Gripper:
     """One gripper of a rig: its Scene, the order of its actuators (axis names), its offset
-    source and its loggers (plant state; generalized contact forces on the jaws)."""
+    source and its loggers (plant state; generalized contact forces on the jaws and on the part)."""
     scene: object
     axes: tuple
     offset: object
     state_log: object
     force_log: object
+    part_force_log: object
 
 
 class Rig:
@@ -76,10 +77,12 @@ class Rig:
             state_log = LogVectorOutput(plant.get_state_output_port(), builder, dt)
             force_log = LogVectorOutput(plant.get_generalized_contact_forces_output_port(scene.gripper_instance),
                                         builder, dt)
+            part_force_log = LogVectorOutput(plant.get_generalized_contact_forces_output_port(scene.part_instance),
+                                             builder, dt)
             for axis in AXES:  # PD controlled from the start (apply_phase sets each phase's gains)
                 self._actuator(scene, axis).set_controller_gains(_gains(setup.position_gain, setup.position_damping))
             self.grippers.append(Gripper(scene=scene, axes=axes, offset=offset, state_log=state_log,
-                                         force_log=force_log))
+                                         force_log=force_log, part_force_log=part_force_log))
         self.diagram = builder.Build()
         self._pp = PiecewisePolynomial
 
@@ -115,8 +118,8 @@ class Rig:
         """Configure every gripper for ``phase`` (jaw_trajectory.Phase) starting now.
 
         bases: per gripper {axis: command base} (scene units), the absolute position the
-        phase's relative position commands start from.  Sets gains, effort limits and the
-        feed-forward, loads the phase's command into the shared source.
+        phase's relative position commands start from.  Sets gains and the feed-forward, loads
+        the phase's command into the shared source.
         """
         s = self.setup.scale.scene_per_part
         dt = self.setup.time_step
@@ -138,11 +141,8 @@ class Rig:
                 act = self._actuator(g.scene, axis)
                 if cmd.mode == "position":
                     act.set_controller_gains(_gains(self.setup.position_gain, self.setup.position_damping))
-                    limit = np.inf if cmd.force_limit_N is None else self.setup.force_to_scene(cmd.force_limit_N)
                 else:
-                    act.set_controller_gains(_gains(0.0, self.setup.compliant_damping))
-                    limit = np.inf
-                act.set_effort_limit(limit)
+                    act.set_controller_gains(_gains(0.0, self.setup.damping_to_scene(cmd.damping_N_s)))
             off = np.array([bases[k][a] for a in g.axes] + [0.0, 0.0])
             g.offset.get_mutable_source_value(g.offset.GetMyMutableContextFromRoot(context)).set_value(off)
             plant = g.scene.plant
@@ -162,7 +162,7 @@ def set_relaxation_time(scene, context, tau):
     sg = scene.scene_graph
     sg_context = sg.GetMyMutableContextFromRoot(context)
     inspector = sg.model_inspector()
-    for gid in (scene.part_geometry, scene.lower_jaw_geometry, scene.upper_jaw_geometry):
+    for gid in (*scene.part_geometries, scene.lower_jaw_geometry, scene.upper_jaw_geometry):
         props = ProximityProperties(inspector.GetProximityProperties(gid))
         if props.HasProperty("material", "relaxation_time"):
             props.UpdateProperty("material", "relaxation_time", float(tau))

@@ -80,3 +80,24 @@ def contact_slip(hull, p_x, p_y, theta, lower_y, upper_x, segment, n_segments, t
                 c = np.concatenate([[0.0], np.cumsum(m)])
                 burst[k, jaw] = (c[w:] - c[:-w]).max()
     return ContactSlip(total, burst, lost, np.bincount(segment[free], minlength=n_segments))
+
+
+def friction_used(lower_force_N, upper_force_N, part_force_N, min_normal_N, upper_tilt_rad=0.0):
+    """(T, 2) |tangential| / normal contact force at the lower and upper jaw per sample (NaN
+    where the jaw presses with less than ``min_normal_N``): the friction each jaw's contact uses.
+
+    From the logged generalized contact forces: the lower jaw's joint (along y) takes the normal
+    force at the lower contact, the upper jaw's (along x) the x-force at the upper one, and the
+    part's the sum of both contact forces on it, so the two missing components follow.  The
+    upper face is turned by ``upper_tilt_rad`` (its inward normal (sin, -cos) in the jaw frame).
+    Where a jaw touches at two vertices (an edge lies flat) the ratio is of their sum.
+    """
+    f_part = np.asarray(part_force_N, dtype=float)
+    a_y = -np.asarray(lower_force_N, dtype=float)  # on the part, from the lower jaw
+    c_x = -np.asarray(upper_force_N, dtype=float)  # on the part, from the upper jaw
+    a_x, c_y = f_part[:, 0] - c_x, f_part[:, 1] - a_y
+    s, c = np.sin(upper_tilt_rad), np.cos(upper_tilt_rad)
+    normal = np.stack([a_y, s * c_x - c * c_y], axis=1)
+    tangential = np.abs(np.stack([a_x, c * c_x + s * c_y], axis=1))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(normal >= min_normal_N, tangential / normal, np.nan)

@@ -40,6 +40,8 @@ DEFAULT_GRIPPER_SDF = Path(__file__).with_name("gripper.sdf")
 MAX_TILT_RAD = 0.5
 
 CONTACT_MODELS = ("point", "hydroelastic", "hydroelastic_with_fallback")
+#: The part's collision geometry: its extruded hull, or a small sphere at each hull vertex.
+PART_CONTACTS = ("hull", "vertices")
 DISCRETE_APPROXIMATIONS = ("sap", "tamsi", "similar", "lagged")
 
 
@@ -97,6 +99,8 @@ class ContactConfig(ConfigDict):
     penetration_allowance: float | None = None   # part units; None: 1e-3 x the part's bounding-box diagonal
     stiction_tolerance: float | None = None      # part units / s; None: 1e-4 x the diagonal per second
     hydroelastic_modulus_Pa: float = 1e8  # Pa, the part's compliant hydroelastic modulus (hydroelastic models)
+    part_contact: str = "hull"          # one of PART_CONTACTS (point contact only for "vertices")
+    vertex_radius: float | None = None  # part units, the spheres of "vertices"; None: 1e-5 x the diagonal
 
     def __post_init__(self):
         check_positive("ContactConfig", "mu_static", self.mu_static, allow_zero=True)
@@ -110,6 +114,11 @@ class ContactConfig(ConfigDict):
         check_positive("ContactConfig", "penetration_allowance", self.penetration_allowance, allow_none=True)
         check_positive("ContactConfig", "stiction_tolerance", self.stiction_tolerance, allow_none=True)
         check_positive("ContactConfig", "hydroelastic_modulus_Pa", self.hydroelastic_modulus_Pa)
+        check_one_of("ContactConfig", "part_contact", self.part_contact, PART_CONTACTS)
+        check_positive("ContactConfig", "vertex_radius", self.vertex_radius, allow_none=True)
+        if self.part_contact == "vertices" and self.contact_model != "point":
+            raise SqueezeRollError(f"ContactConfig: 'part_contact' 'vertices' needs contact_model 'point'; given "
+                                   f"{self.contact_model!r}.")
 
 
 # ----------------------------------------------------------------------------- scale
@@ -251,6 +260,9 @@ class Scene:
     diagram is None when the caller passed its own ``builder`` (then it builds the diagram).
     hull_S: (n, 2) part hull, scene units, part frame.  thickness_S: scene units.
     dims: GripperDims, part units.  inertia: PrismInertia of the part, scene units.
+    part_geometry: the hull's collision geometry (None when the part touches by its vertices);
+    part_geometries: every collision geometry of the part; contact_radius: part units, how far
+    the part's contact surface lies outside its hull (the vertex spheres' radius, or 0).
     """
     plant: object
     scene_graph: object
@@ -272,6 +284,8 @@ class Scene:
     part_geometry: object
     lower_jaw_geometry: object
     upper_jaw_geometry: object
+    part_geometries: tuple
+    contact_radius: float
     hull_S: np.ndarray
     thickness_S: float
     inertia: object
@@ -303,7 +317,7 @@ def build_scene(*, part, gripper=GripperConfig(), contact=ContactConfig(), time_
     builder: a DiagramBuilder to add to (the caller builds it); None builds a diagram here.
     Returns a Scene.  Raises SqueezeRollError for configs that do not fit the part.
     """
-    from pydrake.geometry import AddCompliantHydroelasticProperties, AddContactMaterial, ProximityProperties
+    from pydrake.geometry import AddCompliantHydroelasticProperties, AddContactMaterial, ProximityProperties, Sphere
     from pydrake.math import RigidTransform
     from pydrake.multibody.parsing import Parser
     from pydrake.multibody.plant import AddMultibodyPlant, CoulombFriction, MultibodyPlantConfig
@@ -355,7 +369,18 @@ def build_scene(*, part, gripper=GripperConfig(), contact=ContactConfig(), time_
         # Pa = kg / (m s^2) -> kg / (scene unit s^2): multiply by metres per scene unit.
         AddCompliantHydroelasticProperties(0.1 * s * diag, contact.hydroelastic_modulus_Pa * scale.length_unit_m,
                                            props)
-    part_geometry = plant.RegisterCollisionGeometry(body, RigidTransform(), shape, "part_collision", props)
+    if contact.part_contact == "hull":
+        part_geometry = plant.RegisterCollisionGeometry(body, RigidTransform(), shape, "part_collision", props)
+        part_geometries = (part_geometry,)
+    else:
+        # One sphere per vertex at mid-thickness: point contact then touches an edge lying flat on a
+        # jaw at both its vertices at once (a single Convex has one deepest point, which hops).
+        radius = contact.vertex_radius if contact.vertex_radius is not None else 1e-5 * diag
+        part_geometry = None
+        part_geometries = tuple(
+            plant.RegisterCollisionGeometry(body, RigidTransform([float(v[0]) * s, float(v[1]) * s, 0.0]),
+                                            Sphere(s * radius), f"part_vertex_{i}", props)
+            for i, v in enumerate(part.hull))
     plant.RegisterVisualGeometry(body, RigidTransform(), shape, "part_visual", np.array([0.55, 0.6, 0.7, 1.0]))
     part_joint = plant.AddJoint(PlanarJoint("part_planar", plant.world_frame(), body.body_frame(),
                                             damping=np.zeros(3)))
@@ -372,7 +397,8 @@ def build_scene(*, part, gripper=GripperConfig(), contact=ContactConfig(), time_
         part_body=body, lower_jaw_body=lower, upper_jaw_body=upper, part_joint=part_joint,
         lower_jaw_joint=plant.GetJointByName("lower_jaw_y", gripper_instance),
         upper_jaw_joint=plant.GetJointByName("upper_jaw_x", gripper_instance),
-        part_geometry=part_geometry,
+        part_geometry=part_geometry, part_geometries=part_geometries,
+        contact_radius=0.0 if part_geometry is not None else float(radius),
         lower_jaw_geometry=plant.GetCollisionGeometriesForBody(lower)[0],
         upper_jaw_geometry=plant.GetCollisionGeometriesForBody(upper)[0],
         hull_S=part.hull * s, thickness_S=part.thickness * s, inertia=inertia)
@@ -411,13 +437,17 @@ def grasp_pose(part, theta_WP, *, x_center=0.0, upper_jaw_x=None, upper_tilt_rad
 def pose_scene(scene, context, theta_WP, *, x_center=0.0, upper_jaw_x=None):
     """Pose ``scene`` in ``context`` (root or plant context) at the grasp ``grasp_pose`` gives
     (touching the scene's upper jaw face, tilted or not): both jaws touching the part, all
-    velocities zero.  Lengths in part units.  Returns ScenePose."""
+    velocities zero; a part whose contact surface lies ``contact_radius`` outside its hull is
+    moved that far off the upper face and the lower jaw as far again.  Lengths in part units.
+    Returns ScenePose."""
     pose = grasp_pose(scene.part, theta_WP, x_center=x_center, upper_jaw_x=upper_jaw_x,
                       upper_tilt_rad=scene.gripper.upper_jaw_tilt_rad)
     s = scene.scale.scene_per_part
     pc = scene.plant_context(context)
-    scene.part_joint.set_pose(pc, s * pose.p_WPo, pose.theta_WP)
-    scene.lower_jaw_joint.set_translation(pc, s * pose.lower_jaw_y)
+    tilt = scene.gripper.upper_jaw_tilt_rad
+    off = scene.contact_radius * np.array([math.sin(tilt), -math.cos(tilt)])  # the upper face's inward normal
+    scene.part_joint.set_pose(pc, s * (np.asarray(pose.p_WPo, dtype=float) + off), pose.theta_WP)
+    scene.lower_jaw_joint.set_translation(pc, s * (pose.lower_jaw_y - 2.0 * scene.contact_radius))
     scene.upper_jaw_joint.set_translation(pc, s * pose.upper_jaw_x)
     scene.plant.SetVelocities(pc, np.zeros(scene.plant.num_velocities()))
     return pose
