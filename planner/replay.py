@@ -95,6 +95,16 @@ class Column:
     ids: list
 
 
+def orientations_before(mech, operations, theta0):
+    """(P, ops) orientation (rad) of each start before each operation (the replay's states), and the Replay."""
+    rep = replay(mech, operations, theta0)
+    before = np.empty((len(theta0), len(operations)))
+    if len(operations):
+        before[:, 0] = theta0
+        before[:, 1:] = mech.state_theta[rep.state_after[:, :-1]]
+    return before, rep
+
+
 def plan_columns(mech, start_thetas, start_labels, operations, start_title):
     """Columns of possible orientations before and after each operation, and the arrows.
 

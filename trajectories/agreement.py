@@ -162,7 +162,7 @@ def plan_rolls(part, mech, plan):
     its replay puts before it (the states of its sets; for start ``edges`` the first roll's
     edge orientations)."""
     from squeezeroll.planner.replay import start_orientations
-    from squeezeroll.trajectories.jaw_trajectory import orientations_before
+    from squeezeroll.planner.replay import orientations_before
     before, _ = orientations_before(mech, plan.operations, start_orientations(mech, plan.start))
     out = []
     for i, op in enumerate(plan.operations):

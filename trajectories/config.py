@@ -55,27 +55,32 @@ class TrajectoryLimits(ConfigDict):
 class TrajectoryConfig(ConfigDict):
     """The jaw motion around a plan.  Lengths part units (None: relative to diag), time s, force N.
 
-    preload_N: the compliant lower jaw's force during rolls, and the force at which a squeeze
-    (a guarded close) stops.  guarded_speed_fraction: the closing speed of a squeeze as a
-    fraction of vmax.  damping_fraction: a compliant axis's viscous damping, as the force at
-    vmax over the preload.
+    preload_N: the compliant lower jaw's force during rolls and a squeeze's push (the grip
+    force).  guarded_speed_fraction: the speed at which a squeeze's push closes a free gap (its
+    damper stops it there), as a fraction of vmax.  damping_fraction: a compliant axis's viscous
+    damping, as the force at vmax over the preload.  landing_allowance: each roll comes to rest
+    wherever an edge landing flat on the upper (held) jaw, from an orientation the plan puts
+    before it, would need more friction at speed than (1 + landing_allowance) x the plan's
+    quasi-static need (with the part's own masses or the default simulation's:
+    dynamic_need.binding_landings); landing at rest, it has no impulse (verify/landing.py; issue
+    24).  None: the rolls never stop.
     """
     limits: TrajectoryLimits = field(default_factory=TrajectoryLimits)
-    preload_N: float = 1e-6             # N, grip force (a compliant jaw's preload; a squeeze's stop force)
+    preload_N: float = 1e-6             # N, grip force (a compliant jaw's preload; a squeeze's push)
     clearance: float | None = None      # part units, open gap beyond the part's widest width; None: 0.2 x diag
     approach_margin: float | None = None  # part units, approach ends this far above the widest width; None: 0.02 x diag
-    overtravel: float | None = None     # part units, a squeeze's command goes this far past the narrowest; None: 0.02 x diag
     settle_s: float = 0.3               # s, hold after every motion for the compliant axis to settle
     guarded_speed_fraction: float = 1.0  # dimensionless, squeeze speed / vmax
     damping_fraction: float = 0.15      # dimensionless, compliant damping force at vmax / preload
     roll_vmax: tuple | None = None      # part units / s, each roll's speed limit in plan order (<= vmax); None: vmax
+    landing_allowance: float | None = 0.0  # a roll stops where a landing would need > (1 + this) x the plan's need; None: never
 
     def __post_init__(self):
         if not isinstance(self.limits, TrajectoryLimits):
             raise SqueezeRollError(f"TrajectoryConfig: 'limits' must be TrajectoryLimits; given "
                                    f"{type(self.limits).__name__}.")
         check_positive("TrajectoryConfig", "preload_N", self.preload_N)
-        for name in ("clearance", "approach_margin", "overtravel"):
+        for name in ("clearance", "approach_margin"):
             check_positive("TrajectoryConfig", name, getattr(self, name), allow_none=True)
         check_positive("TrajectoryConfig", "settle_s", self.settle_s, allow_zero=True)
         check_positive("TrajectoryConfig", "damping_fraction", self.damping_fraction, allow_zero=True)
@@ -88,15 +93,17 @@ class TrajectoryConfig(ConfigDict):
             for v in speeds:
                 check_positive("TrajectoryConfig", "roll_vmax", v)
             object.__setattr__(self, "roll_vmax", speeds)
+        check_positive("TrajectoryConfig", "landing_allowance", self.landing_allowance, allow_zero=True, allow_none=True)
         g = self.guarded_speed_fraction
         if not (isinstance(g, (int, float)) and not isinstance(g, bool) and math.isfinite(g) and 0 < g <= 1):
             raise SqueezeRollError(f"TrajectoryConfig: 'guarded_speed_fraction' must be in (0, 1]; given {g!r}.")
 
     def to_dict(self):
         return {"limits": self.limits.to_dict(), "preload_N": self.preload_N, "clearance": self.clearance,
-                "approach_margin": self.approach_margin, "overtravel": self.overtravel, "settle_s": self.settle_s,
+                "approach_margin": self.approach_margin, "settle_s": self.settle_s,
                 "guarded_speed_fraction": self.guarded_speed_fraction, "damping_fraction": self.damping_fraction,
-                "roll_vmax": None if self.roll_vmax is None else list(self.roll_vmax)}
+                "roll_vmax": None if self.roll_vmax is None else list(self.roll_vmax),
+                "landing_allowance": self.landing_allowance}
 
     @classmethod
     def _decode(cls, data, where):
@@ -115,7 +122,6 @@ class ResolvedTrajectoryConfig:
     preload_N: float
     clearance: float
     approach_margin: float
-    overtravel: float
     settle_s: float
     guarded_vmax: float
     damping_N_s: float   # N s per part unit: a compliant axis's viscous damping
@@ -132,6 +138,6 @@ def resolve(config, part):
     return ResolvedTrajectoryConfig(
         vmax=vmax, amax=amax, jmax=jmax, profile=config.limits.profile, preload_N=config.preload_N,
         clearance=rel(config.clearance, 0.2), approach_margin=rel(config.approach_margin, 0.02),
-        overtravel=rel(config.overtravel, 0.02), settle_s=config.settle_s,
+        settle_s=config.settle_s,
         guarded_vmax=config.guarded_speed_fraction * vmax,
         damping_N_s=config.damping_fraction * config.preload_N / vmax, diag=diag)

@@ -159,17 +159,16 @@ JAW_DISTANCE_SAMPLES = 3600
 
 
 def reaching_config(plan, mech, members, config):
-    """``config`` with the approach, its clearance and every squeeze's overtravel widened by the
-    largest change of the jaw distance (part units) of ``members`` from the nominal ``mech``'s,
-    so that each guarded close reaches every part (a gripper closes until its force builds up;
-    the command only bounds how far)."""
+    """``config`` with the approach and its clearance widened by the largest change of the jaw
+    distance (part units) of ``members`` from the nominal ``mech``'s, so that the open gripper
+    clears every part and its approach meets none (a squeeze's push closes until the part stops
+    it, however wide)."""
     from squeezeroll.trajectories.config import resolve
     theta = np.linspace(0.0, 2 * math.pi, JAW_DISTANCE_SAMPLES, endpoint=False)
     d = mech.jaw_distance(theta)
     extra = max(float(np.max(np.abs(member_mechanics(m.hull, m.tilt_rad).jaw_distance(theta) - d))) for m in members)
     r = resolve(config, plan.part)
-    return replace(config, clearance=r.clearance + extra, approach_margin=r.approach_margin + extra,
-                   overtravel=r.overtravel + extra)
+    return replace(config, clearance=r.clearance + extra, approach_margin=r.approach_margin + extra)
 
 
 def given_member(plan, part):

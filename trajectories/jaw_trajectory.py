@@ -4,37 +4,44 @@ Every phase gives each jaw axis a mode (CONVENTIONS.md frames: the lower jaw mov
 the upper along x):
 
 - ``position``: the axis follows ``displacement`` (part units, jaw frame, relative to where
-  the axis is when the phase starts) along a smooth ``profile``.  A *guarded* move also has a
-  ``force_limit_N``: it never pushes harder than that, so it stops where the grasp is reached
-  (the squeeze needs no fixed distance; it closes until the force builds up, then holds it).
+  the axis is when the phase starts) along a smooth ``profile``.
 - ``compliant``: the axis applies a constant ``force_N`` along +axis (the lower jaw's preload
   pushes up, into the part) with viscous ``damping_N_s`` (N s / part unit), and goes wherever
-  the part lets it.
+  the part lets it.  A *push* is a compliant lower jaw whose damping is the preload over the
+  squeeze speed: it closes a free gap at that speed, never faster, and pushes with the whole
+  preload where the part stops it (a guarded close that needs no distance).
 
 Phases, in order (the paper's primitives, Fig. 3):
 1. ``approach``: the lower jaw closes from the open gap (the part's widest width + clearance)
    to just above the widest width, fast; no contact is possible yet.
-2. ``grasp``: a guarded close at the squeeze speed down to below the narrowest grasp.  When the
-   plan starts with a squeeze (start ``any``, or ``edges`` plans that do) this *is* the grasp
-   squeeze: the upper jaw is compliant and the part turns to the state of its basin.  When it
-   starts with a roll (start ``edges``) the upper jaw holds its position, so the part is
-   gripped in the edge orientation it starts in (that needs the friction the roll needs there).
+2. ``grasp``: a push.  When the plan starts with a squeeze (start ``any``, or ``edges`` plans
+   that do) this *is* the grasp squeeze: the upper jaw is compliant and the part turns to the
+   state of its basin.  When it starts with a roll (start ``edges``) the upper jaw holds its
+   position, so the part is gripped in the edge orientation it starts in (that needs the
+   friction the roll needs there).
 3. per roll: ``roll`` (the upper jaw moves by -x: x > 0 moves it LEFT, at most at the roll's
    own speed limit ``TrajectoryConfig.roll_vmax`` when one is given; the lower jaw compliant
-   with the preload), then ``squeeze`` (guarded close of the lower jaw, the upper compliant).
+   with the preload), then ``squeeze`` (a push, the upper jaw compliant).
 4. after every motion a ``settle`` phase holds the modes for ``settle_s``.
+
+Why a squeeze is a push and not a position ramp with a force limit (issue 24): where the force
+cannot turn the part as fast as a ramp asks (near a maximum of d) the ramp's jaw falls behind
+it, and where it can again the jaw catches up, pushing with the whole preload, and spins the
+part faster than it rolls when the ramp takes hold again: the part leaves both jaws and may
+land past a shallow rim.  A push has no position to catch up.
 
 Lengths are part units, time s, force N.  Position commands are relative so that a controller
 (or the simulation) can play them back after a compliant phase left the axis anywhere.
 """
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.planner.replay import replay, start_orientations
+from squeezeroll.planner.replay import orientations_before, start_orientations
 from squeezeroll.trajectories.config import TrajectoryConfig, resolve
-from squeezeroll.trajectories.profiles import make_profile
+from squeezeroll.trajectories.dynamic_need import binding_landings
+from squeezeroll.trajectories.profiles import make_profile, make_stopping_profile
 
 AXES = ("lower", "upper")
 MODES = ("position", "compliant")
@@ -49,13 +56,12 @@ SQUEEZE_TIME_MARGIN = 1.5
 class AxisCommand:
     """One axis in one phase.  displacement: part units (position mode; relative to the axis's
     position at the phase start).  profile: profiles.Profile or None (a hold).  force_N: the
-    compliant force along +axis, or the feed-forward of a guarded move.  force_limit_N: a
-    position move's stop force (None: unlimited).  damping_N_s: N s / part unit."""
+    compliant force along +axis.  damping_N_s: the compliant axis's viscous damping, N s / part
+    unit."""
     mode: str
     displacement: float = 0.0
     profile: object = None
     force_N: float = 0.0
-    force_limit_N: float | None = None
     damping_N_s: float = 0.0
 
     def position(self, tau):
@@ -69,7 +75,7 @@ class AxisCommand:
     def to_dict(self):
         return {"mode": self.mode, "displacement": self.displacement,
                 "profile": None if self.profile is None else self.profile.to_dict(),
-                "force_N": self.force_N, "force_limit_N": self.force_limit_N, "damping_N_s": self.damping_N_s,
+                "force_N": self.force_N, "damping_N_s": self.damping_N_s,
                 "relative": True}
 
 
@@ -93,10 +99,11 @@ class Phase:
     @property
     def active_axis(self):
         """The axis that moves under position control (``lower`` / ``upper``), else the one that
-        holds a position, else None."""
+        holds a position, else the one that pushes (compliant with a force), else None."""
         moving = [a for a in AXES if getattr(self, a).mode == "position" and getattr(self, a).displacement != 0.0]
         holding = [a for a in AXES if getattr(self, a).mode == "position"]
-        return (moving or holding or [None])[0]
+        pushing = [a for a in AXES if getattr(self, a).mode == "compliant" and getattr(self, a).force_N != 0.0]
+        return (moving or holding or pushing or [None])[0]
 
     def axis(self, name):
         return getattr(self, name)
@@ -160,35 +167,38 @@ def grasp_widths(mech):
     return float(np.min(mech.jaw_distance(mech.state_theta))), float(np.max(mech.jaw_distance(mech.max_theta)))
 
 
-def orientations_before(mech, operations, theta0):
-    """(P, ops) orientation (rad) of each start before each operation (the replay's states)."""
-    rep = replay(mech, operations, theta0)
-    before = np.empty((len(theta0), len(operations)))
-    if len(operations):
-        before[:, 0] = theta0
-        before[:, 1:] = mech.state_theta[rep.state_after[:, :-1]]
-    return before, rep
+def push_damping(resolved):
+    """N s / part unit: a push's damping, the preload over the squeeze speed."""
+    return resolved.preload_N / resolved.guarded_vmax
 
 
-def squeeze_closing(mech, theta):
-    """Lower-jaw travel (part units, >= 0) of the squeeze from each orientation ``theta`` to its state."""
-    return np.maximum(mech.jaw_distance(theta) - mech.jaw_distance(mech.state_theta[mech.squeeze(theta)]), 0.0)
+def squeeze_seconds_per_rad(mech, path, *, damping_N_s, force_N, speed):
+    """dt / dtheta (s / rad, same shape as ``path``) of a push squeezing the part along the
+    orientations ``path`` (rad, each row one monotone path; the last axis is along it).
+
+    The lower jaw pushes with ``force_N`` through a damper that stops it at ``speed`` (part
+    units / s; its damping force_N / speed); the compliant upper jaw resists with ``damping_N_s``
+    (N s / part unit).  Rolling without slip, a turn at omega closes the gap at |d'| omega and
+    moves the upper jaw at d omega, so the push's power balances both dampers:
+    ``force |d'| omega = (force / speed) (|d'| omega)^2 + damping (d omega)^2``, and
+    ``dt / dtheta = |d'| / speed + damping d^2 / (force |d'|)``.  The slope |d'| is floored at
+    1e-3 x d: a part balanced on a maximum of d leaves it in its own time.
+    """
+    path = np.asarray(path, dtype=float)
+    d = np.asarray(mech.jaw_distance(path.ravel()), dtype=float).reshape(path.shape)
+    slope = np.maximum(np.abs(np.gradient(d, axis=-1) / np.gradient(path, axis=-1)), 1e-3 * d)
+    return slope / speed + damping_N_s * d * d / (force_N * slope)
 
 
 #: Squeeze paths evaluated together by squeeze_time (bounds its memory: block x samples floats).
 SQUEEZE_TIME_BLOCK = 512
+#: Samples of a squeeze path (squeeze_time, prediction).
+SQUEEZE_PATH_SAMPLES = 400
 
 
-def squeeze_time(mech, theta, *, damping_N_s, force_N, speed, samples=400):
-    """Longest time (s) a squeeze takes from the orientations ``theta`` (rad) to their states.
-
-    The lower jaw closes at most at ``speed`` (part units / s) and pushes at most with ``force_N``;
-    the compliant upper jaw resists with ``damping_N_s`` (N s / part unit).  Rolling without slip,
-    a turn by dtheta closes the gap by |d'| dtheta and moves the upper jaw by d dtheta, so the
-    turn rate is the smaller of speed / |d'| (the command) and force |d'| / (damping d^2) (the
-    force balances the damping: force |d'| omega = damping (d omega)^2).  The slope |d'| is
-    floored at 1e-3 x d: a part balanced on a maximum of d leaves it in its own time.
-    """
+def squeeze_time(mech, theta, *, damping_N_s, force_N, speed, samples=SQUEEZE_PATH_SAMPLES):
+    """Longest time (s) a push takes to squeeze the orientations ``theta`` (rad) to their states
+    (squeeze_seconds_per_rad: force_N, speed, the upper jaw's damping_N_s)."""
     th = np.unique(np.round(np.asarray(theta, dtype=float), 12))
     target = np.asarray(mech.squeeze_theta(th), dtype=float)
     moving = np.abs(target - th) >= 1e-12
@@ -196,10 +206,8 @@ def squeeze_time(mech, theta, *, damping_N_s, force_N, speed, samples=400):
     for lo in range(0, int(moving.sum()), SQUEEZE_TIME_BLOCK):  # every path of a block at once
         a, b = th[moving][lo:lo + SQUEEZE_TIME_BLOCK], target[moving][lo:lo + SQUEEZE_TIME_BLOCK]
         path = np.linspace(a, b, samples, axis=1)  # (K, samples) rad
-        d = np.asarray(mech.jaw_distance(path.ravel()), dtype=float).reshape(path.shape)
-        slope = np.maximum(np.abs(np.gradient(d, axis=1) / np.gradient(path, axis=1)), 1e-3 * d)
-        dt_dtheta = np.maximum(slope / speed, damping_N_s * d * d / (force_N * slope))
-        seconds = np.sum(0.5 * (dt_dtheta[:, 1:] + dt_dtheta[:, :-1]) * np.abs(np.diff(path, axis=1)), axis=1)
+        rate = squeeze_seconds_per_rad(mech, path, damping_N_s=damping_N_s, force_N=force_N, speed=speed)
+        seconds = np.sum(0.5 * (rate[:, 1:] + rate[:, :-1]) * np.abs(np.diff(path, axis=1)), axis=1)
         worst = max(worst, float(seconds.max()))
     return worst
 
@@ -225,6 +233,10 @@ def build_trajectory(plan, mech, config=None, *, starts=None):
     before, _ = orientations_before(mech, ops, theta0)
     d_min, d_max = grasp_widths(mech)
     roll_vmax = _roll_speed_limits(config, ops, r.vmax)
+    stops = {}
+    if config.landing_allowance is not None:  # where the same trajectory without stops lands too hard
+        stops = binding_landings(build_trajectory(plan, mech, replace(config, landing_allowance=None), starts=starts),
+                                 config.landing_allowance)
     N = r.preload_N
     phases = []
 
@@ -242,17 +254,13 @@ def build_trajectory(plan, mech, config=None, *, starts=None):
     compliant_upper = AxisCommand("compliant", force_N=0.0, damping_N_s=r.damping_N_s)
     held_upper = AxisCommand("position")
     compliant_lower = AxisCommand("compliant", force_N=N, damping_N_s=r.damping_N_s)
+    push = AxisCommand("compliant", force_N=N, damping_N_s=push_damping(r))
 
-    def guarded(distance):
-        return AxisCommand("position", displacement=distance, profile=profile(distance, r.guarded_vmax),
-                           force_N=N, force_limit_N=N)
-
-    def squeeze_duration(cmd, theta, *, compliant=True):
-        """The guarded move's profile, or longer when the part needs longer to roll to its state."""
-        if not compliant:
-            return cmd.profile.duration
-        return max(cmd.profile.duration, SQUEEZE_TIME_MARGIN * squeeze_time(
-            mech, theta, damping_N_s=r.damping_N_s, force_N=N, speed=r.guarded_vmax))
+    def squeeze_duration(theta, free_gap=0.0):
+        """The push's time to close ``free_gap`` (part units; at least the approach margin) at the
+        squeeze speed, and to squeeze ``theta`` to their states, that with the margin."""
+        rolling = squeeze_time(mech, theta, damping_N_s=r.damping_N_s, force_N=N, speed=r.guarded_vmax)
+        return max(free_gap, r.approach_margin) / r.guarded_vmax + SQUEEZE_TIME_MARGIN * rolling
 
     first_squeeze = ops[0].kind == "squeeze"
     upper0 = compliant_upper if first_squeeze else held_upper
@@ -260,31 +268,29 @@ def build_trajectory(plan, mech, config=None, *, starts=None):
     add("approach", None, "approach: the lower jaw closes to just below the part's widest width",
         AxisCommand("position", displacement=approach, profile=profile(approach, r.vmax)), upper0,
         profile(approach, r.vmax).duration)
-    close = (d_max + r.approach_margin) - (d_min - r.overtravel)
-    g = guarded(close)
-    label = ("grasp squeeze (operation 1): the lower jaw closes until the grasp force, the upper jaw compliant"
-             if first_squeeze else "grasp in the start orientation: the lower jaw closes, the upper jaw holds")
-    add("grasp", 0 if first_squeeze else None, label, g, upper0,
-        squeeze_duration(g, theta0, compliant=first_squeeze))
+    label = ("grasp squeeze (operation 1): the lower jaw pushes with the grasp force, the upper jaw compliant"
+             if first_squeeze else "grasp in the start orientation: the lower jaw pushes, the upper jaw holds")
+    free_gap = d_max + r.approach_margin - float(np.min(mech.jaw_distance(theta0)))
+    add("grasp", 0 if first_squeeze else None, label, push, upper0,
+        squeeze_duration(theta0 if first_squeeze else theta0[:0], free_gap))
     settle(0 if first_squeeze else None, "the grasp")
     for i, op in enumerate(ops):
         if op.kind == "squeeze":
             if i == 0:
                 continue
-            g = guarded(float(squeeze_closing(mech, before[:, i]).max()) + r.overtravel)
-            add("squeeze", i, f"squeeze (operation {i + 1})", g, compliant_upper, squeeze_duration(g, before[:, i]))
+            add("squeeze", i, f"squeeze (operation {i + 1})", push, compliant_upper, squeeze_duration(before[:, i]))
             settle(i, f"squeeze {i + 1}")
             continue
         x = op.x
         u = plan.part.units
-        move = AxisCommand("position", displacement=-x, profile=profile(-x, roll_vmax[i]))
+        move = AxisCommand("position", displacement=-x, profile=make_stopping_profile(
+            r.profile, -x, stops.get(i, ()), roll_vmax[i], r.amax, r.jmax))
         add("roll", i, f"roll by x = {x:+.4g} {u} (operation {i + 1}): the upper jaw moves "
             f"{'left' if x > 0 else 'right'}, the lower jaw compliant", compliant_lower, move, move.profile.duration)
         settle(i, f"roll {i + 1}")
         theta_end = mech.roll_theta(before[:, i], x)
-        g = guarded(float(squeeze_closing(mech, theta_end).max()) + r.overtravel)
-        add("squeeze", i, f"squeeze ending roll {i + 1}: the lower jaw closes, the upper jaw compliant", g,
-            compliant_upper, squeeze_duration(g, theta_end))
+        add("squeeze", i, f"squeeze ending roll {i + 1}: the lower jaw pushes, the upper jaw compliant", push,
+            compliant_upper, squeeze_duration(theta_end))
         settle(i, f"the squeeze of roll {i + 1}")
     return JawTrajectory(part=plan.part, mech=mech, start=plan.start, starts=theta0, operations=ops,
                          final_states=list(plan.final_states), phases=phases, config=config, resolved=r,
@@ -306,7 +312,7 @@ def _roll_speed_limits(config, ops, vmax):
 
 
 def _hold(cmd):
-    """The same mode holding still: a position axis keeps its end point (and force limit)."""
+    """The same mode holding still: a position axis keeps its end point."""
     if cmd.mode == "compliant":
         return cmd
-    return AxisCommand("position", force_N=cmd.force_N, force_limit_N=cmd.force_limit_N)
+    return AxisCommand("position", force_N=cmd.force_N)

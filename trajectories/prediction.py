@@ -2,18 +2,24 @@
 part orientation and the positions of both jaws, at any times, from one start orientation.
 
 The part starts touching the upper jaw (face at y = 0) in orientation theta0 with the gripper
-open.  A guarded close of the lower jaw meets it when the gap reaches d(theta0); with the
+open.  A push of the lower jaw (a compliant axis with a force, jaw_trajectory.py) closes the
+free gap at its damper's speed and meets the part when the gap reaches d(theta0); with the
 upper jaw compliant (a squeeze) the part then rolls without slipping towards the state of its
-basin (d decreases monotonically on the way), the upper jaw following by -(F(theta) -
-F(theta0)); the jaw stops at d(state).  With the upper jaw holding (a grasp at an edge
-orientation) the part keeps its orientation.  A roll by x follows ``Mechanics.roll_theta``.
-Angles are lifted (continuous) radians; lengths part units; times s.
+basin (d decreases monotonically on the way) at the rate of
+``jaw_trajectory.squeeze_seconds_per_rad``, the upper jaw following by -(F(theta) - F(theta0)).
+With the upper jaw holding (a grasp at an edge orientation) the part keeps its orientation.  A
+position move of the lower jaw (the approach) stops where it would meet the part.  A roll by x
+follows ``Mechanics.roll_theta``.  Angles are lifted (continuous) radians; lengths part units;
+times s.
 """
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
-#: Samples of the monotone path a squeeze follows (the inverse of d by interpolation).
+from squeezeroll.trajectories.jaw_trajectory import squeeze_seconds_per_rad
+
+#: Samples of the monotone path a squeeze follows (its time law and the inverse of d by interpolation).
 PATH_SAMPLES = 2001
 
 
@@ -55,19 +61,24 @@ def predict(traj, theta0, times=None):
         th = np.full(len(tau), theta)
         ys = np.full(len(tau), y)
         xs = np.full(len(tau), x)
-        if lo.mode == "position" and lo.profile is not None:  # a guarded close
-            gap = -(y + lo.position(tau)[0])
-            if up.mode == "compliant":
-                th, xs, gap_stop = _squeeze(mech, theta, x, gap)
-            else:
-                gap_stop = float(mech.jaw_distance(theta))
-            ys = -np.maximum(gap, gap_stop)
-            grasped = grasped or bool(gap[-1] <= gap_stop)
-        elif up.mode == "position" and up.profile is not None:  # a roll: x > 0 moves the upper jaw left
+        if up.mode == "position" and up.profile is not None:  # a roll: x > 0 moves the upper jaw left
             shift = up.position(tau)[0]
             th = np.asarray(mech.roll_theta(theta, -shift), dtype=float)
             xs = x + shift
             ys = -np.asarray(mech.jaw_distance(th), dtype=float)
+        elif lo.mode == "compliant" and lo.force_N > 0:  # a push: closes the free gap, then squeezes or grips
+            d0 = float(mech.jaw_distance(theta))
+            speed = lo.force_N / lo.damping_N_s if lo.damping_N_s > 0 else math.inf
+            free = max(-y - d0, 0.0)
+            contact = free / speed  # s into the phase when the jaw meets the part
+            ys = -(d0 + free - np.minimum(speed * tau, free) if math.isfinite(speed) else np.full(len(tau), d0))
+            if up.mode == "compliant":
+                th, xs, d_at = _squeeze(mech, theta, x, tau - contact, force_N=lo.force_N, speed=speed,
+                                        damping_N_s=up.damping_N_s)
+                ys = np.where(tau >= contact, -d_at, ys)
+            grasped = grasped or bool(tau[-1] >= contact)
+        elif lo.mode == "position" and lo.profile is not None:  # the approach: stops where it meets the part
+            ys = -np.maximum(-(y + lo.position(tau)[0]), float(mech.jaw_distance(theta)))
         out_theta[sel], out_y[sel], out_x[sel] = th[:-1], ys[:-1], xs[:-1]
         theta, y, x = float(th[-1]), float(ys[-1]), float(xs[-1])
         theta_end.append(theta)
@@ -83,15 +94,15 @@ def _at_state(mech, theta, tol=1e-9):
     return abs(float(mech.squeeze_theta(theta)) - theta) <= tol
 
 
-def _squeeze(mech, theta, x, gap):
-    """Orientation and upper-jaw x while a closing gap ``gap`` (part units, array) squeezes a part
-    at ``theta`` (rad) with the upper jaw at ``x``; and the gap at which the grasp is reached."""
+def _squeeze(mech, theta, x, elapsed, *, force_N, speed, damping_N_s):
+    """Orientation, upper-jaw x and jaw distance ``elapsed`` s (array; < 0: not yet in contact)
+    into a push's squeeze of a part at ``theta`` (rad) with the upper jaw at ``x``."""
     target = float(mech.squeeze_theta(theta))
-    path = np.linspace(theta, target, PATH_SAMPLES)
-    d = np.asarray(mech.jaw_distance(path), dtype=float)
-    d = np.minimum.accumulate(d)  # monotone along the path (equal up to round-off)
-    d_stop = float(d[-1])
-    g = np.clip(gap, d_stop, d[0])
-    th = np.where(g <= d_stop, target, np.interp(-g, -d, path))  # d decreases along the path: interpolate on -d
+    th = np.full(len(elapsed), theta)
+    if abs(target - theta) >= 1e-12:
+        path = np.linspace(theta, target, PATH_SAMPLES)
+        rate = squeeze_seconds_per_rad(mech, path, damping_N_s=damping_N_s, force_N=force_N, speed=speed)
+        seconds = np.concatenate([[0.0], np.cumsum(0.5 * (rate[1:] + rate[:-1]) * np.abs(np.diff(path)))])
+        th = np.interp(np.maximum(elapsed, 0.0), seconds, path)
     xs = x - (np.asarray(mech.F(th)) - float(mech.F(theta)))
-    return th, xs, d_stop
+    return th, xs, np.asarray(mech.jaw_distance(th), dtype=float)

@@ -82,6 +82,59 @@ class Profile:
                 "t_knots_s": list(self.t_knots), "jerks": list(self.jerks)}
 
 
+@dataclass(frozen=True)
+class ProfileSequence:
+    """Rest-to-rest moves one after the other, the axis at rest between them (a move that stops
+    on the way).  kind: the pieces' kind; distance: signed, part units (their sum); duration: s;
+    pieces: (Profile, ...); t_starts: (s, ...) when each starts; p_starts: where (part units)."""
+    kind: str
+    distance: float
+    duration: float
+    pieces: tuple
+    t_starts: tuple
+    p_starts: tuple
+
+    def evaluate(self, t):
+        """(p, v, a, j) at times ``t`` (s, any shape), as Profile.evaluate."""
+        t = np.asarray(t, dtype=float)
+        p = np.full(t.shape, self.distance if len(self.pieces) == 0 else 0.0)
+        v, a, j = np.zeros_like(t), np.zeros_like(t), np.zeros_like(t)
+        for piece, t0, p0 in zip(self.pieces, self.t_starts, self.p_starts):
+            at = t >= t0  # each later piece overwrites: at rest between pieces, so the ends agree
+            pp, vv, aa, jj = piece.evaluate(t[at] - t0)
+            p[at], v[at], a[at], j[at] = p0 + pp, vv, aa, jj
+        return p, v, a, j
+
+    def peaks(self):
+        """Largest |v|, |a|, |j| over the pieces."""
+        if not self.pieces:
+            return 0.0, 0.0, 0.0
+        return tuple(float(x) for x in np.max([piece.peaks() for piece in self.pieces], axis=0))
+
+    def to_dict(self):
+        return {"kind": "sequence", "distance": self.distance, "duration_s": self.duration,
+                "pieces": [{"t_start_s": t0, "p_start": p0, **piece.to_dict()}
+                           for piece, t0, p0 in zip(self.pieces, self.t_starts, self.p_starts)]}
+
+
+def make_stopping_profile(kind, distance, stops, vmax, amax, jmax):
+    """A ProfileSequence of ``kind`` moves by ``distance`` (part units) that comes to rest at each
+    of ``stops`` (unsigned distances from the start, part units, strictly inside the move)."""
+    D = abs(float(distance))
+    sign = 1.0 if distance >= 0 else -1.0
+    at = sorted({float(x) for x in stops if 0.0 < x < D})
+    pieces, t_starts, p_starts = [], [], []
+    t = p = 0.0
+    for a, b in zip([0.0] + at, at + [D]):
+        piece = make_profile(kind, sign * (b - a), vmax, amax, jmax)
+        pieces.append(piece)
+        t_starts.append(t)
+        p_starts.append(p)
+        t += piece.duration
+        p += piece.distance
+    return ProfileSequence(kind, float(distance), float(t), tuple(pieces), tuple(t_starts), tuple(p_starts))
+
+
 def make_profile(kind, distance, vmax, amax, jmax):
     """The ``kind`` profile moving by ``distance`` (part units) under the limits (> 0)."""
     check_one_of("make_profile", "kind", kind, PROFILE_KINDS)

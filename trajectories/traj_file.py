@@ -4,8 +4,8 @@ phases with their relative commands, units, limits and the predicted outcome of 
 Columns (lengths in the part's units, named in the header, e.g. ``upper_x_cmd_um``):
 time_s, phase, op (plan operation, 1-based; empty for the approach), kind, active_axis,
 upper_mode, lower_mode; per axis the command: position, velocity, acceleration (empty while
-the axis is compliant), force_N (compliant force or guarded feed-forward) and force_limit_N
-(a guarded move's stop force, empty if none); then the planned positions of both jaws and the
+the axis is compliant), force_N and damping_N_s_per_<unit> (a compliant axis's force and viscous
+damping; 0 while it is position controlled); then the planned positions of both jaws and the
 planned part orientation theta_rad (from ``prediction.predict`` for the reference start).
 
 Absolute commanded positions hold for the reference start; a controller uses the phases'
@@ -26,7 +26,7 @@ from squeezeroll.trajectories.dynamic_need import dynamic_need
 from squeezeroll.trajectories.jaw_trajectory import AXES
 from squeezeroll.trajectories.prediction import predict
 
-SCHEMA_ID = "squeezeroll.trajectory/1"
+SCHEMA_ID = "squeezeroll.trajectory/2"
 _AXIS_COORD = {"lower": "y", "upper": "x"}
 
 
@@ -37,7 +37,7 @@ def column_names(units):
     for axis in ("upper", "lower"):
         c = _AXIS_COORD[axis]
         cols += [f"{axis}_{c}_cmd_{u}", f"{axis}_v_cmd_{u}_s", f"{axis}_a_cmd_{u}_s2", f"{axis}_force_N",
-                 f"{axis}_force_limit_N"]
+                 f"{axis}_damping_N_s_per_{u}"]
     cols += [f"upper_x_{u}", f"lower_y_{u}", "theta_rad"]
     return cols
 
@@ -69,13 +69,12 @@ def sample(traj, rate_hz, theta0):
         base = _command_bases(traj, axis, bounds)
         c = _AXIS_COORD[axis]
         q, v, a = np.full(len(t), np.nan), np.full(len(t), np.nan), np.full(len(t), np.nan)
-        force, limit = np.zeros(len(t)), np.full(len(t), np.nan)
+        force, damping = np.zeros(len(t)), np.zeros(len(t))
         for ph in traj.phases:
             sel = k == ph.index
             cmd = ph.axis(axis)
             force[sel] = cmd.force_N
-            if cmd.force_limit_N is not None:
-                limit[sel] = cmd.force_limit_N
+            damping[sel] = cmd.damping_N_s if cmd.mode == "compliant" else 0.0
             if cmd.mode == "position":
                 p, vv, aa = cmd.position(t[sel] - ph.t0)
                 q[sel], v[sel], a[sel] = base[ph.index] + p, vv, aa
@@ -83,7 +82,7 @@ def sample(traj, rate_hz, theta0):
         cols[f"{axis}_v_cmd_{u}_s"] = _listed(v)
         cols[f"{axis}_a_cmd_{u}_s2"] = _listed(a)
         cols[f"{axis}_force_N"] = force.tolist()
-        cols[f"{axis}_force_limit_N"] = _listed(limit)
+        cols[f"{axis}_damping_N_s_per_{u}"] = damping.tolist()
     cols[f"upper_x_{u}"] = pred.upper_x.tolist()
     cols[f"lower_y_{u}"] = pred.lower_y.tolist()
     cols["theta_rad"] = pred.theta.tolist()
@@ -136,13 +135,13 @@ def trajectory_to_dict(traj, *, rate_hz, theta0, plan_path=None):
         "config": traj.config.to_dict(),
         "resolved": {"vmax": r.vmax, "amax": r.amax, "jmax": r.jmax, "profile": r.profile,
                      "preload_N": r.preload_N, "clearance": r.clearance, "approach_margin": r.approach_margin,
-                     "overtravel": r.overtravel, "settle_s": r.settle_s, "guarded_vmax": r.guarded_vmax,
+                     "settle_s": r.settle_s, "guarded_vmax": r.guarded_vmax,
                      "damping_N_s": r.damping_N_s},
         "limit_check": traj.limit_check(),
         "dynamic_need": dynamic_need(traj).to_dict(),
         "duration_s": traj.duration, "y_open": traj.y_open, "d_min": traj.d_min, "d_max": traj.d_max,
         "commands": "relative: a position move is relative to the axis's command at the phase start, or to its "
-                    "measured position after a compliant phase; a guarded move stops where its force limit is reached",
+                    "measured position after a compliant phase; a compliant axis applies its force through its damping",
         "phases": [ph.to_dict() for ph in traj.phases],
         "reference_start": {"theta0": float(theta0)},
         "predictions": per_start,
