@@ -8,10 +8,11 @@ from squeezeroll.tools.common import (EXIT_NEGATIVE, EXIT_OK, fmt, int_at_least,
 
 
 def trajectory_config(args):
-    """TrajectoryConfig from the limit and grasp options (part units, uN)."""
+    """TrajectoryConfig from the limit, grasp and landing options (part units, uN)."""
     from squeezeroll.trajectories.config import TrajectoryConfig, TrajectoryLimits
     limits = TrajectoryLimits(vmax=args.vmax, amax=args.amax, jmax=args.jmax, profile=args.profile)
-    return TrajectoryConfig(limits=limits, preload_N=args.preload * 1e-6)
+    return TrajectoryConfig(limits=limits, preload_N=args.preload * 1e-6,
+                            landing_allowance=None if args.no_landing_stops else args.dynamic_allowance)
 
 
 def limit_arguments(q):
@@ -23,19 +24,12 @@ def limit_arguments(q):
                    help="scurve: time-optimal under the limits (default); minjerk: minimum-jerk quintic")
     q.add_argument("--preload", type=positive_float("--preload"), default=1.0, metavar="F_uN",
                    help="grip force: the compliant jaw's preload and the squeeze's stop force, uN (default 1)")
-    q.add_argument("--dynamic-allowance", type=length_at_least_zero("--dynamic-allowance"), metavar="F",
-                   help="slow each roll to the fastest speed at which its need at speed (edge landings) stays within "
-                        "(1 + F) x the plan's quasi-static need, e.g. 0.02")
-
-
-def planned_config(args, plan, mech):
-    """(TrajectoryConfig, SpeedChoice or None): the limit options, with --dynamic-allowance applied."""
-    config = trajectory_config(args)
-    if args.dynamic_allowance is None:
-        return config, None
-    from squeezeroll.trajectories.dynamic_need import fastest_roll_speeds
-    choice = fastest_roll_speeds(plan, mech, config, args.dynamic_allowance)
-    return choice.config, choice
+    stops = q.add_mutually_exclusive_group()
+    stops.add_argument("--dynamic-allowance", type=length_at_least_zero("--dynamic-allowance"), metavar="F",
+                       default=0.0, help="each roll comes to rest where an edge landing on the upper jaw would need "
+                                         "more than (1 + F) x the plan's quasi-static need (default 0)")
+    stops.add_argument("--no-landing-stops", action="store_true",
+                       help="the rolls never stop: their landings' impulses raise the need at speed")
 
 
 def cmd_trajectory(args):
@@ -43,9 +37,16 @@ def cmd_trajectory(args):
     from squeezeroll.trajectories.jaw_trajectory import build_trajectory
     from squeezeroll.trajectories.traj_file import write_trajectory
 
+    from dataclasses import replace
+    from squeezeroll.trajectories.dynamic_need import dynamic_need
+
     plan, mech = read_plan(args.plan)
-    config, choice = planned_config(args, plan, mech)
+    config = trajectory_config(args)
     traj = build_trajectory(plan, mech, config)
+    unstopped = traj if config.landing_allowance is None else build_trajectory(
+        plan, mech, replace(config, landing_allowance=None))
+    need, need_unstopped = dynamic_need(traj), dynamic_need(unstopped)
+    stops = [len(ph.upper.profile.pieces) - 1 for ph in traj.phases if ph.kind == "roll"]
     theta0 = float(traj.starts[0]) if args.theta0 is None else args.theta0
     if not math.isfinite(theta0):
         raise SqueezeRollError(f"--theta0 must be a finite angle in rad; given {args.theta0!r}.")
@@ -54,11 +55,10 @@ def cmd_trajectory(args):
     if args.json:
         out = {"csv": str(csv_path), "json": str(json_path), "duration_s": traj.duration, "limit_check": check,
                "phases": [ph.to_dict() for ph in traj.phases]}
-        if choice is not None:
-            out["dynamic_allowance"] = {"allowance": args.dynamic_allowance, "roll_vmax": list(config.roll_vmax),
-                                        "duration_full_speed_s": choice.duration_full_s,
-                                        "time_cost_s": choice.time_cost_s, "need": choice.need.to_dict(),
-                                        "need_full_speed": choice.need_full.to_dict()}
+        out["landing_stops"] = {"allowance": config.landing_allowance, "stops_per_roll": stops,
+                                "duration_without_stops_s": unstopped.duration,
+                                "time_cost_s": traj.duration - unstopped.duration, "need": need.to_dict(),
+                                "need_without_stops": need_unstopped.to_dict()}
         print(json.dumps(out, indent=2))
     else:
         u = plan.part.units
@@ -73,13 +73,14 @@ def cmd_trajectory(args):
         for axis, a in check["axes"].items():
             print(f"  {axis} jaw peaks: v {fmt(a['peak_v'], 4)}, a {fmt(a['peak_a'], 4)}, j {fmt(a['peak_j'], 4)}: "
                   f"{'within the limits' if a['ok'] else 'LIMIT EXCEEDED'}")
-        need = choice.need if choice is not None else None
-        if choice is not None:
-            speeds = ", ".join(fmt(v, 3) for v in config.roll_vmax)
-            print(f"dynamic allowance {args.dynamic_allowance:g}: roll speed limits {speeds} {u}/s (vmax "
-                  f"{fmt(r.vmax, 3)}); at speed the rolls need mu = {fmt(need.mu_dynamic)} against "
-                  f"{fmt(need.mu_static)} quasi-static (at full speed {fmt(choice.need_full.mu_dynamic)}); "
-                  f"this costs {choice.time_cost_s:.3f} s ({choice.duration_full_s:.3f} s at full speed)")
+        if config.landing_allowance is None:
+            print(f"the rolls never stop: at speed they need mu = {fmt(need.mu_dynamic)} against "
+                  f"{fmt(need.mu_static)} quasi-static")
+        else:
+            print(f"landing stops (allowance {config.landing_allowance:g}): the rolls come to rest "
+                  f"{', '.join(str(k) for k in stops)} time(s) where an edge would land too hard; at speed they need "
+                  f"mu = {fmt(need.mu_dynamic)} against {fmt(need.mu_static)} quasi-static (without stops "
+                  f"{fmt(need_unstopped.mu_dynamic)}); this costs {traj.duration - unstopped.duration:.3f} s")
         print(f"wrote {csv_path} and {json_path} ({args.rate:g} Hz)")
     return EXIT_OK if check["ok"] else EXIT_NEGATIVE
 
@@ -101,7 +102,7 @@ def cmd_simulate(args):
         raise SqueezeRollError("--vertex-tolerance, --etch-bias, --jaw-tilt and --seed state the class the parts of "
                                "--fabricated N are drawn from; give --fabricated N.")
     sim = simulate_plan(plan, mech, mu=args.mu, starts=args.starts, gang=args.gang,
-                        trajectory_config=planned_config(args, plan, mech)[0],
+                        trajectory_config=trajectory_config(args),
                         sim_config=SimulationConfig(contact_model=args.contact_model), meshcat_html=args.meshcat_html,
                         workers=args.workers, scheduler=args.scheduler)
     if args.json:
@@ -169,7 +170,7 @@ def cmd_simulate_fabricated(args, plan, mech):
                                    "--etch-bias or --jaw-tilt (or plan for one: plan --vertex-tolerance).")
         members, count = None, args.fabricated
     fab = simulate_fabricated(plan, mech, tol=tol, count=count, members=members, seed=seed, mu=args.mu,
-                              trajectory_config=planned_config(args, plan, mech)[0],
+                              trajectory_config=trajectory_config(args),
                               sim_config=SimulationConfig(contact_model=args.contact_model),
                               workers=args.workers, scheduler=args.scheduler, meshcat_html=args.meshcat_html)
     ok = fab.oriented == len(fab.parts)

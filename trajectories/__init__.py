@@ -12,7 +12,6 @@ __all__ = lazy_exports(__name__, {
     "simulate_fabricated": "squeezeroll.trajectories.fabricated",
     "FabricatedYield": "squeezeroll.trajectories.fabricated",
     "dynamic_need": "squeezeroll.trajectories.dynamic_need", "DynamicNeed": "squeezeroll.trajectories.dynamic_need",
-    "fastest_roll_speeds": "squeezeroll.trajectories.dynamic_need",
     "run_pipeline": "squeezeroll.trajectories.pipeline", "PipelineConfig": "squeezeroll.trajectories.pipeline",
     "PipelineResult": "squeezeroll.trajectories.pipeline",
     "write_trajectory": "squeezeroll.trajectories.traj_file", "read_trajectory": "squeezeroll.trajectories.traj_file",

@@ -1,5 +1,5 @@
-"""The friction a trajectory's rolls need at their planned speeds (verify/landing.py), and the
-fastest roll speeds that keep that need within an allowance of the quasi-static one.
+"""The friction a trajectory's rolls need at their planned speeds (verify/landing.py), and where
+a roll must stop so that its landings need no more than the plan's quasi-static need.
 
 Two inertias are evaluated, because they differ by many orders of magnitude:
 
@@ -9,9 +9,18 @@ Two inertias are evaluated, because they differ by many orders of magnitude:
   default silicon jaw 3e-10 kg) needs 7e-5 more at the default speed.
 - ``simulated``: the masses the Drake simulation gives the part and jaws (scaled up until the
   part's peak inertial force is ``SimulationConfig.inertia_ratio`` x the preload, to keep the
-  solver well conditioned: trajectories/sim_config.py) and the SAP contact relaxation time as
-  the landing time.  This is what ``simulate`` meets, and it is validated against it
-  (reports/simulation_agreement.md).
+  solver well conditioned: trajectories/sim_config.py) and the simulation's time step as the
+  landing time.  A near-rigid SAP contact delivers a landing's impulse within a step or two:
+  on issue 24's plans the step an edge lands in carries 59 to 100 % of the modelled excess over
+  the quasi-static need, the rest in the next steps, so the model is an upper bound.  (The
+  relaxation time of 3 steps, the landing time before, under-estimated the need by up to 6 %.)
+  This is what ``simulate`` meets.
+
+By default a trajectory's rolls come to rest wherever a landing would need more than the plan's
+quasi-static need (binding_landings; TrajectoryConfig.landing_allowance), so that its need at
+speed is the quasi-static need, which the simulation meets to 0.5 % (tools/bench/sim_unseen.py).
+Slowing a roll instead does not help the simulation: its step shrinks with the roll's speed
+(sim_config.py), and with it the landing time.
 
 A DynamicNeed's ``mu_dynamic`` is the larger of the two.  Speeds: part units / s; travel: part
 units along the roll.
@@ -20,9 +29,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.units import metres_per
-from squeezeroll.trajectories.jaw_trajectory import build_trajectory, orientations_before
+from squeezeroll.planner.replay import orientations_before
 from squeezeroll.trajectories.sim_config import SimulationConfig, resolve_simulation
 from squeezeroll.verify.landing import LandingInertia, landing_needs
 from squeezeroll.verify.roll_friction import roll_friction_closed_form
@@ -31,8 +39,6 @@ from squeezeroll.verify.roll_friction import roll_friction_closed_form
 PHYSICAL_LANDING_TIME_S = 1e-6
 #: Samples of a roll profile for its speed as a function of travel.
 PROFILE_SAMPLES = 4001
-#: Bisection steps of the fastest allowed roll speed (relative width 2^-steps).
-SPEED_STEPS = 30
 
 
 @dataclass(frozen=True)
@@ -102,14 +108,14 @@ def physical_inertia(traj, landing_time_s=PHYSICAL_LANDING_TIME_S):
 
 
 def simulated_inertia(traj, sim_config=None):
-    """LandingInertia of the simulation of ``traj`` (its scaled masses; the SAP relaxation time)."""
+    """LandingInertia of the simulation of ``traj`` (its scaled masses; its time step as the landing time)."""
     from squeezeroll.models.drake.prism import prism_inertia
     setup = resolve_simulation(sim_config or SimulationConfig(), traj)
     u = metres_per(traj.part.units)
     com = prism_inertia(setup.part, length_unit_m=u).p_PoPcm_P[:2]
     return LandingInertia(mass_kg=setup.part_mass_kg, com_P=tuple(float(c) for c in com),
                           jaw_mass_kg=setup.jaw_mass_kg, preload_N=traj.resolved.preload_N,
-                          landing_time_s=setup.relaxation_time, length_unit_m=u)
+                          landing_time_s=setup.time_step, length_unit_m=u)
 
 
 def dynamic_need(traj, sim_config=None):
@@ -148,46 +154,13 @@ def dynamic_need(traj, sim_config=None):
                        physical=phys, simulated=sim)
 
 
-@dataclass(frozen=True)
-class SpeedChoice:
-    """What ``fastest_roll_speeds`` chose: the TrajectoryConfig with each roll's speed limit, the
-    trajectory's duration at the full speed limit and with the choice (s), and both needs."""
-    config: object
-    duration_full_s: float
-    duration_s: float
-    need_full: DynamicNeed
-    need: DynamicNeed
-
-    @property
-    def time_cost_s(self):
-        return self.duration_s - self.duration_full_s
-
-
-def fastest_roll_speeds(plan, mech, config, allowance, sim_config=None):
-    """SpeedChoice: the fastest speed limit of each roll (at most ``config``'s vmax) at which its
-    need at speed (the larger inertia) stays within (1 + allowance) x the plan's quasi-static need.
-    The need at speed grows with the speed, so each roll's limit is found by bisection."""
-    from dataclasses import replace
-    full = build_trajectory(plan, mech, replace(config, roll_vmax=None))
-    need_full = dynamic_need(full, sim_config)
-    cap = (1.0 + allowance) * need_full.mu_static
-    vmax = full.resolved.vmax
-    speeds = []
-    for k, roll in enumerate(need_full.rolls):
-        if max(roll.mu_physical, roll.mu_simulated) <= cap:
-            speeds.append(vmax)
-            continue
-        lo, hi = 0.0, vmax
-        for _ in range(SPEED_STEPS):
-            mid = 0.5 * (lo + hi)
-            trial = [vmax] * len(need_full.rolls)
-            trial[k] = mid
-            r = dynamic_need(build_trajectory(plan, mech, replace(config, roll_vmax=tuple(trial))), sim_config).rolls[k]
-            lo, hi = (mid, hi) if max(r.mu_physical, r.mu_simulated) <= cap else (lo, mid)
-        if lo == 0.0:
-            raise SqueezeRollError(f"dynamic allowance {allowance:g}: roll {roll.operation} exceeds it at every speed.")
-        speeds.append(lo)
-    chosen = replace(config, roll_vmax=tuple(speeds))
-    traj = build_trajectory(plan, mech, chosen)
-    return SpeedChoice(config=chosen, duration_full_s=full.duration, duration_s=traj.duration, need_full=need_full,
-                       need=dynamic_need(traj, sim_config))
+def binding_landings(traj, allowance=0.0, sim_config=None):
+    """{operation index (0-based): sorted jaw travels (part units, unsigned)} of the upper-jaw
+    landings of ``traj``'s rolls whose need at speed (either inertia) exceeds (1 + allowance) x
+    the plan's quasi-static need: where a roll must come to rest (TrajectoryConfig.
+    landing_allowance) so that the need at speed stays within that.  A stop only slows the rest
+    of the roll, so the other landings need no more than they did."""
+    need = dynamic_need(traj, sim_config)
+    cap = (1.0 + allowance) * need.mu_static
+    return {r.operation - 1: sorted({travel for travel, _, mu_p, mu_s in r.landing_speeds if max(mu_p, mu_s) > cap})
+            for r in need.rolls}

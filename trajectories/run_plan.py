@@ -27,23 +27,36 @@ START_SEED = 0
 
 def choose_starts(plan, mech, starts="all", *, seed=START_SEED):
     """Start orientations (rad) to simulate.  ``starts``: ``all`` (start ``edges``: every edge
-    orientation; start ``any``: as many seeded random orientations) or a positive count
-    (``edges``: that many of the edge orientations, spread over them; ``any``: random)."""
+    orientation; start ``any``: one orientation in the basin of every state, halfway from the
+    state to the next maximum of d, so that the grasp squeeze gives every state it can give) or
+    a positive count (``edges``: that many of the edge orientations, spread over them; ``any``:
+    seeded random orientations)."""
     edges = mech.edge_theta
     if starts == "all":
-        n = len(edges)
-    else:
-        try:
-            n = int(starts)
-        except (TypeError, ValueError):
-            n = 0
-        if n <= 0 or str(starts).strip() != str(n):
-            raise SqueezeRollError(f"starts must be 'all' or a positive integer; given {starts!r}.")
+        if plan.start == "edges":
+            return edges.copy()
+        return basin_starts(mech)
+    try:
+        n = int(starts)
+    except (TypeError, ValueError):
+        n = 0
+    if n <= 0 or str(starts).strip() != str(n):
+        raise SqueezeRollError(f"starts must be 'all' or a positive integer; given {starts!r}.")
     if plan.start == "edges":
         if n >= len(edges):
             return edges.copy()
         return edges[np.unique(np.linspace(0, len(edges) - 1, n).round().astype(int))]
     return np.random.default_rng(seed).uniform(0.0, 2.0 * math.pi, n)
+
+
+def basin_starts(mech):
+    """(num_states,) rad in [0, 2 pi): for each state, the orientation halfway from it to the
+    next maximum of d (counter-clockwise), which the squeeze takes to that state."""
+    two_pi = 2.0 * math.pi
+    state = np.mod(mech.state_theta, two_pi)
+    maxima = np.sort(np.mod(mech.max_theta, two_pi))
+    following = maxima[np.searchsorted(maxima, state, side="right") % len(maxima)]
+    return np.mod(state + 0.5 * np.mod(following - state, two_pi), two_pi)
 
 
 def gang_starts(plan, mech, n, *, seed=START_SEED):

@@ -7,8 +7,13 @@ motion (part units, rad, N) and a StartResult: the simulated final orientation a
 state the plan predicts (planner.replay), and the slip at both jaws in every operation
 (slip.py).  A start is ``ok`` when it ends in the predicted state (within the angle
 tolerance) and nothing slipped where friction has to hold: wherever the upper jaw is position
-controlled (rolls, their settling, a held grasp).  A squeeze, with the upper jaw compliant,
-may slide (it is the paper's frictionless grasp); its slip is reported, not judged.
+controlled (rolls, their settling, a held grasp).  Slip is judged twice: by how far a contact
+moved (a burst in a short window, or an operation's total, above SAP's creep), and by the
+contact forces: a jaw's contact *slides* in a step whose tangential force reaches mu x its
+normal force (slip.friction_used).  A landing's impulse can make a contact slide for a step or
+two by far less than a burst; the forces see it, the distance does not (issue 24).  A squeeze,
+with the upper jaw compliant, may slide (it is the paper's frictionless grasp); its slip is
+reported, not judged.
 """
 import math
 import time
@@ -22,18 +27,24 @@ from squeezeroll.models.part import part_diagonal
 from squeezeroll.models.workers import default_workers, parallel_map, run_tasks
 from squeezeroll.planner.replay import replay
 from squeezeroll.trajectories.sim_config import SimulationConfig, resolve_simulation
-from squeezeroll.trajectories.slip import contact_slip
-from squeezeroll.trajectories.squeeze_throw import squeeze_catch_up
+from squeezeroll.trajectories.slip import contact_slip, friction_used
 
 #: A vertex this close to a jaw's face (fraction of the diagonal) touches it.
 TOUCH_TOL = 1e-3
+#: A jaw's contact slides in a step whose friction used is at least (1 - SLIDE_TOL) x mu.  SAP
+#: puts a sliding contact's force on its friction cone (to round-off) and a sticking one inside
+#: it: the largest sticking ratio measured on issue 24's landings is 0.95 mu.
+SLIDE_TOL = 1e-4
+#: A jaw pressing with less than this fraction of the preload is not judged by its friction used.
+MIN_NORMAL_FRACTION = 1e-3
 
 
 @dataclass
 class RunLog:
     """Logged motion of one gripper, part units: times (T,) s; part_x, part_y, theta (rad);
     lower_y, upper_x (jaw positions); lower_force_N, upper_force_N: the generalized contact
-    force on each jaw's joint (N); phase: (T,) the phase of each sample."""
+    force on each jaw's joint (N); part_force_N: (T, 2) the contact force on the part, jaw frame
+    (N); phase: (T,) the phase of each sample."""
     times: np.ndarray
     part_x: np.ndarray
     part_y: np.ndarray
@@ -42,6 +53,7 @@ class RunLog:
     upper_x: np.ndarray
     lower_force_N: np.ndarray
     upper_force_N: np.ndarray
+    part_force_N: np.ndarray
     phase: np.ndarray
 
 
@@ -54,9 +66,10 @@ class StartResult:
     burst (within the window), compared with slip_limit.  grip_lost: (phase, kind) of the rolls
     (and their settling) in which a jaw touched the part nowhere for a sample; flew: the squeezes
     in which neither jaw touched it.  op_states: (simulated, planned) state after each
-    operation.  diverged: the solver's message if the run stopped early.  catch_ups: {phase:
-    squeeze_throw.CatchUp} of the thrown squeezes whose guarded jaw caught up its ramp.  phase_ops:
-    the plan operation of each phase (phase_operations).  units: the part's length unit.
+    operation.  op_friction: per plan operation, the largest friction used (lower, upper) where
+    friction must hold (slip.friction_used; 0 where nothing is judged); op_slides: how many steps
+    of it slid at each jaw (the force on the friction cone).  diverged: the solver's message if
+    the run stopped early.  phase_ops: the plan operation of each phase (phase_operations).
     """
     theta0: float
     predicted_state: int
@@ -78,9 +91,9 @@ class StartResult:
     sim_time_s: float
     wall_time_s: float
     log: RunLog | None = None
-    catch_ups: dict = field(default_factory=dict)
     phase_ops: tuple = ()
-    units: str = ""
+    op_friction: list = field(default_factory=list)
+    op_slides: list = field(default_factory=list)
 
     @property
     def ok(self):
@@ -89,8 +102,9 @@ class StartResult:
     @property
     def failure(self):
         """Why the start failed, in words (None when ok): the solver, a lost grip, slip (a burst),
-        creep (an operation's total), a squeeze that threw the part, or the kinematics (the
-        first operation whose simulated state differs from the plan's, with nothing slipping)."""
+        creep (an operation's total), a slide (the contact force on the friction cone), or the
+        kinematics (the first operation whose simulated state differs from the plan's, with
+        nothing slipping; a squeeze that threw the part off both jaws is named)."""
         if self.ok:
             return None
         if self.diverged:
@@ -105,21 +119,17 @@ class StartResult:
                 return f"slip in operation {i + 1}: a burst of {max(burst):.3g} > {self.slip_limit:.3g}"
             if max(total) > self.op_slip_limit:
                 return f"creep in operation {i + 1}: {max(total):.3g} in total > {self.op_slip_limit:.3g}"
+            slides = self.op_slides[i] if i < len(self.op_slides) else (0, 0)
+            if max(slides) > 0:
+                jaw = "lower" if slides[0] >= slides[1] else "upper"
+                return (f"slide in operation {i + 1}: the {jaw} jaw's contact force on its friction cone in "
+                        f"{max(slides)} step(s) (a burst of {max(burst):.3g})")
             s, p = self.op_states[i] if i < len(self.op_states) else (None, None)
             if s != p:
-                thrown = "; ".join(self._thrown(k, kind) for k, kind in self.flew)
+                thrown = "; ".join(f"{kind} (phase {k + 1})" for k, kind in self.flew)
                 what = f"operation {i + 1} ends in state {s}, the plan in {p}"
                 return f"kinematics: {what}" + (f"; thrown off both jaws in {thrown}" if thrown else "")
         return f"off the state by {self.angle_error_deg:.3g} deg"
-
-    def _thrown(self, phase, kind):
-        """A thrown phase in words, with the catch-up that threw it when squeeze_throw finds one."""
-        c = self.catch_ups.get(phase)
-        if c is None:
-            return f"{kind} (phase {phase + 1})"
-        return (f"{kind} (phase {phase + 1}; its jaw, {c.lag_max:.3g} {self.units} behind the ramp, caught up at "
-                f"{math.degrees(c.theta) % 360:.1f} deg spinning the part at {c.omega_force:.3g} rad/s, the ramp's "
-                f"{c.omega_ramp:.3g})")
 
     def to_dict(self):
         return {"theta0": self.theta0, "predicted_state": self.predicted_state,
@@ -129,6 +139,8 @@ class StartResult:
                 "op_slip_burst": [{"lower": float(a), "upper": float(b)} for a, b in self.op_burst],
                 "slip_per_phase": self.slip.tolist(), "slip_limit": self.slip_limit,
                 "op_slip_limit": self.op_slip_limit,
+                "op_friction_used": [{"lower": float(a), "upper": float(b)} for a, b in self.op_friction],
+                "op_slides": [{"lower": int(a), "upper": int(b)} for a, b in self.op_slides],
                 "grip_lost": [{"phase": i, "kind": k} for i, k in self.grip_lost],
                 "flew": [{"phase": i, "kind": k} for i, k in self.flew],
                 "op_states": [{"simulated": a, "planned": b} for a, b in self.op_states],
@@ -221,7 +233,8 @@ def _read_log(rig, k, context, traj):
     # The gripper instance's generalized forces follow its joints' velocity order.
     starts = {"lower": scene.lower_jaw_joint.velocity_start(), "upper": scene.upper_jaw_joint.velocity_start()}
     order = {a: sorted(starts.values()).index(v) for a, v in starts.items()}
-    nf = min(f.shape[1], X.shape[1])
+    f_part = np.asarray(g.part_force_log.FindLog(context).data())  # the planar joint's (x, y, theta)
+    nf = min(f.shape[1], X.shape[1], f_part.shape[1])
 
     def force(axis):
         return np.asarray(rig.setup.scale.force_to_N(f[order[axis], :nf]))
@@ -229,6 +242,7 @@ def _read_log(rig, k, context, traj):
                   lower_y=X[scene.lower_jaw_joint.position_start(), :nf] / s,
                   upper_x=X[scene.upper_jaw_joint.position_start(), :nf] / s,
                   lower_force_N=force("lower"), upper_force_N=force("upper"),
+                  part_force_N=np.asarray(rig.setup.scale.force_to_N(f_part[:2, :nf])).T,
                   phase=traj.phase_at(t[:nf] - 1e-12))
 
 
@@ -261,22 +275,22 @@ def judge(traj, config, theta0, log, diverged, sim_time, wall, predicted_state):
     gripped = gripped_phases(traj)
     grip_lost = [(ph.index, ph.kind) for ph in traj.phases if gripped[ph.index] and lost[ph.index].any()]
     flew = [(ph.index, ph.kind) for ph in traj.phases if ph.kind == "squeeze" and contact.free[ph.index] > 0]
-    catch_ups = {}
-    for i, _ in flew:
-        at = np.flatnonzero(log.phase == i)
-        ph = traj.phases[i]
-        if len(at) and ph.lower.profile is not None:
-            catch_ups[i] = squeeze_catch_up(mech, float(log.theta[at[0]]), ph.lower.profile,
-                                            force_N=ph.lower.force_limit_N, damping_N_s=ph.upper.damping_N_s)
-    op_slip, op_burst = [], []
+    used = friction_used(log.lower_force_N, log.upper_force_N, log.part_force_N,
+                         MIN_NORMAL_FRACTION * traj.resolved.preload_N, upper_tilt_rad=config.jaw_tilt_rad)
+    used = np.where(judged[log.phase][:, None], used, np.nan)
+    sliding = used >= (1.0 - SLIDE_TOL) * config.mu
+    op_slip, op_burst, op_friction, op_slides = [], [], [], []
     for i in range(len(traj.operations)):
         sel = (op_of == i) & judged
         op_slip.append(tuple(slip[sel].sum(axis=0)))  # a held grasp's slip counts for the first roll
         op_burst.append(tuple(burst[sel].max(axis=0)) if sel.any() else (0.0, 0.0))
+        at = op_of[log.phase] == i
+        op_friction.append(tuple(float(np.nanmax(np.append(used[at, j], 0.0))) for j in range(2)))
+        op_slides.append(tuple(int(sliding[at, j].sum()) for j in range(2)))
     limit = config.slip_threshold * diag
     op_limit = config.op_slip_threshold * diag
     slipped = (any(max(pair) > limit for pair in op_burst) or any(max(pair) > op_limit for pair in op_slip)
-               or bool(grip_lost))
+               or bool(grip_lost) or any(max(pair) > 0 for pair in op_slides))
     final = float(log.theta[-1]) if len(log.theta) else float(theta0)
     final_state = int(mech.squeeze(final))
     target = float(mech.state_theta[predicted_state])
@@ -287,8 +301,7 @@ def judge(traj, config, theta0, log, diverged, sim_time, wall, predicted_state):
                        slip=slip, op_slip=op_slip, op_burst=op_burst, slip_limit=float(limit),
                        op_slip_limit=float(op_limit), grip_lost=grip_lost, flew=flew,
                        op_states=_operation_states(traj, log, theta0), in_state=bool(in_state),
-                       catch_ups={k: c for k, c in catch_ups.items() if c is not None},
-                       phase_ops=tuple(int(o) for o in op_of), units=traj.part.units,
+                       phase_ops=tuple(int(o) for o in op_of), op_friction=op_friction, op_slides=op_slides,
                        slipped=bool(slipped), diverged=diverged, sim_time_s=sim_time, wall_time_s=wall, log=log)
 
 

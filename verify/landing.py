@@ -17,7 +17,7 @@ and needs no more friction than they do.
 (roll_friction.roll_friction_closed_form) and every upper landing's need at the jaw speed
 there.  As the speed (or the mass) goes to zero it is the quasi-static need.  The model holds
 the two contact forces of the closed form (no gravity, no adhesion) and a landing time that is
-the contact's own: the simulation's is measured in reports/simulation_agreement.md.
+the contact's own: in the Drake simulation, its time step (trajectories/dynamic_need.py).
 
 Units: part units and s inside; masses kg, forces N (LandingInertia).  The part's moment of
 inertia does not enter: omega does not jump.
