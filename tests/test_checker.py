@@ -59,6 +59,7 @@ from squeezeroll.planner.operations import Roll, Squeeze
 from squeezeroll.planner.plan import make_plan
 from squeezeroll.planner.replay import replay, start_orientations
 from squeezeroll.tools.cli import main as cli_main
+from squeezeroll.trajectories.config import TrajectoryConfig
 from squeezeroll.trajectories.dynamic_need import dynamic_need
 from squeezeroll.trajectories.jaw_trajectory import build_trajectory
 from squeezeroll.verify import checker
@@ -163,7 +164,8 @@ def _well_depth_of(key, mech):
 @functools.lru_cache(maxsize=64)
 def _special_cached(kind, key, start, roll_set, mu):
     """A part's plan certified at ``mu``: made with its shallow wells unreliable (kind "wells",
-    _well_depth_of), with its trajectory's need at speed (kind "speed", default TrajectoryConfig), or
+    _well_depth_of), with its trajectory's need at speed (kind "speed": rolls that do not stop where
+    their edges land, so that the landings' impulses count), or
     under gravity and adhesion (kind "gravity", LOADS: the Drake program's need)."""
     part, mech, scene = _part(key)
     config = CertifyConfig(mu_available=mu, tolerances=False, friction=LOADS if kind == "gravity" else FrictionOptions())
@@ -174,7 +176,8 @@ def _special_cached(kind, key, start, roll_set, mu):
         c = certify(_plan(key, start, roll_set), mech, config, scene=scene)
     else:
         plan = _plan(key, start, roll_set)
-        c = certify(plan, mech, config, scene=scene, dynamic=dynamic_need(build_trajectory(plan, mech)))
+        traj = build_trajectory(plan, mech, TrajectoryConfig(landing_allowance=None))
+        c = certify(plan, mech, config, scene=scene, dynamic=dynamic_need(traj))
     return _roundtrip(c.to_dict()), c
 
 

@@ -24,17 +24,17 @@ def rectangle():
     return part, mech, make_plan(part, start="edges", mech=mech)
 
 
-def test_the_squeezes_reach_a_part_thicker_or_thinner_by_its_jaw_distance_change(rectangle):
+def test_the_open_gripper_clears_a_part_thicker_or_thinner_by_its_jaw_distance_change(rectangle):
     # The top edge raised by 0.3 um: the jaw distance grows by 0.3 cos(theta) at most (the top vertices'
-    # heights in the jaw frame), largest flat on the long edge; so the approach, its clearance and every
-    # squeeze's overtravel grow by exactly 0.3 um over their defaults (2 %, 20 % of the diagonal).
+    # heights in the jaw frame), largest flat on the long edge; so the approach and its clearance grow by
+    # exactly 0.3 um over their defaults (2 %, 20 % of the diagonal).  A squeeze's push closes until the
+    # part stops it, so it reaches the member without more.
     part, mech, plan = rectangle
     hull = mech.hull + np.where(mech.hull[:, 1:] > 5, [0.0, 0.3], [0.0, 0.0])
     config = reaching_config(plan, mech, [DrawnMember(hull, 0.0, 0.0, False)], TrajectoryConfig())
     base = resolve(TrajectoryConfig(), part)
     diag = math.hypot(30, 10)
-    assert base.overtravel == pytest.approx(0.02 * diag)
-    assert config.overtravel == pytest.approx(base.overtravel + 0.3, abs=TOL_LEN)
+    assert base.approach_margin == pytest.approx(0.02 * diag)
     assert config.approach_margin == pytest.approx(base.approach_margin + 0.3, abs=TOL_LEN)
     assert config.clearance == pytest.approx(base.clearance + 0.3, abs=TOL_LEN)
 

@@ -20,7 +20,7 @@ from squeezeroll.models.random_part import random_polygon
 from squeezeroll.planner.plan import make_plan
 from squeezeroll.trajectories.agreement import single_roll_trajectory, state_rolls
 from squeezeroll.trajectories.config import TrajectoryConfig
-from squeezeroll.trajectories.dynamic_need import dynamic_need, fastest_roll_speeds, simulated_inertia
+from squeezeroll.trajectories.dynamic_need import dynamic_need, simulated_inertia
 from squeezeroll.trajectories.jaw_trajectory import build_trajectory
 from squeezeroll.verify.landing import LandingInertia, dynamic_roll_friction, landing_need, landings
 from squeezeroll.verify.roll_friction import roll_friction_closed_form
@@ -28,6 +28,8 @@ from squeezeroll.verify.roll_friction import roll_friction_closed_form
 PARTS = Path(str(resources.files("squeezeroll.models").joinpath("parts")))
 #: Relative agreement of a finite-difference speed jump with the closed form.
 TOL_FD = 1e-4
+#: The landing model itself: rolls that do not stop where their edges land.
+UNSTOPPED = TrajectoryConfig(landing_allowance=None)
 
 
 @pytest.fixture(scope="module")
@@ -37,7 +39,7 @@ def triangle_roll():
     part = load_part(PARTS / "triangle.json")
     mech = Mechanics(part.hull)
     _, theta0, x = state_rolls(part, mech)[0]
-    traj = single_roll_trajectory(part, mech, theta0, x)
+    traj = single_roll_trajectory(part, mech, theta0, x, UNSTOPPED)
     return part, mech, theta0, x, traj, simulated_inertia(traj)
 
 
@@ -118,15 +120,20 @@ def pentagon_plan():
     return part, mech, make_plan(part, start="edges", mech=mech)
 
 
-def test_the_allowance_picks_the_fastest_speed_within_it(pentagon_plan):
+def test_an_allowance_stops_only_the_landings_above_it(pentagon_plan):
+    # With an allowance F the rolls stop only where a landing would need more than (1 + F) x the quasi-static
+    # need: the need at speed stays within it, and one step more (a smaller F) stops at least as often.
     _, mech, plan = pentagon_plan
-    choice = fastest_roll_speeds(plan, mech, TrajectoryConfig(), 0.02)
-    (v,) = choice.config.roll_vmax
-    assert choice.need_full.mu_dynamic > 1.1 * choice.need.mu_static  # it lands hard at full speed
-    assert choice.need.mu_dynamic <= 1.02 * choice.need.mu_static * (1 + 1e-9)
-    faster = build_trajectory(plan, mech, TrajectoryConfig(roll_vmax=(1.01 * v,)))
-    assert dynamic_need(faster).mu_dynamic > 1.02 * choice.need.mu_static
-    assert choice.time_cost_s > 0 and choice.duration_s == pytest.approx(choice.duration_full_s + choice.time_cost_s)
+    full = dynamic_need(build_trajectory(plan, mech, UNSTOPPED))
+    excess = full.mu_dynamic / full.mu_static - 1.0
+    for allowance in (0.5 * excess, 0.9 * excess, 1.1 * excess):
+        traj = build_trajectory(plan, mech, TrajectoryConfig(landing_allowance=allowance))
+        need = dynamic_need(traj)
+        assert need.mu_dynamic <= (1 + allowance) * need.mu_static * (1 + 1e-12)
+        (roll,) = [ph for ph in traj.phases if ph.kind == "roll"]
+        assert (len(roll.upper.profile.pieces) > 1) == (allowance < excess)
+    with pytest.raises(SqueezeRollError, match="'landing_allowance' must be"):
+        TrajectoryConfig(landing_allowance=-0.1)
 
 
 def test_roll_speeds_are_validated(pentagon_plan):
@@ -137,3 +144,28 @@ def test_roll_speeds_are_validated(pentagon_plan):
         build_trajectory(plan, mech, TrajectoryConfig(roll_vmax=(100.0,)))
     with pytest.raises(SqueezeRollError, match="'roll_vmax' must be a positive number"):
         TrajectoryConfig(roll_vmax=(-1.0,))
+
+
+def test_a_roll_comes_to_rest_where_a_landing_would_bind(pentagon_plan):
+    # The default trajectory stops each roll at the landings whose need at full speed exceeds the plan's
+    # quasi-static need: there the jaw is at rest, so the need at speed is the quasi-static one.
+    part, mech, plan = pentagon_plan
+    unstopped = build_trajectory(plan, mech, UNSTOPPED)
+    need_full = dynamic_need(unstopped)
+    assert need_full.mu_dynamic > 1.1 * need_full.mu_static
+    stopped = build_trajectory(plan, mech, TrajectoryConfig())
+    need = dynamic_need(stopped)
+    assert need.mu_dynamic == pytest.approx(need.mu_static, rel=1e-5)  # the speed profile is sampled (4001)
+    assert need.mu_static == pytest.approx(need_full.mu_static, rel=1e-15)
+    (roll,) = [ph for ph in stopped.phases if ph.kind == "roll"]
+    (full,) = need_full.rolls
+    binding = sorted({travel for travel, _, mu_p, mu_s in full.landing_speeds if max(mu_p, mu_s) > need.mu_static})
+    assert binding and len(roll.upper.profile.pieces) == len(binding) + 1
+    tau = np.linspace(0.0, roll.duration, 20001)
+    p, v, _, _ = roll.upper.profile.evaluate(tau)
+    for travel in binding:  # at rest where the edge lands
+        at = np.argmin(np.abs(np.abs(p) - travel))
+        assert abs(v[at]) < 1e-3 * roll.upper.profile.peaks()[0]
+    assert p[-1] == pytest.approx(roll.upper.displacement, abs=1e-12)
+    assert roll.duration > next(ph for ph in unstopped.phases if ph.kind == "roll").duration
+    assert stopped.limit_check()["ok"]

@@ -157,7 +157,8 @@ def test_relaxation_time_is_set_in_the_context(trapezoid):
     scene = rig.grippers[0].scene
     sg_context = scene.scene_graph.GetMyContextFromRoot(context)
     inspector = scene.scene_graph.get_query_output_port().Eval(sg_context).inspector()
-    for gid in (scene.part_geometry, scene.lower_jaw_geometry):
+    assert scene.part_geometry is None and len(scene.part_geometries) == part.n  # a sphere per vertex
+    for gid in (*scene.part_geometries, scene.lower_jaw_geometry):
         tau = inspector.GetProximityProperties(gid).GetProperty("material", "relaxation_time")
         assert tau == pytest.approx(setup.relaxation_time)
     assert scene.part_joint.get_rotation(scene.plant.GetMyContextFromRoot(context)) == pytest.approx(0.4)
@@ -167,8 +168,10 @@ def test_start_choices(trapezoid):
     part, mech, plans = trapezoid
     assert np.array_equal(choose_starts(plans["edges"], mech, "all"), mech.edge_theta)
     assert len(choose_starts(plans["edges"], mech, "3")) == 3
-    any_starts = choose_starts(plans["any"], mech, "all")
-    assert len(any_starts) == len(mech.edge_theta) and np.all((0 <= any_starts) & (any_starts < 2 * math.pi))
+    any_starts = choose_starts(plans["any"], mech, "all")  # one in every basin: each squeezes to its own state
+    assert np.array_equal(mech.squeeze(any_starts), np.arange(mech.num_states))
+    assert np.all((0 <= any_starts) & (any_starts < 2 * math.pi))
+    assert len(choose_starts(plans["any"], mech, "5")) == 5
     with pytest.raises(SqueezeRollError, match=r"starts must be 'all' or a positive integer; given 'some'"):
         choose_starts(plans["any"], mech, "some")
 
@@ -182,12 +185,15 @@ def test_config_validates(trapezoid):
 
 def test_default_friction_is_a_margin_over_the_need_at_speed(trapezoid):
     # The edges plan's roll needs 1.8 (= cot of the contact line from state 0); from some edge
-    # orientations it lands an edge on the upper jaw and needs more at speed as simulated (2.017).
-    # simulate_plan adds 25 % to the need at speed.
+    # orientations it lands an edge on the upper jaw, which at full speed would need more as
+    # simulated (2.14), so the roll stops there and needs 1.8 at speed too.  simulate_plan adds 25 %
+    # to the need at speed.
     part, mech, plans = trapezoid
+    unstopped = dynamic_need(build_trajectory(plans["edges"], mech, TrajectoryConfig(landing_allowance=None)))
+    assert unstopped.mu_simulated > 1.1 * 1.8
     sim = simulate_plan(plans["edges"], mech, starts="1", workers=1)
     assert sim.need.mu_static == pytest.approx(1.8, rel=1e-9)
-    assert sim.need.mu_simulated == pytest.approx(2.0168, rel=1e-4)
+    assert sim.need.mu_simulated == pytest.approx(1.8, rel=1e-5)
     assert sim.mu == pytest.approx(1.25 * sim.need.mu_simulated)
     assert sim.ok and sim.to_dict()["per_start"][0]["ok"]
 

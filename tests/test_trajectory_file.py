@@ -62,8 +62,13 @@ def test_compliant_axes_carry_a_force_not_a_position(written):
             assert r["lower_y_cmd_um"] == "" and float(r["lower_force_N"]) == pytest.approx(traj.resolved.preload_N)
         if r["upper_mode"] == "compliant":
             assert r["upper_x_cmd_um"] == "" and float(r["upper_force_N"]) == 0.0
-    guarded = [r for r in rows if r["kind"] in ("grasp", "squeeze")]
-    assert guarded and all(float(r["lower_force_limit_N"]) == pytest.approx(traj.resolved.preload_N) for r in guarded)
+            assert float(r["upper_damping_N_s_per_um"]) == pytest.approx(traj.resolved.damping_N_s)
+        else:
+            assert float(r["upper_damping_N_s_per_um"]) == 0.0
+    pushes = [r for r in rows if r["kind"] in ("grasp", "squeeze")]  # the preload through a damper: at most the squeeze speed
+    r = traj.resolved
+    assert pushes and all(float(p["lower_force_N"]) / float(p["lower_damping_N_s_per_um"]) == pytest.approx(r.guarded_vmax)
+                          for p in pushes)
 
 
 def test_planned_orientation_ends_in_the_planned_state(written):
@@ -76,7 +81,7 @@ def test_planned_orientation_ends_in_the_planned_state(written):
 
 def test_json_holds_the_same_samples_with_units_phases_and_predictions(written):
     plan, traj, paths, rows, data = written
-    assert data["schema"] == "squeezeroll.trajectory/1" and data["units"]["length"] == "um"
+    assert data["schema"] == "squeezeroll.trajectory/2" and data["units"]["length"] == "um"
     assert data["units"]["force"] == "N" and data["rate_hz"] == RATE
     assert data["samples"]["time_s"] == pytest.approx(column(rows, "time_s").tolist())
     assert data["samples"]["theta_rad"] == pytest.approx(column(rows, "theta_rad").tolist())

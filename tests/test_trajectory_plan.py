@@ -36,17 +36,19 @@ def test_any_plan_phases_grasp_squeeze_then_roll_and_squeeze(trapezoid, plans):
     plan = plans["any"]  # s, r_3.92 (CONVENTIONS.md worked example: x in (1.568929, 6.271602))
     dut = build_trajectory(plan, mech)
     kinds = [(ph.kind, ph.lower.mode, ph.upper.mode) for ph in dut.phases]
-    assert kinds == [("approach", "position", "compliant"), ("grasp", "position", "compliant"),
-                     ("settle", "position", "compliant"), ("roll", "compliant", "position"),
-                     ("settle", "compliant", "position"), ("squeeze", "position", "compliant"),
-                     ("settle", "position", "compliant")]
+    assert kinds == [("approach", "position", "compliant"), ("grasp", "compliant", "compliant"),
+                     ("settle", "compliant", "compliant"), ("roll", "compliant", "position"),
+                     ("settle", "compliant", "position"), ("squeeze", "compliant", "compliant"),
+                     ("settle", "compliant", "compliant")]
     roll = dut.phases[3]
     x = plan.operations[1].x
     assert roll.active_axis == "upper" and roll.upper.displacement == -x  # x > 0 moves the upper jaw LEFT
     assert roll.lower.force_N == dut.resolved.preload_N  # the compliant jaw pushes with the preload
-    for ph in (dut.phases[1], dut.phases[5]):  # guarded closes stop at the grasp force
-        assert ph.active_axis == "lower" and ph.lower.force_limit_N == dut.resolved.preload_N
-        assert ph.lower.displacement > 0  # closing: the lower jaw moves up
+    r = dut.resolved
+    for ph in (dut.phases[1], dut.phases[5]):  # pushes: the preload through a damper that stops at the squeeze speed
+        assert ph.active_axis == "lower" and ph.lower.force_N == r.preload_N
+        assert ph.lower.force_N / ph.lower.damping_N_s == pytest.approx(r.guarded_vmax)
+    assert roll.lower.damping_N_s == pytest.approx(r.damping_N_s)
     assert all(a.t1 == pytest.approx(b.t0) for a, b in zip(dut.phases, dut.phases[1:]))
     assert dut.limit_check()["ok"]
 
@@ -58,7 +60,7 @@ def test_edges_plan_grips_with_the_upper_jaw_holding(trapezoid, plans):
     assert dut.phases[1].op is None and dut.phases[3].kind == "roll" and dut.phases[3].op == 0
 
 
-def test_open_gripper_clears_the_widest_part_and_the_guarded_close_passes_the_narrowest(trapezoid, plans):
+def test_open_gripper_clears_the_widest_part_and_the_grasp_push_has_time_to_reach_the_narrowest(trapezoid, plans):
     part, mech = trapezoid
     dut = build_trajectory(plans["any"], mech)
     d_min, d_max = grasp_widths(mech)
@@ -67,9 +69,14 @@ def test_open_gripper_clears_the_widest_part_and_the_guarded_close_passes_the_na
     assert d_min == pytest.approx(2.5) and d_max == pytest.approx(math.sqrt(26.5))
     r = dut.resolved
     assert -dut.y_open == pytest.approx(d_max + r.clearance)
-    approach, grasp = dut.phases[0].lower.displacement, dut.phases[1].lower.displacement
-    assert -dut.y_open - approach == pytest.approx(d_max + r.approach_margin)  # no contact before the guarded move
-    assert -dut.y_open - approach - grasp == pytest.approx(d_min - r.overtravel)  # past every possible grasp
+    approach = dut.phases[0].lower.displacement
+    assert -dut.y_open - approach == pytest.approx(d_max + r.approach_margin)  # no contact before the push
+    # The push closes the free gap at the squeeze speed: from the widest width to where the part is met.
+    free = d_max + r.approach_margin - float(np.min(mech.jaw_distance(dut.starts)))
+    assert dut.phases[1].duration >= free / r.guarded_vmax
+    edges = build_trajectory(plans["edges"], mech)  # a held grasp: no squeeze, only the free gap
+    free = d_max + r.approach_margin - float(np.min(mech.jaw_distance(edges.starts)))
+    assert edges.phases[1].duration == pytest.approx(free / r.guarded_vmax)
 
 
 def test_prediction_reaches_the_replayed_state_from_every_start(trapezoid, plans):
