@@ -10,11 +10,15 @@ roll, or needing more than AGREEMENT_MAX_NEED, is recorded as skipped.
 For each plan, its default trajectory, its need at speed ``mu`` (``certify --trajectory``) and:
 
 - every start of its convention (``simulate --starts all``) at HOLD x mu: how many end in the
-  planned state without slip, and why the others fail; a failure after a squeeze that threw the
-  part off both jaws (StartResult.flew) is told apart from one without;
+  planned state without slip (no burst, no creep, no step whose contact force reaches the
+  friction cone: trajectories/simulation.py), and why the others fail; a failure after a
+  squeeze that threw the part off both jaws (StartResult.flew) is told apart from one without;
+  the friction each roll used there (the largest over its starts: the simulated need, since
+  nothing slides);
 - tightness at TIGHT x mu: for each roll whose need binds (its need at speed is the plan's),
-  one start per distinct orientation the plan puts before that roll, highest need first, until
-  one slips in that roll (its burst or total over the limit, or a lost grip in it).
+  one start per distinct orientation the plan puts before that roll, the one that used the
+  most friction in that roll at HOLD x first, until one slips in that roll (its burst or
+  total over the limit, a slide, or a lost grip in it).
 
 Rows are kept in reports/sim_unseen.json, rewritten atomically after each plan, so a stopped
 run resumes where it stopped (``--plans`` may grow between runs).  ``--write`` puts the table in
@@ -41,6 +45,8 @@ REPORT = ROOT / "reports" / "benchmarks.md"
 #: Drawn once with secrets.randbelow(10**6) for this benchmark; not used by any fit.
 SEED = 296541
 ACROSS_UM = 40.0
+#: The models the rows were simulated with: rows of another model are not mixed in.
+MODEL = "landing impulse within one time step; squeezes pushed; slides judged by the contact force"
 HOLD = 1.03
 TIGHT = 0.97
 #: A roll's need binds when it is within this relative distance of the plan's need at speed.
@@ -65,8 +71,8 @@ def _make_plan(n, k, start):
 
 def _slips_in(res, op, traj):
     """Whether StartResult ``res`` slipped in plan operation ``op`` (0-based): its burst or total
-    over the limits, or a lost grip in one of its phases."""
-    if max(res.op_burst[op]) > res.slip_limit or max(res.op_slip[op]) > res.op_slip_limit:
+    over the limits, a slide, or a lost grip in one of its phases."""
+    if max(res.op_burst[op]) > res.slip_limit or max(res.op_slip[op]) > res.op_slip_limit or max(res.op_slides[op]):
         return True
     return any(traj.phases[i].op == op for i, _ in res.grip_lost)
 
@@ -75,13 +81,12 @@ def plan_task(k):
     """The row of plan k (plain data)."""
     from squeezeroll.trajectories.agreement import AGREEMENT_MAX_NEED
     from squeezeroll.trajectories.config import TrajectoryConfig
-    from squeezeroll.trajectories.dynamic_need import dynamic_need, speed_at_travel
-    from squeezeroll.trajectories.jaw_trajectory import build_trajectory, orientations_before
+    from squeezeroll.trajectories.dynamic_need import dynamic_need
+    from squeezeroll.planner.replay import orientations_before
+    from squeezeroll.trajectories.jaw_trajectory import build_trajectory
     from squeezeroll.trajectories.run_plan import choose_starts
     from squeezeroll.trajectories.sim_config import SimulationConfig
     from squeezeroll.trajectories.simulation import simulate_starts
-    from squeezeroll.verify.landing import landing_needs
-    from squeezeroll.verify.roll_friction import roll_friction_closed_form
     t0 = time.perf_counter()
     n, index, start = plan_spec(k)
     part, mech, plan, note = _make_plan(n, index, start)
@@ -102,7 +107,7 @@ def plan_task(k):
                              "thrown": [ph for ph, _ in r.flew]}
                             for i, r in enumerate(hold.results) if not r.ok]
     row["thrown_starts"] = sum(bool(r.flew) for r in hold.results)
-    # Tightness: each binding roll from its hardest orientations first, until one slips there.
+    # Tightness: each binding roll from the orientation whose start used the most friction in it first.
     before, _ = orientations_before(mech, traj.operations, thetas)
     tight = SimulationConfig(mu=TIGHT * need.mu_dynamic)
     rolls = []
@@ -110,23 +115,20 @@ def plan_task(k):
         if roll.mu_simulated < (1.0 - BINDS_REL) * need.mu_dynamic:
             continue
         op = roll.operation - 1
-        ph = next(p for p in traj.phases if p.kind == "roll" and p.op == op)
-        speed = speed_at_travel(ph.upper.profile)
-        per = {}
-        for th in np.unique(np.round(before[:, op], 12)):
-            static = roll_friction_closed_form(mech, float(th), roll.x)[0]
-            per[float(th)] = max([static] + [lg.mu for lg in landing_needs(mech, float(th), roll.x, speed,
-                                                                            need.simulated)])
-        tried, slipped_from = 0, None
-        for th in sorted(per, key=per.get, reverse=True):
-            i = int(np.flatnonzero(np.abs(np.round(before[:, op], 12) - th) < 1e-9)[0])
+        used = np.array([max(r.op_friction[op]) for r in hold.results])
+        tried, slipped_from, seen = 0, None, set()
+        for i in np.argsort(-used, kind="stable"):
+            key = round(float(before[i, op]), 12)
+            if key in seen:
+                continue
+            seen.add(key)
             res = simulate_starts(traj, tight, thetas[i:i + 1], workers=1).results[0]
             tried += 1
             if _slips_in(res, op, traj):
-                slipped_from = {"start": i, "theta0_deg": math.degrees(thetas[i]), "failure": res.failure}
+                slipped_from = {"start": int(i), "theta0_deg": math.degrees(thetas[i]), "failure": res.failure}
                 break
         rolls.append({"operation": roll.operation, "mu": roll.mu_simulated, "mu_static": roll.mu_static,
-                      "tried": tried, "slips": slipped_from})
+                      "used_at_hold": float(used.max()), "tried": tried, "slips": slipped_from})
     row["binding_rolls"] = rolls
     row["wall_s"] = time.perf_counter() - t0
     return row
@@ -135,7 +137,7 @@ def plan_task(k):
 def load():
     if RESULTS.exists():
         return json.loads(RESULTS.read_text())
-    return {"seed": SEED, "hold": HOLD, "tight": TIGHT, "rows": {}, "runs": []}
+    return {"seed": SEED, "model": MODEL, "hold": HOLD, "tight": TIGHT, "rows": {}, "runs": []}
 
 
 def save(data):
@@ -154,14 +156,16 @@ def summary(data, plans):
            "thrown_starts": sum(r["thrown_starts"] for r in sim),
            "binding": sum(len(r["binding_rolls"]) for r in sim),
            "binding_slip": sum(b["slips"] is not None for r in sim for b in r["binding_rolls"]),
+           "used_ratio": [b["used_at_hold"] / b["mu"] for r in sim for b in r["binding_rolls"]],
            "cpu_s": sum(r["wall_s"] for r in rows)}
     return out, rows
 
 
 def table(data, plans):
     s, rows = summary(data, plans)
-    lines = ["| plan | n | start | plan | need at speed (quasi-static) | ok / starts at 1.03 x | thrown | failures | "
-             "binding rolls slipping at 0.97 x |", "|---|---|---|---|---|---|---|---|---|"]
+    lines = [f"| plan | n | start | plan | need at speed (quasi-static) | ok / starts at {HOLD} x | thrown | failures | "
+             f"binding rolls: friction used at {HOLD} x / need at speed; slips at {TIGHT} x |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         if "error" in r:
             lines.append(f"| {r['k']} | {r['n']} | {r['start']} | | | | | error: {r['error']} | |")
@@ -170,8 +174,8 @@ def table(data, plans):
             lines.append(f"| {r['k']} | {r['n']} | {r['start']} | `{r.get('plan', '')}` | | skipped: {r['skipped']} | | | |")
             continue
         fails = "; ".join(sorted({f["failure"] + (" (after a throw)" if f["thrown"] else "") for f in r["hold_failures"]}))
-        bind = ", ".join(f"op {b['operation']}: " + ("slips" if b["slips"] else f"holds ({b['tried']} tried)")
-                         for b in r["binding_rolls"])
+        bind = ", ".join(f"op {b['operation']}: {b['used_at_hold'] / b['mu']:.3f}; "
+                         + ("slips" if b["slips"] else f"holds ({b['tried']} tried)") for b in r["binding_rolls"])
         lines.append(f"| {r['k']} | {r['n']} | {r['start']} | `{r['plan']}` | {r['mu']:.4f} ({r['mu_static']:.4f}) | "
                      f"{r['hold_ok']} / {r['starts']} | {r['thrown_starts']} | {fails} | {bind} |")
     return s, lines
@@ -188,6 +192,8 @@ def main(argv=None):
     data = load()
     if data.get("seed") != SEED:
         raise SystemExit(f"{RESULTS}: rows of seed {data.get('seed')}, not {SEED}; move it away to start afresh.")
+    if data.get("model") != MODEL:
+        raise SystemExit(f"{RESULTS}: rows of another model ({data.get('model')!r}); move it away to start afresh.")
     todo = [] if args.report_only else [k for k in range(args.plans) if str(k) not in data["rows"]]
     print(f"machine: {platform.machine()}, Python {platform.python_version()}; seed {SEED}; {len(todo)} of "
           f"{args.plans} plans to run on {args.workers} workers", flush=True)
@@ -216,7 +222,9 @@ def main(argv=None):
              f"{s['hold_ok']} of {s['starts']} starts hold at {HOLD} x the need at speed ({s['plans_failing']} plans with "
              f"a failing start, {s['failures_after_throw']} failures after a squeeze threw the part; "
              f"{s['thrown_starts']} starts thrown in all); {s['binding_slip']} of {s['binding']} binding rolls slip "
-             f"at {TIGHT} x; simulation time summed over plans {s['cpu_s']:.0f} s")
+             f"at {TIGHT} x; the friction a binding roll used at {HOLD} x is "
+             + (f"{min(s['used_ratio']):.3f} to {max(s['used_ratio']):.3f} x its need at speed" if s['used_ratio'] else "-")
+             + f"; simulation time summed over plans {s['cpu_s']:.0f} s")
     print("total: " + total)
     if args.write:
         walls = ", ".join(f"{r['plans_done']} plans in {r['wall_s']:.0f} s on {r['workers']} workers ({r['started']})"
