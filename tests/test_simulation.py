@@ -38,7 +38,7 @@ def trapezoid():
 
 def test_setup_scales_the_mass_to_the_inertia_ratio(trapezoid):
     part, mech, plans = trapezoid
-    traj = build_trajectory(plans["any"], mech)
+    traj = build_trajectory(plans["any"], mech, TrajectoryConfig(landing_allowance=None))  # rolls without stops
     cfg = SimulationConfig()
     dut = resolve_simulation(cfg, traj)
     diag = part_diagonal(part)
@@ -115,6 +115,7 @@ def test_slow_rolls_get_shorter_steps(trapezoid):
     plan, diag = plans["edges"], part_diagonal(part)
 
     def step(**kw):
+        kw.setdefault("landing_allowance", None)  # rolls without stops
         return resolve_simulation(SimulationConfig(), build_trajectory(plan, mech, TrajectoryConfig(**kw)))
     default = step()
     assert default.time_step == pytest.approx(2.5e-4 * diag / (0.25 * diag))  # 1 ms
@@ -124,6 +125,15 @@ def test_slow_rolls_get_shorter_steps(trapezoid):
     fast = step(limits=TrajectoryLimits(vmax=1.0 * diag))
     assert fast.time_step == pytest.approx(default.time_step / 4)
     assert fast.relaxation_time == pytest.approx(default.relaxation_time / 4)
+    # A roll that stops where its edges land lasts longer than the one move: its step is as much shorter.
+    traj = build_trajectory(plan, mech)
+    (roll,) = [ph for ph in traj.phases if ph.kind == "roll"]
+    (one,) = [ph for ph in build_trajectory(plan, mech, TrajectoryConfig(landing_allowance=None)).phases
+              if ph.kind == "roll"]
+    assert len(roll.upper.profile.pieces) > 1 and roll.duration > one.duration
+    stopped = resolve_simulation(SimulationConfig(), traj)
+    assert stopped.time_step == pytest.approx(default.time_step * one.duration / roll.duration, rel=1e-9)
+    assert stopped.relaxation_time == default.relaxation_time
 
 
 @pytest.mark.slow  # Drake simulation: CI runs it

@@ -33,7 +33,7 @@ land past a shallow rim.  A push has no position to catch up.
 Lengths are part units, time s, force N.  Position commands are relative so that a controller
 (or the simulation) can play them back after a compliant phase left the axis anywhere.
 """
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -228,15 +228,29 @@ def build_trajectory(plan, mech, config=None, *, starts=None):
     if plan.start == "any" and ops[0].kind != "squeeze":
         raise SqueezeRollError("build_trajectory: a plan for start 'any' must begin with the grasp squeeze; "
                                f"given {ops[0].kind!r} first.")
+    if config.landing_allowance is None:
+        return _build(plan, mech, config, starts, {})
+    # Stops where the trajectory without them lands too hard; a stopped roll is simulated with a
+    # shorter step (sim_config.py), which raises the other landings' simulated need, so stop
+    # those too until none is left (the stops only grow: a fixed point within the landings).
+    stops = binding_landings(_build(plan, mech, config, starts, {}), config.landing_allowance)
+    while True:
+        traj = _build(plan, mech, config, starts, stops)
+        more = binding_landings(traj, config.landing_allowance)
+        grown = {i: sorted(set(stops.get(i, [])) | set(t)) for i, t in more.items()}
+        if all(len(grown[i]) == len(stops.get(i, [])) for i in grown):
+            return traj
+        stops = grown
+
+
+def _build(plan, mech, config, starts, stops):
+    """build_trajectory with the rolls coming to rest at ``stops`` ({operation index: jaw travels})."""
+    ops = list(plan.operations)
     r = resolve(config, plan.part)
     theta0 = np.asarray(start_orientations(mech, plan.start) if starts is None else starts, dtype=float)
     before, _ = orientations_before(mech, ops, theta0)
     d_min, d_max = grasp_widths(mech)
     roll_vmax = _roll_speed_limits(config, ops, r.vmax)
-    stops = {}
-    if config.landing_allowance is not None:  # where the same trajectory without stops lands too hard
-        stops = binding_landings(build_trajectory(plan, mech, replace(config, landing_allowance=None), starts=starts),
-                                 config.landing_allowance)
     N = r.preload_N
     phases = []
 

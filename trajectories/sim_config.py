@@ -34,8 +34,9 @@ Why these choices (measured; reports/simulation_agreement.md has the tables):
   preload x dt^2 / (mass x diag), 7e-4 here): a roll's creep bursts stay under 1e-3 of the
   diagonal per window while sliding for want of friction exceeds it, and a roll's total creep is
   1e-4 to 3e-3 of the diagonal, under the 5e-3 that counts as creep.  The total grows with dt x
-  the roll's duration, so a roll slower than the default speed (a low vmax, or
-  TrajectoryConfig.roll_vmax) gets a step as much shorter than the default speed's.  A 12-gon plan from its 24 edge starts takes about 11 s wall on 2 cores.
+  the roll's duration, so a roll slower than the default speed (a low vmax,
+  TrajectoryConfig.roll_vmax, or stops at landings that make it last longer) gets a step as much
+  shorter than the default speed's (roll_effective_speeds).  A 12-gon plan from its 24 edge starts takes about 11 s wall on 2 cores.
 - What this model cannot resolve: a plan margin below the total creep it passes as no slip, and
   a well shallower than about 1e-3 of the diagonal (each contact sinks 2-3e-4 of it under the
   grip; the position loop errs by 1e-4).  trajectories/agreement.resolution_notes names both.
@@ -55,6 +56,7 @@ from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.part import make_part
 from squeezeroll.models.units import metres_per
 from squeezeroll.trajectories.config import DEFAULT_VMAX_PER_DIAG
+from squeezeroll.trajectories.profiles import make_profile
 
 SIM_CONTACT_MODELS = ("point", "hydroelastic_with_fallback")
 
@@ -136,6 +138,19 @@ class SimulationSetup:
                 "quasi_static_number": self.quasi_static_number, "contact": asdict(self.contact)}
 
 
+def roll_effective_speeds(traj):
+    """Per roll of ``traj``: its speed limit (part units / s) times its duration as one move over its
+    duration, stops and all: the speed of the one move that would take as long."""
+    r = traj.resolved
+    rolls = [ph for ph in traj.phases if ph.kind == "roll"]
+    limits = traj.config.roll_vmax or (r.vmax,) * len(rolls)
+    out = []
+    for ph, v in zip(rolls, limits):
+        one = make_profile(r.profile, ph.upper.displacement, v, r.amax, r.jmax).duration
+        out.append(v * one / ph.duration if ph.duration > 0 else v)
+    return out
+
+
 def resolve_simulation(config, traj):
     """SimulationSetup of ``config`` for JawTrajectory ``traj``."""
     if not isinstance(config, SimulationConfig):
@@ -150,9 +165,9 @@ def resolve_simulation(config, traj):
         # A step per step_fraction x diag travelled at vmax, and no longer than the default speed's step
         # scaled by the slowest roll's speed over the default: SAP creeps a sticking contact by about
         # preload dt^2 / mass per step, so a roll's creep grows with dt x its duration, and a slower
-        # roll (a lower vmax, or TrajectoryConfig.roll_vmax) gets a step as much shorter.
+        # roll (a lower vmax, TrajectoryConfig.roll_vmax, or stops) gets a step as much shorter.
         v_ref = DEFAULT_VMAX_PER_DIAG * diag
-        slowest = min(traj.config.roll_vmax or (r.vmax,))
+        slowest = min(roll_effective_speeds(traj), default=r.vmax)
         dt = config.step_fraction * diag * min(1.0 / r.vmax, slowest / v_ref ** 2)
         dt_ref = config.step_fraction * diag / max(r.vmax, v_ref)  # sets the relaxation time
     peak_a = max(max(a["peak_a"] for a in traj.limit_check()["axes"].values()), 1e-3 * r.amax)

@@ -8,10 +8,11 @@ state the plan predicts (planner.replay), and the slip at both jaws in every ope
 (slip.py).  A start is ``ok`` when it ends in the predicted state (within the angle
 tolerance) and nothing slipped where friction has to hold: wherever the upper jaw is position
 controlled (rolls, their settling, a held grasp).  Slip is judged twice: by how far a contact
-moved (a burst in a short window, or an operation's total, above SAP's creep), and by the
-contact forces: a jaw's contact *slides* in a step whose tangential force reaches mu x its
-normal force (slip.friction_used).  A landing's impulse can make a contact slide for a step or
-two by far less than a burst; the forces see it, the distance does not (issue 24).  A squeeze,
+moved (a burst in a short window, or an operation's total, above SAP's creep), and, in the
+rolls and their settling, by the contact forces: a jaw's contact *slides* in a step whose
+tangential force reaches mu x its normal force (slip.friction_used).  A landing's impulse can
+make a contact slide for a step or two by far less than a burst; the forces see it, the distance
+does not (issue 24).  A squeeze,
 with the upper jaw compliant, may slide (it is the paper's frictionless grasp); its slip is
 reported, not judged.
 """
@@ -35,7 +36,10 @@ TOUCH_TOL = 1e-3
 #: puts a sliding contact's force on its friction cone (to round-off) and a sticking one inside
 #: it: the largest sticking ratio measured on issue 24's landings is 0.95 mu.
 SLIDE_TOL = 1e-4
-#: A jaw pressing with less than this fraction of the preload is not judged by its friction used.
+#: A jaw pressing with less than this fraction of the preload does not grip: the friction used is
+#: judged in the rolls and their settling (where the certificate states each roll's need) in steps
+#: where both jaws grip.  A held grasp is judged by distance only: the jaw meeting a part that
+#: rests against the upper jaw is an impact, outside the quasi-static model (issue 24).
 MIN_NORMAL_FRACTION = 1e-3
 
 
@@ -66,8 +70,9 @@ class StartResult:
     burst (within the window), compared with slip_limit.  grip_lost: (phase, kind) of the rolls
     (and their settling) in which a jaw touched the part nowhere for a sample; flew: the squeezes
     in which neither jaw touched it.  op_states: (simulated, planned) state after each
-    operation.  op_friction: per plan operation, the largest friction used (lower, upper) where
-    friction must hold (slip.friction_used; 0 where nothing is judged); op_slides: how many steps
+    operation.  op_friction: per plan operation, the largest friction used (lower, upper) in its
+    rolls and their settling where both jaws grip (slip.friction_used; 0 where nothing is
+    judged); op_slides: how many steps
     of it slid at each jaw (the force on the friction cone).  diverged: the solver's message if
     the run stopped early.  phase_ops: the plan operation of each phase (phase_operations).
     """
@@ -277,7 +282,8 @@ def judge(traj, config, theta0, log, diverged, sim_time, wall, predicted_state):
     flew = [(ph.index, ph.kind) for ph in traj.phases if ph.kind == "squeeze" and contact.free[ph.index] > 0]
     used = friction_used(log.lower_force_N, log.upper_force_N, log.part_force_N,
                          MIN_NORMAL_FRACTION * traj.resolved.preload_N, upper_tilt_rad=config.jaw_tilt_rad)
-    used = np.where(judged[log.phase][:, None], used, np.nan)
+    gripped_now = np.isfinite(used).all(axis=1)  # both jaws press: friction holds the part between them
+    used = np.where((gripped[log.phase] & gripped_now)[:, None], used, np.nan)
     sliding = used >= (1.0 - SLIDE_TOL) * config.mu
     op_slip, op_burst, op_friction, op_slides = [], [], [], []
     for i in range(len(traj.operations)):

@@ -46,7 +46,7 @@ REPORT = ROOT / "reports" / "benchmarks.md"
 SEED = 296541
 ACROSS_UM = 40.0
 #: The models the rows were simulated with: rows of another model are not mixed in.
-MODEL = "landing impulse within one time step; squeezes pushed; slides judged by the contact force"
+MODEL = "landing impulse within one time step; squeezes pushed; rolls stop at binding landings; slides judged by the contact force in rolls"
 HOLD = 1.03
 TIGHT = 0.97
 #: A roll's need binds when it is within this relative distance of the plan's need at speed.
