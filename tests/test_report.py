@@ -118,7 +118,7 @@ def test_report_simulates_for_real(tmp_path):
     rep = make_report(TRAPEZOID, tmp_path / "real", PipelineConfig(mu_available=1.5, simulate=True))
     sim = rep.data["simulation"]
     assert sim["function"] == "squeezeroll.trajectories.run_plan.simulate_plan_all_starts"
-    assert "error" not in sim and sim["ok"] is True and len(sim["per_start"]) >= 8
+    assert "error" not in sim and sim["ok"] is True and len(sim["per_start"]) == 4  # a start in each state's basin
     assert all(row["final_state"] in rep.data["plan"]["final_states"] for row in sim["per_start"])
     assert sim["html"] == "simulation/replay.html" and (tmp_path / "real" / sim["html"]).stat().st_size > 10000
 

@@ -142,8 +142,8 @@ def test_a_slowed_roll_creeps_no_further(trapezoid):
     # per step falls with dt^2, so the roll's total creep stays that of the full-speed roll.
     part, mech, plans = trapezoid
     plan = plans["edges"]
-    full = build_trajectory(plan, mech)
-    slow = build_trajectory(plan, mech, TrajectoryConfig(roll_vmax=(full.resolved.vmax / 3,)))
+    full = build_trajectory(plan, mech, TrajectoryConfig(landing_allowance=None))  # one move each, no stops
+    slow = build_trajectory(plan, mech, TrajectoryConfig(roll_vmax=(full.resolved.vmax / 3,), landing_allowance=None))
     creep = []
     for traj in (full, slow):
         (r,) = simulate_starts(traj, SimulationConfig(mu=2.5), traj.starts[:1], workers=1).results
@@ -216,4 +216,4 @@ def test_every_start_of_the_trapezoid_plans(trapezoid, start):
     bad = [(r.theta0, r.final_state, r.predicted_state, r.op_burst, r.grip_lost)
            for r in sim.report.results if not r.ok]
     assert sim.ok, bad
-    assert len(sim.report.results) == len(mech.edge_theta)
+    assert len(sim.report.results) == (len(mech.edge_theta) if start == "edges" else mech.num_states)

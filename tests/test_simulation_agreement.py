@@ -17,6 +17,7 @@ from squeezeroll.models.part import make_part
 from squeezeroll.models.formats.part_files import load_part
 from squeezeroll.models.random_part import random_polygon
 from squeezeroll.trajectories.agreement import agreement_table, roll_slip, single_roll_trajectory, state_rolls
+from squeezeroll.trajectories.config import TrajectoryConfig
 from squeezeroll.trajectories.sim_config import SimulationConfig
 from squeezeroll.verify.roll_friction import roll_friction
 
@@ -79,7 +80,7 @@ def test_edge_landing_roll_needs_what_the_landing_model_says():
     p = part("triangle")
     mech = Mechanics(p.hull)
     _, theta0, x = state_rolls(p, mech)[0]
-    traj = single_roll_trajectory(p, mech, theta0, x)
+    traj = single_roll_trajectory(p, mech, theta0, x, TrajectoryConfig(landing_allowance=None))  # no stop
     bound = bound_of(p, theta0, x)
     need = dynamic_need(traj).mu_simulated
     assert need > 1.05 * bound

@@ -29,7 +29,7 @@ def test_simulate_two_starts_ok(edges_plan, capsys):
     assert status == 0, out
     assert "2 of 2 starts end in the planned state without slipping" in out and out.rstrip().endswith("OK")
     found = re.search(r"mu = ([\d.]+) \(1.25 x the trajectory's need ([\d.]+) \(quasi-static 1.8\)\)", out)
-    assert "point contact, SAP, dt = 1 ms" in out and found, out
+    assert "point contact, SAP, dt = 0.907 ms" in out and found, out  # shorter than 1 ms: the roll stops
     assert float(found[1]) == pytest.approx(1.25 * float(found[2]), rel=1e-3)
 
 

@@ -21,6 +21,10 @@ from squeezeroll.trajectories.sim_config import SimulationConfig
 from squeezeroll.trajectories.simulation import simulate_starts
 
 
+#: The landing model itself: rolls that do not stop where their edges land.
+UNSTOPPED = TrajectoryConfig(landing_allowance=None)
+
+
 def random_part(n, index):
     part = make_part(random_polygon(n, 2002, index), units="um", name=f"{n}-gon #{index}")
     return part, Mechanics(part.hull)
@@ -47,14 +51,28 @@ def test_the_hexagon_ends_in_its_planned_state_from_every_start(hexagon):
 
 
 @pytest.mark.slow
-def test_a_thrown_part_is_named_as_such(hexagon):
+def test_a_push_does_not_throw_the_part(hexagon):
+    # At the old damping (7.5 % of the preload at vmax) 4 of 12 starts were thrown by the guarded ramp; the
+    # push's own damper holds them even at 0.5 %.
     part, mech, plan = hexagon
-    traj = build_trajectory(plan, mech, TrajectoryConfig(damping_fraction=0.075))
-    starts = mech.edge_theta[[4, 5]]  # 147.9 and 166.2 deg, which squeeze into state 3
-    rep = simulate_starts(traj, SimulationConfig(mu=1.6134), starts, workers=2)
-    for r in rep.results:
-        assert not r.ok and r.failure.startswith("kinematics: operation 2 ends in state 4, the plan in 3")
-        assert "thrown off both jaws in squeeze" in r.failure
+    for damping in (0.075, 0.005):
+        traj = build_trajectory(plan, mech, TrajectoryConfig(damping_fraction=damping))
+        starts = mech.edge_theta[[4, 5]]  # 147.9 and 166.2 deg, which squeeze into state 3
+        rep = simulate_starts(traj, SimulationConfig(mu=1.6134), starts, workers=2)
+        assert all(r.ok and not r.flew for r in rep.results), [r.failure for r in rep.results]
+
+
+def test_a_thrown_part_is_named_as_such():
+    # A start whose squeeze left both jaws (flew) and ended in another state: the failure names the
+    # operation that went wrong and the squeeze that threw it, not the next roll's slip.
+    from squeezeroll.trajectories.simulation import StartResult
+    r = StartResult(theta0=0.1, predicted_state=3, predicted_theta=0.5, final_theta=0.9, final_state=4,
+                    angle_error_deg=23.0, slip=np.zeros((7, 2)), op_slip=[(0.0, 0.0), (0.0, 0.0)],
+                    op_burst=[(0.0, 0.0), (0.0, 0.0)], slip_limit=1.0, op_slip_limit=1.0, grip_lost=[],
+                    flew=[(5, "squeeze")], op_states=[(3, 3), (4, 3)], in_state=False, slipped=False, diverged=None,
+                    sim_time_s=1.0, wall_time_s=1.0, phase_ops=(0, 0, 0, 1, 1, 1, 1),
+                    op_friction=[(0.0, 0.0), (0.5, 0.5)], op_slides=[(0, 0), (0, 0)])
+    assert r.failure == "kinematics: operation 2 ends in state 4, the plan in 3; thrown off both jaws in squeeze (phase 6)"
 
 
 def test_a_margin_below_the_creep_limit_is_named():
@@ -79,20 +97,24 @@ def test_the_agreement_parts_are_resolvable():
 
 @pytest.mark.slow
 def test_the_need_at_speed_is_what_the_simulation_needs():
-    # random_polygon(5, 2002, 0): its roll lands an edge on the upper jaw.  At 1.1 x the quasi-static need
-    # a start slips (1.339 is needed at the default speed); at 1.05 x the need at speed none does, and the
-    # single roll holds at 1.03 x it.
+    # random_polygon(5, 2002, 0): its roll lands an edge on the upper jaw.  Without a stop, at 1.1 x the
+    # quasi-static need a start slides (1.567 is needed at the default speed) and at 1.03 x the need at speed
+    # none does; the single roll holds at 1.03 x it.  With the stop (the default) 1.03 x the bound holds.
     part, mech = random_part(5, 0)
     plan = make_plan(part, start="edges", mech=mech)
-    need = dynamic_need(build_trajectory(plan, mech))
+    need = dynamic_need(build_trajectory(plan, mech, UNSTOPPED))
     assert need.mu_simulated > 1.1 * need.mu_static
-    low = simulate_plan(plan, mech, mu=1.1 * need.mu_static)
-    assert any(r.failure and r.failure.startswith("slip in operation 1") for r in low.report.results)
-    high = simulate_plan(plan, mech, mu=1.05 * need.mu_dynamic)
+    low = simulate_plan(plan, mech, mu=1.1 * need.mu_static, trajectory_config=UNSTOPPED)
+    assert any(r.failure and r.failure.startswith(("slip in operation 1", "slide in operation 1"))
+               for r in low.report.results)
+    high = simulate_plan(plan, mech, mu=1.03 * need.mu_dynamic, trajectory_config=UNSTOPPED)
     assert high.ok, [(r.theta0, r.failure) for r in high.report.results if not r.ok]
-    before = mech.edge_theta[np.argmax([dynamic_need(build_trajectory(plan, mech, starts=[t])).mu_simulated
+    stopped = simulate_plan(plan, mech, mu=1.03 * need.mu_static)
+    assert stopped.need.mu_dynamic == pytest.approx(need.mu_static, rel=1e-5)
+    assert stopped.ok, [(r.theta0, r.failure) for r in stopped.report.results if not r.ok]
+    before = mech.edge_theta[np.argmax([dynamic_need(build_trajectory(plan, mech, UNSTOPPED, starts=[t])).mu_simulated
                                      for t in mech.edge_theta])]
-    traj = single_roll_trajectory(part, mech, float(before), plan.operations[0].x)
+    traj = single_roll_trajectory(part, mech, float(before), plan.operations[0].x, UNSTOPPED)
     assert not roll_slip(traj, 1.03 * need.mu_simulated, SimulationConfig())[0]
 
 
@@ -101,14 +123,14 @@ def test_random_plans_hold_at_a_margin_over_the_need_at_speed():
     # Three of the agreement parts whose rolls land an edge on the upper jaw.
     chosen = []
     for part, mech, plan, _ in agreement_plans(20):
-        need = dynamic_need(build_trajectory(plan, mech))
+        need = dynamic_need(build_trajectory(plan, mech, UNSTOPPED))
         if need.mu_simulated > 1.02 * need.mu_static:
             chosen.append((part, mech, plan, need))
         if len(chosen) == 3:
             break
     assert len(chosen) == 3
     for part, mech, plan, need in chosen:
-        sim = simulate_plan(plan, mech, mu=1.05 * need.mu_dynamic)
+        sim = simulate_plan(plan, mech, mu=1.05 * need.mu_dynamic, trajectory_config=UNSTOPPED)
         assert sim.ok, (part.name, [(r.theta0, r.failure) for r in sim.report.results if not r.ok])
 
 
@@ -120,7 +142,7 @@ def test_landing_rolls_of_random_plans_hold_at_1_03_x_the_need_at_speed():
     rolls = []
     for part, mech, plan, _ in agreement_plans(10, start="any"):
         for _, theta0, x in plan_rolls(part, mech, plan):
-            traj = single_roll_trajectory(part, mech, theta0, x)
+            traj = single_roll_trajectory(part, mech, theta0, x, UNSTOPPED)
             need = dynamic_need(traj)
             rolls.append((need.mu_simulated / need.mu_static, traj, need))
     rolls.sort(key=lambda r: -r[0])
