@@ -230,7 +230,7 @@ def main(argv=None):
         walls = ", ".join(f"{r['plans_done']} plans in {r['wall_s']:.0f} s on {r['workers']} workers ({r['started']})"
                           for r in data["runs"] if r["plans_done"])
         body = ["", f"`python tools/bench/sim_unseen.py --plans {args.plans} --write` (the table of plans 0..{args.plans - 1}) "
-                f"on {platform.machine()} Python {platform.python_version()} (2 cores shared with other engineers: "
+                f"on {platform.machine()} Python {platform.python_version()} (2 cores, shared with other jobs: "
                 f"noisy).  Runs: {walls}.  Seed {SEED}, drawn once; rows in `reports/sim_unseen.json`.", "",
                 total, "", *lines]
         replace_section(REPORT, "## Need at speed on unseen parts (issue 24)", "\n".join(body))
