@@ -23,7 +23,7 @@ def limit_arguments(q):
     q.add_argument("--profile", choices=("scurve", "minjerk"), default="scurve",
                    help="scurve: time-optimal under the limits (default); minjerk: minimum-jerk quintic")
     q.add_argument("--preload", type=positive_float("--preload"), default=1.0, metavar="F_uN",
-                   help="grip force: the compliant jaw's preload and the squeeze's stop force, uN (default 1)")
+                   help="grip force: the compliant jaw's preload and the squeeze's push, uN (default 1)")
     stops = q.add_mutually_exclusive_group()
     stops.add_argument("--dynamic-allowance", type=length_at_least_zero("--dynamic-allowance"), metavar="F",
                        default=0.0, help="each roll comes to rest where an edge landing on the upper jaw would need "

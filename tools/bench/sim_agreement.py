@@ -168,8 +168,8 @@ def markdown(random, speeds, hydro, *, kept=""):
              f"above {cfg.slip_threshold:g} of the diagonal while the roll travels {cfg.slip_window:g} of it, no operation's",
              f"total slip above {cfg.op_slip_threshold:g} of it, no lost grip.  The bound is `verify/roll_friction.py` (Drake",
              "contact-wrench program, certified bisection; here the closed form max |cot beta|, no gravity or",
-             "adhesion).  The need at speed is `verify/landing.py` with the simulation's masses and the SAP",
-             "relaxation time as the landing time (`trajectories/dynamic_need.py`).  Creep: the largest slip",
+             "adhesion).  The need at speed is `verify/landing.py` with the simulation's masses and its time",
+             "step as the landing time (`trajectories/dynamic_need.py`).  Creep: the largest slip",
              "burst at the bracket's upper end (the roll sticks; SAP's regularised friction creeps); slip below: at",
              "its lower end.  Slips are fractions of the part's diagonal.", ""]
     lines += ["## What the simulation resolves", "",
