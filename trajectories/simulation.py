@@ -12,9 +12,8 @@ moved (a burst in a short window, or an operation's total, above SAP's creep), a
 rolls and their settling, by the contact forces: a jaw's contact *slides* in a step whose
 tangential force reaches mu x its normal force (slip.friction_used).  A landing's impulse can
 make a contact slide for a step or two by far less than a burst; the forces see it, the distance
-does not (issue 24).  A squeeze,
-with the upper jaw compliant, may slide (it is the paper's frictionless grasp); its slip is
-reported, not judged.
+does not (issue 24).  A squeeze, with the upper jaw compliant, may slide (it is the paper's
+frictionless grasp); its slip is reported, not judged.
 """
 import math
 import time
@@ -72,9 +71,9 @@ class StartResult:
     in which neither jaw touched it.  op_states: (simulated, planned) state after each
     operation.  op_friction: per plan operation, the largest friction used (lower, upper) in its
     rolls and their settling where both jaws grip (slip.friction_used; 0 where nothing is
-    judged); op_slides: how many steps
-    of it slid at each jaw (the force on the friction cone).  diverged: the solver's message if
-    the run stopped early.  phase_ops: the plan operation of each phase (phase_operations).
+    judged); op_slides: how many of those steps slid at each jaw (the force on the friction
+    cone).  diverged: the solver's message if the run stopped early.  phase_ops: the plan
+    operation of each phase (phase_operations).
     """
     theta0: float
     predicted_state: int
