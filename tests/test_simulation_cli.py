@@ -31,6 +31,8 @@ def test_simulate_two_starts_ok(edges_plan, capsys):
     found = re.search(r"mu = ([\d.]+) \(1.25 x the trajectory's need ([\d.]+) \(quasi-static 1.8\)\)", out)
     assert "point contact, SAP, dt = 0.907 ms" in out and found, out  # shorter than 1 ms: the roll stops
     assert float(found[1]) == pytest.approx(1.25 * float(found[2]), rel=1e-3)
+    used = [float(m[1]) for m in re.finditer(r" ([\d.]+) OK$", out, flags=re.M)]  # the friction each start's roll used
+    assert "mu used" in out and len(used) == 2 and all(0.0 < u <= 1.8 * 1.01 for u in used), out
 
 
 @pytest.mark.slow  # Drake simulation: CI runs it

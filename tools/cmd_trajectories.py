@@ -123,14 +123,15 @@ def cmd_simulate(args):
     print(f"Drake: {setup.contact.contact_model} contact, SAP, dt = {setup.time_step * 1e3:.3g} ms, "
           f"trajectory {sim.trajectory.duration:.2f} s, mass x {setup.mass_scale:.3g} (quasi-static)")
     print(f"{'#':>3} {'theta0 deg':>10} {'plan':>5} {'sim':>4} {'final deg':>10} {'error deg':>10}  "
-          f"{'slip burst lower/upper [' + u + ']':<28} verdict")
+          f"{'slip burst lower/upper [' + u + ']':<28} {'mu used':>8} verdict")
     for k, r in enumerate(rep.results, start=1):
         roll_ops = [i for i, op in enumerate(plan.operations) if op.kind == "roll"]
         lo = max((r.op_burst[i][0] for i in roll_ops), default=0.0)
         up = max((r.op_burst[i][1] for i in roll_ops), default=0.0)
+        used = max((max(r.op_friction[i]) for i in roll_ops), default=0.0)  # the most its rolls used
         print(f"{k:>3} {math.degrees(r.theta0):>10.3f} {r.predicted_state:>5d} {r.final_state:>4d} "
               f"{math.degrees(r.final_theta):>10.3f} {r.angle_error_deg:>10.4f}  {fmt(lo, 3) + ' / ' + fmt(up, 3):<28} "
-              f"{'OK' if r.ok else 'FAIL: ' + r.failure}")
+              f"{fmt(used, 4):>8} {'OK' if r.ok else 'FAIL: ' + r.failure}")
     n_ok = sum(r.ok for r in rep.results)
     print(f"{n_ok} of {len(rep.results)} {'grippers' if rep.gang else 'starts'} end in the planned state without "
           f"slipping; {rep.wall_time_s:.2f} s wall on {rep.workers} process(es), {rep.sim_time_s:.1f} s simulated, "
