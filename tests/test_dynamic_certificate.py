@@ -86,3 +86,13 @@ def test_an_edited_trajectory_is_refused(files, capsys, tmp_path):
     (tmp_path / "bad.json").write_text("{\"schema\": \"x\"}")
     status = main(["certify", str(files / "plan.json"), "--trajectory", str(tmp_path / "bad.json")])
     assert status == 2 and "not a squeezeroll.trajectory/2 file" in capsys.readouterr().err
+
+
+def test_a_plan_without_hard_landings_says_so(tmp_path, capsys):
+    # The rectangle's start-edges plan lands no edge on the upper jaw hard enough to stop for.
+    from squeezeroll.models.formats.part_files import bundled_part
+    write_plan(make_plan(bundled_part("rectangle"), start="edges"), tmp_path / "plan.json")
+    capsys.readouterr()
+    assert main(["trajectory", str(tmp_path / "plan.json"), "-o", str(tmp_path / "traj")]) == 0
+    out = capsys.readouterr().out
+    assert "landing stops (allowance 0): no edge lands too hard; at speed the rolls need mu = 3 against 3" in out

@@ -76,6 +76,9 @@ def cmd_trajectory(args):
         if config.landing_allowance is None:
             print(f"the rolls never stop: at speed they need mu = {fmt(need.mu_dynamic)} against "
                   f"{fmt(need.mu_static)} quasi-static")
+        elif not any(stops):
+            print(f"landing stops (allowance {config.landing_allowance:g}): no edge lands too hard; at speed the "
+                  f"rolls need mu = {fmt(need.mu_dynamic)} against {fmt(need.mu_static)} quasi-static")
         else:
             print(f"landing stops (allowance {config.landing_allowance:g}): the rolls come to rest "
                   f"{', '.join(str(k) for k in stops)} time(s) where an edge would land too hard; at speed they need "
