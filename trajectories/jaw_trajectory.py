@@ -228,19 +228,20 @@ def build_trajectory(plan, mech, config=None, *, starts=None):
     if plan.start == "any" and ops[0].kind != "squeeze":
         raise SqueezeRollError("build_trajectory: a plan for start 'any' must begin with the grasp squeeze; "
                                f"given {ops[0].kind!r} first.")
+    stops = {}
+    traj = _build(plan, mech, config, starts, stops)
     if config.landing_allowance is None:
-        return _build(plan, mech, config, starts, {})
+        return traj
     # Stops where the trajectory without them lands too hard; a stopped roll is simulated with a
     # shorter step (sim_config.py), which raises the other landings' simulated need, so stop
     # those too until none is left (the stops only grow: a fixed point within the landings).
-    stops = binding_landings(_build(plan, mech, config, starts, {}), config.landing_allowance)
     while True:
-        traj = _build(plan, mech, config, starts, stops)
         more = binding_landings(traj, config.landing_allowance)
         grown = {i: sorted(set(stops.get(i, [])) | set(t)) for i, t in more.items()}
         if all(len(grown[i]) == len(stops.get(i, [])) for i in grown):
             return traj
         stops = grown
+        traj = _build(plan, mech, config, starts, stops)
 
 
 def _build(plan, mech, config, starts, stops):
