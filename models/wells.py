@@ -11,6 +11,7 @@ a deep state stays there.
 import numpy as np
 
 from squeezeroll.models.errors import SqueezeRollError
+from squeezeroll.models.numbers import fmt
 from squeezeroll.models.rollsets import gaps_to_maxima
 
 
@@ -54,3 +55,33 @@ def shallowest_well(mech, sets, min_well_depth=0.0):
     used = [s for s in used if depth[s] >= min_well_depth] or used
     s = min(used, key=lambda t: depth[t])
     return int(s), float(depth[s])
+
+
+#: A well shallower than this fraction of the part's diameter (its largest jaw distance) is
+#: shallow: about what a real contact's compliance and a position loop's error are, so a real
+#: squeeze may leave it (reports/simulation_agreement.md measures the simulated contact's).
+SHALLOW_WELL_FRACTION = 1e-3
+
+
+def relied_well(mech, sets, min_well_depth=0.0):
+    """The shallowest well a plan relies on (shallowest_well) as data: state, label [e, j],
+    shallowest_depth (part units), relative_to_diameter, min_well_depth, depths (every state's,
+    part units) and shallow (shallower than SHALLOW_WELL_FRACTION of the diameter)."""
+    depth = well_depths(mech)
+    s, _ = shallowest_well(mech, sets, min_well_depth)
+    diameter = float(mech.jaw_distance(mech.max_theta).max())
+    relative = float(depth[s]) / diameter
+    return {"shallowest_depth": float(depth[s]), "state": int(s), "label": list(mech.state_label[s]),
+            "relative_to_diameter": relative, "min_well_depth": min_well_depth,
+            "depths": [float(d) for d in depth], "shallow": relative < SHALLOW_WELL_FRACTION}
+
+
+def shallow_well_warning(well, units):
+    """One line on a shallow well a plan relies on (``well``: relied_well's dict), or None when
+    the well is not shallow."""
+    if not well.get("shallow"):
+        return None
+    e, j = well["label"]
+    return (f"relies on a shallow well: state {well['state']} [{e}, {j}] is {fmt(well['shallowest_depth'], 2)} {units} deep "
+            f"({fmt(100 * well['relative_to_diameter'], 2)} % of the diameter), so a real squeeze may leave it "
+            "(plan --min-well-depth plans around it)")

@@ -30,6 +30,7 @@ from pathlib import Path
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.files import sha256_file, write_atomic, write_json
 from squeezeroll.models.formats.selection import WHOLE_FILE
+from squeezeroll.models.numbers import fmt
 from squeezeroll.models.summary import mechanics_summary, part_summary
 from squeezeroll.planner.plan_file import plan_to_dict, tool_version, write_plan
 from squeezeroll.reports import report_figures as figs
@@ -289,7 +290,7 @@ def summary_lines(data):
              f"X_rev = {m['X_rev']:.6g} {u}",
              f"plan ({data['plan']['start']}): {data['plan']['paper_notation']} (length {data['plan']['length']}); "
              f"{data['plan']['oriented_up_to']}",
-             f"plan needs mu = {_g(f['mu_required'])}; jaw-error margin {_g(c['jaw_error_margin'])} {u}",
+             f"plan needs mu = {fmt(f['mu_required'])}; jaw-error margin {fmt(c['jaw_error_margin'])} {u}",
              f"part's minimum friction coefficient {f['mu_min']:.6g} with "
              f"{f['least_friction_plan']['paper_notation']} (length {f['least_friction_plan']['length']})"]
     t = data["tolerance"]
@@ -322,7 +323,3 @@ def summary_lines(data):
     lines.append(verdict + (f" for mu = {mu:g}" if mu is not None else " (no --mu given: friction not judged)"))
     lines += [f"  - {r}" for r in data["verdict"]["reasons"]]
     return lines
-
-
-def _g(x):
-    return "-" if x is None else f"{x:.6g}"

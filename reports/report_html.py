@@ -1,13 +1,17 @@
 """HTML of a part report (reports/report.py) and of a batch index (reports/batch.py).
 
 Pages are self-contained: inline CSS, no script, no font or file from outside the report
-folder; every link is relative.  Text is escaped; numbers are shown with six significant
+folder; every link is relative.  Text is escaped; numbers are shown with PAGE_DIGITS significant
 figures (report.json keeps them all).
 """
 import html
 import math
 
+from squeezeroll.models.numbers import fmt
 from squeezeroll.verify.checker import NOT_CHECKED
+
+#: Significant figures of the numbers on a page (report.json keeps them all).
+PAGE_DIGITS = 4
 
 CSS = """
 body{font-family:Georgia,'DejaVu Serif',serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#1b1b1b;
@@ -28,16 +32,9 @@ def esc(x):
     return html.escape(str(x), quote=True)
 
 
-def num(x, digits=6):
-    if x is None:
-        return "-"
-    if isinstance(x, bool):
-        return "yes" if x else "no"
-    if isinstance(x, int):
-        return str(x)
-    if isinstance(x, float):
-        return "inf" if math.isinf(x) else f"{x:.{digits}g}"
-    return esc(x)
+def num(x, digits=PAGE_DIGITS):
+    """A number (or any cell value) for the page: models.numbers.fmt, escaped."""
+    return esc(fmt(x, digits))
 
 
 def table(header, rows, left=()):
@@ -95,7 +92,7 @@ def _state(label, mech_states):
 
 
 def _thresholds(ts, most=6):
-    shown = ", ".join(f"{t:.4g}" for t in ts[:most])
+    shown = ", ".join(num(t) for t in ts[:most])
     return shown + (f", ... ({len(ts)} in all)" if len(ts) > most else "")
 
 
@@ -174,7 +171,7 @@ def render_report(d):
     add("<h2 id='states'>States and roll thresholds</h2>")
     add(figure(fig["thresholds"], "roll thresholds of every state",
                f"For each state (row) the state that a roll by x followed by its squeeze ends in (colour), over "
-               f"the stroke |x| <= {m['stroke']:.4g} {u}; the ticks are the state's thresholds, where the outcome "
+               f"the stroke |x| <= {num(m["stroke"])} {u}; the ticks are the state's thresholds, where the outcome "
                "steps (the part just reaches a maximum of d); the dashed lines are the plan's rolls."))
     add(table(["state", "[e, j]", "theta (rad)", "theta (deg)", f"d ({u})", f"thresholds x > 0 ({u})",
                f"thresholds x < 0 ({u})"],
@@ -196,7 +193,7 @@ def render_report(d):
                "operation, arrows from each orientation to where the operation takes it, coloured by the state "
                "they end in. Labels [e, j]: edge e flat on jaw j; the dot marks vertex 0."))
     add(table(["operation", "kind", f"x ({u})", f"cell ({u})", "states after", "friction needed"],
-              [[r["operation"], r["op"], r["x"], "-" if not r["cell"] else f"({r['cell'][0]:.4g}, {r['cell'][1]:.4g})",
+              [[r["operation"], r["op"], r["x"], "-" if not r["cell"] else f"({num(r['cell'][0])}, {num(r['cell'][1])})",
                 esc(r["set_after"]), r.get("mu_required")] for r in plan["operations_table"]], left=(1, 4)))
 
     # ---------------------------------------------------------------- friction

@@ -4,7 +4,8 @@ import json
 import numpy as np
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.tools.common import (EXIT_NEGATIVE, EXIT_OK, fmt as _fmt, length_at_least_zero, part_arguments,
+from squeezeroll.models.numbers import fmt
+from squeezeroll.tools.common import (EXIT_NEGATIVE, EXIT_OK, length_at_least_zero, part_arguments,
                                       positive_float, positive_int, read_part, tolerance_class,
                                       tolerance_class_arguments)
 
@@ -49,24 +50,24 @@ def cmd_info(args):
     if args.json:
         print(json.dumps(info, indent=2))
         return EXIT_OK
-    print(f"part {part.name!r} ({u}): {part.n} hull vertices, perimeter {_fmt(mech.perimeter)} {u}, "
-          f"X_rev = {_fmt(mech.X_rev)} {u}")
+    print(f"part {part.name!r} ({u}): {part.n} hull vertices, perimeter {fmt(mech.perimeter)} {u}, "
+          f"X_rev = {fmt(mech.X_rev)} {u}")
     for note in part.notes:
         print(f"  note: {note}")
     print(f"symmetry: {info['symmetry_order']}-fold (shape), {info['mechanical_symmetry_order']}-fold "
           f"(jaw-distance function)")
     print("hull vertices:")
     for i, (x, y) in enumerate(part.hull):
-        print(f"  v{i}: ({_fmt(x)}, {_fmt(y)})")
+        print(f"  v{i}: ({fmt(x)}, {fmt(y)})")
     print(f"edge orientations ({len(mech.edge_theta)}):")
     for eo in info["edge_orientations"]:
         print(f"  [{eo['edge']}, {eo['jaw']}] theta = {eo['theta']:.6f} rad ({np.degrees(eo['theta']):8.3f} deg)"
               f"{'  state' if eo['stable'] else ''}")
-    print(f"states ({mech.num_states}), thresholds within {_fmt(window)} {u}"
+    print(f"states ({mech.num_states}), thresholds within {fmt(window)} {u}"
           + (" (one period X_rev; outcomes repeat beyond it):" if window < stroke else " (the stroke):"))
     for st in info["states"]:
-        pos = ", ".join(_fmt(t) for t in st["thresholds_positive"][:4])
-        neg = ", ".join(_fmt(t) for t in st["thresholds_negative"][:4])
+        pos = ", ".join(fmt(t) for t in st["thresholds_positive"][:4])
+        neg = ", ".join(fmt(t) for t in st["thresholds_negative"][:4])
         print(f"  state {st['id']} [{st['edge']}, {st['jaw']}] theta = {st['theta']:.6f} rad: "
               f"+ {pos}{' ...' if len(st['thresholds_positive']) > 4 else ''} | - {neg}"
               f"{' ...' if len(st['thresholds_negative']) > 4 else ''}")
@@ -103,7 +104,7 @@ def cmd_plan(args):
         print(json.dumps(plan_to_dict(plan, mech), indent=2))
         return EXIT_OK
     u = part.units
-    print(f"part {part.name!r} ({u}): {part.n} hull vertices, {mech.num_states} states, X_rev = {_fmt(mech.X_rev)} {u}")
+    print(f"part {part.name!r} ({u}): {part.n} hull vertices, {mech.num_states} states, X_rev = {fmt(mech.X_rev)} {u}")
     for note in part.notes:
         print(f"  note: {note}")
     kind = "linear plan (paper Sec. IV)" if plan.linear else "shortest plan"
@@ -111,23 +112,40 @@ def cmd_plan(args):
         from squeezeroll.planner.class_plan import describe_class
         kind = (("most tolerant plan" if args.objective == "tolerance" else "shortest plan") +
                 f" proven for the class ({describe_class(plan.tolerance_class, u)})")
-    print(f"{kind}, start {plan.start}, {plan.roll_set} rolls, stroke {_fmt(plan.stroke)} {u}: "
+    print(f"{kind}, start {plan.start}, {plan.roll_set} rolls, stroke {fmt(plan.stroke)} {u}: "
           f"length {plan.length}" + (f" (the drawing's shortest: {result.shortest})" if tol is not None or
                                      args.objective == "tolerance" else ""))
     print(f"  {plan.paper_notation()}")
     print(f"final set: states {plan.final_states}: {plan.oriented_up_to()}")
     if plan.min_well_depth:
-        print(f"wells shallower than {_fmt(plan.min_well_depth)} {u} planned as unreliable")
+        print(f"wells shallower than {fmt(plan.min_well_depth)} {u} planned as unreliable")
     for row in plan.tolerance_by_length:
         D = row["vertex_tolerance"]
         print(f"  at most {row['length']} operations: vertex error up to "
-              + (f"{_fmt(D, 4)} {u} proven" if D is not None else "- (no plan is proven even for the drawing)"))
-    print(f"jaw-error margin {_fmt(plan.jaw_error_margin)} {u}, total travel {_fmt(plan.total_travel)} {u}"
+              + (f"{fmt(D, 4)} {u} proven" if D is not None else "- (no plan is proven even for the drawing)"))
+    print(f"jaw-error margin {fmt(plan.jaw_error_margin)} {u}, total travel {fmt(plan.total_travel)} {u}"
           + ("" if plan.tie_break_exact else " (tie-breaks from a bounded search; length is exact)"
              if plan.tolerance_class is None else " (from a bounded search: a shorter plan may exist)"))
+    for line in plan_warnings(plan, mech):
+        print(line)
     if args.output:
         print(f"wrote {args.output}")
     return EXIT_OK
+
+
+def plan_warnings(plan, mech):
+    """What a plan's numbers do not show, one line each: a shallow well it relies on, the drawn
+    part's marginal states, and that it was not simulated."""
+    from squeezeroll.models.wells import relied_well, shallow_well_warning
+    from squeezeroll.verify.vertex_guarantee import marginal_states
+
+    u = plan.part.units
+    shallow = shallow_well_warning(relied_well(mech, plan.sets, plan.min_well_depth), u)
+    lines = [f"WARNING: {shallow}"] if shallow else []
+    lines += [f"WARNING: marginal state [{m['edge']}, {m['jaw']}]: {m['why']}" for m in marginal_states(mech)]
+    if plan.operations:
+        lines.append("not simulated: squeezeroll simulate PLAN.json runs the plan in Drake from every start")
+    return lines
 
 
 def _class_plan(args, part, mech, tol):
@@ -167,7 +185,7 @@ def cmd_replay(args):
         print(json.dumps(out, indent=2))
     else:
         print(f"replayed {plan.length} operations from {len(theta0)} {start} starts: final set {rep.final_states}")
-        print(f"jaw-error margin on the replayed sets: {_fmt(rep.jaw_error_margin)} {plan.part.units}")
+        print(f"jaw-error margin on the replayed sets: {fmt(rep.jaw_error_margin)} {plan.part.units}")
         for i in bad:
             print(f"  operation {i + 1}: reached {rep.sets[i]}, the plan records {plan.sets[i]}")
         print("OK: the plan reaches the set it claims" if ok else

@@ -3,7 +3,8 @@ import json
 import math
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.tools.common import (EXIT_NEGATIVE, EXIT_OK, fmt, int_at_least, length_at_least_zero, positive_float,
+from squeezeroll.models.numbers import fmt
+from squeezeroll.tools.common import (EXIT_NEGATIVE, EXIT_OK, int_at_least, length_at_least_zero, positive_float,
                                       positive_int, scheduler_address)
 
 

@@ -3,7 +3,9 @@ import json
 import math
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.tools.common import (EXIT_BAD_INPUT, EXIT_NEGATIVE, EXIT_OK, fmt, int_at_least,
+from squeezeroll.models.wells import shallow_well_warning
+from squeezeroll.models.numbers import fmt
+from squeezeroll.tools.common import (EXIT_BAD_INPUT, EXIT_NEGATIVE, EXIT_OK, int_at_least,
                                       part_arguments, part_file_arguments, positive_float, positive_int, read_part,
                                       tolerance_class_arguments)
 
@@ -100,8 +102,11 @@ def _print_certificate(args, plan, cert):
           f"(resolution {cert.margin_resolution:.3g} {u})")
     w = cert.wells
     print(f"shallowest well relied on: state {w['state']} {w['label']}, depth {fmt(w['shallowest_depth'], 4)} {u} "
-          f"({100 * w['relative_to_diameter']:.3g} % of the diameter)"
+          f"({fmt(100 * w['relative_to_diameter'], 3)} % of the diameter)"
           + (f"; wells under {fmt(w['min_well_depth'])} {u} planned as unreliable" if w["min_well_depth"] else ""))
+    shallow = shallow_well_warning(w, u)
+    if shallow:
+        print(f"WARNING: {shallow}")
     if cert.tolerance:
         _print_tolerance(cert.tolerance, u)
     t = cert.tolerance or {}
@@ -115,9 +120,18 @@ def _print_certificate(args, plan, cert):
                 print(f"      - {reason}")
         else:
             print(f"  [--] {unjudged}")
-    verdict = "CERTIFIED" if cert.certified else "NOT CERTIFIED"
-    print(f"{verdict}: {', '.join(cert.certified_for) or 'nothing'} proven"
-          + (f"; not judged: {', '.join(cert.not_judged)}" if cert.not_judged else ""))
+    if not args.trajectory and plan.operations:
+        print("not simulated: squeezeroll simulate PLAN.json runs the plan in Drake from every start")
+    print(verdict_line(cert))
+
+
+def verdict_line(cert):
+    """The certificate's verdict in one line: what is proven, what FAILS, what was not judged."""
+    failed = [name for name, v in cert.verdicts.items() if v.judged and not v.holds]
+    return (("CERTIFIED" if cert.certified else "NOT CERTIFIED")
+            + f": {', '.join(cert.certified_for) or 'nothing'} proven"
+            + (f"; FAILS: {', '.join(failed)}" if failed else "")
+            + (f"; not judged: {', '.join(cert.not_judged)}" if cert.not_judged else ""))
     if args.output:
         print(f"wrote {args.output}")
 

@@ -1,4 +1,4 @@
-"""Helpers shared by the command modules: exit codes, argument types, number formatting."""
+"""Helpers shared by the command modules: exit codes, argument types."""
 import argparse
 import re
 
@@ -14,11 +14,6 @@ class Parser(argparse.ArgumentParser):
 
     def error(self, message):
         self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message}\n")
-
-
-def fmt(x, digits=6):
-    """A number for people: ``-`` for None, else ``digits`` significant figures."""
-    return "-" if x is None else f"{x:.{digits}g}"
 
 
 def _finite_float(name, ok, want):

@@ -30,7 +30,7 @@ import numpy as np
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.files import sha256_file
 from squeezeroll.models.rollsets import ROUNDING_REL, threshold_gaps
-from squeezeroll.models.wells import shallowest_well, well_depths
+from squeezeroll.models.wells import relied_well
 from squeezeroll.models.symmetry import (class_states, hull_symmetry_order, is_one_class, margin_resolution,
                                          mechanical_symmetry_order)
 from squeezeroll.planner.plan_file import tool_version
@@ -270,7 +270,7 @@ def certify(plan, mech, config=CertifyConfig(), *, plan_path=None, scene=None, e
 
     tolerance, tol_verdict = _vertex_tolerance(mech, plan, rep, orients, config)
 
-    wells = _wells(mech, plan, rep)
+    wells = relied_well(mech, rep.sets, plan.min_well_depth)
     final = tuple(int(s) for s in (rep.final_states or []))
     goal = tuple(class_states(mech.num_states, g, final[0])) if final else ()
     return Certificate(
@@ -385,14 +385,3 @@ def _refuting_member(plan, mech, rep, tol, found):
                     return (f"{what} with bias {bias:.4g} and tilt {tilt:.4g} rad ends {got[0]:.4g} rad from the "
                             f"nominal final pose, nearer another state (its pose ends {got[1]:.3g} rad away)")
     return None
-
-
-def _wells(mech, plan, rep):
-    """The shallowest well the plan relies on: among the states its sets pass through, those not
-    planned as unreliable (models/wells.py)."""
-    depth = well_depths(mech)
-    s, _ = shallowest_well(mech, rep.sets, plan.min_well_depth)
-    diameter = float(mech.jaw_distance(mech.max_theta).max())
-    return {"shallowest_depth": float(depth[s]), "state": int(s), "label": list(mech.state_label[s]),
-            "relative_to_diameter": float(depth[s]) / diameter, "min_well_depth": plan.min_well_depth,
-            "depths": [float(d) for d in depth]}
