@@ -171,7 +171,7 @@ def render_report(d):
     add("<h2 id='states'>States and roll thresholds</h2>")
     add(figure(fig["thresholds"], "roll thresholds of every state",
                f"For each state (row) the state that a roll by x followed by its squeeze ends in (colour), over "
-               f"the stroke |x| <= {num(m["stroke"])} {u}; the ticks are the state's thresholds, where the outcome "
+               f"the stroke |x| <= {num(m['stroke'])} {u}; the ticks are the state's thresholds, where the outcome "
                "steps (the part just reaches a maximum of d); the dashed lines are the plan's rolls."))
     add(table(["state", "[e, j]", "theta (rad)", "theta (deg)", f"d ({u})", f"thresholds x > 0 ({u})",
                f"thresholds x < 0 ({u})"],
