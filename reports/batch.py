@@ -32,7 +32,7 @@ SCHEMA_ID = "squeezeroll.batch/1"
 #: Files of a batch folder besides the parts' report folders.
 BATCH_NAMES = ("batch.json", "index.html", "index.csv")
 CSV_COLUMNS = ("file", "status", "error", "units", "hull_vertices", "states", "plan", "plan_length", "mu_required",
-               "mu_min", "mu_min_plan", "mu_at_1pct_margin", "certified", "simulation_ok", "jaw_error_margin",
+               "mu_min", "mu_min_plan", "mu_at_1pct_margin", "certified", "verdict", "simulation_ok", "jaw_error_margin",
                "figures_skipped", "report", "time_s", "cpu_s")
 
 
@@ -79,7 +79,7 @@ def _row_of(name, sub, data):
             "states": len(data["mechanics"]["states"]), "plan": plan["paper_notation"], "plan_length": plan["length"],
             "mu_required": f["mu_required"], "mu_min": f["mu_min"],
             "mu_min_plan": f["least_friction_plan"]["paper_notation"], "mu_at_1pct_margin": f["mu_at_1pct_margin"],
-            "certified": data["verdict"]["certified"],
+            "certified": data["verdict"]["certified"], "verdict": data["verdict"]["status"],
             "mu_judged": data["verdict"]["mu_judged"], "simulation_ok": data["verdict"]["simulation_ok"],
             "jaw_error_margin": data["certificate"]["jaw_error_margin"],
             "figures_skipped": ",".join(data["figures_skipped"]), "report": f"{sub}/index.html"}
@@ -89,7 +89,7 @@ def _error_row(name, message):
     return {"file": name, "status": "error", "error": message, "units": "", "hull_vertices": None, "states": None,
             "plan": "", "plan_length": None, "mu_required": None, "mu_min": None, "mu_min_plan": "",
             "mu_at_1pct_margin": None,
-            "certified": False, "mu_judged": True, "jaw_error_margin": None, "figures_skipped": "", "report": ""}
+            "certified": False, "verdict": "not certified", "mu_judged": True, "jaw_error_margin": None, "figures_skipped": "", "report": ""}
 
 
 def _load_state(path):

@@ -36,6 +36,7 @@ from squeezeroll.planner.plan_file import plan_to_dict, tool_version, write_plan
 from squeezeroll.reports import report_figures as figs
 from squeezeroll.reports.report_html import render_report
 from squeezeroll.reports.report_simulation import simulation_data
+from squeezeroll.reports.verdicts import headline, margin_words, verdict_status
 from squeezeroll.trajectories.pipeline import STEPS, PipelineConfig, run_pipeline
 from squeezeroll.trajectories.run_plan import simulate_plan_all_starts
 from squeezeroll.verify.tolerance import breaking_part_file
@@ -143,6 +144,7 @@ def make_report(part_path, out_dir, config=PipelineConfig(), *, progress=False, 
         fig, drawn = draw_figures(res, cert, lf_cert, out, figures)
         step("page")
         data = report_data(res, cert, lf_cert, part_path, out, fig, drawn)
+        data["verdict"]["headline"] = headline(data)
         data["time_s"] = time.perf_counter() - t0
         html = render_report(data)
         write_json(out / "report.json", data)
@@ -198,7 +200,7 @@ def draw_figures(res, cert, lf_cert, out, figures=FIGURES):
                                                     title=f"Friction each roll of {plan.paper_notation()} needs"),
         "least_friction_plan": lambda path: figs.plot_plan(
             part, mech, pf.plan, path,
-            title=f"Least-friction plan {pf.plan.paper_notation()} ({part.units}): needs mu = {pf.mu_min:.3g}"),
+            title=f"Least-friction plan {pf.plan.paper_notation()} ({part.units}): needs mu = {fmt(pf.mu_min, 3)}"),
         "least_friction": lambda path: figs.plot_friction(
             part, mech, lf_cert, path, mu_available=config.mu_available, mu_min=pf.mu_min,
             title="Friction each roll of the least-friction plan needs"),
@@ -244,6 +246,7 @@ def report_data(res, cert, lf_cert, part_path, out, fig, drawn):
             "mu_required": cert["mu_required"],
             "mu_required_closed_form": res.certificate.mu_required_closed_form,
             "at_speed": None if res.at_speed is None else res.at_speed.to_dict(),
+            "cycle_time_s": res.cycle_time_s,
             "mu_min": pf.mu_min, "mu_min_shortest": pf.mu_min_shortest, "margin": pf.margin,
             "least_friction_plan": {**plan_to_dict(pf.plan, mech), "file": "least_friction_plan.json",
                                     "certificate": lf_cert,
@@ -264,7 +267,8 @@ def report_data(res, cert, lf_cert, part_path, out, fig, drawn):
         "figures": dict(fig),
         "figures_drawn": drawn,
         "figures_skipped": [name for name in FIGURES if fig[name] is None],
-        "verdict": {"certified": bool(cert["certified"]), "reasons": list(cert["reasons"]),
+        "verdict": {"certified": bool(cert["certified"]) and config.mu_available is not None,
+                    "status": verdict_status(cert), "reasons": list(cert["reasons"]),
                     "mu_judged": config.mu_available is not None,
                     "least_friction_plan_certified": bool(lf_cert["certified"]),
                     "simulation_ok": None if not simulation else simulation["ok"],
@@ -287,39 +291,34 @@ def summary_lines(data):
     p, m, f, c = data["part"], data["mechanics"], data["friction"], data["certificate"]
     u = p["units"]
     lines = [f"part {p['name']!r} ({u}): {len(p['hull'])} hull vertices, {len(m['states'])} states, "
-             f"X_rev = {m['X_rev']:.6g} {u}",
+             f"X_rev = {fmt(m['X_rev'], 6)} {u}",
              f"plan ({data['plan']['start']}): {data['plan']['paper_notation']} (length {data['plan']['length']}); "
              f"{data['plan']['oriented_up_to']}",
-             f"plan needs mu = {fmt(f['mu_required'])}; jaw-error margin {fmt(c['jaw_error_margin'])} {u}",
-             f"part's minimum friction coefficient {f['mu_min']:.6g} with "
+             f"plan needs mu = {fmt(f['mu_required'])}; " + margin_words(c["jaw_error_margin"], u)
+             + ("" if f["cycle_time_s"] is None else f"; cycle time {fmt(f['cycle_time_s'], 3)} s (default trajectory)"),
+             f"part's minimum friction coefficient {fmt(f['mu_min'], 6)} with "
              f"{f['least_friction_plan']['paper_notation']} (length {f['least_friction_plan']['length']})"]
     t = data["tolerance"]
     if t.get("vertex_tolerance_guaranteed") is not None:
         b = t["breaking_part"]
         pose = t["pose_within_rad"]
-        lines.append(f"guaranteed vertex tolerance {t['vertex_tolerance_guaranteed']:.4g} {u} (proof"
-                     + (f": every such part ends within {pose:.3g} rad of the nominal pose" if pose is not None else "")
+        lines.append(f"guaranteed vertex tolerance {fmt(t['vertex_tolerance_guaranteed'], 4)} {u} (proof"
+                     + (f": every such part ends within {fmt(pose, 3)} rad of the nominal pose" if pose is not None else "")
                      + f"); smallest breaking vertex error found "
-                     f"{'none' if b is None else format(b['vertex_error'], '.4g') + ' ' + u}; "
+                     f"{'none' if b is None else fmt(b['vertex_error'], 4) + ' ' + u}; "
                      f"held open by: {t['weakest_event']['text']}")
-        lines.append(f"guaranteed etch bias {t['etch_bias_guaranteed']:.4g} {u}, jaw tilt "
-                     f"{t['jaw_tilt_guaranteed_rad']:.4g} rad (proofs)")
-        lines += [f"marginal state [{m['edge']}, {m['jaw']}]: {m['why']}" for m in t["marginal_states"]]
+        lines.append(f"guaranteed etch bias {fmt(t['etch_bias_guaranteed'], 4)} {u}, jaw tilt "
+                     f"{fmt(t['jaw_tilt_guaranteed_rad'], 4)} rad (proofs)")
     fab = data.get("fabricated")
     if fab is not None:
         lines.append(f"fabricated parts (simulation) FAILED: {fab['error']}" if fab["error"] else
                      f"yield in simulation: {fab['oriented']} of {fab['parts']} parts drawn from the class "
-                     f"({100 * fab['yield']:.3g} %) end in the nominal final pose from every start; worst part ends "
-                     f"{fab['worst']['worst_start']['pose_error_rad']:.3g} rad off (limit "
-                     f"{fab['worst']['worst_start']['limit_rad']:.3g}); replay {fab['html']}")
+                     f"({fmt(100 * fab['yield'], 3)} %) end in the nominal final pose from every start; worst part ends "
+                     f"{fmt(fab['worst']['worst_start']['pose_error_rad'], 3)} rad off (limit "
+                     f"{fmt(fab['worst']['worst_start']['limit_rad'], 3)}); replay {fab['html']}")
     sim = data.get("simulation")
-    if sim is not None:
-        lines.append(f"simulation ({sim['function']}) FAILED: {sim['error']}" if sim.get("error") else
-                     f"simulation ({sim['function']}): {len(sim['per_start'])} starts, "
-                     f"{'all ok' if sim['ok'] else 'NOT all ok' if sim['ok'] is False else 'no verdict'}"
-                     + (f"; replay {sim['html']}" if sim.get("html") else ""))
-    mu = data["config"]["mu_available"]
-    verdict = "CERTIFIED" if data["verdict"]["certified"] else "NOT CERTIFIED"
-    lines.append(verdict + (f" for mu = {mu:g}" if mu is not None else " (no --mu given: friction not judged)"))
+    if sim is not None and sim.get("html"):
+        lines.append(f"simulation replay {sim['html']}")
+    lines += data["verdict"]["headline"]
     lines += [f"  - {r}" for r in data["verdict"]["reasons"]]
     return lines

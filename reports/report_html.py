@@ -8,6 +8,7 @@ import html
 import math
 
 from squeezeroll.models.numbers import fmt
+from squeezeroll.reports.verdicts import verdict_status
 from squeezeroll.verify.checker import NOT_CHECKED
 
 #: Significant figures of the numbers on a page (report.json keeps them all).
@@ -23,7 +24,7 @@ figure{margin:1em 0}figure img{max-width:100%;border:1px solid #e4e4e4}
 figcaption{font-size:.85em;color:#444;margin-top:.3em}
 .verdict{display:inline-block;padding:.3em .8em;border-radius:4px;font-weight:bold;color:#fff}
 .ok{background:#2d7d32}.bad{background:#b3261e}.na{background:#777}
-.small{font-size:.85em;color:#555}code{font-size:.95em}td code{white-space:nowrap}nav a{margin-right:.8em}
+.headline p{font-size:1.1em;margin:.4em 0}.headline ul{margin:.2em 0}.small{font-size:.85em;color:#555}code{font-size:.95em}td code{white-space:nowrap}nav a{margin-right:.8em}
 .side{display:flex;gap:1.5em;flex-wrap:wrap}.side>*{flex:1 1 420px}
 """
 
@@ -75,13 +76,18 @@ def page(title, body):
             f"<style>{CSS}</style></head><body>\n{body}\n</body></html>\n")
 
 
-def verdict_badge(certified, judged=True):
-    if certified is None:
-        return "<span class='verdict na'>not reported</span>"
-    if certified:
-        note = "" if judged else " <span class='small'>(friction not judged: no --mu)</span>"
-        return "<span class='verdict ok'>CERTIFIED</span>" + note
-    return "<span class='verdict bad'>NOT CERTIFIED</span>"
+#: The badge of each report verdict (reports.report.verdict_status): its CSS class.
+BADGE_CLASS = {"certified": "ok", "not certified": "bad", "friction not judged": "na"}
+
+
+def verdict_badge(status):
+    """The badge of a report verdict: ``certified``, ``not certified`` or ``friction not judged``."""
+    return f"<span class='verdict {BADGE_CLASS[status]}'>{esc(status.upper())}</span>"
+
+
+def margin_cell(margin, u):
+    """The jaw-error margin with its unit, or why there is none."""
+    return "none: the plan has no roll" if margin is None else f"{num(margin)} {esc(u)}"
 
 
 def _state(label, mech_states):
@@ -115,7 +121,9 @@ def render_report(d):
         ("part", "part"), ("functions", "functions"), ("states", "states"), ("plan", "plan"),
         ("friction", "friction"), ("minimum", "minimum friction"), ("certificate", "certificate"),
         ("simulation", "simulation"), ("files", "files"))) + "</nav>")
-    add(f"<p>{verdict_badge(d['verdict']['certified'], d['verdict']['mu_judged'])}</p>")
+    head = d["verdict"]["headline"]
+    add(f"<div class='headline'><p>{verdict_badge(d['verdict']['status'])} {esc(head[0].split(': ', 1)[1])}</p>"
+        + "<ul>" + "".join(f"<li>{esc(line)}</li>" for line in head[1:]) + "</ul></div>")
     add(table(["quantity", "value"], [
         ["hull vertices / states", f"{len(p['hull'])} / {len(states)}"],
         ["X_rev (full-revolution translation)", Raw(f"{num(m['X_rev'])} {esc(u)}")],
@@ -129,8 +137,11 @@ def render_report(d):
              f"{num(f['at_speed']['mu_simulated'])} as simulated (<code>certify --trajectory</code>)")],
         ["part's minimum friction coefficient", Raw(f"{num(f['mu_min'])} with <code>{esc(lf['paper_notation'])}"
                                                     f"</code> (length {lf['length']})")],
-        ["jaws' friction coefficient (--mu)", cfg["mu_available"]],
-        ["jaw-error margin", Raw(f"{num(cert['jaw_error_margin'])} {esc(u)}")],
+        ["jaws' friction coefficient (--mu)", "not given: friction not judged" if cfg["mu_available"] is None
+         else cfg["mu_available"]],
+        ["jaw-error margin", Raw(margin_cell(cert["jaw_error_margin"], u))],
+        ["cycle time of the default trajectory", "none: the plan has no operation" if f["cycle_time_s"] is None
+         else Raw(f"{num(f['cycle_time_s'])} s")],
         ["guaranteed vertex tolerance (proof)",
          Raw("-" if d["tolerance"].get("vertex_tolerance_guaranteed") is None else
              f"{num(d['tolerance']['vertex_tolerance_guaranteed'])} {esc(u)}")],
@@ -220,7 +231,7 @@ def render_report(d):
         f"<code>{esc(lf['paper_notation'])}</code> ({lf['length']} operations; "
         f"{link(lf['file'], lf['file'])}). Among the shortest plans the least is {num(f['mu_min_shortest'])} with "
         f"<code>{esc(f['shortest_least_friction_plan']['paper_notation'])}</code>. Its certificate: "
-        f"{verdict_badge(lf['certificate']['certified'], cfg['mu_available'] is not None)} (Drake bound "
+        f"{verdict_badge(verdict_status(lf['certificate']))} (Drake bound "
         f"{num(lf['certificate']['mu_required'])}).</p>")
     add("<div class='side'>" + figure(fig["least_friction_plan"], "the least-friction plan",
                                       "The least-friction plan, drawn like the paper's Fig. 1.")
@@ -253,7 +264,7 @@ def render_report(d):
 
     # ---------------------------------------------------------------- certificate
     add("<h2 id='certificate'>Certificate</h2>")
-    add(f"<p>{verdict_badge(cert['certified'], cfg['mu_available'] is not None)} "
+    add(f"<p>{verdict_badge(d['verdict']['status'])} "
         f"{link(cert['file'], cert['file'])}: replayed from {cert['replay']['starts']} {esc(plan['start'])} starts "
         f"to the final set {esc(cert['final_states'])}; the plan needs mu = {num(cert['mu_required'])}"
         + (f", the jaws have {num(cfg['mu_available'])}" if cfg["mu_available"] is not None else
@@ -287,7 +298,7 @@ def render_report(d):
     elif d["plan"].get("class_refusal"):
         add(f"<p>No plan is proven for the class asked, so this is the drawing's default plan: "
             f"{esc(d['plan']['class_refusal'])}.</p>")
-    rows = [["jaw-error margin (commanded x may err by less)", Raw(f"{num(cert['jaw_error_margin'])} {esc(u)}")]]
+    rows = [["jaw-error margin (commanded x may err by less)", Raw(margin_cell(cert["jaw_error_margin"], u))]]
     if t.get("vertex_tolerance_guaranteed") is not None:
         b = t["breaking_part"]
         pose = t["pose_within_rad"]
@@ -390,7 +401,7 @@ def render_index(rows, title, config):
             trs.append([name, Raw(f"<span class='verdict bad'>error</span> {esc(r['error'])}"), "-", "-", "-", "-",
                         "-", "-", "-"])
             continue
-        verdict = verdict_badge(r["certified"], r.get("mu_judged", True))
+        verdict = verdict_badge(r.get("verdict") or ("certified" if r["certified"] else "not certified"))
         trs.append([name, Raw(verdict), r["units"], r["states"], Raw(f"<code>{esc(r['plan'])}</code>"),
                     r["plan_length"], r["mu_required"],
                     Raw(f"{num(r['mu_min'])} (<code>{esc(r['mu_min_plan'])}</code>)"),

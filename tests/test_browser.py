@@ -46,7 +46,7 @@ def meshcat_replay(out_dir):
     return path
 
 
-def simulator_with_meshcat(plan, mech, *, meshcat_html):
+def simulator_with_meshcat(plan, mech, *, meshcat_html, mu=None):
     html = meshcat_replay(Path(meshcat_html).parent)
     return {"ok": True, "html": str(html), "per_start": [{"start": "[0,0]", "final_state": 0, "ok": True}]}
 

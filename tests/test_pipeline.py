@@ -32,7 +32,7 @@ def test_the_pipeline_computes_the_worked_example_and_writes_nothing(tmp_path, m
 
 
 def test_a_failed_simulation_is_a_result_not_an_exception(tmp_path):
-    def broken(plan, mech, *, meshcat_html):
+    def broken(plan, mech, *, meshcat_html, mu=None):
         raise RuntimeError("solver diverged")
     res = run_pipeline(bundled_part_path("trapezoid"), PipelineConfig(mu_available=1.5, simulate=True),
                        replay_html=tmp_path / "sim" / "replay.html", simulate=broken)

@@ -28,7 +28,7 @@ TRAPEZOID = str(PARTS.joinpath("trapezoid.json"))
 RECTANGLE = str(PARTS.joinpath("rectangle.json"))
 
 
-def fake_simulator(plan, mech, *, meshcat_html):
+def fake_simulator(plan, mech, *, meshcat_html, mu=None):
     """Stands in for the Drake simulation (the real one runs in test_report_simulates_for_real):
     one row per start and a replay page."""
     Path(meshcat_html).write_text("<!DOCTYPE html><html><body><p>replay</p></body></html>")
@@ -128,7 +128,7 @@ def test_simulation_failure_is_reported_not_raised(trapezoid, tmp_path):
 
     from squeezeroll.trajectories.pipeline import simulate_run
 
-    def broken(plan, mech, *, meshcat_html):
+    def broken(plan, mech, *, meshcat_html, mu=None):
         raise RuntimeError("solver diverged")
     run = simulate_run(None, None, tmp_path / "sim" / "replay.html", simulate=broken)
     assert run.ok is False and run.error == "RuntimeError: solver diverged" and run.html is None

@@ -81,17 +81,18 @@ class SimulationRun:
         return self.error is None and bool(self.result["ok"])
 
 
-def simulate_run(plan, mech, replay_html, *, simulate=simulate_plan_all_starts):
-    """Simulate ``plan`` from every start with its meshcat replay at ``replay_html`` (a path).
-    ``simulate(plan, mech, meshcat_html=path)`` returns PlanSimulation.to_dict (a test may pass a
-    stand-in).  A simulation that fails (Drake's solver errors are RuntimeErrors, a bad
+def simulate_run(plan, mech, replay_html, *, simulate=simulate_plan_all_starts, mu=None):
+    """Simulate ``plan`` from every start at the jaws' friction ``mu`` (None: the simulator's
+    default, a margin over the plan's need) with its meshcat replay at ``replay_html`` (a path).
+    ``simulate(plan, mech, meshcat_html=path, mu=mu)`` returns PlanSimulation.to_dict (a test may
+    pass a stand-in).  A simulation that fails (Drake's solver errors are RuntimeErrors, a bad
     configuration a SqueezeRollError) is returned as the run's ``error``, not raised."""
     replay_html = Path(replay_html)
     replay_html.parent.mkdir(parents=True, exist_ok=True)
     where = f"{simulate.__module__}.{simulate.__qualname__}"
     t0 = time.perf_counter()
     try:
-        result = simulate(plan, mech, meshcat_html=replay_html)
+        result = simulate(plan, mech, meshcat_html=replay_html, mu=mu)
     except (RuntimeError, SqueezeRollError) as exc:
         return SimulationRun(where, time.perf_counter() - t0, None, f"{exc.__class__.__name__}: {exc}", None)
     return SimulationRun(where, time.perf_counter() - t0, result, None,
@@ -144,6 +145,8 @@ class PipelineResult:
     #: With config.vertex_tolerance the plan is the shortest proven for that class
     #: (planner/class_plan.py); when none is, the default plan, and this says why (one line).
     class_refusal: Optional[str] = None
+    #: The duration of the plan's default trajectory (s; None for a plan with no operation).
+    cycle_time_s: Optional[float] = None
 
     @property
     def certified(self):
@@ -203,7 +206,8 @@ def run_pipeline(part_path, config=PipelineConfig(), *, select=WHOLE_FILE, repla
     pf = part_friction(part, mech, start=config.start, stroke=config.stroke, margin=config.margin)
     curve = friction_curve(part, mech, start=config.start, stroke=config.stroke)
     # An empty plan (every edge orientation already a goal state) has no trajectory and needs no friction.
-    at_speed = dynamic_need(build_trajectory(plan, mech)) if plan.operations else None
+    trajectory = build_trajectory(plan, mech) if plan.operations else None
+    at_speed = dynamic_need(trajectory) if trajectory else None
     least_at_speed = dynamic_need(build_trajectory(pf.plan, mech)) if pf.plan.operations else None
 
     step("certificate")
@@ -218,7 +222,7 @@ def run_pipeline(part_path, config=PipelineConfig(), *, select=WHOLE_FILE, repla
     simulation = None
     if config.simulate and plan.operations:  # an empty plan moves nothing: nothing to simulate
         step("simulation")
-        simulation = simulate_run(plan, mech, replay_html, simulate=simulate)
+        simulation = simulate_run(plan, mech, replay_html, simulate=simulate, mu=config.mu_available)
     fabricated = None
     if config.fabricated and plan.operations:
         step("fabricated")
@@ -227,4 +231,4 @@ def run_pipeline(part_path, config=PipelineConfig(), *, select=WHOLE_FILE, repla
                           certificate=cert, checked=checked, part_friction=pf, curve=curve, at_speed=at_speed,
                           least_friction_certificate=least_cert, least_friction_at_speed=least_at_speed,
                           simulation=simulation, time_s=time.perf_counter() - t0, fabricated=fabricated,
-                          class_refusal=class_refusal)
+                          class_refusal=class_refusal, cycle_time_s=trajectory.duration if trajectory else None)

@@ -161,6 +161,7 @@ def simulate_plan(plan, mech, *, mu=None, starts="all", gang=None, trajectory_co
     return out
 
 
-def simulate_plan_all_starts(plan, mech, *, meshcat_html=None):
-    """The plan simulated from all its starts, as plain data (for ``report --simulate``)."""
-    return simulate_plan(plan, mech, starts="all", meshcat_html=meshcat_html).to_dict()
+def simulate_plan_all_starts(plan, mech, *, meshcat_html=None, mu=None):
+    """The plan simulated from all its starts at friction ``mu`` (None: choose_mu's default), as
+    plain data (for ``report --simulate``)."""
+    return simulate_plan(plan, mech, mu=mu, starts="all", meshcat_html=meshcat_html).to_dict()
