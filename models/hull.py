@@ -1,4 +1,4 @@
-"""Convex hull of a part's points, cleaned and numbered as CONVENTIONS.md fixes.
+"""Convex hull of a part's points, cleaned and numbered as docs/conventions.md fixes.
 
 Only the convex hull matters to a two-jaw gripper.  The hull is computed with Qhull
 (scipy), then vertices closer than ``REL_TOL`` x the part's size to a neighbour or to the

@@ -1,4 +1,4 @@
-"""The jaw-distance function of a hull and its exact structure (paper Sec. III, CONVENTIONS.md).
+"""The jaw-distance function of a hull and its exact structure (paper Sec. III, docs/conventions.md).
 
 Between two consecutive edge orientations the lower contact vertex L and the upper contact
 vertex U are fixed: a *contact phase*.  With ``l = |U - L|`` and ``beta`` the angle from +x
@@ -41,9 +41,9 @@ def rotation(theta):
 class Mechanics:
     """Exact squeeze/roll mechanics of one convex hull.
 
-    hull: (n, 2) array, part units, part frame, counter-clockwise (CONVENTIONS.md order).
+    hull: (n, 2) array, part units, part frame, counter-clockwise (docs/conventions.md order).
     upper_tilt_rad: the upper jaw's face turned by this angle (counter-clockwise positive,
-    CONVENTIONS.md "Jaw tilt"); 0 for parallel jaws.  The upper contact is then the vertex
+    docs/conventions.md "Jaw tilt"); 0 for parallel jaws.  The upper contact is then the vertex
     furthest along the face's normal, an edge lies flat on it at ``pi + tilt - phi_e``, and ``d``
     is the vertical extent of the contact line: a roll still obeys ``dx = d dtheta`` (no slip at
     both contacts) and a squeeze ends at a local minimum of that ``d`` (the frictionless-grasp model

@@ -26,7 +26,7 @@ class Part:
     """A prism part.
 
     vertices: (N, 2) array, part units, part frame, as given in the file.
-    hull: (n, 2) array, part units, part frame: the cleaned convex hull (CONVENTIONS.md order).
+    hull: (n, 2) array, part units, part frame: the cleaned convex hull (docs/conventions.md order).
     hull_index: (n,) index of each hull vertex in ``vertices``.
     thickness: extrusion depth, part units.  density_kg_m3: kg/m^3.
     notes: what loading changed (dropped vertices, reordering, defaults used).

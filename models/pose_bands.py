@@ -1,6 +1,6 @@
 """Pose bands: where every part of a tolerance class may rest, and which way it turns elsewhere.
 
-A tolerance class (CONVENTIONS.md "Fabrication and gripper errors") is every part whose hull
+A tolerance class (docs/conventions.md "Fabrication and gripper errors") is every part whose hull
 vertices lie within ``vertex_error`` D of the nominal ones, grown or etched by a bias b in
 [-B, B], between jaws whose upper face is turned by gamma in [-G, G].  For all of them at once
 (part units, radians):
@@ -43,7 +43,7 @@ TILT_MAX_RAD = 0.25
 @dataclass(frozen=True)
 class ToleranceClass:
     """vertex_error D and etch_bias B (part units), jaw_tilt_rad G, jaw_error E (part units): the
-    fabrication and gripper errors of CONVENTIONS.md, each at most its bound, in any combination."""
+    fabrication and gripper errors of docs/conventions.md, each at most its bound, in any combination."""
     vertex_error: float = 0.0
     etch_bias: float = 0.0
     jaw_tilt_rad: float = 0.0

@@ -1,4 +1,4 @@
-"""Roll sets (CONVENTIONS.md): the paper's finite set and the exact cells of all roll functions.
+"""Roll sets (docs/conventions.md): the paper's finite set and the exact cells of all roll functions.
 
 Positions along the roll are translation coordinates ``X = F(theta)`` (part units, see
 mechanics.py); a roll by x from X lands at X + x.  A *threshold* of X is a translation at

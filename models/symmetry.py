@@ -95,7 +95,7 @@ def class_states(num_states, g, c):
 
 def is_one_class(states, num_states, g):
     """True when ``states`` (state ids) are exactly one class of the g-fold mechanical symmetry:
-    the planner's goal (CONVENTIONS.md: a state and its pi twin for an asymmetric part)."""
+    the planner's goal (docs/conventions.md: a state and its pi twin for an asymmetric part)."""
     states = sorted(set(int(s) for s in states))
     return bool(states) and states == class_states(num_states, g, states[0])
 

@@ -4,7 +4,7 @@ largest proven vertex error).
 
 The search runs on pose bands (planner/class_search.py); every plan it returns is proven by band
 replay (planner/band_replay.py) on the plan itself and replayed with the drawing's kinematics
-(planner/replay.py) for its sets, as certify does.  Lengths count every operation (CONVENTIONS.md).
+(planner/replay.py) for its sets, as certify does.  Lengths count every operation (docs/conventions.md).
 """
 import math
 from dataclasses import dataclass

@@ -1,4 +1,4 @@
-"""Plan operations as typed values (CONVENTIONS.md): the squeeze and the roll.
+"""Plan operations as typed values (docs/conventions.md): the squeeze and the roll.
 
 A plan is a sequence of these; JSON (``{"op": "squeeze"}``, ``{"op": "roll", "x": ..., "cell":
 [lo, hi]}``) exists only at the file boundary (planner/plan_file.py).

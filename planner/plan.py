@@ -53,7 +53,7 @@ class Plan:
 
     @property
     def length(self):
-        """Number of operations, the grasp squeeze included (CONVENTIONS.md)."""
+        """Number of operations, the grasp squeeze included (docs/conventions.md)."""
         return len(self.operations)
 
     @property

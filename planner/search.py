@@ -9,7 +9,7 @@
 3. The objectives (planner/objectives.py) pick one plan among the shortest ones,
    lexicographically.
 
-Start conventions (CONVENTIONS.md): ``any`` begins with the grasp squeeze, then rolls;
+Start conventions (docs/conventions.md): ``any`` begins with the grasp squeeze, then rolls;
 ``edges`` begins at every edge orientation and its first operation is a squeeze or a roll.
 """
 import math
@@ -108,7 +108,7 @@ def _ranked(problem, dag, criteria, nodes):
 
 
 def shortest_length(problem):
-    """Length of the shortest plan (CONVENTIONS.md), or None when no plan reaches one class."""
+    """Length of the shortest plan (docs/conventions.md), or None when no plan reaches one class."""
     h_all = problem.arcs.set_distance(problem.all_classes)
     best = UNREACHABLE if h_all == UNREACHABLE else 1 + h_all
     if problem.start == "edges":

@@ -2,7 +2,7 @@
 
 Part ``(n, index)`` of a seed is ``random_polygon(n, seed, index)`` (its own random stream, so a
 part is the same whatever worker draws it).  For each part the sweep records the shortest plan
-length (CONVENTIONS.md: the grasp squeeze counts for start ``any``) under every requested start
+length (docs/conventions.md: the grasp squeeze counts for start ``any``) under every requested start
 convention and roll set, the length of the paper's linear plan (the squeeze and ``mq - 1``
 rolls), the number of states and the mechanical symmetry order.
 
@@ -68,7 +68,7 @@ def convention_key(start, roll_set):
 @dataclass(frozen=True)
 class SweepConfig:
     """What to sweep.  samples: parts per n.  sizes: vertex counts.  starts, roll_sets:
-    conventions (CONVENTIONS.md), every combination is computed.  chunk_size: parts per chunk."""
+    conventions (docs/conventions.md), every combination is computed.  chunk_size: parts per chunk."""
     samples: int = DEFAULT_SAMPLES
     seed: int = DEFAULT_SEED
     sizes: tuple = DEFAULT_SIZES
@@ -114,7 +114,7 @@ class SweepConfig:
 
 # --------------------------------------------------------------------------- one part
 def random_hull(n, seed, index):
-    """The cleaned hull ((n, 2), CONVENTIONS.md order) of random part (n, seed, index).
+    """The cleaned hull ((n, 2), docs/conventions.md order) of random part (n, seed, index).
 
     Equal to ``make_part(random_polygon(n, seed, index)).hull``.  The generator's polygon is
     already convex and counter-clockwise, so when no vertex is near-collinear or near-duplicate
@@ -445,7 +445,7 @@ def summarize(config, run):
         "samples": config.samples, "seed": config.seed, "sizes": list(config.sizes),
         "starts": list(config.starts), "roll_sets": list(config.roll_sets),
         "generator": "squeezeroll.models.random_part.random_polygon(n, seed, index), index 0..samples-1",
-        "length_convention": ("number of operations (CONVENTIONS.md): start 'any' counts the grasp squeeze; "
+        "length_convention": ("number of operations (docs/conventions.md): start 'any' counts the grasp squeeze; "
                               "start 'edges' starts in any edge orientation, first operation a squeeze or a "
                               "roll; the squeeze ending each roll is not counted"),
         "cdf_definition": "cdf[k-1] = P(length <= k) for k = 1..max_length, over all samples",

@@ -57,7 +57,7 @@ def readme_text(summary, facts):
     add("## How the operations are counted\n")
     add("The paper's count is ambiguous (its Fig. 1 and Fig. 6 count rolls; its Fig. 6 text adds a squeeze), so "
         "every count is reported:\n")
-    add("- **start any** (CONVENTIONS.md): the orientation is unknown; the plan begins with the grasp squeeze, "
+    add("- **start any** (docs/conventions.md): the orientation is unknown; the plan begins with the grasp squeeze, "
         "which counts as an operation.\n"
         "- **start edges** (the paper's Sec. IV definition: the search starts from the set of all 2n states "
         "[e, j], i.e. every edge orientation, and may begin with a squeeze or a roll).\n"
@@ -169,7 +169,7 @@ def readme_text(summary, facts):
     add(f"- **Fig. 1** (paper: \"initially, the part is in one of six orientations. After two sensorless "
         f"operations the part is oriented up to 180 degree symmetry\"): random quadrilateral {f1['index']} of "
         f"seed {f1['seed']}, the first with {f1['states']} states whose plan is the grasp squeeze and "
-        f"{f1['rolls']} rolls: `{f1['plan']}`; it ends in states {f1['final_states']}. Counted as CONVENTIONS.md "
+        f"{f1['rolls']} rolls: `{f1['plan']}`; it ends in states {f1['final_states']}. Counted as docs/conventions.md "
         f"does that is {f1['length']} operations (start any); from its edge orientations (start edges) "
         f"{f1['edges_length']}.\n"
         f"- **Fig. 2**: d, s and r_x of the bundled {f2['part']} ({f2['states']} states, X_rev = "

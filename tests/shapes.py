@@ -1,10 +1,10 @@
-"""What the tests share: the worked examples of CONVENTIONS.md, regular polygons, plane rotations,
+"""What the tests share: the worked examples of docs/conventions.md, regular polygons, plane rotations,
 and a breadth-first search over sets."""
 import math
 
 import numpy as np
 
-#: The 3 x 1 rectangle and the trapezoid of CONVENTIONS.md's worked examples (part units).
+#: The 3 x 1 rectangle and the trapezoid of docs/conventions.md's worked examples (part units).
 RECT = [[0, 0], [3, 0], [3, 1], [0, 1]]
 TRAPEZOID = [[0, 0], [5, 0], [4, 2], [0.5, 2.5]]
 

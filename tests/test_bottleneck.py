@@ -77,7 +77,7 @@ def test_bottleneck_plan_replays_to_one_class_and_its_value():
 
 
 def test_trapezoid_minimum_friction_is_13_over_9():
-    # CONVENTIONS.md worked example: the part's minimum friction coefficient (start any).
+    # docs/conventions.md worked example: the part's minimum friction coefficient (start any).
     mech = Mechanics(np.array(TRAPEZOID, float))
     problem = _problem(mech)
     best = least_bottleneck(problem, lambda pos, x: set_need(problem, pos, x))

@@ -229,7 +229,7 @@ def _exit_code(argv):
 def test_friction_command_reports_minimum_and_implausible(capsys, tmp_path):
     assert main(["friction", str(PARTS / "trapezoid.json"), "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert out["mu_min"] == pytest.approx(13 / 9, rel=1e-9)  # CONVENTIONS.md worked example
+    assert out["mu_min"] == pytest.approx(13 / 9, rel=1e-9)  # docs/conventions.md worked example
     assert out["mu_min_shortest"] >= out["mu_min"] - 1e-12
     # The 3 x 1 rectangle needs 3 > 2: reported as implausible, exit 1.
     assert main(["friction", str(PARTS / "rectangle.json")]) == 1

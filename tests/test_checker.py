@@ -24,7 +24,7 @@ What is derived here, and from what:
   own derivation applied to consistent evidence (``_forge``, built from the checker's Hull and
   Checker): it tells whether the plan orients the exact hull, whatever the tool's evidence says.
 - The CLI exit codes, the checker's independence (imports, size), and known values from
-  CONVENTIONS.md (trapezoid need 13/9, rectangle need 3, X_rev, thresholds).
+  docs/conventions.md (trapezoid need 13/9, rectangle need 3, X_rev, thresholds).
 
 Default run: ~70 agreement plans and five mutated bases (plain, unreliable wells, a need at speed,
 gravity) plus three symmetric ones; ``-m slow`` runs 1400+ plans, 50 tolerance certificates and
@@ -194,7 +194,7 @@ def _check(d):
 
 
 def _x_rev(d):
-    """X_rev of a certificate's hull (2 x perimeter, CONVENTIONS.md), float."""
+    """X_rev of a certificate's hull (2 x perimeter, docs/conventions.md), float."""
     h = np.asarray(d["part"]["hull"], dtype=float)
     return 2.0 * float(np.linalg.norm(np.roll(h, -1, axis=0) - h, axis=1).sum())
 
@@ -1413,7 +1413,7 @@ def _printed_need(lines):
 
 
 def test_trapezoid_need_is_13_over_9():
-    # CONVENTIONS.md: start any, the roll's need is cot beta = 26/18 where the upper contact
+    # docs/conventions.md: start any, the roll's need is cot beta = 26/18 where the upper contact
     # switches to vertex (4, 2).
     d = _base(("bundled", "trapezoid"), "any")
     status, lines = _check(d)
@@ -1424,7 +1424,7 @@ def test_trapezoid_need_is_13_over_9():
 
 
 def test_rectangle_need_is_3():
-    # CONVENTIONS.md: the 3 x 1 rectangle's roll from the long edge needs cot(atan(1/3)) = 3.
+    # docs/conventions.md: the 3 x 1 rectangle's roll from the long edge needs cot(atan(1/3)) = 3.
     d = _base(RECTANGLE, "any")
     assert d["part"]["hull"] == [[0, 0], [3, 0], [3, 1], [0, 1]]
     assert checker.Hull(d["part"]["hull"]).X_rev == 16  # 2 x perimeter 8, exactly

@@ -31,7 +31,7 @@ def test_rectangle_from_short_edge_needs_cot_of_steep_diagonal():
 
 
 def test_trapezoid_worst_roll_needs_13_over_9():
-    # CONVENTIONS.md: the upper contact switches to vertex (4, 2) at theta = atan(1/7), where
+    # docs/conventions.md: the upper contact switches to vertex (4, 2) at theta = atan(1/7), where
     # cot(beta) = 26/18; a roll of 3.9 from the state at 0 passes it.
     mech = Mechanics(TRAP)
     assert FrictionTable(mech).need(mech.state_F[:1], [3.9]).item() == pytest.approx(13 / 9, abs=TOL_MU)

@@ -92,7 +92,7 @@ def test_a_jaw_that_does_not_touch_is_an_error(rect):
 
 
 def test_trapezoid_worked_example_needs_13_over_9():
-    # CONVENTIONS.md: rolling the trapezoid from its state at 0, the upper contact switches to (4,2) at
+    # docs/conventions.md: rolling the trapezoid from its state at 0, the upper contact switches to (4,2) at
     # theta = atan(1/7), where cot(beta) = 26/18 = 13/9.
     part = make_part(TRAPEZOID, units="um")
     mech = Mechanics(part.hull)

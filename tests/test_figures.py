@@ -124,7 +124,7 @@ def test_each_figure_function_writes_a_png(tmp_path):
 
 def test_roll_pose_of_the_rectangle_matches_the_closed_form():
     # 3 x 1 rectangle, state 0 (long edge down), roll by x = 2: the part pivots on vertex 0 at
-    # the origin and turns by alpha with cos(alpha) = 0.6 (CONVENTIONS.md).  Vertex 2 = (3, 1)
+    # the origin and turns by alpha with cos(alpha) = 0.6 (docs/conventions.md).  Vertex 2 = (3, 1)
     # goes to (3 cos a - sin a, 3 sin a + cos a) = (1, 3); the upper jaw, moved left by 2 from
     # x = 3, still touches it there (no slip), at height d = 3.
     mech = Mechanics(make_part(RECT, units="um").hull)

@@ -2,7 +2,7 @@
 from real files that gdstk and KLayout write here; KLayout's own reading (klayout.db, as
 tools/bench/layout_corpus.py reads a file) is the reference for the files KLayout writes.
 
-Truth: the trapezoid of CONVENTIONS.md [[0,0],[5,0],[4,2],[0.5,2.5]] (um) has that hull and
+Truth: the trapezoid of docs/conventions.md [[0,0],[5,0],[4,2],[0.5,2.5]] (um) has that hull and
 X_rev = 26.642223 (2 x perimeter); a reference maps a point v of its cell to
 origin + m R(rot) F v, F = diag(1, -1) when x_reflection is set (the GDSII STRANS order:
 reflect about x, magnify, rotate, translate), computed by hand below.
@@ -33,7 +33,7 @@ sys.path.insert(0, str(BENCH))
 
 TRAP = np.array(TRAPEZOID, dtype=float)
 TRAP_JSON = os.path.join(os.path.dirname(__file__), "..", "models", "parts", "trapezoid.json")
-X_REV_TRAP = 26.642223  # CONVENTIONS.md: 2 x perimeter of the trapezoid
+X_REV_TRAP = 26.642223  # docs/conventions.md: 2 x perimeter of the trapezoid
 TOL = 1e-9              # part units, for geometry computed through a transform
 GRID_HALF_STEP = 0.5e-3 + 1e-12  # um: half a 1 nm database step (KLayout rounds flattened points to it)
 TOL_X_REV = 1e-6

@@ -1,6 +1,6 @@
 """DXF, SVG and STL part files (models/format_*.py), each from small real files made here.
 
-Truth: the 3 x 1 rectangle of CONVENTIONS.md drawn in each format has the hull
+Truth: the 3 x 1 rectangle of docs/conventions.md drawn in each format has the hull
 [[0,0],[3,0],[3,1],[0,1]] (vertex 0 smallest x then y, counter-clockwise) in the file's units.
 """
 import math
@@ -266,7 +266,7 @@ def write_binary_stl(path, tris, header=b"binary stl made by the test suite"):
 
 
 def test_stl_ascii_prism(tmp_path):
-    trap = shapes.TRAPEZOID  # the trapezoid of CONVENTIONS.md
+    trap = shapes.TRAPEZOID  # the trapezoid of docs/conventions.md
     part = load_stl(write_ascii_stl(tmp_path / "trap.stl", prism_triangles(trap, 0.25)), "um")
     assert part.units == "um" and part.thickness == pytest.approx(0.25)
     assert np.allclose(part.hull, trap, atol=1e-6)

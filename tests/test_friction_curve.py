@@ -86,7 +86,7 @@ def test_no_plan_keeps_a_margin_beyond_the_largest():
 
 
 def test_trapezoid_curve_reaches_the_infimum_13_over_9():
-    # CONVENTIONS.md: the trapezoid's minimum friction coefficient (start any) is 13/9, the
+    # docs/conventions.md: the trapezoid's minimum friction coefficient (start any) is 13/9, the
     # limit as the margin goes to 0: the curve's last step ends at the resolution near it.
     part = load_part(PARTS / "trapezoid.json")
     curve = friction_curve(part, Mechanics(part.hull))

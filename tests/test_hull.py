@@ -1,4 +1,4 @@
-"""models/hull.py: the cleaned convex hull, numbered as CONVENTIONS.md fixes.
+"""models/hull.py: the cleaned convex hull, numbered as docs/conventions.md fixes.
 
 Truth used here: a polygon from random_polygon is strictly convex and counter-clockwise, so
 its hull is exactly its vertex set; shuffling it, adding interior points, exact duplicates and

@@ -1,7 +1,7 @@
 """models/mechanics.py: jaw distance, states, F, roll, squeeze and thresholds.
 
 Truth used here:
-- the worked examples of CONVENTIONS.md (rectangle 3 x 1 and the trapezoid), values derived in
+- the worked examples of docs/conventions.md (rectangle 3 x 1 and the trapezoid), values derived in
   comments where they are closed form;
 - brute force on the actual polygon: d as max y - min y of the explicitly rotated vertices; a
   roll integrated in small steps that rotate the polygon about its current lower contact by
@@ -23,7 +23,7 @@ from shapes import RECT, TRAPEZOID
 
 #: Closed-form values (round-off only).
 TOL = 1e-9
-#: Values printed with six decimals in CONVENTIONS.md.
+#: Values printed with six decimals in docs/conventions.md.
 TOL_PRINTED = 5e-7
 #: Brute-force roll integrator: midpoint steps of at most BRUTE_DTHETA rad; its global error
 #: is O(BRUTE_DTHETA^2) (measured <= 2e-5 rad on random parts), so allow about 6 x dtheta^2.

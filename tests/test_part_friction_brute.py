@@ -1,4 +1,4 @@
-"""verify/part_friction.py against independent truth (CONVENTIONS.md, "Friction", "Roll sets", "Plans").
+"""verify/part_friction.py against independent truth (docs/conventions.md, "Friction", "Roll sets", "Plans").
 
 1. Monotonicity: at a smaller required jaw-error margin every plan of a larger one stays valid
    (its cells are wider than twice either margin) and each of its rolls moves nearer x = 0 inside the
@@ -124,7 +124,7 @@ class BruteForce:
         self.table = FrictionTable(mech)
         g = mechanical_symmetry_order(mech)
         q = mech.num_states // g
-        # The goal (CONVENTIONS.md, "Plans"): one class of the mechanical symmetry.
+        # The goal (docs/conventions.md, "Plans"): one class of the mechanical symmetry.
         self.goals = {frozenset(range(c, mech.num_states, q)) for c in range(q)}
         self._rolls = {}
         everything = frozenset(range(mech.num_states))
@@ -153,7 +153,7 @@ class BruteForce:
                 seen |= set(nxt)
 
     def _rolls_from(self, X):
-        """(image, need) of every usable roll from positions X (F coordinates), by CONVENTIONS.md:
+        """(image, need) of every usable roll from positions X (F coordinates), by docs/conventions.md:
         one roll per cell of the thresholds of X within [-X_rev, X_rev] (identity cell left out),
         at the cell's inner end plus the margin; a cell narrower than twice the margin is unusable."""
         mech, m = self.mech, self.margin
@@ -230,7 +230,7 @@ def test_trapezoid_matches_the_brute_force(start, fraction):
 
 
 def test_brute_force_finds_the_trapezoid_minimum():
-    # CONVENTIONS.md, worked examples: 13/9 for start any (cot(beta) = 26/18 when the upper contact
+    # docs/conventions.md, worked examples: 13/9 for start any (cot(beta) = 26/18 when the upper contact
     # switches to vertex (4, 2)); the shortest plan is the grasp squeeze and one roll.  At a small
     # margin the minimum is approached from above by the inner placement.
     part = make_part(np.array(TRAPEZOID, dtype=float), units="um")

@@ -1,7 +1,7 @@
 """trajectories/pipeline.py: run_pipeline computes, as typed values, what a report shows, and
 writes nothing (the report only renders it: tests/test_report.py).
 
-Truth (CONVENTIONS.md, worked examples): the trapezoid has four states, X_rev = 26.642223, and
+Truth (docs/conventions.md, worked examples): the trapezoid has four states, X_rev = 26.642223, and
 with start any a minimum friction coefficient of 13/9; its shortest plan is the grasp squeeze and
 one roll.
 """

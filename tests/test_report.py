@@ -1,7 +1,7 @@
 """Part reports (reports/report.py, report_figures.py, report_html.py, report_simulation.py) and the
 ``report`` / ``demo`` commands.
 
-Truth (CONVENTIONS.md, worked examples): the trapezoid [[0,0],[5,0],[4,2],[0.5,2.5]] has four
+Truth (docs/conventions.md, worked examples): the trapezoid [[0,0],[5,0],[4,2],[0.5,2.5]] has four
 states, X_rev = 26.642223, and with start any a minimum friction coefficient of 13/9; its
 shortest plan (grasp squeeze and one roll) therefore needs at least 13/9 > 1.
 """
@@ -141,7 +141,7 @@ def test_simulation_failure_is_reported_not_raised(trapezoid, tmp_path):
 
 def test_report_gives_the_guaranteed_tolerance_and_the_breaking_part(trapezoid):
     # The trapezoid's edge orientation [1, 0] has its upper contact exactly above the end of the
-    # flat edge (a vertical contact line, CONVENTIONS.md): any vertex error can make it a state, so
+    # flat edge (a vertical contact line, docs/conventions.md): any vertex error can make it a state, so
     # nothing is guaranteed; the report names the marginal state and what holds the bound open.
     t = trapezoid.data["tolerance"]
     assert t["vertex_tolerance_guaranteed"] == 0.0
@@ -287,7 +287,7 @@ def test_report_has_the_friction_curve_chart_table_and_csv(trapezoid):
     rows = (out / "friction_curve.csv").read_text().splitlines()
     assert len(rows) == len(curve["curve"]) + 1
     assert (out / data["figures"]["friction_curve"]).is_file()
-    # The trapezoid's least friction falls to 13/9 (CONVENTIONS.md) as the margin falls to the resolution.
+    # The trapezoid's least friction falls to 13/9 (docs/conventions.md) as the margin falls to the resolution.
     assert curve["curve"][-1]["mu_min_lo"] == pytest.approx(13 / 9, rel=TOL_MU)
     html = (out / "index.html").read_text()
     assert "Friction against jaw accuracy" in html and "friction_curve.csv" in html
@@ -340,7 +340,7 @@ def _assert_complete_report(rep, length, *, simulated):
 
 # Plans of length 0, 1 and 2.  A state and its pi twin are two states, so every part has an even
 # number of them: 2 and 4 here, 3 does not exist.  A square (4 states, all edge orientations
-# stable and one class) needs no operation from the edges start (CONVENTIONS: it ends in
+# stable and one class) needs no operation from the edges start (docs/conventions.md: it ends in
 # lcm(4, 2) = 4 states); with start any, the grasp squeeze alone.  A two-state part is oriented
 # by the grasp squeeze alone (after it the part is in a state or its twin), from either start.
 @pytest.mark.parametrize("case, start, length", [

@@ -1,7 +1,7 @@
 """planner/search.py (with plan.py and replay.py): shortest sensorless plans.
 
 Truth used here:
-- the worked examples of CONVENTIONS.md and regular shapes (final set lcm(k, 2) states);
+- the worked examples of docs/conventions.md and regular shapes (final set lcm(k, 2) states);
 - a brute-force breadth-first search over arbitrary sets of state ids, with every distinct roll
   map (one probe in every cell of the thresholds, found here from Mechanics.thresholds, or the
   paper's probes), for random parts with up to 12 states;

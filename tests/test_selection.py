@@ -106,7 +106,7 @@ def test_cli_info_list_and_plan_of_one_outline(sheet, capsys):
     assert [p["selector"] for p in listed] == ["--outline 0", "--outline 1", "--outline 2"]
     assert main(["plan", sheet, "--outline", "0", "--json"]) == 0
     plan = json.loads(capsys.readouterr().out)
-    assert plan["length"] == 2  # the trapezoid (CONVENTIONS.md): the grasp squeeze and one roll
+    assert plan["length"] == 2  # the trapezoid (docs/conventions.md): the grasp squeeze and one roll
     assert main(["plan", sheet]) == 2
     err = capsys.readouterr().err
     assert "3 closed outlines" in err and len(err.strip().splitlines()) == 1
@@ -116,7 +116,7 @@ def test_cli_info_list_and_plan_of_one_outline(sheet, capsys):
 
 
 def test_the_same_part_from_json_dxf_svg_and_gds_has_the_same_hull_x_rev_and_plan(tmp_path):
-    # The trapezoid of CONVENTIONS.md (um) in four formats: X_rev = 26.642223 and the same plan.
+    # The trapezoid of docs/conventions.md (um) in four formats: X_rev = 26.642223 and the same plan.
     import gdstk
 
     from squeezeroll.models.mechanics import Mechanics
@@ -223,7 +223,7 @@ def test_every_part_command_reads_the_part_its_selectors_name(chip, tmp_path, ca
         err = capsys.readouterr().err
         assert "no polygon on that layer" in err and len(err.strip().splitlines()) == 1, err
     assert main(["plan", str(chip), "--layer", "1/0", "-o", str(plan)]) == 0
-    assert "4 states" in capsys.readouterr().out  # the trapezoid (CONVENTIONS)
+    assert "4 states" in capsys.readouterr().out  # the trapezoid (docs/conventions.md)
     # The plan is for the trapezoid on 1/0, not for the rectangle on 2/0.
     assert main(["certify", str(plan), "--part", str(chip), "--layer", "1/0"]) == 0
     assert main(["certify", str(plan), "--part", str(chip), "--layer", "2/0"]) == 1

@@ -256,7 +256,7 @@ def test_the_trapezoid_is_marginal_where_edge_1_lies_flat_and_has_no_tolerance(s
     assert {(m["edge"], m["jaw"]) for m in g.marginal} == {(1, 0), (1, 1)}
     assert all(sorted(m["contact_line"]) == [0, 2] for m in g.marginal)
     assert "no nominal state" in g.vertex.holds_open and "0-2" in g.vertex.holds_open
-    # And it is real: tiny errors end 1.37 rad away (CONVENTIONS: the drawing sits on a bifurcation).
+    # And it is real: tiny errors end 1.37 rad away (docs/conventions.md: the drawing sits on a bifurcation).
     b = smallest_breaking_part(plan, mech, rep, plan_events(mech, plan, rep))
     assert b is not None and b.D < 1e-6 and b.pose_error_rad > 1.0
 

@@ -33,7 +33,7 @@ def plans(trapezoid):
 
 def test_any_plan_phases_grasp_squeeze_then_roll_and_squeeze(trapezoid, plans):
     part, mech = trapezoid
-    plan = plans["any"]  # s, r_3.92 (CONVENTIONS.md worked example: x in (1.568929, 6.271602))
+    plan = plans["any"]  # s, r_3.92 (docs/conventions.md worked example: x in (1.568929, 6.271602))
     dut = build_trajectory(plan, mech)
     kinds = [(ph.kind, ph.lower.mode, ph.upper.mode) for ph in dut.phases]
     assert kinds == [("approach", "position", "compliant"), ("grasp", "compliant", "compliant"),

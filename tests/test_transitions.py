@@ -13,7 +13,7 @@ TRAPEZOID = np.array(shapes.TRAPEZOID, float)
 
 
 def test_trapezoid_graph_counts():
-    # CONVENTIONS.md: eight edge orientations, four of them states; the four unstable ones
+    # docs/conventions.md: eight edge orientations, four of them states; the four unstable ones
     # each squeeze to a state.
     g = transition_graph(Mechanics(TRAPEZOID))
     assert len(g.nodes) == 8 and sum(n["state"] is not None for n in g.nodes) == 4

@@ -23,7 +23,7 @@ from squeezeroll.planner.search import shortest_length
 from squeezeroll.tools.cli import main
 from shapes import RECT, bfs_depth
 
-#: The 3 x 1 rectangle of CONVENTIONS.md.
+#: The 3 x 1 rectangle of docs/conventions.md.
 
 
 def test_rectangle_depths_in_closed_form():

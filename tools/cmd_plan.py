@@ -208,7 +208,7 @@ def register(sub):
     part_arguments(q)
     q.add_argument("--start", choices=("any", "edges"), default="any",
                    help="any: orientation unknown, begin with the grasp squeeze; edges: start at any edge orientation")
-    q.add_argument("--rolls", choices=("exact", "paper"), default="exact", help="roll set (CONVENTIONS.md)")
+    q.add_argument("--rolls", choices=("exact", "paper"), default="exact", help="roll set (docs/conventions.md)")
     q.add_argument("--linear", action="store_true", help="the paper's linear plan: one roll distance repeated")
     q.add_argument("--objective", choices=("margin", "friction", "tolerance"), default="margin",
                    help="margin: fewest rolls, largest jaw-error margin, least travel; friction: least "

@@ -1,6 +1,6 @@
 """The jaw motion of a plan, from an open gripper to the final grasp, phase by phase.
 
-Every phase gives each jaw axis a mode (CONVENTIONS.md frames: the lower jaw moves along y,
+Every phase gives each jaw axis a mode (docs/conventions.md frames: the lower jaw moves along y,
 the upper along x):
 
 - ``position``: the axis follows ``displacement`` (part units, jaw frame, relative to where

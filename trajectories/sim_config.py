@@ -78,7 +78,7 @@ class SimulationConfig(ConfigDict):
     slip_threshold: float = 1e-3           # fraction of diag: a burst above this (in the window) is slip
     op_slip_threshold: float = 5e-3        # fraction of diag: an operation's total slip above this is creep
     angle_tolerance_deg: float = 0.5       # deg: a final orientation this close to the state is in it
-    jaw_tilt_rad: float = 0.0              # rad: the upper jaw's face turned by this (CONVENTIONS.md "Jaw tilt")
+    jaw_tilt_rad: float = 0.0              # rad: the upper jaw's face turned by this (docs/conventions.md "Jaw tilt")
 
     def __post_init__(self):
         check_positive("SimulationConfig", "mu", self.mu)

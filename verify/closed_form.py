@@ -1,4 +1,4 @@
-"""Closed-form friction of rolls, vectorised (CONVENTIONS.md, "Friction").
+"""Closed-form friction of rolls, vectorised (docs/conventions.md, "Friction").
 
 With only the two contact forces acting, a roll from F value F_start (F units) by x needs
 ``max |cot(beta)|`` over the motion, and |cot(beta)| is largest at phase ends.  So the need

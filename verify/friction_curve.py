@@ -2,7 +2,7 @@
 jaw-error margin m, from the mechanics' resolution to the largest margin any plan has.
 
 A more accurate gripper (smaller m) may use narrower cells and place each roll nearer the
-inner end of its cell, so mu*(m) can only fall as m falls (CONVENTIONS.md).  Among the
+inner end of its cell, so mu*(m) can only fall as m falls (docs/conventions.md).  Among the
 shortest plans it falls too while the shortest length stays the same, and may jump up where a
 smaller m admits a shorter plan.  The curve is computed from exact evaluations
 (part_friction.minimum_needs) by bisection on m, which is exact for a monotone function down

@@ -1,5 +1,5 @@
 """The friction objective for the planner: each roll costs the closed-form friction its set
-of orientations needs (CONVENTIONS.md).  ``FRICTION`` (min-max) is passed to the planner as an
+of orientations needs (docs/conventions.md).  ``FRICTION`` (min-max) is passed to the planner as an
 object in the objective (FRICTION_OBJECTIVE); the planner itself never imports verification."""
 import numpy as np
 

@@ -1,4 +1,4 @@
-"""The minimum friction coefficient of a part (CONVENTIONS.md, "Friction").
+"""The minimum friction coefficient of a part (docs/conventions.md, "Friction").
 
 ``mu_min`` is the least, over plans of any length that reach the goal, of the friction the
 plan needs; ``mu_min_shortest`` the same among the shortest plans.  At a required jaw-error

@@ -1,4 +1,4 @@
-"""Friction a roll needs (CONVENTIONS.md "Friction"): the supremum over its motion.
+"""Friction a roll needs (docs/conventions.md "Friction"): the supremum over its motion.
 
 ``roll_friction`` follows the roll motion of ``Mechanics`` phase by phase, poses the Drake
 scene at every phase end (contacts valid just inside the phase), plus interior samples when
@@ -76,7 +76,7 @@ def _cot_beta(mech, piece, theta):
 
 def roll_friction_closed_form(mech, theta0, x):
     """Friction a roll from theta0 (rad) by x (part units) needs with only the two contact forces:
-    max |cot beta| over the phase ends it traverses (CONVENTIONS.md).  Returns (mu, theta_worst);
+    max |cot beta| over the phase ends it traverses (docs/conventions.md).  Returns (mu, theta_worst);
     x = 0 commands no roll and needs none: (0.0, theta0)."""
     best, where = 0.0, float(theta0)
     for piece in roll_pieces(mech, theta0, x):

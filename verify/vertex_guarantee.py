@@ -1,6 +1,6 @@
 """Guaranteed fabrication tolerances of a plan: proofs on pose bands (planner/band_replay.py).
 
-For each error a process has (CONVENTIONS.md "Fabrication and gripper errors") the certificate
+For each error a process has (docs/conventions.md "Fabrication and gripper errors") the certificate
 gives the largest bound it proves, by bisection on the band replay (sound, and monotone in the
 bound: a class inside a proven one is proven):
 

@@ -1,6 +1,6 @@
 """The prism part as a Drake model: an extruded hull, its mass and inertia, and its SDF + OBJ files.
 
-Frames: the part's body frame P is the part frame of the part file (CONVENTIONS.md), with z
+Frames: the part's body frame P is the part frame of the part file (docs/conventions.md), with z
 out of the jaw plane and the prism's mid-plane at z = 0, so its two caps lie at
 z = -thickness/2 and z = +thickness/2.
 

@@ -1,6 +1,6 @@
 """The Drake scene: the two-jaw gripper and the prism part on a planar joint.
 
-Frames (CONVENTIONS.md): the world W is the jaw frame, x right, y up, z out of the jaw plane.
+Frames (docs/conventions.md): the world W is the jaw frame, x right, y up, z out of the jaw plane.
 The upper jaw (jaw 1) slides along x on the prismatic joint ``upper_jaw_x``; its body frame
 origin is the centre of its contact (bottom) face, which stays at y = 0.  The lower jaw
 (jaw 0) slides along y on ``lower_jaw_y``; its body origin is the centre of its contact (top)
@@ -66,7 +66,7 @@ class GripperConfig(ConfigDict):
     jaw_width: float | None = None      # part units, along z (> the part's thickness); None: 2 x the thickness
     jaw_density_kg_m3: float = 2329.0   # kg/m^3, sets the jaws' mass (silicon)
     effort_limit_N: float | None = None  # N, each jaw actuator's force limit; None: unlimited
-    upper_jaw_tilt_rad: float = 0.0     # rad, the upper jaw's face turned about z (CCW +; CONVENTIONS.md "Jaw tilt")
+    upper_jaw_tilt_rad: float = 0.0     # rad, the upper face turned about z (CCW +; docs/conventions.md "Jaw tilt")
 
     def __post_init__(self):
         for name in ("jaw_length", "jaw_thickness", "jaw_width", "effort_limit_N"):
@@ -193,7 +193,7 @@ def gripper_sdf_text(*, jaw_length, jaw_thickness, jaw_width, jaw_mass_kg, effor
     prismatic joint gets a Drake actuator: Drake's SDF parser adds one for every joint whose
     ``<effort>`` limit is not 0 (a negative value, here -1, means unlimited).  upper_tilt_rad:
     the upper jaw's box (face, collision, visual and inertia) turned by this angle about the
-    centre of its face (CONVENTIONS.md "Jaw tilt"); it still slides along x.
+    centre of its face (docs/conventions.md "Jaw tilt"); it still slides along x.
     """
     L, T, W = (float(v) for v in (jaw_length, jaw_thickness, jaw_width))
     effort = -1.0 if effort_limit is None else float(effort_limit)

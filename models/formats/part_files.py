@@ -36,7 +36,7 @@ def _load_json(path, units, select):
         raise SqueezeRollError(f"{path}: 'vertices' must be a list of [x, y] number pairs.")
     file_units = data.get("units")
     if file_units is None:
-        raise SqueezeRollError(f"{path}: 'units' is required in a JSON part file (CONVENTIONS.md: the file must "
+        raise SqueezeRollError(f"{path}: 'units' is required in a JSON part file (docs/conventions.md: the file must "
                                f"say which); none given, and squeezeroll never guesses units.")
     if units is not None and canonical_unit(units, where=f"{path}: the units given") != \
             canonical_unit(file_units, where=str(path)):
