@@ -1,4 +1,4 @@
-"""The README's "As a library" example runs exactly as printed, and every stage's ``__all__`` names
+"""The library page's example (docs/library.md, "As a library") runs exactly as printed, and every stage's ``__all__`` names
 load; the checker alone imports no numerical library."""
 import re
 import subprocess
@@ -7,12 +7,12 @@ from pathlib import Path
 
 import pytest
 
-README = Path(__file__).resolve().parents[1] / "README.md"
+LIBRARY_PAGE = Path(__file__).resolve().parents[1] / "docs" / "library.md"
 STAGES = ("models", "planner", "verify", "trajectories", "reports")
 
 
 def library_example():
-    text = README.read_text()
+    text = LIBRARY_PAGE.read_text()
     section = text.split("## As a library", 1)[1].split("\n## ", 1)[0]
     return re.search(r"```python\n(.*?)```", section, re.S).group(1)
 
