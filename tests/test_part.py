@@ -221,5 +221,5 @@ def test_unknown_extension_is_an_error(tmp_path):
 
 
 def test_errors_are_value_errors():
-    # One project error type, a ValueError subclass (STYLE.md).
+    # One project error type, a ValueError subclass.
     assert issubclass(SqueezeRollError, ValueError)

@@ -130,7 +130,7 @@ def test_missing_field_is_an_error(tmp_path, plan_dict, field):
 
 def test_roll_without_x_is_an_error(tmp_path, plan_dict):
     del plan_dict["operations"][1]["x"]
-    # STYLE.md: "plan.json: operation 3 is a roll without 'x'." (operations count from 1)
+    # The project's message style: "plan.json: operation 3 is a roll without 'x'." (operations count from 1)
     with pytest.raises(SqueezeRollError, match=r"p\.json: operation 2 is a roll without 'x'\."):
         read_plan(write_dict(tmp_path / "p.json", plan_dict))
 
