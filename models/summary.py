@@ -8,6 +8,10 @@ from squeezeroll.models.hull import signed_area
 from squeezeroll.models.symmetry import hull_symmetry_order, mechanical_symmetry_order
 
 
+#: Edge directions are rounded to this many decimals of a degree (an edge along x reads 0, not -1.6e-14).
+DIRECTION_DECIMALS = 9
+
+
 def part_summary(part, mech):
     """The part as JSON data: name, units, source, vertices, hull (and which input vertices it
     keeps), each edge's length (part units) and direction (deg, from +x), perimeter, area
@@ -17,7 +21,7 @@ def part_summary(part, mech):
     for i in range(len(V)):
         d = V[(i + 1) % len(V)] - V[i]
         edges.append({"edge": i, "from_vertex": i, "to_vertex": (i + 1) % len(V), "length": float(np.hypot(*d)),
-                      "direction_deg": float(np.degrees(np.arctan2(d[1], d[0])))})
+                      "direction_deg": round(float(np.degrees(np.arctan2(d[1], d[0]))), DIRECTION_DECIMALS) + 0.0})
     area = signed_area(V)
     return {"name": part.name, "units": part.units, "source": part.source, "vertices": part.vertices.tolist(),
             "hull": V.tolist(), "hull_index": [int(i) for i in part.hull_index], "edges": edges,

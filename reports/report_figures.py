@@ -41,16 +41,16 @@ def plot_part(part, path):
         ax.plot(*P[part.hull_index].T, "o", ms=3, color=PART_EDGE, label="hull vertices v_i")
         if len(inside):
             ax.plot(*P[inside].T, "x", ms=4, color="C3", label=f"input points off the hull ({len(inside)})")
-        c = V.mean(axis=0)
         span = float(np.ptp(V, axis=0).max())
-        for i, v in enumerate(V):
-            d = v - c
-            d = d / (np.linalg.norm(d) or 1.0)
-            ax.text(*(v + 0.07 * span * d), f"v{i}", ha="center", va="center", fontsize=7.5, color=PART_EDGE)
-            w = V[(i + 1) % len(V)]
-            mid, t = 0.5 * (v + w), w - v
-            nrm = np.array([t[1], -t[0]]) / (np.linalg.norm(t) or 1.0)  # outward for a CCW hull
-            ax.text(*(mid - 0.05 * span * nrm), f"e{i}", ha="center", va="center", fontsize=7.5, color="C3")
+        t = np.roll(V, -1, axis=0) - V  # edge i from v_i to v_i+1
+        nrm = np.stack([t[:, 1], -t[:, 0]], axis=1)
+        nrm /= np.linalg.norm(nrm, axis=1, keepdims=True)  # outward for a CCW hull
+        for i, v in enumerate(V):  # labels outside the outline: a vertex's on its bisector, an edge's off its middle
+            out = nrm[i] + nrm[i - 1]
+            out /= np.linalg.norm(out) or 1.0
+            ax.text(*(v + 0.08 * span * out), f"v{i}", ha="center", va="center", fontsize=7.5, color=PART_EDGE)
+            ax.text(*(v + 0.5 * t[i] + 0.06 * span * nrm[i]), f"e{i}", ha="center", va="center", fontsize=7.5,
+                    color="C3")
         ax.plot([], [], " ", label="e_i: edge from v_i to v_i+1")
         pad = 0.18 * span
         lo, hi = np.minimum(V.min(axis=0), P.min(axis=0)) - pad, np.maximum(V.max(axis=0), P.max(axis=0)) + pad
@@ -72,7 +72,7 @@ def plot_functions(part, mech, path, *, samples=3000):
         u = part.units
         theta = np.linspace(0.0, 2 * math.pi, samples, endpoint=False)
         theta = np.unique(np.concatenate([theta, mech.edge_theta, np.mod(mech.max_theta, 2 * math.pi)]))
-        fig = new_figure(6.0, 5.0)
+        fig = new_figure(7.6, 5.0)
         ax, bx = fig.subplots(2, 1, sharex=True)
         d = mech.jaw_distance(theta)
         ax.plot(theta, d, color="k", label="jaw distance d(θ)")
@@ -87,7 +87,7 @@ def plot_functions(part, mech, path, *, samples=3000):
         ax.set_ylabel(f"jaw distance d ({u})")
         ax.set_ylim(0.0, 1.25 * float(d.max()))
         ax.set_title(f"(a) jaw-distance (diameter) function: {mech.num_states} states, X_rev = {mech.X_rev:.4g} {u}")
-        ax.legend(loc="lower center", ncol=2, framealpha=0.9)
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)  # beside the axes: it covers no data
         sq = mech.state_theta[mech.squeeze(theta)]
         bx.plot(*break_at_jumps(theta, sq), color="k", label="squeeze s(θ)")
         bx.plot(theta, theta, ":", color="0.5", lw=0.8, label="identity")
@@ -95,7 +95,7 @@ def plot_functions(part, mech, path, *, samples=3000):
         bx.set_ylabel("orientation after the squeeze (rad)")
         bx.set_xlabel("part orientation θ (rad)")
         bx.set_title("(b) squeeze function s(θ) (monotone; each basin goes to its state)")
-        bx.legend(loc="upper left", framealpha=0.9)
+        bx.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
         pi_ticks(bx, "x", 0.0, 2 * math.pi)
         pi_ticks(bx, "y", 0.0, 2 * math.pi)
         bx.set_xlim(0.0, 2 * math.pi)
@@ -253,7 +253,7 @@ def plot_friction_curve(part, mech, curve, path, *, plan_point=None, title=""):
         ax.set_xlabel("required jaw-error margin (% of X_rev = " + f"{mech.X_rev:.4g} {part.units})")
         ax.set_ylabel("least friction coefficient (-)")
         ax.set_title(title or "Least friction against the required jaw-error margin")
-        ax.legend(loc="upper left", frameon=False)
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
         ax.grid(True, which="major", lw=0.3, alpha=0.5)
         save_png(fig, path)
     return {"steps": len(curve["curve"]), "plan_point": plan_point}

@@ -8,7 +8,7 @@ import html
 import math
 
 from squeezeroll.models.numbers import fmt
-from squeezeroll.reports.verdicts import verdict_status
+from squeezeroll.reports.verdicts import simulation_words, verdict_status
 from squeezeroll.verify.checker import NOT_CHECKED
 
 #: Significant figures of the numbers on a page (report.json keeps them all).
@@ -24,7 +24,7 @@ figure{margin:1em 0}figure img{max-width:100%;border:1px solid #e4e4e4}
 figcaption{font-size:.85em;color:#444;margin-top:.3em}
 .verdict{display:inline-block;padding:.3em .8em;border-radius:4px;font-weight:bold;color:#fff}
 .ok{background:#2d7d32}.bad{background:#b3261e}.na{background:#777}
-.headline p{font-size:1.1em;margin:.4em 0}.headline ul{margin:.2em 0}.small{font-size:.85em;color:#555}code{font-size:.95em}td code{white-space:nowrap}nav a{margin-right:.8em}
+.headline p{font-size:1.1em;margin:.4em 0}.headline ul{margin:.2em 0}.small{font-size:.85em;color:#555}code{font-size:.95em}td{overflow-wrap:anywhere}nav a{margin-right:.8em}
 .side{display:flex;gap:1.5em;flex-wrap:wrap}.side>*{flex:1 1 420px}
 """
 
@@ -100,6 +100,56 @@ def _state(label, mech_states):
 def _thresholds(ts, most=6):
     shown = ", ".join(num(t) for t in ts[:most])
     return shown + (f", ... ({len(ts)} in all)" if len(ts) > most else "")
+
+
+def _largest(ops):
+    """The largest value over a simulation's per-operation {lower, upper} records."""
+    return max(max(o.values()) for o in ops)
+
+
+def simulation_table(rows, u):
+    """(header, cells) of the per-start simulation rows: the columns every row has, in words
+    with units (lengths in part units ``u``)."""
+    columns = (("start orientation (rad)", lambda r: r["theta0"]), ("start", lambda r: r["start"]),
+               ("planned final state", lambda r: r["predicted_state"]),
+               ("simulated final state", lambda r: r["final_state"]),
+               ("pose error (deg)", lambda r: r["angle_error_deg"]),
+               (f"largest slip burst ({u})", lambda r: _largest(r["op_slip_burst"])),
+               (f"burst allowed ({u})", lambda r: r["slip_limit"]),
+               (f"largest slip in one operation ({u})", lambda r: _largest(r["op_slip"])),
+               (f"slip allowed per operation ({u})", lambda r: r["op_slip_limit"]),
+               ("most friction used", lambda r: _largest(r["op_friction_used"])),
+               ("result", lambda r: "ok" if r["ok"] else r.get("failure") or "failed"))
+    kept = []
+    for name, cell in columns:
+        try:
+            kept.append((name, [cell(r) for r in rows]))
+        except (KeyError, TypeError, ValueError):
+            continue
+    return [name for name, _ in kept], [list(row) for row in zip(*(col for _, col in kept))]
+
+
+#: How the options of a report read (None: the default, in words).
+OPTION_WORDS = {"mu_available": ("jaws' mu {v}", "jaws' mu not given"), "start": ("start {v}", None),
+                "objective": ("objective {v}", None), "stroke": ("stroke {v} {u}", "stroke X_rev"),
+                "margin": ("least-friction margin {v} {u}", "least-friction margin 1e-3 X_rev"),
+                "vertex_tolerance": ("vertex tolerance {v} {u}", "no vertex tolerance asked"),
+                "tolerance_samples": ("{v} sampled members per tolerance check", None),
+                "units": ("units {v} (--units)", "units from the part file"),
+                "simulate": ("simulated", "not simulated"), "fabricated": ("{v} fabricated parts simulated", None)}
+
+
+def options_words(cfg, u="part units"):
+    """A report's options in words (``cfg``: PipelineConfig.to_dict)."""
+    words = []
+    for key, v in cfg.items():
+        given, default = OPTION_WORDS.get(key, (f"{key} {{v}}", f"{key} default"))
+        if v is None or v is False or (key == "fabricated" and not v):
+            if default:
+                words.append(default)
+        else:
+            words.append(given.format(v=num(v), u=u))
+    return ", ".join(words)
 
 
 def render_report(d):
@@ -233,10 +283,10 @@ def render_report(d):
         f"<code>{esc(f['shortest_least_friction_plan']['paper_notation'])}</code>. Its certificate: "
         f"{verdict_badge(verdict_status(lf['certificate']))} (Drake bound "
         f"{num(lf['certificate']['mu_required'])}).</p>")
-    add("<div class='side'>" + figure(fig["least_friction_plan"], "the least-friction plan",
-                                      "The least-friction plan, drawn like the paper's Fig. 1.")
+    add(figure(fig["least_friction_plan"], "the least-friction plan",
+               "The least-friction plan, drawn like the paper's Fig. 1.")
         + figure(fig["least_friction"], "friction of the least-friction plan",
-                 "Friction each roll of the least-friction plan needs from each state before it.") + "</div>")
+                 "Friction each roll of the least-friction plan needs from each state before it."))
     add(table(["operation", f"x ({u})", "mu needed (Drake)", "closed form (max over the set)"],
               [[r["operation"], r["x"], r["mu_required"], cf["mu_closed_form"]]
                for r, cf in zip(lf["certificate"]["rolls"], lf["closed_form"])]))
@@ -354,18 +404,14 @@ def render_report(d):
         add("<p>Not run: the plan has no operation, nothing moves.</p>" if cfg["simulate"] and not plan["length"]
             else "<p>Not run (give <code>--simulate</code>).</p>")
     elif sim.get("error"):
-        add(f"<p><b>Simulation failed</b> ({esc(sim['function'])}): {esc(sim['error'])}</p>")
+        add(f"<p><b>Simulation failed</b>: {esc(sim['error'])}</p>")
     else:
-        verdict = {True: "every start ends where the plan says", False: "NOT every start ends where the plan says",
-                   None: "no verdict returned"}[sim["ok"]]
-        add(f"<p>{esc(sim['function'])}: {len(sim['per_start'])} starts in {num(sim['time_s'], 3)} s; "
-            f"{esc(verdict)}."
+        add(f"<p>{esc(simulation_words(d))} ({num(sim['time_s'], 3)} s)."
             + (f" Meshcat replay: {link(sim['html'], sim['html'])}." if sim["html"] else " No meshcat replay written.")
             + "</p>")
         rows = sim["per_start"]
-        cols = [k for k in dict.fromkeys(k for r in rows for k in r)
-                if all(not isinstance(r.get(k), (list, dict)) for r in rows)][:10]
-        inner = table(cols, [[r.get(k) for k in cols] for r in rows]) if rows and cols else "<p>(no per-start rows)</p>"
+        header, cells = simulation_table(rows, u)
+        inner = table(header, cells) if rows and header else "<p>(no per-start rows)</p>"
         if sim["html"]:
             add(f"<div class='side'><div>{inner}</div><div><iframe src='{esc(sim['html'])}' title='meshcat replay' "
                 "style='width:100%;height:420px;border:1px solid #ccc'></iframe></div></div>")
@@ -379,14 +425,14 @@ def render_report(d):
                        (d["input"]["copy"], "the part file (copy)")):
         add(f"<li>{link(href, href)}: {esc(what)}</li>")
     add("</ul>")
-    add(f"<p class='small'>Options: {esc(', '.join(f'{k}={v}' for k, v in cfg.items()))}. Made in "
+    add(f"<p class='small'>Options: {esc(options_words(cfg, u))}. Made in "
         f"{d['time_s']:.1f} s.</p>")
     return page(f"{p['name']}: squeeze-roll report", "\n".join(B))
 
 
 def render_index(rows, title, config):
     """The batch index page: one row per part (rows: dicts from reports.batch)."""
-    options = ", ".join(f"{k}={v}" for k, v in config.items())
+    options = options_words(config)
     body = [f"<h1>{esc(title)}</h1>",
             f"<p class='small'>{len(rows)} part files; options: {esc(options)}. Also as "
             f"{link('index.csv', 'index.csv')}.</p>"]

@@ -7,6 +7,8 @@ import numpy as np
 #: The 3 x 1 rectangle and the trapezoid of docs/conventions.md's worked examples (part units).
 RECT = [[0, 0], [3, 0], [3, 1], [0, 1]]
 TRAPEZOID = [[0, 0], [5, 0], [4, 2], [0.5, 2.5]]
+#: A 100 x 100 square with one 5 x 5 chamfer at (100, 100): its chamfer's well is 0.045 deep.
+CHAMFERED_SQUARE = [[0, 0], [100, 0], [100, 95], [95, 100], [0, 100]]
 
 
 def regular(k, r=1.0):

@@ -296,6 +296,18 @@ def test_without_mu_friction_is_not_judged_and_the_output_says_so(pentagon, caps
     assert "CERTIFIED: orients, records proven; not judged: friction, margin, vertex_tolerance" in out
 
 
+def test_the_verdict_line_names_the_verdict_that_fails(tmp_path, capsys):
+    part = tmp_path / "rect.json"
+    part.write_text(json.dumps({"name": "rect", "units": "um", "vertices": RECT}))
+    assert main(["plan", str(part), "-o", str(tmp_path / "plan.json")]) == 0
+    capsys.readouterr()
+    # docs/conventions.md: the 3 x 1 rectangle rolled from its long edge needs cot(atan(1/3)) = 3 > 1.
+    assert main(["certify", str(tmp_path / "plan.json"), "--mu", "1"]) == 1
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[-1] == "NOT CERTIFIED: orients, records proven; FAILS: friction; not judged: margin, vertex_tolerance"
+    assert "not simulated: squeezeroll simulate PLAN.json runs the plan in Drake from every start" in lines
+
+
 @pytest.mark.slow
 def test_required_margin_is_judged_on_the_replay(pentagon):
     part, mech, plan, _ = pentagon

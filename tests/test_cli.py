@@ -42,6 +42,24 @@ def part_file(tmp_path, name, vertices, **extra):
     return path
 
 
+# ------------------------------------------------------------------ what a plan's numbers do not show
+def test_plan_says_it_relies_on_a_shallow_well_and_was_not_simulated(capsys, tmp_path):
+    from shapes import CHAMFERED_SQUARE
+    path = part_file(tmp_path, "chamfered.json", CHAMFERED_SQUARE, units="um")
+    code, out, err = run(capsys, "plan", path)
+    assert code == 0, err
+    # the chamfer's well: |(100, 95)| - 195 / sqrt(2) = 0.0453 um, 0.032 % of the diagonal 141.4 um
+    assert "WARNING: relies on a shallow well: state" in out and "0.045 um deep (0.032 % of the diameter)" in out
+    assert "not simulated: squeezeroll simulate PLAN.json runs the plan in Drake" in out
+
+
+def test_plan_names_the_marginal_states_of_the_trapezoid(capsys):
+    code, out, err = run(capsys, "plan", TRAPEZOID)
+    assert code == 0, err  # docs/conventions.md: where edge 1 lies flat the contact line is vertical
+    assert "WARNING: marginal state [1, 0]: the contact line 2-0 is vertical" in out
+    assert "shallow well" not in out
+
+
 # ------------------------------------------------------------------ info
 @pytest.mark.parametrize("name", BUNDLED)
 def test_info_on_every_bundled_part(capsys, name):

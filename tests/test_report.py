@@ -32,7 +32,8 @@ def fake_simulator(plan, mech, *, meshcat_html, mu=None):
     """Stands in for the Drake simulation (the real one runs in test_report_simulates_for_real):
     one row per start and a replay page."""
     Path(meshcat_html).write_text("<!DOCTYPE html><html><body><p>replay</p></body></html>")
-    return {"ok": True, "per_start": [{"start": i, "final_state": 0, "ok": True} for i in range(3)]}
+    return {"ok": True, "mu": mu, "mu_source": "given" if mu is not None else "1.25 x the need",
+            "per_start": [{"start": i, "final_state": 0, "ok": True} for i in range(3)]}
 
 
 @pytest.fixture(scope="module")
@@ -100,9 +101,52 @@ def test_report_page_is_self_contained(trapezoid):
 def test_report_page_shows_the_verdict_and_numbers(trapezoid):
     text = (trapezoid.out_dir / "index.html").read_text()
     assert "CERTIFIED" in text and "NOT CERTIFIED" not in text
-    assert "1.44444" in text           # the part's minimum friction coefficient, 13/9
+    assert "1.444" in text             # the part's minimum friction coefficient, 13/9, to the page's precision
     assert "x (um)" in text            # units on the tables
-    assert "simulation/replay.html" in text and "fake_simulator" in text
+    # the jaws' mu reaches the simulator, and the page says so in words, not the simulator's module path
+    assert "simulated in Drake from 3 starts at the jaws&#x27; mu = 1.5" in text and "fake_simulator" not in text
+    assert "simulation/replay.html" in text
+    assert "None" not in re.sub(r"<[^>]+>", "", text)
+
+
+def beam_report(tmp_path, **config):
+    """A 200 x 10 um beam: rolled from a long edge it needs cot(atan(10 / 200)) = 20."""
+    part = tmp_path / "beam.json"
+    part.write_text(json.dumps({"name": "beam", "units": "um", "vertices": [[0, 0], [200, 0], [200, 10], [0, 10]]}))
+    return make_report(part, tmp_path / "out", PipelineConfig(**config), figures=())
+
+
+def test_without_mu_the_report_is_not_certified_and_says_what_the_plan_needs(tmp_path):
+    rep = beam_report(tmp_path)
+    v = rep.data["verdict"]
+    assert rep.data["friction"]["mu_required"] == pytest.approx(20.0, rel=1e-6)
+    assert v["status"] == "friction not judged" and v["certified"] is False and not rep.ok
+    assert v["headline"][0] == ("FRICTION NOT JUDGED: orients, records proven; needs mu >= 20 (implausible above "
+                                "about 1 for silicon on silicon); friction not judged (give --mu)")
+    assert any(line.startswith("not simulated (give --simulate)") for line in v["headline"])
+    html = rep.html.read_text()
+    assert "verdict ok" not in html and ">CERTIFIED<" not in html and ">FRICTION NOT JUDGED<" in html
+
+
+def test_with_too_little_mu_the_headline_names_the_failed_verdict(tmp_path):
+    rep = beam_report(tmp_path, mu_available=1.0)
+    assert rep.data["verdict"]["status"] == "not certified"
+    assert rep.data["verdict"]["headline"][0].startswith("NOT CERTIFIED: orients, records proven; FAILS: friction; "
+                                                         "needs mu >= 20")
+
+
+def test_the_headline_points_to_the_least_friction_plan_and_a_shallow_well(tmp_path):
+    # The Fig. 6 pentagon's shortest plan needs 0.5617, its least-friction plan 0.4767 (reports/benchmarks.md),
+    # and it relies on state 7's well, 0.0011 um deep: 0.013 % of the diameter, below 0.1 %.
+    rep = make_report(PARTS.joinpath("pentagon_fig6.json"), tmp_path / "out", PipelineConfig(mu_available=0.6),
+                      figures=())
+    head = rep.data["verdict"]["headline"]
+    f = rep.data["friction"]
+    assert f["mu_min"] < f["mu_required"] <= 0.6 and head[0].startswith("CERTIFIED: orients, records, friction")
+    assert head[1].startswith(f"the least-friction plan {f['least_friction_plan']['paper_notation']} (length 5")
+    well = rep.data["certificate"]["wells"]
+    assert well["relative_to_diameter"] < 1e-3 and any(line.startswith("relies on a shallow well: state 7")
+                                                       for line in head)
 
 
 def test_report_simulation_rows(trapezoid):
@@ -136,7 +180,7 @@ def test_simulation_failure_is_reported_not_raised(trapezoid, tmp_path):
     assert sim["ok"] is False and sim["error"] == "RuntimeError: solver diverged"
     data = dict(trapezoid.data, simulation=sim)
     html = render_report(data)
-    assert "Simulation failed</b> (" in html and "broken): RuntimeError: solver diverged</p>" in html
+    assert "Simulation failed</b>: RuntimeError: solver diverged</p>" in html
 
 
 def test_report_gives_the_guaranteed_tolerance_and_the_breaking_part(trapezoid):

@@ -15,13 +15,13 @@ from squeezeroll.models.part import make_part
 from squeezeroll.models.random_part import random_polygon
 from squeezeroll.models.rollsets import exact_cells
 from squeezeroll.models.symmetry import is_one_class
-from squeezeroll.models.wells import squeeze_spread, well_depths
+from squeezeroll.models.wells import relied_well, shallow_well_warning, squeeze_spread, well_depths
 from squeezeroll.planner.plan import make_plan
 from squeezeroll.planner.problem import Problem
 from squeezeroll.planner.replay import replay, start_orientations
 from squeezeroll.planner.search import shortest_length
 from squeezeroll.tools.cli import main
-from shapes import RECT, bfs_depth
+from shapes import CHAMFERED_SQUARE, RECT, bfs_depth
 
 #: The 3 x 1 rectangle of docs/conventions.md.
 
@@ -31,6 +31,24 @@ def test_rectangle_depths_in_closed_form():
     depth = well_depths(Mechanics(np.array(RECT, dtype=float)))
     diag = math.sqrt(10.0)
     assert depth == pytest.approx([diag - 1, diag - 3, diag - 1, diag - 3], rel=1e-12)
+
+
+def test_a_chamfer_is_a_shallow_well_in_closed_form():
+    # Lying on the chamfer (the line x + y = 195) d is its distance 195 / sqrt(2) to the corner (0, 0);
+    # the maxima beside it are where (0, 0) and a chamfer end stand vertically: d = |(100, 95)|.
+    mech = Mechanics(np.array(CHAMFERED_SQUARE, dtype=float))
+    depth = math.hypot(100, 95) - 195 / math.sqrt(2)  # 0.0453 um
+    well = relied_well(mech, [list(range(mech.num_states))])
+    assert well["shallowest_depth"] == pytest.approx(depth, rel=1e-9)
+    assert well["relative_to_diameter"] == pytest.approx(depth / math.hypot(100, 100), rel=1e-9)  # uncut diagonal
+    assert well["shallow"]
+    assert "0.045 um deep (0.032 % of the diameter)" in shallow_well_warning(well, "um")
+
+
+def test_the_rectangle_relies_on_no_shallow_well():
+    well = relied_well(Mechanics(np.array(RECT, dtype=float)), [[0, 1, 2, 3]])
+    assert well["relative_to_diameter"] == pytest.approx((math.sqrt(10) - 3) / math.sqrt(10), rel=1e-12)
+    assert not well["shallow"] and shallow_well_warning(well, "um") is None
 
 
 def test_spread_walks_through_shallow_neighbours_to_the_first_deep_state():
