@@ -136,7 +136,8 @@ OPTION_WORDS = {"mu_available": ("jaws' mu {v}", "jaws' mu not given"), "start":
                 "vertex_tolerance": ("vertex tolerance {v} {u}", "no vertex tolerance asked"),
                 "tolerance_samples": ("{v} sampled members per tolerance check", None),
                 "units": ("units {v} (--units)", "units from the part file"),
-                "simulate": ("simulated", "not simulated"), "fabricated": ("{v} fabricated parts simulated", None)}
+                "simulate": ("simulated", "not simulated"), "fabricated": ("{v} fabricated parts simulated", None),
+                "figures": ("figures drawn: {v}", None)}
 
 
 def options_words(cfg, u="part units"):
@@ -148,7 +149,8 @@ def options_words(cfg, u="part units"):
             if default:
                 words.append(default)
         else:
-            words.append(given.format(v=num(v), u=u))
+            shown = ", ".join(map(str, v)) or "none" if isinstance(v, (list, tuple)) else num(v)
+            words.append(given.format(v=shown, u=u))
     return ", ".join(words)
 
 

@@ -206,7 +206,7 @@ def test_batch_passes_the_figures_to_each_report_and_keys_its_resume_on_them(tmp
     assert seen == [("plan",)] * 3  # one call per part file, the broken one too
     assert json.loads((tmp_path / "out" / "batch.json").read_text())["parts"]["r6-3.json"]["config"]["figures"] \
         == ["plan"]
-    assert len(res.errors) == 3 and "figures=[&#x27;plan&#x27;]" in (tmp_path / "out" / "index.html").read_text()
+    assert len(res.errors) == 3 and "figures drawn: plan" in (tmp_path / "out" / "index.html").read_text()
     assert run_batch(src, tmp_path / "out", PipelineConfig(), progress=False, figures=("plan",)).reused == 3
     assert run_batch(src, tmp_path / "out", PipelineConfig(), progress=False).computed == 3  # other figures
 
