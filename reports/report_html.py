@@ -24,7 +24,7 @@ figure{margin:1em 0}figure img{max-width:100%;border:1px solid #e4e4e4}
 figcaption{font-size:.85em;color:#444;margin-top:.3em}
 .verdict{display:inline-block;padding:.3em .8em;border-radius:4px;font-weight:bold;color:#fff}
 .ok{background:#2d7d32}.bad{background:#b3261e}.na{background:#777}
-.headline p{font-size:1.1em;margin:.4em 0}.headline ul{margin:.2em 0}.small{font-size:.85em;color:#555}code{font-size:.95em}td{overflow-wrap:anywhere}nav a{margin-right:.8em}
+.headline p{font-size:1.1em;margin:.4em 0}.headline ul{margin:.2em 0}.small{font-size:.85em;color:#555}code{font-size:.95em}td{overflow-wrap:break-word}nav a{margin-right:.8em}
 .side{display:flex;gap:1.5em;flex-wrap:wrap}.side>*{flex:1 1 420px}
 """
 

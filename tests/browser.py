@@ -226,6 +226,20 @@ class Page:
             raise CDPError(f"evaluate: {r['exceptionDetails'].get('text')}")
         return r["result"].get("value")
 
+    def set_viewport(self, width, height):
+        """Lay the page out in a viewport of ``width`` x ``height`` CSS pixels."""
+        self.send("Emulation.setDeviceMetricsOverride",
+                  {"width": int(width), "height": int(height), "deviceScaleFactor": 1, "mobile": False})
+
+    def overflowing(self):
+        """Elements whose box reaches past the right edge of the viewport: [{tag, id, right, text}],
+        with the viewport's and the document's widths (CSS pixels)."""
+        return self.evaluate("""(() => { const W = document.documentElement.clientWidth; const out = [];
+            document.querySelectorAll('body *').forEach(e => { const r = e.getBoundingClientRect();
+                if (r.width > 0 && r.right > W + 0.5) out.push({tag: e.tagName, id: e.id || e.className,
+                    right: Math.round(r.right), text: (e.textContent || '').trim().slice(0, 60)}); });
+            return {viewport: W, document: document.documentElement.scrollWidth, elements: out}; })()""")
+
     def screenshot(self, *, full_page=True):
         """PNG bytes of the page (the whole page when ``full_page``)."""
         params = {"format": "png"}

@@ -53,15 +53,18 @@ def simulator_with_meshcat(plan, mech, *, meshcat_html, mu=None):
 
 @pytest.fixture(scope="module")
 def site(tmp_path_factory):
-    """A batch of one good and one broken part, its report with a meshcat replay beside it."""
+    """A batch of three good parts (a thin beam among them) and a broken one, each report with a meshcat
+    replay beside it."""
     root = tmp_path_factory.mktemp("site")
     src = root / "parts"
     src.mkdir()
     shutil.copy(PARTS / "trapezoid.json", src / "trapezoid.json")
+    shutil.copy(PARTS / "pentagon_fig6.json", src / "pentagon_fig6.json")  # long plan notations in its tables
+    (src / "beam.json").write_text('{"name": "beam", "units": "um", "vertices": [[0, 0], [200, 0], [200, 10], [0, 10]]}')
     (src / "broken.svg").write_text("<svg")
     res = run_batch(src, root / "reports", PipelineConfig(mu_available=1.5, simulate=True), progress=False,
                     simulate=simulator_with_meshcat)
-    assert [r["status"] for r in res.rows] == ["error", "ok"]
+    assert [r["status"] for r in res.rows] == ["ok", "error", "ok", "ok"]
     return root / "reports"
 
 
@@ -176,5 +179,24 @@ def test_batch_index_page(browser, site):
         text = page.evaluate("document.body.innerText")
         assert "broken.svg" in text and "not a readable SVG file" in text and "trapezoid.json" in text
         save("index.png", page.screenshot(full_page=True))
+    finally:
+        page.close()
+
+
+#: The width of a designer's browser window the pages must fit (CSS pixels).
+PAGE_WIDTH = 1400
+
+
+@pytest.mark.parametrize("name", ["trapezoid/index.html", "pentagon_fig6/index.html", "beam/index.html",
+                                  "index.html"])
+def test_no_element_is_wider_than_the_page(browser, site, name):
+    page = browser.new_page()
+    try:
+        page.set_viewport(PAGE_WIDTH, 1000)
+        page.goto((site / name).resolve().as_uri())
+        wide = page.overflowing()
+        save(f"width_{PAGE_WIDTH}_{name.replace('/', '_').replace('.html', '')}.png", page.screenshot(full_page=True))
+        assert wide["viewport"] == PAGE_WIDTH and wide["document"] <= PAGE_WIDTH, wide
+        assert wide["elements"] == [], wide["elements"][:5]
     finally:
         page.close()
