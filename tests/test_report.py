@@ -135,6 +135,7 @@ def test_with_too_little_mu_the_headline_names_the_failed_verdict(tmp_path):
                                                          "needs mu >= 20")
 
 
+@pytest.mark.slow  # over a second of Drake or a whole pipeline: CI runs it (README)
 def test_the_headline_points_to_the_least_friction_plan_and_a_shallow_well(tmp_path):
     # The Fig. 6 pentagon's shortest plan needs 0.5617, its least-friction plan 0.4767 (reports/benchmarks.md),
     # and it relies on state 7's well, 0.0011 um deep: 0.013 % of the diameter, below 0.1 %.
