@@ -232,10 +232,11 @@ def test_report_shows_the_yield_beside_the_guarantee_and_replays_the_worst_part(
     # every start in Drake; the page shows the yield in the guarantee's table and the worst replay.
     rep = make_report(RECTANGLE, tmp_path / "fab", PipelineConfig(start="edges", vertex_tolerance=0.5, fabricated=1))
     fab, t = rep.data["fabricated"], rep.data["tolerance"]
-    assert t["vertex_tolerance_guaranteed"] > 0.5 and rep.data["verdict"]["certified"]
+    # every judged claim holds; no jaws' mu was given, so the report is not CERTIFIED
+    assert t["vertex_tolerance_guaranteed"] > 0.5 and rep.data["verdict"]["status"] == "friction not judged"
     assert (fab["parts"], fab["oriented"], fab["yield"], fab["error"]) == (1, 1, 1.0, None)
     assert fab["class"]["vertex_error"] == 0.5 and fab["per_part"][0]["on_boundary"]
-    assert rep.ok and rep.data["verdict"]["fabricated_ok"] is True
+    assert rep.data["verdict"]["fabricated_ok"] is True
     page = rep.html.read_text()
     guarantee = page.index("guaranteed vertex tolerance (proof")
     yield_row = page.index("yield in simulation")
