@@ -82,6 +82,6 @@ def shallow_well_warning(well, units):
     if not well.get("shallow"):
         return None
     e, j = well["label"]
-    return (f"relies on a shallow well: state {well['state']} [{e}, {j}] is {fmt(well['shallowest_depth'], 2)} {units} deep "
-            f"({fmt(100 * well['relative_to_diameter'], 2)} % of the diameter), so a real squeeze may leave it "
-            "(plan --min-well-depth plans around it)")
+    return (f"relies on a shallow well: state {well['state']} [{e}, {j}] is {fmt(well['shallowest_depth'], 2)} "
+            f"{units} deep ({fmt(100 * well['relative_to_diameter'], 2)} % of the diameter), so a real squeeze may "
+            "leave it (plan --min-well-depth plans around it)")

@@ -32,7 +32,8 @@ SCHEMA_ID = "squeezeroll.batch/1"
 #: Files of a batch folder besides the parts' report folders.
 BATCH_NAMES = ("batch.json", "index.html", "index.csv")
 CSV_COLUMNS = ("file", "status", "error", "units", "hull_vertices", "states", "plan", "plan_length", "mu_required",
-               "mu_min", "mu_min_plan", "mu_at_1pct_margin", "certified", "verdict", "simulation_ok", "jaw_error_margin",
+               "mu_min", "mu_min_plan", "mu_at_1pct_margin", "certified", "verdict", "simulation_ok",
+               "jaw_error_margin",
                "figures_skipped", "report", "time_s", "cpu_s")
 
 
@@ -89,7 +90,8 @@ def _error_row(name, message):
     return {"file": name, "status": "error", "error": message, "units": "", "hull_vertices": None, "states": None,
             "plan": "", "plan_length": None, "mu_required": None, "mu_min": None, "mu_min_plan": "",
             "mu_at_1pct_margin": None,
-            "certified": False, "verdict": "not certified", "mu_judged": True, "jaw_error_margin": None, "figures_skipped": "", "report": ""}
+            "certified": False, "verdict": "not certified", "mu_judged": True, "jaw_error_margin": None,
+            "figures_skipped": "", "report": ""}
 
 
 def _load_state(path):
@@ -191,6 +193,7 @@ def run_batch(folder, out_dir, config, *, progress=True, simulate=simulate_plan_
             rows[name] = _error_row(name, f"{path}: cannot read the file ({exc.__class__.__name__}).")
         old = state.get(name)
         if digest and old and old.get("sha256") == digest and old.get("config") == cfg and old.get("report") == sub \
+                and "verdict" in old["row"] \
                 and (old["row"]["status"] == "error" or (out / sub / "report.json").is_file()):
             rows[name] = old["row"]
             result.reused += 1

@@ -295,7 +295,8 @@ def summary_lines(data):
              f"plan ({data['plan']['start']}): {data['plan']['paper_notation']} (length {data['plan']['length']}); "
              f"{data['plan']['oriented_up_to']}",
              f"plan needs mu = {fmt(f['mu_required'])}; " + margin_words(c["jaw_error_margin"], u)
-             + ("" if f["cycle_time_s"] is None else f"; cycle time {fmt(f['cycle_time_s'], 3)} s (default trajectory)"),
+             + ("" if f["cycle_time_s"] is None else
+                f"; cycle time {fmt(f['cycle_time_s'], 3)} s (default trajectory)"),
              f"part's minimum friction coefficient {fmt(f['mu_min'], 6)} with "
              f"{f['least_friction_plan']['paper_notation']} (length {f['least_friction_plan']['length']})"]
     t = data["tolerance"]
@@ -303,7 +304,7 @@ def summary_lines(data):
         b = t["breaking_part"]
         pose = t["pose_within_rad"]
         lines.append(f"guaranteed vertex tolerance {fmt(t['vertex_tolerance_guaranteed'], 4)} {u} (proof"
-                     + (f": every such part ends within {fmt(pose, 3)} rad of the nominal pose" if pose is not None else "")
+                     + ("" if pose is None else f": every such part ends within {fmt(pose, 3)} rad of the nominal pose")
                      + f"); smallest breaking vertex error found "
                      f"{'none' if b is None else fmt(b['vertex_error'], 4) + ' ' + u}; "
                      f"held open by: {t['weakest_event']['text']}")
@@ -313,7 +314,8 @@ def summary_lines(data):
     if fab is not None:
         lines.append(f"fabricated parts (simulation) FAILED: {fab['error']}" if fab["error"] else
                      f"yield in simulation: {fab['oriented']} of {fab['parts']} parts drawn from the class "
-                     f"({fmt(100 * fab['yield'], 3)} %) end in the nominal final pose from every start; worst part ends "
+                     f"({fmt(100 * fab['yield'], 3)} %) end in the nominal final pose from every start; worst part "
+                     "ends "
                      f"{fmt(fab['worst']['worst_start']['pose_error_rad'], 3)} rad off (limit "
                      f"{fmt(fab['worst']['worst_start']['limit_rad'], 3)}); replay {fab['html']}")
     sim = data.get("simulation")

@@ -24,7 +24,8 @@ figure{margin:1em 0}figure img{max-width:100%;border:1px solid #e4e4e4}
 figcaption{font-size:.85em;color:#444;margin-top:.3em}
 .verdict{display:inline-block;padding:.3em .8em;border-radius:4px;font-weight:bold;color:#fff}
 .ok{background:#2d7d32}.bad{background:#b3261e}.na{background:#777}
-.headline p{font-size:1.1em;margin:.4em 0}.headline ul{margin:.2em 0}.small{font-size:.85em;color:#555}code{font-size:.95em}td{overflow-wrap:break-word}nav a{margin-right:.8em}
+.headline p{font-size:1.1em;margin:.4em 0}.headline ul{margin:.2em 0}
+.small{font-size:.85em;color:#555}code{font-size:.95em}td{overflow-wrap:break-word}nav a{margin-right:.8em}
 .side{display:flex;gap:1.5em;flex-wrap:wrap}.side>*{flex:1 1 420px}
 """
 
@@ -256,7 +257,8 @@ def render_report(d):
                "operation, arrows from each orientation to where the operation takes it, coloured by the state "
                "they end in. Labels [e, j]: edge e flat on jaw j; the dot marks vertex 0."))
     add(table(["operation", "kind", f"x ({u})", f"cell ({u})", "states after", "friction needed"],
-              [[r["operation"], r["op"], r["x"], "-" if not r["cell"] else f"({num(r['cell'][0])}, {num(r['cell'][1])})",
+              [[r["operation"], r["op"], r["x"],
+                "-" if not r["cell"] else f"({num(r['cell'][0])}, {num(r['cell'][1])})",
                 esc(r["set_after"]), r.get("mu_required")] for r in plan["operations_table"]], left=(1, 4)))
 
     # ---------------------------------------------------------------- friction
@@ -428,7 +430,7 @@ def render_report(d):
         add(f"<li>{link(href, href)}: {esc(what)}</li>")
     add("</ul>")
     add(f"<p class='small'>Options: {esc(options_words(cfg, u))}. Made in "
-        f"{d['time_s']:.1f} s.</p>")
+        f"{num(d['time_s'], 3)} s.</p>")
     return page(f"{p['name']}: squeeze-roll report", "\n".join(B))
 
 
@@ -449,7 +451,7 @@ def render_index(rows, title, config):
             trs.append([name, Raw(f"<span class='verdict bad'>error</span> {esc(r['error'])}"), "-", "-", "-", "-",
                         "-", "-", "-"])
             continue
-        verdict = verdict_badge(r.get("verdict") or ("certified" if r["certified"] else "not certified"))
+        verdict = verdict_badge(r["verdict"])
         trs.append([name, Raw(verdict), r["units"], r["states"], Raw(f"<code>{esc(r['plan'])}</code>"),
                     r["plan_length"], r["mu_required"],
                     Raw(f"{num(r['mu_min'])} (<code>{esc(r['mu_min_plan'])}</code>)"),

@@ -40,8 +40,8 @@ def headline(data):
         words.append("a roll cannot be held by friction at all")
     elif need > 0:
         words.append(f"needs mu >= {fmt(need, 4)}"
-                     + (f" (implausible above about {fmt(MU_SILICON)} for silicon on silicon)" if round(need, 3) > MU_SILICON
-                        else "")
+                     + (f" (implausible above about {fmt(MU_SILICON)} for silicon on silicon)"
+                        if round(need, 3) > MU_SILICON else "")
                      + (f", the jaws have {fmt(mu, 4)}" if mu is not None else ""))
     else:
         words.append("needs no friction (no roll)")

@@ -60,7 +60,8 @@ def site(tmp_path_factory):
     src.mkdir()
     shutil.copy(PARTS / "trapezoid.json", src / "trapezoid.json")
     shutil.copy(PARTS / "pentagon_fig6.json", src / "pentagon_fig6.json")  # long plan notations in its tables
-    (src / "beam.json").write_text('{"name": "beam", "units": "um", "vertices": [[0, 0], [200, 0], [200, 10], [0, 10]]}')
+    (src / "beam.json").write_text('{"name": "beam", "units": "um", '
+                                   '"vertices": [[0, 0], [200, 0], [200, 10], [0, 10]]}')
     (src / "broken.svg").write_text("<svg")
     res = run_batch(src, root / "reports", PipelineConfig(mu_available=1.5, simulate=True), progress=False,
                     simulate=simulator_with_meshcat)

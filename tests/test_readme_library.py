@@ -1,5 +1,5 @@
-"""The library page's example (docs/library.md, "As a library") runs exactly as printed, and every stage's ``__all__`` names
-load; the checker alone imports no numerical library."""
+"""The library page's example (docs/library.md, "As a library") runs exactly as printed, and
+every stage's ``__all__`` names load; the checker alone imports no numerical library."""
 import re
 import subprocess
 import sys

@@ -10,6 +10,7 @@ import time
 from pathlib import Path
 
 from squeezeroll.models.errors import SqueezeRollError
+from squeezeroll.models.numbers import fmt
 from squeezeroll.tools.common import (EXIT_BAD_INPUT, EXIT_NEGATIVE, EXIT_OK, part_file_arguments, positive_float,
                                       positive_int, scheduler_address, selector)
 
@@ -90,10 +91,9 @@ def _batch(args, config):
             print(f"  {r['file']}: ERROR {r['error']}")
         else:
             print(f"  {r['file']}: {r['states']} states, {r['plan']} (length {r['plan_length']}), mu needed "
-                  f"{r['mu_required']:.4g}, minimum {r['mu_min']:.4g}, "
-                  f"{'certified' if r['certified'] else 'NOT certified'}")
+                  f"{fmt(r['mu_required'], 4)}, minimum {fmt(r['mu_min'], 4)}, {r['verdict'].upper()}")
     print(f"{len(res.rows)} parts: {res.computed} reported, {res.reused} unchanged (skipped), {len(res.errors)} "
-          f"with errors, {len(res.negative)} not certified (or failed in simulation); {res.time_s:.1f} s")
+          f"with errors, {len(res.negative)} not certified (or failed in simulation); {fmt(res.time_s, 3)} s")
     print(f"wrote {res.files['index']} and {res.files['csv']}")
     return status
 
@@ -139,7 +139,7 @@ def cmd_demo(args):
     else:
         for line in summary_lines(rep.data):
             print(line)
-        print(f"demo finished in {time.perf_counter() - t0:.1f} s; open the report:")
+        print(f"demo finished in {fmt(time.perf_counter() - t0, 3)} s; open the report:")
         print(Path(rep.html).resolve())
     return status
 
