@@ -1,7 +1,8 @@
 """A part report: one self-contained folder with an HTML page, its PNG figures and a JSON of
 every number on the page (``squeezeroll report PART -o DIR``).
 
-The page shows the part and its hull (vertex and edge numbers, units), the jaw-distance and
+The page opens with the verdict (reports/verdicts.py: CERTIFIED only with the jaws' friction
+judged) and a headline of what it rests on, then shows the part and its hull (vertex and edge numbers, units), the jaw-distance and
 squeeze functions, the states and the roll thresholds of every state, the plan drawn like the
 paper's Fig. 1, the friction each roll needs from each orientation (table and chart), the
 plan's required friction, the part's minimum friction coefficient with the plan that attains

@@ -1,8 +1,9 @@
 """Commands of the report stage: ``report`` (one part or a folder) and ``demo`` (the README's main job).
 
-Exit status: 0 the report is written and its plan certified; 1 written, but the certificate
-is negative or a simulation that was run failed (for a batch: some part's); 2 bad input (for a
-batch: some part file could not be reported; its row says why, the others are reported).
+Exit status: 0 the report is written and CERTIFIED (the jaws' friction judged); 1 written, but
+not certified, friction not judged (no --mu) or a simulation that was run failed (for a batch:
+some part's); 2 bad input (for a batch: some part file could not be reported; its row says why,
+the others are reported).
 """
 import argparse
 import json
@@ -63,7 +64,8 @@ def _single(args, config):
 
 def _json_summary(rep, status):
     d = rep.data
-    return {"html": str(rep.html), "json": str(rep.json), "certified": rep.certified, "exit_status": status,
+    return {"html": str(rep.html), "json": str(rep.json), "certified": rep.certified,
+            "verdict": d["verdict"]["status"], "headline": d["verdict"]["headline"], "exit_status": status,
             "part": d["part"]["name"], "units": d["part"]["units"], "states": len(d["mechanics"]["states"]),
             "plan": d["plan"]["paper_notation"], "plan_length": d["plan"]["length"],
             "mu_required": d["friction"]["mu_required"], "mu_min": d["friction"]["mu_min"],
@@ -180,7 +182,8 @@ def register(sub):
                     "the paper's Fig. 1, the friction each roll needs, the part's minimum friction coefficient and\n"
                     "the certificate.  With --batch, one report per part file in FOLDER, an index page and a CSV;\n"
                     "a re-run skips the parts whose file and options are unchanged.\n"
-                    "Exit status: 0 certified, 1 not certified (any part), 2 bad input (any part file).",
+                    "Exit status: 0 certified, 1 not certified or friction not judged (any part; no --mu),\n"
+                    "2 bad input (any part file).",
         epilog="Examples:\n"
                "  squeezeroll report models/parts/trapezoid.json --mu 1.5 -o out/trapezoid\n"
                "  squeezeroll report part.dxf --mu 0.6 --vertex-tolerance 0.05 --simulate -o out/part\n"
