@@ -410,7 +410,8 @@ def render_report(d):
     elif sim.get("error"):
         add(f"<p><b>Simulation failed</b>: {esc(sim['error'])}</p>")
     else:
-        add(f"<p>{esc(simulation_words(d))} ({num(sim['time_s'], 3)} s)."
+        words = simulation_words(d)
+        add(f"<p>{esc(words[0].upper() + words[1:])} ({num(sim['time_s'], 3)} s)."
             + (f" Meshcat replay: {link(sim['html'], sim['html'])}." if sim["html"] else " No meshcat replay written.")
             + "</p>")
         rows = sim["per_start"]

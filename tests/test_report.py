@@ -104,7 +104,7 @@ def test_report_page_shows_the_verdict_and_numbers(trapezoid):
     assert "1.444" in text             # the part's minimum friction coefficient, 13/9, to the page's precision
     assert "x (um)" in text            # units on the tables
     # the jaws' mu reaches the simulator, and the page says so in words, not the simulator's module path
-    assert "simulated in Drake from 3 starts at the jaws&#x27; mu = 1.5" in text and "fake_simulator" not in text
+    assert "Simulated in Drake from 3 starts at the jaws&#x27; mu = 1.5" in text and "fake_simulator" not in text
     assert "simulation/replay.html" in text
     assert "None" not in re.sub(r"<[^>]+>", "", text)
 
