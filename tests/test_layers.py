@@ -1,11 +1,11 @@
 """The import graph of the stages: data flows one way (part -> models -> planner -> verify ->
-trajectories -> reports, with tools/ wiring them), and no module imports itself back through
+trajectories -> design -> reports, with tools/ wiring them), and no module imports itself back through
 others.  Every import counts, at module level or inside a function."""
 import ast
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-STAGES = ("models", "planner", "verify", "trajectories", "reports", "tools")
+STAGES = ("models", "planner", "verify", "trajectories", "design", "reports", "tools")
 
 
 def _module_name(path):

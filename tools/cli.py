@@ -7,11 +7,11 @@ stderr, never a traceback).
 import sys
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.tools import cmd_figures, cmd_plan, cmd_report, cmd_trajectories, cmd_verify
+from squeezeroll.tools import cmd_design, cmd_figures, cmd_plan, cmd_report, cmd_trajectories, cmd_verify
 from squeezeroll.tools.common import EXIT_BAD_INPUT, Parser
 
 #: The modules whose ``register(sub)`` adds their commands (each imports its stage lazily).
-COMMAND_MODULES = (cmd_figures, cmd_plan, cmd_report, cmd_trajectories, cmd_verify)
+COMMAND_MODULES = (cmd_figures, cmd_plan, cmd_report, cmd_trajectories, cmd_verify, cmd_design)
 
 
 def build_parser():
