@@ -7,7 +7,9 @@ paper's Fig. 1, the friction each roll needs from each orientation (table and ch
 plan's required friction, the part's minimum friction coefficient with the plan that attains
 it, the certificate's verdict with the jaw-error margin and the vertex tolerance (with
 ``fabricated``, the yield of that many parts of the class in simulation beside it), and, with
-``simulate``, the per-start simulation results beside the meshcat replay.
+``simulate``, the per-start simulation results beside the meshcat replay; when the certificate
+fails a goal it was given (friction, vertex tolerance), "what to change": the smallest change to
+the drawing that meets them (reports/report_design.py, the design stage).
 
 Folder layout (every link on the page is relative and stays inside it):
 
@@ -33,6 +35,7 @@ from squeezeroll.models.formats.selection import WHOLE_FILE
 from squeezeroll.models.summary import mechanics_summary, part_summary
 from squeezeroll.planner.plan_file import plan_to_dict, tool_version, write_plan
 from squeezeroll.reports import report_figures as figs
+from squeezeroll.reports.report_design import what_to_change, what_to_change_html
 from squeezeroll.reports.report_html import render_report
 from squeezeroll.reports.report_simulation import simulation_data
 from squeezeroll.trajectories.pipeline import STEPS, PipelineConfig, run_pipeline
@@ -142,8 +145,9 @@ def make_report(part_path, out_dir, config=PipelineConfig(), *, progress=False, 
         fig, drawn = draw_figures(res, cert, lf_cert, out, figures)
         step("page")
         data = report_data(res, cert, lf_cert, part_path, out, fig, drawn)
+        data["what_to_change"] = what_to_change(res)
         data["time_s"] = time.perf_counter() - t0
-        html = render_report(data)
+        html = render_report(data, sections=[what_to_change_html(data["what_to_change"])])
         write_json(out / "report.json", data)
         write_atomic(out / "index.html", html)
         bar.update(len(steps) - bar.n)

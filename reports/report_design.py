@@ -132,7 +132,8 @@ def what_to_change(res):
     D = config.vertex_tolerance
     goals = Goals(mu=config.mu_available, start=config.start,
                   tolerance=ToleranceClass(vertex_error=D) if D is not None else None)
-    return {"failing": failing, **design(res.part, goals, Limits(min_feature=default_min_feature(res.part))).to_dict()}
+    return {**design(res.part, goals, Limits(min_feature=default_min_feature(res.part))).to_dict(),
+            "certificate_fails": failing}
 
 
 def what_to_change_html(section):
@@ -140,5 +141,5 @@ def what_to_change_html(section):
     if section is None:
         return ""
     return ("<h2 id='what-to-change'>What to change</h2>"
-            f"<p>The certificate fails: {esc(', '.join(section['failing']))}. The smallest change to the drawing's "
-            "hull that meets the goals (squeezeroll design):</p>" + _answer_html(section))
+            f"<p>The certificate fails: {esc(', '.join(section['certificate_fails']))}. The smallest change to the "
+            "drawing's hull that meets the goals (squeezeroll design):</p>" + _answer_html(section))

@@ -99,8 +99,9 @@ def _thresholds(ts, most=6):
     return shown + (f", ... ({len(ts)} in all)" if len(ts) > most else "")
 
 
-def render_report(d):
-    """The report page of report.json data ``d``."""
+def render_report(d, sections=()):
+    """The report page of report.json data ``d``; ``sections``: further HTML sections, placed
+    before the list of files."""
     p, m, plan, cert, f = d["part"], d["mechanics"], d["plan"], d["certificate"], d["friction"]
     u = p["units"]
     states = m["states"]
@@ -364,6 +365,7 @@ def render_report(d):
         else:
             add(inner)
 
+    B.extend(sections)
     # ---------------------------------------------------------------- files
     add("<h2 id='files'>Files</h2><ul>")
     for href, what in (("report.json", "every number on this page"), (plan["file"], "the plan"),
