@@ -164,7 +164,11 @@ def _scan(fam, goals, s_from, s_to, steps, tol):
     s_from..s_to; a size that does not fit the limits counts as failing, so the bisection also
     finds the smallest that fits."""
     near, lo = None, None
-    for s in np.linspace(s_from, s_to, steps + 1)[1:] if s_to > s_from else []:
+    sizes = np.linspace(s_from, s_to, steps + 1)[1:] if s_to > s_from else np.array([])
+    F = fam.limits.min_feature
+    if s_from < F <= s_to:  # the smallest size allowed, exactly (a bisection would end just above it)
+        sizes = np.concatenate([[F], sizes[sizes > F]])
+    for s in sizes:
         c = fam.candidate(float(s), goals)
         if c is None:
             lo = float(s)
