@@ -12,7 +12,7 @@ When nothing within the area limit meets the goals, the scan goes on to NEAREST_
 the limit to name the nearest miss.
 """
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -85,7 +85,6 @@ class DesignResult:
     limits: Limits
     evaluations: int = 0
     time_s: float = 0.0
-    notes: list = field(default_factory=list)
 
     @property
     def changed(self):
@@ -195,13 +194,13 @@ def design(part, goals, limits, *, steps=SCAN_STEPS):
     """The DesignResult of ``part`` (models.part.Part): the smallest change meeting ``goals``
     (design.goals.Goals) within ``limits`` (Limits), its alternatives, or a refusal."""
     t0 = time.perf_counter()
+    bad = [e for e in limits.keep if not 0 <= e < part.n]
+    if bad:
+        raise SqueezeRollError(f"--keep names hull edges 0 to {part.n - 1} (as 'info' numbers them); given {bad[0]}.")
     base = Candidate(None, 0.0, judge(part, goals, certified=True))
     counter = [1]
     if base.met:
         return DesignResult(base, base, [], None, goals, limits, counter[0], time.perf_counter() - t0)
-    bad = [e for e in limits.keep if not 0 <= e < part.n]
-    if bad:
-        raise SqueezeRollError(f"--keep names hull edges 0 to {part.n - 1} (as 'info' numbers them); given {bad[0]}.")
     grid = drawing_grid(part.vertices)
     tol = max(grid or 0.0, BISECT_REL * bbox_diagonal(part.hull))
     fams = [_Family(part, f, limits, grid, counter) for f in families(part, limits.keep)]
