@@ -147,7 +147,9 @@ def _plan_failures(mech, plan, goals):
     if goals.max_length is not None and plan.length > goals.max_length:
         out.append(("length", f"the plan needs {plan.length} operations, more than {goals.max_length}"))
     need = plan_need(mech, plan)
-    if goals.mu is not None and (need is None or need > goals.mu):
+    if goals.mu is not None and need is None:
+        out.append(("mu", "the plan's first roll is from an unknown orientation: its friction is not bounded"))
+    elif goals.mu is not None and need > goals.mu:
         out.append(("mu", f"the plan needs mu {need:.4g}, more than {goals.mu:g}"))
     return out, need
 

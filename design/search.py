@@ -7,7 +7,8 @@ up to the size at the area limit, and where the verdict turns from failing to me
 the size on the planner's own outputs (design/goals.judge) down to the drawing's grid: the
 breakpoint.  The family's smallest meeting change is the one just past it.  The families'
 results are ranked by area change; the smallest is certified (verify/certify.py, with the
-friction at the trajectory's speed) and is the answer when its certificate holds, else the next.
+friction at the trajectory's speed, verified by verify/checker.py) and is the answer when its
+certificate holds, else the next.
 When nothing within the area limit meets the goals, the scan goes on to NEAREST_MISS_FACTOR x
 the limit to name the nearest miss.
 """
@@ -209,13 +210,12 @@ def design(part, goals, limits, *, steps=SCAN_STEPS):
         s_max = fam.size_at_area(limits.max_area_change)
         found[fam], last[fam] = _scan(fam, goals, 0.0, s_max, steps, tol)
     within = sorted((c for c in found.values() if c is not None), key=lambda c: c.area_change)
-    best, checked = None, []
-    for c in within[:CERTIFIED_ALTERNATIVES]:
-        c.judgement = judge(c.judgement.part, goals, certified=True)
-        checked.append(c)
-        if c.met and best is None:
-            best = c
-    alternatives = checked + within[CERTIFIED_ALTERNATIVES:]
+    best = None
+    for k, c in enumerate(within):  # the smallest certified, and at least CERTIFIED_ALTERNATIVES rows certified
+        if best is None or k < CERTIFIED_ALTERNATIVES:
+            c.judgement = judge(c.judgement.part, goals, certified=True)
+            best = c if best is None and c.met else best
+    alternatives = list(within)
     refusal = None
     if best is None:
         refusal = _nearest_miss(part, base.judgement, goals, limits, fams, last, steps, tol)

@@ -22,7 +22,9 @@ from squeezeroll.models.random_part import scaled_random_polygon
 from squeezeroll.models.symmetry import is_one_class, mechanical_symmetry_order
 from squeezeroll.planner.plan_file import read_plan
 from squeezeroll.planner.replay import replay, start_orientations
+from squeezeroll.reports.report import make_report
 from squeezeroll.tools.cli import main
+from squeezeroll.trajectories.pipeline import PipelineConfig
 from squeezeroll.verify.checker import check
 
 #: Seed of the random parts.
@@ -301,3 +303,17 @@ def test_random_parts_get_a_checked_change_no_grid_change_beats(n, index):
     assert got.best.met and check(got.best.judgement.cert.to_dict())[0] == 0 and _replays(got.best.judgement)
     assert got.best.judgement.mu_required <= goals.mu
     assert brute is None or got.best.area_change <= brute * (1 + 1e-9)
+
+
+@pytest.mark.slow
+def test_the_report_says_what_to_change_when_its_friction_fails(tmp_path):
+    src = tmp_path / "rect.json"
+    src.write_text(json.dumps({"name": "rect", "units": "um", "vertices": (10 * np.array(RECT)).tolist()}))
+    ok = make_report(src, tmp_path / "ok", PipelineConfig(mu_available=3.5), figures=())
+    assert ok.certified and ok.data["what_to_change"] is None
+    bad = make_report(src, tmp_path / "bad", PipelineConfig(mu_available=2.5), figures=())
+    section = bad.data["what_to_change"]
+    assert not bad.certified and section["certificate_fails"] == ["friction"]
+    assert section["goals_met"] and section["changed"] and section["mu_required"] <= 2.5
+    assert "What to change" in bad.html.read_text()
+    assert "What to change" not in ok.html.read_text()
