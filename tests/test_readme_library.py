@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 README = Path(__file__).resolve().parents[1] / "README.md"
-STAGES = ("models", "planner", "verify", "trajectories", "reports")
+STAGES = ("models", "planner", "verify", "trajectories", "design", "reports")
 
 
 def library_example():
