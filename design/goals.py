@@ -49,6 +49,14 @@ class Goals:
     def __post_init__(self):
         if self.orient not in ORIENTS:
             raise SqueezeRollError(f"Goals: orient must be one of {', '.join(ORIENTS)}; given {self.orient!r}.")
+        if self.mu is not None and not (np.isfinite(self.mu) and self.mu > 0):
+            raise SqueezeRollError(f"Goals: mu must be a positive number; given {self.mu!r}.")
+        if self.max_length is not None and not (isinstance(self.max_length, int) and self.max_length >= 1):
+            raise SqueezeRollError(f"Goals: max_length must be a positive integer; given {self.max_length!r}.")
+        for name in ("jaw_error", "min_well_depth"):
+            v = getattr(self, name)
+            if not (np.isfinite(v) and v >= 0):
+                raise SqueezeRollError(f"Goals: {name} must be a length >= 0; given {v!r}.")
 
     def words(self, units):
         """The goals in words, for a report."""

@@ -205,6 +205,11 @@ def design(part, goals, limits, *, steps=SCAN_STEPS):
     grid = drawing_grid(part.vertices)
     tol = max(grid or 0.0, BISECT_REL * bbox_diagonal(part.hull))
     fams = [_Family(part, f, limits, grid, counter) for f in families(part, limits.keep)]
+    if not fams:
+        goal, words = base.judgement.first_failure
+        return DesignResult(base, None, [], f"{goal_label(goal, goals, part.units)} fails ({words}) and no change is "
+                                            f"allowed: every hull edge is kept", goals, limits, counter[0],
+                            time.perf_counter() - t0)
     found, last = {}, {}
     for fam in fams:
         s_max = fam.size_at_area(limits.max_area_change)

@@ -14,6 +14,7 @@ from squeezeroll.design.changes import (Change, Family, apply_change, area_chang
                                         too_small)
 from squeezeroll.design.goals import Goals, judge
 from squeezeroll.design.search import Limits, design
+from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.hull import signed_area
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part
@@ -220,6 +221,20 @@ def test_nothing_within_the_limits_is_a_refusal_naming_the_goal():
     got = design(make_part(RECT, units="um"), Goals(max_length=1), Limits(min_feature=0.1))
     assert got.best is None
     assert got.refusal.startswith("at most 1 operations is not met by any change up to 10 %")
+
+
+def test_keeping_every_edge_leaves_nothing_to_change():
+    got = design(square(), Goals(orient="full"), Limits(min_feature=0.5, keep=(0, 1, 2, 3)))
+    assert got.best is None and "every hull edge is kept" in got.refusal and got.refusal.startswith("one pose")
+
+
+@pytest.mark.parametrize("kw, words", [({"mu": 0.0}, "mu must be a positive number"),
+                                       ({"max_length": 0}, "max_length must be a positive integer"),
+                                       ({"orient": "half"}, "orient must be one of hull, full"),
+                                       ({"min_well_depth": -1.0}, "min_well_depth must be a length >= 0")])
+def test_goals_are_validated(kw, words):
+    with pytest.raises(SqueezeRollError, match=words):
+        Goals(**kw)
 
 
 # --------------------------------------------------------------------------- the command
