@@ -196,7 +196,7 @@ def test_every_command_that_reads_a_part_takes_the_selectors():
     sub = next(a for a in build_parser()._actions if a.dest == "command")
     readers = {name: {a.dest for a in p._actions} for name, p in sub.choices.items()
                if any(a.dest == "part" for a in p._actions)}
-    assert set(readers) == {"info", "plan", "friction", "model", "certify", "report"}
+    assert set(readers) == {"info", "plan", "friction", "model", "certify", "report", "design"}
     for name, dests in readers.items():
         assert {"units", "cell", "layer", "outline", "merge"} <= dests, name
 
