@@ -145,7 +145,7 @@ def make_report(part_path, out_dir, config=PipelineConfig(), *, progress=False, 
         fig, drawn = draw_figures(res, cert, lf_cert, out, figures)
         step("page")
         data = report_data(res, cert, lf_cert, part_path, out, fig, drawn)
-        data["what_to_change"] = what_to_change(res)
+        data["what_to_change"] = what_to_change(res, out)
         data["time_s"] = time.perf_counter() - t0
         html = render_report(data, sections=[what_to_change_html(data["what_to_change"])])
         write_json(out / "report.json", data)

@@ -20,6 +20,8 @@ from squeezeroll.reports.report_html import esc, figure, link, num, page, table
 
 #: The files of a design folder (an existing folder may hold only these).
 DESIGN_FILES = ("index.html", "design.json", "design.png", "part.json", "part.gds", "plan.json", "cert.json")
+#: The report's drawing of the change, relative to the report folder.
+WHAT_TO_CHANGE_FIGURE = "figures/what_to_change.png"
 #: How many ranked alternatives a page lists.
 TABLE_ROWS = 12
 
@@ -116,10 +118,11 @@ def write_design(result, out_dir, judge_check):
     return summary, out / "index.html"
 
 
-def what_to_change(res):
+def what_to_change(res, out_dir):
     """The report's "what to change" data for a PipelineResult whose certificate fails a goal it
     was given (friction, vertex tolerance): the design search's answer (DesignResult.to_dict) for
-    those goals, or None when every given goal holds."""
+    those goals, with the drawing and the change in ``out_dir``/WHAT_TO_CHANGE_FIGURE when there
+    is a change; None when every given goal holds."""
     from squeezeroll.design.goals import Goals
     from squeezeroll.design.search import Limits, default_min_feature, design
     from squeezeroll.models.pose_bands import ToleranceClass
@@ -132,14 +135,23 @@ def what_to_change(res):
     D = config.vertex_tolerance
     goals = Goals(mu=config.mu_available, start=config.start,
                   tolerance=ToleranceClass(vertex_error=D) if D is not None else None)
-    return {**design(res.part, goals, Limits(min_feature=default_min_feature(res.part))).to_dict(),
-            "certificate_fails": failing}
+    result = design(res.part, goals, Limits(min_feature=default_min_feature(res.part)))
+    figure_path = Path(out_dir) / WHAT_TO_CHANGE_FIGURE
+    if result.changed:
+        plot_design(res.part, result.best.judgement.part, figure_path)
+    else:
+        figure_path.unlink(missing_ok=True)
+    return {**result.to_dict(), "certificate_fails": failing,
+            "figure": WHAT_TO_CHANGE_FIGURE if result.changed else None}
 
 
 def what_to_change_html(section):
     """The report's "what to change" section (``what_to_change``'s data), or '' when it is None."""
     if section is None:
         return ""
+    drawing = "" if section["figure"] is None else figure(section["figure"], "the drawing and the change",
+                                                          "The drawing (filled), the changed drawing (red) and "
+                                                          "its convex hull (dashed).")
     return ("<h2 id='what-to-change'>What to change</h2>"
             f"<p>The certificate fails: {esc(', '.join(section['certificate_fails']))}. The smallest change to the "
-            "drawing's hull that meets the goals (squeezeroll design):</p>" + _answer_html(section))
+            "drawing's hull that meets the goals (squeezeroll design):</p>" + _answer_html(section) + drawing)

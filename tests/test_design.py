@@ -331,4 +331,5 @@ def test_the_report_says_what_to_change_when_its_friction_fails(tmp_path):
     assert not bad.certified and section["certificate_fails"] == ["friction"]
     assert section["goals_met"] and section["changed"] and section["mu_required"] <= 2.5
     assert "What to change" in bad.html.read_text()
+    assert (tmp_path / "bad" / section["figure"]).stat().st_size > 1000
     assert "What to change" not in ok.html.read_text()
