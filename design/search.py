@@ -163,7 +163,7 @@ def _scan(fam, goals, s_from, s_to, steps, tol):
     """(smallest meeting Candidate or None, nearest failing Candidate or None) over sizes
     s_from..s_to; a size that does not fit the limits counts as failing, so the bisection also
     finds the smallest that fits."""
-    near, lo = None, None
+    near, lo = None, s_from  # s_from fails: the drawing itself, or the last size within the limit
     sizes = np.linspace(s_from, s_to, steps + 1)[1:] if s_to > s_from else np.array([])
     F = fam.limits.min_feature
     if s_from < F <= s_to:  # the smallest size allowed, exactly (a bisection would end just above it)
@@ -175,7 +175,7 @@ def _scan(fam, goals, s_from, s_to, steps, tol):
             continue
         if c.met:
             hi = c
-            if lo is not None:
+            if s > F:  # nothing smaller than F is allowed
                 a, b = lo, float(s)
                 while b - a > tol:
                     mid = 0.5 * (a + b)
@@ -214,7 +214,8 @@ def design(part, goals, limits, *, steps=SCAN_STEPS):
     for fam in fams:
         s_max = fam.size_at_area(limits.max_area_change)
         found[fam], last[fam] = _scan(fam, goals, 0.0, s_max, steps, tol)
-    within = sorted((c for c in found.values() if c is not None), key=lambda c: c.area_change)
+    within = sorted((c for c in found.values() if c is not None and c.area_change <= limits.max_area_change),
+                    key=lambda c: c.area_change)  # (rounding to the grid may carry a change just past the limit)
     best = None
     for k, c in enumerate(within):  # the smallest certified, and at least CERTIFIED_ALTERNATIVES rows certified
         if best is None or k < CERTIFIED_ALTERNATIVES:
