@@ -283,13 +283,13 @@ def test_bad_options_are_one_line_and_status_2(tmp_path, capsys, argv, words):
     assert not (tmp_path / "out").exists()
 
 
-# --------------------------------------------------------------------------- the issue's parts (slow)
+# --------------------------------------------------------------------------- the square die and the hexagon (slow)
 @pytest.mark.slow
 @pytest.mark.parametrize("part, corner_deg", [(square(100.0), 90.0), (hexagon_on_grid(), 120.0)])
 def test_no_larger_than_the_hand_chamfer_that_meets_the_goal(part, corner_deg):
     goals = Goals(orient="full", tolerance=ToleranceClass(vertex_error=0.1))
     hand = part.with_vertices(apply_change(part, Change(Family("chamfer", 0), 10.0), drawing_grid(part.vertices), 2.0))
-    assert judge(hand, goals, certified=True).met  # the hand chamfer of the issue: D 0.34 um (square), 0.137 (hexagon)
+    assert judge(hand, goals, certified=True).met  # a designer's hand chamfer: D 0.34 um (square), 0.137 (hexagon)
     got = design(part, goals, Limits(min_feature=2.0))
     area0 = abs(signed_area(part.vertices))
     hand_area = 0.5 * 10.0 ** 2 * math.sin(math.radians(corner_deg)) / area0

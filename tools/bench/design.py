@@ -1,5 +1,5 @@
 """Design-for-orientability benchmark: the time ``design`` takes per part (target: under 60 s on a
-2-core box) and what it proposes, on the parts of the issue and on random parts.
+2-core box) and what it proposes, on a symmetric die, a hexagon, over-friction and marginal parts, and random parts.
 
     python tools/bench/design.py [--parts 4] [--seed 33]
 
