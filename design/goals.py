@@ -182,7 +182,10 @@ def judge(part, goals, *, certified=False):
     if goals.orient == "full" and g > 2:
         failed.append(("orient", f"the jaw-distance function has {g}-fold symmetry: every plan ends in {g} states, "
                                  f"not one and its pi twin"))
-    plans, refusal = _plans(part, mech, goals)
+    try:
+        plans, refusal = _plans(part, mech, goals)
+    except SqueezeRollError as exc:  # a hull the exact planner refuses (too near a degenerate one)
+        return Judgement(part, mech, failed=_ordered(failed + [("mechanics", str(exc))]))
     if not plans:
         failed.append(("tolerance", refusal))
         return Judgement(part, mech, failed=_ordered(failed))
