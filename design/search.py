@@ -8,7 +8,8 @@ the size on the planner's own outputs (design/goals.judge) down to the drawing's
 breakpoint.  The family's smallest meeting change is the one just past it.  The families'
 results are ranked by area change; the smallest is certified (verify/certify.py, with the
 friction at the trajectory's speed, verified by verify/checker.py) and is the answer when its
-certificate holds, else the next.
+certificate holds; when it does not, the same family's next size on the scan's grid that the
+planner passes joins the ranking, and the next smallest is certified.
 When nothing within the area limit meets the goals, the scan goes on to NEAREST_MISS_FACTOR x
 the limit to name the nearest miss.
 """
@@ -32,6 +33,9 @@ BISECT_REL = 1e-7
 NEAREST_MISS_FACTOR = 5.0
 #: Families whose smallest meeting change is certified for the ranked table (the smallest first).
 CERTIFIED_ALTERNATIVES = 6
+#: Certificates tried beyond those when one fails its certificate (each time on the same family's
+#: next size that the planner passes).
+CERTIFY_RETRIES = 12
 #: Default minimum feature, metres (2 um, a MEMS process's) and area limit (fraction of the part's area).
 DEFAULT_MIN_FEATURE_M = 2e-6
 DEFAULT_MAX_AREA_CHANGE = 0.02
@@ -191,6 +195,17 @@ def _scan(fam, goals, s_from, s_to, steps, tol):
     return None, near
 
 
+def _next_met(fam, goals, size, s_max, steps, limits):
+    """The family's next size on the scan's grid above ``size`` that the planner's test passes
+    (within the area limit), or None."""
+    for s in np.linspace(0.0, s_max, steps + 1)[1:]:
+        if s > size:
+            c = fam.candidate(float(s), goals)
+            if c is not None and c.met and c.area_change <= limits.max_area_change:
+                return c
+    return None
+
+
 def design(part, goals, limits, *, steps=SCAN_STEPS):
     """The DesignResult of ``part`` (models.part.Part): the smallest change meeting ``goals``
     (design.goals.Goals) within ``limits`` (Limits), its alternatives, or a refusal."""
@@ -210,17 +225,25 @@ def design(part, goals, limits, *, steps=SCAN_STEPS):
         return DesignResult(base, None, [], f"{goal_label(goal, goals, part.units)} fails ({words}) and no change is "
                                             f"allowed: every hull edge is kept", goals, limits, counter[0],
                             time.perf_counter() - t0)
-    found, last = {}, {}
+    found, last, s_max = {}, {}, {}
     for fam in fams:
-        s_max = fam.size_at_area(limits.max_area_change)
-        found[fam], last[fam] = _scan(fam, goals, 0.0, s_max, steps, tol)
-    within = sorted((c for c in found.values() if c is not None and c.area_change <= limits.max_area_change),
-                    key=lambda c: c.area_change)  # (rounding to the grid may carry a change just past the limit)
-    best = None
-    for k, c in enumerate(within):  # the smallest certified, and at least CERTIFIED_ALTERNATIVES rows certified
-        if best is None or k < CERTIFIED_ALTERNATIVES:
-            c.judgement = judge(c.judgement.part, goals, certified=True)
-            best = c if best is None and c.met else best
+        s_max[fam] = fam.size_at_area(limits.max_area_change)
+        found[fam], last[fam] = _scan(fam, goals, 0.0, s_max[fam], steps, tol)
+    ranked = [(c, fam) for fam, c in found.items() if c is not None and c.area_change <= limits.max_area_change]
+    within, best, certified = [], None, 0  # (rounding to the grid may carry a change just past the limit)
+    while ranked and (best is None or certified < CERTIFIED_ALTERNATIVES):
+        ranked.sort(key=lambda cf: cf[0].area_change)
+        c, fam = ranked.pop(0)
+        c.judgement = judge(c.judgement.part, goals, certified=True)
+        certified += 1
+        if c.met:
+            best = best or c
+        elif c.judgement.cert is not None:  # the certificate, not the planner, failed: larger sizes may pass
+            nxt = _next_met(fam, goals, c.change.size, s_max[fam], steps, limits)
+            if nxt is not None and certified < CERTIFIED_ALTERNATIVES + CERTIFY_RETRIES:
+                ranked.append((nxt, fam))
+        within.append(c)
+    within += [c for c, _ in ranked]
     alternatives = list(within)
     refusal = None
     if best is None:
