@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 LIBRARY_PAGE = Path(__file__).resolve().parents[1] / "docs" / "library.md"
-STAGES = ("models", "planner", "verify", "trajectories", "reports")
+STAGES = ("models", "planner", "verify", "trajectories", "design", "reports")
 
 
 def library_example():
