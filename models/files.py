@@ -2,6 +2,7 @@
 what was there before (write to a temporary file beside the target, then rename)."""
 import hashlib
 import json
+import math
 import os
 import tempfile
 from pathlib import Path
@@ -60,18 +61,76 @@ def _umask():
     return mask
 
 
+#: Limits of read_json: a file larger, a value nested deeper or a number longer than these is refused
+#: before it can exhaust memory or recursion (a certificate of a 10^4-vertex part is a few MB).
+MAX_JSON_BYTES = 64 << 20
+MAX_JSON_DEPTH = 64
+MAX_JSON_NUMBER_CHARS = 100
+
+
 def read_json(path, *, what="JSON file"):
-    """The data of a JSON file; a missing, unreadable or invalid file is a SqueezeRollError naming
-    it (``what`` says what the file should have been)."""
+    """The data of a JSON file; a missing, unreadable or invalid file, or one beyond the limits
+    MAX_JSON_BYTES, MAX_JSON_DEPTH and MAX_JSON_NUMBER_CHARS, is a SqueezeRollError naming it
+    (``what`` says what the file should have been)."""
     where = str(path)
     try:
-        return json.loads(Path(path).read_text())
+        size = Path(path).stat().st_size
+        if size > MAX_JSON_BYTES:
+            raise SqueezeRollError(f"{where}: a {what} must be at most {MAX_JSON_BYTES >> 20} MiB; given "
+                                   f"{size / (1 << 20):.1f} MiB.")
+        data = json.loads(Path(path).read_text(), parse_int=_number(where, int), parse_float=_number(where, float),
+                          parse_constant=_no_constant(where))
     except FileNotFoundError:
         raise SqueezeRollError(f"{where}: no such file.") from None
     except json.JSONDecodeError as exc:
         raise SqueezeRollError(f"{where}: not valid JSON ({exc.msg} at line {exc.lineno}); is it a {what}?") from None
+    except RecursionError:
+        raise _too_deep(where) from None
     except (OSError, UnicodeDecodeError) as exc:
         raise SqueezeRollError(f"{where}: cannot read the file ({exc.__class__.__name__}).") from None
+    if _depth(data) > MAX_JSON_DEPTH:
+        raise _too_deep(where)
+    return data
+
+
+def _number(where, kind):
+    """json.loads hook: the number ``text`` as ``kind``, refused when longer than MAX_JSON_NUMBER_CHARS
+    or beyond the floating-point range (``1e999``)."""
+    def parse(text):
+        if len(text) > MAX_JSON_NUMBER_CHARS:
+            raise SqueezeRollError(f"{where}: a number must have at most {MAX_JSON_NUMBER_CHARS} characters; given "
+                                   f"one of {len(text)} ({text[:12]}...).")
+        value = kind(text)
+        if not math.isfinite(value):
+            raise SqueezeRollError(f"{where}: a number must be finite (at most about 1.8e308 in magnitude); given "
+                                   f"{text}.")
+        return value
+    return parse
+
+
+def _no_constant(where):
+    """json.loads hook: NaN and Infinity are not JSON numbers (and no file squeezeroll writes has them)."""
+    def parse(text):
+        raise SqueezeRollError(f"{where}: {text} is not a JSON number; give a finite number.")
+    return parse
+
+
+def _too_deep(where):
+    return SqueezeRollError(f"{where}: values may be nested at most {MAX_JSON_DEPTH} levels deep; given a deeper one.")
+
+
+def _depth(data):
+    """How deep lists and objects nest in ``data`` (a scalar: 0), without recursion."""
+    deepest, stack = 0, [(data, 1)]
+    while stack:
+        value, level = stack.pop()
+        children = value.values() if isinstance(value, dict) else value if isinstance(value, list) else None
+        if children is None:
+            continue
+        deepest = max(deepest, level)
+        if level <= MAX_JSON_DEPTH:
+            stack.extend((child, level + 1) for child in children if isinstance(child, (dict, list)))
+    return deepest
 
 
 def write_json(path, obj):
