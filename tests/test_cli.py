@@ -96,7 +96,7 @@ def test_replay_of_a_written_plan_is_ok(capsys, tmp_path):
     code, out, err = run(capsys, "replay", out_file)
     assert code == 0, err
     assert "OK: the plan reaches the set it claims" in out
-    code, out, _ = run(capsys, "replay", out_file, "--json", "--samples", "300")
+    code, out, _ = run(capsys, "replay", out_file, "--json", "--random-starts", "300")
     rep = json.loads(out)
     assert rep["ok"] and rep["final_states"] == [0, 2] and rep["starts"] == 300 + 16  # + 8 edge and 8 mid
     assert rep["jaw_error_margin"] == pytest.approx((6.271602 - 1.568929) / 2, abs=5e-7)
@@ -195,15 +195,15 @@ BAD = ["collinear", "duplicates only", "NaN", "missing units", "unknown units", 
 MESSAGES = {
     "collinear": r"line\.json: 'vertices' are all collinear",
     "duplicates only": r"dup\.json: 'vertices' needs at least 3 distinct points; given 1\.",
-    "NaN": r"nan\.json: 'vertices' must be finite numbers",
+    "NaN": r"nan\.json: NaN is not a JSON number",
     "missing units": r"nounits\.json: 'units' is required",
     "unknown units": r"furlong\.json: 'units' must be one of",
     "CSV without --units": r"rect\.csv: 'units' is required",
     "corrupt plan file": r"corrupt_plan\.json: not valid JSON",
     "missing plan file": r"missing\.json: no such file",
     "part file given to replay": r"'schema' must be 'squeezeroll\.plan/1'",
-    "--stroke -1": r"--stroke must be a positive number; given '-1'",
-    "--stroke 0": r"--stroke must be a positive number; given '0'",
+    "--stroke -1": r"--stroke must be a number in \(0, 1e\+100\] part units; given '-1'",
+    "--stroke 0": r"--stroke must be a number in \(0, 1e\+100\] part units; given '0'",
     "--start bad": r"argument --start: invalid choice: 'random'",
     "missing part file": r"nothere\.json: no such file",
     "unknown format": r"part\.step: unknown part format '\.step'",
@@ -244,10 +244,10 @@ def test_plan_output_to_an_unwritable_place_is_bad_input():
     assert code == 2 and "Traceback" not in err and len(err.strip().splitlines()) == 1
 
 
-def test_replay_negative_samples_is_bad_input(tmp_path):
+def test_replay_negative_random_starts_is_bad_input(tmp_path):
     plan_file = tmp_path / "plan.json"
     assert run_cli("plan", TRAPEZOID, "-o", plan_file)[0] == 0
-    code, out, err = run_cli("replay", plan_file, "--samples", "-1")
+    code, out, err = run_cli("replay", plan_file, "--random-starts", "-1")
     assert code == 2 and "Traceback" not in err and len(err.strip().splitlines()) == 1
 
 

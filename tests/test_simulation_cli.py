@@ -51,7 +51,7 @@ def test_simulate_rejects_gang_with_starts(edges_plan, capsys):
 def test_simulate_bad_starts_is_a_usage_error(edges_plan, capsys):
     with pytest.raises(SystemExit) as exc:
         main(["simulate", str(edges_plan), "--starts", "-3"])
-    assert exc.value.code == 2 and "--starts must be a positive integer; given '-3'" in capsys.readouterr().err
+    assert exc.value.code == 2 and "--starts must be an integer from 1 to 10000; given '-3'" in capsys.readouterr().err
 
 
 @pytest.mark.slow  # Drake simulation on a Dask cluster: CI runs it
@@ -99,9 +99,9 @@ def test_fabricated_options_that_do_not_fit_are_one_line_errors(rectangle_plan, 
 
 
 @pytest.mark.parametrize("argv, message", [
-    (["--fabricated", "0"], "--fabricated must be a positive integer; given '0'"),
-    (["--fabricated", "2", "--vertex-tolerance", "-0.1"], "--vertex-tolerance must be a positive number; given '-0.1'"),
-    (["--fabricated", "2", "--jaw-tilt", "0"], "--jaw-tilt must be a positive number; given '0'"),
+    (["--fabricated", "0"], "--fabricated must be an integer from 1 to 10000; given '0'"),
+    (["--fabricated", "2", "--vertex-tolerance", "-0.1"], "--vertex-tolerance must be a number in (0, 1e+100] part units; given '-0.1'"),
+    (["--fabricated", "2", "--jaw-tilt", "0"], "--jaw-tilt must be a number in (0, 0.25] rad (the model of a small tilt); given '0'"),
 ])
 def test_bad_fabricated_numbers_are_usage_errors(rectangle_plan, capsys, argv, message):
     with pytest.raises(SystemExit) as exc:

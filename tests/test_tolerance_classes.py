@@ -447,7 +447,7 @@ def test_cli_certify_judges_a_class_and_writes_the_breaking_part(capsys, tmp_pat
     broken = load_part(str(brk))
     poses = member_poses(make_plan(bundled_part("pentagon_fig6")), broken.hull)
     assert poses is not None
-    code, out, _ = _run(capsys, "certify", str(plan_path), "--vertex-tolerance", "0.2", "--samples", "10")
+    code, out, _ = _run(capsys, "certify", str(plan_path), "--vertex-tolerance", "0.2", "--members", "10")
     assert code == 1 and "refuted" in out
 
 

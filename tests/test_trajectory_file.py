@@ -113,5 +113,5 @@ def test_bad_rate_is_one_line_and_writes_nothing(tmp_path, capsys):
     write_plan(make_plan(part, start="edges"), tmp_path / "plan.json")
     with pytest.raises(SystemExit) as exc:  # argparse rejects it before anything runs
         main(["trajectory", str(tmp_path / "plan.json"), "--rate", "-5", "-o", str(tmp_path / "t")])
-    assert exc.value.code == 2 and "--rate must be a positive number; given '-5'" in capsys.readouterr().err
+    assert exc.value.code == 2 and "--rate must be a number in (0, 100000] Hz; given '-5'" in capsys.readouterr().err
     assert not list(tmp_path.glob("t.*"))

@@ -6,7 +6,8 @@ import time
 from pathlib import Path
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.tools.common import EXIT_OK, int_at_least, positive_float, scheduler_address
+from squeezeroll.tools.common import (EXIT_OK, int_at_least, positive_float, scheduler_address, seed_argument,
+                                      workers_argument)
 
 #: The largest n the sweep and the generator accept (a hull this size is already slow to plan).
 MAX_VERTICES = 200
@@ -167,9 +168,8 @@ def _sweep_arguments(q, samples_default, output_default):
     from squeezeroll.planner.sweep import DEFAULT_SEED
     q.add_argument("--samples", type=int_at_least("--samples", 1), default=samples_default,
                    help=f"random parts per n (default {samples_default}; the paper used 5000)")
-    q.add_argument("--seed", type=int_at_least("--seed", 0), default=DEFAULT_SEED,
-                   help=f"seed of the random parts (default {DEFAULT_SEED})")
-    q.add_argument("--workers", type=int_at_least("--workers", 1), help="local processes (default: every core)")
+    seed_argument(q, DEFAULT_SEED, "the random parts")
+    workers_argument(q, "planning the parts")
     q.add_argument("--scheduler", type=scheduler_address,
                    help="run the chunks on a Dask distributed cluster at this address (tcp://host:8786)")
     q.add_argument("-o", "--output", default=output_default, help=f"output folder (default {output_default})")
@@ -180,13 +180,13 @@ def _sweep_arguments(q, samples_default, output_default):
 def register(sub):
     q = sub.add_parser("random-part", help="a random convex n-gon by the paper's generator (Sec. V)",
                        epilog="Example: squeezeroll random-part 5 --seed 2002 --index 64 --scale 10 -o p.json")
-    q.add_argument("n", type=int_at_least("N", 3), metavar="N", help="number of vertices (>= 3)")
-    q.add_argument("--seed", type=int_at_least("--seed", 0), default=0)
+    q.add_argument("n", type=int_at_least("N", 3, 10 ** 5), metavar="N", help="number of vertices (3 to 100000)")
+    seed_argument(q, 0, "the generator")
     q.add_argument("--index", type=int_at_least("--index", 0), default=0, help="part number within the seed")
     q.add_argument("--units", default="um", help="length unit written to the part file (default um)")
-    q.add_argument("--scale", type=positive_float("--scale"), default=1.0,
+    q.add_argument("--scale", type=positive_float("--scale", "part units per generator unit"), default=1.0,
                    help="part units per generator unit (the generator's parts are about 1 across; default 1)")
-    q.add_argument("--digits", type=int_at_least("--digits", 0), help="round the vertices to this many decimals")
+    q.add_argument("--digits", type=int_at_least("--digits", 0, 15), help="round the vertices to this many decimals")
     q.add_argument("-o", "--output", help="write the part file here (default: print it)")
     q.add_argument("--json", action="store_true", help="print the part file's JSON (also with -o)")
     q.set_defaults(func=cmd_random_part)

@@ -4,9 +4,12 @@ import json
 import numpy as np
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.tools.common import (EXIT_NEGATIVE, EXIT_OK, fmt as _fmt, length_at_least_zero, part_arguments,
-                                      positive_float, positive_int, read_part, tolerance_class,
-                                      tolerance_class_arguments)
+from squeezeroll.tools.common import (EXIT_NEGATIVE, EXIT_OK, check_against_part, fmt as _fmt, length_at_least_zero,
+                                      part_arguments, positive_float, positive_int, read_part, seed_argument,
+                                      start_argument, tolerance_class, tolerance_class_arguments)
+
+#: The most orientation steps (starts x operations) a replay takes on.
+MAX_REPLAY_STEPS = 10 ** 9
 
 
 def _list_parts(args):
@@ -33,6 +36,7 @@ def cmd_info(args):
         return _list_parts(args)
     part = read_part(args)
     mech = Mechanics(part.hull)
+    check_against_part(args, mech, part.units)
     stroke = args.stroke or mech.X_rev
     window = min(stroke, mech.X_rev)  # outcomes repeat with period X_rev: list one period at most
     u = part.units
@@ -83,6 +87,7 @@ def cmd_plan(args):
 
     part = read_part(args)
     mech = Mechanics(part.hull)
+    check_against_part(args, mech, part.units)
     tol = tolerance_class(args)
     if tol is not None or args.objective == "tolerance":
         result = _class_plan(args, part, mech, tol)
@@ -155,8 +160,11 @@ def cmd_replay(args):
     from squeezeroll.planner.replay import replay, start_orientations
 
     plan, mech = read_plan(args.plan)
+    if args.random_starts * max(plan.length, 1) > MAX_REPLAY_STEPS:
+        raise SqueezeRollError(f"--random-starts x operations must be at most {MAX_REPLAY_STEPS:.0e}; given "
+                               f"{args.random_starts} x {plan.length} (lower --random-starts).")
     start = args.start or plan.start
-    theta0 = start_orientations(mech, start, samples=args.samples, seed=args.seed)
+    theta0 = start_orientations(mech, start, samples=args.random_starts, seed=args.seed)
     rep = replay(mech, plan.operations, theta0)
     bad = [i for i, (got, want) in enumerate(zip(rep.sets, plan.sets)) if got != list(want)]
     ok = rep.final_states == plan.final_states and not bad
@@ -188,8 +196,7 @@ def register(sub):
     q = sub.add_parser("plan", help="shortest sensorless plan for a part",
                        epilog="Example: squeezeroll plan models/parts/trapezoid.json --start edges -o plan.json")
     part_arguments(q)
-    q.add_argument("--start", choices=("any", "edges"), default="any",
-                   help="any: orientation unknown, begin with the grasp squeeze; edges: start at any edge orientation")
+    start_argument(q)
     q.add_argument("--rolls", choices=("exact", "paper"), default="exact", help="roll set (CONVENTIONS.md)")
     q.add_argument("--linear", action="store_true", help="the paper's linear plan: one roll distance repeated")
     q.add_argument("--objective", choices=("margin", "friction", "tolerance"), default="margin",
@@ -197,20 +204,22 @@ def register(sub):
                         "required friction first, each roll nearest x = 0 within --margin; tolerance: the largest "
                         "vertex error proven by a plan of at most the shortest length + 2 (with the other errors "
                         "given), and what each extra operation buys")
-    q.add_argument("--margin", type=positive_float("--margin"),
+    q.add_argument("--margin", type=positive_float("--margin", "part units"),
                    help="smallest jaw-error margin a roll may have, part units")
     q.add_argument("--min-well-depth", type=length_at_least_zero("--min-well-depth"), default=0.0, metavar="H",
                    help="treat states whose well is shallower than H (part units) as unreliable: a squeeze "
                         "ending there may end in a neighbour instead")
-    tolerance_class_arguments(q, "plan for the process: the shortest plan proven")
+    tolerance_class_arguments(q, "plan for the process: the shortest plan proven for")
     q.add_argument("-o", "--output", help="write the plan file here")
     q.set_defaults(func=cmd_plan)
 
     q = sub.add_parser("replay", help="replay a plan with the kinematics from every start",
                        epilog="Example: squeezeroll replay plan.json --start any")
     q.add_argument("plan", help="plan file")
-    q.add_argument("--start", choices=("any", "edges"), help="start convention (default: the plan's)")
-    q.add_argument("--samples", type=positive_int("--samples"), default=4096, help="random orientations for start any")
-    q.add_argument("--seed", type=int, default=0)
-    q.add_argument("--json", action="store_true")
+    start_argument(q, default=None)
+    q.add_argument("--random-starts", type=positive_int("--random-starts"), default=4096, metavar="N",
+                   help="random orientations replayed for start any (default 4096; start edges replays every edge "
+                        "orientation)")
+    seed_argument(q, 0, "the random orientations")
+    q.add_argument("--json", action="store_true", help="machine-readable output")
     q.set_defaults(func=cmd_replay)

@@ -10,8 +10,9 @@ import time
 from pathlib import Path
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.tools.common import (EXIT_BAD_INPUT, EXIT_NEGATIVE, EXIT_OK, part_file_arguments, positive_float,
-                                      positive_int, scheduler_address, selector)
+from squeezeroll.tools.common import (EXIT_BAD_INPUT, EXIT_NEGATIVE, EXIT_OK, members_argument, mu_argument,
+                                      part_file_arguments, positive_float, positive_int, scheduler_address, selector,
+                                      simulate_argument, start_argument, workers_argument)
 
 DEMO_PART = "pentagon_fig6"
 #: The jaws' friction coefficient the demo certifies for (a dry silicon-on-silicon order of magnitude).
@@ -24,7 +25,7 @@ DEMO_VERTEX_TOLERANCE = 0.02
 def _config(args, *, simulate):
     from squeezeroll.trajectories.pipeline import PipelineConfig
     return PipelineConfig(mu_available=args.mu, start=args.start, objective=args.objective, stroke=args.stroke,
-                        margin=args.margin, vertex_tolerance=args.vertex_tolerance, tolerance_samples=args.samples,
+                        margin=args.margin, vertex_tolerance=args.vertex_tolerance, tolerance_samples=args.members,
                         units=args.units, simulate=simulate, fabricated=args.fabricated)
 
 
@@ -101,7 +102,7 @@ def _batch(args, config):
 def cmd_report(args):
     if (args.part is None) == (args.batch is None):
         raise SqueezeRollError("report: give either a part file or --batch FOLDER (not both).")
-    if not args.batch and (args.workers != 1 or args.scheduler):
+    if not args.batch and (args.workers is not None or args.scheduler):
         raise SqueezeRollError("--workers and --scheduler run the parts of a batch in parallel; give them with "
                                f"--batch FOLDER; given the one part {args.part}.")
     if args.batch and selector(args).given:
@@ -122,14 +123,14 @@ def cmd_demo(args):
 
     t0 = time.perf_counter()
     args.part, args.units = demo_part_path(), None
-    config = _config(args, simulate=not args.no_simulate)
+    config = _config(args, simulate=args.simulate)
     quiet = args.quiet or args.json
     if not quiet:
         print(f"demo: the whole pipeline on the bundled part {DEMO_PART} ({args.part}): plan (start {args.start}), "
               f"replay, certificate for mu = {args.mu:g}"
               + (f" and vertex errors up to {args.vertex_tolerance:g} um" if args.vertex_tolerance else "")
               + ", minimum friction, figures"
-              + ("" if args.no_simulate else ", simulation") + f" -> {args.output}/")
+              + (", simulation" if args.simulate else "") + f" -> {args.output}/")
     rep = make_report(args.part, args.output, config, progress=not quiet)
     status = EXIT_OK if rep.ok else EXIT_NEGATIVE
     if args.json:
@@ -144,25 +145,24 @@ def cmd_demo(args):
     return status
 
 
-def _report_options(q, *, mu_default=None, output_default=None, tolerance_default=None):
-    q.add_argument("--mu", type=positive_float("--mu"), default=mu_default,
-                   help="friction coefficient the jaws have; the certificate judges the plan against it"
-                        + (f" (default {mu_default:g})" if mu_default else " (default: friction not judged)"))
-    q.add_argument("--start", choices=("any", "edges"), default="any",
-                   help="any: orientation unknown, the grasp squeeze comes first; edges: start at an edge orientation")
+def _report_options(q, *, mu_default=None, output_default=None, tolerance_default=None, simulate_default=False):
+    mu_argument(q, default=mu_default, default_words=f"{mu_default:g}" if mu_default else "friction not judged")
+    start_argument(q)
     q.add_argument("--objective", choices=("margin", "friction"), default="margin",
                    help="which shortest plan to report (as for 'plan'): largest jaw-error margin, or least friction")
-    q.add_argument("--stroke", type=positive_float("--stroke"), help="largest |roll|, part units (default X_rev)")
-    q.add_argument("--margin", type=positive_float("--margin"),
+    q.add_argument("--stroke", type=positive_float("--stroke", "part units"),
+                   help="largest |roll|, part units (default X_rev)")
+    q.add_argument("--margin", type=positive_float("--margin", "part units"),
                    help="jaw-error margin the least-friction search keeps, part units (default 1e-3 x X_rev)")
-    q.add_argument("--vertex-tolerance", type=positive_float("--vertex-tolerance"), metavar="D",
+    q.add_argument("--vertex-tolerance", type=positive_float("--vertex-tolerance", "part units"), metavar="D",
                    default=tolerance_default,
                    help="plan for and certify every part whose vertices are off by up to D (part units): the "
                         "shortest plan proven for that class (the drawing's default plan, with the reason, "
                         "when none is)"
                         + (f" (default {tolerance_default:g})" if tolerance_default else ""))
-    q.add_argument("--samples", type=int, default=200, help="perturbed parts per vertex-tolerance check (default 200)")
-    q.add_argument("--fabricated", type=positive_int("--fabricated"), default=0, metavar="N",
+    members_argument(q)
+    simulate_argument(q, default=simulate_default)
+    q.add_argument("--fabricated", type=positive_int("--fabricated", 10 ** 4), default=0, metavar="N",
                    help="simulate N parts drawn from the --vertex-tolerance class from every start (Drake) and show "
                         "the yield beside the guarantee, with a meshcat replay of the worst part")
     q.add_argument("-o", "--output", required=output_default is None, default=output_default,
@@ -190,10 +190,7 @@ def register(sub):
     part_file_arguments(q, optional=True)
     q.add_argument("--batch", metavar="FOLDER", help="report every part file in FOLDER instead, or every part of a "
                                                      "layout or drawing that holds several (.gds, .oas, .dxf, .svg)")
-    q.add_argument("--simulate", action="store_true",
-                   help="simulate the plan from every start (trajectories stage) and link the meshcat replay")
-    q.add_argument("--workers", type=positive_int("--workers"), default=1,
-                   help="with --batch: local processes reporting parts at once (default 1)")
+    workers_argument(q, "reporting the parts of a --batch at once")
     q.add_argument("--scheduler", type=scheduler_address,
                    help="with --batch: report the parts on a Dask distributed cluster at this address "
                         "(tcp://host:8786; the workers must see the part and report folders)")
@@ -212,6 +209,6 @@ def register(sub):
                     f"simulate (when the trajectories stage provides it) and report the bundled part\n"
                     f"{DEMO_PART}; prints the report's path.  Exit status: 0 certified, 1 not certified.",
         epilog=f"Example:\n  squeezeroll demo -o {DEMO_OUTPUT}\n  squeezeroll demo --mu 0.5 --json")
-    q.add_argument("--no-simulate", action="store_true", help="skip the simulation")
-    _report_options(q, mu_default=DEMO_MU, output_default=DEMO_OUTPUT, tolerance_default=DEMO_VERTEX_TOLERANCE)
+    _report_options(q, mu_default=DEMO_MU, output_default=DEMO_OUTPUT, tolerance_default=DEMO_VERTEX_TOLERANCE,
+                    simulate_default=True)
     q.set_defaults(func=cmd_demo)

@@ -3,31 +3,52 @@ import json
 import math
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.tools.common import (EXIT_NEGATIVE, EXIT_OK, fmt, int_at_least, length_at_least_zero, positive_float,
-                                      positive_int, scheduler_address)
+from squeezeroll.tools.common import (EXIT_NEGATIVE, EXIT_OK, fmt, mu_argument, number_in,
+                                      positive_float, positive_int, preload_argument, scheduler_address, seed_argument,
+                                      tolerance_class_arguments, workers_argument)
+
+#: How far each motion limit may lie from its default (a factor either way): beyond it a plan's
+#: motion takes days or a blink, and its profiles lose precision.
+LIMIT_FACTOR = 1e4
+#: The most samples a trajectory file holds (its duration x --rate).
+MAX_SAMPLES = 500_000
+#: The longest trajectory simulate runs, s (a longer one comes from limits far below the defaults).
+MAX_SIMULATED_S = 3600.0
+#: The most starts, grippers of a gang or fabricated parts simulate takes on.
+MAX_SIMULATIONS = 10_000
 
 
-def trajectory_config(args):
-    """TrajectoryConfig from the limit, grasp and landing options (part units, uN)."""
+def trajectory_config(args, part):
+    """TrajectoryConfig from the limit, grasp and landing options (part units, uN); each limit is
+    checked against its default for ``part`` first (within LIMIT_FACTOR either way)."""
     from squeezeroll.trajectories.config import TrajectoryConfig, TrajectoryLimits
+    defaults = TrajectoryLimits().resolve(part)
+    for name, default, unit in zip(("vmax", "amax", "jmax"), defaults, ("/s", "/s^2", "/s^3")):
+        value = getattr(args, name)
+        if value is not None and not default / LIMIT_FACTOR <= value <= default * LIMIT_FACTOR:
+            raise SqueezeRollError(f"--{name} must be from {fmt(default / LIMIT_FACTOR, 3)} to "
+                                   f"{fmt(default * LIMIT_FACTOR, 3)} {part.units}{unit} for this part ({LIMIT_FACTOR:g} "
+                                   f"times below or above its default {fmt(default, 3)}); given {value:g}.")
     limits = TrajectoryLimits(vmax=args.vmax, amax=args.amax, jmax=args.jmax, profile=args.profile)
     return TrajectoryConfig(limits=limits, preload_N=args.preload * 1e-6,
                             landing_allowance=None if args.no_landing_stops else args.dynamic_allowance)
 
 
 def limit_arguments(q):
-    q.add_argument("--vmax", type=positive_float("--vmax"), help="speed limit, part units/s (default 0.25 diagonal/s)")
-    q.add_argument("--amax", type=positive_float("--amax"),
-                   help="acceleration limit, part units/s^2 (default 2 diag/s^2)")
-    q.add_argument("--jmax", type=positive_float("--jmax"), help="jerk limit, part units/s^3 (default 20 diag/s^3)")
+    q.add_argument("--vmax", type=positive_float("--vmax", "part units/s"),
+                   help="speed limit, part units/s (default 0.25 diagonal/s; within 1e4 times below or above it)")
+    q.add_argument("--amax", type=positive_float("--amax", "part units/s^2"),
+                   help="acceleration limit, part units/s^2 (default 2 diag/s^2; within 1e4 times below or above it)")
+    q.add_argument("--jmax", type=positive_float("--jmax", "part units/s^3"),
+                   help="jerk limit, part units/s^3 (default 20 diag/s^3; within 1e4 times below or above it)")
     q.add_argument("--profile", choices=("scurve", "minjerk"), default="scurve",
                    help="scurve: time-optimal under the limits (default); minjerk: minimum-jerk quintic")
-    q.add_argument("--preload", type=positive_float("--preload"), default=1.0, metavar="F_uN",
-                   help="grip force: the compliant jaw's preload and the squeeze's push, uN (default 1)")
+    preload_argument(q)
     stops = q.add_mutually_exclusive_group()
-    stops.add_argument("--dynamic-allowance", type=length_at_least_zero("--dynamic-allowance"), metavar="F",
-                       default=0.0, help="each roll comes to rest where an edge landing on the upper jaw would need "
-                                         "more than (1 + F) x the plan's quasi-static need (default 0)")
+    stops.add_argument("--dynamic-allowance", type=number_in("--dynamic-allowance", 0.0, 1e6, low_open=False),
+                       metavar="F", default=0.0,
+                       help="each roll comes to rest where an edge landing on the upper jaw would need "
+                            "more than (1 + F) x the plan's quasi-static need (default 0)")
     stops.add_argument("--no-landing-stops", action="store_true",
                        help="the rolls never stop: their landings' impulses raise the need at speed")
 
@@ -41,15 +62,17 @@ def cmd_trajectory(args):
     from squeezeroll.trajectories.dynamic_need import dynamic_need
 
     plan, mech = read_plan(args.plan)
-    config = trajectory_config(args)
+    config = trajectory_config(args, plan.part)
     traj = build_trajectory(plan, mech, config)
+    if traj.duration * args.rate > MAX_SAMPLES:
+        raise SqueezeRollError(f"--rate x the trajectory's duration must be at most {MAX_SAMPLES} samples; given "
+                               f"{args.rate:g} Hz x {traj.duration:.4g} s (lower --rate, or raise --vmax, --amax, "
+                               f"--jmax).")
     unstopped = traj if config.landing_allowance is None else build_trajectory(
         plan, mech, replace(config, landing_allowance=None))
     need, need_unstopped = dynamic_need(traj), dynamic_need(unstopped)
     stops = [len(ph.upper.profile.pieces) - 1 for ph in traj.phases if ph.kind == "roll"]
     theta0 = float(traj.starts[0]) if args.theta0 is None else args.theta0
-    if not math.isfinite(theta0):
-        raise SqueezeRollError(f"--theta0 must be a finite angle in rad; given {args.theta0!r}.")
     check = traj.limit_check()
     csv_path, json_path = write_trajectory(traj, args.output, rate_hz=args.rate, theta0=theta0, plan_path=args.plan)
     if args.json:
@@ -91,6 +114,18 @@ def cmd_trajectory(args):
 CLASS_OPTIONS = ("vertex_tolerance", "etch_bias", "jaw_tilt")
 
 
+def simulated_trajectory_config(args, plan, mech):
+    """trajectory_config for a simulation, whose trajectory may last at most MAX_SIMULATED_S."""
+    from squeezeroll.trajectories.jaw_trajectory import build_trajectory
+
+    config = trajectory_config(args, plan.part)
+    duration = build_trajectory(plan, mech, config).duration
+    if duration > MAX_SIMULATED_S:
+        raise SqueezeRollError(f"simulate runs trajectories of at most {MAX_SIMULATED_S:g} s; the limits given make "
+                               f"this one {duration:.4g} s (raise --vmax, --amax, --jmax).")
+    return config
+
+
 def cmd_simulate(args):
     from squeezeroll.planner.plan_file import read_plan
     from squeezeroll.trajectories.run_plan import simulate_plan
@@ -105,7 +140,7 @@ def cmd_simulate(args):
         raise SqueezeRollError("--vertex-tolerance, --etch-bias, --jaw-tilt and --seed state the class the parts of "
                                "--fabricated N are drawn from; give --fabricated N.")
     sim = simulate_plan(plan, mech, mu=args.mu, starts=args.starts, gang=args.gang,
-                        trajectory_config=trajectory_config(args),
+                        trajectory_config=simulated_trajectory_config(args, plan, mech),
                         sim_config=SimulationConfig(contact_model=args.contact_model), meshcat_html=args.meshcat_html,
                         workers=args.workers, scheduler=args.scheduler)
     if args.json:
@@ -174,7 +209,7 @@ def cmd_simulate_fabricated(args, plan, mech):
                                    "--etch-bias or --jaw-tilt (or plan for one: plan --vertex-tolerance).")
         members, count = None, args.fabricated
     fab = simulate_fabricated(plan, mech, tol=tol, count=count, members=members, seed=seed, mu=args.mu,
-                              trajectory_config=trajectory_config(args),
+                              trajectory_config=simulated_trajectory_config(args, plan, mech),
                               sim_config=SimulationConfig(contact_model=args.contact_model),
                               workers=args.workers, scheduler=args.scheduler, meshcat_html=args.meshcat_html)
     ok = fab.oriented == len(fab.parts)
@@ -208,7 +243,7 @@ def cmd_simulate_fabricated(args, plan, mech):
 def starts_argument(text):
     if text == "all":
         return text
-    return str(positive_int("--starts")(text))
+    return str(positive_int("--starts", MAX_SIMULATIONS)(text))
 
 
 def register(sub):
@@ -216,44 +251,40 @@ def register(sub):
                        epilog="Example: squeezeroll trajectory plan.json --vmax 20 --rate 200 -o out/traj")
     q.add_argument("plan", help="plan file")
     limit_arguments(q)
-    q.add_argument("--rate", type=positive_float("--rate"), default=100.0, metavar="HZ",
-                   help="sample rate of the files, Hz (default 100)")
-    q.add_argument("--theta0", type=float, help="start orientation (rad) of the planned columns (default: the "
-                                                   "first start of the plan's convention)")
+    q.add_argument("--rate", type=number_in("--rate", 0.0, 1e5, "Hz"), default=100.0, metavar="HZ",
+                   help=f"sample rate of the files, Hz (default 100; at most {MAX_SAMPLES} samples in all)")
+    q.add_argument("--theta0", type=number_in("--theta0", -2 * math.pi, 2 * math.pi, "rad", low_open=False),
+                   help="start orientation (rad, within one turn either way) of the planned columns (default: the "
+                        "first start of the plan's convention)")
     q.add_argument("-o", "--output", required=True, metavar="TRAJ", help="writes TRAJ.csv and TRAJ.json")
-    q.add_argument("--json", action="store_true")
+    q.add_argument("--json", action="store_true", help="machine-readable output")
     q.set_defaults(func=cmd_trajectory)
 
     q = sub.add_parser("simulate", help="simulate a plan's trajectory in Drake from every start (or a gang)",
                        epilog="Example: squeezeroll simulate plan.json --starts all --meshcat-html sim.html")
     q.add_argument("plan", help="plan file")
-    q.add_argument("--mu", type=positive_float("--mu"),
-                   help="jaw friction coefficient (default 1.25 x the plan's closed-form need)")
+    mu_argument(q, default_words="1.25 x the plan's closed-form need")
     q.add_argument("--starts", type=starts_argument, default="all",
-                   help="'all' (every edge orientation; for start any as many random ones) or a count")
-    q.add_argument("--gang", type=positive_int("--gang"), metavar="N",
+                   help="'all' (default): every edge orientation for a plan of start edges, one start in every "
+                        "state's basin for start any; or a count N: N of the edge orientations (start edges) or N "
+                        f"seeded random orientations (start any), at most {MAX_SIMULATIONS}")
+    q.add_argument("--gang", type=positive_int("--gang", MAX_SIMULATIONS), metavar="N",
                    help="simulate N grippers together, driven by the same trajectory, random starts")
     q.add_argument("--meshcat-html", metavar="FILE", help="write the recorded simulation as one offline HTML page")
     q.add_argument("--contact-model", choices=("point", "hydroelastic_with_fallback"), default="point",
                    help="Drake contact model (default point; see reports/simulation_agreement.md)")
-    q.add_argument("--workers", type=positive_int("--workers"), help="processes for the starts (default: the cores)")
+    workers_argument(q, "simulating the starts")
     q.add_argument("--scheduler", type=scheduler_address,
                    help="simulate each start as a task on a Dask distributed cluster at this address "
                         "(tcp://host:8786; not with --gang)")
-    q.add_argument("--fabricated", type=positive_int("--fabricated"), metavar="N",
+    q.add_argument("--fabricated", type=positive_int("--fabricated", MAX_SIMULATIONS), metavar="N",
                    help="simulate N parts drawn from the tolerance class below (seeded; every other one on its "
                         "boundary) with the plan's motion, each from every start; prints the yield")
-    q.add_argument("--vertex-tolerance", type=positive_float("--vertex-tolerance"), metavar="D",
-                   help="class of --fabricated: every hull vertex within D (part units) of the drawing's "
-                        "(default: the class the plan was planned for, if any)")
-    q.add_argument("--etch-bias", type=positive_float("--etch-bias"), metavar="B",
-                   help="class of --fabricated: every edge moved out or in by up to B (part units)")
-    q.add_argument("--jaw-tilt", type=positive_float("--jaw-tilt"), metavar="G",
-                   help="class of --fabricated: the upper jaw's face turned by up to G (rad), tilted in the Drake scene")
-    q.add_argument("--seed", type=int_at_least("--seed", 0), help="seed of the fabricated parts (default 0)")
+    tolerance_class_arguments(q, "the class of --fabricated (default: the plan's, if any):", jaw_error=False)
+    seed_argument(q, None, "the fabricated parts", default_words="0")
     q.add_argument("--fabricated-part", metavar="FILE",
                    help="simulate this fabricated part (a part file in the plan's units and vertex count, e.g. "
                         "certify --breaking-part's) with the plan's motion, from every start")
     limit_arguments(q)
-    q.add_argument("--json", action="store_true")
+    q.add_argument("--json", action="store_true", help="machine-readable output")
     q.set_defaults(func=cmd_simulate)

@@ -1,52 +1,26 @@
 """Commands of the verification stage: ``certify``, ``check``, ``friction``, ``model``."""
 import json
-import math
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.tools.common import (EXIT_BAD_INPUT, EXIT_NEGATIVE, EXIT_OK, fmt, int_at_least,
-                                      part_arguments, part_file_arguments, positive_float, positive_int, read_part,
-                                      tolerance_class_arguments)
+from squeezeroll.tools.common import (EXIT_BAD_INPUT, EXIT_NEGATIVE, EXIT_OK, MAX_MU, check_against_part, fmt,
+                                      friction_options, int_at_least, load_arguments, members_argument, mu_argument,
+                                      number_in, part_arguments, part_file_arguments, positive_float, read_part,
+                                      start_argument, tolerance_class_arguments)
 
 from squeezeroll.verify.part_friction import MU_PLAUSIBLE
-
-#: Standard gravity, m/s^2.
-G_M_S2 = 9.80665
-
-
-def friction_options(args, part):
-    """FrictionOptions from --gravity (part units / s^2) / --adhesion / --preload (uN)."""
-    from squeezeroll.models.units import metres_per
-    from squeezeroll.verify.contact_wrench import FrictionOptions
-
-    gravity = (0.0, 0.0)
-    if args.gravity is not None:
-        a = math.radians(args.gravity)
-        g = G_M_S2 / metres_per(part.units)  # part units / s^2
-        gravity = (g * math.cos(a), g * math.sin(a))
-    return FrictionOptions(preload_N=args.preload * 1e-6, adhesion_N=args.adhesion * 1e-6, gravity=gravity)
-
-
-def load_arguments(q):
-    q.add_argument("--gravity", type=float, nargs="?", const=-90.0, metavar="ANGLE_DEG",
-                   help="gravity in the jaw plane, pointing ANGLE_DEG from +x (default -90: along -y)")
-    q.add_argument("--adhesion", type=float, default=0.0, metavar="A_uN",
-                   help="pull-in force each jaw can exert, uN (GelPak-like; default 0)")
-    q.add_argument("--preload", type=positive_float("--preload"), default=1.0, metavar="F_uN",
-                   help="jaw preload (grip force), uN (default 1)")
-
 
 def cmd_certify(args):
     from squeezeroll.models.files import write_json
     from squeezeroll.planner.plan_file import read_plan
     from squeezeroll.verify.certify import CertifyConfig, certify
 
-    if args.adhesion < 0:
-        raise SqueezeRollError(f"--adhesion must be >= 0 uN; given {args.adhesion!r}.")
     plan, mech = read_plan(args.plan)
+    check_against_part(args, mech, plan.part.units)
     expected = read_part(args)
-    config = CertifyConfig(mu_available=args.mu, margin_required=args.margin, friction=friction_options(args, plan.part),
+    config = CertifyConfig(mu_available=args.mu, margin_required=args.margin,
+                           friction=friction_options(args, plan.part.units),
                            vertex_tolerance=args.vertex_tolerance, etch_bias=args.etch_bias,
-                           jaw_tilt_rad=args.jaw_tilt, jaw_error=args.jaw_error, tolerance_samples=args.samples,
+                           jaw_tilt_rad=args.jaw_tilt, jaw_error=args.jaw_error, tolerance_samples=args.members,
                            breaking_search=args.breaking_part is not None, tolerance_curves=args.curves)
     dynamic = None
     if args.trajectory:
@@ -191,6 +165,7 @@ def cmd_friction(args):
 
     part = read_part(args)
     mech = Mechanics(part.hull)
+    check_against_part(args, mech, part.units)
     if args.curve:
         if args.margin is not None:
             raise SqueezeRollError("--curve covers every margin; give it without --margin.")
@@ -287,15 +262,14 @@ def register(sub):
     q = sub.add_parser("certify", help="certify a plan: replay, friction per roll and state, margin, tolerance",
                        epilog="Example: squeezeroll certify plan.json --mu 0.6 --margin 0.01 --vertex-tolerance 0.05 -o cert.json")
     q.add_argument("plan", help="plan file")
-    q.add_argument("--mu", type=positive_float("--mu"), help="friction coefficient the jaws have")
-    q.add_argument("--margin", type=positive_float("--margin"), metavar="D",
+    mu_argument(q)
+    q.add_argument("--margin", type=positive_float("--margin", "part units"), metavar="D",
                    help="jaw-error margin the gripper needs, part units (the plan's must be at least D)")
     part_file_arguments(q, flag="--part", help="the part file the plan must be for (default: the part stored in the "
                                                "plan)")
     load_arguments(q)
-    tolerance_class_arguments(q, "prove the plan")
-    q.add_argument("--samples", type=positive_int("--samples"), default=200,
-                   help="members of the class also sampled (evidence beside the proof)")
+    tolerance_class_arguments(q, "prove the plan for")
+    members_argument(q)
     q.add_argument("--curves", action="store_true",
                    help="also give the trade-off curves D(e) (jaw error) and D(G) (jaw tilt)")
     q.add_argument("--breaking-part", metavar="FILE",
@@ -317,13 +291,13 @@ def register(sub):
                        epilog="Example: squeezeroll friction models/parts/pentagon_fig6.json --margin 0.1; "
                               "squeezeroll friction models/parts/pentagon_fig6.json --curve -o curve.csv")
     part_arguments(q)
-    q.add_argument("--start", choices=("any", "edges"), default="any")
-    q.add_argument("--margin", type=positive_float("--margin"),
+    start_argument(q)
+    q.add_argument("--margin", type=positive_float("--margin", "part units"),
                    help="required jaw-error margin, part units (default 1e-3 x X_rev)")
     q.add_argument("--curve", action="store_true",
                    help="the least friction at every required margin, from the resolution to the largest margin "
                         "any plan has (with -o: a CSV)")
-    q.add_argument("--mu-limit", type=positive_float("--mu-limit"), default=MU_PLAUSIBLE,
+    q.add_argument("--mu-limit", type=number_in("--mu-limit", 0.0, MAX_MU), default=MU_PLAUSIBLE,
                    help="coefficients above this are reported as implausible (exit 1)")
     q.add_argument("-o", "--output", help="write the least-friction plan here (with --curve: the curve as CSV)")
     q.set_defaults(func=cmd_friction)

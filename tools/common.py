@@ -1,12 +1,18 @@
 """Helpers shared by the command modules: exit codes, argument types, number formatting."""
 import argparse
+import math
 import re
 
-import numpy as np
 
 from squeezeroll.models.errors import SqueezeRollError
 
 EXIT_OK, EXIT_NEGATIVE, EXIT_BAD_INPUT = 0, 1, 2
+
+#: The largest magnitude a length, speed or other unbounded number option takes (part units):
+#: beyond it products of two overflow.
+MAX_NUMBER = 1e100
+#: The largest count (members, starts, parts) an option takes unless it states its own.
+MAX_COUNT = 10 ** 6
 
 
 class Parser(argparse.ArgumentParser):
@@ -21,39 +27,44 @@ def fmt(x, digits=6):
     return "-" if x is None else f"{x:.{digits}g}"
 
 
-def _finite_float(name, ok, want):
-    """argparse type: a finite number with ok(x), else a message naming the option and ``want``."""
+def number_in(name, low, high, unit="", *, low_open=True):
+    """argparse type: a finite number in (low, high] (``low_open=False``: [low, high]) in ``unit``,
+    else a message naming the option, the range and the value given."""
+    unit = f" {unit}" if unit else ""
+    want = f"a number in {'(' if low_open else '['}{low:g}, {high:g}]{unit}"
+
     def parse(text):
         try:
             x = float(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} must be {want}; given {text!r}") from None
-        if not np.isfinite(x) or not ok(x):
+            x = math.nan
+        if not (math.isfinite(x) and (low < x if low_open else low <= x) and x <= high):
             raise argparse.ArgumentTypeError(f"{name} must be {want}; given {text!r}")
         return x
     return parse
 
 
-def positive_float(name):
-    """argparse type: a finite number > 0, with a message naming the option."""
-    return _finite_float(name, lambda x: x > 0, "a positive number")
+def positive_float(name, unit=""):
+    """argparse type: a finite number > 0 (at most MAX_NUMBER), with a message naming the option."""
+    return number_in(name, 0.0, MAX_NUMBER, unit)
 
 
 def length_at_least_zero(name):
-    """argparse type: a finite length >= 0, with a message naming the option."""
-    return _finite_float(name, lambda x: x >= 0, "a length >= 0")
+    """argparse type: a finite length >= 0 (part units, at most MAX_NUMBER), with a message naming the option."""
+    return number_in(name, 0.0, MAX_NUMBER, "part units", low_open=False)
 
 
-def int_at_least(name, low):
-    """argparse type: an integer >= low, with a message naming the option."""
-    want = "a positive integer" if low == 1 else f"an integer >= {low}"
+def int_at_least(name, low, high=None):
+    """argparse type: an integer from low to high (default MAX_COUNT), with a message naming the option."""
+    high = MAX_COUNT if high is None else high
+    want = f"an integer from {low} to {high}"
 
     def parse(text):
         try:
-            n = int(text)
+            n = int(text) if len(text) <= 20 else None
         except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} must be {want}; given {text!r}") from None
-        if n < low:
+            n = None
+        if n is None or not low <= n <= high:
             raise argparse.ArgumentTypeError(f"{name} must be {want}; given {text!r}")
         return n
     return parse
@@ -67,9 +78,9 @@ def scheduler_address(text):
     return text
 
 
-def positive_int(name):
-    """argparse type: an integer >= 1."""
-    return int_at_least(name, 1)
+def positive_int(name, high=None):
+    """argparse type: an integer from 1 to high (default MAX_COUNT)."""
+    return int_at_least(name, 1, high)
 
 
 PART_FILE_HELP = "part file (.json, .csv, .dxf, .svg, .stl, .gds, .oas, and .gds.gz, .oas.gz)"
@@ -113,26 +124,26 @@ def part_file_arguments(q, *, flag="part", optional=False, help=PART_FILE_HELP):
 def part_arguments(q):
     """The arguments of the commands that analyse a part (info, plan, friction)."""
     part_file_arguments(q)
-    q.add_argument("--stroke", type=positive_float("--stroke"), help="largest |roll| (part units; default X_rev)")
+    q.add_argument("--stroke", type=positive_float("--stroke", "part units"), help="largest |roll| (part units; default X_rev)")
     q.add_argument("--json", action="store_true", help="machine-readable output")
 
 
-def tolerance_class_arguments(q, verb):
-    """--vertex-tolerance, --etch-bias, --jaw-tilt, --jaw-error: a process's ToleranceClass
-    (models/pose_bands.py); ``verb`` says what the command does with it ("prove the plan")."""
-    q.add_argument("--vertex-tolerance", type=positive_float("--vertex-tolerance"), metavar="D",
-                   help=f"{verb} for every part whose hull vertices are off by up to D (part units)")
-    q.add_argument("--etch-bias", type=positive_float("--etch-bias"), metavar="B",
-                   help="... and every edge moved along its normal by one b in [-B, B] (part units; over- or "
-                        "under-etch)")
+def tolerance_class_arguments(q, verb, *, jaw_error=True):
+    """--vertex-tolerance, --etch-bias, --jaw-tilt and (with ``jaw_error``) --jaw-error: a process's
+    ToleranceClass (models/pose_bands.py); ``verb`` says what the command does with it ("prove the plan")."""
     from squeezeroll.models.pose_bands import TILT_MAX_RAD
 
-    q.add_argument("--jaw-tilt", type=_finite_float("--jaw-tilt", lambda x: 0 < x <= TILT_MAX_RAD,
-                                                    f"an angle in (0, {TILT_MAX_RAD}] rad (the model of a small tilt)"),
+    q.add_argument("--vertex-tolerance", type=positive_float("--vertex-tolerance", "part units"), metavar="D",
+                   help=f"{verb} every part whose hull vertices are off by up to D (part units)")
+    q.add_argument("--etch-bias", type=positive_float("--etch-bias", "part units"), metavar="B",
+                   help="... and every edge moved along its normal by one b in [-B, B] (part units; over- or "
+                        "under-etch)")
+    q.add_argument("--jaw-tilt", type=number_in("--jaw-tilt", 0.0, TILT_MAX_RAD, "rad (the model of a small tilt)"),
                    metavar="G", help=f"... between jaws out of parallel by up to G (rad, at most {TILT_MAX_RAD}; the "
                                      f"upper face turned)")
-    q.add_argument("--jaw-error", type=length_at_least_zero("--jaw-error"), default=0.0, metavar="E",
-                   help="together with rolls off by up to E (part units; default 0)")
+    if jaw_error:
+        q.add_argument("--jaw-error", type=length_at_least_zero("--jaw-error"), default=0.0, metavar="E",
+                       help="together with rolls off by up to E (part units, less than X_rev / 2; default 0)")
 
 
 def tolerance_class(args):
@@ -142,4 +153,101 @@ def tolerance_class(args):
     if args.vertex_tolerance is None and args.etch_bias is None and args.jaw_tilt is None:
         return None
     return ToleranceClass(vertex_error=args.vertex_tolerance or 0.0, etch_bias=args.etch_bias or 0.0,
-                          jaw_tilt_rad=args.jaw_tilt or 0.0, jaw_error=args.jaw_error)
+                          jaw_tilt_rad=args.jaw_tilt or 0.0, jaw_error=getattr(args, "jaw_error", 0.0))
+
+
+def check_against_part(args, mech, units):
+    """Refuse the options whose meaningful range depends on the part (checked once it is read,
+    before any work): --stroke at most MAX_STROKE_REVS x X_rev, --jaw-error below X_rev / 2."""
+    stroke = getattr(args, "stroke", None)
+    if stroke is not None and stroke > MAX_STROKE_REVS * mech.X_rev:
+        raise SqueezeRollError(f"--stroke must be at most {MAX_STROKE_REVS} x X_rev = "
+                               f"{fmt(MAX_STROKE_REVS * mech.X_rev)} {units} for this part (outcomes repeat with "
+                               f"period X_rev); given {stroke:g}.")
+    jaw_error = getattr(args, "jaw_error", None) or 0.0
+    if jaw_error >= mech.X_rev / 2:
+        raise SqueezeRollError(f"--jaw-error must be less than X_rev / 2 = {fmt(mech.X_rev / 2)} {units} for this "
+                               f"part (a roll off by half a revolution may end anywhere); given {jaw_error:g}.")
+
+
+#: The longest stroke an option may ask for, in full revolutions X_rev (outcomes are periodic in X_rev).
+MAX_STROKE_REVS = 16
+#: Standard gravity, m/s^2.
+G_M_S2 = 9.80665
+#: The largest load (adhesion, preload) an option takes, uN: 1 N, far beyond any micro-part's.
+MAX_LOAD_UN = 1e6
+#: The most worker processes an option starts.
+MAX_WORKERS = 256
+
+
+def start_argument(q, *, default="any"):
+    """--start, the start convention (None default: the plan's own)."""
+    from squeezeroll.planner.problem import STARTS
+    q.add_argument("--start", choices=STARTS, default=default,
+                   help="any: orientation unknown, the grasp squeeze comes first; edges: the part starts in any edge "
+                        "orientation" + (f" (default {default})" if default else " (default: the plan's)"))
+
+
+def seed_argument(q, default, what, *, default_words=None):
+    """--seed, an integer >= 0 seeding ``what``."""
+    q.add_argument("--seed", type=int_at_least("--seed", 0, 2 ** 32 - 1), default=default,
+                   help=f"seed of {what} (default {default if default_words is None else default_words})")
+
+
+def workers_argument(q, what):
+    """--workers, local processes for ``what`` (default: every core this process may use)."""
+    q.add_argument("--workers", type=positive_int("--workers", MAX_WORKERS),
+                   help=f"local processes {what} (default: every core)")
+
+
+def simulate_argument(q, *, default):
+    """--simulate / --no-simulate: whether the report simulates the plan from every start (Drake)."""
+    q.add_argument("--simulate", action=argparse.BooleanOptionalAction, default=default,
+                   help="simulate the plan from every start (Drake) and link the meshcat replay "
+                        f"(default {'--simulate' if default else '--no-simulate'})")
+
+
+def members_argument(q, default=200):
+    """--members, members of a tolerance class sampled beside the proof."""
+    q.add_argument("--members", type=positive_int("--members", 2000), default=default, metavar="N",
+                   help=f"members of the tolerance class also sampled (evidence beside the proof; default {default})")
+
+
+def preload_argument(q):
+    """--preload, the grip force: the compliant jaw's preload (and a squeeze's push), uN."""
+    q.add_argument("--preload", type=number_in("--preload", 0.0, MAX_LOAD_UN, "uN"), default=1.0,
+                   metavar="F_uN", help="grip force: the compliant jaw's preload and the squeeze's push, uN (default 1)")
+
+
+def load_arguments(q):
+    """--gravity, --adhesion, --preload: the loads on the part besides the two contact forces."""
+    q.add_argument("--gravity", type=number_in("--gravity", -360.0, 360.0, "deg", low_open=False), nargs="?",
+                   const=-90.0, metavar="ANGLE_DEG",
+                   help="gravity in the jaw plane, pointing ANGLE_DEG from +x (bare --gravity: -90, along -y; "
+                        "default none)")
+    q.add_argument("--adhesion", type=number_in("--adhesion", 0.0, MAX_LOAD_UN, "uN", low_open=False), default=0.0,
+                   metavar="A_uN", help="pull-in force each jaw can exert, uN (GelPak-like; default 0)")
+    preload_argument(q)
+
+
+def friction_options(args, units):
+    """FrictionOptions of load_arguments (gravity in part ``units`` / s^2, forces in N)."""
+    from squeezeroll.models.units import metres_per
+    from squeezeroll.verify.contact_wrench import FrictionOptions
+
+    gravity = (0.0, 0.0)
+    if args.gravity is not None:
+        a = math.radians(args.gravity)
+        g = G_M_S2 / metres_per(units)  # part units / s^2
+        gravity = (g * math.cos(a), g * math.sin(a))
+    return FrictionOptions(preload_N=args.preload * 1e-6, adhesion_N=args.adhesion * 1e-6, gravity=gravity)
+
+
+#: The largest friction coefficient an option takes (a plan needing more is implausible by far).
+MAX_MU = 100.0
+
+
+def mu_argument(q, *, default=None, default_words="friction not judged"):
+    """--mu, the jaws' friction coefficient."""
+    q.add_argument("--mu", type=number_in("--mu", 0.0, MAX_MU), default=default,
+                   help=f"friction coefficient the jaws have (at most {MAX_MU:g}; default {default_words})")
