@@ -273,7 +273,8 @@ def render_report(d):
     words = {"orients": "orients the part (one class of its mechanical symmetry, from every start)",
              "records": "the plan's own records are true", "friction": "no roll slips with the jaws' mu",
              "margin": "the jaw-error margin is at least the required one",
-             "vertex_tolerance": "vertex errors up to --vertex-tolerance change nothing (proof)"}
+             "vertex_tolerance": "the errors of the tolerance class given (--vertex-tolerance, --etch-bias, "
+                                 "--jaw-tilt, --jaw-error) change nothing (proof)"}
     add(table(["check", "verdict"],
               [[words[k], "not judged" if not v["judged"] else ("holds" if v["holds"] else "FAILS")]
                for k, v in cert["verdicts"].items()], left=(0, 1)))

@@ -202,7 +202,7 @@ def test_report_shows_the_yield_beside_the_guarantee_and_replays_the_worst_part(
 
 
 def test_fabricated_parts_need_a_class():
-    with pytest.raises(SqueezeRollError, match=r"'fabricated' parts are drawn from the vertex-tolerance class"):
+    with pytest.raises(SqueezeRollError, match=r"'fabricated' parts are drawn from the tolerance class"):
         PipelineConfig(fabricated=3)
     with pytest.raises(SqueezeRollError, match=r"'fabricated' must be an integer >= 0; given -1"):
         PipelineConfig(fabricated=-1, vertex_tolerance=0.1)
@@ -386,3 +386,19 @@ def test_report_without_some_figures_says_which_and_leaves_no_stale_file(trapezo
     with pytest.raises(SqueezeRollError, match=r"figures must be names from part, functions, .*; given nope\."):
         make_report(TRAPEZOID, tmp_path / "bad", PipelineConfig(), figures=("nope",))
     assert not (tmp_path / "bad").exists()
+
+
+def test_the_tolerance_class_and_the_loads_reach_the_certificate(tmp_path):
+    # report --etch-bias --jaw-error --gravity --adhesion: the certificate judges that class under
+    # those loads (gravity: standard gravity along -y in um/s^2 for a part in um).
+    from squeezeroll.models.formats.part_files import bundled_part_path
+    from squeezeroll.tools.cli import main
+    out = tmp_path / "r"
+    main(["report", bundled_part_path("rectangle"), "--etch-bias", "0.01", "--jaw-error", "0.001", "--gravity",
+          "--adhesion", "0.5", "--figures", "none", "-q", "-o", str(out)])
+    cert = json.loads((out / "certificate.json").read_text())
+    assert cert["verdicts"]["vertex_tolerance"]["judged"]
+    assert cert["vertex_tolerance"]["checked"]["etch_bias"] == 0.01
+    assert cert["vertex_tolerance"]["checked"]["jaw_error"] == 0.001
+    loads = cert["config"]["friction"]
+    assert loads["adhesion_N"] == pytest.approx(0.5e-6) and loads["gravity"][1] == pytest.approx(-9.80665e6)

@@ -214,7 +214,7 @@ def test_batch_passes_the_figures_to_each_report_and_keys_its_resume_on_them(tmp
 @pytest.mark.parametrize("argv, match", [
     (["report", "p.json", "--workers", "2", "-o", "x"], "give them with --batch FOLDER"),
     (["report", "--batch", "d", "--scheduler", "localhost", "-o", "x"], "--scheduler must be a Dask scheduler"),
-    (["report", "--batch", "d", "--workers", "0", "-o", "x"], "--workers must be a positive integer"),
+    (["report", "--batch", "d", "--workers", "0", "-o", "x"], "--workers must be an integer from 1 to 256"),
     (["report", "p.json", "--figures", "part,nope", "-o", "x"], "--figures must be all, none or a comma"),
 ])
 def test_cli_parallel_and_figure_options_are_checked(argv, match, capsys):

@@ -4,6 +4,7 @@ Each ``tools/cmd_*.py`` module registers its commands (COMMAND_MODULES, in help 
 negative verdict (a plan that does not do what it claims), 2 bad input (one line on
 stderr, never a traceback).
 """
+import argparse
 import sys
 
 from squeezeroll.models.errors import SqueezeRollError
@@ -14,9 +15,21 @@ from squeezeroll.tools.common import EXIT_BAD_INPUT, Parser
 COMMAND_MODULES = (cmd_figures, cmd_plan, cmd_report, cmd_trajectories, cmd_verify)
 
 
+class _Version(argparse.Action):
+    """--version: the installed version (read only when asked for)."""
+
+    def __init__(self, option_strings, dest, **kw):
+        super().__init__(option_strings, dest, nargs=0, default=argparse.SUPPRESS, **kw)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        from squeezeroll.planner.plan_file import tool_version
+        parser.exit(message=f"squeezeroll {tool_version()}\n")
+
+
 def build_parser():
     p = Parser(prog="squeezeroll", description="Plan, certify and simulate squeeze-roll orienting of prism parts.",
                epilog="Example: squeezeroll plan models/parts/trapezoid.json -o plan.json")
+    p.add_argument("--version", action=_Version, help="print the installed version and exit")
     sub = p.add_subparsers(dest="command", required=True, parser_class=Parser)
     for module in COMMAND_MODULES:
         module.register(sub)

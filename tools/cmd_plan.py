@@ -27,11 +27,33 @@ def _list_parts(args):
     return EXIT_OK
 
 
+def _list_bundled(args):
+    from squeezeroll.models.formats.part_files import bundled_part, bundled_part_names, bundled_part_path
+
+    if args.part is not None:
+        raise SqueezeRollError(f"info --bundled lists the bundled parts; give it without a part file (given "
+                               f"{args.part}).")
+    parts = [(name, bundled_part(name)) for name in bundled_part_names()]
+    if args.json:
+        print(json.dumps({"bundled": [{"name": name, "path": bundled_part_path(name), "units": p.units,
+                                       "hull_vertices": p.n} for name, p in parts]}, indent=2))
+        return EXIT_OK
+    print(f"{len(parts)} bundled parts (give the name where a part file is expected: squeezeroll plan "
+          f"{parts[0][0]}):")
+    for name, p in parts:
+        print(f"  {name:<16s} {p.n:3d} hull vertices, {p.units}")
+    return EXIT_OK
+
+
 def cmd_info(args):
     from squeezeroll.models.mechanics import Mechanics
     from squeezeroll.models.rollsets import distinct_roll_maps, exact_cells, paper_roll_set
     from squeezeroll.models.summary import mechanics_summary
 
+    if args.bundled:
+        return _list_bundled(args)
+    if args.part is None:
+        raise SqueezeRollError("info: give a part file (or --bundled to list the bundled parts).")
     if args.list:
         return _list_parts(args)
     part = read_part(args)
@@ -187,7 +209,8 @@ def cmd_replay(args):
 def register(sub):
     q = sub.add_parser("info", help="hull, states, X_rev, thresholds, roll-set sizes; --list: the parts of a file",
                        epilog="Example: squeezeroll info models/parts/rectangle.json; squeezeroll info sheet.dxf --list")
-    part_arguments(q)
+    part_arguments(q, optional=True)
+    q.add_argument("--bundled", action="store_true", help="list the parts bundled with squeezeroll, by name")
     q.add_argument("--list", action="store_true",
                    help="every part the file holds (layout cells x layers, drawing outlines) with the selector "
                         "that names it")

@@ -10,9 +10,10 @@ import time
 from pathlib import Path
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.tools.common import (EXIT_BAD_INPUT, EXIT_NEGATIVE, EXIT_OK, members_argument, mu_argument,
-                                      part_file_arguments, positive_float, positive_int, scheduler_address, selector,
-                                      simulate_argument, start_argument, workers_argument)
+from squeezeroll.tools.common import (EXIT_BAD_INPUT, EXIT_NEGATIVE, EXIT_OK, load_arguments, members_argument,
+                                      mu_argument, part_file_arguments, positive_float, positive_int, scheduler_address,
+                                      selector, simulate_argument, start_argument, tolerance_class_arguments,
+                                      workers_argument)
 
 DEMO_PART = "pentagon_fig6"
 #: The jaws' friction coefficient the demo certifies for (a dry silicon-on-silicon order of magnitude).
@@ -25,8 +26,10 @@ DEMO_VERTEX_TOLERANCE = 0.02
 def _config(args, *, simulate):
     from squeezeroll.trajectories.pipeline import PipelineConfig
     return PipelineConfig(mu_available=args.mu, start=args.start, objective=args.objective, stroke=args.stroke,
-                        margin=args.margin, vertex_tolerance=args.vertex_tolerance, tolerance_samples=args.members,
-                        units=args.units, simulate=simulate, fabricated=args.fabricated)
+                          margin=args.margin, vertex_tolerance=args.vertex_tolerance, etch_bias=args.etch_bias,
+                          jaw_tilt_rad=args.jaw_tilt, jaw_error=args.jaw_error, tolerance_samples=args.members,
+                          gravity_deg=args.gravity, adhesion_uN=args.adhesion, preload_uN=args.preload,
+                          units=args.units, simulate=simulate, fabricated=args.fabricated)
 
 
 def figure_names(text):
@@ -154,16 +157,13 @@ def _report_options(q, *, mu_default=None, output_default=None, tolerance_defaul
                    help="largest |roll|, part units (default X_rev)")
     q.add_argument("--margin", type=positive_float("--margin", "part units"),
                    help="jaw-error margin the least-friction search keeps, part units (default 1e-3 x X_rev)")
-    q.add_argument("--vertex-tolerance", type=positive_float("--vertex-tolerance", "part units"), metavar="D",
-                   default=tolerance_default,
-                   help="plan for and certify every part whose vertices are off by up to D (part units): the "
-                        "shortest plan proven for that class (the drawing's default plan, with the reason, "
-                        "when none is)"
-                        + (f" (default {tolerance_default:g})" if tolerance_default else ""))
+    tolerance_class_arguments(q, "plan for and certify the shortest plan proven for the class (the drawing's "
+                                 "default plan, with the reason, when none is):", vertex_default=tolerance_default)
     members_argument(q)
+    load_arguments(q)
     simulate_argument(q, default=simulate_default)
     q.add_argument("--fabricated", type=positive_int("--fabricated", 10 ** 4), default=0, metavar="N",
-                   help="simulate N parts drawn from the --vertex-tolerance class from every start (Drake) and show "
+                   help="simulate N parts drawn from the tolerance class from every start (Drake) and show "
                         "the yield beside the guarantee, with a meshcat replay of the worst part")
     q.add_argument("-o", "--output", required=output_default is None, default=output_default,
                    help="report folder" + (f" (default {output_default})" if output_default else ""))

@@ -83,7 +83,19 @@ def positive_int(name, high=None):
     return int_at_least(name, 1, high)
 
 
-PART_FILE_HELP = "part file (.json, .csv, .dxf, .svg, .stl, .gds, .oas, and .gds.gz, .oas.gz)"
+PART_FILE_HELP = ("part file (.json, .csv, .dxf, .svg, .stl, .gds, .oas, and .gds.gz, .oas.gz), or the name of a "
+                  "bundled part ('info --bundled' lists them)")
+
+
+def part_file(text):
+    """argparse type of a part file: the path as given, or for a name with no suffix that is no
+    file, the bundled part of that name (models/parts/NAME.json)."""
+    from pathlib import Path
+
+    from squeezeroll.models.formats.part_files import bundled_part_names, bundled_part_path
+    if not Path(text).suffix and not Path(text).exists() and text in bundled_part_names():
+        return bundled_part_path(text)
+    return text
 
 
 def selector(args):
@@ -108,9 +120,9 @@ def part_file_arguments(q, *, flag="part", optional=False, help=PART_FILE_HELP):
     """The part file (the positional ``part``, or an option such as ``--part``), --units and the
     selectors: every command that reads a part takes these (read them with read_part)."""
     if flag.startswith("-"):
-        q.add_argument(flag, help=help)
+        q.add_argument(flag, type=part_file, help=help)
     else:
-        q.add_argument(flag, nargs="?" if optional else None, help=help)
+        q.add_argument(flag, type=part_file, nargs="?" if optional else None, help=help)
     q.add_argument("--units", help="length unit for part files that carry none (csv, stl, unitless dxf/svg)")
     q.add_argument("--cell", help="layout cell of the part (GDSII, OASIS; default: the single top cell)")
     q.add_argument("--layer", help="layer of the part: L/D in a layout, a layer name in a DXF drawing "
@@ -121,20 +133,23 @@ def part_file_arguments(q, *, flag="part", optional=False, help=PART_FILE_HELP):
                    help="the part is the hull of every polygon or outline the other selectors leave")
 
 
-def part_arguments(q):
+def part_arguments(q, *, optional=False):
     """The arguments of the commands that analyse a part (info, plan, friction)."""
-    part_file_arguments(q)
+    part_file_arguments(q, optional=optional)
     q.add_argument("--stroke", type=positive_float("--stroke", "part units"), help="largest |roll| (part units; default X_rev)")
     q.add_argument("--json", action="store_true", help="machine-readable output")
 
 
-def tolerance_class_arguments(q, verb, *, jaw_error=True):
-    """--vertex-tolerance, --etch-bias, --jaw-tilt and (with ``jaw_error``) --jaw-error: a process's
-    ToleranceClass (models/pose_bands.py); ``verb`` says what the command does with it ("prove the plan")."""
+def tolerance_class_arguments(q, verb, *, jaw_error=True, vertex_default=None):
+    """--vertex-tolerance (default ``vertex_default``), --etch-bias, --jaw-tilt and (with ``jaw_error``)
+    --jaw-error: a process's ToleranceClass (models/pose_bands.py); ``verb`` says what the command
+    does with it ("prove the plan for")."""
     from squeezeroll.models.pose_bands import TILT_MAX_RAD
 
     q.add_argument("--vertex-tolerance", type=positive_float("--vertex-tolerance", "part units"), metavar="D",
-                   help=f"{verb} every part whose hull vertices are off by up to D (part units)")
+                   default=vertex_default,
+                   help=f"{verb} every part whose hull vertices are off by up to D (part units"
+                        + (f"; default {vertex_default:g})" if vertex_default else ")"))
     q.add_argument("--etch-bias", type=positive_float("--etch-bias", "part units"), metavar="B",
                    help="... and every edge moved along its normal by one b in [-B, B] (part units; over- or "
                         "under-etch)")
@@ -164,16 +179,12 @@ def check_against_part(args, mech, units):
         raise SqueezeRollError(f"--stroke must be at most {MAX_STROKE_REVS} x X_rev = "
                                f"{fmt(MAX_STROKE_REVS * mech.X_rev)} {units} for this part (outcomes repeat with "
                                f"period X_rev); given {stroke:g}.")
-    jaw_error = getattr(args, "jaw_error", None) or 0.0
-    if jaw_error >= mech.X_rev / 2:
-        raise SqueezeRollError(f"--jaw-error must be less than X_rev / 2 = {fmt(mech.X_rev / 2)} {units} for this "
-                               f"part (a roll off by half a revolution may end anywhere); given {jaw_error:g}.")
+    from squeezeroll.models.pose_bands import check_jaw_error
+    check_jaw_error(getattr(args, "jaw_error", None) or 0.0, mech, units, "--jaw-error")
 
 
 #: The longest stroke an option may ask for, in full revolutions X_rev (outcomes are periodic in X_rev).
 MAX_STROKE_REVS = 16
-#: Standard gravity, m/s^2.
-G_M_S2 = 9.80665
 #: The largest load (adhesion, preload) an option takes, uN: 1 N, far beyond any micro-part's.
 MAX_LOAD_UN = 1e6
 #: The most worker processes an option starts.
@@ -231,16 +242,10 @@ def load_arguments(q):
 
 
 def friction_options(args, units):
-    """FrictionOptions of load_arguments (gravity in part ``units`` / s^2, forces in N)."""
-    from squeezeroll.models.units import metres_per
+    """FrictionOptions of load_arguments for a part in ``units``."""
     from squeezeroll.verify.contact_wrench import FrictionOptions
-
-    gravity = (0.0, 0.0)
-    if args.gravity is not None:
-        a = math.radians(args.gravity)
-        g = G_M_S2 / metres_per(units)  # part units / s^2
-        gravity = (g * math.cos(a), g * math.sin(a))
-    return FrictionOptions(preload_N=args.preload * 1e-6, adhesion_N=args.adhesion * 1e-6, gravity=gravity)
+    return FrictionOptions.from_loads(units, gravity_deg=args.gravity, adhesion_uN=args.adhesion,
+                                      preload_uN=args.preload)
 
 
 #: The largest friction coefficient an option takes (a plan needing more is implausible by far).

@@ -35,24 +35,41 @@ STEPS = ("part", "plan", "friction", "certificate", "simulation", "fabricated")
 class PipelineConfig(ConfigDict):
     """What the pipeline computes.  mu_available: the jaws' friction coefficient (None: friction
     not judged).  start: 'any' or 'edges'.  objective: 'margin' or 'friction' (as ``plan``).
-    stroke, margin, vertex_tolerance: part units (None: X_rev; 1e-3 x X_rev; not certified).
-    tolerance_samples: perturbed parts of the sampled vertex-tolerance check.  units: for part
-    formats that carry none.  simulate: simulate the plan from every start (Drake).  fabricated:
-    parts drawn from the vertex-tolerance class simulated from every start (Drake; 0: none)."""
+    stroke, margin: part units (None: X_rev; 1e-3 x X_rev).  The tolerance class the plan is
+    planned for and certified against (none of the first three: no class): vertex_tolerance and
+    etch_bias (part units), jaw_tilt_rad (rad), with jaw_error (part units).
+    tolerance_samples: members of the class also sampled.  gravity_deg (None: no gravity; else
+    standard gravity pointing that many degrees from +x), adhesion_uN, preload_uN: the loads the
+    friction is certified under.  units: for part formats that carry none.  simulate: simulate
+    the plan from every start (Drake).  fabricated: parts drawn from the class simulated from
+    every start (Drake; 0: none)."""
     mu_available: Optional[float] = None
     start: str = "any"
     objective: str = "margin"
     stroke: Optional[float] = None
     margin: Optional[float] = None
     vertex_tolerance: Optional[float] = None
+    etch_bias: Optional[float] = None
+    jaw_tilt_rad: Optional[float] = None
+    jaw_error: float = 0.0
     tolerance_samples: int = 200
+    gravity_deg: Optional[float] = None
+    adhesion_uN: float = 0.0
+    preload_uN: float = 1.0
     units: Optional[str] = None
     simulate: bool = False
     fabricated: int = 0
 
     def __post_init__(self):
-        for name in ("mu_available", "stroke", "margin", "vertex_tolerance"):
+        for name in ("mu_available", "stroke", "margin", "vertex_tolerance", "etch_bias", "jaw_tilt_rad"):
             check_positive("PipelineConfig", name, getattr(self, name), allow_none=True)
+        check_positive("PipelineConfig", "jaw_error", self.jaw_error, allow_zero=True)
+        if self.gravity_deg is not None and not (isinstance(self.gravity_deg, (int, float)) and
+                                                 -360 <= self.gravity_deg <= 360):
+            raise SqueezeRollError(f"PipelineConfig: 'gravity_deg' must be an angle in [-360, 360] deg or null; given "
+                                   f"{self.gravity_deg!r}.")
+        check_positive("PipelineConfig", "adhesion_uN", self.adhesion_uN, allow_zero=True)
+        check_positive("PipelineConfig", "preload_uN", self.preload_uN)
         check_one_of("PipelineConfig", "start", self.start, ("any", "edges"))
         check_one_of("PipelineConfig", "objective", self.objective, ("margin", "friction"))
         if not (isinstance(self.tolerance_samples, int) and self.tolerance_samples >= 1):
@@ -60,9 +77,23 @@ class PipelineConfig(ConfigDict):
                                    f"{self.tolerance_samples!r}.")
         if not (isinstance(self.fabricated, int) and self.fabricated >= 0):
             raise SqueezeRollError(f"PipelineConfig: 'fabricated' must be an integer >= 0; given {self.fabricated!r}.")
-        if self.fabricated and self.vertex_tolerance is None:
-            raise SqueezeRollError("PipelineConfig: the 'fabricated' parts are drawn from the vertex-tolerance class; "
-                                   "give 'vertex_tolerance'.")
+        if self.fabricated and self.tolerance_class() is None:
+            raise SqueezeRollError("PipelineConfig: the 'fabricated' parts are drawn from the tolerance class; "
+                                   "give 'vertex_tolerance', 'etch_bias' or 'jaw_tilt_rad'.")
+
+    def tolerance_class(self):
+        """The models.pose_bands.ToleranceClass of the config, or None when it names none."""
+        from squeezeroll.models.pose_bands import ToleranceClass
+        if self.vertex_tolerance is None and self.etch_bias is None and self.jaw_tilt_rad is None:
+            return None
+        return ToleranceClass(vertex_error=self.vertex_tolerance or 0.0, etch_bias=self.etch_bias or 0.0,
+                              jaw_tilt_rad=self.jaw_tilt_rad or 0.0, jaw_error=self.jaw_error)
+
+    def friction_options(self, units):
+        """verify.contact_wrench.FrictionOptions of the loads, for a part in ``units``."""
+        from squeezeroll.verify.contact_wrench import FrictionOptions
+        return FrictionOptions.from_loads(units, gravity_deg=self.gravity_deg, adhesion_uN=self.adhesion_uN,
+                                          preload_uN=self.preload_uN)
 
 
 @dataclass(frozen=True)
@@ -99,16 +130,16 @@ def simulate_run(plan, mech, replay_html, *, simulate=simulate_plan_all_starts):
 
 
 def fabricated_run(plan, mech, config, replay_html):
-    """The yield of ``config.fabricated`` parts drawn from the vertex-tolerance class, simulated
-    (trajectories/fabricated.py), as plain data with ``time_s``, ``html`` (the worst part's replay
-    written at ``replay_html``, or None) and ``error`` (a failed simulation, not raised)."""
-    from squeezeroll.models.pose_bands import ToleranceClass
+    """The yield of ``config.fabricated`` parts drawn from the tolerance class (its jaw error is not
+    simulated), simulated (trajectories/fabricated.py), as plain data with ``time_s``, ``html`` (the
+    worst part's replay written at ``replay_html``, or None) and ``error`` (a failed simulation, not
+    raised)."""
     from squeezeroll.trajectories.fabricated import simulate_fabricated
     replay_html = Path(replay_html)
     replay_html.parent.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     try:
-        fab = simulate_fabricated(plan, mech, tol=ToleranceClass(vertex_error=config.vertex_tolerance),
+        fab = simulate_fabricated(plan, mech, tol=config.tolerance_class().with_(jaw_error=0.0),
                                   count=config.fabricated, meshcat_html=replay_html)
     except (RuntimeError, SqueezeRollError) as exc:
         return {"error": f"{exc.__class__.__name__}: {exc}", "time_s": time.perf_counter() - t0, "html": None}
@@ -141,7 +172,7 @@ class PipelineResult:
     simulation: Optional[SimulationRun]
     time_s: float
     fabricated: Optional[dict] = None
-    #: With config.vertex_tolerance the plan is the shortest proven for that class
+    #: With a tolerance class in the config the plan is the shortest proven for that class
     #: (planner/class_plan.py); when none is, the default plan, and this says why (one line).
     class_refusal: Optional[str] = None
 
@@ -168,7 +199,7 @@ def run_pipeline(part_path, config=PipelineConfig(), *, select=WHOLE_FILE, repla
     file or option."""
     from squeezeroll.models.mechanics import Mechanics
     from squeezeroll.models.formats.part_files import load_part
-    from squeezeroll.models.pose_bands import ToleranceClass
+    from squeezeroll.models.pose_bands import check_jaw_error
     from squeezeroll.planner.class_plan import plan_for_class
     from squeezeroll.planner.plan import make_plan
     from squeezeroll.trajectories.dynamic_need import dynamic_need
@@ -188,13 +219,14 @@ def run_pipeline(part_path, config=PipelineConfig(), *, select=WHOLE_FILE, repla
     step("part")
     part = load_part(part_path, units=config.units, select=select)
     mech = Mechanics(part.hull)
+    check_jaw_error(config.jaw_error, mech, part.units)
 
     step("plan")
     kw = friction_plan_options(mech, config.margin) if config.objective == "friction" else {}
     plan, class_refusal = None, None
-    if config.vertex_tolerance is not None and config.objective == "margin":  # plan for the process
-        planned = plan_for_class(part, ToleranceClass(vertex_error=config.vertex_tolerance), start=config.start,
-                                 stroke=config.stroke, mech=mech)
+    tol = config.tolerance_class()
+    if tol is not None and config.objective == "margin":  # plan for the process
+        planned = plan_for_class(part, tol, start=config.start, stroke=config.stroke, mech=mech)
         plan, class_refusal = planned.plan, planned.refusal
     if plan is None:
         plan = make_plan(part, start=config.start, stroke=config.stroke, mech=mech, **kw)
@@ -207,13 +239,16 @@ def run_pipeline(part_path, config=PipelineConfig(), *, select=WHOLE_FILE, repla
     least_at_speed = dynamic_need(build_trajectory(pf.plan, mech)) if pf.plan.operations else None
 
     step("certificate")
-    cert = certify(plan, mech, CertifyConfig(mu_available=config.mu_available,
-                                             vertex_tolerance=config.vertex_tolerance,
+    loads = config.friction_options(part.units)
+    cert = certify(plan, mech, CertifyConfig(mu_available=config.mu_available, friction=loads,
+                                             vertex_tolerance=config.vertex_tolerance, etch_bias=config.etch_bias,
+                                             jaw_tilt_rad=config.jaw_tilt_rad, jaw_error=config.jaw_error,
                                              tolerance_samples=config.tolerance_samples, breaking_search=True,
                                              tolerance_curves=True))
     checked = check_certificate(cert.to_dict())
     # (the report shows the least-friction plan's friction, not its tolerances)
-    least_cert = certify(pf.plan, mech, CertifyConfig(mu_available=config.mu_available, tolerances=False))
+    least_cert = certify(pf.plan, mech, CertifyConfig(mu_available=config.mu_available, friction=loads,
+                                                      tolerances=False))
 
     simulation = None
     if config.simulate and plan.operations:  # an empty plan moves nothing: nothing to simulate

@@ -34,6 +34,9 @@ from squeezeroll.models.config import ConfigDict
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.hull import bbox_diagonal
 
+#: Standard gravity, m/s^2.
+G_M_S2 = 9.80665
+
 #: Cone and equality tolerance of the independent feasibility check (scaled forces).
 CHECK_TOL = 1e-12
 #: A margin problem's optimum below -MARGIN_CERT (scaled forces) counts as certified infeasible.
@@ -82,6 +85,19 @@ class FrictionOptions(ConfigDict):
         d = asdict(self)
         d["gravity"] = list(self.gravity)
         return d
+
+    @classmethod
+    def from_loads(cls, units, *, gravity_deg=None, adhesion_uN=0.0, preload_uN=1.0):
+        """The options of the loads as a user states them: standard gravity in the jaw plane
+        pointing ``gravity_deg`` from +x (None: no gravity), forces in uN; a part in ``units``."""
+        from squeezeroll.models.units import metres_per
+
+        gravity = (0.0, 0.0)
+        if gravity_deg is not None:
+            a = math.radians(gravity_deg)
+            g = G_M_S2 / metres_per(units)  # part units / s^2
+            gravity = (g * math.cos(a), g * math.sin(a))
+        return cls(preload_N=preload_uN * 1e-6, adhesion_N=adhesion_uN * 1e-6, gravity=gravity)
 
     @property
     def loads(self):

@@ -108,6 +108,13 @@ def bundled_part_path(name):
     return str(resources.files("squeezeroll.models").joinpath("parts", f"{name}.json"))
 
 
+def bundled_part_names():
+    """The names of the parts bundled in models/parts/, sorted."""
+    from importlib import resources
+    return sorted(f.name[:-len(".json")] for f in resources.files("squeezeroll.models").joinpath("parts").iterdir()
+                  if f.name.endswith(".json"))
+
+
 def bundled_part(name):
     """A part bundled in models/parts/ (e.g. ``"rectangle"``)."""
     return load_part(bundled_part_path(name))
