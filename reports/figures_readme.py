@@ -187,7 +187,7 @@ def readme_text(summary, facts):
     add("## Reproduce\n")
     add(f"    squeezeroll figures --samples {S['samples']} --seed {S['seed']} -o reports/figures   # all figures "
         "+ this file")
-    add("    squeezeroll figure7 --samples 5000 --starts any,edges --rolls exact -o /tmp/fig7     # Fig. 7 only")
+    add("    squeezeroll figure7 --samples 5000 --start any,edges --rolls exact -o /tmp/fig7     # Fig. 7 only")
     add("    /work/venv/bin/python tools/bench/figure7.py                                      # timing\n")
     add("The sweep runs on all local cores (`--workers`) or a Dask cluster (`--scheduler tcp://host:8786`), "
         "and resumes from its checkpoint after an interruption.\n")

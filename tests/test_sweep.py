@@ -101,7 +101,7 @@ def test_torn_last_line_is_dropped_and_recomputed(reference, tmp_path):
 def test_killed_sweep_process_resumes(tmp_path):
     # A real interruption: SIGKILL a CLI sweep once it has written some chunks, then resume.
     args = [sys.executable, "-m", "squeezeroll.tools.cli", "figure7", "--samples", "1200", "--sizes", "12",
-            "--starts", "edges", "--rolls", "exact", "--workers", "1", "--seed", "5", "-q", "-o", str(tmp_path)]
+            "--start", "edges", "--rolls", "exact", "--workers", "1", "--seed", "5", "-q", "-o", str(tmp_path)]
     proc = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     path = sw.checkpoint_path(tmp_path, 5)
     deadline = time.monotonic() + 60
@@ -228,7 +228,7 @@ def _cli(argv, capsys):
     (["figure7", "--sizes", "9-4"], "--sizes must be a range"),
     (["figure7", "--sizes", "2-5"], "--sizes must be a range"),
     (["figure7", "--sizes", "3,x"], "--sizes must be a range"),
-    (["figure7", "--starts", "sometimes"], "--starts must be a comma-separated list"),
+    (["figure7", "--start", "sometimes"], "--start must be a comma-separated list"),
     (["figure7", "--rolls", "exact,guess"], "--rolls must be a comma-separated list"),
     (["figure7", "--workers", "0"], "--workers must be a positive integer"),
     (["figure7", "--scheduler", "localhost"], "--scheduler must be a Dask scheduler address"),
@@ -266,7 +266,7 @@ def test_random_part_command_writes_a_loadable_part(tmp_path, capsys):
 
 
 def test_figure7_command_writes_its_outputs(tmp_path, capsys):
-    code, out, err = _cli(["figure7", "--samples", "12", "--sizes", "3-4", "--starts", "edges", "--workers", "1",
+    code, out, err = _cli(["figure7", "--samples", "12", "--sizes", "3-4", "--start", "edges", "--workers", "1",
                            "-q", "-o", str(tmp_path)], capsys)
     assert code == 0, err
     for name in ("fig7.json", "fig7.csv", "fig7.png", "fig7_linear.png"):

@@ -110,7 +110,7 @@ def cmd_figure7(args):
     from squeezeroll.reports.figures import plot_fig7
     from squeezeroll.planner.sweep import SweepConfig, ensure_output_dir, sweep
 
-    config = SweepConfig(samples=args.samples, seed=args.seed, sizes=args.sizes, starts=args.starts,
+    config = SweepConfig(samples=args.samples, seed=args.seed, sizes=args.sizes, starts=args.start,
                          roll_sets=args.rolls)
     out = ensure_output_dir(args.output)
     summary, run = sweep(config, out, workers=args.workers, scheduler=args.scheduler, progress=not args.quiet)
@@ -195,11 +195,11 @@ def register(sub):
     from squeezeroll.planner.sweep import DEFAULT_SIZES
 
     q = sub.add_parser("figure7", help="the Fig. 7 sweep: shortest plan lengths of random n-gons",
-                       epilog="Example: squeezeroll figure7 --samples 500 --sizes 3-8 --starts edges -o fig7")
+                       epilog="Example: squeezeroll figure7 --samples 500 --sizes 3-8 --start edges -o fig7")
     _sweep_arguments(q, 5000, "fig7")
     q.add_argument("--sizes", type=parse_sizes, default=DEFAULT_SIZES, help="vertex counts: a-b or a list (3-12)")
-    q.add_argument("--starts", type=choice_list("--starts", STARTS), default=STARTS,
-                   help="start conventions (any,edges)")
+    q.add_argument("--start", type=choice_list("--start", STARTS), default=STARTS,
+                   help="start conventions, comma-separated (default any,edges)")
     q.add_argument("--rolls", type=choice_list("--rolls", ROLL_SETS), default=ROLL_SETS,
                    help="roll sets (exact,paper)")
     q.set_defaults(func=cmd_figure7)

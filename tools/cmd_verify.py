@@ -279,7 +279,7 @@ def register(sub):
                    help="the plan's trajectory ('squeezeroll trajectory -o TRAJ'): also judge the friction its rolls "
                         "need at their speeds (edge landings)")
     q.add_argument("-o", "--output", help="write the certificate JSON here")
-    q.add_argument("--json", action="store_true")
+    q.add_argument("--json", action="store_true", help="machine-readable output")
     q.set_defaults(func=cmd_certify)
 
     q = sub.add_parser("check", help="re-verify a certificate independently, in rigorous arithmetic",
