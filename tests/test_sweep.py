@@ -223,16 +223,16 @@ def _cli(argv, capsys):
 
 
 @pytest.mark.parametrize("argv, match", [
-    (["random-part", "2"], "N must be an integer >= 3"),
-    (["figure7", "--samples", "0"], "--samples must be a positive integer"),
+    (["random-part", "2"], "N must be an integer from 3 to 100000; given '2'"),
+    (["figure7", "--samples", "0"], "--samples must be an integer from 1 to 1000000; given '0'"),
     (["figure7", "--sizes", "9-4"], "--sizes must be a range"),
     (["figure7", "--sizes", "2-5"], "--sizes must be a range"),
     (["figure7", "--sizes", "3,x"], "--sizes must be a range"),
     (["figure7", "--start", "sometimes"], "--start must be a comma-separated list"),
     (["figure7", "--rolls", "exact,guess"], "--rolls must be a comma-separated list"),
-    (["figure7", "--workers", "0"], "--workers must be a positive integer"),
+    (["figure7", "--workers", "0"], "--workers must be an integer from 1 to 256; given '0'"),
     (["figure7", "--scheduler", "localhost"], "--scheduler must be a Dask scheduler address"),
-    (["figures", "--samples", "-5"], "--samples must be a positive integer"),
+    (["figures", "--samples", "-5"], "--samples must be an integer from 1 to 1000000; given '-5'"),
 ])
 def test_bad_arguments_exit_2_with_one_line(argv, match, capsys):
     code, out, err = _cli(argv, capsys)
