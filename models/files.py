@@ -136,3 +136,34 @@ def _depth(data):
 def write_json(path, obj):
     """Write ``obj`` as indented JSON, atomically."""
     write_atomic(path, json.dumps(obj, indent=2, allow_nan=False) + "\n")
+
+
+#: What json_field's kinds are called in messages.
+_KIND_WORDS = {dict: "an object", list: "a list", str: "a text", float: "a finite number", int: "an integer"}
+
+
+def json_field(where, data, path, kind):
+    """The value at ``path`` ("part/hull", "phases/3/t0_s") in JSON ``data`` if it is of ``kind``
+    (dict, list, str, float: a finite number, int), else a SqueezeRollError naming the file
+    ``where`` and the field."""
+    value, keys = data, path.split("/")
+    for depth, key in enumerate(keys):
+        at, parent = "/".join(keys[:depth + 1]), "/".join(keys[:depth]) or "(the top level)"
+        if key.isdigit() and not isinstance(value, list):
+            raise SqueezeRollError(f"{where}: '{parent}' must be a list; given {_short(value)}.")
+        if not key.isdigit() and not isinstance(value, dict):
+            raise SqueezeRollError(f"{where}: '{parent}' must be an object; given {_short(value)}.")
+        if (int(key) >= len(value)) if key.isdigit() else key not in value:
+            raise SqueezeRollError(f"{where}: '{at}' is required; not given.")
+        value = value[int(key)] if key.isdigit() else value[key]
+    numeric = kind in (float, int) and isinstance(value, (int, float)) and not isinstance(value, bool)
+    ok = (numeric and math.isfinite(value) and (kind is float or isinstance(value, int))) if kind in (float, int) \
+        else isinstance(value, kind)
+    if not ok:
+        raise SqueezeRollError(f"{where}: '{path}' must be {_KIND_WORDS[kind]}; given {_short(value)}.")
+    return float(value) if kind is float else value
+
+
+def _short(value):
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."

@@ -1,5 +1,6 @@
 """models/files.py: read_json's limits (size, nesting, number length and range) are one-line errors."""
 import json
+import re
 
 import pytest
 
@@ -55,3 +56,27 @@ def test_a_file_over_the_size_limit_is_refused_before_reading(tmp_path, monkeypa
     path = _write(tmp_path, json.dumps([0] * 400_000))  # 1.2 MB
     with pytest.raises(SqueezeRollError, match=r"at most 1 MiB; given 1\.1 MiB"):
         read_json(path, what="plan file")
+
+
+DATA = {"part": {"units": "um", "hull": [[0, 0], [1, 0.5]]}, "phases": [{"t0_s": 0.0}], "flag": True}
+
+
+@pytest.mark.parametrize("path, kind, want", [
+    ("part/units", str, "um"), ("part/hull/1/1", float, 0.5), ("part/hull/0/0", int, 0), ("phases", list, [{"t0_s": 0.0}]),
+])
+def test_json_field_returns_a_value_of_its_kind(path, kind, want):
+    assert files.json_field("f.json", DATA, path, kind) == want
+
+
+@pytest.mark.parametrize("path, kind, message", [
+    ("part/units", float, "'part/units' must be a finite number; given 'um'"),
+    ("flag", float, "'flag' must be a finite number; given True"),  # a bool is no number
+    ("part/hull/1/1", int, "'part/hull/1/1' must be an integer; given 0.5"),
+    ("part/hull/2/0", float, "'part/hull/2' is required; not given"),
+    ("part/units/0", str, "'part/units' must be a list; given 'um'"),
+    ("flag/x", str, "'flag' must be an object; given True"),
+    ("phases/0/t1_s", float, "'phases/0/t1_s' is required; not given"),
+])
+def test_json_field_names_the_field_of_the_wrong_type(path, kind, message):
+    with pytest.raises(SqueezeRollError, match="^f.json: " + re.escape(message) + r"\.$"):
+        files.json_field("f.json", DATA, path, kind)

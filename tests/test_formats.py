@@ -3,7 +3,9 @@
 Truth: the 3 x 1 rectangle of CONVENTIONS.md drawn in each format has the hull
 [[0,0],[3,0],[3,1],[0,1]] (vertex 0 smallest x then y, counter-clockwise) in the file's units.
 """
+import json
 import math
+import re
 import struct
 
 import numpy as np
@@ -346,3 +348,16 @@ def test_dispatch_by_extension_and_missing_file(tmp_path):
         load_part(str(tmp_path / "missing.stl"), units="mm")
     with pytest.raises(SqueezeRollError, match=r"part.step: unknown part format '.step'; use one of .*\.dxf"):
         load_part(str(tmp_path / "part.step"))
+
+
+@pytest.mark.parametrize("field, value, message", [
+    ("name", 5, "'name' must be a text; given 5"),
+    ("name", None, "'name' must be a text; given None"),
+    ("thickness", True, "'thickness' must be a positive number; given True"),
+    ("density", False, "'density' must be a positive number; given False"),
+])
+def test_a_json_part_field_of_the_wrong_type_is_named(tmp_path, field, value, message):
+    path = tmp_path / "p.json"
+    path.write_text(json.dumps({"units": "um", "vertices": [[0, 0], [3, 0], [3, 1], [0, 1]], field: value}))
+    with pytest.raises(SqueezeRollError, match=re.escape(f"{path}: {message}.")):
+        load_part(path)

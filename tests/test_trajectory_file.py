@@ -1,6 +1,7 @@
 """trajectories/traj_file.py and the ``squeezeroll trajectory`` command: CSV + JSON for a controller."""
 import csv
 import json
+import re
 
 import numpy as np
 import pytest
@@ -114,4 +115,38 @@ def test_bad_rate_is_one_line_and_writes_nothing(tmp_path, capsys):
     with pytest.raises(SystemExit) as exc:  # argparse rejects it before anything runs
         main(["trajectory", str(tmp_path / "plan.json"), "--rate", "-5", "-o", str(tmp_path / "t")])
     assert exc.value.code == 2 and "--rate must be a number in (0, 100000] Hz; given '-5'" in capsys.readouterr().err
+    assert not list(tmp_path.glob("t.*"))
+
+
+@pytest.mark.parametrize("edit, message", [
+    (lambda d: d["phases"][1].update(t0_s="soon"), "'phases/1/t0_s' must be a finite number; given 'soon'"),
+    (lambda d: d.update(part=[1]), "'part' must be an object; given [1]"),
+    (lambda d: d["part"].update(units=None), "'part/units' must be a text; given None"),
+    (lambda d: d.pop("config"), "'config' is required; not given"),
+])
+def test_a_field_of_the_wrong_type_in_a_trajectory_file_is_named(written, tmp_path, edit, message):
+    from squeezeroll.models.errors import SqueezeRollError
+    from squeezeroll.trajectories.traj_file import read_trajectory
+    plan, traj, paths, rows, data = written
+    edited = json.loads(json.dumps(data))
+    edit(edited)
+    (tmp_path / "t.json").write_text(json.dumps(edited))
+    with pytest.raises(SqueezeRollError, match=re.escape(message)):
+        read_trajectory(tmp_path / "t.json", plan, Mechanics(plan.part.hull))
+    assert read_trajectory(paths[1], plan, Mechanics(plan.part.hull)).duration == pytest.approx(traj.duration)
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--rate", "100000"], "--rate x the trajectory's duration must be at most 500000 samples"),
+    (["--vmax", "1e-6"], "--vmax must be from"),
+    (["--profile", "minjerk", "--jmax", "1e-300"], "--jmax must be from"),
+])
+def test_work_that_grows_with_an_option_is_refused_before_it_is_done(tmp_path, capsys, argv, message):
+    # The trapezoid's default trajectory lasts ~13 s: 1e5 Hz would be 1.3e6 samples; a speed limit
+    # of 1e-6 um/s is 1e-6 times its default (0.25 x the diagonal 5.6 um per s).
+    part = make_part(TRAPEZOID, units="um", thickness=1.0)
+    write_plan(make_plan(part, start="edges"), tmp_path / "plan.json")
+    status = main(["trajectory", str(tmp_path / "plan.json"), *argv, "-o", str(tmp_path / "t")])
+    err = capsys.readouterr().err
+    assert status == 2 and message in err and len(err.strip().splitlines()) == 1
     assert not list(tmp_path.glob("t.*"))

@@ -155,7 +155,7 @@ def read_trajectory(path, plan, mech):
     """The JawTrajectory a trajectory file (its JSON) describes for ``plan``: rebuilt from the
     file's TrajectoryConfig and checked against the file (the same part, operations and phase
     times), so that nothing in the file is taken on trust.  Errors are SqueezeRollError."""
-    from squeezeroll.models.files import read_json
+    from squeezeroll.models.files import json_field, read_json
     from squeezeroll.trajectories.config import TrajectoryConfig
     from squeezeroll.trajectories.jaw_trajectory import build_trajectory
     _, json_path = output_paths(path)
@@ -163,14 +163,20 @@ def read_trajectory(path, plan, mech):
     where = f"trajectory file {json_path}"
     if not isinstance(data, dict) or data.get("schema") != SCHEMA_ID:
         raise SqueezeRollError(f"{where}: not a {SCHEMA_ID} file.")
+    hull_rows = json_field(where, data, "part/hull", list)
+    hull = np.array([[json_field(where, data, f"part/hull/{i}/{k}", float) for k in (0, 1)]
+                     for i in range(len(hull_rows))]).reshape(-1, 2)
+    units = json_field(where, data, "part/units", str)
+    ops = json_field(where, data, "operations", list)
+    phases = [(json_field(where, data, f"phases/{i}/t0_s", float), json_field(where, data, f"phases/{i}/t1_s", float))
+              for i in range(len(json_field(where, data, "phases", list)))]
     try:
-        hull = np.asarray(data["part"]["hull"], dtype=float)
-        ops = data["operations"]
-        phases = [(float(ph["t0_s"]), float(ph["t1_s"])) for ph in data["phases"]]
-        config = TrajectoryConfig.from_dict(data["config"], where=f"{where}: config")
-    except (KeyError, TypeError, ValueError) as exc:
-        raise SqueezeRollError(f"{where}: missing or malformed field ({exc}).") from None
-    if data["part"].get("units") != plan.part.units or hull.shape != plan.part.hull.shape or \
+        config = TrajectoryConfig.from_dict(json_field(where, data, "config", dict), where=f"{where}: config")
+    except SqueezeRollError as exc:
+        raise SqueezeRollError(str(exc) if str(exc).startswith(where) else f"{where}: config: {exc}") from None
+    if units != plan.part.units:
+        raise SqueezeRollError(f"{where}: it is for a part in {units!r}, not the plan's {plan.part.units!r}.")
+    if hull.shape != plan.part.hull.shape or \
             not np.allclose(hull, plan.part.hull, rtol=0.0, atol=1e-12 * max(1.0, float(np.abs(hull).max()))):
         raise SqueezeRollError(f"{where}: it is for part {data['part'].get('name')!r}, not the plan's "
                                f"{plan.part.name!r}.")

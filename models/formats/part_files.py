@@ -41,8 +41,13 @@ def _load_json(path, units, select):
     if units is not None and canonical_unit(units, where=f"{path}: the units given") != \
             canonical_unit(file_units, where=str(path)):
         raise SqueezeRollError(f"{path}: the file says units {file_units!r} but the units given are {units!r}.")
-    return make_part(verts, units=file_units,
-                     name=data.get("name", Path(path).stem), thickness=data.get("thickness"),
+    name = data.get("name", Path(path).stem)
+    if not isinstance(name, str):
+        raise SqueezeRollError(f"{path}: 'name' must be a text; given {name!r}.")
+    for key in ("thickness", "density"):
+        if isinstance(data.get(key), bool):
+            raise SqueezeRollError(f"{path}: '{key}' must be a positive number; given {data[key]!r}.")
+    return make_part(verts, units=file_units, name=name, thickness=data.get("thickness"),
                      density=data.get("density"), where=str(path))
 
 
