@@ -220,7 +220,8 @@ def register(sub):
                        epilog="Example: squeezeroll plan models/parts/trapezoid.json --start edges -o plan.json")
     part_arguments(q)
     start_argument(q)
-    q.add_argument("--rolls", choices=("exact", "paper"), default="exact", help="roll set (CONVENTIONS.md)")
+    q.add_argument("--rolls", choices=("exact", "paper"), default="exact", help="roll set: exact (one roll in every cell the thresholds cut; default) or paper (the paper's "
+                        "finite set: midpoints between the edge orientations' first two thresholds)")
     q.add_argument("--linear", action="store_true", help="the paper's linear plan: one roll distance repeated")
     q.add_argument("--objective", choices=("margin", "friction", "tolerance"), default="margin",
                    help="margin: fewest rolls, largest jaw-error margin, least travel; friction: least "
