@@ -187,7 +187,7 @@ def _fuzz(data, names, valid_files, tmp_path_factory, count, seconds_each):
     check_results(run_worker(argvs, seconds_each))
 
 
-@settings(max_examples=1, deadline=None, suppress_health_check=list(HealthCheck), derandomize=False)
+@settings(max_examples=1, deadline=None, suppress_health_check=list(HealthCheck))
 @given(data=st.data())
 def test_quick_commands_survive_random_options_and_damaged_files(data, valid_files, tmp_path_factory):
     _fuzz(data, QUICK, valid_files, tmp_path_factory, count=6, seconds_each=30)

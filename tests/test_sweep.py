@@ -223,7 +223,7 @@ def _cli(argv, capsys):
 
 
 @pytest.mark.parametrize("argv, match", [
-    (["random-part", "2"], "N must be an integer from 3 to 100000; given '2'"),
+    (["random-part", "2"], "N must be an integer from 3 to 1000; given '2'"),
     (["figure7", "--samples", "0"], "--samples must be an integer from 1 to 1000000; given '0'"),
     (["figure7", "--sizes", "9-4"], "--sizes must be a range"),
     (["figure7", "--sizes", "2-5"], "--sizes must be a range"),

@@ -9,8 +9,10 @@ from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.tools.common import (EXIT_OK, int_at_least, positive_float, scheduler_address, seed_argument,
                                       workers_argument)
 
-#: The largest n the sweep and the generator accept (a hull this size is already slow to plan).
+#: The largest n the sweep accepts (a hull this size is already slow to plan).
 MAX_VERTICES = 200
+#: The largest n random-part generates (its hyperplane basis is N x N: 8 MB at 1000).
+MAX_GENERATED_VERTICES = 1000
 
 
 def parse_sizes(text):
@@ -180,7 +182,8 @@ def _sweep_arguments(q, samples_default, output_default):
 def register(sub):
     q = sub.add_parser("random-part", help="a random convex n-gon by the paper's generator (Sec. V)",
                        epilog="Example: squeezeroll random-part 5 --seed 2002 --index 64 --scale 10 -o p.json")
-    q.add_argument("n", type=int_at_least("N", 3, 10 ** 5), metavar="N", help="number of vertices (3 to 100000)")
+    q.add_argument("n", type=int_at_least("N", 3, MAX_GENERATED_VERTICES), metavar="N",
+                   help=f"number of vertices (3 to {MAX_GENERATED_VERTICES}; the generator's memory grows as N^2)")
     seed_argument(q, 0, "the generator")
     q.add_argument("--index", type=int_at_least("--index", 0), default=0, help="part number within the seed")
     q.add_argument("--units", default="um", help="length unit written to the part file (default um)")
