@@ -208,8 +208,8 @@ def test_certify_command_exit_codes(pentagon, tmp_path, capsys):
 
 @pytest.mark.parametrize("argv, message", [
     (["certify", "missing.json"], "no such file"),
-    (["certify", "{plan}", "--mu", "-0.2"], "--mu must be a positive number"),
-    (["certify", "{plan}", "--adhesion", "-1"], "--adhesion must be >= 0"),
+    (["certify", "{plan}", "--mu", "-0.2"], "--mu must be a number in (0, 100]; given '-0.2'"),
+    (["certify", "{plan}", "--adhesion", "-1"], "--adhesion must be a number in [0, 1e+06] uN; given '-1'"),
 ])
 def test_certify_bad_input(pentagon, capsys, argv, message):
     _, _, _, path = pentagon

@@ -159,9 +159,9 @@ def test_vertices_that_are_not_number_pairs_are_an_error(tmp_path, verts):
 
 @pytest.mark.parametrize("literal", ["NaN", "Infinity", "-Infinity"])
 def test_non_finite_vertex_in_json_is_an_error(tmp_path, literal):
-    # Python's json reads these literals; the part must still be refused.
+    # Python's json reads these literals; the part must still be refused (they are not JSON).
     f = write(tmp_path / "nan.json", '{"units": "um", "vertices": [[0, 0], [1, %s], [0, 1]]}' % literal)
-    with pytest.raises(SqueezeRollError, match=r"nan\.json: 'vertices' must be finite numbers; vertex 1 is"):
+    with pytest.raises(SqueezeRollError, match=rf"nan\.json: {literal} is not a JSON number"):
         load_part(f)
 
 

@@ -112,7 +112,7 @@ def test_cli_info_list_and_plan_of_one_outline(sheet, capsys):
     assert "3 closed outlines" in err and len(err.strip().splitlines()) == 1
     with pytest.raises(SystemExit) as exc:  # argparse refuses it before the command runs
         main(["plan", sheet, "--outline", "-1"])
-    assert exc.value.code == 2 and "--outline must be an integer >= 0" in capsys.readouterr().err
+    assert exc.value.code == 2 and "--outline must be an integer from 0 to 1000000" in capsys.readouterr().err
 
 
 def test_the_same_part_from_json_dxf_svg_and_gds_has_the_same_hull_x_rev_and_plan(tmp_path):

@@ -135,7 +135,7 @@ def test_cli_rejects_a_negative_well_depth(capsys):
         code = exc.code
     err = capsys.readouterr().err
     assert code == 2
-    assert "--min-well-depth must be a length >= 0" in err and "Traceback" not in err
+    assert "--min-well-depth must be a number in [0, 1e+100] part units; given '-1'" in err and "Traceback" not in err
 
 
 
