@@ -190,7 +190,7 @@ def _fuzz(data, names, valid_files, tmp_path_factory, count, seconds_each):
 @settings(max_examples=1, deadline=None, suppress_health_check=list(HealthCheck))
 @given(data=st.data())
 def test_quick_commands_survive_random_options_and_damaged_files(data, valid_files, tmp_path_factory):
-    _fuzz(data, QUICK, valid_files, tmp_path_factory, count=6, seconds_each=30)
+    _fuzz(data, QUICK, valid_files, tmp_path_factory, count=10, seconds_each=30)
 
 
 @pytest.mark.slow
@@ -214,8 +214,8 @@ def test_the_worker_reports_a_traceback_a_timeout_and_a_memory_blow_up(tmp_path)
                       "    return 0\n"
                       "cli.main = main\n"
                       "fuzz_worker.main()\n")
-    proc = subprocess.run([sys.executable, str(script), str(1 << 30), "2"], capture_output=True, text=True,
+    proc = subprocess.run([sys.executable, str(script), str(1 << 30), "1"], capture_output=True, text=True,
                           input=json.dumps([["raise"], ["hang"], ["eat"], ["ok"]]), timeout=120)
     raised, hung, ate, ok = [json.loads(line) for line in proc.stdout.splitlines()]
-    assert "KeyError" in raised["escaped"] and hung["out_of_time"] == 2.0 and "MemoryError" in ate["escaped"]
+    assert "KeyError" in raised["escaped"] and hung["out_of_time"] == 1.0 and "MemoryError" in ate["escaped"]
     assert ok["status"] == 0
