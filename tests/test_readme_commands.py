@@ -68,3 +68,43 @@ def test_every_option_has_a_description(name):
     parser = subcommands()[name]
     bare = [a.option_strings[-1] for a in parser._actions if a.option_strings and not a.help]
     assert not bare, f"'{name} --help' shows {bare} without a description"
+
+
+#: Options whose default differs by design: the demo's certificate and simulation, replay's start
+#: (the plan's own), simulate's mu (1.25 x the need), each command's seed of its own random draw,
+#: and random-part's unit (a generated part must have one; a part file read may carry its own).
+DEFAULTS_BY_COMMAND = {"--mu", "--vertex-tolerance", "--simulate", "--no-simulate", "--start", "--seed", "-o",
+                       "--output", "--units"}
+
+
+def shared_options():
+    """{option string: [(subcommand, action)]} of the options that two or more subcommands take."""
+    found = {}
+    for name, parser in subcommands().items():
+        for action in parser._actions:
+            for flag in action.option_strings:
+                found.setdefault(flag, []).append((name, action))
+    return {flag: uses for flag, uses in found.items() if len(uses) > 1 and flag not in ("-h", "--help")}
+
+
+def _verdict(action, text):
+    """What the option's validation says of ``text``: the value, or the error message."""
+    import argparse
+    if action.choices is not None and action.type is None:
+        return text in action.choices
+    try:
+        return action.type(text) if action.type else text
+    except argparse.ArgumentTypeError as exc:
+        return str(exc)
+
+
+@pytest.mark.parametrize("flag", sorted(shared_options()))
+def test_a_shared_option_has_one_validation_and_one_default(flag):
+    # figure7 --start and --rolls take lists of conventions and roll sets where the others take one.
+    uses = [(n, a) for n, a in shared_options()[flag] if not (flag in ("--start", "--rolls") and n == "figure7")]
+    for text in ("-1", "0", "1", "0.3", "2.5", "1e9", "1e999", "nan", "abc", "any", "edges"):
+        verdicts = {n: _verdict(a, text) for n, a in uses}
+        assert len({repr(v) for v in verdicts.values()}) == 1, f"{flag} {text!r}: {verdicts}"
+    if flag not in DEFAULTS_BY_COMMAND:
+        defaults = {n: a.default for n, a in uses}
+        assert len({repr(v) for v in defaults.values()}) == 1, f"{flag}: {defaults}"

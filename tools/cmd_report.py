@@ -10,10 +10,10 @@ import time
 from pathlib import Path
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.tools.common import (EXIT_BAD_INPUT, EXIT_NEGATIVE, EXIT_OK, load_arguments, members_argument,
-                                      mu_argument, part_file_arguments, positive_float, positive_int, scheduler_address,
-                                      selector, simulate_argument, start_argument, tolerance_class_arguments,
-                                      workers_argument)
+from squeezeroll.tools.common import (EXIT_BAD_INPUT, EXIT_NEGATIVE, EXIT_OK, fabricated_argument, load_arguments,
+                                      members_argument, mu_argument, part_file_arguments, positive_float,
+                                      scheduler_address, selector, simulate_argument, start_argument,
+                                      tolerance_class_arguments, workers_argument)
 
 DEMO_PART = "pentagon_fig6"
 #: The jaws' friction coefficient the demo certifies for (a dry silicon-on-silicon order of magnitude).
@@ -29,7 +29,7 @@ def _config(args, *, simulate):
                           margin=args.margin, vertex_tolerance=args.vertex_tolerance, etch_bias=args.etch_bias,
                           jaw_tilt_rad=args.jaw_tilt, jaw_error=args.jaw_error, tolerance_samples=args.members,
                           gravity_deg=args.gravity, adhesion_uN=args.adhesion, preload_uN=args.preload,
-                          units=args.units, simulate=simulate, fabricated=args.fabricated)
+                          units=args.units, simulate=simulate, fabricated=args.fabricated or 0)
 
 
 def figure_names(text):
@@ -162,9 +162,7 @@ def _report_options(q, *, mu_default=None, output_default=None, tolerance_defaul
     members_argument(q)
     load_arguments(q)
     simulate_argument(q, default=simulate_default)
-    q.add_argument("--fabricated", type=positive_int("--fabricated", 10 ** 4), default=0, metavar="N",
-                   help="simulate N parts drawn from the tolerance class from every start (Drake) and show "
-                        "the yield beside the guarantee, with a meshcat replay of the worst part")
+    fabricated_argument(q, "beside the guarantee, with a meshcat replay of the worst part")
     q.add_argument("-o", "--output", required=output_default is None, default=output_default,
                    help="report folder" + (f" (default {output_default})" if output_default else ""))
     q.add_argument("--json", action="store_true", help="machine-readable summary on stdout")

@@ -3,7 +3,7 @@ import json
 import math
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.tools.common import (EXIT_NEGATIVE, EXIT_OK, fmt, mu_argument, number_in,
+from squeezeroll.tools.common import (EXIT_NEGATIVE, EXIT_OK, fabricated_argument, fmt, mu_argument, number_in,
                                       positive_float, positive_int, preload_argument, scheduler_address, seed_argument,
                                       tolerance_class_arguments, workers_argument)
 
@@ -14,7 +14,7 @@ LIMIT_FACTOR = 1e4
 MAX_SAMPLES = 500_000
 #: The longest trajectory simulate runs, s (a longer one comes from limits far below the defaults).
 MAX_SIMULATED_S = 3600.0
-#: The most starts, grippers of a gang or fabricated parts simulate takes on.
+#: The most starts or grippers of a gang simulate takes on.
 MAX_SIMULATIONS = 10_000
 
 
@@ -277,9 +277,7 @@ def register(sub):
     q.add_argument("--scheduler", type=scheduler_address,
                    help="simulate each start as a task on a Dask distributed cluster at this address "
                         "(tcp://host:8786; not with --gang)")
-    q.add_argument("--fabricated", type=positive_int("--fabricated", MAX_SIMULATIONS), metavar="N",
-                   help="simulate N parts drawn from the tolerance class below (seeded; every other one on its "
-                        "boundary) with the plan's motion, each from every start; prints the yield")
+    fabricated_argument(q, "and print the yield")
     tolerance_class_arguments(q, "the class of --fabricated (default: the plan's, if any):", jaw_error=False)
     seed_argument(q, None, "the fabricated parts", default_words="0")
     q.add_argument("--fabricated-part", metavar="FILE",

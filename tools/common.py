@@ -224,6 +224,18 @@ def members_argument(q, default=200):
                    help=f"members of the tolerance class also sampled (evidence beside the proof; default {default})")
 
 
+#: The most fabricated parts an option simulates.
+MAX_FABRICATED = 10_000
+
+
+def fabricated_argument(q, what):
+    """--fabricated N, parts drawn from the tolerance class and simulated (Drake); ``what`` says what
+    the command shows of them."""
+    q.add_argument("--fabricated", type=positive_int("--fabricated", MAX_FABRICATED), metavar="N",
+                   help="simulate N parts drawn from the tolerance class (seeded; every other one on its boundary) "
+                        f"with the plan's motion, each from every start, {what} (default none)")
+
+
 def preload_argument(q):
     """--preload, the grip force: the compliant jaw's preload (and a squeeze's push), uN."""
     q.add_argument("--preload", type=number_in("--preload", 0.0, MAX_LOAD_UN, "uN"), default=1.0,
