@@ -47,3 +47,21 @@ class ConfigDict:
     def _decode(cls, data, where):
         """The constructor's keywords from a JSON object's fields (a nested config decoded here)."""
         return data
+
+
+#: The longest stroke a plan may ask for, in full revolutions X_rev (outcomes are periodic in X_rev).
+MAX_STROKE_REVS = 16
+
+
+def check_against_part(mech, units, *, stroke=None, jaw_error=0.0, names=("'stroke'", "'jaw_error'")):
+    """Refuse the numbers whose meaningful range depends on the part (``mech``, in ``units``), before
+    any work grows with them: a stroke (None: X_rev) above MAX_STROKE_REVS x X_rev, a jaw error of
+    X_rev / 2 or more (a roll off by half a revolution may end anywhere).  ``names`` are the two as
+    the caller calls them (options or fields)."""
+    if stroke is not None and stroke > MAX_STROKE_REVS * mech.X_rev * (1 + 1e-9):  # as printed, 6 digits
+        raise SqueezeRollError(f"{names[0]} must be at most {MAX_STROKE_REVS} x X_rev = "
+                               f"{MAX_STROKE_REVS * mech.X_rev:.6g} {units} for this part (outcomes repeat with period "
+                               f"X_rev); given {stroke:g}.")
+    if jaw_error >= mech.X_rev / 2:
+        raise SqueezeRollError(f"{names[1]} must be less than X_rev / 2 = {mech.X_rev / 2:.6g} {units} for this part "
+                               f"(a roll off by half a revolution may end anywhere); given {jaw_error:g}.")

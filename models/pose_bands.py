@@ -63,14 +63,6 @@ class ToleranceClass:
                 "jaw_error": self.jaw_error}
 
 
-def check_jaw_error(jaw_error, mech, units, name="jaw_error"):
-    """Refuse a jaw error of half a revolution X_rev or more (part ``units``): a roll off by that much
-    may end anywhere, and the work of the band replay grows with it."""
-    if jaw_error >= mech.X_rev / 2:
-        raise SqueezeRollError(f"{name} must be less than X_rev / 2 = {mech.X_rev / 2:.6g} {units} for this part (a "
-                               f"roll off by half a revolution may end anywhere); given {jaw_error:g}.")
-
-
 def pose_limits(mech):
     """(num_states,) rad: half the angle from each state to the nearest other state.  A part that
     rests nearer state s than that is in s's pose; farther, it is nearer another state (another

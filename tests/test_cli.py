@@ -267,3 +267,50 @@ def test_the_command_line_starts_without_scipy_drake_or_cvxpy():
             "print(sorted({m.split('.')[0] for m in sys.modules} & {'scipy', 'pydrake', 'cvxpy', 'matplotlib'}))")
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert p.returncode == 0 and p.stdout.strip() == "[]", p.stdout + p.stderr
+
+
+# ------------------------------------------------------------------ ranges, bundled parts, --version
+RECTANGLE = PARTS / "rectangle.json"
+
+
+def test_bundled_parts_are_listed_and_taken_by_name(capsys):
+    code, out, _ = run(capsys, "info", "--bundled", "--json")
+    names = [p["name"] for p in json.loads(out)["bundled"]]
+    assert code == 0 and names == sorted(p[:-len(".json")] for p in BUNDLED)
+    code, by_name, _ = run(capsys, "plan", "rectangle", "--json")
+    code_path, by_path, _ = run(capsys, "plan", RECTANGLE, "--json")
+    assert code == code_path == 0 and json.loads(by_name)["operations"] == json.loads(by_path)["operations"]
+
+
+def test_version_is_the_installed_one(capsys):
+    from importlib.metadata import version
+    code, out, _ = run(capsys, "--version")
+    assert code == 0 and out.strip() == f"squeezeroll {version('squeezeroll')}"
+
+
+@pytest.mark.parametrize("argv, message", [
+    # the bundled rectangle is 30 x 10 um: X_rev = 2 x perimeter 80 = 160 um
+    (["plan", RECTANGLE, "--stroke", "2560.001"], "--stroke must be at most 16 x X_rev = 2560 um for this part"),
+    (["plan", RECTANGLE, "--vertex-tolerance", "0.01", "--jaw-error", "80"],
+     "--jaw-error must be less than X_rev / 2 = 80 um for this part"),
+    (["plan", RECTANGLE, "--jaw-tilt", "0.2501"], "--jaw-tilt must be a number in (0, 0.25] rad"),
+    (["certify", "{plan}", "--gravity", "inf"], "--gravity must be a number in [-360, 360] deg; given 'inf'"),
+    (["certify", "{plan}", "--adhesion", "1e308"], "--adhesion must be a number in [0, 1e+06] uN; given '1e308'"),
+    (["certify", "{plan}", "--jaw-error", "1e9"], "--jaw-error must be less than X_rev / 2 = 80 um for this part"),
+    (["certify", "{plan}", "--members", "2001"], "--members must be an integer from 1 to 2000; given '2001'"),
+    (["replay", "{plan}", "--random-starts", "1e6"], "--random-starts must be an integer from 1 to 1000000"),
+    (["trajectory", "{plan}", "--theta0", "1e308", "-o", "t"], "--theta0 must be a number in [-6.28319, 6.28319]"),
+    (["report", RECTANGLE, "--stroke", "1e9", "-q", "-o", "r"],
+     "'stroke' (--stroke) must be at most 16 x X_rev = 2560 um"),
+])
+def test_an_option_out_of_its_range_is_one_line_naming_the_range_and_the_value(tmp_path, capsys, argv, message):
+    plan = tmp_path / "plan.json"
+    assert run(capsys, "plan", RECTANGLE, "-o", plan)[0] == 0
+    code, out, err = run(capsys, *[str(a).replace("{plan}", str(plan)) for a in argv])
+    assert code == 2 and message in err and len(err.strip().splitlines()) == 1, err
+    assert not (tmp_path / "r").exists()
+
+
+def test_the_largest_stroke_and_jaw_error_in_range_are_accepted(tmp_path, capsys):
+    assert run(capsys, "plan", RECTANGLE, "--stroke", "2560")[0] == 0
+    assert run(capsys, "plan", RECTANGLE, "--vertex-tolerance", "0.01", "--jaw-error", "79.9")[0] in (0, 1)

@@ -23,7 +23,8 @@ class _Version(argparse.Action):
 
     def __call__(self, parser, namespace, values, option_string=None):
         from squeezeroll.planner.plan_file import tool_version
-        parser.exit(message=f"squeezeroll {tool_version()}\n")
+        print(f"squeezeroll {tool_version()}")
+        parser.exit()
 
 
 def build_parser():

@@ -172,19 +172,13 @@ def tolerance_class(args):
 
 
 def check_against_part(args, mech, units):
-    """Refuse the options whose meaningful range depends on the part (checked once it is read,
-    before any work): --stroke at most MAX_STROKE_REVS x X_rev, --jaw-error below X_rev / 2."""
-    stroke = getattr(args, "stroke", None)
-    if stroke is not None and stroke > MAX_STROKE_REVS * mech.X_rev:
-        raise SqueezeRollError(f"--stroke must be at most {MAX_STROKE_REVS} x X_rev = "
-                               f"{fmt(MAX_STROKE_REVS * mech.X_rev)} {units} for this part (outcomes repeat with "
-                               f"period X_rev); given {stroke:g}.")
-    from squeezeroll.models.pose_bands import check_jaw_error
-    check_jaw_error(getattr(args, "jaw_error", None) or 0.0, mech, units, "--jaw-error")
+    """Refuse --stroke and --jaw-error beyond what is meaningful for the part (models/config.py),
+    once it is read and before any work."""
+    from squeezeroll.models.config import check_against_part as check
+    check(mech, units, stroke=getattr(args, "stroke", None), jaw_error=getattr(args, "jaw_error", None) or 0.0,
+          names=("--stroke", "--jaw-error"))
 
 
-#: The longest stroke an option may ask for, in full revolutions X_rev (outcomes are periodic in X_rev).
-MAX_STROKE_REVS = 16
 #: The largest load (adhesion, preload) an option takes, uN: 1 N, far beyond any micro-part's.
 MAX_LOAD_UN = 1e6
 #: The most worker processes an option starts.

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Callable, Optional
 
-from squeezeroll.models.config import ConfigDict, check_one_of, check_positive
+from squeezeroll.models.config import ConfigDict, check_against_part, check_one_of, check_positive
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.formats.selection import WHOLE_FILE
 from squeezeroll.trajectories.run_plan import simulate_plan_all_starts
@@ -199,7 +199,6 @@ def run_pipeline(part_path, config=PipelineConfig(), *, select=WHOLE_FILE, repla
     file or option."""
     from squeezeroll.models.mechanics import Mechanics
     from squeezeroll.models.formats.part_files import load_part
-    from squeezeroll.models.pose_bands import check_jaw_error
     from squeezeroll.planner.class_plan import plan_for_class
     from squeezeroll.planner.plan import make_plan
     from squeezeroll.trajectories.dynamic_need import dynamic_need
@@ -219,7 +218,8 @@ def run_pipeline(part_path, config=PipelineConfig(), *, select=WHOLE_FILE, repla
     step("part")
     part = load_part(part_path, units=config.units, select=select)
     mech = Mechanics(part.hull)
-    check_jaw_error(config.jaw_error, mech, part.units)
+    check_against_part(mech, part.units, stroke=config.stroke, jaw_error=config.jaw_error,
+                       names=("'stroke' (--stroke)", "'jaw_error' (--jaw-error)"))
 
     step("plan")
     kw = friction_plan_options(mech, config.margin) if config.objective == "friction" else {}
