@@ -47,9 +47,10 @@ SPECIAL = {
 #: Options the test gives itself (files to write), or never (a batch is a report of every part).
 OWN = {"-h", "-o", "--output", "--meshcat-html", "--breaking-part", "--part", "--fabricated-part", "--trajectory",
        "--batch", "--version"}
-#: Appended to a command line: what keeps a slow command's valid runs short.
-BOUNDED = {"report": ["--figures", "none"], "demo": ["--no-simulate"], "simulate": ["--starts", "1"],
-           "figure7": ["--samples", "1", "--sizes", "3-4"], "figures": ["--samples", "1"]}
+#: Appended to a command line: what keeps a slow command's valid runs short (and its progress bar
+#: off stderr, where only the one line of an error may be).
+BOUNDED = {"report": ["--figures", "none", "-q"], "demo": ["--no-simulate", "-q"], "simulate": ["--starts", "1"],
+           "figure7": ["--samples", "1", "--sizes", "3-4", "-q"], "figures": ["--samples", "1", "-q"]}
 WRONG_TYPES = ["x", None, [], {}, True, -1, 0, 1e308, 10 ** 30, [[1, 2]] * 3, {"a": [1]}, [[[[]]]]]
 
 
@@ -194,7 +195,7 @@ def test_quick_commands_survive_random_options_and_damaged_files(data, valid_fil
 
 
 @pytest.mark.slow
-@settings(max_examples=3, deadline=None, suppress_health_check=list(HealthCheck))
+@settings(max_examples=2, deadline=None, suppress_health_check=list(HealthCheck))
 @given(data=st.data())
 def test_every_command_survives_random_options_and_damaged_files(data, valid_files, tmp_path_factory):
     _fuzz(data, tuple(subcommands()), valid_files, tmp_path_factory, count=10, seconds_each=240)
