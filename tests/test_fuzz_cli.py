@@ -195,10 +195,10 @@ def test_quick_commands_survive_random_options_and_damaged_files(data, valid_fil
 
 
 @pytest.mark.slow
-@settings(max_examples=2, deadline=None, suppress_health_check=list(HealthCheck))
+@settings(max_examples=4, deadline=None, suppress_health_check=list(HealthCheck))
 @given(data=st.data())
 def test_every_command_survives_random_options_and_damaged_files(data, valid_files, tmp_path_factory):
-    _fuzz(data, tuple(subcommands()), valid_files, tmp_path_factory, count=10, seconds_each=240)
+    _fuzz(data, tuple(subcommands()), valid_files, tmp_path_factory, count=12, seconds_each=240)
 
 
 def test_the_worker_reports_a_traceback_a_timeout_and_a_memory_blow_up(tmp_path):
