@@ -8,7 +8,7 @@ import argparse
 import json
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.tools.common import (EXIT_NEGATIVE, EXIT_OK, fmt, length_at_least_zero, part_file_arguments,
+from squeezeroll.tools.common import (EXIT_NEGATIVE, EXIT_OK, length_at_least_zero, part_file_arguments,
                                       positive_float, positive_int, read_part, tolerance_class,
                                       tolerance_class_arguments)
 

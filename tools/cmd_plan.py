@@ -5,9 +5,12 @@ import numpy as np
 
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.numbers import fmt
-from squeezeroll.tools.common import (EXIT_NEGATIVE, EXIT_OK, length_at_least_zero, part_arguments,
-                                      positive_float, positive_int, read_part, tolerance_class,
-                                      tolerance_class_arguments)
+from squeezeroll.tools.common import (EXIT_NEGATIVE, EXIT_OK, check_against_part, length_at_least_zero,
+                                      part_arguments, positive_float, positive_int, read_part, seed_argument,
+                                      start_argument, tolerance_class, tolerance_class_arguments)
+
+#: The most orientation steps (starts x operations) a replay takes on.
+MAX_REPLAY_STEPS = 10 ** 9
 
 
 def _list_parts(args):
@@ -25,15 +28,38 @@ def _list_parts(args):
     return EXIT_OK
 
 
+def _list_bundled(args):
+    from squeezeroll.models.formats.part_files import bundled_part, bundled_part_names, bundled_part_path
+
+    if args.part is not None:
+        raise SqueezeRollError(f"info --bundled lists the bundled parts; give it without a part file (given "
+                               f"{args.part}).")
+    parts = [(name, bundled_part(name)) for name in bundled_part_names()]
+    if args.json:
+        print(json.dumps({"bundled": [{"name": name, "path": bundled_part_path(name), "units": p.units,
+                                       "hull_vertices": p.n} for name, p in parts]}, indent=2))
+        return EXIT_OK
+    print(f"{len(parts)} bundled parts (give the name where a part file is expected: squeezeroll plan "
+          f"{parts[0][0]}):")
+    for name, p in parts:
+        print(f"  {name:<16s} {p.n:3d} hull vertices, {p.units}")
+    return EXIT_OK
+
+
 def cmd_info(args):
     from squeezeroll.models.mechanics import Mechanics
     from squeezeroll.models.rollsets import distinct_roll_maps, exact_cells, paper_roll_set
     from squeezeroll.models.summary import mechanics_summary
 
+    if args.bundled:
+        return _list_bundled(args)
+    if args.part is None:
+        raise SqueezeRollError("info: give a part file (or --bundled to list the bundled parts).")
     if args.list:
         return _list_parts(args)
     part = read_part(args)
     mech = Mechanics(part.hull)
+    check_against_part(args, mech, part.units)
     stroke = args.stroke or mech.X_rev
     window = min(stroke, mech.X_rev)  # outcomes repeat with period X_rev: list one period at most
     u = part.units
@@ -84,6 +110,7 @@ def cmd_plan(args):
 
     part = read_part(args)
     mech = Mechanics(part.hull)
+    check_against_part(args, mech, part.units)
     tol = tolerance_class(args)
     if tol is not None or args.objective == "tolerance":
         result = _class_plan(args, part, mech, tol)
@@ -173,8 +200,11 @@ def cmd_replay(args):
     from squeezeroll.planner.replay import replay, start_orientations
 
     plan, mech = read_plan(args.plan)
+    if args.random_starts * max(plan.length, 1) > MAX_REPLAY_STEPS:
+        raise SqueezeRollError(f"--random-starts x operations must be at most {MAX_REPLAY_STEPS:.0e}; given "
+                               f"{args.random_starts} x {plan.length} (lower --random-starts).")
     start = args.start or plan.start
-    theta0 = start_orientations(mech, start, samples=args.samples, seed=args.seed)
+    theta0 = start_orientations(mech, start, samples=args.random_starts, seed=args.seed)
     rep = replay(mech, plan.operations, theta0)
     bad = [i for i, (got, want) in enumerate(zip(rep.sets, plan.sets)) if got != list(want)]
     ok = rep.final_states == plan.final_states and not bad
@@ -197,7 +227,8 @@ def cmd_replay(args):
 def register(sub):
     q = sub.add_parser("info", help="hull, states, X_rev, thresholds, roll-set sizes; --list: the parts of a file",
                        epilog="Example: squeezeroll info models/parts/rectangle.json; squeezeroll info sheet.dxf --list")
-    part_arguments(q)
+    part_arguments(q, optional=True)
+    q.add_argument("--bundled", action="store_true", help="list the parts bundled with squeezeroll, by name")
     q.add_argument("--list", action="store_true",
                    help="every part the file holds (layout cells x layers, drawing outlines) with the selector "
                         "that names it")
@@ -206,29 +237,31 @@ def register(sub):
     q = sub.add_parser("plan", help="shortest sensorless plan for a part",
                        epilog="Example: squeezeroll plan models/parts/trapezoid.json --start edges -o plan.json")
     part_arguments(q)
-    q.add_argument("--start", choices=("any", "edges"), default="any",
-                   help="any: orientation unknown, begin with the grasp squeeze; edges: start at any edge orientation")
-    q.add_argument("--rolls", choices=("exact", "paper"), default="exact", help="roll set (docs/conventions.md)")
+    start_argument(q)
+    q.add_argument("--rolls", choices=("exact", "paper"), default="exact", help="roll set (docs/conventions.md): exact (one roll in every cell the thresholds cut; default) or paper (the paper's "
+                        "finite set: midpoints between the edge orientations' first two thresholds)")
     q.add_argument("--linear", action="store_true", help="the paper's linear plan: one roll distance repeated")
     q.add_argument("--objective", choices=("margin", "friction", "tolerance"), default="margin",
                    help="margin: fewest rolls, largest jaw-error margin, least travel; friction: least "
                         "required friction first, each roll nearest x = 0 within --margin; tolerance: the largest "
                         "vertex error proven by a plan of at most the shortest length + 2 (with the other errors "
                         "given), and what each extra operation buys")
-    q.add_argument("--margin", type=positive_float("--margin"),
+    q.add_argument("--margin", type=positive_float("--margin", "part units"),
                    help="smallest jaw-error margin a roll may have, part units")
     q.add_argument("--min-well-depth", type=length_at_least_zero("--min-well-depth"), default=0.0, metavar="H",
                    help="treat states whose well is shallower than H (part units) as unreliable: a squeeze "
                         "ending there may end in a neighbour instead")
-    tolerance_class_arguments(q, "plan for the process: the shortest plan proven")
+    tolerance_class_arguments(q, "plan for the process: the shortest plan proven for")
     q.add_argument("-o", "--output", help="write the plan file here")
     q.set_defaults(func=cmd_plan)
 
     q = sub.add_parser("replay", help="replay a plan with the kinematics from every start",
                        epilog="Example: squeezeroll replay plan.json --start any")
     q.add_argument("plan", help="plan file")
-    q.add_argument("--start", choices=("any", "edges"), help="start convention (default: the plan's)")
-    q.add_argument("--samples", type=positive_int("--samples"), default=4096, help="random orientations for start any")
-    q.add_argument("--seed", type=int, default=0)
-    q.add_argument("--json", action="store_true")
+    start_argument(q, default=None)
+    q.add_argument("--random-starts", type=positive_int("--random-starts"), default=4096, metavar="N",
+                   help="random orientations replayed for start any (default 4096; start edges replays every edge "
+                        "orientation)")
+    seed_argument(q, 0, "the random orientations")
+    q.add_argument("--json", action="store_true", help="machine-readable output")
     q.set_defaults(func=cmd_replay)

@@ -41,8 +41,13 @@ def _load_json(path, units, select):
     if units is not None and canonical_unit(units, where=f"{path}: the units given") != \
             canonical_unit(file_units, where=str(path)):
         raise SqueezeRollError(f"{path}: the file says units {file_units!r} but the units given are {units!r}.")
-    return make_part(verts, units=file_units,
-                     name=data.get("name", Path(path).stem), thickness=data.get("thickness"),
+    name = data.get("name", Path(path).stem)
+    if not isinstance(name, str):
+        raise SqueezeRollError(f"{path}: 'name' must be a text; given {name!r}.")
+    for key in ("thickness", "density"):
+        if isinstance(data.get(key), bool):
+            raise SqueezeRollError(f"{path}: '{key}' must be a positive number; given {data[key]!r}.")
+    return make_part(verts, units=file_units, name=name, thickness=data.get("thickness"),
                      density=data.get("density"), where=str(path))
 
 
@@ -106,6 +111,13 @@ def bundled_part_path(name):
     """Path of a part bundled in models/parts/ (e.g. ``"rectangle"``: rectangle.json)."""
     from importlib import resources
     return str(resources.files("squeezeroll.models").joinpath("parts", f"{name}.json"))
+
+
+def bundled_part_names():
+    """The names of the parts bundled in models/parts/, sorted."""
+    from importlib import resources
+    return sorted(f.name[:-len(".json")] for f in resources.files("squeezeroll.models").joinpath("parts").iterdir()
+                  if f.name.endswith(".json"))
 
 
 def bundled_part(name):
