@@ -17,7 +17,7 @@ LINK = re.compile(r"\[[^\]]*\]\(([^)\s]+)\)")
 #: A file named by its repository path in Python source.
 SOURCE_PATH = re.compile(r"(?<![\w/.-])((?:models|planner|verify|trajectories|reports|tools|tests|examples|docs)/"
                          r"[\w/.-]*\w\.(?:py|md|json|jsonl|sdf|csv))")
-STAGES = ("models", "planner", "verify", "trajectories", "reports", "tools", "tests", "examples")
+STAGES = ("models", "planner", "verify", "trajectories", "design", "reports", "tools", "tests", "examples")
 
 
 def pages():

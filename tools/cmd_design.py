@@ -7,9 +7,9 @@ nothing written); 2 bad input.
 import argparse
 import json
 
-from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.tools.common import (EXIT_NEGATIVE, EXIT_OK, length_at_least_zero, part_file_arguments,
-                                      positive_float, positive_int, read_part, tolerance_class,
+from squeezeroll.models.numbers import fmt
+from squeezeroll.tools.common import (EXIT_NEGATIVE, EXIT_OK, check_against_part, length_at_least_zero,
+                                      mu_argument, part_file_arguments, positive_float, positive_int, read_part, tolerance_class,
                                       tolerance_class_arguments)
 
 
@@ -39,12 +39,14 @@ def edge_list(text):
 
 def cmd_design(args):
     from squeezeroll.design.goals import Goals
+    from squeezeroll.models.mechanics import Mechanics
     from squeezeroll.design.search import Limits, default_min_feature, design
     from squeezeroll.reports.report import check_output_dir
     from squeezeroll.reports.report_design import DESIGN_FILES, write_design
     from squeezeroll.verify.checker import check
 
     part = read_part(args)
+    check_against_part(args, Mechanics(part.hull), part.units)
     out = check_output_dir(args.output, [args.part], own=DESIGN_FILES)
     tol = tolerance_class(args)
     goals = Goals(mu=args.mu, max_length=args.max_length, orient=args.orient, tolerance=tol,
@@ -82,9 +84,8 @@ def register(sub):
                                       "length, one pose, a process's tolerances)",
                        epilog="Example: squeezeroll design die.json --orient full --vertex-tolerance 0.1 -o out/die")
     part_file_arguments(q)
-    q.add_argument("--mu", type=positive_float("--mu"),
-                   help="goal: the plan certified at this friction (quasi-static and at the default trajectory's "
-                        "speed)")
+    mu_argument(q, default_words="no friction goal; given, the plan is certified at it, quasi-static and at the "
+                                 "default trajectory's speed")
     q.add_argument("--max-length", type=positive_int("--max-length"), metavar="K", help="goal: at most K operations")
     q.add_argument("--orient", choices=("hull", "full"), default="hull",
                    help="hull: up to the hull's symmetry (default); full: one state and its pi twin even where the "

@@ -84,7 +84,7 @@ PART_FILE_HELP = ("part file (.json, .csv, .dxf, .svg, .stl, .gds, .oas, and .gd
 
 def part_file(text):
     """argparse type of a part file: the path as given, or for a name with no suffix that is no
-    file, the bundled part of that name (models/parts/NAME.json)."""
+    file, the bundled part of that name (a file in models/parts/)."""
     from pathlib import Path
 
     from squeezeroll.models.formats.part_files import bundled_part_names, bundled_part_path
