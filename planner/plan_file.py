@@ -23,6 +23,8 @@ from squeezeroll.planner.plan import SCHEMA_ID, Plan
 #: Tolerance for stored numbers recomputed on reading (relative to the part size / rad).
 REL_CHECK = 1e-7
 #: What a plan file says of itself beyond its operations and sets; certify judges it (Plan.recorded).
+#: Top-level arrays whose schema judges each item alone (no length or uniqueness bound).
+LONG_ARRAYS = ("operations", "sets")
 RECORDED = ("length", "rolls", "final_states", "total_travel", "paper_notation", "oriented_up_to")
 
 
@@ -94,9 +96,13 @@ def read_plan(path):
         got = data.get("schema") if isinstance(data, dict) else type(data).__name__
         raise SqueezeRollError(f"{where}: 'schema' must be {SCHEMA_ID!r}; given {got!r}.")
     _check_operations(where, data.get("operations"))
-    error = jsonschema.exceptions.best_match(jsonschema.Draft202012Validator(plan_schema()).iter_errors(data))
+    distinct, first = _distinct_items(data, LONG_ARRAYS)
+    error = jsonschema.exceptions.best_match(jsonschema.Draft202012Validator(plan_schema()).iter_errors(distinct))
     if error is not None:
-        at = "/".join(str(p) for p in error.absolute_path) or "(top level)"
+        path = list(error.absolute_path)
+        if len(path) > 1 and path[0] in first:
+            path[1] = first[path[0]][path[1]]  # the index in the file, not in the distinct items
+        at = "/".join(str(p) for p in path) or "(top level)"
         raise SqueezeRollError(f"{where}: {at}: {error.message.splitlines()[0]}")
     p = data["part"]
     part = make_part(p["vertices"], units=p["units"], name=p["name"], thickness=p.get("thickness"),
@@ -155,6 +161,24 @@ def _check_operations(where, ops):
             x = op["x"]
             if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x):
                 raise SqueezeRollError(f"{where}: operation {i} is a roll whose 'x' is not a number; given {x!r}.")
+
+
+def _distinct_items(data, keys):
+    """``data`` with each of its top-level arrays ``keys`` cut to its distinct items (first
+    occurrences, in order), and {key: [index in the file of each distinct item]}.  The schema
+    puts no bound on those arrays' lengths or uniqueness, only on each item, so judging each
+    distinct item once is judging them all (a plan of 10^5 operations has a few distinct ones)."""
+    out, first = dict(data), {}
+    for key in keys:
+        items = data.get(key)
+        if not isinstance(items, list):
+            continue
+        seen = {}
+        for i, item in enumerate(items):
+            seen.setdefault(json.dumps(item, sort_keys=True), i)
+        first[key] = list(seen.values())
+        out[key] = [items[i] for i in first[key]]
+    return out, first
 
 
 def _check(where, ok, message):

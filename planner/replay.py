@@ -5,29 +5,33 @@ to the state of its basin, a roll by x to ``F^-1(F(theta) + x)`` and then the sq
 ends the roll.  The sets reached, and the jaw-error margin measured on the orientations
 really present before each roll, come from this replay alone.
 """
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from squeezeroll.models.mechanics import wrap_angle
-from squeezeroll.models.rollsets import margin_to_thresholds
+from squeezeroll.models.rollsets import distance_to_maxima, margin_to_thresholds
 from squeezeroll.models.wells import squeeze_spread
 
 #: Orientations sampled for the ``any`` start (besides every edge orientation and the
 #: midpoints between consecutive ones).
 DENSE_SAMPLES = 4096
+#: Operations x states whose maps the replay forms at once (bounds its memory).
+REPLAY_BLOCK = 1 << 20
 
 
 @dataclass
 class Replay:
-    """start_theta: (P,) start orientations (rad).  state_after: (P, ops) state id of each start
-    after each operation.  sets: sorted state ids after each operation.  margins: per roll, the
-    distance (part units) from x to the nearest threshold of the orientations before it
-    (None for a squeeze)."""
+    """start_theta: (P,) start orientations (rad).  sets: sorted state ids after each operation.
+    margins: per roll, the distance (part units) from x to the nearest threshold of the
+    orientations before it (None for a squeeze).  first_state: (P,) state id of each start after
+    the first operation; step_maps: for each later operation, {state id: state id after it} of the
+    states present before it (the nominal outcomes)."""
     start_theta: np.ndarray
-    state_after: np.ndarray
     sets: list
     margins: list
+    first_state: np.ndarray = None
+    step_maps: list = field(default_factory=list)
     initial_states: list = None  # when every start is a state: their ids; else None
 
     @property
@@ -38,6 +42,31 @@ class Replay:
     def jaw_error_margin(self):
         m = [x for x in self.margins if x is not None]
         return min(m) if m else None
+
+    @property
+    def state_after(self):
+        """(P, ops) state id of each start after each operation (P x ops memory: for short plans)."""
+        return np.stack(list(self._walk()), axis=1) if self.sets else np.empty((len(self.start_theta), 0), dtype=int)
+
+    @property
+    def final_state(self):
+        """(P,) state id of each start after the last operation (None without operations)."""
+        s = None
+        for s in self._walk():
+            pass
+        return s
+
+    def _walk(self):
+        """The (P,) state ids of the starts after each operation, in turn."""
+        if not self.sets:
+            return
+        s = self.first_state
+        yield s
+        for step in self.step_maps:
+            lut = np.full(max(step) + 1, -1, dtype=int)
+            lut[list(step)] = list(step.values())
+            s = lut[s]
+            yield s
 
 
 def start_orientations(mech, start, samples=DENSE_SAMPLES, seed=0):
@@ -55,34 +84,57 @@ def replay(mech, operations, theta0, min_well_depth=0.0):
 
     min_well_depth (part units): wells shallower than this are unreliable (models/wells.py): each
     set then also holds the neighbours a squeeze may end in instead, and the next operation
-    starts from them too; ``state_after`` follows each start along its nominal outcomes."""
+    starts from them too; the nominal outcomes follow each start.
+
+    After the first operation every start rests in a state, so each later operation is the
+    map of the states present (at most num_states): the maps and threshold distances of all
+    states are formed for a block of operations at once, and the work is
+    O(operations x num_states + starts).
+    """
     spread = squeeze_spread(mech, min_well_depth, mech.num_states) if min_well_depth > 0 else None
-    theta = np.asarray(theta0, dtype=float)
-    extra = np.empty(0)  # orientations present only through an unreliable well
-    after, sets, margins = [], [], []
-    for op in operations:
-        present = np.concatenate([theta, extra])
+
+    def widen(states):  # the states a squeeze may end in, unreliable wells included
+        if spread is None:
+            return sorted(states)
+        return sorted({int(t) % mech.num_states for u in states for t in range(u - spread[0][u], u + spread[1][u] + 1)})
+
+    theta0 = np.asarray(theta0, dtype=float)
+    sets, margins, maps = [], [], []
+    first = None
+    if len(operations):
+        op = operations[0]
         if op.kind == "squeeze":
-            s_all = mech.squeeze(present)
+            first = mech.squeeze(theta0)
             margins.append(None)
         else:
-            x = op.x
-            margins.append(float(margin_to_thresholds(mech, mech.F(present), [x])[0]))
-            s_all = mech.roll_state(present, x)
-        s = s_all[:len(theta)]
-        states = set(s_all.tolist())
-        if spread is not None:
-            states = {int(t) % mech.num_states for u in states for t in range(u - spread[0][u], u + spread[1][u] + 1)}
-        theta = mech.state_theta[s]
-        extra = mech.state_theta[sorted(states)] if spread is not None else extra
-        after.append(s)
-        sets.append(sorted(states))
-    state_after = np.stack(after, axis=1) if after else np.empty((len(theta), 0), dtype=int)
-    theta0 = np.asarray(theta0, dtype=float)
+            margins.append(float(margin_to_thresholds(mech, mech.F(theta0), [op.x])[0]))
+            first = mech.roll_state(theta0, op.x)
+        sets.append(widen(set(first.tolist())))
+    S = mech.num_states
+    rest = operations[1:]
+    block = max(1, REPLAY_BLOCK // max(S, 1))
+    for b in range(0, len(rest), block):
+        ops = rest[b:b + block]
+        x = np.array([op.x if op.kind == "roll" else 0.0 for op in ops])
+        Y = mech.state_F[None, :] + x[:, None]             # (ops, S): F of each state after the roll
+        image = np.mod(mech.basin(Y), S).tolist()
+        near = distance_to_maxima(mech, Y).tolist()
+        for op, row, dist in zip(ops, image, near):
+            cur = sets[-1]
+            if op.kind == "squeeze":    # a squeeze leaves a state where it is
+                margins.append(None)
+                maps.append({s: s for s in cur})
+                sets.append(cur)
+                continue
+            margins.append(min(dist[s] for s in cur))
+            step = {s: row[s] for s in cur}
+            maps.append(step)
+            sets.append(widen(set(step.values())))
     s0 = mech.squeeze(theta0)
     off = np.abs(wrap_angle(mech.state_theta[s0] - theta0))
     initial = sorted(set(s0.tolist())) if len(theta0) and off.max() <= 1e-9 else None
-    return Replay(start_theta=theta0, state_after=state_after, sets=sets, margins=margins, initial_states=initial)
+    return Replay(start_theta=theta0, sets=sets, margins=margins, first_state=first, step_maps=maps,
+                  initial_states=initial)
 
 
 @dataclass

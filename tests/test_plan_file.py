@@ -233,3 +233,13 @@ def test_error_message_is_one_line_starting_with_the_file(tmp_path, plan_dict):
         read_plan(path)
     assert str(info.value).startswith(str(path))
     assert "\n" not in str(info.value)
+
+
+def test_schema_error_in_a_repeated_operation_names_its_place_in_the_file(tmp_path, plan_dict):
+    # The schema judges each distinct operation once; the message must still name the file's index.
+    roll = next(op for op in plan_dict["operations"] if op["op"] == "roll")
+    plan_dict["operations"] += [dict(roll), dict(roll), {**roll, "note": 1}]
+    plan_dict["sets"] += [plan_dict["sets"][-1]] * 3
+    n = len(plan_dict["operations"])
+    with pytest.raises(SqueezeRollError, match=rf"p\.json: operations/{n - 1}/"):
+        read_plan(write_dict(tmp_path / "p.json", plan_dict))

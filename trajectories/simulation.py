@@ -326,7 +326,7 @@ def _operation_states(traj, log, theta0):
 
 def predicted_states(traj, thetas):
     """(P,) the state the plan's kinematics (planner.replay) end each start orientation in."""
-    return replay(traj.mech, traj.operations, np.asarray(thetas, dtype=float)).state_after[:, -1]
+    return replay(traj.mech, traj.operations, np.asarray(thetas, dtype=float)).final_state
 
 
 def run_start(rig, traj, config, theta0, predicted_state):
