@@ -9,12 +9,14 @@ reflect about x, magnify, rotate, translate), computed by hand below.
 """
 import math
 import os
+import time
 import sys
 from pathlib import Path
 
 import gdstk
 import numpy as np
 import pytest
+from hypothesis import given, settings, strategies as st
 
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.formats.gds import list_gds, load_gds
@@ -304,6 +306,63 @@ def test_first_crossing_cases():
     assert first_crossing(np.array([[0, 0], [4, 0], [4, 4], [2, 0], [0, 4]], dtype=float)) is None
     # Far from the origin: the test works relative to the bounding box.
     assert first_crossing(TRAP + 1e6) is None
+
+
+
+def _crossing_pairs_brute(p, rel=1e-9):
+    """Every crossing (i, j) of the closed polygon p by its definition, pair by pair (exact rationals)."""
+    from fractions import Fraction
+    q = [(Fraction(x), Fraction(y)) for x, y in np.asarray(p, dtype=float)]
+    k = len(q)
+    xs, ys = [x for x, _ in q], [y for _, y in q]
+    tol = Fraction(rel) * Fraction(math.hypot(float(max(xs) - min(xs)), float(max(ys) - min(ys))))
+
+    def side(i, v):  # sign of v against edge i's line, 0 within tol (distance, compared squared)
+        (ax, ay), (bx, by) = q[i], q[(i + 1) % k]
+        c = (bx - ax) * (v[1] - ay) - (by - ay) * (v[0] - ax)
+        l2 = max((bx - ax) ** 2 + (by - ay) ** 2, tol * tol)
+        return 0 if c * c <= tol * tol * l2 else (1 if c > 0 else -1)
+
+    out = set()
+    for i in range(k):
+        (ax, ay), (bx, by) = q[i], q[(i + 1) % k]
+        l2 = max((bx - ax) ** 2 + (by - ay) ** 2, tol * tol)
+        for j in range(k):
+            gap = (j - i) % k
+            if 2 <= gap <= k - 2 and side(i, q[j]) * side(i, q[(j + 1) % k]) < 0 and \
+                    side(j, q[i]) * side(j, q[(i + 1) % k]) < 0:
+                out.add((i, j))
+            along = (bx - ax) * (q[j][0] - ax) + (by - ay) * (q[j][1] - ay)  # = |e_i| x distance along
+            if gap not in (0, 1) and side(i, q[j]) == 0 and along > 0 and along * along > tol * tol * l2 and \
+                    along < l2 and (l2 - along) ** 2 > tol * tol * l2 and \
+                    side(i, q[j - 1]) * side(i, q[(j + 1) % k]) < 0:
+                out.add((i, j))
+    return out
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.tuples(st.integers(0, 6), st.integers(0, 6)), min_size=4, max_size=12))
+def test_first_crossing_is_the_smallest_pair_of_brute_force(points):
+    # Small integer grids: many touching, collinear and crossing cases.
+    p = np.array(points, dtype=float)
+    if len(np.unique(p, axis=0)) < len(p):
+        return  # coincident vertices are not tested (the loaders drop them first)
+    pairs = _crossing_pairs_brute(p)
+    got = first_crossing(p)
+    assert (got is None) == (not pairs)
+    if pairs:
+        assert got[:2] == min(pairs)
+
+
+def test_first_crossing_of_5000_vertices_is_quick():
+    t = np.linspace(0, 2 * np.pi, 5000, endpoint=False)
+    circle = 1000 * np.column_stack([np.cos(t), np.sin(t)])
+    t0 = time.perf_counter()
+    assert first_crossing(circle) is None
+    assert time.perf_counter() - t0 < 1.0  # a sweep: far below the 25 million pairs of all against all
+    bent = circle.copy()
+    bent[[10, 2510]] = bent[[2510, 10]]  # two far vertices swapped: edges 9 and 10 cross the far side
+    assert first_crossing(bent)[0] == 9
 
 
 # ------------------------------------------------------------------ files

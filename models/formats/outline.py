@@ -1,5 +1,5 @@
-"""Whether a closed outline crosses itself (the self-intersection test of layout polygons and of
-drawn outlines).  Any length unit; the tolerance is relative to the outline's size."""
+"""Whether a closed outline crosses itself (the self-intersection test of part outlines, layout
+polygons and drawn outlines).  Any length unit; the tolerance is relative to the outline's size."""
 import numpy as np
 
 #: Distance from a line, relative to the polygon's size, below which a vertex is on it.
@@ -18,49 +18,75 @@ def first_crossing(p, rel=CROSS_REL):
     edge's line.  "Strictly" means farther than ``rel`` x the polygon's size: touching and
     collinear overlap (keyhole cut lines) are not crossings, and two coincident vertices are not
     tested.  Coordinates are taken relative to the bounding box's corner, so the orientation
-    products carry round-off of eps x size^2 only.  O(k^2) work in numpy chunks.
+    products carry round-off of eps x size^2 only.  "First" is the smallest (i, j).
+
+    Only pairs of edges whose bounding boxes (grown by the tolerance) overlap are tested: the
+    edges sorted by their smallest x, each against those that start before it ends (a sweep
+    along x), then the y extents compared; about O(k log k) for a part's outline.
     """
     p = np.asarray(p, dtype=float)
     origin = p.min(axis=0)
     p = p - origin
     k = len(p)
+    if k < 4:
+        return None
     size = float(np.hypot(*np.ptp(p, axis=0)))
     tol = rel * size
     a, b = p, np.roll(p, -1, axis=0)
+    lo, hi = np.minimum(a, b) - tol, np.maximum(a, b) + tol
+    order = np.argsort(lo[:, 0], kind="stable")
+    xlo = lo[order, 0]
+    # For the r-th edge along x: the later ones (in that order) that start before it ends.
+    reach = np.searchsorted(xlo, hi[order, 0], side="right")
+    count = np.maximum(reach - np.arange(k) - 1, 0)
+    best = None
+    starts = np.concatenate([[0], np.cumsum(count)])
+    r0 = 0
+    while r0 < k:  # rows r0..r1-1 hold at most CROSS_CHUNK candidate pairs (one row may hold more)
+        r1 = max(r0 + 1, int(np.searchsorted(starts, starts[r0] + CROSS_CHUNK, side="right")) - 1)
+        r1 = min(r1, k)
+        rows = np.repeat(np.arange(r0, r1), count[r0:r1])
+        cols = rows + 1 + (np.arange(len(rows)) - np.repeat(starts[r0:r1] - starts[r0], count[r0:r1]))
+        i, j = order[rows], order[cols]
+        keep = (lo[i, 1] <= hi[j, 1]) & (lo[j, 1] <= hi[i, 1])
+        i, j = i[keep], j[keep]
+        for u, v in ((i, j), (j, i)):  # the vertex test is one-sided: both orders
+            hit = _crossings(p, a, b, u, v, tol)
+            if hit is not None and (best is None or hit[:2] < best[:2]):
+                best = hit
+        r0 = r1
+    if best is None:
+        return None
+    i, j, x = best
+    return i, j, x + origin
+
+
+def _crossings(p, a, b, i, j, tol):
+    """The smallest (i, j, point) among the pairs (edge i[m], edge j[m]) that cross, or None."""
+    k = len(p)
+    gap = (j - i) % k
     d = b - a
-    length = np.hypot(d[:, 0], d[:, 1])
-    prev, nxt = np.roll(p, 1, axis=0), np.roll(p, -1, axis=0)
-    rows = max(1, CROSS_CHUNK // max(k, 1))
-    jj = np.arange(k)
-    for start in range(0, k, rows):
-        ii = np.arange(start, min(k, start + rows))
-        di, ai, li = d[ii][:, None, :], a[ii][:, None, :], np.maximum(length[ii], tol)[:, None]
+    length = np.maximum(np.hypot(d[:, 0], d[:, 1]), tol)
 
-        def side(q):  # sign of (point q relative to edge i's line), 0 within tol; shape (rows, k)
-            c = (di[..., 0] * (q[None, :, 1] - ai[..., 1]) - di[..., 1] * (q[None, :, 0] - ai[..., 0])) / li
-            return np.where(np.abs(c) <= tol, 0, np.sign(c))
+    def side(e, q):  # sign of point(s) q against edge e's line, 0 within tol
+        c = (d[e, 0] * (q[:, 1] - a[e, 1]) - d[e, 1] * (q[:, 0] - a[e, 0])) / length[e]
+        return np.where(np.abs(c) <= tol, 0, np.sign(c))
 
-        s_a, s_b = side(a), side(b)            # ends of edge j against edge i's line
-        # Edge j's line against edge i's ends: the same products with i and j swapped.
-        dj, aj, lj = d[None, :, :], a[None, :, :], np.maximum(length, tol)[None, :]
-        ci_a = (dj[..., 0] * (a[ii][:, None, 1] - aj[..., 1]) - dj[..., 1] * (a[ii][:, None, 0] - aj[..., 0])) / lj
-        ci_b = (dj[..., 0] * (b[ii][:, None, 1] - aj[..., 1]) - dj[..., 1] * (b[ii][:, None, 0] - aj[..., 0])) / lj
-        t_a = np.where(np.abs(ci_a) <= tol, 0, np.sign(ci_a))
-        t_b = np.where(np.abs(ci_b) <= tol, 0, np.sign(ci_b))
-        gap = (jj[None, :] - ii[:, None]) % k
-        apart = (gap >= 2) & (gap <= k - 2)
-        proper = apart & (s_a * s_b < 0) & (t_a * t_b < 0)
-        # Vertex j strictly inside edge i, its neighbours strictly on opposite sides.
-        along = (di[..., 0] * (a[None, :, 0] - ai[..., 0]) + di[..., 1] * (a[None, :, 1] - ai[..., 1])) / li
-        inside = (s_a == 0) & (along > tol) & (along < li - tol) & (gap != 0) & (gap != 1)
-        through = inside & (side(prev) * side(nxt) < 0)
-        hit = proper | through
-        if hit.any():
-            r, j = np.argwhere(hit)[0]
-            i = int(ii[r])
-            x = p[j] if through[r, j] else _meet(a[i], b[i], a[j], b[j])
-            return i, int(j), x + origin
-    return None
+    s_a, s_b = side(i, a[j]), side(i, b[j])       # ends of edge j against edge i's line
+    t_a, t_b = side(j, a[i]), side(j, b[i])       # ends of edge i against edge j's line
+    apart = (gap >= 2) & (gap <= k - 2)
+    proper = apart & (s_a * s_b < 0) & (t_a * t_b < 0)
+    # Vertex j strictly inside edge i, its neighbours strictly on opposite sides.
+    along = (d[i, 0] * (a[j, 0] - a[i, 0]) + d[i, 1] * (a[j, 1] - a[i, 1])) / length[i]
+    inside = (s_a == 0) & (along > tol) & (along < length[i] - tol) & (gap != 0) & (gap != 1)
+    through = inside & (side(i, p[(j - 1) % k]) * side(i, p[(j + 1) % k]) < 0)
+    hit = np.flatnonzero(proper | through)
+    if not len(hit):
+        return None
+    m = hit[np.lexsort((j[hit], i[hit]))[0]]
+    ii, jj = int(i[m]), int(j[m])
+    x = p[jj] if through[m] else _meet(a[ii], b[ii], a[jj], b[jj])
+    return ii, jj, x
 
 
 def _meet(a, b, c, e):
