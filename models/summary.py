@@ -10,18 +10,20 @@ from squeezeroll.models.symmetry import hull_symmetry_order, mechanical_symmetry
 
 def part_summary(part, mech):
     """The part as JSON data: name, units, source, vertices, hull (and which input vertices it
-    keeps), each edge's length (part units) and direction (deg, from +x), perimeter, area
-    (part units^2), thickness, density and the loader's notes."""
+    keeps), each edge's length (part units) and direction (deg, from +x), perimeter, the part's
+    own area and centre of mass (its outline: holes out) and the hull's area (part units^2, part
+    units), thickness, density and the loader's notes."""
     V = part.hull
     edges = []
     for i in range(len(V)):
         d = V[(i + 1) % len(V)] - V[i]
         edges.append({"edge": i, "from_vertex": i, "to_vertex": (i + 1) % len(V), "length": float(np.hypot(*d)),
                       "direction_deg": float(np.degrees(np.arctan2(d[1], d[0])))})
-    area = signed_area(V)
+    moments = part.moments
     return {"name": part.name, "units": part.units, "source": part.source, "vertices": part.vertices.tolist(),
             "hull": V.tolist(), "hull_index": [int(i) for i in part.hull_index], "edges": edges,
-            "perimeter": mech.perimeter, "area": area, "thickness": part.thickness,
+            "perimeter": mech.perimeter, "area": moments.area, "hull_area": signed_area(V),
+            "centre_of_mass": moments.centroid.tolist(), "rings": len(part.rings), "thickness": part.thickness,
             "density_kg_m3": part.density_kg_m3, "notes": list(part.notes)}
 
 

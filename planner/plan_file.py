@@ -55,6 +55,7 @@ def plan_to_dict(plan, mech=None):
         "generator": {"tool": "squeezeroll", "version": tool_version()},
         "part": {"name": plan.part.name, "units": plan.part.units, "sha256": plan.part.sha256,
                  "vertices": plan.part.vertices.tolist(),
+                 **({"rings": list(plan.part.ring_sizes)} if len(plan.part.ring_sizes) > 1 else {}),
                  "hull": plan.part.hull.tolist(), "thickness": plan.part.thickness,
                  "density": plan.part.density_kg_m3},
         "start": plan.start, "roll_set": plan.roll_set, "stroke": plan.stroke, "X_rev": mech.X_rev,
@@ -106,7 +107,7 @@ def read_plan(path):
         raise SqueezeRollError(f"{where}: {at}: {error.message.splitlines()[0]}")
     p = data["part"]
     part = make_part(p["vertices"], units=p["units"], name=p["name"], thickness=p.get("thickness"),
-                     density=p.get("density"), where=f"{where}: part")
+                     density=p.get("density"), where=f"{where}: part", rings=p.get("rings"))
     mech = Mechanics(part.hull)
     size = float(np.ptp(part.hull, axis=0).max())
     _check(where, np.shape(p["hull"]) == part.hull.shape and
@@ -119,7 +120,7 @@ def read_plan(path):
            f"states do not match the part (the part has {mech.num_states} states)")
     _check(where, abs(data["X_rev"] - mech.X_rev) <= REL_CHECK * mech.X_rev, "X_rev does not match the part")
     _check(where, p.get("sha256", part.sha256) == part.sha256,
-           "part/sha256 is not the fingerprint of part/units and part/vertices (was the part edited?)")
+           "part/sha256 is not the fingerprint of part/units, part/vertices and part/rings (was the part edited?)")
     ops = data["operations"]
     _check(where, len(data["sets"]) == len(ops), f"{len(data['sets'])} sets recorded for {len(ops)} operations")
     _check(where, all(0 <= s < mech.num_states for st in data["sets"] for s in st), f"a set names a state beyond {mech.num_states - 1}")

@@ -145,13 +145,16 @@ def render_report(d):
     add(figure(fig["part"], "the part and its hull",
                f"The part {p['name']} in its own frame ({u}): the convex hull (filled) with its vertices v_i "
                "(counter-clockwise from the one with the smallest x, then y) and edges e_i from v_i to v_i+1. "
-               "Only the hull matters to the gripper."))
+               "The hull is what the jaws touch; the mass, centre of mass and inertia are the part's own "
+               "(its outline, holes out)."))
     add("<div>" + table(["vertex", f"x ({u})", f"y ({u})", "input index"],
                         [[f"v{i}", x, y, p["hull_index"][i]] for i, (x, y) in enumerate(p["hull"])], left=(0,)))
     add(table(["edge", "from", "to", f"length ({u})", "direction (deg)"],
               [[f"e{e['edge']}", f"v{e['from_vertex']}", f"v{e['to_vertex']}", e["length"], e["direction_deg"]]
                for e in p["edges"]], left=(0,)) + "</div></div>")
-    add(f"<p>Perimeter {num(p['perimeter'])} {esc(u)}, area {num(p['area'])} {esc(u)}<sup>2</sup>, thickness "
+    add(f"<p>Perimeter {num(p['perimeter'])} {esc(u)} (the hull's), area {num(p['area'])} {esc(u)}<sup>2</sup> "
+        f"(the hull's {num(p['hull_area'])} {esc(u)}<sup>2</sup>), centre of mass "
+        f"({num(p['centre_of_mass'][0])}, {num(p['centre_of_mass'][1])}) {esc(u)}, thickness "
         f"{num(p['thickness'])} {esc(u)}, density {num(p['density_kg_m3'])} kg/m<sup>3</sup>; symmetry "
         f"{m['symmetry_order']}-fold (shape), {m['mechanical_symmetry_order']}-fold (jaw-distance function).</p>")
     if p["notes"]:

@@ -1465,3 +1465,14 @@ def test_trapezoid_x_rev_and_thresholds_are_the_conventions():
     assert float((hi0 - h.F[h.states[0]]).mid()) == pytest.approx(6.271602, abs=1e-6)
     assert float((lo1 - h.F[h.states[1]]).mid()) == pytest.approx(-0.980581, abs=1e-6)
     assert float((hi1 - h.F[h.states[1]]).mid()) == pytest.approx(1.568929, abs=1e-6)
+
+
+def test_gravity_on_a_non_convex_part_agrees_with_its_own_mass():
+    # The comb drive's L is not its hull: certify's Drake program and the checker's exact balance both
+    # put its weight at its own centre of mass (the loads' outline), so they agree.
+    d, c = _cert(("gravity", ("bundled", "comb_drive_L")))
+    ev = d["evidence"]["loads"]["outline"]
+    assert len(ev) == 1 and len(ev[0]) == len(d["part"]["vertices"])  # the whole outline, not the hull
+    status, lines = _check(d)
+    assert (status == 0) == c.certified, lines
+    assert "under gravity or adhesion" in "\n".join(lines)

@@ -248,3 +248,19 @@ def test_lifted_start_orientations_give_the_same_need():
             expect = roll_friction_closed_form(mech, theta, x)[0]
             for k in (1, -2, 5):
                 assert roll_friction_closed_form(mech, theta + 2 * math.pi * k, x)[0] == pytest.approx(expect, rel=1e-12)
+
+
+def test_gravity_acts_at_a_non_convex_parts_own_centre_of_mass():
+    # The L-bracket [[0,0],[120,0],[120,20],[20,20],[20,80],[0,80]] (um) at theta = 0, rolling
+    # counter-clockwise: lower contact L = (0,0), upper U = (20,80) (the hull's top edge's right
+    # end), its own centre of mass c = (130/3, 70/3) (tests/test_part.py).  With f_L = (a, N),
+    # f_U = (b, -N) and the weight G = (-g' N, 0) along -x at c, force balance a + b = g' N and the
+    # moment about c, N (L_x - U_x) = a (L_y - c_y) + b (U_y - c_y), give
+    # a = N ((U_x - L_x) + g' (U_y - c_y)) / (U_y - L_y) = N (20 + 0.4 x 170/3) / 80 = 8/15 N, and
+    # b = (0.4 - 8/15) N: mu = 8/15.  The hull's centre (47.9, 30.9) would give 0.4955.
+    part = make_part([[0, 0], [120, 0], [120, 20], [20, 20], [20, 80], [0, 80]], units="um")
+    scene = build_scene(part=part, time_step=0.0)
+    opts = FrictionOptions(gravity=gravity_for(scene, G_RATIO, (-1, 0)))
+    assert scene.inertia.mass_kg == pytest.approx(part.density_kg_m3 * part.thickness * 3600 * 1e-18, rel=1e-12)
+    dut = min_friction_at(scene, 0.0, dtheta_sign=+1, options=opts)
+    assert dut.mu == pytest.approx(8 / 15, rel=TOL_MU)

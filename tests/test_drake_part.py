@@ -6,9 +6,9 @@ from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import CalcSpatialInertia, SpatialInertia
 
-from squeezeroll.models.drake.prism import (part_convex, polygon_moments, prism_inertia, prism_obj_text,
-                                           write_part_model)
+from squeezeroll.models.drake.prism import part_convex, prism_inertia, prism_obj_text, write_part_model
 from squeezeroll.models.errors import SqueezeRollError
+from squeezeroll.models.mass import polygon_moments
 from squeezeroll.models.part import make_part
 from shapes import RECT, TRAPEZOID
 
@@ -124,3 +124,22 @@ def test_rewrite_replaces_the_files(tmp_path):
     assert first == second
     assert "v 4.0 " in second.obj.read_text()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["r.obj", "r.sdf"]
+
+
+def test_a_non_convex_part_has_its_own_mass_and_centre_in_the_drake_scene():
+    # The L-bracket 120 x 80 um with 20 um arms, 10 um thick, 2000 kg/m^3: its area is 3600 um^2
+    # (the hull's 6600), its centroid (130/3, 70/3) um; I_zz about the centroid is rho h x the polar
+    # moment 6640000 um^4 (tests/test_part.py derives both); the hull stays the contact geometry.
+    from squeezeroll.models.drake.scene import build_scene
+    part = make_part([[0, 0], [120, 0], [120, 20], [20, 20], [20, 80], [0, 80]], units="um", thickness=10.0,
+                     density=2000.0)
+    dut = prism_inertia(part, length_unit_m=1e-6)
+    m = 2000.0 * 1e-18 * 10.0 * 3600  # kg (density per cubic um)
+    assert dut.mass_kg == pytest.approx(m, rel=TOL_EXACT)
+    np.testing.assert_allclose(dut.p_PoPcm_P, [130 / 3, 70 / 3, 0.0], rtol=TOL_EXACT)
+    assert dut.I_PPcm_P[2, 2] == pytest.approx(2000.0 * 1e-18 * 10.0 * 6_640_000, rel=TOL_EXACT)
+    scene = build_scene(part=part, time_step=0.0)
+    body = scene.part_body
+    assert body.default_mass() == pytest.approx(m, rel=TOL_EXACT)  # kg in the scene too
+    com_S = body.CalcCenterOfMassInBodyFrame(scene.plant_context(scene.create_context()))
+    np.testing.assert_allclose(com_S[:2] / scene.scale.scene_per_part, [130 / 3, 70 / 3], rtol=TOL_EXACT)

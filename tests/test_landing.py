@@ -169,3 +169,18 @@ def test_a_roll_comes_to_rest_where_a_landing_would_bind(pentagon_plan):
     assert p[-1] == pytest.approx(roll.upper.displacement, abs=1e-12)
     assert roll.duration > next(ph for ph in unstopped.phases if ph.kind == "roll").duration
     assert stopped.limit_check()["ok"]
+
+
+def test_a_non_convex_parts_landings_use_its_own_mass_and_centre():
+    # The L-bracket (tests/test_part.py): mass rho h 3600 um^2 (not the hull's 6600), centre of mass
+    # (130/3, 70/3) um, in the physical and in the simulated inertia (there the density is scaled,
+    # the centre kept), which are what every landing's need is computed with.
+    from squeezeroll.trajectories.dynamic_need import physical_inertia
+    part = make_part([[0, 0], [120, 0], [120, 20], [20, 20], [20, 80], [0, 80]], units="um")
+    mech = Mechanics(part.hull)
+    _, theta0, x = state_rolls(part, mech)[0]
+    traj = single_roll_trajectory(part, mech, theta0, x, UNSTOPPED)
+    phys, sim = physical_inertia(traj), simulated_inertia(traj)
+    assert phys.mass_kg == pytest.approx(part.density_kg_m3 * part.thickness * 3600 * 1e-18, rel=1e-12)
+    for inertia in (phys, sim):
+        np.testing.assert_allclose(inertia.com_P, [130 / 3, 70 / 3], rtol=1e-12)

@@ -120,7 +120,7 @@ def test_nonexistent_file_is_an_error(tmp_path):
 def test_unreadable_file_is_an_error(tmp_path):
     d = tmp_path / "folder.json"
     d.mkdir()
-    with pytest.raises(SqueezeRollError, match=r"folder\.json: cannot read the file \(IsADirectoryError\)"):
+    with pytest.raises(SqueezeRollError, match=r"folder\.json: is a folder; give a part file"):
         load_part(d)
 
 
@@ -223,3 +223,84 @@ def test_unknown_extension_is_an_error(tmp_path):
 def test_errors_are_value_errors():
     # One project error type, a ValueError subclass (STYLE.md).
     assert issubclass(SqueezeRollError, ValueError)
+
+
+# ------------------------------------------------------------------ the part is its outline, not its hull
+#: An L-bracket 120 x 80 um with 20 um arms: the 120 x 20 bar A = [0,120] x [0,20] and the 20 x 60
+#: arm B = [0,20] x [20,80] on it.
+L_BRACKET = [[0, 0], [120, 0], [120, 20], [20, 20], [20, 80], [0, 80]]
+#: Round-off of sums of products of coordinates of size 100 (um^4 and um^2).
+TOL_MOMENT = 1e-9
+
+
+def test_l_bracket_area_centroid_and_polar_moment_are_its_own():
+    dut = make_part(L_BRACKET, units="um")
+    # Areas: A 2400 + B 1200 = 3600 um^2; the hull adds the triangle (20,20), (120,20), (20,80) of
+    # 100 x 60 / 2 = 3000: 6600 um^2.
+    assert dut.area == pytest.approx(3600, rel=TOL_MOMENT)
+    assert dut.hull_area == pytest.approx(6600, rel=TOL_MOMENT)
+    # Centroid: (2400 (60, 10) + 1200 (10, 50)) / 3600 = (130/3, 70/3) um.
+    np.testing.assert_allclose(dut.moments.centroid, [130 / 3, 70 / 3], rtol=TOL_MOMENT)
+    # Polar moment about the centroid: each rectangle's A (w^2 + h^2) / 12 plus A |d|^2 to the
+    # centroid: A: 2400 x 14800 / 12 = 2960000, d = (50/3, -40/3), 2400 x 4100/9; B: 1200 x 4000 / 12
+    # = 400000, d = (-100/3, 80/3), 1200 x 16400/9; in all 6640000 um^4.
+    m = dut.moments
+    polar_c = m.Sxx + m.Syy - m.area * float(np.dot(m.centroid, m.centroid))
+    assert polar_c == pytest.approx(6_640_000, rel=TOL_MOMENT)
+
+
+def test_a_hole_is_taken_out_of_the_mass_and_noted():
+    # A 10 x 10 square with a 6 x 6 hole (given clockwise or not: the nesting decides): 100 - 36 = 64.
+    outer, hole = [[0, 0], [10, 0], [10, 10], [0, 10]], [[2, 2], [8, 2], [8, 8], [2, 8]]
+    for h in (hole, hole[::-1]):
+        dut = make_part(outer + h, units="um", rings=[4, 4])
+        assert dut.area == pytest.approx(64) and dut.hull_area == pytest.approx(100)
+        np.testing.assert_allclose(dut.moments.centroid, [5, 5])
+        assert any("1 hole(s)" in n for n in dut.notes)
+    # An off-centre hole moves the centroid away from it: (100 (5,5) - 4 (8,8)) / 96.
+    dut = make_part(outer + [[7, 7], [9, 7], [9, 9], [7, 9]], units="um", rings=[4, 4])
+    np.testing.assert_allclose(dut.moments.centroid, (100 * 5 - 4 * 8) / 96 * np.ones(2))
+
+
+def test_rings_round_trip_through_a_part_file_and_enter_the_fingerprint(tmp_path):
+    outer, hole = [[0, 0], [10, 0], [10, 10], [0, 10]], [[2, 2], [8, 2], [8, 8], [2, 8]]
+    part = make_part(outer + hole, units="um", rings=[4, 4], thickness=1.0)
+    (tmp_path / "p.json").write_text(json.dumps(part.to_dict()))
+    back = load_part(tmp_path / "p.json")
+    assert back.ring_sizes == (4, 4) and back.area == pytest.approx(64) and back.sha256 == part.sha256
+    assert make_part(outer, units="um").sha256 == make_part(outer, units="um", rings=[4]).sha256
+
+
+def test_bow_tie_is_an_error_naming_the_crossing_edges():
+    with pytest.raises(SqueezeRollError, match=r"bow: the outline crosses itself: the edges from vertex 0 to 1 and "
+                                               r"from vertex 2 to 3 cross near \(50, 50\) um"):
+        make_part([[0, 0], [100, 100], [100, 0], [0, 100]], units="um", where="bow")
+
+
+def test_rings_that_cross_each_other_are_an_error():
+    a, b = [[0, 0], [10, 0], [10, 2], [0, 2]], [[4, -3], [6, -3], [6, 5], [4, 5]]  # a plus sign
+    with pytest.raises(SqueezeRollError, match=r"crosses itself \(rings 0 and 1\): the edges from vertex 0 to 1 "
+                                               r"and from vertex 5 to 6"):
+        make_part(a + b, units="um", rings=[4, 4])
+
+
+@pytest.mark.parametrize("rings", [[4, 4], [2, 5], ["4", "3"], [4.5, 2.5], 7])
+def test_bad_rings_are_an_error(rings):
+    with pytest.raises(SqueezeRollError, match=r"'rings' must be the number of vertices in each ring"):
+        make_part([[0, 0], [1, 0], [1, 1], [0, 1], [5, 5], [6, 5], [6, 6]], units="um", rings=rings)
+
+
+@pytest.mark.parametrize("vertices, units, noted", [
+    ([[0, 0], [1e12, 0], [0, 1e12]], "um", True),   # 10^6 m across
+    ([[0, 0], [0.05, 0], [0, 0.05]], "um", True),   # 50 nm
+    ([[0, 0], [100, 0], [0, 100]], "mm", False),    # 10 cm: the largest made for
+    ([[0, 0], [0.1, 0], [0, 0.1]], "um", False),    # 0.1 um: the smallest
+])
+def test_sizes_outside_a_micro_part_get_a_note(vertices, units, noted):
+    notes = make_part(vertices, units=units).notes
+    assert any("are its units" in n for n in notes) == noted
+
+
+def test_a_folder_given_as_a_part_says_so(tmp_path):
+    with pytest.raises(SqueezeRollError, match=r"is a folder; give a part file \(\.csv, "):
+        load_part(tmp_path)

@@ -39,7 +39,8 @@ def cmd_info(args):
     summary = mechanics_summary(part, mech, window)  # thresholds within the window
     info = {
         "part": part.name, "units": u, "hull": part.hull.tolist(), "notes": part.notes,
-        "X_rev": mech.X_rev, "perimeter": mech.perimeter, "stroke": stroke,
+        "X_rev": mech.X_rev, "perimeter": mech.perimeter, "stroke": stroke, "area": part.area,
+        "hull_area": part.hull_area, "centre_of_mass": part.moments.centroid.tolist(),
         **{k: summary[k] for k in ("symmetry_order", "mechanical_symmetry_order", "edge_orientations", "states")},
         "roll_sets": {"paper": int(len(paper_roll_set(mech))),
                       "exact_cells": int(len(exact_cells(mech, mech.state_F, window).x)),
@@ -51,6 +52,9 @@ def cmd_info(args):
         return EXIT_OK
     print(f"part {part.name!r} ({u}): {part.n} hull vertices, perimeter {_fmt(mech.perimeter)} {u}, "
           f"X_rev = {_fmt(mech.X_rev)} {u}")
+    com = info["centre_of_mass"]
+    print(f"area {_fmt(part.area)} {u}^2 (the hull's: {_fmt(part.hull_area)} {u}^2), centre of mass "
+          f"({_fmt(com[0])}, {_fmt(com[1])}) {u}: mass from the part's outline, contacts from its hull")
     for note in part.notes:
         print(f"  note: {note}")
     print(f"symmetry: {info['symmetry_order']}-fold (shape), {info['mechanical_symmetry_order']}-fold "

@@ -53,7 +53,6 @@ from squeezeroll.models.config import ConfigDict, check_one_of, check_positive
 from squeezeroll.models.drake.scene import MAX_TILT_RAD, PART_CONTACTS, ContactConfig, GripperConfig, scene_scale
 from squeezeroll.models.part import part_diagonal
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.models.part import make_part
 from squeezeroll.models.units import metres_per
 from squeezeroll.trajectories.config import DEFAULT_VMAX_PER_DIAG
 from squeezeroll.trajectories.profiles import make_profile
@@ -175,8 +174,7 @@ def resolve_simulation(config, traj):
     m_real = prism_inertia(part, length_unit_m=m_per).mass_kg
     m_sim = r.preload_N * config.inertia_ratio / (peak_a * m_per)  # kg: m a_peak = ratio x preload
     lam = m_sim / m_real
-    sim_part = make_part(part.vertices, units=part.units, name=part.name, thickness=part.thickness,
-                         density=part.density_kg_m3 * lam, where=part.source or part.name)
+    sim_part = replace(part, density_kg_m3=part.density_kg_m3 * lam)
     dims = GripperConfig().resolve(part)
     jaw_volume_m3 = dims.jaw_volume_m3(m_per)
     jaw_mass = config.jaw_mass_ratio * m_sim

@@ -135,6 +135,8 @@ class Certificate:
     #: part's input vertices.
     operations: Tuple[object, ...] = ()
     vertices: Tuple[Tuple[float, float], ...] = ()
+    #: The number of vertices in each ring of the part's outline ((N,): one polygon).
+    ring_sizes: Tuple[int, ...] = ()
     #: What verify/checker.py needs to re-derive every claim from the hull (verify/evidence.py).
     evidence: dict = field(default_factory=dict)
     #: The friction the rolls need at a trajectory's speeds (verify/landing.py; None: no trajectory
@@ -181,7 +183,8 @@ class Certificate:
             "plan": {"path": self.plan_path, "sha256": self.plan_sha256, "paper_notation": self.paper_notation,
                      "start": self.start, "length": self.length, "operations": [op.to_dict() for op in self.operations]},
             "part": {"name": self.part_name, "sha256": self.part_sha256, "units": self.units,
-                     "vertices": [list(v) for v in self.vertices], "hull": [list(v) for v in self.hull]},
+                     "vertices": [list(v) for v in self.vertices], "hull": [list(v) for v in self.hull],
+                     **({"rings": list(self.ring_sizes)} if len(self.ring_sizes) > 1 else {})},
             "certified": self.certified,
             "certified_for": self.certified_for,
             "not_judged": self.not_judged,

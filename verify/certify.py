@@ -281,6 +281,7 @@ def certify(plan, mech, config=CertifyConfig(), *, plan_path=None, scene=None, e
         orients=orients, records=records, friction=friction, margin=margin_verdict, vertex_tolerance=tol_verdict,
         final_states=final, goal_states=goal, evidence=plan_evidence(mech, plan, rep, goal),
         operations=tuple(plan.operations), vertices=tuple(map(tuple, plan.part.vertices.tolist())),
+        ring_sizes=tuple(plan.part.ring_sizes),
         mechanical_symmetry_order=g, starts=int(len(theta0)), replay_sets=tuple(tuple(s) for s in rep.sets),
         jaw_error_margin=margin, margin_resolution=resolution, margin_required=config.margin_required,
         mu_available=config.mu_available, mu_required=_num(mu_required), rolls=rolls, tolerance=tolerance,

@@ -1,8 +1,8 @@
 """An independent checker of squeezeroll certificates (``squeezeroll check CERT``): it re-derives
 every claim from the hull's vertices, importing only the standard library and python-flint.
 
-Trusted: the vertices, each roll's x, the trajectory's jaw speed at each landing and the inertias
-as written (floats are exact rationals); rational arithmetic; FLINT's balls (``arb``, outward
+Trusted: the vertices and the outline's rings, each roll's x, the trajectory's jaw speed at each landing
+and the inertias as written (floats are exact rationals); rational arithmetic; FLINT's balls (``arb``, outward
 rounding, 128 bits); and the model: a rigid convex polygon between parallel jaws rolling without
 slip (F = integral of d moves by x), squeezes into the basin's state, the two-force need |cot beta|,
 verify/landing.py's landing impulses, and models/pose_bands.py's bounds for a tolerance class.
@@ -548,7 +548,8 @@ class Checker:
     def __init__(self, cert):
         self.cert, self.ev, part = cert, cert["evidence"], cert["part"]
         self.ops, self.start = cert["plan"]["operations"], cert["plan"]["start"]
-        text = json.dumps({"units": part["units"], "vertices": part["vertices"]}, separators=(",", ":"))
+        rings = {"rings": part["rings"]} if len(part.get("rings", ())) > 1 else {}  # the outline's rings, when several
+        text = json.dumps({"units": part["units"], "vertices": part["vertices"], **rings}, separators=(",", ":"))
         if hashlib.sha256(text.encode()).hexdigest() != part["sha256"] or \
                 any(v not in part["vertices"] for v in part["hull"]):
             raise Refuted("the hull is not made of the part's vertices, or the part's sha256 is not theirs")
@@ -660,9 +661,8 @@ class Checker:
             if cert["vertex_tolerance_guaranteed"] is not None:
                 raise Refuted("a vertex tolerance is claimed without its record")
             return []
-        if cert["vertex_tolerance_guaranteed"] != tol["vertex_tolerance_guaranteed"] or \
-                tol["etch_bias_guaranteed"] != tol["etch_bias"]["guaranteed"] or \
-                tol["jaw_tilt_guaranteed_rad"] != tol["jaw_tilt"]["guaranteed"]:
+        if (cert["vertex_tolerance_guaranteed"], tol["etch_bias_guaranteed"], tol["jaw_tilt_guaranteed_rad"]) != \
+                (tol["vertex_tolerance_guaranteed"], tol["etch_bias"]["guaranteed"], tol["jaw_tilt"]["guaranteed"]):
             raise Refuted("the certificate's guaranteed tolerances are not its records'")
         claims = [("vertex error", {"vertex_error": tol["vertex_tolerance_guaranteed"], "jaw_error": tol["jaw_error"]},
                    tol["pose_within_rad"])]
@@ -825,16 +825,16 @@ class Checker:
         return [f"no roll needs more than mu = {mu} (it needs at most {_num(worst.upper())}, two-force model)"]
 
     def _loaded(self, mu, arcs):
-        """With gravity or adhesion: the need over every whole phase of every roll (the contact forces are
-        unique: force and moment balance with the preload), bounded in balls by subdivision."""
+        """With gravity or adhesion: the need over every whole phase of every roll, bounded in balls by subdivision."""
         loads, ev, h = self.cert["config"]["friction"], self.ev["loads"], self.h
-        u, V = arb(Q(ev["length_unit_m"])), h.V
-        if not (ev["thickness"] > 0 and ev["density_kg_m3"] > 0 and ev["length_unit_m"] > 0):
-            raise Refuted(f"the loads need a positive thickness, density and unit; given {ev}")
-        cross = [V[i - 1][0] * V[i][1] - V[i][0] * V[i - 1][1] for i in range(h.n)]  # the hull's centroid, exact
-        area = sum(cross) / 2
-        com = [sum((V[i][c] + V[i - 1][c]) * cross[i] for i in range(h.n)) / (6 * area) for c in (0, 1)]
-        mass = arb(Q(ev["density_kg_m3"])) * arb(Q(ev["thickness"])) * arb(area) * u ** 3
+        u, V, P = arb(Q(ev["length_unit_m"])), h.V, [(Q(x), Q(y)) for x, y in self.cert["part"]["vertices"]]
+        area, s = Q(0), [Q(0), Q(0)]  # the outline's area and first moments, exact (rings trusted as the vertices)
+        for a, b in ((r[i - 1], r[i]) for r in ev["outline"] for i in range(len(r))):
+            c = P[a][0] * P[b][1] - P[b][0] * P[a][1]
+            area, s = area + c / 2, [s[k] + (P[a][k] + P[b][k]) * c for k in (0, 1)]
+        if not (ev["thickness"] > 0 and ev["density_kg_m3"] > 0 and ev["length_unit_m"] > 0 and area > 0):
+            raise Refuted(f"the loads need a positive thickness, density, unit and outline area; given {ev}")
+        com, mass = [t / (6 * area) for t in s], arb(Q(ev["density_kg_m3"])) * arb(Q(ev["thickness"])) * arb(area) * u ** 3
         N, a = arb(Q(loads["preload_N"])), arb(Q(loads["adhesion_N"]))
         G = [mass * arb(Q(g)) * u for g in loads["gravity"]]  # m g, N, jaw frame
         worst, top, stack = arb(0), arb(0), [(what, p, lo, hi, 0) for what, arc in arcs for p, lo, hi in arc]

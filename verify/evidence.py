@@ -14,8 +14,10 @@ All lengths are translations along the roll in part units and are differences of
 - ``goal_states``: the class the final set must be.
 - ``min_well_depth``: wells shallower than this were planned as unreliable (models/wells.py);
   the sets then hold the neighbours a squeeze may end in instead.
-- ``loads``: the part's thickness (part units), density (kg/m^3) and metres per part unit: the
-  mass gravity pulls, for the need under gravity and adhesion over each whole roll phase.
+- ``loads``: the part's thickness (part units), density (kg/m^3), metres per part unit and
+  outline (per ring, the indices of its vertices with the material to the left: holes run
+  clockwise): the mass gravity pulls and where, for the need under gravity and adhesion over
+  each whole roll phase.
 """
 from squeezeroll.models.rollsets import gaps_to_maxima, threshold_gaps
 from squeezeroll.models.units import metres_per
@@ -61,8 +63,9 @@ def plan_evidence(mech, plan, rep, goal_states):
         "operations": ops,
         "goal_states": list(goal_states),
         "min_well_depth": plan.min_well_depth,
-        # what gravity acts on: a uniform prism of the hull (models/drake/prism.py), for the checker
+        # what gravity acts on: a uniform prism of the part's outline (models/drake/prism.py), for the checker
         "loads": {"thickness": float(plan.part.thickness), "density_kg_m3": float(plan.part.density_kg_m3),
-                  "length_unit_m": metres_per(plan.part.units)},
+                  "length_unit_m": metres_per(plan.part.units),
+                  "outline": [[int(i) for i in ring] for ring in plan.part.rings]},
     }
 

@@ -1,4 +1,5 @@
-"""The prism part as a Drake model: an extruded hull, its mass and inertia, and its SDF + OBJ files.
+"""The prism part as a Drake model: its extruded hull for contact, the mass and inertia of its
+extruded outline, and its SDF + OBJ files.
 
 Frames: the part's body frame P is the part frame of the part file (CONVENTIONS.md), with z
 out of the jaw plane and the prism's mid-plane at z = 0, so its two caps lie at
@@ -7,8 +8,9 @@ z = -thickness/2 and z = +thickness/2.
 Units: every function takes ``length_unit_m``, the metres in one length unit of its output
 (1.0 for SI, ``metres_per(part.units)`` for the part's own units, the scene's unit in
 ``drake_scene``).  Mass is always kg and inertia kg * (output length unit)^2; the density is
-the part's ``density_kg_m3``.  Mass and inertia are closed form from the polygon's area and
-second moments (no mesh integration): for the prism of thickness h over polygon A,
+the part's ``density_kg_m3``.  Mass and inertia are closed form from the outline's area and
+second moments (no mesh integration; the outline, not the hull: a non-convex part's own mass
+and centre of mass): for the prism of thickness h over the region A,
 ``m = rho h |A|``, ``I_zz = rho h int (x^2 + y^2) dA``, ``I_xx = rho h int y^2 dA + m h^2 / 12``,
 ``I_xy = -rho h int x y dA`` (Drake's sign convention for products of inertia).
 """
@@ -20,38 +22,8 @@ import numpy as np
 
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.files import write_all_atomic
+from squeezeroll.models.mass import outline_moments
 from squeezeroll.models.units import canonical_unit, metres_per
-
-
-@dataclass(frozen=True)
-class PolygonMoments:
-    """Area moments of a counter-clockwise polygon about its frame's origin (polygon units).
-
-    area: int dA.  centroid: (2,) int (x, y) dA / area.  Sxx, Syy, Sxy: int x^2, y^2, x y dA.
-    """
-    area: float
-    centroid: np.ndarray
-    Sxx: float
-    Syy: float
-    Sxy: float
-
-
-def polygon_moments(poly):
-    """Closed-form area moments of a simple polygon (Green's theorem).
-
-    poly: (n, 2) array, counter-clockwise (a clockwise one gives a negative area).
-    """
-    p = np.asarray(poly, dtype=float)
-    x0, y0 = p[:, 0], p[:, 1]
-    x1, y1 = np.roll(x0, -1), np.roll(y0, -1)
-    c = x0 * y1 - x1 * y0
-    area = 0.5 * c.sum()
-    cx = ((x0 + x1) * c).sum() / (6.0 * area)
-    cy = ((y0 + y1) * c).sum() / (6.0 * area)
-    Sxx = ((x0 * x0 + x0 * x1 + x1 * x1) * c).sum() / 12.0
-    Syy = ((y0 * y0 + y0 * y1 + y1 * y1) * c).sum() / 12.0
-    Sxy = ((x0 * y1 + 2.0 * x0 * y0 + 2.0 * x1 * y1 + x1 * y0) * c).sum() / 24.0
-    return PolygonMoments(float(area), np.array([cx, cy]), float(Sxx), float(Syy), float(Sxy))
 
 
 def _scale(part, length_unit_m):
@@ -85,11 +57,11 @@ class PrismInertia:
 
 
 def prism_inertia(part, *, length_unit_m):
-    """Closed-form mass and inertia of the extruded hull (see the module docstring)."""
+    """Closed-form mass and inertia of the part's own outline extruded (holes and every polygon
+    of it; models/mass.py), not of its hull (see the module docstring)."""
     s = _scale(part, length_unit_m)
-    hull = part.hull * s
     h = part.thickness * s
-    mom = polygon_moments(hull)
+    mom = outline_moments([ring * s for ring in part.outline])
     rho = part.density_kg_m3 * length_unit_m ** 3  # kg per cubic output unit
     m = rho * h * mom.area
     zz = m * h * h / 12.0

@@ -358,7 +358,7 @@ def build_scene(*, part, gripper=GripperConfig(), contact=ContactConfig(), time_
         mu_static=contact.mu_static, mu_dynamic=contact.mu_dynamic, upper_tilt_rad=gripper.upper_jaw_tilt_rad)
     (gripper_instance,) = Parser(plant).AddModelsFromString(sdf, "sdf")
 
-    # Part: a rigid body with closed-form inertia and the extruded hull as Convex geometry.
+    # Part: a rigid body with the closed-form inertia of its outline and the extruded hull as Convex geometry.
     part_instance = plant.AddModelInstance("part")
     inertia = prism_inertia(part, length_unit_m=scale.length_unit_m)
     body = plant.AddRigidBody("part", part_instance, inertia.spatial_inertia())

@@ -1,7 +1,7 @@
 """Shared pieces of the CAD part-file loaders (format_dxf, format_svg, format_stl).
 
 Each loader is ``(path, units or None, Selector) -> Part`` like the ones in part.py's FORMATS table,
-and reads only what fixes the outline: the hull is all that matters to the gripper.  Units
+and reads only what fixes the outline: its rings give the part's mass, their hull its contacts.  Units
 come from the file where it carries them, or from ``--units``; never a guess.  Errors are
 SqueezeRollError with one line that names the file.
 """
@@ -37,8 +37,8 @@ def drawing_part(drawing, select, kind):
     from pathlib import Path
 
     where, part_units, outlines, notes = drawing
-    points, which = select_outlines(where, outlines, select)
-    part = make_outline_part(where, points, part_units, name=Path(where).stem)
+    points, which, rings = select_outlines(where, outlines, select)
+    part = make_outline_part(where, points, part_units, name=Path(where).stem, rings=rings)
     part.notes[:0] = notes + [f"{kind}: the part is {which}"]
     return part
 
@@ -48,7 +48,8 @@ def select_outlines(where, outlines, select):
 
     outlines: list of (layer name or None, (k, 2) points in part units), numbered as listed.
     Without a selector a drawing with one outline is that outline; with several, an error lists
-    them.  Returns ((N, 2) points, a note saying what was read)."""
+    them.  Returns ((N, 2) points: the outlines one after another, a note saying what was read,
+    the number of points of each outline)."""
     import numpy as np
 
     from squeezeroll.models.formats.selection import describe_outlines
@@ -78,7 +79,7 @@ def select_outlines(where, outlines, select):
     points = np.concatenate([o[1] for _, o in chosen])
     which = f"outline {chosen[0][0]}" if len(chosen) == 1 else f"the hull of {len(chosen)} outlines"
     layer = chosen[0][1][0] if len(chosen) == 1 and chosen[0][1][0] is not None else None
-    return points, which + (f" (layer {layer!r})" if layer is not None else "")
+    return points, which + (f" (layer {layer!r})" if layer is not None else ""), [len(o[1]) for _, o in chosen]
 
 
 def drawing_entries(drawing):

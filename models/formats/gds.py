@@ -98,7 +98,7 @@ def load_gds(path, units, select):
         which = "the polygon" if len(pts) == 1 else f"polygon {i} of {len(pts)} ({_box_words(p, lay.units)})"
         _check_polygon(ctx, which, p, lay.units)
     name = cell.name if len(groups) == 1 else f"{cell.name} {key[0]}/{key[1]}"
-    part = make_outline_part(where, np.concatenate(pts), lay.units, name=name)
+    part = make_outline_part(where, np.concatenate(pts), lay.units, name=name, rings=[len(p) for p in pts])
     refs = cell.called
     part.notes[:0] = lay.notes + [
         f"{lay.kind}: the part is cell {cell.name}, layer {key[0]}/{key[1]}: "

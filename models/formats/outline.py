@@ -8,11 +8,12 @@ CROSS_REL = 1e-9
 CROSS_CHUNK = 250_000
 
 
-def first_crossing(p, rel=CROSS_REL):
+def first_crossing(p, rel=CROSS_REL, nxt=None):
     """The first self-crossing of the closed polygon p ((k, 2), any units): (edge i, edge j, (2,)
     point near the crossing), or None.
 
-    Edge i runs from vertex i to i+1 (cyclic).  A crossing is two non-adjacent edges whose
+    Edge i runs from vertex i to i+1 (cyclic), or to ``nxt[i]`` when given (several closed
+    rings in one array: outline_crossing).  A crossing is two non-adjacent edges whose
     interiors cross (each edge's ends strictly on opposite sides of the other's line), or a
     vertex strictly inside an edge with its two neighbours strictly on opposite sides of that
     edge's line.  "Strictly" means farther than ``rel`` x the polygon's size: touching and
@@ -28,11 +29,12 @@ def first_crossing(p, rel=CROSS_REL):
     origin = p.min(axis=0)
     p = p - origin
     k = len(p)
+    nxt = (np.arange(k) + 1) % k if nxt is None else np.asarray(nxt, dtype=int)
     if k < 4:
         return None
     size = float(np.hypot(*np.ptp(p, axis=0)))
     tol = rel * size
-    a, b = p, np.roll(p, -1, axis=0)
+    a, b = p, p[nxt]
     lo, hi = np.minimum(a, b) - tol, np.maximum(a, b) + tol
     order = np.argsort(lo[:, 0], kind="stable")
     xlo = lo[order, 0]
@@ -51,7 +53,7 @@ def first_crossing(p, rel=CROSS_REL):
         keep = (lo[i, 1] <= hi[j, 1]) & (lo[j, 1] <= hi[i, 1])
         i, j = i[keep], j[keep]
         for u, v in ((i, j), (j, i)):  # the vertex test is one-sided: both orders
-            hit = _crossings(p, a, b, u, v, tol)
+            hit = _crossings(p, nxt, u, v, tol)
             if hit is not None and (best is None or hit[:2] < best[:2]):
                 best = hit
         r0 = r1
@@ -61,10 +63,11 @@ def first_crossing(p, rel=CROSS_REL):
     return i, j, x + origin
 
 
-def _crossings(p, a, b, i, j, tol):
+def _crossings(p, nxt, i, j, tol):
     """The smallest (i, j, point) among the pairs (edge i[m], edge j[m]) that cross, or None."""
-    k = len(p)
-    gap = (j - i) % k
+    a, b = p, p[nxt]
+    prv = np.empty_like(nxt)
+    prv[nxt] = np.arange(len(nxt))
     d = b - a
     length = np.maximum(np.hypot(d[:, 0], d[:, 1]), tol)
 
@@ -74,12 +77,12 @@ def _crossings(p, a, b, i, j, tol):
 
     s_a, s_b = side(i, a[j]), side(i, b[j])       # ends of edge j against edge i's line
     t_a, t_b = side(j, a[i]), side(j, b[i])       # ends of edge i against edge j's line
-    apart = (gap >= 2) & (gap <= k - 2)
+    apart = (j != i) & (j != nxt[i]) & (i != nxt[j])
     proper = apart & (s_a * s_b < 0) & (t_a * t_b < 0)
     # Vertex j strictly inside edge i, its neighbours strictly on opposite sides.
     along = (d[i, 0] * (a[j, 0] - a[i, 0]) + d[i, 1] * (a[j, 1] - a[i, 1])) / length[i]
-    inside = (s_a == 0) & (along > tol) & (along < length[i] - tol) & (gap != 0) & (gap != 1)
-    through = inside & (side(i, p[(j - 1) % k]) * side(i, p[(j + 1) % k]) < 0)
+    inside = (s_a == 0) & (along > tol) & (along < length[i] - tol) & (j != i) & (j != nxt[i])
+    through = inside & (side(i, p[prv[j]]) * side(i, p[nxt[j]]) < 0)
     hit = np.flatnonzero(proper | through)
     if not len(hit):
         return None
@@ -87,6 +90,22 @@ def _crossings(p, a, b, i, j, tol):
     ii, jj = int(i[m]), int(j[m])
     x = p[jj] if through[m] else _meet(a[ii], b[ii], a[jj], b[jj])
     return ii, jj, x
+
+
+def outline_crossing(rings, rel=CROSS_REL):
+    """The first crossing among closed rings (a list of (k_r, 2) arrays, one length unit), a ring
+    with itself or with another: ((ring, edge), (ring, edge), (2,) point) or None.  Edge e of a
+    ring runs from its vertex e to e + 1 (cyclic); the tolerance is relative to all the rings'
+    size (first_crossing)."""
+    sizes = [len(r) for r in rings]
+    first = np.concatenate([[0], np.cumsum(sizes)])
+    nxt = np.concatenate([np.roll(np.arange(f, f + n), -1) for f, n in zip(first, sizes)])
+    hit = first_crossing(np.concatenate(rings), rel, nxt=nxt)
+    if hit is None:
+        return None
+    i, j, x = hit
+    ri, rj = (int(np.searchsorted(first, e, side="right")) - 1 for e in (i, j))
+    return (ri, i - int(first[ri])), (rj, j - int(first[rj])), x
 
 
 def _meet(a, b, c, e):

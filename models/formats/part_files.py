@@ -1,7 +1,9 @@
 """Part files: reading every format into a Part (models/part.py), through one table.
 
 A part file is JSON ``{"name", "units", "vertices": [[x, y], ...]}`` with optional
-``thickness`` (part units) and ``density`` (kg/m^3).  A CSV file holds ``x,y`` rows and needs
+``thickness`` (part units), ``density`` (kg/m^3) and ``rings`` (the number of vertices in each
+ring of the outline, the rings one after another: outer boundaries and holes; default one ring).
+The vertices are the outline, in order around it: an outline that crosses itself is an error.  A CSV file holds ``x,y`` rows and needs
 its units from the caller; DXF, SVG, STL and GDS/OASIS outlines are read by
 models/formats/*.py (GDSII and OASIS also gzip-compressed).  Loaders dispatch on the file
 extension through FORMATS (the longest that the name ends in); paths are kept as given for
@@ -43,7 +45,7 @@ def _load_json(path, units, select):
         raise SqueezeRollError(f"{path}: the file says units {file_units!r} but the units given are {units!r}.")
     return make_part(verts, units=file_units,
                      name=data.get("name", Path(path).stem), thickness=data.get("thickness"),
-                     density=data.get("density"), where=str(path))
+                     density=data.get("density"), where=str(path), rings=data.get("rings"))
 
 
 def _load_csv(path, units, select):
@@ -129,6 +131,8 @@ def format_extension(path):
 def _dispatch(path, call):
     where = str(path)
     suffix = format_extension(path)
+    if Path(path).is_dir():
+        raise SqueezeRollError(f"{where}: is a folder; give a part file ({', '.join(sorted(FORMATS))}).")
     if suffix not in FORMATS:
         raise SqueezeRollError(f"{where}: unknown part format {suffix!r}; use one of {', '.join(sorted(FORMATS))}.")
     try:

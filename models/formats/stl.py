@@ -130,8 +130,60 @@ def load_stl(path, units, select=WHOLE_FILE):
     if thickness <= 0:
         raise SqueezeRollError(f"{where}: the STL is flat (no extent along its extrusion axis); an extruded part "
                                "has two faces.")
-    part = make_outline_part(where, np.unique(p2, axis=0), part_units, name=Path(path).stem, thickness=thickness)
+    rings = _top_rings(where, tri, pts @ axis, p2)
+    part = make_outline_part(where, np.concatenate(rings), part_units, name=Path(path).stem, thickness=thickness,
+                             rings=[len(r) for r in rings])
     part.notes[:0] = [f"STL: {len(tri)} facets; extrusion axis ({axis[0]:.6g}, {axis[1]:.6g}, {axis[2]:.6g}), "
                       f"thickness {thickness:.6g} {part_units}; outline projected onto the plane normal to it, "
-                      f"seen from its positive side"]
+                      f"seen from its positive side: the boundary of its top face ({len(rings)} ring"
+                      f"{'s' if len(rings) > 1 else ''})"]
     return part
+
+
+def _top_rings(where, tri, height, p2):
+    """The outline of the top face: the facets whose three vertices lie at the largest ``height``
+    (facet vertices' extents along the axis, (3 T,)), each turned counter-clockwise in the plane
+    (``p2``: (3 T, 2) projected vertices), and their boundary edges (those no other top facet runs
+    back along) chained into closed rings, holes included.  Vertices are the same when their 3-D
+    coordinates are."""
+    size = float(np.ptp(p2, axis=0).max())
+    top = height.max()
+    at_top = (np.abs(height - top) <= COORD_REL_NOISE * max(size, abs(top))).reshape(-1, 3).all(axis=1)
+    _, vid = np.unique(tri.reshape(-1, 3), axis=0, return_inverse=True)
+    vid = vid.reshape(-1, 3)
+    xy = {}
+    edges = set()
+    for t in np.flatnonzero(at_top):
+        ids, q = vid[t], p2[3 * t:3 * t + 3]
+        turn = (q[1, 0] - q[0, 0]) * (q[2, 1] - q[0, 1]) - (q[1, 1] - q[0, 1]) * (q[2, 0] - q[0, 0])
+        if turn == 0:
+            continue
+        ids = ids if turn > 0 else ids[::-1]
+        for k in range(3):
+            xy[int(vid[t][k])] = q[k]
+            edge = (int(ids[k]), int(ids[(k + 1) % 3]))
+            if edge[::-1] in edges:
+                edges.discard(edge[::-1])  # an inner edge: both facets run along it
+            else:
+                edges.add(edge)
+    after = {}
+    for a, b in edges:
+        if a in after:
+            raise SqueezeRollError(f"{where}: the top face's boundary meets itself at a vertex "
+                                   f"({xy[a][0]:.6g}, {xy[a][1]:.6g}); an extruded part's outline must be simple rings.")
+        after[a] = b
+    rings = []
+    while after:
+        start, ring = next(iter(after)), []
+        a = start
+        while a in after:
+            ring.append(xy[a])
+            a = after.pop(a)
+        if a != start:
+            raise SqueezeRollError(f"{where}: the top face's boundary does not close into rings; is the mesh "
+                                   f"watertight?")
+        rings.append(np.array(ring))
+    if not rings:
+        raise SqueezeRollError(f"{where}: the STL has no top face (no facet lies flat at the top along the "
+                               f"extrusion axis).")
+    return rings
