@@ -1,8 +1,11 @@
 """Atomic file writing: a reader never sees a half-written file, and a failed write leaves
-what was there before (write to a temporary file beside the target, then rename)."""
+what was there before (write to a temporary file ``.NAME.*.tmp`` beside the target, then rename;
+a folder: build it under a temporary name, then rename it into place).  Missing parent folders
+are created; a read-only file is never replaced (an error)."""
 import hashlib
 import json
 import os
+import shutil
 import tempfile
 from pathlib import Path
 
@@ -24,6 +27,7 @@ def write_all_atomic(files):
             path = Path(path)
             if path.is_dir():
                 raise SqueezeRollError(f"{path}: is a folder; give a file name to write.")
+            refuse_read_only(path)
             try:
                 path.parent.mkdir(parents=True, exist_ok=True)
                 fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
@@ -35,7 +39,8 @@ def write_all_atomic(files):
                 fh.write(data)
                 fh.flush()
                 os.fsync(fh.fileno())
-            os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the file the usual mode
+            # mkstemp makes 0600: give the file the mode of the one it replaces, or the usual one
+            os.chmod(tmp, path.stat().st_mode & 0o7777 if path.exists() else 0o666 & ~_umask())
         for tmp, path in temps:
             os.replace(tmp, path)
     except BaseException:
@@ -43,6 +48,55 @@ def write_all_atomic(files):
             if os.path.exists(tmp):
                 os.unlink(tmp)
         raise
+
+
+def is_read_only(path):
+    """Whether the existing file ``path`` is read-only: no write permission bit set, or this
+    process may not write it (root may write any file; the bits still say what its owner wants)."""
+    return not (os.stat(path).st_mode & 0o222) or not os.access(path, os.W_OK)
+
+
+def refuse_read_only(path):
+    """A SqueezeRollError when the file ``path`` exists and is read-only: it is never replaced."""
+    if Path(path).is_file() and is_read_only(path):
+        raise SqueezeRollError(f"{path}: is read-only; not replaced (make it writable, or write elsewhere).")
+
+
+def replace_folder(new, dest):
+    """Put the complete folder ``new`` in the place of ``dest`` (which may not exist) by renames:
+    ``dest`` moves aside to a hidden ``.NAME.old.tmp`` first and is removed after, so that ``dest``
+    is at every moment the old folder whole, absent, or the new one whole.  A read-only file in
+    ``dest`` is an error and nothing moves."""
+    old = _set_aside(dest)
+    os.rename(new, dest)
+    remove_path(old)
+
+
+def remove_folder(dest):
+    """Remove the folder ``dest`` (if there) as replace_folder would replace it: aside first, then away."""
+    remove_path(_set_aside(dest))
+
+
+def _set_aside(dest):
+    """Rename the folder ``dest`` (if there, with no read-only file) to ``.NAME.old.tmp`` beside it; that path."""
+    dest = Path(dest)
+    if dest.is_dir():
+        for p in sorted(dest.rglob("*")):
+            refuse_read_only(p)
+    old = dest.parent / f".{dest.name}.old.tmp"
+    remove_path(old)
+    if dest.exists():
+        os.rename(dest, old)
+    return old
+
+
+def remove_path(path):
+    """Remove the file or folder ``path`` if it is there."""
+    path = Path(path)
+    if path.is_dir() and not path.is_symlink():
+        shutil.rmtree(path)
+    elif path.exists() or path.is_symlink():
+        path.unlink()
 
 
 def sha256_file(path):

@@ -12,25 +12,38 @@ Each part is a task (report_task), run in this process, on local processes or on
 cluster (models/workers.py run_tasks); the rows are the same whichever runs them.
 
 Resumable: ``DIR/batch.json`` records, per part file, its sha256, the options (the figures
-drawn among them) and its row, rewritten atomically as each part finishes.  A re-run skips a part whose file and options are
-unchanged and whose report is still there (an unchanged bad file keeps its error row).
+drawn among them) and its row, rewritten atomically as each part finishes.  Each part's report is
+written into a hidden temporary folder ``DIR/.<name>.tmp`` and renamed into place whole, with
+``.batch_key`` in it: the sha256 of the part file, the options and the folder's name it was
+written for.  A re-run skips a part whose file and options are unchanged and whose folder's key
+is theirs (an unchanged bad file keeps its error row), so a part's folder never mixes files of
+two runs.  One run at a time: ``DIR/batch.lock`` holds the running batch's pid, host and options;
+a second run is refused while that process lives, and a lock left by a dead one is taken over
+(with a note).  Temporary files and folders a killed run left (``DIR/.*.tmp``) are removed.
 """
 import csv
+import hashlib
 import io
 import json
+import os
 import re
+import socket
 import time
 import traceback
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from squeezeroll.models.errors import SqueezeRollError
-from squeezeroll.models.files import write_atomic, write_json
+from squeezeroll.models.files import remove_folder, remove_path, replace_folder, write_atomic, write_json
 from squeezeroll.trajectories.run_plan import simulate_plan_all_starts
 
 SCHEMA_ID = "squeezeroll.batch/1"
+#: The lock file of a batch folder (JSON: pid, host, options of the running batch).
+LOCK_NAME = "batch.lock"
+#: The file in a part's report folder that names the part file, options and folder it was written for.
+KEY_NAME = ".batch_key"
 #: Files of a batch folder besides the parts' report folders.
-BATCH_NAMES = ("batch.json", "index.html", "index.csv")
+BATCH_NAMES = ("batch.json", "index.html", "index.csv", LOCK_NAME)
 CSV_COLUMNS = ("file", "status", "error", "units", "hull_vertices", "states", "plan", "plan_length", "mu_required",
                "mu_min", "mu_min_plan", "mu_at_1pct_margin", "certified", "simulation_ok", "jaw_error_margin",
                "figures_skipped", "report", "time_s", "cpu_s")
@@ -44,6 +57,7 @@ class BatchResult:
     reused: int = 0
     time_s: float = 0.0
     files: dict = field(default_factory=dict)
+    notes: list = field(default_factory=list)
 
     @property
     def errors(self):
@@ -120,24 +134,52 @@ def work_items(src, units):
     return items
 
 
+def run_key(digest, cfg, sub):
+    """The key of one part's report: sha256 of the part file's sha256, the options and the folder name."""
+    text = json.dumps({"sha256": digest, "config": cfg, "report": sub}, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def folder_key(folder):
+    """The key a part's report folder was written with (None: none there)."""
+    try:
+        return (Path(folder) / KEY_NAME).read_text().strip()
+    except (OSError, UnicodeDecodeError):
+        return None
+
+
 def report_task(task):
     """One part's report and its row: ``task`` = (row name, part path, Selector, report folder,
-    PipelineConfig, figures, simulator).  A top-level function of plain data, for process pools
-    and Dask workers; a part that fails is an error row, never an exception."""
+    PipelineConfig, figures, simulator, run key).  The report is written into ``.<folder>.tmp``
+    beside the folder, stamped with the key and renamed into place whole (models/files.py
+    replace_folder); a part that fails leaves no folder.  A top-level function of plain data, for
+    process pools and Dask workers; a part that fails is an error row, never an exception."""
     from squeezeroll.reports import report
 
-    name, path, select, out, config, figures, simulate = task
+    name, path, select, out, config, figures, simulate, key = task
+    out = Path(out)
+    tmp = out.parent / f".{out.name}.tmp"
     t0, cpu0 = time.perf_counter(), time.process_time()
     try:
-        rep = report.make_report(path, out, config, progress=False, simulate=simulate, select=select,
+        remove_path(tmp)
+        rep = report.make_report(path, tmp, config, progress=False, simulate=simulate, select=select,
                                  figures=figures)
-        row = _row_of(name, Path(out).name, rep.data)
+        write_atomic(tmp / KEY_NAME, key + "\n")
+        replace_folder(tmp, out)
+        row = _row_of(name, out.name, rep.data)
     except SqueezeRollError as exc:
         row = _error_row(name, str(exc))
     except Exception as exc:  # one part's failure must not stop the batch; keep its story
         row = _error_row(name, f"{path}: internal error ({exc.__class__.__name__}: {exc}); "
                                "please report it with the part file.")
         row["traceback"] = traceback.format_exc(limit=8)
+    if row["status"] == "error":  # no report of this part now: nor one an earlier run left
+        try:
+            remove_path(tmp)
+            if folder_key(out) is not None:
+                remove_folder(out)
+        except (OSError, SqueezeRollError) as exc:
+            row["error"] += f" (its earlier report folder stays: {exc})"
     row["time_s"], row["cpu_s"] = time.perf_counter() - t0, time.process_time() - cpu0  # wall, this process's CPU
     return row
 
@@ -151,12 +193,7 @@ def run_batch(folder, out_dir, config, *, progress=True, simulate=simulate_plan_
     (report_task) run here (workers 1), on ``workers`` local processes or on the Dask cluster at
     ``scheduler`` (models/workers.py run_tasks); its row is recorded in batch.json as it finishes.
     Returns BatchResult, rows in the order of the parts."""
-    from tqdm import tqdm
-
-    from squeezeroll.models.files import sha256_file
-    from squeezeroll.models.workers import run_tasks
     from squeezeroll.reports.report import FIGURES, check_figures, check_output_dir
-    from squeezeroll.reports.report_html import render_index
 
     t0 = time.perf_counter()
     figures = FIGURES if figures is None else tuple(figures)
@@ -175,9 +212,28 @@ def run_batch(folder, out_dir, config, *, progress=True, simulate=simulate_plan_
         from squeezeroll.models.formats.part_files import FORMATS
         raise SqueezeRollError(f"{folder}: no part files ({', '.join(sorted(FORMATS))}) in the folder.")
     out.mkdir(parents=True, exist_ok=True)
-    state_path = out / "batch.json"
-    state = previous
     cfg = {**config.to_dict(), "figures": list(figures)}
+    notes = acquire_lock(out, cfg)
+    try:
+        notes += remove_stale_temporaries(out)
+        result = _run_locked(src, out, items, config, cfg, figures, progress, simulate, workers, scheduler)
+    finally:
+        release_lock(out)
+    result.notes[:0] = notes
+    result.time_s = time.perf_counter() - t0
+    return result
+
+
+def _run_locked(src, out, items, config, cfg, figures, progress, simulate, workers, scheduler):
+    """run_batch's work once it holds the folder's lock: the BatchResult."""
+    from tqdm import tqdm
+
+    from squeezeroll.models.files import sha256_file
+    from squeezeroll.models.workers import run_tasks
+    from squeezeroll.reports.report_html import render_index
+
+    state_path = out / "batch.json"
+    state = _load_state(state_path)
     write_json(state_path, {"schema": SCHEMA_ID, "folder": str(src), "parts": state})  # marks the folder as ours
     result = BatchResult(out_dir=out, rows=[])
     rows, todo = {}, []
@@ -190,8 +246,9 @@ def run_batch(folder, out_dir, config, *, progress=True, simulate=simulate_plan_
             digest = None
             rows[name] = _error_row(name, f"{path}: cannot read the file ({exc.__class__.__name__}).")
         old = state.get(name)
+        key = run_key(digest, cfg, sub) if digest else None
         if digest and old and old.get("sha256") == digest and old.get("config") == cfg and old.get("report") == sub \
-                and (old["row"]["status"] == "error" or (out / sub / "report.json").is_file()):
+                and (old["row"]["status"] == "error" or folder_key(out / sub) == key):
             rows[name] = old["row"]
             result.reused += 1
             continue
@@ -200,7 +257,8 @@ def run_batch(folder, out_dir, config, *, progress=True, simulate=simulate_plan_
                                           "choose another output folder.")
             digest = None
         if digest:
-            todo.append((name, digest, sub, (name, where(path), select, where(out / sub), config, figures, simulate)))
+            todo.append((name, digest, sub, (name, where(path), select, where(out / sub), config, figures, simulate,
+                                             key)))
         else:
             result.computed += 1
             state[name] = {"sha256": None, "config": cfg, "report": sub, "row": rows[name]}
@@ -224,8 +282,70 @@ def run_batch(folder, out_dir, config, *, progress=True, simulate=simulate_plan_
     write_atomic(out / "index.csv", rows_csv(result.rows))
     write_atomic(out / "index.html", render_index(result.rows, f"squeeze-roll reports of {src}", cfg))
     result.files = {"index": out / "index.html", "csv": out / "index.csv", "state": state_path}
-    result.time_s = time.perf_counter() - t0
     return result
+
+
+def acquire_lock(out, cfg):
+    """Take the lock of the batch folder ``out`` (``LOCK_NAME``, created exclusively, holding this
+    process's pid, host and the options ``cfg``).  A lock of a live process (or of another host,
+    which cannot be asked) is an error naming its holder; one left by a process no longer running
+    is taken over.  Returns the notes (the takeover)."""
+    path = out / LOCK_NAME
+    notes = []
+    for _ in range(2):
+        try:
+            fd = os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
+        except FileExistsError:
+            holder = _read_json_quietly(path)
+            pid, host = holder.get("pid"), holder.get("host")
+            if isinstance(pid, int) and pid != os.getpid() and (host != socket.gethostname() or _alive(pid)):
+                raise SqueezeRollError(f"{out}: in use by another batch run (pid {pid} on {host}, options "
+                                       f"{json.dumps(holder.get('options'), sort_keys=True)}; lock {path}); wait for "
+                                       f"it to finish, or remove the lock if that run is gone.") from None
+            notes.append(f"{path}: took over the lock of batch run pid {pid} on {host}, which is no longer running")
+            path.unlink(missing_ok=True)
+            continue
+        with os.fdopen(fd, "w") as fh:
+            json.dump({"pid": os.getpid(), "host": socket.gethostname(), "options": cfg,
+                       "started": time.strftime("%Y-%m-%dT%H:%M:%S%z")}, fh, indent=2)
+        return notes
+    raise SqueezeRollError(f"{path}: another batch run took the lock first; wait for it to finish.")
+
+
+def release_lock(out):
+    """Remove the batch folder's lock if this process holds it."""
+    path = Path(out) / LOCK_NAME
+    if _read_json_quietly(path).get("pid") == os.getpid():
+        path.unlink(missing_ok=True)
+
+
+def remove_stale_temporaries(out):
+    """Remove what a killed run left in the batch folder ``out``: its ``.*.tmp`` files and folders
+    (models/files.py's temporary names, and the parts' temporary report folders).  The notes."""
+    stale = sorted(p for p in out.iterdir() if p.name.startswith(".") and p.name.endswith(".tmp"))
+    for p in stale:
+        remove_path(p)
+    return [f"{out}: removed {len(stale)} temporary file(s) a stopped run left ({', '.join(p.name for p in stale[:3])}"
+            f"{', ...' if len(stale) > 3 else ''})"] if stale else []
+
+
+def _alive(pid):
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True  # another user's process
+    return True
+
+
+def _read_json_quietly(path):
+    """The JSON object in ``path``, or {} when it is missing, unreadable or not an object."""
+    try:
+        data = json.loads(Path(path).read_text())
+    except (OSError, ValueError):
+        return {}
+    return data if isinstance(data, dict) else {}
 
 
 def rows_csv(rows):

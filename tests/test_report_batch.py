@@ -239,3 +239,52 @@ def test_a_folder_lists_gzip_compressed_layouts_by_their_whole_extension(tmp_pat
     (tmp_path / "chip.gds.gz").write_bytes(gzip.compress((tmp_path / "plain.gds").read_bytes()))
     (tmp_path / "notes.txt.gz").write_bytes(gzip.compress(b"not a part"))
     assert [p.name for p in part_files(tmp_path)] == ["chip.gds.gz", "plain.gds"]
+
+
+def _failing_reports(monkeypatch):
+    """make_report replaced by one that fails at once (the batch's own bookkeeping is under test)."""
+    import squeezeroll.reports.report as report
+
+    def stub(path, out_dir, config, **kw):
+        raise SqueezeRollError(f"{path}: stub")
+    monkeypatch.setattr(report, "make_report", stub)
+
+
+def test_a_batch_folder_in_use_is_refused_and_a_dead_runs_lock_is_taken_over(tmp_path, monkeypatch):
+    import subprocess
+    import sys
+    from squeezeroll.reports.batch import LOCK_NAME
+    _failing_reports(monkeypatch)
+    src, out = _random_parts_folder(tmp_path), tmp_path / "out"
+    out.mkdir()
+    live = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)"])
+    try:
+        (out / LOCK_NAME).write_text(json.dumps({"pid": live.pid, "host": __import__("socket").gethostname(),
+                                                 "options": {"mu_available": 0.5}}))
+        with pytest.raises(SqueezeRollError, match=rf"out: in use by another batch run \(pid {live.pid} on .*"
+                                                   r"\"mu_available\": 0\.5.*lock .*batch\.lock\)"):
+            run_batch(src, out, PipelineConfig(), progress=False)
+        assert not (out / "batch.json").exists()  # refused before anything was written
+    finally:
+        live.kill()
+        live.wait()
+    res = run_batch(src, out, PipelineConfig(), progress=False)  # the holder is dead now
+    assert any(f"took over the lock of batch run pid {live.pid}" in n for n in res.notes)
+    assert not (out / LOCK_NAME).exists() and len(res.rows) == 3
+
+
+def test_a_killed_runs_temporary_files_are_removed(tmp_path, monkeypatch):
+    _failing_reports(monkeypatch)
+    src, out = _random_parts_folder(tmp_path), tmp_path / "out"
+    run_batch(src, out, PipelineConfig(), progress=False)
+    (out / ".batch.json.x1y2.tmp").write_text("{")
+    (out / ".r8-0.tmp" / "figures").mkdir(parents=True)
+    res = run_batch(src, out, PipelineConfig(), progress=False)
+    assert not list(out.glob(".*.tmp")) and any("removed 2 temporary file(s)" in n for n in res.notes)
+
+
+def test_the_report_folder_is_said_to_be_created_in_the_help(capsys):
+    with pytest.raises(SystemExit):
+        main(["report", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "report folder, created (with its parents) if missing" in text and "locked while a batch runs" in text

@@ -6,6 +6,7 @@ batch: some part file could not be reported; its row says why, the others are re
 """
 import argparse
 import json
+import sys
 import time
 from pathlib import Path
 
@@ -82,9 +83,11 @@ def _batch(args, config):
     status = EXIT_BAD_INPUT if res.errors else EXIT_NEGATIVE if res.negative else EXIT_OK
     if args.json:
         print(json.dumps({"index": str(res.files["index"]), "csv": str(res.files["csv"]), "exit_status": status,
-                          "computed": res.computed, "reused": res.reused,
+                          "computed": res.computed, "reused": res.reused, "notes": res.notes,
                           "rows": [{k: v for k, v in r.items() if k != "traceback"} for r in res.rows]}, indent=2))
         return status
+    for note in res.notes:
+        print(f"note: {note}", file=sys.stderr)
     for r in res.rows:
         if r["status"] == "error":
             print(f"  {r['file']}: ERROR {r['error']}")
@@ -166,7 +169,8 @@ def _report_options(q, *, mu_default=None, output_default=None, tolerance_defaul
                    help="simulate N parts drawn from the --vertex-tolerance class from every start (Drake) and show "
                         "the yield beside the guarantee, with a meshcat replay of the worst part")
     q.add_argument("-o", "--output", required=output_default is None, default=output_default,
-                   help="report folder" + (f" (default {output_default})" if output_default else ""))
+                   help="report folder, created (with its parents) if missing"
+                        + (f" (default {output_default})" if output_default else ""))
     q.add_argument("--json", action="store_true", help="machine-readable summary on stdout")
     q.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
 
@@ -179,7 +183,9 @@ def register(sub):
                     "its hull, jaw-distance and squeeze functions, states and roll thresholds, the plan drawn like\n"
                     "the paper's Fig. 1, the friction each roll needs, the part's minimum friction coefficient and\n"
                     "the certificate.  With --batch, one report per part file in FOLDER, an index page and a CSV;\n"
-                    "a re-run skips the parts whose file and options are unchanged.\n"
+                    "a re-run skips the parts whose file and options are unchanged.  The report folder (and a\n"
+                    "batch's, with one folder per part, each written whole under a temporary name and renamed\n"
+                    "into place) is created if missing; a batch folder is locked while a batch runs in it.\n"
                     "Exit status: 0 certified, 1 not certified (any part), 2 bad input (any part file).",
         epilog="Examples:\n"
                "  squeezeroll report models/parts/trapezoid.json --mu 1.5 -o out/trapezoid\n"
