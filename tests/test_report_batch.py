@@ -288,3 +288,67 @@ def test_the_report_folder_is_said_to_be_created_in_the_help(capsys):
         main(["report", "--help"])
     text = " ".join(capsys.readouterr().out.split())
     assert "report folder, created (with its parents) if missing" in text and "locked while a batch runs" in text
+
+
+# ------------------------------------------------------------------ killed at every write, then resumed
+KILL = Path(__file__).with_name("kill_at_rename.py")
+#: Two runs' options: the folder holds a complete run of A when B is killed in it.
+OPTIONS_A, OPTIONS_B = ["--mu", "0.5"], ["--mu", "1"]
+
+
+def _batch_argv(src, out, options):
+    return ["report", "--batch", str(src), "--figures", "none", "-q", *options, "-o", str(out)]
+
+
+def _normalised(path):
+    """A report file's content without its timings (bytes for the deterministic files)."""
+    import re
+    data = path.read_bytes()
+    if path.suffix == ".json":
+        def drop(v):
+            if isinstance(v, dict):
+                return {k: drop(x) for k, x in v.items() if k not in ("time_s", "cpu_s")}
+            return [drop(x) for x in v] if isinstance(v, list) else v
+        return drop(json.loads(data))
+    if path.suffix == ".csv" and path.name == "index.csv":
+        rows = list(csv.DictReader(io.StringIO(data.decode())))
+        return [{k: v for k, v in r.items() if k not in ("time_s", "cpu_s")} for r in rows]
+    if path.suffix == ".html":
+        return re.sub(rb"Made in [0-9.]+ s", b"Made in T s", data)
+    return data
+
+
+def _folder_contents(root):
+    return {p.relative_to(root).as_posix(): _normalised(p) for p in sorted(root.rglob("*")) if p.is_file()}
+
+
+@pytest.mark.slow  # a report per kill point and two resumes: about two minutes
+def test_a_batch_killed_at_every_write_resumes_to_the_uninterrupted_run(tmp_path):
+    import subprocess
+    import sys
+    src = tmp_path / "wafer"
+    src.mkdir()
+    shutil.copy(PARTS / "rectangle.json", src / "rectangle.json")
+    full = {}
+    for tag, options in (("A", OPTIONS_A), ("B", OPTIONS_B)):
+        assert main(_batch_argv(src, tmp_path / tag, options)) in (0, 1)
+        full[tag] = _folder_contents(tmp_path / tag)
+    assert full["A"]["rectangle/certificate.json"] != full["B"]["rectangle/certificate.json"]
+    # B over a complete A: how many renames an uninterrupted run makes.
+    shutil.copytree(tmp_path / "A", tmp_path / "count")
+    run = subprocess.run([sys.executable, str(KILL), "0", *_batch_argv(src, tmp_path / "count", OPTIONS_B)],
+                         capture_output=True, text=True)
+    renames = int(run.stderr.strip().splitlines()[-1].split(": ")[1])
+    assert renames >= 10 and _folder_contents(tmp_path / "count") == full["B"]
+    for n in range(1, renames + 1):
+        killed = tmp_path / f"killed{n}"
+        shutil.copytree(tmp_path / "A", killed)
+        run = subprocess.run([sys.executable, str(KILL), str(n), *_batch_argv(src, killed, OPTIONS_B)],
+                             capture_output=True, text=True)
+        assert run.returncode == -9, (n, run.stderr[-500:])
+        shutil.copytree(killed, tmp_path / f"other{n}")
+        for folder, tag, options in ((killed, "A", OPTIONS_A), (tmp_path / f"other{n}", "B", OPTIONS_B)):
+            assert main(_batch_argv(src, folder, options)) in (0, 1)  # resumes: the lock was a dead run's
+            assert _folder_contents(folder) == full[tag], (n, tag)
+        shutil.rmtree(killed)
+        shutil.rmtree(tmp_path / f"other{n}")

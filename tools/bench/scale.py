@@ -4,9 +4,9 @@
 
 - ``squeezeroll replay`` of a valid plan of 10^5 + 1 operations: the shortest plan of the
   3 x 1 rectangle (grasp squeeze and one roll), its roll repeated (each repeat keeps the set).
-- ``squeezeroll check`` of the certificate of a 5000-vertex part: a 3000 x 1000 um rectangle whose
-  long edges bulge outward into circular arcs (sagitta 1 % of the width), every vertex on the hull
-  (certify's default without tolerances, mu 2).
+- ``squeezeroll check`` of the certificate of a 5000-vertex part: a 3000 x 1000 um comb-drive plate
+  whose bottom edge is cut by 1249 notches (its hull is the plate's rectangle; certify's default
+  without tolerances, mu 2).  The checker builds the hull from all 5000 vertices.
 Wall times of the subprocess (interpreter start included); target under 5 s each on the 2-core box.
 """
 import argparse
@@ -44,18 +44,18 @@ def long_plan(operations):
     return dataclasses.replace(plan, operations=ops, sets=sets), mech
 
 
-def bulged_rectangle(vertices, width=3000.0, height=1000.0, sagitta_rel=0.01):
-    """(vertices, 2) um: a width x height rectangle with both long edges bowed out into arcs."""
-    k = vertices // 2
-    s = sagitta_rel * width
-    radius = (width * width / 4 + s * s) / (2 * s)
-    half = np.arcsin(width / 2 / radius)
-    a = np.linspace(-half, half, k)
-    x = width / 2 + radius * np.sin(a)
-    y = radius * np.cos(a) - (radius - s)            # 0 at the corners, s in the middle
-    bottom = np.column_stack([x, -y])
-    top = np.column_stack([x[::-1], height + y[::-1]])
-    return np.vstack([bottom, top])
+def comb(vertices, width=3000.0, height=1000.0, depth=20.0):
+    """(vertices, 2) um: a width x height comb-drive plate, its bottom edge cut by (vertices - 4) / 4
+    rectangular notches ``depth`` deep (an outline of ``vertices`` vertices whose hull is the plate's
+    rectangle)."""
+    teeth = (vertices - 4) // 4
+    pitch = width / (teeth + 1)
+    out = [(0.0, 0.0)]
+    for k in range(teeth):
+        x0 = pitch * (k + 0.75)
+        out += [(x0, 0.0), (x0, depth), (x0 + pitch / 2, depth), (x0 + pitch / 2, 0.0)]
+    out += [(width, 0.0), (width, height), (0.0, height)]
+    return np.array(out)
 
 
 def timed(argv):
@@ -80,7 +80,7 @@ def main():
         print(f"replay of a {plan.length}-operation plan ({path.stat().st_size / 2 ** 20:.1f} MiB): {wall:.2f} s wall "
               f"(target < 5 s); exit {run.returncode}: {verdict}")
 
-        part = make_part(bulged_rectangle(args.vertices), units="um", name="bulged_rectangle")
+        part = make_part(comb(args.vertices), units="um", name="comb")
         mech = Mechanics(part.hull)
         t0 = time.perf_counter()
         cert = certify(make_plan(part, mech=mech), mech, CertifyConfig(mu_available=2.0, tolerances=False))
@@ -89,7 +89,8 @@ def main():
         path.write_text(json.dumps(cert.to_dict()))
         wall, run = timed(["check", str(path)])
         verdict = (run.stdout.strip().splitlines() or [run.stderr.strip()])[0]
-        print(f"check of the certificate of a {part.n}-vertex part ({mech.num_states} states; certify took "
+        print(f"check of the certificate of a {len(part.vertices)}-vertex part ({part.n} hull vertices, "
+              f"{mech.num_states} states; certify took "
               f"{made:.1f} s): {wall:.2f} s wall (target < 5 s); exit {run.returncode}: {verdict}")
 
 
