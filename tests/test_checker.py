@@ -50,6 +50,7 @@ from flint import arb, fmpq
 from squeezeroll.models.drake.scene import build_scene
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.mechanics import Mechanics
+from squeezeroll.models.hull import convex_hull
 from squeezeroll.models.part import make_part
 from squeezeroll.models.formats.part_files import load_part
 from squeezeroll.models.random_part import random_polygon
@@ -1128,8 +1129,9 @@ STAR_ROLLS = (-13.189519723631115, -13.009764769987079)
 
 def test_star_polygon_hull_is_refused():
     ops = [{"op": "squeeze"}] + [{"op": "roll", "x": x} for x in STAR_ROLLS]
-    # The true part of these points (their convex hull, 6 vertices) is not oriented by the plan:
-    part = make_part(STAR, units="um")
+    # The true part of these points (their convex hull, 6 vertices; the star's outline crosses itself,
+    # which make_part refuses) is not oriented by the plan:
+    part = make_part(convex_hull(STAR).vertices, units="um")
     mech = Mechanics(part.hull)
     rep = replay(mech, (Squeeze(),) + tuple(Roll(x=x) for x in STAR_ROLLS), start_orientations(mech, "any"))
     assert len(part.hull) == 6 and len(rep.final_states) > 2
