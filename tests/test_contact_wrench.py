@@ -8,6 +8,7 @@ import pytest
 
 from squeezeroll.models.drake.scene import build_scene, pose_scene
 from squeezeroll.models.errors import SqueezeRollError
+from squeezeroll.models.hull import convex_hull
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part
 from squeezeroll.verify.contact_wrench import FrictionOptions, FrictionProgram, find_contacts, min_friction_at
@@ -108,7 +109,7 @@ def test_drake_bound_equals_closed_form_on_random_rolls():
     count = 0
     for _ in range(20):
         pts = rng.uniform(-1, 1, size=(rng.integers(3, 9), 2)) * rng.uniform(0.5, 2.0, size=2)
-        part = make_part(pts, units="um")
+        part = make_part(convex_hull(pts).vertices, units="um")  # random points: the part is their hull
         mech = Mechanics(part.hull)
         scene = build_scene(part=part, time_step=0.0)
         context = scene.create_context()

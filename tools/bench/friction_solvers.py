@@ -15,6 +15,7 @@ import time
 import numpy as np
 
 from squeezeroll.models.drake.scene import build_scene, pose_scene
+from squeezeroll.models.hull import convex_hull
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part
 from squeezeroll.verify.contact_wrench import FrictionOptions, FrictionProgram, find_contacts
@@ -24,7 +25,7 @@ from squeezeroll.verify.roll_friction import roll_pieces
 def configurations(rng, parts, rolls):
     """Yield (scene, context, contacts) at the phase ends of random rolls."""
     for _ in range(parts):
-        part = make_part(rng.uniform(-1, 1, size=(rng.integers(3, 9), 2)), units="um")
+        part = make_part(convex_hull(rng.uniform(-1, 1, size=(rng.integers(3, 9), 2))).vertices, units="um")
         mech = Mechanics(part.hull)
         scene = build_scene(part=part, time_step=0.0)
         context = scene.create_context()
