@@ -176,7 +176,7 @@ def _distinct_items(data, keys):
             continue
         seen = {}
         for i, item in enumerate(items):
-            seen.setdefault(json.dumps(item, sort_keys=True), i)
+            seen.setdefault(repr(item), i)  # repr tells 1, 1.0 and True apart, as the schema does
         first[key] = list(seen.values())
         out[key] = [items[i] for i in first[key]]
     return out, first

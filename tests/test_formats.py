@@ -309,6 +309,31 @@ def test_stl_rounded_coordinates_and_slivers(tmp_path):
     assert part.thickness == pytest.approx(2.0, abs=1e-3) and part.n == 60
 
 
+def test_stl_plate_with_a_hole_has_the_area_of_its_top_face(tmp_path):
+    # A 10 x 10 x 1 plate with a 4 x 4 square hole: the top face's boundary is the outer square
+    # (counter-clockwise) and the hole (clockwise): area 100 - 16 = 84, centroid (5, 5); the hull
+    # is the outer square.
+    outer = np.array([[0, 0], [10, 0], [10, 10], [0, 10]], float)
+    inner = np.array([[3, 3], [7, 3], [7, 7], [3, 7]], float)
+    def z(p, h):
+        return np.column_stack([p, np.full(len(p), h)])
+    tris = []
+    for i in range(4):
+        j = (i + 1) % 4
+        for h, up in ((1.0, True), (0.0, False)):  # the annulus, facing +z on top and -z below
+            o, q = z(outer, h), z(inner, h)
+            quad = [(o[i], o[j], q[j]), (o[i], q[j], q[i])]
+            tris += quad if up else [t[::-1] for t in quad]
+        for ring, out in ((outer, True), (inner, False)):  # walls: outward, and into the hole
+            a, b = z(ring, 0.0), z(ring, 1.0)
+            wall = [(a[i], a[j], b[j]), (a[i], b[j], b[i])]
+            tris += wall if out else [t[::-1] for t in wall]
+    part = load_stl(write_ascii_stl(tmp_path / "holed.stl", tris), "um")
+    assert part.area == pytest.approx(84) and part.hull_area == pytest.approx(100)
+    assert np.allclose(part.moments.centroid, [5, 5]) and len(part.rings) == 2
+    assert any("1 hole(s)" in n for n in part.notes)
+
+
 def test_stl_needs_units(tmp_path):
     path = write_ascii_stl(tmp_path / "nounits.stl", box_triangles((3, 1, 0.1)))
     with pytest.raises(SqueezeRollError, match=r"nounits.stl: STL files carry no units; give its units \(the units argument; --units"):

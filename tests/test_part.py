@@ -304,3 +304,17 @@ def test_sizes_outside_a_micro_part_get_a_note(vertices, units, noted):
 def test_a_folder_given_as_a_part_says_so(tmp_path):
     with pytest.raises(SqueezeRollError, match=r"is a folder; give a part file \(\.csv, "):
         load_part(tmp_path)
+
+
+def test_info_and_the_report_data_show_both_areas(tmp_path, capsys):
+    from squeezeroll.models.mechanics import Mechanics
+    from squeezeroll.models.summary import part_summary
+    from squeezeroll.tools.cli import main
+    path = tmp_path / "bracket.json"
+    path.write_text(json.dumps({"units": "um", "vertices": L_BRACKET}))
+    assert main(["info", str(path)]) == 0
+    assert "area 3600 um^2 (the hull's: 6600 um^2), centre of mass (43.3333, 23.3333) um" in capsys.readouterr().out
+    part = load_part(path)
+    data = part_summary(part, Mechanics(part.hull))
+    assert (data["area"], data["hull_area"]) == pytest.approx((3600, 6600))
+    assert data["centre_of_mass"] == pytest.approx([130 / 3, 70 / 3])

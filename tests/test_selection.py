@@ -232,3 +232,17 @@ def test_every_part_command_reads_the_part_its_selectors_name(chip, tmp_path, ca
     assert "--layer 1/0 select a part of a part file; given no part file" in capsys.readouterr().err
     assert main(["report", "--batch", str(chip), "--layer", "1/0", "-o", str(tmp_path / "b")]) == 2
     assert "select one part" in capsys.readouterr().err
+
+
+def test_merged_outlines_count_once_each_and_nested_ones_are_holes(sheet, tmp_path):
+    # Two separate outlines: their areas add (trapezoid 9.5 by the shoelace formula + rectangle 3), their hull is the hull
+    # of both.  A square with a square inside it: the inner one is a hole (100 - 36).
+    merged = load_part(sheet, select=Selector(layer="PARTS", merge=True))
+    assert merged.area == pytest.approx(9.5 + 3.0) and len(merged.rings) == 2
+    doc = ezdxf.new("R2010", units=13)
+    doc.modelspace().add_lwpolyline([(0, 0), (10, 0), (10, 10), (0, 10)], close=True)
+    doc.modelspace().add_lwpolyline([(2, 2), (8, 2), (8, 8), (2, 8)], close=True)
+    doc.saveas(tmp_path / "washer.dxf")
+    washer = load_part(str(tmp_path / "washer.dxf"), select=Selector(merge=True))
+    assert washer.area == pytest.approx(64) and washer.hull_area == pytest.approx(100)
+    assert any("1 hole(s)" in n for n in washer.notes)
