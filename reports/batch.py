@@ -107,13 +107,8 @@ def _error_row(name, message):
 
 
 def _load_state(path):
-    try:
-        data = json.loads(Path(path).read_text())
-    except (OSError, ValueError):
-        return {}
-    if not isinstance(data, dict) or data.get("schema") != SCHEMA_ID or not isinstance(data.get("parts"), dict):
-        return {}
-    return data["parts"]
+    data = _read_json_quietly(path)
+    return data["parts"] if data.get("schema") == SCHEMA_ID and isinstance(data.get("parts"), dict) else {}
 
 
 def work_items(src, units):
