@@ -88,7 +88,7 @@ def convex_hull(points, *, where="part"):
     keep = _distinct(p, tol)
     if len(keep) < len(p):
         notes.append(f"dropped {len(p) - len(keep)} duplicate point(s): input index "
-                     f"{_brief(sorted(set(range(len(p))) - set(keep.tolist())))}")
+                     f"{brief_list(sorted(set(range(len(p))) - set(keep.tolist())))}")
     if len(keep) < 3:
         raise SqueezeRollError(f"{where}: 'vertices' needs at least 3 distinct points; given {len(keep)}.")
     q = p[keep]
@@ -105,7 +105,7 @@ def convex_hull(points, *, where="part"):
     interior = sorted(set(keep.tolist()) - set(idx.tolist()))
     if interior:
         notes.append(f"input is not convex or has collinear points: replaced by its hull, dropping "
-                     f"{len(interior)} input vertex index {_brief(interior)}")
+                     f"{len(interior)} input vertex index {brief_list(interior)}")
     if len(keep) >= 3 and signed_area(q) < 0:
         notes.append("input vertices were clockwise: reordered counter-clockwise")
     v = p[idx]
@@ -114,7 +114,7 @@ def convex_hull(points, *, where="part"):
     return HullResult(vertices=p[idx].copy(), input_index=idx, notes=notes)
 
 
-def _brief(indices, most=10):
+def brief_list(indices, most=10):
     """A list of indices for a note, cut to its first ``most`` entries."""
     head = ", ".join(str(i) for i in indices[:most])
     return f"[{head}{', ...' if len(indices) > most else ''}]"

@@ -19,7 +19,7 @@ import numpy as np
 
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.formats.outline import outline_crossing
-from squeezeroll.models.hull import REL_TOL, bbox_diagonal, convex_hull, signed_area
+from squeezeroll.models.hull import REL_TOL, bbox_diagonal, brief_list, convex_hull, signed_area
 from squeezeroll.models.mass import orient_by_nesting, outline_moments
 from squeezeroll.models.units import canonical_unit, metres_per
 
@@ -84,7 +84,8 @@ class Part:
 
     @property
     def sha256(self):
-        """Fingerprint of the geometry: sha256 of the canonical JSON of units and input vertices."""
+        """Fingerprint of the geometry: sha256 of the canonical JSON of units and input vertices (and
+        ring sizes, when the outline has several rings: geometry_text)."""
         return hashlib.sha256(geometry_text(self.units, self.vertices.tolist(), self.ring_sizes).encode()).hexdigest()
 
     def to_dict(self):
@@ -164,8 +165,8 @@ def _outline(p, rings, units, where):
     index = [idx if np.array_equal(p[idx], t) else idx[::-1] for idx, t in zip(index, turned)]
     notes = []
     if any(holes):
-        notes.append(f"the outline has {sum(holes)} hole(s) (ring {_brief_list([r for r, h in enumerate(holes) if h])}"
-                     f", inside an odd number of other rings)")
+        notes.append(f"the outline has {sum(holes)} hole(s): ring {brief_list([r for r, h in enumerate(holes) if h])}, "
+                     f"inside an odd number of other rings")
     return tuple(int(k) for k in sizes), tuple(index), notes
 
 
@@ -179,10 +180,6 @@ def _ring_sizes(rings, n, where):
         raise SqueezeRollError(f"{where}: 'rings' must be the number of vertices in each ring of the outline (whole "
                                f"numbers of at least 3, adding up to the {n} vertices); given {rings!r}.")
     return sizes
-
-
-def _brief_list(items, most=10):
-    return ", ".join(str(i) for i in items[:most]) + (", ..." if len(items) > most else "")
 
 
 def _size_notes(p, units):
