@@ -152,10 +152,12 @@ def _outline(p, rings, units, where):
 
         def edge(idx, e):
             return f"vertex {idx[e]} to {idx[(e + 1) % len(idx)]}"
-        rings_words = "" if len(sizes) == 1 else (f" (ring {ra})" if ra == rb else f" (rings {ra} and {rb})")
-        raise SqueezeRollError(f"{where}: the outline crosses itself{rings_words}: the edges from {edge(a, ea)} and "
-                               f"from {edge(b, eb)} cross near ({x[0]:.6g}, {x[1]:.6g}) {units}; a part outline "
-                               f"must be simple polygons, each with its vertices in order around it.")
+        edges = f"the edges from {edge(a, ea)} and from {edge(b, eb)} cross near ({x[0]:.6g}, {x[1]:.6g}) {units}"
+        if ra != rb:
+            raise SqueezeRollError(f"{where}: rings {ra} and {rb} of the outline cross ({edges}); outlines that "
+                                   f"overlap would count the overlap twice in the part's mass: draw them as one.")
+        raise SqueezeRollError(f"{where}: the outline crosses itself{'' if len(sizes) == 1 else f' (ring {ra})'}: "
+                               f"{edges}; a part outline must be a simple polygon, its vertices in order around it.")
     for r, idx in enumerate(index):
         what = "the outline" if len(sizes) == 1 else f"ring {r} of the outline"
         if len(idx) < 3 or abs(signed_area(p[idx] - p[idx].min(axis=0))) <= tol * bbox_diagonal(p[idx]):

@@ -279,8 +279,9 @@ def test_bow_tie_is_an_error_naming_the_crossing_edges():
 
 def test_rings_that_cross_each_other_are_an_error():
     a, b = [[0, 0], [10, 0], [10, 2], [0, 2]], [[4, -3], [6, -3], [6, 5], [4, 5]]  # a plus sign
-    with pytest.raises(SqueezeRollError, match=r"crosses itself \(rings 0 and 1\): the edges from vertex 0 to 1 "
-                                               r"and from vertex 5 to 6"):
+    with pytest.raises(SqueezeRollError, match=r"rings 0 and 1 of the outline cross \(the edges from vertex 0 to 1 "
+                                               r"and from vertex 5 to 6 cross near \(6, 0\) um\); outlines that "
+                                               r"overlap would count the overlap twice"):
         make_part(a + b, units="um", rings=[4, 4])
 
 
