@@ -292,6 +292,8 @@ def test_keyhole_polygon_with_a_hole_is_accepted(tmp_path):
     path = write_lib(tmp_path / "ring.gds", {"C": ring})
     part = load_gds(path, None, ANY)
     assert np.array_equal(part.hull, box(0, 0, 10, 10))
+    # Its mass is the material's: 100 - 3 x 3 = 91 um^2, and a note says how it was read.
+    assert part.area == pytest.approx(91) and any("touches itself (a keyhole" in n for n in part.notes)
 
 
 def test_first_crossing_cases():

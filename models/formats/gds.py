@@ -20,7 +20,8 @@ Selection (models/formats/selection.py): ``--cell`` (default the single top-leve
 (default the only layer/datatype of the flattened cell), ``--merge`` for the hull of several
 polygons (= the hull of their union).  Each selected polygon must have area and must not cross
 itself; polygons that touch themselves (GDSII's keyhole form of a polygon with holes, whose
-cut line runs there and back) are accepted: only the hull matters to the gripper.
+cut line runs there and back) are accepted, with a note: one ring whose area is the material's
+(the mass is the outline's, the contacts the hull's).
 """
 import gzip
 import math
@@ -94,16 +95,21 @@ def load_gds(path, units, select):
     if len(pts) > 1 and not select.merge:
         raise SqueezeRollError(f"{ctx} holds {len(pts)} polygons ({_describe_boxes(pts, lay.units)}); ask for the "
                                f"hull of all with --merge, or put the part in a cell of its own.")
+    touching = []
     for i, p in enumerate(pts):
         which = "the polygon" if len(pts) == 1 else f"polygon {i} of {len(pts)} ({_box_words(p, lay.units)})"
         _check_polygon(ctx, which, p, lay.units)
+        q = _clean_ring(p)
+        if len(np.unique(q, axis=0)) < len(q):
+            touching.append(f"{lay.kind}: {which} touches itself (a keyhole: a hole joined to its outline by a cut line "
+                            f"run there and back): read as one ring, its area the material's, the hole left out")
     name = cell.name if len(groups) == 1 else f"{cell.name} {key[0]}/{key[1]}"
     part = make_outline_part(where, np.concatenate(pts), lay.units, name=name, rings=[len(p) for p in pts])
     refs = cell.called
     part.notes[:0] = lay.notes + [
         f"{lay.kind}: the part is cell {cell.name}, layer {key[0]}/{key[1]}: "
         + ("1 polygon" if len(pts) == 1 else f"the hull of {len(pts)} polygons (--merge)")
-        + (f", flattened through {refs} referenced cell{'s' if refs != 1 else ''}" if refs else "")]
+        + (f", flattened through {refs} referenced cell{'s' if refs != 1 else ''}" if refs else "")] + touching
     return part
 
 
