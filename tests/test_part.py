@@ -4,6 +4,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings, strategies as st
 
 import squeezeroll.models
 from squeezeroll.models.errors import SqueezeRollError
@@ -319,3 +320,27 @@ def test_info_and_the_report_data_show_both_areas(tmp_path, capsys):
     data = part_summary(part, Mechanics(part.hull))
     assert (data["area"], data["hull_area"]) == pytest.approx((3600, 6600))
     assert data["centre_of_mass"] == pytest.approx([130 / 3, 70 / 3])
+
+
+@settings(max_examples=30, deadline=None)
+@given(n=st.integers(3, 12), index=st.integers(0, 10_000), s=st.floats(0.1, 0.8), hole_clockwise=st.booleans())
+def test_a_scaled_copy_as_a_hole_obeys_the_scaling_laws(n, index, s, hole_clockwise):
+    # A random convex polygon P (area A, centroid c, polar moment J about c) with the hole s (P - o) + o,
+    # o its vertex mean (inside P): the hole has area s^2 A, centroid o + s (c - o), polar moment s^4 J
+    # about its centroid; the part is P minus the hole (parallel-axis theorem for the moments).
+    from squeezeroll.models.mass import polygon_moments
+    from squeezeroll.models.random_part import random_polygon
+    P = 100 * random_polygon(n, seed=5, index=index)
+    o = P.mean(axis=0)
+    hole = s * (P - o) + o
+    mP = polygon_moments(P)
+    A, c = mP.area, mP.centroid
+    J = mP.Sxx + mP.Syy - A * float(c @ c)
+    dut = make_part(np.vstack([P, hole[::-1] if hole_clockwise else hole]), units="um", rings=[n, n]).moments
+    a_h, c_h = s * s * A, o + s * (c - o)
+    area = A - a_h
+    centroid = (A * c - a_h * c_h) / area
+    polar = (J + A * float((c - centroid) @ (c - centroid))) - (s ** 4 * J + a_h * float((c_h - centroid) @ (c_h - centroid)))
+    assert dut.area == pytest.approx(area, rel=1e-9)
+    np.testing.assert_allclose(dut.centroid, centroid, rtol=1e-9, atol=1e-9 * 100)
+    assert dut.Sxx + dut.Syy - dut.area * float(dut.centroid @ dut.centroid) == pytest.approx(polar, rel=1e-8)
