@@ -104,7 +104,7 @@ def convex_hull(points, *, where="part"):
     idx = _drop_collinear(p, idx, tol)
     interior = sorted(set(keep.tolist()) - set(idx.tolist()))
     if interior:
-        notes.append(f"input is not convex or has collinear points: replaced by its hull, dropping "
+        notes.append(f"input is not convex or has collinear points: the contacts use its hull, dropping "
                      f"{len(interior)} input vertex index {brief_list(interior)}")
     if len(keep) >= 3 and signed_area(q) < 0:
         notes.append("input vertices were clockwise: reordered counter-clockwise")

@@ -139,7 +139,7 @@ def test_non_convex_part_plans_with_a_note(capsys, tmp_path):
     f = part_file(tmp_path, "notch.json", [[0, 0], [4, 0], [4, 4], [2, 1], [0, 4]], units="um")
     code, out, err = run(capsys, "plan", f)
     assert code == 0, err
-    assert "note: input is not convex or has collinear points: replaced by its hull, dropping 1 input vertex " \
+    assert "note: input is not convex or has collinear points: the contacts use its hull, dropping 1 input vertex " \
            "index [3]" in out
 
 

@@ -114,7 +114,7 @@ def test_non_convex_input_replaced_by_hull_with_note_listing_dropped_vertex():
     pts = [[0, 0], [4, 0], [4, 4], [2, 1], [0, 4]]
     h = convex_hull(pts)
     np.testing.assert_allclose(h.vertices, SQUARE, atol=TOL)
-    assert h.notes == ["input is not convex or has collinear points: replaced by its hull, "
+    assert h.notes == ["input is not convex or has collinear points: the contacts use its hull, "
                        "dropping 1 input vertex index [3]"]
 
 
