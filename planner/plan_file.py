@@ -23,6 +23,8 @@ from squeezeroll.planner.plan import SCHEMA_ID, Plan
 #: Tolerance for stored numbers recomputed on reading (relative to the part size / rad).
 REL_CHECK = 1e-7
 #: What a plan file says of itself beyond its operations and sets; certify judges it (Plan.recorded).
+#: Top-level arrays whose schema judges each item alone (no length or uniqueness bound).
+LONG_ARRAYS = ("operations", "sets")
 RECORDED = ("length", "rolls", "final_states", "total_travel", "paper_notation", "oriented_up_to")
 
 
@@ -53,6 +55,7 @@ def plan_to_dict(plan, mech=None):
         "generator": {"tool": "squeezeroll", "version": tool_version()},
         "part": {"name": plan.part.name, "units": plan.part.units, "sha256": plan.part.sha256,
                  "vertices": plan.part.vertices.tolist(),
+                 **({"rings": list(plan.part.ring_sizes)} if len(plan.part.ring_sizes) > 1 else {}),
                  "hull": plan.part.hull.tolist(), "thickness": plan.part.thickness,
                  "density": plan.part.density_kg_m3},
         "start": plan.start, "roll_set": plan.roll_set, "stroke": plan.stroke, "X_rev": mech.X_rev,
@@ -94,13 +97,17 @@ def read_plan(path):
         got = data.get("schema") if isinstance(data, dict) else type(data).__name__
         raise SqueezeRollError(f"{where}: 'schema' must be {SCHEMA_ID!r}; given {got!r}.")
     _check_operations(where, data.get("operations"))
-    error = jsonschema.exceptions.best_match(jsonschema.Draft202012Validator(plan_schema()).iter_errors(data))
+    distinct, first = _distinct_items(data, LONG_ARRAYS)
+    error = jsonschema.exceptions.best_match(jsonschema.Draft202012Validator(plan_schema()).iter_errors(distinct))
     if error is not None:
-        at = "/".join(str(p) for p in error.absolute_path) or "(top level)"
+        path = list(error.absolute_path)
+        if len(path) > 1 and path[0] in first:
+            path[1] = first[path[0]][path[1]]  # the index in the file, not in the distinct items
+        at = "/".join(str(p) for p in path) or "(top level)"
         raise SqueezeRollError(f"{where}: {at}: {error.message.splitlines()[0]}")
     p = data["part"]
     part = make_part(p["vertices"], units=p["units"], name=p["name"], thickness=p.get("thickness"),
-                     density=p.get("density"), where=f"{where}: part")
+                     density=p.get("density"), where=f"{where}: part", rings=p.get("rings"))
     mech = Mechanics(part.hull)
     size = float(np.ptp(part.hull, axis=0).max())
     _check(where, np.shape(p["hull"]) == part.hull.shape and
@@ -113,7 +120,7 @@ def read_plan(path):
            f"states do not match the part (the part has {mech.num_states} states)")
     _check(where, abs(data["X_rev"] - mech.X_rev) <= REL_CHECK * mech.X_rev, "X_rev does not match the part")
     _check(where, p.get("sha256", part.sha256) == part.sha256,
-           "part/sha256 is not the fingerprint of part/units and part/vertices (was the part edited?)")
+           "part/sha256 is not the fingerprint of part/units, part/vertices and part/rings (was the part edited?)")
     ops = data["operations"]
     _check(where, len(data["sets"]) == len(ops), f"{len(data['sets'])} sets recorded for {len(ops)} operations")
     _check(where, all(0 <= s < mech.num_states for st in data["sets"] for s in st), f"a set names a state beyond {mech.num_states - 1}")
@@ -155,6 +162,24 @@ def _check_operations(where, ops):
             x = op["x"]
             if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x):
                 raise SqueezeRollError(f"{where}: operation {i} is a roll whose 'x' is not a number; given {x!r}.")
+
+
+def _distinct_items(data, keys):
+    """``data`` with each of its top-level arrays ``keys`` cut to its distinct items (first
+    occurrences, in order), and {key: [index in the file of each distinct item]}.  The schema
+    puts no bound on those arrays' lengths or uniqueness, only on each item, so judging each
+    distinct item once is judging them all (a plan of 10^5 operations has a few distinct ones)."""
+    out, first = dict(data), {}
+    for key in keys:
+        items = data.get(key)
+        if not isinstance(items, list):
+            continue
+        seen = {}
+        for i, item in enumerate(items):
+            seen.setdefault(repr(item), i)  # repr tells 1, 1.0 and True apart, as the schema does
+        first[key] = list(seen.values())
+        out[key] = [items[i] for i in first[key]]
+    return out, first
 
 
 def _check(where, ok, message):

@@ -50,6 +50,7 @@ from flint import arb, fmpq
 from squeezeroll.models.drake.scene import build_scene
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.mechanics import Mechanics
+from squeezeroll.models.hull import convex_hull
 from squeezeroll.models.part import make_part
 from squeezeroll.models.formats.part_files import load_part
 from squeezeroll.models.random_part import random_polygon
@@ -1128,8 +1129,9 @@ STAR_ROLLS = (-13.189519723631115, -13.009764769987079)
 
 def test_star_polygon_hull_is_refused():
     ops = [{"op": "squeeze"}] + [{"op": "roll", "x": x} for x in STAR_ROLLS]
-    # The true part of these points (their convex hull, 6 vertices) is not oriented by the plan:
-    part = make_part(STAR, units="um")
+    # The true part of these points (their convex hull, 6 vertices; the star's outline crosses itself,
+    # which make_part refuses) is not oriented by the plan:
+    part = make_part(convex_hull(STAR).vertices, units="um")
     mech = Mechanics(part.hull)
     rep = replay(mech, (Squeeze(),) + tuple(Roll(x=x) for x in STAR_ROLLS), start_orientations(mech, "any"))
     assert len(part.hull) == 6 and len(rep.final_states) > 2
@@ -1465,3 +1467,14 @@ def test_trapezoid_x_rev_and_thresholds_are_the_conventions():
     assert float((hi0 - h.F[h.states[0]]).mid()) == pytest.approx(6.271602, abs=1e-6)
     assert float((lo1 - h.F[h.states[1]]).mid()) == pytest.approx(-0.980581, abs=1e-6)
     assert float((hi1 - h.F[h.states[1]]).mid()) == pytest.approx(1.568929, abs=1e-6)
+
+
+def test_gravity_on_a_non_convex_part_agrees_with_its_own_mass():
+    # The comb drive's L is not its hull: certify's Drake program and the checker's exact balance both
+    # put its weight at its own centre of mass (the loads' outline), so they agree.
+    d, c = _cert(("gravity", ("bundled", "comb_drive_L")))
+    ev = d["evidence"]["loads"]["outline"]
+    assert len(ev) == 1 and len(ev[0]) == len(d["part"]["vertices"])  # the whole outline, not the hull
+    status, lines = _check(d)
+    assert (status == 0) == c.certified, lines
+    assert "under gravity or adhesion" in "\n".join(lines)
