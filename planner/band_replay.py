@@ -144,8 +144,11 @@ def band_replay(bands, operations, start, final_states, nominal_sets, min_well_d
 
 
 def reach(lo, hi, theta):
-    """Largest distance (rad) from ``theta`` to a point of [lo, hi]."""
-    return float(max(abs(wrap_angle(lo - theta)), abs(wrap_angle(hi - theta))))
+    """Largest distance (rad) from ``theta``, lifted by whole turns to the turn nearest the middle
+    of [lo, hi] (lifted, lo <= hi), to a point of [lo, hi]: half the width plus the middle's
+    distance.  Every point of the interval lies on the circle at most this far from ``theta``,
+    whatever the interval: one that wraps round (width 2 pi or more) reaches pi or farther."""
+    return float(0.5 * (hi - lo) + abs(wrap_angle(0.5 * (lo + hi) - theta)))
 
 
 def _entries(bands, intervals, origin):

@@ -73,6 +73,7 @@ from shapes import regular, rot
 ROOT = Path(__file__).resolve().parents[1]
 PARTS = ROOT / "models" / "parts"
 CHECKER_PY = ROOT / "verify" / "checker.py"
+CHECKER_POSE_PY = ROOT / "verify" / "checker_pose.py"
 BUNDLED = tuple(sorted(p.stem for p in PARTS.glob("*.json")))
 STARTS = ("any", "edges")
 ROLL_SETS = ("exact", "paper")
@@ -1379,18 +1380,20 @@ def test_cli_check_malformed_is_exit_2_with_one_line(cli_files, capsys, case):
 
 
 # --------------------------------------------------------------------------- 5. independence
-def test_checker_imports_only_the_standard_library_and_flint():
-    tree = ast.parse(CHECKER_PY.read_text())
+@pytest.mark.parametrize("path", [CHECKER_PY, CHECKER_POSE_PY], ids=lambda p: p.name)
+def test_checker_imports_only_the_standard_library_and_flint(path):
+    """checker.py and its final pose test import nothing of squeezeroll but that test."""
+    tree = ast.parse(path.read_text())
     modules = set()
     for node in ast.walk(tree):
         if isinstance(node, ast.Import):
-            modules |= {a.name.split(".")[0] for a in node.names}
+            modules |= {a.name for a in node.names}
         elif isinstance(node, ast.ImportFrom):
-            assert node.level == 0, f"relative import in checker.py (line {node.lineno})"
-            modules.add(node.module.split(".")[0])
-    foreign = {m for m in modules if m not in sys.stdlib_module_names and m != "flint"}
-    assert not foreign, f"checker.py imports {sorted(foreign)}"
-    assert "squeezeroll" not in modules
+            assert node.level == 0, f"relative import in {path.name} (line {node.lineno})"
+            modules.add(node.module)
+    foreign = {m for m in modules if m.split(".")[0] not in sys.stdlib_module_names and m != "flint"}
+    assert foreign <= ({"squeezeroll.verify.checker_pose"} if path == CHECKER_PY else set()), \
+        f"{path.name} imports {sorted(foreign)}"
 
 
 def test_checker_is_at_most_900_lines():

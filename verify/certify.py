@@ -341,12 +341,12 @@ def _vertex_tolerance(mech, plan, rep, orients, config):
         return out, NOT_JUDGED
     out["checked"] = {**tol.to_dict(), "class_from": "the plan (planned for it)" if planned_for else "the configuration"}
     proof = prove_class(mech, plan, rep, tol)
-    if proof.proven:
+    refuting = _refuting_member(plan, mech, rep, tol, found)  # a proof never stands against a member that breaks
+    if proof.proven and refuting is None:
         out["checked"].update(verdict="proven", pose_within_rad=proof.pose_within_rad)
         return out, Verdict.of([])
     sampled = sample_class(plan, mech, rep, tol, samples=config.tolerance_samples, seed=config.seed)
     out["sampled"] = sampled.to_dict()
-    refuting = _refuting_member(plan, mech, rep, tol, found)
     if refuting is not None:
         why = f"refuted: {refuting}"
     elif sampled.failures:

@@ -1,5 +1,6 @@
 """An independent checker of squeezeroll certificates (``squeezeroll check CERT``): it re-derives
-every claim from the hull's vertices, importing only the standard library and python-flint.
+every claim from the hull's vertices, importing only the standard library, python-flint and
+verify/checker_pose.py (which imports the same).
 
 Trusted: the vertices, each roll's x, the trajectory's jaw speed at each landing and the inertias
 as written (floats are exact rationals); rational arithmetic; FLINT's balls (``arb``, outward
@@ -25,6 +26,8 @@ import sys
 from fractions import Fraction
 
 from flint import arb, ctx, fmpq
+
+from squeezeroll.verify.checker_pose import final_pose
 
 ctx.prec = 128
 TWO_PI = 2 * arb.pi()
@@ -495,8 +498,9 @@ class Bands:
         return out
 
     def replay(self, ops, start, final, jaw_error, depths, min_depth):
-        """planner/band_replay.py: the largest distance (rad) a member ends from the final class's
-        nearest state, or None when some final zone reaches out of its pose."""
+        """planner/band_replay.py's replay: the largest distance (rad) a member ends from the final
+        class's nearest state, or None when some final zone is not proven inside its pose (every
+        point of it: verify/checker_pose.py, a test of its own)."""
         h, Z = self.h, len(self.zones)
         if not Z:
             return None
@@ -531,16 +535,9 @@ class Bands:
             current = [self.zones[j][:2] for j in sorted(stops)]
         if current is None:
             return None
-        th = [h.theta[k] for k in h.states]
-        wrap = lambda t: abs(t - TWO_PI * round(float((t / TWO_PI).mid())))  # noqa: E731 - |t| on the circle
-        limit = [functools.reduce(arb.min, [wrap(th[s] - th[t]) for t in range(len(th)) if t != s]) / 2 for s in final]
-        width = arb(0)
-        for lo, hi in current:
-            far = [wrap(lo - th[s]).max(wrap(hi - th[s])) for s in final]
-            i = min(range(len(final)), key=lambda i: far[i].mid())
-            if not far[i] < limit[i]:
-                return None
-            width = width.max(far[i])
+        width = final_pose(current, [h.theta[k] for k in h.states], final)
+        if width is None:
+            self.reason = "a final zone is not proven inside the pose of a final state"
         return width
 
 
