@@ -10,9 +10,9 @@ by x (off by up to the jaw error E) from a zone [lo, hi] ends, before its squeez
 
 (the roll obeys dx = d dtheta for every member and |d_member - d| <= envelope; a tilt adds its
 windows' height change), then squeezes.  Every member's state label may differ from the nominal one;
-what is proven is the pose: every final zone lies nearer a state of the nominal final class than
-half the angle to the next state (models/pose_bands.pose_limits), so every member ends within
-``pose_within_rad`` of it, in its pose.  Members are not followed one by one, so
+what is proven is the pose: every point of every final zone lies nearer a state of the nominal
+final class than half the angle to the next state (models/pose_bands.pose_limits; ``reach``), so
+every member ends within ``pose_within_rad`` of it, in its pose (docs/band-replay.md).  Members are not followed one by one, so
 the replay is sound and may be cautious (a "not proven" is not a refutation).
 """
 import math
@@ -32,8 +32,8 @@ NEWTON_STEPS = 4
 @dataclass(frozen=True)
 class BandReplay:
     """sets: per operation, the zone indices (PoseBands.zones) the class may rest in.  proven:
-    every final zone lies in the pose of a state of the final class (nearer it than half the angle
-    to the next state).  pose_within_rad: how
+    every point of every final zone lies in the pose of a state of the final class (nearer it than
+    half the angle to the next state).  pose_within_rad: how
     far (rad) a member may end from that state (None unless proven).  reason: why not proven."""
     sets: tuple
     proven: bool
