@@ -36,13 +36,21 @@ def circle_distance(a, b):
 zones = st.tuples(st.floats(-20, 20), st.floats(0, 7), st.floats(0, 2 * math.pi), st.floats(0.01, math.pi / 2))
 
 
+def _points(zone):
+    """(lo, hi, centre, limit, the distances of POINTS points of [lo, hi] from centre on the circle)."""
+    lo, width, centre, limit = zone
+    return lo, lo + width, centre, limit, circle_distance(np.linspace(lo, lo + width, POINTS), centre)
+
+
+def _clear_of_the_edge(d, limit):
+    assume(abs(d[0] - limit) > EDGE_RAD and abs(d[-1] - limit) > EDGE_RAD)
+
+
 @settings(max_examples=300, deadline=None)
 @given(zone=zones)
 def test_a_zone_is_in_a_pose_exactly_when_every_point_of_it_is(zone):
-    lo, width, centre, limit = zone
-    hi = lo + width
-    d = circle_distance(np.linspace(lo, hi, POINTS), centre)
-    assume(abs(d[0] - limit) > EDGE_RAD and abs(d[-1] - limit) > EDGE_RAD)
+    lo, hi, centre, limit, d = _points(zone)
+    _clear_of_the_edge(d, limit)
     got = in_pose(ball(lo), ball(hi), ball(centre), ball(limit))
     inside = bool(np.all(d < limit))
     assert (got is not None) == inside, (zone, got, d.max())
@@ -53,12 +61,10 @@ def test_a_zone_is_in_a_pose_exactly_when_every_point_of_it_is(zone):
 @settings(max_examples=300, deadline=None)
 @given(zone=zones)
 def test_certifys_reach_bounds_every_point_of_the_zone(zone):
-    lo, width, centre, limit = zone
-    hi = lo + width
-    d = circle_distance(np.linspace(lo, hi, POINTS), centre)
+    lo, hi, centre, limit, d = _points(zone)
     r = reach(lo, hi, centre)
     assert r >= d.max() - 1e-12
-    assume(abs(d[0] - limit) > EDGE_RAD and abs(d[-1] - limit) > EDGE_RAD)
+    _clear_of_the_edge(d, limit)
     assert (r < limit) == bool(np.all(d < limit)), (zone, r)
 
 
