@@ -5,11 +5,12 @@ members of each class replayed one by one with their own mechanics.
 
 Part i is ``random_polygon(4 + i % 9, seed, i)`` (n = 4..12, um) with its default plan, from the
 ``any`` and the ``edges`` start by turns.  Its guarantees (vertex error D, etch bias B, jaw tilt G:
-verify/vertex_guarantee.py; jaw error E: the plan's jaw-error margin) are scaled by a factor drawn
-for each of the 15 kinds of class (every combination of D, B, G, E), log-uniformly from [0.5, 1]
-or from [1, 10] (even odds, so that about as many classes lie inside the guarantees as outside),
-the tilt at most TILT_MAX_RAD; a guarantee of 0 is replaced by FLOOR_REL of the shortest edge
-(D, B), FLOOR_TILT_RAD (G) or FLOOR_REL of X_rev (E).  For each (part, class) pair:
+verify/vertex_guarantee.py; jaw error E: the plan's jaw-error margin; a guarantee of 0 is replaced
+by FLOOR_REL of the shortest edge (D, B), FLOOR_TILT_RAD (G) or FLOOR_REL of X_rev (E)) give each of
+the 15 kinds of class (every combination of D, B, G, E) its guarantee: for one error its own, for
+several theirs times the largest common scale certify proves (bisection).  That is scaled by a
+factor drawn log-uniformly from [0.5, 1] or from [1, 10] (even odds, so that about as many classes
+lie inside the guarantees as outside), the tilt at most TILT_MAX_RAD.  For each (part, class) pair:
 
 - certify's verdict: verify/vertex_guarantee.prove_class (planner/band_replay.py) and its band;
 - the checker's: verify/checker.Bands.replay in balls, on the part's certificate, and its band;
@@ -56,6 +57,8 @@ FACTORS = ((0.5, 1.0), (1.0, 10.0))
 FLOOR_REL = 1e-3
 #: ... or by this tilt (rad).
 FLOOR_TILT_RAD = 1e-3
+#: Bisection steps (on log2 of the scale, from 2^-SCALE_FLOOR to 1) of a combined class's scale.
+SCALE_STEPS, SCALE_FLOOR = 8, 12
 #: Round-off allowed between a proven band and a member's replayed pose (rad).
 POSE_TOL = 1e-9
 #: Members drawn for each pose figure of a VERIFIED certificate.
@@ -95,6 +98,20 @@ def guarantees(case):
     out = {"D": g.vertex.value, "B": g.etch_bias.value, "G": g.jaw_tilt.value, "E": margin}
     floors = {"D": FLOOR_REL * edge, "B": FLOOR_REL * edge, "G": FLOOR_TILT_RAD, "E": FLOOR_REL * mech.X_rev}
     return {k: v if v > 0 else floors[k] for k, v in out.items()}
+
+
+def combined(case, kind, base):
+    """{letter: guarantee} of the class ``kind``: ``base`` (each error's own guarantee) for one error;
+    for several, times the largest common scale at which certify proves the class (or 2^-SCALE_FLOOR)."""
+    if len(kind) == 1:
+        return base
+    lo, hi = -float(SCALE_FLOOR), 0.0  # log2 of the scale
+    if prove_class(case.mech, case.plan, case.rep, class_of(kind, base, 1.0)).proven:
+        lo = hi
+    for _ in range(SCALE_STEPS if lo < hi else 0):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if prove_class(case.mech, case.plan, case.rep, class_of(kind, base, 2.0 ** mid)).proven else (lo, mid)
+    return {k: v * 2.0 ** lo for k, v in base.items()}
 
 
 def class_of(kind, base, factor):
@@ -210,7 +227,7 @@ def run_part(seed, index, count):
     rng = np.random.default_rng([seed, index])
     base = guarantees(case)
     factors = {k: float(math.exp(rng.uniform(*np.log(FACTORS[int(rng.integers(2))])))) for k in KINDS}
-    classes = {k: class_of(k, base, factors[k]) for k in KINDS}
+    classes = {k: class_of(k, combined(case, k, base), factors[k]) for k in KINDS}
     proven = [k for k in KINDS if prove_class(case.mech, case.plan, case.rep, classes[k]).proven]
     cert, chk = certificate(case, classes[max(proven, key=len)] if proven else None)
     status, lines = checker.check(cert)
