@@ -6,6 +6,7 @@ upper_tilt_rad=...)``), its own roll errors, its final orientation measured from
 class.  A proven class (by certify or by the checker) must have every member within its band; a
 class with a member nearer another state is never proven and never VERIFIED.
 """
+import functools
 import json
 import sys
 from pathlib import Path
@@ -31,6 +32,7 @@ FALSE_CLASSES = {"4-gon": (4, 3, 192, 1.0, 0.08569, 0.1), "4-gon at 40 um": (4, 
 MEMBERS = 8
 
 
+@functools.lru_cache(maxsize=None)
 def _case(name):
     n, seed, index, scale, D, G = FALSE_CLASSES[name]
     part = make_part(random_polygon(n, seed, index) * scale, units="um")
@@ -40,7 +42,7 @@ def _case(name):
 @pytest.mark.parametrize("name", FALSE_CLASSES)
 def test_a_class_whose_zone_wraps_round_is_proven_by_neither_and_a_member_breaks(name):
     case, tol = _case(name)
-    _, chk = certificate(case, None)
+    _, chk = certificate(case, None, tolerances=False)
     got = judge(case, tol, chk, MEMBERS, np.random.default_rng(0))
     assert got["certify"] == "not proven" and got["checker"] == "not proven", got
     assert got["refuted"] and got["worst_rad"] > 1.2 and not got["violations"], got

@@ -152,12 +152,13 @@ def member_error(case, hull, tilt_rad, offsets):
     return float(err.max()), float(err[k]), float(limit[k])
 
 
-def certificate(case, judged):
-    """The part's certificate (a JSON dict) judging the class ``judged`` (None: none) and its
-    Checker (None when the checker refuses the part itself)."""
+def certificate(case, judged, tolerances=True):
+    """The part's certificate (a JSON dict) judging the class ``judged`` (None: none; with
+    ``tolerances`` False, no guarantees either) and its Checker (None when the checker refuses the
+    part itself)."""
     given = judged.to_dict() if judged is not None else {}
-    config = CertifyConfig(tolerance_samples=16, **{("vertex_tolerance" if k == "vertex_error" else k): v
-                                                   for k, v in given.items() if v})
+    config = CertifyConfig(tolerance_samples=16, tolerances=tolerances,
+                           **{("vertex_tolerance" if k == "vertex_error" else k): v for k, v in given.items() if v})
     cert = json.loads(json.dumps(certify(case.plan, case.mech, config).to_dict()))
     try:
         return cert, checker.Checker(cert)
