@@ -10,7 +10,10 @@ by FLOOR_REL of the shortest edge (D, B), FLOOR_TILT_RAD (G) or FLOOR_REL of X_r
 the 15 kinds of class (every combination of D, B, G, E) its guarantee: for one error its own, for
 several theirs times the largest common scale certify proves (bisection).  That is scaled by a
 factor drawn log-uniformly from [0.5, 1] or from [1, 10] (even odds, so that about as many classes
-lie inside the guarantees as outside), the tilt at most TILT_MAX_RAD.  For each (part, class) pair:
+lie inside the guarantees as outside), the tilt at most TILT_MAX_RAD.  Beyond them, the classes
+where the pose bands merge into one zone round the circle holding every state (kind "DG merged"):
+for each tilt of MERGED_TILTS_RAD, the smallest vertex error found at which they do (bisection on
+the zones alone) and MERGED_PAST past it (some of them are outside the model, and so not proven).  For each (part, class) pair:
 
 - certify's verdict: verify/vertex_guarantee.prove_class (planner/band_replay.py) and its band;
 - the checker's: verify/checker.Bands.replay in balls, on the part's certificate, and its band;
@@ -38,14 +41,14 @@ import numpy as np
 from squeezeroll.models.files import write_atomic
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part
-from squeezeroll.models.pose_bands import TILT_MAX_RAD, ToleranceClass, biased_hull
+from squeezeroll.models.pose_bands import TILT_MAX_RAD, PoseBands, ToleranceClass, biased_hull
 from squeezeroll.models.random_part import random_polygon
 from squeezeroll.planner.plan import make_plan
 from squeezeroll.planner.replay import replay, start_orientations
 from squeezeroll.verify import checker
 from squeezeroll.verify.certify import CertifyConfig, certify
 from squeezeroll.verify.tolerance import draw_members, member_poses, pose_errors
-from squeezeroll.verify.vertex_guarantee import prove_class, vertex_guarantee
+from squeezeroll.verify.vertex_guarantee import largest_upper, prove_class, vertex_guarantee
 
 #: The class's errors, by letter.
 AXES = {"D": "vertex_error", "B": "etch_bias", "G": "jaw_tilt_rad", "E": "jaw_error"}
@@ -59,6 +62,10 @@ FLOOR_REL = 1e-3
 FLOOR_TILT_RAD = 1e-3
 #: Bisection steps (on log2 of the scale, from 2^-SCALE_FLOOR to 1) of a combined class's scale.
 SCALE_STEPS, SCALE_FLOOR = 8, 12
+#: Tilts (rad) of the merged classes, and how far past the merging vertex error they lie.
+MERGED_TILTS_RAD, MERGED_PAST = (0.05, 0.1, 0.25), (1.0001, 1.05)
+#: Bisection steps of the merging vertex error.
+MERGE_STEPS = 20
 #: Round-off allowed between a proven band and a member's replayed pose (rad).
 POSE_TOL = 1e-9
 #: Members drawn for each pose figure of a VERIFIED certificate.
@@ -112,6 +119,20 @@ def combined(case, kind, base):
         mid = 0.5 * (lo + hi)
         lo, hi = (mid, hi) if prove_class(case.mech, case.plan, case.rep, class_of(kind, base, 2.0 ** mid)).proven else (lo, mid)
     return {k: v * 2.0 ** lo for k, v in base.items()}
+
+
+def merged_classes(case):
+    """[ToleranceClass]: for each tilt of MERGED_TILTS_RAD, the vertex error (bisection, below an edge's
+    collapse) at which the pose bands merge into one zone (or cover the circle) times each of MERGED_PAST."""
+    out = []
+    for G in MERGED_TILTS_RAD:
+        def one_zone(D):  # (none: the class is outside the model, its windows cover the circle)
+            return len(PoseBands(case.mech, ToleranceClass(vertex_error=D, jaw_tilt_rad=G)).zones) <= 1
+        lo, hi = 0.0, largest_upper(case.mech)["vertex_error"]
+        for _ in range(MERGE_STEPS):
+            lo, hi = (lo, 0.5 * (lo + hi)) if one_zone(0.5 * (lo + hi)) else (0.5 * (lo + hi), hi)
+        out += [ToleranceClass(vertex_error=f * hi, jaw_tilt_rad=G) for f in MERGED_PAST]
+    return out
 
 
 def class_of(kind, base, factor):
@@ -233,6 +254,7 @@ def run_part(seed, index, count):
     cert, chk = certificate(case, classes[max(proven, key=len)] if proven else None)
     status, lines = checker.check(cert)
     pairs = [{"kind": k, "factor": factors[k], **judge(case, classes[k], chk, count, rng)} for k in KINDS]
+    pairs += [{"kind": "DG merged", "factor": None, **judge(case, tol, chk, count, rng)} for tol in merged_classes(case)]
     replayed, bad = figures(case, cert, rng) if status == 0 else (0, [])
     return {"index": index, "n": len(case.mech.hull), "start": case.plan.start, "guarantees": base, "pairs": pairs,
             "certificate": {"check": lines[0], "certified": cert["certified"], "members": replayed, "violations": bad},
@@ -247,10 +269,14 @@ def summary(parts):
     certs = [r["certificate"] for r in parts]
     viol = [v for p in pairs for v in p["violations"]] + [v for c in certs for v in c["violations"]]
     both = sum((p["certify"] != "not proven") != isinstance(p["checker"], float) for p in pairs)
+    merged = [p for p in pairs if p["kind"] == "DG merged"]
     return [f"parts {len(parts)} (n = {sorted({r['n'] for r in parts})}), (part, class) pairs {len(pairs)}",
             f"proven by certify {len(proven)}, by the checker {len(checked)} (verdicts differ on {both}); "
             f"refuted by a member {sum(p['refuted'] for p in pairs)}; neither {sum(p['certify'] == 'not proven' and not p['refuted'] for p in pairs)}; "
             f"checker undecided {sum(p['checker'] == 'undecided' for p in pairs)}",
+            f"of them merged classes {len(merged)}: proven by certify {sum(p['certify'] != 'not proven' for p in merged)}, "
+            f"by the checker {sum(isinstance(p['checker'], float) for p in merged)}, refuted by a member "
+            f"{sum(p['refuted'] for p in merged)}",
             f"members replayed {sum(p['members'] for p in pairs)} (in proven classes "
             f"{sum(p['members'] for p in proven)}), proven classes with a member outside the band: "
             f"{sum(bool(p['violations']) for p in pairs)}",
