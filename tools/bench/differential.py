@@ -1,7 +1,7 @@
 """Differential test of the tolerance proofs: certify's band replay and the checker's, against
 members of each class replayed one by one with their own mechanics.
 
-    python tools/bench/differential.py [--parts 70] [--seed 29] [--members 12] [--out differential.json]
+    python tools/bench/differential.py [--parts 80] [--seed 29] [--members 12] [--out differential.json]
 
 Part i is ``random_polygon(4 + i % 9, seed, i)`` (n = 4..12, um) with its default plan, from the
 ``any`` and the ``edges`` start by turns.  Its guarantees (vertex error D, etch bias B, jaw tilt G:
@@ -13,7 +13,8 @@ factor drawn log-uniformly from [0.5, 1] or from [1, 10] (even odds, so that abo
 lie inside the guarantees as outside), the tilt at most TILT_MAX_RAD.  Beyond them, the classes
 where the pose bands merge into one zone round the circle holding every state (kind "DG merged"):
 for each tilt of MERGED_TILTS_RAD, the smallest vertex error found at which they do (bisection on
-the zones alone) and MERGED_PAST past it (some of them are outside the model, and so not proven).  For each (part, class) pair:
+the zones alone) and MERGED_PAST past it (some of them are outside the model, and so not proven).
+For each (part, class) pair:
 
 - certify's verdict: verify/vertex_guarantee.prove_class (planner/band_replay.py) and its band;
 - the checker's: verify/checker.Bands.replay in balls, on the part's certificate, and its band;
@@ -24,8 +25,8 @@ the zones alone) and MERGED_PAST past it (some of them are outside the model, an
 A violation: a class proven (by either) with a member ending farther from the nominal final class
 than its band.  Refuted: some member ends nearer another state (out of the final pose).  Per part,
 one certificate is checked in full (verify/checker.check), judging the proven class of the most
-errors (none when none is proven); when VERIFIED, the classes of its pose figures (the three guarantees, the judged class) have their
-members replayed against the recorded bands.  Results go to ``--out`` after each part (written
+errors (none when none is proven); when VERIFIED, the classes of its pose figures (the three
+guarantees, the judged class) have their members replayed against the recorded bands.  Results go to ``--out`` after each part (written
 atomically); a run given the same file resumes after the parts it holds.
 """
 import argparse
@@ -289,7 +290,7 @@ def summary(parts):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--parts", type=int, default=70)
+    ap.add_argument("--parts", type=int, default=80)
     ap.add_argument("--seed", type=int, default=29)
     ap.add_argument("--members", type=int, default=12, help="members drawn per (part, class) pair")
     ap.add_argument("--out", type=Path, default=Path("differential.json"))
