@@ -26,8 +26,9 @@ A violation: a class proven (by either) with a member ending farther from the no
 than its band.  Refuted: some member ends nearer another state (out of the final pose).  Per part,
 one certificate is checked in full (verify/checker.check), judging the proven class of the most
 errors (none when none is proven); when VERIFIED, the classes of its pose figures (the three
-guarantees, the judged class) have their members replayed against the recorded bands.  Results go to ``--out`` after each part (written
-atomically); a run given the same file resumes after the parts it holds.
+guarantees, the judged class) have their members replayed against the recorded bands.  Results go
+to ``--out`` after each part (written atomically); a run given the same file resumes after the
+parts it holds.
 """
 import argparse
 import dataclasses
@@ -118,7 +119,8 @@ def combined(case, kind, base):
         lo = hi
     for _ in range(SCALE_STEPS if lo < hi else 0):
         mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if prove_class(case.mech, case.plan, case.rep, class_of(kind, base, 2.0 ** mid)).proven else (lo, mid)
+        proven = prove_class(case.mech, case.plan, case.rep, class_of(kind, base, 2.0 ** mid)).proven
+        lo, hi = (mid, hi) if proven else (lo, mid)
     return {k: v * 2.0 ** lo for k, v in base.items()}
 
 
@@ -265,26 +267,32 @@ def run_part(seed, index, count):
 def summary(parts):
     """Lines of counts over the parts' results."""
     pairs = [p for r in parts for p in r["pairs"]]
-    proven = [p for p in pairs if p["certify"] != "not proven"]
-    checked = [p for p in pairs if isinstance(p["checker"], float)]
     certs = [r["certificate"] for r in parts]
-    viol = [v for p in pairs for v in p["violations"]] + [v for c in certs for v in c["violations"]]
-    both = sum((p["certify"] != "not proven") != isinstance(p["checker"], float) for p in pairs)
+
+    def count(rows, test):
+        return sum(bool(test(p)) for p in rows)
+
+    def by_certify(p):
+        return p["certify"] != "not proven"
+
+    def by_checker(p):
+        return isinstance(p["checker"], float)
     merged = [p for p in pairs if p["kind"] == "DG merged"]
+    viol = [v for p in pairs for v in p["violations"]] + [v for c in certs for v in c["violations"]]
     return [f"parts {len(parts)} (n = {sorted({r['n'] for r in parts})}), (part, class) pairs {len(pairs)}",
-            f"proven by certify {len(proven)}, by the checker {len(checked)} (verdicts differ on {both}); "
-            f"refuted by a member {sum(p['refuted'] for p in pairs)}; neither {sum(p['certify'] == 'not proven' and not p['refuted'] for p in pairs)}; "
-            f"checker undecided {sum(p['checker'] == 'undecided' for p in pairs)}",
-            f"of them merged classes {len(merged)}: proven by certify {sum(p['certify'] != 'not proven' for p in merged)}, "
-            f"by the checker {sum(isinstance(p['checker'], float) for p in merged)}, refuted by a member "
-            f"{sum(p['refuted'] for p in merged)}",
+            f"proven by certify {count(pairs, by_certify)}, by the checker {count(pairs, by_checker)} (verdicts "
+            f"differ on {count(pairs, lambda p: by_certify(p) != by_checker(p))}); refuted by a member "
+            f"{count(pairs, lambda p: p['refuted'])}; neither {count(pairs, lambda p: not by_certify(p) and not p['refuted'])}; "
+            f"checker undecided {count(pairs, lambda p: p['checker'] == 'undecided')}",
+            f"of them merged classes {len(merged)}: proven by certify {count(merged, by_certify)}, by the checker "
+            f"{count(merged, by_checker)}, refuted by a member {count(merged, lambda p: p['refuted'])}",
             f"members replayed {sum(p['members'] for p in pairs)} (in proven classes "
-            f"{sum(p['members'] for p in proven)}), proven classes with a member outside the band: "
-            f"{sum(bool(p['violations']) for p in pairs)}",
-            f"certificates {len(certs)}: VERIFIED {sum(c['check'] == 'VERIFIED' for c in certs)}, certified "
-            f"{sum(bool(c['certified']) for c in certs)}; members of their figures replayed "
+            f"{sum(p['members'] for p in pairs if by_certify(p))}), proven classes with a member outside the band: "
+            f"{count(pairs, lambda p: p['violations'])}",
+            f"certificates {len(certs)}: VERIFIED {count(certs, lambda c: c['check'] == 'VERIFIED')}, certified "
+            f"{count(certs, lambda c: c['certified'])}; members of their figures replayed "
             f"{sum(c['members'] for c in certs)}; VERIFIED figures with a member outside: "
-            f"{sum(bool(c['violations']) for c in certs)}",
+            f"{count(certs, lambda c: c['violations'])}",
             f"violations {len(viol)}"] + [f"  {v}" for v in viol[:20]]
 
 
@@ -295,9 +303,11 @@ def main():
     ap.add_argument("--members", type=int, default=12, help="members drawn per (part, class) pair")
     ap.add_argument("--out", type=Path, default=Path("differential.json"))
     args = ap.parse_args()
-    done = json.loads(args.out.read_text()) if args.out.exists() else {"seed": args.seed, "members": args.members, "parts": []}
+    fresh = {"seed": args.seed, "members": args.members, "parts": []}
+    done = json.loads(args.out.read_text()) if args.out.exists() else fresh
     if (done["seed"], done["members"]) != (args.seed, args.members):
-        raise SystemExit(f"{args.out}: holds seed {done['seed']} and {done['members']} members; given {args.seed}, {args.members}")
+        raise SystemExit(f"{args.out}: holds seed {done['seed']} and {done['members']} members per pair; "
+                         f"given {args.seed} and {args.members}")
     have = {r["index"] for r in done["parts"]}
     t0 = time.perf_counter()
     for i in range(args.parts):
