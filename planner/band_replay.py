@@ -12,8 +12,9 @@ by x (off by up to the jaw error E) from a zone [lo, hi] ends, before its squeez
 windows' height change), then squeezes.  Every member's state label may differ from the nominal one;
 what is proven is the pose: every point of every final zone lies nearer a state of the nominal
 final class than half the angle to the next state (models/pose_bands.pose_limits; ``reach``), so
-every member ends within ``pose_within_rad`` of it, in its pose (docs/band-replay.md).  Members are not followed one by one, so
-the replay is sound and may be cautious (a "not proven" is not a refutation).
+every member ends within ``pose_within_rad`` of it, in its pose (docs/band-replay.md).  Members
+are not followed one by one, so the replay is sound and may be cautious (a "not proven" is not a
+refutation).
 """
 import math
 from dataclasses import dataclass
