@@ -109,15 +109,15 @@ def test_a_class_inside_the_guarantees_is_still_proven_and_verified_and_its_memb
 
 @pytest.mark.slow
 def test_no_proven_class_and_no_verified_figure_has_a_member_outside_its_band():
-    # About 2 minutes: 18 random parts (n = 4..12, both starts), 15 kinds of class each and the
+    # About a minute of CPU (3 on a busy box): 45 random parts (n = 4..12, both starts), 15 kinds of class each and the
     # classes whose bands merge into one zone round the circle (where certify once measured only its
     # ends: with that test this run finds proven classes with members outside their bands).
-    parts = [run_part(2029, i, 8) for i in range(18)]
+    parts = [run_part(2029, i, 8) for i in range(45)]
     lines = summary(parts)
     pairs = [p for r in parts for p in r["pairs"]]
-    assert sum(p["kind"] != "DG merged" for p in pairs) == 270 and sum(p["kind"] == "DG merged" for p in pairs) >= 50
-    assert sum(p["certify"] != "not proven" for p in pairs) >= 50, lines  # (the test has proven classes to test)
-    assert sum(p["refuted"] for p in pairs) >= 50, lines
+    assert sum(p["kind"] != "DG merged" for p in pairs) == 675 and sum(p["kind"] == "DG merged" for p in pairs) >= 100
+    assert sum(p["certify"] != "not proven" for p in pairs) >= 150, lines  # (the test has proven classes to test)
+    assert sum(p["refuted"] for p in pairs) >= 150, lines
     assert lines[-1] == "violations 0", "\n".join(lines)
     for p in pairs:  # a refuted class is proven by neither
         assert not p["refuted"] or (p["certify"] == "not proven" and not isinstance(p["checker"], float)), p
