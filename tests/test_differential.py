@@ -1,5 +1,6 @@
 """The band replay's final test against members replayed one by one (tools/bench/differential.py),
-and the classes certify once proved although members of them end in another pose.
+and three classes whose pose bands merge into one zone round the circle, where a test of the zone's
+two ends alone would prove them although members of them end in another pose.
 
 The truth is each member's own replay: its own hull, its own tilted jaws (``Mechanics(hull,
 upper_tilt_rad=...)``), its own roll errors, its final orientation measured from the nominal final
@@ -49,7 +50,7 @@ def test_a_class_whose_zone_wraps_round_is_proven_by_neither_and_a_member_breaks
 
 
 def test_the_tilted_drawing_ends_out_of_the_final_pose():
-    # The issue's members: the drawn 4-gon between jaws tilted by -0.0092, -0.05 and -0.1 rad ends
+    # The drawn 4-gon between jaws tilted by -0.0092, -0.05 and -0.1 rad ends
     # 1.37-1.47 rad from the final class, whose pose ends 0.537 rad from it; +0.1 rad ends 0.1 rad off.
     case, _ = _case("4-gon")
     rolls = sum(op.kind == "roll" for op in case.plan.operations)
@@ -110,8 +111,8 @@ def test_a_class_inside_the_guarantees_is_still_proven_and_verified_and_its_memb
 @pytest.mark.slow
 def test_no_proven_class_and_no_verified_figure_has_a_member_outside_its_band():
     # About a minute of CPU (3 on a busy box): 45 random parts (n = 4..12, both starts), 15 kinds of class each and the
-    # classes whose bands merge into one zone round the circle (where certify once measured only its
-    # ends: with that test this run finds proven classes with members outside their bands).
+    # classes whose bands merge into one zone round the circle (there a test of the zone's two ends
+    # alone proves classes with members outside their bands, and this run finds them).
     parts = [run_part(2029, i, 8) for i in range(45)]
     lines = summary(parts)
     pairs = [p for r in parts for p in r["pairs"]]
