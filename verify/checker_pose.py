@@ -45,7 +45,7 @@ def in_pose(lo, hi, centre, limit):
     k0 = math.floor(float(((lo - centre + limit) / turn).mid()))
     for k in (k0 - 1, k0, k0 + 1):  # (the turn is chosen on midpoints; each is proven or not)
         c = centre + k * turn
-        if c - limit < lo and lo <= hi and hi < c + limit:
+        if c - limit < lo and hi < c + limit:
             return (hi - c).max(c - lo)
     return None
 

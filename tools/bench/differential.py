@@ -2,6 +2,7 @@
 members of each class replayed one by one with their own mechanics.
 
     python tools/bench/differential.py [--parts 80] [--seed 29] [--members 12] [--out differential.json]
+                                       [--ends-only]
 
 Part i is ``random_polygon(4 + i % 9, seed, i)`` (n = 4..12, um) with its default plan, from the
 ``any`` and the ``edges`` start by turns.  Its guarantees (vertex error D, etch bias B, jaw tilt G:
@@ -29,6 +30,9 @@ errors (none when none is proven); when VERIFIED, the classes of its pose figure
 guarantees, the judged class) have their members replayed against the recorded bands.  Results go
 to ``--out`` after each part (written atomically); a run given the same file resumes after the
 parts it holds.
+
+``--ends-only`` measures the run's power: certify's and the checker's final tests are given each
+final zone's two ends alone (blind to its inside), and the run must then find violations.
 """
 import argparse
 import dataclasses
@@ -45,6 +49,7 @@ from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part
 from squeezeroll.models.pose_bands import TILT_MAX_RAD, PoseBands, ToleranceClass, biased_hull
 from squeezeroll.models.random_part import random_polygon
+from squeezeroll.planner import band_replay
 from squeezeroll.planner.plan import make_plan
 from squeezeroll.planner.replay import replay, start_orientations
 from squeezeroll.verify import checker
@@ -296,18 +301,29 @@ def summary(parts):
             f"violations {len(viol)}"] + [f"  {v}" for v in viol[:20]]
 
 
+def ends_only():
+    """Give certify's and the checker's final tests each final zone's two ends alone, as points."""
+    reach = band_replay.reach
+    band_replay.reach = lambda lo, hi, theta: max(reach(lo, lo, theta), reach(hi, hi, theta))
+    final_pose = checker.final_pose
+    checker.final_pose = lambda zones, theta, final: final_pose([(e, e) for z in zones for e in z], theta, final)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--parts", type=int, default=80)
     ap.add_argument("--seed", type=int, default=29)
     ap.add_argument("--members", type=int, default=12, help="members drawn per (part, class) pair")
     ap.add_argument("--out", type=Path, default=Path("differential.json"))
+    ap.add_argument("--ends-only", action="store_true", help="the final tests blind to each zone's inside (power)")
     args = ap.parse_args()
-    fresh = {"seed": args.seed, "members": args.members, "parts": []}
+    if args.ends_only:
+        ends_only()
+    fresh = {"seed": args.seed, "members": args.members, "ends_only": args.ends_only, "parts": []}
     done = json.loads(args.out.read_text()) if args.out.exists() else fresh
-    if (done["seed"], done["members"]) != (args.seed, args.members):
-        raise SystemExit(f"{args.out}: holds seed {done['seed']} and {done['members']} members per pair; "
-                         f"given {args.seed} and {args.members}")
+    if (done["seed"], done["members"], done["ends_only"]) != (args.seed, args.members, args.ends_only):
+        raise SystemExit(f"{args.out}: holds seed {done['seed']}, {done['members']} members per pair, ends only "
+                         f"{done['ends_only']}; given {args.seed}, {args.members}, {args.ends_only}")
     have = {r["index"] for r in done["parts"]}
     t0 = time.perf_counter()
     for i in range(args.parts):
@@ -318,7 +334,8 @@ def main():
         r = done["parts"][-1]
         print(f"part {i} (n = {r['n']}, {r['start']}): {sum(p['certify'] != 'not proven' for p in r['pairs'])} of "
               f"{len(r['pairs'])} classes proven, {r['certificate']['check']}; {r['seconds']:.1f} s", flush=True)
-    print(f"seed {args.seed}, {args.members} members drawn per pair; this run {time.perf_counter() - t0:.0f} s")
+    print(f"seed {args.seed}, {args.members} members drawn per pair{', final tests on the ends only' * args.ends_only}; "
+          f"this run {time.perf_counter() - t0:.0f} s")
     print("\n".join(summary(done["parts"])))
 
 
