@@ -169,8 +169,10 @@ def members(case, tol, count, rng):
 
 
 def member_error(case, hull, tilt_rad, offsets):
-    """(distance from the nominal final class, pose limit there) of the member's farthest final pose
-    (rad), or None when the member is not a strictly convex polygon (outside the class)."""
+    """(farthest, nearest to its limit, that limit) rad: the member's largest distance from the nominal
+    final class over its final poses, the distance of the pose nearest (or past) its pose limit and
+    that limit (it ends in another pose when the second reaches the third); None when the member is
+    not a strictly convex polygon (outside the class)."""
     it = iter(offsets)
     ops = tuple(dataclasses.replace(op, x=op.x + next(it)) if op.kind == "roll" else op for op in case.plan.operations)
     poses = member_poses(dataclasses.replace(case.plan, operations=ops), hull, tilt_rad)
