@@ -50,8 +50,8 @@ def test_a_class_whose_zone_wraps_round_is_proven_by_neither_and_a_member_breaks
 
 
 def test_the_tilted_drawing_ends_out_of_the_final_pose():
-    # The drawn 4-gon between jaws tilted by -0.0092, -0.05 and -0.1 rad ends
-    # 1.37-1.47 rad from the final class, whose pose ends 0.537 rad from it; +0.1 rad ends 0.1 rad off.
+    # The drawn 4-gon between jaws tilted by -0.0092, -0.05 and -0.1 rad ends 1.37-1.47 rad from the
+    # final class, whose pose ends 0.537 rad from it; tilted by +0.1 rad it ends 0.1 rad off.
     case, _ = _case("4-gon")
     rolls = sum(op.kind == "roll" for op in case.plan.operations)
     for tilt in (-0.0092, -0.05, -0.1):
@@ -76,7 +76,8 @@ def _assert_refuted(code, out, checked, verdict, cert):
     assert code == 1 and "[FAILS]" in out and "refuted: jaw tilt" in out, out
     assert cert["vertex_tolerance"]["checked"]["verdict"] == "refuted"
     assert checked == 1 and not verdict.startswith("VERIFIED"), verdict
-    # The certificate as certify would have written it when it proved the class: the checker refutes it.
+    # The certificate edited to claim the class proven (within 0.306 rad, what its zone's two ends give):
+    # the checker's band replay does not prove it.
     forged = json.loads(json.dumps(cert))
     forged["vertex_tolerance"]["checked"].update(verdict="proven", pose_within_rad=0.306)
     status, lines = checker.check(forged)
