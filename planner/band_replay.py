@@ -10,10 +10,11 @@ by x (off by up to the jaw error E) from a zone [lo, hi] ends, before its squeez
 
 (the roll obeys dx = d dtheta for every member and |d_member - d| <= envelope; a tilt adds its
 windows' height change), then squeezes.  Every member's state label may differ from the nominal one;
-what is proven is the pose: every final zone lies nearer a state of the nominal final class than
-half the angle to the next state (models/pose_bands.pose_limits), so every member ends within
-``pose_within_rad`` of it, in its pose.  Members are not followed one by one, so
-the replay is sound and may be cautious (a "not proven" is not a refutation).
+what is proven is the pose: every point of every final zone lies nearer a state of the nominal
+final class than half the angle to the next state (models/pose_bands.pose_limits; ``reach``), so
+every member ends within ``pose_within_rad`` of it, in its pose (docs/band-replay.md).  Members
+are not followed one by one, so the replay is sound and may be cautious (a "not proven" is not a
+refutation).
 """
 import math
 from dataclasses import dataclass
@@ -32,8 +33,8 @@ NEWTON_STEPS = 4
 @dataclass(frozen=True)
 class BandReplay:
     """sets: per operation, the zone indices (PoseBands.zones) the class may rest in.  proven:
-    every final zone lies in the pose of a state of the final class (nearer it than half the angle
-    to the next state).  pose_within_rad: how
+    every point of every final zone lies in the pose of a state of the final class (nearer it than
+    half the angle to the next state).  pose_within_rad: how
     far (rad) a member may end from that state (None unless proven).  reason: why not proven."""
     sets: tuple
     proven: bool
@@ -144,8 +145,11 @@ def band_replay(bands, operations, start, final_states, nominal_sets, min_well_d
 
 
 def reach(lo, hi, theta):
-    """Largest distance (rad) from ``theta`` to a point of [lo, hi]."""
-    return float(max(abs(wrap_angle(lo - theta)), abs(wrap_angle(hi - theta))))
+    """Largest distance (rad) from ``theta``, lifted by whole turns to the turn nearest the middle
+    of [lo, hi] (lifted, lo <= hi), to a point of [lo, hi]: half the width plus the middle's
+    distance.  Every point of the interval lies on the circle at most this far from ``theta``,
+    whatever the interval: one that wraps round (width 2 pi or more) reaches pi or farther."""
+    return float(0.5 * (hi - lo) + abs(wrap_angle(0.5 * (lo + hi) - theta)))
 
 
 def _entries(bands, intervals, origin):
