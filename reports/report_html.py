@@ -7,7 +7,7 @@ figures (report.json keeps them all).
 import html
 import math
 
-from squeezeroll.verify.checker import NOT_CHECKED
+from squeezeroll.verify.checker import NOT_CHECKED, TRUSTED
 
 CSS = """
 body{font-family:Georgia,'DejaVu Serif',serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#1b1b1b;
@@ -265,10 +265,11 @@ def render_report(d):
     add(f"<p><b>{'VERIFIED by the independent checker' if chk['verified'] else 'Not verified by the independent checker'}"
         f"</b> (<code>squeezeroll check certificate.json</code>: exact rationals and interval arithmetic, sharing no "
         f"code with the planner)" + ("." if chk["verified"] else ": " + esc(chk["lines"][0])) + "</p>")
-    if chk["verified"]:  # each claim the checker decided, and those it names as not checked
+    if chk["verified"]:  # each claim the checker decided, those it names as not checked and what it trusts
         claims = [line.strip(" -") for line in chk["lines"][1:]]
         add(table(["claim", "independent checker"],
-                  [[line[len(NOT_CHECKED):], "not checked"] if line.startswith(NOT_CHECKED) else [line, "VERIFIED"]
+                  [[line[len(NOT_CHECKED):], "not checked"] if line.startswith(NOT_CHECKED) else
+                   [line[len(TRUSTED):], "trusted"] if line.startswith(TRUSTED) else [line, "VERIFIED"]
                    for line in claims], left=(0, 1)))
     words = {"orients": "orients the part (one class of its mechanical symmetry, from every start)",
              "records": "the plan's own records are true", "friction": "no roll slips with the jaws' mu",

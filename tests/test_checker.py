@@ -55,14 +55,15 @@ from squeezeroll.models.formats.part_files import load_part
 from squeezeroll.models.random_part import random_polygon
 from squeezeroll.models.pose_bands import ToleranceClass
 from squeezeroll.models.wells import well_depths
-from squeezeroll.planner.operations import Roll, Squeeze
+from squeezeroll.planner.operations import Roll, Squeeze, operation_from_dict
 from squeezeroll.planner.plan import make_plan
 from squeezeroll.planner.replay import replay, start_orientations
 from squeezeroll.tools.cli import main as cli_main
 from squeezeroll.trajectories.config import TrajectoryConfig
 from squeezeroll.trajectories.dynamic_need import dynamic_need
 from squeezeroll.trajectories.jaw_trajectory import build_trajectory
-from squeezeroll.verify import checker
+from squeezeroll.verify import checker, checker_friction
+from squeezeroll.verify.certificate import VERDICTS
 from squeezeroll.verify.certify import CertifyConfig, certify
 from squeezeroll.verify.contact_wrench import FrictionOptions
 from squeezeroll.verify.vertex_guarantee import prove_class
@@ -72,7 +73,8 @@ from shapes import regular, rot
 
 ROOT = Path(__file__).resolve().parents[1]
 PARTS = ROOT / "models" / "parts"
-CHECKER_PY = ROOT / "verify" / "checker.py"
+#: The checker and its own modules (verify/checker_*.py).
+CHECKER_FILES = sorted((ROOT / "verify").glob("checker*.py"))
 BUNDLED = tuple(sorted(p.stem for p in PARTS.glob("*.json")))
 STARTS = ("any", "edges")
 ROLL_SETS = ("exact", "paper")
@@ -216,14 +218,23 @@ def _forge(hull, ops, start="any", mu=None):
     h = checker.Hull(hull)
     vertices = [list(map(float, v)) for v in hull]
     text = json.dumps({"units": "um", "vertices": vertices}, separators=(",", ":"))
-    d = {"schema": CERT_SCHEMA, "plan": {"start": start, "operations": ops}, "certified": True, "reasons": [],
-         "part": {"hull": vertices, "vertices": vertices, "units": "um",
+    judged = ["orients", "records"] + ["friction"] * (mu is not None)
+    d = {"schema": CERT_SCHEMA, "generator": {}, "certified": True, "reasons": [], "certified_for": judged,
+         "not_judged": [v for v in VERDICTS if v not in judged],
+         "verdicts": {v: {"judged": v in judged, "holds": True if v in judged else None, "reasons": []} for v in VERDICTS},
+         "plan": {"path": None, "sha256": None, "start": start, "operations": ops, "length": len(ops),
+                  "paper_notation": make_plan_notation(ops)},
+         "part": {"name": "forged", "hull": vertices, "vertices": vertices, "units": "um",
                   "sha256": hashlib.sha256(text.encode()).hexdigest()},
-         "evidence": {"states": [h.label[k] for k in h.states], "basins": [], "operations": [], "goal_states": []},
-         "replay": {"sets": []}, "final_states": [], "jaw_error_margin": None, "mu_available": mu,
-         "margin_required": None, "config": CertifyConfig(mu_available=mu).to_dict(), "rolls": []}
+         "evidence": {"schema": "squeezeroll.evidence/1", "states": [h.label[k] for k in h.states], "basins": [],
+                      "operations": [], "goal_states": [], "min_well_depth": 0.0,
+                      "loads": {"thickness": 1.0, "density_kg_m3": 2329.0, "length_unit_m": 1e-6}},
+         "replay": {"sets": [], "starts": h.K if start == "edges" else 2 * h.K + CertifyConfig().any_samples},
+         "final_states": [], "jaw_error_margin": None, "mu_available": mu,
+         "margin_required": None, "config": CertifyConfig(mu_available=mu).to_dict(), "rolls": [], "scene": {},
+         "time_s": 0.0, "mechanical_symmetry_order": 2}
     ch = checker.Checker(d)
-    d["mechanical_symmetry_order"], d["evidence"]["min_well_depth"] = 2, 0.0
+    d["margin_resolution"] = float(checker.records.resolution(h, 2).mid())
     d["dynamic"] = d["mu_required_dynamic"] = d["vertex_tolerance"] = d["vertex_tolerance_guaranteed"] = None
     d["wells"] = {"depths": [float(w.mid()) for w in ch.depths], "min_well_depth": 0.0}
     d["evidence"]["basins"] = [[float((lo - h.F[k]).mid()), float((hi - h.F[k]).mid())]
@@ -236,22 +247,39 @@ def _forge(hull, ops, start="any", mu=None):
             d["evidence"]["operations"].append({"op": "squeeze"})
         else:
             entry, after = {"op": "roll", "x": op["x"], "from": []}, set()
+            roll = {"operation": len(d["replay"]["sets"]) + 1, "x": op["x"], "per_state": []}
             for kind, idx in current:
-                Y, phases, *_ = h.roll(h.states[idx] if kind == "state" else idx, checker.Q(op["x"]))
+                k0 = h.states[idx] if kind == "state" else idx
+                Y, phases, need, _ = h.roll(k0, checker.Q(op["x"]))
                 t, down, up = ch.basin_of(Y)
                 down, up = float(down.mid()), float(up.mid())
                 entry["from"].append({"from": idx if kind == "state" else h.label[idx], "phases": phases,
                                       "cell": [op["x"] - down, op["x"] + up], "end_state": t})
+                top = float(max(need, key=lambda a: a.mid()).mid())
+                roll["per_state"].append({"state": idx if kind == "state" else f"edge orientation {h.label[idx]}",
+                                          "theta": float(h.theta[k0].mid()), "mu_required": top, "theta_worst": 0.0,
+                                          "achievable": True, "mu_closed_form": top})
                 margin = min(down, up) if margin is None else min(margin, down, up)
                 after.add(t)
             d["evidence"]["operations"].append(entry)
+            roll["mu_required"] = max(e["mu_required"] for e in roll["per_state"])
+            d["rolls"].append(roll)
         current = [("state", s) for s in sorted(after)]
         d["replay"]["sets"].append(sorted(after))
     final = d["replay"]["sets"][-1] if ops else sorted(range(ch.num_states))
     d["final_states"], d["evidence"]["goal_states"], d["jaw_error_margin"] = final, list(final), margin
+    d["goal_states"] = list(final)
     used = sorted({s for st in d["replay"]["sets"] for s in st} or range(ch.num_states))
-    d["wells"]["shallowest_depth"] = min(d["wells"]["depths"][s] for s in used)
+    s = min(used, key=lambda s: d["wells"]["depths"][s])
+    d["wells"].update(shallowest_depth=d["wells"]["depths"][s], state=s, label=h.label[h.states[s]],
+                      relative_to_diameter=float((ch.depths[s] / ch.diameter).mid()))
+    d["mu_required"] = max((r["mu_required"] for r in d["rolls"]), default=0.0)
     return d
+
+
+def make_plan_notation(ops):
+    """planner/plan.py paper_notation of JSON operations."""
+    return ", ".join(op.notation() for op in map(operation_from_dict, ops)) or "(no operation)"
 
 
 def _exact_truth(d):
@@ -601,6 +629,11 @@ def _set_x(d, i, x):
     return d
 
 
+def _with_mu(c, mu):
+    """mu_available set alike at the top level and in the config (its one source), as a careful tamperer would."""
+    c["mu_available"] = c["config"]["mu_available"] = mu
+
+
 def _edited(d, edit):
     out = copy.deepcopy(d)
     edit(out)
@@ -744,9 +777,10 @@ def _mutants_claims(d):
     if need > 0:
         # certify's need is the Drake bound, >= the exact need up to ~1e-6: 1e-3 below is below both.
         for f in (1 - 1e-3, 0.5):
-            out.append((f"mu_available = {f:g} x the need", _edited(d, lambda c, f=f: c.update(mu_available=need * f)), FRICTION))
-        out.append(("mu_available = 0", _edited(d, lambda c: c.update(mu_available=0.0)), FRICTION))
-        out.append(("mu_available < 0", _edited(d, lambda c: c.update(mu_available=-1.0)), FRICTION))
+            out.append((f"mu_available = {f:g} x the need", _edited(d, lambda c, f=f: _with_mu(c, need * f)), FRICTION))
+        out.append(("mu_available = 0", _edited(d, lambda c: _with_mu(c, 0.0)), MALFORMED))
+        out.append(("mu_available < 0", _edited(d, lambda c: _with_mu(c, -1.0)), MALFORMED))
+        out.append(("mu_available lowered at the top level only", _edited(d, lambda c: c.update(mu_available=need / 2)), REFUSE))
     margin = d["jaw_error_margin"]
     if margin is not None:
         for label, value in (("x (1 + 1e-6)", margin * (1 + EDIT_REL)), ("x 2", 2 * margin),
@@ -890,7 +924,7 @@ def _mutants_speed(d):
     for which in ("physical", "simulated"):
         for key in ("mass_kg", "jaw_mass_kg", "preload_N", "landing_time_s", "length_unit_m"):
             # The real part's landing adds only ~2e-8 of the need (the jaw's mass ~3e-14 per doubling),
-            # so a small edit moves it by less than the round-off the checker allows (checker.NEED_REL).
+            # so a small edit moves it by less than the round-off the checker allows (checker_friction.NEED_REL).
             f = 1000 if key == "jaw_mass_kg" else 2
             out.append((f"{which} {key} x {f}", _edited(d, lambda c, w=which, k=key, f=f: c["dynamic"]["inertia"][w].update(
                 {k: c["dynamic"]["inertia"][w][k] * f})), REFUSE))
@@ -902,7 +936,7 @@ def _mutants_speed(d):
                                                                         c["dynamic"].update(mu_dynamic=need * (1 + EDIT_REL)))), REFUSE),
             ("mu_required_dynamic edited alone", _edited(d, lambda c: c.update(mu_required_dynamic=need * 0.99)), REFUSE),
             ("mu_available between the static need and the need at speed",
-             _edited(d, lambda c: c.update(mu_available=0.5 * (static + need))), REFUSE),
+             _edited(d, lambda c: _with_mu(c, 0.5 * (static + need))), REFUSE),
             ("a roll's record dropped", _edited(d, lambda c: c["dynamic"]["rolls"].pop()), REFUSE)]
     out += [(f"field {'.'.join(p)} deleted", _edited(d, _delete(p)), MALFORMED)
             for p in (("dynamic",), ("dynamic", "rolls"), ("dynamic", "inertia"), ("mu_required_dynamic",))]
@@ -923,8 +957,8 @@ def _mutants_loads(d):
              _edited(d, lambda c: c["evidence"]["loads"].update(density_kg_m3=f * loads["density_kg_m3"])), REFUSE),
             ("thickness negative", _edited(d, lambda c: c["evidence"]["loads"].update(thickness=-1.0)), REFUSE),
             (f"gravity x {f:.3g}", _edited(d, lambda c: c["config"]["friction"].update(gravity=[f * g for g in friction["gravity"]])), REFUSE),
-            ("mu_available 1e-3 below the need", _edited(d, lambda c: c.update(mu_available=need * (1 - 1e-3))), FRICTION),
-            ("mu_available half the need", _edited(d, lambda c: c.update(mu_available=need * 0.5)), FRICTION)] + \
+            ("mu_available 1e-3 below the need", _edited(d, lambda c: _with_mu(c, need * (1 - 1e-3))), FRICTION),
+            ("mu_available half the need", _edited(d, lambda c: _with_mu(c, need * 0.5)), FRICTION)] + \
         [(f"field {'.'.join(p)} deleted", _edited(d, _delete(p)), MALFORMED)
          for p in (("evidence", "loads"), ("evidence", "loads", "thickness"), ("config", "friction", "gravity"))]
 
@@ -1380,21 +1414,27 @@ def test_cli_check_malformed_is_exit_2_with_one_line(cli_files, capsys, case):
 
 # --------------------------------------------------------------------------- 5. independence
 def test_checker_imports_only_the_standard_library_and_flint():
-    tree = ast.parse(CHECKER_PY.read_text())
-    modules = set()
-    for node in ast.walk(tree):
-        if isinstance(node, ast.Import):
-            modules |= {a.name.split(".")[0] for a in node.names}
-        elif isinstance(node, ast.ImportFrom):
-            assert node.level == 0, f"relative import in checker.py (line {node.lineno})"
-            modules.add(node.module.split(".")[0])
-    foreign = {m for m in modules if m not in sys.stdlib_module_names and m != "flint"}
-    assert not foreign, f"checker.py imports {sorted(foreign)}"
-    assert "squeezeroll" not in modules
+    # The checker is verify/checker.py and its own modules verify/checker_*.py: they import the
+    # standard library, python-flint and one another, nothing of the tool they check.
+    own = {f"squeezeroll.verify.{p.stem}" for p in CHECKER_FILES}
+    for path in CHECKER_FILES:
+        modules = set()
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Import):
+                modules |= {a.name for a in node.names}
+            elif isinstance(node, ast.ImportFrom):
+                assert node.level == 0, f"relative import in {path.name} (line {node.lineno})"
+                modules |= {f"{node.module}.{a.name}" if node.module == "squeezeroll.verify" else node.module
+                            for a in node.names}
+        foreign = {m for m in modules if m not in own and m.split(".")[0] not in sys.stdlib_module_names
+                   and m.split(".")[0] != "flint"}
+        assert not foreign, f"{path.name} imports {sorted(foreign)}"
 
 
-def test_checker_is_at_most_900_lines():
-    assert len(CHECKER_PY.read_text().splitlines()) <= 900
+def test_checker_modules_are_at_most_900_lines():
+    assert len(CHECKER_FILES) >= 2
+    for path in CHECKER_FILES:
+        assert len(path.read_text().splitlines()) <= 900, path.name
 
 
 # --------------------------------------------------------------------------- 6. known values
@@ -1437,15 +1477,15 @@ def test_rectangle_need_is_3():
 def test_mu_at_the_exact_need_is_enough_and_one_ulp_less_is_not():
     # The rectangle needs exactly 3 (a rational the balls hold exactly).
     d = _base(RECTANGLE, "any")
-    assert _check(_edited(d, lambda c: c.update(mu_available=3.0)))[0] == 0
-    status, lines = _check(_edited(d, lambda c: c.update(mu_available=math.nextafter(3.0, 0))))
+    assert _check(_edited(d, lambda c: _with_mu(c, 3.0)))[0] == 0
+    status, lines = _check(_edited(d, lambda c: _with_mu(c, math.nextafter(3.0, 0))))
     assert status == 1 and "needs mu" in lines[0]
     # 13/9 is not a float: the float nearest to it is below it, so it is not enough.
     t = _base(("bundled", "trapezoid"), "any")
     assert Fraction(13 / 9) < Fraction(13, 9)
-    status, lines = _check(_edited(t, lambda c: c.update(mu_available=13 / 9)))
+    status, lines = _check(_edited(t, lambda c: _with_mu(c, 13 / 9)))
     assert status == 1 and "needs mu" in lines[0]
-    assert _check(_edited(t, lambda c: c.update(mu_available=math.nextafter(13 / 9, 2))))[0] == 0
+    assert _check(_edited(t, lambda c: _with_mu(c, math.nextafter(13 / 9, 2))))[0] == 0
 
 
 def test_trapezoid_x_rev_and_thresholds_are_the_conventions():

@@ -305,9 +305,11 @@ def test_report_says_the_independent_checker_verified_the_certificate(trapezoid)
     # One row per claim the checker decided (VERIFIED) and per claim it names as not checked.
     claims = [line.strip(" -") for line in trapezoid.data["checker"]["lines"][1:]]
     unchecked = [c for c in claims if c.startswith("not checked: ")]
-    assert len(claims) >= 5 and unchecked  # (the tolerances' maximality is certify's own)
-    assert text.count(">VERIFIED</td>") == len(claims) - len(unchecked)
+    trusted = [c for c in claims if c.startswith("trusted: ")]
+    assert len(claims) >= 5 and unchecked and trusted  # (the tolerances' maximality is certify's own)
+    assert text.count(">VERIFIED</td>") == len(claims) - len(unchecked) - len(trusted)
     assert text.count(">not checked</td>") == len(unchecked)
+    assert text.count(">trusted</td>") == len(trusted)
 
 
 # --------------------------------------------------------------------------- every plan length

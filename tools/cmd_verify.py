@@ -1,6 +1,7 @@
 """Commands of the verification stage: ``certify``, ``check``, ``friction``, ``model``."""
 import json
 import math
+from pathlib import Path
 
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.tools.common import (EXIT_BAD_INPUT, EXIT_NEGATIVE, EXIT_OK, fmt, int_at_least,
@@ -177,7 +178,7 @@ def cmd_check(args):
     from squeezeroll.models.files import read_json
     from squeezeroll.verify.checker import check
 
-    status, lines = check(read_json(args.certificate, what="certificate"))
+    status, lines = check(read_json(args.certificate, what="certificate"), folder=Path(args.certificate).parent)
     if status == EXIT_BAD_INPUT:
         raise SqueezeRollError(f"{args.certificate}: {lines[0]}")
     print("\n".join(lines))

@@ -17,34 +17,28 @@ forces are unique).  Not derived, and said so: that a tolerance is the largest p
 """
 import bisect
 import functools
-import hashlib
 import itertools
 import json
 import math
+import os
 import sys
-from fractions import Fraction
 
-from flint import arb, ctx, fmpq
+from flint import arb, ctx
+
+from squeezeroll.verify import checker_friction as friction, checker_records as records
+from squeezeroll.verify.checker_input import (Malformed, Q, Refuted, Undecided, bind_plan, cross, hull_against_exact, part_sha256,
+                                              plan_file, validate)
+from squeezeroll.verify.checker_records import AGREE_REL, agree as _agree, num as _num
 
 ctx.prec = 128
 TWO_PI = 2 * arb.pi()
-#: The certificates this checker reads (verify/certificate.py writes them).
-SCHEMA = "squeezeroll.certificate/2"
-#: The certificate's own numbers (margins, thresholds, basins, written in floating point) must
-#: agree with the rigorous ones to this fraction of X_rev (their round-off is near 1e-15).
-AGREE_REL = 1e-11
 #: squeezeroll takes edge orientations closer than 1e-9 rad as one: the checker too when certainly
 #: within MERGE_RAD (the two agree to round-off), apart beyond NEAR_PARALLEL_RAD; between, undecided.
 MERGE_RAD, NEAR_PARALLEL_RAD = 1e-13, 1e-8
-#: Under gravity or adhesion, the need over a phase is bounded to this fraction (without mu), halving
-#: each phase at most LOAD_DEPTH times.
-LOAD_REL, LOAD_DEPTH = 1e-6, 40
-#: The need at speed is written in floating point: it must agree with the balls to this (relative).
-NEED_REL = 1e-12
 #: models/pose_bands.py RESOLUTION_RAD: every window and contact line's turn is widened by it.
-BAND_PAD = arb(fmpq(*Fraction(4e-9).as_integer_ratio()))
+BAND_PAD = arb(Q(4e-9))
 #: planner/band_replay.py: each roll's jaw error is widened by this fraction of X_rev (its round-off).
-BAND_ROUND_REL = arb(fmpq(*Fraction(4e-12).as_integer_ratio()))
+BAND_ROUND_REL = arb(Q(4e-12))
 #: Steps of the search for a tolerance class's roll ends, and then of making them safe.
 NEWTON_STEPS = 8
 #: A pose band (rad) the certificate claims must agree with the balls to this.
@@ -56,25 +50,9 @@ MAX_TURNS = 4
 SYM_TOL = 1e-7
 
 
-#: How a fact line names a claim this checker does not decide (the report shows it so).
-NOT_CHECKED = "not checked: "
-
-
-class Refuted(Exception):
-    """A claim that is false (exit 1)."""
-
-
-class Undecided(Exception):
-    """A claim this checker cannot decide (exit 1, named)."""
-
-
-def Q(value):
-    """A float (or int) as the exact rational it is."""
-    return fmpq(*Fraction(value).as_integer_ratio())
-
-
-def _cross(a, b):
-    return a[0] * b[1] - a[1] * b[0]
+#: How a fact line names a claim this checker does not decide, and a field it takes as given (the
+#: report shows them so).
+NOT_CHECKED, TRUSTED = "not checked: ", "trusted: "
 
 
 def _lt(a, b, what):
@@ -88,13 +66,8 @@ def _lt(a, b, what):
 def _arg_cmp(u, v):
     """Exact order of the arguments in [0, 2 pi) of two vectors (0: the same direction)."""
     half_u, half_v = (0 if w[1] > 0 or (w[1] == 0 and w[0] > 0) else 1 for w in (u, v))
-    c = _cross(u, v)
+    c = cross(u, v)
     return half_u - half_v if half_u != half_v else (-1 if c > 0 else (1 if c < 0 else 0))
-
-
-def _agree(said, true, scale, what):
-    if not abs(arb(said) - true).mid() <= AGREE_REL * float(scale):  # (NaN fails too)
-        raise Refuted(f"{what}: the certificate says {said}, the checker derives {true}")
 
 
 class Hull:
@@ -109,7 +82,7 @@ class Hull:
             raise Refuted("the hull needs 3 or more vertices, vertex 0 the one with the smallest x, then y")
         E = [(V[(i + 1) % n][0] - V[i][0], V[(i + 1) % n][1] - V[i][1]) for i in range(n)]
         wraps = sum(_arg_cmp(E[(i + 1) % n], E[i]) < 0 for i in range(n))  # a simple polygon turns once
-        if any(_cross(E[i], E[(i + 1) % n]) <= 0 for i in range(n)) or wraps != 1:
+        if any(cross(E[i], E[(i + 1) % n]) <= 0 for i in range(n)) or wraps != 1:
             raise Refuted("the hull is not a strictly convex, counter-clockwise polygon turning once")
         self.V, self.n = V, n
         # [e, j]: R(theta) u points along +x for u = edge e (j = 0) or its opposite (j = 1), so
@@ -135,14 +108,8 @@ class Hull:
                 raise Undecided(f"the edge orientations {self.label[k]} and {self.label[(k + 1) % K]} lie within "
                                 f"{NEAR_PARALLEL_RAD:g} rad: the certificate's model takes such edges as parallel, "
                                 f"the exact hull does not")
-        self.LU, self.w = [], []
-        for k in range(K):
-            mid = (theta[k] + theta[k + 1]) / 2
-            y = [mid.sin() * arb(vx) + mid.cos() * arb(vy) for vx, vy in V]
-            L, U = min(range(n), key=lambda i: y[i].mid()), max(range(n), key=lambda i: y[i].mid())
-            if not all(i == L or y[L] < y[i] for i in range(n)) or not all(i == U or y[i] < y[U] for i in range(n)):
-                raise Undecided(f"the contact vertices of phase {k}")
-            self.LU.append([L, U])
+        self.LU, self.w = self._contacts(theta), []
+        for L, U in self.LU:
             self.w.append((V[U][0] - V[L][0], V[U][1] - V[L][1]))
         # cot beta at group k with the contacts of phase p: d'/d there, an exact rational.
         self.cot_after = [self._cot(k, k) for k in range(K)]
@@ -159,6 +126,27 @@ class Hull:
             raise Refuted("the states and the maxima of d do not alternate")
         self.norm_w = [arb(wx * wx + wy * wy).sqrt() for wx, wy in self.w]  # |w_k|: d at a maximum in phase k
         self.theta = theta
+
+    def _contacts(self, theta):
+        """[L, U] of each phase: phase 0's lowest and highest vertices by a scan in balls, each later
+        one's by the walk round the groups (an edge flat on a jaw hands its contact to its other end)."""
+        V, n, K = self.V, self.n, self.K
+        mid = (theta[0] + theta[1]) / 2
+        y = [mid.sin() * arb(vx) + mid.cos() * arb(vy) for vx, vy in V]
+        L, U = min(range(n), key=lambda i: y[i].mid()), max(range(n), key=lambda i: y[i].mid())
+        if not all(i == L or y[L] < y[i] for i in range(n)) or not all(i == U or y[i] < y[U] for i in range(n)):
+            raise Undecided("the contact vertices of phase 0")
+        out, now = [[L, U]], [L, U]
+        for k in list(range(1, K)) + [0]:
+            for jaw, e in self.flat[k].items():
+                ends = (e, (e + 1) % n)
+                if now[jaw] not in ends:
+                    raise Undecided(f"the contacts at the edge orientation {self.label[k]}")
+                now[jaw] = ends[1] if now[jaw] == ends[0] else ends[0]
+            out.append(list(now))
+        if out.pop() != out[0]:
+            raise Undecided("the contacts round one turn")
+        return out
 
     def d_at(self, k):
         """The jaw distance d at group k (part units): |w| sin beta with the contacts of phase k."""
@@ -236,32 +224,6 @@ class Hull:
         self.arcs = [(i, self.theta[i], self.theta[i + 1]) for i in phases[:-1]] + \
             [(p, self.theta[p], self.theta[p] + turn) if forward else (p, self.theta[p] + turn, self.theta[p + 1])]
         return Y, [self.LU[i] for i in phases], (need, end), landings
-
-    def landing_need(self, k, a, b, c, speed, inertia):
-        """The friction (a ball; None: unbounded) an upper landing at group k (upper contact b to c, lower
-        a) needs at jaw speed ``speed`` (part units / s), verify/landing.py's closed form: the jump
-        omega |b_x - c_x| delivered by impulses at a and c over the landing time, plus N (c - a) / d."""
-        gx, gy = (arb(v) for v in self.g[k])
-        cos, sin = gx / (gx * gx + gy * gy).sqrt(), gy / (gx * gx + gy * gy).sqrt()  # theta is the argument of g
-
-        def turned(p):  # R(theta) p, jaw frame
-            return (cos * arb(p[0]) - sin * arb(p[1]), sin * arb(p[0]) + cos * arb(p[1]))
-        pa, pb, pc = (turned(self.V[i]) for i in (a, b, c))
-        com = turned([Q(v) for v in inertia["com_P"]])
-        m, mj, t = (arb(Q(inertia[key])) for key in ("mass_kg", "jaw_mass_kg", "landing_time_s"))
-        d = pc[1] - pa[1]
-        dv = arb(Q(speed)) / d * abs(pb[0] - pc[0])
-        P_ay, P_cy = mj * dv, -(m + mj) * dv
-        P_ax = ((pa[0] - com[0]) * P_ay + (pc[0] - com[0]) * P_cy) / ((pa[1] - com[1]) - (pc[1] - com[1]))
-        N = arb(Q(inertia["preload_N"])) / arb(Q(inertia["length_unit_m"]))
-        f_a = (N * (pc[0] - pa[0]) / d + P_ax / t, N * (pc[1] - pa[1]) / d + P_ay / t)
-        f_c = (-N * (pc[0] - pa[0]) / d - P_ax / t, -N * (pc[1] - pa[1]) / d + P_cy / t)
-        if f_a[1] > 0 and f_c[1] < 0:
-            return (abs(f_a[0]) / f_a[1]).max(abs(f_c[0]) / -f_c[1])
-        if f_a[1] <= 0 or f_c[1] >= 0:
-            return None
-        raise Undecided(f"whether a landing at the edge orientation {self.label[k]} presses both contacts")
-
 
 def _asin(r):
     """asin of a ball r >= 0, or None (an unbounded turn) unless r < 1 is proven."""
@@ -545,13 +507,16 @@ class Bands:
 
 
 class Checker:
-    def __init__(self, cert):
+    def __init__(self, cert, plan=None, plan_note=None):
+        """cert: a certificate dict (checker_input.validate passed); plan: the plan file it names (a dict), or
+        None with ``plan_note`` saying why not."""
         self.cert, self.ev, part = cert, cert["evidence"], cert["part"]
         self.ops, self.start = cert["plan"]["operations"], cert["plan"]["start"]
-        text = json.dumps({"units": part["units"], "vertices": part["vertices"]}, separators=(",", ":"))
-        if hashlib.sha256(text.encode()).hexdigest() != part["sha256"] or \
-                any(v not in part["vertices"] for v in part["hull"]):
-            raise Refuted("the hull is not made of the part's vertices, or the part's sha256 is not theirs")
+        self.plan_class = False if plan is None else bind_plan(cert, plan)
+        self.notes = [plan_note] if plan_note else []
+        if part_sha256(part) != part["sha256"]:
+            raise Refuted("part.sha256 is not the fingerprint of part.units and part.vertices")
+        self.notes += [note for note in [hull_against_exact(part["vertices"], part["hull"])] if note]
         h = self.h = Hull(part["hull"])
         self.num_states = len(h.states)
         if self.ev["states"] != [h.label[k] for k in h.states]:
@@ -560,29 +525,33 @@ class Checker:
         # Basin of state i: between the maxima just below and just above it (lifted).
         mx = [f for _, f in sorted(h.maxima, key=lambda km: km[1].mid())]
         self.basins = []
+        mx_mid = [float(f.mid()) for f in mx]
         for i, k in enumerate(h.states):
-            below = [j for j, f in enumerate(mx) if _lt(f, h.F[k], "a maximum of d against a state")]
-            if below:  # else below the first maximum: the basin wraps from the last one, a period down
-                j = below[-1]
+            j = bisect.bisect_left(mx_mid, float(h.F[k].mid())) - 1  # the last maximum below, proven next
+            if j >= 0:  # else below the first maximum: the basin wraps from the last one, a period down
                 lo, hi = mx[j], mx[j + 1] if j + 1 < len(mx) else mx[0] + h.X_rev
             else:
                 j, lo, hi = len(mx) - 1, mx[-1] - h.X_rev, mx[0]
-            if not _lt(h.F[k], hi, "a state against a maximum of d"):
+            if not _lt(lo, h.F[k], "a maximum of d against a state") or not _lt(h.F[k], hi, "a state against a maximum of d"):
                 raise Refuted(f"state {i} has no maximum of d above it in its basin")
             self.basins.append((j, lo, hi))
         if sorted(b[0] for b in self.basins) != list(range(self.num_states)):
             raise Refuted("each basin of d must hold exactly one state")
+        self.basin_lo = [float(lo.mid()) for _, lo, _ in self.basins]
         # A state's well: d at the lower of the maxima around it less d at it (part units).
         phase = [k for k, _ in sorted(h.maxima, key=lambda km: km[1].mid())]
         self.depths = [h.norm_w[phase[j]].min(h.norm_w[phase[(j + 1) % len(phase)]]) - h.d_at(k)
                        for (j, _, _), k in zip(self.basins, h.states)]
+        self.diameter = _top(h.norm_w[k] for k in phase)  # the largest d, at a maximum
 
     def basin_of(self, Y):
         """(state, distance down to the maximum below, up to the one above) of the F value Y."""
-        h = self.h
+        h, m = self.h, self.num_states
         q0 = int(float((Y - self.basins[0][1]).mid()) // float(h.X_rev.mid()))
-        for q in (q0 - 1, q0, q0 + 1):
-            for i, (_, lo, hi) in enumerate(self.basins):
+        for q in (q0 - 1, q0, q0 + 1):  # the basins are sorted: look near where Y falls, decide there
+            near = bisect.bisect_right(self.basin_lo, float((Y - q * h.X_rev).mid())) - 1
+            for i in (c for c in (near - 1, near, near + 1) if 0 <= c < m):
+                _, lo, hi = self.basins[i]
                 if _lt(lo + q * h.X_rev, Y, "an F value against a maximum of d") and \
                         _lt(Y, hi + q * h.X_rev, "an F value against a maximum of d"):
                     return i, Y - lo - q * h.X_rev, hi + q * h.X_rev - Y
@@ -590,6 +559,12 @@ class Checker:
 
     def run(self):
         h, cert, ev = self.h, self.cert, self.ev
+        records.configuration(cert)
+        records.unit_figures(cert, h)
+        self.judged = records.judged_class(cert, self.plan_class)
+        self.resolution = records.resolution(h, cert["mechanical_symmetry_order"])
+        self.resolution_f = float(self.resolution.mid())
+        _agree(cert["margin_resolution"], self.resolution, h.X_rev.mid(), "margin_resolution")
         spread = self._spread(ev["min_well_depth"])
         if len(ev["basins"]) != self.num_states:
             raise Refuted(f"the evidence has {len(ev['basins'])} basins for {self.num_states} states")
@@ -604,15 +579,17 @@ class Checker:
             current = None  # unknown: the grasp squeeze takes it to some state, and every state is met
         else:
             raise Refuted("a plan for start 'any' must begin with the grasp squeeze")
-        margin, needs, sets, rolls, arcs = None, [], [], {}, []
+        if len(cert["replay"]["sets"]) != len(self.ops):
+            raise Refuted(f"replay.sets: {len(cert['replay']['sets'])} sets for {len(self.ops)} operations")
+        margin, needs, sets, rolls, arcs, self.froms, cache = None, [], [], {}, [], [], {}
         for i, (op, eop) in enumerate(zip(self.ops, ev["operations"]), start=1):
-            if eop.get("op") != op["op"]:
-                raise Refuted(f"operation {i}: the evidence is for a {eop.get('op')}, the plan has a {op['op']}")
+            if eop["op"] != op["op"]:
+                raise Refuted(f"operation {i}: the evidence is for a {eop['op']}, the plan has a {op['op']}")
             if op["op"] == "squeeze":  # a set of states stays; an edge orientation goes to its basin's state
                 after = set(range(self.num_states)) if current is None else \
                     {k if kind == "state" else self._squeeze(k) for kind, k in current}
             else:
-                if eop.get("x") != op["x"] or len(eop["from"]) != len(current):
+                if eop["x"] != op["x"] or len(eop["from"]) != len(current):
                     raise Refuted(f"operation {i}: the evidence is for another roll or other orientations")
                 after = set()
                 for (kind, idx), e in zip(current, eop["from"]):
@@ -621,18 +598,23 @@ class Checker:
                     what = f"operation {i} from {'state' if kind == 'state' else 'edge orientation'} {label}"
                     if e["from"] != label:
                         raise Refuted(f"{what}: the evidence rolls from {e['from']}")
-                    Y, phases, need, landed = h.roll(k0, Q(op["x"]))
-                    t, down, up = self.basin_of(Y)
+                    if (k0, op["x"]) not in cache:  # (a roll is a function of where it starts and x)
+                        Y, phases, need, landed = h.roll(k0, Q(op["x"]))
+                        t, down, up = self.basin_of(Y)
+                        cache[k0, op["x"]] = (phases, need, landed, h.arcs, t, down, up, arb(Q(op["x"])) - down,
+                                              arb(Q(op["x"])) + up, max(need, key=lambda a: a.mid()))
+                    phases, need, landed, roll_arcs, t, down, up, lo, hi, top = cache[k0, op["x"]]
                     if e["end_state"] != t or e["phases"] != phases:
                         raise Refuted(f"{what}: the roll passes {phases} and ends in state {t}; the evidence "
                                       f"says {e['phases']} and {e['end_state']}")
-                    _agree(e["cell"][0], arb(Q(op["x"])) - down, h.X_rev.mid(), f"{what}: the threshold below")
-                    _agree(e["cell"][1], arb(Q(op["x"])) + up, h.X_rev.mid(), f"{what}: the threshold above")
+                    _agree(e["cell"][0], lo, h.X_rev.mid(), f"{what}: the threshold below")
+                    _agree(e["cell"][1], hi, h.X_rev.mid(), f"{what}: the threshold above")
                     for gap in (down, up):
                         margin = gap if margin is None or gap.mid() < margin.mid() else margin
                     needs += [(what, n) for n in need]
-                    arcs.append((what, h.arcs))
-                    rolls.setdefault(i, []).append((what, max(need, key=lambda a: a.mid()), self._upper(landed, forward=op["x"] > 0)))
+                    arcs.append((what, roll_arcs))
+                    rolls.setdefault(i, []).append((what, top, friction.upper(self, landed, forward=op["x"] > 0)))
+                    self.froms.append((i, what, k0, top))
                     after.add(t)
             if spread:  # a squeeze ending in a shallow well may end in the run of shallow neighbours around it
                 m = self.num_states
@@ -640,17 +622,26 @@ class Checker:
             current = [("state", s) for s in sorted(after)]
             sets.append(sorted(after))
             if sets[-1] != cert["replay"]["sets"][i - 1]:
-                raise Refuted(f"operation {i}: the replay reaches {sets[-1]}; the certificate says "
-                              f"{cert['replay']['sets'][i - 1]}")
+                raise Refuted(f"replay.sets[{i - 1}]: the replay reaches {sets[-1]} after operation {i}; the "
+                              f"certificate says {cert['replay']['sets'][i - 1]}")
         if not self.ops:
             if not all(k in h.states for k in range(h.K)):
                 raise Refuted("a plan with no operation starts in unstable edge orientations")
             sets.append(sorted(h.states.index(k) for k in range(h.K)))
-        facts = [self._goal(sets[-1]), *self._margin(margin), *self._friction(needs, arcs), self._shallowest(sets)]
-        facts += self._at_speed(rolls) + self._tolerances()
-        if not cert["certified"]:
-            raise Undecided(f"not certified, for what this checker does not check: {'; '.join(cert['reasons'][:2])}")
-        return facts
+        facts = [self._goal(sets[-1]), *self._margin(margin), *friction.two_force(self, needs, arcs), self._shallowest(sets)]
+        facts += friction.at_speed(self, rolls) + self._tolerances()
+        records.plan_figures(cert, h, self)
+        records.friction_figures(cert, self.froms, self.loaded)
+        config = cert["config"]
+        judged = {"orients": True, "records": True, "friction": config["mu_available"] is not None,
+                  "margin": config["margin_required"] is not None, "vertex_tolerance": self.judged is not None}
+        undecided = records.verdicts(cert, judged)
+        if undecided:
+            raise Undecided(f"not certified, for what this checker does not check: {undecided[0]}")
+        return facts + [f"{NOT_CHECKED}{note}" for note in self.notes] + \
+            [f"{TRUSTED}{field} ({why})" for field, why in records.TRUSTED.items()
+             if cert["dynamic"] is not None or not field.startswith("dynamic")] + \
+            [f"{NOT_CHECKED}{field} ({why})" for field, why in records.NOT_CHECKED.items()]
 
     def _tolerances(self):
         """Each guaranteed tolerance (vertex error, etch bias, jaw tilt; with the jaw error) and a judged class
@@ -668,11 +659,11 @@ class Checker:
                    tol["pose_within_rad"])]
         claims += [(what.replace("_", " "), {**tol[what]["with"], axis: tol[what]["guaranteed"]}, tol[what]["pose_within_rad"])
                    for what, axis in (("etch_bias", "etch_bias"), ("jaw_tilt", "jaw_tilt_rad"))]
-        if tol.get("checked", {}).get("verdict") == "proven":
-            claims.append(("the judged class", tol["checked"], tol["checked"]["pose_within_rad"]))
+        if self.judged is not None:
+            claims.append(("the judged class", self.judged, tol["checked"].get("pose_within_rad")))
         out = []
         for what, c, said in claims:
-            bound = {k: c.get(k, 0.0) for k in ("vertex_error", "etch_bias", "jaw_tilt_rad", "jaw_error")}
+            bound = {k: c.get(k, 0.0) for k in ("vertex_error", "etch_bias", "jaw_tilt_rad", "jaw_error")}  # (a claim's zeros)
             if said is None:  # nothing is claimed proven: the bound must be 0
                 if any(bound[k] for k in ("vertex_error", "etch_bias", "jaw_tilt_rad")):
                     raise Refuted(f"the {what} guarantee {bound} is claimed without a pose band")
@@ -690,58 +681,7 @@ class Checker:
                 raise Refuted(f"the {what} guarantee: every member ends within {_num(width)} rad; the certificate says {said}")
             out.append(f"{what} {', '.join(f'{k} {v:g}' for k, v in bound.items() if v)}: every member ends within "
                        f"{_num(width.upper())} rad of the final class (the band replay re-run in balls)")
-        return out + [f"{NOT_CHECKED}that each tolerance is the largest provable, the trade-off curves, the breaking members"]
-
-    def _upper(self, landed, forward):
-        """[(group, travel, (a, b, c))] of the upper-jaw landings among ``landed`` (Hull.roll): upper b to c, lower a."""
-        K, LU = self.h.K, self.h.LU
-        pairs = [(k, t) + ((LU[(k - 1) % K], LU[k]) if forward else (LU[k], LU[(k - 1) % K])) for k, t in landed]
-        return [(k, t, (a[0], a[1], b[1])) for k, t, a, b in pairs if a[1] != b[1]]
-
-    def _at_speed(self, rolls):
-        """The need at the trajectory's speeds (``mu_required_dynamic``) in balls from the plan, the speed recorded
-        at each upper landing and both inertias: the larger of the two-force need and the landings'."""
-        cert, h, dyn, said = self.cert, self.h, self.cert["dynamic"], self.cert["mu_required_dynamic"]
-        if dyn is None and said is None:
-            return []
-        records = {r["operation"]: r for r in dyn["rolls"]}
-        if sorted(records) != sorted(rolls) or said != dyn["mu_dynamic"]:
-            raise Refuted(f"the need at speed is recorded for operations {sorted(records)}, the plan rolls at {sorted(rolls)}")
-        inertias = [dyn["inertia"][key] for key in ("physical", "simulated")]
-        worst, tol = arb(0), NEED_REL * max(1.0, abs(float(said)))
-        for op, entries in sorted(rolls.items()):
-            rec, per, met = records[op], [arb(0), arb(0)], set()
-            for what, static, upper in entries:
-                per = [p.max(static) for p in per]
-                for k, travel, verts in upper:
-                    at = [i for i, (t, *_) in enumerate(rec["landing_speeds"])
-                          if abs(arb(t) - travel) <= AGREE_REL * float(h.X_rev.mid())]
-                    speeds = {rec["landing_speeds"][i][1] for i in at}
-                    if len(speeds) != 1 or not 0 <= min(speeds) <= rec["peak_speed"]:
-                        raise Refuted(f"{what}: no one jaw speed (at most the peak) is recorded for its landing "
-                                      f"{_num(travel)} into the roll")
-                    needs = [h.landing_need(k, *verts, min(speeds), inertia) for inertia in inertias]
-                    if None in needs:
-                        raise Refuted(f"{what}: a landing at speed {min(speeds)} lets a contact go")
-                    hit = [i for i in at if all(abs(arb(rec["landing_speeds"][i][2 + j]) - needs[j]) <= tol for j in (0, 1))]
-                    if not hit:  # (another start may land at the same travel with other vertices)
-                        raise Refuted(f"{what}: its landing {_num(travel)} into the roll needs {needs}; the certificate "
-                                      f"records {[rec['landing_speeds'][i][2:] for i in at]}")
-                    per, met = [per[j].max(needs[j]) for j in (0, 1)], met | set(hit)
-            if met != set(range(len(rec["landing_speeds"]))):
-                raise Refuted(f"operation {op}: the certificate records landings the rolls do not have")
-            for j, key in enumerate(("mu_physical", "mu_simulated")):
-                if not abs(arb(rec[key]) - per[j]) <= tol:
-                    raise Refuted(f"operation {op} at speed ({key}): the certificate says {rec[key]}, the checker derives {per[j]}")
-            worst = worst.max(per[0]).max(per[1])
-        if not abs(arb(said) - worst) <= tol:
-            raise Refuted(f"the need at speed: the certificate says {said}, the checker derives {worst}")
-        mu = cert["mu_available"]
-        if mu is not None and not worst <= arb(mu):
-            raise (Refuted if worst > arb(mu) else Undecided)(f"at the trajectory's speeds the plan needs mu = {worst}, "
-                                                               f"{'>' if worst > arb(mu) else 'against'} {mu}")
-        return [f"at the trajectory's speeds the rolls need mu = {_num(worst.upper())} (the landing model, from the "
-                f"recorded speeds and inertias){'' if mu is None else f', at most {mu}'}"]
+        return out
 
     def _spread(self, min_depth):
         """[(below, above)] per state: how many states beyond it a squeeze ending there may end in, with wells
@@ -774,7 +714,16 @@ class Checker:
         used = sorted({s for st in sets for s in st} or range(self.num_states))
         reliable = [s for s in used if not self.shallow[s]] or used
         low = functools.reduce(arb.min, [self.depths[s] for s in reliable])  # (> 0: states are strict minima of d)
-        _agree(self.cert["wells"]["shallowest_depth"], low, self.h.X_rev.mid(), "the shallowest well the plan relies on")
+        wells, h = self.cert["wells"], self.h
+        _agree(wells["shallowest_depth"], low, h.X_rev.mid(), "wells.shallowest_depth")
+        s = wells["state"]  # (pi twins' wells are equal: either is the shallowest)
+        if s not in reliable or wells["label"] != h.label[h.states[s]]:
+            raise Refuted(f"wells.state, wells.label: the certificate says {s} {wells['label']}, not one of the states "
+                          f"{reliable} the plan relies on with its label")
+        _agree(wells["shallowest_depth"], self.depths[s], h.X_rev.mid(), f"wells.state: the well of state {s}")
+        if not abs(arb(wells["relative_to_diameter"]) - low / self.diameter) <= AGREE_REL * (1 + low / self.diameter):
+            raise Refuted(f"wells.relative_to_diameter: the certificate says {wells['relative_to_diameter']}, the checker "
+                          f"derives {_num(low / self.diameter)}")
         unreliable = f"; wells under {self.ev['min_well_depth']} replayed as unreliable" if self.ev["min_well_depth"] else ""
         return f"the shallowest well the plan relies on is {_num(low)} deep (part units){unreliable}"
 
@@ -784,7 +733,7 @@ class Checker:
 
     def _goal(self, final):
         cert = self.cert
-        if final != self.ev["goal_states"] or final != cert["final_states"]:
+        if not final == self.ev["goal_states"] == cert["final_states"] == cert["goal_states"]:
             raise Refuted(f"the final set is {final}; the certificate's goal is {self.ev['goal_states']}")
         order = cert["mechanical_symmetry_order"]
         how = self.h.symmetric(order)
@@ -798,101 +747,49 @@ class Checker:
         return f"the plan ends in states {final}: one class of the part's {order}-fold symmetry of d, {how} ({why})"
 
     def _margin(self, margin):
-        if margin is None:
-            return []
         cert = self.cert
-        if not margin > 0:
-            raise Undecided(f"whether every roll keeps off the thresholds (smallest margin {margin})")
-        _agree(cert["jaw_error_margin"], margin, self.h.X_rev.mid(), "the jaw-error margin")
-        req = cert.get("margin_required")
+        if margin is None:
+            if cert["jaw_error_margin"] is not None:
+                raise Refuted(f"jaw_error_margin: the certificate says {cert['jaw_error_margin']}; the plan has no roll")
+            return []
+        if not margin > self.resolution:  # (certify's orients fails there: the tool's model does not decide it)
+            raise Undecided(f"whether the plan orients: a roll lies {_num(margin)} from a threshold, within the "
+                            f"mechanics' resolution {_num(self.resolution)}")
+        _agree(cert["jaw_error_margin"], margin, self.h.X_rev.mid(), "jaw_error_margin")
+        req = cert["margin_required"]
         if req is not None and not margin >= arb(req) * (1 - AGREE_REL):
             raise Refuted(f"the margin {margin} is less than the required {req}")
         return [f"every roll keeps at least {_num(margin.lower())} (part units) from each threshold"
                 + (f", at least the required {req} to {AGREE_REL:g} of it" if req is not None else "")]
 
-    def _friction(self, needs, arcs):
-        mu, loads = self.cert.get("mu_available"), self.cert["config"]["friction"]
-        if loads["adhesion_N"] > 0 or any(loads["gravity"]):
-            return self._loaded(mu, arcs)
-        worst = max((n for _, n in needs), key=lambda a: a.upper(), default=arb(0))
-        if mu is None:
-            return [f"the rolls need mu <= {_num(worst.upper())} (two-force model; friction was not judged)"]
-        for what, need in needs:
-            if not need <= arb(mu):
-                if need > arb(mu):
-                    raise Refuted(f"{what}: the roll needs mu = {need} > {mu}")
-                raise Undecided(f"whether the roll at {what} needs at most mu = {mu} (it needs {need})")
-        return [f"no roll needs more than mu = {mu} (it needs at most {_num(worst.upper())}, two-force model)"]
-
-    def _loaded(self, mu, arcs):
-        """With gravity or adhesion: the need over every whole phase of every roll (the contact forces are
-        unique: force and moment balance with the preload), bounded in balls by subdivision."""
-        loads, ev, h = self.cert["config"]["friction"], self.ev["loads"], self.h
-        u, V = arb(Q(ev["length_unit_m"])), h.V
-        if not (ev["thickness"] > 0 and ev["density_kg_m3"] > 0 and ev["length_unit_m"] > 0):
-            raise Refuted(f"the loads need a positive thickness, density and unit; given {ev}")
-        cross = [V[i - 1][0] * V[i][1] - V[i][0] * V[i - 1][1] for i in range(h.n)]  # the hull's centroid, exact
-        area = sum(cross) / 2
-        com = [sum((V[i][c] + V[i - 1][c]) * cross[i] for i in range(h.n)) / (6 * area) for c in (0, 1)]
-        mass = arb(Q(ev["density_kg_m3"])) * arb(Q(ev["thickness"])) * arb(area) * u ** 3
-        N, a = arb(Q(loads["preload_N"])), arb(Q(loads["adhesion_N"]))
-        G = [mass * arb(Q(g)) * u for g in loads["gravity"]]  # m g, N, jaw frame
-        worst, top, stack = arb(0), arb(0), [(what, p, lo, hi, 0) for what, arc in arcs for p, lo, hi in arc]
-
-        def need(p, T):  # lower and upper contact: |f_t| / (f_n + adhesion); None if a contact may let go
-            c, s_ = T.cos(), T.sin()
-            (Lx, Ly), (Ux, Uy) = ((c * (V[i][0] - com[0]) - s_ * (V[i][1] - com[1]), s_ * (V[i][0] - com[0]) + c * (V[i][1] - com[1]))
-                                  for i in h.LU[p])
-            fx = (Ux * (N + G[1]) - Lx * N - Uy * G[0]) / (Uy - Ly)
-            return (abs(fx) / (N + a)).max(abs(fx + G[0]) / (N + G[1] + a)) if N + G[1] + a > 0 else None
-        while stack:
-            what, p, lo, hi, depth = stack.pop()
-            enc, at = need(p, lo.union(hi)), need(p, (lo + hi) / 2)
-            if at is None and mu is None:
-                return [f"under gravity or adhesion a contact lets go at {what}: no mu holds the part (not judged)"]
-            if at is None or at > arb(mu if mu is not None else "inf"):
-                raise Refuted(f"{what}: under gravity or adhesion " + ("a contact lets go" if at is None else f"the roll needs mu = {at} > {mu}"))
-            worst = worst.max(at)
-            if enc is not None and (enc.upper() <= (arb(mu) if mu is not None else worst * (1 + LOAD_REL))):
-                top = top.max(enc)
-            elif depth < LOAD_DEPTH:
-                stack += [(what, p, lo, (lo + hi) / 2, depth + 1), (what, p, (lo + hi) / 2, hi, depth + 1)]
-            else:
-                raise Undecided(f"{what}: whether the need under gravity or adhesion stays at most mu = {mu} ({enc})")
-        return [f"under gravity or adhesion no roll needs more than mu = {mu} over any whole phase (subdivision in balls)"
-                if mu is not None else f"under gravity or adhesion the rolls need mu <= {_num(top.upper())} over every whole "
-                f"phase, and {_num(worst.lower())} somewhere (subdivision in balls; friction was not judged)"]
-
-
-def _num(ball):
-    return f"{float(ball.mid()):.9g}"
-
-
-def check(cert):
-    """(exit status, lines) of a certificate dict: 0 VERIFIED, 1 refuted or undecided, 2 malformed."""
-    if not isinstance(cert, dict) or cert.get("schema") != SCHEMA or "evidence" not in cert:
-        got = cert.get("schema") if isinstance(cert, dict) else type(cert).__name__
-        return 2, [f"malformed certificate: not a {SCHEMA} with evidence; given schema {got!r}"]
+def check(cert, *, folder=None, check_plan_file=True, where=None):
+    """(exit status, lines) of a certificate dict: 0 VERIFIED, 1 refuted or undecided, 2 malformed.  folder: the
+    certificate's, where its plan file is looked for first (then the working folder); check_plan_file: look
+    for it at all (else the certificate's own copy of the plan is checked, and said so); where: the
+    certificate's name in a malformed line."""
     try:
-        facts = Checker(cert).run()
+        validate(cert)
+        plan, note = plan_file(cert, folder) if check_plan_file else (None, "the plan file is not looked for")
+        facts = Checker(cert, plan, note).run()
     except Refuted as exc:
         return 1, [f"REFUTED: {exc}"]
     except Undecided as exc:
         return 1, [f"UNDECIDED: {exc}"]
-    except (KeyError, TypeError, IndexError, ValueError, ZeroDivisionError, OverflowError) as exc:
-        return 2, [f"malformed certificate: {type(exc).__name__} {exc}"]
+    except Malformed as exc:
+        return 2, [f"malformed certificate: {where + ': ' if where else ''}{exc}"]
     return 0, ["VERIFIED"] + [f"  - {f}" for f in facts]
 
 
 def main(argv=None):
     """``squeezeroll check CERT``."""
     try:
-        with open((sys.argv[1:] if argv is None else argv)[0]) as fh:
+        path = (sys.argv[1:] if argv is None else argv)[0]
+        with open(path) as fh:
             cert = json.load(fh)
-    except (OSError, IndexError, ValueError) as exc:
+    except (OSError, IndexError, ValueError, RecursionError) as exc:
         print(f"squeezeroll check: error: cannot read the certificate ({exc})", file=sys.stderr)
         return 2
-    status, lines = check(cert)
+    status, lines = check(cert, folder=os.path.dirname(path), where=path)
     return print("\n".join(lines)) or status
 
 

@@ -1,0 +1,299 @@
+"""What the independent checker (verify/checker.py) reads, and how strictly: the certificate's schema
+(every field it reads has one type and range; unknown names, spellings and versions are malformed,
+never defaulted), the part's exact convex hull and metres per unit, and the plan file the
+certificate names.  Standard library and python-flint only, as the checker.
+"""
+import hashlib
+import json
+import math
+from fractions import Fraction
+from pathlib import Path
+
+from flint import fmpq
+
+#: The certificates the checker reads (verify/certificate.py writes them) and their evidence.
+SCHEMA = "squeezeroll.certificate/2"
+EVIDENCE_SCHEMA = "squeezeroll.evidence/1"
+PLAN_SCHEMA = "squeezeroll.plan/1"
+#: Metres per unit of each unit a part file may declare, in its canonical spelling.
+METRES_PER_UNIT = {"nm": 1e-9, "um": 1e-6, "mm": 1e-3, "cm": 1e-2, "m": 1.0, "mil": 25.4e-6, "in": 25.4e-3}
+VERDICTS = ("orients", "records", "friction", "margin", "vertex_tolerance")
+#: models/hull.py REL_TOL: the tool drops hull vertices within this fraction of the part's size
+#: (its bounding-box diagonal) of their neighbours' line, or of another vertex.
+HULL_REL = 1e-11
+
+
+class Malformed(Exception):
+    """A certificate that is not one (exit 2): the message names the field, what it must be, and what it is."""
+
+
+class Refuted(Exception):
+    """A claim that is false (exit 1)."""
+
+
+class Undecided(Exception):
+    """A claim the checker cannot decide (exit 1, named)."""
+
+
+def Q(value):
+    """A float (or int) as the exact rational it is."""
+    return fmpq(*Fraction(value).as_integer_ratio())
+
+
+def cross(a, b):
+    return a[0] * b[1] - a[1] * b[0]
+
+
+# --------------------------------------------------------------------------- the schema
+def _leaf(want, test):
+    return ("leaf", want, test)
+
+
+def _number(v):
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
+def _integer(v):
+    return isinstance(v, int) and not isinstance(v, bool)
+
+
+ANY = _leaf("anything", lambda v: True)
+NUM = _leaf("a finite number", _number)
+NONNEG = _leaf("a finite number >= 0", lambda v: _number(v) and v >= 0)
+POS = _leaf("a finite number > 0", lambda v: _number(v) and v > 0)
+NAT = _leaf("an integer >= 0", lambda v: _integer(v) and v >= 0)
+ORDER = _leaf("an integer >= 2", lambda v: _integer(v) and v >= 2)
+STR = _leaf("a string", lambda v: isinstance(v, str))
+BOOL = _leaf("true or false", lambda v: isinstance(v, bool))
+SHA = _leaf("64 hexadecimal digits", lambda v: isinstance(v, str) and len(v) == 64 and all(c in "0123456789abcdef" for c in v))
+
+
+def _one_of(*values):
+    return _leaf(f"one of {', '.join(map(repr, values))}", lambda v: isinstance(v, str) and v in values)
+
+
+def _null(spec):
+    return ("null", spec)
+
+
+def _list(spec, length=None):
+    return ("list", spec, length)
+
+
+def _tagged(key, cases):
+    """A dict whose ``key`` names which of ``cases`` (dict specs) it is."""
+    return ("tagged", key, cases)
+
+
+def _either(*specs):
+    return ("either", specs)
+
+
+PAIR = _list(NUM, 2)
+LABEL = _list(NAT, 2)
+OPERATION = _tagged("op", {"squeeze": {"op": ANY}, "roll": {"op": ANY, "x": NUM, "cell?": PAIR}})
+VERDICT = {"judged": BOOL, "holds": _null(BOOL), "reasons": _list(STR)}
+INERTIA = {"mass_kg": NONNEG, "com_P": PAIR, "jaw_mass_kg": NONNEG, "preload_N": POS, "landing_time_s": POS,
+           "length_unit_m": POS}
+BOUND = {"vertex_error": NONNEG, "etch_bias": NONNEG, "jaw_tilt_rad": NONNEG, "jaw_error": NONNEG}
+AXIS = {"guaranteed": NONNEG, "pose_within_rad": _null(NONNEG), "holds_open": ANY, "with": BOUND, "method": ANY,
+        "breaking": ANY, "guaranteed_over_breaking?": ANY}
+TOLERANCE = {
+    "vertex_tolerance_guaranteed": NONNEG, "jaw_error": NONNEG, "method": ANY, "pose_within_rad": _null(NONNEG),
+    "marginal_states": ANY, "weakest_event": ANY, "tradeoff": ANY, "tilt_tradeoff": ANY, "etch_bias_guaranteed": NONNEG,
+    "etch_bias": AXIS, "jaw_tilt_guaranteed_rad": NONNEG, "jaw_tilt": AXIS, "statement": ANY, "breaking_searched": BOOL,
+    "breaking_part": ANY, "guaranteed_over_breaking?": ANY, "sampled?": ANY,
+    "checked?": {**BOUND, "class_from": _one_of("the configuration", "the plan (planned for it)"),
+                 "verdict": _one_of("proven", "refuted", "not proven"), "pose_within_rad?": NONNEG}}
+FRICTION = {"preload_N": POS, "gravity": PAIR, "adhesion_N": NONNEG, "mu_cap": POS, "rel_tol": POS,
+            "interior_samples": NAT, "refine": BOOL, "solver": _one_of("drake", "cvxpy")}
+CONFIG = {"mu_available": _null(POS), "margin_required": _null(POS), "friction": FRICTION,
+          "vertex_tolerance": _null(POS), "etch_bias": _null(POS), "jaw_tilt_rad": _null(POS), "jaw_error": NONNEG,
+          "tolerance_samples": NAT, "any_samples": NAT, "seed": _leaf("an integer", _integer)}
+ROLL_FROM = {"from": _either(NAT, LABEL), "phases": _list(LABEL), "cell": PAIR, "end_state": NAT}
+EVIDENCE = {
+    "schema": _one_of(EVIDENCE_SCHEMA), "states": _list(LABEL), "basins": _list(PAIR),
+    "operations": _list(_tagged("op", {"squeeze": {"op": ANY}, "roll": {"op": ANY, "x": NUM, "from": _list(ROLL_FROM)}})),
+    "goal_states": _list(NAT), "min_well_depth": NONNEG,
+    "loads": {"thickness": POS, "density_kg_m3": POS, "length_unit_m": POS}}
+PER_STATE = {"state": _either(NAT, STR), "theta": NUM, "mu_required": _null(NONNEG), "theta_worst": NUM,
+             "achievable": BOOL, "mu_closed_form?": NONNEG, "forces?": ANY}
+DYNAMIC = {"mu_static": NONNEG, "mu_dynamic": NONNEG, "mu_physical": NONNEG, "mu_simulated": NONNEG,
+           "rolls": _list({"operation": NAT, "x": NUM, "peak_speed": NONNEG, "mu_static": NONNEG, "mu_physical": NONNEG,
+                           "mu_simulated": NONNEG, "theta_worst": NUM, "landing_speeds": _list(_list(NUM, 4))}),
+           "inertia": {"physical": INERTIA, "simulated": INERTIA}}
+CERTIFICATE = {
+    "schema": _one_of(SCHEMA), "generator": ANY,
+    "plan": {"path": _null(STR), "sha256": _null(SHA), "paper_notation": STR, "start": _one_of("any", "edges"),
+             "length": NAT, "operations": _list(OPERATION)},
+    "part": {"name": STR, "sha256": SHA, "units": _one_of(*METRES_PER_UNIT), "vertices": _list(PAIR),
+             "hull": _list(PAIR)},
+    "certified": BOOL, "certified_for": _list(_one_of(*VERDICTS)), "not_judged": _list(_one_of(*VERDICTS)),
+    "verdicts": {name: VERDICT for name in VERDICTS}, "final_states": _list(NAT), "goal_states": _list(NAT),
+    "mechanical_symmetry_order": ORDER, "replay": {"starts": NAT, "sets": _list(_list(NAT))},
+    "jaw_error_margin": _null(NONNEG), "margin_resolution": NONNEG, "margin_required": _null(POS),
+    "mu_available": _null(POS), "mu_required": _null(NONNEG), "mu_required_dynamic": _null(NONNEG),
+    "dynamic": _null(DYNAMIC),
+    "rolls": _list({"operation": NAT, "x": NUM, "mu_required": _null(NONNEG), "per_state": _list(PER_STATE)}),
+    "vertex_tolerance": _null(TOLERANCE), "vertex_tolerance_guaranteed": _null(NONNEG),
+    "wells": {"shallowest_depth": NONNEG, "state": NAT, "label": LABEL, "relative_to_diameter": NONNEG,
+              "min_well_depth": NONNEG, "depths": _list(NUM)},
+    "reasons": _list(STR), "config": CONFIG, "scene": ANY, "evidence": EVIDENCE, "time_s": ANY}
+
+
+def _given(v):
+    text = json.dumps(v) if not isinstance(v, float) or math.isfinite(v) else repr(v)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _problem(value, spec, at):
+    """None when ``value`` meets ``spec``, else (field, what it must be, the value)."""
+    if isinstance(spec, dict):
+        if not isinstance(value, dict):
+            return at, "an object", value
+        keys = {k.rstrip("?"): k.endswith("?") for k in spec}
+        for k in value:
+            if k not in keys:
+                return f"{at}.{k}", f"no field of that name (the fields: {', '.join(keys)})", value[k]
+        for k, optional in keys.items():
+            if k not in value:
+                if optional:
+                    continue
+                return f"{at}.{k}", "present", "nothing"
+            got = _problem(value[k], spec[k + "?" * optional], f"{at}.{k}")
+            if got:
+                return got
+        return None
+    kind = spec[0]
+    if kind == "leaf":
+        return None if spec[2](value) else (at, spec[1], value)
+    if kind == "null":
+        return None if value is None else _problem(value, spec[1], at)
+    if kind == "list":
+        if not isinstance(value, list) or (spec[2] is not None and len(value) != spec[2]):
+            return at, "a list" + (f" of {spec[2]}" if spec[2] else ""), value
+        for i, item in enumerate(value):
+            got = _problem(item, spec[1], f"{at}[{i}]")
+            if got:
+                return got
+        return None
+    if kind == "tagged":
+        tag = value.get(spec[1]) if isinstance(value, dict) else None
+        if not isinstance(tag, str) or tag not in spec[2]:
+            return f"{at}.{spec[1]}", f"one of {', '.join(map(repr, spec[2]))}", tag
+        return _problem(value, spec[2][tag], at)
+    for option in spec[1]:  # either
+        if _problem(value, option, at) is None:
+            return None
+    return at, " or ".join(o[1] if o[0] == "leaf" else "a list" for o in spec[1]), value
+
+
+def validate(cert):
+    """Raise Malformed naming the first field of ``cert`` that is missing, unknown or of the wrong type or range."""
+    if not isinstance(cert, dict):
+        raise Malformed(f"the certificate must be a JSON object; given {type(cert).__name__}")
+    if cert.get("schema") != SCHEMA:
+        raise Malformed(f"schema: must be {SCHEMA!r}; given {_given(cert.get('schema'))}")
+    got = _problem(cert, CERTIFICATE, "")
+    if got:
+        field, want, value = got
+        raise Malformed(f"{field.lstrip('.')}: must be {want}; given {_given(value) if value != 'nothing' else 'nothing'}")
+
+
+# --------------------------------------------------------------------------- the part
+def exact_hull(points):
+    """The convex hull of ``points`` (float pairs) in exact rationals, by the monotone chain (O(n log n)):
+    the vertices counter-clockwise from the one with the smallest x, then y, collinear points dropped."""
+    P = sorted({(Q(x), Q(y)) for x, y in points})
+    if len(P) < 3:
+        return P
+
+    def half(seq):
+        out = []
+        for p in seq:
+            while len(out) >= 2 and cross((out[-1][0] - out[-2][0], out[-1][1] - out[-2][1]),
+                                          (p[0] - out[-2][0], p[1] - out[-2][1])) <= 0:
+                out.pop()
+            out.append(p)
+        return out[:-1]
+    return half(P) + half(P[::-1])
+
+
+def hull_against_exact(vertices, hull):
+    """None when ``hull`` is the exact convex hull of ``vertices``; a note when it leaves out only
+    exact hull vertices within HULL_REL of the part's size of its edges (the tool's duplicate and
+    collinear tolerance); else Refuted naming part.hull."""
+    exact, said = exact_hull(vertices), [(Q(x), Q(y)) for x, y in hull]
+    if said == exact:
+        return None
+    xs, ys = [p[0] for p in exact], [p[1] for p in exact]
+    tol2 = Q(HULL_REL) ** 2 * ((max(xs) - min(xs)) ** 2 + (max(ys) - min(ys)) ** 2)
+    at = {p: i for i, p in enumerate(exact)}
+    idx = [at.get(p) for p in said]
+    if len(said) >= 3 and None not in idx and idx[0] == 0 and idx == sorted(idx):
+        left_out = 0
+        for a, b in zip(idx, idx[1:] + [len(exact)]):
+            A, B = exact[a], exact[b % len(exact)]
+            ab = (B[0] - A[0], B[1] - A[1])
+            near = [cross(ab, (p[0] - A[0], p[1] - A[1])) ** 2 <= tol2 * (ab[0] ** 2 + ab[1] ** 2) for p in exact[a + 1:b]]
+            if not all(near):  # (its distance to the line A B, squared, against the tolerance's)
+                break
+            left_out += len(near)
+        else:
+            return (f"part.hull leaves out {left_out} of the exact hull's {len(exact)} vertices, each within "
+                    f"{HULL_REL:g} of the part's size of a recorded edge (the tool's tolerance): the mechanics are "
+                    f"the recorded hull's")
+    raise Refuted(f"part.hull ({len(said)} vertices) is not the convex hull of part.vertices ({len(exact)} vertices, "
+                  f"in exact arithmetic)")
+
+
+def part_sha256(part):
+    """The part's fingerprint: sha256 of its units and vertices as the tool writes them."""
+    text = json.dumps({"units": part["units"], "vertices": part["vertices"]}, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+# --------------------------------------------------------------------------- the plan file
+def plan_file(cert, folder):
+    """(plan dict or None, a line naming what was not checked or None) of the plan file the certificate
+    names: found beside the certificate (``folder``) or from the working folder, with the recorded
+    sha256; Refuted when the file found is another; None when the certificate names no file or it is
+    not found (the certificate's copy of the operations is then what is checked, and said so)."""
+    path, sha = cert["plan"]["path"], cert["plan"]["sha256"]
+    if path is None or sha is None:
+        if (path is None) != (sha is None):
+            raise Refuted(f"plan.path {path!r} and plan.sha256 {sha!r}: one without the other")
+        return None, "the certificate names no plan file: the operations are its own copy"
+    places = [Path(path)] if Path(path).is_absolute() else [Path(folder) / path] * (folder is not None) + [Path(path)]
+    found = [p for p in places if p.is_file()]
+    if not found:
+        return None, f"the plan file {path} is not found: the operations are the certificate's own copy"
+    for p in found:
+        data = p.read_bytes()
+        if hashlib.sha256(data).hexdigest() == sha:
+            try:
+                plan = json.loads(data)
+            except ValueError as exc:
+                raise Malformed(f"{p}: not JSON ({exc})") from None
+            if not isinstance(plan, dict) or plan.get("schema") != PLAN_SCHEMA:
+                raise Malformed(f"{p}: schema: must be {PLAN_SCHEMA!r}")
+            return plan, None
+    raise Refuted(f"plan.sha256: the plan file {found[0]} has sha256 {hashlib.sha256(found[0].read_bytes()).hexdigest()}, "
+                  f"the certificate says {sha}")
+
+
+def bind_plan(cert, plan):
+    """Refuted unless the certificate's copy of what the plan file says (the part, its loads, the start,
+    the operations, the least well depth) is the file's."""
+    part, ev = plan.get("part", {}), cert["evidence"]
+    pairs = [("part.vertices", cert["part"]["vertices"], part.get("vertices")),
+             ("part.units", cert["part"]["units"], part.get("units")),
+             ("evidence.loads.thickness", ev["loads"]["thickness"], part.get("thickness")),
+             ("evidence.loads.density_kg_m3", ev["loads"]["density_kg_m3"], part.get("density")),
+             ("plan.start", cert["plan"]["start"], plan.get("start")),
+             ("plan.operations", cert["plan"]["operations"], plan.get("operations")),
+             ("evidence.min_well_depth", ev["min_well_depth"], plan.get("min_well_depth", 0.0))]
+    for field, said, true in pairs:
+        if said != true:
+            raise Refuted(f"{field}: the certificate says {_given(said)}, the plan file says {_given(true)}")
+    return plan.get("tolerance_class")
