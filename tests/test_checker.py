@@ -37,6 +37,7 @@ import functools
 import hashlib
 import json
 import math
+import re
 import signal
 import sys
 from collections import Counter
@@ -1505,3 +1506,282 @@ def test_trapezoid_x_rev_and_thresholds_are_the_conventions():
     assert float((hi0 - h.F[h.states[0]]).mid()) == pytest.approx(6.271602, abs=1e-6)
     assert float((lo1 - h.F[h.states[1]]).mid()) == pytest.approx(-0.980581, abs=1e-6)
     assert float((hi1 - h.F[h.states[1]]).mid()) == pytest.approx(1.568929, abs=1e-6)
+
+
+# --------------------------------------------------------------------------- 7. an attacker's edits
+# Each edit makes a claim or a recorded figure of a certificate certify wrote false (or the file not a
+# certificate); the checker must answer REFUTED naming the field, or malformed (exit 2) naming it.
+PENTAGON = ("bundled", "pentagon_fig6")
+#: The judged vertex-error class of the pentagon's plan: proven (its guarantee is 0.0986 um).
+CLASS_OK, CLASS_BAD = 0.05, 1.0
+
+
+@functools.lru_cache(maxsize=4)
+def _class_cert_cached(vertex_tolerance):
+    part, mech, scene = _part(PENTAGON)
+    plan = _plan(PENTAGON, "any", "exact")
+    c = certify(plan, mech, CertifyConfig(mu_available=BASE_MU, margin_required=0.3, vertex_tolerance=vertex_tolerance),
+                scene=scene)
+    return _roundtrip(c.to_dict()), c
+
+
+def _class_cert(vertex_tolerance=CLASS_OK):
+    d, c = _class_cert_cached(vertex_tolerance)
+    return copy.deepcopy(d), c
+
+
+def _rehash(c):
+    c["part"]["sha256"] = checker.part_sha256(c["part"])
+
+
+def _refuted_naming(d, field):
+    status, lines = _check(d)
+    assert status == 1 and lines[0].startswith("REFUTED") and field in lines[0], lines[0]
+
+
+def _malformed_naming(d, field):
+    status, lines = _check(d)
+    assert status == 2 and f"malformed certificate: {field}" in lines[0], lines[0]
+
+
+def test_the_class_bases_are_what_certify_says():
+    ok, c_ok = _class_cert(CLASS_OK)
+    bad, c_bad = _class_cert(CLASS_BAD)
+    assert c_ok.certified and ok["vertex_tolerance"]["checked"]["verdict"] == "proven"
+    assert not c_bad.certified and bad["vertex_tolerance"]["checked"]["verdict"] == "refuted"
+    assert _check(ok)[0] == 0
+    assert _check(bad)[0] == 1
+
+
+def test_a_hull_of_fewer_vertices_than_the_parts_is_refuted():
+    # The pentagon's vertices and sha256 with the hull, plan and evidence of four of its vertices: that
+    # 4-gon's plan does not orient the pentagon, and the hull is not the pentagon's.
+    part, _, _ = _part(PENTAGON)
+    four = [list(map(float, v)) for i, v in enumerate(part.hull) if i != 2]
+    d, c = _cert(("given", "four", tuple(map(tuple, four))))
+    assert c.certified and _check(d)[0] == 0
+    d["part"]["vertices"] = [list(map(float, v)) for v in part.vertices]
+    _rehash(d)
+    _refuted_naming(d, "part.hull")
+
+
+def test_vertices_outside_the_hull_are_refuted():
+    d = _base(("bundled", "trapezoid"), "any")
+    d["part"]["vertices"].append([100.0, 100.0])
+    _rehash(d)
+    _refuted_naming(d, "part.hull")
+    # ... and a vertex inside it changes nothing (the hull is the same).
+    e = _base(("bundled", "trapezoid"), "any")
+    e["part"]["vertices"].append([1.0, 1.0])
+    _rehash(e)
+    assert _check(e)[0] == 0
+
+
+@pytest.mark.parametrize("unit", ["mm", "m"])
+def test_units_edited_with_the_sha256_are_refuted(unit):
+    # Under gravity the unit decides the weight: metres per unit come from the hashed part.units, and
+    # the loads' length_unit_m that disagrees with it is refuted; set alike, the needs recorded
+    # (certify's in um) are not the part's.
+    d = _base(("gravity", ("bundled", "trapezoid")), "any")
+    d["part"]["units"] = unit
+    _rehash(d)
+    _refuted_naming(d, "evidence.loads.length_unit_m")
+    d["evidence"]["loads"]["length_unit_m"] = {"mm": 1e-3, "m": 1.0}[unit]
+    assert _check(d)[0] == 1
+
+
+def test_length_unit_of_the_loads_is_the_parts():
+    d = _base(("gravity", ("bundled", "trapezoid")), "any")
+    d["evidence"]["loads"]["length_unit_m"] = 1e-3
+    _refuted_naming(d, "evidence.loads.length_unit_m")
+
+
+@pytest.mark.parametrize("verdict", ["refuted", "not proven", "Proven", "proven", None])
+def test_a_refuted_class_with_its_verdicts_flipped_is_refuted(verdict):
+    # The class of vertex error 1.0 is refuted by certify; flipping certified and the verdicts (and
+    # checked.verdict to anything, or deleting it) leaves the class judged by the configuration, and
+    # the checker's own band replay does not prove it.
+    d, _ = _class_cert(CLASS_BAD)
+    d["certified"], d["reasons"] = True, []
+    d["certified_for"], d["not_judged"] = ["orients", "records", "friction", "margin", "vertex_tolerance"], []
+    d["verdicts"]["vertex_tolerance"] = {"judged": True, "holds": True, "reasons": []}
+    if verdict is None:
+        del d["vertex_tolerance"]["checked"]["verdict"]
+        _malformed_naming(d, "vertex_tolerance.checked.verdict")
+    elif verdict == "Proven":
+        d["vertex_tolerance"]["checked"]["verdict"] = verdict
+        _malformed_naming(d, "vertex_tolerance.checked.verdict")
+    else:
+        d["vertex_tolerance"]["checked"]["verdict"] = verdict
+        _refuted_naming(d, "judged class")
+
+
+def test_the_judged_class_is_the_configurations():
+    d, _ = _class_cert()
+    d["config"]["vertex_tolerance"] = CLASS_BAD  # the class certify proved is 0.05
+    _refuted_naming(d, "vertex_tolerance.checked.vertex_error")
+    e, _ = _class_cert()
+    e["config"]["etch_bias"] = 0.5  # a bias in the configuration the record does not judge
+    _refuted_naming(e, "vertex_tolerance.checked.etch_bias")
+    f, _ = _class_cert()
+    del f["vertex_tolerance"]["checked"]["etch_bias"]
+    f["config"]["etch_bias"] = 0.5
+    _malformed_naming(f, "vertex_tolerance.checked.etch_bias")
+    g, _ = _class_cert()
+    g["config"]["jaw_tilt"] = g["config"].pop("jaw_tilt_rad")
+    _malformed_naming(g, "config.jaw_tilt")
+
+
+def test_top_level_copies_of_the_config_are_the_configs():
+    d, _ = _class_cert()
+    d["mu_available"] = None
+    _refuted_naming(d, "mu_available")
+    e, _ = _class_cert()
+    e["margin_required"] = None
+    _refuted_naming(e, "margin_required")
+    f, _ = _class_cert()
+    f["config"]["mu_available"] = 0.3
+    _refuted_naming(f, "mu_available")
+
+
+@pytest.mark.parametrize("name, edit, field", [
+    ("mu_required lowered", lambda c: c.update(mu_required=0.5 * c["mu_required"]), "mu_required"),
+    ("a start's need lowered", lambda c: c["rolls"][0]["per_state"][0].update(mu_required=0.5), "per_state"),
+    ("a start's closed form lowered", lambda c: c["rolls"][0]["per_state"][0].update(mu_closed_form=0.1), "mu_closed_form"),
+    ("a start's need dropped", lambda c: c["rolls"][0]["per_state"].pop(), "rolls[operation 2]"),
+    ("a roll's need lowered", lambda c: c["rolls"][0].update(mu_required=0.1), "rolls[operation 2].mu_required"),
+    ("a roll dropped", lambda c: c["rolls"].pop(), "rolls"),
+    ("margin_resolution above the margin", lambda c: c.update(margin_resolution=2 * c["jaw_error_margin"]), "margin_resolution"),
+    ("the shallowest well's state", lambda c: c["wells"].update(state=(c["wells"]["state"] + 1) % 10), "wells.state"),
+    ("the shallowest well's label", lambda c: c["wells"].update(label=[9, 9]), "wells.label"),
+    ("the shallowest well relative to the diameter", lambda c: c["wells"].update(relative_to_diameter=0.5), "relative_to_diameter"),
+    ("replay.starts", lambda c: c["replay"].update(starts=c["replay"]["starts"] + 1), "replay.starts"),
+    ("plan.paper_notation", lambda c: c["plan"].update(paper_notation="s, r_1.00"), "plan.paper_notation"),
+    ("plan.length", lambda c: c["plan"].update(length=1), "plan.length"),
+    ("a recorded cell moved", lambda c: c["plan"]["operations"][1].update(cell=[-10.0, 10.0]), "plan.operations[1].cell"),
+    ("orients.holds false", lambda c: c["verdicts"]["orients"].update(holds=False), "verdicts.orients.holds"),
+    ("reasons says refuted", lambda c: c.update(reasons=["refuted"]), "reasons"),
+    ("a verdict's reasons", lambda c: c["verdicts"]["friction"].update(reasons=["refuted"]), "verdicts.friction.reasons"),
+    ("certified false", lambda c: c.update(certified=False), "certified"),
+    ("certified_for without friction", lambda c: c["certified_for"].remove("friction"), "certified_for"),
+    ("margin not judged", lambda c: c["verdicts"]["margin"].update(judged=False, holds=None), "verdicts.margin.judged"),
+    ("goal_states another class", lambda c: c.update(goal_states=[0, 5]), "the final set"),
+    ("jaw_error_margin without a roll", lambda c: c.update(jaw_error_margin=2 * c["jaw_error_margin"]), "jaw_error_margin"),
+])
+def test_recorded_figures_and_verdicts_are_derived(name, edit, field):
+    d, _ = _class_cert()
+    edit(d)
+    _refuted_naming(d, field)
+
+
+@pytest.mark.parametrize("name, edit, field", [
+    ("an operation named regrasp", lambda c: c["plan"]["operations"][1].update(op="regrasp"), "plan.operations[1].op"),
+    ("an operation named Roll", lambda c: c["plan"]["operations"][1].update(op="Roll"), "plan.operations[1].op"),
+    ("start null", lambda c: c["plan"].update(start=None), "plan.start"),
+    ("start sideways", lambda c: c["plan"].update(start="sideways"), "plan.start"),
+    ("units furlong", lambda c: c["part"].update(units="furlong"), "part.units"),
+    ("units null", lambda c: c["part"].update(units=None), "part.units"),
+    ("another evidence schema", lambda c: c["evidence"].update(schema="squeezeroll.evidence/0"), "evidence.schema"),
+    ("adhesion -1 uN", lambda c: c["config"]["friction"].update(adhesion_N=-1e-6), "config.friction.adhesion_N"),
+    ("preload 0", lambda c: c["config"]["friction"].update(preload_N=0.0), "config.friction.preload_N"),
+    ("gravity NaN", lambda c: c["config"]["friction"].update(gravity=[0.0, math.nan]), "config.friction.gravity[1]"),
+    ("density negative", lambda c: c["evidence"]["loads"].update(density_kg_m3=-1.0), "evidence.loads.density_kg_m3"),
+    ("an evidence operation a list", lambda c: c["evidence"]["operations"].__setitem__(1, [1]), "evidence.operations[1]"),
+    ("vertex_tolerance.checked a string", lambda c: c["vertex_tolerance"].update(checked="proven"), "vertex_tolerance.checked"),
+    ("x true", lambda c: c["plan"]["operations"][1].update(x=True), "plan.operations[1].x"),
+    ("a state id a float", lambda c: c["replay"]["sets"][0].__setitem__(0, 0.0), "replay.sets[0][0]"),
+    ("an unknown field", lambda c: c.update(certified_by="me"), "certified_by"),
+    ("a verdict unknown", lambda c: c["certified_for"].append("yield"), "certified_for[5]"),
+    ("certified a string", lambda c: c.update(certified="true"), "certified"),
+    ("symmetry order 1", lambda c: c.update(mechanical_symmetry_order=1), "mechanical_symmetry_order"),
+    ("the schema version 3", lambda c: c.update(schema="squeezeroll.certificate/3"), "schema"),
+])
+def test_malformed_fields_are_named(name, edit, field):
+    d, _ = _class_cert()
+    edit(d)
+    _malformed_naming(d, field)
+
+
+@pytest.mark.parametrize("key, field, value", [
+    ("mass_kg", "dynamic.inertia.physical.mass_kg", 2.0),
+    ("com_P", "dynamic.inertia.physical.com_P", None),
+    ("length_unit_m", "dynamic.inertia.physical.length_unit_m", 1e3),
+])
+def test_the_physical_inertia_is_the_hulls_and_the_loads(key, field, value):
+    d = _base(("speed", ("bundled", "trapezoid")), "any")
+    phys = d["dynamic"]["inertia"]["physical"]
+    if key == "com_P":
+        phys["com_P"] = [phys["com_P"][0] + 1.0, phys["com_P"][1]]
+    else:
+        phys[key] *= value
+    _refuted_naming(d, field)
+
+
+def _files(tmp_path, d, plan_text):
+    (tmp_path / "plan.json").write_text(plan_text)
+    d["plan"]["path"], d["plan"]["sha256"] = "plan.json", hashlib.sha256(plan_text.encode()).hexdigest()
+    (tmp_path / "cert.json").write_text(json.dumps(d))
+    return tmp_path / "cert.json"
+
+
+def _cli_check(path, capsys):
+    status = cli_main(["check", str(path)])
+    out = capsys.readouterr()
+    return status, (out.out + out.err).strip()
+
+
+def test_the_plan_file_binds_the_operations(tmp_path, capsys):
+    from squeezeroll.planner.plan_file import plan_to_dict
+    plan = _plan(PENTAGON, "any", "exact")
+    d, _ = _class_cert()
+    text = json.dumps(plan_to_dict(plan), indent=2)
+    status, out = _cli_check(_files(tmp_path, d, text), capsys)
+    assert status == 0 and "is not found" not in out and "names no plan file" not in out, out
+    # The certificate's copy of a roll differs from the file's: refuted, naming it.
+    e = copy.deepcopy(d)
+    status, out = _cli_check(_files(tmp_path, e, text.replace(repr(plan.operations[1].x), repr(-plan.operations[1].x))), capsys)
+    assert status == 1 and "plan.operations" in out, out
+    # The file named is another (its sha256 is not the recorded one): refuted.
+    f = copy.deepcopy(d)
+    path = _files(tmp_path, f, text)
+    (tmp_path / "plan.json").write_text(text + " ")
+    status, out = _cli_check(path, capsys)
+    assert status == 1 and "plan.sha256" in out, out
+    # No file there: checked from the certificate's copy, and said so.
+    (tmp_path / "plan.json").unlink()
+    status, out = _cli_check(path, capsys)
+    assert status == 0 and "not checked: the plan file plan.json is not found" in out, out
+
+
+def test_a_malformed_certificate_is_one_line_naming_the_file_and_field(tmp_path, capsys):
+    d, _ = _class_cert()
+    d["evidence"]["operations"][1] = "roll"
+    path = tmp_path / "cert.json"
+    path.write_text(json.dumps(d))
+    status, out = _cli_check(path, capsys)
+    assert status == 2 and len(out.splitlines()) == 1, out
+    assert str(path) in out and "evidence.operations[1]" in out and "must be" in out, out
+
+
+def test_trusted_fields_are_the_documented_ones():
+    # docs/checker.md lists, in its table, each field the checker trusts and each it does not check,
+    # with the checker's own names for them.
+    text = (ROOT / "docs" / "checker.md").read_text()
+    rows = [line.split("|")[1:4] for line in text.splitlines() if line.startswith("| `")]
+    documented = {(status.strip(), field.strip().strip("`")) for field, status, _ in rows}
+    own = {("trusted", f) for f in checker.records.TRUSTED} | {("not checked", f) for f in checker.records.NOT_CHECKED}
+    assert {r for r in documented if r[0] in ("trusted", "not checked")} == own
+    assert any(status == "derived" for status, _ in documented)
+
+
+def test_numbers_are_printed_to_nine_digits():
+    # Balls are printed by their midpoints to 9 significant digits (checker_records.num), never in
+    # FLINT's 128-bit form: no run of more than 12 digits in any line, verified or refuted.
+    def significant(number):
+        return len(number.split("e")[0].replace(".", "").lstrip("0"))
+    d, _ = _class_cert()
+    for mu, want in ((1.5, 0), (0.3, 1)):
+        _with_mu(d, mu)
+        status, lines = _check(d)
+        digits = [significant(m) for line in lines for m in re.findall(r"\d+\.?\d*(?:e[-+]?\d+)?", line)]
+        assert status == want and max(digits) <= 12, lines

@@ -28,7 +28,7 @@ from flint import arb, ctx
 from squeezeroll.verify import checker_friction as friction, checker_records as records
 from squeezeroll.verify.checker_input import (Malformed, Q, Refuted, Undecided, bind_plan, cross, hull_against_exact, part_sha256,
                                               plan_file, validate)
-from squeezeroll.verify.checker_records import AGREE_REL, agree as _agree, num as _num
+from squeezeroll.verify.checker_records import AGREE_REL, agree as _agree, ball, num as _num
 
 ctx.prec = 128
 TWO_PI = 2 * arb.pi()
@@ -60,7 +60,7 @@ def _lt(a, b, what):
     a, b = arb(a), arb(b)
     if a < b or a >= b:
         return a < b
-    raise Undecided(f"{what} ({a} against {b})")
+    raise Undecided(f"{what} ({ball(a)} against {ball(b)})")
 
 
 def _arg_cmp(u, v):
@@ -176,7 +176,7 @@ class Hull:
             return f"within the model's tolerance {SYM_TOL:g} (phases differ by at most {_num(worst.upper())})"
         if worst > arb(SYM_TOL):
             raise Refuted(f"the part is not {order}-fold symmetric: its phases differ by {_num(worst)} > {SYM_TOL:g}")
-        raise Undecided(f"whether the part is {order}-fold symmetric to {SYM_TOL:g} ({worst})")
+        raise Undecided(f"whether the part is {order}-fold symmetric to {SYM_TOL:g} ({ball(worst)})")
 
     @staticmethod
     def _theta(g):
@@ -512,7 +512,7 @@ class Checker:
         None with ``plan_note`` saying why not."""
         self.cert, self.ev, part = cert, cert["evidence"], cert["part"]
         self.ops, self.start = cert["plan"]["operations"], cert["plan"]["start"]
-        self.plan_class = False if plan is None else bind_plan(cert, plan)
+        self.plan, self.plan_class = plan, False if plan is None else bind_plan(cert, plan)
         self.notes = [plan_note] if plan_note else []
         if part_sha256(part) != part["sha256"]:
             raise Refuted("part.sha256 is not the fingerprint of part.units and part.vertices")
@@ -631,6 +631,8 @@ class Checker:
         facts = [self._goal(sets[-1]), *self._margin(margin), *friction.two_force(self, needs, arcs), self._shallowest(sets)]
         facts += friction.at_speed(self, rolls) + self._tolerances()
         records.plan_figures(cert, h, self)
+        if self.plan is not None:
+            records.plan_records(self.plan, cert, h, sets, margin)
         records.friction_figures(cert, self.froms, self.loaded)
         config = cert["config"]
         judged = {"orients": True, "records": True, "friction": config["mu_available"] is not None,
@@ -660,11 +662,11 @@ class Checker:
         claims += [(what.replace("_", " "), {**tol[what]["with"], axis: tol[what]["guaranteed"]}, tol[what]["pose_within_rad"])
                    for what, axis in (("etch_bias", "etch_bias"), ("jaw_tilt", "jaw_tilt_rad"))]
         if self.judged is not None:
-            claims.append(("the judged class", self.judged, tol["checked"].get("pose_within_rad")))
+            claims.append(("judged class", self.judged, tol["checked"].get("pose_within_rad")))
         out = []
         for what, c, said in claims:
             bound = {k: c.get(k, 0.0) for k in ("vertex_error", "etch_bias", "jaw_tilt_rad", "jaw_error")}  # (a claim's zeros)
-            if said is None:  # nothing is claimed proven: the bound must be 0
+            if said is None and what != "judged class":  # nothing is claimed proven: the bound must be 0
                 if any(bound[k] for k in ("vertex_error", "etch_bias", "jaw_tilt_rad")):
                     raise Refuted(f"the {what} guarantee {bound} is claimed without a pose band")
                 out.append(f"{what}: no tolerance is claimed (certify proves none)")
@@ -677,7 +679,7 @@ class Checker:
             if width is None:
                 raise Refuted(f"the {what} guarantee {bound}: the band replay in balls does not prove it"
                               + (f" ({bands.reason})" if bands.reason else ""))
-            if not abs(arb(said) - width) <= POSE_AGREE_RAD:
+            if said is None or not abs(arb(said) - width) <= POSE_AGREE_RAD:
                 raise Refuted(f"the {what} guarantee: every member ends within {_num(width)} rad; the certificate says {said}")
             out.append(f"{what} {', '.join(f'{k} {v:g}' for k, v in bound.items() if v)}: every member ends within "
                        f"{_num(width.upper())} rad of the final class (the band replay re-run in balls)")
@@ -758,7 +760,7 @@ class Checker:
         _agree(cert["jaw_error_margin"], margin, self.h.X_rev.mid(), "jaw_error_margin")
         req = cert["margin_required"]
         if req is not None and not margin >= arb(req) * (1 - AGREE_REL):
-            raise Refuted(f"the margin {margin} is less than the required {req}")
+            raise Refuted(f"the margin {_num(margin)} is less than the required {req}")
         return [f"every roll keeps at least {_num(margin.lower())} (part units) from each threshold"
                 + (f", at least the required {req} to {AGREE_REL:g} of it" if req is not None else "")]
 

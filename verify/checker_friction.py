@@ -6,7 +6,7 @@ contact forces are unique, bounded by subdivision in balls), and the need at a t
 from flint import arb
 
 from squeezeroll.verify.checker_input import METRES_PER_UNIT, Malformed, Q, Refuted, Undecided
-from squeezeroll.verify.checker_records import AGREE_REL, hull_centroid, num as _num
+from squeezeroll.verify.checker_records import AGREE_REL, ball, hull_centroid, num as _num
 
 #: Under gravity or adhesion, the need over a phase is bounded to this fraction (without mu), halving
 #: each phase at most LOAD_DEPTH times.
@@ -77,20 +77,20 @@ def at_speed(ch, rolls):
                     raise Refuted(f"{what}: a landing at speed {min(speeds)} lets a contact go")
                 hit = [i for i in at if all(abs(arb(rec["landing_speeds"][i][2 + j]) - needs[j]) <= tol for j in (0, 1))]
                 if not hit:  # (another start may land at the same travel with other vertices)
-                    raise Refuted(f"{what}: its landing {_num(travel)} into the roll needs {needs}; the certificate "
+                    raise Refuted(f"{what}: its landing {_num(travel)} into the roll needs {[_num(n) for n in needs]}; the certificate "
                                   f"records {[rec['landing_speeds'][i][2:] for i in at]}")
                 per, met = [per[j].max(needs[j]) for j in (0, 1)], met | set(hit)
         if met != set(range(len(rec["landing_speeds"]))):
             raise Refuted(f"operation {op}: the certificate records landings the rolls do not have")
         for j, key in enumerate(("mu_physical", "mu_simulated")):
             if not abs(arb(rec[key]) - per[j]) <= tol:
-                raise Refuted(f"operation {op} at speed ({key}): the certificate says {rec[key]}, the checker derives {per[j]}")
+                raise Refuted(f"operation {op} at speed ({key}): the certificate says {rec[key]}, the checker derives {_num(per[j])}")
         worst = worst.max(per[0]).max(per[1])
     if not abs(arb(said) - worst) <= tol:
-        raise Refuted(f"the need at speed: the certificate says {said}, the checker derives {worst}")
+        raise Refuted(f"the need at speed: the certificate says {said}, the checker derives {_num(worst)}")
     mu = cert["mu_available"]
     if mu is not None and not worst <= arb(mu):
-        raise (Refuted if worst > arb(mu) else Undecided)(f"at the trajectory's speeds the plan needs mu = {worst}, "
+        raise (Refuted if worst > arb(mu) else Undecided)(f"at the trajectory's speeds the plan needs mu = {_num(worst)}, "
                                                            f"{'>' if worst > arb(mu) else 'against'} {mu}")
     return [f"at the trajectory's speeds the rolls need mu = {_num(worst.upper())} (the landing model, from the "
             f"recorded speeds and inertias){'' if mu is None else f', at most {mu}'}"]
@@ -107,8 +107,8 @@ def two_force(ch, needs, arcs):
     for what, need in needs:
         if not need <= arb(mu):
             if need > arb(mu):
-                raise Refuted(f"{what}: the roll needs mu = {need} > {mu}")
-            raise Undecided(f"whether the roll at {what} needs at most mu = {mu} (it needs {need})")
+                raise Refuted(f"{what}: the roll needs mu = {_num(need)} > {mu}")
+            raise Undecided(f"whether the roll at {what} needs at most mu = {mu} (it needs {ball(need)})")
     return [f"no roll needs more than mu = {mu} (it needs at most {_num(worst.upper())}, two-force model)"]
 
 def loaded(ch, mu, arcs):
@@ -144,7 +144,7 @@ def loaded(ch, mu, arcs):
         elif depth < LOAD_DEPTH:
             stack += [(what, p, lo, (lo + hi) / 2, depth + 1), (what, p, (lo + hi) / 2, hi, depth + 1)]
         else:
-            raise Undecided(f"{what}: whether the need under gravity or adhesion stays at most mu = {mu} ({enc})")
+            raise Undecided(f"{what}: whether the need under gravity or adhesion stays at most mu = {mu} ({ball(enc)})")
     let_go = [what for what, n in ch.loaded.items() if n is None]
     if let_go:
         return [f"under gravity or adhesion a contact lets go at {let_go[0]}: no mu holds the part (not judged)"]

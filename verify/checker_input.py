@@ -141,6 +141,15 @@ CERTIFICATE = {
     "reasons": _list(STR), "config": CONFIG, "scene": ANY, "evidence": EVIDENCE, "time_s": ANY}
 
 
+#: The plan file's fields the checker reads ("*": it has others, not read).
+PLAN = {"*": ANY, "schema": _one_of(PLAN_SCHEMA), "start": _one_of("any", "edges"), "operations": _list(OPERATION),
+        "part": {"*": ANY, "units": STR, "vertices": _list(PAIR), "thickness?": POS, "density?": POS},
+        "sets": _list(_list(NAT)), "final_states": _list(NAT), "length": NAT, "rolls": NAT,
+        "jaw_error_margin": _null(NUM), "total_travel": NUM, "X_rev": NUM, "mechanical_symmetry_order?": ORDER,
+        "reaches_one_class?": BOOL, "paper_notation": STR, "min_well_depth?": NONNEG, "tolerance_class?": _null(BOUND),
+        "states": _list({"*": ANY, "theta": NUM, "edge": NAT, "jaw": NAT})}
+
+
 def _given(v):
     text = json.dumps(v) if not isinstance(v, float) or math.isfinite(v) else repr(v)
     return text if len(text) <= 60 else text[:57] + "..."
@@ -151,9 +160,9 @@ def _problem(value, spec, at):
     if isinstance(spec, dict):
         if not isinstance(value, dict):
             return at, "an object", value
-        keys = {k.rstrip("?"): k.endswith("?") for k in spec}
+        keys = {k.rstrip("?"): k.endswith("?") for k in spec if k != "*"}
         for k in value:
-            if k not in keys:
+            if k not in keys and "*" not in spec:
                 return f"{at}.{k}", f"no field of that name (the fields: {', '.join(keys)})", value[k]
         for k, optional in keys.items():
             if k not in value:
@@ -192,8 +201,6 @@ def validate(cert):
     """Raise Malformed naming the first field of ``cert`` that is missing, unknown or of the wrong type or range."""
     if not isinstance(cert, dict):
         raise Malformed(f"the certificate must be a JSON object; given {type(cert).__name__}")
-    if cert.get("schema") != SCHEMA:
-        raise Malformed(f"schema: must be {SCHEMA!r}; given {_given(cert.get('schema'))}")
     got = _problem(cert, CERTIFICATE, "")
     if got:
         field, want, value = got
@@ -275,8 +282,9 @@ def plan_file(cert, folder):
                 plan = json.loads(data)
             except ValueError as exc:
                 raise Malformed(f"{p}: not JSON ({exc})") from None
-            if not isinstance(plan, dict) or plan.get("schema") != PLAN_SCHEMA:
-                raise Malformed(f"{p}: schema: must be {PLAN_SCHEMA!r}")
+            got = _problem(plan, PLAN, "")
+            if got:
+                raise Malformed(f"the plan file {p}: {got[0].lstrip('.')}: must be {got[1]}; given {_given(got[2])}")
             return plan, None
     raise Refuted(f"plan.sha256: the plan file {found[0]} has sha256 {hashlib.sha256(found[0].read_bytes()).hexdigest()}, "
                   f"the certificate says {sha}")
@@ -285,15 +293,24 @@ def plan_file(cert, folder):
 def bind_plan(cert, plan):
     """Refuted unless the certificate's copy of what the plan file says (the part, its loads, the start,
     the operations, the least well depth) is the file's."""
-    part, ev = plan.get("part", {}), cert["evidence"]
-    pairs = [("part.vertices", cert["part"]["vertices"], part.get("vertices")),
-             ("part.units", cert["part"]["units"], part.get("units")),
-             ("evidence.loads.thickness", ev["loads"]["thickness"], part.get("thickness")),
-             ("evidence.loads.density_kg_m3", ev["loads"]["density_kg_m3"], part.get("density")),
-             ("plan.start", cert["plan"]["start"], plan.get("start")),
-             ("plan.operations", cert["plan"]["operations"], plan.get("operations")),
-             ("evidence.min_well_depth", ev["min_well_depth"], plan.get("min_well_depth", 0.0))]
+    part, ev = plan["part"], cert["evidence"]
+    pairs = [("part.vertices", cert["part"]["vertices"], part["vertices"]),
+             ("part.units", cert["part"]["units"], part["units"]),
+             ("plan.start", cert["plan"]["start"], plan["start"]),
+             ("plan.operations", cert["plan"]["operations"], plan["operations"]),
+             ("evidence.min_well_depth", ev["min_well_depth"], plan_field(plan, "min_well_depth"))]
+    pairs += [(f"evidence.loads.{key}", ev["loads"][key], part[name])
+              for key, name in (("thickness", "thickness"), ("density_kg_m3", "density")) if name in part]
     for field, said, true in pairs:
         if said != true:
             raise Refuted(f"{field}: the certificate says {_given(said)}, the plan file says {_given(true)}")
-    return plan.get("tolerance_class")
+    return plan_field(plan, "tolerance_class")
+
+
+#: What a plan file means by leaving out an optional field (planner/plan_file.py read_plan).
+PLAN_DEFAULTS = {"min_well_depth": 0.0, "tolerance_class": None, "reaches_one_class": True, "mechanical_symmetry_order": 2}
+
+
+def plan_field(plan, key):
+    """A field of the plan file, or what the plan file format means by its absence."""
+    return plan[key] if key in plan else PLAN_DEFAULTS[key]

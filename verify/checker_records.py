@@ -6,7 +6,7 @@ import functools
 
 from flint import arb
 
-from squeezeroll.verify.checker_input import METRES_PER_UNIT, VERDICTS, Q, Refuted
+from squeezeroll.verify.checker_input import METRES_PER_UNIT, PLAN_DEFAULTS, VERDICTS, Q, Refuted, plan_field
 
 #: The certificate's own numbers (margins, thresholds, basins, written in floating point) must
 #: agree with the rigorous ones to this fraction of X_rev (their round-off is near 1e-15).
@@ -47,7 +47,14 @@ NOT_CHECKED = {
     "dynamic.rolls[].theta_worst, mu_static": "descriptive; the needs at speed are derived",
     "vertex_tolerance (maximality, trade-off curves, breaking members, statement, sampled)": "that each tolerance is "
         "the largest provable, and certify's search for breaking members: each claimed guarantee is re-proven",
+    "rolls[].per_state[].mu_required (under gravity or adhesion)": "checked to be at least the need found inside the "
+        "roll's phases, and at most mu when friction is judged; not that it is the supremum",
+    "the plan file's symmetry_order, oriented_up_to, objective, objective_values, stroke, roll_set, tie_break_exact, "
+    "linear": "how and for what the plan was searched, and its words; its sets, final states, margin, travel, states "
+              "and X_rev are derived",
 }
+#: models/rollsets.py ROUNDING_REL: a plan may claim a margin up to this fraction of X_rev above the replay's.
+ROUNDING_REL = 1e-12
 
 
 def agree(said, true, scale, what):
@@ -59,6 +66,12 @@ def agree(said, true, scale, what):
 def num(ball):
     """A ball's midpoint (or a rational) to 9 significant digits, for people."""
     return f"{float(arb(ball).mid()):.9g}"
+
+
+def ball(b):
+    """A ball as its midpoint and radius, for people: what a comparison could not decide."""
+    b = arb(b)
+    return f"{float(b.mid()):.12g} +/- {float(b.rad()):.2g}"
 
 
 def judged_class(cert, plan_class):
@@ -126,6 +139,29 @@ def configuration(cert):
     for key in ("mu_available", "margin_required"):
         if cert[key] != cert["config"][key]:
             raise Refuted(f"{key}: the certificate says {cert[key]}, its config says {cert['config'][key]}")
+
+
+def plan_records(plan, cert, h, sets, margin):
+    """Refuted unless what the plan file says of itself (its sets, final states, counts, margin, travel, states,
+    X_rev, symmetry order, notation) is what the checker derived; a plan file that orients says it does."""
+    ops, X = plan["operations"], h.X_rev
+    states = [[s["edge"], s["jaw"]] for s in plan["states"]]
+    exact = {"sets": sets if ops else [], "final_states": sets[-1], "length": len(ops), "rolls": sum(op["op"] == "roll" for op in ops),
+             "reaches_one_class": True, "mechanical_symmetry_order": cert["mechanical_symmetry_order"],
+             "paper_notation": cert["plan"]["paper_notation"], "states": [h.label[k] for k in h.states]}
+    for key, true in exact.items():
+        said = states if key == "states" else plan_field(plan, key) if key in PLAN_DEFAULTS else plan[key]
+        if said != true:
+            raise Refuted(f"the plan file's {key}: it says {said}, the checker derives {true}")
+    for i, (s, k) in enumerate(zip(plan["states"], h.states)):
+        agree(s["theta"], h.theta[k], 1, f"the plan file's states[{i}].theta")
+    agree(plan["X_rev"], X, X.mid(), "the plan file's X_rev")
+    travel = functools.reduce(lambda a, b: a + b, [abs(Q(op["x"])) for op in ops if op["op"] == "roll"], Q(0))
+    agree(plan["total_travel"], arb(travel), X.mid(), "the plan file's total_travel")
+    said = plan["jaw_error_margin"]
+    if (said is None) != (margin is None) or (said is not None and not arb(said) <= margin + Q(ROUNDING_REL) * X):
+        raise Refuted(f"the plan file's jaw_error_margin: it says {said}, the checker derives "
+                      f"{None if margin is None else num(margin)}")
 
 
 def plan_figures(cert, h, ch):
