@@ -1518,16 +1518,22 @@ CLASS_OK, CLASS_BAD = 0.05, 1.0
 
 @functools.lru_cache(maxsize=4)
 def _class_cert_cached(vertex_tolerance):
+    """The pentagon's plan certified at mu BASE_MU and margin 0.3, with the judged vertex-error class
+    (None: without tolerances, which checks in milliseconds)."""
     part, mech, scene = _part(PENTAGON)
     plan = _plan(PENTAGON, "any", "exact")
-    c = certify(plan, mech, CertifyConfig(mu_available=BASE_MU, margin_required=0.3, vertex_tolerance=vertex_tolerance),
-                scene=scene)
+    c = certify(plan, mech, CertifyConfig(mu_available=BASE_MU, margin_required=0.3, vertex_tolerance=vertex_tolerance,
+                                          tolerances=vertex_tolerance is not None), scene=scene)
     return _roundtrip(c.to_dict()), c
 
 
 def _class_cert(vertex_tolerance=CLASS_OK):
     d, c = _class_cert_cached(vertex_tolerance)
     return copy.deepcopy(d), c
+
+
+def _plain_cert():
+    return _class_cert(None)
 
 
 def _rehash(c):
@@ -1633,13 +1639,13 @@ def test_the_judged_class_is_the_configurations():
 
 
 def test_top_level_copies_of_the_config_are_the_configs():
-    d, _ = _class_cert()
+    d, _ = _plain_cert()
     d["mu_available"] = None
     _refuted_naming(d, "mu_available")
-    e, _ = _class_cert()
+    e, _ = _plain_cert()
     e["margin_required"] = None
     _refuted_naming(e, "margin_required")
-    f, _ = _class_cert()
+    f, _ = _plain_cert()
     f["config"]["mu_available"] = 0.3
     _refuted_naming(f, "mu_available")
 
@@ -1669,7 +1675,7 @@ def test_top_level_copies_of_the_config_are_the_configs():
     ("jaw_error_margin without a roll", lambda c: c.update(jaw_error_margin=2 * c["jaw_error_margin"]), "jaw_error_margin"),
 ])
 def test_recorded_figures_and_verdicts_are_derived(name, edit, field):
-    d, _ = _class_cert()
+    d, _ = _plain_cert()
     edit(d)
     _refuted_naming(d, field)
 
@@ -1691,13 +1697,13 @@ def test_recorded_figures_and_verdicts_are_derived(name, edit, field):
     ("x true", lambda c: c["plan"]["operations"][1].update(x=True), "plan.operations[1].x"),
     ("a state id a float", lambda c: c["replay"]["sets"][0].__setitem__(0, 0.0), "replay.sets[0][0]"),
     ("an unknown field", lambda c: c.update(certified_by="me"), "certified_by"),
-    ("a verdict unknown", lambda c: c["certified_for"].append("yield"), "certified_for[5]"),
+    ("a verdict unknown", lambda c: c["certified_for"].append("yield"), "certified_for[4]"),
     ("certified a string", lambda c: c.update(certified="true"), "certified"),
     ("symmetry order 1", lambda c: c.update(mechanical_symmetry_order=1), "mechanical_symmetry_order"),
     ("the schema version 3", lambda c: c.update(schema="squeezeroll.certificate/3"), "schema"),
 ])
 def test_malformed_fields_are_named(name, edit, field):
-    d, _ = _class_cert()
+    d, _ = _class_cert() if "vertex_tolerance" in field else _plain_cert()
     edit(d)
     _malformed_naming(d, field)
 
@@ -1733,7 +1739,7 @@ def _cli_check(path, capsys):
 def test_the_plan_file_binds_the_operations(tmp_path, capsys):
     from squeezeroll.planner.plan_file import plan_to_dict
     plan = _plan(PENTAGON, "any", "exact")
-    d, _ = _class_cert()
+    d, _ = _plain_cert()
     text = json.dumps(plan_to_dict(plan), indent=2)
     status, out = _cli_check(_files(tmp_path, d, text), capsys)
     assert status == 0 and "is not found" not in out and "names no plan file" not in out, out
@@ -1754,7 +1760,7 @@ def test_the_plan_file_binds_the_operations(tmp_path, capsys):
 
 
 def test_a_malformed_certificate_is_one_line_naming_the_file_and_field(tmp_path, capsys):
-    d, _ = _class_cert()
+    d, _ = _plain_cert()
     d["evidence"]["operations"][1] = "roll"
     path = tmp_path / "cert.json"
     path.write_text(json.dumps(d))
@@ -1779,7 +1785,7 @@ def test_numbers_are_printed_to_nine_digits():
     # FLINT's 128-bit form: no run of more than 12 digits in any line, verified or refuted.
     def significant(number):
         return len(number.split("e")[0].replace(".", "").lstrip("0"))
-    d, _ = _class_cert()
+    d, _ = _plain_cert()
     for mu, want in ((1.5, 0), (0.3, 1)):
         _with_mu(d, mu)
         status, lines = _check(d)
