@@ -581,7 +581,7 @@ class Checker:
             raise Refuted("a plan for start 'any' must begin with the grasp squeeze")
         if len(cert["replay"]["sets"]) != len(self.ops):
             raise Refuted(f"replay.sets: {len(cert['replay']['sets'])} sets for {len(self.ops)} operations")
-        margin, needs, sets, rolls, arcs, self.froms, cache = None, [], [], {}, [], [], {}
+        margin, needs, sets, rolls, arcs, self.froms, cache, seen = None, [], [], {}, [], [], {}, {}
         for i, (op, eop) in enumerate(zip(self.ops, ev["operations"]), start=1):
             if eop["op"] != op["op"]:
                 raise Refuted(f"operation {i}: the evidence is for a {eop['op']}, the plan has a {op['op']}")
@@ -591,31 +591,20 @@ class Checker:
             else:
                 if eop["x"] != op["x"] or len(eop["from"]) != len(current):
                     raise Refuted(f"operation {i}: the evidence is for another roll or other orientations")
-                after = set()
-                for (kind, idx), e in zip(current, eop["from"]):
-                    k0 = h.states[idx] if kind == "state" else idx
-                    label = idx if kind == "state" else h.label[idx]
-                    what = f"operation {i} from {'state' if kind == 'state' else 'edge orientation'} {label}"
-                    if e["from"] != label:
-                        raise Refuted(f"{what}: the evidence rolls from {e['from']}")
-                    if (k0, op["x"]) not in cache:  # (a roll is a function of where it starts and x)
-                        Y, phases, need, landed = h.roll(k0, Q(op["x"]))
-                        t, down, up = self.basin_of(Y)
-                        cache[k0, op["x"]] = (phases, need, landed, h.arcs, t, down, up, arb(Q(op["x"])) - down,
-                                              arb(Q(op["x"])) + up, max(need, key=lambda a: a.mid()))
-                    phases, need, landed, roll_arcs, t, down, up, lo, hi, top = cache[k0, op["x"]]
-                    if e["end_state"] != t or e["phases"] != phases:
-                        raise Refuted(f"{what}: the roll passes {phases} and ends in state {t}; the evidence "
-                                      f"says {e['phases']} and {e['end_state']}")
-                    _agree(e["cell"][0], lo, h.X_rev.mid(), f"{what}: the threshold below")
-                    _agree(e["cell"][1], hi, h.X_rev.mid(), f"{what}: the threshold above")
-                    for gap in (down, up):
-                        margin = gap if margin is None or gap.mid() < margin.mid() else margin
-                    needs += [(what, n) for n in need]
-                    arcs.append((what, roll_arcs))
-                    rolls.setdefault(i, []).append((what, top, friction.upper(self, landed, forward=op["x"] > 0)))
-                    self.froms.append((i, what, k0, top))
-                    after.add(t)
+                key = (op["x"], tuple(current))
+                if key in seen and seen[key][0] == eop["from"]:  # the same roll from the same set, the same evidence
+                    after, derived = seen[key][1], seen[key][2]
+                else:
+                    after, derived = set(), []
+                    for (kind, idx), e in zip(current, eop["from"]):
+                        margin = self._roll_from(i, op["x"], kind, idx, e, cache, margin, needs, arcs)
+                        derived.append(cache[self.k0(kind, idx), op["x"]])
+                        after.add(derived[-1][4])
+                    seen[key] = (eop["from"], after, derived)
+                for (kind, idx), (*_, top, uppers, first) in zip(current, derived):
+                    what = self.what(i, kind, idx)
+                    rolls.setdefault(i, []).append((what, top, uppers))
+                    self.froms.append((i, what, first, top))
             if spread:  # a squeeze ending in a shallow well may end in the run of shallow neighbours around it
                 m = self.num_states
                 after = {t % m for u in after for t in range(u - spread[u][0], u + spread[u][1] + 1)}
@@ -644,6 +633,39 @@ class Checker:
             [f"{TRUSTED}{field} ({why})" for field, why in records.TRUSTED.items()
              if cert["dynamic"] is not None or not field.startswith("dynamic")] + \
             [f"{NOT_CHECKED}{field} ({why})" for field, why in records.NOT_CHECKED.items()]
+
+    def k0(self, kind, idx):
+        """The group of a state id or an edge orientation's group."""
+        return self.h.states[idx] if kind == "state" else idx
+
+    def what(self, i, kind, idx):
+        """How a message names the roll at operation i from a state or an edge orientation."""
+        return f"operation {i} from {'state' if kind == 'state' else 'edge orientation'} " \
+               f"{idx if kind == 'state' else self.h.label[idx]}"
+
+    def _roll_from(self, i, x, kind, idx, e, cache, margin, needs, arcs):
+        """Check the evidence ``e`` of the roll at operation i by x from a state or edge orientation against
+        the roll (kept in ``cache``); add its needs and arcs; return the margin with its gaps."""
+        h, k0, what = self.h, self.k0(kind, idx), self.what(i, kind, idx)
+        label = idx if kind == "state" else h.label[idx]
+        if e["from"] != label:
+            raise Refuted(f"{what}: the evidence rolls from {e['from']}")
+        if (k0, x) not in cache:  # (a roll is a function of where it starts and x)
+            Y, phases, need, landed = h.roll(k0, Q(x))
+            t, down, up = self.basin_of(Y)
+            cache[k0, x] = (phases, need, h.arcs, down, t, up, arb(Q(x)) - down, arb(Q(x)) + up,
+                            max(need, key=lambda a: a.mid()), friction.upper(self, landed, forward=x > 0), what)
+        phases, need, roll_arcs, down, t, up, lo, hi, *_ = cache[k0, x]
+        if e["end_state"] != t or e["phases"] != phases:
+            raise Refuted(f"{what}: the roll passes {phases} and ends in state {t}; the evidence "
+                          f"says {e['phases']} and {e['end_state']}")
+        _agree(e["cell"][0], lo, h.X_rev.mid(), f"{what}: the threshold below")
+        _agree(e["cell"][1], hi, h.X_rev.mid(), f"{what}: the threshold above")
+        for gap in (down, up):
+            margin = gap if margin is None or gap.mid() < margin.mid() else margin
+        needs += [(what, n) for n in need]
+        arcs.append((what, roll_arcs))
+        return margin
 
     def _tolerances(self):
         """Each guaranteed tolerance (vertex error, etch bias, jaw tilt; with the jaw error) and a judged class

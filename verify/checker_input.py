@@ -49,19 +49,19 @@ def _leaf(want, test):
     return ("leaf", want, test)
 
 
-def _number(v):
-    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+def _number(v):  # (JSON's types only: a bool is not a number, NaN - NaN and inf - inf are not 0)
+    return type(v) is int or (type(v) is float and v - v == 0.0)
 
 
 def _integer(v):
-    return isinstance(v, int) and not isinstance(v, bool)
+    return type(v) is int
 
 
 ANY = _leaf("anything", lambda v: True)
 NUM = _leaf("a finite number", _number)
 NONNEG = _leaf("a finite number >= 0", lambda v: _number(v) and v >= 0)
 POS = _leaf("a finite number > 0", lambda v: _number(v) and v > 0)
-NAT = _leaf("an integer >= 0", lambda v: _integer(v) and v >= 0)
+NAT = _leaf("an integer >= 0", lambda v: type(v) is int and v >= 0)
 ORDER = _leaf("an integer >= 2", lambda v: _integer(v) and v >= 2)
 STR = _leaf("a string", lambda v: isinstance(v, str))
 BOOL = _leaf("true or false", lambda v: isinstance(v, bool))
@@ -197,11 +197,59 @@ def _problem(value, spec, at):
     return at, " or ".join(o[1] if o[0] == "leaf" else "a list" for o in spec[1]), value
 
 
+def _compiled(spec):
+    """A predicate for ``spec`` that says only whether a value meets it (``_problem`` then says where not):
+    one closure per node of the spec, built once."""
+    if isinstance(spec, dict):
+        star = "*" in spec
+        allowed = {k.rstrip("?") for k in spec if k != "*"}
+        required = {k for k in spec if k != "*" and not k.endswith("?")}
+        must = [(k, _compiled(t)) for k, t in spec.items() if k in required and t is not ANY]
+        may = [(k.rstrip("?"), _compiled(t)) for k, t in spec.items() if k.endswith("?") and t is not ANY]
+
+        def meets(v):
+            if type(v) is not dict or not (star or v.keys() <= allowed) or not required <= v.keys():
+                return False
+            for k, test in must:
+                if not test(v[k]):
+                    return False
+            for k, test in may:
+                if k in v and not test(v[k]):
+                    return False
+            return True
+        return meets
+    kind = spec[0]
+    if kind == "leaf":
+        return spec[2]
+    if kind == "null":
+        inner = _compiled(spec[1])
+        return lambda v: v is None or inner(v)
+    if kind == "list":
+        inner, n = _compiled(spec[1]), spec[2]
+
+        def meets(v):
+            if type(v) is not list or (n is not None and len(v) != n):
+                return False
+            for item in v:
+                if not inner(item):
+                    return False
+            return True
+        return meets
+    if kind == "tagged":
+        key, cases = spec[1], {tag: _compiled(case) for tag, case in spec[2].items()}
+        return lambda v: isinstance(v, dict) and isinstance(v.get(key), str) and v[key] in cases and cases[v[key]](v)
+    options = [_compiled(o) for o in spec[1]]
+    return lambda v: any(test(v) for test in options)
+
+
+_CERTIFICATE, _PLAN = _compiled(CERTIFICATE), _compiled(PLAN)
+
+
 def validate(cert):
     """Raise Malformed naming the first field of ``cert`` that is missing, unknown or of the wrong type or range."""
     if not isinstance(cert, dict):
         raise Malformed(f"the certificate must be a JSON object; given {type(cert).__name__}")
-    got = _problem(cert, CERTIFICATE, "")
+    got = None if _CERTIFICATE(cert) else _problem(cert, CERTIFICATE, "")
     if got:
         field, want, value = got
         raise Malformed(f"{field.lstrip('.')}: must be {want}; given {_given(value) if value != 'nothing' else 'nothing'}")
@@ -282,7 +330,7 @@ def plan_file(cert, folder):
                 plan = json.loads(data)
             except ValueError as exc:
                 raise Malformed(f"{p}: not JSON ({exc})") from None
-            got = _problem(plan, PLAN, "")
+            got = None if _PLAN(plan) else _problem(plan, PLAN, "")
             if got:
                 raise Malformed(f"the plan file {p}: {got[0].lstrip('.')}: must be {got[1]}; given {_given(got[2])}")
             return plan, None

@@ -197,23 +197,33 @@ def resolution(h, g):
 
 
 def friction_figures(cert, froms, loaded):
-    """Refuted unless rolls[] records one entry per roll and start orientation, in the evidence's order, with
+    """froms: (operation, what, the ``what`` its roll's need was first found under, its two-force need ball).
+    Refuted unless rolls[] records one entry per roll and start orientation, in the evidence's order, with
     the derived need: per start within MU_RECORD_REL of the two-force need (or, under loads, at least the
     need found inside its phases), its closed form to CLOSED_FORM_REL, each roll's and the plan's the largest."""
     rolls, by_op = cert["rolls"], {}
-    for i, what, k0, need in froms:
-        by_op.setdefault(i, []).append((what, k0, need))
+    for i, what, first, need in froms:
+        by_op.setdefault(i, []).append((what, first, need))
     if [r["operation"] for r in rolls] != sorted(by_op):
         raise Refuted(f"rolls: recorded for operations {[r['operation'] for r in rolls]}, the plan rolls at {sorted(by_op)}")
-    ops = cert["plan"]["operations"]
+    ops, done = cert["plan"]["operations"], {}
     for r in rolls:
         entries, i = by_op[r["operation"]], r["operation"]
         if r["x"] != ops[i - 1]["x"] or len(r["per_state"]) != len(entries):
             raise Refuted(f"rolls[operation {i}]: the certificate records x = {r['x']} from {len(r['per_state'])} "
                           f"orientations; the plan rolls by {ops[i - 1]['x']} from {len(entries)}")
-        for e, (what, k0, need) in zip(r["per_state"], entries):
-            true = loaded.get(what) if loaded is not None else need
+        key = (r["x"], tuple(id(need) for _, _, need in entries))  # (a roll's needs are kept once per start and x)
+        if done.get(key) == (r["per_state"], r["mu_required"]):
+            continue
+        done[key] = (r["per_state"], r["mu_required"])
+        for e, (what, first, need) in zip(r["per_state"], entries):
+            true = loaded[first] if loaded is not None else need
             said = e["mu_required"]
+            if true is None:  # under loads a contact lets go: no mu holds the part
+                if said is not None or e["achievable"]:
+                    raise Refuted(f"rolls[operation {i}].per_state ({what}): a contact lets go under the loads; the "
+                                  f"certificate records mu_required {said}")
+                continue
             if said is None or not e["achievable"]:
                 raise Refuted(f"rolls[operation {i}].per_state ({what}): recorded as not achievable; it needs {num(true)}")
             low = true * (1 - MU_RECORD_REL)
