@@ -8,6 +8,7 @@ Lengths are in part units throughout.
 """
 from __future__ import annotations
 
+import json
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -211,7 +212,7 @@ def run_pipeline(part_path, config=PipelineConfig(), *, select=WHOLE_FILE, repla
                                              vertex_tolerance=config.vertex_tolerance,
                                              tolerance_samples=config.tolerance_samples, breaking_search=True,
                                              tolerance_curves=True))
-    checked = check_certificate(cert.to_dict())
+    checked = check_certificate(json.loads(json.dumps(cert.to_dict())), check_plan_file=False)  # (as a file reads)
     # (the report shows the least-friction plan's friction, not its tolerances)
     least_cert = certify(pf.plan, mech, CertifyConfig(mu_available=config.mu_available, tolerances=False))
 

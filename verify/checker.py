@@ -793,7 +793,7 @@ def check(cert, *, folder=None, check_plan_file=True, where=None):
     certificate's name in a malformed line."""
     try:
         validate(cert)
-        plan, note = plan_file(cert, folder) if check_plan_file else (None, "the plan file is not looked for")
+        plan, note = plan_file(cert, folder) if check_plan_file else (None, "the plan file is not looked for: the operations are the certificate's own copy")
         facts = Checker(cert, plan, note).run()
     except Refuted as exc:
         return 1, [f"REFUTED: {exc}"]
