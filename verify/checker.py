@@ -1,19 +1,22 @@
 """An independent checker of squeezeroll certificates (``squeezeroll check CERT``): it re-derives
-every claim from the hull's vertices, importing only the standard library and python-flint.
+every claim from the part's vertices, importing only the standard library, python-flint and its own
+modules (checker_input: the strict schema, the exact hull, the plan file; checker_records: the
+certificate's records of itself and what is trusted; checker_friction: the friction claims).
 
-Trusted: the vertices, each roll's x, the trajectory's jaw speed at each landing and the inertias
-as written (floats are exact rationals); rational arithmetic; FLINT's balls (``arb``, outward
-rounding, 128 bits); and the model: a rigid convex polygon between parallel jaws rolling without
-slip (F = integral of d moves by x), squeezes into the basin's state, the two-force need |cot beta|,
-verify/landing.py's landing impulses, and models/pose_bands.py's bounds for a tolerance class.
-Derived: the hull (convex, its vertices the part's, by sha256), edge orientations, contacts, states
-and maxima from exact signs; the replay from every start (unreliable wells: a squeeze may end in the
-run of shallow neighbours, depths in balls) with each roll's phases, end state and cell; the final set
-is one class of the claimed symmetry (exactly by a half or quarter turn in rationals, else within
-SYM_TOL in balls); margins; the need at every phase end and at speed; each guaranteed tolerance by
-the band replay re-run in balls at its bound.  A comparison the balls cannot decide is named, never
-guessed; with gravity or adhesion the need over each whole phase by subdivision (the two contact
-forces are unique).  Not derived, and said so: that a tolerance is the largest provable.
+Trusted (checker_records.TRUSTED lists the fields, docs/checker.md shows them): the vertices and
+their unit, the plan's operations and start (bound to its plan file by sha256 when it is found), the
+configuration (the question asked), the trajectory's speeds; rational arithmetic; FLINT's balls
+(``arb``, outward rounding, 128 bits); and the model: a rigid convex polygon between parallel jaws
+rolling without slip (F = integral of d moves by x), squeezes into the basin's state, the two-force
+need |cot beta|, verify/landing.py's landing impulses, and models/pose_bands.py's bounds.
+Derived: the hull (the exact convex hull of the vertices), edge orientations, contacts, states and
+maxima from exact signs; the replay from every start (unreliable wells: a squeeze may end in the run
+of shallow neighbours, depths in balls) with each roll's phases, end state and cell; the final set is
+one class of the claimed symmetry (exactly by a half or quarter turn in rationals, else within
+SYM_TOL in balls); margins; the need at every phase end and at speed; each guaranteed tolerance and
+the judged class by the band replay re-run in balls at its bound; every verdict and recorded figure.
+A comparison the balls cannot decide is named, never guessed; with gravity or adhesion the need over
+each whole phase by subdivision (the two contact forces are unique).
 """
 import bisect
 import functools
@@ -793,7 +796,8 @@ def check(cert, *, folder=None, check_plan_file=True, where=None):
     certificate's name in a malformed line."""
     try:
         validate(cert)
-        plan, note = plan_file(cert, folder) if check_plan_file else (None, "the plan file is not looked for: the operations are the certificate's own copy")
+        plan, note = plan_file(cert, folder) if check_plan_file else \
+            (None, "the plan file is not looked for: the operations are the certificate's own copy")
         facts = Checker(cert, plan, note).run()
     except Refuted as exc:
         return 1, [f"REFUTED: {exc}"]
