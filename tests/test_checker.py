@@ -1638,6 +1638,14 @@ def test_the_judged_class_is_the_configurations():
     _malformed_naming(g, "config.jaw_tilt")
 
 
+def test_the_guarantees_jaw_error_is_the_configurations():
+    # A guarantee proven at jaw error 0 claimed at 0.1 (and re-proven there by the checker) is not what
+    # was asked: the jaw error of the guarantees is the configuration's.
+    d, _ = _class_cert()
+    d["vertex_tolerance"]["jaw_error"] = 0.1
+    _refuted_naming(d, "vertex_tolerance.jaw_error")
+
+
 def test_top_level_copies_of_the_config_are_the_configs():
     d, _ = _plain_cert()
     d["mu_available"] = None

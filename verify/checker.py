@@ -607,7 +607,8 @@ class Checker:
                 for (kind, idx), (*_, top, uppers, first) in zip(current, derived):
                     what = self.what(i, kind, idx)
                     rolls.setdefault(i, []).append((what, top, uppers))
-                    self.froms.append((i, what, first, top))
+                    state = idx if kind == "state" else "edge orientation [{}, {}]".format(*h.label[idx])
+                    self.froms.append((i, what, first, top, state, h.theta[self.k0(kind, idx)]))
             if spread:  # a squeeze ending in a shallow well may end in the run of shallow neighbours around it
                 m = self.num_states
                 after = {t % m for u in after for t in range(u - spread[u][0], u + spread[u][1] + 1)}

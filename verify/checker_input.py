@@ -116,11 +116,11 @@ EVIDENCE = {
     "operations": _list(_tagged("op", {"squeeze": {"op": ANY}, "roll": {"op": ANY, "x": NUM, "from": _list(ROLL_FROM)}})),
     "goal_states": _list(NAT), "min_well_depth": NONNEG,
     "loads": {"thickness": POS, "density_kg_m3": POS, "length_unit_m": POS}}
-PER_STATE = {"state": _either(NAT, STR), "theta": NUM, "mu_required": _null(NONNEG), "theta_worst": NUM,
+PER_STATE = {"state": _either(NAT, STR), "theta": NUM, "mu_required": _null(NONNEG), "theta_worst": ANY,
              "achievable": BOOL, "mu_closed_form?": NONNEG, "forces?": ANY}
 DYNAMIC = {"mu_static": NONNEG, "mu_dynamic": NONNEG, "mu_physical": NONNEG, "mu_simulated": NONNEG,
            "rolls": _list({"operation": NAT, "x": NUM, "peak_speed": NONNEG, "mu_static": NONNEG, "mu_physical": NONNEG,
-                           "mu_simulated": NONNEG, "theta_worst": NUM, "landing_speeds": _list(_list(NUM, 4))}),
+                           "mu_simulated": NONNEG, "theta_worst": ANY, "landing_speeds": _list(_list(NUM, 4))}),
            "inertia": {"physical": INERTIA, "simulated": INERTIA}}
 CERTIFICATE = {
     "schema": _one_of(SCHEMA), "generator": ANY,

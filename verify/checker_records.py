@@ -98,6 +98,9 @@ def judged_class(cert, plan_class):
     if bound is None:
         if checked is not None:
             raise Refuted("vertex_tolerance.checked: a class is recorded as judged, but none is configured or planned for")
+        if tol["jaw_error"] != config["jaw_error"]:  # (the guarantees are at the configured jaw error)
+            raise Refuted(f"vertex_tolerance.jaw_error: the certificate says {tol['jaw_error']}, the configuration "
+                          f"{config['jaw_error']}")
         return None
     if checked is None:
         raise Refuted(f"vertex_tolerance.checked: the class {bound} from {source} is judged, but not recorded")
@@ -106,8 +109,8 @@ def judged_class(cert, plan_class):
             raise Refuted(f"vertex_tolerance.checked.{key}: the certificate says {checked[key]}, {source} says {value}")
     if checked["class_from"] != source:
         raise Refuted(f"vertex_tolerance.checked.class_from: the certificate says {checked['class_from']!r}, it is {source!r}")
-    if config["jaw_error"] != tol["jaw_error"] and source == "the configuration":
-        raise Refuted(f"vertex_tolerance.jaw_error: the certificate says {tol['jaw_error']}, the configuration {config['jaw_error']}")
+    if tol["jaw_error"] != bound["jaw_error"]:  # (the guarantees are at the judged class's jaw error)
+        raise Refuted(f"vertex_tolerance.jaw_error: the certificate says {tol['jaw_error']}, {source} {bound['jaw_error']}")
     return bound
 
 
@@ -202,8 +205,8 @@ def friction_figures(cert, froms, loaded):
     the derived need: per start within MU_RECORD_REL of the two-force need (or, under loads, at least the
     need found inside its phases), its closed form to CLOSED_FORM_REL, each roll's and the plan's the largest."""
     rolls, by_op = cert["rolls"], {}
-    for i, what, first, need in froms:
-        by_op.setdefault(i, []).append((what, first, need))
+    for i, what, first, need, state, theta in froms:
+        by_op.setdefault(i, []).append((what, first, need, state, theta))
     if [r["operation"] for r in rolls] != sorted(by_op):
         raise Refuted(f"rolls: recorded for operations {[r['operation'] for r in rolls]}, the plan rolls at {sorted(by_op)}")
     ops, done = cert["plan"]["operations"], {}
@@ -212,11 +215,14 @@ def friction_figures(cert, froms, loaded):
         if r["x"] != ops[i - 1]["x"] or len(r["per_state"]) != len(entries):
             raise Refuted(f"rolls[operation {i}]: the certificate records x = {r['x']} from {len(r['per_state'])} "
                           f"orientations; the plan rolls by {ops[i - 1]['x']} from {len(entries)}")
-        key = (r["x"], tuple(id(need) for _, _, need in entries))  # (a roll's needs are kept once per start and x)
+        key = (r["x"], tuple(id(need) for _, _, need, _, _ in entries))  # (a roll's needs are kept once per start and x)
         if done.get(key) == (r["per_state"], r["mu_required"]):
             continue
         done[key] = (r["per_state"], r["mu_required"])
-        for e, (what, first, need) in zip(r["per_state"], entries):
+        for e, (what, first, need, state, theta) in zip(r["per_state"], entries):
+            if e["state"] != state:
+                raise Refuted(f"rolls[operation {i}].per_state ({what}).state: the certificate says {e['state']!r}")
+            agree(e["theta"], theta, 1, f"rolls[operation {i}].per_state ({what}).theta")
             true = loaded[first] if loaded is not None else need
             said = e["mu_required"]
             if true is None:  # under loads a contact lets go: no mu holds the part
