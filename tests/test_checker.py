@@ -1744,6 +1744,13 @@ def _cli_check(path, capsys):
     return status, (out.out + out.err).strip()
 
 
+def test_a_need_at_speed_under_gravity_is_refuted():
+    # The landing model holds without gravity or adhesion (certify refuses to write it with them).
+    d = _base(("speed", ("bundled", "trapezoid")), "any")
+    d["config"]["friction"]["gravity"] = [0.0, -9.81e6]
+    _refuted_naming(d, "dynamic")
+
+
 def test_the_plan_file_binds_the_operations(tmp_path, capsys):
     from squeezeroll.planner.plan_file import plan_to_dict
     plan = _plan(PENTAGON, "any", "exact")

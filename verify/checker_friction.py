@@ -56,6 +56,9 @@ def at_speed(ch, rolls):
         return []
     if dyn is None or said is None:
         raise Malformed(f"mu_required_dynamic {said} and dynamic {'null' if dyn is None else '{...}'}: one without the other")
+    loads = cert["config"]["friction"]
+    if loads["adhesion_N"] > 0 or any(loads["gravity"]):
+        raise Refuted("dynamic: the landing model holds without gravity or adhesion; the config has them")
     records = {r["operation"]: r for r in dyn["rolls"]}
     if sorted(records) != sorted(rolls) or said != dyn["mu_dynamic"]:
         raise Refuted(f"the need at speed is recorded for operations {sorted(records)}, the plan rolls at {sorted(rolls)}")

@@ -240,12 +240,18 @@ def friction_figures(cert, froms, loaded):
             if (cf is None) != (loaded is not None) or (cf is not None and not abs(arb(cf) - need) <= CLOSED_FORM_REL * need):
                 raise Refuted(f"rolls[operation {i}].per_state ({what}).mu_closed_form: the certificate says {cf}, "
                               f"the checker derives {num(need) if loaded is None else None}")
-        top = max(e["mu_required"] for e in r["per_state"]) if r["per_state"] else 0.0
+        top = _largest(e["mu_required"] for e in r["per_state"])
         if r["mu_required"] != top:
             raise Refuted(f"rolls[operation {i}].mu_required: the certificate says {r['mu_required']}, its starts need {top}")
-    top = max((r["mu_required"] for r in rolls), default=0.0)
+    top = _largest(r["mu_required"] for r in rolls)
     if cert["mu_required"] != top:
         raise Refuted(f"mu_required: the certificate says {cert['mu_required']}, its rolls need {top}")
+
+
+def _largest(needs):
+    """The largest of recorded needs, None (no mu holds) when one is None, 0 without any (as certify records it)."""
+    needs = list(needs)
+    return None if None in needs else max(needs, default=0.0)
 
 
 def unit_figures(cert, h):
