@@ -46,6 +46,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings, strategies as st
 from flint import arb, fmpq
 
 from squeezeroll.models.drake.scene import build_scene
@@ -1806,3 +1807,92 @@ def test_numbers_are_printed_to_nine_digits():
         status, lines = _check(d)
         digits = [significant(m) for line in lines for m in re.findall(r"\d+\.?\d*(?:e[-+]?\d+)?", line)]
         assert status == want and max(digits) <= 12, lines
+
+
+# --------------------------------------------------------------------------- 8. every figure is derived
+#: Fields (paths with list indices left out) the checker takes as given or does not decide
+#: (checker_records.TRUSTED and NOT_CHECKED), and wells.state: pi twins' wells are equal, so either
+#: is the shallowest.
+GIVEN_FIELDS = ("config", "part.vertices", "plan.operations.x", "evidence.loads.thickness",
+                "evidence.loads.density_kg_m3", "evidence.min_well_depth", "scene", "time_s", "generator",
+                "rolls.per_state.theta_worst", "rolls.per_state.forces", "wells.state", "dynamic.rolls.peak_speed",
+                "dynamic.rolls.theta_worst", "dynamic.inertia.simulated",
+                "dynamic.inertia.physical.jaw_mass_kg", "dynamic.inertia.physical.landing_time_s",
+                "dynamic.inertia.physical.preload_N")
+#: Random parts of the property test (n, index).
+FIGURE_PARTS = [(5, 0), (7, 2), (9, 1)]
+
+
+def _leaves(node, path=(), where=()):
+    """(path with indices, path without them) of every number and boolean below ``node``."""
+    if isinstance(node, dict):
+        for k, v in node.items():
+            yield from _leaves(v, path + (k,), where + (k,))
+    elif isinstance(node, list):
+        for i, v in enumerate(node):
+            yield from _leaves(v, path + (i,), where)
+    elif isinstance(node, (bool, int, float)):
+        yield path, ".".join(where)
+
+
+def _figures(d):
+    """Paths of the numbers and booleans of ``d`` the checker derives: all but the given fields, a landing's
+    jaw speed (its second entry) and, under loads, each start's need (checked only from below)."""
+    loads = d["config"]["friction"]["adhesion_N"] or any(d["config"]["friction"]["gravity"])
+    return [p for p, name in _leaves(d) if not any(name == g or name.startswith(g + ".") for g in GIVEN_FIELDS)
+            and not (name == "dynamic.rolls.landing_speeds" and p[-1] == 1)
+            and not (loads and name == "rolls.per_state.mu_required")]
+
+
+@functools.lru_cache(maxsize=8)
+def _figure_cert(n, index, start):
+    key = ("random", n, index)
+    part, mech, scene = _part(key)
+    c = certify(_plan(key, start, "exact"), mech, CertifyConfig(mu_available=BASE_MU, margin_required=1e-6,
+                                                                   tolerances=False), scene=scene)
+    return _roundtrip(c.to_dict())
+
+
+def _edited_figure(d, path):
+    """d with the number at ``path`` moved by 1e-3 of itself and 1e-6 X_rev (far beyond round-off), an
+    integer by one, a boolean flipped."""
+    out = copy.deepcopy(d)
+    parent = functools.reduce(lambda n, k: n[k], path[:-1], out)
+    v = parent[path[-1]]
+    parent[path[-1]] = (not v) if isinstance(v, bool) else v + 1 if isinstance(v, int) else \
+        v * (1 + 1e-3) + EDIT_REL * _x_rev(d)
+    return out
+
+
+def _verified_edits(d):
+    """The paths of the derived figures of ``d`` whose edit the checker still VERIFIES (none may be)."""
+    assert _check(d)[0] == 0
+    return [p for p in _figures(d) if _check(_edited_figure(d, p))[0] == 0]
+
+
+def test_every_recorded_figure_of_a_certificate_is_derived():
+    # Every number and boolean of a certificate but the fields named as given, each moved far beyond
+    # round-off in turn (228 edits), is refused.
+    d = _figure_cert(*FIGURE_PARTS[0], "any")
+    assert len(_figures(d)) > 200
+    assert not _verified_edits(d)
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=list(HealthCheck))
+@given(part=st.sampled_from(FIGURE_PARTS), start=st.sampled_from(STARTS), pick=st.floats(0, 1, exclude_max=True))
+def test_a_recorded_figure_of_a_random_part_is_derived(part, start, pick):
+    # Property: on random parts under both conventions, any derived figure moved is refused.
+    d = _figure_cert(*part, start)
+    figures = _figures(d)
+    path = figures[int(pick * len(figures))]
+    status, lines = _check(_edited_figure(d, path))
+    assert status != 0, f"{path}: {lines[0]}"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("base", [("plain", p, s) for p in FIGURE_PARTS for s in STARTS] +
+                         [("special", k, "any") for k in SPECIAL])
+def test_every_recorded_figure_is_derived_on_every_base(base):
+    kind, key, start = base
+    d = _figure_cert(*key, start) if kind == "plain" else _base((key, ("bundled", "trapezoid")), start)
+    assert not _verified_edits(d)

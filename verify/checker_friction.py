@@ -6,13 +6,18 @@ contact forces are unique, bounded by subdivision in balls), and the need at a t
 from flint import arb
 
 from squeezeroll.verify.checker_input import METRES_PER_UNIT, Malformed, Q, Refuted, Undecided
-from squeezeroll.verify.checker_records import AGREE_REL, ball, hull_centroid, num as _num
+from squeezeroll.verify.checker_records import AGREE_REL, CLOSED_FORM_REL, ball, hull_centroid, num as _num
 
 #: Under gravity or adhesion, the need over a phase is bounded to this fraction (without mu), halving
 #: each phase at most LOAD_DEPTH times.
 LOAD_REL, LOAD_DEPTH = 1e-6, 40
 #: The need at speed is written in floating point: it must agree with the balls to this (relative).
 NEED_REL = 1e-12
+
+
+def _top(balls):
+    """The largest of some balls (by midpoint; the balls are the checker's to 128 bits)."""
+    return max(balls, key=lambda a: a.mid(), default=arb(0))
 
 
 def landing_need(h, k, a, b, c, speed, inertia):
@@ -63,9 +68,15 @@ def at_speed(ch, rolls):
     if sorted(records) != sorted(rolls) or said != dyn["mu_dynamic"]:
         raise Refuted(f"the need at speed is recorded for operations {sorted(records)}, the plan rolls at {sorted(rolls)}")
     inertias = [dyn["inertia"][key] for key in ("physical", "simulated")]
-    worst, tol = arb(0), NEED_REL * max(1.0, abs(float(said)))
+    worst, tol, tops = arb(0), NEED_REL * max(1.0, abs(float(said))), [arb(0)] * 3
     for op, entries in sorted(rolls.items()):
         rec, per, met = records[op], [arb(0), arb(0)], set()
+        if rec["x"] != ch.ops[op - 1]["x"]:
+            raise Refuted(f"dynamic.rolls (operation {op}).x: the certificate says {rec['x']}, the plan {ch.ops[op - 1]['x']}")
+        static_top = _top(static for _, static, _ in entries)
+        if not abs(arb(rec["mu_static"]) - static_top) <= CLOSED_FORM_REL * static_top:
+            raise Refuted(f"dynamic.rolls (operation {op}).mu_static: the certificate says {rec['mu_static']}, the "
+                          f"checker derives {_num(static_top)}")
         for what, static, landings in entries:
             per = [p.max(static) for p in per]
             for k, travel, verts in landings:
@@ -89,6 +100,10 @@ def at_speed(ch, rolls):
             if not abs(arb(rec[key]) - per[j]) <= tol:
                 raise Refuted(f"operation {op} at speed ({key}): the certificate says {rec[key]}, the checker derives {_num(per[j])}")
         worst = worst.max(per[0]).max(per[1])
+        tops = [tops[0].max(per[0]), tops[1].max(per[1]), tops[2].max(static_top)]
+    for j, key in enumerate(("mu_physical", "mu_simulated", "mu_static")):
+        if not abs(arb(dyn[key]) - tops[j]) <= (tol if j < 2 else CLOSED_FORM_REL * tops[j]):
+            raise Refuted(f"dynamic.{key}: the certificate says {dyn[key]}, the checker derives {_num(tops[j])}")
     if not abs(arb(said) - worst) <= tol:
         raise Refuted(f"the need at speed: the certificate says {said}, the checker derives {_num(worst)}")
     mu = cert["mu_available"]

@@ -44,7 +44,7 @@ NOT_CHECKED = {
     "part.name": "a name",
     "rolls[].per_state[].theta_worst": "where in the roll the need peaks (the need itself is derived)",
     "rolls[].per_state[].forces": "Drake's contact forces (the need is derived without them)",
-    "dynamic.rolls[].theta_worst, mu_static": "descriptive; the needs at speed are derived",
+    "dynamic.rolls[].theta_worst": "where in the roll the need at speed peaks (the need itself is derived)",
     "vertex_tolerance (maximality, trade-off curves, breaking members, statement, sampled)": "that each tolerance is "
         "the largest provable, and certify's search for breaking members: each claimed guarantee is re-proven",
     "rolls[].per_state[].mu_required (under gravity or adhesion)": "checked to be at least the need found inside the "
