@@ -564,7 +564,7 @@ class Checker:
         h, cert, ev = self.h, self.cert, self.ev
         records.configuration(cert)
         records.unit_figures(cert, h)
-        self.judged = records.judged_class(cert, self.plan_class)
+        self.judged = records.judged_class(cert, self.plan_class, self.notes)
         self.resolution = records.resolution(h, cert["mechanical_symmetry_order"])
         self.resolution_f = float(self.resolution.mid())
         _agree(cert["margin_resolution"], self.resolution, h.X_rev.mid(), "margin_resolution")

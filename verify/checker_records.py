@@ -74,9 +74,10 @@ def ball(b):
     return f"{float(b.mid()):.12g} +/- {float(b.rad()):.2g}"
 
 
-def judged_class(cert, plan_class):
+def judged_class(cert, plan_class, notes):
     """The tolerance class judged (a bound dict), from the configuration, or from the plan file's class
-    (``plan_class``; False: the plan file was not found); None: none.  Refuted when the record differs."""
+    (``plan_class``; False: the plan file was not read); None: none.  Refuted when the record differs;
+    what it takes from the record is added to ``notes``."""
     config, tol = cert["config"], cert["vertex_tolerance"]
     given = {k: config[c] for k, c in (("vertex_error", "vertex_tolerance"), ("etch_bias", "etch_bias"),
                                        ("jaw_tilt_rad", "jaw_tilt_rad"))}
@@ -93,6 +94,7 @@ def judged_class(cert, plan_class):
         source = "the plan (planned for it)"
     elif plan_class is False and checked is not None and checked["class_from"] == "the plan (planned for it)":
         bound, source = {k: checked[k] for k in ("vertex_error", "etch_bias", "jaw_tilt_rad", "jaw_error")}, checked["class_from"]
+        notes.append("the class the plan was planned for is the certificate's record of it (no plan file read)")
     else:
         bound = source = None
     if bound is None:
