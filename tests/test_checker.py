@@ -1896,3 +1896,24 @@ def test_every_recorded_figure_is_derived_on_every_base(base):
     kind, key, start = base
     d = _figure_cert(*key, start) if kind == "plain" else _base((key, ("bundled", "trapezoid")), start)
     assert not _verified_edits(d)
+
+
+@pytest.mark.slow  # (planning for a class takes ~10 s)
+def test_a_class_the_plan_was_planned_for_is_the_plan_files(tmp_path, capsys):
+    # certify judges the class a plan file records (planned for it); the checker reads the class from
+    # that file, and without the file says it took the certificate's record of it.
+    from squeezeroll.planner.class_plan import plan_for_class
+    from squeezeroll.planner.plan_file import write_plan
+    part, mech, scene = _part(PENTAGON)
+    plan = plan_for_class(part, ToleranceClass(vertex_error=0.1), mech=mech).plan
+    path = tmp_path / "plan.json"
+    write_plan(plan, path, mech)
+    cert = certify(plan, mech, CertifyConfig(tolerance_curves=False), plan_path=path, scene=scene).to_dict()
+    cert["plan"]["path"] = "plan.json"
+    assert cert["vertex_tolerance"]["checked"]["class_from"].startswith("the plan")
+    (tmp_path / "cert.json").write_text(json.dumps(cert))
+    status, out = _cli_check(tmp_path / "cert.json", capsys)
+    assert status == 0 and "judged class vertex_error 0.1" in out and "record of it" not in out, out
+    path.unlink()
+    status, out = _cli_check(tmp_path / "cert.json", capsys)
+    assert status == 0 and "the class the plan was planned for is the certificate's record of it" in out, out
