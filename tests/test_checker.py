@@ -64,7 +64,7 @@ from squeezeroll.tools.cli import main as cli_main
 from squeezeroll.trajectories.config import TrajectoryConfig
 from squeezeroll.trajectories.dynamic_need import dynamic_need
 from squeezeroll.trajectories.jaw_trajectory import build_trajectory
-from squeezeroll.verify import checker, checker_friction
+from squeezeroll.verify import checker
 from squeezeroll.verify.certificate import VERDICTS
 from squeezeroll.verify.certify import CertifyConfig, certify
 from squeezeroll.verify.contact_wrench import FrictionOptions
@@ -926,7 +926,7 @@ def _mutants_speed(d):
     for which in ("physical", "simulated"):
         for key in ("mass_kg", "jaw_mass_kg", "preload_N", "landing_time_s", "length_unit_m"):
             # The real part's landing adds only ~2e-8 of the need (the jaw's mass ~3e-14 per doubling),
-            # so a small edit moves it by less than the round-off the checker allows (checker_friction.NEED_REL).
+            # so a small edit moves it by less than the round-off the checker allows (verify/checker_friction.py NEED_REL).
             f = 1000 if key == "jaw_mass_kg" else 2
             out.append((f"{which} {key} x {f}", _edited(d, lambda c, w=which, k=key, f=f: c["dynamic"]["inertia"][w].update(
                 {k: c["dynamic"]["inertia"][w][k] * f})), REFUSE))
