@@ -1917,3 +1917,12 @@ def test_a_class_the_plan_was_planned_for_is_the_plan_files(tmp_path, capsys):
     path.unlink()
     status, out = _cli_check(tmp_path / "cert.json", capsys)
     assert status == 0 and "the class the plan was planned for is the certificate's record of it" in out, out
+
+
+def test_a_vertex_the_tool_drops_as_collinear_is_said():
+    # A vertex 1e-12 below the 3 x 1 rectangle's long edge: the tool drops it (within 1e-11 of the size of
+    # the edge's line, models/hull.py), the exact hull keeps it; the checker says so and checks the rest.
+    d, c = _cert(("given", "rectangle+", ((0, 0), (1.5, -1e-12), (3, 0), (3, 1), (0, 1))))
+    assert len(d["part"]["hull"]) == 4 and c.certified
+    status, lines = _check(d)
+    assert status == 0 and any(line.startswith("  - trusted: part.hull leaves out 1 of the exact hull's 5") for line in lines), lines

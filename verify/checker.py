@@ -516,10 +516,10 @@ class Checker:
         self.cert, self.ev, part = cert, cert["evidence"], cert["part"]
         self.ops, self.start = cert["plan"]["operations"], cert["plan"]["start"]
         self.plan, self.plan_class = plan, False if plan is None else bind_plan(cert, plan)
-        self.notes = [plan_note] if plan_note else []
+        self.notes = [NOT_CHECKED + plan_note] if plan_note else []  # lines said after the claims
         if part_sha256(part) != part["sha256"]:
             raise Refuted("part.sha256 is not the fingerprint of part.units and part.vertices")
-        self.notes += [note for note in [hull_against_exact(part["vertices"], part["hull"])] if note]
+        self.notes += [TRUSTED + note for note in [hull_against_exact(part["vertices"], part["hull"])] if note]
         h = self.h = Hull(part["hull"])
         self.num_states = len(h.states)
         if self.ev["states"] != [h.label[k] for k in h.states]:
@@ -633,7 +633,7 @@ class Checker:
         undecided = records.verdicts(cert, judged)
         if undecided:
             raise Undecided(f"not certified, for what this checker does not check: {undecided[0]}")
-        return facts + [f"{NOT_CHECKED}{note}" for note in self.notes] + \
+        return facts + self.notes + \
             [f"{TRUSTED}{field} ({why})" for field, why in records.TRUSTED.items()
              if cert["dynamic"] is not None or not field.startswith("dynamic")] + \
             [f"{NOT_CHECKED}{field} ({why})" for field, why in records.NOT_CHECKED.items()]

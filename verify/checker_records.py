@@ -94,7 +94,7 @@ def judged_class(cert, plan_class, notes):
         source = "the plan (planned for it)"
     elif plan_class is False and checked is not None and checked["class_from"] == "the plan (planned for it)":
         bound, source = {k: checked[k] for k in ("vertex_error", "etch_bias", "jaw_tilt_rad", "jaw_error")}, checked["class_from"]
-        notes.append("the class the plan was planned for is the certificate's record of it (no plan file read)")
+        notes.append("trusted: the class the plan was planned for is the certificate's record of it (no plan file read)")
     else:
         bound = source = None
     if bound is None:
