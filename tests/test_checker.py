@@ -1926,3 +1926,34 @@ def test_a_vertex_the_tool_drops_as_collinear_is_said():
     assert len(d["part"]["hull"]) == 4 and c.certified
     status, lines = _check(d)
     assert status == 0 and any(line.startswith("  - trusted: part.hull leaves out 1 of the exact hull's 5") for line in lines), lines
+
+
+def _nodes(node, path=()):
+    """Every path below ``node`` (dict keys and list indices), itself first."""
+    yield path
+    children = node.items() if isinstance(node, dict) else enumerate(node) if isinstance(node, list) else ()
+    for k, v in children:
+        yield from _nodes(v, path + (k,))
+
+
+JSON_VALUES = st.recursive(st.none() | st.booleans() | st.integers(-10**30, 10**30) | st.floats() | st.text(max_size=8),
+                           lambda inner: st.lists(inner, max_size=3) | st.dictionaries(st.text(max_size=5), inner, max_size=3),
+                           max_leaves=6)
+
+
+@settings(max_examples=100, deadline=None, suppress_health_check=list(HealthCheck))
+@given(pick=st.floats(0, 1, exclude_max=True), value=JSON_VALUES, delete=st.booleans())
+def test_any_field_replaced_or_deleted_is_answered_without_a_traceback(pick, value, delete):
+    # Fuzz: any node of a certificate replaced by any JSON value, or deleted: the checker answers (0, 1 or
+    # 2) and never raises; malformed is one line.
+    d = _figure_cert(*FIGURE_PARTS[0], "edges")
+    paths = list(_nodes(d))[1:]
+    path = paths[int(pick * len(paths))]
+    out = copy.deepcopy(d)
+    parent = functools.reduce(lambda n, k: n[k], path[:-1], out)
+    if delete:
+        del parent[path[-1]]
+    else:
+        parent[path[-1]] = value
+    status, lines = checker.check(out)
+    assert status in (0, 1, 2) and (status != 2 or len(lines) == 1)
