@@ -1079,7 +1079,8 @@ def _claims(d):
                                       for f in e.get("from", [])]} for e in ev["operations"]]
     return (d["plan"]["start"], [op.get("x") for op in d["plan"]["operations"]], d["part"]["hull"], ev["states"],
             [[r(v) for v in b] for b in ev["basins"]], ops, d["replay"]["sets"][:len(ev["operations"])],
-            d["final_states"], ev["goal_states"], r(d["jaw_error_margin"]))
+            d["final_states"], ev["goal_states"], r(d["jaw_error_margin"]), d["plan"]["length"],
+            d["plan"]["paper_notation"], d["replay"]["starts"], [(ro["operation"], len(ro["per_state"])) for ro in d["rolls"]])
 
 
 def _consistent_edit_problems(bases, which=None):
