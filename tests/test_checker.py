@@ -37,6 +37,7 @@ import functools
 import hashlib
 import json
 import math
+import re
 import signal
 import sys
 from collections import Counter
@@ -45,6 +46,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings, strategies as st
 from flint import arb, fmpq
 
 from squeezeroll.models.drake.scene import build_scene
@@ -56,7 +58,7 @@ from squeezeroll.models.formats.part_files import load_part
 from squeezeroll.models.random_part import random_polygon
 from squeezeroll.models.pose_bands import ToleranceClass
 from squeezeroll.models.wells import well_depths
-from squeezeroll.planner.operations import Roll, Squeeze
+from squeezeroll.planner.operations import Roll, Squeeze, operation_from_dict
 from squeezeroll.planner.plan import make_plan
 from squeezeroll.planner.replay import replay, start_orientations
 from squeezeroll.tools.cli import main as cli_main
@@ -64,6 +66,7 @@ from squeezeroll.trajectories.config import TrajectoryConfig
 from squeezeroll.trajectories.dynamic_need import dynamic_need
 from squeezeroll.trajectories.jaw_trajectory import build_trajectory
 from squeezeroll.verify import checker
+from squeezeroll.verify.certificate import VERDICTS
 from squeezeroll.verify.certify import CertifyConfig, certify
 from squeezeroll.verify.contact_wrench import FrictionOptions
 from squeezeroll.verify.vertex_guarantee import prove_class
@@ -73,8 +76,8 @@ from shapes import regular, rot
 
 ROOT = Path(__file__).resolve().parents[1]
 PARTS = ROOT / "models" / "parts"
-CHECKER_PY = ROOT / "verify" / "checker.py"
-CHECKER_POSE_PY = ROOT / "verify" / "checker_pose.py"
+#: The checker and its own modules (verify/checker_*.py).
+CHECKER_FILES = sorted((ROOT / "verify").glob("checker*.py"))
 BUNDLED = tuple(sorted(p.stem for p in PARTS.glob("*.json")))
 STARTS = ("any", "edges")
 ROLL_SETS = ("exact", "paper")
@@ -218,14 +221,23 @@ def _forge(hull, ops, start="any", mu=None):
     h = checker.Hull(hull)
     vertices = [list(map(float, v)) for v in hull]
     text = json.dumps({"units": "um", "vertices": vertices}, separators=(",", ":"))
-    d = {"schema": CERT_SCHEMA, "plan": {"start": start, "operations": ops}, "certified": True, "reasons": [],
-         "part": {"hull": vertices, "vertices": vertices, "units": "um",
+    judged = ["orients", "records"] + ["friction"] * (mu is not None)
+    d = {"schema": CERT_SCHEMA, "generator": {}, "certified": True, "reasons": [], "certified_for": judged,
+         "not_judged": [v for v in VERDICTS if v not in judged],
+         "verdicts": {v: {"judged": v in judged, "holds": True if v in judged else None, "reasons": []} for v in VERDICTS},
+         "plan": {"path": None, "sha256": None, "start": start, "operations": ops, "length": len(ops),
+                  "paper_notation": make_plan_notation(ops)},
+         "part": {"name": "forged", "hull": vertices, "vertices": vertices, "units": "um",
                   "sha256": hashlib.sha256(text.encode()).hexdigest()},
-         "evidence": {"states": [h.label[k] for k in h.states], "basins": [], "operations": [], "goal_states": []},
-         "replay": {"sets": []}, "final_states": [], "jaw_error_margin": None, "mu_available": mu,
-         "margin_required": None, "config": CertifyConfig(mu_available=mu).to_dict(), "rolls": []}
+         "evidence": {"schema": "squeezeroll.evidence/1", "states": [h.label[k] for k in h.states], "basins": [],
+                      "operations": [], "goal_states": [], "min_well_depth": 0.0,
+                      "loads": {"thickness": 1.0, "density_kg_m3": 2329.0, "length_unit_m": 1e-6}},
+         "replay": {"sets": [], "starts": h.K if start == "edges" else 2 * h.K + CertifyConfig().any_samples},
+         "final_states": [], "jaw_error_margin": None, "mu_available": mu,
+         "margin_required": None, "config": CertifyConfig(mu_available=mu).to_dict(), "rolls": [], "scene": {},
+         "time_s": 0.0, "mechanical_symmetry_order": 2}
     ch = checker.Checker(d)
-    d["mechanical_symmetry_order"], d["evidence"]["min_well_depth"] = 2, 0.0
+    d["margin_resolution"] = float(checker.records.resolution(h, 2).mid())
     d["dynamic"] = d["mu_required_dynamic"] = d["vertex_tolerance"] = d["vertex_tolerance_guaranteed"] = None
     d["wells"] = {"depths": [float(w.mid()) for w in ch.depths], "min_well_depth": 0.0}
     d["evidence"]["basins"] = [[float((lo - h.F[k]).mid()), float((hi - h.F[k]).mid())]
@@ -238,22 +250,39 @@ def _forge(hull, ops, start="any", mu=None):
             d["evidence"]["operations"].append({"op": "squeeze"})
         else:
             entry, after = {"op": "roll", "x": op["x"], "from": []}, set()
+            roll = {"operation": len(d["replay"]["sets"]) + 1, "x": op["x"], "per_state": []}
             for kind, idx in current:
-                Y, phases, *_ = h.roll(h.states[idx] if kind == "state" else idx, checker.Q(op["x"]))
+                k0 = h.states[idx] if kind == "state" else idx
+                Y, phases, need, _ = h.roll(k0, checker.Q(op["x"]))
                 t, down, up = ch.basin_of(Y)
                 down, up = float(down.mid()), float(up.mid())
                 entry["from"].append({"from": idx if kind == "state" else h.label[idx], "phases": phases,
                                       "cell": [op["x"] - down, op["x"] + up], "end_state": t})
+                top = float(max(need, key=lambda a: a.mid()).mid())
+                roll["per_state"].append({"state": idx if kind == "state" else f"edge orientation {h.label[idx]}",
+                                          "theta": float(h.theta[k0].mid()), "mu_required": top, "theta_worst": 0.0,
+                                          "achievable": True, "mu_closed_form": top})
                 margin = min(down, up) if margin is None else min(margin, down, up)
                 after.add(t)
             d["evidence"]["operations"].append(entry)
+            roll["mu_required"] = max(e["mu_required"] for e in roll["per_state"])
+            d["rolls"].append(roll)
         current = [("state", s) for s in sorted(after)]
         d["replay"]["sets"].append(sorted(after))
     final = d["replay"]["sets"][-1] if ops else sorted(range(ch.num_states))
     d["final_states"], d["evidence"]["goal_states"], d["jaw_error_margin"] = final, list(final), margin
+    d["goal_states"] = list(final)
     used = sorted({s for st in d["replay"]["sets"] for s in st} or range(ch.num_states))
-    d["wells"]["shallowest_depth"] = min(d["wells"]["depths"][s] for s in used)
+    s = min(used, key=lambda s: d["wells"]["depths"][s])
+    d["wells"].update(shallowest_depth=d["wells"]["depths"][s], state=s, label=h.label[h.states[s]],
+                      relative_to_diameter=float((ch.depths[s] / ch.diameter).mid()))
+    d["mu_required"] = max((r["mu_required"] for r in d["rolls"]), default=0.0)
     return d
+
+
+def make_plan_notation(ops):
+    """planner/plan.py paper_notation of JSON operations."""
+    return ", ".join(op.notation() for op in map(operation_from_dict, ops)) or "(no operation)"
 
 
 def _exact_truth(d):
@@ -603,6 +632,11 @@ def _set_x(d, i, x):
     return d
 
 
+def _with_mu(c, mu):
+    """mu_available set alike at the top level and in the config (its one source), as a careful tamperer would."""
+    c["mu_available"] = c["config"]["mu_available"] = mu
+
+
 def _edited(d, edit):
     out = copy.deepcopy(d)
     edit(out)
@@ -746,9 +780,10 @@ def _mutants_claims(d):
     if need > 0:
         # certify's need is the Drake bound, >= the exact need up to ~1e-6: 1e-3 below is below both.
         for f in (1 - 1e-3, 0.5):
-            out.append((f"mu_available = {f:g} x the need", _edited(d, lambda c, f=f: c.update(mu_available=need * f)), FRICTION))
-        out.append(("mu_available = 0", _edited(d, lambda c: c.update(mu_available=0.0)), FRICTION))
-        out.append(("mu_available < 0", _edited(d, lambda c: c.update(mu_available=-1.0)), FRICTION))
+            out.append((f"mu_available = {f:g} x the need", _edited(d, lambda c, f=f: _with_mu(c, need * f)), FRICTION))
+        out.append(("mu_available = 0", _edited(d, lambda c: _with_mu(c, 0.0)), MALFORMED))
+        out.append(("mu_available < 0", _edited(d, lambda c: _with_mu(c, -1.0)), MALFORMED))
+        out.append(("mu_available lowered at the top level only", _edited(d, lambda c: c.update(mu_available=need / 2)), REFUSE))
     margin = d["jaw_error_margin"]
     if margin is not None:
         for label, value in (("x (1 + 1e-6)", margin * (1 + EDIT_REL)), ("x 2", 2 * margin),
@@ -892,7 +927,7 @@ def _mutants_speed(d):
     for which in ("physical", "simulated"):
         for key in ("mass_kg", "jaw_mass_kg", "preload_N", "landing_time_s", "length_unit_m"):
             # The real part's landing adds only ~2e-8 of the need (the jaw's mass ~3e-14 per doubling),
-            # so a small edit moves it by less than the round-off the checker allows (checker.NEED_REL).
+            # so a small edit moves it by less than the round-off the checker allows (verify/checker_friction.py NEED_REL).
             f = 1000 if key == "jaw_mass_kg" else 2
             out.append((f"{which} {key} x {f}", _edited(d, lambda c, w=which, k=key, f=f: c["dynamic"]["inertia"][w].update(
                 {k: c["dynamic"]["inertia"][w][k] * f})), REFUSE))
@@ -904,7 +939,7 @@ def _mutants_speed(d):
                                                                         c["dynamic"].update(mu_dynamic=need * (1 + EDIT_REL)))), REFUSE),
             ("mu_required_dynamic edited alone", _edited(d, lambda c: c.update(mu_required_dynamic=need * 0.99)), REFUSE),
             ("mu_available between the static need and the need at speed",
-             _edited(d, lambda c: c.update(mu_available=0.5 * (static + need))), REFUSE),
+             _edited(d, lambda c: _with_mu(c, 0.5 * (static + need))), REFUSE),
             ("a roll's record dropped", _edited(d, lambda c: c["dynamic"]["rolls"].pop()), REFUSE)]
     out += [(f"field {'.'.join(p)} deleted", _edited(d, _delete(p)), MALFORMED)
             for p in (("dynamic",), ("dynamic", "rolls"), ("dynamic", "inertia"), ("mu_required_dynamic",))]
@@ -925,8 +960,8 @@ def _mutants_loads(d):
              _edited(d, lambda c: c["evidence"]["loads"].update(density_kg_m3=f * loads["density_kg_m3"])), REFUSE),
             ("thickness negative", _edited(d, lambda c: c["evidence"]["loads"].update(thickness=-1.0)), REFUSE),
             (f"gravity x {f:.3g}", _edited(d, lambda c: c["config"]["friction"].update(gravity=[f * g for g in friction["gravity"]])), REFUSE),
-            ("mu_available 1e-3 below the need", _edited(d, lambda c: c.update(mu_available=need * (1 - 1e-3))), FRICTION),
-            ("mu_available half the need", _edited(d, lambda c: c.update(mu_available=need * 0.5)), FRICTION)] + \
+            ("mu_available 1e-3 below the need", _edited(d, lambda c: _with_mu(c, need * (1 - 1e-3))), FRICTION),
+            ("mu_available half the need", _edited(d, lambda c: _with_mu(c, need * 0.5)), FRICTION)] + \
         [(f"field {'.'.join(p)} deleted", _edited(d, _delete(p)), MALFORMED)
          for p in (("evidence", "loads"), ("evidence", "loads", "thickness"), ("config", "friction", "gravity"))]
 
@@ -1045,7 +1080,8 @@ def _claims(d):
                                       for f in e.get("from", [])]} for e in ev["operations"]]
     return (d["plan"]["start"], [op.get("x") for op in d["plan"]["operations"]], d["part"]["hull"], ev["states"],
             [[r(v) for v in b] for b in ev["basins"]], ops, d["replay"]["sets"][:len(ev["operations"])],
-            d["final_states"], ev["goal_states"], r(d["jaw_error_margin"]))
+            d["final_states"], ev["goal_states"], r(d["jaw_error_margin"]), d["plan"]["length"],
+            d["plan"]["paper_notation"], d["replay"]["starts"], [(ro["operation"], len(ro["per_state"])) for ro in d["rolls"]])
 
 
 def _consistent_edit_problems(bases, which=None):
@@ -1382,24 +1418,28 @@ def test_cli_check_malformed_is_exit_2_with_one_line(cli_files, capsys, case):
 
 
 # --------------------------------------------------------------------------- 5. independence
-@pytest.mark.parametrize("path", [CHECKER_PY, CHECKER_POSE_PY], ids=lambda p: p.name)
-def test_checker_imports_only_the_standard_library_and_flint(path):
-    """checker.py and its final pose test import nothing of squeezeroll but that test."""
-    tree = ast.parse(path.read_text())
-    modules = set()
-    for node in ast.walk(tree):
-        if isinstance(node, ast.Import):
-            modules |= {a.name for a in node.names}
-        elif isinstance(node, ast.ImportFrom):
-            assert node.level == 0, f"relative import in {path.name} (line {node.lineno})"
-            modules.add(node.module)
-    foreign = {m for m in modules if m.split(".")[0] not in sys.stdlib_module_names and m != "flint"}
-    assert foreign <= ({"squeezeroll.verify.checker_pose"} if path == CHECKER_PY else set()), \
-        f"{path.name} imports {sorted(foreign)}"
+def test_checker_imports_only_the_standard_library_and_flint():
+    # The checker is verify/checker.py and its own modules verify/checker_*.py: they import the
+    # standard library, python-flint and one another, nothing of the tool they check.
+    own = {f"squeezeroll.verify.{p.stem}" for p in CHECKER_FILES}
+    for path in CHECKER_FILES:
+        modules = set()
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Import):
+                modules |= {a.name for a in node.names}
+            elif isinstance(node, ast.ImportFrom):
+                assert node.level == 0, f"relative import in {path.name} (line {node.lineno})"
+                modules |= {f"{node.module}.{a.name}" if node.module == "squeezeroll.verify" else node.module
+                            for a in node.names}
+        foreign = {m for m in modules if m not in own and m.split(".")[0] not in sys.stdlib_module_names
+                   and m.split(".")[0] != "flint"}
+        assert not foreign, f"{path.name} imports {sorted(foreign)}"
 
 
-def test_checker_is_at_most_900_lines():
-    assert len(CHECKER_PY.read_text().splitlines()) <= 900
+def test_checker_modules_are_at_most_900_lines():
+    assert len(CHECKER_FILES) >= 2
+    for path in CHECKER_FILES:
+        assert len(path.read_text().splitlines()) <= 900, path.name
 
 
 # --------------------------------------------------------------------------- 6. known values
@@ -1442,15 +1482,15 @@ def test_rectangle_need_is_3():
 def test_mu_at_the_exact_need_is_enough_and_one_ulp_less_is_not():
     # The rectangle needs exactly 3 (a rational the balls hold exactly).
     d = _base(RECTANGLE, "any")
-    assert _check(_edited(d, lambda c: c.update(mu_available=3.0)))[0] == 0
-    status, lines = _check(_edited(d, lambda c: c.update(mu_available=math.nextafter(3.0, 0))))
+    assert _check(_edited(d, lambda c: _with_mu(c, 3.0)))[0] == 0
+    status, lines = _check(_edited(d, lambda c: _with_mu(c, math.nextafter(3.0, 0))))
     assert status == 1 and "needs mu" in lines[0]
     # 13/9 is not a float: the float nearest to it is below it, so it is not enough.
     t = _base(("bundled", "trapezoid"), "any")
     assert Fraction(13 / 9) < Fraction(13, 9)
-    status, lines = _check(_edited(t, lambda c: c.update(mu_available=13 / 9)))
+    status, lines = _check(_edited(t, lambda c: _with_mu(c, 13 / 9)))
     assert status == 1 and "needs mu" in lines[0]
-    assert _check(_edited(t, lambda c: c.update(mu_available=math.nextafter(13 / 9, 2))))[0] == 0
+    assert _check(_edited(t, lambda c: _with_mu(c, math.nextafter(13 / 9, 2))))[0] == 0
 
 
 def test_trapezoid_x_rev_and_thresholds_are_the_conventions():
@@ -1481,3 +1521,453 @@ def test_gravity_on_a_non_convex_part_agrees_with_its_own_mass():
     status, lines = _check(d)
     assert (status == 0) == c.certified, lines
     assert "under gravity or adhesion" in "\n".join(lines)
+
+
+# --------------------------------------------------------------------------- 7. an attacker's edits
+# Each edit makes a claim or a recorded figure of a certificate certify wrote false (or the file not a
+# certificate); the checker must answer REFUTED naming the field, or malformed (exit 2) naming it.
+PENTAGON = ("bundled", "pentagon_fig6")
+#: The judged vertex-error class of the pentagon's plan: proven (its guarantee is 0.0986 um).
+CLASS_OK, CLASS_BAD = 0.05, 1.0
+
+
+@functools.lru_cache(maxsize=4)
+def _class_cert_cached(vertex_tolerance):
+    """The pentagon's plan certified at mu BASE_MU and margin 0.3, with the judged vertex-error class
+    (None: without tolerances, which checks in milliseconds)."""
+    part, mech, scene = _part(PENTAGON)
+    plan = _plan(PENTAGON, "any", "exact")
+    c = certify(plan, mech, CertifyConfig(mu_available=BASE_MU, margin_required=0.3, vertex_tolerance=vertex_tolerance,
+                                          tolerances=vertex_tolerance is not None), scene=scene)
+    return _roundtrip(c.to_dict()), c
+
+
+def _class_cert(vertex_tolerance=CLASS_OK):
+    d, c = _class_cert_cached(vertex_tolerance)
+    return copy.deepcopy(d), c
+
+
+def _plain_cert():
+    return _class_cert(None)
+
+
+def _rehash(c):
+    c["part"]["sha256"] = checker.part_sha256(c["part"])
+
+
+def _refuted_naming(d, field):
+    status, lines = _check(d)
+    assert status == 1 and lines[0].startswith("REFUTED") and field in lines[0], lines[0]
+
+
+def _malformed_naming(d, field):
+    status, lines = _check(d)
+    assert status == 2 and f"malformed certificate: {field}" in lines[0], lines[0]
+
+
+def test_the_class_bases_are_what_certify_says():
+    ok, c_ok = _class_cert(CLASS_OK)
+    bad, c_bad = _class_cert(CLASS_BAD)
+    assert c_ok.certified and ok["vertex_tolerance"]["checked"]["verdict"] == "proven"
+    assert not c_bad.certified and bad["vertex_tolerance"]["checked"]["verdict"] == "refuted"
+    assert _check(ok)[0] == 0
+    assert _check(bad)[0] == 1
+
+
+def test_a_hull_of_fewer_vertices_than_the_parts_is_refuted():
+    # The pentagon's vertices and sha256 with the hull, plan and evidence of four of its vertices: that
+    # 4-gon's plan does not orient the pentagon, and the hull is not the pentagon's.
+    part, _, _ = _part(PENTAGON)
+    four = [list(map(float, v)) for i, v in enumerate(part.hull) if i != 2]
+    d, c = _cert(("given", "four", tuple(map(tuple, four))))
+    assert c.certified and _check(d)[0] == 0
+    d["part"]["vertices"] = [list(map(float, v)) for v in part.vertices]
+    _rehash(d)
+    _refuted_naming(d, "part.hull")
+
+
+def test_vertices_outside_the_hull_are_refuted():
+    d = _base(("bundled", "trapezoid"), "any")
+    d["part"]["vertices"].append([100.0, 100.0])
+    _rehash(d)
+    _refuted_naming(d, "part.hull")
+    # ... and a vertex inside it changes nothing (the hull is the same).
+    e = _base(("bundled", "trapezoid"), "any")
+    e["part"]["vertices"].append([1.0, 1.0])
+    _rehash(e)
+    assert _check(e)[0] == 0
+
+
+@pytest.mark.parametrize("unit", ["mm", "m"])
+def test_units_edited_with_the_sha256_are_refuted(unit):
+    # Under gravity the unit decides the weight: metres per unit come from the hashed part.units, and
+    # the loads' length_unit_m that disagrees with it is refuted; set alike, the needs recorded
+    # (certify's in um) are not the part's.
+    d = _base(("gravity", ("bundled", "trapezoid")), "any")
+    d["part"]["units"] = unit
+    _rehash(d)
+    _refuted_naming(d, "evidence.loads.length_unit_m")
+    d["evidence"]["loads"]["length_unit_m"] = {"mm": 1e-3, "m": 1.0}[unit]
+    assert _check(d)[0] == 1
+
+
+def test_length_unit_of_the_loads_is_the_parts():
+    d = _base(("gravity", ("bundled", "trapezoid")), "any")
+    d["evidence"]["loads"]["length_unit_m"] = 1e-3
+    _refuted_naming(d, "evidence.loads.length_unit_m")
+
+
+@pytest.mark.parametrize("verdict", ["refuted", "not proven", "Proven", "proven", None])
+def test_a_refuted_class_with_its_verdicts_flipped_is_refuted(verdict):
+    # The class of vertex error 1.0 is refuted by certify; flipping certified and the verdicts (and
+    # checked.verdict to anything, or deleting it) leaves the class judged by the configuration, and
+    # the checker's own band replay does not prove it.
+    d, _ = _class_cert(CLASS_BAD)
+    d["certified"], d["reasons"] = True, []
+    d["certified_for"], d["not_judged"] = ["orients", "records", "friction", "margin", "vertex_tolerance"], []
+    d["verdicts"]["vertex_tolerance"] = {"judged": True, "holds": True, "reasons": []}
+    if verdict is None:
+        del d["vertex_tolerance"]["checked"]["verdict"]
+        _malformed_naming(d, "vertex_tolerance.checked.verdict")
+    elif verdict == "Proven":
+        d["vertex_tolerance"]["checked"]["verdict"] = verdict
+        _malformed_naming(d, "vertex_tolerance.checked.verdict")
+    else:
+        d["vertex_tolerance"]["checked"]["verdict"] = verdict
+        _refuted_naming(d, "judged class")
+
+
+def test_the_judged_class_is_the_configurations():
+    d, _ = _class_cert()
+    d["config"]["vertex_tolerance"] = CLASS_BAD  # the class certify proved is 0.05
+    _refuted_naming(d, "vertex_tolerance.checked.vertex_error")
+    e, _ = _class_cert()
+    e["config"]["etch_bias"] = 0.5  # a bias in the configuration the record does not judge
+    _refuted_naming(e, "vertex_tolerance.checked.etch_bias")
+    f, _ = _class_cert()
+    del f["vertex_tolerance"]["checked"]["etch_bias"]
+    f["config"]["etch_bias"] = 0.5
+    _malformed_naming(f, "vertex_tolerance.checked.etch_bias")
+    g, _ = _class_cert()
+    g["config"]["jaw_tilt"] = g["config"].pop("jaw_tilt_rad")
+    _malformed_naming(g, "config.jaw_tilt")
+
+
+def test_the_guarantees_jaw_error_is_the_configurations():
+    # A guarantee proven at jaw error 0 claimed at 0.1 (and re-proven there by the checker) is not what
+    # was asked: the jaw error of the guarantees is the configuration's.
+    d, _ = _class_cert()
+    d["vertex_tolerance"]["jaw_error"] = 0.1
+    _refuted_naming(d, "vertex_tolerance.jaw_error")
+
+
+def test_top_level_copies_of_the_config_are_the_configs():
+    d, _ = _plain_cert()
+    d["mu_available"] = None
+    _refuted_naming(d, "mu_available")
+    e, _ = _plain_cert()
+    e["margin_required"] = None
+    _refuted_naming(e, "margin_required")
+    f, _ = _plain_cert()
+    f["config"]["mu_available"] = 0.3
+    _refuted_naming(f, "mu_available")
+
+
+@pytest.mark.parametrize("name, edit, field", [
+    ("mu_required lowered", lambda c: c.update(mu_required=0.5 * c["mu_required"]), "mu_required"),
+    ("a start's need lowered", lambda c: c["rolls"][0]["per_state"][0].update(mu_required=0.5), "per_state"),
+    ("a start's closed form lowered", lambda c: c["rolls"][0]["per_state"][0].update(mu_closed_form=0.1), "mu_closed_form"),
+    ("a start's need dropped", lambda c: c["rolls"][0]["per_state"].pop(), "rolls[operation 2]"),
+    ("a roll's need lowered", lambda c: c["rolls"][0].update(mu_required=0.1), "rolls[operation 2].mu_required"),
+    ("a roll dropped", lambda c: c["rolls"].pop(), "rolls"),
+    ("margin_resolution above the margin", lambda c: c.update(margin_resolution=2 * c["jaw_error_margin"]), "margin_resolution"),
+    ("the shallowest well's state", lambda c: c["wells"].update(state=(c["wells"]["state"] + 1) % 10), "wells.state"),
+    ("the shallowest well's label", lambda c: c["wells"].update(label=[9, 9]), "wells.label"),
+    ("the shallowest well relative to the diameter", lambda c: c["wells"].update(relative_to_diameter=0.5), "relative_to_diameter"),
+    ("replay.starts", lambda c: c["replay"].update(starts=c["replay"]["starts"] + 1), "replay.starts"),
+    ("plan.paper_notation", lambda c: c["plan"].update(paper_notation="s, r_1.00"), "plan.paper_notation"),
+    ("plan.length", lambda c: c["plan"].update(length=1), "plan.length"),
+    ("a recorded cell moved", lambda c: c["plan"]["operations"][1].update(cell=[-10.0, 10.0]), "plan.operations[1].cell"),
+    ("orients.holds false", lambda c: c["verdicts"]["orients"].update(holds=False), "verdicts.orients.holds"),
+    ("reasons says refuted", lambda c: c.update(reasons=["refuted"]), "reasons"),
+    ("a verdict's reasons", lambda c: c["verdicts"]["friction"].update(reasons=["refuted"]), "verdicts.friction.reasons"),
+    ("certified false", lambda c: c.update(certified=False), "certified"),
+    ("certified_for without friction", lambda c: c["certified_for"].remove("friction"), "certified_for"),
+    ("margin not judged", lambda c: c["verdicts"]["margin"].update(judged=False, holds=None), "verdicts.margin.judged"),
+    ("goal_states another class", lambda c: c.update(goal_states=[0, 5]), "the final set"),
+    ("jaw_error_margin without a roll", lambda c: c.update(jaw_error_margin=2 * c["jaw_error_margin"]), "jaw_error_margin"),
+])
+def test_recorded_figures_and_verdicts_are_derived(name, edit, field):
+    d, _ = _plain_cert()
+    edit(d)
+    _refuted_naming(d, field)
+
+
+@pytest.mark.parametrize("name, edit, field", [
+    ("an operation named regrasp", lambda c: c["plan"]["operations"][1].update(op="regrasp"), "plan.operations[1].op"),
+    ("an operation named Roll", lambda c: c["plan"]["operations"][1].update(op="Roll"), "plan.operations[1].op"),
+    ("start null", lambda c: c["plan"].update(start=None), "plan.start"),
+    ("start sideways", lambda c: c["plan"].update(start="sideways"), "plan.start"),
+    ("units furlong", lambda c: c["part"].update(units="furlong"), "part.units"),
+    ("units null", lambda c: c["part"].update(units=None), "part.units"),
+    ("another evidence schema", lambda c: c["evidence"].update(schema="squeezeroll.evidence/0"), "evidence.schema"),
+    ("adhesion -1 uN", lambda c: c["config"]["friction"].update(adhesion_N=-1e-6), "config.friction.adhesion_N"),
+    ("preload 0", lambda c: c["config"]["friction"].update(preload_N=0.0), "config.friction.preload_N"),
+    ("gravity NaN", lambda c: c["config"]["friction"].update(gravity=[0.0, math.nan]), "config.friction.gravity[1]"),
+    ("density negative", lambda c: c["evidence"]["loads"].update(density_kg_m3=-1.0), "evidence.loads.density_kg_m3"),
+    ("an evidence operation a list", lambda c: c["evidence"]["operations"].__setitem__(1, [1]), "evidence.operations[1]"),
+    ("vertex_tolerance.checked a string", lambda c: c["vertex_tolerance"].update(checked="proven"), "vertex_tolerance.checked"),
+    ("x true", lambda c: c["plan"]["operations"][1].update(x=True), "plan.operations[1].x"),
+    ("a state id a float", lambda c: c["replay"]["sets"][0].__setitem__(0, 0.0), "replay.sets[0][0]"),
+    ("an unknown field", lambda c: c.update(certified_by="me"), "certified_by"),
+    ("a verdict unknown", lambda c: c["certified_for"].append("yield"), "certified_for[4]"),
+    ("certified a string", lambda c: c.update(certified="true"), "certified"),
+    ("symmetry order 1", lambda c: c.update(mechanical_symmetry_order=1), "mechanical_symmetry_order"),
+    ("the schema version 3", lambda c: c.update(schema="squeezeroll.certificate/3"), "schema"),
+])
+def test_malformed_fields_are_named(name, edit, field):
+    d, _ = _class_cert() if "vertex_tolerance" in field else _plain_cert()
+    edit(d)
+    _malformed_naming(d, field)
+
+
+@pytest.mark.parametrize("key, field, value", [
+    ("mass_kg", "dynamic.inertia.physical.mass_kg", 2.0),
+    ("com_P", "dynamic.inertia.physical.com_P", None),
+    ("length_unit_m", "dynamic.inertia.physical.length_unit_m", 1e3),
+])
+def test_the_physical_inertia_is_the_hulls_and_the_loads(key, field, value):
+    d = _base(("speed", ("bundled", "trapezoid")), "any")
+    phys = d["dynamic"]["inertia"]["physical"]
+    if key == "com_P":
+        phys["com_P"] = [phys["com_P"][0] + 1.0, phys["com_P"][1]]
+    else:
+        phys[key] *= value
+    _refuted_naming(d, field)
+
+
+def _files(tmp_path, d, plan_text):
+    (tmp_path / "plan.json").write_text(plan_text)
+    d["plan"]["path"], d["plan"]["sha256"] = "plan.json", hashlib.sha256(plan_text.encode()).hexdigest()
+    (tmp_path / "cert.json").write_text(json.dumps(d))
+    return tmp_path / "cert.json"
+
+
+def _cli_check(path, capsys):
+    status = cli_main(["check", str(path)])
+    out = capsys.readouterr()
+    return status, (out.out + out.err).strip()
+
+
+def test_a_need_at_speed_under_gravity_is_refuted():
+    # The landing model holds without gravity or adhesion (certify refuses to write it with them).
+    d = _base(("speed", ("bundled", "trapezoid")), "any")
+    d["config"]["friction"]["gravity"] = [0.0, -9.81e6]
+    _refuted_naming(d, "dynamic")
+
+
+def test_the_plan_file_binds_the_operations(tmp_path, capsys):
+    from squeezeroll.planner.plan_file import plan_to_dict
+    plan = _plan(PENTAGON, "any", "exact")
+    d, _ = _plain_cert()
+    text = json.dumps(plan_to_dict(plan), indent=2)
+    status, out = _cli_check(_files(tmp_path, d, text), capsys)
+    assert status == 0 and "is not found" not in out and "names no plan file" not in out, out
+    # The certificate's copy of a roll differs from the file's: refuted, naming it.
+    e = copy.deepcopy(d)
+    status, out = _cli_check(_files(tmp_path, e, text.replace(repr(plan.operations[1].x), repr(-plan.operations[1].x))), capsys)
+    assert status == 1 and "plan.operations" in out, out
+    # The file named is another (its sha256 is not the recorded one): refuted.
+    f = copy.deepcopy(d)
+    path = _files(tmp_path, f, text)
+    (tmp_path / "plan.json").write_text(text + " ")
+    status, out = _cli_check(path, capsys)
+    assert status == 1 and "plan.sha256" in out, out
+    # No file there: checked from the certificate's copy, and said so.
+    (tmp_path / "plan.json").unlink()
+    status, out = _cli_check(path, capsys)
+    assert status == 0 and "not checked: the plan file plan.json is not found" in out, out
+
+
+def test_a_malformed_certificate_is_one_line_naming_the_file_and_field(tmp_path, capsys):
+    d, _ = _plain_cert()
+    d["evidence"]["operations"][1] = "roll"
+    path = tmp_path / "cert.json"
+    path.write_text(json.dumps(d))
+    status, out = _cli_check(path, capsys)
+    assert status == 2 and len(out.splitlines()) == 1, out
+    assert str(path) in out and "evidence.operations[1]" in out and "must be" in out, out
+
+
+def test_trusted_fields_are_the_documented_ones():
+    # docs/checker.md lists, in its table, each field the checker trusts and each it does not check,
+    # with the checker's own names for them.
+    text = (ROOT / "docs" / "checker.md").read_text()
+    rows = [line.split("|")[1:4] for line in text.splitlines() if line.startswith("| `")]
+    documented = {(status.strip(), field.strip().strip("`")) for field, status, _ in rows}
+    own = {("trusted", f) for f in checker.records.TRUSTED} | {("not checked", f) for f in checker.records.NOT_CHECKED}
+    assert {r for r in documented if r[0] in ("trusted", "not checked")} == own
+    assert any(status == "derived" for status, _ in documented)
+
+
+def test_numbers_are_printed_to_nine_digits():
+    # Balls are printed by their midpoints to 9 significant digits (checker_records.num), never in
+    # FLINT's 128-bit form: no run of more than 12 digits in any line, verified or refuted.
+    def significant(number):
+        return len(number.split("e")[0].replace(".", "").lstrip("0"))
+    d, _ = _plain_cert()
+    for mu, want in ((1.5, 0), (0.3, 1)):
+        _with_mu(d, mu)
+        status, lines = _check(d)
+        digits = [significant(m) for line in lines for m in re.findall(r"\d+\.?\d*(?:e[-+]?\d+)?", line)]
+        assert status == want and max(digits) <= 12, lines
+
+
+# --------------------------------------------------------------------------- 8. every figure is derived
+#: Fields (paths with list indices left out) the checker takes as given or does not decide
+#: (checker_records.TRUSTED and NOT_CHECKED), and wells.state: pi twins' wells are equal, so either
+#: is the shallowest.
+GIVEN_FIELDS = ("config", "part.vertices", "plan.operations.x", "evidence.loads.thickness",
+                "evidence.loads.density_kg_m3", "evidence.min_well_depth", "scene", "time_s", "generator",
+                "rolls.per_state.theta_worst", "rolls.per_state.forces", "wells.state", "dynamic.rolls.peak_speed",
+                "dynamic.rolls.theta_worst", "dynamic.inertia.simulated",
+                "dynamic.inertia.physical.jaw_mass_kg", "dynamic.inertia.physical.landing_time_s",
+                "dynamic.inertia.physical.preload_N")
+#: Random parts of the property test (n, index).
+FIGURE_PARTS = [(5, 0), (7, 2), (9, 1)]
+
+
+def _leaves(node, path=(), where=()):
+    """(path with indices, path without them) of every number and boolean below ``node``."""
+    if isinstance(node, dict):
+        for k, v in node.items():
+            yield from _leaves(v, path + (k,), where + (k,))
+    elif isinstance(node, list):
+        for i, v in enumerate(node):
+            yield from _leaves(v, path + (i,), where)
+    elif isinstance(node, (bool, int, float)):
+        yield path, ".".join(where)
+
+
+def _figures(d):
+    """Paths of the numbers and booleans of ``d`` the checker derives: all but the given fields, a landing's
+    jaw speed (its second entry) and, under loads, each start's need (checked only from below)."""
+    loads = d["config"]["friction"]["adhesion_N"] or any(d["config"]["friction"]["gravity"])
+    return [p for p, name in _leaves(d) if not any(name == g or name.startswith(g + ".") for g in GIVEN_FIELDS)
+            and not (name == "dynamic.rolls.landing_speeds" and p[-1] == 1)
+            and not (loads and name == "rolls.per_state.mu_required")]
+
+
+@functools.lru_cache(maxsize=8)
+def _figure_cert(n, index, start):
+    key = ("random", n, index)
+    part, mech, scene = _part(key)
+    c = certify(_plan(key, start, "exact"), mech, CertifyConfig(mu_available=BASE_MU, margin_required=1e-6,
+                                                                   tolerances=False), scene=scene)
+    return _roundtrip(c.to_dict())
+
+
+def _edited_figure(d, path):
+    """d with the number at ``path`` moved by 1e-3 of itself and 1e-6 X_rev (far beyond round-off), an
+    integer by one, a boolean flipped."""
+    out = copy.deepcopy(d)
+    parent = functools.reduce(lambda n, k: n[k], path[:-1], out)
+    v = parent[path[-1]]
+    parent[path[-1]] = (not v) if isinstance(v, bool) else v + 1 if isinstance(v, int) else \
+        v * (1 + 1e-3) + EDIT_REL * _x_rev(d)
+    return out
+
+
+def _verified_edits(d):
+    """The paths of the derived figures of ``d`` whose edit the checker still VERIFIES (none may be)."""
+    assert _check(d)[0] == 0
+    return [p for p in _figures(d) if _check(_edited_figure(d, p))[0] == 0]
+
+
+def test_every_recorded_figure_of_a_certificate_is_derived():
+    # Every number and boolean of a certificate but the fields named as given, each moved far beyond
+    # round-off in turn (228 edits), is refused.
+    d = _figure_cert(*FIGURE_PARTS[0], "any")
+    assert len(_figures(d)) > 200
+    assert not _verified_edits(d)
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=list(HealthCheck))
+@given(part=st.sampled_from(FIGURE_PARTS), start=st.sampled_from(STARTS), pick=st.floats(0, 1, exclude_max=True))
+def test_a_recorded_figure_of_a_random_part_is_derived(part, start, pick):
+    # Property: on random parts under both conventions, any derived figure moved is refused.
+    d = _figure_cert(*part, start)
+    figures = _figures(d)
+    path = figures[int(pick * len(figures))]
+    status, lines = _check(_edited_figure(d, path))
+    assert status != 0, f"{path}: {lines[0]}"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("base", [("plain", p, s) for p in FIGURE_PARTS for s in STARTS] +
+                         [("special", k, "any") for k in SPECIAL])
+def test_every_recorded_figure_is_derived_on_every_base(base):
+    kind, key, start = base
+    d = _figure_cert(*key, start) if kind == "plain" else _base((key, ("bundled", "trapezoid")), start)
+    assert not _verified_edits(d)
+
+
+@pytest.mark.slow  # (planning for a class takes ~10 s)
+def test_a_class_the_plan_was_planned_for_is_the_plan_files(tmp_path, capsys):
+    # certify judges the class a plan file records (planned for it); the checker reads the class from
+    # that file, and without the file says it took the certificate's record of it.
+    from squeezeroll.planner.class_plan import plan_for_class
+    from squeezeroll.planner.plan_file import write_plan
+    part, mech, scene = _part(PENTAGON)
+    plan = plan_for_class(part, ToleranceClass(vertex_error=0.1), mech=mech).plan
+    path = tmp_path / "plan.json"
+    write_plan(plan, path, mech)
+    cert = certify(plan, mech, CertifyConfig(tolerance_curves=False), plan_path=path, scene=scene).to_dict()
+    cert["plan"]["path"] = "plan.json"
+    assert cert["vertex_tolerance"]["checked"]["class_from"].startswith("the plan")
+    (tmp_path / "cert.json").write_text(json.dumps(cert))
+    status, out = _cli_check(tmp_path / "cert.json", capsys)
+    assert status == 0 and "judged class vertex_error 0.1" in out and "record of it" not in out, out
+    path.unlink()
+    status, out = _cli_check(tmp_path / "cert.json", capsys)
+    assert status == 0 and "the class the plan was planned for is the certificate's record of it" in out, out
+
+
+def test_a_vertex_the_tool_drops_as_collinear_is_said():
+    # A vertex 1e-12 below the 3 x 1 rectangle's long edge: the tool drops it (within 1e-11 of the size of
+    # the edge's line, models/hull.py), the exact hull keeps it; the checker says so and checks the rest.
+    d, c = _cert(("given", "rectangle+", ((0, 0), (1.5, -1e-12), (3, 0), (3, 1), (0, 1))))
+    assert len(d["part"]["hull"]) == 4 and c.certified
+    status, lines = _check(d)
+    assert status == 0 and any(line.startswith("  - trusted: part.hull leaves out 1 of the exact hull's 5") for line in lines), lines
+
+
+def _nodes(node, path=()):
+    """Every path below ``node`` (dict keys and list indices), itself first."""
+    yield path
+    children = node.items() if isinstance(node, dict) else enumerate(node) if isinstance(node, list) else ()
+    for k, v in children:
+        yield from _nodes(v, path + (k,))
+
+
+JSON_VALUES = st.recursive(st.none() | st.booleans() | st.integers(-10**30, 10**30) | st.floats() | st.text(max_size=8),
+                           lambda inner: st.lists(inner, max_size=3) | st.dictionaries(st.text(max_size=5), inner, max_size=3),
+                           max_leaves=6)
+
+
+@settings(max_examples=100, deadline=None, suppress_health_check=list(HealthCheck))
+@given(pick=st.floats(0, 1, exclude_max=True), value=JSON_VALUES, delete=st.booleans())
+def test_any_field_replaced_or_deleted_is_answered_without_a_traceback(pick, value, delete):
+    # Fuzz: any node of a certificate replaced by any JSON value, or deleted: the checker answers (0, 1 or
+    # 2) and never raises; malformed is one line.
+    d = _figure_cert(*FIGURE_PARTS[0], "edges")
+    paths = list(_nodes(d))[1:]
+    path = paths[int(pick * len(paths))]
+    out = copy.deepcopy(d)
+    parent = functools.reduce(lambda n, k: n[k], path[:-1], out)
+    if delete:
+        del parent[path[-1]]
+    else:
+        parent[path[-1]] = value
+    status, lines = checker.check(out)
+    assert status in (0, 1, 2) and (status != 2 or len(lines) == 1)

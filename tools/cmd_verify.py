@@ -1,5 +1,6 @@
 """Commands of the verification stage: ``certify``, ``check``, ``friction``, ``model``."""
 import json
+from pathlib import Path
 
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.wells import shallow_well_warning
@@ -165,7 +166,7 @@ def cmd_check(args):
     from squeezeroll.models.files import read_json
     from squeezeroll.verify.checker import check
 
-    status, lines = check(read_json(args.certificate, what="certificate"))
+    status, lines = check(read_json(args.certificate, what="certificate"), folder=Path(args.certificate).parent)
     if status == EXIT_BAD_INPUT:
         raise SqueezeRollError(f"{args.certificate}: {lines[0]}")
     print("\n".join(lines))
