@@ -231,7 +231,8 @@ def _forge(hull, ops, start="any", mu=None):
                   "sha256": hashlib.sha256(text.encode()).hexdigest()},
          "evidence": {"schema": "squeezeroll.evidence/1", "states": [h.label[k] for k in h.states], "basins": [],
                       "operations": [], "goal_states": [], "min_well_depth": 0.0,
-                      "loads": {"thickness": 1.0, "density_kg_m3": 2329.0, "length_unit_m": 1e-6}},
+                      "loads": {"thickness": 1.0, "density_kg_m3": 2329.0, "length_unit_m": 1e-6,
+                                "outline": [list(range(len(hull)))]}},
          "replay": {"sets": [], "starts": h.K if start == "edges" else 2 * h.K + CertifyConfig().any_samples},
          "final_states": [], "jaw_error_margin": None, "mu_available": mu,
          "margin_required": None, "config": CertifyConfig(mu_available=mu).to_dict(), "rolls": [], "scene": {},
@@ -275,7 +276,8 @@ def _forge(hull, ops, start="any", mu=None):
     used = sorted({s for st in d["replay"]["sets"] for s in st} or range(ch.num_states))
     s = min(used, key=lambda s: d["wells"]["depths"][s])
     d["wells"].update(shallowest_depth=d["wells"]["depths"][s], state=s, label=h.label[h.states[s]],
-                      relative_to_diameter=float((ch.depths[s] / ch.diameter).mid()))
+                      relative_to_diameter=float((ch.depths[s] / ch.diameter).mid()),
+                      shallow=bool(ch.depths[s] / ch.diameter < checker.SHALLOW_WELL_FRACTION))
     d["mu_required"] = max((r["mu_required"] for r in d["rolls"]), default=0.0)
     return d
 
@@ -1591,11 +1593,12 @@ def test_vertices_outside_the_hull_are_refuted():
     d["part"]["vertices"].append([100.0, 100.0])
     _rehash(d)
     _refuted_naming(d, "part.hull")
-    # ... and a vertex inside it changes nothing (the hull is the same).
+    # ... and a vertex inside it keeps the hull but makes another outline (a notch): its mass is not
+    # the one the evidence weighed.
     e = _base(("bundled", "trapezoid"), "any")
     e["part"]["vertices"].append([1.0, 1.0])
     _rehash(e)
-    assert _check(e)[0] == 0
+    _refuted_naming(e, "evidence.loads.outline")
 
 
 @pytest.mark.parametrize("unit", ["mm", "m"])

@@ -36,6 +36,8 @@ from squeezeroll.verify.checker_records import AGREE_REL, agree as _agree, ball,
 from squeezeroll.verify.checker_pose import final_pose
 
 ctx.prec = 128
+#: models/wells.py SHALLOW_WELL_FRACTION: a well shallower than this fraction of the diameter is shallow.
+SHALLOW_WELL_FRACTION = 1e-3
 TWO_PI = 2 * arb.pi()
 #: squeezeroll takes edge orientations closer than 1e-9 rad as one: the checker too when certainly
 #: within MERGE_RAD (the two agree to round-off), apart beyond NEAR_PARALLEL_RAD; between, undecided.
@@ -749,6 +751,10 @@ class Checker:
         if not abs(arb(wells["relative_to_diameter"]) - low / self.diameter) <= AGREE_REL * (1 + low / self.diameter):
             raise Refuted(f"wells.relative_to_diameter: the certificate says {wells['relative_to_diameter']}, the checker "
                           f"derives {_num(low / self.diameter)}")
+        shallow = _lt(low / self.diameter, arb(Q(SHALLOW_WELL_FRACTION)), "the shallowest well against a thousandth of the diameter")
+        if wells["shallow"] != shallow:
+            raise Refuted(f"wells.shallow: the certificate says {wells['shallow']}; the well is {_num(low / self.diameter)} "
+                          f"of the diameter (shallow below {SHALLOW_WELL_FRACTION})")
         unreliable = f"; wells under {self.ev['min_well_depth']} replayed as unreliable" if self.ev["min_well_depth"] else ""
         return f"the shallowest well the plan relies on is {_num(low)} deep (part units){unreliable}"
 

@@ -136,7 +136,7 @@ CERTIFICATE = {
     "dynamic": _null(DYNAMIC),
     "rolls": _list({"operation": NAT, "x": NUM, "mu_required": _null(NONNEG), "per_state": _list(PER_STATE)}),
     "vertex_tolerance": _null(TOLERANCE), "vertex_tolerance_guaranteed": _null(NONNEG),
-    "wells": {"shallowest_depth": NONNEG, "state": NAT, "label": LABEL, "relative_to_diameter": NONNEG,
+    "wells": {"shallowest_depth": NONNEG, "state": NAT, "label": LABEL, "relative_to_diameter": NONNEG, "shallow": BOOL,
               "min_well_depth": NONNEG, "depths": _list(NUM)},
     "reasons": _list(STR), "config": CONFIG, "scene": ANY, "evidence": EVIDENCE, "time_s": ANY}
 
