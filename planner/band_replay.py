@@ -96,10 +96,13 @@ def tilt_integral(bands, u, v):
     return np.sum(overlap * bands.tilt_rate[:, None], axis=(-2, -1))
 
 
-def band_replay(bands, operations, start, final_states, nominal_sets, min_well_depth=0.0):
+def band_replay(bands, operations, start, final_states, nominal_sets, min_well_depth=0.0, final_poses=None):
     """Replay ``operations`` (Squeeze / Roll) for the class of ``bands`` (PoseBands) from every
     start of ``start`` ("any" or "edges").  final_states: the nominal final class (state ids);
-    nominal_sets: the nominal replay's set after each operation (for the reason)."""
+    nominal_sets: the nominal replay's set after each operation (for the reason).  final_poses:
+    (theta, limit), arrays (rad) of the final class's orientations and their pose limits, when
+    they are not those of ``bands.mech``'s states ``final_states`` (bands around another part,
+    judged against the nominal part's poses)."""
     m = bands.mech
     if not bands.zones:  # computed first: the zones may find the class outside the model
         return BandReplay(sets=(), proven=False, reason=f"outside the model: {bands.invalid_reason}")
@@ -129,13 +132,14 @@ def band_replay(bands, operations, start, final_states, nominal_sets, min_well_d
         origin = order
     if current is None:
         return BandReplay(sets=(), proven=False, reason="the plan has no operation and the orientation is not known")
-    limit = pose_limits(m)
+    final = list(final_states)
+    theta_f, limit_f = final_poses if final_poses is not None else (m.state_theta[final], pose_limits(m)[final])
     width = 0.0
     for k, (lo, hi) in enumerate(current):  # the final zones (or, with no operation, the starts' windows)
-        # The final state nearest the whole interval; the interval must lie within its pose.
-        s = min(final_states, key=lambda f: reach(lo, hi, m.state_theta[f]))
-        far = reach(lo, hi, m.state_theta[s])
-        if not far < limit[s]:
+        # The final orientation nearest the whole interval; the interval must lie within its pose.
+        s = min(range(len(theta_f)), key=lambda f: reach(lo, hi, theta_f[f]))
+        far = reach(lo, hi, theta_f[s])
+        if not far < limit_f[s]:
             reason = (_trace(bands, operations, links, nominal_sets, origin[k], final_states) if sets else
                       f"the start window {lo:.6g}..{hi:.6g} rad reaches out of every final state's pose")
             return BandReplay(sets=tuple(sets), proven=False, reason=reason)

@@ -9,7 +9,8 @@ bound: a class inside a proven one is proven):
   ``pose_within_rad`` of the nominal final state or its pi twin (of the final class, for a
   symmetric part).  Labels may differ: a split pair of parallel edges is the same pose.
 - ``etch_bias_guaranteed`` B (part units): the same for every edge moved along its normal by one
-  b in [-B, B] (edge directions kept, so it is a separate, larger figure).
+  b in [-B, B] (edge directions kept, so it is a separate, larger figure), proven cell by cell
+  along b (verify/bias_cells.py) rather than by bisection.
 - ``jaw_tilt_guaranteed_rad`` G: the same with the upper jaw's face turned by gamma in [-G, G].
 
 Each names what holds it open: the reason the band replay gives just above the bound (which
@@ -27,6 +28,7 @@ from squeezeroll.models.mechanics import COS_TOL
 from squeezeroll.models.pose_bands import TILT_MAX_RAD, PoseBands, ToleranceClass
 from squeezeroll.models.symmetry import class_states, mechanical_symmetry_order
 from squeezeroll.planner.band_replay import band_replay
+from squeezeroll.verify.bias_cells import bias_cover
 
 #: Bisection steps (on a log scale) for the largest proven bound: the bracket [1e-12 hi, hi]
 #: narrows to a factor of exp(ln(1e12) / 2^16) = 1.0004.
@@ -67,16 +69,22 @@ def largest_upper(mech):
 class Bound:
     """The largest proven value of one error (``axis``: a ToleranceClass field) with the others
     at ``base``: value, the pose band there (rad, None when value = 0 and even the drawn part is
-    not proven), and holds_open: why the next larger value is not proven."""
+    not proven), holds_open: why the next larger value is not proven, and cells: ((lo, hi), ...)
+    the bias cells that prove an etch bias (verify/bias_cells.py; empty: one proof at the bound)."""
     axis: str
     value: float
     pose_within_rad: float
     holds_open: str
     base: ToleranceClass
+    cells: tuple = ()
 
     def to_dict(self):
-        return {"guaranteed": self.value, "pose_within_rad": self.pose_within_rad, "holds_open": self.holds_open,
-                "with": self.base.to_dict(), "method": "proof on pose bands (planner/band_replay.py)"}
+        out = {"guaranteed": self.value, "pose_within_rad": self.pose_within_rad, "holds_open": self.holds_open,
+               "with": self.base.to_dict(), "method": "proof on pose bands (planner/band_replay.py)"}
+        if self.cells:
+            out.update(cells=[list(c) for c in self.cells],
+                       method="proof on pose bands, cell by cell along the bias (verify/bias_cells.py)")
+        return out
 
 
 def largest_proven(mech, plan, rep, base, axis, hi=None, steps=BISECTION_STEPS):
@@ -100,6 +108,14 @@ def largest_proven(mech, plan, rep, base, axis, hi=None, steps=BISECTION_STEPS):
         else:
             hi, why = mid, r.reason
     return Bound(axis, float(lo), best.pose_within_rad, why, base)
+
+
+def largest_bias(mech, plan, rep, base):
+    """Bound: the largest etch bias proven with the other errors at ``base`` (only its jaw error
+    may be nonzero), cell by cell along the bias up to the search's upper end."""
+    cover = bias_cover(mech, plan, rep, final_class(mech, rep), largest_upper(mech)["etch_bias"], base.jaw_error)
+    pose = cover.pose_within_rad if cover.bias > 0 else prove_class(mech, plan, rep, base).pose_within_rad
+    return Bound("etch_bias", cover.bias, pose, cover.holds_open, base, cells=cover.cells)
 
 
 def marginal_states(mech):
@@ -170,7 +186,7 @@ def vertex_guarantee(mech, plan, rep, jaw_error=0.0, curves=False):
     ``curves``, the trade-offs D(e) and D(G) too (TRADEOFF_POINTS bisections each)."""
     base = ToleranceClass(jaw_error=float(jaw_error))
     vertex = largest_proven(mech, plan, rep, base, "vertex_error")
-    bias = largest_proven(mech, plan, rep, base, "etch_bias")
+    bias = largest_bias(mech, plan, rep, base)
     tilt = largest_proven(mech, plan, rep, base, "jaw_tilt_rad")
     tradeoff, tilt_tradeoff = (), ()
     margin = rep.jaw_error_margin
