@@ -42,7 +42,7 @@ from squeezeroll.verify.roll_friction import roll_friction, roll_friction_closed
 from squeezeroll.models.pose_bands import ToleranceClass, biased_hull
 from squeezeroll.verify.tolerance import (breaks, plan_events, sample_class, smallest_breaking_part,
                                           smallest_breaking_scalar)
-from squeezeroll.verify.vertex_guarantee import TILT_MAX_RAD, largest_upper, prove_class, vertex_guarantee
+from squeezeroll.verify.vertex_guarantee import TILT_MAX_RAD, largest_upper, prove_judged, vertex_guarantee
 
 #: Hull vertices of two parts closer than this fraction of the part's size are the same part.
 SAME_PART_REL = 1e-9
@@ -340,9 +340,10 @@ def _vertex_tolerance(mech, plan, rep, orients, config):
     if tol is None:
         return out, NOT_JUDGED
     out["checked"] = {**tol.to_dict(), "class_from": "the plan (planned for it)" if planned_for else "the configuration"}
-    proof = prove_class(mech, plan, rep, tol)
+    proof, cells = prove_judged(mech, plan, rep, tol)
     if proof.proven:
-        out["checked"].update(verdict="proven", pose_within_rad=proof.pose_within_rad)
+        out["checked"].update(verdict="proven", pose_within_rad=proof.pose_within_rad,
+                              **({"cells": [list(c) for c in cells]} if cells else {}))
         return out, Verdict.of([])
     sampled = sample_class(plan, mech, rep, tol, samples=config.tolerance_samples, seed=config.seed)
     out["sampled"] = sampled.to_dict()

@@ -25,6 +25,7 @@ import sys
 from fractions import Fraction
 
 from flint import arb, ctx, fmpq
+from squeezeroll.verify.checker_bias import bias_cells_fact  # (standard library and python-flint only too)
 
 ctx.prec = 128
 TWO_PI = 2 * arb.pi()
@@ -680,6 +681,10 @@ class Checker:
                 continue
             if not all(v >= 0 for v in bound.values()):  # (a NaN or infinity is malformed: not a rational)
                 raise Refuted(f"the {what} guarantee: bounds must be >= 0; given {bound}")
+            cells = (tol["etch_bias"] if what == "etch bias" else c).get("cells")
+            if cells is not None:  # proven cell by cell along the bias: verify/checker_bias.py
+                out.append(bias_cells_fact(self, what, bound, cells, said, sys.modules[__name__]))
+                continue
             bands = Bands(self.h, bound["vertex_error"], bound["etch_bias"], bound["jaw_tilt_rad"])
             width = bands.replay(self.ops, self.start, self.ev["goal_states"], bound["jaw_error"], self.depths,
                                  self.ev["min_well_depth"])

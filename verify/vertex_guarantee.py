@@ -27,7 +27,7 @@ import numpy as np
 from squeezeroll.models.mechanics import COS_TOL
 from squeezeroll.models.pose_bands import TILT_MAX_RAD, PoseBands, ToleranceClass
 from squeezeroll.models.symmetry import class_states, mechanical_symmetry_order
-from squeezeroll.planner.band_replay import band_replay
+from squeezeroll.planner.band_replay import BandReplay, band_replay
 from squeezeroll.verify.bias_cells import bias_cover
 
 #: Bisection steps (on a log scale) for the largest proven bound: the bracket [1e-12 hi, hi]
@@ -54,6 +54,19 @@ def prove_class(mech, plan, rep, tol):
     """The BandReplay of ``plan`` (it must orient: see certify.py) for the ToleranceClass ``tol``."""
     return band_replay(PoseBands(mech, tol), plan.operations, plan.start, final_class(mech, rep), rep.sets,
                        plan.min_well_depth)
+
+
+def prove_judged(mech, plan, rep, tol):
+    """(BandReplay, cells) of the class ``tol``: one proof around the drawing or, when that fails and
+    the class is an etch bias with at most a jaw error, cell by cell along the bias (cells: the
+    ((lo, hi), ...) that prove it; () for one proof)."""
+    proof = prove_class(mech, plan, rep, tol)
+    if proof.proven or tol.vertex_error or tol.jaw_tilt_rad or not tol.etch_bias:
+        return proof, ()
+    cover = bias_cover(mech, plan, rep, final_class(mech, rep), tol.etch_bias, tol.jaw_error)
+    if cover.bias < tol.etch_bias:
+        return BandReplay(sets=(), proven=False, reason=cover.holds_open), ()
+    return BandReplay(sets=(), proven=True, pose_within_rad=cover.pose_within_rad), cover.cells
 
 
 def largest_upper(mech):
