@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings, strategies as st
 
+from squeezeroll.models.formats.part_files import bundled_part
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part
 from squeezeroll.models.pose_bands import ToleranceClass, biased_hull
@@ -26,6 +27,8 @@ from squeezeroll.verify.vertex_guarantee import final_class, largest_bias, large
 POSE_TOL = 1e-9
 #: Random 12-gons (seed 2002) whose default plans break at some bias the scan finds.
 BROKEN_12GONS = (3, 6, 11)
+#: The one of them the default run tries.
+QUICK_12GON = 11
 #: Each of them: guaranteed / smallest breaking bias found is at least this (the cells stop within
 #: bias_cells.CELL_REL of what they can prove, and the proofs around each biased hull lose a little more).
 TIGHT_RATIO = 0.9
@@ -62,7 +65,7 @@ def _unsound(mech, plan, rep, bound, biases):
     return bad
 
 
-@settings(max_examples=6, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=4, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(n=st.integers(3, 12), index=st.integers(0, 10_000), start=st.sampled_from(["any", "edges"]))
 def test_every_member_within_the_guarantee_ends_in_the_proven_band(n, index, start):
     mech, plan, rep = _planned(n, 31, index, start)
@@ -75,7 +78,7 @@ def test_every_member_within_the_guarantee_ends_in_the_proven_band(n, index, sta
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("index", range(60))
+@pytest.mark.parametrize("index", range(200))
 def test_every_member_within_the_guarantee_ends_in_the_proven_band_many_parts(index):
     mech, plan, rep = _planned(3 + index % 10, 47, index, ("any", "edges")[index % 2])
     bound = largest_bias(mech, plan, rep, ToleranceClass())
@@ -94,7 +97,7 @@ def test_with_a_jaw_error_every_roll_off_by_it_stays_in_the_band():
             assert err.max() <= bound.pose_within_rad + POSE_TOL and np.all(err < limit), (b, x_off)
 
 
-@pytest.mark.parametrize("index", BROKEN_12GONS)
+@pytest.mark.parametrize("index", [pytest.param(i, marks=pytest.mark.slow) if i != QUICK_12GON else i for i in BROKEN_12GONS])
 def test_the_guarantee_is_nearly_the_smallest_breaking_bias(index):
     mech, plan, rep = _planned(12, 2002, index)
     bound = largest_bias(mech, plan, rep, ToleranceClass())
@@ -104,6 +107,19 @@ def test_the_guarantee_is_nearly_the_smallest_breaking_bias(index):
     # what one proof around the drawing reaches (bisection on the class around the nominal hull).
     assert TIGHT_RATIO * abs(breaking.value) <= bound.value < abs(breaking.value)
     assert bound.value >= 2 * largest_proven(mech, plan, rep, ToleranceClass(), "etch_bias").value
+
+
+def test_the_rectangle_is_guaranteed_nearly_to_where_it_ceases_to_exist():
+    # The 30 x 10 um rectangle biased by b is (30 + 2b) x (10 + 2b): no part exists at b <= -5 um, so
+    # no tolerance reaches 5 um; every smaller bias keeps a rectangle, which the plan orients (the scan
+    # finds no other break).
+    part = bundled_part("rectangle")
+    mech = Mechanics(part.hull)
+    plan = make_plan(part, mech=mech)
+    rep = replay(mech, plan.operations, start_orientations(mech, plan.start))
+    bound = largest_bias(mech, plan, rep, ToleranceClass())
+    assert 0.95 * 5.0 <= bound.value < 5.0
+    assert abs(smallest_breaking_scalar(plan, mech, rep, "etch_bias", largest_upper(mech)["etch_bias"]).value) >= 5.0 - 1e-6
 
 
 def test_a_cell_around_a_breaking_bias_is_not_proven():
