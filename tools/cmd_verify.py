@@ -152,8 +152,9 @@ def _print_tolerance(t, u):
         s = t[key]
         found = s.get("breaking")
         print(f"guaranteed {name} {fmt(s['guaranteed'], 4)} {unit}"
-              + (f" (every member within {fmt(s['pose_within_rad'], 3)} rad)" if s["pose_within_rad"] is not None
-                 else "")
+              + (f" (every member within {fmt(s['pose_within_rad'], 3)} rad"
+                 + (f"; proven in {len(s['cells'])} cells along the bias)" if s.get("cells") else ")")
+                 if s["pose_within_rad"] is not None else "")
               + (f"; smallest breaking {name} found {fmt(found['value'], 4)} {unit} (guaranteed / found = "
                  f"{s['guaranteed_over_breaking']:.3f})" if found else ""))
     if "sampled" in t:
