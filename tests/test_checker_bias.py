@@ -20,7 +20,7 @@ from squeezeroll.planner.plan import make_plan
 from squeezeroll.planner.replay import replay, start_orientations
 from squeezeroll.verify import checker
 from squeezeroll.verify.certify import CertifyConfig, certify
-from squeezeroll.verify.checker_bias import biased_rational_hull
+from squeezeroll.verify.checker_bias import biased_rational_hull, well_depths
 from squeezeroll.verify.tolerance import breaks, smallest_breaking_scalar
 from squeezeroll.verify.vertex_guarantee import largest_upper
 
@@ -147,3 +147,11 @@ def test_the_rational_biased_hull_is_the_bias_with_exact_edge_directions():
             f = [Fraction(int(V[(i + 1) % n][k].p), int(V[(i + 1) % n][k].q)) - Fraction(int(V[i][k].p), int(V[i][k].q))
                  for k in (0, 1)]
             assert e[0] * f[1] - e[1] * f[0] == 0 and e[0] * f[0] + e[1] * f[1] > 0
+
+
+def test_well_depths_of_a_hull_are_the_checkers_own():
+    # (the checker derives the drawing's depths from its basins; checker_bias.well_depths from the maxima around each
+    # state, for a biased hull: the two must agree on the drawing)
+    ck = checker.Checker(_cert())
+    mine = well_depths(ck.h)
+    assert len(mine) == len(ck.depths) and all(abs(a - b) < 1e-12 for a, b in zip(mine, ck.depths))
