@@ -39,6 +39,8 @@ QUICK_PARTS = 12
 SLOW_PARTS = 300
 #: Round-off allowed between the proven band and a member's replayed pose (rad).
 POSE_TOL = 1e-9
+#: A combined class's share of the guaranteed etch bias (the other errors: a quarter of theirs).
+JOINT_BIAS = 0.04
 
 
 @functools.lru_cache(maxsize=None)
@@ -392,8 +394,10 @@ def test_a_bias_and_a_tilt_class_flip_at_the_guarantee_and_the_breaking_member(p
 def test_a_combined_class_is_judged_as_a_whole(pentagon):
     part, mech, plan = pentagon
     g = certify(plan, mech, CertifyConfig()).tolerance
+    # (the etch bias is guaranteed along the bias alone, cell by cell: far more than one proof of every
+    # error at once absorbs, so the combined class takes a smaller share of it)
     half = CertifyConfig(vertex_tolerance=0.25 * g["vertex_tolerance_guaranteed"],
-                         etch_bias=0.25 * g["etch_bias_guaranteed"], jaw_tilt_rad=0.25 * g["jaw_tilt_guaranteed_rad"])
+                         etch_bias=JOINT_BIAS * g["etch_bias_guaranteed"], jaw_tilt_rad=0.25 * g["jaw_tilt_guaranteed_rad"])
     assert certify(plan, mech, half).vertex_tolerance.holds
     whole = dataclasses.replace(half, vertex_tolerance=g["vertex_tolerance_guaranteed"],
                                 etch_bias=g["etch_bias_guaranteed"], jaw_tilt_rad=g["jaw_tilt_guaranteed_rad"],
