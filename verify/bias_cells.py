@@ -64,15 +64,14 @@ def _side(prove, sign, upper):
     """(reach, [(lo, hi, pose band)], why): the cells proven from 0 outwards on the side ``sign``."""
     reach, width, cells = 0.0, FIRST_CELL * upper, []
     while reach < upper:
-        width = min(width, upper - reach)
-        out = reach + width
+        out = min(reach + width, upper)  # (the last cell ends at ``upper`` exactly)
         lo, hi = (reach, out) if sign > 0 else (-out, -reach)
         got = prove(lo, hi)
         if got.proven:
             cells.append((lo, hi, got.pose_within_rad))
             reach, width = out, width * CELL_GROWTH
             continue
-        why, width = got.reason, width / CELL_GROWTH
+        why, width = got.reason, (out - reach) / CELL_GROWTH
         if width < CELL_REL * reach or width <= np.finfo(float).eps * upper:
             return reach, cells, why
     return reach, cells, "the search's upper end"
