@@ -12,6 +12,7 @@ from fractions import Fraction
 import numpy as np
 import pytest
 
+from squeezeroll.models.formats.part_files import bundled_part
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part
 from squeezeroll.models.pose_bands import biased_hull
@@ -155,3 +156,14 @@ def test_well_depths_of_a_hull_are_the_checkers_own():
     ck = checker.Checker(_cert())
     mine = well_depths(ck.h)
     assert len(mine) == len(ck.depths) and all(abs(a - b) < 1e-12 for a, b in zip(mine, ck.depths))
+
+
+def test_a_part_with_a_flat_edge_is_verified_cell_by_cell():
+    # The triangle's edge 0 is horizontal: both its ends keep one exact rational y in every biased hull, so
+    # the checker's contact line between them has a y difference of exactly 0 (a ball around it).
+    part = bundled_part("triangle")
+    mech = Mechanics(part.hull)
+    d = json.loads(json.dumps(certify(make_plan(part, mech=mech), mech, CertifyConfig()).to_dict()))
+    assert d["vertex_tolerance"]["etch_bias"]["cells"]
+    status, lines = checker.check(d)
+    assert status == 0, lines[:2]

@@ -55,6 +55,9 @@ def prove_bias_cell(mech, plan, rep, final, lo, hi, jaw_error=0.0):
     except DegenerateMechanics as exc:
         return BandReplay(sets=(), proven=False, reason=f"the member at bias {centre:.6g}: {exc}")
     bands = PoseBands(member, ToleranceClass(etch_bias=half, jaw_error=jaw_error))
+    if not np.all(np.isfinite(bands.line_turn(member.lower_vertex, member.upper_vertex))):
+        # (the bands would let such a phase turn anywhere; the checker, stricter, proves nothing there)
+        return BandReplay(sets=(), proven=False, reason=f"a contact line may collapse around bias {centre:.6g}")
     final = list(final)
     return band_replay(bands, plan.operations, plan.start, final, rep.sets, plan.min_well_depth,
                        final_poses=(mech.state_theta[final], pose_limits(mech)[final]))

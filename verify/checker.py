@@ -328,7 +328,7 @@ class Bands:
     def turn(self, L, U):
         """The largest turn (rad) of the contact line from vertex L to U over the class, or None."""
         (xl, yl), (xu, yu) = self.V[L], self.V[U]
-        length = ((xu - xl) ** 2 + (yu - yl) ** 2).sqrt()
+        length = ((xu - xl) * (xu - xl) + (yu - yl) * (yu - yl)).sqrt()  # (a ball ** 2 is NaN when it holds 0)
         grow = self.B * (self.wn[L] + self.wn[U])
         t = _asin((2 * self.D + grow) / (length - grow)) if length - grow > 0 else None
         return None if t is None else t + BAND_PAD
