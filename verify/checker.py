@@ -33,6 +33,7 @@ from squeezeroll.verify.checker_input import (Malformed, Q, Refuted, Undecided, 
                                               outline_moments, outline_rings, part_sha256, plan_file, validate)
 from squeezeroll.verify.checker_records import AGREE_REL, agree as _agree, ball, num as _num
 
+from squeezeroll.verify.checker_bias import bias_cells_fact
 from squeezeroll.verify.checker_pose import final_pose
 
 ctx.prec = 128
@@ -296,7 +297,7 @@ class Bands:
     def turn(self, L, U):
         """The largest turn (rad) of the contact line from vertex L to U over the class, or None."""
         (xl, yl), (xu, yu) = self.V[L], self.V[U]
-        length = ((xu - xl) ** 2 + (yu - yl) ** 2).sqrt()
+        length = ((xu - xl) * (xu - xl) + (yu - yl) * (yu - yl)).sqrt()  # (a ball ** 2 is NaN when it holds 0)
         grow = self.B * (self.wn[L] + self.wn[U])
         t = _asin((2 * self.D + grow) / (length - grow)) if length - grow > 0 else None
         return None if t is None else t + BAND_PAD
@@ -698,6 +699,10 @@ class Checker:
                 continue
             if not all(v >= 0 for v in bound.values()):  # (a NaN or infinity is malformed: not a rational)
                 raise Refuted(f"the {what} guarantee: bounds must be >= 0; given {bound}")
+            cells = (tol["etch_bias"] if what == "etch bias" else tol["checked"] if what == "judged class" else {}).get("cells")
+            if cells is not None:  # proven cell by cell along the bias: verify/checker_bias.py
+                out.append(bias_cells_fact(self, what, bound, cells, said, sys.modules[__name__]))
+                continue
             bands = Bands(self.h, bound["vertex_error"], bound["etch_bias"], bound["jaw_tilt_rad"])
             width = bands.replay(self.ops, self.start, self.ev["goal_states"], bound["jaw_error"], self.depths,
                                  self.ev["min_well_depth"])

@@ -97,14 +97,15 @@ INERTIA = {"mass_kg": NONNEG, "com_P": PAIR, "jaw_mass_kg": NONNEG, "preload_N":
            "length_unit_m": POS}
 BOUND = {"vertex_error": NONNEG, "etch_bias": NONNEG, "jaw_tilt_rad": NONNEG, "jaw_error": NONNEG}
 AXIS = {"guaranteed": NONNEG, "pose_within_rad": _null(NONNEG), "holds_open": ANY, "with": BOUND, "method": ANY,
-        "breaking": ANY, "guaranteed_over_breaking?": ANY}
+        "breaking": ANY, "guaranteed_over_breaking?": ANY, "cells?": _list(PAIR)}
 TOLERANCE = {
     "vertex_tolerance_guaranteed": NONNEG, "jaw_error": NONNEG, "method": ANY, "pose_within_rad": _null(NONNEG),
     "marginal_states": ANY, "weakest_event": ANY, "tradeoff": ANY, "tilt_tradeoff": ANY, "etch_bias_guaranteed": NONNEG,
     "etch_bias": AXIS, "jaw_tilt_guaranteed_rad": NONNEG, "jaw_tilt": AXIS, "statement": ANY, "breaking_searched": BOOL,
     "breaking_part": ANY, "guaranteed_over_breaking?": ANY, "sampled?": ANY,
     "checked?": {**BOUND, "class_from": _one_of("the configuration", "the plan (planned for it)"),
-                 "verdict": _one_of("proven", "refuted", "not proven"), "pose_within_rad?": NONNEG}}
+                 "verdict": _one_of("proven", "refuted", "not proven"), "pose_within_rad?": NONNEG,
+                 "cells?": _list(PAIR)}}
 FRICTION = {"preload_N": POS, "gravity": PAIR, "adhesion_N": NONNEG, "mu_cap": POS, "rel_tol": POS,
             "interior_samples": NAT, "refine": BOOL, "solver": _one_of("drake", "cvxpy")}
 CONFIG = {"mu_available": _null(POS), "margin_required": _null(POS), "friction": FRICTION,
