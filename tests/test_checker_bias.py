@@ -128,7 +128,7 @@ def test_a_judged_bias_class_beyond_one_proof_is_proven_in_cells_and_verified():
     checked = d["vertex_tolerance"]["checked"]
     assert d["certified"] and checked["verdict"] == "proven" and checked["cells"]
     status, lines = checker.check(d)
-    assert status == 0 and any(line.startswith("  - the judged class") and "cells along the bias" in line
+    assert status == 0 and any(line.startswith("  - judged class") and "cells along the bias" in line
                                for line in lines), lines
     checked["etch_bias"] = 1.2 * B  # past its cells
     status, lines = checker.check(d)
