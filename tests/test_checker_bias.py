@@ -130,7 +130,7 @@ def test_a_judged_bias_class_beyond_one_proof_is_proven_in_cells_and_verified():
     status, lines = checker.check(d)
     assert status == 0 and any(line.startswith("  - judged class") and "cells along the bias" in line
                                for line in lines), lines
-    checked["etch_bias"] = 1.2 * B  # past its cells
+    checked["etch_bias"] = d["config"]["etch_bias"] = 1.2 * B  # the class asked (and recorded) past its cells
     status, lines = checker.check(d)
     assert status == 1 and "do not cover" in lines[0], lines[0]
 
