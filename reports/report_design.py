@@ -92,7 +92,7 @@ def _answer_html(summary):
 
 def write_design(result, out_dir, judge_check):
     """Write the design folder of ``result`` (design.search.DesignResult with an answer) into
-    ``out_dir``; ``judge_check(cert_dict)`` is verify.checker.check.  Returns (summary dict with
+    ``out_dir``; ``judge_check(cert_dict, folder=...)`` is verify.checker.check.  Returns (summary dict with
     the files and the checker's verdict, Path of index.html)."""
     out = Path(out_dir)
     j = result.best.judgement
@@ -102,7 +102,7 @@ def write_design(result, out_dir, judge_check):
     write_plan(j.plan, out / "plan.json", j.mech)
     cert = j.cert.for_plan_file(out / "plan.json", recorded_as="plan.json").to_dict()
     write_json(out / "cert.json", cert)
-    status, lines = judge_check(cert)
+    status, lines = judge_check(cert, folder=out)
     plot_design(result.base.judgement.part, part if result.changed else None, out / "design.png")
     summary = {**result.to_dict(), "files": {name: name for name in DESIGN_FILES},
                "check": {"status": status, "verified": status == 0, "lines": lines}}

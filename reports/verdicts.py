@@ -5,6 +5,7 @@ plan needs.
 """
 from squeezeroll.models.numbers import fmt
 from squeezeroll.models.wells import shallow_well_warning
+from squeezeroll.verify.certificate import verdict_status as certificate_status
 
 #: Dry silicon on silicon rarely has a friction coefficient above about this (the demo's jaws: 0.6).
 MU_SILICON = 1.0
@@ -14,12 +15,8 @@ VERDICT_NAMES = {"orients": "orients", "records": "records", "friction": "fricti
 
 
 def verdict_status(cert):
-    """The report's verdict of certificate data ``cert``: ``certified`` (friction judged and every
-    judged claim holds), ``not certified`` (a judged claim fails) or ``friction not judged``
-    (every judged claim holds, but no jaws' mu was given)."""
-    if not cert["certified"]:
-        return "not certified"
-    return "certified" if cert["verdicts"]["friction"]["judged"] else "friction not judged"
+    """The report's verdict of certificate data ``cert`` (verify/certificate.verdict_status)."""
+    return certificate_status(cert["certified"], cert["verdicts"]["friction"]["judged"])
 
 
 def headline(data):

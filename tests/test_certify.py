@@ -293,7 +293,7 @@ def test_without_mu_friction_is_not_judged_and_the_output_says_so(pentagon, caps
     assert main(["certify", str(path)]) == 0
     out = capsys.readouterr().out
     assert "friction not judged (give --mu)" in out
-    assert "CERTIFIED: orients, records proven; not judged: friction, margin, vertex_tolerance" in out
+    assert "FRICTION NOT JUDGED: orients, records proven; not judged: friction, margin, vertex_tolerance" in out
 
 
 def test_the_verdict_line_names_the_verdict_that_fails(tmp_path, capsys):

@@ -1980,3 +1980,13 @@ def test_any_field_replaced_or_deleted_is_answered_without_a_traceback(pick, val
         parent[path[-1]] = value
     status, lines = checker.check(out)
     assert status in (0, 1, 2) and (status != 2 or len(lines) == 1)
+
+
+def test_a_plan_file_named_without_the_certificate_s_folder_is_looked_for_here(tmp_path, monkeypatch):
+    # check(cert) without a folder looks for the named plan file in the working folder only: here none
+    # is found, so the certificate's own copy is checked, and said so.
+    monkeypatch.chdir(tmp_path)
+    d, _ = _plain_cert()
+    d["plan"]["path"], d["plan"]["sha256"] = "plan.json", "0" * 64
+    status, lines = checker.check(d)
+    assert status == 0 and any("plan.json is not found" in line for line in lines), lines

@@ -10,7 +10,9 @@ from squeezeroll.tools.common import (EXIT_BAD_INPUT, EXIT_NEGATIVE, EXIT_OK, MA
                                       number_in, part_arguments, part_file_arguments, positive_float, read_part,
                                       start_argument, tolerance_class_arguments)
 
+from squeezeroll.verify.certificate import verdict_status
 from squeezeroll.verify.part_friction import MU_PLAUSIBLE
+
 
 def cmd_certify(args):
     from squeezeroll.models.files import write_json
@@ -105,7 +107,7 @@ def _print_certificate(args, plan, cert):
 def verdict_line(cert):
     """The certificate's verdict in one line: what is proven, what FAILS, what was not judged."""
     failed = [name for name, v in cert.verdicts.items() if v.judged and not v.holds]
-    return (("CERTIFIED" if cert.certified else "NOT CERTIFIED")
+    return (verdict_status(cert.certified, cert.friction.judged).upper()
             + f": {', '.join(cert.certified_for) or 'nothing'} proven"
             + (f"; FAILS: {', '.join(failed)}" if failed else "")
             + (f"; not judged: {', '.join(cert.not_judged)}" if cert.not_judged else ""))

@@ -31,6 +31,15 @@ SCHEMA_ID = "squeezeroll.certificate/2"
 VERDICTS = ("orients", "records", "friction", "margin", "vertex_tolerance")
 
 
+def verdict_status(certified, friction_judged):
+    """The verdict a person reads, from a certificate's ``certified`` and whether the jaws' friction
+    was judged: ``certified`` (friction judged and every judged claim holds), ``not certified`` (a
+    judged claim fails) or ``friction not judged`` (every judged claim holds, no jaws' mu given)."""
+    if not certified:
+        return "not certified"
+    return "certified" if friction_judged else "friction not judged"
+
+
 @dataclass(frozen=True)
 class Verdict:
     """One check: judged (asked for and decided), holds (None when not judged), why it fails."""

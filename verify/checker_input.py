@@ -371,7 +371,8 @@ def plan_file(cert, folder):
         if (path is None) != (sha is None):
             raise Refuted(f"plan.path {path!r} and plan.sha256 {sha!r}: one without the other")
         return None, "the certificate names no plan file: the operations are its own copy"
-    places = [Path(path)] if Path(path).is_absolute() else [Path(folder) / path] * (folder is not None) + [Path(path)]
+    places = [Path(path)] if Path(path).is_absolute() else \
+        ([Path(folder) / path] if folder is not None else []) + [Path(path)]
     found = [p for p in places if p.is_file()]
     if not found:
         return None, f"the plan file {path} is not found: the operations are the certificate's own copy"
