@@ -368,20 +368,33 @@ def mut_grasp(base, rng):
                      variants=(STALE, REWRITTEN))
 
 
+#: Draws of a vertex move before a mutant of a non-convex outline is given up.
+MOVE_TRIES = 20
+
+
 def mut_vertex(base, rng):
     d = copy.deepcopy(base.data)
     V = np.array(d["part"]["vertices"], dtype=float)
     size = float(np.ptp(base.part.hull, axis=0).max())
     hull_index = base.part.hull_index if base.part.hull_index is not None else np.arange(len(V))
-    v = int(rng.choice(hull_index))
-    frac = float(rng.uniform(0.01, 0.20))
-    phi = float(rng.uniform(0, 2 * np.pi))
-    V[v] += frac * size * np.array([np.cos(phi), np.sin(phi)])
-    d["part"]["vertices"] = V.tolist()
+    for _ in range(MOVE_TRIES):  # a move that makes a non-convex outline cross itself is no part: draw again
+        v = int(rng.choice(hull_index))
+        frac = float(rng.uniform(0.01, 0.20))
+        phi = float(rng.uniform(0, 2 * np.pi))
+        moved = V.copy()
+        moved[v] += frac * size * np.array([np.cos(phi), np.sin(phi)])
+        try:
+            part = make_part(moved, units=d["part"]["units"])
+        except SqueezeRollError:
+            continue
+        break
+    else:
+        return []
+    d["part"]["vertices"] = moved.tolist()
     note = f"vertex {v} moved by {100 * frac:.1f} % of the size"
     out = _variants(base, "part vertex moved", d, note, variants=(STALE,))
     # rewrite_records keeps the file's symmetry_order: a careful tamperer states the new shape's.
-    k = hull_symmetry_order(make_part(V, units=d["part"]["units"]).hull)
+    k = hull_symmetry_order(part.hull)
     out += _variants(base, "part vertex moved", {**d, "symmetry_order": k}, note, variants=(REWRITTEN, KEPT))
     fresh = rewrite_records(d)
     partial = copy.deepcopy(d)  # the part's own fields made consistent, the plan's records left stale
