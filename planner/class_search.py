@@ -34,7 +34,7 @@ from squeezeroll.planner.lexicographic import best_path
 from squeezeroll.planner.operations import Roll, Squeeze
 
 #: Sets one layer may hold; beyond it only the smallest sets are kept and lengths past that
-#: layer are no longer proven shortest (and a refusal says so).
+#: layer are not proven shortest (and a refusal says so).
 LAYER_CAP = 3000
 #: Goals of the first successful layer whose best paths are proven by band replay, best first.
 GOALS_TRIED = 12

@@ -48,7 +48,7 @@ CRITERIA = {
     "travel": Criterion("travel", "min_sum", lambda s: np.abs(s.x), "least total translation"),
 }
 
-#: Tie-breaks among shortest plans, in order (docs/conventions.md, issue 2).
+#: Tie-breaks among shortest plans, in order (docs/conventions.md).
 DEFAULT_OBJECTIVE = ("rolls", "margin", "travel")
 
 

@@ -258,7 +258,7 @@ def _plan_file(tmp_path, part_path, *extra):
 
 @pytest.mark.parametrize("start", ["any", "edges"])
 def test_a_plan_that_does_not_orient_is_refused_even_with_consistent_records(tmp_path, capsys, start):
-    # Issue 9: x = 0.001 lies in the identity cell of the trapezoid's states (their nearest
+    # x = 0.001 lies in the identity cell of the trapezoid's states (their nearest
     # thresholds are 0.98 and 1.57 away), so the final set keeps all four states.
     path = _plan_file(tmp_path, PARTS / "trapezoid.json", "--start", start)
     data = json.loads(path.read_text())

@@ -131,7 +131,7 @@ def test_tampered_plan_fails_replay_with_exit_1(capsys, tmp_path):
     assert run(capsys, "plan", TRAPEZOID, "-o", out_file)[0] == 0
     data = json.loads(out_file.read_text())
     # Move the roll from (1.568929, 6.271602) across the state at 0's threshold 6.271602
-    # (to 7.0, before its next threshold 8.821112): state 0 now goes to state 1.
+    # (to 7.0, before its next threshold 8.821112): state 0 goes to state 1.
     data["operations"][1]["x"] = 7.0
     out_file.write_text(json.dumps(data))
     code, out, _ = run(capsys, "replay", out_file)

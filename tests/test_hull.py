@@ -213,7 +213,7 @@ def test_wrong_shape_is_an_error():
 @pytest.mark.parametrize("scale, words", [(1e200, "give its vertices in a smaller unit"),
                                           (1e-200, "give its vertices in a larger unit")])
 def test_a_part_beyond_double_precision_gets_a_one_line_size_error(scale, words):
-    # Issue 9: coordinates near 1e200 ended in a scipy message ("value of p too large").
+    # Coordinates near 1e200 would otherwise end in a scipy message ("value of p too large").
     with pytest.raises(SqueezeRollError, match=words):
         convex_hull(scale * np.array(RECT))
 

@@ -1,15 +1,15 @@
-"""Issue 24: the need at speed on parts it was not fitted to, one test per cause found.
+"""The need at speed on parts it was not fitted to, one test per cause found.
 
 Causes, each checked against its own truth:
 
-- a squeeze's guarded position ramp threw the part over a shallow rim when its lagging jaw caught
-  up (issue 24's 8-gon): squeezes are now pushes (jaw_trajectory.py); the 8-gon holds at 1.03 x
-  its need from every start and slips at 0.97 x;
+- a squeeze's guarded position ramp throws the part over a shallow rim when its lagging jaw catches
+  up (the 8-gon random_polygon(8, 4321, 17)): squeezes are pushes (jaw_trajectory.py); the 8-gon
+  holds at 1.03 x its need from every start and slips at 0.97 x;
 - a landing's impulse: the simulation delivers it within a step or two, so the model's landing
   time is the step, an upper bound; rolls stop where a landing would bind
   (TrajectoryConfig.landing_allowance), and then need the closed form, which the simulation meets;
 - point contact on a flat edge hops between its corners and chatters, locking tangential forces
-  up to the friction cone in: the part now touches by a sphere at each vertex
+  up to the friction cone in: the part touches by a sphere at each vertex
   (ContactConfig.part_contact), and a held state needs the closed form;
 - slip seen by the forces: a landing can slide for a step by far less than a burst; the contact
   force on the friction cone is judged (simulation.SLIDE_TOL, slip.friction_used).
@@ -40,7 +40,7 @@ from squeezeroll.trajectories.slip import friction_used
 TOL_USED = 0.01
 
 
-def _issue24_part():
+def _eight_gon_part():
     """random_polygon(8, 4321, 17) scaled to 40 um across: its default plan s, r_24.15, r_21.80."""
     part = make_part(scaled_random_polygon(8, 4321, 17, 40.0), units="um", name="8-gon #17")
     mech = Mechanics(part.hull)
@@ -98,7 +98,7 @@ def test_every_basin_gets_a_start(n, seed):
 def test_a_push_squeezes_every_start_to_its_state_within_its_phase():
     # The push's time law (prediction) reaches each state before the phase ends: the phase lasts the
     # free gap at the squeeze speed plus 1.5 x the longest squeeze (squeeze_time, the same law).
-    part, mech, plan = _issue24_part()
+    part, mech, plan = _eight_gon_part()
     traj = build_trajectory(plan, mech)
     r = traj.resolved
     grasp = traj.phases[1]
@@ -119,7 +119,7 @@ def test_a_push_squeezes_every_start_to_its_state_within_its_phase():
 
 
 def test_the_default_trajectory_needs_the_closed_form_at_speed():
-    part, mech, plan = _issue24_part()
+    part, mech, plan = _eight_gon_part()
     need = dynamic_need(build_trajectory(plan, mech))
     unstopped = dynamic_need(build_trajectory(plan, mech, TrajectoryConfig(landing_allowance=None)))
     assert unstopped.mu_dynamic > 1.05 * unstopped.mu_static  # the 8-gon lands hard when its rolls do not stop
@@ -128,9 +128,9 @@ def test_the_default_trajectory_needs_the_closed_form_at_speed():
 
 # ----------------------------------------------------------------------------- slow: Drake
 @pytest.mark.slow
-def test_issue_24s_8_gon_holds_at_1_03_and_slips_at_0_97():
-    # The throw (a guarded ramp's catch-up over a 0.095 um rim from start 7) is gone with the push.
-    part, mech, plan = _issue24_part()
+def test_the_8_gon_holds_at_1_03_and_slips_at_0_97():
+    # A guarded ramp's catch-up throws the part over a 0.095 um rim from start 7; the push does not.
+    part, mech, plan = _eight_gon_part()
     traj = build_trajectory(plan, mech)
     need = dynamic_need(traj)
     thetas = choose_starts(plan, mech, "all")

@@ -21,9 +21,9 @@ def _part(n, seed, index):
     (15, 2, 0.4967732475910095, 0.4967732475910095),
     (15, 6, 0.4724, 0.4724),
 ])
-def test_issue_parts_keep_their_minimum_at_small_margins(n, index, mu_min, mu_min_shortest):
-    # Issue 9: at 1e-5 X_rev these parts reported 0.5673 and 0.6089, above the value at 1e-4:
-    # a cell's margin recomputed from its placed x lost the 1e-12 relative slack to round-off.
+def test_these_parts_keep_their_minimum_at_small_margins(n, index, mu_min, mu_min_shortest):
+    # A cell's margin recomputed from its placed x would lose the 1e-12 relative slack to round-off:
+    # at 1e-5 X_rev these parts would report 0.5673 and 0.6089, above the value at 1e-4.
     part, mech = _part(n, 2002, index)
     for fraction in (1e-4, 1e-5, 1e-6, 1e-7, 1e-8):
         pf = part_friction(part, mech, margin=fraction * mech.X_rev)

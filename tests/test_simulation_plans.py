@@ -1,5 +1,6 @@
 """Simulated plans end where the certificate says (trajectories/run_plan.py), and when they cannot,
-the output says why: the defects of issue 10 reproduced, and the need at speed checked in Drake.
+the output says why: the defects of random_polygon(6, 2002, 5)'s plan reproduced, and the need at
+speed checked in Drake.
 
 The Drake runs are slow (CI runs them); the resolution notes are plain functions.
 """
@@ -33,8 +34,8 @@ def random_part(n, index):
 @pytest.fixture(scope="module")
 def hexagon():
     """random_polygon(6, 2002, 5): its start-edges plan s, r_-1.03 needs 1.403 and keeps 0.037 um from
-    the threshold; at the old damping (7.5 % of the preload at vmax) 4 of its 12 starts were thrown past
-    state 3 into state 4 by a vertex landing on the compliant upper jaw in the last squeeze."""
+    the threshold; at a compliant damping of 7.5 % of the preload at vmax a guarded ramp throws 4 of its
+    12 starts past state 3 into state 4 by a vertex landing on the compliant upper jaw in the last squeeze."""
     part, mech = random_part(6, 5)
     plan = make_plan(part, start="edges", mech=mech)
     assert plan.paper_notation() == "s, r_-1.03"
@@ -52,7 +53,7 @@ def test_the_hexagon_ends_in_its_planned_state_from_every_start(hexagon):
 
 @pytest.mark.slow
 def test_a_push_does_not_throw_the_part(hexagon):
-    # At the old damping (7.5 % of the preload at vmax) 4 of 12 starts were thrown by the guarded ramp; the
+    # At a damping of 7.5 % of the preload at vmax a guarded ramp throws 4 of 12 starts; the
     # push's own damper holds them even at 0.5 %.
     part, mech, plan = hexagon
     for damping in (0.075, 0.005):

@@ -62,8 +62,8 @@ class TrajectoryConfig(ConfigDict):
     wherever an edge landing flat on the upper (held) jaw, from an orientation the plan puts
     before it, would need more friction at speed than (1 + landing_allowance) x the plan's
     quasi-static need (with the part's own masses or the default simulation's:
-    dynamic_need.binding_landings); landing at rest, it has no impulse (verify/landing.py; issue
-    24).  None: the rolls never stop.
+    dynamic_need.binding_landings); landing at rest, it has no impulse (verify/landing.py).
+    None: the rolls never stop.
     """
     limits: TrajectoryLimits = field(default_factory=TrajectoryLimits)
     preload_N: float = 1e-6             # N, grip force (a compliant jaw's preload; a squeeze's push)

@@ -11,9 +11,9 @@ Two inertias are evaluated, because they differ by many orders of magnitude:
   part's peak inertial force is ``SimulationConfig.inertia_ratio`` x the preload, to keep the
   solver well conditioned: trajectories/sim_config.py) and the simulation's time step as the
   landing time.  A near-rigid SAP contact delivers a landing's impulse within a step or two:
-  on issue 24's plans the step an edge lands in carries 59 to 100 % of the modelled excess over
-  the quasi-static need, the rest in the next steps, so the model is an upper bound.  (The
-  relaxation time of 3 steps, the landing time before, under-estimated the need by up to 6 %.)
+  on the plans of tools/bench/sim_unseen.py the step an edge lands in carries 59 to 100 % of the
+  modelled excess over the quasi-static need, the rest in the next steps, so the model is an upper bound.  (The
+  relaxation time of 3 steps, as the landing time, under-estimates the need by up to 6 %.)
   This is what ``simulate`` meets.
 
 By default a trajectory's rolls come to rest wherever a landing would need more than the plan's

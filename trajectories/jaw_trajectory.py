@@ -24,7 +24,7 @@ Phases, in order (the paper's primitives, Fig. 3):
    with the preload), then ``squeeze`` (a push, the upper jaw compliant).
 4. after every motion a ``settle`` phase holds the modes for ``settle_s``.
 
-Why a squeeze is a push and not a position ramp with a force limit (issue 24): where the force
+Why a squeeze is a push and not a position ramp with a force limit: where the force
 cannot turn the part as fast as a ramp asks (near a maximum of d) the ramp's jaw falls behind
 it, and where it can again the jaw catches up, pushing with the whole preload, and spins the
 part faster than it rolls when the ramp takes hold again: the part leaves both jaws and may

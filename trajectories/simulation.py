@@ -12,7 +12,7 @@ moved (a burst in a short window, or an operation's total, above SAP's creep), a
 rolls and their settling, by the contact forces: a jaw's contact *slides* in a step whose
 tangential force reaches mu x its normal force (slip.friction_used).  A landing's impulse can
 make a contact slide for a step or two by far less than a burst; the forces see it, the distance
-does not (issue 24).  A squeeze, with the upper jaw compliant, may slide (it is the paper's
+does not.  A squeeze, with the upper jaw compliant, may slide (it is the paper's
 frictionless grasp); its slip is reported, not judged.
 """
 import math
@@ -33,12 +33,13 @@ from squeezeroll.trajectories.slip import contact_slip, friction_used
 TOUCH_TOL = 1e-3
 #: A jaw's contact slides in a step whose friction used is at least (1 - SLIDE_TOL) x mu.  SAP
 #: puts a sliding contact's force on its friction cone (to round-off) and a sticking one inside
-#: it: the largest sticking ratio measured on issue 24's landings is 0.95 mu.
+#: it: the largest sticking ratio measured on the landings of tools/bench/sim_unseen.py is
+#: 0.95 mu.
 SLIDE_TOL = 1e-4
 #: A jaw pressing with less than this fraction of the preload does not grip: the friction used is
 #: judged in the rolls and their settling (where the certificate states each roll's need) in steps
 #: where both jaws grip.  A held grasp is judged by distance only: the jaw meeting a part that
-#: rests against the upper jaw is an impact, outside the quasi-static model (issue 24).
+#: rests against the upper jaw is an impact, outside the quasi-static model.
 MIN_NORMAL_FRACTION = 1e-3
 
 
@@ -114,7 +115,7 @@ class StartResult:
         if self.diverged:
             return f"solver: {self.diverged}"
         # The first operation that goes wrong names the failure: a squeeze that ends in the wrong
-        # state makes the next roll start where the plan does not hold the part (issue 24).
+        # state makes the next roll start where the plan does not hold the part.
         for i, (burst, total) in enumerate(zip(self.op_burst, self.op_slip)):
             lost = [(k, kind) for k, kind in self.grip_lost if self.phase_ops[k] == i]
             if lost:

@@ -1,4 +1,4 @@
-"""Batch-report benchmark (issue 23): a generated wafer of random parts, listed and reported
+"""Batch-report benchmark: a generated wafer of random parts, listed and reported
 sequentially, on 2 local processes and on a local Dask cluster of separate worker processes.
 
     python tools/bench/batch.py [--cells 1000] [--batch-cells 50] [--figures all|none]

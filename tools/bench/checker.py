@@ -1,4 +1,4 @@
-"""Checker benchmark (issues 13 and 22): re-verifying certificates of random 12-gons, with their
+"""Checker benchmark: re-verifying certificates of random 12-gons, with their
 guaranteed tolerances, with the independent checker (verify/checker.py), and the size of the
 evidence they carry.
 

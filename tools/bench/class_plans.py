@@ -1,4 +1,4 @@
-"""Plans for a process tolerance (issue 21): default plans against plans searched for the class.
+"""Plans for a process tolerance: default plans against plans searched for the class.
 
     python tools/bench/class_plans.py [--parts 48] [--seed 2003] [--workers 2] [--objective-parts 12]
 

@@ -1,4 +1,4 @@
-"""Friction-curve benchmark (issue 9): the exact least friction against the required jaw-error
+"""Friction-curve benchmark: the exact least friction against the required jaw-error
 margin (``squeezeroll friction PART --curve``) on random 12-gons, and the exact minimum at one
 margin beside it.
 

@@ -1,4 +1,4 @@
-"""Layout benchmark (issues 14, 23): reading a 1000-cell GDSII layout, as a MEMS designer keeps
+"""Layout benchmark: reading a 1000-cell GDSII layout, as a MEMS designer keeps
 many parts to a file: listing every cell x layer, reading one cell, and the hull of all of them;
 and what reading in a child process costs (models/formats/layout_read.py: the same KLayout read
 and flattening of every cell, in this process and through the child).

@@ -1,4 +1,4 @@
-"""Layout corpus benchmark (issue 23): list every GDSII/OASIS file of a folder as
+"""Layout corpus benchmark: list every GDSII/OASIS file of a folder as
 ``squeezeroll info FILE --list --json`` does, each in its own process (a crash is counted, not
 fatal), and compare with klayout.db read directly in this process.
 

@@ -1,4 +1,4 @@
-"""Planner benchmark (issue 2): per-part planning time, scaling with the number of states,
+"""Planner benchmark: per-part planning time, scaling with the number of states,
 and the paper's linear plan for a 10^5-vertex part.
 
     python tools/bench/planner.py [--parts 1000] [--sizes 16,32,64,128,256]

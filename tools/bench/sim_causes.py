@@ -1,10 +1,11 @@
-"""Benchmark: which cause put the hexagon of issue 10 in the wrong state, by changing one setting at
+"""Benchmark: which cause put the hexagon random_polygon(6, 2002, 5) in the wrong
+state, by changing one setting at
 a time.
 
 The part is ``random_polygon(6, 2002, 5)`` (um), its plan the shortest for start ``edges``
 (``s, r_-1.03``, need 1.403), simulated at mu = 1.6134 from the four edge orientations that
-squeeze into state 3 (the ones that failed at the old damping of 7.5 % of the preload at vmax).
-Each row changes one setting from that old baseline (contact compliance through the time step
+squeeze into state 3 (the ones that fail at a compliant damping of 7.5 % of the preload at vmax,
+OLD_DAMPING).  Each row changes one setting from that baseline (contact compliance through the time step
 and SAP's relaxation, roll and squeeze speed, the scaled masses, the compliant damping) and
 prints how many of the four end in the planned state, the roll's end orientation against the
 rigid model's, and the failure.
@@ -38,7 +39,7 @@ REPORT = Path(__file__).resolve().parents[2] / "reports" / "simulation_agreement
 
 MU = 1.6134
 OLD_DAMPING = 0.075
-#: (what, SimulationConfig fields, TrajectoryConfig fields) from the old baseline.
+#: (what, SimulationConfig fields, TrajectoryConfig fields) changed from the OLD_DAMPING baseline.
 VARIANTS = [
     ("baseline (damping 7.5 %)", {}, {}),
     ("time step / 2.5 (0.4 ms)", {"step_fraction": 1e-4}, {}),

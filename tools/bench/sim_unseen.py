@@ -1,4 +1,4 @@
-"""Benchmark (issue 24): does the need at speed hold on random parts it was not fitted to?
+"""Benchmark: does the need at speed hold on random parts it was not fitted to?
 
 Plans: part k (k = 0, 1, ...) is ``random_polygon(n, SEED, k)`` with n = 3 + k mod 10, scaled to
 40 um across (its two farthest vertices), planned by default (``plan``) for start ``any`` when

@@ -1,4 +1,4 @@
-"""Verification benchmark (issue 4): certifying the shortest plan of random 12-gons, the
+"""Verification benchmark: certifying the shortest plan of random 12-gons, the
 `friction` computation on random 12-gons, and the time per friction solve.
 
     python tools/bench/verify.py [--parts 5]

@@ -1,4 +1,4 @@
-"""Fabrication-tolerance benchmark (issue 20): how tight the proofs are, per class.
+"""Fabrication-tolerance benchmark: how tight the proofs are, per class.
 
     python tools/bench/vertex_tolerance.py [--parts 300] [--seed 2002] [--workers 2] [--class-parts 48]
 
