@@ -35,9 +35,9 @@ from squeezeroll.models.mechanics import ANGLE_TOL, COS_TOL, TWO_PI, wrap_angle
 #: Angle (rad) by which every window and every contact line's turn is widened: the mechanics'
 #: own resolution, so that the tool's replay of any member agrees with the bands.
 RESOLUTION_RAD = 4.0 * max(ANGLE_TOL, COS_TOL)
-#: The largest jaw tilt (rad) a class may be judged or planned for (certify, plan): beyond it the model
+#: The largest jaw tilt (rad) a tolerance class may be judged or planned for (certify, plan): beyond it the model
 #: of a small tilt does not hold.
-TILT_MAX_RAD = 0.25
+CLASS_JAW_TILT_MAX_RAD = 0.25
 
 
 @dataclass(frozen=True)

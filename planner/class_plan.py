@@ -24,8 +24,9 @@ from squeezeroll.planner.problem import Problem
 from squeezeroll.planner.replay import replay, start_orientations
 from squeezeroll.planner.search import shortest_length
 
-#: Operations beyond the shortest (drawn) plan's length the class search tries.
-MAX_EXTRA_LENGTH = 6
+#: Operations beyond the shortest (drawn) plan's length the class search tries (the margin search
+#: has its own, search.MARGIN_MAX_EXTRA_LENGTH).
+CLASS_MAX_EXTRA_LENGTH = 6
 #: Operations beyond the shortest length the ``tolerance`` objective searches.
 EXTRA_OPERATIONS = 2
 #: The objective's bisection stops when its bracket of the largest proven vertex error is this
@@ -140,7 +141,7 @@ def _plan(part, problem, ops, tol, objective, values, exact, by_length=()):
 
 def plan_for_class(part, tol, *, start="any", roll_set="exact", stroke=None, min_well_depth=0.0, mech=None):
     """The shortest plan proven for every member of the ToleranceClass ``tol`` (ClassPlanResult):
-    among plans of at most the drawn part's shortest length + MAX_EXTRA_LENGTH, the largest slack
+    among plans of at most the drawn part's shortest length + CLASS_MAX_EXTRA_LENGTH, the largest slack
     (the distance from each roll to the nearest translation where the class's outcome changes),
     then the least travel."""
     problem = _problem(part, mech, start, roll_set, stroke, min_well_depth)
@@ -148,7 +149,7 @@ def plan_for_class(part, tol, *, start="any", roll_set="exact", stroke=None, min
     if shortest is None:
         return ClassPlanResult(None, None, None, refusal=f"no plan orients the drawn part within the stroke, so none "
                                                          f"is proven for the class ({describe_class(tol, part.units)})")
-    search, why = _search(problem, tol, shortest + MAX_EXTRA_LENGTH)
+    search, why = _search(problem, tol, shortest + CLASS_MAX_EXTRA_LENGTH)
     if search is None or search.plan is None:
         return ClassPlanResult(None, search, shortest, refusal=_refusal(tol, search, why, part.units, part.hull))
     p = search.plan

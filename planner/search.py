@@ -32,8 +32,9 @@ FALLBACK_MAX_SETS = 20000
 WORK_PER_LAYER = 300_000
 #: Most sets of one layer the tie-break search expands (the best-ranked ones).
 SETS_PER_LAYER = 64
-#: Lengths beyond the arc table's bound tried when a required margin makes it a lower bound.
-MAX_EXTRA_LENGTH = 8
+#: Lengths beyond the arc table's bound tried when a required margin makes it a lower bound
+#: (the class search has its own, class_plan.CLASS_MAX_EXTRA_LENGTH).
+MARGIN_MAX_EXTRA_LENGTH = 8
 
 
 @dataclass
@@ -136,7 +137,7 @@ def search(problem, objective=DEFAULT_OBJECTIVE):
     if ell is None:
         return _fallback(problem, objective)
     proven = True  # every shorter length was ruled out without truncating the search
-    for length in range(ell, ell + MAX_EXTRA_LENGTH + 1):
+    for length in range(ell, ell + MARGIN_MAX_EXTRA_LENGTH + 1):
         result, truncated = _layered(problem, criteria, objective, length)
         if result is not None:
             result.length_exact = proven

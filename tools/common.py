@@ -139,7 +139,7 @@ def tolerance_class_arguments(q, verb, *, jaw_error=True, vertex_default=None):
     """--vertex-tolerance (default ``vertex_default``), --etch-bias, --jaw-tilt and (with ``jaw_error``)
     --jaw-error: a process's ToleranceClass (models/pose_bands.py); ``verb`` says what the command
     does with it ("prove the plan for")."""
-    from squeezeroll.models.pose_bands import TILT_MAX_RAD
+    from squeezeroll.models.pose_bands import CLASS_JAW_TILT_MAX_RAD
 
     q.add_argument("--vertex-tolerance", type=positive_float("--vertex-tolerance", "part units"), metavar="D",
                    default=vertex_default,
@@ -148,8 +148,8 @@ def tolerance_class_arguments(q, verb, *, jaw_error=True, vertex_default=None):
     q.add_argument("--etch-bias", type=positive_float("--etch-bias", "part units"), metavar="B",
                    help="... and every edge moved along its normal by one b in [-B, B] (part units; over- or "
                         "under-etch)")
-    q.add_argument("--jaw-tilt", type=number_in("--jaw-tilt", 0.0, TILT_MAX_RAD, "rad (the model of a small tilt)"),
-                   metavar="G", help=f"... between jaws out of parallel by up to G (rad, at most {TILT_MAX_RAD}; the "
+    q.add_argument("--jaw-tilt", type=number_in("--jaw-tilt", 0.0, CLASS_JAW_TILT_MAX_RAD, "rad (the model of a small tilt)"),
+                   metavar="G", help=f"... between jaws out of parallel by up to G (rad, at most {CLASS_JAW_TILT_MAX_RAD}; the "
                                      f"upper face turned)")
     if jaw_error:
         q.add_argument("--jaw-error", type=length_at_least_zero("--jaw-error"), default=0.0, metavar="E",

@@ -50,7 +50,7 @@ import math
 from dataclasses import asdict, dataclass, replace
 
 from squeezeroll.models.config import ConfigDict, check_one_of, check_positive
-from squeezeroll.models.drake.scene import MAX_TILT_RAD, PART_CONTACTS, ContactConfig, GripperConfig, scene_scale
+from squeezeroll.models.drake.scene import SCENE_JAW_TILT_MAX_RAD, PART_CONTACTS, ContactConfig, GripperConfig, scene_scale
 from squeezeroll.models.part import part_diagonal
 from squeezeroll.models.errors import SqueezeRollError
 from squeezeroll.models.units import metres_per
@@ -87,8 +87,8 @@ class SimulationConfig(ConfigDict):
         for name in ("hydroelastic_stiffness", "step_fraction", "inertia_ratio", "jaw_mass_ratio", "position_error",
                      "relaxation_steps", "slip_window", "slip_threshold", "op_slip_threshold", "angle_tolerance_deg"):
             check_positive("SimulationConfig", name, getattr(self, name))
-        if not (isinstance(self.jaw_tilt_rad, (int, float)) and abs(self.jaw_tilt_rad) < MAX_TILT_RAD):
-            raise SqueezeRollError(f"SimulationConfig: 'jaw_tilt_rad' must be a number of rad below {MAX_TILT_RAD:g} "
+        if not (isinstance(self.jaw_tilt_rad, (int, float)) and abs(self.jaw_tilt_rad) < SCENE_JAW_TILT_MAX_RAD):
+            raise SqueezeRollError(f"SimulationConfig: 'jaw_tilt_rad' must be a number of rad below {SCENE_JAW_TILT_MAX_RAD:g} "
                                    f"in size; given {self.jaw_tilt_rad!r}.")
 
     def with_mu(self, mu):

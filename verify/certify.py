@@ -42,7 +42,7 @@ from squeezeroll.verify.roll_friction import roll_friction, roll_friction_closed
 from squeezeroll.models.pose_bands import ToleranceClass, biased_hull
 from squeezeroll.verify.tolerance import (breaks, plan_events, sample_class, smallest_breaking_part,
                                           smallest_breaking_scalar)
-from squeezeroll.verify.vertex_guarantee import TILT_MAX_RAD, largest_upper, prove_judged, vertex_guarantee
+from squeezeroll.verify.vertex_guarantee import CLASS_JAW_TILT_MAX_RAD, largest_upper, prove_judged, vertex_guarantee
 
 #: Hull vertices of two parts closer than this fraction of the part's size are the same part.
 SAME_PART_REL = 1e-9
@@ -81,8 +81,8 @@ class CertifyConfig:
                 raise SqueezeRollError(f"CertifyConfig: {name} must be a positive number; given {v!r}.")
         if not (isinstance(self.jaw_error, (int, float)) and np.isfinite(self.jaw_error) and self.jaw_error >= 0):
             raise SqueezeRollError(f"CertifyConfig: jaw_error must be a length >= 0; given {self.jaw_error!r}.")
-        if self.jaw_tilt_rad is not None and self.jaw_tilt_rad > TILT_MAX_RAD:
-            raise SqueezeRollError(f"CertifyConfig: jaw_tilt_rad must be at most {TILT_MAX_RAD} rad (the model of a "
+        if self.jaw_tilt_rad is not None and self.jaw_tilt_rad > CLASS_JAW_TILT_MAX_RAD:
+            raise SqueezeRollError(f"CertifyConfig: jaw_tilt_rad must be at most {CLASS_JAW_TILT_MAX_RAD} rad (the model of a "
                                    f"small tilt); given {self.jaw_tilt_rad!r}.")
         if not self.tolerances and self.tolerance_class is not None:
             raise SqueezeRollError("CertifyConfig: a tolerance class is judged only with tolerances on; given "
@@ -328,7 +328,7 @@ def _vertex_tolerance(mech, plan, rep, orients, config):
         found["vertex_error"] = smallest_breaking_part(plan, mech, rep, plan_events(mech, plan, rep), seed=config.seed)
         upper = largest_upper(mech)
         found["etch_bias"] = smallest_breaking_scalar(plan, mech, rep, "etch_bias", upper["etch_bias"])
-        found["jaw_tilt_rad"] = smallest_breaking_scalar(plan, mech, rep, "jaw_tilt_rad", TILT_MAX_RAD)
+        found["jaw_tilt_rad"] = smallest_breaking_scalar(plan, mech, rep, "jaw_tilt_rad", CLASS_JAW_TILT_MAX_RAD)
     b = found.get("vertex_error")
     out["breaking_part"] = None if b is None else {"vertex_error": b.D, **b.to_dict(u)}
     if b is not None:

@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from squeezeroll.models.mechanics import COS_TOL
-from squeezeroll.models.pose_bands import TILT_MAX_RAD, PoseBands, ToleranceClass
+from squeezeroll.models.pose_bands import CLASS_JAW_TILT_MAX_RAD, PoseBands, ToleranceClass
 from squeezeroll.models.symmetry import class_states, mechanical_symmetry_order
 from squeezeroll.planner.band_replay import BandReplay, band_replay
 from squeezeroll.verify.bias_cells import bias_cover
@@ -71,11 +71,11 @@ def prove_judged(mech, plan, rep, tol):
 
 def largest_upper(mech):
     """Upper ends of the bisections: a vertex error or bias at which an edge may collapse, and
-    TILT_MAX_RAD."""
+    CLASS_JAW_TILT_MAX_RAD."""
     V = mech.hull
     e = np.roll(V, -1, axis=0) - V
     a_min = float(np.hypot(e[:, 0], e[:, 1]).min())
-    return {"vertex_error": 0.5 * a_min, "etch_bias": a_min, "jaw_tilt_rad": TILT_MAX_RAD}
+    return {"vertex_error": 0.5 * a_min, "etch_bias": a_min, "jaw_tilt_rad": CLASS_JAW_TILT_MAX_RAD}
 
 
 @dataclass(frozen=True)

@@ -36,8 +36,9 @@ from squeezeroll.models.units import metres_per
 #: The default gripper SDF committed next to this module.
 DEFAULT_GRIPPER_SDF = Path(__file__).with_name("gripper.sdf")
 
-#: The largest jaw tilt (rad) a scene takes: a face turned further is no parallel-jaw gripper.
-MAX_TILT_RAD = 0.5
+#: The largest jaw tilt (rad) a Drake scene builds: a face turned further is no parallel-jaw gripper.
+#: (A tolerance class is bounded more tightly, by pose_bands.CLASS_JAW_TILT_MAX_RAD.)
+SCENE_JAW_TILT_MAX_RAD = 0.5
 
 CONTACT_MODELS = ("point", "hydroelastic", "hydroelastic_with_fallback")
 #: The part's collision geometry: its extruded hull, or a small sphere at each hull vertex.
@@ -72,8 +73,8 @@ class GripperConfig(ConfigDict):
         for name in ("jaw_length", "jaw_thickness", "jaw_width", "effort_limit_N"):
             check_positive("GripperConfig", name, getattr(self, name), allow_none=True)
         check_positive("GripperConfig", "jaw_density_kg_m3", self.jaw_density_kg_m3)
-        if not (isinstance(self.upper_jaw_tilt_rad, (int, float)) and abs(self.upper_jaw_tilt_rad) < MAX_TILT_RAD):
-            raise SqueezeRollError(f"GripperConfig: 'upper_jaw_tilt_rad' must be a number of rad below {MAX_TILT_RAD:g} "
+        if not (isinstance(self.upper_jaw_tilt_rad, (int, float)) and abs(self.upper_jaw_tilt_rad) < SCENE_JAW_TILT_MAX_RAD):
+            raise SqueezeRollError(f"GripperConfig: 'upper_jaw_tilt_rad' must be a number of rad below {SCENE_JAW_TILT_MAX_RAD:g} "
                                    f"in size; given {self.upper_jaw_tilt_rad!r}.")
 
     def resolve(self, part):

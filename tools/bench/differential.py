@@ -11,7 +11,7 @@ by FLOOR_REL of the shortest edge (D, B), FLOOR_TILT_RAD (G) or FLOOR_REL of X_r
 the 15 kinds of class (every combination of D, B, G, E) its guarantee: for one error its own, for
 several theirs times the largest common scale certify proves (bisection).  That is scaled by a
 factor drawn log-uniformly from [0.5, 1] or from [1, 10] (even odds, so that about as many classes
-lie inside the guarantees as outside), the tilt at most TILT_MAX_RAD.  Beyond them, the classes
+lie inside the guarantees as outside), the tilt at most CLASS_JAW_TILT_MAX_RAD.  Beyond them, the classes
 where the pose bands merge into one zone round the circle holding every state (kind "DG merged"):
 for each tilt of MERGED_TILTS_RAD, the smallest vertex error found at which they do (bisection on
 the zones alone) and MERGED_PAST past it (some of them are outside the model, and so not proven).
@@ -47,7 +47,7 @@ import numpy as np
 from squeezeroll.models.files import write_atomic
 from squeezeroll.models.mechanics import Mechanics
 from squeezeroll.models.part import make_part
-from squeezeroll.models.pose_bands import TILT_MAX_RAD, PoseBands, ToleranceClass, biased_hull
+from squeezeroll.models.pose_bands import CLASS_JAW_TILT_MAX_RAD, PoseBands, ToleranceClass, biased_hull
 from squeezeroll.models.random_part import random_polygon
 from squeezeroll.planner import band_replay
 from squeezeroll.planner.plan import make_plan
@@ -147,7 +147,7 @@ def class_of(kind, base, factor):
     """The ToleranceClass of ``kind`` (letters of AXES) at ``factor`` x ``base`` (the tilt capped)."""
     values = {AXES[k]: factor * base[k] for k in kind}
     if "jaw_tilt_rad" in values:
-        values["jaw_tilt_rad"] = min(values["jaw_tilt_rad"], TILT_MAX_RAD)
+        values["jaw_tilt_rad"] = min(values["jaw_tilt_rad"], CLASS_JAW_TILT_MAX_RAD)
     return ToleranceClass(**values)
 
 

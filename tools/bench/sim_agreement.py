@@ -32,7 +32,7 @@ from squeezeroll.models.part import make_part, part_diagonal
 from squeezeroll.models.formats.part_files import bundled_part
 from squeezeroll.models.random_part import random_polygon
 from squeezeroll.trajectories.agreement import AgreementRow, agreement_plans, agreement_table, plan_rolls, state_rolls
-from squeezeroll.trajectories.config import TrajectoryConfig, TrajectoryLimits
+from squeezeroll.trajectories.config import DEFAULT_VMAX_PER_DIAG, TrajectoryConfig, TrajectoryLimits
 from squeezeroll.trajectories.sim_config import SimulationConfig
 
 from report_sections import kept_sections  # noqa: E402 (tools/bench/report_sections.py, beside this script)
@@ -40,8 +40,6 @@ from report_sections import kept_sections  # noqa: E402 (tools/bench/report_sect
 REPORT = Path(__file__).resolve().parents[2] / "reports" / "simulation_agreement.md"
 #: The threshold may lie this far below the bound, and this far above the need at speed.
 BELOW, ABOVE = 0.05, 0.03
-#: The trajectories' default speed limit, part diagonals per second (config.DEFAULT_VMAX_PER_DIAG).
-DEFAULT_VMAX_DIAG = 0.25
 #: The sections of the report that other benchmarks write (sim_plans.py, sim_causes.py).
 OTHERS = ("## Plans", "## Causes")
 
@@ -159,7 +157,7 @@ def markdown(random, speeds, hydro, *, kept=""):
              f"Machine: {platform.machine()}, Python {platform.python_version()}, 2 cores shared with other jobs; "
              f"measured {date.today().isoformat()} by `tools/bench/sim_agreement.py --write`.", "",
              "Settings: SAP, point contact, every setting the default of TrajectoryConfig and SimulationConfig",
-             f"(time step 1 ms at the default vmax of {DEFAULT_VMAX_DIAG:g} part diagonals per second, relaxation 3 steps,",
+             f"(time step 1 ms at the default vmax of {DEFAULT_VMAX_PER_DIAG:g} part diagonals per second, relaxation 3 steps,",
              f"mass scaled to an inertia ratio of {cfg.inertia_ratio:g}, compliant damping "
              f"{100 * TrajectoryConfig().damping_fraction:g} % of the preload at vmax) unless a table says otherwise.",
              "",
@@ -201,7 +199,7 @@ def markdown(random, speeds, hydro, *, kept=""):
     if bad:
         lines += ["Rolls that do not agree:", ""] + table(bad) + [""]
     speeds_sorted = sorted(speeds, reverse=True)
-    main = speeds[DEFAULT_VMAX_DIAG][0]
+    main = speeds[DEFAULT_VMAX_PER_DIAG][0]
     lines += ["## Roll speed: the landing model", "",
               "Where an edge lands on the upper (held) jaw, the part's centre of mass and the compliant lower jaw",
               "must change their vertical speed at once; the impulse, delivered over the contact's landing time,",
@@ -216,10 +214,10 @@ def markdown(random, speeds, hydro, *, kept=""):
             cells.append(f"{q.dynamic:.4f} / " + (f"{q.mu_sim:.4f}" if bracketed(q) else "no bracket"))
         lines.append(f"| {r.part} | {r.theta0:.4f} | {r.x:+.4g} | {r.bound:.4f} | " + " | ".join(cells) + " |")
     lines += [""] + [f"At {v:g} diag/s ({speeds[v][1]:.0f} s wall): " + summary(speeds[v][0])[0] for v in speeds_sorted]
-    lines += ["", f"### The five parts at {DEFAULT_VMAX_DIAG:g} diag/s", ""] + table(main) + [""]
+    lines += ["", f"### The five parts at {DEFAULT_VMAX_PER_DIAG:g} diag/s", ""] + table(main) + [""]
     if hydro is not None:
         h_rows, h_wall = hydro
-        lines += [f"## hydroelastic_with_fallback contact, SAP, at {DEFAULT_VMAX_DIAG:g} diag/s ({h_wall:.0f} s wall)", "",
+        lines += [f"## hydroelastic_with_fallback contact, SAP, at {DEFAULT_VMAX_PER_DIAG:g} diag/s ({h_wall:.0f} s wall)", "",
                   "The part compliant-hydroelastic (its modulus from `hydroelastic_stiffness` = 1e6), the jaws rigid.",
                   "Its patches spread an edge's support while the edge is about to lift, so rolls need less",
                   "friction than the bound, and sliding parts are thrown out of a stiff patch: the point model is",
@@ -231,7 +229,7 @@ def markdown(random, speeds, hydro, *, kept=""):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--parts", type=int, default=40, help="random parts of section 1")
-    ap.add_argument("--speeds", nargs="+", type=float, default=[1.0, DEFAULT_VMAX_DIAG, 0.1],
+    ap.add_argument("--speeds", nargs="+", type=float, default=[1.0, DEFAULT_VMAX_PER_DIAG, 0.1],
                     help="roll speed limits of the speed study (diagonals per second)")
     ap.add_argument("--hydroelastic", action="store_true", help="also hydroelastic contact at the default speed")
     ap.add_argument("--resume", help="JSON-lines file of finished rows (read, then appended to)")
@@ -239,11 +237,11 @@ def main(argv=None):
     ap.add_argument("--write", action="store_true", help=f"write {REPORT}")
     args = ap.parse_args(argv)
     random = random_rows(args.parts, resume=args.resume, workers=args.workers)
-    speeds = speed_rows(sorted(set(args.speeds) | {DEFAULT_VMAX_DIAG}), resume=args.resume, workers=args.workers)
+    speeds = speed_rows(sorted(set(args.speeds) | {DEFAULT_VMAX_PER_DIAG}), resume=args.resume, workers=args.workers)
     hydro = None
     if args.hydroelastic:
-        hydro = speed_rows([DEFAULT_VMAX_DIAG], resume=args.resume, workers=args.workers,
-                           model="hydroelastic_with_fallback")[DEFAULT_VMAX_DIAG]
+        hydro = speed_rows([DEFAULT_VMAX_PER_DIAG], resume=args.resume, workers=args.workers,
+                           model="hydroelastic_with_fallback")[DEFAULT_VMAX_PER_DIAG]
     text = markdown(random, speeds, hydro, kept=kept_sections(REPORT, OTHERS))
     print(text)
     if args.write:

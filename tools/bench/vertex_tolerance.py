@@ -25,7 +25,7 @@ from squeezeroll.models.random_part import random_polygon
 from squeezeroll.planner.plan import make_plan
 from squeezeroll.planner.replay import replay, start_orientations
 from squeezeroll.verify.tolerance import plan_events, smallest_breaking_part, smallest_breaking_scalar
-from squeezeroll.verify.vertex_guarantee import TILT_MAX_RAD, largest_upper, prove_class, vertex_guarantee
+from squeezeroll.verify.vertex_guarantee import CLASS_JAW_TILT_MAX_RAD, largest_upper, prove_class, vertex_guarantee
 
 BUNDLED = ("rectangle", "trapezoid", "comb_drive_L", "pentagon_fig6", "triangle")
 CLASS_D_UM = (0.05, 0.1, 0.25, 0.5)
@@ -46,7 +46,7 @@ def tightness(part):
     t0 = time.perf_counter()
     b = smallest_breaking_part(plan, mech, rep, plan_events(mech, plan, rep))
     bias = smallest_breaking_scalar(plan, mech, rep, "etch_bias", largest_upper(mech)["etch_bias"])
-    tilt = smallest_breaking_scalar(plan, mech, rep, "jaw_tilt_rad", TILT_MAX_RAD)
+    tilt = smallest_breaking_scalar(plan, mech, rep, "jaw_tilt_rad", CLASS_JAW_TILT_MAX_RAD)
     t_search = time.perf_counter() - t0
     return {"name": part.name, "n": len(mech.hull),
             "vertex": (g.vertex.value, None if b is None else b.D),
