@@ -67,8 +67,8 @@ def cmd_design(args):
               f"{summary['plan_length']} operations, mu needed {fmt(summary['mu_required'], 4)}")
     else:
         c = summary["changes"][0]
-        print(f"{part.name}: {c['kind']} of {c['where']}, size {c['size']:.4g} {u}: area change "
-              f"{100 * summary['area_change']:.3g} % (limit {100 * limits.max_area_change:g} %)")
+        print(f"{part.name}: {c['kind']} of {c['where']}, size {fmt(c['size'], 4)} {u}: area change "
+              f"{fmt(100 * summary['area_change'], 3)} % (limit {fmt(100 * limits.max_area_change)} %)")
         print(f"  plan of {summary['plan_length']} operations ending in states {summary['final_states']}, mu needed "
               f"{fmt(summary['mu_required'], 4)}, guaranteed vertex tolerance "
               f"{fmt(summary['vertex_tolerance_guaranteed'], 4)} {u}")

@@ -23,8 +23,8 @@ def _list_parts(args):
     print(f"{args.part}: {len(entries)} part(s)")
     print(f"  {'selector':<34s} {'where':<36s} {'size':>11s} {'vertices':>8s}  centre")
     for e in entries:
-        print(f"  {e.selector.words() or '(the file)':<34s} {e.where:<36s} {e.size:11.5g} {e.vertices:8d}  "
-              f"({e.centre[0]:.5g}, {e.centre[1]:.5g}) {e.units}")
+        print(f"  {e.selector.words() or '(the file)':<34s} {e.where:<36s} {fmt(e.size, 5):>11} {e.vertices:8d}  "
+              f"({fmt(e.centre[0], 5)}, {fmt(e.centre[1], 5)}) {e.units}")
     return EXIT_OK
 
 

@@ -135,8 +135,8 @@ def cmd_demo(args):
     quiet = args.quiet or args.json
     if not quiet:
         print(f"demo: the whole pipeline on the bundled part {DEMO_PART} ({args.part}): plan (start {args.start}), "
-              f"replay, certificate for mu = {args.mu:g}"
-              + (f" and vertex errors up to {args.vertex_tolerance:g} um" if args.vertex_tolerance else "")
+              f"replay, certificate for mu = {fmt(args.mu)}"
+              + (f" and vertex errors up to {fmt(args.vertex_tolerance)} um" if args.vertex_tolerance else "")
               + ", minimum friction, figures"
               + (", simulation" if args.simulate else "") + f" -> {args.output}/")
     rep = make_report(args.part, args.output, config, progress=not quiet)
@@ -154,7 +154,7 @@ def cmd_demo(args):
 
 
 def _report_options(q, *, mu_default=None, output_default=None, tolerance_default=None, simulate_default=False):
-    mu_argument(q, default=mu_default, default_words=f"{mu_default:g}" if mu_default else "friction not judged")
+    mu_argument(q, default=mu_default, default_words=fmt(mu_default) if mu_default else "friction not judged")
     start_argument(q)
     q.add_argument("--objective", choices=("margin", "friction"), default="margin",
                    help="which shortest plan to report (as for 'plan'): largest jaw-error margin, or least friction")
@@ -211,7 +211,7 @@ def register(sub):
     q = sub.add_parser(
         "demo", help="the main job: the whole pipeline on the bundled Fig. 6 pentagon, ending in a report",
         formatter_class=argparse.RawDescriptionHelpFormatter,
-        description=f"Plan, replay, certify (mu = {DEMO_MU:g} and vertex errors up to {DEMO_VERTEX_TOLERANCE:g} um\n"
+        description=f"Plan, replay, certify (mu = {fmt(DEMO_MU)} and vertex errors up to {fmt(DEMO_VERTEX_TOLERANCE)} um\n"
                     "unless --mu / --vertex-tolerance say otherwise), find the minimum friction coefficient,\n"
                     f"simulate (when the trajectories stage provides it) and report the bundled part\n"
                     f"{DEMO_PART}; prints the report's path.  Exit status: 0 certified, 1 not certified.",

@@ -28,8 +28,8 @@ def trajectory_config(args, part):
         value = getattr(args, name)
         if value is not None and not default / LIMIT_FACTOR <= value <= default * LIMIT_FACTOR:
             raise SqueezeRollError(f"--{name} must be from {fmt(default / LIMIT_FACTOR, 3)} to "
-                                   f"{fmt(default * LIMIT_FACTOR, 3)} {part.units}{unit} for this part ({LIMIT_FACTOR:g} "
-                                   f"times below or above its default {fmt(default, 3)}); given {value:g}.")
+                                   f"{fmt(default * LIMIT_FACTOR, 3)} {part.units}{unit} for this part ({fmt(LIMIT_FACTOR)} "
+                                   f"times below or above its default {fmt(default, 3)}); given {fmt(value)}.")
     limits = TrajectoryLimits(vmax=args.vmax, amax=args.amax, jmax=args.jmax, profile=args.profile)
     return TrajectoryConfig(limits=limits, preload_N=args.preload * 1e-6,
                             landing_allowance=None if args.no_landing_stops else args.dynamic_allowance)
@@ -67,7 +67,7 @@ def cmd_trajectory(args):
     traj = build_trajectory(plan, mech, config)
     if traj.duration * args.rate > MAX_SAMPLES:
         raise SqueezeRollError(f"--rate x the trajectory's duration must be at most {MAX_SAMPLES} samples; given "
-                               f"{args.rate:g} Hz x {traj.duration:.4g} s (lower --rate, or raise --vmax, --amax, "
+                               f"{fmt(args.rate)} Hz x {fmt(traj.duration, 4)} s (lower --rate, or raise --vmax, --amax, "
                                f"--jmax).")
     unstopped = traj if config.landing_allowance is None else build_trajectory(
         plan, mech, replace(config, landing_allowance=None))
@@ -101,14 +101,14 @@ def cmd_trajectory(args):
             print(f"the rolls never stop: at speed they need mu = {fmt(need.mu_dynamic)} against "
                   f"{fmt(need.mu_static)} quasi-static")
         elif not any(stops):
-            print(f"landing stops (allowance {config.landing_allowance:g}): no edge lands too hard; at speed the "
+            print(f"landing stops (allowance {fmt(config.landing_allowance)}): no edge lands too hard; at speed the "
                   f"rolls need mu = {fmt(need.mu_dynamic)} against {fmt(need.mu_static)} quasi-static")
         else:
-            print(f"landing stops (allowance {config.landing_allowance:g}): the rolls come to rest "
+            print(f"landing stops (allowance {fmt(config.landing_allowance)}): the rolls come to rest "
                   f"{', '.join(str(k) for k in stops)} time(s) where an edge would land too hard; at speed they need "
                   f"mu = {fmt(need.mu_dynamic)} against {fmt(need.mu_static)} quasi-static (without stops "
                   f"{fmt(need_unstopped.mu_dynamic)}); this costs {traj.duration - unstopped.duration:.3f} s")
-        print(f"wrote {csv_path} and {json_path} ({args.rate:g} Hz)")
+        print(f"wrote {csv_path} and {json_path} ({fmt(args.rate)} Hz)")
     return EXIT_OK if check["ok"] else EXIT_NEGATIVE
 
 
@@ -122,8 +122,8 @@ def simulated_trajectory_config(args, plan, mech):
     config = trajectory_config(args, plan.part)
     duration = build_trajectory(plan, mech, config).duration
     if duration > MAX_SIMULATED_S:
-        raise SqueezeRollError(f"simulate runs trajectories of at most {MAX_SIMULATED_S:g} s; the limits given make "
-                               f"this one {duration:.4g} s (raise --vmax, --amax, --jmax).")
+        raise SqueezeRollError(f"simulate runs trajectories of at most {fmt(MAX_SIMULATED_S)} s; the limits given make "
+                               f"this one {fmt(duration, 4)} s (raise --vmax, --amax, --jmax).")
     return config
 
 
@@ -152,15 +152,15 @@ def cmd_simulate(args):
     setup = rep.setup
     what = f"a gang of {len(rep.results)} grippers driven together" if rep.gang else f"{len(rep.results)} starts"
     print(f"plan {args.plan}: {plan.paper_notation()} (start {plan.start}); {what}; "
-          f"mu = {sim.mu:.4g} ({sim.mu_source})")
+          f"mu = {fmt(sim.mu, 4)} ({sim.mu_source})")
     for note in sim.unresolved:
         print(f"note: {note}; a wrong final state there is beyond what the simulation decides")
     n = sim.need
     if n.mu_static > 0:
         print(f"friction need: {fmt(n.mu_static)} quasi-static; at the trajectory's speeds {fmt(n.mu_simulated)} with "
               f"the simulation's inertia, {fmt(n.mu_physical)} with the part's own (edge landings)")
-    print(f"Drake: {setup.contact.contact_model} contact, SAP, dt = {setup.time_step * 1e3:.3g} ms, "
-          f"trajectory {sim.trajectory.duration:.2f} s, mass x {setup.mass_scale:.3g} (quasi-static)")
+    print(f"Drake: {setup.contact.contact_model} contact, SAP, dt = {fmt(setup.time_step * 1e3, 3)} ms, "
+          f"trajectory {sim.trajectory.duration:.2f} s, mass x {fmt(setup.mass_scale, 3)} (quasi-static)")
     print(f"{'#':>3} {'theta0 deg':>10} {'plan':>5} {'sim':>4} {'final deg':>10} {'error deg':>10}  "
           f"{'slip burst lower/upper [' + u + ']':<28} {'mu used':>8} verdict")
     for k, r in enumerate(rep.results, start=1):
@@ -174,7 +174,7 @@ def cmd_simulate(args):
     n_ok = sum(r.ok for r in rep.results)
     print(f"{n_ok} of {len(rep.results)} {'grippers' if rep.gang else 'starts'} end in the planned state without "
           f"slipping; {rep.wall_time_s:.2f} s wall on {rep.workers} process(es), {rep.sim_time_s:.1f} s simulated, "
-          f"real-time factor {rep.real_time_factor:.3g}")
+          f"real-time factor {fmt(rep.real_time_factor, 3)}")
     if sim.html:
         print(f"wrote {sim.html}")
     print("OK" if sim.ok else "FAIL")
@@ -221,7 +221,7 @@ def cmd_simulate_fabricated(args, plan, mech):
     what = (f"{len(fab.parts)} parts drawn from the class ({describe_class(tol, u)}"
             + ("" if given else ", the plan's") + f"; seed {seed}, every other on its boundary)"
             if tol else f"the part {args.fabricated_part}")
-    print(f"plan {args.plan}: {plan.paper_notation()} (start {plan.start}); {what}; mu = {fab.mu:.4g} "
+    print(f"plan {args.plan}: {plan.paper_notation()} (start {plan.start}); {what}; mu = {fmt(fab.mu, 4)} "
           f"({fab.mu_source})")
     for note in fab.unresolved:
         print(f"note: {note}; a part that ends elsewhere there is beyond what the simulation decides")
@@ -229,11 +229,11 @@ def cmd_simulate_fabricated(args, plan, mech):
           f"{'kinematics':>10}  verdict")
     for p in fab.parts:
         k = p.worst_start
-        print(f"{p.index + 1:>3} {p.member.tilt_rad:>9.4g} {'yes' if p.member.on_boundary else 'no':>8} "
-              f"{int((p.pose_error_rad < p.limit_rad).sum()):>4} / {len(p.results):<3} {p.pose_error_rad[k]:>21.4g} "
-              f"{p.limit_rad[k]:>9.4g} {'orients' if p.predicted_oriented else 'breaks':>10}  "
+        print(f"{p.index + 1:>3} {fmt(p.member.tilt_rad, 4):>9} {'yes' if p.member.on_boundary else 'no':>8} "
+              f"{int((p.pose_error_rad < p.limit_rad).sum()):>4} / {len(p.results):<3} {fmt(p.pose_error_rad[k], 4):>21} "
+              f"{fmt(p.limit_rad[k], 4):>9} {'orients' if p.predicted_oriented else 'breaks':>10}  "
               f"{'oriented' if p.oriented else 'NOT oriented: ' + (p.results[k].failure or 'out of the final pose')}")
-    print(f"yield: {fab.oriented} of {len(fab.parts)} parts ({100 * fab.yield_fraction:.3g} %) end in the nominal final "
+    print(f"yield: {fab.oriented} of {len(fab.parts)} parts ({fmt(100 * fab.yield_fraction, 3)} %) end in the nominal final "
           f"pose from every start; {fab.wall_time_s:.1f} s wall ({fab.wall_time_s / len(fab.parts):.1f} s per part)")
     if fab.html:
         print(f"wrote {fab.html} (the worst part's worst start)")

@@ -66,7 +66,7 @@ def _print_certificate(args, plan, cert):
     for k, r in enumerate(cert.rolls, start=1):
         for e in r.per_state:
             lab = f"state {e.state}" if isinstance(e.state, int) else e.state
-            print(f"{k:4d}  {r.operation:9d}  {r.x:9.4g}   {lab:<15s} {fmt(e.mu_required):>17s}  "
+            print(f"{k:4d}  {r.operation:9d}  {fmt(r.x, 4):>9}   {lab:<15s} {fmt(e.mu_required):>17s}  "
                   f"{fmt(e.mu_closed_form):>11s}")
     if cert.dynamic:
         d = cert.dynamic
@@ -76,7 +76,7 @@ def _print_certificate(args, plan, cert):
         print(f"at the trajectory's speeds the plan needs mu = {fmt(cert.mu_required_dynamic)} "
               f"(+{100 * (cert.mu_required_dynamic / max(cert.mu_required, 1e-300) - 1):.2f} %; edge landings)")
     print(f"plan needs mu = {fmt(cert.mu_required)}; jaw-error margin {fmt(cert.jaw_error_margin)} {u} "
-          f"(resolution {cert.margin_resolution:.3g} {u})")
+          f"(resolution {fmt(cert.margin_resolution, 3)} {u})")
     w = cert.wells
     print(f"shallowest well relied on: state {w['state']} {w['label']}, depth {fmt(w['shallowest_depth'], 4)} {u} "
           f"({fmt(100 * w['relative_to_diameter'], 3)} % of the diameter)"
@@ -201,12 +201,12 @@ def cmd_friction(args):
     else:
         u = part.units
         print(f"part {part.name!r} ({u}), start {args.start}, jaw-error margin >= {fmt(pf.margin)} {u}")
-        print(f"minimum friction coefficient: {pf.mu_min:.6g}"
+        print(f"minimum friction coefficient: {fmt(pf.mu_min)}"
               + f" with {pf.plan.paper_notation()} (length {pf.plan.length})")
-        print(f"among shortest plans: {pf.mu_min_shortest:.6g} with {pf.shortest_plan.paper_notation()} "
+        print(f"among shortest plans: {fmt(pf.mu_min_shortest)} with {pf.shortest_plan.paper_notation()} "
               f"(length {pf.shortest_plan.length})")
         if not plausible:
-            print(f"IMPLAUSIBLE: the part needs mu = {pf.mu_min:.3g} > {args.mu_limit:g}; "
+            print(f"IMPLAUSIBLE: the part needs mu = {fmt(pf.mu_min, 3)} > {fmt(args.mu_limit)}; "
                   "do not fabricate a gripper for this plan")
         if args.output:
             print(f"wrote {args.output}")
@@ -225,10 +225,10 @@ def _friction_curve(args, part, mech):
         return EXIT_OK
     u = part.units
     print(f"part {part.name!r} ({u}), start {args.start}: least friction against the required jaw-error margin, "
-          f"from {curve.resolution:.3g} to {curve.largest_margin:.6g} {u} ({len(curve.steps)} steps)")
+          f"from {fmt(curve.resolution, 3)} to {fmt(curve.largest_margin)} {u} ({len(curve.steps)} steps)")
     print(f"{'margin up to [' + u + ']':>20s}  {'% X_rev':>9s}  {'mu_min':>17s}  {'mu_min_shortest':>17s}  length  plan")
     for step in curve.steps:
-        print(f"{step.margin:20.6g}  {100 * step.margin / mech.X_rev:9.4g}  {_range(step.mu_min_lo, step.mu_min):>17s}  "
+        print(f"{fmt(step.margin):>20}  {fmt(100 * step.margin / mech.X_rev, 4):>9}  {_range(step.mu_min_lo, step.mu_min):>17s}  "
               f"{_range(step.mu_min_shortest_lo, step.mu_min_shortest):>17s}  {step.length:6d}  "
               f"{step.plan.paper_notation()}")
     print("a step applies to required margins from the next step's margin (excluded) up to its own; "
@@ -239,7 +239,7 @@ def _friction_curve(args, part, mech):
 
 
 def _range(lo, hi):
-    return f"{hi:.6g}" if abs(hi - lo) <= 1e-12 * abs(hi) else f"{lo:.6g}..{hi:.6g}"
+    return fmt(hi) if abs(hi - lo) <= 1e-12 * abs(hi) else f"{fmt(lo)}..{fmt(hi)}"
 
 
 def cmd_model(args):

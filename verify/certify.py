@@ -216,7 +216,7 @@ def _friction(mech, plan, rep, config, scene):
             at = config.mu_available if config.friction.loads and config.mu_available is not None else None
             rf = roll_friction(mech, scene, float(theta), op.x, config.friction, context=context, forces_at=at)
             cf = float(roll_friction_closed_form(mech, float(theta), op.x)[0]) if closed_applies else None
-            per_state.append(StateFriction(state=label, theta=float(theta), mu_required=_num(rf.mu),
+            per_state.append(StateFriction(state=label, theta=float(theta), mu_required=_finite_or_none(rf.mu),
                                            theta_worst=float(rf.theta_worst), achievable=bool(rf.achievable),
                                            mu_closed_form=cf,
                                            forces=tuple(e.forces for e in rf.evaluations if e.forces)))
@@ -227,7 +227,8 @@ def _friction(mech, plan, rep, config, scene):
                                f"{config.friction.mu_cap:g}")
             elif config.mu_available is not None and rf.mu > config.mu_available:
                 reasons.append(f"{what} needs mu = {rf.mu:.6g} > {config.mu_available:g}")
-        rolls.append(RollFriction(operation=i + 1, x=op.x, mu_required=_num(worst), per_state=tuple(per_state)))
+        rolls.append(RollFriction(operation=i + 1, x=op.x, mu_required=_finite_or_none(worst),
+                                  per_state=tuple(per_state)))
         mu_required = max(mu_required, worst)
     return tuple(rolls), mu_required, reasons
 
@@ -284,14 +285,16 @@ def certify(plan, mech, config=CertifyConfig(), *, plan_path=None, scene=None, e
         ring_sizes=tuple(plan.part.ring_sizes),
         mechanical_symmetry_order=g, starts=int(len(theta0)), replay_sets=tuple(tuple(s) for s in rep.sets),
         jaw_error_margin=margin, margin_resolution=resolution, margin_required=config.margin_required,
-        mu_available=config.mu_available, mu_required=_num(mu_required), rolls=rolls, tolerance=tolerance,
+        mu_available=config.mu_available, mu_required=_finite_or_none(mu_required), rolls=rolls, tolerance=tolerance,
         wells=wells, mu_required_dynamic=mu_dynamic, dynamic=None if dynamic is None else dynamic.to_dict(),
         config=config.to_dict(), generator={"tool": "squeezeroll", "version": tool_version()},
         scene={"length_unit_m": scene.scale.length_unit_m, "force_unit_N": scene.scale.force_unit_N},
         time_s=time.perf_counter() - t0)
 
 
-def _num(x):
+def _finite_or_none(x):
+    """``x`` as a float for the certificate's JSON, None where it is None or not finite (not a formatter:
+    text for people comes from models.numbers.fmt)."""
     return None if x is None or not np.isfinite(x) else float(x)
 
 

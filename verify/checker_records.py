@@ -66,7 +66,9 @@ def agree(said, true, scale, what):
 
 
 def num(ball):
-    """A ball's midpoint (or a rational) to 9 significant digits, for people."""
+    """A ball's midpoint (or a rational) to 9 significant digits, for people.  The checker keeps its own
+    formatter rather than models.numbers.fmt: it imports only the standard library, python-flint and its own
+    modules (verify/checker*.py), so that it shares no code with the tool it checks."""
     return f"{float(arb(ball).mid()):.9g}"
 
 
