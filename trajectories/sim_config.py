@@ -1,50 +1,7 @@
 """Configuration of the Drake simulation of a jaw trajectory, and its resolution into numbers.
 
-Why these choices (measured; reports/simulation_agreement.md has the tables):
-
-- Contact: point contact, SAP.  A rolling part touches each jaw at a vertex, which point contact
-  models exactly.  The part touches by a sphere of radius 1e-5 diag at each hull vertex
-  (``part_contact`` "vertices"): the hull as one Convex has a single deepest point, which hops
-  between the corners of an edge lying flat, so that the edge rocks (0.04 deg; the grip force
-  chatters by 20 %) and locks tangential forces in, up to the friction cone; with a sphere per
-  vertex both corners carry their share, and the friction a roll uses (simulation.py, from the
-  contact forces) is its closed-form need within 0.5 % (issue 24; tools/bench/sim_unseen.py).
-  Compliant hydroelastic contact
-  (offered; the part compliant, its modulus from ``hydroelastic_stiffness`` = E x diag x
-  thickness / preload) spreads an edge's support while the edge is about to lift: its rolls
-  hold 0-6 % *below* the bound (mean -3.2 %), and a part sliding into a stiff patch is thrown
-  out (SAP may diverge; 3e6 and stiffer diverged on a thin rectangle).  TAMSI is deprecated.
-- Relaxation time (SAP's dissipation time scale) 3 steps, set in the context (sim_rig): Drake's
-  default 0.1 s (100 steps) makes near-rigid contact sluggish, so that an edge lying flat on a
-  jaw, which point contact holds at one point, sinks and rocks between its corners, and vertex
-  landings throw grip-losing force spikes; 1 step chatters when an edge lands on the
-  position-held jaw; 3 steps does neither.
-- Mass scaling.  The quasi-static mechanics do not depend on inertia, which at the micro-scale
-  is negligible: a 5 um silicon part's inertia at a millisecond step is 1e-9 of its grip force,
-  and its true dynamic time scale (microseconds) would need 1e3 x more steps.  So the masses are
-  scaled (the densities multiplied, 1.2e10 x for the bundled trapezoid) until the part's peak
-  inertial force, mass x the trajectory's peak commanded acceleration, is ``inertia_ratio`` x the
-  preload; the jaws get ``jaw_mass_ratio`` x the part's mass.  Lighter masses creep more (below);
-  heavier ones land harder (the need at speed grows with the mass) and let a squeezed part roll
-  on past a shallow state.  With the compliant damping of TrajectoryConfig, compliant motion is
-  then overdamped.
-- Time step 1 ms: ``step_fraction`` = 2.5e-4 of the part's diagonal travelled per step at vmax
-  (the default 0.25 diag / s).  SAP regularises friction, so a sticking contact creeps at a
-  speed that grows with the grip impulse per step over the mass (the quasi-static number
-  preload x dt^2 / (mass x diag), 7e-4 here): a roll's creep bursts stay under 1e-3 of the
-  diagonal per window while sliding for want of friction exceeds it, and a roll's total creep is
-  1e-4 to 3e-3 of the diagonal, under the 5e-3 that counts as creep.  The total grows with dt x
-  the roll's duration, so a roll slower than the default speed (a low vmax,
-  TrajectoryConfig.roll_vmax, or stops at landings that make it last longer) gets a step as much
-  shorter than the default speed's (roll_effective_speeds).  A 12-gon plan from its 24 edge starts takes about 11 s wall on 2 cores.
-- What this model cannot resolve: a plan margin below the total creep it passes as no slip, and
-  a well shallower than about 1e-3 of the diagonal (each contact sinks 2-3e-4 of it under the
-  grip; the position loop errs by 1e-4).  trajectories/agreement.resolution_notes names both.
-
-Units: the config is dimensionless except ``time_step`` (s).  Slip is judged twice per operation:
-its largest *burst*, the slip within the time the roll takes to travel ``slip_window`` x diag at
-its peak speed (so that a slower roll is judged over the same travel, not the same time), against
-``slip_threshold`` x diag; and its *total*, against ``op_slip_threshold`` x diag.
+Each field's comment says why its default was chosen (measured; reports/simulation_agreement.md has
+the tables).  The config is dimensionless except ``time_step`` (s).
 """
 import math
 from dataclasses import asdict, dataclass, replace
@@ -62,23 +19,65 @@ SIM_CONTACT_MODELS = ("point", "hydroelastic_with_fallback")
 
 @dataclass(frozen=True)
 class SimulationConfig(ConfigDict):
-    """The simulation of a trajectory.  Dimensionless unless said."""
+    """The simulation of a trajectory.  Dimensionless unless said.
+
+    Slip is judged twice per operation: its largest *burst*, the slip within the time the roll takes
+    to travel ``slip_window`` x diag at its peak speed (so that a slower roll is judged over the same
+    travel, not the same time), against ``slip_threshold`` x diag; and its *total*, against
+    ``op_slip_threshold`` x diag.
+    """
     mu: float = 1.0                        # Coulomb friction of jaw-part contact (static = dynamic)
+    # Point contact, SAP (TAMSI is deprecated).  A rolling part touches each jaw at a vertex, which
+    # point contact models exactly.  Compliant hydroelastic contact (offered; the part compliant, its
+    # modulus from hydroelastic_stiffness) spreads an edge's support while the edge is about to lift:
+    # its rolls hold 0-6 % *below* the bound (mean -3.2 %), and a part sliding into a stiff patch is
+    # thrown out (SAP may diverge; 3e6 and stiffer diverged on a thin rectangle).
     contact_model: str = "point"           # one of SIM_CONTACT_MODELS
+    # "vertices": a sphere of radius 1e-5 diag at each hull vertex.  The hull as one Convex has a single
+    # deepest point, which hops between the corners of an edge lying flat, so that the edge rocks
+    # (0.04 deg; the grip force chatters by 20 %) and locks tangential forces in, up to the friction
+    # cone; with a sphere per vertex both corners carry their share, and the friction a roll uses
+    # (simulation.py, from the contact forces) is its closed-form need within 0.5 %
+    # (tools/bench/sim_unseen.py).
     part_contact: str = "vertices"         # models.drake.scene.PART_CONTACTS; "vertices" needs point contact
     hydroelastic_stiffness: float = 1e6    # E x diag x thickness / preload (the modulus, hydroelastic only)
+    # A step of step_fraction x diag at vmax: 1 ms at the default 0.25 diag / s.  SAP regularises
+    # friction, so a sticking contact creeps at a speed that grows with the grip impulse per step over
+    # the mass (the quasi-static number preload x dt^2 / (mass x diag), 7e-4 here): a roll's creep
+    # bursts stay under 1e-3 of the diagonal per window while sliding for want of friction exceeds it,
+    # and a roll's total creep is 1e-4 to 3e-3 of the diagonal, under the 5e-3 that counts as creep.
+    # The total grows with dt x the roll's duration, so a roll slower than the default speed (a low
+    # vmax, TrajectoryConfig.roll_vmax, or stops at landings that make it last longer) gets a step as
+    # much shorter than the default speed's (roll_effective_speeds).  A 12-gon plan from its 24 edge
+    # starts takes about 11 s wall on 2 cores.
     time_step: float | None = None         # s; None: step_fraction x diag / vmax, shorter for slow rolls
     step_fraction: float = 2.5e-4          # diag travelled per step at vmax (1 ms at the default vmax)
+    # Mass scaling.  The quasi-static mechanics do not depend on inertia, which at the micro-scale is
+    # negligible: a 5 um silicon part's inertia at a millisecond step is 1e-9 of its grip force, and
+    # its true dynamic time scale (microseconds) would need 1e3 x more steps.  So the masses are scaled
+    # (the densities multiplied, 1.2e10 x for the bundled trapezoid) until the part's peak inertial
+    # force, mass x the trajectory's peak commanded acceleration, is inertia_ratio x the preload.
+    # Lighter masses creep more (time_step); heavier ones land harder (the need at speed grows with
+    # the mass) and let a squeezed part roll on past a shallow state.  With the compliant damping of
+    # TrajectoryConfig, compliant motion is then overdamped.
     inertia_ratio: float = 3e-3            # the part's (scaled) mass x peak acceleration / preload
     jaw_mass_ratio: float = 1.0            # each jaw's (scaled) mass / the part's
+    # A well shallower than about 1e-3 of the diagonal is below what the model resolves: each contact
+    # sinks 2-3e-4 of it under the grip, and the position loop errs by this much
+    # (trajectories/agreement.resolution_notes names it).
     position_error: float = 1e-4           # a position-controlled jaw's error at mu x preload, fraction of diag
+    # Set in the context (sim_rig).  Drake's default 0.1 s (100 steps) makes near-rigid contact
+    # sluggish, so that an edge lying flat on a jaw, which point contact holds at one point, sinks and
+    # rocks between its corners, and vertex landings throw grip-losing force spikes; 1 step chatters
+    # when an edge lands on the position-held jaw; 3 steps does neither.
     relaxation_steps: float = 3.0          # SAP relaxation time, in steps at max(vmax, 0.25 diag/s) (Drake: 0.1 s)
     slip_window: float = 0.0125            # fraction of diag the roll travels in the judged window (50 ms at 0.25 diag/s)
     slip_threshold: float = 1e-3           # fraction of diag: a burst above this (in the window) is slip
+    # A plan margin below the total creep is below what the model resolves: it passes as no slip
+    # (trajectories/agreement.resolution_notes names it).
     op_slip_threshold: float = 5e-3        # fraction of diag: an operation's total slip above this is creep
     angle_tolerance_deg: float = 0.5       # deg: a final orientation this close to the state is in it
     jaw_tilt_rad: float = 0.0              # rad: the upper jaw's face turned by this (docs/conventions.md "Jaw tilt")
-
     def __post_init__(self):
         check_positive("SimulationConfig", "mu", self.mu)
         check_one_of("SimulationConfig", "contact_model", self.contact_model, SIM_CONTACT_MODELS)
