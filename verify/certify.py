@@ -42,7 +42,7 @@ from squeezeroll.verify.roll_friction import roll_friction, roll_friction_closed
 from squeezeroll.models.pose_bands import ToleranceClass, biased_hull
 from squeezeroll.verify.tolerance import (breaks, plan_events, sample_class, smallest_breaking_part,
                                           smallest_breaking_scalar)
-from squeezeroll.verify.vertex_guarantee import TILT_MAX_RAD, largest_upper, prove_judged, vertex_guarantee
+from squeezeroll.verify.vertex_guarantee import CLASS_JAW_TILT_MAX_RAD, largest_upper, prove_judged, vertex_guarantee
 
 #: Hull vertices of two parts closer than this fraction of the part's size are the same part.
 SAME_PART_REL = 1e-9
@@ -81,8 +81,8 @@ class CertifyConfig:
                 raise SqueezeRollError(f"CertifyConfig: {name} must be a positive number; given {v!r}.")
         if not (isinstance(self.jaw_error, (int, float)) and np.isfinite(self.jaw_error) and self.jaw_error >= 0):
             raise SqueezeRollError(f"CertifyConfig: jaw_error must be a length >= 0; given {self.jaw_error!r}.")
-        if self.jaw_tilt_rad is not None and self.jaw_tilt_rad > TILT_MAX_RAD:
-            raise SqueezeRollError(f"CertifyConfig: jaw_tilt_rad must be at most {TILT_MAX_RAD} rad (the model of a "
+        if self.jaw_tilt_rad is not None and self.jaw_tilt_rad > CLASS_JAW_TILT_MAX_RAD:
+            raise SqueezeRollError(f"CertifyConfig: jaw_tilt_rad must be at most {CLASS_JAW_TILT_MAX_RAD} rad (the model of a "
                                    f"small tilt); given {self.jaw_tilt_rad!r}.")
         if not self.tolerances and self.tolerance_class is not None:
             raise SqueezeRollError("CertifyConfig: a tolerance class is judged only with tolerances on; given "
@@ -216,7 +216,7 @@ def _friction(mech, plan, rep, config, scene):
             at = config.mu_available if config.friction.loads and config.mu_available is not None else None
             rf = roll_friction(mech, scene, float(theta), op.x, config.friction, context=context, forces_at=at)
             cf = float(roll_friction_closed_form(mech, float(theta), op.x)[0]) if closed_applies else None
-            per_state.append(StateFriction(state=label, theta=float(theta), mu_required=_num(rf.mu),
+            per_state.append(StateFriction(state=label, theta=float(theta), mu_required=_finite_or_none(rf.mu),
                                            theta_worst=float(rf.theta_worst), achievable=bool(rf.achievable),
                                            mu_closed_form=cf,
                                            forces=tuple(e.forces for e in rf.evaluations if e.forces)))
@@ -227,7 +227,8 @@ def _friction(mech, plan, rep, config, scene):
                                f"{config.friction.mu_cap:g}")
             elif config.mu_available is not None and rf.mu > config.mu_available:
                 reasons.append(f"{what} needs mu = {rf.mu:.6g} > {config.mu_available:g}")
-        rolls.append(RollFriction(operation=i + 1, x=op.x, mu_required=_num(worst), per_state=tuple(per_state)))
+        rolls.append(RollFriction(operation=i + 1, x=op.x, mu_required=_finite_or_none(worst),
+                                  per_state=tuple(per_state)))
         mu_required = max(mu_required, worst)
     return tuple(rolls), mu_required, reasons
 
@@ -284,14 +285,16 @@ def certify(plan, mech, config=CertifyConfig(), *, plan_path=None, scene=None, e
         ring_sizes=tuple(plan.part.ring_sizes),
         mechanical_symmetry_order=g, starts=int(len(theta0)), replay_sets=tuple(tuple(s) for s in rep.sets),
         jaw_error_margin=margin, margin_resolution=resolution, margin_required=config.margin_required,
-        mu_available=config.mu_available, mu_required=_num(mu_required), rolls=rolls, tolerance=tolerance,
+        mu_available=config.mu_available, mu_required=_finite_or_none(mu_required), rolls=rolls, tolerance=tolerance,
         wells=wells, mu_required_dynamic=mu_dynamic, dynamic=None if dynamic is None else dynamic.to_dict(),
         config=config.to_dict(), generator={"tool": "squeezeroll", "version": tool_version()},
         scene={"length_unit_m": scene.scale.length_unit_m, "force_unit_N": scene.scale.force_unit_N},
         time_s=time.perf_counter() - t0)
 
 
-def _num(x):
+def _finite_or_none(x):
+    """``x`` as a float for the certificate's JSON, None where it is None or not finite (not a formatter:
+    text for people comes from models.numbers.fmt)."""
     return None if x is None or not np.isfinite(x) else float(x)
 
 
@@ -328,7 +331,7 @@ def _vertex_tolerance(mech, plan, rep, orients, config):
         found["vertex_error"] = smallest_breaking_part(plan, mech, rep, plan_events(mech, plan, rep), seed=config.seed)
         upper = largest_upper(mech)
         found["etch_bias"] = smallest_breaking_scalar(plan, mech, rep, "etch_bias", upper["etch_bias"])
-        found["jaw_tilt_rad"] = smallest_breaking_scalar(plan, mech, rep, "jaw_tilt_rad", TILT_MAX_RAD)
+        found["jaw_tilt_rad"] = smallest_breaking_scalar(plan, mech, rep, "jaw_tilt_rad", CLASS_JAW_TILT_MAX_RAD)
     b = found.get("vertex_error")
     out["breaking_part"] = None if b is None else {"vertex_error": b.D, **b.to_dict(u)}
     if b is not None:
