@@ -1531,6 +1531,15 @@ def test_gravity_on_a_non_convex_part_agrees_with_its_own_mass():
     assert "under gravity or adhesion" in "\n".join(lines)
 
 
+def test_an_outline_weighed_as_its_hull_is_refuted():
+    # The evidence weighs the comb drive's L as its hull (the hull's vertex indices as the one ring): the
+    # checker derives the outline from part.vertices itself (area and centroid, exact) and refuses it.
+    d, _ = _cert(("gravity", ("bundled", "comb_drive_L")))
+    hull = [d["part"]["vertices"].index(v) for v in d["part"]["hull"]]
+    d["evidence"]["loads"]["outline"] = [hull]
+    _refuted_naming(d, "evidence.loads.outline")
+
+
 # --------------------------------------------------------------------------- 7. an attacker's edits
 # Each edit makes a claim or a recorded figure of a certificate certify wrote false (or the file not a
 # certificate); the checker must answer REFUTED naming the field, or malformed (exit 2) naming it.
