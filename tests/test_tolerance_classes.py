@@ -494,3 +494,57 @@ def test_drawn_members_alternate_between_the_class_boundary_and_its_inside():
 def test_drawing_no_member_is_refused():
     with pytest.raises(SqueezeRollError, match="must be a positive integer; given 0"):
         list(draw_members(np.array(shapes.TRAPEZOID, dtype=float), ToleranceClass(vertex_error=0.1), 0))
+
+
+@pytest.mark.parametrize("axis, key", [("jaw_tilt_rad", "jaw_tilt"), ("etch_bias", "etch_bias")])
+def test_a_guarantee_a_breaking_member_lies_within_is_withdrawn_and_checked(pentagon, monkeypatch, axis, key):
+    # A breaking member planted at half the proven bound (as if the searches had found one the proof
+    # missed): certify withdraws that guarantee (0, no pose band, the member named) and keeps the others;
+    # the checker verifies what is left.  Without the plant the guarantee stands.
+    import importlib
+
+    from squeezeroll.verify.checker import check
+    from squeezeroll.verify.tolerance import Member
+
+    certify_module = importlib.import_module("squeezeroll.verify.certify")
+    part, mech, plan = pentagon
+    config = CertifyConfig(breaking_search=True, tolerance_curves=False)
+    honest = certify(plan, mech, config).tolerance
+    bound = honest[key]["guaranteed"]
+    assert bound > 0 and "withdrawn" not in honest[key]["holds_open"]
+    real = certify_module.smallest_breaking_scalar
+
+    def planted(plan_, mech_, rep_, which, upper):
+        if which != axis:
+            return real(plan_, mech_, rep_, which, upper)
+        return Member(which, -0.5 * bound, mech_.hull, 0.0, 1.0, 0.5, "planted")
+    monkeypatch.setattr(certify_module, "smallest_breaking_scalar", planted)
+    cert = certify(plan, mech, config)
+    t = cert.tolerance
+    assert t[key]["guaranteed"] == 0.0 and t[key]["pose_within_rad"] is None
+    assert t[key]["holds_open"].startswith("withdrawn: a member with") and "cells" not in t[key]
+    assert t["vertex_tolerance_guaranteed"] == honest["vertex_tolerance_guaranteed"]
+    status, lines = check(json.loads(json.dumps(cert.to_dict())))
+    assert status == 0, lines
+
+
+def test_a_vertex_guarantee_a_breaking_part_lies_within_is_withdrawn_with_its_curves(pentagon, monkeypatch):
+    # The same for the vertex error: its guarantee and the trade-off curves that start from it go.
+    import importlib
+
+    from squeezeroll.verify.checker import check
+    from squeezeroll.verify.tolerance import Member
+
+    certify_module = importlib.import_module("squeezeroll.verify.certify")
+    part, mech, plan = pentagon
+    config = CertifyConfig(breaking_search=True, tolerance_curves=True)
+    D = certify(plan, mech, config).tolerance["vertex_tolerance_guaranteed"]
+    monkeypatch.setattr(certify_module, "smallest_breaking_part",
+                        lambda plan_, mech_, rep_, events, **kw: Member("vertex_error", 0.5 * D, mech_.hull, 0.0, 1.0, 0.5,
+                                                                         "planted"))
+    cert = certify(plan, mech, config)
+    t = cert.tolerance
+    assert D > 0 and t["vertex_tolerance_guaranteed"] == 0.0 and t["pose_within_rad"] is None
+    assert t["weakest_event"]["text"].startswith("withdrawn") and t["tradeoff"] == [] == t["tilt_tradeoff"]
+    status, lines = check(json.loads(json.dumps(cert.to_dict())))
+    assert status == 0, lines

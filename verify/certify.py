@@ -23,7 +23,7 @@ have, and by how much the jaws may err.
    holds only when the proof covers it (a refuting part, or the sampled check, names a failure).
 """
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -317,6 +317,14 @@ def _vertex_tolerance(mech, plan, rep, orients, config):
                                                              "nominal part"])
         return None, verdict
     guarantee = vertex_guarantee(mech, plan, rep, jaw_error, curves=config.tolerance_curves)
+    searched = config.breaking_search or tol is not None
+    found = {}
+    if searched:
+        found["vertex_error"] = smallest_breaking_part(plan, mech, rep, plan_events(mech, plan, rep), seed=config.seed)
+        upper = largest_upper(mech)
+        found["etch_bias"] = smallest_breaking_scalar(plan, mech, rep, "etch_bias", upper["etch_bias"])
+        found["jaw_tilt_rad"] = smallest_breaking_scalar(plan, mech, rep, "jaw_tilt_rad", CLASS_JAW_TILT_MAX_RAD)
+        guarantee = _withdraw_contradicted(guarantee, found, u)
     out = guarantee.to_dict()
     e, j = mech.state_label[rep.final_states[0]]
     v = guarantee.vertex
@@ -324,14 +332,7 @@ def _vertex_tolerance(mech, plan, rep, orients, config):
                         f"up to {jaw_error:g} {u}, ends within {v.pose_within_rad:.3g} rad of state [{e}, {j}] "
                         f"or its pi twin" if v.pose_within_rad is not None else
                         "no vertex error is proven: " + v.holds_open)
-    searched = config.breaking_search or tol is not None
     out["breaking_searched"] = searched
-    found = {}
-    if searched:
-        found["vertex_error"] = smallest_breaking_part(plan, mech, rep, plan_events(mech, plan, rep), seed=config.seed)
-        upper = largest_upper(mech)
-        found["etch_bias"] = smallest_breaking_scalar(plan, mech, rep, "etch_bias", upper["etch_bias"])
-        found["jaw_tilt_rad"] = smallest_breaking_scalar(plan, mech, rep, "jaw_tilt_rad", CLASS_JAW_TILT_MAX_RAD)
     b = found.get("vertex_error")
     out["breaking_part"] = None if b is None else {"vertex_error": b.D, **b.to_dict(u)}
     if b is not None:
@@ -361,6 +362,25 @@ def _vertex_tolerance(mech, plan, rep, orients, config):
         why = f"not proven: {proof.reason}; no breaking member was found"
     out["checked"].update(verdict=why.split(":")[0])
     return out, Verdict.of([why])
+
+
+def _withdraw_contradicted(guarantee, found, units):
+    """``guarantee`` with every guaranteed tolerance that a breaking member the searches ``found``
+    lies within withdrawn (value 0, no pose band, the member named): a proof never stands
+    against a member that breaks."""
+    bounds = {"vertex": ("vertex_error", guarantee.vertex, lambda m: m.D),
+              "etch_bias": ("etch_bias", guarantee.etch_bias, lambda m: abs(m.value)),
+              "jaw_tilt": ("jaw_tilt_rad", guarantee.jaw_tilt, lambda m: abs(m.value))}
+    changed = {}
+    for name, (axis, bound, size) in bounds.items():
+        m = found.get(axis)
+        if m is not None and bound.value > 0 and size(m) <= bound.value:
+            changed[name] = replace(bound, value=0.0, pose_within_rad=None, cells=(),
+                                    holds_open=f"withdrawn: a member with {axis} {size(m):.6g} {units} breaks the plan "
+                                               f"within the proof's {bound.value:.6g}")
+    if "vertex" in changed:  # the vertex error's trade-off curves start from the withdrawn value
+        changed.update(tradeoff=(), tilt_tradeoff=())
+    return replace(guarantee, **changed) if changed else guarantee
 
 
 def _refuting_member(plan, mech, rep, tol, found):
