@@ -342,6 +342,13 @@ def _encloses(outer, ring):
     return False
 
 
+def ring_sums(ring):
+    """(twice the signed area, [twice 3 x the first moments]) of a ring of exact points, by the
+    shoelace sums (counter-clockwise positive): area = t / 2, centroid = m / (3 t)."""
+    cr = [ring[i - 1][0] * ring[i][1] - ring[i][0] * ring[i - 1][1] for i in range(len(ring))]
+    return sum(cr, Q(0)), [sum(((ring[i][c] + ring[i - 1][c]) * cr[i] for i in range(len(ring))), Q(0)) for c in (0, 1)]
+
+
 def outline_moments(rings):
     """(area, centroid) of the outline (exact, part units^2 and part units, part frame) by the even-odd
     rule: a ring inside an odd number of others is a hole.  Rings are trusted not to cross (the loader
@@ -349,12 +356,10 @@ def outline_moments(rings):
     area, first = Q(0), [Q(0), Q(0)]
     for r, ring in enumerate(rings):
         hole = sum(_encloses(other, ring) for s, other in enumerate(rings) if s != r) % 2 == 1
-        cr = [ring[i - 1][0] * ring[i][1] - ring[i][0] * ring[i - 1][1] for i in range(len(ring))]
-        twice = sum(cr, Q(0))
+        twice, moments = ring_sums(ring)
         sign = -1 if (twice > 0) == hole else 1
         area += sign * twice / 2
-        first = [first[c] + sign * sum(((ring[i][c] + ring[i - 1][c]) * cr[i] for i in range(len(ring))), Q(0))
-                 for c in (0, 1)]
+        first = [first[c] + sign * moments[c] for c in (0, 1)]
     if not area > 0:
         raise Refuted(f"part.vertices: the outline has no area (its signed area by the even-odd rule is {float(area)})")
     return area, [m / (6 * area) for m in first]

@@ -6,7 +6,7 @@ import functools
 
 from flint import arb
 
-from squeezeroll.verify.checker_input import METRES_PER_UNIT, PLAN_DEFAULTS, VERDICTS, Q, Refuted, plan_field
+from squeezeroll.verify.checker_input import METRES_PER_UNIT, PLAN_DEFAULTS, VERDICTS, Q, Refuted, plan_field, ring_sums
 
 #: The certificate's own numbers (margins, thresholds, basins, written in floating point) must
 #: agree with the rigorous ones to this fraction of X_rev (their round-off is near 1e-15).
@@ -269,10 +269,8 @@ def outline_figures(cert, outline):
     if any(i >= len(P) for ring in rings for i in ring):
         raise Refuted("evidence.loads.outline: a vertex index past the part's vertices")
     area, first = Q(0), [Q(0), Q(0)]
-    for ring in rings:
-        for a, b in ((P[ring[i - 1]], P[ring[i]]) for i in range(len(ring))):
-            c = a[0] * b[1] - b[0] * a[1]
-            area, first = area + c / 2, [first[k] + (a[k] + b[k]) * c for k in (0, 1)]
+    for twice, moments in (ring_sums([P[i] for i in ring]) for ring in rings):
+        area, first = area + twice / 2, [first[k] + moments[k] for k in (0, 1)]
     want, com = outline
     size = max(abs(v) for p in P for v in p) or Q(1)
     if not (abs(area - want) <= Q(AGREE_REL) * size * size and area > 0 and all(
